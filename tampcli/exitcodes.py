@@ -1,0 +1,30 @@
+"""Exit codes of every tamp command, in one table (the README repeats it).
+
+Where the meaning is the same, the number is Fast Downward's driver's, so scripts
+written for `fast-downward.py` read tamp's codes unchanged.
+"""
+SUCCESS = 0                 # plan found / file valid / plan valid
+PLAN_INVALID = 1            # tamp validate: the plan is not valid; tamp fmt --check: not canonical
+USAGE_ERROR = 2             # bad command line (click's own code)
+UNSOLVABLE = 11             # proved unsolvable (FD: SEARCH_UNSOLVABLE)
+UNSOLVED_INCOMPLETE = 12    # search space exhausted without a proof (FD: SEARCH_UNSOLVED_INCOMPLETE)
+OUT_OF_MEMORY = 22          # memory limit hit before a plan was found (FD: SEARCH_OUT_OF_MEMORY)
+OUT_OF_TIME = 23            # time limit hit before a plan was found (FD: SEARCH_OUT_OF_TIME)
+CRITICAL_ERROR = 30         # a bug in tamp: please report it (run with --debug for the traceback)
+INPUT_ERROR = 31            # a syntax or semantic error in an input file (FD: TRANSLATE_INPUT_ERROR)
+UNSUPPORTED = 34            # the chosen planner does not support a feature the task uses (FD: SEARCH_UNSUPPORTED)
+INTERRUPTED = 130           # Ctrl-C before anything was found
+
+TABLE = [
+    (SUCCESS, "success: plan found, input valid, or plan valid"),
+    (PLAN_INVALID, "tamp validate: the plan is invalid; tamp fmt --check: a file is not in canonical form"),
+    (USAGE_ERROR, "bad command line (unknown option, missing argument, file not found)"),
+    (UNSOLVABLE, "the task is proved unsolvable"),
+    (UNSOLVED_INCOMPLETE, "search ended without a plan and without a proof (incomplete planner)"),
+    (OUT_OF_MEMORY, "memory limit reached without a plan"),
+    (OUT_OF_TIME, "time limit reached without a plan"),
+    (CRITICAL_ERROR, "internal error in tamp (a bug: rerun with --debug and report it)"),
+    (INPUT_ERROR, "syntax or semantic error in an input file"),
+    (UNSUPPORTED, "the planner does not support a feature the task uses"),
+    (INTERRUPTED, "interrupted (Ctrl-C) before anything was found"),
+]

@@ -1,0 +1,49 @@
+"""The language front end: files -> checked, typed model.
+
+    domain = parse_domain("domain.pddl")
+    domain, problem, warnings = load_task("domain.pddl", "problem.pddl")
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from .errors import Diagnostic, Reporter, SourceError, TampError
+from .model import Domain, Problem
+from .parser import parse_domain, parse_file, parse_problem, parse_text, read_source
+
+__all__ = [
+    "Diagnostic", "Domain", "Problem", "Reporter", "SourceError", "TampError",
+    "check", "load_task", "parse_domain", "parse_file", "parse_problem", "parse_text", "read_source",
+]
+
+
+def check(domain: Domain, problem: Problem | None = None, *, strict: bool = False,
+          sources: dict[str, str] | None = None, limit: int = 20) -> list[Diagnostic]:
+    """Semantic checks; raises SourceError listing every error found (up to `limit`), returns the warnings."""
+    from .checks import check_domain, check_problem
+
+    reporter = Reporter(sources=sources or {}, limit=limit, strict=strict)
+    check_domain(domain, reporter)
+    if problem is not None and not reporter.error_count:
+        check_problem(domain, problem, reporter)
+    reporter.raise_if_errors()
+    return reporter.warnings
+
+
+def load_task(domain_path: str | Path, problem_path: str | Path, *, strict: bool = False):
+    """Parse and check a domain and a problem: (domain, problem, warnings)."""
+    domain = parse_domain(domain_path)
+    problem = parse_problem(problem_path)
+    sources = _sources(domain_path, problem_path)
+    warnings = check(domain, problem, strict=strict, sources=sources)
+    return domain, problem, warnings
+
+
+def _sources(*paths) -> dict[str, str]:
+    out = {}
+    for p in paths:
+        try:
+            out[str(p)] = Path(p).read_text(encoding="utf-8", errors="replace")
+        except OSError:
+            pass
+    return out

@@ -1,0 +1,290 @@
+"""The typed, immutable model of PDDL domains and problems.
+
+It knows nothing of lark or of files: the parser builds it, the checker, writer,
+grounder, planners and validator read it. Every node may carry a source location
+(`loc`) that is ignored by equality and hashing, so two models parsed from
+differently formatted files compare equal when they mean the same thing.
+
+Names are stored lower-case (PDDL is case-insensitive). Terms are plain strings:
+a variable starts with '?', anything else is an object or constant name.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Union
+
+OBJECT = "object"
+NUMBER = "number"
+
+
+@dataclass(frozen=True, slots=True)
+class Loc:
+    file: str
+    line: int
+    col: int
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}:{self.col}"
+
+
+def loc_field():
+    """A source location: carried along, ignored by ==, hash and repr."""
+    return field(default=None, compare=False, hash=False, repr=False)
+
+
+def is_variable(term: str) -> bool:
+    return term.startswith("?")
+
+
+# --------------------------------------------------------------------------- types, objects, signatures
+
+@dataclass(frozen=True, slots=True)
+class TypeDef:
+    """A declared type. `parents` has more than one entry under multiple inheritance."""
+    name: str
+    parents: tuple[str, ...] = (OBJECT,)
+    loc: Loc | None = loc_field()
+
+
+@dataclass(frozen=True, slots=True)
+class TypedName:
+    """A parameter, object or constant with its type; `types` has several entries for `(either ...)`."""
+    name: str
+    types: tuple[str, ...] = (OBJECT,)
+    loc: Loc | None = loc_field()
+
+
+@dataclass(frozen=True, slots=True)
+class PredicateDef:
+    name: str
+    params: tuple[TypedName, ...]
+    loc: Loc | None = loc_field()
+
+    @property
+    def arity(self) -> int:
+        return len(self.params)
+
+
+@dataclass(frozen=True, slots=True)
+class FunctionDef:
+    name: str
+    params: tuple[TypedName, ...]
+    type: str = NUMBER
+    loc: Loc | None = loc_field()
+
+    @property
+    def arity(self) -> int:
+        return len(self.params)
+
+
+# --------------------------------------------------------------------------- numeric expressions
+
+@dataclass(frozen=True, slots=True)
+class Number:
+    value: int | float
+    loc: Loc | None = loc_field()
+
+
+@dataclass(frozen=True, slots=True)
+class FunctionTerm:
+    """`(f t1 ... tn)` in a numeric context."""
+    name: str
+    args: tuple[str, ...]
+    loc: Loc | None = loc_field()
+
+
+@dataclass(frozen=True, slots=True)
+class Arithmetic:
+    """`(op e1 e2)`, or `(- e)` for negation (one operand). op is one of + - * /."""
+    op: str
+    operands: tuple["NumExpr", ...]
+    loc: Loc | None = loc_field()
+
+
+NumExpr = Union[Number, FunctionTerm, Arithmetic]
+
+
+# --------------------------------------------------------------------------- formulas
+
+@dataclass(frozen=True, slots=True)
+class Atom:
+    """`(p t1 ... tn)`; the predicate '=' is equality."""
+    predicate: str
+    args: tuple[str, ...]
+    loc: Loc | None = loc_field()
+
+    def __str__(self) -> str:
+        return f"({' '.join((self.predicate, *self.args))})"
+
+
+@dataclass(frozen=True, slots=True)
+class Not:
+    formula: "Formula"
+    loc: Loc | None = loc_field()
+
+
+@dataclass(frozen=True, slots=True)
+class And:
+    parts: tuple["Formula", ...]
+    loc: Loc | None = loc_field()
+
+
+@dataclass(frozen=True, slots=True)
+class Or:
+    parts: tuple["Formula", ...]
+    loc: Loc | None = loc_field()
+
+
+@dataclass(frozen=True, slots=True)
+class Imply:
+    condition: "Formula"
+    consequence: "Formula"
+    loc: Loc | None = loc_field()
+
+
+@dataclass(frozen=True, slots=True)
+class Exists:
+    params: tuple[TypedName, ...]
+    body: "Formula"
+    loc: Loc | None = loc_field()
+
+
+@dataclass(frozen=True, slots=True)
+class Forall:
+    params: tuple[TypedName, ...]
+    body: "Formula"
+    loc: Loc | None = loc_field()
+
+
+@dataclass(frozen=True, slots=True)
+class Comparison:
+    """Numeric comparison `(op e1 e2)`, op one of < <= = >= >."""
+    op: str
+    left: NumExpr
+    right: NumExpr
+    loc: Loc | None = loc_field()
+
+
+Formula = Union[Atom, Not, And, Or, Imply, Exists, Forall, Comparison]
+
+TRUE = And(())
+
+
+# --------------------------------------------------------------------------- effects
+
+@dataclass(frozen=True, slots=True)
+class AndEffect:
+    parts: tuple["Effect", ...]
+    loc: Loc | None = loc_field()
+
+
+@dataclass(frozen=True, slots=True)
+class ForallEffect:
+    params: tuple[TypedName, ...]
+    body: "Effect"
+    loc: Loc | None = loc_field()
+
+
+@dataclass(frozen=True, slots=True)
+class WhenEffect:
+    condition: Formula
+    body: "Effect"
+    loc: Loc | None = loc_field()
+
+
+@dataclass(frozen=True, slots=True)
+class NumericEffect:
+    """`(op fluent value)`, op one of assign increase decrease scale-up scale-down."""
+    op: str
+    fluent: FunctionTerm
+    value: NumExpr
+    loc: Loc | None = loc_field()
+
+
+# A literal effect is an Atom (add) or Not(Atom) (delete).
+Effect = Union[Atom, Not, AndEffect, ForallEffect, WhenEffect, NumericEffect]
+
+
+# --------------------------------------------------------------------------- domain
+
+@dataclass(frozen=True, slots=True)
+class Action:
+    name: str
+    params: tuple[TypedName, ...]
+    precondition: Formula = TRUE
+    effect: Effect = AndEffect(())
+    loc: Loc | None = loc_field()
+
+
+@dataclass(frozen=True, slots=True)
+class DerivedPredicate:
+    """`(:derived (p ?x - t ...) body)`: an axiom."""
+    predicate: str
+    params: tuple[TypedName, ...]
+    body: Formula
+    loc: Loc | None = loc_field()
+
+
+@dataclass(frozen=True, slots=True)
+class Domain:
+    name: str
+    requirements: tuple[str, ...] = ()
+    types: tuple[TypeDef, ...] = ()
+    constants: tuple[TypedName, ...] = ()
+    predicates: tuple[PredicateDef, ...] = ()
+    functions: tuple[FunctionDef, ...] = ()
+    actions: tuple[Action, ...] = ()
+    axioms: tuple[DerivedPredicate, ...] = ()
+    loc: Loc | None = loc_field()
+    # where each section's keyword stands, for messages about missing requirements
+    section_locs: tuple[tuple[str, Loc], ...] = field(default=(), compare=False, hash=False, repr=False)
+
+    def predicate(self, name: str) -> PredicateDef | None:
+        for p in self.predicates:
+            if p.name == name:
+                return p
+        return None
+
+    def action(self, name: str) -> Action | None:
+        for a in self.actions:
+            if a.name == name:
+                return a
+        return None
+
+    @property
+    def uses_action_costs(self) -> bool:
+        return any(f.name == "total-cost" for f in self.functions)
+
+
+# --------------------------------------------------------------------------- problem
+
+@dataclass(frozen=True, slots=True)
+class NumericInit:
+    """`(= (f o1 ... on) value)` in :init."""
+    fluent: FunctionTerm
+    value: int | float
+    loc: Loc | None = loc_field()
+
+
+@dataclass(frozen=True, slots=True)
+class Metric:
+    direction: str  # "minimize" | "maximize"
+    expression: NumExpr
+    loc: Loc | None = loc_field()
+
+
+@dataclass(frozen=True, slots=True)
+class Problem:
+    name: str
+    domain_name: str
+    requirements: tuple[str, ...] = ()
+    objects: tuple[TypedName, ...] = ()
+    init: tuple[Atom, ...] = ()
+    numeric_init: tuple[NumericInit, ...] = ()
+    goal: Formula = TRUE
+    metric: Metric | None = None
+    loc: Loc | None = loc_field()
+    domain_name_loc: Loc | None = loc_field()
+
+
+PddlFile = Union[Domain, Problem]

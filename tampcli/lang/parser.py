@@ -1,0 +1,172 @@
+"""PDDL files -> model, with lark's LALR parser building the model directly (no parse tree).
+
+The grammar is data (`grammars/*.lark`); the transformer in `build.py` turns each reduced
+rule into model objects; this module reads files, guards against inputs that are not PDDL
+at all (binary, too large, nested absurdly deep), runs lark, and turns lark's exceptions
+into located errors worded for a person.
+"""
+from __future__ import annotations
+
+import re
+from functools import lru_cache
+from pathlib import Path
+
+from .errors import Diagnostic, SourceError, source_line
+from .model import Domain, Loc, Problem
+from .syntax_errors import TERMINAL_WORDS, loc_at, strip_comments, syntax_diagnostic
+
+GRAMMAR_DIR = Path(__file__).resolve().parent.parent / "grammars"
+
+MAX_FILE_BYTES = 32 * 1024 * 1024   # larger than any IPC task by two orders of magnitude
+MAX_NESTING = 1000                  # deeper is no real PDDL, and later passes recurse
+
+@lru_cache(maxsize=None)
+def _lark(grammar: str):
+    import lark
+
+    from .build import ModelBuilder
+
+    builder = ModelBuilder()
+    parser = lark.Lark.open(
+        str(GRAMMAR_DIR / f"{grammar}.lark"),
+        parser="lalr",
+        lexer="contextual",
+        transformer=builder,
+        maybe_placeholders=False,
+        cache=True,
+    )
+    words = {}
+    for term in parser.terminals:
+        if term.name in TERMINAL_WORDS:
+            continue
+        if type(term.pattern).__name__ == "PatternStr":
+            words[term.name] = f"'{term.pattern.value}'"
+    return parser, builder, words
+
+
+# --------------------------------------------------------------------------- reading
+
+
+def read_source(path: str | Path, max_bytes: int = MAX_FILE_BYTES) -> str:
+    """The text of a PDDL file, or a located error if it is not a text file we can parse."""
+    name = str(path)
+    p = Path(path)
+    try:
+        size = p.stat().st_size
+        if size > max_bytes:
+            raise SourceError(Diagnostic(
+                Loc(name, 1, 1),
+                f"file is {size / 1e6:.1f} MB, larger than the limit of {max_bytes / 1e6:.0f} MB",
+                hint="no planning task needs this much text; raise the limit with TAMP_MAX_FILE_MB if yours does"))
+        data = p.read_bytes()
+    except FileNotFoundError:
+        raise SourceError(Diagnostic(None, f"{name}: no such file")) from None
+    except IsADirectoryError:
+        raise SourceError(Diagnostic(None, f"{name}: is a directory, not a PDDL file")) from None
+    except PermissionError:
+        raise SourceError(Diagnostic(None, f"{name}: permission denied")) from None
+    return decode_source(data, name)
+
+
+def decode_source(data: bytes, name: str) -> str:
+    nul = data.find(b"\0")
+    if nul >= 0:
+        line, col = _position(data, nul)
+        raise SourceError(Diagnostic(Loc(name, line, col), "binary data (a NUL byte): this is not a PDDL text file"))
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line, col = _position(data, exc.start)
+        raise SourceError(Diagnostic(
+            Loc(name, line, col), f"bytes that are not UTF-8 text (0x{data[exc.start]:02x})",
+            hint="save the file as UTF-8 (PDDL itself is ASCII; other characters may stand only in comments)"))
+    if text.startswith("\ufeff"):
+        text = text[1:]
+    return text
+
+
+def _position(data: bytes, offset: int) -> tuple[int, int]:
+    line = data.count(b"\n", 0, offset) + 1
+    col = offset - (data.rfind(b"\n", 0, offset) + 1) + 1
+    return line, col
+
+
+def _lower(text: str) -> str:
+    lowered = text.lower()
+    if len(lowered) != len(text):  # a few non-ASCII letters grow when lowered; keep offsets exact
+        lowered = "".join(c if len(c.lower()) != 1 else c.lower() for c in text)
+    return lowered
+
+
+_PARENS = re.compile(r"[()]")
+
+
+def _check_nesting(lowered: str, name: str, original: str):
+    """Reject absurd nesting before parsing: every later pass recurses over formulas."""
+    stripped = strip_comments(lowered)
+    # cheap filter: most files never get near the limit
+    if stripped.count("(") < MAX_NESTING:
+        return
+    depth = 0
+    for m in _PARENS.finditer(stripped):
+        if m.group() == "(":
+            depth += 1
+            if depth > MAX_NESTING:
+                loc = loc_at(original, m.start(), name)
+                raise SourceError(Diagnostic(
+                    loc, f"expressions nested more than {MAX_NESTING} levels deep",
+                    source_line=source_line(original, loc.line),
+                    hint="no planning formula needs this; is the file generated with a missing ')'?"))
+        else:
+            depth -= 1
+
+
+# --------------------------------------------------------------------------- parsing
+
+
+def parse_text(text: str, name: str = "<string>", grammar: str = "pddl"):
+    """Parse PDDL source text into a Domain or a Problem."""
+    lowered = _lower(text)
+    _check_nesting(lowered, name, text)
+    parser, builder, words = _lark(grammar)
+    import lark.exceptions as lx
+
+    builder.file = name
+    try:
+        return parser.parse(lowered)
+    except SourceError as exc:
+        for d in exc.diagnostics:
+            if d.source_line is None and d.loc is not None and d.loc.file == name:
+                d.source_line = source_line(text, d.loc.line)
+        raise
+    except lx.UnexpectedInput as exc:
+        raise SourceError(syntax_diagnostic(exc, text, lowered, name, words)) from None
+    except lx.VisitError as exc:  # an error raised inside a transformer callback
+        if isinstance(exc.orig_exc, SourceError):
+            raise exc.orig_exc from None
+        raise
+
+
+def parse_file(path: str | Path, grammar: str = "pddl"):
+    import os
+
+    limit = int(float(os.environ.get("TAMP_MAX_FILE_MB", MAX_FILE_BYTES / 1024 / 1024)) * 1024 * 1024)
+    return parse_text(read_source(path, limit), str(path), grammar)
+
+
+def parse_domain(path: str | Path) -> Domain:
+    result = parse_file(path)
+    if not isinstance(result, Domain):
+        raise SourceError(Diagnostic(
+            result.loc, "this is a problem file, but a domain file is expected here",
+            hint="the domain comes first: tamp COMMAND DOMAIN PROBLEM"))
+    return result
+
+
+def parse_problem(path: str | Path) -> Problem:
+    result = parse_file(path)
+    if not isinstance(result, Problem):
+        raise SourceError(Diagnostic(
+            result.loc, "this is a domain file, but a problem file is expected here",
+            hint="the domain comes first: tamp COMMAND DOMAIN PROBLEM"))
+    return result

@@ -1,0 +1,57 @@
+"""End-to-end smoke tests of the installed command and the bundled example."""
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from tampcli import __version__
+from tampcli.lang import parse_domain, parse_problem, parse_text
+from tampcli.lang.model import And, Atom, Domain, Problem
+
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLE = ROOT / "examples" / "kitchen-symbolic"
+
+
+def run_tamp(*args):
+    return subprocess.run([sys.executable, "-m", "tampcli", *args], capture_output=True, text=True, cwd=ROOT)
+
+
+def test_version():
+    out = run_tamp("--version")
+    assert out.returncode == 0
+    assert __version__ in out.stdout
+
+
+def test_help_lists_commands_and_exit_codes():
+    out = run_tamp("--help")
+    assert out.returncode == 0
+    for name in ("check", "fmt", "ground", "plan"):
+        assert name in out.stdout
+    assert "31" in out.stdout and "input file" in out.stdout
+
+
+def test_example_parses_to_expected_model():
+    domain = parse_domain(EXAMPLE / "domain.pddl")
+    problem = parse_problem(EXAMPLE / "problem.pddl")
+    assert isinstance(domain, Domain) and isinstance(problem, Problem)
+    assert [a.name for a in domain.actions] == ["pick", "place"]
+    assert problem.goal == And((Atom("on", ("mug", "counter")), Atom("on", ("dish", "table"))))
+    assert Atom("hand-empty", ()) in problem.init
+
+
+def test_case_insensitive_and_locations_kept():
+    text = "(DEFINE (Problem P) (:Domain D)\n  (:INIT (On A B))\n  (:goal (AND (on a b))))"
+    problem = parse_text(text, "x.pddl")
+    assert problem.init[0] == Atom("on", ("a", "b"))
+    assert (problem.init[0].loc.line, problem.init[0].loc.col) == (2, 10)
+    assert problem.goal.parts[0] == problem.init[0]
+
+
+@pytest.mark.parametrize("text", [
+    "(define (problem p) (:domain d) (:init (on a ; comment\n b)) (:goal (on a b)))",
+    "(define (problem p) (:domain d) (:init (on a b)) (:goal (on a b)))",
+])
+def test_init_atoms_with_and_without_fast_path_agree(text):
+    problem = parse_text(text)
+    assert problem.init == (Atom("on", ("a", "b")),)
