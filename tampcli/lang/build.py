@@ -6,6 +6,8 @@ built for sub-rules. Anonymous keywords (`and`, `:effect`) are filtered out by l
 """
 from __future__ import annotations
 
+import re
+
 from lark import Token, Transformer
 
 from .errors import Diagnostic, SourceError
@@ -24,6 +26,24 @@ def _number(text: str) -> int | float:
     except ValueError:
         value = float(text)
         return int(value) if value.is_integer() and "e" not in text.lower() and "." not in text else value
+
+
+_WORD = re.compile(r"[^ \t\r\n()]+")
+_GROUND_ATOM = re.compile(r"\(([^()]*)\)")
+
+
+def _located_matches(pattern, tok: Token, file: str) -> list:
+    """Each match of `pattern` in a multi-item token, with its Loc; no match may span lines."""
+    out = []
+    append = out.append
+    line = tok.line
+    base = tok.column
+    for segment in str(tok).split("\n"):
+        for m in pattern.finditer(segment):
+            append((m, Loc(file, line, base + m.start())))
+        line += 1
+        base = 1
+    return out
 
 
 class _Annotation(tuple):
@@ -57,6 +77,21 @@ class ModelBuilder(Transformer):
         out = []
         pending = []
         for item in c:
+            if type(item) is Token and item.type.endswith("NAME_RUN"):
+                # a run of names and `- type`, split here; names keep their own locations
+                words = _located_matches(_WORD, item, self.file)
+                i, n = 0, len(words)
+                while i < n:
+                    m, loc = words[i]
+                    if m.group() == "-":
+                        types = (words[i + 1][0].group(),)
+                        out.extend(TypedName(name, types, nloc) for name, nloc in pending)
+                        pending = []
+                        i += 2
+                    else:
+                        pending.append((m.group(), loc))
+                        i += 1
+                continue
             if isinstance(item, _Annotation):
                 if not pending:
                     types, loc = item
@@ -64,11 +99,11 @@ class ModelBuilder(Transformer):
                         loc, f"a type ('- {' '.join(types)}') with no {what} before it",
                         expected=f"{what}s before '-'"))
                 types = item[0]
-                out.extend(TypedName(str(n), types, self._loc(n)) for n in pending)
+                out.extend(TypedName(name, types, nloc) for name, nloc in pending)
                 pending = []
             else:
-                pending.append(item)
-        out.extend(TypedName(str(n), (OBJECT,), self._loc(n)) for n in pending)
+                pending.append((str(item), self._loc(item)))
+        out.extend(TypedName(name, (OBJECT,), nloc) for name, nloc in pending)
         return tuple(out)
 
     def typed_names(self, c):
@@ -244,9 +279,10 @@ class ModelBuilder(Transformer):
         atoms, numeric = [], []
         file = self.file
         for item in c[1:-1]:
-            if type(item) is Token:  # GROUND_ATOM
-                names = item[1:-1].split()
-                atoms.append(Atom(names[0], tuple(names[1:]), Loc(file, item.line, item.column)))
+            if type(item) is Token:  # GROUND_ATOMS: a run of ground atoms
+                for m, loc in _located_matches(_GROUND_ATOM, item, file):
+                    names = m.group(1).split()
+                    atoms.append(Atom(names[0], tuple(names[1:]), loc))
             elif type(item) is Atom:
                 atoms.append(item)
             elif type(item) is NumericInit:

@@ -11,14 +11,14 @@ a variable starts with '?', anything else is an object or constant name.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Union
+from typing import NamedTuple, Union
 
 OBJECT = "object"
 NUMBER = "number"
 
 
-@dataclass(frozen=True, slots=True)
-class Loc:
+class Loc(NamedTuple):
+    """Where something stands in a source file (1-based line and column)."""
     file: str
     line: int
     col: int

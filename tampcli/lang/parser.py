@@ -20,13 +20,20 @@ GRAMMAR_DIR = Path(__file__).resolve().parent.parent / "grammars"
 MAX_FILE_BYTES = 32 * 1024 * 1024   # larger than any IPC task by two orders of magnitude
 MAX_NESTING = 1000                  # deeper is no real PDDL, and later passes recurse
 
+# grammar name -> "module:class" of the transformer that builds its model
+BUILDERS = {
+    "pddl": "tampcli.lang.build:ModelBuilder",
+}
+
+
 @lru_cache(maxsize=None)
 def _lark(grammar: str):
+    import importlib
+
     import lark
 
-    from .build import ModelBuilder
-
-    builder = ModelBuilder()
+    module_name, class_name = BUILDERS[grammar].split(":")
+    builder = getattr(importlib.import_module(module_name), class_name)()
     parser = lark.Lark.open(
         str(GRAMMAR_DIR / f"{grammar}.lark"),
         parser="lalr",
