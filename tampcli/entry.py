@@ -1,0 +1,13 @@
+"""The console-script entry point: answers `tamp --version` before importing anything heavy."""
+import sys
+
+
+def main():
+    if sys.argv[1:] == ["--version"]:
+        from . import __version__
+
+        print(f"tamp, version {__version__}")
+        sys.exit(0)
+    from .cli import main as cli_main
+
+    cli_main()
