@@ -1,0 +1,112 @@
+"""`tamp fmt`: print a PDDL file in canonical form, check that files are, or rewrite them.
+
+Every file is parsed before anything is printed or written, so a file that does not parse
+stops the command with its located error (exit 31) and no file is touched.
+"""
+from __future__ import annotations
+
+import contextlib
+import os
+import stat
+import sys
+import tempfile
+
+import click
+
+from .. import exitcodes
+
+STDIN = "-"
+
+
+def _format(path: str) -> tuple[bytes, str]:
+    """(the file's bytes, its canonical text); raises SourceError when it does not parse."""
+    from ..lang.parser import decode_source, parse_file, parse_text
+    from ..lang.writer import write
+
+    if path == STDIN:
+        data = sys.stdin.buffer.read()
+        return data, write(parse_text(decode_source(data, "<stdin>"), "<stdin>"))
+    model = parse_file(path)
+    with open(path, "rb") as f:
+        return f.read(), write(model)
+
+
+def _replace(path: str, text: str):
+    """Write `text` to `path` atomically: a temporary file in the same folder, then os.replace.
+
+    A symbolic link is followed (its target is rewritten), and the file keeps its permissions.
+    """
+    from ..lang.errors import UsageError
+
+    target = os.path.realpath(path)
+    folder = os.path.dirname(target)
+    try:
+        mode = stat.S_IMODE(os.stat(target).st_mode)
+        fd, tmp = tempfile.mkstemp(prefix=f".{os.path.basename(target)}.", suffix=".tmp", dir=folder)
+    except OSError as exc:
+        raise UsageError(f"{path}: cannot rewrite: {exc.strerror}") from None
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.chmod(tmp, mode)
+        os.replace(tmp, target)
+    except BaseException as exc:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        if isinstance(exc, OSError):
+            raise UsageError(f"{path}: cannot rewrite: {exc.strerror}") from None
+        raise
+
+
+def _files(n: int) -> str:
+    return f"{n} file" if n == 1 else f"{n} files"
+
+
+@click.command("fmt")
+@click.argument("files", nargs=-1, required=True,
+                type=click.Path(exists=True, dir_okay=False, allow_dash=True), metavar="FILE...")
+@click.option("--check", is_flag=True, default=False, show_default=True,
+              help="Print only the names of the files not in canonical form; exit 1 if there are any.")
+@click.option("--in-place", "-i", "in_place", is_flag=True, default=False, show_default=True,
+              help="Rewrite the files not in canonical form (atomically). Comments are not kept.")
+def command(files: tuple[str, ...], check: bool, in_place: bool) -> int:
+    """Print FILE as canonical PDDL (or --check, or rewrite --in-place, several FILEs).
+
+    Canonical form: lower case, 2-space indentation, sections in the standard order,
+    runs of one type grouped in typed lists, formulas on one line when they fit in 100
+    columns and one conjunct per line otherwise, one :init fact per line. Comments are
+    dropped. FILE may be '-' for standard input.
+    """
+    if check and in_place:
+        raise click.UsageError("--check and --in-place exclude each other")
+    if not (check or in_place) and len(files) > 1:
+        raise click.UsageError("give one FILE to print, or --check / --in-place to go through several")
+    if in_place and STDIN in files:
+        raise click.UsageError("standard input ('-') cannot be rewritten in place")
+
+    results = [(path, *_format(path)) for path in files]  # parse everything before any output
+
+    if not (check or in_place):
+        _, _, text = results[0]
+        click.echo(text, nl=False)
+        return exitcodes.SUCCESS
+
+    changed = [(path, data, text) for path, data, text in results if data != text.encode("utf-8")]
+    if check:
+        for path, _, _ in changed:
+            click.echo(path)
+        if changed:
+            click.echo(f"{_files(len(changed))} of {len(results)} not in canonical form "
+                       "(tamp fmt --in-place rewrites them)", err=True)
+            return exitcodes.PLAN_INVALID
+        click.echo(f"{_files(len(results))} in canonical form", err=True)
+        return exitcodes.SUCCESS
+
+    for path, data, text in changed:
+        _replace(path, text)
+        note = " (comments dropped)" if b";" in data else ""
+        click.echo(f"rewrote {path}{note}", err=True)
+    click.echo(f"{_files(len(changed))} rewritten, {len(results) - len(changed)} already canonical", err=True)
+    return exitcodes.SUCCESS
