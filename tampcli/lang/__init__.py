@@ -9,7 +9,7 @@ from pathlib import Path
 
 from .errors import Diagnostic, Reporter, SourceError, TampError
 from .model import Domain, Problem
-from .parser import parse_domain, parse_file, parse_problem, parse_text, read_source
+from .parser import parse_domain, parse_file, parse_problem, parse_text, read_source, strip_bom
 
 __all__ = [
     "Diagnostic", "Domain", "Problem", "Reporter", "SourceError", "TampError",
@@ -43,7 +43,7 @@ def _sources(*paths) -> dict[str, str]:
     out = {}
     for p in paths:
         try:
-            out[str(p)] = Path(p).read_text(encoding="utf-8", errors="replace")
+            out[str(p)] = strip_bom(Path(p).read_text(encoding="utf-8", errors="replace"))
         except OSError:
             pass
     return out

@@ -46,6 +46,10 @@ def _located_matches(pattern, tok: Token, file: str) -> list:
     return out
 
 
+class _Either(tuple):
+    """`(either a b)`: (types, loc)."""
+
+
 class _Annotation(tuple):
     """`- type` inside a typed list: (types, loc)."""
 
@@ -65,13 +69,13 @@ class ModelBuilder(Transformer):
 
     # ------------------------------------------------------------ typed lists
     def either_type(self, c):
-        return tuple(str(t) for t in c[1:-1])
+        return _Either((tuple(str(t) for t in c[1:-1]), self._loc(c[0])))
 
     def type_annotation(self, c):
         t = c[0]
-        types = (str(t),) if isinstance(t, Token) else t
-        loc = self._loc(t) if isinstance(t, Token) else None
-        return _Annotation((types, loc))
+        if isinstance(t, Token):
+            return _Annotation(((str(t),), self._loc(t)))
+        return _Annotation(t)
 
     def _typed(self, c, what):
         out = []

@@ -23,6 +23,7 @@ MAX_NESTING = 1000                  # deeper is no real PDDL, and later passes r
 # grammar name -> "module:class" of the transformer that builds its model
 BUILDERS = {
     "pddl": "tampcli.lang.build:ModelBuilder",
+    "hddl": "tampcli.lang.hddl_build:HddlBuilder",
 }
 
 
@@ -63,7 +64,7 @@ def read_source(path: str | Path, max_bytes: int = MAX_FILE_BYTES) -> str:
         if size > max_bytes:
             raise SourceError(Diagnostic(
                 Loc(name, 1, 1),
-                f"file is {size / 1e6:.1f} MB, larger than the limit of {max_bytes / 1e6:.0f} MB",
+                f"file is {size / 2**20:.1f} MiB, larger than the limit of {max_bytes / 2**20:.0f} MiB",
                 hint="no planning task needs this much text; raise the limit with TAMP_MAX_FILE_MB if yours does"))
         data = p.read_bytes()
     except FileNotFoundError:
@@ -86,15 +87,27 @@ def decode_source(data: bytes, name: str) -> str:
         line, col = _position(data, exc.start)
         raise SourceError(Diagnostic(
             Loc(name, line, col), f"bytes that are not UTF-8 text (0x{data[exc.start]:02x})",
+            source_line=_line_of(data, line),
             hint="save the file as UTF-8 (PDDL itself is ASCII; other characters may stand only in comments)"))
-    if text.startswith("\ufeff"):
-        text = text[1:]
-    return text
+    return strip_bom(text)
+
+
+def strip_bom(text: str) -> str:
+    return text[1:] if text.startswith("\ufeff") else text
+
+
+def _line_of(data: bytes, line: int) -> str:
+    text = data.split(b"\n", line)[line - 1] if line else b""
+    return text.decode("utf-8", errors="replace").replace("\0", "\ufffd")
 
 
 def _position(data: bytes, offset: int) -> tuple[int, int]:
+    """Line and column (in characters, as the parser counts them) of a byte offset."""
     line = data.count(b"\n", 0, offset) + 1
-    col = offset - (data.rfind(b"\n", 0, offset) + 1) + 1
+    start = data.rfind(b"\n", 0, offset) + 1
+    col = len(data[start:offset].decode("utf-8", errors="replace")) + 1
+    if start == 0 and data.startswith(b"\xef\xbb\xbf"):
+        col -= 1  # the BOM is dropped before parsing
     return line, col
 
 
@@ -161,19 +174,20 @@ def parse_file(path: str | Path, grammar: str = "pddl"):
     return parse_text(read_source(path, limit), str(path), grammar)
 
 
-def parse_domain(path: str | Path) -> Domain:
+def _parse_kind(path, kind, other):
     result = parse_file(path)
-    if not isinstance(result, Domain):
+    if not isinstance(result, kind):
+        text = read_source(path)
         raise SourceError(Diagnostic(
-            result.loc, "this is a problem file, but a domain file is expected here",
+            result.loc, f"this is a {other} file, but a {kind.__name__.lower()} file is expected here",
+            source_line=source_line(text, result.loc.line) if result.loc else None,
             hint="the domain comes first: tamp COMMAND DOMAIN PROBLEM"))
     return result
+
+
+def parse_domain(path: str | Path) -> Domain:
+    return _parse_kind(path, Domain, "problem")
 
 
 def parse_problem(path: str | Path) -> Problem:
-    result = parse_file(path)
-    if not isinstance(result, Problem):
-        raise SourceError(Diagnostic(
-            result.loc, "this is a domain file, but a problem file is expected here",
-            hint="the domain comes first: tamp COMMAND DOMAIN PROBLEM"))
-    return result
+    return _parse_kind(path, Problem, "domain")

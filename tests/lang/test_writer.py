@@ -22,7 +22,13 @@ from tampcli.lang.writer import (
 )
 
 DATA = Path(__file__).resolve().parent.parent / "data"
-IPC_FILES = sorted(DATA.glob("*/*.pddl"))
+# the IPC domains copied from ../shared/benchmarks/classical (other folders of tests/data are tamp's own)
+IPC_DOMAINS = (
+    "blocks", "briefcaseworld", "childsnack", "depots", "elevators", "freecell", "gripper", "logistics00",
+    "miconic-fulladl", "mprime", "parcprinter", "psr-middle", "rovers", "satellite", "schedule", "sokoban",
+    "storage", "visitall",
+)
+IPC_FILES = sorted(p for d in IPC_DOMAINS for p in (DATA / d).glob("*.pddl"))
 
 
 def roundtrip(text: str, name: str = "edge.pddl"):
@@ -40,7 +46,7 @@ def roundtrip(text: str, name: str = "edge.pddl"):
 
 def test_every_ipc_domain_has_files():
     domains = {p.parent.name for p in IPC_FILES}
-    assert len(domains) >= 18
+    assert domains == set(IPC_DOMAINS)
     for d in domains:
         names = [p.name for p in IPC_FILES if p.parent.name == d]
         assert any(n.startswith("domain") for n in names) and any(n.startswith("p") for n in names), d

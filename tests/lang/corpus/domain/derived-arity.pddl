@@ -1,0 +1,5 @@
+(define (domain derived-arity)
+  (:requirements :strips :derived-predicates)
+  (:predicates (on ?x ?y) (above ?x ?y))
+  (:derived (above ?x) (on ?x ?x))
+  (:action a :parameters (?x ?y) :effect (on ?x ?y)))

@@ -1,0 +1,5 @@
+(define (domain derived-undeclared)
+  (:requirements :strips :derived-predicates)
+  (:predicates (on ?x ?y) (clear ?x))
+  (:derived (above ?x ?y) (on ?x ?y))
+  (:action a :parameters (?x) :effect (clear ?x)))

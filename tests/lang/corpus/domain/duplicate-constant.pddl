@@ -1,0 +1,6 @@
+(define (domain duplicate-constant)
+  (:requirements :strips :typing)
+  (:types place)
+  (:constants home work - place home - place)
+  (:predicates (at ?p - place))
+  (:action go :parameters (?p - place) :effect (at ?p)))

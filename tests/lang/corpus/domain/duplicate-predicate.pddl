@@ -1,0 +1,6 @@
+(define (domain duplicate-predicate)
+  (:requirements :strips)
+  (:predicates (p ?x)
+               (q ?x)
+               (p ?x ?y))
+  (:action a :parameters (?x) :effect (p ?x)))

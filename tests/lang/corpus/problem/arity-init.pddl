@@ -1,0 +1,5 @@
+(define (problem arity-init)
+  (:domain blocks)
+  (:objects a b - block)
+  (:init (on-table a floor) (on-table b floor) (clear a b) (hand-empty))
+  (:goal (on a b)))

@@ -1,0 +1,5 @@
+(define (problem number-as-object)
+  (:domain blocks)
+  (:objects a b - block)
+  (:init (on-table a floor) (on-table b 3) (clear a) (hand-empty))
+  (:goal (holding a)))

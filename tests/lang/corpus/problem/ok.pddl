@@ -1,0 +1,7 @@
+(define (problem ok)
+  (:domain blocks)
+  (:objects a b c - block)
+  (:init (on-table a floor) (on-table b floor) (on c a) (clear b) (clear c) (hand-empty)
+         (= (total-cost) 0))
+  (:goal (and (on a b) (on b c)))
+  (:metric minimize (total-cost)))

@@ -1,0 +1,6 @@
+(define (problem unbound-goal-variable)
+  (:domain blocks)
+  (:objects a b - block)
+  (:init (on-table a floor) (on-table b floor) (clear a) (clear b) (hand-empty))
+  (:goal (and (forall (?x - block) (clear ?x))
+              (on ?x b))))

@@ -1,0 +1,6 @@
+(define (problem undefined-function-init)
+  (:domain blocks)
+  (:objects a b - block)
+  (:init (on-table a floor) (on-table b floor) (clear a) (clear b) (hand-empty)
+         (= (total-costs) 0))
+  (:goal (on a b)))

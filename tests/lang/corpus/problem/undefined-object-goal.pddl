@@ -1,0 +1,6 @@
+(define (problem undefined-object-goal)
+  (:domain blocks)
+  (:objects a b - block)
+  (:init (on-table a floor) (on-table b floor) (clear a) (clear b) (hand-empty))
+  (:goal (and (on a b)
+              (on b blok-c))))

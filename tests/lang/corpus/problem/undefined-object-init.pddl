@@ -1,0 +1,5 @@
+(define (problem undefined-object-init)
+  (:domain blocks)
+  (:objects a b - block)
+  (:init (on-table a floor) (on b c) (clear b) (hand-empty))
+  (:goal (on a b)))

@@ -1,0 +1,5 @@
+(define (problem unknown-predicate-goal)
+  (:domain blocks)
+  (:objects a b - block)
+  (:init (on-table a floor) (on-table b floor) (clear a) (clear b) (hand-empty))
+  (:goal (and (above a b))))

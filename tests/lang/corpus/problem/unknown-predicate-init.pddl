@@ -1,0 +1,5 @@
+(define (problem unknown-predicate-init)
+  (:domain blocks)
+  (:objects a b - block)
+  (:init (on-table a floor) (on-tabel b floor) (clear a) (hand-empty))
+  (:goal (on a b)))

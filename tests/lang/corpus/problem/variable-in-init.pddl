@@ -1,0 +1,5 @@
+(define (problem variable-in-init)
+  (:domain blocks)
+  (:objects a b - block)
+  (:init (on-table a floor) (clear ?x) (hand-empty))
+  (:goal (holding a)))

@@ -1,0 +1,5 @@
+(define (problem wrong-type-goal)
+  (:domain blocks)
+  (:objects a b - block)
+  (:init (on-table a floor) (on-table b floor) (clear a) (clear b) (hand-empty))
+  (:goal (on a floor)))

@@ -1,0 +1,5 @@
+(define (problem wrong-type-init)
+  (:domain blocks)
+  (:objects a b - block)
+  (:init (on-table a floor) (on-table b a) (clear a) (hand-empty))
+  (:goal (on a b)))

@@ -1,0 +1,3 @@
+(define (domain constraints)
+  (:predicates (p ?x))
+  (:constraints (always (p a))))

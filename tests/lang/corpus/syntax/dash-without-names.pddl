@@ -1,0 +1,3 @@
+(define (domain dash-without-names)
+  (:types - thing)
+  (:predicates (p ?x)))

@@ -1,0 +1,3 @@
+(define (domain dash-without-type)
+  (:requirements :typing)
+  (:predicates (p ?x - )))

@@ -1,0 +1,3 @@
+(define (domain dash-without-variables)
+  (:types block)
+  (:predicates (p - block)))

@@ -1,0 +1,3 @@
+(define (domain hddl-task)
+  (:predicates (p ?x))
+  (:task deliver :parameters (?x)))

@@ -1,0 +1,2 @@
+(define (domian misspelt-define-kind)
+  (:predicates (p ?x)))

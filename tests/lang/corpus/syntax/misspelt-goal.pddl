@@ -1,0 +1,5 @@
+(define (problem misspelt-goal)
+  (:domain d)
+  (:objects a)
+  (:init (p a))
+  (:gaol (p a)))

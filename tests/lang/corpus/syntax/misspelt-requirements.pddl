@@ -1,0 +1,3 @@
+(define (domain misspelt-requirements)
+  (:requirments :strips)
+  (:predicates (p ?x)))

@@ -1,0 +1,2 @@
+(define (domain déjà)
+  (:predicates (p ?x)))

@@ -1,0 +1,3 @@
+(define (domain latin1)
+  ; café
+  (:predicates (p ?x)))

@@ -1,0 +1,2 @@
+(define (domain 42)
+  (:predicates (p ?x)))

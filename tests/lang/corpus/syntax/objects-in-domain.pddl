@@ -1,0 +1,3 @@
+(define (domain objects-in-domain)
+  (:predicates (p ?x))
+  (:objects a b))

@@ -1,0 +1,3 @@
+(define (domain requirement-without-colon)
+  (:requirements :strips typing)
+  (:predicates (p ?x)))

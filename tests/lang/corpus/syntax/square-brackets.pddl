@@ -1,0 +1,2 @@
+(define (domain square-brackets)
+  (:predicates [p ?x]))

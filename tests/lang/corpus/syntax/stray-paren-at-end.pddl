@@ -1,0 +1,3 @@
+(define (domain stray-paren-at-end)
+  (:predicates (p ?x))
+  (:action a :parameters (?x) :effect (p ?x))))

@@ -1,0 +1,2 @@
+This is not PDDL at all.
+(define (domain text-garbage))

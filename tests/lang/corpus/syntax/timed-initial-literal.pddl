@@ -1,0 +1,6 @@
+(define (problem timed-initial-literal)
+  (:domain d)
+  (:objects a)
+  (:init (p a)
+         (at 10 (q a)))
+  (:goal (q a)))

@@ -1,0 +1,5 @@
+(define (domain unclosed-action)
+  (:predicates (p ?x))
+  (:action a
+    :parameters (?x)
+    :precondition (p ?x)

@@ -1,0 +1,5 @@
+(define (problem variable-as-object)
+  (:domain d)
+  (:objects ?a ?b)
+  (:init)
+  (:goal (and)))
