@@ -19,7 +19,7 @@ demo: $(STAMP)
 	$(BIN)/tamp ground examples/kitchen-symbolic/domain.pddl examples/kitchen-symbolic/problem.pddl
 
 test: $(STAMP)
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -q
 
 # Peers are benchmark-only: never runtime dependencies of tamp.
 $(VENV)/.peers: $(STAMP)
