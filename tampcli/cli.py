@@ -20,6 +20,8 @@ COMMANDS = {
     "ground": ("ground", "Ground a task by relaxed reachability; print counts and timings."),
     "plan": ("plan", "Find a plan for a domain and problem."),
     "planners": ("planners", "List the registered planners, searches and heuristics."),
+    "replay": ("replay", "Step through a run file: the facts each step adds and deletes."),
+    "validate": ("validate", "Check plans (run files or plan files) like VAL; exit 1 if invalid."),
 }
 
 

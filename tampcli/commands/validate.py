@@ -1,0 +1,144 @@
+"""`tamp validate`: check plans the way VAL does, for people and for CI.
+
+    tamp validate run.mcap [more.mcap ...]
+    tamp validate DOMAIN PROBLEM PLAN [PLAN ...]
+
+Every plan is checked even when an earlier one fails; the exit code is the worst outcome.
+"""
+from __future__ import annotations
+
+import json
+import time
+
+import click
+
+from .. import exitcodes
+
+HELP = f"""Check plans: each step's action, argument types and preconditions, the goal, the cost.
+
+\b
+  tamp validate run.mcap [more.mcap ...]        run files from `tamp plan -o`
+  tamp validate DOMAIN PROBLEM PLAN [PLAN ...]  IPC / Fast Downward / VAL plan files
+
+Plan files may have `;` comments, any case, a `; cost = N (unit cost)` line (checked
+against the plan's real cost), and VAL's `0.001: (step)` timestamps. On an invalid plan
+the first failing step is named, with each false precondition and the earlier step that
+made it false, or the goal literals left false.
+
+\b
+Exit codes: {exitcodes.SUCCESS} every plan valid; {exitcodes.PLAN_INVALID} a plan is invalid; {exitcodes.INPUT_ERROR} an input (run, domain,
+problem or plan file) cannot be read; the worst outcome wins.
+"""
+
+
+def _looks_like_run(path: str) -> bool:
+    if path.lower().endswith(".mcap"):
+        return True
+    from ..record.reader import MAGIC
+
+    try:
+        with open(path, "rb") as f:
+            return f.read(len(MAGIC)) == MAGIC
+    except OSError:
+        return False
+
+
+def _check_runs(paths):
+    from ..lang.errors import TampError
+    from ..record import read_run
+    from ..validate import validate_plan
+    from ..validate.junit import Outcome
+    from ..validate.runs import task_of_run
+
+    for path in paths:
+        start = time.perf_counter()
+        try:
+            run = read_run(path)
+            domain, problem = task_of_run(run)
+            report = validate_plan(domain, problem, run.plan, claimed_cost=run.claimed_cost,
+                                   check_step_costs=True, name=path)
+        except TampError as exc:
+            yield Outcome(path, error=exc.render(), seconds=time.perf_counter() - start), exc.exit_code
+            continue
+        yield Outcome(path, report, seconds=time.perf_counter() - start, suite=domain.name), None
+
+
+def _check_plan_files(domain_path, problem_path, plan_paths):
+    from ..lang import load_task
+    from ..lang.errors import TampError
+    from ..planfile import read_plan_file
+    from ..validate import validate_plan
+    from ..validate.junit import Outcome
+
+    try:
+        domain, problem, _ = load_task(domain_path, problem_path)
+    except TampError as exc:
+        for path in plan_paths:
+            yield Outcome(path, error=exc.render()), exc.exit_code
+        return
+    for path in plan_paths:
+        start = time.perf_counter()
+        try:
+            plan_file = read_plan_file(path)
+        except TampError as exc:
+            yield Outcome(path, error=exc.render(), seconds=time.perf_counter() - start), exc.exit_code
+            continue
+        report = validate_plan(domain, problem, plan_file.plan, claimed_cost=plan_file.claimed_cost,
+                               name=path, step_locs=plan_file.step_locs)
+        yield Outcome(path, report, seconds=time.perf_counter() - start, suite=domain.name), None
+
+
+def _severity(code: int) -> int:
+    """Unreadable input outranks any other error, which outranks an invalid plan."""
+    return {exitcodes.SUCCESS: 0, exitcodes.PLAN_INVALID: 1, exitcodes.INPUT_ERROR: 3}.get(code, 2)
+
+
+def _summary(outcomes) -> dict:
+    valid = sum(1 for o in outcomes if o.report is not None and o.report.valid)
+    invalid = sum(1 for o in outcomes if o.report is not None and not o.report.valid)
+    return {"checked": len(outcomes), "valid": valid, "invalid": invalid, "unreadable": len(outcomes) - valid - invalid}
+
+
+@click.command("validate", help=HELP)
+@click.argument("files", nargs=-1, required=True, type=click.Path(exists=True, dir_okay=False))
+@click.option("--json", "as_json", is_flag=True, help="Print a machine-readable report (one JSON object) instead.")
+@click.option("--junit", "junit_path", type=click.Path(dir_okay=False, writable=True),
+              help="Also write JUnit XML to this file: one test case per plan.")
+def command(files, as_json, junit_path):
+    from ..lang.errors import UsageError
+    from ..validate.junit import write_junit
+
+    runs = [_looks_like_run(f) for f in files]
+    if all(runs) or len(files) < 3:  # one or two files can only be runs: a plan file needs a domain and problem
+        results = _check_runs(files)
+    elif not any(runs):
+        results = _check_plan_files(files[0], files[1], files[2:])
+    else:
+        raise UsageError("give either run files (tamp validate RUN.mcap ...) or DOMAIN PROBLEM PLAN [PLAN ...]")
+
+    outcomes, worst = [], exitcodes.SUCCESS
+    for outcome, error_code in results:
+        outcomes.append(outcome)
+        code = error_code if outcome.report is None else (
+            exitcodes.SUCCESS if outcome.report.valid else exitcodes.PLAN_INVALID)
+        worst = max(worst, code, key=_severity)
+        if as_json:
+            continue
+        if outcome.report is None:
+            click.echo(outcome.error, err=True)
+        else:
+            click.echo(outcome.report.render())   # a valid plan's report is its headline
+    summary = _summary(outcomes)
+    if as_json:
+        doc = {"plans": [o.report.to_json() if o.report else {"name": o.name, "error": o.error} for o in outcomes],
+               "summary": summary, "exit_code": worst}
+        click.echo(json.dumps(doc, indent=2))
+    else:
+        click.echo(f"{summary['checked']} plan{'s' * (summary['checked'] != 1)} checked: {summary['valid']} valid, "
+                   f"{summary['invalid']} invalid, {summary['unreadable']} unreadable")
+    if junit_path:
+        try:
+            write_junit(junit_path, outcomes)
+        except OSError as exc:
+            raise UsageError(f"--junit {junit_path}: cannot write it: {exc.strerror}") from None
+    return worst

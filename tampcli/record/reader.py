@@ -1,0 +1,209 @@
+"""Reading a run file back: the Plan, the input texts, metadata, states and log lines.
+
+Every record is read in order with CRCs checked, so a file cut short or damaged anywhere
+gives one line naming the file and what is wrong with it, never a traceback.
+"""
+from __future__ import annotations
+
+import io
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from .. import exitcodes
+from ..lang.errors import TampError
+from ..plan import Plan, PlanStep
+from . import schemas as s
+from .writer import InputFile, LogLine, StateRecord
+
+MAGIC = b"\x89MCAP0\r\n"
+_LEVEL_NAMES = {v: k for k, v in s.LEVELS.items() if k != "warn"}
+
+
+class RunFileError(TampError):
+    """A run file that cannot be read: `path: error: what is wrong`, on one line."""
+    exit_code = exitcodes.INPUT_ERROR
+
+    def __init__(self, path: str, problem: str):
+        self.path, self.problem = path, problem
+        super().__init__(f"{path}: error: {problem}")
+
+
+@dataclass(frozen=True)
+class Run:
+    path: str
+    format_version: str
+    plan: Plan
+    claimed_cost: int | float | None         # the cost the run records for the whole plan
+    inputs: dict[str, InputFile]             # role -> file
+    metadata: dict[str, dict[str, Any]]      # record name ('tamp.run', 'tamp.planner' ...) -> values
+    states: tuple[StateRecord, ...] | None   # initial state, then after each step; None if not recorded
+    log: tuple[LogLine, ...]
+
+    @property
+    def tamp_version(self) -> str:
+        return str(self.metadata.get(s.RUN_METADATA, {}).get("tamp_version", ""))
+
+
+def _describe(data: bytes) -> str:
+    head = data[:24]
+    try:
+        text = head.decode("utf-8")
+    except UnicodeDecodeError:
+        return "it starts with the bytes " + " ".join(f"{b:02x}" for b in head[:8])
+    shown = " ".join(text.split())
+    if shown.startswith("(define"):
+        return f"it starts with '{shown}', so it looks like a PDDL file"
+    if shown.startswith(("(", ";")):
+        return f"it starts with '{shown}', so it looks like a plan file; give the domain and problem too"
+    return f"it starts with the text '{shown}'"
+
+
+def _records(path: str, data: bytes) -> list:
+    from mcap.exceptions import EndOfFile, McapError
+    from mcap.records import Footer
+    from mcap.stream_reader import CRCValidationError, StreamReader
+
+    out = []
+    reader = StreamReader(io.BytesIO(data), validate_crcs=True, record_size_limit=len(data))
+    try:
+        for record in reader.records:  # one at a time: the count says where it broke
+            out.append(record)  # noqa: PERF402
+    except EndOfFile:
+        raise RunFileError(path, f"corrupt: an MCAP record after the first {len(out)} runs past the end of "
+                                 "the file") from None
+    except CRCValidationError as exc:
+        kind = type(exc.record).__name__
+        raise RunFileError(path, f"corrupt: the checksum of {'the data section' if kind == 'DataEnd' else 'a ' + kind} "
+                                 "does not match (the file was damaged after it was written)") from None
+    except McapError as exc:
+        raise RunFileError(path, f"corrupt MCAP data: {exc}") from None
+    except Exception as exc:  # noqa: BLE001  (mcap and its decompressors raise many kinds on bad bytes)
+        raise RunFileError(path, f"corrupt MCAP data after {len(out)} records: {exc or type(exc).__name__}") from None
+    if not out or not isinstance(out[-1], Footer):
+        raise RunFileError(path, "truncated: the MCAP footer is missing")
+    _check_summary(path, data, out[-1])
+    return out
+
+
+def _check_summary(path: str, data: bytes, footer):
+    """MCAP's summary CRC covers the summary section and the footer up to the CRC itself."""
+    import zlib
+
+    if footer.summary_crc and footer.summary_start:
+        covered = data[footer.summary_start:len(data) - len(MAGIC) - 4]
+        if zlib.crc32(covered) != footer.summary_crc:
+            raise RunFileError(path, "corrupt: the checksum of the summary section does not match "
+                                     "(the file was damaged after it was written)")
+
+
+def _check_version(path: str, version: str):
+    try:
+        major = int(version.split(".")[0])
+    except ValueError:
+        raise RunFileError(path, f"format version {version!r} is not of the form MAJOR.MINOR") from None
+    if major != s.FORMAT_MAJOR:
+        raise RunFileError(path, f"run format {version}, but this tamp reads format {s.FORMAT_MAJOR}.x "
+                                 f"({'a newer' if major > s.FORMAT_MAJOR else 'an older'} tamp wrote it)")
+
+
+def _decode(path: str, topic: str, record) -> dict:
+    try:
+        value = json.loads(record.data)
+    except ValueError as exc:
+        raise RunFileError(path, f"corrupt: a message on {topic} is not JSON ({exc})") from None
+    if not isinstance(value, dict):
+        raise RunFileError(path, f"corrupt: a message on {topic} is not a JSON object")
+    return value
+
+
+def read_run(path: str | Path) -> Run:
+    """The run in `path`; raises RunFileError (exit 31) when the file is not a readable run file."""
+    from mcap.records import Attachment, Channel, Message, Metadata, Schema
+
+    name = str(path)
+    try:
+        data = Path(path).read_bytes()
+    except FileNotFoundError:
+        raise RunFileError(name, "no such file") from None
+    except IsADirectoryError:
+        raise RunFileError(name, "is a directory, not a run file") from None
+    except OSError as exc:
+        raise RunFileError(name, f"cannot read it: {exc.strerror}") from None
+    if not data:
+        raise RunFileError(name, "the file is empty (0 bytes), not an MCAP run file")
+    if not data.startswith(MAGIC):
+        raise RunFileError(name, f"not an MCAP file: {_describe(data)}")
+    if not data.endswith(MAGIC) or len(data) < 2 * len(MAGIC):
+        raise RunFileError(name, f"truncated: the file ({len(data)} bytes) does not end with MCAP's closing magic "
+                                 "bytes (cut short, or the writer was interrupted)")
+    records = _records(name, data)
+
+    schemas = {r.id: r for r in records if isinstance(r, Schema)}
+    topics = {}
+    for r in records:
+        if isinstance(r, Channel):
+            topics[r.id] = r.topic
+            expected = s.CHANNELS.get(r.topic)
+            got = schemas.get(r.schema_id)
+            if expected is not None and (got is None or got.name != expected["title"]):
+                raise RunFileError(name, f"channel {r.topic} has schema {got.name if got else 'none'!r}, "
+                                         f"expected {expected['title']!r}")
+    metadata = {r.name: {k: s.decode_value(v) for k, v in r.metadata.items()}
+                for r in records if isinstance(r, Metadata)}
+    run_info = metadata.get(s.RUN_METADATA)
+    if run_info is None or "format_version" not in run_info:
+        raise RunFileError(name, f"an MCAP file, but not a tamp run file (it has no {s.RUN_METADATA} "
+                                 "metadata record)")
+    # read raw: decoding would turn "1.10" into the number 1.1
+    version = next(r.metadata["format_version"] for r in records
+                   if isinstance(r, Metadata) and r.name == s.RUN_METADATA)
+    _check_version(name, version)
+
+    by_topic: dict[str, list[dict]] = {}
+    for r in records:
+        if isinstance(r, Message) and r.channel_id in topics:
+            topic = topics[r.channel_id]
+            by_topic.setdefault(topic, []).append(_decode(name, topic, r))
+    steps = _plan_steps(name, by_topic.get(s.PLAN_TOPIC, []))
+    if "steps" in run_info and run_info["steps"] != len(steps):
+        raise RunFileError(name, f"truncated or corrupt: {run_info['steps']} plan steps recorded, "
+                                 f"{len(steps)} found on {s.PLAN_TOPIC}")
+    plan = Plan(tuple(steps), unit_cost=bool(run_info.get("unit_cost", True)),
+                planner=str(run_info.get("planner", "")), statistics=metadata.get(s.STATISTICS_METADATA, {}))
+    inputs = {}
+    for r in records:
+        if isinstance(r, Attachment):
+            role, file_name = s.split_attachment_name(r.name)
+            inputs[role] = InputFile(role, file_name, r.data.decode("utf-8", errors="replace"))
+    states = _states(by_topic[s.STATE_TOPIC]) if s.STATE_TOPIC in by_topic else None
+    log = tuple(_log_line(m) for m in by_topic.get(s.LOG_TOPIC, []))
+    claimed = run_info.get("cost")
+    return Run(name, version, plan, claimed if isinstance(claimed, (int, float)) else None, inputs, metadata,
+               states, log)
+
+
+def _plan_steps(path: str, messages: list[dict]) -> list[PlanStep]:
+    try:
+        ordered = sorted(messages, key=lambda m: int(m["index"]))
+        steps = [PlanStep(str(m["action"]), tuple(str(a) for a in m["args"]), m.get("cost", 1), m.get("values"))
+                 for m in ordered]
+        indices = [int(m["index"]) for m in ordered]
+    except (KeyError, TypeError, ValueError) as exc:
+        raise RunFileError(path, f"corrupt: a plan step on {s.PLAN_TOPIC} lacks or mistypes {exc}") from None
+    if indices != list(range(1, len(indices) + 1)):
+        raise RunFileError(path, f"corrupt: the plan steps on {s.PLAN_TOPIC} are not numbered 1..{len(indices)}")
+    return steps
+
+
+def _states(messages: list[dict]) -> tuple[StateRecord, ...]:
+    ordered = sorted(messages, key=lambda m: m.get("step", 0))
+    return tuple(StateRecord(tuple(m.get("facts", ())), dict(m.get("fluents") or {})) for m in ordered)
+
+
+def _log_line(m: dict) -> LogLine:
+    stamp = m.get("timestamp") or {}
+    time = stamp.get("sec", 0) + stamp.get("nsec", 0) / s.SECOND
+    return LogLine(str(m.get("message", "")), _LEVEL_NAMES.get(m.get("level"), "unknown"), time,
+                   str(m.get("name", "")), str(m.get("file", "")), int(m.get("line", 0)))

@@ -1,0 +1,46 @@
+"""JUnit XML for CI: each checked plan is a test case, an invalid plan a failure, an
+unreadable input an error (the distinction CI systems draw between the two)."""
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..record.atomic import write_atomically
+from .report import ValidationReport
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """One plan checked: a report, or the error that kept it from being checked."""
+    name: str
+    report: ValidationReport | None = None
+    error: str | None = None
+    seconds: float = 0.0
+    suite: str = ""                 # e.g. the domain's name
+
+
+def junit_xml(outcomes: list[Outcome], suite_name: str = "tamp validate") -> bytes:
+    failures = sum(1 for o in outcomes if o.report is not None and not o.report.valid)
+    errors = sum(1 for o in outcomes if o.report is None)
+    total = f"{sum(o.seconds for o in outcomes):.3f}"
+    counts = {"tests": str(len(outcomes)), "failures": str(failures), "errors": str(errors), "time": total}
+    root = ET.Element("testsuites", name=suite_name, **counts)
+    suite = ET.SubElement(root, "testsuite", name=suite_name, skipped="0", **counts)
+    for o in outcomes:
+        case = ET.SubElement(suite, "testcase", name=o.name, time=f"{o.seconds:.3f}",
+                             classname=f"tamp.validate.{o.suite}" if o.suite else "tamp.validate")
+        if o.report is None:
+            ET.SubElement(case, "error", message=o.error or "unreadable", type="unreadable-input").text = o.error
+        elif not o.report.valid:
+            first = o.report.failures[0]
+            ET.SubElement(case, "failure", message=o.report.headline, type=first.kind).text = o.report.render()
+        else:
+            ET.SubElement(case, "system-out").text = o.report.headline
+    ET.indent(root)
+    return ET.tostring(root, encoding="utf-8", xml_declaration=True) + b"\n"
+
+
+def write_junit(path: str | Path, outcomes: list[Outcome]) -> Path:
+    data = junit_xml(outcomes)
+    return write_atomically(path, lambda f: f.write(data))
