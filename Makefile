@@ -28,8 +28,10 @@ $(VENV)/.peers: $(STAMP)
 
 peers: $(VENV)/.peers
 
+# Each script prints its own figures and ratios against the peers measured in the same run.
+BENCHES := bench_frontend bench_ground
 bench: $(VENV)/.peers
-	$(BIN)/python benchmarks/bench_frontend.py
+	@for b in $(BENCHES); do echo "== $$b"; $(BIN)/python benchmarks/$$b.py || exit 1; done
 
 clean:
 	rm -rf $(VENV) build *.egg-info .pytest_cache

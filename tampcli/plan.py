@@ -26,6 +26,7 @@ class Plan:
     unit_cost: bool = True                         # the task has no action costs
     planner: str = ""                              # the configuration that found it, e.g. "astar(lmcut())"
     statistics: dict[str, Any] = field(default_factory=dict, compare=False)
+    decomposition: Any = field(default=None, compare=False)  # HTN plans: the decomposition tree (tampcli.htn)
 
     @property
     def cost(self) -> int | float:

@@ -221,7 +221,7 @@ def _acceptable(exc, fallback) -> set[str]:
         stack = parser.parser_state.state_stack
     except AttributeError:
         return set(fallback or ())
-    return {term for term in conf.states[stack[-1]] if term.isupper() and _would_shift(conf, list(stack), term)}
+    return {term for term in conf.states[stack[-1]] if _terminal_name(term).isupper() and _would_shift(conf, list(stack), term)}
 
 
 def _would_shift(conf, stack: list, term: str) -> bool:
