@@ -5,11 +5,7 @@ stops the command with its located error (exit 31) and no file is touched.
 """
 from __future__ import annotations
 
-import contextlib
-import os
-import stat
 import sys
-import tempfile
 
 import click
 
@@ -32,32 +28,13 @@ def _format(path: str) -> tuple[bytes, str]:
 
 
 def _replace(path: str, text: str):
-    """Write `text` to `path` atomically: a temporary file in the same folder, then os.replace.
-
-    A symbolic link is followed (its target is rewritten), and the file keeps its permissions.
-    """
+    from ..atomic import write_text_atomically
     from ..lang.errors import UsageError
 
-    target = os.path.realpath(path)
-    folder = os.path.dirname(target)
     try:
-        mode = stat.S_IMODE(os.stat(target).st_mode)
-        fd, tmp = tempfile.mkstemp(prefix=f".{os.path.basename(target)}.", suffix=".tmp", dir=folder)
+        write_text_atomically(path, text)
     except OSError as exc:
         raise UsageError(f"{path}: cannot rewrite: {exc.strerror}") from None
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(tmp, mode)
-        os.replace(tmp, target)
-    except BaseException as exc:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        if isinstance(exc, OSError):
-            raise UsageError(f"{path}: cannot rewrite: {exc.strerror}") from None
-        raise
 
 
 def _files(n: int) -> str:

@@ -12,7 +12,7 @@ from typing import Any
 from .. import __version__
 from ..plan import Plan
 from . import schemas as s
-from .atomic import write_atomically
+from ..atomic import write_atomically
 
 
 @dataclass(frozen=True)

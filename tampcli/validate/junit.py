@@ -6,7 +6,7 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..record.atomic import write_atomically
+from ..atomic import write_atomically
 from .report import ValidationReport
 
 

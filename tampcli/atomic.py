@@ -1,0 +1,52 @@
+"""Writing an output file atomically: a temporary file in the same folder, renamed into place.
+
+A crash or Ctrl-C while writing leaves the old file (or none), never half a file. Every
+command that writes a file (plan files, run files, JUnit reports, `fmt -i`) goes through here.
+"""
+from __future__ import annotations
+
+import contextlib
+import os
+import stat
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+from typing import BinaryIO
+
+
+def write_atomically(path: str | Path, write: Callable[[BinaryIO], None]) -> Path:
+    """Call `write(f)` on a temporary binary file beside `path`, then rename it to `path`.
+
+    A symbolic link is followed (its target is replaced); an existing file keeps its
+    permissions, a new one gets the umask's.
+    """
+    target = Path(os.path.realpath(path))
+    try:
+        mode = stat.S_IMODE(os.stat(target).st_mode)
+    except FileNotFoundError:
+        mode = 0o666 & ~_umask()
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            write(f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.chmod(tmp, mode)
+        os.replace(tmp, target)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+    return target
+
+
+def write_text_atomically(path: str | Path, text: str) -> Path:
+    """`text` as UTF-8 with '\\n' line ends, written atomically."""
+    data = text.encode("utf-8")
+    return write_atomically(path, lambda f: f.write(data))
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
