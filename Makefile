@@ -9,7 +9,7 @@ STAMP  := $(VENV)/.installed
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	$(BIN)/python -m pip install --quiet -e '.[dev,robot]'
 	touch $(STAMP)
 
 install: $(STAMP)
@@ -29,7 +29,7 @@ $(VENV)/.peers: $(STAMP)
 peers: $(VENV)/.peers
 
 # Each script prints its own figures and ratios against the peers measured in the same run.
-BENCHES := bench_frontend bench_ground
+BENCHES := bench_frontend bench_ground bench_geometry
 bench: $(VENV)/.peers
 	@for b in $(BENCHES); do echo "== $$b"; $(BIN)/python benchmarks/$$b.py || exit 1; done
 

@@ -55,8 +55,13 @@ def _check_runs(paths):
         try:
             run = read_run(path)
             domain, problem = task_of_run(run)
-            report = validate_plan(domain, problem, run.plan, claimed_cost=run.claimed_cost,
-                                   check_step_costs=True, name=path)
+            if "stream" in run.inputs:  # PDDLStream: re-check the certified facts by calling the streams again
+                from ..streams import validate_run
+
+                report = validate_run(run).to_report(path, run.plan)
+            else:
+                report = validate_plan(domain, problem, run.plan, claimed_cost=run.claimed_cost,
+                                       check_step_costs=True, name=path)
         except TampError as exc:
             yield Outcome(path, error=exc.render(), seconds=time.perf_counter() - start), exc.exit_code
             continue
@@ -70,6 +75,11 @@ def _check_plan_files(domain_path, problem_path, plan_paths):
     from ..validate import validate_plan
     from ..validate.junit import Outcome
 
+    from ..htn.load import is_hddl
+
+    if is_hddl(domain_path) or is_hddl(problem_path):
+        yield from _check_htn_plan_files(domain_path, problem_path, plan_paths)
+        return
     try:
         domain, problem, _ = load_task(domain_path, problem_path)
     except TampError as exc:
@@ -85,6 +95,29 @@ def _check_plan_files(domain_path, problem_path, plan_paths):
             continue
         report = validate_plan(domain, problem, plan_file.plan, claimed_cost=plan_file.claimed_cost,
                                name=path, step_locs=plan_file.step_locs)
+        yield Outcome(path, report, seconds=time.perf_counter() - start, suite=domain.name), None
+
+
+def _check_htn_plan_files(domain_path, problem_path, plan_paths):
+    """IPC 2020 HTN plans: executability, and every decomposition against the methods."""
+    from ..htn.load import load_htn
+    from ..lang.errors import TampError
+    from ..validate.htn import verify_htn_plan_file
+    from ..validate.junit import Outcome
+
+    try:
+        domain, problem, _ = load_htn(domain_path, problem_path)
+    except TampError as exc:
+        for path in plan_paths:
+            yield Outcome(path, error=exc.render()), exc.exit_code
+        return
+    for path in plan_paths:
+        start = time.perf_counter()
+        try:
+            report = verify_htn_plan_file(domain, problem, path)
+        except TampError as exc:
+            yield Outcome(path, error=exc.render(), seconds=time.perf_counter() - start), exc.exit_code
+            continue
         yield Outcome(path, report, seconds=time.perf_counter() - start, suite=domain.name), None
 
 

@@ -24,6 +24,7 @@ MAX_NESTING = 1000                  # deeper is no real PDDL, and later passes r
 BUILDERS = {
     "pddl": "tampcli.lang.build:ModelBuilder",
     "hddl": "tampcli.lang.hddl_build:HddlBuilder",
+    "stream": "tampcli.lang.stream_build:StreamBuilder",
 }
 
 

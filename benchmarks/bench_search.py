@@ -1,0 +1,270 @@
+"""Benchmark tamp's planners against pyperplan and Fast Downward on the shared classical problems.
+
+    python benchmarks/bench_search.py                         # every suite, every problem, 60 s each
+    python benchmarks/bench_search.py --suite gbfs-hff --domains gripper,blocks --time-limit 20
+    python benchmarks/bench_search.py --startup               # start-up times only
+
+One process at a time, each planner on the same problem in turn, wall-clock times of the whole
+process (parse and translate included). Suites:
+
+  gbfs-hff     tamp -p gbfs -H hff             vs  pyperplan -s gbf -H hff      (target: >= 10x faster)
+  lama-first   tamp -p lama-first              vs  fast-downward --alias lama-first   (median <= 2x FD)
+  astar-lmcut  tamp -p astar -H lmcut          vs  fast-downward astar(lmcut()), pyperplan -s astar -H lmcut
+                                                   (same optimal costs, median within 10x FD), on the
+                                                   problems FD proved optimal in fd-reference.tsv
+
+Peers are optional (`make peers` installs them): a missing peer is reported and skipped. Results go to
+stdout and, as TSV, to bench-results/search-<suite>.tsv.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+BENCHMARKS = ROOT.parent / "shared" / "benchmarks" / "classical"
+RESULTS = ROOT / "bench-results"
+PYTHON = sys.executable
+
+
+@dataclass
+class Run:
+    planner: str
+    solved: bool
+    seconds: float
+    cost: float | None = None
+    evaluated: int | None = None
+    search_seconds: float | None = None
+    note: str = ""
+
+
+def proven_by_fd() -> set[tuple[str, str]]:
+    """(domain, problem) pairs whose optimum FD's A* with LM-cut proved (fd-reference.tsv)."""
+    out = set()
+    reference = BENCHMARKS / "fd-reference.tsv"
+    if reference.exists():
+        rows = [line.split("\t") for line in reference.read_text().splitlines() if line and not line.startswith("#")]
+        header = rows[0]
+        for row in rows[1:]:
+            record = dict(zip(header, row))
+            if record.get("opt_status") == "solved" and record.get("opt_config") == "opt":
+                out.add((record["domain"], record["problem"]))
+    return out
+
+
+def problems(domains: list[str] | None, names: list[str] | None, only: set | None = None):
+    for folder in sorted(p for p in BENCHMARKS.iterdir() if p.is_dir()):
+        if domains and folder.name not in domains:
+            continue
+        for problem in sorted(folder.glob("p[0-9]*.pddl")):
+            if names and problem.stem not in names:
+                continue
+            if only is not None and (folder.name, problem.stem) not in only:
+                continue
+            domain = folder / f"domain-{problem.stem}.pddl"
+            if not domain.exists():
+                domain = folder / "domain.pddl"
+            yield folder.name, problem.stem, domain, problem
+
+
+def timed(cmd: list[str], limit: float, cwd: str | None = None) -> tuple[int | None, str, float]:
+    start = time.perf_counter()
+    try:
+        out = subprocess.run(cmd, capture_output=True, text=True, timeout=limit + 5, cwd=cwd)
+        return out.returncode, out.stdout + out.stderr, time.perf_counter() - start
+    except subprocess.TimeoutExpired as exc:
+        text = (exc.stdout or b"").decode(errors="replace") if isinstance(exc.stdout, bytes) else (exc.stdout or "")
+        return None, text, time.perf_counter() - start
+
+
+def _row(text: str, name: str) -> str | None:
+    m = re.search(rf"^\s*{re.escape(name)}\s+(.+?)\s*$", text, re.MULTILINE)
+    return m.group(1) if m else None
+
+
+def run_tamp(args: list[str], domain: Path, problem: Path, limit: float) -> Run:
+    with tempfile.TemporaryDirectory() as tmp:
+        plan_file = Path(tmp) / "plan"
+        code, text, seconds = timed([PYTHON, "-m", "tampcli", "plan", str(domain), str(problem), *args,
+                                     "--time-limit", str(limit), "--plan-file", str(plan_file)], limit)
+        cost = None
+        if plan_file.exists():
+            m = re.search(r"; cost = ([0-9.]+)", plan_file.read_text())
+            cost = float(m.group(1)) if m else None
+    evaluated = _row(text, "evaluated")
+    search = _row(text, "search time")
+    return Run("tamp " + " ".join(args), code == 0 and cost is not None, seconds, cost,
+               int(evaluated.replace(",", "")) if evaluated else None,
+               float(search.split()[0]) if search else None,
+               "" if code == 0 else f"exit {code}")
+
+
+def pyperplan_command() -> list[str] | None:
+    exe = shutil.which("pyperplan") or str(Path(PYTHON).with_name("pyperplan"))
+    return [exe] if Path(exe).exists() else None
+
+
+def run_pyperplan(search: str, heuristic: str, domain: Path, problem: Path, limit: float) -> Run:
+    cmd = pyperplan_command()
+    with tempfile.TemporaryDirectory() as tmp:
+        local = Path(tmp) / problem.name          # pyperplan writes <problem>.soln beside the problem
+        shutil.copy(problem, local)
+        code, text, seconds = timed([*cmd, "-s", search, "-H", heuristic, str(domain), str(local)], limit, tmp)
+        soln = local.with_suffix(local.suffix + ".soln")
+        cost = float(len([l for l in soln.read_text().splitlines() if l.strip().startswith("(")])) \
+            if soln.exists() else None
+    expanded = re.search(r"(\d+) Nodes expanded", text)
+    search_time = re.search(r"Search time: ([0-9.]+)", text)
+    return Run(f"pyperplan {search} {heuristic}", cost is not None, seconds, cost,
+               None, float(search_time.group(1)) if search_time else None,
+               f"{expanded.group(1)} expanded" if expanded else ("timeout" if code is None else f"exit {code}"))
+
+
+def downward_script() -> Path | None:
+    try:
+        import up_fast_downward
+    except ImportError:
+        return None
+    script = Path(up_fast_downward.__file__).parent / "downward" / "fast-downward.py"
+    return script if script.exists() else None
+
+
+def run_downward(args: list[str], domain: Path, problem: Path, limit: float) -> Run:
+    """`args`: driver options (--alias ...) then, after "--search" if any, the search options."""
+    script = downward_script()
+    cut = args.index("--search") if "--search" in args else len(args)
+    driver, search = args[:cut], args[cut:]
+    with tempfile.TemporaryDirectory() as tmp:
+        code, text, seconds = timed([PYTHON, str(script), "--overall-time-limit", f"{int(limit)}s",
+                                     "--plan-file", "plan", *driver, str(domain), str(problem), *search],
+                                    limit, tmp)
+        plans = sorted(Path(tmp).glob("plan*"))
+        cost = None
+        if plans:
+            m = re.search(r"; cost = ([0-9.]+)", plans[-1].read_text())
+            cost = float(m.group(1)) if m else None
+    evaluated = re.findall(r"Evaluated (\d+) state", text)
+    return Run("fd " + " ".join(args), cost is not None, seconds, cost,
+               int(evaluated[-1]) if evaluated else None, None, "" if code == 0 else f"exit {code}")
+
+
+SUITES = {
+    "gbfs-hff": (["-p", "gbfs", "-H", "hff"], [("pyperplan", ("gbf", "hff"))]),
+    "lama-first": (["-p", "lama-first"], [("fd", ["--alias", "lama-first"])]),
+    "astar-lmcut": (["-p", "astar", "-H", "lmcut"], [("fd", ["--search", "astar(lmcut())"]),
+                                                     ("pyperplan", ("astar", "lmcut"))]),
+}
+
+
+def run_peer(kind, args, domain, problem, limit) -> Run | None:
+    if kind == "pyperplan":
+        return run_pyperplan(*args, domain, problem, limit) if pyperplan_command() else None
+    if kind == "fd":
+        return run_downward(args, domain, problem, limit) if downward_script() else None
+    raise ValueError(kind)
+
+
+def fmt(run: Run | None) -> str:
+    if run is None:
+        return "-"
+    if not run.solved:
+        return f"unsolved ({run.note or 'no plan'}) {run.seconds:.2f}s"
+    cost = f"{run.cost:g}" if run.cost is not None else "?"
+    return f"{run.seconds:.2f}s cost {cost}"
+
+
+def suite(name: str, domains, names, limit: float, every_problem: bool = False) -> None:
+    tamp_args, peers = SUITES[name]
+    only = proven_by_fd() if name == "astar-lmcut" and not every_problem else None
+    rows = []
+    print(f"\n== {name}: tamp {' '.join(tamp_args)} vs {', '.join(k for k, _ in peers)}  (limit {limit:g} s)")
+    for domain_name, problem_name, domain, problem in problems(domains, names, only):
+        mine = run_tamp(tamp_args, domain, problem, limit)
+        theirs = [run_peer(kind, args, domain, problem, limit) for kind, args in peers]
+        rows.append((domain_name, problem_name, mine, theirs))
+        cells = [f"{domain_name}/{problem_name}", fmt(mine)] + [fmt(t) for t in theirs]
+        ratios = [f"x{t.seconds / mine.seconds:.1f}" for t in theirs if t and t.solved and mine.solved]
+        print("  " + " | ".join(cells) + ("  " + " ".join(ratios) if ratios else ""), flush=True)
+    summarize(name, rows, peers)
+
+
+def summarize(name, rows, peers) -> None:
+    RESULTS.mkdir(exist_ok=True)
+    with open(RESULTS / f"search-{name}.tsv", "w") as out:
+        out.write("domain\tproblem\tplanner\tsolved\tseconds\tcost\tevaluated\tsearch_seconds\tnote\n")
+        for d, p, mine, theirs in rows:
+            for r in (mine, *theirs):
+                if r is not None:
+                    out.write(f"{d}\t{p}\t{r.planner}\t{r.solved}\t{r.seconds:.3f}\t{r.cost}\t{r.evaluated}\t"
+                              f"{r.search_seconds}\t{r.note}\n")
+    print(f"-- {name}: tamp solved {sum(m.solved for _, _, m, _ in rows)}/{len(rows)}")
+    for i, (kind, _) in enumerate(peers):
+        pairs = [(m, t[i]) for _, _, m, t in rows if t[i] is not None]
+        if not pairs:
+            print(f"   {kind}: not installed")
+            continue
+        both = [(m, t) for m, t in pairs if m.solved and t.solved]
+        only_peer = [(m, t) for m, t in pairs if t.solved and not m.solved]
+        print(f"   {kind}: solved {sum(t.solved for _, t in pairs)}/{len(pairs)}; solved by {kind} but not tamp: "
+              f"{len(only_peer)}")
+        if both:
+            ratios = [t.seconds / m.seconds for m, t in both]
+            print(f"   time ratio {kind}/tamp on {len(both)} both solved: median {statistics.median(ratios):.2f}, "
+                  f"min {min(ratios):.2f}, max {max(ratios):.2f}")
+            slow = [(m, t) for m, t in both if t.seconds > 1.0]
+            if slow:
+                r = [t.seconds / m.seconds for m, t in slow]
+                print(f"   where {kind} needs > 1 s ({len(slow)}): median {statistics.median(r):.2f}, min {min(r):.2f}")
+            costs = [(m.cost, t.cost) for m, t in both if m.cost is not None and t.cost is not None]
+            if name == "astar-lmcut":
+                differ = [(m, t) for m, t in costs if m != t]
+                print(f"   optimal costs equal on {len(costs) - len(differ)}/{len(costs)}")
+
+
+def startup() -> None:
+    tiny = BENCHMARKS / "gripper"
+    cmds = {"tamp --version": [PYTHON, "-m", "tampcli", "--version"],
+            "tamp plan gripper/p01": [PYTHON, "-m", "tampcli", "plan", str(tiny / "domain.pddl"), str(tiny / "p01.pddl"),
+                                      "-q"]}
+    pp = pyperplan_command()
+    if pp:
+        cmds["pyperplan gripper/p01"] = [*pp, str(tiny / "domain.pddl"), str(tiny / "p01.pddl")]
+    print("\n== start-up (best of 5 wall-clock runs)")
+    for label, cmd in cmds.items():
+        best = min(timed(cmd, 60, tempfile.gettempdir())[2] for _ in range(5))
+        print(f"  {label:28s} {best:.3f} s")
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--suite", action="append", choices=sorted(SUITES), help="suite(s) to run (default: all)")
+    parser.add_argument("--domains", help="comma-separated domain names")
+    parser.add_argument("--problems", help="comma-separated problem names (p01,p02)")
+    parser.add_argument("--time-limit", type=float, default=60.0)
+    parser.add_argument("--startup", action="store_true", help="only measure start-up times")
+    parser.add_argument("--every-problem", action="store_true",
+                        help="astar-lmcut: also problems whose optimum FD did not prove (fd-reference.tsv)")
+    args = parser.parse_args(argv)
+    if not BENCHMARKS.exists():
+        sys.exit(f"no benchmarks at {BENCHMARKS}")
+    os.environ.setdefault("PYTHONHASHSEED", "0")
+    startup()
+    if args.startup:
+        return
+    domains = args.domains.split(",") if args.domains else None
+    names = args.problems.split(",") if args.problems else None
+    for name in args.suite or list(SUITES):
+        suite(name, domains, names, args.time_limit, args.every_problem)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,261 @@
+"""`tamp plan DOMAIN PROBLEM`: parse, ground, search; print the plan and statistics.
+
+The command builds one Plan object and hands it to every output: stdout, --plan-file (IPC format)
+and, once the MCAP issue lands, the run file (see `_write_outputs`). Exit codes follow
+tampcli/exitcodes.py: 0 with a plan (also when a limit or Ctrl-C stopped an anytime search after
+it found one), 11 proved unsolvable, 12 incomplete search gave up, 22/23 memory/time limit,
+34 the planner does not support a feature of the task.
+"""
+from __future__ import annotations
+
+import sys
+import threading
+import time
+
+import click
+
+from .. import exitcodes
+
+DEFAULT_PLANNER = "lama-first"
+STATUS_DELAY = 1.0          # seconds of search before the live status line appears
+
+MESSAGES = {
+    "unsolvable": "no plan: the task is proved unsolvable",
+    "incomplete": "no plan: the search gave up without a proof (the planner is incomplete)",
+    "out of time": "no plan: time limit reached",
+    "out of memory": "no plan: memory limit reached",
+    "interrupted": "no plan: interrupted",
+}
+
+
+@click.command("plan")
+@click.argument("domain", type=click.Path(exists=True, dir_okay=False))
+@click.argument("problem", type=click.Path(exists=True, dir_okay=False))
+@click.option("-p", "--planner", default=DEFAULT_PLANNER, show_default=True, metavar="NAME",
+              help="A search (astar, gbfs, ...) or a named configuration (lama, lama-first, seq-opt-lmcut, ...); "
+                   "`tamp planners` lists them.")
+@click.option("-H", "--heuristic", "heuristics", multiple=True, metavar="NAME",
+              help="Heuristic of the search; repeat to alternate several (greedy and lazy searches).")
+@click.option("--lazy", is_flag=True, default=False, help="Lazy evaluation for gbfs and wastar.")
+@click.option("-w", "--weight", type=click.FloatRange(min=0), default=None, metavar="W",
+              help="Weight of h in wastar / lazy-wastar (default 5) or astar (default 1).")
+@click.option("--preferred/--no-preferred", default=None,
+              help="Use the heuristics' preferred operators (configurations choose for themselves).")
+@click.option("--time-limit", type=click.FloatRange(min=0, min_open=True), default=None, metavar="SECONDS",
+              help="Wall-clock limit for the whole command (parse, ground and search).")
+@click.option("--memory-limit", default=None, metavar="SIZE",
+              help="Address-space limit, e.g. 4G or 500M (MiB without a unit).")
+@click.option("--seed", type=int, default=None, help="Shuffle successors with this seed (tie-breaking).")
+@click.option("-q", "--quiet", is_flag=True, default=False, help="Print only the plan: no statistics, no status line.")
+@click.option("--plan-file", type=click.Path(dir_okay=False, writable=True), default=None, metavar="PATH",
+              help="Also write the plan in IPC / Fast Downward format.")
+@click.option("--strict", is_flag=True, default=False, help="Treat the checker's warnings as errors.")
+def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_limit, memory_limit, seed,
+            quiet, plan_file, strict) -> int:
+    """Find a plan for PROBLEM of DOMAIN.
+
+    \b
+    Examples:
+      tamp plan domain.pddl p01.pddl                         # lama-first
+      tamp plan domain.pddl p01.pddl -p astar -H lmcut       # optimal
+      tamp plan domain.pddl p01.pddl -p gbfs -H hff --lazy --preferred
+      tamp plan domain.pddl p01.pddl -p lama --time-limit 60 --plan-file sas_plan
+    """
+    from ..lang.errors import UsageError
+    from ..search.limits import OutOfTime, limits, parse_memory
+
+    try:
+        memory_bytes = parse_memory(memory_limit) if memory_limit is not None else None
+    except ValueError as exc:
+        raise UsageError(f"--memory-limit: {exc}") from None
+    from ..registry import registry
+
+    reg = registry()
+    for message in reg.plugin_errors:
+        click.echo(f"warning: {message}", err=True)
+    reg.resolve(planner, tuple(heuristics))          # unknown names fail before any parsing
+
+    timings: dict[str, float] = {}
+    try:
+        with limits(time_limit, memory_bytes):
+            task = _load(domain, problem, strict, timings, quiet)
+            result = _search(task, planner, heuristics, quiet,
+                             dict(lazy=lazy or None, weight=weight, preferred=preferred, seed=seed))
+    except OutOfTime:
+        click.echo("no plan: time limit reached before the search started", err=True)
+        return exitcodes.OUT_OF_TIME
+    except MemoryError:
+        click.echo("no plan: memory limit reached before the search started", err=True)
+        return exitcodes.OUT_OF_MEMORY
+
+    plan = build_plan(task, result, _describe(planner, heuristics, lazy, weight), timings)
+    if plan is not None:
+        _write_outputs(plan, plan_file)
+    if not quiet:
+        _print_statistics(task, result, plan, timings)
+    if plan is None:
+        click.echo(MESSAGES.get(result.status.value, f"no plan: {result.status.value}"), err=True)
+    elif result.status.value in ("out of time", "interrupted", "out of memory"):
+        click.echo(f"search stopped ({result.status.value}); the plan above is the best found", err=True)
+    return result.exit_code
+
+
+def _load(domain, problem, strict, timings, quiet):
+    from ..ground import ground
+    from ..lang import load_task
+
+    clock = time.perf_counter
+    start = clock()
+    domain_model, problem_model, warnings = load_task(domain, problem, strict=strict)
+    timings["parse"] = clock() - start
+    if not quiet:
+        for w in warnings:
+            click.echo(w.render(), err=True)
+    start = clock()
+    task = ground(domain_model, problem_model)
+    timings["ground"] = clock() - start
+    return task
+
+
+def _search(task, planner, heuristics, quiet, options):
+    from ..search import Statistics, solve
+
+    stats = Statistics()
+    status = None
+    if not quiet and sys.stderr.isatty():
+        status = StatusLine(stats, planner)
+        status.start()
+    try:
+        return solve(task, planner, tuple(heuristics), statistics=stats, **options)
+    finally:
+        if status is not None:
+            status.stop()
+
+
+def _describe(planner, heuristics, lazy, weight) -> str:
+    if not heuristics and not lazy and weight is None:
+        return planner
+    inner = ", ".join(heuristics)
+    if lazy:
+        inner += (", " if inner else "") + "lazy"
+    if weight is not None:
+        inner += (", " if inner else "") + f"w={weight:g}"
+    return f"{planner}({inner})"
+
+
+def build_plan(task, result, planner: str, timings: dict):
+    """The one Plan object every output is written from (None without a plan)."""
+    from ..plan import Plan, PlanStep
+
+    if result.plan is None:
+        return None
+    actions = task.actions
+    stats = result.statistics
+    return Plan(
+        steps=tuple(PlanStep(actions[a].name, actions[a].args, actions[a].cost) for a in result.plan),
+        unit_cost=not task.uses_costs,
+        planner=planner,
+        statistics={**timings, "search": stats.search_time, **stats.as_dict(), "status": result.status.value,
+                    "optimal": result.optimal},
+    )
+
+
+def _write_outputs(plan, plan_file) -> None:
+    """Every view of the plan. The MCAP issue adds its run file here (`-o run.mcap`), from the same Plan."""
+    width = len(str(len(plan)))
+    label_width = max((len(s.label) for s in plan.steps), default=0)
+    for i, step in enumerate(plan.steps, 1):
+        click.echo(f"{i:>{width}}  {step.label:<{label_width}}  {step.cost:g}")
+    if plan_file is not None:
+        from ..atomic import write_text_atomically
+
+        write_text_atomically(plan_file, plan.to_ipc())
+
+
+def _print_statistics(task, result, plan, timings) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    stats = result.statistics
+    table = Table(title=None, show_header=False, box=None, pad_edge=False)
+    table.add_column("what", style="bold")
+    table.add_column("value", justify="right")
+    search = stats.search_time
+    rows = [
+        ("status", result.status.value + (", optimal" if plan is not None and result.optimal else "")),
+        ("parse time", f"{timings.get('parse', 0):.3f} s"),
+        ("ground time", f"{timings.get('ground', 0):.3f} s"),
+        ("search time", f"{search:.3f} s"),
+        ("facts / actions / axioms", f"{len(task.facts)} / {len(task.actions)} / {len(task.axioms)}"),
+        ("expanded", f"{stats.expanded:,}"),
+        ("generated", f"{stats.generated:,}"),
+        ("evaluated", f"{stats.evaluated:,}"),
+    ]
+    if stats.dead_ends:
+        rows.append(("dead ends", f"{stats.dead_ends:,}"))
+    if stats.reopened:
+        rows.append(("reopened", f"{stats.reopened:,}"))
+    if stats.plans_found > 1:
+        rows.append(("plans found", f"{stats.plans_found}"))
+    if stats.initial_h is not None:
+        rows.append(("initial h", _number(stats.initial_h)))
+    if search > 0 and stats.expanded:
+        rows.append(("expansions / s", f"{stats.expanded / search:,.0f}"))
+    if plan is not None:
+        rows.append(("plan length", str(len(plan))))
+        rows.append(("plan cost", f"{plan.cost:g}" + ("" if task.uses_costs else " (unit cost)")))
+    for what, value in rows:
+        table.add_row(what, value)
+    Console(stderr=False, highlight=False).print(table)
+
+
+def _number(value) -> str:
+    return "dead end" if value == float("inf") else f"{value:g}"
+
+
+class StatusLine:
+    """A transient rich line on stderr: expansions, best h, g, elapsed; appears after STATUS_DELAY s.
+
+    It runs in a background thread and only reads the Statistics counters the search updates."""
+
+    def __init__(self, stats, planner: str, delay: float = STATUS_DELAY):
+        self.stats = stats
+        self.planner = planner
+        self.delay = delay
+        self.started = time.monotonic()
+        self._lock = threading.Lock()
+        self._stopped = False
+        self._live = None
+        self._timer = threading.Timer(delay, self._show)
+        self._timer.daemon = True
+
+    def start(self) -> None:
+        self._timer.start()
+
+    def _show(self) -> None:
+        from rich.console import Console
+        from rich.live import Live
+
+        with self._lock:
+            if self._stopped:
+                return
+            self._live = Live(get_renderable=self.render, console=Console(stderr=True), refresh_per_second=4,
+                              transient=True)
+            self._live.start()
+
+    def render(self):
+        from rich.text import Text
+
+        s = self.stats
+        best = "-" if s.best_h is None else _number(s.best_h)
+        layer = "" if s.f is None else f"f {_number(s.f)}, "
+        return Text(f"{self.planner}: {s.expanded:,} expanded, {s.evaluated:,} evaluated, {layer}best h {best}, "
+                    f"g {s.g}, {time.monotonic() - self.started:.1f} s", style="dim")
+
+    def stop(self) -> None:
+        with self._lock:
+            self._stopped = True
+            self._timer.cancel()
+            if self._live is not None:
+                self._live.stop()
+                self._live = None

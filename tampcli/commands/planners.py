@@ -1,0 +1,62 @@
+"""`tamp planners`: the registry's searches, heuristics and named configurations, with capabilities."""
+from __future__ import annotations
+
+import json
+
+import click
+
+KINDS = (("configuration", "Configurations (--planner NAME)"), ("search", "Searches (--planner NAME)"),
+         ("heuristic", "Heuristics (--heuristic NAME)"))
+
+
+def _supports(caps) -> str:
+    """The task features it handles, in words; "-" for none."""
+    features = [("costs", caps.action_costs), ("cond. effects", caps.conditional_effects), ("axioms", caps.axioms)]
+    return ", ".join(name for name, on in features if on) or "-"
+
+
+@click.command("planners")
+@click.option("--json", "as_json", is_flag=True, default=False, help="Print the registry as JSON (for scripts).")
+def command(as_json: bool) -> int:
+    """List every registered planner: configurations, searches and heuristics, with what they support.
+
+    Third-party packages add entries through the `tamp.planners` entry-point group
+    (see tampcli/registry.py for the protocol).
+    """
+    from ..registry import registry
+
+    reg = registry()
+    if as_json:
+        out = []
+        for kind, _ in KINDS:
+            for e in reg.of_kind(kind):
+                caps = reg.configuration_capabilities(e)
+                item = {"kind": kind, "name": e.name, "description": e.description, "origin": e.origin,
+                        "capabilities": caps.__dict__}
+                if kind == "configuration":
+                    item.update(search=e.search, heuristics=list(e.heuristic_names), options=e.options)
+                out.append(item)
+        click.echo(json.dumps(out, indent=2))
+        return 0
+
+    from rich.console import Console
+    from rich.table import Table
+
+    console = Console(highlight=False)
+    for kind, title in KINDS:
+        table = Table(title=title, title_justify="left", title_style="bold", expand=False)
+        table.add_column("name", style="cyan", no_wrap=True)
+        table.add_column("description", ratio=3)
+        table.add_column("supports", ratio=1)
+        table.add_column("properties", ratio=1)
+        for e in reg.of_kind(kind):
+            caps = reg.configuration_capabilities(e)
+            description = e.description + ("" if e.origin == "tamp" else f" [{e.origin}]")
+            if kind == "configuration":
+                description += f"\n[dim]= {e.search}({', '.join(e.heuristic_names)})[/dim]"
+            table.add_row(e.name, description, _supports(caps),
+                          caps.summary("heuristic" if kind == "heuristic" else "search"))
+        console.print(table)
+    for message in reg.plugin_errors:
+        click.echo(f"warning: {message}", err=True)
+    return 0

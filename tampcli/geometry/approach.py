@@ -1,0 +1,76 @@
+"""The approach: the short straight motion between a pre-grasp configuration and a grasp.
+
+A pick runs it forward with the hand empty, closes the hand, and runs it back carrying the
+object (the retreat); a place runs it forward carrying the object and back empty. One Approach
+value serves both, as PDDLStream's `Kin ?o ?p ?g ?q ?t` facts do: `executed(holding)` gives the
+two concrete trajectories, with their attachments, for the hand's state before the step.
+"""
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass
+
+from . import paths
+from .grasps import Grasp
+from .ik import InverseKinematics
+from .poses import Pose
+from .trajectory import Trajectory, timed
+from .world import Attachment, Conf, World
+
+MAX_JOINT_JUMP = 1.0          # rad: an approach whose two ends differ more is not a short straight motion
+
+
+@dataclass(frozen=True, slots=True)
+class Approach:
+    object: str
+    pose: Pose                    # the object's pose at the grasp (where it is picked or placed)
+    grasp: Grasp
+    attachment: Attachment        # how the object hangs from the hand once grasped
+    path: Trajectory              # pre-grasp configuration -> grasp configuration, no attachment
+
+    @property
+    def approach_conf(self) -> Conf:
+        return self.path.start
+
+    @property
+    def grasp_conf(self) -> Conf:
+        return self.path.end
+
+    def executed(self, holding: bool) -> tuple[Trajectory, Trajectory]:
+        """(in, out) for a hand that holds the object before the step (a place) or not (a pick)."""
+        forward, back = self.path, self.path.reversed()
+        carried = Trajectory(forward.joint_names, forward.positions, forward.times, self.attachment)
+        carried_back = Trajectory(back.joint_names, back.positions, back.times, self.attachment)
+        return (carried, back) if holding else (forward, carried_back)
+
+    def to_json(self) -> dict:
+        return {"type": "approach", "object": self.object, "pose": self.pose.to_json(),
+                "grasp": self.grasp.to_json(), "attachment": self.attachment.to_json(),
+                "trajectory": self.path.to_json()}
+
+    @staticmethod
+    def from_json(data: dict) -> Approach:
+        return Approach(data["object"], Pose.from_json(data["pose"]), Grasp.from_json(data["grasp"]),
+                        Attachment.from_json(data["attachment"]), Trajectory.from_json(data["trajectory"]))
+
+
+def plan_approach(world: World, ik: InverseKinematics, obj: str, pose: Pose, grasp: Grasp, rng: random.Random,
+                  resolution: float = paths.DEFAULT_RESOLUTION, seeds: int | None = None) -> Approach | None:
+    """IK for the grasp, IK for the pre-grasp seeded from it, and a free straight motion between,
+    both empty-handed and carrying the object. The world is as the caller arranged it, with the
+    object at `pose`; it is left as it was."""
+    attachment = world.attachment_for(obj, grasp.tool_in_object)
+    with world.placed(poses={obj: pose}):
+        for grasp_conf in ik.solutions(grasp.tool_pose(pose), rng, limit=seeds):
+            approach_conf = ik.solve(grasp.approach_pose(pose), rng, seed=grasp_conf, limit=2)
+            if approach_conf is None or paths.distance(grasp_conf, approach_conf) > MAX_JOINT_JUMP:
+                continue
+            empty = world.checker.compile()
+            if not paths.segment_free(empty, approach_conf, grasp_conf, resolution):
+                continue
+            with world.placed(attachment=attachment, conf=grasp_conf):
+                holding = world.checker.compile()
+                if not paths.segment_free(holding, grasp_conf, approach_conf, resolution):
+                    continue
+            return Approach(obj, pose, grasp, attachment, timed(world, [approach_conf, grasp_conf]))
+    return None

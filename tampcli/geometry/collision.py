@@ -1,0 +1,211 @@
+"""Collision queries on a World: the hot validity check, named contacts, object-pose tests.
+
+How it stays fast: pybullet's own filters do the pruning, so one performCollisionDetection plus
+one getContactPoints answers "is this configuration free?" and the list it returns is empty
+in the common case.
+
+* Collision groups: the robot's links are ROBOT, fixed bodies and resting movables OBSTACLE,
+  the held object HELD. Obstacles do not collide with obstacles (a cup resting on the table is
+  never computed), everything else does.
+* Robot pairs that cannot or always collide are switched off once: links joined by a fixed
+  joint are one rigid part, a part never collides with its parent part, and pairs touching in
+  every one of a few random configurations (overlapping meshes of a URDF) are ignored.
+* The robot's base part and the fixed bodies are never checked against each other (it stands
+  on them and neither moves).
+* While an object is held, it does not collide with the hand's links (it is between the fingers).
+
+A contact counts when the bodies overlap by more than `tolerance` (1 mm): an object resting on a
+surface touches it at depth 0 and is not a collision.
+"""
+from __future__ import annotations
+
+import itertools
+import random
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
+
+from .poses import Pose, Vec3
+
+ROBOT, OBSTACLE, HELD = 1, 2, 4
+TOLERANCE = 1e-3
+ALWAYS_SAMPLES = 32
+
+
+@dataclass(frozen=True, slots=True)
+class Contact:
+    a: str                        # "table", or "robot/panda_link5" for a robot link
+    b: str
+    depth: float                  # how far they overlap (m, > 0)
+    point: Vec3                   # on a, in the world frame
+
+    def __str__(self) -> str:
+        return f"{self.a} and {self.b} overlap by {self.depth * 1000:.1f} mm"
+
+
+class CollisionChecker:
+    def __init__(self, world, tolerance: float = TOLERANCE):
+        self.world = world
+        self.p = world.p
+        self.tolerance = tolerance
+        self.checks = 0            # configuration checks made through `conf_free` / `compile()` closures
+        links = sorted(world.link_names)
+        self._links = links
+        p, cid, rid = self.p, world.client, world.robot_id
+        for link in links:
+            p.setCollisionFilterGroupMask(rid, link, ROBOT, ROBOT | OBSTACLE | HELD, physicsClientId=cid)
+        for bid in world.body_ids.values():
+            if bid != rid:
+                self._set_group(bid, OBSTACLE, ROBOT | HELD)
+        self._base_links = [link for link in links if world.rigid_part[link] == -1]
+        self.disabled_self_pairs = self._disable_self_pairs() if world.scene.robot.self_collision else frozenset()
+        self._ignore_mount()
+
+    # ----------------------------------------------------------------------- set-up
+
+    def _set_group(self, body: int, group: int, mask: int):
+        p, cid = self.p, self.world.client
+        for link in range(-1, p.getNumJoints(body, physicsClientId=cid)):
+            p.setCollisionFilterGroupMask(body, link, group, mask, physicsClientId=cid)
+
+    def _disable_self_pairs(self) -> frozenset[tuple[int, int]]:
+        w, p, cid, rid = self.world, self.p, self.world.client, self.world.robot_id
+        part = w.rigid_part
+        parent_part = {link: (part[w.parent_link[link]] if link >= 0 else None) for link in self._links}
+        disabled = set()
+        for a, b in itertools.combinations(self._links, 2):
+            pa, pb = part[a], part[b]
+            if pa == pb or parent_part[pa] == pb or parent_part[pb] == pa:
+                disabled.add((a, b))
+        always = None
+        rng = random.Random(0)
+        with w.saved():
+            for _ in range(ALWAYS_SAMPLES):
+                w.set_conf([rng.uniform(j.lower, j.upper) for j in w.joints])
+                p.performCollisionDetection(physicsClientId=cid)
+                touching = {tuple(sorted((c[3], c[4]))) for c in p.getContactPoints(rid, rid, physicsClientId=cid)
+                            if c[8] < -self.tolerance}
+                always = touching if always is None else always & touching
+        disabled |= (always or set()) - disabled
+        for a, b in disabled:
+            p.setCollisionFilterPair(rid, rid, a, b, 0, physicsClientId=cid)
+        return frozenset(disabled)
+
+    def _ignore_mount(self):
+        """The robot's base part never moves, so its contacts with fixed bodies (the table it is
+        bolted to) say nothing about a motion: they are switched off."""
+        w, p, cid, rid = self.world, self.p, self.world.client, self.world.robot_id
+        base = self._base_links
+        for body in w.scene.fixed:
+            bid = w.body_ids[body.name]
+            for other in range(-1, p.getNumJoints(bid, physicsClientId=cid)):
+                for link in base:
+                    p.setCollisionFilterPair(rid, bid, link, other, 0, physicsClientId=cid)
+
+    def hold(self, body: int):
+        """`body` is now in the hand: it collides with everything but the hand."""
+        p, cid, rid = self.p, self.world.client, self.world.robot_id
+        self._set_group(body, HELD, ROBOT | OBSTACLE)
+        for link in self.world.hand_links:
+            p.setCollisionFilterPair(body, rid, -1, link, 0, physicsClientId=cid)
+
+    def release(self, body: int):
+        p, cid, rid = self.p, self.world.client, self.world.robot_id
+        self._set_group(body, OBSTACLE, ROBOT | HELD)
+        for link in self.world.hand_links:
+            p.setCollisionFilterPair(body, rid, -1, link, 1, physicsClientId=cid)
+
+    # ----------------------------------------------------------------------- the hot check
+
+    def compile(self) -> Callable[[Sequence[float]], bool]:
+        """A validity check for the world as it is now (what is held, where things are).
+
+        It sets the arm to q (moving the held object along), asks pybullet for contacts, and is
+        True when none overlaps by more than the tolerance. Everything it needs is bound as a
+        local, so a call does no attribute lookup: this is the motion planner's inner loop.
+        It leaves the arm at q; callers that care wrap it in `world.saved()`.
+        """
+        w, p = self.world, self.p
+        cid, rid, joints = w.client, w.robot_id, list(w.joint_indices)
+        reset, detect, contacts = p.resetJointStatesMultiDof, p.performCollisionDetection, p.getContactPoints
+        limit = -self.tolerance
+        counter = self
+        held = w.body_ids[w.attachment.body] if w.attachment is not None else None
+        offset = w.attachment.object_in_link if w.attachment is not None else None
+        off_pos, off_orn = (offset.position, offset.orientation) if offset else (None, None)
+        ee, link_state, compose, place = w.ee_link, p.getLinkState, p.multiplyTransforms, p.resetBasePositionAndOrientation
+
+        def conf_free(q) -> bool:
+            counter.checks += 1
+            reset(rid, joints, [(v,) for v in q], physicsClientId=cid)
+            if held is not None:        # the held object follows the end-effector link
+                s = link_state(rid, ee, computeForwardKinematics=1, physicsClientId=cid)
+                pos, orn = compose(s[4], s[5], off_pos, off_orn)
+                place(held, pos, orn, physicsClientId=cid)
+            detect(physicsClientId=cid)
+            for c in contacts(physicsClientId=cid):
+                if c[8] < limit:
+                    return False
+            return True
+        return conf_free
+
+    def conf_free(self, q: Sequence[float]) -> bool:
+        """The compiled check once, the world left as it was."""
+        with self.world.saved():
+            return self.compile()(q)
+
+    # ----------------------------------------------------------------------- diagnosis
+
+    def _name(self, body: int, link: int) -> str:
+        w = self.world
+        name = w.names.get(body, str(body))
+        return f"{name}/{w.link_names[link]}" if body == w.robot_id else name
+
+    def contacts(self, q: Sequence[float] | None = None) -> list[Contact]:
+        """Every overlap deeper than the tolerance, named, at q (or now), deepest first."""
+        w, p, cid = self.world, self.p, self.world.client
+        with w.saved():
+            if q is not None:
+                w.set_conf(q)
+            p.performCollisionDetection(physicsClientId=cid)
+            found = {}
+            for c in p.getContactPoints(physicsClientId=cid):
+                if c[8] < -self.tolerance:
+                    key = (self._name(c[1], c[3]), self._name(c[2], c[4]))
+                    if key not in found or -c[8] > found[key].depth:
+                        found[key] = Contact(key[0], key[1], -c[8], tuple(c[5]))
+        return sorted(found.values(), key=lambda c: -c.depth)
+
+    # ----------------------------------------------------------------------- object poses
+
+    def overlap(self, a: str, b: str) -> float:
+        """How deep two bodies overlap now (m; 0 when apart or only touching).
+
+        The robot counts by its base part only, the one that never moves: an object placement
+        must not go through the arm's mount, wherever the arm happens to be."""
+        w, p = self.world, self.p
+        ia, ib = w.body_ids[a], w.body_ids[b]
+        if w.robot_id in (ia, ib):
+            other = ib if ia == w.robot_id else ia
+            points = [c for link in self._base_links for c in
+                      p.getClosestPoints(other, w.robot_id, 0.0, linkIndexB=link, physicsClientId=w.client)]
+        else:
+            points = p.getClosestPoints(ia, ib, 0.0, physicsClientId=w.client)
+        return max((-c[8] for c in points), default=0.0)
+
+    def object_free(self, name: str, others: Iterable[str] | None = None) -> bool:
+        """Whether a body, where it is now, is clear of the others (default: every other body)."""
+        others = [n for n in (others if others is not None else self.world.body_ids) if n != name]
+        return all(self.overlap(name, other) <= self.tolerance for other in others)
+
+    def pose_free(self, name: str, pose: Pose, others: Iterable[str] | None = None) -> bool:
+        """Whether `name` at `pose` would be clear of the others where they are."""
+        with self.world.saved():
+            self.world.set_pose(name, pose)
+            return self.object_free(name, others)
+
+    def poses_free(self, a: str, pose_a: Pose, b: str, pose_b: Pose) -> bool:
+        """cfree pose/pose: a at pose_a and b at pose_b do not overlap."""
+        with self.world.saved():
+            self.world.set_pose(a, pose_a)
+            self.world.set_pose(b, pose_b)
+            return self.overlap(a, b) <= self.tolerance

@@ -1,0 +1,128 @@
+"""Grasps of boxes and cylinders, computed from their dimensions and the gripper's.
+
+Tool frame convention (robots.py): z is the approach axis, pointing out of the hand into the
+object; the fingers close along y. A grasp is the tool's pose in the object's frame, plus the
+pre-grasp (approach) pose the tool comes from along a straight line: backed off along the
+approach axis, and for side grasps also raised, so that the same line, walked back with the
+object in hand, lifts it off its support (the retreat).
+
+Boxes have finitely many grasps (one per face and finger direction that fits); cylinders a
+continuum, sampled by angle.
+"""
+from __future__ import annotations
+
+import math
+import random
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+from .poses import Pose, quat_from_rpy, quat_multiply
+from .robots import GripperSpec
+from .scene import Box, Cylinder, Shape
+
+APPROACH_DISTANCE = 0.08     # metres between the pre-grasp and the grasp
+KINDS = ("top", "side")
+
+
+@dataclass(frozen=True, slots=True)
+class Grasp:
+    object: str
+    kind: str                    # "top" | "side"
+    tool_in_object: Pose         # the tool frame in the object's frame when grasping
+    approach_in_object: Pose     # the tool frame in the object's frame at the pre-grasp
+    width: float                 # the object's extent between the fingers (m)
+
+    def tool_pose(self, object_pose: Pose) -> Pose:
+        return object_pose * self.tool_in_object
+
+    def approach_pose(self, object_pose: Pose) -> Pose:
+        return object_pose * self.approach_in_object
+
+    def to_json(self) -> dict:
+        return {"object": self.object, "kind": self.kind, "tool_in_object": self.tool_in_object.to_json(),
+                "approach_in_object": self.approach_in_object.to_json(), "width": self.width}
+
+    @staticmethod
+    def from_json(data: dict) -> Grasp:
+        return Grasp(data["object"], data["kind"], Pose.from_json(data["tool_in_object"]),
+                     Pose.from_json(data["approach_in_object"]), data["width"])
+
+
+def _grasp(obj: str, kind: str, rotation, point, width: float, approach: float) -> Grasp:
+    tool = Pose(point, rotation)
+    back = tool * Pose.translation(0.0, 0.0, -approach)
+    if kind == "side":
+        back = Pose.translation(0.0, 0.0, approach) * back
+    return Grasp(obj, kind, tool, back, width)
+
+
+def _top(obj: str, height: float, yaw: float, width: float, gripper: GripperSpec, approach: float) -> Grasp:
+    """Tool pointing down (-z of the object), fingers closing along the object's horizontal `yaw`."""
+    depth = min(gripper.depth, height / 2)
+    rotation = quat_multiply(quat_from_rpy(0.0, 0.0, yaw), quat_from_rpy(math.pi, 0.0, 0.0))
+    return _grasp(obj, "top", rotation, (0.0, 0.0, height / 2 - depth), width, approach)
+
+
+def _side(obj: str, reach: float, heading: float, flip: bool, width: float, gripper: GripperSpec,
+          approach: float) -> Grasp:
+    """Tool pointing horizontally along `heading` into the object, fingers closing horizontally.
+
+    `reach` is the distance from the object's axis to the face the tool comes through; `flip`
+    turns the hand half a turn about its approach axis (a different arm posture).
+    """
+    depth = min(gripper.depth, reach)
+    # Pitching by +90 degrees sends tool z to +x (fingers stay horizontal), the yaw turns it to
+    # the heading; the flip is a half turn about the tool's own z, so it comes first.
+    rotation = quat_multiply(quat_multiply(quat_from_rpy(0.0, 0.0, heading), quat_from_rpy(0.0, math.pi / 2, 0.0)),
+                             quat_from_rpy(0.0, 0.0, math.pi if flip else 0.0))
+    back = reach - depth
+    point = (-math.cos(heading) * back, -math.sin(heading) * back, 0.0)
+    return _grasp(obj, "side", rotation, point, width, approach)
+
+
+def box_grasps(obj: str, box: Box, gripper: GripperSpec, kinds=KINDS,
+               approach: float = APPROACH_DISTANCE) -> list[Grasp]:
+    """Every grasp of a box that fits the gripper, in a fixed order."""
+    sx, sy, sz = box.size
+    out = []
+    if "top" in kinds:
+        for k in range(4):
+            yaw = k * math.pi / 2
+            width = sy if k % 2 == 0 else sx       # yaw 0: fingers close along the object's y
+            if width <= gripper.max_opening:
+                out.append(_top(obj, sz, yaw, width, gripper, approach))
+    if "side" in kinds:
+        for k in range(4):
+            heading = k * math.pi / 2
+            reach, width = (sx / 2, sy) if k % 2 == 0 else (sy / 2, sx)
+            if width <= gripper.max_opening:
+                out.extend(_side(obj, reach, heading, flip, width, gripper, approach) for flip in (False, True))
+    return out
+
+
+def cylinder_grasp(obj: str, cylinder: Cylinder, gripper: GripperSpec, kind: str, angle: float,
+                   approach: float = APPROACH_DISTANCE) -> Grasp | None:
+    width = 2 * cylinder.radius
+    if width > gripper.max_opening:
+        return None
+    if kind == "top":
+        return _top(obj, cylinder.height, angle, width, gripper, approach)
+    if math.isinf(gripper.max_opening):     # a suction cup cannot hold a curved side
+        return None
+    return _side(obj, cylinder.radius, angle, False, width, gripper, approach)
+
+
+def sample_grasps(obj: str, shape: Shape, gripper: GripperSpec, rng: random.Random, kinds=KINDS,
+                  approach: float = APPROACH_DISTANCE) -> Iterator[Grasp]:
+    """Grasps of an object: a box's in random order (then it is exhausted), a cylinder's forever."""
+    if isinstance(shape, Box):
+        grasps = box_grasps(obj, shape, gripper, kinds, approach)
+        rng.shuffle(grasps)
+        yield from grasps
+        return
+    if not isinstance(shape, Cylinder):
+        return
+    usable = [k for k in kinds if cylinder_grasp(obj, shape, gripper, k, 0.0, approach) is not None]
+    while usable:
+        kind = usable[rng.randrange(len(usable))]
+        yield cylinder_grasp(obj, shape, gripper, kind, rng.uniform(-math.pi, math.pi), approach)

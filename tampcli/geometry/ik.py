@@ -1,0 +1,108 @@
+"""Inverse kinematics: pybullet's damped least squares from several seeds, every answer verified.
+
+pybullet's solver starts from the arm's current configuration and may stop short, leave the
+joint limits or land in a collision, so a solution is only returned after it is clipped to the
+limits, checked by forward kinematics (the tool within `POSITION_TOLERANCE` and
+`ANGLE_TOLERANCE` of the target) and, unless asked otherwise, found collision-free.
+"""
+from __future__ import annotations
+
+import random
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+
+from .poses import Pose
+from .world import Conf, World
+
+POSITION_TOLERANCE = 5e-4     # m
+ANGLE_TOLERANCE = 5e-3        # rad
+
+
+@dataclass(frozen=True, slots=True)
+class IkSettings:
+    seeds: int = 12               # starting configurations tried: the given one, the start, then random
+    refinements: int = 4          # solver restarts from its own last answer, per seed
+    iterations: int = 100         # pybullet's maxNumIterations per call
+    residual: float = 1e-6        # pybullet's residualThreshold
+
+
+class InverseKinematics:
+    def __init__(self, world: World, settings: IkSettings = IkSettings()):
+        self.world, self.settings = world, settings
+        p = world.p
+        # pybullet takes and returns one value per non-fixed joint, fingers included, in index order.
+        dofs = [j for j in sorted(world.link_names) if j >= 0 and world.joint_info_raw(j)[2] != p.JOINT_FIXED]
+        self._dof_of = [dofs.index(j.index) for j in world.joints]
+        lower, upper = [], []
+        for j in dofs:
+            info = world.joint_info_raw(j)
+            lo, hi = (info[8], info[9]) if info[8] <= info[9] else (-3.1416, 3.1416)
+            lower.append(lo)
+            upper.append(hi)
+        for joint, k in zip(world.joints, self._dof_of):
+            lower[k], upper[k] = joint.lower, joint.upper
+        self._lower, self._upper = lower, upper
+        self._ranges = [hi - lo for lo, hi in zip(lower, upper)]
+        # The fingers' entries: where the world holds them (open); the arm's are set per seed.
+        self._rest = [p.getJointState(world.robot_id, j, physicsClientId=world.client)[0] for j in dofs]
+        self._link_of_tool = world.tool.inverse()
+
+    def _attempt(self, link_target: Pose, seed: Sequence[float]) -> Conf | None:
+        """One seed: solve, clip, verify by FK; None if the tool does not reach the target.
+
+        The first call uses pybullet's null-space solver, which is pulled towards the seed and
+        inside the limits but stops millimetres short; the refinements use the plain solver,
+        which converges to micrometres from there.
+        """
+        w, p, s = self.world, self.world.p, self.settings
+        rest = list(self._rest)
+        for k, v in zip(self._dof_of, seed):
+            rest[k] = v
+        w.set_conf(seed)
+        limits = {"lowerLimits": self._lower, "upperLimits": self._upper, "jointRanges": self._ranges,
+                  "restPoses": rest}
+        for attempt in range(s.refinements):
+            solution = p.calculateInverseKinematics(
+                w.robot_id, w.ee_link, link_target.position, link_target.orientation,
+                maxNumIterations=s.iterations, residualThreshold=s.residual, physicsClientId=w.client,
+                **(limits if attempt == 0 else {}))
+            q = tuple(min(max(solution[k], j.lower), j.upper) for k, j in zip(self._dof_of, w.joints))
+            w.set_conf(q)
+            reached = w.link_pose(w.ee_link)
+            dpos, dang = reached.distance(link_target)
+            if dpos <= POSITION_TOLERANCE and dang <= ANGLE_TOLERANCE:
+                return q
+        return None
+
+    def seeds(self, rng: random.Random, first: Sequence[float] | None = None) -> Iterator[Conf]:
+        w = self.world
+        if first is not None:
+            yield tuple(first)
+        yield w.start_conf
+        while True:
+            yield tuple(rng.uniform(j.lower, j.upper) for j in w.joints)
+
+    def solutions(self, tool_pose: Pose, rng: random.Random, seed: Sequence[float] | None = None,
+                  collision_free: bool = True, limit: int | None = None) -> Iterator[Conf]:
+        """Verified configurations placing the tool at `tool_pose`, one per successful seed.
+
+        The world's objects and held object are as the caller set them; the arm is put back after
+        each solution. `limit` caps the seeds tried (default: the settings' `seeds`).
+        """
+        w = self.world
+        link_target = tool_pose * self._link_of_tool
+        tries = limit if limit is not None else self.settings.seeds
+        free: Callable | None = None
+        for _, start in zip(range(tries), self.seeds(rng, seed)):
+            with w.saved():
+                q = self._attempt(link_target, start)
+                if q is not None and collision_free:
+                    free = free or w.checker.compile()
+                    q = q if free(q) else None
+            if q is not None:
+                yield q
+
+    def solve(self, tool_pose: Pose, rng: random.Random, seed: Sequence[float] | None = None,
+              collision_free: bool = True, limit: int | None = None) -> Conf | None:
+        """The first verified configuration, or None after every seed failed."""
+        return next(self.solutions(tool_pose, rng, seed, collision_free, limit), None)

@@ -1,0 +1,193 @@
+"""Collision-free joint motions from OMPL (PyPI `ompl`, its 2.x nanobind bindings).
+
+Every geometric planner the bindings expose can be chosen by its lower-case class name
+(`rrtconnect`, `rrtstar`, `prm`, `bitstar`, ...; `motion_planners()` lists them). A query plans
+in the world as the caller arranged it (obstacle poses, the held object attached): the
+validity check is collision.py's compiled one, so the held object moves with the hand.
+
+A query first tries the straight segment; most TAMP motions between nearby configurations need
+nothing more. Otherwise the planner runs until its first exact solution (optimizing planners
+too, unless `optimize`), the result is verified at our own resolution (paths.py, the one
+`tamp validate` uses) and shortcut with segments checked the same way.
+"""
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+from ..lang.errors import UsageError
+from . import paths
+from .world import Conf, World
+
+DESCRIPTIONS = {
+    "rrtconnect": "bidirectional RRT (fast, not optimizing; the default)",
+    "rrt": "rapidly-exploring random tree",
+    "rrtstar": "asymptotically optimal RRT*",
+    "informedrrtstar": "RRT* that samples the informed ellipsoid once a solution is known",
+    "sorrtstar": "sorted informed RRT*",
+    "prm": "probabilistic roadmap",
+    "prmstar": "asymptotically optimal PRM*",
+    "bitstar": "batch informed trees (asymptotically optimal)",
+    "fmt": "fast marching tree (a fixed number of samples)",
+    "bfmt": "bidirectional fast marching tree",
+    "kpiece1": "kinematic planning by interior-exterior cell exploration",
+    "bkpiece1": "bidirectional KPIECE",
+    "lbkpiece1": "lazy bidirectional KPIECE",
+    "aorrtc": "asymptotically optimal RRT-Connect",
+}
+# Planners the installed bindings expose but that cannot be used, with the reason.
+BROKEN = {
+    "aorrtc": "constructing it makes the interpreter crash at exit (ompl 2.0.1's bindings)",
+}
+_seeded = False
+
+
+def _ompl():
+    try:
+        from ompl import base, geometric, util
+    except ImportError:
+        from ..lang.errors import UnsupportedError
+        raise UnsupportedError("motion planning needs OMPL's Python bindings: pip install 'tamp[robot]' "
+                               "(or ompl>=2)") from None
+    return base, geometric, util
+
+
+def motion_planners() -> dict[str, str]:
+    """Every geometric planner of the installed bindings: name -> one-line description."""
+    ob, og, _ = _ompl()
+    found = {}
+    for attr in dir(og):
+        cls = getattr(og, attr)
+        name = attr.lower()
+        if isinstance(cls, type) and issubclass(cls, ob.Planner) and cls is not ob.Planner and name not in BROKEN:
+            found[name] = DESCRIPTIONS.get(name, f"OMPL's {attr}")
+    return dict(sorted(found.items()))
+
+
+def planner_class(name: str):
+    ob, og, _ = _ompl()
+    by_name = {attr.lower(): getattr(og, attr) for attr in dir(og)}
+    cls = by_name.get(name.lower())
+    if name.lower() in BROKEN:
+        raise UsageError(f"the motion planner {name!r} cannot be used: {BROKEN[name.lower()]}")
+    if not (isinstance(cls, type) and issubclass(cls, ob.Planner)):
+        import difflib
+        known = list(motion_planners())
+        close = difflib.get_close_matches(name.lower(), known, n=1)
+        raise UsageError(f"no motion planner {name!r}" + (f" (did you mean {close[0]!r}?)" if close else "")
+                         + f"; choose one of: {', '.join(known)}")
+    return cls
+
+
+@dataclass(frozen=True, slots=True)
+class MotionSettings:
+    planner: str = "rrtconnect"
+    resolution: float = paths.DEFAULT_RESOLUTION   # rad between checked configurations
+    time_limit: float = 2.0                         # seconds per query
+    simplify: bool = True                           # shortcut the solution (paths.shortcut)
+    optimize: bool = False                          # let optimizing planners use the whole time limit
+
+
+@dataclass(frozen=True, slots=True)
+class MotionQuery:
+    """What one query did, for `make bench` and the run's statistics."""
+    planner: str                  # "direct" when the straight segment was free
+    seconds: float
+    checks: int
+    solved: bool
+    status: str
+    waypoints: int = 0
+
+
+@dataclass
+class MotionPlanner:
+    world: World
+    settings: MotionSettings = MotionSettings()
+    seed: int = 0
+    queries: list[MotionQuery] = field(default_factory=list)
+
+    def __post_init__(self):
+        global _seeded
+        ob, og, ou = _ompl()
+        self._ob, self._og = ob, og
+        ou.setLogLevel(ou.LOG_ERROR)
+        if not _seeded:     # OMPL's seed only takes effect before its first sampler exists
+            ou.RNG.setSeed(self.seed)
+            _seeded = True
+        self._cls = planner_class(self.settings.planner)
+        n = len(self.world.joints)
+        space = ob.RealVectorStateSpace(n)
+        bounds = ob.RealVectorBounds(n)
+        for i, j in enumerate(self.world.joints):
+            bounds.setLow(i, j.lower)
+            bounds.setHigh(i, j.upper)
+        space.setBounds(bounds)
+        self._space, self._bounds, self._n = space, bounds, n
+        self._setup = og.SimpleSetup(space)
+        si = self._setup.getSpaceInformation()
+        si.setStateValidityCheckingResolution(self.settings.resolution / space.getMaximumExtent())
+        self._si = si
+        if not self.settings.optimize:
+            objective = ob.PathLengthOptimizationObjective(si)
+            objective.setCostThreshold(ob.Cost(math.inf))    # any solution is good enough: stop at the first
+            self._setup.setOptimizationObjective(objective)
+            self._objective = objective
+        self._setup.setPlanner(self._cls(si))
+
+    def _state(self, q: Sequence[float]):
+        s = self._space.allocState()
+        for i, v in enumerate(q):
+            s[i] = v
+        return s
+
+    def plan(self, start: Sequence[float], goal: Sequence[float]) -> tuple[Conf, ...] | None:
+        """A collision-free path start -> goal in the world as it is now, or None.
+
+        The world is left as it was. Start and goal must be within the joint limits."""
+        w = self.world
+        begin, checks0 = time.perf_counter(), w.checker.checks
+        with w.saved():
+            free = w.checker.compile()
+            result = self._plan(free, tuple(start), tuple(goal))
+        path, planner, status = result
+        self.queries.append(MotionQuery(planner, time.perf_counter() - begin, w.checker.checks - checks0,
+                                        path is not None, status, len(path) if path else 0))
+        return path
+
+    def _plan(self, free, start: Conf, goal: Conf):
+        res = self.settings.resolution
+        if not free(start):
+            return None, "direct", "invalid start"
+        if not free(goal):
+            return None, "direct", "invalid goal"
+        if paths.segment_free(free, start, goal, res):
+            return ((start, goal) if start != goal else (start,)), "direct", "exact"
+        n = self._n
+
+        def valid(state) -> bool:
+            return free([state[i] for i in range(n)])
+
+        ss = self._setup
+        ss.clear()
+        ss.setStateValidityChecker(valid)
+        ss.setStartAndGoalStates(self._state(start), self._state(goal))
+        status = ss.solve(self.settings.time_limit)
+        name = self.settings.planner.lower()
+        kind = status.getStatus()
+        if kind != self._ob.PlannerStatus.EXACT_SOLUTION:
+            return None, name, status.asString().lower()
+        solution = ss.getSolutionPath()
+        path = [tuple(solution.getState(k)[i] for i in range(n)) for k in range(solution.getStateCount())]
+        ss.setStateValidityChecker(_always_valid)      # the closure holds the world: do not keep it alive
+        path[0], path[-1] = start, goal                # exactly the asked ends, not float copies
+        if paths.first_collision(free, path, res) is not None:
+            return None, name, "path failed verification"
+        if self.settings.simplify:
+            path = paths.shortcut(free, path, res)
+        return tuple(path), name, "exact"
+
+
+def _always_valid(state) -> bool:
+    return True

@@ -1,0 +1,93 @@
+"""What a URDF does not say about the robots pybullet_data ships: which joints plan, where the tool is.
+
+A scene may name any URDF; for these two it may name nothing else. Each field of a preset is
+only a default: the scene's robot entry overrides it (docs/scene-format.md).
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+from .poses import Pose
+
+
+@dataclass(frozen=True, slots=True)
+class GripperSpec:
+    joints: tuple[str, ...] = ()          # finger joints, held at `open` while planning
+    open: tuple[float, ...] = ()
+    max_opening: float = float("inf")     # widest object the fingers close on (m); inf: a suction tool
+    depth: float = 0.0                    # how far the tool point goes past an object's face (m)
+
+
+@dataclass(frozen=True, slots=True)
+class RobotPreset:
+    arm_joints: tuple[str, ...]
+    end_effector: str                     # the link whose frame, times `tool`, is the tool frame
+    tool: Pose                            # tool frame in the end-effector link: z is the approach axis
+    gripper: GripperSpec | None
+    home: tuple[float, ...]               # default start configuration of the arm joints
+    max_velocity: tuple[float, ...] | None      # None: the URDF's limits
+    max_acceleration: tuple[float, ...]
+
+
+# Franka's datasheet limits; the URDF's velocity limits are the datasheet's too. The tool frame is
+# pybullet_data's panda_grasptarget, between the fingertips, z out of the hand, fingers along y.
+# Fingers open to 0.04 each leave 7.2 cm between the pads (measured on the collision meshes).
+PANDA = RobotPreset(
+    arm_joints=tuple(f"panda_joint{i}" for i in range(1, 8)),
+    end_effector="panda_grasptarget",
+    tool=Pose(),
+    gripper=GripperSpec(("panda_finger_joint1", "panda_finger_joint2"), (0.04, 0.04), 0.07, 0.02),
+    home=(0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785),
+    max_velocity=None,
+    max_acceleration=(15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0),
+)
+
+# pybullet_data's iiwa has no gripper and claims 10 rad/s on every joint; KUKA's LBR iiwa 14
+# datasheet speeds are used instead. The tool is a suction cup on the flange face, 4.5 cm past
+# link 7's origin along its z axis.
+KUKA_IIWA = RobotPreset(
+    arm_joints=tuple(f"lbr_iiwa_joint_{i}" for i in range(1, 8)),
+    end_effector="lbr_iiwa_link_7",
+    tool=Pose.translation(0.0, 0.0, 0.045),
+    gripper=GripperSpec(),
+    home=(0.0, 0.5, 0.0, -1.5, 0.0, 1.1, 0.0),
+    max_velocity=(1.71, 1.71, 1.75, 2.27, 2.44, 3.14, 3.14),
+    max_acceleration=(8.0, 8.0, 8.0, 10.0, 10.0, 12.0, 12.0),
+)
+
+PRESETS = {
+    "franka_panda/panda.urdf": PANDA,
+    "kuka_iiwa/model.urdf": KUKA_IIWA,
+}
+
+
+def pybullet_data_path() -> Path | None:
+    try:
+        import pybullet_data
+    except ImportError:
+        return None
+    return Path(pybullet_data.getDataPath())
+
+
+def resolve_urdf(name: str, scene_dir: Path | None) -> Path | None:
+    """An absolute path, a path next to the scene file, or one inside pybullet_data."""
+    candidates = [Path(name)] if os.path.isabs(name) else []
+    if scene_dir is not None and not os.path.isabs(name):
+        candidates.append(scene_dir / name)
+    data = pybullet_data_path()
+    if data is not None and not os.path.isabs(name):
+        candidates.append(data / name)
+    return next((c.resolve() for c in candidates if c.is_file()), None)
+
+
+def preset_for(urdf: Path) -> RobotPreset | None:
+    data = pybullet_data_path()
+    if data is None:
+        return None
+    try:
+        key = urdf.resolve().relative_to(data.resolve()).as_posix()
+    except ValueError:
+        return None
+    return PRESETS.get(key)

@@ -1,0 +1,496 @@
+"""Reading a scene file (docs/scene-format.md) into a Scene, every mistake a located error.
+
+Errors are collected, not raised one at a time: a file with three bad fields gets three
+`file:line:col: error:` lines, each naming the field, as PDDL files do.
+"""
+from __future__ import annotations
+
+import difflib
+import math
+import re
+from pathlib import Path
+
+from ..lang.errors import Reporter, SourceError, UsageError
+from ..lang.model import Loc
+from .jsonpos import Node, parse_json
+from .poses import Pose, quat_from_rpy, quat_rotate
+from .robots import GripperSpec, preset_for, pybullet_data_path, resolve_urdf
+from .scene import Body, Box, Cylinder, RobotSpec, Scene, Surface, UrdfShape
+
+FORMAT_VERSION = 1
+NAME = re.compile(r"[a-z][a-z0-9_-]*")
+_KIND_WORDS = {"object": "an object", "array": "an array", "string": "a string", "number": "a number",
+               "boolean": "true or false", "null": "null"}
+
+
+class _Fields:
+    """One JSON object's fields, read with their types checked; unknown fields are reported."""
+
+    def __init__(self, node: Node, what: str, rep: Reporter, known: tuple[str, ...]):
+        self.node, self.what, self.rep = node, what, rep
+        for key, loc in node.key_locs.items():
+            if key not in known:
+                close = difflib.get_close_matches(key, known, n=1)
+                rep.error(loc, f"unknown field {key!r} in {what}", context=(),
+                          hint=f"did you mean {close[0]!r}?" if close else f"known fields: {', '.join(known)}")
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.node.value
+
+    def loc(self, key: str) -> Loc:
+        value = self.node.value.get(key)
+        return value.loc if value is not None else self.node.loc
+
+    def key_loc(self, key: str) -> Loc:
+        return self.node.key_locs.get(key, self.node.loc)
+
+    def get(self, key: str, kinds: tuple[str, ...], expected: str, required: bool = False) -> Node | None:
+        value = self.node.value.get(key)
+        if value is None:
+            if required:
+                self.rep.error(self.node.loc, f"{self.what} has no {key!r} field", expected=expected)
+            return None
+        if value.kind not in kinds:
+            self.wrong(value, key, expected)
+            return None
+        return value
+
+    def wrong(self, value: Node, key: str, expected: str):
+        self.rep.error(value.loc, f"field {key!r} of {self.what} must be {expected}, "
+                                  f"not {_KIND_WORDS[value.kind]}")
+
+    def string(self, key: str, default: str | None = None, required: bool = False) -> str | None:
+        value = self.get(key, ("string",), "a string", required)
+        return default if value is None else value.value
+
+    def number(self, key: str, default: float | None = None, *, required: bool = False,
+               minimum: float | None = None, positive: bool = False) -> float | None:
+        value = self.get(key, ("number",), "a number", required)
+        if value is None:
+            return default
+        return _check_number(self.rep, value, f"field {key!r} of {self.what}", minimum, positive)
+
+    def boolean(self, key: str, default: bool) -> bool:
+        value = self.get(key, ("boolean",), "true or false")
+        return default if value is None else value.value
+
+    def numbers(self, key: str, length: int | None = None, *, required: bool = False,
+                positive: bool = False, minimum: float | None = None) -> tuple[float, ...] | None:
+        expected = f"an array of {length} numbers" if length else "an array of numbers"
+        value = self.get(key, ("array",), expected, required)
+        if value is None:
+            return None
+        return _numbers(self.rep, value, f"field {key!r} of {self.what}", length, positive, minimum)
+
+
+def _check_number(rep: Reporter, node: Node, what: str, minimum=None, positive=False) -> float | None:
+    """The number, or None (reported) when it is out of range: nothing is built from a bad value."""
+    x = float(node.value)
+    if not math.isfinite(x):
+        rep.error(node.loc, f"{what} must be finite")
+    elif positive and x <= 0:
+        rep.error(node.loc, f"{what} must be positive, not {node.value}")
+    elif minimum is not None and x < minimum:
+        rep.error(node.loc, f"{what} must be at least {minimum}, not {node.value}")
+    else:
+        return x
+    return None
+
+
+def _numbers(rep: Reporter, node: Node, what: str, length=None, positive=False, minimum=None):
+    if length is not None and len(node.value) != length:
+        rep.error(node.loc, f"{what} must have {length} numbers, not {len(node.value)}")
+        return None
+    out = []
+    for i, item in enumerate(node.value):
+        if item.kind != "number":
+            rep.error(item.loc, f"item {i + 1} of {what} must be a number, not {_KIND_WORDS[item.kind]}")
+            return None
+        out.append(_check_number(rep, item, f"item {i + 1} of {what}", minimum, positive))
+    return None if None in out else tuple(out)
+
+
+# --------------------------------------------------------------------------- poses, shapes, names
+
+def _pose(rep: Reporter, node: Node | None, what: str) -> Pose:
+    """`[x, y, z]`, or `{"xyz": [...], "rpy": [...] | "rpy_deg": [...] | "quat": [x, y, z, w]}`."""
+    if node is None:
+        return Pose()
+    if node.kind == "array":
+        xyz = _numbers(rep, node, what, 3)
+        return Pose.translation(*xyz) if xyz else Pose()
+    if node.kind != "object":
+        rep.error(node.loc, f"{what} must be [x, y, z] or an object with 'xyz' and 'rpy', 'rpy_deg' or 'quat'")
+        return Pose()
+    f = _Fields(node, what, rep, ("xyz", "rpy", "rpy_deg", "quat"))
+    xyz = f.numbers("xyz", 3) or (0.0, 0.0, 0.0)
+    given = [k for k in ("rpy", "rpy_deg", "quat") if k in f]
+    if len(given) > 1:
+        rep.error(f.key_loc(given[1]), f"{what} gives both {given[0]!r} and {given[1]!r}", expected="one rotation")
+        return Pose.translation(*xyz)
+    if "quat" in f:
+        q = f.numbers("quat", 4)
+        if q is None:
+            return Pose.translation(*xyz)
+        if math.sqrt(sum(c * c for c in q)) < 1e-9:
+            rep.error(f.loc("quat"), f"field 'quat' of {what} is zero, not a rotation")
+            return Pose.translation(*xyz)
+        return Pose.of(xyz, q)
+    rpy = f.numbers("rpy", 3)
+    if rpy is None and "rpy_deg" in f:
+        deg = f.numbers("rpy_deg", 3)
+        rpy = tuple(math.radians(d) for d in deg) if deg else None
+    return Pose(xyz, quat_from_rpy(*rpy)) if rpy else Pose.translation(*xyz)
+
+
+def _color(rep: Reporter, f: _Fields, what: str):
+    value = f.get("color", ("array",), "[r, g, b] or [r, g, b, a], each 0 to 1")
+    if value is None:
+        return None
+    if len(value.value) not in (3, 4):
+        rep.error(value.loc, f"field 'color' of {what} must have 3 or 4 numbers, not {len(value.value)}")
+        return None
+    c = _numbers(rep, value, f"field 'color' of {what}", minimum=0.0)
+    if c is None:
+        return None
+    if any(x > 1 for x in c):
+        rep.error(value.loc, f"field 'color' of {what} must have components from 0 to 1")
+    return c if len(c) == 4 else (*c, 1.0)
+
+
+SHAPE_KEYS = ("box", "cylinder", "urdf")
+
+
+def _shape(rep: Reporter, f: _Fields, what: str, scene_dir: Path | None, allow_urdf: bool):
+    given = [k for k in SHAPE_KEYS if k in f]
+    allowed = SHAPE_KEYS if allow_urdf else SHAPE_KEYS[:2]
+    if not given:
+        rep.error(f.node.loc, f"{what} has no shape", expected=" or ".join(repr(k) for k in allowed))
+        return None
+    if len(given) > 1:
+        rep.error(f.key_loc(given[1]), f"{what} has two shapes, {given[0]!r} and {given[1]!r}", expected="one")
+        return None
+    key = given[0]
+    if key == "box":
+        size = f.numbers("box", 3, positive=True)
+        return Box(size) if size else None
+    if key == "cylinder":
+        node = f.get("cylinder", ("object",), '{"radius": r, "height": h}')
+        if node is None:
+            return None
+        c = _Fields(node, f"the cylinder of {what}", rep, ("radius", "height"))
+        r, h = c.number("radius", required=True, positive=True), c.number("height", required=True, positive=True)
+        return Cylinder(r, h) if r and h else None
+    if not allow_urdf:
+        rep.error(f.loc("urdf"), f"the shape of {what} must be a box or a cylinder, not a URDF",
+                  hint="grasps and placements are computed from a box's or cylinder's dimensions")
+        return None
+    name = f.string("urdf")
+    if name is None:
+        return None
+    path = resolve_urdf(name, scene_dir)
+    if path is None:
+        rep.error(f.loc("urdf"), f"no URDF file {name!r}", hint=_urdf_hint(scene_dir))
+        return None
+    return UrdfShape(str(path), f.number("scale", 1.0, positive=True))
+
+
+def _urdf_hint(scene_dir: Path | None) -> str:
+    data = pybullet_data_path()
+    places = ["an absolute path"] + ([f"the scene's folder {scene_dir}"] if scene_dir else [])
+    places.append(f"pybullet_data ({data})" if data else "pybullet_data (pybullet is not installed)")
+    return "looked for " + ", ".join(places)
+
+
+class _Names:
+    """One namespace for the problem file's objects; a surface may share its body's name."""
+
+    def __init__(self, rep: Reporter):
+        self.rep, self.seen, self.failed = rep, {}, set()
+
+    def fail(self, name: str | None) -> None:
+        """An entry that had an error: what refers to it is not reported again."""
+        if name:
+            self.failed.add(name)
+
+    def take(self, node: Node | None, what: str, kind: str, may_share: str | None = None) -> str | None:
+        if node is None:
+            return None
+        if node.kind != "string":
+            self.rep.error(node.loc, f"the name of {what} must be a string, not {_KIND_WORDS[node.kind]}")
+            return None
+        name = node.value.lower()
+        if not NAME.fullmatch(name):
+            self.rep.error(node.loc, f"{node.value!r} is not a usable name",
+                           expected="a letter, then letters, digits, '-' or '_' (a PDDL object name)")
+            return None
+        earlier = self.seen.get(name)
+        if earlier is not None and not (kind == "surface" and may_share == name and earlier[0] == "fixed"):
+            self.rep.error(node.loc, f"the name {name!r} is already used", hint=f"first used at {earlier[1]}")
+            return None
+        if earlier is None or kind != "surface":
+            self.seen[name] = (kind, node.loc)
+        return name
+
+
+# --------------------------------------------------------------------------- the sections
+
+def _label(node: Node, kind: str, fallback: str) -> str:
+    """How messages name an entry: by its name when it has one ("fixed body 'table'")."""
+    name = node.value.get("name")
+    return f"{kind} {name.value.lower()!r}" if name is not None and name.kind == "string" else fallback
+
+
+def _items(rep: Reporter, top: _Fields, key: str) -> list[Node]:
+    node = top.get(key, ("array",), "an array of objects")
+    if node is None:
+        return []
+    out = []
+    for i, item in enumerate(node.value):
+        if item.kind != "object":
+            rep.error(item.loc, f"{key}[{i}] must be an object, not {_KIND_WORDS[item.kind]}")
+        else:
+            out.append(item)
+    return out
+
+
+ROBOT_FIELDS = ("name", "urdf", "base", "start", "joints", "end_effector", "tool", "gripper",
+                "max_velocity", "max_acceleration", "self_collision")
+GRIPPER_FIELDS = ("joints", "open", "max_opening", "depth")
+
+
+def _strings(rep: Reporter, node: Node, what: str, locs: dict, key: str) -> tuple[str, ...] | None:
+    out = []
+    for i, item in enumerate(node.value):
+        if item.kind != "string":
+            rep.error(item.loc, f"item {i + 1} of {what} must be a joint name (a string)")
+            return None
+        locs[f"{key}[{i}]"] = item.loc
+        out.append(item.value)
+    return tuple(out)
+
+
+def _limits(rep: Reporter, f: _Fields, key: str):
+    value = f.get(key, ("number", "array"), "a number (every joint) or an array (one per joint)")
+    if value is None:
+        return None
+    if value.kind == "number":
+        return _check_number(rep, value, f"field {key!r} of the robot", positive=True)
+    return _numbers(rep, value, f"field {key!r} of the robot", positive=True)
+
+
+def _robot(rep: Reporter, node: Node, names: _Names, scene_dir: Path | None) -> RobotSpec | None:
+    f = _Fields(node, "the robot", rep, ROBOT_FIELDS)
+    locs = {k: f.loc(k) for k in node.value}
+    name = names.take(node.value.get("name"), "the robot", "robot") if "name" in f else names.take(
+        Node("string", "robot", node.loc), "the robot", "robot")
+    urdf_name = f.string("urdf", required=True)
+    urdf = resolve_urdf(urdf_name, scene_dir) if urdf_name else None
+    if urdf_name and urdf is None:
+        rep.error(f.loc("urdf"), f"no URDF file {urdf_name!r}", hint=_urdf_hint(scene_dir))
+    preset = preset_for(urdf) if urdf else None
+
+    joints = None
+    joints_node = f.get("joints", ("array",), "an array of joint names")
+    if joints_node is not None:
+        joints = _strings(rep, joints_node, "field 'joints' of the robot", locs, "joints")
+    elif preset:
+        joints = preset.arm_joints
+
+    start, start_named = None, ()
+    start_node = f.get("start", ("array", "object"), "an array of joint values or an object joint -> value")
+    if start_node is not None and start_node.kind == "array":
+        start = _numbers(rep, start_node, "field 'start' of the robot")
+        for i, item in enumerate(start_node.value):
+            locs[f"start[{i}]"] = item.loc
+    elif start_node is not None:
+        pairs = []
+        for joint, value in start_node.value.items():
+            locs[f"start.{joint}"] = start_node.key_locs[joint]
+            if value.kind != "number":
+                rep.error(value.loc, f"the start value of joint {joint!r} must be a number")
+            else:
+                pairs.append((joint, _check_number(rep, value, f"the start value of joint {joint!r}")))
+        start_named = tuple(pairs)
+
+    gripper = preset.gripper if preset and preset.gripper else GripperSpec()
+    gripper_node = f.get("gripper", ("object", "null"), "an object or null")
+    if gripper_node is not None and gripper_node.kind == "null":
+        gripper = GripperSpec()
+    elif gripper_node is not None:
+        g = _Fields(gripper_node, "the gripper", rep, GRIPPER_FIELDS)
+        gj = g.get("joints", ("array",), "an array of joint names")
+        g_joints = _strings(rep, gj, "field 'joints' of the gripper", locs, "gripper.joints") if gj else None
+        g_open = g.numbers("open")
+        for k in g.node.value:
+            locs[f"gripper.{k}"] = g.loc(k)
+        gripper = GripperSpec(
+            joints=g_joints if g_joints is not None else gripper.joints,
+            open=g_open if g_open is not None else (gripper.open if g_joints is None else (0.0,) * len(g_joints)),
+            max_opening=g.number("max_opening", gripper.max_opening, positive=True),
+            depth=g.number("depth", gripper.depth, minimum=0.0))
+        if len(gripper.open) != len(gripper.joints):
+            rep.error(g.loc("open"), f"the gripper has {len(gripper.joints)} joints but "
+                                     f"{len(gripper.open)} 'open' values")
+
+    tool = _pose(rep, node.value.get("tool"), "field 'tool' of the robot") if "tool" in f else (
+        preset.tool if preset else Pose())
+    return RobotSpec(
+        name=name or "robot",
+        urdf=str(urdf) if urdf else "",
+        base=_pose(rep, node.value.get("base"), "field 'base' of the robot"),
+        joints=joints,
+        end_effector=f.string("end_effector", preset.end_effector if preset else None),
+        tool=tool,
+        gripper=gripper,
+        start=start,
+        start_named=start_named,
+        home=preset.home if preset else None,
+        max_velocity=_limits(rep, f, "max_velocity"),
+        max_acceleration=_limits(rep, f, "max_acceleration"),
+        known_velocity=tuple(zip(preset.arm_joints, preset.max_velocity or ())) if preset else (),
+        known_acceleration=tuple(zip(preset.arm_joints, preset.max_acceleration)) if preset else (),
+        self_collision=f.boolean("self_collision", True),
+        loc=node.loc, locs=locs)
+
+
+BODY_FIELDS = ("name", "box", "cylinder", "urdf", "scale", "pose", "color")
+MOVABLE_FIELDS = ("name", "box", "cylinder", "urdf", "mass", "pose", "color")
+
+
+def _body(rep, node: Node, index: int, names: _Names, scene_dir, movable: bool) -> Body | None:
+    section = "movable" if movable else "fixed"
+    what = _label(node, f"{section} body", f"{section}[{index}]")
+    f = _Fields(node, what, rep, MOVABLE_FIELDS if movable else BODY_FIELDS)
+    name = names.take(f.get("name", ("string",), "a name", required=True), what, section)
+    shape = _shape(rep, f, what, scene_dir, allow_urdf=not movable)
+    mass = f.number("mass", 0.1, positive=True) if movable else 0.0
+    pose = _pose(rep, node.value.get("pose"), f"the pose of {what}")
+    color = _color(rep, f, what)
+    if name is None or shape is None:
+        return names.fail(name)
+    return Body(name, shape, pose, movable, mass, color, loc=node.loc)
+
+
+def _top_face(body: Body) -> tuple[Pose, tuple[float, float]] | None:
+    """A box's or cylinder's upper face in the body frame (a cylinder: its inscribed square)."""
+    if isinstance(body.shape, Box):
+        sx, sy, sz = body.shape.size
+        return Pose.translation(0, 0, sz / 2), (sx, sy)
+    if isinstance(body.shape, Cylinder):
+        side = body.shape.radius * math.sqrt(2)
+        return Pose.translation(0, 0, body.shape.height / 2), (side, side)
+    return None
+
+
+SURFACE_FIELDS = ("name", "body", "pose", "size")
+REGION_FIELDS = ("name", "surface", "center", "size")
+
+
+def _surface(rep, node: Node, index: int, names: _Names, bodies: dict[str, Body]) -> Surface | None:
+    what = _label(node, "surface", f"surfaces[{index}]")
+    f = _Fields(node, what, rep, SURFACE_FIELDS)
+    name_node = f.get("name", ("string",), "a name", required=True)
+    body_name = (f.string("body") or (name_node.value if name_node else "")).lower()
+    name = names.take(name_node, what, "surface", may_share=body_name)
+    body = bodies.get(body_name)
+    if body_name in names.failed:
+        return names.fail(name)     # its body's entry had an error, reported already
+    if body is None or body.movable:
+        where = f.loc("body") if "body" in f else f.loc("name")
+        fixed = sorted(n for n, b in bodies.items() if not b.movable)
+        rep.error(where, f"{what} is on {body_name!r}, which is not a fixed body of the scene",
+                  hint=f"fixed bodies: {', '.join(fixed) or 'none'}")
+        return names.fail(name)
+    face = _top_face(body)
+    local = _pose(rep, node.value.get("pose"), f"the pose of {what}") if "pose" in f else (face[0] if face else None)
+    size = f.numbers("size", 2, positive=True) or (face[1] if face else None)
+    if local is None or size is None:
+        if face is None:
+            rep.error(node.loc, f"{what} is on the URDF body {body_name!r}: give its 'pose' (in the body's frame) "
+                                "and 'size'", expected='"pose": {"xyz": [x, y, z]}, "size": [sx, sy]')
+        return names.fail(name)
+    world = body.pose * local
+    if quat_rotate(world.orientation, (0.0, 0.0, 1.0))[2] < 1 - 1e-6:
+        rep.error(f.loc("pose") if "pose" in f else node.loc, f"{what} is not horizontal",
+                  hint="a surface's z axis must point up in the world")
+        return names.fail(name)
+    return Surface(name, body.name, world, size, None, loc=node.loc) if name else None
+
+
+def _region(rep, node: Node, index: int, names: _Names, surfaces: dict[str, Surface]) -> Surface | None:
+    what = _label(node, "region", f"regions[{index}]")
+    f = _Fields(node, what, rep, REGION_FIELDS)
+    name = names.take(f.get("name", ("string",), "a name", required=True), what, "region")
+    surface_name = (f.string("surface", required=True) or "").lower()
+    surface = surfaces.get(surface_name)
+    if surface_name in names.failed:
+        return None                 # its surface's entry had an error, reported already
+    if surface is None and "surface" in f:
+        rep.error(f.loc("surface"), f"{what} is on {surface_name!r}, which is not a surface of the scene",
+                  hint=f"surfaces: {', '.join(sorted(surfaces)) or 'none'}")
+    center = f.numbers("center", 2) or (0.0, 0.0)
+    size = f.numbers("size", 2, required=True, positive=True)
+    if surface is None or size is None or name is None:
+        return None
+    for axis in (0, 1):
+        if abs(center[axis]) + size[axis] / 2 > surface.size[axis] / 2 + 1e-9:
+            rep.error(f.loc("size"), f"{what} reaches past the edge of surface {surface.name!r}",
+                      hint=f"the surface is {surface.size[0]:g} x {surface.size[1]:g} m, centred on its pose")
+            return None
+    pose = surface.pose * Pose.translation(center[0], center[1], 0.0)
+    return Surface(name, surface.body, pose, size, surface.name, loc=node.loc)
+
+
+TOP_FIELDS = ("version", "name", "robot", "fixed", "movable", "surfaces", "regions")
+
+
+def parse_scene(text: str, file: str = "<string>", scene_dir: Path | None = None) -> Scene:
+    """A Scene from scene-file text; every problem found is reported in one SourceError."""
+    root = parse_json(text, file)
+    rep = Reporter(sources={file: text})
+    if root.kind != "object":
+        rep.error(root.loc, "a scene file must be a JSON object", expected='{"robot": {...}, "fixed": [...], ...}')
+        rep.raise_if_errors()
+    top = _Fields(root, "the scene", rep, TOP_FIELDS)
+    version = top.number("version", FORMAT_VERSION)
+    if version != FORMAT_VERSION:
+        rep.error(top.loc("version"), f"scene format version {version:g} is not supported",
+                  expected=f"version {FORMAT_VERSION}")
+    names = _Names(rep)
+    robot_node = top.get("robot", ("object",), "an object", required=True)
+    robot = _robot(rep, robot_node, names, scene_dir) if robot_node else None
+    fixed = [_body(rep, n, i, names, scene_dir, False) for i, n in enumerate(_items(rep, top, "fixed"))]
+    movable = [_body(rep, n, i, names, scene_dir, True) for i, n in enumerate(_items(rep, top, "movable"))]
+    bodies = {b.name: b for b in fixed + movable if b}
+    surfaces = [_surface(rep, n, i, names, bodies) for i, n in enumerate(_items(rep, top, "surfaces"))]
+    by_name = {s.name: s for s in surfaces if s}
+    regions = [_region(rep, n, i, names, by_name) for i, n in enumerate(_items(rep, top, "regions"))]
+    rep.raise_if_errors()
+    return Scene(
+        name=top.string("name", Path(file).stem if file != "<string>" else "scene"),
+        robot=robot,
+        fixed=tuple(b for b in fixed if b),
+        movable=tuple(b for b in movable if b),
+        surfaces=tuple(s for s in surfaces if s),
+        regions=tuple(r for r in regions if r),
+        path=None if file == "<string>" else file,
+        source=text)
+
+
+def load_scene(path: str | Path) -> Scene:
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise UsageError(f"no scene file {path}") from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise UsageError(f"cannot read the scene file {path}: {e}") from None
+    return parse_scene(text, str(path), path.parent)
+
+
+def scene_error(scene: Scene, loc: Loc | None, message: str, *, expected=None, hint=None) -> SourceError:
+    """A located error about a scene found after reading it (e.g. a joint the URDF lacks)."""
+    rep = Reporter(sources={scene.path or "<string>": scene.source or ""})
+    rep.error(loc, message, expected=expected, hint=hint)
+    return SourceError(rep.diagnostics)

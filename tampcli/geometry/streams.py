@@ -1,0 +1,239 @@
+"""Geometric streams for PDDLStream robot domains, to tampcli.streams' protocol.
+
+The stream names are those of PDDLStream's pybullet examples (`sample-pose`, `sample-grasp`,
+`inverse-kinematics`, `plan-free-motion`, `plan-holding-motion`, `test-cfree-pose-pose`,
+`test-cfree-approach-pose`, `test-cfree-traj-pose`), plus `test-supported`, `test-reachable` and
+the cost function `distance`. An example's `streams.py` next to its domain needs only
+
+    from tampcli.geometry.streams import GeometricStreams
+    GEOMETRY = GeometricStreams.next_to(__file__)      # reads scene.json beside it
+    STREAMS = GEOMETRY.streams()
+    values = GEOMETRY.values
+
+Values: the problem's objects are the scene's names (strings); `values()` adds the start
+configuration as `q0` and each movable object's scene pose as `p0-<object>`. Streams make
+`Pose`, `Grasp`, configurations (tuples of joint values, in `world.joint_names` order),
+`Trajectory` (a motion) and `Approach` (the pick/place motion, see approach.py).
+
+Every stream call builds its situation in the one world (objects where the fluents say, the
+rest parked away) and puts the world back when it returns, so calls do not leak into each other.
+"""
+from __future__ import annotations
+
+import math
+import random
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, field, fields, replace
+from pathlib import Path
+
+from . import paths
+from .approach import Approach, plan_approach
+from .checks import trajectory_pose_free
+from .grasps import APPROACH_DISTANCE, Grasp, sample_grasps
+from .ik import IkSettings, InverseKinematics
+from .motion import MotionPlanner, MotionSettings, planner_class
+from .placements import MAX_FAILURES, is_on, sample_placements
+from .poses import Pose
+from .scene import Scene
+from .scene_file import load_scene
+from .trajectory import Trajectory, timed
+from .world import Conf, World
+
+SCENE_FILE_NAMES = ("scene.json",)
+START_CONF = "q0"
+START_POSE = "p0-{}"
+
+
+@dataclass(frozen=True)
+class StreamSettings:
+    motion: MotionSettings = field(default_factory=MotionSettings)
+    ik: IkSettings = field(default_factory=IkSettings)
+    approach_distance: float = APPROACH_DISTANCE
+    placement_failures: int = MAX_FAILURES      # rejected samples in a row before sample-pose gives up
+    ik_failures: int = 3                        # failed calls in a row before inverse-kinematics gives up
+    motion_attempts: int = 2                    # planner runs before a motion stream gives up
+    seed: int = 0
+    gui: bool = False
+
+
+@dataclass
+class GeometricStreams:
+    scene: Scene
+    settings: StreamSettings = StreamSettings()
+    _world: World | None = field(default=None, repr=False)
+
+    @classmethod
+    def next_to(cls, module_file: str | Path, settings: StreamSettings = StreamSettings()) -> GeometricStreams:
+        """The streams of the scene file beside a stream module (or a domain file)."""
+        folder = Path(module_file).resolve().parent
+        for name in SCENE_FILE_NAMES:
+            if (folder / name).is_file():
+                return cls(load_scene(folder / name), settings)
+        from ..lang.errors import UsageError
+        raise UsageError(f"no scene file next to {module_file}: expected {' or '.join(SCENE_FILE_NAMES)} in {folder}")
+
+    @classmethod
+    def from_file(cls, path: str | Path, settings: StreamSettings = StreamSettings()) -> GeometricStreams:
+        return cls(load_scene(path), settings)
+
+    def configure(self, **changes) -> None:
+        """Change settings (the CLI's --motion-planner, --seed, --gui): MotionSettings' fields
+        (planner, resolution, time_limit ...) or StreamSettings' own. The world is rebuilt."""
+        motion_fields = {f.name for f in fields(MotionSettings)}
+        motion = replace(self.settings.motion, **{k: changes.pop(k) for k in list(changes) if k in motion_fields})
+        planner_class(motion.planner)          # an unknown name is a usage error now, not at the first motion
+        self.settings = replace(self.settings, motion=motion, **changes)
+        self.close()
+
+    # ----------------------------------------------------------------------- the world, built on first use
+
+    @property
+    def world(self) -> World:
+        return self._built()._world
+
+    def _built(self) -> GeometricStreams:
+        """The world, its IK and its motion planner, made on first use (reading a scene needs no pybullet)."""
+        if self._world is None:
+            self._world = World(self.scene, gui=self.settings.gui)
+            self._ik = InverseKinematics(self._world, self.settings.ik)
+            self._planner = MotionPlanner(self._world, self.settings.motion, seed=self.settings.seed)
+            self._rng = random.Random(self.settings.seed)
+        return self
+
+    @property
+    def planner(self) -> MotionPlanner:
+        return self._built()._planner
+
+    def close(self):
+        if self._world is not None:
+            self._world.close()
+            self._world = None
+
+    def _rng_of(self, rng) -> random.Random:
+        return rng if rng is not None else self._built()._rng
+
+    def values(self, problem=None) -> dict:
+        """The problem objects' values: `q0` the start configuration, `p0-<o>` each object's pose."""
+        out = {START_CONF: self.world.start_conf}
+        out.update((START_POSE.format(b.name), b.pose) for b in self.scene.movable)
+        return out
+
+    def _poses(self, fluents: Iterable[tuple] | None, held: str | None = None) -> dict[str, Pose]:
+        """Where the fluents (AtPose o p facts) put the movable objects."""
+        out = {}
+        for fact in fluents or ():
+            if len(fact) == 3 and str(fact[0]).lower() == "atpose" and fact[1] != held and isinstance(fact[2], Pose):
+                out[str(fact[1]).lower()] = fact[2]
+        return out
+
+    # ----------------------------------------------------------------------- samplers
+
+    def sample_pose(self, obj: str, place: str, rng=None) -> Iterator[Pose]:
+        """sample-pose: stable poses of obj on a surface or region, clear of the fixed bodies and
+        the robot's base."""
+        # No world context is held across a yield (other calls run in between): the obstacles are
+        # named instead, and each sample is checked and undone on its own.
+        fixed = [b.name for b in self.scene.fixed] + [self.scene.robot.name]     # the robot: its base
+        yield from sample_placements(self.world, obj, self.scene.place(place), self._rng_of(rng), fixed,
+                                     self.settings.placement_failures)
+
+    def sample_grasp(self, obj: str, rng=None) -> Iterator[Grasp]:
+        """sample-grasp: top and side grasps that fit the gripper."""
+        body = self.scene.body(obj)
+        yield from sample_grasps(obj, body.shape, self.scene.robot.gripper, self._rng_of(rng),
+                                 approach=self.settings.approach_distance)
+
+    def inverse_kinematics(self, obj: str, pose: Pose, grasp: Grasp, rng=None) -> Iterator[tuple[Conf, Approach] | None]:
+        """inverse-kinematics: (pre-grasp configuration, approach) for the object at pose in the grasp.
+
+        Against the fixed bodies only: the other objects are the cfree tests' business."""
+        w, rng = self.world, self._rng_of(rng)
+        failures = 0
+        while failures < self.settings.ik_failures:
+            with w.placed(park_others=True):
+                approach = plan_approach(w, self._ik, obj, pose, grasp, rng, self.settings.motion.resolution)
+            if approach is None:
+                failures += 1
+                yield None
+            else:
+                failures = 0
+                yield approach.approach_conf, approach
+
+    def _motion(self, q1: Conf, q2: Conf, poses: dict, attachment=None) -> Iterator[Trajectory | None]:
+        w = self.world
+        for _ in range(self.settings.motion_attempts):
+            with w.placed(poses=poses, attachment=attachment, park_others=True):
+                path = self._planner.plan(q1, q2)
+            if path is not None:
+                yield timed(w, path, attachment)
+                return
+            yield None
+
+    def plan_free_motion(self, q1: Conf, q2: Conf, fluents=()) -> Iterator[Trajectory | None]:
+        """plan-free-motion: the empty hand from q1 to q2, around the objects where the fluents put them."""
+        return self._motion(tuple(q1), tuple(q2), self._poses(fluents))
+
+    def plan_holding_motion(self, q1: Conf, q2: Conf, obj: str, grasp: Grasp, fluents=()) -> Iterator[Trajectory | None]:
+        """plan-holding-motion: q1 to q2 carrying obj in grasp."""
+        attachment = self.world.attachment_for(obj, grasp.tool_in_object)
+        return self._motion(tuple(q1), tuple(q2), self._poses(fluents, held=obj), attachment)
+
+    # ----------------------------------------------------------------------- tests
+
+    def test_cfree_pose_pose(self, o1: str, p1: Pose, o2: str, p2: Pose) -> bool:
+        if o1 == o2:
+            return True
+        return self.world.checker.poses_free(o1, p1, o2, p2)
+
+    def test_cfree_approach_pose(self, o1: str, p1: Pose, g1: Grasp, o2: str, p2: Pose) -> bool:
+        """o1, carried from p1 along its approach line, never overlaps o2 at p2."""
+        if o1 == o2:
+            return True
+        w = self.world
+        start = p1
+        end = g1.approach_pose(p1) * g1.tool_in_object.inverse()
+        steps = max(1, math.ceil(math.dist(start.position, end.position) / 0.01))
+        with w.placed(poses={o2: p2}):
+            for k in range(steps + 1):
+                u = k / steps
+                xyz = tuple(a + (b - a) * u for a, b in zip(start.position, end.position))
+                w.set_pose(o1, Pose(xyz, start.orientation))
+                if w.checker.overlap(o1, o2) > w.checker.tolerance:
+                    return False
+        return True
+
+    def test_cfree_traj_pose(self, motion: Trajectory | Approach, o2: str, p2: Pose) -> bool:
+        """The arm, and what it carries, along a motion (both ways of an approach) never touches o2 at p2."""
+        w, res = self.world, self.settings.motion.resolution
+        if isinstance(motion, Approach):
+            if motion.object == o2:
+                return True
+            return all(trajectory_pose_free(w, t, o2, p2, res) for t in motion.executed(holding=False))
+        return trajectory_pose_free(w, motion, o2, p2, res)
+
+    def test_supported(self, obj: str, pose: Pose, place: str) -> bool:
+        return is_on(self.scene.body(obj), pose, self.scene.place(place))
+
+    def test_reachable(self, obj: str, pose: Pose, grasp: Grasp, rng=None) -> bool:
+        with self.world.placed(poses={obj: pose}, park_others=True):
+            return self._ik.solve(grasp.tool_pose(pose), self._rng_of(rng)) is not None
+
+    def distance(self, q1: Conf, q2: Conf) -> float:
+        """A motion's cost: its joint-space length (optimistically the straight line)."""
+        return paths.distance(q1, q2)
+
+    def streams(self) -> dict:
+        """Stream name -> code, for a stream module's STREAMS."""
+        return {
+            "sample-pose": self.sample_pose,
+            "sample-grasp": self.sample_grasp,
+            "inverse-kinematics": self.inverse_kinematics,
+            "plan-free-motion": self.plan_free_motion,
+            "plan-holding-motion": self.plan_holding_motion,
+            "test-cfree-pose-pose": self.test_cfree_pose_pose,
+            "test-cfree-approach-pose": self.test_cfree_approach_pose,
+            "test-cfree-traj-pose": self.test_cfree_traj_pose,
+            "test-supported": self.test_supported,
+            "test-reachable": self.test_reachable,
+            "distance": self.distance,
+        }

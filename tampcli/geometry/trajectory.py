@@ -1,0 +1,164 @@
+"""Time-parameterised joint trajectories, the form a run file records.
+
+`time_parameterize` turns a path (joint-space waypoints) into a Trajectory that stops at each
+waypoint and follows each straight segment with a trapezoidal velocity profile, one profile for
+all joints so that they start and finish together and the motion stays on the segment. The
+profile's speed and acceleration are the largest that keep every joint within its limits, so
+joint j moves at most max_velocity[j] and accelerates at most max_acceleration[j].
+
+Samples are `sample_period` apart within a segment, so a consumer that interpolates linearly
+between samples (validate, replay, Foxglove) stays on the path and within the limits.
+"""
+from __future__ import annotations
+
+import bisect
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from itertools import pairwise
+
+from .world import Attachment
+
+SAMPLE_PERIOD = 0.05          # seconds between samples within a segment
+
+
+@dataclass(frozen=True, slots=True)
+class Trajectory:
+    joint_names: tuple[str, ...]
+    positions: tuple[tuple[float, ...], ...]   # one row per sample, one column per joint
+    times: tuple[float, ...]                   # seconds from the trajectory's start, increasing
+    attachment: Attachment | None = None       # the object carried along, if any
+
+    def __post_init__(self):
+        if len(self.positions) != len(self.times):
+            raise ValueError(f"{len(self.positions)} positions for {len(self.times)} times")
+        if any(len(row) != len(self.joint_names) for row in self.positions):
+            raise ValueError("every row of positions needs one value per joint")
+        if any(b < a for a, b in pairwise(self.times)):
+            raise ValueError("times must not decrease")
+
+    @property
+    def duration(self) -> float:
+        return self.times[-1] - self.times[0] if self.times else 0.0
+
+    @property
+    def start(self) -> tuple[float, ...]:
+        return self.positions[0]
+
+    @property
+    def end(self) -> tuple[float, ...]:
+        return self.positions[-1]
+
+    def at(self, t: float) -> tuple[float, ...]:
+        """The configuration at time t (linear between samples, held before and after)."""
+        times = self.times
+        if t <= times[0]:
+            return self.positions[0]
+        if t >= times[-1]:
+            return self.positions[-1]
+        k = bisect.bisect_right(times, t)
+        t0, t1 = times[k - 1], times[k]
+        a, b = self.positions[k - 1], self.positions[k]
+        u = (t - t0) / (t1 - t0) if t1 > t0 else 1.0
+        return tuple(x + (y - x) * u for x, y in zip(a, b))
+
+    def reversed(self) -> Trajectory:
+        end = self.times[-1]
+        return Trajectory(self.joint_names, self.positions[::-1], tuple(end - t for t in self.times[::-1]),
+                          self.attachment)
+
+    def to_json(self) -> dict:
+        out = {"joint_names": list(self.joint_names), "positions": [list(row) for row in self.positions],
+               "times": list(self.times)}
+        if self.attachment is not None:
+            out["attachment"] = self.attachment.to_json()
+        return out
+
+    @staticmethod
+    def from_json(data: dict) -> Trajectory:
+        attachment = data.get("attachment")
+        return Trajectory(tuple(data["joint_names"]), tuple(tuple(float(v) for v in row) for row in data["positions"]),
+                          tuple(float(t) for t in data["times"]),
+                          Attachment.from_json(attachment) if attachment else None)
+
+
+def _profile(velocity: float, acceleration: float) -> tuple[float, float, float]:
+    """A rest-to-rest trapezoid over a unit distance: (total time, ramp time, cruise speed)."""
+    if velocity * velocity / acceleration >= 1.0:        # never reaches cruise speed: a triangle
+        ramp = math.sqrt(1.0 / acceleration)
+        return 2 * ramp, ramp, acceleration * ramp
+    ramp = velocity / acceleration
+    return ramp + 1.0 / velocity, ramp, velocity
+
+
+def _progress(t: float, total: float, ramp: float, speed: float) -> float:
+    """How far along the unit segment the trapezoid is at time t."""
+    accel = speed / ramp
+    if t <= ramp:
+        return 0.5 * accel * t * t
+    if t >= total - ramp:
+        r = total - t
+        return 1.0 - 0.5 * accel * r * r
+    return 0.5 * accel * ramp * ramp + speed * (t - ramp)
+
+
+def time_parameterize(path: Sequence[Sequence[float]], joint_names: Sequence[str],
+                      max_velocity: Sequence[float], max_acceleration: Sequence[float],
+                      sample_period: float = SAMPLE_PERIOD, attachment: Attachment | None = None) -> Trajectory:
+    """The trajectory through the waypoints, at rest at each, within the limits (see the module)."""
+    if not path:
+        raise ValueError("a path needs at least one waypoint")
+    positions = [tuple(float(v) for v in path[0])]
+    times = [0.0]
+    for a, b in pairwise(path):
+        deltas = [y - x for x, y in zip(a, b)]
+        # Progress s runs 0..1; joint j moves deltas[j] * s, so s' and s'' are capped per joint.
+        velocity = min((v / abs(d) for v, d in zip(max_velocity, deltas) if d), default=math.inf)
+        acceleration = min((c / abs(d) for c, d in zip(max_acceleration, deltas) if d), default=math.inf)
+        if math.isinf(velocity):
+            continue                                      # a repeated waypoint
+        total, ramp, speed = _profile(velocity, acceleration)
+        steps = max(2, math.ceil(total / sample_period))
+        t0 = times[-1]
+        for k in range(1, steps + 1):
+            t = total * k / steps
+            s = 1.0 if k == steps else _progress(t, total, ramp, speed)
+            positions.append(tuple(x + d * s for x, d in zip(a, deltas)))
+            times.append(t0 + t)
+    return Trajectory(tuple(joint_names), tuple(positions), tuple(times), attachment)
+
+
+def timed(world, path: Sequence[Sequence[float]], attachment: Attachment | None = None) -> Trajectory:
+    """`time_parameterize` with the world's planning joints and their limits."""
+    return time_parameterize(path, world.joint_names, [j.max_velocity for j in world.joints],
+                             [j.max_acceleration for j in world.joints], attachment=attachment)
+
+
+def check_limits(trajectory: Trajectory, max_velocity: Sequence[float], max_acceleration: Sequence[float] | None = None,
+                 slack: float = 1e-6) -> str | None:
+    """A description of the first limit the samples break (finite differences), or None."""
+    pos, times = trajectory.positions, trajectory.times
+    names = trajectory.joint_names
+    velocities = []
+    for k in range(1, len(pos)):
+        dt = times[k] - times[k - 1]
+        if dt <= 0:
+            if pos[k] != pos[k - 1]:
+                return f"a jump at t = {times[k]:.3f} s (two samples at one time)"
+            velocities.append((times[k], [0.0] * len(names)))
+            continue
+        v = [(y - x) / dt for x, y in zip(pos[k - 1], pos[k])]
+        for j, vj in enumerate(v):
+            if abs(vj) > max_velocity[j] * (1 + slack):
+                return f"joint {names[j]} moves at {abs(vj):.3f} at t = {times[k]:.3f} s, beyond its limit {max_velocity[j]:g}"
+        velocities.append(((times[k] + times[k - 1]) / 2, v))
+    if max_acceleration is None:
+        return None
+    for (t0, v0), (t1, v1) in pairwise(velocities):
+        if t1 <= t0:
+            continue
+        for j in range(len(names)):
+            a = abs(v1[j] - v0[j]) / (t1 - t0)
+            if a > max_acceleration[j] * (1 + slack) + 1e-9:
+                return f"joint {names[j]} accelerates at {a:.3f} at t = {t1:.3f} s, beyond its limit {max_acceleration[j]:g}"
+    return None

@@ -1,0 +1,92 @@
+"""The landmark-count heuristic of LAMA (Richter & Westphal 2010): the cost of the landmarks still to
+be achieved plus those achieved but needed again.
+
+Path-dependent: a landmark is accepted when one of its facts holds and all its parents are
+accepted (before, or in the same state); the accepted set (a bitset of landmark ids) is carried along the search's
+transitions, per state, from the path that reached it. An accepted landmark is needed again when
+none of its facts holds and it is a goal or greedy-necessarily ordered before a landmark not yet
+accepted. Not admissible.
+"""
+from __future__ import annotations
+
+from . import Heuristic
+from .landmarks import LandmarkGraph
+from .relaxed import relaxed_task, state_facts
+
+
+class LandmarkCount(Heuristic):
+    path_dependent = True
+
+    def __init__(self, task, cost_type="normal"):
+        super().__init__(task, cost_type)
+        rt = relaxed_task(task, cost_type)
+        graph = self.graph = LandmarkGraph(rt, task.init)
+        negative, offset = rt.neg_mask, rt.n_task_facts
+        masks = graph.masks
+        parents = graph.parents
+        gn_children = graph.gn_children
+        costs = graph.cost
+        goal = graph.goal
+        every = (1 << len(masks)) - 1
+        counted = sum(1 << i for i, c in enumerate(costs) if c)
+        unit = all(c == 1 for c in costs if c)
+        # landmark ids touched by each fact, so only landmarks whose facts hold are looked at
+        touching: dict[int, int] = {}
+        for i, m in enumerate(masks):
+            for f in state_facts(m):
+                touching[f] = touching.get(f, 0) | 1 << i
+        landmark_facts = 0
+        for m in masks:
+            landmark_facts |= m
+        accepted_by_state: dict[int, int] = {}
+        self.accepted = accepted_by_state
+
+        def holding(state):
+            ids = 0
+            if negative:
+                state |= (negative & ~state) << offset
+            for f in state_facts(state & landmark_facts):
+                ids |= touching[f]
+            return ids
+
+        def progress(accepted, state):
+            # parents accepted in this same state count: axioms derive a fact and its parents at once
+            candidates = holding(state) & ~accepted
+            while candidates:
+                ready = 0
+                for i in state_facts(candidates):
+                    if not parents[i] & ~accepted:
+                        ready |= 1 << i
+                if not ready:
+                    break
+                accepted |= ready
+                candidates &= ~ready
+            return accepted
+
+        def notify_initial(state):
+            accepted_by_state.clear()
+            accepted_by_state[state] = progress(0, state)
+
+        def notify_transition(parent, action_id, state):
+            before = accepted_by_state.get(parent)
+            if before is None:
+                before = progress(0, parent)
+            accepted_by_state[state] = progress(before, state)
+
+        def evaluate(state):
+            accepted = accepted_by_state.get(state)
+            if accepted is None:
+                accepted = progress(0, state)
+            missing = every & ~accepted
+            lost = accepted & ~holding(state)
+            again = lost & goal
+            for i in state_facts(lost & ~again):
+                if gn_children[i] & missing:
+                    again |= 1 << i
+            if unit:
+                return (missing & counted).bit_count() + (again & counted).bit_count()
+            return sum(costs[i] for i in state_facts((missing | again) & counted))
+
+        self.notify_initial = notify_initial
+        self.notify_transition = notify_transition
+        self.evaluate = evaluate

@@ -1,0 +1,202 @@
+"""LM-cut (Helmert & Domshlak 2009): repeatedly find a cut of operators that every relaxed plan
+must cross, justified by h_max, add its cheapest cost and make that much of each cut operator free.
+Admissible and usually far better informed than h_max.
+
+As in Fast Downward: every operator's h_max supporter (its dearest precondition), the goal plateau
+reached backwards through free operators, the cut (operators from facts reachable without the
+plateau into it), and an incremental h_max update after each cut. The cut differs in how it is
+found: instead of sweeping forward over everything reachable from the state, which is most of the
+task at every cut, each fact counts its reached achievers and the plateau's deaths are propagated
+(a fact dies when its last live achiever does), which touches only what lies behind the plateau.
+Where free operators form a cycle that only the plateau feeds, the counts keep the cycle alive, so
+the cut may hold a few more operators than FD's: still a landmark, so still admissible.
+
+Each fact keeps the list of operators it supports; entries go stale when a supporter changes (they
+are skipped by a check, and sets keep an operator from being counted twice).
+
+Conditional effects are refused (splitting an action into several relaxed operators would let one
+action be counted in several cuts); axioms are free operators and fine.
+"""
+from __future__ import annotations
+
+from heapq import heappop, heappush
+
+from . import DEAD_END, Heuristic
+from .relaxed import INFINITY, relaxed_task, state_facts
+
+
+class LMCut(Heuristic):
+    incremental = True
+
+    def __init__(self, task, cost_type="normal"):
+        super().__init__(task, cost_type)
+        rt = relaxed_task(task, cost_type)
+        goal_fact = rt.n_facts                   # artificial: the goal operator's effect
+        n = rt.n_facts + 1
+        true_fact = rt.true_fact
+        goal_op = rt.goal_op
+        op_pre = rt.op_pre
+        op_eff = rt.op_eff[:goal_op] + ((goal_fact,),)
+        fact_ops = rt.fact_ops + ((),)
+        achievers = rt.achievers + ((goal_op,),)
+        base_costs = list(rt.op_cost)
+        counts = list(rt.pre_count)
+        n_ops = len(op_pre)
+        infinite = [INFINITY] * n
+        no_supporter = [-1] * n_ops
+        unmarked = [False] * n
+        no_achievers = [0] * n
+        shift = n.bit_length()
+        mask = (1 << shift) - 1
+        negative, offset = rt.neg_mask, rt.n_task_facts
+
+        def cut_costs(state, cost, found):
+            """LM-cut from `state` under `cost` (consumed); each cut is appended to `found` if given."""
+            hmax = infinite[:]
+            supporter = no_supporter[:]          # op -> its dearest precondition (-1: unreached)
+            supports = [[] for _ in range(n)]    # fact -> ops it is (or was) the supporter of
+            unsatisfied = counts[:]
+            reaching = no_achievers[:]           # fact -> how many reached operators add it
+            start = state_facts(state | (negative & ~state) << offset if negative else state)
+            start.append(true_fact)
+            for f in start:
+                hmax[f] = 0
+            heap = start[:]                      # keys c << shift | f with c = 0
+            while heap:
+                key = heappop(heap)
+                f = key & mask
+                c = key >> shift
+                if hmax[f] < c:
+                    continue
+                supported = supports[f]
+                for op in fact_ops[f]:
+                    u = unsatisfied[op] - 1
+                    unsatisfied[op] = u
+                    if not u:
+                        supporter[op] = f
+                        supported.append(op)
+                        v = c + cost[op]
+                        for e in op_eff[op]:
+                            reaching[e] += 1
+                            if v < hmax[e]:
+                                hmax[e] = v
+                                heappush(heap, v << shift | e)
+            if hmax[goal_fact] == INFINITY:
+                return DEAD_END
+
+            is_start = unmarked[:]
+            for f in start:
+                is_start[f] = True
+            h = 0
+            while hmax[goal_fact]:
+                zone = unmarked[:]               # the goal plateau
+                plateau = []
+                stack = [goal_fact]
+                while stack:
+                    p = stack.pop()
+                    if zone[p]:
+                        continue
+                    zone[p] = True
+                    plateau.append(p)
+                    for op in achievers[p]:
+                        if not cost[op] and supporter[op] >= 0:
+                            stack.append(supporter[op])
+
+                # A fact is cut off from the state when the plateau holds all that justifies it:
+                # count each fact's live achievers, kill the plateau, propagate the deaths.
+                live = reaching[:]
+                dead = zone[:]
+                blocked = set()                  # operators with an effect in the plateau
+                killed = set()
+                doomed = plateau[:]
+                for p in plateau:
+                    for op in achievers[p]:
+                        if supporter[op] >= 0 and op not in blocked:
+                            blocked.add(op)
+                            for e in op_eff[op]:
+                                c = live[e] - 1
+                                live[e] = c
+                                if not c and not dead[e] and not is_start[e]:
+                                    dead[e] = True
+                                    doomed.append(e)
+                while doomed:
+                    f = doomed.pop()
+                    for op in supports[f]:
+                        if supporter[op] != f or op in blocked or op in killed:
+                            continue
+                        killed.add(op)
+                        for e in op_eff[op]:
+                            c = live[e] - 1
+                            live[e] = c
+                            if not c and not dead[e] and not is_start[e]:
+                                dead[e] = True
+                                doomed.append(e)
+                cut = [op for op in blocked if not dead[supporter[op]]]
+
+                least = min([cost[op] for op in cut])
+                h += least
+                if found is not None:
+                    found.append((frozenset(cut), least))
+                for op in cut:
+                    cost[op] -= least
+                # h_max only falls: propagate from the cut operators' effects
+                heap = []
+                for op in cut:
+                    v = hmax[supporter[op]] + cost[op]
+                    for e in op_eff[op]:
+                        if v < hmax[e]:
+                            hmax[e] = v
+                            heappush(heap, v << shift | e)
+                while heap:
+                    key = heappop(heap)
+                    f = key & mask
+                    c = key >> shift
+                    if hmax[f] < c:
+                        continue
+                    for op in supports[f]:
+                        if supporter[op] != f:
+                            continue
+                        best = f
+                        best_cost = c
+                        for p in op_pre[op]:
+                            if hmax[p] > best_cost:
+                                best, best_cost = p, hmax[p]
+                        if best != f:
+                            supporter[op] = best
+                            supports[best].append(op)
+                        v = best_cost + cost[op]
+                        for e in op_eff[op]:
+                            if v < hmax[e]:
+                                hmax[e] = v
+                                heappush(heap, v << shift | e)
+            return h
+
+        def evaluate(state):
+            return cut_costs(state, base_costs[:], None)
+
+        op_of_action = {}
+        for op, a in enumerate(rt.op_action):
+            if a >= 0:
+                op_of_action[a] = op
+        parent_cuts = [None, ()]            # the last expanded parent and its cuts
+
+        def evaluate_successor(parent, action_id, state):
+            # Pommerening & Helmert's incremental LM-cut: a cut of the parent that does not hold the
+            # action just applied is a landmark of the successor too, at the same cost share
+            if parent_cuts[0] != parent:
+                found = []
+                cut_costs(parent, base_costs[:], found)
+                parent_cuts[0], parent_cuts[1] = parent, found
+            applied = op_of_action.get(action_id, -1)
+            cost = base_costs[:]
+            kept = 0
+            for cut, share in parent_cuts[1]:
+                if applied not in cut:
+                    kept += share
+                    for op in cut:
+                        cost[op] -= share
+            h = cut_costs(state, cost, None)
+            return h if h == DEAD_END else kept + h
+
+        self.evaluate = evaluate
+        self.evaluate_successor = evaluate_successor

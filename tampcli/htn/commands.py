@@ -1,0 +1,63 @@
+"""What `tamp plan` and `tamp validate` do with HDDL files, for the commands to call.
+
+    if is_hddl(domain) or is_hddl(problem):
+        return plan_command(domain, problem, planner, time_limit, plan_file, quiet, echo)
+    ...
+    return validate_command(domain, problem, plan_file, echo)
+
+`echo(text, err=False)` prints (click.echo). The plan goes to stdout in the IPC 2020 HTN
+format, and to `plan_file` (written to a temporary name, then renamed); statistics go to stderr.
+Both return the exit code of tampcli/exitcodes.py.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from .. import exitcodes
+
+NO_PLAN = {
+    "unsolvable": "no plan: grounding proved that the initial task network cannot be decomposed",
+    "incomplete": "no plan: the search gave up without a proof (the HTN planners are incomplete)",
+    "out of time": "no plan: time limit reached",
+}
+
+
+def write_atomically(path: str | Path, text: str) -> None:
+    from ..atomic import write_text_atomically
+
+    write_text_atomically(path, text)
+
+
+def plan_command(domain, problem, planner: str, time_limit, plan_file, quiet: bool, echo, **options) -> int:
+    from .planners import plan
+
+    outcome = plan(domain, problem, planner=planner, time_limit=time_limit, **options)
+    if outcome.decomposition is not None:
+        text = outcome.decomposition.to_ipc()
+        echo(text.rstrip("\n"))
+        if plan_file:
+            write_atomically(plan_file, text)
+    if not quiet:
+        s = outcome.statistics
+        echo(f"planner {outcome.planner}: {outcome.status.value}; {s.get('primitive_tasks', 0)} primitive and "
+             f"{s.get('compound_tasks', 0)} compound tasks, {s.get('methods', 0)} methods; "
+             f"{s.get('expanded', 0)} nodes expanded; ground {s.get('ground_s', 0):.2f} s, "
+             f"search {s.get('search_s', 0):.2f} s", err=True)
+    if outcome.plan is None:
+        echo(NO_PLAN.get(outcome.status.value, f"no plan: {outcome.status.value}"), err=True)
+    return outcome.exit_code
+
+
+def validate_command(domain, problem, plan_file, echo) -> int:
+    from ..validate.htn import verify_htn_plan_file
+    from .load import load_htn
+
+    domain_model, problem_model, _ = load_htn(domain, problem)
+    report = verify_htn_plan_file(domain_model, problem_model, plan_file)
+    echo(report.render())
+    return exitcodes.SUCCESS if report.valid else exitcodes.PLAN_INVALID
+
+
+def is_htn_plan_text(text: str) -> bool:
+    """Whether a plan file is in the IPC 2020 HTN format (so `tamp validate` should use the HTN verifier)."""
+    return any(line.strip() == "==>" for line in text.splitlines()[:200])

@@ -1,0 +1,135 @@
+"""Total-order forward decomposition, depth first (SHOP-style).
+
+The network is a sequence; the planner always works on its first task, so every action is
+planned in execution order and method preconditions are evaluated in the state where the
+method's first subtask will run. A primitive task is applied (or the branch fails), a
+compound task is replaced by one of its methods' subtasks, the methods tried in the chosen
+order, backtracking on failure.
+
+Loops: a search node is (state, remaining sequence); each is expanded once (a closed set of
+the state and a hash of the sequence, kept in each cell of the sequence's linked list so
+that extending it costs O(1)). And a compound task is not decomposed inside itself in the
+state where its ancestor was decomposed: whatever the inner one could do, the outer one could
+have done directly; this cuts left recursion and recursion that cycles through states.
+"""
+from __future__ import annotations
+
+import random
+import time
+
+from .decomposition import APPLY, DECOMPOSE
+from .task import HtnTask
+
+METHOD_ORDERS = ("domain", "reverse", "fewest-subtasks", "random")
+
+
+def ordered_methods(htn: HtnTask, order: str, seed: int = 0) -> list[tuple[int, ...]]:
+    """The methods of each compound task (index task - P), in the order they are tried."""
+    rng = random.Random(seed)
+    out = []
+    for ks in htn.methods_of:
+        ks = list(ks)
+        if order == "reverse":
+            ks.reverse()
+        elif order == "fewest-subtasks":
+            ks.sort(key=lambda k: len(htn.methods[k].subtasks))
+        elif order == "random":
+            rng.shuffle(ks)
+        elif order != "domain":
+            raise ValueError(f"unknown method order '{order}' (one of {', '.join(METHOD_ORDERS)})")
+        out.append(tuple(ks))
+    return out
+
+
+def successor_function(htn: HtnTask):
+    """progress(state, action index) -> state; plain bit operations when there is nothing else to do."""
+    cl = htn.classical
+    if cl.axioms or any(a.conditional for a in cl.actions):
+        actions = cl.actions
+        return lambda state, i: cl.successor(state, actions[i])
+    adds = [a.add_mask for a in cl.actions]
+    deletes = [~a.delete_mask for a in cl.actions]
+    return lambda state, i: (state & deletes[i]) | adds[i]
+
+
+def solve(htn: HtnTask, time_limit: float | None = None, method_order: str = "domain", seed: int = 0,
+          linearize: bool = False):
+    """(status, trace, root uid, statistics); status is 'solved', 'exhausted' or 'timeout'.
+
+    With `linearize`, a partially ordered method's subtasks are done in one order compatible with
+    its ordering (the order in which the method lists them, where it may): plans stay valid, but
+    plans that need the subtasks of different methods interleaved are not found."""
+    if not htn.total_order and not linearize:
+        raise ValueError("the total-order planner needs every method to order its subtasks totally")
+    deadline = None if time_limit is None else time.monotonic() + time_limit
+    P = htn.n_primitive
+    cl = htn.classical
+    prim = htn.primitive_table()
+    methods = htn.methods
+    comp = []
+    for ks in ordered_methods(htn, method_order, seed):
+        comp.append(tuple((methods[k].pre_mask, methods[k].pre_neg_mask,
+                           tuple(methods[k].subtasks[j] for j in reversed(methods[k].linear)), k) for k in ks))
+    progress = successor_function(htn)
+    goal, goal_neg = cl.goal_mask, cl.goal_neg_mask
+
+    # A sequence is None or a cell (task, uid, rest, hash of the sequence, ancestors): `ancestors`
+    # are the (compound task, state) pairs above this one in the decomposition tree.
+    root_uid = 0
+    next_uid = 1
+    empty = frozenset()
+    stack = [(cl.init, (htn.root, root_uid, None, hash((htn.root, 0)), empty), None)]
+    visited = set()
+    expanded = generated = 0
+    pop, push = stack.pop, stack.append
+    while stack:
+        state, seq, trace = pop()
+        expanded += 1
+        if not expanded & 1023 and deadline is not None and time.monotonic() > deadline:
+            return "timeout", None, root_uid, {"expanded": expanded, "generated": generated}
+        if seq is None:
+            if state & goal == goal and not state & goal_neg:
+                return "solved", trace, root_uid, {"expanded": expanded, "generated": generated}
+            continue
+        task, uid, rest, _, ancestors = seq
+        rest_hash = 0 if rest is None else rest[3]
+        children = []
+        if task < P:
+            for pre, neg, i in prim[task]:
+                if state & pre == pre and not state & neg:
+                    nxt = progress(state, i)
+                    key = (nxt, rest_hash)
+                    if key not in visited:
+                        visited.add(key)
+                        children.append((nxt, rest, ((APPLY, uid, i), trace)))
+        else:
+            here = (task, state)
+            if here in ancestors:
+                continue  # the task again, inside itself, in the same state: a loop
+            inner = ancestors | {here}
+            for pre, neg, subtasks, k in comp[task - P]:
+                if state & pre == pre and not state & neg:
+                    new_seq, uids = rest, []
+                    for sub in subtasks:
+                        uids.append(next_uid)
+                        new_seq = (sub, next_uid, new_seq, hash((sub, 0 if new_seq is None else new_seq[3])), inner)
+                        next_uid += 1
+                    key = (state, 0 if new_seq is None else new_seq[3])
+                    if key in visited:
+                        continue
+                    visited.add(key)
+                    uids.reverse()
+                    event = (DECOMPOSE, uid, k, _in_method_order(methods[k], uids))
+                    children.append((state, new_seq, (event, trace)))
+        generated += len(children)
+        for child in reversed(children):  # the first method ends on top: it is tried first
+            push(child)
+    return "exhausted", None, root_uid, {"expanded": expanded, "generated": generated}
+
+
+def _in_method_order(method, uids_in_linear_order: list[int]) -> tuple[int, ...]:
+    """Child uids listed as the method lists its subtasks (the plan format's convention)."""
+    out = [0] * len(uids_in_linear_order)
+    for pos, uid in zip(method.linear, uids_in_linear_order):
+        out[pos] = uid
+    return tuple(out)

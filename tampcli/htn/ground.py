@@ -1,0 +1,398 @@
+"""Grounding an HTN problem: relaxed reachability over states and the task decomposition graph.
+
+Methods are normalised as if they were actions without effects (their precondition and
+:constraints as the precondition), so `tampcli.ground.normalize` does all the work on
+formulas: `forall`, negation, equality, types, disjunction. Then one Datalog program (run by
+`tampcli.ground.datalog.least_model`) computes, bottom up:
+
+    fact        <- action                           (delete-relaxed effects)
+    action      <- its precondition's positive literals
+    prim(a)     <- action a with those arguments    (the primitive task)
+    method      <- its precondition, and each subtask derivable (prim(..) or task(..))
+    task(t)     <- a method for t
+
+so a method survives only if every subtask can be fully decomposed into reachable actions.
+Then, top down from the initial network, only the tasks and methods reachable in the task
+decomposition graph are kept, and the facts are reduced to those that the remaining actions
+can reach (one more relaxed fixpoint, now only over the kept actions). What is left is
+numbered into an `HtnTask`.
+"""
+from __future__ import annotations
+
+import itertools
+import time
+from dataclasses import replace
+
+from ..ground.datalog import Rule, least_model
+from ..ground.normalize import EQUALITY, ActionSchema, normalize
+from ..ground.task import ConditionalEffect, GroundAction, GroundAxiom, Task
+from ..lang import model as m
+from ..lang.hddl_model import HtnDomain, HtnProblem, TaskNetwork
+from .task import ROOT_METHOD, ROOT_TASK, GroundMethod, HtnTask
+
+METHOD = "@method:"     # name of the action a method is normalised as
+ACTION = "@action:"     # Datalog predicate: one ground instance of an action variant
+PRIM = "@prim:"         # Datalog predicate: a primitive task is reachable
+TASK = "@task:"         # Datalog predicate: a compound task can be decomposed
+METHOD_ATOM = "@meth:"  # Datalog predicate: one ground instance of a method variant
+AXIOM = "@axiom:"       # Datalog predicate: one ground instance of an axiom rule
+FALSE_FACT = ("@false", ())
+
+
+def _as_action(name: str, params, precondition, network: TaskNetwork) -> m.Action:
+    """A method (or the initial network) as an action without effects."""
+    narrowed = {tc.variable: (tc.type,) for tc in network.type_constraints}
+    params = tuple(m.TypedName(p.name, narrowed.get(p.name, p.types), p.loc) for p in params)
+    parts = tuple(f for f in (precondition, network.constraints) if f != m.TRUE)
+    return m.Action(name, params, parts[0] if len(parts) == 1 else m.And(parts))
+
+
+def _split(literals):
+    """Positive body atoms and equality constraints for a Datalog rule (negative literals relaxed away)."""
+    body, constraints = [], []
+    for lit in literals:
+        if lit.predicate == EQUALITY:
+            constraints.append((lit.args[0], lit.args[1], not lit.negated))
+        elif not lit.negated:
+            body.append((lit.predicate, lit.args))
+    return body, constraints
+
+
+class _Grounder:
+    def __init__(self, domain: HtnDomain, problem: HtnProblem):
+        self.domain = domain
+        self.problem = problem
+        network = problem.htn if problem.htn is not None else TaskNetwork()
+        # normalised name -> (task, task args, network, declared parameter names)
+        self.networks: dict[str, tuple[str, tuple[str, ...], TaskNetwork, tuple[str, ...]]] = {}
+        pseudo = []
+        for i, method in enumerate(domain.methods):
+            name = f"{METHOD}{i}"
+            self.networks[name] = (method.task, method.task_args, method.network, tuple(p.name for p in method.params))
+            pseudo.append(_as_action(name, method.params, method.precondition, method.network))
+        root = f"{METHOD}root"
+        self.networks[root] = (ROOT_TASK, (), network, tuple(p.name for p in problem.htn_params))
+        pseudo.append(_as_action(root, problem.htn_params, m.TRUE, network))
+        self.method_names = {f"{METHOD}{i}": meth.name for i, meth in enumerate(domain.methods)}
+        self.method_names[root] = ROOT_METHOD
+        self.primitive_names = {a.name for a in domain.actions}
+        self.norm = normalize(replace(domain, actions=domain.actions + tuple(pseudo)), problem)
+        self.static_sets = {p: set(rows) for p, rows in self.norm.static_facts.items()}
+
+    # ------------------------------------------------------------------ the Datalog program
+    def subtask_atom(self, task: str, args) -> tuple[str, tuple[str, ...]]:
+        return ((PRIM if task in self.primitive_names else TASK) + task, tuple(args))
+
+    def rules(self, keep_actions=None) -> list[Rule]:
+        """The program; with `keep_actions` (action indices), only those actions and no methods."""
+        rules = []
+        for i, a in enumerate(self.norm.actions):
+            body, constraints = _split(a.precondition)
+            if a.name in self.networks:
+                if keep_actions is not None:
+                    continue
+                task, task_args, net, _ = self.networks[a.name]
+                sigma = self.sigma(a)
+                body = body + [self.subtask_atom(s.task, [sigma.get(x, x) for x in s.args]) for s in net.subtasks]
+                head = f"{METHOD_ATOM}{i}"
+                rules.append(Rule(head, a.params, tuple(body), tuple(constraints)))
+                rules.append(Rule(TASK + task, tuple([sigma.get(x, x) for x in task_args]), ((head, a.params),)))
+                continue
+            if keep_actions is not None and i not in keep_actions:
+                continue
+            head = f"{ACTION}{i}"
+            rules.append(Rule(head, a.params, tuple(body), tuple(constraints)))
+            rules.append(Rule(PRIM + a.name, a.args, ((head, a.params),)))
+            for e in a.effects:
+                if not e.literal.negated:
+                    cbody, cconstraints = _split(e.condition)
+                    rules.append(Rule(e.literal.predicate, e.literal.args, ((head, a.params), *cbody),
+                                      tuple(cconstraints)))
+        for k, ax in enumerate(self.norm.axioms):
+            body, constraints = _split(ax.body)
+            head = f"{AXIOM}{k}"
+            rules.append(Rule(head, ax.params, tuple(body), tuple(constraints)))
+            rules.append(Rule(ax.predicate, ax.args, ((head, ax.params),)))
+        return rules
+
+    def sigma(self, a: ActionSchema) -> dict[str, str]:
+        """What normalisation substituted for a method's declared parameters (an equality made one a
+        constant or another parameter)."""
+        declared = self.networks[a.name][3]
+        return {v: t for v, t in zip(declared, a.args) if v != t}
+
+    def subtask_key(self, a: ActionSchema, sigma: dict, binding: dict, task: str, args) -> tuple:
+        """(task name, ground arguments) of a subtask (or of the method's task) under a binding."""
+        out = []
+        for x in args:
+            x = sigma.get(x, x)
+            out.append(binding.get(x, x))
+        return (task, tuple(out))
+
+    # ------------------------------------------------------------------ instantiation
+    def literals(self, lits, binding: dict, facts: dict):
+        """(pre, pre_neg) fact ids of a ground conjunction, or None if it can never hold."""
+        pos, neg = [], []
+        for lit in lits:
+            if lit.predicate == EQUALITY:
+                continue  # enforced by the Datalog constraints
+            args = tuple([binding.get(x, x) for x in lit.args])
+            if self.norm.is_static(lit.predicate):
+                if lit.negated and args in self.static_sets.get(lit.predicate, ()):
+                    return None
+                continue
+            fact = facts.get((lit.predicate, args))
+            if lit.negated:
+                if fact is not None:
+                    neg.append(fact)
+            elif fact is None:
+                return None
+            else:
+                pos.append(fact)
+        return tuple(dict.fromkeys(pos)), tuple(dict.fromkeys(neg))
+
+    def effect_bindings(self, e, binding: dict):
+        """Bindings of an effect's own (forall) variables: the objects of their types."""
+        if not e.params:
+            yield binding
+            return
+        domains = []
+        for v in e.params:
+            types = [lit.predicate for lit in e.condition if lit.args == (v,) and lit.predicate.startswith("@type:")]
+            rows = self.norm.static_facts.get(types[0], []) if types else [(o,) for o in self.norm.objects]
+            domains.append([r[0] for r in rows])
+        for values in itertools.product(*domains):
+            yield {**binding, **dict(zip(e.params, values))}
+
+    def ground_action(self, a: ActionSchema, binding: dict, facts: dict) -> GroundAction | None:
+        pre = self.literals(a.precondition, binding, facts)
+        if pre is None:
+            return None
+        add, delete, conditional = [], [], []
+        for e in a.effects:
+            for b in self.effect_bindings(e, binding):
+                cond = self.literals(e.condition, b, facts)
+                if cond is None:
+                    continue
+                fact = facts.get((e.literal.predicate, tuple([b.get(x, x) for x in e.literal.args])))
+                if fact is None:
+                    continue  # an add the fixpoint did not reach has an unreachable condition; a delete of a fact that never holds
+                if cond == ((), ()):
+                    (delete if e.literal.negated else add).append(fact)
+                else:
+                    effect = ((), (fact,)) if e.literal.negated else ((fact,), ())
+                    conditional.append(ConditionalEffect(cond[0], cond[1], *effect))
+        args = tuple([binding.get(x, x) for x in a.args])
+        return GroundAction(a.name, args, pre[0], pre[1], tuple(dict.fromkeys(add)), tuple(dict.fromkeys(delete)),
+                            tuple(conditional))
+
+    # ------------------------------------------------------------------ the whole pipeline
+    def run(self) -> HtnTask:
+        t0 = time.perf_counter()
+        norm = self.norm
+        model = least_model(self.rules(), norm.static_facts, norm.init)
+        t1 = time.perf_counter()
+        tasks, methods = self.decomposition_graph(model)
+        # the actions some reachable method uses: reach facts once more with them alone
+        used = {i for i, _ in tasks["prim"]}
+        model = least_model(self.rules(keep_actions=used), norm.static_facts, norm.init)
+        facts = self.number_facts(model)
+        htn = self.build(model, facts, tasks, methods)
+        htn.statistics.update(ground_s=time.perf_counter() - t0, datalog_s=t1 - t0)
+        return htn
+
+    def decomposition_graph(self, model):
+        """Top-down reachability from the root over the bottom-up derivable methods.
+
+        Returns the reachable tasks, {"prim": [(action variant, binding)], ...}, and the ground
+        methods as (normalised action index, binding)."""
+        by_task: dict[tuple, list] = {}
+        for i, a in enumerate(self.norm.actions):
+            if a.name not in self.networks:
+                continue
+            task, task_args, _, _ = self.networks[a.name]
+            sigma = self.sigma(a)
+            for row in model.get(f"{METHOD_ATOM}{i}", ()):
+                binding = dict(zip(a.params, row))
+                key = self.subtask_key(a, sigma, binding, task, task_args)
+                by_task.setdefault(key, []).append((i, binding))
+        # methods in domain order, each method's bindings in the order the objects are declared
+        rank = {o: r for r, o in enumerate(self.norm.objects)}
+        for rows in by_task.values():
+            rows.sort(key=lambda row: (row[0], [rank.get(v, -1) for v in row[1].values()]))
+        prim_rows: dict[tuple, list] = {}
+        for i, a in enumerate(self.norm.actions):
+            if a.name in self.networks:
+                continue
+            for row in model.get(f"{ACTION}{i}", ()):
+                binding = dict(zip(a.params, row))
+                key = (a.name, tuple([binding.get(x, x) for x in a.args]))
+                prim_rows.setdefault(key, []).append((i, binding))
+        root = (ROOT_TASK, ())
+        seen = {root}
+        todo = [root]
+        methods, prims = [], {}
+        while todo:
+            key = todo.pop()
+            for i, binding in by_task.get(key, ()):
+                methods.append((i, binding, key))
+                a = self.norm.actions[i]
+                net, sigma = self.networks[a.name][2], self.sigma(a)
+                for s in net.subtasks:
+                    sub = self.subtask_key(a, sigma, binding, s.task, s.args)
+                    if s.task in self.primitive_names:
+                        prims.setdefault(sub, prim_rows.get(sub, []))
+                    elif sub not in seen:
+                        seen.add(sub)
+                        todo.append(sub)
+        prim_list = [row for rows in prims.values() for row in rows]
+        return {"prim": prim_list, "prim_keys": list(prims), "compound": seen}, methods
+
+    def number_facts(self, model) -> dict:
+        facts: dict[tuple, int] = {}
+        for pred in (*self.norm.predicate_order, *sorted(self.norm.fluents | self.norm.derived)):
+            for args in model.get(pred, ()):
+                facts.setdefault((pred, args), len(facts))
+        return facts
+
+    def build(self, model, facts, tasks, methods) -> HtnTask:
+        norm = self.norm
+        # primitive tasks and their actions
+        actions: list[GroundAction] = []
+        primitive, primitive_actions, prim_index = [], [], {}
+        rows_by_key: dict[tuple, list] = {}
+        for i, binding in tasks["prim"]:
+            a = norm.actions[i]
+            rows_by_key.setdefault((a.name, tuple([binding.get(x, x) for x in a.args])), []).append((i, binding))
+        for key in tasks["prim_keys"]:
+            variants = []
+            for i, binding in rows_by_key.get(key, ()):
+                ground = self.ground_action(norm.actions[i], binding, facts)
+                if ground is not None:
+                    variants.append(len(actions))
+                    actions.append(ground)
+            prim_index[key] = len(primitive)
+            primitive.append(key)
+            primitive_actions.append(tuple(variants))
+        n_prim = len(primitive)
+        compound_index = {}
+        compound = []
+        for key in sorted(tasks["compound"], key=lambda k: (k[0] != ROOT_TASK, k)):
+            compound_index[key] = n_prim + len(compound)
+            compound.append(key)
+        ground_methods: list[GroundMethod] = []
+        for i, binding, key in methods:
+            a = norm.actions[i]
+            pre = self.literals(a.precondition, binding, facts)
+            if pre is None:
+                continue
+            net, sigma = self.networks[a.name][2], self.sigma(a)
+            ids = {s.id: k for k, s in enumerate(net.subtasks)}
+            subtasks = []
+            for s in net.subtasks:
+                sub = self.subtask_key(a, sigma, binding, s.task, s.args)
+                subtasks.append(prim_index[sub] if s.task in self.primitive_names else compound_index[sub])
+            ordering = tuple((ids[x], ids[y]) for x, y in net.ordering if x in ids and y in ids)
+            args = tuple([binding.get(x, x) for x in a.args])
+            ground_methods.append(GroundMethod(self.method_names[a.name], args, compound_index[key],
+                                               tuple(subtasks), ordering, pre[0], pre[1]))
+        methods_of = _usable_methods(primitive_actions, len(compound), ground_methods,
+                                     compound_index[(ROOT_TASK, ())])
+        classical = self.classical(model, facts, actions)
+        return HtnTask(classical, tuple(primitive), tuple(primitive_actions), tuple(compound), tuple(ground_methods),
+                       methods_of, compound_index[(ROOT_TASK, ())],
+                       statistics={"facts": len(facts), "actions": len(actions), "primitive_tasks": n_prim,
+                                   "compound_tasks": len(compound),
+                                   "methods": sum(len(x) for x in methods_of)})
+
+    def classical(self, model, facts: dict, actions: list[GroundAction]) -> Task:
+        norm = self.norm
+        axioms = []
+        derived_preds = norm.derived
+        layers = _strata(norm.axioms, derived_preds)
+        for k, ax in enumerate(norm.axioms):
+            for row in model.get(f"{AXIOM}{k}", ()):
+                binding = dict(zip(ax.params, row))
+                body = self.literals(ax.body, binding, facts)
+                head = facts.get((ax.predicate, tuple([binding.get(x, x) for x in ax.args])))
+                if body is not None and head is not None:
+                    axioms.append(GroundAxiom(head, body[0], body[1], layers[ax.predicate]))
+        axioms.sort(key=lambda ax: ax.layer)
+        init = 0
+        for pred, rows in norm.init.items():
+            for args in rows:
+                fact = facts.get((pred, args))
+                if fact is not None:
+                    init |= 1 << fact
+        goal = self.literals(norm.goal, {}, facts)
+        if goal is None:  # a goal fact that nothing reaches: give it an id no action adds
+            facts.setdefault(FALSE_FACT, len(facts))
+            goal = ((facts[FALSE_FACT],), ())
+        derived = tuple(sorted(f for (pred, _), f in facts.items() if pred in derived_preds))
+        names = [None] * len(facts)
+        for key, f in facts.items():
+            names[f] = key
+        task = Task(norm.name, tuple(names), init, goal[0], goal[1], tuple(actions), tuple(axioms), derived, False)
+        return replace(task, init=task.close(init))
+
+
+def _usable_methods(primitive_actions, n_compound: int, methods: list[GroundMethod], root: int):
+    """Per compound task, the methods that can be used: every subtask can be carried out (bottom
+    up: a primitive task with an action left, a compound task with a usable method) and the task
+    is reachable from the root (top down)."""
+    n_prim = len(primitive_actions)
+    productive = [bool(v) for v in primitive_actions] + [False] * n_compound
+    missing = [0] * len(methods)
+    users: list[list[int]] = [[] for _ in productive]
+    ready = []
+    for k, gm in enumerate(methods):
+        for t in set(gm.subtasks):
+            if not productive[t]:
+                missing[k] += 1
+                users[t].append(k)
+        if not missing[k]:
+            ready.append(k)
+    while ready:
+        task = methods[ready.pop()].task
+        if productive[task]:
+            continue
+        productive[task] = True
+        for k in users[task]:
+            missing[k] -= 1
+            if not missing[k]:
+                ready.append(k)
+    by_task: list[list[int]] = [[] for _ in range(n_compound)]
+    for k, gm in enumerate(methods):
+        if not missing[k]:
+            by_task[gm.task - n_prim].append(k)
+    reached = {root}
+    todo = [root]
+    while todo:
+        for k in by_task[todo.pop() - n_prim]:
+            for t in methods[k].subtasks:
+                if t >= n_prim and t not in reached:
+                    reached.add(t)
+                    todo.append(t)
+    return tuple(tuple(ks) if n_prim + c in reached else () for c, ks in enumerate(by_task))
+
+
+def _strata(axioms, derived) -> dict[str, int]:
+    """Evaluation layer of each derived predicate: above what it depends on, strictly above what it negates."""
+    layer = {ax.predicate: 0 for ax in axioms}
+    for _ in range(len(layer) + 1):
+        changed = False
+        for ax in axioms:
+            for lit in ax.body:
+                if lit.predicate in derived and lit.predicate in layer:
+                    need = layer[lit.predicate] + (1 if lit.negated else 0)
+                    if layer[ax.predicate] < need:
+                        layer[ax.predicate] = need
+                        changed = True
+        if not changed:
+            break
+    return layer
+
+
+def ground_htn(domain: HtnDomain, problem: HtnProblem) -> HtnTask:
+    return _Grounder(domain, problem).run()
+

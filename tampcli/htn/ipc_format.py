@@ -1,0 +1,119 @@
+"""The IPC 2020 HTN plan format: writing a Decomposition, reading any planner's plan.
+
+    ==>
+    0 drive truck-0 city-loc-2 city-loc-1          primitive steps, in plan order: id name args
+    1 pick-up truck-0 city-loc-1 package-0 capacity-0 capacity-1
+    root 5 6                                       the tasks of the initial network
+    5 deliver package-0 city-loc-0 -> m-deliver 7 1 8 9     id task args -> method subtask-ids
+    <==
+
+The reader is lenient where planners differ (text before `==>`, blank lines, `;` comments,
+case) and exact about what the verifier needs; each item keeps its line so that the
+verifier's messages can name it.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..lang.errors import Diagnostic, SourceError
+from ..lang.model import Loc
+from .decomposition import Decomposition
+
+BEGIN, END = "==>", "<=="
+
+
+def write_plan(d: Decomposition) -> str:
+    lines = [BEGIN]
+    lines.extend(" ".join((str(s.id), s.action, *s.args)) for s in d.steps)
+    lines.append(" ".join(("root", *map(str, d.root))))
+    for n in d.nodes:
+        lines.append(" ".join((str(n.id), n.task, *n.args, "->", n.method, *map(str, n.children))))
+    lines.append(END)
+    return "\n".join(lines) + "\n"
+
+
+@dataclass(frozen=True, slots=True)
+class PlanLine:
+    """One primitive step or one decomposition of a plan file, with where it stands."""
+    id: int
+    name: str
+    args: tuple[str, ...]
+    line: int
+    method: str | None = None            # decompositions only
+    children: tuple[int, ...] = ()
+
+
+@dataclass
+class ParsedPlan:
+    file: str
+    steps: list[PlanLine] = field(default_factory=list)            # in plan order
+    decompositions: dict[int, PlanLine] = field(default_factory=dict)
+    root: tuple[int, ...] = ()
+    root_line: int = 0
+
+    def loc(self, line: int, col: int = 1) -> Loc:
+        return Loc(self.file, line, col)
+
+
+def _ints(words, file, line, text, what) -> tuple[int, ...]:
+    out = []
+    for w in words:
+        if not w.lstrip("-").isdigit():
+            col = text.find(w) + 1
+            raise SourceError(Diagnostic(Loc(file, line, col), f"'{w}' is not a task id ({what})",
+                                         source_line=text, expected="whole numbers"))
+        out.append(int(w))
+    return tuple(out)
+
+
+def read_plan(text: str, file: str = "<plan>") -> ParsedPlan:
+    plan = ParsedPlan(file)
+    lines = text.splitlines()
+    try:
+        start = next(i for i, t in enumerate(lines) if t.strip() == BEGIN)
+    except StopIteration:
+        raise SourceError(Diagnostic(Loc(file, 1, 1), f"no '{BEGIN}' line: this is not an IPC 2020 HTN plan",
+                                     hint=f"an HTN plan starts with '{BEGIN}' and ends with '{END}'")) from None
+    seen: dict[int, int] = {}
+    ended = False
+    for number in range(start + 2, len(lines) + 1):
+        raw = lines[number - 1]
+        body = raw.split(";", 1)[0].strip().lower()
+        if not body:
+            continue
+        if body == END:
+            ended = True
+            break
+        words = body.split()
+        if words[0] == "root":
+            if plan.root_line:
+                raise SourceError(Diagnostic(Loc(file, number, 1), f"a second 'root' line (the first is line "
+                                             f"{plan.root_line})", source_line=raw))
+            plan.root = _ints(words[1:], file, number, raw, "in the root line")
+            plan.root_line = number
+            continue
+        (node_id,) = _ints(words[:1], file, number, raw, "at the start of a line")
+        if node_id in seen:
+            raise SourceError(Diagnostic(Loc(file, number, 1), f"id {node_id} is used twice (first on line "
+                                         f"{seen[node_id]})", source_line=raw))
+        seen[node_id] = number
+        if "->" in words:
+            arrow = words.index("->")
+            if arrow < 2 or arrow == len(words) - 1:
+                raise SourceError(Diagnostic(Loc(file, number, 1), "a decomposition line needs a task before '->' "
+                                             "and a method after it", source_line=raw,
+                                             expected="id task args -> method subtask-ids"))
+            children = _ints(words[arrow + 2:], file, number, raw, "a subtask of the method")
+            plan.decompositions[node_id] = PlanLine(node_id, words[1], tuple(words[2:arrow]), number,
+                                                    words[arrow + 1], children)
+        else:
+            if len(words) < 2:
+                raise SourceError(Diagnostic(Loc(file, number, 1), "a step line needs an action name",
+                                             source_line=raw, expected="id action args"))
+            plan.steps.append(PlanLine(node_id, words[1], tuple(words[2:]), number))
+    if not ended:
+        raise SourceError(Diagnostic(Loc(file, len(lines), 1), f"the plan does not end with '{END}'"))
+    if not plan.root_line:
+        raise SourceError(Diagnostic(Loc(file, start + 1, 1), "the plan has no 'root' line",
+                                     hint="list the ids of the initial network's tasks: root 3 4"))
+    return plan

@@ -1,0 +1,150 @@
+"""The HTN planners by name, and the one entry point: files -> Plan + decomposition.
+
+    outcome = plan("domain.hddl", "problem.hddl", planner="auto", time_limit=60)
+    outcome.plan              # tampcli.plan.Plan: the primitive steps (None without a plan)
+    outcome.decomposition     # tampcli.htn.decomposition.Decomposition: the tree
+    outcome.exit_code         # as tampcli/exitcodes.py says
+
+"auto" is a portfolio. When every usable method is totally ordered: htn-dfs for a third of the
+time, htn-dfs-reverse for half of what is left, htn-dfs-random for the rest (depth-first search
+has heavy tails: a bad early method choice costs the whole time, another order avoids it).
+Otherwise htn-dfs-linear for a quarter of the time (fast where no interleaving is needed) and
+htn-gbfs for the rest. Without a time limit, every planner but the last gets SLICE_DEFAULT_S.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any
+
+from ..lang.errors import UnsupportedError, UsageError
+from ..plan import Plan, PlanStep
+from ..search.result import Status
+from .decomposition import Decomposition, from_trace
+from .task import HtnTask
+
+
+@dataclass(frozen=True)
+class HtnPlannerInfo:
+    name: str
+    description: str
+    target: str                               # "module:function" taking (htn, time_limit, **options)
+    partial_order: bool                       # handles networks whose subtasks are not totally ordered
+    complete: bool = False                    # finds a plan whenever one exists
+    options: dict[str, Any] = field(default_factory=dict)   # fixed options of this configuration
+    features: tuple[str, ...] = ("method preconditions", "negative preconditions", "forall", "constants",
+                                 "goal", "conditional effects")
+
+
+PLANNERS: tuple[HtnPlannerInfo, ...] = (
+    HtnPlannerInfo("htn-dfs", "total-order forward decomposition, depth first with backtracking and loop "
+                   "detection (SHOP-style); methods in domain order", "tampcli.htn.dfs:solve", False),
+    HtnPlannerInfo("htn-dfs-short", "htn-dfs trying the methods with the fewest subtasks first",
+                   "tampcli.htn.dfs:solve", False, options={"method_order": "fewest-subtasks"}),
+    HtnPlannerInfo("htn-dfs-reverse", "htn-dfs trying the methods (and bindings) in reverse order",
+                   "tampcli.htn.dfs:solve", False, options={"method_order": "reverse"}),
+    HtnPlannerInfo("htn-dfs-random", "htn-dfs trying the methods in a random order (--seed)",
+                   "tampcli.htn.dfs:solve", False, options={"method_order": "random"}),
+    HtnPlannerInfo("htn-dfs-linear", "htn-dfs on partial-order domains, each method's subtasks in one order its "
+                   "ordering allows: fast, finds no plan that needs interleaving", "tampcli.htn.dfs:solve", True,
+                   options={"linearize": True}),
+    HtnPlannerInfo("htn-gbfs", "partial-order progression search (interleaves subtasks of different methods), "
+                   "greedy best-first on the relaxed-composition h_FF heuristic", "tampcli.htn.progression:solve",
+                   True),
+    HtnPlannerInfo("htn-wastar", "htn-gbfs as weighted A* (g + 2h): shorter plans, slower",
+                   "tampcli.htn.progression:solve", True, options={"weight": 2.0}),
+)
+AUTO = "auto"
+SLICE_DEFAULT_S = 20.0      # time of each planner but the last in "auto" without a time limit
+PORTFOLIOS = {              # (planner, share of the time left when it starts; None: all of it)
+    True: (("htn-dfs", 1 / 3), ("htn-dfs-reverse", 1 / 2), ("htn-dfs-random", None)),
+    False: (("htn-dfs-linear", 1 / 4), ("htn-gbfs", None)),
+}
+
+
+def planner_info(name: str) -> HtnPlannerInfo:
+    for p in PLANNERS:
+        if p.name == name:
+            return p
+    raise UsageError(f"unknown HTN planner '{name}' (one of {AUTO}, {', '.join(p.name for p in PLANNERS)})")
+
+
+@dataclass(frozen=True)
+class HtnOutcome:
+    status: Status
+    plan: Plan | None
+    decomposition: Decomposition | None
+    planner: str
+    statistics: dict
+
+    @property
+    def exit_code(self) -> int:
+        return self.status.exit_code
+
+
+_STATUS = {"solved": Status.SOLVED, "timeout": Status.OUT_OF_TIME, "exhausted": Status.INCOMPLETE}
+_PLAN_HAS_DECOMPOSITION = any(f.name == "decomposition" for f in fields(Plan))
+
+
+def choose(htn: HtnTask, planner: str) -> list[tuple[HtnPlannerInfo, float | None]]:
+    """The planners to run in turn, each with its share of the time (None: what is left)."""
+    if planner == AUTO:
+        return [(planner_info(name), share) for name, share in PORTFOLIOS[htn.total_order]]
+    info = planner_info(planner)
+    if not info.partial_order and not htn.total_order:
+        raise UnsupportedError(f"planner '{info.name}' needs totally ordered methods, and this domain has "
+                               "partially ordered ones; use htn-gbfs")
+    return [(info, None)]
+
+
+def plan_task(htn: HtnTask, planner: str = AUTO, time_limit: float | None = None, **options) -> HtnOutcome:
+    """Run a planner on a grounded HTN task."""
+    import importlib
+    import inspect
+
+    schedule = choose(htn, planner)
+    stats = dict(htn.statistics)
+    if not htn.methods_for(htn.root):
+        # grounding proved that the initial network cannot be decomposed into reachable actions
+        return HtnOutcome(Status.UNSOLVABLE, None, None, schedule[-1][0].name, stats)
+    start = time.perf_counter()
+    deadline = None if time_limit is None else start + time_limit
+    for info, share in schedule:
+        left = None if deadline is None else max(0.0, deadline - time.perf_counter())
+        budget = left if share is None else (SLICE_DEFAULT_S if left is None else left * share)
+        module, _, function = info.target.partition(":")
+        solve = getattr(importlib.import_module(module), function)
+        accepted = inspect.signature(solve).parameters
+        given = {k: v for k, v in options.items() if k in accepted or len(schedule) == 1}  # a portfolio drops
+        status, trace, root_uid, search_stats = solve(htn, budget, **{**info.options, **given})  # what one lacks
+        stats.update(search_stats)
+        if status == "solved":
+            break
+    stats["search_s"] = time.perf_counter() - start
+    if status != "solved":
+        if status == "timeout" and deadline is not None and time.perf_counter() < deadline:
+            status = "exhausted"  # an earlier planner's share ran out, the last one gave up
+        return HtnOutcome(_STATUS[status], None, None, info.name, stats)
+    decomposition = from_trace(htn, trace, root_uid)
+    steps = tuple(PlanStep(s.action, s.args) for s in decomposition.steps)
+    extra = {"decomposition": decomposition} if _PLAN_HAS_DECOMPOSITION else {}
+    result = Plan(steps, unit_cost=True, planner=info.name, statistics=stats, **extra)
+    return HtnOutcome(Status.SOLVED, result, decomposition, info.name, stats)
+
+
+def plan(domain_path: str | Path, problem_path: str | Path, planner: str = AUTO, time_limit: float | None = None,
+         **options) -> HtnOutcome:
+    """Parse, check, ground and solve an HDDL problem."""
+    from .ground import ground_htn
+    from .load import load_htn
+
+    start = time.perf_counter()
+    deadline = None if time_limit is None else start + time_limit
+    domain, problem, _ = load_htn(domain_path, problem_path)
+    parsed = time.perf_counter()
+    htn = ground_htn(domain, problem)
+    remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
+    outcome = plan_task(htn, planner, remaining, **options)
+    outcome.statistics.update(parse_s=parsed - start)
+    return outcome

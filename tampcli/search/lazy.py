@@ -1,0 +1,132 @@
+"""Lazy best-first search (Fast Downward's lazy_greedy and lazy_wastar): a state's successors are
+queued with the state's own heuristic values and evaluated only when taken from the queue, so
+states that are never expanded are never evaluated. With preferred operators, successors reached by
+a helpful action also go into preferred lists, which the alternation favours after progress.
+Complete: exhausting the queues (with the bound, if any) proves that no (cheaper) plan exists."""
+from __future__ import annotations
+
+
+from ..heuristics import DEAD_END, adapt_cost
+from .context import weight_ratio
+from .openlists import Alternation
+from .result import SearchResult, Status
+from .space import SearchSpace
+
+ACTION_BITS = 24
+ID_BITS = 40
+COUNTER_BITS = 40
+ACTION_MASK = (1 << ACTION_BITS) - 1
+ID_MASK = (1 << ID_BITS) - 1
+KEY_SHIFT = ACTION_BITS + ID_BITS + COUNTER_BITS
+
+
+def lazy_greedy(ctx) -> SearchResult:
+    return lazy_search(ctx, weight=None)
+
+
+def lazy_wastar(ctx) -> SearchResult:
+    weight = ctx.options.weight
+    return lazy_search(ctx, weight=5 if weight is None else weight)
+
+
+def lazy_search(ctx, weight=None, cost_type=None, bound=None) -> SearchResult:
+    """weight None: greedy (key h); otherwise key g + weight * h. `bound` prunes real costs >= bound."""
+    task, options, stats = ctx.task, ctx.options, ctx.statistics
+    cost_type = cost_type or options.cost_type
+    bound = options.bound if bound is None else bound
+    heuristics = ctx.heuristics(cost_type)
+    n_h = len(heuristics)
+    helpers = [i for i, h in enumerate(heuristics) if h.provides_preferred] if options.preferred else []
+    evaluators = [h.evaluate_preferred if i in helpers else h.evaluate for i, h in enumerate(heuristics)]
+    path_dependent = [h for h in heuristics if h.path_dependent]
+    open_list = Alternation([False] * n_h + [True] * len(helpers), options.boost)
+    push, pop = open_list.push, open_list.pop
+    if weight is None:
+        wn, wd = 1, 0                   # key h
+    else:
+        wn, wd = weight_ratio(weight)
+    costs = [adapt_cost(a.cost, cost_type) for a in task.actions]
+    real_costs = [a.cost for a in task.actions]
+    applicable, successor = ctx.successors.applicable, ctx.successors.successor
+    reopen = options.reopen_closed and weight is not None
+    goal, goal_neg = task.goal_mask, task.goal_neg_mask
+    if len(task.actions) > ACTION_MASK:
+        raise ValueError("too many actions for lazy search's packed queue entries")
+
+    space = SearchSpace()
+    index, states, parent, via, g = space.index, space.states, space.parent, space.via, space.g
+    real_g: list[int] = []
+    dead: list[bool] = []
+
+    state = task.init
+    values = ctx.initial_values(heuristics, evaluators)
+    if values is None:
+        return SearchResult(Status.UNSOLVABLE, statistics=stats)
+    best = list(values)
+    sid = space.add(state, -1, -1, 0)
+    real_g.append(0)
+    dead.append(False)
+    counter = 0
+
+    while True:
+        # `state` (id `sid`) is evaluated, alive and not yet expanded
+        if state & goal == goal and not state & goal_neg:
+            return ctx.solution(space.plan(sid))
+        stats.expanded += 1
+        gs, rgs = g[sid], real_g[sid]
+        stats.g = gs
+        ops = applicable(state)
+        stats.generated += len(ops)
+        preferred = set()
+        for i in helpers:
+            preferred.update(heuristics[i].preferred)
+        for a in ops:
+            if bound is not None and rgs + real_costs[a] >= bound:
+                continue
+            counter += 1
+            entry = (counter << ID_BITS | sid) << ACTION_BITS | a
+            g2 = wd * (gs + costs[a])
+            for i in range(n_h):
+                push(i, (g2 + wn * values[i]) << KEY_SHIFT | entry)
+            if a in preferred:
+                for j, i in enumerate(helpers):
+                    push(n_h + j, (g2 + wn * values[i]) << KEY_SHIFT | entry)
+
+        while True:                     # take the next entry whose state is worth evaluating
+            key = pop()
+            if key is None:
+                return SearchResult(Status.UNSOLVABLE, statistics=stats)
+            a = key & ACTION_MASK
+            p = (key >> ACTION_BITS) & ID_MASK
+            parent_state = states[p]
+            state = successor(parent_state, a)
+            g2 = g[p] + costs[a]
+            t = index.get(state)
+            if t is not None:
+                if not (reopen and not dead[t] and g2 < g[t]):
+                    continue
+                stats.reopened += 1
+            for h in path_dependent:
+                h.notify_transition(parent_state, a, state)
+            values = [e(state) for e in evaluators]
+            stats.evaluated += 1
+            if t is None:
+                t = space.add(state, p, a, g2)
+                real_g.append(real_g[p] + real_costs[a])
+                dead.append(False)
+            else:
+                g[t], parent[t], via[t], real_g[t] = g2, p, a, real_g[p] + real_costs[a]
+            if DEAD_END in values:
+                dead[t] = True
+                stats.dead_ends += 1
+                continue
+            progress = False
+            for i in range(n_h):
+                if values[i] < best[i]:
+                    best[i] = values[i]
+                    progress = True
+            if progress:
+                stats.best_h = best[0]
+                open_list.boost()
+            sid = t
+            break

@@ -1,0 +1,58 @@
+"""Time and memory limits without clock checks in the hot loops.
+
+The deadline is a SIGALRM that raises OutOfTime wherever the main thread is (between bytecodes);
+the memory limit is RLIMIT_AS, so an allocation beyond it raises MemoryError. The driver catches
+both, as it catches KeyboardInterrupt, and keeps the best plan reported so far. Signals work only in
+the main thread; elsewhere the limits are not enforced.
+"""
+from __future__ import annotations
+
+import contextlib
+import re
+import signal
+import threading
+
+
+class OutOfTime(BaseException):
+    """Raised by the SIGALRM handler; a BaseException so that no `except Exception` swallows it."""
+
+
+_SIZE = re.compile(r"^\s*(\d+(?:\.\d+)?)\s*([kmgt]?)i?b?\s*$", re.IGNORECASE)
+
+
+def parse_memory(text: str) -> int:
+    """'4G', '500M', '2048' (MiB when no unit) -> bytes."""
+    m = _SIZE.match(str(text))
+    if not m:
+        raise ValueError(f"not a memory size: {text!r} (use e.g. 4G, 500M)")
+    number, unit = float(m.group(1)), m.group(2).lower() or "m"
+    return int(number * 1024 ** " kmgt".index(unit))
+
+
+@contextlib.contextmanager
+def limits(time_limit: float | None = None, memory_limit: int | None = None):
+    in_main = threading.current_thread() is threading.main_thread()
+    old_handler = old_rlimit = None
+    resource = None
+    if time_limit is not None and in_main:
+        def on_alarm(signum, frame):
+            raise OutOfTime()
+        old_handler = signal.signal(signal.SIGALRM, on_alarm)
+        signal.setitimer(signal.ITIMER_REAL, max(time_limit, 0.001))
+    if memory_limit is not None:
+        try:
+            import resource
+            old_rlimit = resource.getrlimit(resource.RLIMIT_AS)
+            hard = old_rlimit[1]
+            soft = memory_limit if hard == resource.RLIM_INFINITY else min(memory_limit, hard)
+            resource.setrlimit(resource.RLIMIT_AS, (soft, hard))
+        except (ImportError, ValueError, OSError):
+            old_rlimit = None
+    try:
+        yield
+    finally:
+        if old_handler is not None:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            signal.signal(signal.SIGALRM, old_handler)
+        if old_rlimit is not None:
+            resource.setrlimit(resource.RLIMIT_AS, old_rlimit)

@@ -1,0 +1,68 @@
+"""The driver: from a planner name to a SearchResult, for the command line and for library callers
+(PDDLStream runs classical searches through `solve`)."""
+from __future__ import annotations
+
+import time
+from dataclasses import fields
+
+from .context import SearchContext, SearchOptions
+from .limits import OutOfTime, limits
+from .result import SearchResult, Statistics, Status
+
+
+def solve(task, planner: str = "lama-first", heuristics=(), statistics: Statistics | None = None,
+          time_limit: float | None = None, **options) -> SearchResult:
+    """Run a registered planner on a grounded task.
+
+    `planner` names a search or a configuration, `heuristics` the heuristics of a search; `options`
+    are SearchOptions fields (weight, lazy, preferred, seed, cost_type, bound, ...). A configuration's
+    own options win over these. Raises UnsupportedError when a part cannot handle the task, UsageError
+    for unknown names. Time limit, memory limit and Ctrl-C end the search with the best plan so far;
+    `time_limit` (seconds; enforced in the main thread only, see limits.py) sets one for this call.
+    """
+    from ..registry import registry
+
+    reg = registry()
+    search_entry, heuristic_entries, fixed = reg.resolve(planner, tuple(heuristics))
+    reg.refuse_unsupported(task, [search_entry, *heuristic_entries])
+    known = {f.name for f in fields(SearchOptions)} - {"extra"}
+    merged = {k: v for k, v in options.items() if v is not None}
+    merged.update(fixed)
+    search_options = SearchOptions(**{k: v for k, v in merged.items() if k in known})
+    search_options.extra.update({k: v for k, v in merged.items() if k not in known})
+    stats = statistics or Statistics()
+    ctx = SearchContext(task, [e.load() for e in heuristic_entries], search_options, stats)
+    search = search_entry.load()
+
+    start = time.perf_counter()
+    try:
+        if time_limit is None:
+            result = search(ctx)
+        else:
+            with limits(time_limit):
+                result = search(ctx)
+    except KeyboardInterrupt:
+        result = SearchResult(Status.INTERRUPTED, message="interrupted")
+    except OutOfTime:
+        result = SearchResult(Status.OUT_OF_TIME, message="time limit reached")
+    except MemoryError:
+        result = SearchResult(Status.OUT_OF_MEMORY, message="memory limit reached")
+    finally:
+        stats.search_time = time.perf_counter() - start
+    result.statistics = stats
+    best = ctx.best_plan
+    if result.plan is None and best is not None:
+        result.cost, result.plan = best
+    elif result.plan is not None and best is not None and best[0] < ctx.plan_cost(result.plan):
+        result.cost, result.plan = best
+    if result.status is Status.SOLVED and not result.optimal:
+        result.optimal = _proves_optimality(reg, search_entry, heuristic_entries, search_options, task)
+    return result
+
+
+def _proves_optimality(reg, search_entry, heuristic_entries, options, task) -> bool:
+    if not search_entry.capabilities.optimal:
+        return False
+    if options.weight not in (None, 1) or options.cost_type != "normal":
+        return False
+    return all(h.capabilities.admissible for h in heuristic_entries)

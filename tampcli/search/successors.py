@@ -1,0 +1,145 @@
+"""Successor generation: which actions apply in a state, and the state each one leads to.
+
+`applicable(state)` lists action ids in ascending order (the grounder's order, so tie-breaking
+does not depend on the index; shuffled with a seeded generator instead) but does not test every
+action: each action is filed under one of its precondition
+facts, the one least likely to hold (guessed from the initial state: a fact of a predicate of which
+few groundings hold, such as `(at truck1 depot3)`, is a selective key), and only the buckets of
+facts that hold are tested. `successor(state, action_id)` applies deletes, adds, conditional
+effects and then the axioms, with counters instead of fixpoint rounds.
+"""
+from __future__ import annotations
+
+from collections import Counter, defaultdict
+
+from ..heuristics.relaxed import state_facts
+
+
+class SuccessorGenerator:
+    def __init__(self, task, rng=None):
+        """`rng` (a random.Random): shuffle the applicable actions instead of sorting them."""
+        actions = task.actions
+        n = len(task.facts)
+        total = Counter(pred for pred, _ in task.facts)
+        holding = Counter(task.facts[f][0] for f in state_facts(task.init))
+
+        def likelihood(f):
+            pred = task.facts[f][0]
+            return (holding[pred] + 0.5) / total[pred], f
+
+        plain = defaultdict(list)       # key fact -> [(pre_mask, action_id)]
+        negated = defaultdict(list)     # key fact -> [(pre_mask, pre_neg_mask, action_id)]
+        unkeyed = []                    # actions without positive preconditions
+        for i, a in enumerate(actions):
+            if not a.pre:
+                unkeyed.append((a.pre_neg_mask, i))
+            elif a.pre_neg:
+                negated[min(a.pre, key=likelihood)].append((a.pre_mask, a.pre_neg_mask, i))
+            else:
+                plain[min(a.pre, key=likelihood)].append((a.pre_mask, i))
+        key_mask = 0
+        for f in (*plain, *negated):
+            key_mask |= 1 << f
+        plain_buckets = tuple(tuple(plain.get(f, ())) for f in range(n))
+        negated_buckets = tuple(tuple(negated.get(f, ())) for f in range(n))
+        unkeyed = tuple(unkeyed)
+        order = list.sort if rng is None else rng.shuffle
+
+        def applicable(state):
+            out = [i for neg, i in unkeyed if not state & neg]
+            append = out.append
+            for f in state_facts(state & key_mask):
+                for pre, i in plain_buckets[f]:
+                    if state & pre == pre:
+                        append(i)
+                for pre, neg, i in negated_buckets[f]:
+                    if state & pre == pre and not state & neg:
+                        append(i)
+            order(out)
+            return out
+
+        self.applicable = applicable
+        self.successor = successor_function(task)
+
+
+def successor_function(task):
+    """`successor(state, action_id)`: the resulting state, axioms closed."""
+    actions = task.actions
+    keep = tuple(~a.delete_mask for a in actions)
+    adds = tuple(a.add_mask for a in actions)
+    close = AxiomEvaluator(task).close if task.axioms else None
+    if not task.has_conditional_effects:
+        if close is None:
+            def successor(state, a):
+                return (state & keep[a]) | adds[a]
+        else:
+            def successor(state, a):
+                return close((state & keep[a]) | adds[a])
+        return successor
+
+    deletes = tuple(a.delete_mask for a in actions)
+    conditional = tuple(tuple((ce.condition_mask, ce.condition_neg_mask, ce.add_mask, ce.delete_mask)
+                              for ce in a.conditional) for a in actions)
+
+    def successor(state, a):
+        effects = conditional[a]
+        if not effects:
+            s = (state & keep[a]) | adds[a]
+        else:
+            add, delete = adds[a], deletes[a]
+            for cond, cond_neg, cadd, cdel in effects:
+                if state & cond == cond and not state & cond_neg:
+                    add |= cadd
+                    delete |= cdel
+            s = (state & ~(delete & ~add)) | add
+        return close(s) if close is not None else s
+
+    return successor
+
+
+class AxiomEvaluator:
+    """Derived facts by layer: counters of unreached body facts per axiom, so a layer costs its size
+    once instead of one pass per fixpoint round (Task.close is the reference semantics)."""
+
+    def __init__(self, task):
+        self.basic_mask = ~task.derived_mask
+        by_layer = defaultdict(list)
+        for ax in task.axioms:
+            by_layer[ax.layer].append(ax)
+        self.layers = []
+        for layer in sorted(by_layer):
+            axioms = by_layer[layer]
+            fact_axioms = defaultdict(list)
+            body_mask = 0
+            for j, ax in enumerate(axioms):
+                for f in set(ax.body):
+                    fact_axioms[f].append(j)
+                    body_mask |= 1 << f
+            self.layers.append((
+                body_mask,
+                {f: tuple(js) for f, js in fact_axioms.items()},
+                [len(set(ax.body)) for ax in axioms],
+                tuple(ax.body_neg_mask for ax in axioms),
+                tuple(ax.head for ax in axioms),
+                tuple(1 << ax.head for ax in axioms),
+                tuple(j for j, ax in enumerate(axioms) if not ax.body),
+            ))
+
+    def close(self, state):
+        state &= self.basic_mask
+        for body_mask, fact_axioms, counts, negs, heads, head_bits, bodiless in self.layers:
+            remaining = counts[:]
+            queue = state_facts(state & body_mask)
+            for j in bodiless:
+                if not state & negs[j] and not state & head_bits[j]:
+                    state |= head_bits[j]
+                    queue.append(heads[j])
+            get = fact_axioms.get
+            while queue:
+                for j in get(queue.pop(), ()):
+                    r = remaining[j] - 1
+                    remaining[j] = r
+                    if not r and not state & negs[j] and not state & head_bits[j]:
+                        state |= head_bits[j]
+                        queue.append(heads[j])
+        return state

@@ -1,0 +1,114 @@
+"""PDDLStream planning: streams that sample continuous values, on top of tamp's symbolic planners.
+
+    from tampcli import streams
+    solution = streams.solve("examples/continuous-blocks/domain.pddl",
+                             "examples/continuous-blocks/problem.pddl", algorithm="focused", seed=0)
+    solution.plan            # a Plan; each PlanStep.values holds the continuous values it binds
+    solution.statistics      # samples, skeletons, planner calls, times
+    solution.report()        # why not, when there is no plan
+    report = streams.validate(solution.plan, "examples/continuous-blocks/domain.pddl",
+                              "examples/continuous-blocks/problem.pddl")
+
+The stream protocol is in protocol.py, the file conventions in bindings.py, the algorithms in
+incremental.py, focused.py and binding.py (binding and adaptive); docs/streams.md has it all.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from types import ModuleType
+
+from .algorithms import ALGORITHMS, DEFAULT_ALGORITHM
+from .bindings import StreamProblem
+from .result import StreamSolution
+
+__all__ = ["ALGORITHMS", "DEFAULT_ALGORITHM", "StreamProblem", "StreamSolution", "load_task", "solve", "solve_task",
+           "validate", "validate_run"]
+
+DEFAULT_PLANNER = "lazy-gbfs"
+DEFAULT_HEURISTICS = ("hff",)
+
+
+def load_task(domain: str | Path, problem: str | Path | None = None, stream_file: str | Path | None = None,
+              streams: str | ModuleType | None = None, strict: bool = False):
+    """Parse, check and bind a PDDLStream problem (files found by the convention unless given)."""
+    from .bindings import find_files
+    from .loading import load
+
+    module = streams if isinstance(streams, ModuleType) else None
+    code = streams if isinstance(streams, str) else None
+    if module is not None:
+        code = getattr(module, "__file__", None) or module.__name__
+    files = find_files(domain, problem, code, stream_file)
+    return load(files, module, strict)
+
+
+def solve(domain: str | Path, problem: str | Path | None = None, stream_file: str | Path | None = None,
+          streams: str | ModuleType | None = None, *, algorithm: str = DEFAULT_ALGORITHM,
+          planner: str = DEFAULT_PLANNER, heuristics: tuple[str, ...] | None = None, seed: int = 0,
+          time_limit: float | None = None, max_samples: int | None = None, tau: float = 1.0,
+          initial_limit: int | None = None, strict: bool = False) -> StreamSolution:
+    """Plan for a PDDLStream problem; the solution holds the plan, statistics and, without a plan, why.
+
+    `streams` is the stream code: a module, a .py path or a dotted module name (default: the
+    `streams.py` next to the domain); `stream_file` the stream declarations (default:
+    `stream.pddl` there); `problem` may be None when the module has a `problem()` function."""
+    task = load_task(domain, problem, stream_file, streams, strict)
+    return solve_task(task, algorithm=algorithm, planner=planner, heuristics=heuristics, seed=seed,
+                      time_limit=time_limit, max_samples=max_samples, tau=tau, initial_limit=initial_limit)
+
+
+def solve_task(task, *, algorithm: str = DEFAULT_ALGORITHM, planner: str = DEFAULT_PLANNER,
+               heuristics: tuple[str, ...] | None = None, seed: int = 0, time_limit: float | None = None,
+               max_samples: int | None = None, tau: float = 1.0, initial_limit: int | None = None,
+               search_options: dict | None = None, memory_limit: int | None = None) -> StreamSolution:
+    """Plan for a loaded StreamTask (see `load_task`); `time_limit` (seconds) and `memory_limit`
+    (bytes) hold for the whole run, which applies them itself (do not nest it in another
+    `tampcli.search.limits`: one alarm would cancel the other)."""
+    from ..registry import registry
+    from ..search.limits import OutOfTime, limits
+    from .algorithms import algorithm as find_algorithm
+    from .engine import Run, StreamOptions
+    from .result import INTERRUPTED, OUT_OF_MEMORY, OUT_OF_TIME
+    from .symbolic import PlannerConfig
+
+    chosen = find_algorithm(algorithm)
+    entry = registry().get(planner, ("search", "configuration"))
+    if heuristics is None:
+        heuristics = DEFAULT_HEURISTICS if planner == DEFAULT_PLANNER else ()
+    if entry.kind == "configuration":
+        heuristics = ()
+    registry().resolve(planner, tuple(heuristics))       # unknown names fail before any sampling
+    config = PlannerConfig(planner, tuple(heuristics), tuple(sorted((search_options or {}).items())))
+    options = StreamOptions(algorithm, config, seed, time_limit, max_samples, tau, initial_limit)
+    run = Run(task, options)
+    try:
+        with limits(time_limit, memory_limit):
+            return chosen.load()(run)
+    except OutOfTime:
+        return run.failure(OUT_OF_TIME)
+    except MemoryError:
+        return run.failure(OUT_OF_MEMORY)
+    except KeyboardInterrupt:
+        return run.failure(INTERRUPTED)
+
+
+def validate(plan, domain: str | Path, problem: str | Path | None = None, stream_file: str | Path | None = None,
+             streams: str | ModuleType | None = None, **options):
+    """Check a stream plan: the symbolic plan, and every certified fact it relies on, by calling
+    the test streams again (see validation.py); returns a StreamValidation."""
+    from .validation import validate_plan
+
+    task = load_task(domain, problem, stream_file, streams)
+    return validate_plan(task, plan, **options)
+
+
+def validate_run(run, streams: str | ModuleType | None = None, allow_attached_code: bool = False):
+    """Validate a stream run file (a `tampcli.record.Run`) from its own attachments.
+
+    The stream code is `streams` if given, else the module the run names (metadata
+    `stream_module`) or the code file recorded beside it (`stream_code`, if it still exists),
+    else - only with `allow_attached_code`, since it runs code stored in the file - the
+    attached `code` file."""
+    from .validation import validate_run_file
+
+    return validate_run_file(run, streams, allow_attached_code)

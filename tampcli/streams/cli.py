@@ -1,0 +1,147 @@
+"""What `tamp plan` needs to plan with streams: its extra options, when to use them, the run.
+
+`tamp plan` (tampcli/commands/plan.py) adds `stream_options` to its options and, when
+`wants_streams(...)` says so, hands over to `plan_with_streams(...)`, which prints the plan
+with its values, the statistics and (without a plan, or with --explain) the explanation,
+writes the plan file and the run file, and returns the exit code.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from .algorithms import ALGORITHMS
+from .bindings import CODE_FILE_NAMES, STREAM_FILE_NAMES
+
+VALUE_WIDTH = 70
+
+
+def stream_options(command):
+    """The options of stream planning, as a decorator for a click command."""
+    options = [
+        click.option("--algorithm", type=click.Choice(sorted(ALGORITHMS)), default=None,
+                     help="Plan with streams (PDDLStream), with this algorithm (default adaptive when a "
+                          "stream file is found next to the domain)."),
+        click.option("--streams", "streams", default=None, metavar="FILE.py|MODULE",
+                     help="The stream code (default: streams.py next to the domain)."),
+        click.option("--stream-file", default=None, type=click.Path(exists=True, dir_okay=False),
+                     help="The stream declarations (default: stream.pddl next to the domain)."),
+        click.option("--tau", type=click.FloatRange(min=0, min_open=True), default=1.0, show_default=True,
+                     help="Adaptive algorithm: a binding that failed n times is sampled with p ~ exp(-n / tau)."),
+        click.option("--max-samples", type=click.IntRange(min=1), default=None, metavar="N",
+                     help="Stop after N stream calls."),
+        click.option("--explain", is_flag=True, default=False,
+                     help="Print the skeletons tried and per-stream statistics."),
+    ]
+    for option in reversed(options):
+        command = option(command)
+    return command
+
+
+def wants_streams(domain: str, algorithm: str | None, streams: str | None, stream_file: str | None) -> bool:
+    """Plan with streams when asked to, or when the convention's stream file and code are next to the domain."""
+    if algorithm or streams or stream_file:
+        return True
+    folder = Path(domain).parent
+    return any((folder / n).is_file() for n in STREAM_FILE_NAMES) and any(
+        (folder / n).is_file() for n in CODE_FILE_NAMES)
+
+
+def plan_with_streams(domain: str, problem: str | None, *, algorithm: str | None = None, streams: str | None = None,
+                      stream_file: str | None = None, planner: str | None = None, heuristics=(),
+                      seed: int | None = None, time_limit: float | None = None, max_samples: int | None = None,
+                      tau: float = 1.0, explain: bool = False, quiet: bool = False, plan_file: str | None = None,
+                      run_file: str | None = None, strict: bool = False, search_options: dict | None = None,
+                      memory_limit: int | None = None) -> int:
+    """Plan with streams and print it all; the exit code. The time and memory limits hold for the
+    whole run (call this outside `tampcli.search.limits`: it sets them itself)."""
+    from . import DEFAULT_ALGORITHM, DEFAULT_PLANNER, load_task, solve_task
+
+    task = load_task(domain, problem, stream_file, streams, strict)
+    if not quiet:
+        for w in task.warnings:
+            click.echo(w.render(), err=True)
+    solution = solve_task(task, algorithm=algorithm or DEFAULT_ALGORITHM, planner=planner or DEFAULT_PLANNER,
+                          heuristics=tuple(heuristics) if heuristics else None, seed=seed or 0,
+                          time_limit=time_limit, max_samples=max_samples, tau=tau, search_options=search_options,
+                          memory_limit=memory_limit)
+    if solution.plan is not None:
+        print_plan(solution.plan, quiet)
+        if plan_file is not None:
+            from ..atomic import write_text_atomically
+
+            write_text_atomically(plan_file, solution.plan.to_ipc())
+        if run_file is not None:
+            write_stream_run(run_file, solution, task)
+    if not quiet:
+        print_statistics(solution)
+    text = solution.report(explain)
+    if text:
+        click.echo(text, err=solution.plan is None)
+    return solution.exit_code
+
+
+def print_plan(plan, quiet: bool = False) -> None:
+    width = len(str(len(plan)))
+    label_width = max((len(s.label) for s in plan.steps), default=0)
+    shown: set[str] = set()
+    for i, step in enumerate(plan.steps, 1):
+        click.echo(f"{i:>{width}}  {step.label:<{label_width}}  {step.cost:g}")
+        if quiet:
+            continue
+        for name, entry in (step.values or {}).items():
+            if name in shown or "stream" not in entry:
+                continue
+            shown.add(name)
+            text = str(entry["value"])
+            if len(text) > VALUE_WIDTH:
+                text = text[:VALUE_WIDTH - 3] + "..."
+            click.echo(f"{'':>{width}}      {name} = {text}  ({entry['stream']} {' '.join(entry['inputs'])})")
+
+
+def print_statistics(solution) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    s = solution.statistics
+    table = Table(show_header=False, box=None, pad_edge=False)
+    table.add_column("what", style="bold")
+    table.add_column("value", justify="right")
+    rows = [
+        ("status", solution.status),
+        ("algorithm", f"{s['algorithm']} (planner {s['planner']}, seed {s['seed']})"),
+        ("samples", str(s["samples"])),
+        ("skeletons", str(s["skeletons"])),
+        ("planner calls", str(s["planner_calls"])),
+        ("objects made", str(s["objects"])),
+        ("time", f"{s['time']:.3f} s (grounding and search {s['search_time']:.3f} s, "
+                 f"stream code {s['sample_time']:.3f} s)"),
+    ]
+    if solution.plan is not None:
+        rows.append(("plan length", str(len(solution.plan))))
+        rows.append(("plan cost", f"{solution.plan.cost:g}"))
+    for what, value in rows:
+        table.add_row(what, value)
+    Console(highlight=False).print(table)
+
+
+def write_stream_run(path: str, solution, task) -> None:
+    """The run file: the plan with its values, the four input files, how it was found."""
+    from ..record import write_run
+
+    files = task.files
+    inputs = {"domain": files.domain, "stream": files.stream}
+    if files.problem is not None:
+        inputs["problem"] = files.problem
+    if files.code.endswith(".py"):
+        inputs["code"] = Path(files.code)
+    stats = dict(solution.statistics)
+    metadata = {"seed": stats.pop("seed"), "algorithm": stats.pop("algorithm"),
+                "streams": {name: s["calls"] for name, s in solution.streams.items()},
+                "stream_statistics": stats}
+    if files.code.endswith(".py"):
+        metadata["stream_code"] = str(Path(files.code).resolve())
+    else:
+        metadata["stream_module"] = files.code
+    write_run(path, solution.plan, inputs, metadata)

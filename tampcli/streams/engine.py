@@ -1,0 +1,303 @@
+"""What every stream algorithm shares: one run's state, skeleton search, sampling, checking a plan.
+
+`Run` holds the real evaluations, the budget (time, samples), the counters and the record of
+skeletons tried; the algorithms (incremental.py, focused.py, binding.py) only decide what to
+sample and when to plan again.
+"""
+from __future__ import annotations
+
+import math
+import random
+import time
+from dataclasses import dataclass, replace
+
+from ..lang.errors import TampError
+from ..plan import Plan, PlanStep
+from .closure import Optimistic, optimistic_closure
+from .evaluate import Evaluator, State, World, cost_expression, evaluate_cost
+from .facts import Fact, FactIndex
+from .fluents import blocked_domain, projection, rename_atoms
+from .instances import Evaluations, StreamInstance
+from .preimage import Trace, trace_plan
+from .result import OUT_OF_TIME, SAMPLE_LIMIT, SOLVED, STALLED, SkeletonRecord, StreamSolution
+from .skeleton import Entry, Skeleton, order_fluent_entries, stream_plan
+from .symbolic import PlannerConfig, object_types, plan as symbolic_plan
+from .values import Value, to_json
+
+MAX_RECORDS = 50        # skeletons kept for the explanation
+STALL_LIMIT = 50        # planner calls in a row without a sample before a run gives up
+
+
+@dataclass(frozen=True)
+class StreamOptions:
+    algorithm: str = "adaptive"
+    planner: PlannerConfig = PlannerConfig()
+    seed: int = 0
+    time_limit: float | None = None
+    max_samples: int | None = None
+    tau: float = 1.0                    # adaptive: p(sample a binding) ~ exp(-failures / tau)
+    initial_limit: int | None = None    # complexity limit to start from (None: the stream graph's depth)
+
+
+class Run:
+    def __init__(self, task, options: StreamOptions):
+        self.task, self.options = task, options
+        self.rng = random.Random(options.seed)
+        random.seed(options.seed)        # for stream code that draws from the random module
+        self.ev = Evaluations(task, self.rng)
+        self.started = time.perf_counter()
+        self.deadline = None if options.time_limit is None else self.started + options.time_limit
+        self.planner_calls = 0
+        self.stalls = 0                  # planner calls since the last sample
+        self._samples_seen = 0
+        self.ground_time = 0.0
+        self.search_time = 0.0
+        self.limit = 0
+        self.skeleton_count = 0
+        self.records: list[SkeletonRecord] = []
+        self.last_closure: Optimistic | None = None
+        self.initial_basic = frozenset(f for f in task.init if f[0] in task.fluent_predicates)
+        self._costs = {a.name: cost_expression(a.effect) for a in task.domain.actions}
+        self._numeric = {(n.fluent.name, *n.fluent.args): n.value for n in task.problem.numeric_init}
+
+    # ------------------------------------------------------------------ budget
+    def stop_reason(self) -> str | None:
+        if self.deadline is not None and time.perf_counter() >= self.deadline:
+            return OUT_OF_TIME
+        if self.options.max_samples is not None and self.ev.samples >= self.options.max_samples:
+            return SAMPLE_LIMIT
+        if self.stalls > STALL_LIMIT:
+            return STALLED
+        return None
+
+    def initial_limit(self) -> int:
+        """The longest chain of streams feeding each other: enough for the first optimistic plan."""
+        if self.options.initial_limit is not None:
+            return self.options.initial_limit
+        streams = self.task.streams.streams
+        feeds = {s.name: {t.name for t in streams if {a.predicate for a in s.certified} & {a.predicate
+                                                                                         for a in t.domain}}
+                 for s in streams}
+        depth: dict[str, int] = {}
+
+        def longest(name: str, path: frozenset) -> int:
+            if name in depth:
+                return depth[name]
+            best = 1 + max((longest(n, path | {name}) for n in feeds[name] if n not in path), default=0)
+            depth[name] = best
+            return best
+
+        return max((longest(s.name, frozenset()) for s in streams), default=1)
+
+    # ------------------------------------------------------------------ worlds
+    def _world(self, static: FactIndex, names, real: bool) -> World:
+        domain = self.task.domain
+        world = World(
+            objects={n: object_types(self.ev, n) for n in names},
+            static=static,
+            stream_predicates=self.task.stream_predicates,
+            fluent_predicates=self.task.fluent_predicates,
+            functions=dict(self._numeric),
+            type_parents={t.name: set(t.parents) for t in domain.types})
+        fluent_streams = [s for s in self.task.streams.streams if s.fluents]
+        if real and fluent_streams:
+            by_predicate: dict[str, list] = {}
+            for s in fluent_streams:
+                for a in s.certified:
+                    by_predicate.setdefault(a.predicate, []).append(s)
+            certified = self.ev.fluent_certified
+
+            def fluent_fact(fact: Fact, st: State) -> bool:
+                states = certified.get(fact)
+                if not states:
+                    return False
+                return any(projection(s, st.basic) in states for s in by_predicate.get(fact[0], ()))
+
+            world.fluent_stream_predicates = frozenset(by_predicate)
+            world.fluent_fact = fluent_fact
+            world.fluent_candidates = lambda pred: [f for f in certified if f[0] == pred]
+        return world
+
+    def optimistic_evaluator(self, closure: Optimistic) -> Evaluator:
+        names = set(self.ev.values.by_name)
+        return Evaluator(self.task.domain, self._world(closure.facts, names, real=False))
+
+    def real_evaluator(self) -> Evaluator:
+        names = [n for n, v in self.ev.values.by_name.items() if not v.optimistic]
+        return Evaluator(self.task.domain, self._world(self.ev.facts, names, real=True))
+
+    # ------------------------------------------------------------------ skeletons
+    def find_skeleton(self, limit: float, usable, optimistic_streams=lambda s: True):
+        """(skeleton or None, the closure it was planned over)."""
+        closure = optimistic_closure(self.ev, limit, usable, optimistic_streams)
+        self.last_closure = closure
+        domain, goal = self.task.domain, self.task.problem.goal
+        if self.ev.fluent_failures:
+            domain, renamed = blocked_domain(domain, self.task.streams, self.ev.fluent_failures)
+            goal = rename_atoms(goal, renamed)
+        result = symbolic_plan(self.ev, closure, self.options.planner, domain, goal)
+        self.planner_calls += 1
+        self.stalls = 0 if self.ev.samples > self._samples_seen else self.stalls + 1
+        self._samples_seen = self.ev.samples
+        self.ground_time += result.ground_time
+        self.search_time += result.ground_time + result.search_time
+        if result.steps is None:
+            return None, closure
+        trace = trace_plan(self.optimistic_evaluator(closure), self.task.domain, result.steps, self.initial_basic,
+                           self.task.problem.goal)
+        if not trace.valid:
+            raise TampError(f"internal error: the planner's plan does not replay on the lifted domain "
+                            f"({trace.failure}); please report this with the input files")
+        entries, needed = stream_plan(trace, closure)
+        entries = order_fluent_entries(_split_fluent_tests(entries, trace, closure))
+        self.skeleton_count += 1
+        skeleton = Skeleton(self.skeleton_count, tuple(result.steps), tuple(entries), tuple(needed))
+        self.records.append(SkeletonRecord(skeleton.number, skeleton.describe()))
+        del self.records[:-MAX_RECORDS]
+        return skeleton, closure
+
+    def record(self, skeleton: Skeleton, outcome: str) -> None:
+        for r in reversed(self.records):
+            if r.number == skeleton.number:
+                r.outcome = outcome
+                return
+
+    # ------------------------------------------------------------------ sampling
+    def instance_for(self, entry: Entry, mapping: dict[str, Value], steps) -> StreamInstance | None:
+        """The real instance an entry stands for under `mapping`; None if an input is not made yet."""
+        c = entry.certifier
+        inputs = tuple(mapping.get(v.name, v) for v in c.inputs)
+        if any(v.optimistic for v in inputs):
+            return None
+        facts = frozenset()
+        if c.stream.fluents:
+            facts = projection(c.stream, self.basic_state(steps, mapping, entry.state or 0))
+            if any(a.startswith("#") for f in facts for a in f[1:]):
+                return None
+        return self.ev.instance(c.stream, inputs, facts)
+
+    def basic_state(self, steps, mapping: dict[str, Value], k: int):
+        """The basic facts before step k of the plan under `mapping` (placeholders may remain in them)."""
+        real = [(name, tuple(mapping[a].name if a in mapping else a for a in args)) for name, args in steps[:k]]
+        evaluator = self.real_evaluator()
+        state = evaluator.state(self.initial_basic)
+        actions = {a.name: a for a in self.task.domain.actions}
+        for name, args in real:
+            action = actions[name]
+            b = dict(zip((p.name for p in action.params), args))
+            adds, deletes = evaluator.apply(action.effect, b, state, set())
+            state = evaluator.state((state.basic - deletes) | adds)
+        return state.basic
+
+    @staticmethod
+    def bind(entry: Entry, mapping: dict[str, Value], outputs: tuple[Value, ...]) -> dict[str, Value]:
+        out = dict(mapping)
+        out.update(zip((o.name for o in entry.certifier.outputs), outputs))
+        return out
+
+    # ------------------------------------------------------------------ checking and the result
+    def verify(self, steps, mapping: dict[str, Value]) -> tuple[list | None, Trace | None]:
+        real = substitute(steps, mapping)
+        if real is None:
+            return None, None
+        return real, trace_plan(self.real_evaluator(), self.task.domain, real, self.initial_basic,
+                                self.task.problem.goal)
+
+    def solution(self, real_steps) -> StreamSolution:
+        ev = self.ev
+        uses_costs = any(e is not None for e in self._costs.values())
+        actions = {a.name: a for a in self.task.domain.actions}
+        steps = []
+        for name, args in real_steps:
+            action = actions[name]
+            b = dict(zip((p.name for p in action.params), args))
+            expr = self._costs.get(name)
+            cost = evaluate_cost(expr, b, self._function_value) if expr is not None else (0 if uses_costs else 1)
+            if isinstance(cost, float) and cost.is_integer():
+                cost = int(cost)
+            steps.append(PlanStep(name, tuple(args), cost, _step_values(ev, args)))
+        plan = Plan(tuple(steps), unit_cost=not uses_costs, planner=self.describe(), statistics=self.statistics())
+        return StreamSolution(SOLVED, plan, plan.statistics, [], list(self.records), self.stream_statistics())
+
+    def _function_value(self, name: str, args: tuple[str, ...]) -> float:
+        if name in self.task.code.functions:
+            return self.ev.function_value(name, tuple(self.ev.values[a] for a in args))
+        return self._numeric.get((name, *args), 0)
+
+    def failure(self, status: str, unsolvable_optimistically: bool = False) -> StreamSolution:
+        from .explain import explain
+
+        sentences = explain(self, status, unsolvable_optimistically)
+        return StreamSolution(status, None, self.statistics(), sentences, list(self.records), self.stream_statistics())
+
+    def describe(self) -> str:
+        return f"{self.options.algorithm}[{self.options.planner.label}]"
+
+    def statistics(self) -> dict:
+        return {
+            "algorithm": self.options.algorithm,
+            "planner": self.options.planner.label,
+            "seed": self.options.seed,
+            "samples": self.ev.samples,
+            "skeletons": self.skeleton_count,
+            "planner_calls": self.planner_calls,
+            "complexity_limit": self.limit if math.isfinite(self.limit) else "none",
+            "objects": sum(1 for v in self.ev.values.by_name.values() if not v.optimistic),
+            "certified_facts": len(self.ev.facts) - len(self.task.init),
+            "time": time.perf_counter() - self.started,
+            "search_time": self.search_time,
+            "ground_time": self.ground_time,
+            "sample_time": self.ev.sample_time,
+        }
+
+    def stream_statistics(self) -> dict:
+        return {name: {"calls": s.calls, "successes": s.successes, "outputs": s.outputs, "time": s.time}
+                for name, s in self.ev.stats.items()}
+
+
+def substitute(steps, mapping: dict[str, Value]):
+    out = []
+    for name, args in steps:
+        real = tuple(mapping[a].name if a in mapping else a for a in args)
+        if any(a.startswith("#") for a in real):
+            return None
+        out.append((name, real))
+    return out
+
+
+def _step_values(ev: Evaluations, args) -> dict | None:
+    """The JSON form of the step's values, each with the stream calls that made it (the first one
+    flat, any others under "also"): what validation needs to rebuild their certified facts."""
+    out = {}
+    for a in args:
+        obj = ev.values.get(a)
+        if obj is None or obj.value is None or (isinstance(obj.value, str) and obj.value == a):
+            continue
+        entry = {"value": to_json(obj.value)}
+        origins = ev.origins.get(a, [])
+        if origins:
+            entry.update(_origin_json(origins[0]))
+        if len(origins) > 1:
+            entry["also"] = [_origin_json(o) for o in origins[1:]]
+        out[a] = entry
+    return out or None
+
+
+def _origin_json(origin) -> dict:
+    return {"stream": origin.stream, "inputs": list(origin.inputs), "output": origin.output, "call": origin.call}
+
+
+def _split_fluent_tests(entries: list[Entry], trace: Trace, closure: Optimistic) -> list[Entry]:
+    """A fluent test needed in several states is called in each of them: one entry per state."""
+    states: dict[int, set[int]] = {}
+    for fact, k in trace.needed():
+        c = closure.certifier.get(fact)
+        if c is not None and c.fluent and c.stream.is_test:
+            states.setdefault(id(c), set()).add(k)
+    out = []
+    for e in entries:
+        if id(e.certifier) in states:
+            out.extend(replace(e, state=k) for k in sorted(states[id(e.certifier)]))
+        else:
+            out.append(e)
+    return out

@@ -1,0 +1,112 @@
+"""Ground facts as tuples `(predicate, arg, ...)`, indexed by predicate, and conjunctive queries on them.
+
+`join` finds every binding of the variables of a conjunction of atoms, most bound atom
+first; the stream instantiation (which inputs satisfy a stream's :domain) and the formula
+evaluator's quantifiers both use it.
+"""
+from __future__ import annotations
+
+from collections.abc import Iterable, Iterator
+
+from ..lang.model import Atom, is_variable
+
+Fact = tuple  # (predicate, arg1, ..., argn)
+
+
+def fact_of(atom: Atom, binding: dict[str, str]) -> Fact:
+    return (atom.predicate, *[binding.get(a, a) for a in atom.args])
+
+
+def fact_text(fact: Fact) -> str:
+    return f"({' '.join(fact)})"
+
+
+class FactIndex:
+    """A set of facts with the facts of each predicate at hand."""
+
+    __slots__ = ("facts", "by_predicate")
+
+    def __init__(self, facts: Iterable[Fact] = ()):
+        self.facts: set[Fact] = set()
+        self.by_predicate: dict[str, list[Fact]] = {}
+        for f in facts:
+            self.add(f)
+
+    def add(self, fact: Fact) -> bool:
+        if fact in self.facts:
+            return False
+        self.facts.add(fact)
+        self.by_predicate.setdefault(fact[0], []).append(fact)
+        return True
+
+    def copy(self) -> FactIndex:
+        out = FactIndex()
+        out.facts = set(self.facts)
+        out.by_predicate = {p: list(fs) for p, fs in self.by_predicate.items()}
+        return out
+
+    def __contains__(self, fact: Fact) -> bool:
+        return fact in self.facts
+
+    def __len__(self) -> int:
+        return len(self.facts)
+
+    def __iter__(self):
+        return iter(self.facts)
+
+    def of(self, predicate: str) -> list[Fact]:
+        return self.by_predicate.get(predicate, [])
+
+
+def _bound_count(atom: Atom, binding: dict) -> int:
+    return sum(1 for a in atom.args if not is_variable(a) or a in binding)
+
+
+def join(atoms: tuple[Atom, ...] | list[Atom], index: FactIndex, binding: dict[str, str] | None = None,
+         contains=None) -> Iterator[dict[str, str]]:
+    """Every extension of `binding` under which all `atoms` are facts of `index`.
+
+    `contains(fact)`, when given, decides ground atoms instead of the index (the evaluator
+    passes its own, which also knows derived facts)."""
+    binding = dict(binding or {})
+    todo = [a for a in atoms if a.predicate != "="]
+    equalities = [a for a in atoms if a.predicate == "="]
+    yield from _join(todo, equalities, index, binding, contains or index.facts.__contains__)
+
+
+def _join(todo, equalities, index, binding, contains):
+    if not todo:
+        for eq in equalities:
+            left, right = (binding.get(t, t) for t in eq.args)
+            if is_variable(left) or is_variable(right) or left != right:
+                return
+        yield dict(binding)
+        return
+    atom = max(todo, key=lambda a: _bound_count(a, binding))
+    rest = [a for a in todo if a is not atom]
+    args = [binding.get(a, a) for a in atom.args]
+    if not any(is_variable(a) for a in args):
+        if contains((atom.predicate, *args)):
+            yield from _join(rest, equalities, index, binding, contains)
+        return
+    for fact in index.of(atom.predicate):
+        if len(fact) != len(args) + 1:
+            continue
+        added = []
+        ok = True
+        for term, value in zip(args, fact[1:]):
+            if is_variable(term):
+                bound = binding.get(term)
+                if bound is None:
+                    binding[term] = value
+                    added.append(term)
+                elif bound != value:
+                    ok = False
+                    break
+            elif term != value:
+                ok = False
+                break
+        if ok:
+            yield from _join(rest, equalities, index, binding, contains)
+        for term in added:
+            del binding[term]

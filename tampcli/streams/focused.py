@@ -1,0 +1,60 @@
+"""The focused algorithm: plan with placeholders, then sample exactly what the plan needs.
+
+Each iteration plans over the real facts plus the optimistic closure of the instances still
+enabled, then calls the skeleton's stream plan in order, one sample per instance, stopping
+at the first call that certifies nothing. Every instance called is disabled (it makes no
+placeholders) until planning fails, so the next plan either uses the real values just made
+or turns to other instances: that is the "block and retry". When planning fails with nothing
+disabled, the complexity limit goes up; when it fails with nothing left out by the limit
+either, no plan exists whatever the streams produce.
+"""
+from __future__ import annotations
+
+from .engine import Run
+from .result import UNSOLVABLE
+
+
+def focused(run: Run):
+    run.limit = run.initial_limit()
+    disabled: set[int] = set()
+    while True:
+        stop = run.stop_reason()
+        if stop:
+            return run.failure(stop)
+        skeleton, closure = run.find_skeleton(run.limit, lambda inst: id(inst) not in disabled)
+        if skeleton is None:
+            if disabled:
+                disabled.clear()
+            elif closure.cut:
+                run.limit += 1
+            else:
+                return run.failure(UNSOLVABLE, unsolvable_optimistically=True)
+            continue
+        mapping = {}
+        failed = None
+        for entry in skeleton.entries:
+            if entry.certifier.stream is None:      # a rule: true once its domain facts are
+                continue
+            inst = run.instance_for(entry, mapping, skeleton.steps)
+            if inst is None:
+                failed = f"{entry.label}: an input was not made"
+                break
+            disabled.add(id(inst))
+            made = run.ev.call(inst) if not inst.exhausted else []
+            if not made and entry.certifier.real is None and inst.outputs:
+                made = [inst.outputs[-1]]            # placeholders' inputs became values already used
+            if not made:
+                failed = f"{inst.label()} certified nothing"
+                break
+            mapping = run.bind(entry, mapping, made[0])
+            if run.stop_reason():
+                failed = "stopped: " + run.stop_reason()
+                break
+        if failed:
+            run.record(skeleton, f"failed: {failed}")
+            continue
+        real, trace = run.verify(skeleton.steps, mapping)
+        if trace is not None and trace.valid:
+            run.record(skeleton, "solved")
+            return run.solution(real)
+        run.record(skeleton, "sampled, but the plan " + (trace.failure if trace else "kept a placeholder"))

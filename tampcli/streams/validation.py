@@ -1,0 +1,228 @@
+"""Validating a stream plan: replay it, then check every certified fact it relies on again.
+
+The plan's step values say where each value came from (stream, inputs, output). From them
+the facts their streams certified are rebuilt; every fact a test stream (or a fluent
+stream, in the state it is needed in) could certify about the plan's objects is assumed
+for the replay, and each one the replay shows the plan relying on is then decided by
+calling the test again. A fact from a sampler cannot be re-derived by sampling; it is
+checked by the module's `check_<stream>(*inputs, *outputs)` when there is one, and
+reported as taken from the run otherwise.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..plan import Plan
+from .closure import apply_rules
+from .engine import Run, StreamOptions
+from .evaluate import Evaluator
+from .facts import Fact, fact_of, fact_text, join
+from .fluents import fluent_arguments, projection
+from .preimage import trace_plan
+from .protocol import Code, truth
+from .values import Origin, Value, from_json
+
+RETESTED, CHECKED, RECORDED = "re-tested", "checked", "recorded"
+
+
+@dataclass(frozen=True)
+class FactCheck:
+    fact: Fact
+    state: int                  # the state it is needed in (0: initial)
+    stream: str
+    how: str                    # re-tested | checked (by check_<stream>) | recorded (taken from the run)
+    ok: bool
+
+    def render(self) -> str:
+        verdict = "ok" if self.ok else "FALSE"
+        return f"{fact_text(self.fact)} in state {self.state}: {self.how} by '{self.stream}': {verdict}"
+
+
+@dataclass
+class StreamValidation:
+    valid: bool
+    failure: str | None = None                      # the replay's first failure, in words
+    checks: list[FactCheck] = field(default_factory=list)
+
+    @property
+    def failed_checks(self) -> list[FactCheck]:
+        return [c for c in self.checks if not c.ok]
+
+    def render(self) -> str:
+        lines = ["plan valid" if self.valid else "plan INVALID"]
+        if self.failure:
+            lines.append(f"  {self.failure}")
+        counts = {how: sum(1 for c in self.checks if c.how == how) for how in (RETESTED, CHECKED, RECORDED)}
+        lines.append(f"  {len(self.checks)} certified facts relied on: {counts[RETESTED]} re-tested, "
+                     f"{counts[CHECKED]} checked, {counts[RECORDED]} taken from the run")
+        lines.extend("  " + c.render() for c in self.failed_checks)
+        return "\n".join(lines)
+
+    def to_report(self, name: str, plan: Plan):
+        """The same verdict as a `tampcli.validate.ValidationReport` (what `tamp validate` prints):
+        a failed check is a precondition failure of the step that relies on the fact."""
+        from ..validate import Failure, ValidationReport
+
+        failures = []
+        if self.failure and not self.failed_checks:
+            kind = "goal" if "goal" in self.failure else "precondition"
+            failures.append(Failure(kind, self.failure))
+        for c in self.failed_checks:
+            step = c.state + 1 if c.state < len(plan.steps) else None
+            action = plan.steps[c.state].label if step is not None else None
+            where = f"step {step} {action}" if step is not None else "the goal"
+            failures.append(Failure("goal" if step is None else "precondition",
+                                    f"{where} relies on {fact_text(c.fact)}, which '{c.stream}' does not certify "
+                                    "for the plan's values", step, action))
+        return ValidationReport(name, self.valid, len(plan.steps), len(plan.steps), plan.cost, None, plan.unit_cost,
+                                tuple(failures), tuple(s.cost for s in plan.steps))
+
+    def to_json(self) -> dict:
+        return {"valid": self.valid, "failure": self.failure,
+                "checks": [{"fact": fact_text(c.fact), "state": c.state, "stream": c.stream, "how": c.how,
+                            "ok": c.ok} for c in self.checks]}
+
+
+def validate_plan(task, plan: Plan, decode=None) -> StreamValidation:
+    """Check `plan` (steps with the values `solve` records) against a loaded StreamTask."""
+    module = task.code.module
+    decode = decode or getattr(module, "from_json", None) or from_json
+    run = Run(task, StreamOptions(algorithm="validate"))
+    ev = run.ev
+    made = _plan_values(ev, plan, decode)
+    recorded = _recorded_facts(ev, made)
+    apply_rules(ev)
+    candidates = _test_candidates(ev)
+    static = ev.facts.copy()
+    for fact in candidates:
+        static.add(fact)
+    names = list(ev.values.by_name)
+    world = run._world(static, names, real=False)
+    evaluator = Evaluator(task.domain, world)
+    steps = [(s.action, tuple(s.args)) for s in plan.steps]
+    trace = trace_plan(evaluator, task.domain, steps, run.initial_basic, task.problem.goal)
+    result = StreamValidation(trace.valid, trace.failure)
+    for fact, k in trace.needed():
+        check = _check(ev, fact, k, trace, candidates, recorded, module)
+        if check is not None:
+            result.checks.append(check)
+    if result.failed_checks:
+        result.valid = False
+        first = min(result.failed_checks, key=lambda c: c.state)
+        where = f"step {first.state + 1}" if first.state < len(steps) else "the goal"
+        result.failure = result.failure or (f"{where} relies on {fact_text(first.fact)}, which "
+                                            f"'{first.stream}' does not certify now")
+    return result
+
+
+def _plan_values(ev, plan: Plan, decode) -> dict[tuple, dict[int, Value]]:
+    """Give the plan's objects their recorded values; (stream, inputs, call) -> {output index: object}."""
+    groups: dict[tuple, dict[int, Value]] = {}
+    for step in plan.steps:
+        for name, entry in (step.values or {}).items():
+            if not isinstance(entry, dict) or "value" not in entry:
+                continue
+            origins = [Origin(o["stream"], tuple(o.get("inputs", ())), int(o.get("output", 0)), int(o.get("call", 0)))
+                       for o in [entry, *entry.get("also", ())] if "stream" in o]
+            known = ev.values.get(name)
+            if known is not None and known.origin is None:
+                obj = known                      # a problem object: the module's value stands
+            else:
+                obj = Value(name, decode(entry["value"]), origins[0] if origins else None, 1 if origins else 0)
+                ev.values.by_name[name] = obj
+            for origin in origins:
+                groups.setdefault((origin.stream, origin.inputs, origin.call), {})[origin.output] = obj
+    return groups
+
+
+def _recorded_facts(ev, groups) -> dict[Fact, tuple[str, tuple, tuple]]:
+    """The certified facts of every recorded stream call: fact -> (stream, inputs, outputs)."""
+    out = {}
+    for (stream_name, inputs, _), outputs in groups.items():
+        stream = ev.task.streams.stream(stream_name)
+        if stream is None or len(outputs) != len(stream.outputs):
+            continue
+        values = tuple(outputs[i] for i in range(len(stream.outputs)))
+        b = dict(zip(stream.input_names, inputs))
+        b.update(zip(stream.output_names, (v.name for v in values)))
+        for atom in stream.certified:
+            fact = fact_of(atom, b)
+            out[fact] = (stream_name, inputs, tuple(v.name for v in values))
+            ev.add_fact(fact, None)
+    return out
+
+
+def _test_candidates(ev) -> dict[Fact, tuple[str, dict]]:
+    """Every fact a test or fluent stream could certify about known objects: fact -> (stream, binding)."""
+    out = {}
+    for s in ev.task.streams.streams:
+        if not (s.is_test or s.fluents):
+            continue
+        for b in list(join(s.domain, ev.facts)):
+            for atom in s.certified:
+                if s.is_test:
+                    out.setdefault(fact_of(atom, b), (s.name, b))
+    return out
+
+
+def _check(ev, fact: Fact, k: int, trace, candidates, recorded, module) -> FactCheck | None:
+    task = ev.task
+    values = ev.values
+    if fact in candidates:
+        name, b = candidates[fact]
+        stream = task.streams.stream(name)
+        args = tuple(values[b[v]].value for v in stream.input_names)
+        fluents = None
+        if stream.fluents:
+            facts = projection(stream, trace.states[min(k, len(trace.states) - 1)].basic)
+            fluents = fluent_arguments(facts, values)
+        ok = truth(task.code.streams[name], args, fluents, ev.rng)
+        return FactCheck(fact, k, name, RETESTED, ok)
+    if fact in recorded:
+        name, inputs, outputs = recorded[fact]
+        hook = _hook(module, name)
+        if hook is None:
+            return FactCheck(fact, k, name, RECORDED, True)
+        args = tuple(values[n].value for n in (*inputs, *outputs))
+        return FactCheck(fact, k, name, CHECKED, truth(hook, args))
+    if fact in task.init:
+        return None
+    certifier = ev.certifier.get(fact)
+    return FactCheck(fact, k, "a rule" if certifier is None else certifier.stream.name, RECORDED, True)
+
+
+def _hook(module, stream_name: str) -> Code | None:
+    attr = "check_" + stream_name.lower().replace("-", "_")
+    target = getattr(module, attr, None)
+    return Code.of(stream_name, target, attr) if callable(target) else None
+
+
+
+def validate_run_file(run, streams=None, allow_attached_code: bool = False) -> StreamValidation:
+    """`validate_plan` for a run file read with `tampcli.record.read_run` (see streams.validate_run)."""
+    import tempfile
+    from pathlib import Path
+
+    from ..lang.errors import TampError
+    from .bindings import load_module
+    from .loading import load_texts
+
+    for role in ("domain", "stream"):
+        if role not in run.inputs:
+            raise TampError(f"{run.path}: the run file has no {role} attachment: it is not a stream run")
+    texts = {role: (f"{run.path}[{run.inputs[role].name}]", run.inputs[role].text)
+             for role in ("domain", "problem", "stream") if role in run.inputs}
+    recorded = run.metadata.get("tamp.run", {})
+    source = streams or recorded.get("stream_module")
+    code_path = recorded.get("stream_code")
+    if source is None and code_path and Path(code_path).is_file():
+        source = code_path
+    if source is None:
+        if "code" not in run.inputs or not allow_attached_code:
+            raise TampError(f"{run.path}: name the stream code to validate with (--streams FILE.py); the run's "
+                            "attached code runs only when allowed")
+        folder = tempfile.mkdtemp(prefix="tamp-streams-")
+        source = str(Path(folder) / run.inputs["code"].name)
+        Path(source).write_text(run.inputs["code"].text, encoding="utf-8")
+    task = load_texts(texts, load_module(source))
+    return validate_plan(task, run.plan)

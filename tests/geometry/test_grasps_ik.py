@@ -1,0 +1,74 @@
+"""Grasps from shapes, and IK that reaches them: verified by forward kinematics, within limits, free."""
+import math
+import random
+
+import pytest
+
+from tampcli.geometry.grasps import box_grasps, cylinder_grasp, sample_grasps
+from tampcli.geometry.ik import InverseKinematics
+from tampcli.geometry.poses import quat_rotate
+from tampcli.geometry.robots import PANDA, GripperSpec
+from tampcli.geometry.scene import Box, Cylinder
+
+
+def axis(pose, v):
+    return quat_rotate(pose.orientation, v)
+
+
+def test_box_grasps_fit_the_gripper():
+    grasps = box_grasps("b", Box((0.05, 0.06, 0.1)), PANDA.gripper)
+    assert {g.kind for g in grasps} == {"top", "side"}
+    assert all(g.width <= PANDA.gripper.max_opening for g in grasps)
+    assert len(grasps) == 4 + 8
+    # Too wide across one axis: only the grasps closing across the other remain.
+    narrow = box_grasps("b", Box((0.05, 0.2, 0.1)), PANDA.gripper)
+    assert narrow and all(g.width == pytest.approx(0.05) for g in narrow)
+    assert box_grasps("b", Box((0.2, 0.2, 0.1)), PANDA.gripper) == []
+
+
+def test_grasp_geometry():
+    top = box_grasps("b", Box((0.05, 0.05, 0.1)), PANDA.gripper, kinds=("top",))[0]
+    assert axis(top.tool_in_object, (0, 0, 1)) == pytest.approx((0, 0, -1), abs=1e-12)     # pointing down
+    assert top.tool_in_object.position == pytest.approx((0, 0, 0.05 - 0.02))                # 2 cm deep
+    # The pre-grasp is straight back along the approach axis.
+    back = top.approach_in_object.position
+    assert back == pytest.approx((0, 0, 0.03 + 0.08))
+    side = cylinder_grasp("c", Cylinder(0.03, 0.1), PANDA.gripper, "side", math.pi / 2)
+    assert axis(side.tool_in_object, (0, 0, 1)) == pytest.approx((0, 1, 0), abs=1e-12)      # towards +y
+    assert abs(axis(side.tool_in_object, (0, 1, 0))[2]) < 1e-12                            # fingers level
+    assert side.approach_in_object.position[2] == pytest.approx(0.08)                     # and raised
+
+
+def test_suction_and_cylinders():
+    suction = GripperSpec()
+    assert cylinder_grasp("c", Cylinder(0.03, 0.1), suction, "side", 0.0) is None
+    grasps = sample_grasps("c", Cylinder(0.03, 0.1), suction, random.Random(0))
+    assert all(next(grasps).kind == "top" for _ in range(5))
+    wide = sample_grasps("c", Cylinder(0.1, 0.1), PANDA.gripper, random.Random(0))
+    assert next(wide, None) is None
+
+
+@pytest.mark.parametrize("name", ["box", "cup"])
+def test_ik_reaches_grasps_within_a_millimetre(world, name):
+    ik = InverseKinematics(world)
+    rng = random.Random(7)
+    body, pose = world.scene.body(name), world.pose(name)
+    reached = 0
+    for grasp, _ in zip(sample_grasps(name, body.shape, world.scene.robot.gripper, rng), range(6)):
+        target = grasp.tool_pose(pose)
+        q = ik.solve(target, rng)
+        if q is None:
+            continue
+        reached += 1
+        dpos, dang = world.tool_pose(q).distance(target)
+        assert dpos < 1e-3 and dang < 1e-2
+        assert world.within_limits(q)
+        assert world.checker.conf_free(q)
+    assert reached >= 3
+    assert world.conf() == pytest.approx(world.start_conf)
+
+
+def test_unreachable_pose_gives_none(world):
+    from tampcli.geometry.poses import Pose
+    ik = InverseKinematics(world)
+    assert ik.solve(Pose.translation(3.0, 0.0, 1.0), random.Random(0)) is None

@@ -1,0 +1,95 @@
+"""OMPL motions: planned around a wall, checked at every interpolated sample, blocked ones fail."""
+import json
+from itertools import pairwise
+
+import pytest
+from scenes import CAGED
+
+from tampcli.geometry import paths
+from tampcli.lang.errors import UsageError
+
+ompl = pytest.importorskip("ompl", reason="motion planning needs OMPL's bindings (the robot extra)")
+from tampcli.geometry.motion import MotionPlanner, MotionSettings, motion_planners
+
+# Hand down on either side of the wall: the straight joint-space line sweeps through it.
+LEFT = (0.3, 0.35, 0.0, -2.1, 0.0, 2.45, 0.8)
+RIGHT = (-0.3, 0.35, 0.0, -2.1, 0.0, 2.45, 0.8)
+ABOVE_WALL = (0.0, -0.194, 0.0, -2.045, 0.0, 1.851, 0.785)    # fingertips 4 cm above the wall's top
+
+
+def test_the_query_needs_planning(wall_world):
+    free = wall_world.checker.compile()
+    with wall_world.saved():
+        assert free(LEFT) and free(RIGHT)
+        assert not paths.segment_free(free, LEFT, RIGHT)
+
+
+@pytest.mark.parametrize("planner", ["rrtconnect", "prm", "bitstar"])
+def test_planned_path_is_free_at_every_sample(wall_world, planner):
+    mp = MotionPlanner(wall_world, MotionSettings(planner=planner, time_limit=5.0))
+    path = mp.plan(LEFT, RIGHT)
+    assert path is not None, mp.queries
+    assert path[0] == LEFT and path[-1] == RIGHT
+    assert mp.queries[-1].planner == planner and mp.queries[-1].solved
+    free = wall_world.checker.compile()
+    with wall_world.saved():
+        samples = list(paths.interpolate(path, paths.DEFAULT_RESOLUTION))
+        assert all(free(q) for q in samples)
+        assert all(paths.distance(a, b) <= paths.DEFAULT_RESOLUTION + 1e-12 for a, b in pairwise(samples))
+    assert all(wall_world.within_limits(q) for q in path)
+    assert wall_world.conf() == pytest.approx(wall_world.start_conf)
+
+
+def test_a_free_straight_line_skips_the_planner(world):
+    mp = MotionPlanner(world)
+    goal = tuple(v + 0.1 for v in world.start_conf[:3]) + world.start_conf[3:]
+    assert mp.plan(world.start_conf, goal) == (world.start_conf, goal)
+    assert mp.queries[-1].planner == "direct"
+
+
+def test_the_held_object_is_carried_through_the_check(wall_world):
+    """A box hanging under the hand: what clears the wall empty-handed does not with the box."""
+    from tampcli.geometry.poses import Pose
+    hanging = Pose((0, 0, 0.06), (1, 0, 0, 0))      # the box 6 cm under the tool point
+    attachment = wall_world.attachment_for("box", hanging)
+    assert wall_world.checker.conf_free(ABOVE_WALL)
+    mp = MotionPlanner(wall_world, MotionSettings(time_limit=5.0))
+    with wall_world.placed(attachment=attachment, park_others=True):     # the cup out of the way
+        assert not wall_world.checker.conf_free(ABOVE_WALL)
+        assert {"box", "wall"} == {n for c in wall_world.checker.contacts(ABOVE_WALL) for n in (c.a, c.b)}
+        path = mp.plan(LEFT, RIGHT)
+        assert path is not None
+        free = wall_world.checker.compile()
+        assert all(free(q) for q in paths.interpolate(path))
+    assert wall_world.attachment is None
+
+
+def test_blocked_motion_fails(make_world):
+    scene = json.loads(json.dumps(CAGED))
+    scene["robot"]["start"] = {"panda_joint1": 0.0, "panda_joint2": 1.5, "panda_joint4": -0.3}
+    w = make_world(json.dumps(scene))
+    mp = MotionPlanner(w, MotionSettings(time_limit=0.2))
+    assert mp.plan((0.0,), (2.9,)) is None
+    assert not mp.queries[-1].solved and mp.queries[-1].planner == "rrtconnect"
+    assert mp.plan((0.0,), (-1.0,)) == ((0.0,), (-1.0,))          # the free side still works
+    assert mp.plan((0.0,), (1.6,)) is None and mp.queries[-1].status == "invalid goal"
+
+
+def test_every_exposed_planner_solves_a_query(make_world):
+    """One free 1-joint query needing a detour, for each planner the bindings expose."""
+    scene = json.loads(json.dumps(CAGED))
+    scene["robot"]["joints"] = ["panda_joint1", "panda_joint2"]
+    scene["robot"]["start"] = {"panda_joint1": 0.0, "panda_joint2": 1.5, "panda_joint4": -0.3}
+    w = make_world(json.dumps(scene))
+    names = motion_planners()
+    assert {"rrtconnect", "rrt", "rrtstar", "prm", "prmstar", "bitstar"} <= set(names)
+    for name in names:
+        mp = MotionPlanner(w, MotionSettings(planner=name, time_limit=2.0))
+        path = mp.plan((0.0, 1.5), (2.5, 1.5))       # joint 2 must raise the arm to pass between the walls
+        assert path is not None, (name, mp.queries)
+        assert mp.queries[-1].planner == name
+
+
+def test_unknown_planner_is_a_usage_error(world):
+    with pytest.raises(UsageError, match="did you mean 'rrtconnect'"):
+        MotionPlanner(world, MotionSettings(planner="rrtconect"))

@@ -1,0 +1,138 @@
+"""The geometric streams, called through tampcli.streams' protocol as the planner calls them."""
+import random
+from itertools import pairwise
+
+import pytest
+from scenes import panda_table
+
+from tampcli.geometry.approach import Approach
+from tampcli.geometry.checks import first_collision, timed_samples, trajectory_pose_free
+from tampcli.geometry.placements import is_on
+from tampcli.geometry.poses import Pose
+from tampcli.geometry.scene_file import parse_scene
+from tampcli.geometry.trajectory import Trajectory, check_limits
+from tampcli.streams.protocol import Code, Sampler, truth
+
+pytest.importorskip("pybullet", reason="robot streams need pybullet (the robot extra)")
+pytest.importorskip("ompl", reason="motion streams need OMPL's bindings (the robot extra)")
+from tampcli.geometry.streams import GeometricStreams
+
+
+@pytest.fixture(scope="module")
+def geo():
+    g = GeometricStreams(parse_scene(panda_table(), "scene.json"))
+    yield g
+    g.close()
+
+
+def draw(geo, name, *inputs, fluents=None, n_outputs=1, rng=None):
+    """One output of a stream, through the protocol's Sampler (what the algorithms use)."""
+    code = Code.of(name, geo.streams()[name], name)
+    sampler = Sampler(code, inputs, n_outputs, fluents=fluents, rng=rng or random.Random(0))
+    for _ in range(10):
+        out = sampler.draw()
+        if out:
+            return out[0] if n_outputs > 1 else out[0][0]
+        if sampler.exhausted:
+            return None
+    return None
+
+
+def limits(world):
+    return [j.max_velocity for j in world.joints], [j.max_acceleration for j in world.joints]
+
+
+def at_start(geo):
+    v = geo.values()
+    return [("AtPose", o, v[f"p0-{o}"]) for o in ("box", "cup")]
+
+
+def test_values_and_signatures(geo):
+    v = geo.values()
+    assert v["q0"] == geo.world.start_conf and v["p0-cup"] == geo.scene.body("cup").pose
+    assert Code.of("m", geo.plan_free_motion, "m").wants_fluents
+    assert Code.of("p", geo.sample_pose, "p").wants_rng
+
+
+def test_pick_and_place_streams(geo):
+    w = geo.world
+    before = w.snapshot()
+    v = geo.values()
+    rng = random.Random(3)
+    pose0 = v["p0-box"]
+    grasp = approach = None
+    for grasp in geo.sample_grasp("box", rng=rng):
+        found = draw(geo, "inverse-kinematics", "box", pose0, grasp, n_outputs=2, rng=rng)
+        if found:
+            q_pick, approach = found
+            break
+    assert isinstance(approach, Approach) and q_pick == approach.approach_conf
+    dpos, _ = w.tool_pose(approach.grasp_conf).distance(grasp.tool_pose(pose0))
+    assert dpos < 1e-3
+    into, out = approach.executed(holding=False)
+    assert into.attachment is None and out.attachment is not None and out.attachment.body == "box"
+
+    free = draw(geo, "plan-free-motion", v["q0"], q_pick, fluents=at_start(geo))
+    assert isinstance(free, Trajectory) and free.start == v["q0"] and free.end == pytest.approx(q_pick)
+    assert check_limits(free, *limits(w)) is None
+
+    pose1 = draw(geo, "sample-pose", "box", "counter", rng=rng)
+    assert is_on(geo.scene.body("box"), pose1, geo.scene.place("counter"))
+    place = draw(geo, "inverse-kinematics", "box", pose1, grasp, n_outputs=2, rng=rng)
+    assert place is not None
+    q_place, approach2 = place
+    carry = draw(geo, "plan-holding-motion", q_pick, q_place, "box", grasp,
+                 fluents=[("AtPose", "cup", v["p0-cup"])])
+    assert carry is not None and carry.attachment == out.attachment
+    assert check_limits(carry, *limits(w)) is None
+
+    # Every motion of the plan is collision-free in the world as the plan leaves it.
+    with w.placed(poses={"box": pose0}):
+        for t in (free, into):
+            assert first_collision(w, t) is None
+    for t in (out, carry, approach2.executed(holding=True)[0]):
+        assert first_collision(w, t) is None
+    with w.placed(poses={"box": pose1}):
+        assert first_collision(w, approach2.executed(holding=True)[1]) is None
+    assert w.snapshot() == before
+
+
+def test_cfree_tests(geo):
+    v = geo.values()
+    box, cup = v["p0-box"], v["p0-cup"]
+    tests = geo.streams()
+    code = Code.of("t", tests["test-cfree-pose-pose"], "t")
+    assert truth(code, ("box", box, "cup", cup))
+    assert not truth(code, ("box", box, "cup", Pose.translation(*box.position)))
+    grasp = next(geo.sample_grasp("box", rng=random.Random(0)))
+    above = Pose.translation(box.position[0], box.position[1], box.position[2] + 0.06)
+    assert geo.test_cfree_approach_pose("box", box, grasp, "cup", cup)
+    if grasp.kind == "top":
+        assert not geo.test_cfree_approach_pose("box", box, grasp, "cup", above)
+
+
+def test_traj_pose_finds_an_object_in_the_way(geo):
+    w = geo.world
+    v = geo.values()
+    q1 = (0.6, 0.3, 0.0, -2.0, 0.0, 2.3, 0.8)
+    motion = draw(geo, "plan-free-motion", v["q0"], q1, fluents=at_start(geo))
+    assert motion is not None
+    assert geo.test_cfree_traj_pose(motion, "cup", v["p0-cup"])
+    mid = motion.at(motion.duration / 2)
+    in_the_way = w.tool_pose(mid)
+    assert not geo.test_cfree_traj_pose(motion, "cup", in_the_way)
+    assert not trajectory_pose_free(w, motion, "cup", in_the_way)
+    # The samples walked are dense: consecutive ones at most the resolution apart.
+    samples = [q for _, q in timed_samples(motion)]
+    assert max(sum((a - b) ** 2 for a, b in zip(x, y)) ** 0.5 for x, y in pairwise(samples)) <= 0.02 + 1e-9
+
+
+def test_supported_and_reachable(geo):
+    v = geo.values()
+    assert geo.test_supported("box", v["p0-box"], "table")
+    assert not geo.test_supported("box", v["p0-box"], "counter")
+    grasp = next(geo.sample_grasp("cup", rng=random.Random(0)))
+    assert geo.test_reachable("cup", v["p0-cup"], grasp)
+    far = Pose.translation(3.0, 0.0, 0.75)
+    assert not geo.test_reachable("cup", far, grasp)
+    assert geo.distance((0, 0), (3, 4)) == 5

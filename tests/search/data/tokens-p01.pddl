@@ -1,0 +1,5 @@
+(define (problem two-jobs)
+  (:domain tokens)
+  (:objects j1 j2 - job)
+  (:init (token))
+  (:goal (and (done j1) (done j2))))

@@ -1,0 +1,122 @@
+"""`tamp plan` and `tamp planners` end to end: exit codes, stdout, the plan file."""
+import json
+from pathlib import Path
+
+import pytest
+
+from tampcli import exitcodes
+from tampcli.cli import main
+from tampcli.lang import load_task
+from tampcli.planfile import read_plan_file
+from tampcli.validate import validate_plan
+
+DATA = Path(__file__).resolve().parent.parent / "data"
+GRIPPER = (str(DATA / "gripper" / "domain.pddl"), str(DATA / "gripper" / "p01.pddl"))
+BRIEFCASE = (str(DATA / "briefcaseworld" / "domain.pddl"), str(DATA / "briefcaseworld" / "p01.pddl"))
+HERE = Path(__file__).resolve().parent / "data"
+TOKENS = str(HERE / "tokens-domain.pddl")
+
+
+def tamp(capsys, *args):
+    with pytest.raises(SystemExit) as exit_info:
+        main(list(args))
+    out = capsys.readouterr()
+    return exit_info.value.code, out.out, out.err
+
+
+def test_plan_prints_steps_and_statistics_and_writes_an_ipc_plan_file(capsys, tmp_path):
+    plan_file = tmp_path / "sas_plan"
+    code, out, err = tamp(capsys, "plan", *GRIPPER, "--plan-file", str(plan_file))
+    assert code == exitcodes.SUCCESS
+    text = plan_file.read_text()
+    steps = [line for line in text.splitlines() if line.startswith("(")]
+    assert text.splitlines()[-1].startswith("; cost = ") and text.rstrip().endswith("(unit cost)")
+    for i, step in enumerate(steps, 1):
+        assert f"{i}  {step}" in out
+    for row in ("parse time", "ground time", "search time", "expanded", "generated", "evaluated", "plan length",
+                "plan cost"):
+        assert row in out
+    domain, problem, _ = load_task(*GRIPPER)
+    report = validate_plan(domain, problem, read_plan_file(str(plan_file)).plan)
+    assert report.valid and report.cost == len(steps)
+    assert not list(tmp_path.glob(".sas_plan.*"))          # the temporary file was renamed
+
+
+def test_quiet_prints_only_the_plan(capsys):
+    code, out, err = tamp(capsys, "plan", *GRIPPER, "-q", "-p", "astar", "-H", "lmcut")
+    assert code == 0
+    lines = out.splitlines()
+    assert lines and all(line.split()[0].isdigit() and "(" in line for line in lines)
+    assert err == ""
+
+
+@pytest.mark.parametrize("args", [("-p", "gbfs", "-H", "hff", "--lazy", "--preferred"), ("-p", "wastar", "-w", "2"),
+                                  ("-p", "ehc", "-H", "hadd"), ("-p", "gbfs", "-H", "hff", "-H", "lmcount"),
+                                  ("-p", "lama", "--time-limit", "30"), ("--seed", "3", "--memory-limit", "4G")])
+def test_search_options(capsys, args):
+    code, out, _ = tamp(capsys, "plan", *GRIPPER, *args)
+    assert code == 0
+    assert "plan length" in out
+
+
+def test_unsolvable_and_incomplete_exit_codes(capsys):
+    code, out, err = tamp(capsys, "plan", TOKENS, str(HERE / "tokens-p01.pddl"))
+    assert code == exitcodes.UNSOLVABLE
+    assert "proved unsolvable" in err
+    code, _, err = tamp(capsys, "plan", TOKENS, str(HERE / "tokens-p01.pddl"), "-p", "ehc", "-H", "hff")
+    assert code == exitcodes.UNSOLVED_INCOMPLETE
+    code, out, _ = tamp(capsys, "plan", TOKENS, str(HERE / "tokens-p02.pddl"), "-q")
+    assert code == 0 and "(do j1)" in out
+
+
+def test_unsupported_feature_exit_code(capsys):
+    code, out, err = tamp(capsys, "plan", *BRIEFCASE, "-p", "seq-opt-lmcut")
+    assert code == exitcodes.UNSUPPORTED
+    assert "conditional effects" in err and "Traceback" not in err
+    assert out == ""
+
+
+@pytest.mark.parametrize("args, words", [(("-p", "astra"), "did you mean astar"),
+                                         (("-p", "lama", "-H", "hff"), "fixes its heuristics"),
+                                         (("--memory-limit", "lots"), "memory-limit")])
+def test_usage_errors(capsys, args, words):
+    code, _, err = tamp(capsys, "plan", *GRIPPER, *args)
+    assert code == exitcodes.USAGE_ERROR
+    assert words in err
+
+
+def test_time_limit_reached_before_the_search(capsys, monkeypatch):
+    import time
+
+    import tampcli.ground
+
+    monkeypatch.setattr(tampcli.ground, "ground", lambda *args, **kwargs: time.sleep(60))
+    code, _, err = tamp(capsys, "plan", *GRIPPER, "--time-limit", "0.2")
+    assert code == exitcodes.OUT_OF_TIME
+    assert "time limit" in err
+
+
+def test_planners_lists_the_registry(capsys):
+    code, out, _ = tamp(capsys, "planners")
+    assert code == 0
+    for name in ("lama", "lama-first", "seq-opt-lmcut", "astar", "gbfs", "ehc", "bfs", "hff", "lmcut", "lmcount",
+                 "hmax", "hadd", "blind", "goalcount"):
+        assert name in out
+    code, out, _ = tamp(capsys, "planners", "--json")
+    entries = {e["name"]: e for e in json.loads(out)}
+    assert entries["lmcut"]["capabilities"]["admissible"] is True
+    assert entries["lmcut"]["capabilities"]["conditional_effects"] is False
+    assert entries["seq-opt-lmcut"]["capabilities"]["optimal"] is True
+    assert entries["lama-first"]["capabilities"]["optimal"] is False
+    assert entries["lama"]["capabilities"]["anytime"] is True
+
+
+def test_anytime_search_stopped_by_the_time_limit_keeps_its_best_plan(capsys, tmp_path):
+    """LAMA needs far longer than the limit to prove its last plan optimal on logistics p01."""
+    logistics = (str(DATA / "logistics00" / "domain.pddl"), str(DATA / "logistics00" / "p01.pddl"))
+    plan_file = tmp_path / "plan"
+    code, out, err = tamp(capsys, "plan", *logistics, "-p", "lama", "--time-limit", "1.5", "--plan-file", str(plan_file))
+    assert code == exitcodes.SUCCESS
+    assert "best found" in err and "out of time" in out
+    domain, problem, _ = load_task(*logistics)
+    assert validate_plan(domain, problem, read_plan_file(str(plan_file)).plan).valid

@@ -1,0 +1,81 @@
+"""Planners on IPC problems copied into tests/data: every plan passes the independent validator (on
+the lifted model), and A* costs agree across admissible heuristics (blind is uniform-cost search,
+so it is the reference where nothing else is known)."""
+from functools import lru_cache
+from pathlib import Path
+
+import pytest
+
+import planning_tasks as pt
+from tampcli.ground import ground
+from tampcli.lang import load_task
+from tampcli.lang.errors import UnsupportedError
+from tampcli.plan import Plan, PlanStep
+from tampcli.search import Status, solve
+from tampcli.validate import validate_plan
+
+DATA = Path(__file__).resolve().parent.parent / "data"
+DOMAINS = ["blocks", "briefcaseworld", "childsnack", "depots", "freecell", "gripper", "logistics00",
+           "miconic-fulladl", "mprime", "parcprinter", "psr-middle", "rovers", "satellite", "schedule", "sokoban",
+           "storage", "visitall", "elevators"]
+# where an admissible heuristic needs seconds on p01, leave it out to keep the suite fast
+TOO_SLOW = {"logistics00": {"blind", "hmax"}, "elevators": {"blind", "hmax", "lmcut"}, "freecell": {"lmcut"}}
+
+
+def available(name):
+    folder = DATA / name
+    domain = folder / "domain.pddl"
+    if not domain.exists():
+        domain = folder / "domain-p01.pddl"
+    return domain.exists() and (folder / "p01.pddl").exists()
+
+
+PRESENT = [d for d in DOMAINS if available(d)]
+
+
+@lru_cache(maxsize=None)
+def load(name):
+    folder = DATA / name
+    domain_path = folder / "domain.pddl"
+    if not domain_path.exists():
+        domain_path = folder / "domain-p01.pddl"
+    domain, problem, _ = load_task(domain_path, folder / "p01.pddl")
+    return domain, problem, ground(domain, problem)
+
+
+def check(name, result):
+    domain, problem, task = load(name)
+    assert result.status is Status.SOLVED
+    cost = pt.replay(task, result.plan)
+    actions = task.actions
+    plan = Plan(tuple(PlanStep(actions[a].name, actions[a].args, actions[a].cost) for a in result.plan),
+                unit_cost=not task.uses_costs)
+    report = validate_plan(domain, problem, plan)
+    assert report.valid, report.headline
+    assert report.cost == cost == result.cost
+    return cost
+
+
+@pytest.mark.parametrize("planner, heuristics", [("lama-first", ()), ("gbfs", ("hff",)), ("ff", ()),
+                                                 ("lazy-gbfs", ("hadd", "lmcount")), ("wastar", ("hff",))])
+@pytest.mark.parametrize("name", PRESENT)
+def test_satisficing_plans_are_valid(name, planner, heuristics):
+    check(name, solve(load(name)[2], planner, heuristics))
+
+
+@pytest.mark.parametrize("name", PRESENT)
+def test_optimal_costs_agree(name):
+    task = load(name)[2]
+    costs = {}
+    wanted = [h for h in ("blind", "hmax", "lmcut") if h not in TOO_SLOW.get(name, ())]
+    if not wanted:
+        pytest.skip(f"every admissible heuristic takes seconds on {name}")
+    for heuristic in wanted:
+        try:
+            result = solve(task, "astar", (heuristic,))
+        except UnsupportedError:
+            assert heuristic == "lmcut" and task.has_conditional_effects
+            continue
+        assert result.optimal
+        costs[heuristic] = check(name, result)
+    assert len(costs) >= 1 and len(set(costs.values())) == 1, costs

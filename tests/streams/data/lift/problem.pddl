@@ -1,0 +1,5 @@
+(define (problem lift-b1)
+  (:domain lift)
+  (:objects b1 b2)
+  (:init (block b1) (block b2) (on-table b1) (on-table b2))
+  (:goal (and (holding b1) (inspected b1))))

@@ -1,0 +1,57 @@
+"""The options and output of planning with streams, as `tamp plan` will show them."""
+from __future__ import annotations
+
+import click
+from click.testing import CliRunner
+
+from streams_helpers import EXAMPLES
+from tampcli import exitcodes
+from tampcli.record import read_run
+from tampcli.streams.cli import plan_with_streams, stream_options, wants_streams
+
+
+@click.command()
+@click.argument("domain")
+@click.argument("problem")
+@click.option("--seed", type=int, default=None)
+@click.option("-o", "--output", default=None)
+@click.option("--plan-file", default=None)
+@stream_options
+def plan(domain, problem, seed, output, plan_file, algorithm, streams, stream_file, tau, max_samples, explain):
+    """A stand-in for `tamp plan`, wired as the lead will wire it."""
+    raise SystemExit(plan_with_streams(domain, problem, algorithm=algorithm, streams=streams, stream_file=stream_file,
+                                       seed=seed, tau=tau, max_samples=max_samples, explain=explain,
+                                       run_file=output, plan_file=plan_file))
+
+
+def files(name):
+    return str(EXAMPLES / name / "domain.pddl"), str(EXAMPLES / name / "problem.pddl")
+
+
+def test_the_convention_needs_no_other_argument(tmp_path):
+    out = CliRunner().invoke(plan, [*files("continuous-blocks"), "--seed", "1", "-o", str(tmp_path / "run.mcap"),
+                                    "--plan-file", str(tmp_path / "plan.txt")])
+    assert out.exit_code == 0, out.output
+    assert "(pick b pb g1" in out.output and "(sample-placement a red)" in out.output
+    assert "adaptive (planner lazy-gbfs(hff), seed 1)" in out.output
+    assert read_run(tmp_path / "run.mcap").plan.steps[0].values
+    assert (tmp_path / "plan.txt").read_text().splitlines()[-1].startswith("; cost = ")
+
+
+def test_explain_prints_skeletons_and_stream_statistics():
+    out = CliRunner().invoke(plan, [*files("point-robot"), "--algorithm", "focused", "--explain"])
+    assert out.exit_code == 0
+    assert "skeleton 1: (move q0 #q" in out.output and "-> solved" in out.output
+    assert "test-free-path" in out.output.split("streams:")[1]
+
+
+def test_without_a_plan_the_exit_code_and_the_reasons():
+    out = CliRunner().invoke(plan, [*files("point-robot"), "--algorithm", "focused", "--max-samples", "2"])
+    assert out.exit_code == exitcodes.UNSOLVED_INCOMPLETE
+    assert "no plan: sample limit" in out.output and "the sample limit (2) ended the run" in out.output
+
+
+def test_streams_are_wanted_when_asked_for_or_found_next_to_the_domain():
+    assert wants_streams(files("point-robot")[0], None, None, None)
+    assert not wants_streams(str(EXAMPLES / "kitchen-symbolic" / "domain.pddl"), None, None, None)
+    assert wants_streams(str(EXAMPLES / "kitchen-symbolic" / "domain.pddl"), "focused", None, None)
