@@ -14,9 +14,12 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP)
 
+DEMO := examples/kitchen-symbolic
 demo: $(STAMP)
-	$(BIN)/tamp check examples/kitchen-symbolic/domain.pddl examples/kitchen-symbolic/problem.pddl
-	$(BIN)/tamp ground examples/kitchen-symbolic/domain.pddl examples/kitchen-symbolic/problem.pddl
+	@mkdir -p runs
+	$(BIN)/tamp check $(DEMO)/domain.pddl $(DEMO)/problem.pddl
+	$(BIN)/tamp plan $(DEMO)/domain.pddl $(DEMO)/problem.pddl --planner lama-first --plan-file runs/kitchen.plan
+	$(BIN)/tamp validate $(DEMO)/domain.pddl $(DEMO)/problem.pddl runs/kitchen.plan
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
