@@ -10,6 +10,8 @@ $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[dev,robot]'
+	@# byte-compile once: with PYTHONDONTWRITEBYTECODE set, every start would compile the sources again
+	$(BIN)/python -m compileall -q tampcli
 	touch $(STAMP)
 
 install: $(STAMP)

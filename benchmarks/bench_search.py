@@ -44,7 +44,14 @@ class Run:
     cost: float | None = None
     evaluated: int | None = None
     search_seconds: float | None = None
+    expanded: int | None = None
     note: str = ""
+
+    @property
+    def expansion_rate(self) -> float | None:
+        if self.expanded and self.search_seconds:
+            return self.expanded / self.search_seconds
+        return None
 
 
 def proven_by_fd() -> set[tuple[str, str]]:
@@ -101,10 +108,12 @@ def run_tamp(args: list[str], domain: Path, problem: Path, limit: float) -> Run:
             m = re.search(r"; cost = ([0-9.]+)", plan_file.read_text())
             cost = float(m.group(1)) if m else None
     evaluated = _row(text, "evaluated")
+    expanded = _row(text, "expanded")
     search = _row(text, "search time")
     return Run("tamp " + " ".join(args), code == 0 and cost is not None, seconds, cost,
                int(evaluated.replace(",", "")) if evaluated else None,
                float(search.split()[0]) if search else None,
+               int(expanded.replace(",", "")) if expanded else None,
                "" if code == 0 else f"exit {code}")
 
 
@@ -126,7 +135,7 @@ def run_pyperplan(search: str, heuristic: str, domain: Path, problem: Path, limi
     search_time = re.search(r"Search time: ([0-9.]+)", text)
     return Run(f"pyperplan {search} {heuristic}", cost is not None, seconds, cost,
                None, float(search_time.group(1)) if search_time else None,
-               f"{expanded.group(1)} expanded" if expanded else ("timeout" if code is None else f"exit {code}"))
+               int(expanded.group(1)) if expanded else None, "timeout" if code is None else "")
 
 
 def downward_script() -> Path | None:
@@ -153,8 +162,11 @@ def run_downward(args: list[str], domain: Path, problem: Path, limit: float) -> 
             m = re.search(r"; cost = ([0-9.]+)", plans[-1].read_text())
             cost = float(m.group(1)) if m else None
     evaluated = re.findall(r"Evaluated (\d+) state", text)
+    expanded = re.findall(r"Expanded (\d+) state", text)
+    search_time = re.findall(r"Search time: ([0-9.]+)s", text)
     return Run("fd " + " ".join(args), cost is not None, seconds, cost,
-               int(evaluated[-1]) if evaluated else None, None, "" if code == 0 else f"exit {code}")
+               int(evaluated[-1]) if evaluated else None, float(search_time[-1]) if search_time else None,
+               int(expanded[-1]) if expanded else None, "" if code == 0 else f"exit {code}")
 
 
 SUITES = {
@@ -200,12 +212,12 @@ def suite(name: str, domains, names, limit: float, every_problem: bool = False) 
 def summarize(name, rows, peers) -> None:
     RESULTS.mkdir(exist_ok=True)
     with open(RESULTS / f"search-{name}.tsv", "w") as out:
-        out.write("domain\tproblem\tplanner\tsolved\tseconds\tcost\tevaluated\tsearch_seconds\tnote\n")
+        out.write("domain\tproblem\tplanner\tsolved\tseconds\tcost\tevaluated\texpanded\tsearch_seconds\tnote\n")
         for d, p, mine, theirs in rows:
             for r in (mine, *theirs):
                 if r is not None:
                     out.write(f"{d}\t{p}\t{r.planner}\t{r.solved}\t{r.seconds:.3f}\t{r.cost}\t{r.evaluated}\t"
-                              f"{r.search_seconds}\t{r.note}\n")
+                              f"{r.expanded}\t{r.search_seconds}\t{r.note}\n")
     print(f"-- {name}: tamp solved {sum(m.solved for _, _, m, _ in rows)}/{len(rows)}")
     for i, (kind, _) in enumerate(peers):
         pairs = [(m, t[i]) for _, _, m, t in rows if t[i] is not None]
@@ -224,6 +236,10 @@ def summarize(name, rows, peers) -> None:
             if slow:
                 r = [t.seconds / m.seconds for m, t in slow]
                 print(f"   where {kind} needs > 1 s ({len(slow)}): median {statistics.median(r):.2f}, min {min(r):.2f}")
+            rates = [m.expansion_rate / t.expansion_rate for m, t in both if m.expansion_rate and t.expansion_rate]
+            if rates:
+                print(f"   expansions per second, tamp/{kind}: median {statistics.median(rates):.2f}, "
+                      f"min {min(rates):.2f}, max {max(rates):.2f} ({len(rates)} problems)")
             costs = [(m.cost, t.cost) for m, t in both if m.cost is not None and t.cost is not None]
             if name == "astar-lmcut":
                 differ = [(m, t) for m, t in costs if m != t]

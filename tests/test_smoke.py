@@ -55,3 +55,37 @@ def test_case_insensitive_and_locations_kept():
 def test_init_atoms_with_and_without_fast_path_agree(text):
     problem = parse_text(text)
     assert problem.init == (Atom("on", ("a", "b")),)
+
+
+def test_plan_writes_a_run_file_that_validates(tmp_path):
+    run = tmp_path / "run.mcap"
+    out = run_tamp("plan", str(EXAMPLE / "domain.pddl"), str(EXAMPLE / "problem.pddl"), "-q", "-o", str(run), "--trace")
+    assert out.returncode == 0, out.stderr
+    assert run.exists()
+    checked = run_tamp("validate", str(run))
+    assert checked.returncode == 0, checked.stdout + checked.stderr
+    assert "valid: 6 steps" in checked.stdout
+
+
+def test_plan_dispatches_hddl_to_the_htn_planners_and_validate_verifies(tmp_path):
+    coffee = ROOT / "examples" / "htn-coffee"
+    plan_file = tmp_path / "coffee.plan"
+    out = run_tamp("plan", str(coffee / "domain.hddl"), str(coffee / "problem.hddl"), "--plan-file", str(plan_file))
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.startswith("==>") and "root" in out.stdout
+    checked = run_tamp("validate", str(coffee / "domain.hddl"), str(coffee / "problem.hddl"), str(plan_file))
+    assert checked.returncode == 0, checked.stdout + checked.stderr
+    broken = plan_file.read_text().replace("\n3 grind\n", "\n3 boil\n")
+    assert broken != plan_file.read_text()
+    plan_file.write_text(broken)
+    assert run_tamp("validate", str(coffee / "domain.hddl"), str(coffee / "problem.hddl"), str(plan_file)).returncode == 1
+
+
+def test_plan_finds_stream_files_next_to_the_domain(tmp_path):
+    blocks = ROOT / "examples" / "continuous-blocks"
+    run = tmp_path / "blocks.mcap"
+    out = run_tamp("plan", str(blocks / "domain.pddl"), str(blocks / "problem.pddl"), "--algorithm", "focused",
+                   "--seed", "0", "-o", str(run))
+    assert out.returncode == 0, out.stderr
+    checked = run_tamp("validate", str(run))
+    assert checked.returncode == 0, checked.stdout + checked.stderr

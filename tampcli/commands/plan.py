@@ -1,7 +1,8 @@
 """`tamp plan DOMAIN PROBLEM`: parse, ground, search; print the plan and statistics.
 
 The command builds one Plan object and hands it to every output: stdout, --plan-file (IPC format)
-and, once the MCAP issue lands, the run file (see `_write_outputs`). Exit codes follow
+and -o, the MCAP run file (see `_write_outputs`). HDDL files go to the HTN planners (tampcli.htn),
+and a domain with a stream file (or a stream option) to the PDDLStream algorithms (tampcli.streams). Exit codes follow
 tampcli/exitcodes.py: 0 with a plan (also when a limit or Ctrl-C stopped an anytime search after
 it found one), 11 proved unsolvable, 12 incomplete search gave up, 22/23 memory/time limit,
 34 the planner does not support a feature of the task.
@@ -15,6 +16,7 @@ import time
 import click
 
 from .. import exitcodes
+from ..streams.cli import stream_options
 
 DEFAULT_PLANNER = "lama-first"
 STATUS_DELAY = 1.0          # seconds of search before the live status line appears
@@ -49,9 +51,16 @@ MESSAGES = {
 @click.option("-q", "--quiet", is_flag=True, default=False, help="Print only the plan: no statistics, no status line.")
 @click.option("--plan-file", type=click.Path(dir_okay=False, writable=True), default=None, metavar="PATH",
               help="Also write the plan in IPC / Fast Downward format.")
+@click.option("-o", "--output", "run_file", type=click.Path(dir_okay=False, writable=True), default=None,
+              metavar="RUN.mcap",
+              help="Also write a run file (MCAP: the plan, the input files, settings, statistics) for "
+                   "`tamp validate` and `tamp replay`; default: none.")
+@click.option("--trace", is_flag=True, default=False, help="With -o, also record the state after every step.")
 @click.option("--strict", is_flag=True, default=False, help="Treat the checker's warnings as errors.")
+@stream_options
 def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_limit, memory_limit, seed,
-            quiet, plan_file, strict) -> int:
+            quiet, plan_file, run_file, trace, strict, algorithm, streams, stream_file, tau, max_samples,
+            explain) -> int:
     """Find a plan for PROBLEM of DOMAIN.
 
     \b
@@ -68,6 +77,25 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
         memory_bytes = parse_memory(memory_limit) if memory_limit is not None else None
     except ValueError as exc:
         raise UsageError(f"--memory-limit: {exc}") from None
+
+    from ..lang.detect import is_hddl
+
+    if is_hddl(domain) or is_hddl(problem):
+        from ..htn.commands import plan_command
+
+        if run_file is not None:
+            raise UsageError("-o: run files for HTN plans are not written yet; use --plan-file for the IPC 2020 plan")
+        return plan_command(domain, problem, "auto" if planner == DEFAULT_PLANNER else planner, time_limit,
+                            plan_file, quiet, click.echo)
+    from ..streams.cli import plan_with_streams, wants_streams
+
+    if wants_streams(domain, algorithm, streams, stream_file):
+        return plan_with_streams(
+            domain, problem, algorithm=algorithm, streams=streams, stream_file=stream_file,
+            planner=None if planner == DEFAULT_PLANNER else planner, heuristics=heuristics, seed=seed,
+            time_limit=time_limit, memory_limit=memory_bytes, max_samples=max_samples, tau=tau, explain=explain,
+            quiet=quiet, plan_file=plan_file, run_file=run_file, strict=strict,
+            search_options=dict(lazy=lazy or None, weight=weight, preferred=preferred))
     from ..registry import registry
 
     reg = registry()
@@ -78,7 +106,7 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     timings: dict[str, float] = {}
     try:
         with limits(time_limit, memory_bytes):
-            task = _load(domain, problem, strict, timings, quiet)
+            domain_model, problem_model, task = _load(domain, problem, strict, timings, quiet)
             result = _search(task, planner, heuristics, quiet,
                              dict(lazy=lazy or None, weight=weight, preferred=preferred, seed=seed))
     except OutOfTime:
@@ -91,6 +119,16 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     plan = build_plan(task, result, _describe(planner, heuristics, lazy, weight), timings)
     if plan is not None:
         _write_outputs(plan, plan_file)
+        if run_file is not None:
+            settings = {"planner": {"name": planner, "heuristics": list(heuristics), "lazy": lazy, "weight": weight,
+                                    "preferred": preferred},
+                        "limits": {"time": time_limit, "memory": memory_limit}, "timings": timings, "seed": seed}
+            states = None
+            if trace:
+                from ..replay import trace as trace_states
+
+                states = trace_states(domain_model, problem_model, plan)
+            _write_run(run_file, plan, domain, problem, settings, states)
     if not quiet:
         _print_statistics(task, result, plan, timings)
     if plan is None:
@@ -114,7 +152,7 @@ def _load(domain, problem, strict, timings, quiet):
     start = clock()
     task = ground(domain_model, problem_model)
     timings["ground"] = clock() - start
-    return task
+    return domain_model, problem_model, task
 
 
 def _search(task, planner, heuristics, quiet, options):
@@ -170,6 +208,16 @@ def _write_outputs(plan, plan_file) -> None:
         from ..atomic import write_text_atomically
 
         write_text_atomically(plan_file, plan.to_ipc())
+
+
+def _write_run(run_file, plan, domain, problem, settings, states) -> None:
+    from ..lang.errors import UsageError
+    from ..record import write_run
+
+    try:
+        write_run(run_file, plan, {"domain": domain, "problem": problem}, settings, states)
+    except OSError as exc:
+        raise UsageError(f"-o {run_file}: cannot write it: {exc.strerror}") from None
 
 
 def _print_statistics(task, result, plan, timings) -> None:

@@ -75,7 +75,7 @@ def _check_plan_files(domain_path, problem_path, plan_paths):
     from ..validate import validate_plan
     from ..validate.junit import Outcome
 
-    from ..htn.load import is_hddl
+    from ..lang.detect import is_hddl
 
     if is_hddl(domain_path) or is_hddl(problem_path):
         yield from _check_htn_plan_files(domain_path, problem_path, plan_paths)

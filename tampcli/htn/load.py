@@ -1,29 +1,14 @@
 """HDDL files -> checked HTN model; and telling an HDDL task from a PDDL one."""
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 from ..lang.errors import Diagnostic, Reporter, SourceError
 from ..lang.hddl_checks import check_htn_domain, check_htn_problem
 from ..lang.hddl_model import HtnDomain, HtnProblem
+from ..lang.detect import is_hddl  # noqa: F401  (re-exported: tampcli.htn.is_hddl)
 from ..lang.parser import parse_file
 
-# what only HDDL has: a compound task, a method, an initial task network
-_HTN_MARK = re.compile(r"\(\s*:(htn|method|task)\b", re.IGNORECASE)
-_COMMENT = re.compile(r";[^\n]*")
-
-
-def is_hddl(path: str | Path) -> bool:
-    """Whether a file is HDDL: its extension says so, or it declares tasks, methods or an (:htn ...)."""
-    p = Path(path)
-    if p.suffix.lower() == ".hddl":
-        return True
-    try:
-        text = p.read_text(encoding="utf-8", errors="replace")
-    except OSError:
-        return False
-    return bool(_HTN_MARK.search(_COMMENT.sub("", text)))
 
 
 def _parse_as(path, kind, expected: str, other: str):

@@ -18,8 +18,16 @@ from pathlib import Path
 from types import ModuleType
 
 from .algorithms import ALGORITHMS, DEFAULT_ALGORITHM
-from .bindings import StreamProblem
-from .result import StreamSolution
+
+
+def __getattr__(name):  # the heavier parts load on first use, so `tamp plan --help` stays fast
+    if name == "StreamProblem":
+        from .bindings import StreamProblem
+        return StreamProblem
+    if name == "StreamSolution":
+        from .result import StreamSolution
+        return StreamSolution
+    raise AttributeError(name)
 
 __all__ = ["ALGORITHMS", "DEFAULT_ALGORITHM", "StreamProblem", "StreamSolution", "load_task", "solve", "solve_task",
            "validate", "validate_run"]
