@@ -69,44 +69,35 @@ def _check_runs(paths):
 
 
 def _check_plan_files(domain_path, problem_path, plan_paths):
-    from ..lang import load_task
-    from ..lang.errors import TampError
-    from ..planfile import read_plan_file
-    from ..validate import validate_plan
-    from ..validate.junit import Outcome
-
+    """Plan files against one domain and problem: IPC 2020 HTN plans for HDDL, IPC plans otherwise."""
     from ..lang.detect import is_hddl
 
     if is_hddl(domain_path) or is_hddl(problem_path):
-        yield from _check_htn_plan_files(domain_path, problem_path, plan_paths)
+        from ..htn.load import load_htn
+        from ..validate.htn import verify_htn_plan_file
+
+        def verify(domain, problem, path):
+            return verify_htn_plan_file(domain, problem, path)
+        yield from _check_each(load_htn, verify, domain_path, problem_path, plan_paths)
         return
-    try:
-        domain, problem, _ = load_task(domain_path, problem_path)
-    except TampError as exc:
-        for path in plan_paths:
-            yield Outcome(path, error=exc.render()), exc.exit_code
-        return
-    for path in plan_paths:
-        start = time.perf_counter()
-        try:
-            plan_file = read_plan_file(path)
-        except TampError as exc:
-            yield Outcome(path, error=exc.render(), seconds=time.perf_counter() - start), exc.exit_code
-            continue
-        report = validate_plan(domain, problem, plan_file.plan, claimed_cost=plan_file.claimed_cost,
-                               name=path, step_locs=plan_file.step_locs)
-        yield Outcome(path, report, seconds=time.perf_counter() - start, suite=domain.name), None
+    from ..lang import load_task
+    from ..planfile import read_plan_file
+    from ..validate import validate_plan
+
+    def verify(domain, problem, path):
+        plan_file = read_plan_file(path)
+        return validate_plan(domain, problem, plan_file.plan, claimed_cost=plan_file.claimed_cost,
+                             name=path, step_locs=plan_file.step_locs)
+    yield from _check_each(load_task, verify, domain_path, problem_path, plan_paths)
 
 
-def _check_htn_plan_files(domain_path, problem_path, plan_paths):
-    """IPC 2020 HTN plans: executability, and every decomposition against the methods."""
-    from ..htn.load import load_htn
+def _check_each(load, verify, domain_path, problem_path, plan_paths):
+    """(Outcome, error exit code or None) for each plan; an unreadable domain or problem fails them all."""
     from ..lang.errors import TampError
-    from ..validate.htn import verify_htn_plan_file
     from ..validate.junit import Outcome
 
     try:
-        domain, problem, _ = load_htn(domain_path, problem_path)
+        domain, problem, _ = load(domain_path, problem_path)
     except TampError as exc:
         for path in plan_paths:
             yield Outcome(path, error=exc.render()), exc.exit_code
@@ -114,7 +105,7 @@ def _check_htn_plan_files(domain_path, problem_path, plan_paths):
     for path in plan_paths:
         start = time.perf_counter()
         try:
-            report = verify_htn_plan_file(domain, problem, path)
+            report = verify(domain, problem, path)
         except TampError as exc:
             yield Outcome(path, error=exc.render(), seconds=time.perf_counter() - start), exc.exit_code
             continue
