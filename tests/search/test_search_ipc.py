@@ -63,13 +63,15 @@ def test_satisficing_plans_are_valid(name, planner, heuristics):
     check(name, solve(load(name)[2], planner, heuristics))
 
 
-@pytest.mark.parametrize("name", PRESENT)
+# a domain on which every admissible heuristic takes seconds is left out of the optimal-cost test
+OPTIMAL_CHECKED = [d for d in PRESENT if TOO_SLOW.get(d, set()) != {"blind", "hmax", "lmcut"}]
+
+
+@pytest.mark.parametrize("name", OPTIMAL_CHECKED)
 def test_optimal_costs_agree(name):
     task = load(name)[2]
     costs = {}
     wanted = [h for h in ("blind", "hmax", "lmcut") if h not in TOO_SLOW.get(name, ())]
-    if not wanted:
-        pytest.skip(f"every admissible heuristic takes seconds on {name}")
     for heuristic in wanted:
         try:
             result = solve(task, "astar", (heuristic,))
