@@ -132,7 +132,7 @@ def run_pyperplan(search: str, heuristic: str, domain: Path, problem: Path, limi
         cost = float(len([l for l in soln.read_text().splitlines() if l.strip().startswith("(")])) \
             if soln.exists() else None
     expanded = re.search(r"(\d+) Nodes expanded", text)
-    search_time = re.search(r"Search time: ([0-9.]+)", text)
+    search_time = re.search(r"Search time: ([0-9.]+(?:e[+-]?[0-9]+)?)", text)   # pyperplan logs "2.6e+01"
     return Run(f"pyperplan {search} {heuristic}", cost is not None, seconds, cost,
                None, float(search_time.group(1)) if search_time else None,
                int(expanded.group(1)) if expanded else None, "timeout" if code is None else "")

@@ -2,7 +2,8 @@
 search with unit costs for a first plan fast, then lazy weighted A* with weights 5, 3, 2, 1 (the
 last one repeated), each pruning paths that cost as much as the best plan so far, so every plan is
 cheaper than the one before. Ends when a search exhausts its space under the bound: then no
-cheaper plan exists and the last one is optimal."""
+cheaper plan exists and the last one is optimal (proved only without action costs, where that search's
+g is the real cost)."""
 from __future__ import annotations
 
 from .lazy import lazy_search
@@ -29,4 +30,6 @@ def iterated(ctx) -> SearchResult:
         best = ctx.best_plan
         if best is None:
             return result
-        return SearchResult(Status.SOLVED, best[1], best[0], optimal=result.status is Status.UNSOLVABLE)
+        # a proof only where g is the real cost: with "plusone" a cheaper path may never be reopened
+        proved = result.status is Status.UNSOLVABLE and cost_type == "normal"
+        return SearchResult(Status.SOLVED, best[1], best[0], optimal=proved)

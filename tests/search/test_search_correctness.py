@@ -73,10 +73,13 @@ def test_incomplete_search_does_not_claim_a_proof():
 
 
 def test_lama_improves_until_optimal():
-    task = pt.roads()
+    task = pt.roads()                      # action costs: LAMA searches with cost + 1, proving nothing
     result = solve(task, "lama")
     assert result.cost == pt.optimal_costs(task)[task.init]
-    assert result.optimal        # the last weighted A* ran out of states under the bound
+    task = pt.gripper(3)                   # unit costs: the last weighted A* ran out of states under the bound
+    result = solve(task, "lama")
+    assert result.cost == pt.optimal_costs(task)[task.init]
+    assert result.optimal
 
 
 def test_anytime_plans_get_strictly_cheaper():
