@@ -89,3 +89,14 @@ def test_plan_finds_stream_files_next_to_the_domain(tmp_path):
     assert out.returncode == 0, out.stderr
     checked = run_tamp("validate", str(run))
     assert checked.returncode == 0, checked.stdout + checked.stderr
+
+
+def test_planners_lists_searches_htn_planners_and_stream_algorithms():
+    import json
+
+    out = run_tamp("planners", "--json")
+    assert out.returncode == 0, out.stderr
+    entries = {(e["kind"], e["name"]) for e in json.loads(out.stdout)}
+    for wanted in [("configuration", "lama-first"), ("heuristic", "lmcut"), ("htn", "htn-dfs"), ("htn", "auto"),
+                   ("stream", "adaptive")]:
+        assert wanted in entries

@@ -36,6 +36,8 @@ def command(as_json: bool) -> int:
                 if kind == "configuration":
                     item.update(search=e.search, heuristics=list(e.heuristic_names), options=e.options)
                 out.append(item)
+        for kind, name, description, properties in _other_planners():
+            out.append({"kind": kind, "name": name, "description": description, "properties": properties})
         click.echo(json.dumps(out, indent=2))
         return 0
 
@@ -57,6 +59,31 @@ def command(as_json: bool) -> int:
             table.add_row(e.name, description, _supports(caps),
                           caps.summary("heuristic" if kind == "heuristic" else "search"))
         console.print(table)
+    titles = {"htn": "HTN planners (HDDL input, --planner NAME)", "stream": "Stream algorithms (--algorithm NAME)"}
+    others = _other_planners()
+    for kind, title in titles.items():
+        table = Table(title=title, title_justify="left", title_style="bold", expand=False)
+        table.add_column("name", style="cyan", no_wrap=True)
+        table.add_column("description", ratio=3)
+        table.add_column("properties", ratio=1)
+        for k, name, description, properties in others:
+            if k == kind:
+                table.add_row(name, description, properties)
+        console.print(table)
     for message in reg.plugin_errors:
         click.echo(f"warning: {message}", err=True)
     return 0
+
+
+def _other_planners() -> list[tuple[str, str, str, str]]:
+    """(kind, name, description, properties) of the HTN planners and the PDDLStream algorithms."""
+    from ..htn.planners import AUTO, PLANNERS
+    from ..streams.algorithms import ALGORITHMS
+
+    rows = [("htn", AUTO, "portfolio: the total-order planners for total-order networks, else htn-dfs-linear "
+                          "then htn-gbfs, each with a share of the time", "default")]
+    for p in PLANNERS:
+        properties = ", ".join(w for w, on in (("partial order", p.partial_order), ("complete", p.complete)) if on)
+        rows.append(("htn", p.name, p.description, properties or "total order"))
+    rows.extend(("stream", a.name, a.description, "") for a in ALGORITHMS.values())
+    return rows
