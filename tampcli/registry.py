@@ -224,7 +224,7 @@ def _builtins(r: Registry) -> None:
     r.add_heuristic("hff", "h_FF: cost of a relaxed plan, with preferred operators", H + "hff:HFF",
                     Capabilities(preferred_operators=True))
     r.add_heuristic("lmcut", "LM-cut: action landmarks by h_max cuts (Helmert & Domshlak)", H + "lmcut:LMCut",
-                    Capabilities(admissible=True, conditional_effects=False))
+                    Capabilities(admissible=True))
     r.add_heuristic("lmcount", "landmark count: relaxed-planning-graph landmarks with orderings (LAMA)",
                     H + "lmcount:LandmarkCount")
 

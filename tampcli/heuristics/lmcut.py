@@ -14,8 +14,9 @@ the cut may hold a few more operators than FD's: still a landmark, so still admi
 Each fact keeps the list of operators it supports; entries go stale when a supporter changes (they
 are skipped by a check, and sets keep an operator from being counted twice).
 
-Conditional effects are refused (splitting an action into several relaxed operators would let one
-action be counted in several cuts); axioms are free operators and fine.
+An action with conditional effects is one relaxed operator adding every effect as if its condition
+held, as in Fast Downward (an operator per effect would let one action be counted in several cuts);
+that relaxes further, so it stays admissible. Axioms are free operators.
 """
 from __future__ import annotations
 
@@ -30,7 +31,7 @@ class LMCut(Heuristic):
 
     def __init__(self, task, cost_type="normal"):
         super().__init__(task, cost_type)
-        rt = relaxed_task(task, cost_type)
+        rt = relaxed_task(task, cost_type, unconditional=True)
         goal_fact = rt.n_facts                   # artificial: the goal operator's effect
         n = rt.n_facts + 1
         true_fact = rt.true_fact

@@ -32,7 +32,9 @@ _ONE = re.compile("1")
 
 
 class RelaxedTask:
-    def __init__(self, task, cost_type: str = "normal"):
+    def __init__(self, task, cost_type: str = "normal", unconditional: bool = False):
+        """`unconditional`: one operator per action adding all its conditional effects as if their
+        conditions held (a coarser relaxation, still admissible: LM-cut needs one operator per action)."""
         n = len(task.facts)
         self.task = task
         self.cost_type = cost_type
@@ -64,6 +66,11 @@ class RelaxedTask:
 
         for i, a in enumerate(task.actions):
             c = adapt_cost(a.cost, cost_type)
+            if unconditional and a.conditional:
+                adds = [*a.add, *(f for ce in a.conditional for f in ce.add)]
+                deletes = [*a.delete, *(f for ce in a.conditional for f in ce.delete)]
+                add_operator((*a.pre, *negated(a.pre_neg)), (*adds, *lost(deletes, a.add)), c, i)
+                continue
             add_operator((*a.pre, *negated(a.pre_neg)), (*a.add, *lost(a.delete, a.add)), c, i)
             for ce in a.conditional:
                 add_operator((*a.pre, *negated(a.pre_neg), *ce.condition, *negated(ce.condition_neg)),
@@ -166,17 +173,17 @@ def _negations(task):
     return negated_axioms, needed
 
 
-_cache: dict[tuple[int, str], RelaxedTask] = {}
+_cache: dict[tuple[int, str, bool], RelaxedTask] = {}
 
 
-def relaxed_task(task, cost_type: str = "normal") -> RelaxedTask:
+def relaxed_task(task, cost_type: str = "normal", unconditional: bool = False) -> RelaxedTask:
     """One RelaxedTask per task and cost type, so h_FF and the landmarks of one search share it."""
-    key = (id(task), cost_type)
+    key = (id(task), cost_type, unconditional and task.has_conditional_effects)
     rt = _cache.get(key)
     if rt is None or rt.task is not task:
         if len(_cache) >= 8:
             _cache.clear()
-        rt = _cache[key] = RelaxedTask(task, cost_type)
+        rt = _cache[key] = RelaxedTask(task, cost_type, key[2])
     return rt
 
 

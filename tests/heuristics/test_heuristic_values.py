@@ -37,7 +37,7 @@ def test_admissible_heuristics_never_overestimate(task, make):
         assert h <= h_star, task.state_facts(state)
 
 
-@pytest.mark.parametrize("make", [Blind, HMax])
+@pytest.mark.parametrize("make", [Blind, HMax, LMCut])
 @pytest.mark.parametrize("task", [t for t in EVERY if t.has_conditional_effects], ids=ids(
     [t for t in EVERY if t.has_conditional_effects]))
 def test_admissible_with_conditional_effects(task, make):
@@ -180,7 +180,7 @@ def test_lmcut_on_larger_random_tasks_terminates_and_stays_between_hmax_and_h_st
         signal.signal(signal.SIGALRM, previous)
 
 
-@pytest.mark.parametrize("task", WITHOUT_CONDITIONAL, ids=ids(WITHOUT_CONDITIONAL))
+@pytest.mark.parametrize("task", EVERY, ids=ids(EVERY))
 def test_incremental_lmcut_from_the_parent_stays_admissible(task):
     lmcut = LMCut(task)
     h_star = pt.optimal_costs(task)

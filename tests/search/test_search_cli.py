@@ -69,8 +69,13 @@ def test_unsolvable_and_incomplete_exit_codes(capsys):
     assert code == 0 and "(do j1)" in out
 
 
-def test_unsupported_feature_exit_code(capsys):
-    code, out, err = tamp(capsys, "plan", *BRIEFCASE, "-p", "seq-opt-lmcut")
+def test_unsupported_feature_exit_code(capsys, monkeypatch):
+    from tampcli.registry import Capabilities, Entry, registry
+
+    monkeypatch.setitem(registry().entries, "test-no-conditional", Entry(
+        "heuristic", "test-no-conditional", "refuses conditional effects", "tampcli.heuristics.hmax:HMax",
+        Capabilities(conditional_effects=False)))
+    code, out, err = tamp(capsys, "plan", *BRIEFCASE, "-p", "astar", "-H", "test-no-conditional")
     assert code == exitcodes.UNSUPPORTED
     assert "conditional effects" in err and "Traceback" not in err
     assert out == ""
@@ -105,7 +110,7 @@ def test_planners_lists_the_registry(capsys):
     code, out, _ = tamp(capsys, "planners", "--json")
     entries = {e["name"]: e for e in json.loads(out)}
     assert entries["lmcut"]["capabilities"]["admissible"] is True
-    assert entries["lmcut"]["capabilities"]["conditional_effects"] is False
+    assert entries["goalcount"]["capabilities"]["action_costs"] is False
     assert entries["seq-opt-lmcut"]["capabilities"]["optimal"] is True
     assert entries["lama-first"]["capabilities"]["optimal"] is False
     assert entries["lama"]["capabilities"]["anytime"] is True

@@ -23,11 +23,7 @@ COMPLETE = [c for c in SATISFICING + OPTIMAL if c[0] not in ("ff", "ehc")]
 
 
 def run(task, planner, heuristics=(), **options):
-    try:
-        return solve(task, planner, heuristics, **options)
-    except UnsupportedError:
-        assert task.has_conditional_effects and "lmcut" in (*heuristics, planner.split("-")[-1])
-        return None
+    return solve(task, planner, heuristics, **options)
 
 
 def label(config):
@@ -40,8 +36,6 @@ def label(config):
 def test_every_plan_replays_and_optimal_ones_cost_h_star(task, config):
     planner, heuristics = config
     result = run(task, planner, heuristics)
-    if result is None:
-        return
     h_star = pt.optimal_costs(task)[task.init]
     if result.plan is None:
         assert h_star == float("inf") or planner in ("ff", "ehc")
@@ -124,16 +118,19 @@ def test_options_reach_the_search():
     assert light.cost == pt.optimal_costs(task)[task.init] or light.cost <= heavy.cost
 
 
-@pytest.mark.parametrize("task", [pt.briefcase(), pt.random_task(0, conditional=True)], ids=lambda t: t.name)
-def test_lmcut_refuses_conditional_effects(task):
-    if not task.has_conditional_effects:
-        pytest.skip("the random task drew no conditional effect")
-    with pytest.raises(UnsupportedError) as info:
-        solve(task, "astar", ("lmcut",))
-    assert info.value.exit_code == exitcodes.UNSUPPORTED
-    assert "conditional effects" in str(info.value) and "hmax" in str(info.value)
-    with pytest.raises(UnsupportedError):
-        solve(task, "seq-opt-lmcut")
+def test_a_part_that_cannot_handle_a_feature_is_refused(monkeypatch):
+    from tampcli.registry import Capabilities, Entry, registry
+
+    reg = registry()
+    monkeypatch.setitem(reg.entries, "test-strips-only", Entry(
+        "heuristic", "test-strips-only", "no conditional effects, no axioms", "tampcli.heuristics.hmax:HMax",
+        Capabilities(admissible=True, conditional_effects=False, axioms=False)))
+    for task, words in ((pt.briefcase(), "conditional effects"), (pt.lights(), "derived predicates")):
+        with pytest.raises(UnsupportedError) as info:
+            solve(task, "astar", ("test-strips-only",))
+        assert info.value.exit_code == exitcodes.UNSUPPORTED
+        assert words in str(info.value) and "hmax" in str(info.value)   # names the alternatives
+    assert solve(pt.gripper(2), "astar", ("test-strips-only",)).solved
 
 
 def test_bad_combinations_are_usage_errors():

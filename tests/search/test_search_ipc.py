@@ -9,7 +9,6 @@ import pytest
 import planning_tasks as pt
 from tampcli.ground import ground
 from tampcli.lang import load_task
-from tampcli.lang.errors import UnsupportedError
 from tampcli.plan import Plan, PlanStep
 from tampcli.search import Status, solve
 from tampcli.validate import validate_plan
@@ -73,11 +72,7 @@ def test_optimal_costs_agree(name):
     costs = {}
     wanted = [h for h in ("blind", "hmax", "lmcut") if h not in TOO_SLOW.get(name, ())]
     for heuristic in wanted:
-        try:
-            result = solve(task, "astar", (heuristic,))
-        except UnsupportedError:
-            assert heuristic == "lmcut" and task.has_conditional_effects
-            continue
+        result = solve(task, "astar", (heuristic,))
         assert result.optimal
         costs[heuristic] = check(name, result)
     assert len(costs) >= 1 and len(set(costs.values())) == 1, costs
