@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import pytest
 
-from streams_helpers import SHARED
 from tampcli.lang import Reporter, SourceError, parse_text
 from tampcli.lang.checks import check_domain
 from tampcli.lang.model import Atom
@@ -137,19 +136,3 @@ def test_without_a_problem_an_undeclared_domain_fact_is_a_warning():
 def test_predicates_only_streams_use_need_no_declaration():
     assert check("(define (stream s) (:stream g :inputs (?b) :domain (block ?b) :outputs (?g) "
                  ":certified (and (grasp ?b ?g) (graspable ?b))))") == []
-
-
-SHARED_STREAM_FILES = sorted(SHARED.glob("*/stream.pddl")) + sorted(SHARED.glob("*/optimizer.pddl"))
-
-
-@pytest.mark.skipif(not SHARED_STREAM_FILES, reason="the shared PDDLStream benchmarks are not checked out")
-@pytest.mark.parametrize("path", SHARED_STREAM_FILES, ids=lambda p: f"{p.parent.name}/{p.name}")
-def test_shared_pddlstream_files_parse_and_check(path):
-    domain_text = (path.parent / "domain.pddl").read_text()
-    domain = parse_text(domain_text, "domain.pddl")
-    streams = parse(path.read_text(), str(path))
-    reporter = Reporter()
-    check_streams(domain, streams, reporter)
-    errors = [d.render() for d in reporter.diagnostics if d.severity == "error"]
-    assert errors == []
-    assert streams.streams or streams.optimizers or streams.functions

@@ -1,16 +1,19 @@
 """The shared PDDLStream domain and stream files, planned with stream code written here.
 
 The files are upstream's (GPL, read in place, not copied); the code is ours, from the
-instance descriptions in their READMEs. Skipped when the shared benchmarks are absent.
+instance descriptions in their READMEs. A benchmark check, not a test (it needs ../shared):
+
+    .venv/bin/python -m pytest benchmarks/check_streams_shared.py
 """
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
-from streams_helpers import SHARED
 from tampcli import streams
 
-pytestmark = pytest.mark.skipif(not SHARED.is_dir(), reason="the shared PDDLStream benchmarks are not checked out")
+SHARED = Path(__file__).resolve().parent.parent.parent / "shared" / "benchmarks" / "pddlstream"
 
 MOTION = '''
 import math
