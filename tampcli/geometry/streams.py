@@ -9,6 +9,7 @@ the cost function `distance`. An example's `streams.py` next to its domain needs
     GEOMETRY = GeometricStreams.next_to(__file__)      # reads scene.json beside it
     STREAMS = GEOMETRY.streams()
     values = GEOMETRY.values
+    from_json = GEOMETRY.from_json       # the run file's values back, for tamp validate
 
 Values: the problem's objects are the scene's names (strings); `values()` adds the start
 configuration as `q0` and each movable object's scene pose as `p0-<object>`. Streams make
@@ -222,6 +223,11 @@ class GeometricStreams:
         """A motion's cost: its joint-space length (optimistically the straight line)."""
         return paths.distance(q1, q2)
 
+    @staticmethod
+    def from_json(data):
+        """A value back from its JSON form in a run file (a stream module's `from_json` hook)."""
+        return decode_value(data)
+
     def streams(self) -> dict:
         """Stream name -> code, for a stream module's STREAMS."""
         return {
@@ -237,3 +243,20 @@ class GeometricStreams:
             "test-reachable": self.test_reachable,
             "distance": self.distance,
         }
+
+
+def decode_value(data):
+    """Pose, Grasp, Approach, Trajectory by their JSON keys; a list of numbers a configuration."""
+    if isinstance(data, dict):
+        if data.get("type") == "approach":
+            return Approach.from_json(data)
+        if "joint_names" in data and "positions" in data:
+            return Trajectory.from_json(data)
+        if "tool_in_object" in data and "kind" in data:
+            return Grasp.from_json(data)
+        if "xyz" in data and set(data) <= {"xyz", "quat"}:
+            return Pose.from_json(data)
+        return {k: decode_value(v) for k, v in data.items()}
+    if isinstance(data, list):
+        return tuple(decode_value(v) for v in data)
+    return data

@@ -7,6 +7,6 @@ The layout is in docs/run-format.md and tampcli/record/schemas.py.
 """
 from .reader import Run, RunFileError, read_run
 from .schemas import FORMAT_VERSION
-from .writer import InputFile, LogLine, StateRecord, write_run
+from .writer import Channel, InputFile, LogLine, StateRecord, write_run
 
-__all__ = ["FORMAT_VERSION", "InputFile", "LogLine", "Run", "RunFileError", "StateRecord", "read_run", "write_run"]
+__all__ = ["Channel", "FORMAT_VERSION", "InputFile", "LogLine", "Run", "RunFileError", "StateRecord", "read_run", "write_run"]

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import io
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -40,6 +40,8 @@ class Run:
     metadata: dict[str, dict[str, Any]]      # record name ('tamp.run', 'tamp.planner' ...) -> values
     states: tuple[StateRecord, ...] | None   # initial state, then after each step; None if not recorded
     log: tuple[LogLine, ...]
+    channels: dict[str, tuple[dict, ...]] = field(default_factory=dict)  # any other topic -> its messages, in order
+    schema_names: dict[str, str] = field(default_factory=dict)           # every topic -> its schema's title
 
     @property
     def tamp_version(self) -> str:
@@ -180,8 +182,11 @@ def read_run(path: str | Path) -> Run:
     states = _states(by_topic[s.STATE_TOPIC]) if s.STATE_TOPIC in by_topic else None
     log = tuple(_log_line(m) for m in by_topic.get(s.LOG_TOPIC, []))
     claimed = run_info.get("cost")
+    others = {topic: tuple(messages) for topic, messages in by_topic.items() if topic not in s.CHANNELS}
+    schema_names = {topic: schemas[r.schema_id].name for r in records
+                    if isinstance(r, Channel) and (topic := r.topic) and r.schema_id in schemas}
     return Run(name, version, plan, claimed if isinstance(claimed, (int, float)) else None, inputs, metadata,
-               states, log)
+               states, log, others, schema_names)
 
 
 def _plan_steps(path: str, messages: list[dict]) -> list[PlanStep]:

@@ -24,6 +24,17 @@ class InputFile:
 
 
 @dataclass(frozen=True)
+class Channel:
+    """A channel beyond the plan, state and log ones (robot motion, an HTN decomposition ...).
+
+    `schema` is a JSON schema whose "title" names it (e.g. "foxglove.FrameTransforms");
+    `messages` are (log_time in nanoseconds, JSON object) pairs, in time order."""
+    topic: str
+    schema: dict
+    messages: Sequence[tuple[int, dict]]
+
+
+@dataclass(frozen=True)
 class StateRecord:
     """The state after a step: its true facts ('(at a b)') and numeric fluents."""
     facts: tuple[str, ...]
@@ -98,7 +109,7 @@ def _run_metadata(plan: Plan, claimed_cost, extra: dict[str, Any]) -> dict[str, 
 
 def write_run(path: str | Path, plan: Plan, inputs: Mapping[str, Path | str | InputFile],
               metadata: Mapping[str, Any] | None = None, states: Sequence | None = None,
-              log: Iterable[LogLine | str] = (), *, claimed_cost=None) -> Path:
+              log: Iterable[LogLine | str] = (), *, claimed_cost=None, channels: Sequence[Channel] = ()) -> Path:
     """Write the run file `path` atomically and return its path.
 
     `inputs`: role ('domain', 'problem', ...) -> the file (a path, or an InputFile), stored as
@@ -106,7 +117,8 @@ def write_run(path: str | Path, plan: Plan, inputs: Mapping[str, Path | str | In
     `tamp.<key>` (e.g. planner={...}, limits={...}, timings={...}); other keys join the
     `tamp.run` record. `states`: the initial state, then the state after each step, each an
     iterable of facts ('(at a b)' or ('at', 'a', 'b')) or a StateRecord. `log`: planner log
-    lines. `claimed_cost`: the total to record if not the sum of the steps' costs.
+    lines. `claimed_cost`: the total to record if not the sum of the steps' costs. `channels`:
+    further channels (`Channel`), each registered with its own schema.
     """
     from mcap.writer import CompressionType, Writer
 
@@ -126,21 +138,28 @@ def write_run(path: str | Path, plan: Plan, inputs: Mapping[str, Path | str | In
     def write(f):
         writer = Writer(f, compression=CompressionType.ZSTD, enable_data_crcs=True)  # so readers catch any flipped byte
         writer.start(profile=s.PROFILE, library=f"tamp {__version__}")
-        channels = {}
+        channel_ids = {}
         for topic, schema in s.CHANNELS.items():
             schema_id = writer.register_schema(schema["title"], s.SCHEMA_ENCODING, s.schema_bytes(schema))
-            channels[topic] = writer.register_channel(topic, s.MESSAGE_ENCODING, schema_id)
+            channel_ids[topic] = writer.register_channel(topic, s.MESSAGE_ENCODING, schema_id)
         for i, step in enumerate(plan.steps, 1):
             msg = {"index": i, "action": step.action, "args": list(step.args), "cost": _number(step.cost),
                    "values": step.values}
-            writer.add_message(channels[s.PLAN_TOPIC], i * s.SECOND, _json(msg), i * s.SECOND, sequence=i)
+            writer.add_message(channel_ids[s.PLAN_TOPIC], i * s.SECOND, _json(msg), i * s.SECOND, sequence=i)
         if state_records is not None:
-            _write_states(writer, channels[s.STATE_TOPIC], plan, state_records)
+            _write_states(writer, channel_ids[s.STATE_TOPIC], plan, state_records)
         for n, line in enumerate(lines):
             ns = max(0, round(line.time * s.SECOND))
             msg = {"timestamp": {"sec": ns // s.SECOND, "nsec": ns % s.SECOND}, "level": _log_level(line.level),
                    "message": line.message, "name": line.name, "file": line.file, "line": line.line}
-            writer.add_message(channels[s.LOG_TOPIC], ns, _json(msg), ns, sequence=n)
+            writer.add_message(channel_ids[s.LOG_TOPIC], ns, _json(msg), ns, sequence=n)
+        for extra in channels:
+            if extra.topic in s.CHANNELS:
+                raise ValueError(f"channel {extra.topic} is one of the run file's own")
+            schema_id = writer.register_schema(extra.schema["title"], s.SCHEMA_ENCODING, s.schema_bytes(extra.schema))
+            channel_id = writer.register_channel(extra.topic, s.MESSAGE_ENCODING, schema_id)
+            for n, (ns, payload) in enumerate(extra.messages):
+                writer.add_message(channel_id, int(ns), _json(payload), int(ns), sequence=n)
         for file in files:
             writer.add_attachment(create_time=0, log_time=0, name=s.attachment_name(file.role, file.name),
                                   media_type=s.media_type(file.name), data=file.text.encode("utf-8"))

@@ -1,0 +1,105 @@
+"""What a robot plan does in time: its motions, one after the other, each with what the hand holds.
+
+A robot plan's steps bind values the geometric streams made (their JSON form, as the plan and
+the run file carry them): a `Trajectory` for a transit or transfer, an `Approach` for a pick or
+a place (down to the grasp and back up). `execution(plan)` lays them end to end on one clock:
+the timeline that the run file records, `tamp validate` checks and `tamp replay` re-simulates.
+
+An approach is a pick when the hand is empty before it and a place when the hand holds its
+object; the hand's load is followed from the start (empty) through the plan.
+"""
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+from ..plan import Plan
+from .approach import Approach
+from .poses import Pose
+from .trajectory import Trajectory
+from .world import Attachment
+
+PICK, PLACE, MOVE = "pick", "place", "move"
+
+
+@dataclass(frozen=True, slots=True)
+class Segment:
+    step: int                       # the plan step (1-based) this motion belongs to
+    action: str                     # the step's label, e.g. "(pick cup p0-cup g3 q1 t1)"
+    kind: str                       # MOVE, or PICK / PLACE for the two halves of an approach
+    trajectory: Trajectory          # times from this segment's own start
+    start_time: float               # seconds from the plan's start
+    holding: str | None             # the object in the hand during the segment
+    grasped: tuple[str, Pose] | None = None   # PICK: the object and its pose when the hand closes
+    released: tuple[str, Pose] | None = None  # PLACE: the object and the pose it is left at
+
+    @property
+    def end_time(self) -> float:
+        return self.start_time + self.trajectory.duration
+
+    @property
+    def attachment(self) -> Attachment | None:
+        return self.trajectory.attachment
+
+
+def motion_value(data) -> Trajectory | Approach | None:
+    """The motion a step value stands for, if it is one (its JSON form, or the object itself)."""
+    if isinstance(data, (Trajectory, Approach)):
+        return data
+    if isinstance(data, dict):
+        if data.get("type") == "approach":
+            return Approach.from_json(data)
+        if "joint_names" in data and "positions" in data and "times" in data:
+            return Trajectory.from_json(data)
+    return None
+
+
+def _step_motions(step) -> Iterator[Trajectory | Approach]:
+    values = step.values or {}
+    for arg in step.args:
+        entry = values.get(arg)
+        if entry is None:
+            continue
+        motion = motion_value(entry.get("value") if isinstance(entry, dict) and "value" in entry else entry)
+        if motion is not None:
+            yield motion
+
+
+class ExecutionError(ValueError):
+    """The plan's motions do not make one timeline (a place with nothing in hand, ...)."""
+
+
+def execution(plan: Plan) -> list[Segment]:
+    """The plan's motions in order, on one clock. Steps without motions (a symbolic `cook`) add none."""
+    segments: list[Segment] = []
+    clock = 0.0
+    held: str | None = None
+    for index, step in enumerate(plan.steps, 1):
+        for motion in _step_motions(step):
+            if isinstance(motion, Trajectory):
+                segments.append(Segment(index, step.label, MOVE, motion, clock, held))
+                clock += motion.duration
+                continue
+            placing = held == motion.object
+            if held is not None and not placing:
+                raise ExecutionError(f"step {index} {step.label}: the hand holds {held}, "
+                                     f"so it cannot pick {motion.object}")
+            down, up = motion.executed(holding=placing)
+            if placing:
+                segments.append(Segment(index, step.label, PLACE, down, clock, held))
+                clock += down.duration
+                segments.append(Segment(index, step.label, PLACE, up, clock, None,
+                                        released=(motion.object, motion.pose)))
+                held = None
+            else:
+                segments.append(Segment(index, step.label, PICK, down, clock, None))
+                clock += down.duration
+                segments.append(Segment(index, step.label, PICK, up, clock, motion.object,
+                                        grasped=(motion.object, motion.pose)))
+                held = motion.object
+            clock += up.duration
+    return segments
+
+
+def is_robot_plan(plan: Plan) -> bool:
+    return any(True for step in plan.steps for _ in _step_motions(step))
