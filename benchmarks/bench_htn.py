@@ -9,7 +9,7 @@ the total-order and partial-order (*-po) tracks against the targets (all of the 
 the ratio of times on the problems both solve is printed.
 
     python benchmarks/bench_htn.py [--limit 60] [--planner auto] [--domains transport pcp-po]
-                                   [--peer] [--peer-problems 2] [--check-only]
+                                   [--peer] [--peer-problems 2] [--check-only] [--no-split]
 """
 from __future__ import annotations
 
@@ -49,13 +49,13 @@ def is_po(domain: str) -> bool:
 # --------------------------------------------------------------------------- children
 
 
-def _solve_tamp(dom, prob, planner, limit, out):
+def _solve_tamp(dom, prob, planner, limit, out, split=True):
     from tampcli.htn import load_htn, plan
     from tampcli.htn.ipc_format import read_plan
     from tampcli.validate.htn import verify_htn_plan
 
     start = time.perf_counter()
-    outcome = plan(dom, prob, planner=planner, time_limit=limit)
+    outcome = plan(dom, prob, planner=planner, time_limit=limit, split=split)
     elapsed = time.perf_counter() - start
     valid = None
     if outcome.plan is not None:
@@ -85,10 +85,10 @@ def _solve_aries(dom, prob, limit, out):
              "length": len(result.plan.action_plan.actions) if solved and result.plan is not None else None})
 
 
-def run_child(target, args, limit) -> dict:
+def run_child(target, args, limit, **kwargs) -> dict:
     """Run one solver in a fresh process; a child that overstays its limit is killed."""
     out = mp.Queue()
-    proc = mp.Process(target=target, args=(*args, out))
+    proc = mp.Process(target=target, args=(*args, out), kwargs=kwargs)
     start = time.perf_counter()
     proc.start()
     proc.join(limit + GRACE_S)
@@ -184,6 +184,8 @@ def main(argv=None) -> int:
     ap.add_argument("--peer-problems", type=int, default=2, metavar="N",
                     help="give aries the first N problems of each domain (0: all); it is slow on the larger ones")
     ap.add_argument("--check-only", action="store_true", help="only parse and check every file")
+    ap.add_argument("--no-split", action="store_true",
+                    help="ground without choice tasks (tampcli/htn/split.py), to measure what they bring")
     args = ap.parse_args(argv)
     if not SHARED.is_dir():
         print(f"no benchmarks at {SHARED}")
@@ -203,7 +205,8 @@ def main(argv=None) -> int:
     seen_per_domain: dict[str, int] = {}
     for name, dom, prob in selected:
         row = {"domain": name, "problem": prob.stem}
-        row["tamp"] = run_child(_solve_tamp, (dom, prob, args.planner, args.limit), args.limit)
+        row["tamp"] = run_child(_solve_tamp, (dom, prob, args.planner, args.limit), args.limit,
+                                split=not args.no_split)
         k = seen_per_domain[name] = seen_per_domain.get(name, 0) + 1
         if peer and (args.peer_problems == 0 or k <= args.peer_problems):
             row["peer"] = run_child(_solve_aries, (dom, prob, args.limit), args.limit)

@@ -60,7 +60,7 @@ MESSAGES = {
 @stream_options
 def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_limit, memory_limit, seed,
             quiet, plan_file, run_file, trace, strict, algorithm, streams, stream_file, tau, max_samples,
-            explain) -> int:
+            explain, motion_planner, motion_time, gui) -> int:
     """Find a plan for PROBLEM of DOMAIN.
 
     \b
@@ -69,6 +69,8 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
       tamp plan domain.pddl p01.pddl -p astar -H lmcut       # optimal
       tamp plan domain.pddl p01.pddl -p gbfs -H hff --lazy --preferred
       tamp plan domain.pddl p01.pddl -p lama --time-limit 60 --plan-file sas_plan
+      tamp plan examples/kitchen/domain.pddl examples/kitchen/problem.pddl -o run.mcap
+      tamp plan examples/kitchen/domain.pddl examples/kitchen/problem.pddl --motion-planner prm
     """
     from ..lang.errors import UsageError
     from ..search.limits import OutOfTime, limits, parse_memory
@@ -83,10 +85,8 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     if is_hddl(domain) or is_hddl(problem):
         from ..htn.commands import plan_command
 
-        if run_file is not None:
-            raise UsageError("-o: run files for HTN plans are not written yet; use --plan-file for the IPC 2020 plan")
         return plan_command(domain, problem, "auto" if planner == DEFAULT_PLANNER else planner, time_limit,
-                            plan_file, quiet, click.echo)
+                            plan_file, quiet, click.echo, run_file=run_file, trace=trace, strict=strict)
     from ..streams.cli import plan_with_streams, wants_streams
 
     if wants_streams(domain, algorithm, streams, stream_file):
@@ -95,7 +95,8 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
             planner=None if planner == DEFAULT_PLANNER else planner, heuristics=heuristics, seed=seed,
             time_limit=time_limit, memory_limit=memory_bytes, max_samples=max_samples, tau=tau, explain=explain,
             quiet=quiet, plan_file=plan_file, run_file=run_file, strict=strict,
-            search_options=dict(lazy=lazy or None, weight=weight, preferred=preferred))
+            search_options=dict(lazy=lazy or None, weight=weight, preferred=preferred),
+            geometry=dict(motion_planner=motion_planner, motion_time=motion_time, gui=gui))
     from ..registry import registry
 
     reg = registry()

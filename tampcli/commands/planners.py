@@ -59,7 +59,8 @@ def command(as_json: bool) -> int:
             table.add_row(e.name, description, _supports(caps),
                           caps.summary("heuristic" if kind == "heuristic" else "search"))
         console.print(table)
-    titles = {"htn": "HTN planners (HDDL input, --planner NAME)", "stream": "Stream algorithms (--algorithm NAME)"}
+    titles = {"htn": "HTN planners (HDDL input, --planner NAME)", "stream": "Stream algorithms (--algorithm NAME)",
+              "motion": "Motion planners (robot problems, --motion-planner NAME; OMPL)"}
     others = _other_planners()
     for kind, title in titles.items():
         table = Table(title=title, title_justify="left", title_style="bold", expand=False)
@@ -86,4 +87,12 @@ def _other_planners() -> list[tuple[str, str, str, str]]:
         properties = ", ".join(w for w, on in (("partial order", p.partial_order), ("complete", p.complete)) if on)
         rows.append(("htn", p.name, p.description, properties or "total order"))
     rows.extend(("stream", a.name, a.description, "") for a in ALGORITHMS.values())
+    try:
+        from ..geometry.motion import MotionSettings, motion_planners
+
+        default = MotionSettings().planner
+        rows.extend(("motion", name, description, "default" if name == default else "")
+                    for name, description in motion_planners().items())
+    except ImportError:             # the robot extra (ompl) is not installed: nothing to list
+        pass
     return rows

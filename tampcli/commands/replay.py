@@ -1,5 +1,10 @@
-"""`tamp replay run.mcap`: the plan step by step, with the facts each step adds and deletes."""
+"""`tamp replay run.mcap`: the plan step by step, with the facts each step adds and deletes;
+for a robot plan, its motions re-simulated with physics (tampcli/replay/robot.py)."""
 from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
 
 import click
 
@@ -12,9 +17,21 @@ really does. Derived facts that change are listed after the basic ones, marked '
 `-o replay.mcap` writes the state after each step as timestamped messages (/state,
 one per second of log time) with a log line per step (/log, foxglove.Log), for Foxglove.
 
+A robot plan (one whose steps carry trajectories) is re-simulated instead, in a fresh pybullet
+world with gravity: the arm follows each trajectory with its joint motors, a grasp holds the
+object in the hand, released objects are left to fall and settle. Printed: each step's sim time
+and events (an object that falls, tips over or ends away from its planned place, a grasp that
+misses, the arm touching a fixed body), then each object's final pose against the planned one.
+The scene is the run's own (its 'scene' attachment), else the scene.json beside its stream code.
+`-o replay.mcap` writes the planned motion (/tf, /joint_states, /scene, ... as `tamp plan`
+does) and the simulated one beside it (/sim/tf, ...: one 3D view shows both), with the events on
+/log; `--render out.gif` (or `--render frames/` for PNGs) draws the simulation.
+
 \b
-Exit codes: {exitcodes.SUCCESS} the plan replays to its goal; {exitcodes.PLAN_INVALID} a step cannot be applied or
-the goal is not reached (the steps before are still shown and written); {exitcodes.INPUT_ERROR} the run file cannot be read.
+Exit codes: {exitcodes.SUCCESS} the plan replays to its goal (a robot plan: it does not fail physically);
+{exitcodes.PLAN_INVALID} a step cannot be applied or the goal is not reached (the steps before are still
+shown and written), or a robot plan fails physically (an object fell, tipped or ended far from
+its planned place; a grasp missed); {exitcodes.INPUT_ERROR} the run file cannot be read.
 """
 
 
@@ -41,16 +58,35 @@ def _table(steps, title=None):
 @click.argument("run_file", type=click.Path(exists=True, dir_okay=False))
 @click.option("--step", "pause", is_flag=True, help="Show one step at a time; press Enter for the next (in a terminal).")
 @click.option("-o", "--output", type=click.Path(dir_okay=False, writable=True),
-              help="Write a replay log (MCAP) with the state after each step.")
-def command(run_file, pause, output):
+              help="Write a replay log (MCAP) with the state after each step (a robot plan: its simulated motion).")
+@click.option("--render", "render_path", type=click.Path(),
+              help="Robot plans: draw the replay into PATH.gif, or into a folder of PNG frames (PATH/).")
+@click.option("--no-physics", is_flag=True,
+              help="Robot plans: play the trajectories back as planned (no gravity, nothing falls); contacts are still found.")
+@click.option("--gui", is_flag=True, help="Robot plans: show the simulation in pybullet's window, in real time (needs a display).")
+def command(run_file, pause, output, render_path, no_physics, gui):
+    from ..geometry.execution import is_robot_plan
+    from ..lang.errors import UsageError
+    from ..record import read_run
+
+    run = read_run(run_file)
+    if is_robot_plan(run.plan):
+        return _robot_replay(run, run_file, pause, output, render_path, not no_physics, gui)
+    for given, flag in ((render_path, "--render"), (no_physics, "--no-physics"), (gui, "--gui")):
+        if given:
+            raise UsageError(f"{flag} replays robot plans only, and {run_file} holds a symbolic plan "
+                             "(its steps carry no trajectories)")
+    return _symbolic_replay(run, run_file, pause, output)
+
+
+def _symbolic_replay(run, run_file, pause, output):
     from rich.console import Console
 
     from ..lang.errors import UsageError
-    from ..record import read_run
     from ..replay import replay_run, write_replay
 
     console = Console(highlight=False)
-    replay = replay_run(read_run(run_file))
+    replay = replay_run(run)
     report = replay.report
     # plain lines through click (rich would wrap them at its width); only the table through rich
     click.echo(f"{run_file}: {len(replay.run.plan.steps)} steps, "
@@ -69,3 +105,182 @@ def command(run_file, pause, output):
             raise UsageError(f"-o {output}: cannot write it: {exc.strerror}") from None
         click.echo(f"wrote {output}: {len(replay.states)} states")
     return exitcodes.SUCCESS if report.valid else exitcodes.PLAN_INVALID
+
+
+# --------------------------------------------------------------------------- robot plans
+
+def scene_of_run(run):
+    """The scene a robot run was planned in, and where its relative paths start from.
+
+    The run's 'scene' attachment, read with the stream code's folder as its own (URDFs named
+    relative to the scene file were beside it); a run written before scenes were attached names
+    only its stream code, and the scene.json beside that is taken."""
+    from ..geometry.scene_file import load_scene, parse_scene
+    from ..record import RunFileError
+
+    code = run.metadata.get("tamp.run", {}).get("stream_code")
+    folder = Path(code).parent if isinstance(code, str) and code else None
+    scene_input = run.inputs.get("scene")
+    if scene_input is not None:
+        where = folder if folder is not None and folder.is_dir() else None
+        return parse_scene(scene_input.text, f"{run.path}:scene/{scene_input.name}", where)
+    if folder is not None and (folder / "scene.json").is_file():
+        return load_scene(folder / "scene.json")
+    raise RunFileError(run.path, "a robot plan, but the run holds no scene (no 'scene' attachment"
+                       + (f", and no scene.json beside its stream code {code})" if code else ")"))
+
+
+def _check_render_path(path: str):
+    from ..lang.errors import UsageError
+    from ..replay.robot import is_folder_target
+
+    if not is_folder_target(path) and Path(path).suffix.lower() != ".gif":
+        raise UsageError(f"--render {path}: give a .gif file, or a folder (a path ending in '/') for PNG frames")
+    parent = Path(path.rstrip("/\\") or ".").resolve().parent
+    if not parent.is_dir():
+        raise UsageError(f"--render {path}: the folder {parent} does not exist")
+
+
+def _check_gui():
+    from ..lang.errors import UsageError
+
+    # pybullet's GUI ends the whole process when it finds no X server: refuse before trying
+    if sys.platform.startswith("linux") and not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
+        raise UsageError("--gui needs a display, and DISPLAY is not set (use --render out.gif instead)")
+
+
+def _xyz(pose) -> str:
+    return " ".join(f"{c:.3f}" for c in pose.position)
+
+
+def _step_table(run, sim, steps):
+    from rich.table import Table
+
+    table = Table(show_lines=True, expand=False)
+    table.add_column("#", justify="right")
+    table.add_column("action")
+    table.add_column("sim time (s)", justify="right")
+    table.add_column("events")
+    for index in steps:
+        label = run.plan.steps[index - 1].label if index else "(after the plan)"
+        events = [e for e in sim.events if e.step == (index or None)]
+        if index:
+            start, end = sim.step_span(index)
+            span = f"{start:.2f}-{end:.2f}" if index in sim.steps else "-"
+        else:           # settling
+            span = f"{sim.segments[-1].end_time if sim.segments else 0.0:.2f}-{sim.duration:.2f}"
+        text = "\n".join(f"[{'red' if e.failure else 'yellow'}]{e.detail}[/]" for e in events) or "-"
+        table.add_row(str(index) if index else "", label, span, text)
+    return table
+
+
+def _object_table(sim):
+    import math
+
+    from rich.table import Table
+
+    table = Table(show_lines=False, expand=False)
+    table.add_column("object")
+    table.add_column("planned x y z", no_wrap=True)
+    table.add_column("simulated x y z", no_wrap=True)
+    table.add_column("off (cm)", justify="right")
+    table.add_column("tilt (deg)", justify="right")
+    for o in sim.objects:
+        planned = _xyz(o.planned) if o.planned else "(in the hand)"
+        table.add_row(o.name, planned, _xyz(o.final), f"{o.offset * 100:.1f}" if o.planned else "-",
+                      f"{math.degrees(o.tilt):.1f}" if o.planned else "-")
+    return table
+
+
+def _robot_replay(run, run_file, pause, output, render_path, physics, gui):
+    from rich.console import Console
+
+    from ..geometry.execution import ExecutionError, execution
+    from ..lang.errors import UsageError
+    from ..record import RunFileError
+
+    if render_path:
+        _check_render_path(render_path)
+    if gui:
+        _check_gui()
+    try:
+        segments = execution(run.plan)
+    except ExecutionError as exc:
+        raise RunFileError(run.path, f"its motions do not make one timeline: {exc}") from None
+    scene = scene_of_run(run)
+    from ..replay.robot import simulate
+
+    sim = simulate(scene, segments, physics=physics, gui=gui)
+    console = Console(highlight=False)
+    click.echo(f"{run_file}: robot plan, {len(run.plan.steps)} steps, scene {scene.name}, "
+               f"{'physics' if physics else 'kinematic playback'}")
+    rows = list(range(1, len(run.plan.steps) + 1))
+    if any(e.step is None for e in sim.events):
+        rows.append(0)
+    if pause:
+        for index in rows:
+            console.print(_step_table(run, sim, [index]))
+            click.pause("press Enter for the next step (Ctrl-C to stop)")
+    else:
+        console.print(_step_table(run, sim, rows))
+    console.print(_object_table(sim))
+    click.echo(sim.summary())
+    if not physics:
+        click.echo("note: without physics nothing falls or slides; drop --no-physics to check the placements")
+    if render_path:
+        from ..replay.robot import FPS, HEIGHT, WIDTH, render
+
+        try:
+            written, count = render(scene, sim.frames, render_path)
+        except OSError as exc:
+            raise UsageError(f"--render {render_path}: cannot write it: {exc.strerror or exc}") from None
+        what = "PNG frames" if written.is_dir() else "GIF frames"
+        click.echo(f"wrote {render_path}: {count} {what} ({WIDTH}x{HEIGHT}, {FPS} fps)")
+    if output:
+        try:
+            write_robot_replay(output, run, scene, sim)
+        except OSError as exc:
+            raise UsageError(f"-o {output}: cannot write it: {exc.strerror}") from None
+        click.echo(f"wrote {output}: {len(sim.frames)} frames, {len(sim.events)} events")
+    return exitcodes.PLAN_INVALID if sim.failed else exitcodes.SUCCESS
+
+
+SIM_PREFIX = "/sim"
+
+
+def write_robot_replay(path, run, scene, sim):
+    """A run file of the simulation: the plan and its inputs (the scene among them), the planned
+    motion on the robot channels as `tamp plan` records it, the simulated one beside it under
+    /sim (docs/run-format.md: one 3D view shows both, so where they part is seen), and each
+    event on /log."""
+    from ..geometry.world import World
+    from ..record import InputFile, LogLine, write_run
+    from ..record.robot import PERIOD, frames_from_segments, robot_channels
+
+    with World(scene) as world:     # the channels pose a world frame by frame; a fresh one
+        planned = frames_from_segments(world, sim.segments, PERIOD)
+        channels = robot_channels(scene, world, planned, segments=sim.segments)
+        channels += robot_channels(scene, world, sim.frames, prefix=SIM_PREFIX)
+    inputs = dict(run.inputs)
+    if "scene" not in inputs and scene.source is not None:
+        inputs["scene"] = InputFile("scene", Path(scene.path or "scene.json").name, scene.source)
+    log = [LogLine(f"step {index} {label}: {start:.2f}-{end:.2f} s", time=start, name="tamp replay")
+           for index, label in sim.steps.items() for start, end in [sim.step_span(index)]]
+    log += [LogLine(str(e), level="error" if e.failure else "warning", time=e.time, name="tamp replay")
+            for e in sim.events]
+    log.append(LogLine(sim.summary().splitlines()[-1], level="error" if sim.failed else "info",
+                       time=sim.duration, name="tamp replay"))
+    log.sort(key=lambda line: line.time)
+    metadata = {name.removeprefix("tamp."): values for name, values in run.metadata.items()
+                if name not in ("tamp.run", "tamp.statistics")}
+    code = run.metadata.get("tamp.run", {}).get("stream_code")
+    if code:
+        metadata["stream_code"] = code
+    robot = dict(metadata.get("robot") or {})
+    robot.update(frames=len(sim.frames), duration=sim.duration)
+    metadata["robot"] = robot
+    metadata["replay"] = {"source": run.path, "physics": sim.physics, "valid": not sim.failed,
+                          "steps_applied": len(run.plan.steps), "prefix": SIM_PREFIX,
+                          "events": len(sim.events), "failures": sum(e.failure for e in sim.events),
+                          "duration": sim.duration, "tracking_error": sim.tracking_error}
+    return write_run(path, run.plan, inputs, metadata, log=log, claimed_cost=run.claimed_cost, channels=channels)

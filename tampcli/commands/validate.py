@@ -25,6 +25,10 @@ against the plan's real cost), and VAL's `0.001: (step)` timestamps. On an inval
 the first failing step is named, with each false precondition and the earlier step that
 made it false, or the goal literals left false.
 
+A robot run (stream values that are motions, and a scene) is also re-checked in a fresh
+pybullet world: collisions along every motion at --resolution, joint, velocity and
+acceleration limits, motions that meet, grasps and placements where the plan says.
+
 \b
 Exit codes: {exitcodes.SUCCESS} every plan valid; {exitcodes.PLAN_INVALID} a plan is invalid; {exitcodes.INPUT_ERROR} an input (run, domain,
 problem or plan file) cannot be read; the worst outcome wins.
@@ -43,7 +47,7 @@ def _looks_like_run(path: str) -> bool:
         return False
 
 
-def _check_runs(paths):
+def _check_runs(paths, resolution=None):
     from ..lang.errors import TampError
     from ..record import read_run
     from ..validate import validate_plan
@@ -54,11 +58,23 @@ def _check_runs(paths):
         start = time.perf_counter()
         try:
             run = read_run(path)
+            from ..record.htn import is_htn_run
+
+            if is_htn_run(run):  # HDDL: the HTN verifier, on the /plan steps and the /htn/decomposition tree
+                from ..validate.htn import verify_htn_run
+
+                domain, report = verify_htn_run(run)
+                yield Outcome(path, report, seconds=time.perf_counter() - start, suite=domain.name), None
+                continue
             domain, problem = task_of_run(run)
             if "stream" in run.inputs:  # PDDLStream: re-check the certified facts by calling the streams again
                 from ..streams import validate_run
 
                 report = validate_run(run).to_report(path, run.plan)
+                # A robot plan's motions are re-checked in a fresh world: samplers' values are not trusted.
+                from ..validate.geometry import DEFAULT_RESOLUTION, with_geometry
+
+                report = with_geometry(run, report, resolution or DEFAULT_RESOLUTION)
             else:
                 report = validate_plan(domain, problem, run.plan, claimed_cost=run.claimed_cost,
                                        check_step_costs=True, name=path)
@@ -128,13 +144,16 @@ def _summary(outcomes) -> dict:
 @click.option("--json", "as_json", is_flag=True, help="Print a machine-readable report (one JSON object) instead.")
 @click.option("--junit", "junit_path", type=click.Path(dir_okay=False, writable=True),
               help="Also write JUnit XML to this file: one test case per plan.")
-def command(files, as_json, junit_path):
+@click.option("--resolution", type=click.FloatRange(min=0, min_open=True), default=None, metavar="RAD",
+              help="Robot runs: joint-space distance between the configurations checked for collisions "
+                   "(default: the motion planner's, 0.02).")
+def command(files, as_json, junit_path, resolution):
     from ..lang.errors import UsageError
     from ..validate.junit import write_junit
 
     runs = [_looks_like_run(f) for f in files]
     if all(runs) or len(files) < 3:  # one or two files can only be runs: a plan file needs a domain and problem
-        results = _check_runs(files)
+        results = _check_runs(files, resolution)
     elif not any(runs):
         results = _check_plan_files(files[0], files[1], files[2:])
     else:

@@ -120,10 +120,11 @@ class GeometricStreams:
         return out
 
     def _poses(self, fluents: Iterable[tuple] | None, held: str | None = None) -> dict[str, Pose]:
-        """Where the fluents (AtPose o p facts) put the movable objects."""
+        """Where the fluents (AtPose o p facts, also spelled at-pose or at_pose) put the movable objects."""
         out = {}
         for fact in fluents or ():
-            if len(fact) == 3 and str(fact[0]).lower() == "atpose" and fact[1] != held and isinstance(fact[2], Pose):
+            if (len(fact) == 3 and str(fact[0]).lower().replace("-", "").replace("_", "") == "atpose"
+                    and fact[1] != held and isinstance(fact[2], Pose)):
                 out[str(fact[1]).lower()] = fact[2]
         return out
 
@@ -150,14 +151,17 @@ class GeometricStreams:
         Against the fixed bodies only: the other objects are the cfree tests' business."""
         w, rng = self.world, self._rng_of(rng)
         failures = 0
+        found: set[tuple] = set()
         while failures < self.settings.ik_failures:
             with w.placed(park_others=True):
                 approach = plan_approach(w, self._ik, obj, pose, grasp, rng, self.settings.motion.resolution)
-            if approach is None:
+            key = None if approach is None else tuple(round(v, 3) for v in approach.approach_conf)
+            if approach is None or key in found:      # the solver found nothing new: a failure too
                 failures += 1
                 yield None
             else:
                 failures = 0
+                found.add(key)
                 yield approach.approach_conf, approach
 
     def _motion(self, q1: Conf, q2: Conf, poses: dict, attachment=None) -> Iterator[Trajectory | None]:

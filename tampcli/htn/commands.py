@@ -1,12 +1,13 @@
 """What `tamp plan` and `tamp validate` do with HDDL files, for the commands to call.
 
     if is_hddl(domain) or is_hddl(problem):
-        return plan_command(domain, problem, planner, time_limit, plan_file, quiet, echo)
+        return plan_command(domain, problem, planner, time_limit, plan_file, quiet, echo, run_file=run_file)
     ...
     return validate_command(domain, problem, plan_file, echo)
 
 `echo(text, err=False)` prints (click.echo). The plan goes to stdout in the IPC 2020 HTN
-format, and to `plan_file` (written to a temporary name, then renamed); statistics go to stderr.
+format, and to `plan_file` (written to a temporary name, then renamed), and `run_file` gets the
+run (MCAP, with the decomposition on /htn/decomposition); statistics go to stderr.
 Both return the exit code of tampcli/exitcodes.py.
 """
 from __future__ import annotations
@@ -28,15 +29,36 @@ def write_atomically(path: str | Path, text: str) -> None:
     write_text_atomically(path, text)
 
 
-def plan_command(domain, problem, planner: str, time_limit, plan_file, quiet: bool, echo, **options) -> int:
-    from .planners import plan
+def plan_command(domain, problem, planner: str, time_limit, plan_file, quiet: bool, echo, *, run_file=None,
+                 trace: bool = False, strict: bool = False, **options) -> int:
+    """`run_file`: also write the run (MCAP) with the decomposition channel; `trace`: with the
+    state after every step in it. Nothing is written without a plan."""
+    import time
 
-    outcome = plan(domain, problem, planner=planner, time_limit=time_limit, **options)
+    from .load import load_htn
+    from .planners import plan_loaded
+
+    start = time.perf_counter()
+    domain_model, problem_model, warnings = load_htn(domain, problem, strict=strict)
+    parsed = time.perf_counter()
+    if not quiet:
+        for w in warnings:
+            echo(w.render(), err=True)
+    outcome = plan_loaded(domain_model, problem_model, planner=planner, time_limit=time_limit, started=start,
+                          **options)
+    outcome.statistics.update(parse_s=parsed - start)
     if outcome.decomposition is not None:
         text = outcome.decomposition.to_ipc()
         echo(text.rstrip("\n"))
         if plan_file:
             write_atomically(plan_file, text)
+        if run_file:
+            states = None
+            if trace:
+                from ..replay import trace as trace_states
+
+                states = trace_states(domain_model, problem_model, outcome.plan)
+            write_run_file(run_file, outcome, domain, problem, planner, time_limit, states)
     if not quiet:
         s = outcome.statistics
         echo(f"planner {outcome.planner}: {outcome.status.value}; {s.get('primitive_tasks', 0)} primitive and "
@@ -46,6 +68,24 @@ def plan_command(domain, problem, planner: str, time_limit, plan_file, quiet: bo
     if outcome.plan is None:
         echo(NO_PLAN.get(outcome.status.value, f"no plan: {outcome.status.value}"), err=True)
     return outcome.exit_code
+
+
+def write_run_file(path, outcome, domain, problem, planner: str, time_limit, states=None) -> None:
+    """The run of a solved HDDL problem: the steps on /plan, the tree on /htn/decomposition."""
+    from ..lang.errors import UsageError
+    from ..record import write_run
+    from ..record.htn import decomposition_channel
+
+    s = outcome.statistics
+    settings = {"planner": {"name": planner, "used": outcome.planner},
+                "limits": {"time": time_limit},
+                "timings": {"parse": s.get("parse_s", 0.0), "ground": s.get("ground_s", 0.0),
+                            "search": s.get("search_s", 0.0)}}
+    try:
+        write_run(path, outcome.plan, {"domain": domain, "problem": problem}, settings, states,
+                  channels=[decomposition_channel(outcome.decomposition)])
+    except OSError as exc:
+        raise UsageError(f"-o {path}: cannot write it: {exc.strerror}") from None
 
 
 def validate_command(domain, problem, plan_file, echo) -> int:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .split import is_choice
 from .task import HtnTask
 
 
@@ -55,6 +56,18 @@ def from_trace(htn: HtnTask, trace, root_uid: int) -> Decomposition:
         events.append(trace[0])
         trace = trace[1]
     events.reverse()
+    # a choice task (tampcli/htn/split.py) is not the domain's: its one subtask takes its place
+    choice: dict[int, int] = {}
+    for event in events:
+        if event[0] == DECOMPOSE and is_choice(htn.methods[event[2]].name):
+            choice[event[1]] = event[3][0]
+
+    def real(uid: int) -> int:
+        while uid in choice:
+            uid = choice[uid]
+        return uid
+
+    events = [e for e in events if not (e[0] == DECOMPOSE and e[1] in choice)]
     ids: dict[int, int] = {}
     steps = []
     actions = htn.classical.actions
@@ -73,7 +86,7 @@ def from_trace(htn: HtnTask, trace, root_uid: int) -> Decomposition:
         if event[0] != DECOMPOSE:
             continue
         _, uid, k, children = event
-        child_ids = tuple(ids[c] for c in children)
+        child_ids = tuple(ids[real(c)] for c in children)
         if uid == root_uid:
             root = child_ids
             continue
@@ -84,13 +97,37 @@ def from_trace(htn: HtnTask, trace, root_uid: int) -> Decomposition:
 
 
 def to_json(d: Decomposition) -> dict:
-    """The tree as plain data, for the run file's decomposition channel."""
-    return {"steps": [[s.id, s.action, list(s.args)] for s in d.steps],
-            "nodes": [[n.id, n.task, list(n.args), n.method, list(n.children)] for n in d.nodes],
-            "root": list(d.root)}
+    """The tree as plain data, for the run file's /htn/decomposition channel.
+
+    The primitive steps are given by id only, in plan order: their names and arguments are the
+    run's /plan steps, so a run file says each step once."""
+    return {"root": list(d.root),
+            "steps": [s.id for s in d.steps],
+            "nodes": [{"id": n.id, "task": n.task, "args": list(n.args), "method": n.method,
+                       "subtasks": list(n.children)} for n in d.nodes]}
 
 
-def from_json(data: dict) -> Decomposition:
-    return Decomposition(tuple(Step(i, a, tuple(args)) for i, a, args in data["steps"]),
-                         tuple(Decomposed(i, t, tuple(args), m, tuple(c)) for i, t, args, m, c in data["nodes"]),
-                         tuple(data["root"]))
+def from_json(data: dict, steps) -> Decomposition:
+    """The inverse of to_json; `steps` are the primitive steps in plan order (anything with
+    `action` and `args`, e.g. the run's PlanSteps). Raises ValueError (KeyError, TypeError) on
+    data of another shape."""
+    ids = [_int(i) for i in data["steps"]]
+    steps = list(steps)
+    if len(ids) != len(steps):
+        raise ValueError(f"it lists {len(ids)} step ids for {len(steps)} plan steps")
+    nodes = tuple(Decomposed(_int(n["id"]), _name(n["task"]), tuple(_name(a) for a in n["args"]),
+                             _name(n["method"]), tuple(_int(c) for c in n["subtasks"])) for n in data["nodes"])
+    return Decomposition(tuple(Step(i, s.action, tuple(s.args)) for i, s in zip(ids, steps)), nodes,
+                         tuple(_int(r) for r in data["root"]))
+
+
+def _int(x) -> int:
+    if isinstance(x, bool) or not isinstance(x, int):
+        raise TypeError(f"the id {x!r} is not a whole number")
+    return x
+
+
+def _name(x) -> str:
+    if not isinstance(x, str):
+        raise TypeError(f"{x!r} is not a name")
+    return x

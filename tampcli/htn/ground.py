@@ -393,6 +393,12 @@ def _strata(axioms, derived) -> dict[str, int]:
     return layer
 
 
-def ground_htn(domain: HtnDomain, problem: HtnProblem) -> HtnTask:
+def ground_htn(domain: HtnDomain, problem: HtnProblem, split: bool = True) -> HtnTask:
+    """The grounded task; `split` first moves each subtask's own parameters into a choice task
+    (tampcli/htn/split.py), which keeps the product of independent choices out of the grounding."""
+    if split:
+        from .split import split_choices
+
+        domain, problem = split_choices(domain, problem)
     return _Grounder(domain, problem).run()
 

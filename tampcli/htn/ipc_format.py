@@ -55,6 +55,22 @@ class ParsedPlan:
         return Loc(self.file, line, col)
 
 
+def parsed_plan(d: Decomposition, file: str) -> ParsedPlan:
+    """A Decomposition (a run's, say) as the verifier reads plans: the same items, without lines
+    (line 0), in lower case as read_plan gives them. Raises ValueError naming an id used twice."""
+    def low(words):
+        return tuple(w.lower() for w in words)
+
+    seen: set[int] = set()
+    for i in [s.id for s in d.steps] + [n.id for n in d.nodes]:
+        if i in seen:
+            raise ValueError(f"id {i} is used twice")
+        seen.add(i)
+    return ParsedPlan(file, [PlanLine(s.id, s.action.lower(), low(s.args), 0) for s in d.steps],
+                      {n.id: PlanLine(n.id, n.task.lower(), low(n.args), 0, n.method.lower(), n.children)
+                       for n in d.nodes}, d.root)
+
+
 def _ints(words, file, line, text, what) -> tuple[int, ...]:
     out = []
     for w in words:

@@ -3,12 +3,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ..lang.detect import is_hddl  # noqa: F401  (re-exported: tampcli.htn.is_hddl)
 from ..lang.errors import Diagnostic, Reporter, SourceError
 from ..lang.hddl_checks import check_htn_domain, check_htn_problem
 from ..lang.hddl_model import HtnDomain, HtnProblem
-from ..lang.detect import is_hddl  # noqa: F401  (re-exported: tampcli.htn.is_hddl)
 from ..lang.parser import parse_file
-
 
 
 def _parse_as(path, kind, expected: str, other: str):

@@ -60,6 +60,8 @@ SUPPORTED_REQUIREMENTS = {
     ":existential-preconditions", ":universal-preconditions", ":quantified-preconditions",
     ":conditional-effects", ":adl", ":derived-predicates", ":action-costs", ":numeric-fluents", ":fluents",
 }
+# HDDL's own requirements (tampcli/lang/hddl_checks.py): known, but not PDDL's
+HTN_REQUIREMENTS = frozenset({":hierarchy", ":method-preconditions"})
 # PDDL requirements tamp knows by name but does not plan with
 UNSUPPORTED_REQUIREMENTS = {
     ":object-fluents", ":durative-actions", ":duration-inequalities", ":continuous-effects",
@@ -349,8 +351,11 @@ class _Checker:
                 continue
             if r in UNSUPPORTED_REQUIREMENTS:
                 self.warn(loc, f"requirement '{r}' is not supported by tamp", context)
+            elif r in HTN_REQUIREMENTS:  # HDDL files drop them before these checks: this one is read as PDDL
+                self.warn(loc, f"requirement '{r}' is HDDL's (hierarchical planning), but this file is read as "
+                               "PDDL", context, hint="an HDDL file ends in .hddl or declares tasks or methods")
             else:
-                known = SUPPORTED_REQUIREMENTS | UNSUPPORTED_REQUIREMENTS
+                known = SUPPORTED_REQUIREMENTS | UNSUPPORTED_REQUIREMENTS | HTN_REQUIREMENTS
                 self.warn(loc, f"unknown requirement '{r}'", context, hint=_did_you_mean(r, known))
 
     def check_type_names(self, typed: TypedName, context):

@@ -11,15 +11,21 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from .checks import _Checker, _did_you_mean, _Scope, check_domain, check_problem, expand_requirements
+from .checks import (
+    HTN_REQUIREMENTS,
+    _Checker,
+    _did_you_mean,
+    _Scope,
+    check_domain,
+    check_problem,
+    expand_requirements,
+)
 from .errors import Reporter
 from .hddl_model import HtnDomain, HtnProblem, Method, TaskNetwork
 from .model import TypedName
 
-# requirements of HDDL that the PDDL checker does not know
-HTN_REQUIREMENTS = frozenset({":hierarchy", ":method-preconditions"})
 
-
+# the PDDL checks would take HDDL's requirements for unknown ones
 def _without_htn_requirements(x):
     return replace(x, requirements=tuple(r for r in x.requirements if r not in HTN_REQUIREMENTS))
 

@@ -50,6 +50,13 @@ SILENT_TERMINALS = {"GROUND_ATOMS", "GROUND_ATOM", "NAME_RUN"}
 SECTIONS = (":requirements", ":types", ":constants", ":predicates", ":functions", ":objects", ":init",
             ":goal", ":metric", ":domain")
 ACTION_SECTIONS = (":parameters", ":precondition", ":effect")
+# HDDL: the sections of a method and of the problem's (:htn ...) (keyword + one element), and
+# the spellings the IPC parsers also accept, which an "expected" list need not repeat
+HTN_SECTIONS = (":task", ":subtasks", ":tasks", ":ordered-subtasks", ":ordered-tasks", ":ordering", ":order",
+                ":constraints", ":constraint")
+HTN_ALIASES = {":tasks": ":subtasks", ":ordered-tasks": ":ordered-subtasks", ":order": ":ordering",
+               ":constraint": ":constraints"}
+HTN_ITEMS = (":task", ":method", ":htn")      # what opens a task declaration, a method, the initial network
 KEYWORDS = SECTIONS + ACTION_SECTIONS + (":action", ":derived")
 FORMULA_WORDS = ("and", "or", "not", "imply", "exists", "forall", "when", "either", "define", "domain", "problem",
                  "increase", "decrease", "assign", "scale-up", "scale-down", "minimize", "maximize")
@@ -71,6 +78,14 @@ UNSUPPORTED = {
     "at": "timed initial literals and 'at start'/'at end' conditions (temporal PDDL) are not supported",
     "over": "'over all' conditions (temporal PDDL) are not supported",
 }
+# an HDDL file read with the HDDL grammar: the HTN words are not unsupported, but may be misplaced
+HTN_MISPLACED = {
+    ":htn": "the initial task network (:htn ...) belongs in a problem file, not in a domain",
+    ":method": "methods belong in a domain file, not in a problem",
+    ":task": "compound tasks are declared in a domain file, not in a problem",
+}
+HTN_OUTSIDE = ("belongs in a (:method ...) or in the problem's (:htn ...): a task network is its :subtasks or "
+               ":ordered-subtasks, :ordering and :constraints")
 # a section standing in the wrong kind of file
 MISPLACED = {
     ":objects": "':objects' belongs in a problem file; a domain declares its objects in :constants",
@@ -109,7 +124,8 @@ class _Open:
     def describe(self) -> str:
         if self.head is None:
             return "(("
-        shown = self.words[:2] if self.head.startswith(":") and self.head not in SECTIONS else self.words[:1]
+        named = self.head.startswith(":") and self.head not in SECTIONS and self.head != ":htn"
+        shown = self.words[:2] if named else self.words[:1]
         if self.head == "define" and self.name:
             return f"(define ({self.name})"
         return "(" + " ".join(shown)
@@ -141,7 +157,7 @@ def _open_expressions(stripped: str, end: int) -> list[_Open]:
                 parent.element()
         elif stack:
             top = stack[-1]
-            if top.words and tok in ACTION_SECTIONS:
+            if top.words and (tok in ACTION_SECTIONS or tok in HTN_SECTIONS):
                 top.keyword, top.after_keyword = tok, 0
                 top.sections.add(tok)
             else:
@@ -166,6 +182,12 @@ def _context(stack: list[_Open]) -> tuple[str, ...]:
             named = f"in action '{frame.words[1]}'"
         elif head == ":derived" and frame.name:
             named = f"in derived predicate '{frame.name}'"
+        elif head == ":method" and len(frame.words) > 1:
+            named = f"in method '{frame.words[1]}'"
+        elif head == ":task" and len(frame.words) > 1:
+            named = f"in task '{frame.words[1]}'"
+        elif head == ":htn":
+            named = "in the initial task network (:htn)"
         if head in SECTIONS:
             section = f"in {head}"
         elif frame.keyword is not None and frame.after_keyword == 0:
@@ -190,6 +212,7 @@ def _expected_words(expected, words) -> list[str]:
         if said is None:  # an anonymous pattern: never show its internal name
             continue
         out.add(said)
+    out -= {f"'{alias}'" for alias, main in HTN_ALIASES.items() if f"'{main}'" in out}
 
     # keywords first, then kinds of token, then parentheses and the end
     def rank(w):
@@ -277,6 +300,10 @@ def syntax_diagnostic(exc, text: str, lowered: str, name: str, words) -> Diagnos
         pos = exc.pos_in_stream
     else:
         pos = token.start_pos if token.start_pos is not None else 0
+    # ':ordered-subtask' lexes as the keyword ':order' and the name 'ed-subtask': speak of the whole word
+    glued = None if at_end else _glued_start(stripped, pos)
+    if glued is not None:
+        pos = glued
     stack = _open_expressions(stripped, pos)
     fallback = getattr(exc, "allowed", None) or getattr(exc, "expected", None)
     expected = _expected_words(_acceptable(exc, fallback), words)
@@ -296,10 +323,81 @@ def syntax_diagnostic(exc, text: str, lowered: str, name: str, words) -> Diagnos
             message = f"unexpected character {char!r}"
     else:
         message = f"unexpected {_describe_token(token, word)}"
+    if glued is not None:
+        message = f"unexpected '{word}'"
     diag = Diagnostic(loc, message, expected=_join_or(expected) or None, context=context,
                       source_line=source_line(text, loc.line))
-    _explain(diag, word, _char_kind(text, pos), stack, expected, text, name)
+    if glued is not None:  # what the parser expected was after the keyword it took: not worth saying
+        diag.expected = None
+        _did_you_mean(diag, word, [])
+        return diag
+    if "':method'" in words.values():  # the HDDL grammar: its own words first, then what PDDL shares
+        if _explain_htn(diag, word, _char_kind(text, pos), stack, stripped, pos, text, name):
+            return diag
+        word_is_htn = word in HTN_SECTIONS or word in HTN_ITEMS
+        unsupported = {k: v for k, v in UNSUPPORTED.items() if not (word_is_htn and k == word)}
+    else:
+        unsupported = UNSUPPORTED
+    _explain(diag, word, _char_kind(text, pos), stack, expected, text, name, unsupported)
     return diag
+
+
+def _glued_start(stripped: str, pos: int) -> int | None:
+    """Where the word around `pos` starts, if it is a ':keyword' that the lexer split after a keyword
+    it knows (None if the token at `pos` starts a word of its own)."""
+    start = pos
+    while start > 0 and not stripped[start - 1].isspace() and stripped[start - 1] not in "()":
+        start -= 1
+    return start if start < pos and stripped[start] == ":" else None
+
+
+def _explain_htn(diag: Diagnostic, word: str, kind: str, stack, stripped: str, pos: int, text: str,
+                 name: str) -> bool:
+    """What only HDDL has: misplaced HTN items, an item or a section after a ')' too few, a subtask
+    left open. True when it said something (then the PDDL explanations are not tried)."""
+    opened_by_word = bool(stack) and not stack[-1].words and not stack[-1].child_first
+    in_file = stack[0].name.partition(" ")[0] if stack and stack[0].name else None   # 'domain' / 'problem'
+    if kind == "(":  # the word a '(' opens tells what was meant
+        m = _WORD.match(stripped, pos + 1)
+        opened = m.group() if m else ""
+    else:
+        opened = None
+    if word in HTN_MISPLACED and opened_by_word and len(stack) == 2:
+        if (word == ":htn") == (in_file == "domain"):
+            diag.message = f"unexpected '{word}': {HTN_MISPLACED[word]}"
+            diag.expected = None
+            return True
+        return False
+    items = SECTIONS + (":action", ":derived") + HTN_ITEMS
+    if opened in items and len(stack) >= 2:
+        # '(:task t :parameters (?x)' and then '(:method': the '(' ends nothing, the item before is open
+        _still_open(diag, stack[1], text, name)
+        return True
+    if word in HTN_ITEMS and opened_by_word and len(stack) > 2:
+        _still_open(diag, stack[1], text, name)
+        return True
+    owners = [i for i, f in enumerate(stack) if f.head in (":method", ":htn")]
+    if word in HTN_SECTIONS + ACTION_SECTIONS and owners and owners[-1] < len(stack) - 1:
+        # ':ordering' inside the '(and' of :subtasks: that '(and' lacks its ')'
+        _still_open(diag, stack[owners[-1] + 1], text, name)
+        return True
+    if word in HTN_SECTIONS and word != ":task" and not owners:
+        diag.message = f"unexpected '{word}': it {HTN_OUTSIDE}"
+        diag.expected = None
+        return True
+    section = next((f.keyword for f in reversed(stack) if f.keyword in HTN_SECTIONS and f.after_keyword == 0), None)
+    if kind == "(" and section and section != ":task" and stack and stack[-1].head not in (None, "and", "not"):
+        what = ("an ordering is (< id1 id2)" if section in (":ordering", ":order")
+                else "a subtask is (task arg ...) or (id (task arg ...))")
+        _still_open(diag, stack[-1], text, name, f"{what}; ")
+        return True
+    return False
+
+
+def _still_open(diag: Diagnostic, frame: _Open, text: str, name: str, prefix: str = ""):
+    where = loc_at(text, frame.offset, name)
+    diag.hint = (f"{prefix}is a ')' missing before it? the '{frame.describe()}' at line {where.line}, "
+                 f"column {where.col} is still open")
 
 
 def _char_kind(text: str, pos: int) -> str:
@@ -339,7 +437,8 @@ def _end_of_file(text, stripped, name, stack, expected, context) -> Diagnostic:
                       source_line=source_line(text, loc.line))
 
 
-def _explain(diag: Diagnostic, word: str, kind: str, stack, expected, text: str, name: str):
+def _explain(diag: Diagnostic, word: str, kind: str, stack, expected, text: str, name: str,
+             unsupported=UNSUPPORTED):
     """Say more than 'unexpected': unsupported features, misplaced sections, missing or stray ')'."""
     # the word is the first thing inside the innermost '(': it names what that '(' opens
     opened_by_word = bool(stack) and not stack[-1].words and not stack[-1].child_first
@@ -371,12 +470,12 @@ def _explain(diag: Diagnostic, word: str, kind: str, stack, expected, text: str,
         diag.hint = f"this action already has its {word}; each section may appear once"
     elif word == ":precondition" and stack and stack[-1].head == ":action" and ":effect" in stack[-1].sections:
         diag.hint = "':precondition' must come before ':effect'"
-    elif kind == "(" and stack and stack[-1].head in UNSUPPORTED and not stack[-1].head.startswith(":"):
+    elif kind == "(" and stack and stack[-1].head in unsupported and not stack[-1].head.startswith(":"):
         # '(at 10 (p a))', '(preference p (q))': a name that would be a predicate, until the '('
         _at_head(diag, stack[-1], text, name)
-        diag.message = UNSUPPORTED[stack[-1].head]
-    elif word in UNSUPPORTED and (opened_by_word or word.startswith(":")):
-        diag.message = UNSUPPORTED[word] + ("" if f"'{word}'" in UNSUPPORTED[word] else f" ('{word}')")
+        diag.message = unsupported[stack[-1].head]
+    elif word in unsupported and (opened_by_word or word.startswith(":")):
+        diag.message = unsupported[word] + ("" if f"'{word}'" in unsupported[word] else f" ('{word}')")
         diag.expected = None
     elif f"'{word}'" in expected:
         pass
@@ -427,12 +526,16 @@ def _at_head(diag: Diagnostic, frame: _Open, text: str, name: str):
 def _did_you_mean(diag: Diagnostic, word: str, expected: list[str]):
     keywords = [e.strip("'") for e in expected if e.startswith("'") and len(e) > 3]
     if word.startswith(":"):
-        keywords += [k for k in KEYWORDS + tuple(UNSUPPORTED) if k.startswith(":")]
+        keywords += [k for k in KEYWORDS + tuple(UNSUPPORTED) + HTN_SECTIONS + HTN_ITEMS if k.startswith(":")]
     written = word
     if TERMINAL_WORDS["REQUIREMENT"] in expected and not word.startswith(":"):
-        from .checks import SUPPORTED_REQUIREMENTS, UNSUPPORTED_REQUIREMENTS
+        from .checks import (
+            HTN_REQUIREMENTS,
+            SUPPORTED_REQUIREMENTS,
+            UNSUPPORTED_REQUIREMENTS,
+        )
 
-        keywords += sorted(SUPPORTED_REQUIREMENTS | UNSUPPORTED_REQUIREMENTS)
+        keywords += sorted(SUPPORTED_REQUIREMENTS | UNSUPPORTED_REQUIREMENTS | HTN_REQUIREMENTS)
         word = ":" + word  # requirements are written with a colon
     close = difflib.get_close_matches(word, keywords, n=1, cutoff=0.7)
     if close and close[0] != written:

@@ -3,10 +3,13 @@
     write_run("run.mcap", plan, {"domain": d, "problem": p}, {"planner": {...}, "seed": 0})
     run = read_run("run.mcap")      # run.plan, run.inputs["domain"].text, run.metadata
 
+A robot plan's run also carries its motion: `robot_channels(scene, world, frames)` (robot.py).
 The layout is in docs/run-format.md and tampcli/record/schemas.py.
 """
 from .reader import Run, RunFileError, read_run
+from .robot import Frame, frames_from_segments, robot_channels
 from .schemas import FORMAT_VERSION
 from .writer import Channel, InputFile, LogLine, StateRecord, write_run
 
-__all__ = ["Channel", "FORMAT_VERSION", "InputFile", "LogLine", "Run", "RunFileError", "StateRecord", "read_run", "write_run"]
+__all__ = ["FORMAT_VERSION", "Channel", "Frame", "InputFile", "LogLine", "Run", "RunFileError", "StateRecord",
+           "frames_from_segments", "read_run", "robot_channels", "write_run"]

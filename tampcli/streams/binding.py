@@ -5,9 +5,9 @@ Expanding it takes the next value of entry k's instance - one already made (for 
 another skeleton: instances and their outputs are shared), or a new sample - and adds a
 child node with entry k bound; the node stays in the queue for the values after that. A
 node whose call certifies nothing, or whose subtree dies (a test fails below it), counts a
-failure; failures climb to every ancestor, so a placement that no test accepts loses
-priority as a whole. A child with every entry bound is checked against the real facts: a
-plan.
+failure; failures climb to every ancestor, halved at each level, so a placement that no
+test accepts loses priority as a whole, and more slowly than the entry failing below it.
+A child with every entry bound is checked against the real facts: a plan.
 
 * binding: expand the fresh nodes (not failed since they were made or refreshed), deepest
   first; when none is fresh, plan again with the instances called since the last plan
@@ -15,8 +15,8 @@ plan.
 * adaptive: each step, every live node volunteers with probability exp(-failures / tau)
   (the run's seeded generator decides); one volunteer, chosen with that weight, is expanded;
   when none volunteers - every binding has failed often - or when the time spent sampling
-  has outgrown the time spent planning, it plans again. Small tau gives up on failing
-  bindings fast; large tau insists on them.
+  has outgrown the time spent planning (the closure and the search), it plans again. Small
+  tau gives up on failing bindings fast; large tau insists on them.
 """
 from __future__ import annotations
 
@@ -28,6 +28,9 @@ from .result import UNSOLVABLE
 from .skeleton import Skeleton
 
 
+FAILURE_DECAY = 0.5
+
+
 @dataclass(eq=False)
 class Node:
     skeleton: Skeleton
@@ -35,13 +38,13 @@ class Node:
     mapping: dict
     parent: Node | None = None
     used: int = 0                    # values of the entry's instance this node has handed out
-    failures: int = 0
+    failures: float = 0.0            # failures below it, each counted less the farther down it was
     fresh: bool = True
     dead: bool = False
     children: list = field(default_factory=list)
 
     def weight(self, tau: float) -> float:
-        return math.exp(-self.failures / tau)
+        return math.exp(-min(self.failures / tau, 700.0))    # never 0.0: a weight of zero cannot be drawn
 
     @property
     def waiting(self) -> bool:
@@ -90,10 +93,16 @@ class SkeletonQueue:
             n.fresh = True
 
     def _fail(self, node: Node | None) -> None:
+        # Halved at each level up: a binding whose every extension fails loses priority as a
+        # whole, but less than the node that keeps failing below it, so that a new value
+        # above (another placement) becomes likelier than yet another value of the failing
+        # entry (another IK solution for the same placement).
+        share = 1.0
         while node is not None:
-            node.failures += 1
+            node.failures += share
             node.fresh = False
             node = node.parent
+            share *= FAILURE_DECAY
 
     def expand(self, node: Node):
         """Bind the node's next entry once; a StreamSolution if that completes a plan."""

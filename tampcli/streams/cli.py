@@ -33,6 +33,13 @@ def stream_options(command):
                      help="Stop after N stream calls."),
         click.option("--explain", is_flag=True, default=False,
                      help="Print the skeletons tried and per-stream statistics."),
+        click.option("--motion-planner", default=None, metavar="NAME",
+                     help="Robot problems: OMPL's geometric planner for the motion streams (default rrtconnect; "
+                          "`tamp planners` lists them: rrt, rrtstar, prm, prmstar, bitstar, kpiece1 ...)."),
+        click.option("--motion-time", type=click.FloatRange(min=0, min_open=True), default=None, metavar="SECONDS",
+                     help="Robot problems: the time limit of one motion query (default 2)."),
+        click.option("--gui", is_flag=True, default=False,
+                     help="Robot problems: show the pybullet world while planning (needs a display)."),
     ]
     for option in reversed(options):
         command = option(command)
@@ -53,12 +60,14 @@ def plan_with_streams(domain: str, problem: str | None, *, algorithm: str | None
                       seed: int | None = None, time_limit: float | None = None, max_samples: int | None = None,
                       tau: float = 1.0, explain: bool = False, quiet: bool = False, plan_file: str | None = None,
                       run_file: str | None = None, strict: bool = False, search_options: dict | None = None,
-                      memory_limit: int | None = None) -> int:
+                      memory_limit: int | None = None, geometry: dict | None = None) -> int:
     """Plan with streams and print it all; the exit code. The time and memory limits hold for the
-    whole run (call this outside `tampcli.search.limits`: it sets them itself)."""
+    whole run (call this outside `tampcli.search.limits`: it sets them itself). `geometry`: the
+    robot options (`motion_planner`, `motion_time`, `gui`), for a stream module with GEOMETRY."""
     from . import DEFAULT_ALGORITHM, DEFAULT_PLANNER, load_task, solve_task
 
     task = load_task(domain, problem, stream_file, streams, strict)
+    configure_geometry(task, geometry or {}, seed or 0)
     if not quiet:
         for w in task.warnings:
             click.echo(w.render(), err=True)
@@ -80,6 +89,28 @@ def plan_with_streams(domain: str, problem: str | None, *, algorithm: str | None
     if text:
         click.echo(text, err=solution.plan is None)
     return solution.exit_code
+
+
+def configure_geometry(task, options: dict, seed: int) -> None:
+    """Hand the robot options to the stream module's geometric streams (tampcli.geometry.streams)."""
+    asked = {k: v for k, v in options.items() if v not in (None, False)}
+    geometry = getattr(task.code.module, "GEOMETRY", None)
+    if geometry is None or not hasattr(geometry, "configure"):
+        if asked:
+            from ..lang.errors import UsageError
+
+            flags = ", ".join("--" + k.replace("_", "-") for k in asked)
+            raise UsageError(f"{flags}: only for robot problems, whose stream module has GEOMETRY "
+                             "(tampcli.geometry.streams.GeometricStreams); this one has none")
+        return
+    changes = {"seed": seed}
+    if "motion_planner" in asked:
+        changes["planner"] = asked["motion_planner"]
+    if "motion_time" in asked:
+        changes["time_limit"] = asked["motion_time"]
+    if "gui" in asked:
+        changes["gui"] = True
+    geometry.configure(**changes)
 
 
 def print_plan(plan, quiet: bool = False) -> None:
@@ -115,7 +146,7 @@ def print_statistics(solution) -> None:
         ("skeletons", str(s["skeletons"])),
         ("planner calls", str(s["planner_calls"])),
         ("objects made", str(s["objects"])),
-        ("time", f"{s['time']:.3f} s (grounding and search {s['search_time']:.3f} s, "
+        ("time", f"{s['time']:.3f} s (planning {s['search_time']:.3f} s, "
                  f"stream code {s['sample_time']:.3f} s)"),
     ]
     if solution.plan is not None:
@@ -127,7 +158,8 @@ def print_statistics(solution) -> None:
 
 
 def write_stream_run(path: str, solution, task) -> None:
-    """The run file: the plan with its values, the four input files, how it was found."""
+    """The run file: the plan with its values, the four input files, how it was found; for a
+    robot plan also its motion (tampcli/record/robot.py) and the scene file."""
     from ..record import write_run
 
     files = task.files
@@ -144,4 +176,43 @@ def write_stream_run(path: str, solution, task) -> None:
         metadata["stream_code"] = str(Path(files.code).resolve())
     else:
         metadata["stream_module"] = files.code
-    write_run(path, solution.plan, inputs, metadata)
+    channels = ()
+    robot = _robot_record(solution.plan, task)
+    if robot is not None:
+        channels, scene_file, metadata["robot"] = robot
+        if scene_file is not None:
+            inputs["scene"] = scene_file
+    write_run(path, solution.plan, inputs, metadata, channels=channels)
+
+
+def _robot_record(plan, task):
+    """(channels, the scene file, tamp.robot metadata) of a robot plan planned with a stream
+    module's GEOMETRY (tampcli.geometry.streams.GeometricStreams); None for any other plan."""
+    module = getattr(task.code, "module", None)
+    geometry = getattr(module, "GEOMETRY", None)
+    if geometry is None:
+        return None
+    from ..geometry.execution import ExecutionError, execution, is_robot_plan
+    from ..geometry.streams import GeometricStreams
+
+    if not isinstance(geometry, GeometricStreams) or not is_robot_plan(plan):
+        return None
+    from ..record import InputFile
+    from ..record.robot import PERIOD, frames_from_segments, robot_channels
+
+    try:
+        segments = execution(plan)
+    except ExecutionError as exc:       # the plan is still worth recording; its motion is not
+        click.echo(f"warning: the run file records no robot motion: {exc}", err=True)
+        return None
+    scene, world = geometry.scene, geometry.world
+    with world.saved():                 # the streams' world: later calls must find it as it was
+        frames = frames_from_segments(world, segments, PERIOD)
+        channels = robot_channels(scene, world, frames, segments=segments)
+    scene_file = None
+    if scene.path is not None and scene.source is not None:    # the text the plan was made on
+        scene_file = InputFile("scene", Path(scene.path).name, scene.source)
+    robot = {"name": scene.robot.name, "urdf": scene.robot.urdf, "joints": list(world.joint_names),
+             "end_effector": world.link_names[world.ee_link], "period": PERIOD, "frames": len(frames),
+             "duration": segments[-1].end_time if segments else 0.0}
+    return channels, scene_file, robot

@@ -129,6 +129,14 @@ class Run:
     # ------------------------------------------------------------------ skeletons
     def find_skeleton(self, limit: float, usable, optimistic_streams=lambda s: True):
         """(skeleton or None, the closure it was planned over)."""
+        started = time.perf_counter()
+        try:
+            return self._find_skeleton(limit, usable, optimistic_streams)
+        finally:
+            # all of it is the search's side of the adaptive balance, the closure included
+            self.search_time += time.perf_counter() - started
+
+    def _find_skeleton(self, limit: float, usable, optimistic_streams):
         closure = optimistic_closure(self.ev, limit, usable, optimistic_streams)
         self.last_closure = closure
         domain, goal = self.task.domain, self.task.problem.goal
@@ -140,7 +148,6 @@ class Run:
         self.stalls = 0 if self.ev.samples > self._samples_seen else self.stalls + 1
         self._samples_seen = self.ev.samples
         self.ground_time += result.ground_time
-        self.search_time += result.ground_time + result.search_time
         if result.steps is None:
             return None, closure
         trace = trace_plan(self.optimistic_evaluator(closure), self.task.domain, result.steps, self.initial_basic,

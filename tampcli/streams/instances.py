@@ -19,6 +19,12 @@ from .protocol import Code, Sampler, number, truth
 from .values import Origin, Value, ValueTable
 
 
+# A sampler that has made nothing new in this many calls in a row (only failures, or values it
+# made before) is taken as exhausted: a deterministic IK solver, say, that keeps finding the
+# same solution would otherwise be asked forever.
+MAX_IDLE_CALLS = 25
+
+
 @dataclass
 class StreamStats:
     calls: int = 0          # samples drawn (a test's evaluation is one)
@@ -34,6 +40,7 @@ class StreamInstance:
     fluent_facts: frozenset = frozenset()        # the state a fluent stream was called in
     calls: int = 0
     failures: int = 0                            # calls that certified nothing
+    idle: int = 0                                # calls in a row that made nothing new
     outputs: list[tuple[Value, ...]] = field(default_factory=list)
     exhausted: bool = False
     test_result: bool | None = None
@@ -156,6 +163,9 @@ class Evaluations:
                     self.fluent_certified.setdefault(fact, set()).add(inst.fluent_facts)
                 else:
                     self.add_fact(fact, inst)
+        inst.idle = 0 if new else inst.idle + 1
+        if inst.idle >= MAX_IDLE_CALLS and not inst.stream.is_test:
+            inst.exhausted = True
         if made:
             stats.successes += 1
         else:

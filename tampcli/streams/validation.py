@@ -224,5 +224,10 @@ def validate_run_file(run, streams=None, allow_attached_code: bool = False) -> S
         folder = tempfile.mkdtemp(prefix="tamp-streams-")
         source = str(Path(folder) / run.inputs["code"].name)
         Path(source).write_text(run.inputs["code"].text, encoding="utf-8")
+        if "scene" in run.inputs:
+            # Robot stream code finds its scene beside itself (GeometricStreams.next_to(__file__)).
+            from ..geometry.streams import SCENE_FILE_NAMES
+
+            (Path(folder) / SCENE_FILE_NAMES[0]).write_text(run.inputs["scene"].text, encoding="utf-8")
     task = load_texts(texts, load_module(source))
     return validate_plan(task, run.plan)

@@ -84,6 +84,10 @@ def _text(name, args) -> str:
     return f"({' '.join((name, *args))})"
 
 
+def _on_line(line: int) -> str:
+    return f" (line {line})" if line else ""
+
+
 class _Verifier:
     def __init__(self, domain: HtnDomain, problem: HtnProblem, plan, name: str):
         self.domain, self.problem, self.plan, self.name = domain, problem, plan, name
@@ -93,6 +97,8 @@ class _Verifier:
         self.steps = {s.id: s for s in plan.steps}
         self.position = {s.id: i for i, s in enumerate(plan.steps)}
         self.decs = plan.decompositions
+        # a plan file's items have lines; a run's tree (from its decomposition channel) has none
+        self.item = "line" if plan.root_line else "decomposition"
 
     def fail(self, kind: str, line: int | None, message: str, hint: str | None = None):
         loc = self.plan.loc(line) if line else None
@@ -106,11 +112,12 @@ class _Verifier:
 
         def claim(child: int, owner: int, line: int):
             if child not in self.steps and child not in self.decs:
-                self.fail("structure", line, f"id {child} is listed as a subtask but has no line of its own",
+                self.fail("structure", line, f"id {child} is listed as a subtask but has no {self.item} of its own",
                           hint="a primitive task is listed as a step (id action args), a compound one "
                                "decomposed (id task args -> method ids)")
             elif child in parent:
-                self.fail("structure", line, f"id {child} is a subtask twice (also on line {where[child]})")
+                also = f" (also on line {where[child]})" if where[child] else ""
+                self.fail("structure", line, f"id {child} is a subtask twice{also}")
             else:
                 parent[child] = owner
                 where[child] = line
@@ -203,9 +210,9 @@ class _Verifier:
             late = self.plan.steps[sa[1]]
             early = self.plan.steps[sb[0]]
             self.fail("ordering", line,
-                      f"{owner} orders {a} before {b}, but step {early.id} {_text(early.name, early.args)} (line "
-                      f"{early.line}), below {b}, comes before step {late.id} {_text(late.name, late.args)} (line "
-                      f"{late.line}), below {a}")
+                      f"{owner} orders {a} before {b}, but step {early.id} {_text(early.name, early.args)}"
+                      f"{_on_line(early.line)}, below {b}, comes before step {late.id} "
+                      f"{_text(late.name, late.args)}{_on_line(late.line)}, below {a}")
 
     # ------------------------------------------------------------------ decompositions
     def check_root(self, spans) -> dict[int, tuple]:
@@ -260,9 +267,9 @@ class _Verifier:
                 want = " ".join(str(s) for s in method.network.subtasks) or "no subtasks"
                 got = " ".join(_text(*lab) for c in d.children if (lab := self.child_label(c))) or "none"
                 n, k = len(method.network.subtasks), len(d.children)
-                count = f" ({n} subtask{'s' * (n != 1)}, the line lists {k})" if n != k else ""
+                count = f" ({n} subtask{'s' * (n != 1)}, the {self.item} lists {k})" if n != k else ""
                 self.fail("subtasks", d.line, f"task {d.id}: the subtasks are not those of {owner}{count}: "
-                                              f"it has {want}, the line lists {got}")
+                                              f"it has {want}, the {self.item} lists {got}")
                 continue
             assignment, binding = found
             self.check_types(method, binding, d, owner)
@@ -323,7 +330,7 @@ class _Verifier:
     # ------------------------------------------------------------------ everything
     def run(self) -> HtnReport:
         steps = tuple(PlanStep(s.name, s.args) for s in self.plan.steps)
-        locs = [self.plan.loc(s.line) for s in self.plan.steps]
+        locs = [self.plan.loc(s.line) if s.line else None for s in self.plan.steps]
         execution = execute(self.domain, self.problem, Plan(steps), name=self.name, step_locs=locs)
         self.sim = execution.simulator
         self.failures.extend(execution.report.failures)
@@ -348,3 +355,36 @@ def verify_htn_plan_file(domain: HtnDomain, problem: HtnProblem, path) -> HtnRep
     text = Path(path).read_text(encoding="utf-8", errors="replace")
     return verify_htn_plan(domain, problem, read_plan(text, str(path)), str(path))
 
+
+
+def verify_htn_run(run) -> tuple[HtnDomain, HtnReport]:
+    """The domain and verdict of a run of an HDDL problem (`tamp plan D.hddl P.hddl -o run.mcap`): its
+    attached domain and problem, its /plan steps and the tree on /htn/decomposition, checked as
+    `verify_htn_plan` checks a plan file. A run that cannot be read as one raises RunFileError or
+    SourceError."""
+    from ..htn.ipc_format import parsed_plan
+    from ..htn.load import check_htn
+    from ..lang.parser import parse_text
+    from ..record import RunFileError
+    from ..record.htn import DECOMPOSITION_TOPIC, decomposition_of
+    from .runs import source_name
+
+    for role in ("domain", "problem"):
+        if role not in run.inputs:
+            have = ", ".join(sorted(run.inputs)) or "none"
+            raise RunFileError(run.path, f"the run file has no {role} attachment (attachments: {have})")
+    names = {role: source_name(run, role) for role in ("domain", "problem")}
+    domain = parse_text(run.inputs["domain"].text, names["domain"], grammar="hddl")
+    problem = parse_text(run.inputs["problem"].text, names["problem"], grammar="hddl")
+    if not isinstance(domain, HtnDomain) or not isinstance(problem, HtnProblem):
+        raise RunFileError(run.path, "the attachments named domain and problem are not an HDDL domain and problem")
+    check_htn(domain, problem, sources={names[r]: run.inputs[r].text for r in names})
+    decomposition = decomposition_of(run)
+    if decomposition is None:
+        raise RunFileError(run.path, f"an HTN run (its domain is HDDL) without {DECOMPOSITION_TOPIC}: there is no "
+                                     "decomposition to check the steps against")
+    try:
+        parsed = parsed_plan(decomposition, run.path)
+    except ValueError as exc:
+        raise RunFileError(run.path, f"corrupt: the decomposition on {DECOMPOSITION_TOPIC}: {exc}") from None
+    return domain, verify_htn_plan(domain, problem, parsed, run.path)

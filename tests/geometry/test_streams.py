@@ -136,3 +136,12 @@ def test_supported_and_reachable(geo):
     far = Pose.translation(3.0, 0.0, 0.75)
     assert not geo.test_reachable("cup", far, grasp)
     assert geo.distance((0, 0), (3, 4)) == 5
+
+
+@pytest.mark.parametrize("spelling", ["AtPose", "at-pose", "at_pose"])
+def test_motion_streams_read_the_obstacles_whatever_the_at_pose_spelling(geo, spelling):
+    # The kitchen's domain writes at-pose; an obstacle the stream did not see once let a motion
+    # pass through the cup.
+    pose = geo.values()["p0-cup"]
+    assert geo._poses([(spelling, "cup", pose), ("on", "cup", "table")]) == {"cup": pose}
+    assert geo._poses([(spelling, "cup", pose)], held="cup") == {}

@@ -207,7 +207,7 @@ def test_decomposition_survives_json():
     from tampcli.htn.decomposition import from_json, to_json
 
     d = plan(*TRANSPORT).decomposition
-    assert from_json(to_json(d)) == d
+    assert from_json(to_json(d), d.steps) == d
 
 
 def test_plan_and_validate_commands(tmp_path):

@@ -1,6 +1,7 @@
 """Every algorithm on both examples (and on a fluent-stream task): solved, reproducible, valid."""
 from __future__ import annotations
 
+import statistics
 from dataclasses import replace
 
 import pytest
@@ -63,7 +64,10 @@ def test_the_blocking_block_is_moved_first():
 
 
 def test_focused_and_adaptive_sample_far_less_than_incremental_on_the_blocking_example():
-    samples = {a: solve_example("continuous-blocks", algorithm=a, seed=0)[1].statistics["samples"]
+    # medians over seeds: adaptive balances sampling against planning by the clock, so one
+    # seed's count varies with the machine's load
+    samples = {a: statistics.median(solve_example("continuous-blocks", algorithm=a, seed=seed)[1].statistics["samples"]
+                                    for seed in range(5))
                for a in ("incremental", "focused", "adaptive")}
     assert samples["incremental"] >= 5 * samples["focused"]
     assert samples["incremental"] >= 5 * samples["adaptive"]

@@ -17,11 +17,13 @@ from tampcli.streams.cli import plan_with_streams, stream_options, wants_streams
 @click.option("-o", "--output", default=None)
 @click.option("--plan-file", default=None)
 @stream_options
-def plan(domain, problem, seed, output, plan_file, algorithm, streams, stream_file, tau, max_samples, explain):
-    """A stand-in for `tamp plan`, wired as the lead will wire it."""
+def plan(domain, problem, seed, output, plan_file, algorithm, streams, stream_file, tau, max_samples, explain,
+         motion_planner, motion_time, gui):
+    """A stand-in for `tamp plan` with only the stream options, wired as tampcli/commands/plan.py wires them."""
     raise SystemExit(plan_with_streams(domain, problem, algorithm=algorithm, streams=streams, stream_file=stream_file,
                                        seed=seed, tau=tau, max_samples=max_samples, explain=explain,
-                                       run_file=output, plan_file=plan_file))
+                                       run_file=output, plan_file=plan_file,
+                                       geometry=dict(motion_planner=motion_planner, motion_time=motion_time, gui=gui)))
 
 
 def files(name):

@@ -1,0 +1,445 @@
+"""The motion of a robot plan, as Foxglove-ready run-file channels.
+
+    segments = execution(plan)                       # tampcli/geometry/execution.py
+    frames = frames_from_segments(world, segments)   # sampled every 50 ms
+    write_run(path, plan, inputs, channels=robot_channels(scene, world, frames, segments=segments))
+
+A `Frame` is one sampled moment: every joint's position by name and every movable object's
+world pose. `frames_from_segments` makes them by kinematic playback of the plan's timeline;
+`tamp replay` makes them from a physics simulation. Either way `robot_channels` turns them into
+`/tf` (every link and object frame), `/joint_states`, `/scene` (what to draw in those frames),
+`/trajectory` (the planned motions) and `/attachments` (grasps and releases); docs/run-format.md
+describes them. Both functions leave the world as they found it.
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
+
+from ..geometry.poses import Pose
+from . import schemas as s
+from .writer import Channel
+
+PERIOD = 0.05                  # seconds between frames, as trajectories sample (geometry/trajectory.py)
+_SAME_TIME = 1e-9              # seconds: segment ends and starts this close are one moment
+_ROBOT_COLOR = (0.85, 0.85, 0.85, 1.0)     # when the URDF gives its links no color
+_MOVABLE_COLOR = (0.8, 0.5, 0.2, 1.0)      # the world's own defaults (geometry/world.py)
+_FIXED_COLOR = (0.6, 0.6, 0.6, 1.0)
+
+
+@dataclass(frozen=True)
+class Frame:
+    time: float                      # seconds on the run's clock
+    joints: dict[str, float]         # joint name -> position (the planning joints, and the fingers)
+    poses: dict[str, Pose]           # every movable object -> its world pose
+    step: int | None                 # the plan step moving at this moment
+    holding: str | None              # the object in the hand
+
+
+# ----------------------------------------------------------------------------- kinematic playback
+
+def frames_from_segments(world, segments: Sequence, period: float = PERIOD) -> list[Frame]:
+    """The timeline played back kinematically: each segment sampled every `period` seconds and at
+    its end, the held object carried by the hand (grasped at a pick's retreat, left at a place's
+    release pose), the objects starting at their scene poses. Times strictly increase: where one
+    segment ends and the next starts, the frame is the next one's (so a grasp shows at once)."""
+    if not period > 0:
+        raise ValueError(f"the frame period must be positive, not {period}")
+    frames: list[Frame] = []
+    with world.saved():
+        world.detach()
+        for body in world.scene.movable:
+            world.set_pose(body.name, body.pose)
+        for segment in segments:
+            trajectory = segment.trajectory
+            _enter(world, segment)
+            for t in _sample_times(trajectory.duration, period):
+                world.set_conf(_planning_conf(world, trajectory.joint_names, trajectory.at(trajectory.times[0] + t)))
+                frame = _frame(world, segment.start_time + t, segment.step)
+                if frames and frame.time - frames[-1].time <= _SAME_TIME:
+                    frames[-1] = frame
+                else:
+                    frames.append(frame)
+    return frames
+
+
+def _sample_times(duration: float, period: float) -> list[float]:
+    # a sample a hair before the end (duration / period just above a whole number) is the end's
+    times = [k * period for k in range(math.ceil(duration / period - 1e-6))]
+    return [*times, duration] if times else [duration]
+
+
+def _enter(world, segment) -> None:
+    """What the hand does as the segment starts: release, grasp, or carry on."""
+    if segment.released is not None:
+        name, pose = segment.released
+        world.detach()
+        world.set_pose(name, pose)
+    if segment.grasped is not None:
+        name, pose = segment.grasped
+        world.detach()
+        world.set_pose(name, pose)
+        world.set_conf(_planning_conf(world, segment.trajectory.joint_names, segment.trajectory.start))
+        world.attach(segment.attachment or _attachment_here(world, name))
+    elif segment.holding is None:
+        world.detach()
+    elif world.attachment is None or world.attachment.body != segment.holding:
+        # a timeline that starts with the object in hand: its grasp is the trajectory's
+        world.attach(segment.attachment or _attachment_here(world, segment.holding))
+
+
+def _attachment_here(world, name: str):
+    """The object held where it is now, relative to the hand (a hand-made trajectory names none)."""
+    from ..geometry.world import Attachment
+
+    return Attachment(name, world.link_names[world.ee_link], world.link_pose(world.ee_link).inverse() * world.pose(name))
+
+
+def _planning_conf(world, names: Sequence[str], row: Sequence[float]) -> tuple[float, ...]:
+    if tuple(names) == world.joint_names:
+        return tuple(row)
+    conf = dict(zip(world.joint_names, world.conf()))
+    unknown = [n for n in names if n not in conf]
+    if unknown:
+        raise ValueError(f"the trajectory moves {', '.join(unknown)}, which the world does not plan "
+                         f"(its joints: {', '.join(world.joint_names)})")
+    conf.update(zip(names, row))
+    return tuple(conf[n] for n in world.joint_names)
+
+
+def _frame(world, time: float, step: int | None) -> Frame:
+    joints = dict(zip(world.joint_names, world.conf()))
+    joints.update(_finger_state(world))
+    held = world.attachment.body if world.attachment is not None else None
+    return Frame(time, joints, {name: world.pose(name) for name in world.movable}, step, held)
+
+
+def _finger_state(world) -> dict[str, float]:
+    """The finger joints' positions: the world's save and restore covers only the planning joints."""
+    p = world.p
+    return {name: p.getJointState(world.robot_id, index, physicsClientId=world.client)[0]
+            for name, index in zip(world.scene.robot.gripper.joints, world.gripper_joints)}
+
+
+def _restore_fingers(world, fingers: dict[str, float]) -> None:
+    for index, value in zip(world.gripper_joints, fingers.values()):
+        world.p.resetJointState(world.robot_id, index, value, physicsClientId=world.client)
+
+
+def _joint_indices(world) -> dict[str, int]:
+    """Every moving joint of the robot by name (fixed joints cannot be set)."""
+    p = world.p
+    out = {}
+    for j in world.link_names:
+        if j >= 0:
+            info = world.joint_info_raw(j)
+            if info[2] != p.JOINT_FIXED:
+                out[info[1].decode()] = j
+    return out
+
+
+# ----------------------------------------------------------------------------- channels
+
+def robot_channels(scene, world, frames: Sequence[Frame], *, segments: Sequence | None = None,
+                   prefix: str = "") -> list[Channel]:
+    """The robot channels of `frames` (and of `segments`, the planned motions, if given).
+
+    `prefix` ("/sim", say) goes before every topic and, without its slash, before every frame
+    name but the world's, so that a second robot (a replay beside the plan) has its own frames
+    in the same 3D view."""
+    bare = prefix.strip("/")
+    topic, name = ("/" + bare, bare + "/") if bare else ("", "")
+    frames = sorted(frames, key=lambda f: f.time)
+    tf, joint_states, grasps = _per_frame(world, frames, name)
+    channels = [
+        Channel(topic + s.TF_TOPIC, s.FRAME_TRANSFORMS, tf),
+        Channel(topic + s.JOINT_STATES_TOPIC, s.JOINT_STATES, joint_states),
+        Channel(topic + s.SCENE_TOPIC, s.SCENE_UPDATE, [(0, _scene_update(scene, world, name))]),
+    ]
+    if segments is not None:
+        channels.append(Channel(topic + s.TRAJECTORY_TOPIC, s.TRAJECTORY,
+                                [(_ns(seg.start_time), _trajectory_message(seg)) for seg in segments]))
+    channels.append(Channel(topic + s.ATTACHMENTS_TOPIC, s.ATTACHMENT, grasps))
+    return channels
+
+
+def _per_frame(world, frames: Sequence[Frame], name: str):
+    """/tf, /joint_states and /attachments: the world posed at each frame in turn, then put back."""
+    p, rid, cid = world.p, world.robot_id, world.client
+    indices = _joint_indices(world)
+    links = sorted(i for i in world.link_names if i >= 0)
+    ee_name = world.link_names[world.ee_link]
+    tf, joint_states, grasps = [], [], []
+    previous: Frame | None = None
+    previous_hand: Pose | None = None
+    fingers = _finger_state(world)
+    with world.saved():
+        try:
+            base = _base_link_pose(world)
+            for frame in frames:
+                for joint, value in frame.joints.items():
+                    if joint not in indices:
+                        raise ValueError(f"frame at {frame.time:g} s sets joint {joint!r}, which the robot "
+                                         "does not have")
+                    p.resetJointState(rid, indices[joint], value, physicsClientId=cid)
+                states = p.getLinkStates(rid, links, computeForwardKinematics=1, physicsClientId=cid)
+                link_poses = {world.link_names[-1]: base}
+                link_poses.update((world.link_names[i], Pose.of(st[4], st[5])) for i, st in zip(links, states))
+                ns = _ns(frame.time)
+                stamp = _stamp(ns)
+                transforms = [_transform(stamp, name + link, pose) for link, pose in link_poses.items()]
+                transforms += [_transform(stamp, name + obj, pose) for obj, pose in sorted(frame.poses.items())]
+                tf.append((ns, {"transforms": transforms}))
+                names = list(frame.joints)
+                joint_states.append((ns, {"timestamp": stamp, "name": names,
+                                          "position": [frame.joints[n] for n in names],
+                                          "step": frame.step, "holding": frame.holding}))
+                hand = link_poses[ee_name]
+                grasps += _hand_events(previous, previous_hand, frame, hand, ee_name, ns)
+                previous, previous_hand = frame, hand
+        finally:
+            _restore_fingers(world, fingers)
+    return tf, joint_states, grasps
+
+
+def _hand_events(previous: Frame | None, before_hand: Pose | None, frame: Frame, hand: Pose, link: str,
+                 ns: int) -> list[tuple[int, dict]]:
+    """A release and/or a grasp where the hand's load changes. The grasp is read off the frames
+    (the object's pose relative to the hand), so simulated frames give it as planned ones do."""
+    before = previous.holding if previous is not None else None
+    if before == frame.holding:
+        return []
+    out = []
+    stamp = _stamp(ns)
+    if before is not None:
+        # how it hung: the last frame that held it; where it was left: this one
+        grasp = before_hand.inverse() * previous.poses[before]
+        out.append((ns, {"timestamp": stamp, "event": "release", "object": before, "link": link,
+                         "grasp": _pose_json(grasp), "pose": _pose_json(frame.poses.get(before, previous.poses[before])),
+                         "step": frame.step}))
+    if frame.holding is not None:
+        pose = frame.poses[frame.holding]
+        out.append((ns, {"timestamp": stamp, "event": "grasp", "object": frame.holding, "link": link,
+                         "grasp": _pose_json(hand.inverse() * pose), "pose": _pose_json(pose), "step": frame.step}))
+    return out
+
+
+def _link_frame(p, body: int, link: int, cid: int, inertial: bool = True) -> Pose:
+    """A link's frame in the world: its URDF frame, or for the base without `inertial` the
+    inertial frame pybullet places bodies by (what World.pose reports)."""
+    if link >= 0:
+        state = p.getLinkState(body, link, computeForwardKinematics=1, physicsClientId=cid)
+        return Pose.of(state[4], state[5])
+    if inertial:
+        return _urdf_base_pose(p, body, cid)
+    return Pose.of(*p.getBasePositionAndOrientation(body, physicsClientId=cid))
+
+
+def _base_link_pose(world) -> Pose:
+    """The robot base's URDF frame: pybullet reports the base's inertial frame instead."""
+    return _urdf_base_pose(world.p, world.robot_id, world.client)
+
+
+def _urdf_base_pose(p, body: int, cid: int) -> Pose:
+    position, orientation = p.getBasePositionAndOrientation(body, physicsClientId=cid)
+    info = p.getDynamicsInfo(body, -1, physicsClientId=cid)
+    return Pose.of(position, orientation) * Pose.of(info[3], info[4]).inverse()
+
+
+# ----------------------------------------------------------------------------- messages
+
+def _ns(seconds: float) -> int:
+    return max(0, round(seconds * s.SECOND))
+
+
+def _stamp(ns: int) -> dict:
+    return {"sec": ns // s.SECOND, "nsec": ns % s.SECOND}
+
+
+def _vector(v) -> dict:
+    return {"x": v[0], "y": v[1], "z": v[2]}
+
+
+def _quaternion(q) -> dict:
+    return {"x": q[0], "y": q[1], "z": q[2], "w": q[3]}
+
+
+def _pose_json(pose: Pose) -> dict:
+    return {"position": _vector(pose.position), "orientation": _quaternion(pose.orientation)}
+
+
+def _color(rgba) -> dict:
+    r, g, b, *a = rgba
+    return {"r": r, "g": g, "b": b, "a": a[0] if a else 1.0}
+
+
+def _transform(stamp: dict, child: str, pose: Pose) -> dict:
+    return {"timestamp": stamp, "parent_frame_id": s.WORLD_FRAME, "child_frame_id": child,
+            "translation": _vector(pose.position), "rotation": _quaternion(pose.orientation)}
+
+
+def _trajectory_message(segment) -> dict:
+    trajectory = segment.trajectory
+    offset = segment.start_time - (trajectory.times[0] if trajectory.times else 0.0)
+    attachment = segment.attachment
+    return {"step": segment.step, "action": segment.action, "kind": segment.kind,
+            "joint_names": list(trajectory.joint_names), "positions": [list(row) for row in trajectory.positions],
+            "times": [offset + t for t in trajectory.times], "holding": segment.holding,
+            "attachment": attachment.to_json() if attachment is not None else None}
+
+
+# ----------------------------------------------------------------------------- the scene
+
+def _scene_update(scene, world, name: str) -> dict:
+    """Everything to draw: fixed bodies in the world frame, objects and robot links in their own
+    (frame-locked, so they move as /tf moves those frames)."""
+    from ..geometry.scene import Box, Cylinder
+
+    stamp = _stamp(0)
+    entities = []
+    for body in scene.fixed:
+        color = body.color or _FIXED_COLOR
+        if isinstance(body.shape, (Box, Cylinder)):
+            cubes, cylinders = _primitive(body.shape, body.pose, color)
+        else:       # a URDF: its links where they stand, boxed, in the world frame
+            cubes, cylinders = _urdf_body_shapes(world, world.body_ids[body.name], color)
+        entities.append(_entity(stamp, s.WORLD_FRAME, body.name, False, "fixed", cubes, cylinders))
+    for body in scene.movable:
+        color = body.color or _MOVABLE_COLOR
+        if isinstance(body.shape, (Box, Cylinder)):
+            cubes, cylinders = _primitive(body.shape, Pose(), color)
+        else:       # boxed in the frame /tf moves: pybullet's base frame, as world.pose reports it
+            cubes, cylinders = _link_shapes(world, world.body_ids[body.name], -1, color, inertial=False)
+        entities.append(_entity(stamp, name + body.name, body.name, True, "movable", cubes, cylinders))
+    colors = _link_colors(world)
+    for index, link in sorted(world.link_names.items()):
+        cubes, cylinders = _link_shapes(world, world.robot_id, index, colors.get(index, _ROBOT_COLOR))
+        if cubes or cylinders:
+            entities.append(_entity(stamp, name + link, f"{scene.robot.name}/{link}", True, "robot", cubes, cylinders))
+    return {"deletions": [], "entities": entities}
+
+
+def _entity(stamp: dict, frame_id: str, entity_id: str, locked: bool, kind: str, cubes, cylinders) -> dict:
+    return {"timestamp": stamp, "frame_id": frame_id, "id": entity_id, "lifetime": {"sec": 0, "nsec": 0},
+            "frame_locked": locked, "metadata": [{"key": "kind", "value": kind}], "arrows": [], "cubes": cubes,
+            "spheres": [], "cylinders": cylinders, "lines": [], "triangles": [], "texts": [], "models": []}
+
+
+def _cube(pose: Pose, size, color) -> dict:
+    return {"pose": _pose_json(pose), "size": _vector(size), "color": _color(color)}
+
+
+def _cylinder(pose: Pose, radius: float, height: float, color) -> dict:
+    return {"pose": _pose_json(pose), "size": _vector((2 * radius, 2 * radius, height)),
+            "bottom_scale": 1.0, "top_scale": 1.0, "color": _color(color)}
+
+
+def _primitive(shape, pose: Pose, color) -> tuple[list, list]:
+    from ..geometry.scene import Box
+
+    if isinstance(shape, Box):
+        return [_cube(pose, shape.size, color)], []
+    return [], [_cylinder(pose, shape.radius, shape.height, color)]
+
+
+def _link_colors(world) -> dict[int, tuple]:
+    """Each robot link's URDF color (its first visual's)."""
+    out = {}
+    for shape in world.p.getVisualShapeData(world.robot_id, physicsClientId=world.client):
+        out.setdefault(shape[1], tuple(shape[7]))
+    return out
+
+
+def _urdf_body_shapes(world, body: int, color) -> tuple[list, list]:
+    p, cid = world.p, world.client
+    cubes, cylinders = [], []
+    for link in range(-1, p.getNumJoints(body, physicsClientId=cid)):
+        frame = _link_frame(p, body, link, cid)
+        c, y = _link_shapes(world, body, link, color)
+        cubes += [{**cube, "pose": _pose_json(frame * _pose_of(cube["pose"]))} for cube in c]
+        cylinders += [{**cyl, "pose": _pose_json(frame * _pose_of(cyl["pose"]))} for cyl in y]
+    return cubes, cylinders
+
+
+def _pose_of(data: dict) -> Pose:
+    v, q = data["position"], data["orientation"]
+    return Pose((v["x"], v["y"], v["z"]), (q["x"], q["y"], q["z"], q["w"]))
+
+
+def _link_shapes(world, body: int, link: int, color, inertial: bool = True) -> tuple[list, list]:
+    """A link's collision shapes as primitives in the link's URDF frame: cylinders as cylinders,
+    everything else as its bounding box (meshes: the box of their vertices).
+
+    pybullet gives each collision shape's frame relative to the link's inertial frame; with
+    `inertial` the box is moved into the URDF frame, else it stays in pybullet's base frame."""
+    p, cid = world.p, world.client
+    offset = Pose()
+    if inertial:
+        info = p.getDynamicsInfo(body, link, physicsClientId=cid)
+        offset = Pose.of(info[3], info[4])
+    cubes, cylinders = [], []
+    for shape in p.getCollisionShapeData(body, link, physicsClientId=cid):
+        kind, dims, file_name = shape[2], shape[3], shape[4]
+        local = offset * Pose.of(shape[5], shape[6])
+        if kind == p.GEOM_CYLINDER:
+            cylinders.append(_cylinder(local, dims[1], dims[0], color))
+            continue
+        box = _shape_box(p, kind, dims, file_name)
+        if box is None:
+            box = _box_from_aabb(world, body, link, _link_frame(p, body, link, cid, inertial) * local)
+        if box is not None:
+            center, size = box
+            cubes.append(_cube(local * Pose(center), size, color))
+    return cubes, cylinders
+
+
+def _shape_box(p, kind: int, dims, file_name: bytes):
+    """(centre, size) of a collision shape in its own frame, or None when it cannot be told."""
+    if kind == p.GEOM_BOX:
+        return (0.0, 0.0, 0.0), tuple(dims)
+    if kind == p.GEOM_SPHERE:
+        return (0.0, 0.0, 0.0), (2 * dims[0],) * 3
+    if kind == p.GEOM_CAPSULE:
+        return (0.0, 0.0, 0.0), (2 * dims[1], 2 * dims[1], dims[0] + 2 * dims[1])
+    if kind == p.GEOM_MESH:
+        bounds = _mesh_bounds(file_name.decode(errors="replace"))
+        if bounds is None:
+            return None
+        lo, hi = bounds
+        scale = tuple(dims)
+        corners = [lo[i] * scale[i] for i in range(3)], [hi[i] * scale[i] for i in range(3)]
+        lo, hi = [min(a, b) for a, b in zip(*corners)], [max(a, b) for a, b in zip(*corners)]
+        return tuple((a + b) / 2 for a, b in zip(lo, hi)), tuple(b - a for a, b in zip(lo, hi))
+    return None
+
+
+@cache
+def _mesh_bounds(path: str):
+    """The bounding box of an OBJ file's vertices; None for other formats or unreadable files."""
+    if not path.lower().endswith(".obj"):
+        return None
+    lo, hi = [math.inf] * 3, [-math.inf] * 3
+    try:
+        with Path(path).open(encoding="utf-8", errors="replace") as f:
+            for line in f:
+                if line.startswith("v "):
+                    xyz = [float(c) for c in line.split()[1:4]]
+                    lo = [min(a, b) for a, b in zip(lo, xyz)]
+                    hi = [max(a, b) for a, b in zip(hi, xyz)]
+    except (OSError, ValueError):
+        return None
+    return (tuple(lo), tuple(hi)) if lo[0] <= hi[0] else None
+
+
+def _box_from_aabb(world, body: int, link: int, shape_frame: Pose):
+    """pybullet's world-axis box of the link, taken into the shape's frame: larger than the shape
+    unless the link is axis-aligned, but never smaller (for meshes tamp cannot read)."""
+    lo, hi = world.p.getAABB(body, link, physicsClientId=world.client)
+    to_shape = shape_frame.inverse()
+    points = [to_shape.apply((x, y, z)) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+    low = [min(pt[i] for pt in points) for i in range(3)]
+    high = [max(pt[i] for pt in points) for i in range(3)]
+    return tuple((a + b) / 2 for a, b in zip(low, high)), tuple(b - a for a, b in zip(low, high))

@@ -1,0 +1,653 @@
+"""Re-simulating a robot plan with physics: does what the planner drew also happen?
+
+The planner checks its motions kinematically: the arm passes through free configurations and a
+placed object is put down where a stable placement was sampled. `simulate` runs the same
+timeline (`geometry.execution`) in a fresh pybullet world with gravity on: the arm tracks each
+trajectory with its joints' position motors (at their real force limits), a grasp is a fixed
+constraint between the hand and the object, and a released object is left to gravity. What goes
+wrong is reported as `Event`s: an object that falls, tips over or comes to rest away from where
+the plan put it, a grasp that closes on nothing, the arm touching a fixed body.
+
+`render` draws the recorded frames with pybullet's software renderer (no GPU, no display) into a
+GIF or a folder of PNGs (gif.py, png.py: no imaging library needed).
+"""
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..geometry.execution import Segment
+from ..geometry.poses import Pose, quat_rotate
+from ..geometry.scene import Scene
+from ..record.robot import Frame
+
+RATE = 240                  # physics steps per second (pybullet's default time step)
+FRAME_PERIOD = 0.05         # seconds between recorded frames
+SETTLE = 1.0                # seconds simulated after the last motion, for objects to come to rest
+
+FALL_DROP = 0.02            # m: a free object whose centre sinks this much below where it was left fell
+END_OFFSET = 0.01           # m: an object resting this far from its planned pose is displaced
+TIP_ANGLE = math.radians(15)  # an object whose up axis turns this far tipped over
+GRASP_SLACK = 0.02          # m: how far from the planned grasp the object may be when the hand closes
+DEFAULT_FORCE = 100.0       # N or N m, for a joint whose URDF gives no effort limit
+CONSTRAINT_FORCE = 1000.0   # N: a grasp holds far more than any object's weight
+
+FELL, TIPPED, DISPLACED, MISSED, CONTACT = "fell", "tipped", "displaced", "missed", "contact"
+FAILURES = frozenset({FELL, TIPPED, DISPLACED, MISSED})
+
+
+@dataclass(frozen=True, slots=True)
+class Event:
+    time: float                 # seconds from the plan's start (a contact: when it began)
+    step: int | None            # the plan step under way; None once the plan has ended
+    kind: str                   # FELL, TIPPED, DISPLACED, MISSED or CONTACT
+    body: str                   # the object; for a contact the robot link, "robot/panda_hand"
+    detail: str                 # what happened, in words
+    other: str | None = None    # a contact: the fixed body touched
+
+    @property
+    def failure(self) -> bool:
+        """Whether the plan failed physically (a contact is a warning: the motion went on)."""
+        return self.kind in FAILURES
+
+    def __str__(self) -> str:
+        when = f"step {self.step}" if self.step is not None else "after the plan"
+        return f"{self.time:.2f} s ({when}): {self.detail}"
+
+    def to_json(self) -> dict:
+        return {"time": self.time, "step": self.step, "kind": self.kind, "body": self.body,
+                "other": self.other, "detail": self.detail, "failure": self.failure}
+
+
+@dataclass(frozen=True, slots=True)
+class ObjectResult:
+    """Where a movable object ends, against where the plan leaves it."""
+    name: str
+    planned: Pose | None        # the last release pose, or the start pose if never moved; None if held at the end
+    final: Pose
+
+    @property
+    def offset(self) -> float:
+        return math.dist(self.final.position, self.planned.position) if self.planned else 0.0
+
+    @property
+    def tilt(self) -> float:
+        """Radians between the object's planned and final up axes."""
+        return _tilt(self.planned, self.final) if self.planned else 0.0
+
+
+@dataclass(frozen=True)
+class Simulation:
+    frames: tuple[Frame, ...]
+    events: tuple[Event, ...]
+    objects: tuple[ObjectResult, ...]
+    segments: tuple[Segment, ...]
+    physics: bool
+    duration: float             # simulated seconds, settling included
+    wall_time: float            # seconds it took
+    tracking_error: float       # rad: the worst a planning joint lagged its trajectory
+    steps: dict[int, str] = field(default_factory=dict)   # plan step -> action label, for steps with motions
+
+    @property
+    def failed(self) -> bool:
+        return any(e.failure for e in self.events)
+
+    @property
+    def final_poses(self) -> dict[str, Pose]:
+        return {o.name: o.final for o in self.objects}
+
+    def step_span(self, step: int) -> tuple[float, float]:
+        mine = [s for s in self.segments if s.step == step]
+        return (mine[0].start_time, mine[-1].end_time) if mine else (0.0, 0.0)
+
+    def summary(self) -> str:
+        mode = "physics" if self.physics else "kinematic playback"
+        failures = sum(e.failure for e in self.events)
+        warnings = len(self.events) - failures
+        if failures:
+            verdict = "FAILED: " + "; ".join(e.detail for e in self.events if e.failure)
+        elif self.physics:
+            verdict = "the plan works physically" + (" (with warnings)" if warnings else "")
+        else:
+            verdict = "the motions play back as planned" + (" (with warnings)" if warnings else "")
+        head = (f"{mode}: {self.duration:.2f} s simulated in {self.wall_time:.2f} s, {len(self.frames)} frames; "
+                f"{failures} failure(s), {warnings} warning(s)")
+        lines = [head]
+        if self.physics:
+            lines.append(f"worst joint tracking error {math.degrees(self.tracking_error):.2f} deg")
+        lines.append(verdict)
+        return "\n".join(lines)
+
+    def to_json(self) -> dict:
+        return {"physics": self.physics, "duration": self.duration, "failed": self.failed,
+                "tracking_error": self.tracking_error, "events": [e.to_json() for e in self.events],
+                "objects": {o.name: {"planned": o.planned.to_json() if o.planned else None,
+                                     "final": o.final.to_json(), "offset": o.offset, "tilt": o.tilt}
+                            for o in self.objects}}
+
+
+def _up(pose: Pose):
+    return quat_rotate(pose.orientation, (0.0, 0.0, 1.0))
+
+
+def _tilt(a: Pose, b: Pose) -> float:
+    """The angle between two poses' z axes: a turn about the vertical is not tipping."""
+    ua, ub = _up(a), _up(b)
+    return math.acos(max(-1.0, min(1.0, sum(x * y for x, y in zip(ua, ub)))))
+
+
+def planned_poses(scene: Scene, segments: Sequence[Segment]) -> dict[str, Pose | None]:
+    """Where the plan leaves each movable object: its last release, its start pose if never
+    picked, None if it is still in the hand at the end."""
+    out: dict[str, Pose | None] = {b.name: b.pose for b in scene.movable}
+    for seg in segments:
+        if seg.grasped is not None:
+            out[seg.grasped[0]] = None
+        if seg.released is not None:
+            out[seg.released[0]] = seg.released[1]
+    return out
+
+
+class _Contacts:
+    """Touches between robot links and fixed bodies, merged into one event per touch.
+
+    A touch lasts while the pair keeps touching from one physics step to the next; its event
+    says when it began, in which step, how long and how deep it went."""
+
+    def __init__(self, world):
+        self.world = world
+        self.fixed = {world.body_ids[b.name]: b.name for b in world.scene.fixed}
+        self.open: dict[tuple[int, int], list] = {}      # (link, body) -> [start, step, depth, last seen]
+        self.events: list[Event] = []
+
+    def check(self, t: float, step: int | None, points_of, threshold: float):
+        seen = set()
+        for bid in self.fixed:
+            for c in points_of(bid):
+                depth = -c[8]
+                if depth < threshold:
+                    continue
+                key = (c[3], bid)
+                seen.add(key)
+                entry = self.open.get(key)
+                if entry is None:
+                    self.open[key] = [t, step, depth, t]
+                else:
+                    entry[2], entry[3] = max(entry[2], depth), t
+        for key in [k for k in self.open if k not in seen]:
+            self._close(key)
+
+    def _close(self, key):
+        link, bid = key
+        start, step, depth, last = self.open.pop(key)
+        name = f"{self.world.scene.robot.name}/{self.world.link_names[link]}"
+        fixed = self.fixed[bid]
+        self.events.append(Event(start, step, CONTACT, name,
+                                 f"{name} touched {fixed} for {max(last - start, 0.0) * 1000:.0f} ms, "
+                                 f"up to {depth * 1000:.1f} mm deep", fixed))
+
+    def finish(self) -> list[Event]:
+        for key in list(self.open):
+            self._close(key)
+        return self.events
+
+
+class _Tracker:
+    """Whether each free object stays where it was left: fell (sank) or tipped, once per rest.
+
+    An event is opened when the object first sinks or turns past the threshold and says, once
+    the object is picked again or the run ends, how far it went in all. A fall counts however it
+    lands; a tilt only if the object is still tilted then (a wobble as it settles is no tipping)."""
+
+    def __init__(self, world):
+        self.world = world
+        self.rest: dict[str, Pose | None] = {n: world.pose(n) for n in world.movable}  # None: in the hand
+        self.worst: dict[tuple[str, str], list] = {}     # (object, kind) -> [time, step, worst so far]
+        self.events: list[Event] = []
+
+    def hold(self, name: str):
+        self._close(name)
+        self.rest[name] = None
+
+    def free(self, name: str):
+        self._close(name)
+        self.rest[name] = self.world.pose(name)
+
+    def check(self, t: float, step: int | None, poses: dict[str, Pose]):
+        for name, rest in self.rest.items():
+            if rest is None:
+                continue
+            now = poses[name]
+            for kind, amount, limit in ((FELL, rest.position[2] - now.position[2], FALL_DROP),
+                                        (TIPPED, _tilt(rest, now), TIP_ANGLE)):
+                entry = self.worst.get((name, kind))
+                if entry is not None:
+                    entry[2] = max(entry[2], amount)
+                elif amount > limit:
+                    self.worst[(name, kind)] = [t, step, amount]
+
+    def _close(self, name: str):
+        rest = self.rest.get(name)
+        for kind in (FELL, TIPPED):
+            entry = self.worst.pop((name, kind), None)
+            if entry is None:
+                continue
+            t, step, amount = entry
+            if kind == TIPPED:
+                amount = _tilt(rest, self.world.pose(name))
+                if amount <= TIP_ANGLE:
+                    continue
+            detail = (f"{name} fell {amount * 100:.1f} cm" if kind == FELL
+                      else f"{name} tipped over {math.degrees(amount):.0f} deg")
+            self.events.append(Event(t, step, kind, name, detail))
+
+    def finish(self) -> list[Event]:
+        for name in self.rest:
+            self._close(name)
+        return self.events
+
+
+def _segment_at(segments: Sequence[Segment], k: int, t: float) -> int:
+    """The index of the segment under way at t, moving on from k (segments are in time order)."""
+    while k + 1 < len(segments) and t >= segments[k].end_time - 1e-12:
+        k += 1
+    return k
+
+
+def simulate(scene: Scene, segments: Sequence[Segment], *, rate: int = RATE, frame_period: float = FRAME_PERIOD,
+             physics: bool = True, settle: float = SETTLE, gui: bool = False) -> Simulation:
+    """Run the plan's timeline in a fresh world (see the module); with `physics` off, the arm is
+    set to each configuration and the held object carried along, nothing falls."""
+    from ..geometry.world import World
+
+    started = time.perf_counter()
+    segments = tuple(segments)
+    world = World(scene, gui=gui)
+    try:
+        if physics:
+            sim = _Physics(world, segments, rate, frame_period, settle, gui)
+        else:
+            sim = _Kinematic(world, segments, rate, frame_period, settle, gui)
+        frames, events, error = sim.run()
+        finals = {n: world.pose(n) for n in world.movable}
+    finally:
+        world.close()
+    held_at_end = segments[-1].holding if segments else None
+    planned = planned_poses(scene, segments)
+    end = (segments[-1].end_time if segments else 0.0) + settle
+    objects = []
+    for name in world.movable:
+        result = ObjectResult(name, planned[name], finals[name])
+        objects.append(result)
+        if result.planned is None or name == held_at_end:
+            continue
+        if result.offset > END_OFFSET:
+            events.append(Event(end, None, DISPLACED, name,
+                                f"{name} ended {result.offset * 100:.1f} cm from where the plan left it"))
+        elif result.tilt > TIP_ANGLE and not any(e.kind == TIPPED and e.body == name for e in events):
+            events.append(Event(end, None, TIPPED, name,
+                                f"{name} ended tilted {math.degrees(result.tilt):.0f} deg from its planned pose"))
+    events.sort(key=lambda e: (e.time, e.kind))
+    return Simulation(tuple(frames), tuple(events), tuple(objects), segments, physics, end,
+                      time.perf_counter() - started, error, {s.step: s.action for s in segments})
+
+
+class _Run:
+    """What the physics run and the kinematic playback share: the clock, frames, finger targets."""
+
+    def __init__(self, world, segments, rate, frame_period, settle, gui):
+        self.world, self.segments, self.rate = world, segments, rate
+        self.frame_period, self.settle, self.gui = frame_period, settle, gui
+        self.p, self.cid, self.rid = world.p, world.client, world.robot_id
+        p = self.p
+        self.moving = [j for j in sorted(world.link_names) if j >= 0
+                       and world.joint_info_raw(j)[2] != p.JOINT_FIXED]
+        self.joint_name = {j: world.joint_info_raw(j)[1].decode() for j in self.moving}
+        self.fingers = list(world.gripper_joints)
+        self.open = list(world.scene.robot.gripper.open)
+        self.position = {name: k for k, name in enumerate(world.joint_names)}
+        self.finger_target = list(self.open)
+        self.contacts = _Contacts(world)
+        self.tracker = _Tracker(world)
+        self.holding: str | None = None
+
+    def frame(self, t: float, step: int | None) -> Frame:
+        p, cid, rid = self.p, self.cid, self.rid
+        states = p.getJointStates(rid, self.moving, physicsClientId=cid)
+        joints = {self.joint_name[j]: s[0] for j, s in zip(self.moving, states)}
+        poses = {n: self.world.pose(n) for n in self.world.movable}
+        return Frame(t, joints, poses, step, self.holding)
+
+    def closed_fingers(self, name: str, object_in_link: Pose) -> list[float]:
+        """Finger positions that just touch the object: half its width along the closing axis."""
+        body = self.world.scene.body(name)
+        tool_in_object = (object_in_link.inverse() * self.world.tool)
+        axis = quat_rotate(tool_in_object.orientation, (0.0, 1.0, 0.0))   # the fingers close along y
+        half = _half_extent(body.shape, axis)
+        return [min(o, half) for o in self.open]
+
+    def run(self):
+        segments, rate = self.segments, self.rate
+        end = (segments[-1].end_time if segments else 0.0) + self.settle
+        total = math.ceil(end * rate - 1e-9)
+        every = max(1, round(self.frame_period * rate))
+        frames = []
+        k = 0
+        entered = -1
+        previous = self.world.conf()
+        for n in range(total + 1):
+            t = n / rate
+            seg = None
+            if segments:
+                k = _segment_at(segments, k, t)
+                seg = segments[k]
+                while entered < k:      # a segment's grasp or release happens as it starts
+                    entered += 1
+                    self.enter(segments[entered], t)
+            step = seg.step if seg is not None and t <= seg.end_time + 1e-9 else None
+            if seg is not None:
+                local = seg.trajectory.times[0] + t - seg.start_time
+                target = self.conf(seg, seg.trajectory.at(local), previous)
+                ahead = self.conf(seg, seg.trajectory.at(local + 1.0 / rate), previous)
+                velocity = [(b - a) * rate for a, b in zip(target, ahead)]
+            else:
+                target, velocity = self.world.start_conf, [0.0] * len(self.world.joints)
+            previous = target
+            self.advance(n, t, target, velocity, step)
+            if n % every == 0:
+                frame = self.frame(t, step)
+                frames.append(frame)
+                self.tracker.check(t, step, frame.poses)
+            if self.gui:
+                time.sleep(max(0.0, 1.0 / rate))
+        events = self.tracker.finish() + self.contacts.finish()
+        return frames, events, self.tracking_error()
+
+    def conf(self, seg: Segment, row, previous) -> tuple[float, ...]:
+        """A trajectory row as a full planning configuration: a trajectory that moves only some
+        joints leaves the others where they were."""
+        names = seg.trajectory.joint_names
+        if names == self.world.joint_names:
+            return tuple(row)
+        out = list(previous)
+        for name, value in zip(names, row):
+            if name not in self.position:
+                raise ValueError(f"step {seg.step} {seg.action}: the trajectory moves {name!r}, which is "
+                                 f"not a planning joint (those: {', '.join(self.world.joint_names)})")
+            out[self.position[name]] = value
+        return tuple(out)
+
+    def tracking_error(self) -> float:
+        return 0.0
+
+
+def _half_extent(shape, axis) -> float:
+    """Half the extent of a box or cylinder along a unit axis of its own frame."""
+    from ..geometry.scene import Box, Cylinder
+
+    ax, ay, az = (abs(c) for c in axis)
+    if isinstance(shape, Box):
+        return (ax * shape.size[0] + ay * shape.size[1] + az * shape.size[2]) / 2
+    if isinstance(shape, Cylinder):
+        return math.hypot(ax, ay) * shape.radius + az * shape.height / 2
+    return 0.0
+
+
+class _Physics(_Run):
+    def __init__(self, world, segments, rate, frame_period, settle, gui):
+        super().__init__(world, segments, rate, frame_period, settle, gui)
+        p, cid, rid = self.p, self.cid, self.rid
+        from ..geometry.collision import HELD, OBSTACLE, ROBOT
+
+        p.setPhysicsEngineParameter(fixedTimeStep=1.0 / rate, physicsClientId=cid)
+        # The planner's collision groups keep resting objects from colliding with what they rest
+        # on (it never asks); with gravity on they must, or everything sinks through the table.
+        for bid in world.body_ids.values():
+            if bid == rid:
+                continue
+            for link in range(-1, p.getNumJoints(bid, physicsClientId=cid)):
+                p.setCollisionFilterGroupMask(bid, link, OBSTACLE, ROBOT | OBSTACLE | HELD, physicsClientId=cid)
+        self.arm = list(world.joint_indices)
+        self.forces = [self._force(j) for j in self.arm]
+        self.finger_forces = [self._force(j) for j in self.fingers]
+        # Joints that neither plan nor grip hold where the scene set them (else they sag).
+        self.others = [j for j in self.moving if j not in self.arm and j not in self.fingers]
+        self.others_at = [p.getJointState(rid, j, physicsClientId=cid)[0] for j in self.others]
+        if self.segments:
+            world.set_conf(self.conf(self.segments[0], self.segments[0].trajectory.start, world.conf()))
+        self.constraint: int | None = None
+        self.worst = 0.0
+        self.hand_free_after: dict[str, float] = {}     # released object -> when the hand has backed off
+
+    def _force(self, joint: int) -> float:
+        force = self.world.joint_info_raw(joint)[10]
+        return force if force > 0 else DEFAULT_FORCE
+
+    def _hand_collisions(self, body: int, enable: bool):
+        # The fingers close on the object: between them it would be pushed out of the grasp.
+        for link in self.world.hand_links:
+            self.p.setCollisionFilterPair(body, self.rid, -1, link, int(enable), physicsClientId=self.cid)
+
+    def enter(self, seg: Segment, t: float):
+        w, p, cid = self.world, self.p, self.cid
+        if seg.grasped is not None and seg.attachment is not None:
+            name = seg.grasped[0]
+            planned = seg.attachment.object_in_link
+            link_pose = w.link_pose(w.ee_link)
+            actual = link_pose.inverse() * w.pose(name)
+            if math.dist(actual.position, planned.position) > GRASP_SLACK:
+                self.tracker.events.append(Event(
+                    t, seg.step, MISSED, name, f"the hand closed {math.dist(actual.position, planned.position) * 100:.1f}"
+                    f" cm from {name}: nothing was grasped"))
+                return
+            bid = w.body_ids[name]
+            self._hand_collisions(bid, False)
+            # pybullet places a constraint's parent frame relative to the link's centre of mass
+            state = p.getLinkState(self.rid, w.ee_link, computeForwardKinematics=1, physicsClientId=cid)
+            com = Pose.of(state[0], state[1])
+            in_com = com.inverse() * w.pose(name)
+            self.constraint = p.createConstraint(self.rid, w.ee_link, bid, -1, p.JOINT_FIXED, (0, 0, 0),
+                                                 in_com.position, (0, 0, 0), in_com.orientation, (0, 0, 0, 1),
+                                                 physicsClientId=cid)
+            p.changeConstraint(self.constraint, maxForce=CONSTRAINT_FORCE, physicsClientId=cid)
+            self.finger_target = self.closed_fingers(name, actual)
+            self.holding = name
+            self.tracker.hold(name)
+        if seg.released is not None and self.holding is not None:
+            name = self.holding
+            if self.constraint is not None:
+                p.removeConstraint(self.constraint, physicsClientId=cid)
+                self.constraint = None
+            self.finger_target = list(self.open)
+            self.holding = None
+            self.tracker.free(name)
+            # the fingers still straddle it: they may touch it again once the hand has backed off
+            self.hand_free_after[name] = seg.end_time
+
+    def advance(self, n, t, target, velocity, step):
+        p, cid, rid = self.p, self.cid, self.rid
+        for name, after in list(self.hand_free_after.items()):
+            if t >= after:
+                self._hand_collisions(self.world.body_ids[name], True)
+                del self.hand_free_after[name]
+        p.setJointMotorControlArray(rid, self.arm, p.POSITION_CONTROL, targetPositions=list(target),
+                                    targetVelocities=velocity, forces=self.forces, physicsClientId=cid)
+        if self.fingers:
+            p.setJointMotorControlArray(rid, self.fingers, p.POSITION_CONTROL, targetPositions=self.finger_target,
+                                        forces=self.finger_forces, physicsClientId=cid)
+        if self.others:
+            p.setJointMotorControlArray(rid, self.others, p.POSITION_CONTROL, targetPositions=self.others_at,
+                                        physicsClientId=cid)
+        p.stepSimulation(physicsClientId=cid)
+        actual = self.world.conf()
+        self.worst = max(self.worst, max(abs(a - b) for a, b in zip(actual, target)))
+        self.contacts.check(t, step, lambda bid: p.getContactPoints(rid, bid, physicsClientId=cid), 0.0)
+
+    def tracking_error(self) -> float:
+        return self.worst
+
+
+class _Kinematic(_Run):
+    """The plan played back as drawn: no forces, so only contacts can go wrong."""
+
+    def __init__(self, world, segments, rate, frame_period, settle, gui):
+        super().__init__(world, segments, rate, frame_period, settle, gui)
+        from ..geometry.collision import TOLERANCE
+
+        self.tolerance = TOLERANCE
+        if segments:
+            world.set_conf(self.conf(segments[0], segments[0].trajectory.start, world.conf()))
+
+    def enter(self, seg: Segment, t: float):
+        w = self.world
+        if seg.grasped is not None or seg.released is not None:
+            # the arm is only set at frame times: put it where the hand opens or closes first
+            w.set_conf(self.conf(seg, seg.trajectory.start, w.conf()))
+        if seg.grasped is not None and seg.attachment is not None:
+            w.attach(seg.attachment)
+            self.holding = seg.attachment.body
+            self.finger_target = self.closed_fingers(self.holding, seg.attachment.object_in_link)
+            self.tracker.hold(self.holding)
+        if seg.released is not None and self.holding is not None:
+            w.detach()
+            self.tracker.free(self.holding)
+            self.holding = None
+            self.finger_target = list(self.open)
+
+    def advance(self, n, t, target, velocity, step):
+        p, cid, rid = self.p, self.cid, self.rid
+        every = max(1, round(self.frame_period * self.rate))
+        if n % every:           # nothing moves but the arm: checking at the frame rate is enough
+            return
+        for joint, value in zip(self.fingers, self.finger_target):
+            p.resetJointState(rid, joint, value, physicsClientId=cid)
+        self.world.set_conf(target)
+        p.performCollisionDetection(physicsClientId=cid)
+        self.contacts.check(t, step, lambda bid: p.getContactPoints(rid, bid, physicsClientId=cid), self.tolerance)
+
+
+# --------------------------------------------------------------------------- rendering
+
+WIDTH, HEIGHT = 320, 240
+FPS = 10
+
+
+@dataclass(frozen=True, slots=True)
+class Camera:
+    view: tuple[float, ...]
+    projection: tuple[float, ...]
+    width: int = WIDTH
+    height: int = HEIGHT
+
+
+def fit_camera(world, width: int = WIDTH, height: int = HEIGHT, yaw: float = 70.0, pitch: float = -35.0,
+               fov: float = 45.0, fill: float = 0.9) -> Camera:
+    """A camera in front of the robot, looking down at the scene's working volume so that the
+    volume's corners fill `fill` of the picture.
+
+    The volume is every body's bounds cut off a little below the lowest movable object and the
+    robot's base: what happens is on the tables, and their legs would only push the camera back.
+    The distance is searched (the corners projected with pybullet's own matrices), then the
+    target is moved so that the corners are centred, and the distance searched again."""
+    import numpy as np
+
+    p, cid = world.p, world.client
+    floor = min([p.getAABB(world.body_ids[n], -1, physicsClientId=cid)[0][2] for n in world.movable]
+                + [world.scene.robot.base.position[2]]) - 0.1
+    lo, hi = [math.inf] * 3, [-math.inf] * 3
+    for bid in world.body_ids.values():
+        for link in range(-1, p.getNumJoints(bid, physicsClientId=cid)):
+            a, b = p.getAABB(bid, link, physicsClientId=cid)
+            lo = [min(x, y) for x, y in zip(lo, a)]
+            hi = [max(x, y) for x, y in zip(hi, b)]
+    lo[2], hi[2] = max(lo[2], floor), max(hi[2], floor + 0.1)
+    corners = np.array([(x, y, z, 1.0) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+    radius = max(0.1, math.dist(lo, hi) / 2)
+    projection = p.computeProjectionMatrixFOV(fov, width / height, radius / 20, radius * 20, physicsClientId=cid)
+    P = np.array(projection).reshape(4, 4).T          # pybullet's matrices are column-major
+
+    def view_of(target, distance):
+        return p.computeViewMatrixFromYawPitchRoll(list(target), distance, yaw, pitch, 0.0, 2, physicsClientId=cid)
+
+    def extent(target, distance):
+        clip = corners @ (P @ np.array(view_of(target, distance)).reshape(4, 4).T).T
+        ndc = clip[:, :2] / clip[:, 3:4]
+        return ndc.min(axis=0), ndc.max(axis=0), (clip[:, 3] > 0).all()
+
+    def search(target):
+        near, far = radius * 0.2, radius * 20
+        for _ in range(40):
+            mid = (near + far) / 2
+            low, high, in_front = extent(target, mid)
+            if in_front and max(-low.min(), high.max()) <= fill:
+                far = mid
+            else:
+                near = mid
+        return far
+
+    target = np.array([(a + b) / 2 for a, b in zip(lo, hi)])
+    distance = search(target)
+    low, high, _ = extent(target, distance)
+    V = np.array(view_of(target, distance)).reshape(4, 4).T
+    right, up = V[0, :3], V[1, :3]                     # the camera's axes in the world
+    depth = distance                                   # the target's distance from the eye
+    half_h = math.tan(math.radians(fov) / 2) * depth
+    shift = (high + low) / 2
+    target = target + right * shift[0] * half_h * width / height + up * shift[1] * half_h
+    distance = search(target)
+    return Camera(tuple(view_of(target, distance)), tuple(projection), width, height)
+
+
+def render_frames(scene: Scene, frames: Sequence[Frame], *, fps: float = FPS, width: int = WIDTH,
+                  height: int = HEIGHT):
+    """RGB images (height x width x 3, uint8) of the frames, `fps` a second of plan time."""
+    import numpy as np
+
+    from ..geometry.world import World
+
+    if not frames:
+        return []
+    with World(scene) as world:
+        p, cid, rid = world.p, world.client, world.robot_id
+        index = {p.getJointInfo(rid, j, physicsClientId=cid)[1].decode(): j
+                 for j in range(p.getNumJoints(rid, physicsClientId=cid))}
+        camera = fit_camera(world, width, height)
+        images = []
+        next_time = frames[0].time
+        for k, frame in enumerate(frames):
+            if frame.time + 1e-9 < next_time and k != len(frames) - 1:
+                continue
+            next_time += 1.0 / fps
+            for name, value in frame.joints.items():
+                if name in index:
+                    p.resetJointState(rid, index[name], value, physicsClientId=cid)
+            for name, pose in frame.poses.items():
+                world.set_pose(name, pose)
+            _, _, rgba, _, _ = p.getCameraImage(width, height, camera.view, camera.projection,
+                                                renderer=p.ER_TINY_RENDERER, shadow=0,
+                                                lightDirection=(1.0, 1.0, 2.0), physicsClientId=cid)
+            images.append(np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3].copy())
+        return images
+
+
+def is_folder_target(path: str | Path) -> bool:
+    """`--render` into a folder of PNGs: an existing folder, a path ending in '/', or no suffix."""
+    text = str(path)
+    return text.endswith(("/", "\\")) or Path(text).is_dir() or not Path(text).suffix
+
+
+def render(scene: Scene, frames: Sequence[Frame], path: str | Path, *, fps: float = FPS,
+           width: int = WIDTH, height: int = HEIGHT) -> tuple[Path, int]:
+    """Draw the frames into a GIF (`*.gif`) or a folder of PNGs; (what was written, image count)."""
+    from . import gif, png
+
+    folder = is_folder_target(path)
+    if not folder and Path(str(path)).suffix.lower() != ".gif":
+        raise ValueError(f"{path}: give a .gif file or a folder (a path ending in '/') for PNG frames")
+    images = render_frames(scene, frames, fps=fps, width=width, height=height)
+    if folder:
+        return png.write_frames(path, images), len(images)
+    return gif.write_gif(path, images, delay=1.0 / fps), len(images)

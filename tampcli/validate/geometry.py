@@ -1,0 +1,412 @@
+"""Re-checking a robot run's geometry in a fresh pybullet world: the second half of `tamp validate`.
+
+The symbolic check trusts what the samplers made (a motion from `plan-free-motion` is taken
+from the run). This one does not: it lays the plan's motions on one clock (execution.py),
+builds a new world from the scene and walks the timeline with the objects where the plan has
+put them at each moment, checking
+
+* every trajectory sample and the motion between samples, at a joint-space resolution, for
+  collisions: the arm against the fixed bodies, against the movable objects where they stand,
+  the held object against everything, the arm against itself, as the world's checker defines
+  them (the held object never collides with the hand holding it);
+* the joint limits, and the velocity and acceleration limits (`check_limits`);
+* that each motion starts where the one before ended (the first at the scene's start);
+* that the hand closes on an object where the object is, carries it in the grasp it closed
+  with, and lets go of it at the pose the plan says, resting on a surface.
+
+The object being picked is an obstacle while the empty hand goes down to it, and the placed one
+while the empty hand leaves it, as in the streams' own approach checks (approach.py): a grasp
+that pushes into its object is a collision there too.
+"""
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+from ..geometry import paths
+from ..geometry.checks import timed_samples
+from ..geometry.execution import Segment, execution, is_robot_plan
+from ..geometry.placements import is_on
+from ..geometry.poses import Pose
+from ..geometry.trajectory import Trajectory, check_limits
+from ..plan import Plan
+from .report import Failure
+
+DEFAULT_RESOLUTION = paths.DEFAULT_RESOLUTION   # the motion planner's, so a planned motion passes as planned
+JOINT_TOLERANCE = 1e-6      # rad (or m): two motions meet when no joint differs more
+# IK verifies the tool to 0.5 mm and 5 mrad (ik.py); an object hanging a few centimetres from the
+# tool inherits the angle as a few tenths of a millimetre more: these leave room for both.
+POSITION_TOLERANCE = 2e-3   # m
+ANGLE_TOLERANCE = 2e-2      # rad
+
+KINDS = {
+    "collision": "the robot or what it holds collides",
+    "joint-limit": "a joint leaves its limits",
+    "velocity": "a joint moves faster than its velocity limit",
+    "acceleration": "a joint accelerates beyond its limit",
+    "continuity": "a motion does not start where the one before it ends",
+    "joints": "a motion moves other joints than the robot's planning joints",
+    "grasp": "the hand does not hold the object where the plan says",
+    "place": "the object is not released where the plan places it",
+    "support": "a placed object rests on no surface",
+    "timeline": "the plan's motions do not make one timeline",
+}
+
+_TIME = re.compile(r" at t = (-?[0-9.]+) s")      # check_limits' words for the time
+
+
+@dataclass(frozen=True, slots=True)
+class GeometryFailure:
+    kind: str                             # one of KINDS
+    detail: str                           # what is wrong there, e.g. "panda_link5 touches table (...)"
+    step: int | None = None               # the plan step (1-based); None when no step can be named
+    action: str | None = None             # its label, "(move-free q0 t6 q3)"
+    time: float | None = None             # seconds from the plan's start
+    bodies: tuple[str, ...] = ()          # a collision's two bodies (a robot link by its link name)
+    depth: float | None = None            # a collision's penetration (m)
+
+    @property
+    def message(self) -> str:
+        where = f"step {self.step} {self.action}" if self.step is not None else "the plan"
+        when = f" at t={self.time:.2f} s" if self.time is not None else ""
+        return f"{where}{when}: {self.detail}"
+
+    def to_failure(self) -> Failure:
+        """As `tamp validate`'s report has failures (its kinds are ours, see RobotRunReport)."""
+        return Failure(self.kind, self.message, self.step, self.action)
+
+    def to_json(self) -> dict:
+        out = {"kind": self.kind, "message": self.message, "detail": self.detail}
+        if self.step is not None:
+            out.update(step=self.step, action=self.action)
+        if self.time is not None:
+            out["time"] = round(self.time, 6)
+        if self.bodies:
+            out["bodies"] = list(self.bodies)
+        if self.depth is not None:
+            out["penetration"] = round(self.depth, 6)
+        return out
+
+
+@dataclass(frozen=True, slots=True)
+class Checked:
+    segments: int = 0
+    samples: int = 0                      # the trajectories' own samples
+    interpolated: int = 0                 # configurations checked between samples, at the resolution
+
+    def to_json(self) -> dict:
+        return {"segments": self.segments, "samples": self.samples, "interpolated": self.interpolated}
+
+
+@dataclass(frozen=True)
+class GeometryReport:
+    failures: tuple[GeometryFailure, ...]
+    checked: Checked
+    resolution: float                     # rad between checked configurations
+    scene: str | None = None              # where the scene came from, for the reader
+
+    @property
+    def valid(self) -> bool:
+        return not self.failures
+
+    @property
+    def summary(self) -> str:
+        c = self.checked
+        n = len(self.failures)
+        verdict = "ok" if self.valid else f"{n} failure{'s' * (n != 1)}"
+        return (f"geometry: {c.segments} segment{'s' * (c.segments != 1)}, {c.samples} samples, "
+                f"{c.interpolated} interpolated configurations checked at {self.resolution:g} rad: {verdict}")
+
+    def render(self) -> str:
+        return "\n".join([self.summary, *(f"  {f.message}" for f in self.failures)])
+
+    def to_json(self) -> dict:
+        return {"valid": self.valid, "resolution": self.resolution, "scene": self.scene,
+                "checked": self.checked.to_json(), "failures": [f.to_json() for f in self.failures]}
+
+
+# --------------------------------------------------------------------------- the check
+
+def validate_geometry(scene, plan: Plan, resolution: float = DEFAULT_RESOLUTION, *,
+                      scene_origin: str | None = None) -> GeometryReport:
+    """Walk the plan's execution timeline in a fresh world built from `scene` (see the module)."""
+    from ..geometry.world import World
+
+    if resolution <= 0:
+        raise ValueError("the resolution must be positive")
+    try:
+        segments = execution(plan)
+    except (ValueError, KeyError, TypeError) as exc:     # the run's motion values do not read back
+        return GeometryReport((GeometryFailure("timeline", str(exc)),), Checked(), resolution, scene_origin)
+    with World(scene) as world:
+        walk = _Walk(world, resolution)
+        for segment in segments:
+            walk.segment(segment)
+    return GeometryReport(tuple(walk.failures), Checked(len(segments), walk.samples, walk.interpolated),
+                          resolution, scene_origin)
+
+
+class _Walk:
+    """The timeline's state (where the objects are, what the hand holds) and the failures so far."""
+
+    def __init__(self, world, resolution: float):
+        self.world, self.resolution = world, resolution
+        self.poses: dict[str, Pose] = {b.name: b.pose for b in world.scene.movable}
+        self.held = None                  # the Attachment the hand closed with
+        self.previous: Segment | None = None
+        self.failures: list[GeometryFailure] = []
+        self.samples = self.interpolated = 0
+        self.max_velocity = [j.max_velocity for j in world.joints]
+        self.max_acceleration = [j.max_acceleration for j in world.joints]
+        self.robot_prefix = world.scene.robot.name + "/"
+
+    def fail(self, seg: Segment, kind: str, detail: str, time: float | None = None, **extra):
+        self.failures.append(GeometryFailure(kind, detail, seg.step, seg.action,
+                                             seg.start_time if time is None else time, **extra))
+
+    def segment(self, seg: Segment):
+        traj = seg.trajectory
+        if tuple(traj.joint_names) != self.world.joint_names:
+            self.fail(seg, "joints", f"the motion moves {', '.join(traj.joint_names)}; the robot's planning "
+                                     f"joints are {', '.join(self.world.joint_names)}")
+            self.previous = seg
+            return
+        self._continuity(seg)
+        if seg.grasped is not None:
+            self._close(seg)
+        elif seg.released is not None:
+            self._open(seg)
+        self._carried(seg)
+        self._collisions(seg)       # before the limits: a waypoint in the table breaks both, the contact says more
+        self._limits(seg)
+        self.previous = seg
+
+    def _continuity(self, seg: Segment):
+        if self.previous is None:
+            expected, after = self.world.start_conf, "the scene's start configuration"
+        else:
+            expected, after = self.previous.trajectory.end, (f"where step {self.previous.step} "
+                                                             f"{self.previous.action} ends")
+        start = seg.trajectory.start
+        gaps = [abs(a - b) for a, b in zip(start, expected)]
+        worst = max(range(len(gaps)), key=gaps.__getitem__, default=None)
+        if worst is not None and gaps[worst] > JOINT_TOLERANCE:
+            name = self.world.joint_names[worst]
+            self.fail(seg, "continuity", f"the {seg.kind} starts {paths.distance(start, expected):.4f} rad from "
+                                         f"{after} ({name} differs by {gaps[worst]:.4f})")
+
+    def _hand(self, conf: Sequence[float], attachment) -> Pose:
+        """Where an object hangs under `attachment` with the arm at conf."""
+        w = self.world
+        return w.link_pose(w.ee_link, conf) * attachment.object_in_link
+
+    def _close(self, seg: Segment):
+        """The hand closes at the start of a pick's retreat: on the object, where it stands."""
+        name, pose = seg.grasped
+        here = self.poses.get(name)
+        if here is None:
+            self.fail(seg, "grasp", f"the hand closes on {name}, which is not a free-standing movable object")
+            return
+        off = _offset(pose, here)
+        if off:
+            self.fail(seg, "grasp", f"the pick takes {name} at a pose {off} from where it stands")
+        if seg.attachment is None or seg.attachment.body != name:
+            self.fail(seg, "grasp", f"the retreat of the pick does not carry {name}")
+            return
+        off = _offset(self._hand(seg.trajectory.start, seg.attachment), here)
+        if off:
+            self.fail(seg, "grasp", f"the hand closes {off} away from {name}: under the grasp it would "
+                                    "hang elsewhere than it stands")
+        self.held = seg.attachment
+        del self.poses[name]
+
+    def _open(self, seg: Segment):
+        """The hand opens at the start of a place's retreat: the object stays where it hangs."""
+        name, pose = seg.released
+        if self.held is None or self.held.body != name:
+            self.fail(seg, "place", f"the hand releases {name}, which it does not hold")
+            return
+        off = _offset(self._hand(seg.trajectory.start, self.held), pose)
+        if off:
+            self.fail(seg, "place", f"the plan places {name} {off} from where the hand holds it")
+        self.held = None
+        self.poses[name] = pose
+        scene = self.world.scene
+        body = scene.body(name)
+        if not any(is_on(body, pose, s) for s in scene.surfaces + scene.regions):
+            self.fail(seg, "support", f"{name} is placed at {_where(pose)}, on no surface or region of the scene")
+
+    def _carried(self, seg: Segment):
+        """A motion carries just what the hand holds, in the grasp it closed with."""
+        held, own = self.held, seg.attachment
+        if held is None:
+            if own is not None:
+                self.fail(seg, "grasp", f"the {seg.kind} carries {own.body}, which the hand does not hold")
+            return
+        if own is None or own.body != held.body:
+            self.fail(seg, "grasp", f"the hand holds {held.body} but the {seg.kind} does not carry it")
+        elif own.link != held.link or _offset(own.object_in_link, held.object_in_link):
+            self.fail(seg, "grasp", f"the {seg.kind} carries {held.body} in another grasp than the hand "
+                                    f"closed with ({_offset(own.object_in_link, held.object_in_link) or own.link})")
+
+    def _limits(self, seg: Segment):
+        traj, w = seg.trajectory, self.world
+        for t, row in zip(traj.times, traj.positions):
+            if not w.within_limits(row):
+                j, value = next((j, v) for j, v in zip(w.joints, row) if not j.lower - 1e-9 <= v <= j.upper + 1e-9)
+                self.fail(seg, "joint-limit", f"{j.name} is at {value:.4f}, outside its limits "
+                                              f"[{j.lower:.4f}, {j.upper:.4f}]", seg.start_time + t - traj.times[0])
+                break
+        # On the plan's clock, so that the limit check's own message tells the time from the plan's start.
+        shifted = Trajectory(traj.joint_names, traj.positions,
+                             tuple(seg.start_time + t - traj.times[0] for t in traj.times))
+        broken = check_limits(shifted, self.max_velocity)
+        kind = "velocity"
+        if broken is None:
+            broken, kind = check_limits(shifted, self.max_velocity, self.max_acceleration), "acceleration"
+        if broken is not None:
+            found = _TIME.search(broken)
+            # The failure states the time itself, so the message need not say it twice.
+            self.fail(seg, kind, _TIME.sub("", broken, count=1), float(found.group(1)) if found else None)
+
+    def _collisions(self, seg: Segment):
+        w, traj = self.world, seg.trajectory
+        rows, k = traj.positions, 0       # the next recorded sample: the rest are interpolated
+        checked = 0
+        with w.placed(poses=self.poses, attachment=self.held):
+            free = w.checker.compile()
+            for t, q in timed_samples(traj, self.resolution):
+                checked += 1
+                if k < len(rows) and q == rows[k]:
+                    k += 1
+                if not free(q):
+                    self._collision(seg, seg.start_time + t - traj.times[0], q)
+                    break
+        self.samples += k
+        self.interpolated += checked - k
+
+    def _collision(self, seg: Segment, time: float, q):
+        contacts = self.world.checker.contacts(q)
+        if not contacts:
+            self.fail(seg, "collision", "the configuration is in collision", time)
+            return
+        c = contacts[0]
+        if c.b.startswith(self.robot_prefix) and not c.a.startswith(self.robot_prefix):
+            c = replace(c, a=c.b, b=c.a)          # the robot first: "panda_hand touches table"
+        a, b = self._body(c.a), self._body(c.b)
+        more = f"; {len(contacts) - 1} more contact{'s' * (len(contacts) != 2)}" if len(contacts) > 1 else ""
+        self.fail(seg, "collision", f"{a} touches {b} (penetration {c.depth * 1000:.1f} mm{more})", time,
+                  bodies=(a, b), depth=c.depth)
+
+    def _body(self, name: str) -> str:
+        return name.removeprefix(self.robot_prefix)
+
+
+def _offset(a: Pose, b: Pose) -> str | None:
+    """How far apart two poses are, in words, when it is beyond the tolerances; None when they agree."""
+    d, angle = a.distance(b)
+    if d <= POSITION_TOLERANCE and angle <= ANGLE_TOLERANCE:
+        return None
+    return f"{d * 1000:.1f} mm and {math.degrees(angle):.1f} deg"
+
+
+def _where(pose: Pose) -> str:
+    return "(" + ", ".join(f"{c:.3f}" for c in pose.position) + ")"
+
+
+# --------------------------------------------------------------------------- runs
+
+def scene_of_run(run):
+    """(Scene, where it came from) for a run file, or None.
+
+    The run's `scene` attachment when it has one; else the scene file beside the stream code the
+    run recorded (metadata `stream_code`), which is how runs written before the attachment
+    existed still validate, as long as the example folder is there."""
+    from ..geometry.scene_file import load_scene, parse_scene
+    from ..geometry.streams import SCENE_FILE_NAMES
+
+    code = run.metadata.get("tamp.run", {}).get("stream_code")
+    folder = Path(code).parent if isinstance(code, str) and code else None
+    if "scene" in run.inputs:
+        attached = run.inputs["scene"]
+        # URDFs named relative to the scene resolve against the folder the run was planned in.
+        scene_dir = folder if folder is not None and folder.is_dir() else None
+        return parse_scene(attached.text, f"{run.path}[{attached.name}]", scene_dir), f"attached {attached.name}"
+    if folder is not None:
+        for name in SCENE_FILE_NAMES:
+            if (folder / name).is_file():
+                return load_scene(folder / name), str(folder / name)
+    return None
+
+
+def with_geometry(run, symbolic, resolution: float = DEFAULT_RESOLUTION):
+    """The symbolic report of a stream run, with the geometric check added when it is a robot plan.
+
+    Anything else is returned unchanged, so a run without motions reads as it always did."""
+    try:
+        robot = is_robot_plan(run.plan)
+    except (ValueError, KeyError, TypeError):
+        robot = True                      # motion values that do not read: validate_geometry says so
+    if not robot:
+        return symbolic
+    found = scene_of_run(run)
+    if found is None:
+        return RobotRunReport(symbolic, None, "geometry: not checked: the run has no scene attachment and no "
+                                              "scene.json is beside its stream code")
+    scene, origin = found
+    return RobotRunReport(symbolic, validate_geometry(scene, run.plan, resolution, scene_origin=origin))
+
+
+@dataclass(frozen=True)
+class RobotRunReport:
+    """A robot run's verdict: the symbolic report and the geometric one; valid when both are.
+
+    It reads as a `ValidationReport` (what `tamp validate`, its JSON and JUnit output use); any
+    other attribute is the symbolic report's."""
+    symbolic: object                      # the ValidationReport of the symbolic check
+    geometry: GeometryReport | None       # None: not checked (no scene), see `note`
+    note: str | None = field(default=None)
+
+    def __getattr__(self, name):
+        if name.startswith("__") or name == "symbolic":     # not set yet (copying, unpickling): no recursion
+            raise AttributeError(name)
+        return getattr(self.symbolic, name)
+
+    @property
+    def valid(self) -> bool:
+        return self.symbolic.valid and (self.geometry is None or self.geometry.valid)
+
+    @property
+    def failures(self) -> tuple[Failure, ...]:
+        extra = tuple(f.to_failure() for f in self.geometry.failures) if self.geometry else ()
+        return tuple(self.symbolic.failures) + extra
+
+    @property
+    def headline(self) -> str:
+        if not self.symbolic.valid or self.valid:
+            return self.symbolic.headline
+        first = self.geometry.failures[0]
+        if first.step is not None:
+            return (f"{self.symbolic.name}: INVALID: step {first.step} of {self.symbolic.steps}, {first.action}: "
+                    f"{KINDS[first.kind]}")
+        return f"{self.symbolic.name}: INVALID: {KINDS[first.kind]}"
+
+    def render(self) -> str:
+        lines = [self.headline, *(f.render() for f in self.symbolic.failures)]
+        if self.geometry is not None:
+            lines.append("  " + self.geometry.summary)
+            lines.extend(f"  {f.message}" for f in self.geometry.failures)
+        elif self.note:
+            lines.append("  " + self.note)
+        return "\n".join(lines)
+
+    def to_json(self) -> dict:
+        out = self.symbolic.to_json()
+        out["valid"] = self.valid
+        out["failures"] = [f.to_json() for f in self.failures]
+        out["geometry"] = self.geometry.to_json() if self.geometry is not None else {"checked": False,
+                                                                                      "note": self.note}
+        return out

@@ -1,0 +1,286 @@
+"""`tamp validate` on a robot run: the plan's motions re-checked in a fresh pybullet world.
+
+The kitchen is planned once; each test then breaks one thing in a copy of its run file (a
+waypoint pushed into the table, a motion that starts elsewhere, a joint past its limit, a
+motion sped up, an object placed away from the hand) and expects that verdict, at that step.
+"""
+from __future__ import annotations
+
+import copy
+import json
+import re
+import xml.etree.ElementTree as ET
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+pytest.importorskip("pybullet", reason="robot runs need pybullet (the robot extra)")
+pytest.importorskip("ompl", reason="planning the kitchen needs OMPL's bindings (the robot extra)")
+
+from tampcli import exitcodes
+from tampcli.cli import cli
+from tampcli.geometry.execution import execution
+from tampcli.geometry.world import World
+from tampcli.record import read_run, write_run
+from tampcli.validate.geometry import scene_of_run, validate_geometry, with_geometry
+
+ROOT = Path(__file__).resolve().parents[2]
+KITCHEN = ROOT / "examples" / "kitchen"
+# tamp.run keys write_run fills in itself; a rewritten run gets them anew
+RESERVED = {"format_version", "tamp_version", "created", "planner", "steps", "cost", "unit_cost"}
+
+
+def invoke(*args):
+    result = CliRunner().invoke(cli, [str(a) for a in args], catch_exceptions=False, standalone_mode=False)
+    return result.return_value, result.output
+
+
+@pytest.fixture(scope="module")
+def kitchen_run(tmp_path_factory):
+    path = tmp_path_factory.mktemp("kitchen") / "run.mcap"
+    code, out = invoke("plan", KITCHEN / "domain.pddl", KITCHEN / "problem.pddl", "--algorithm", "focused", "-q",
+                       "-o", path)
+    assert code == exitcodes.SUCCESS, out
+    return path
+
+
+@pytest.fixture(scope="module")
+def run(kitchen_run):
+    return read_run(kitchen_run)
+
+
+@pytest.fixture(scope="module")
+def scene(run):
+    return scene_of_run(run)[0]
+
+
+def rewrite(run, path, steps=None, inputs=None, drop_metadata=()):
+    """The run written again with other steps or inputs, its metadata kept."""
+    meta = {k: v for k, v in run.metadata["tamp.run"].items() if k not in RESERVED and k not in drop_metadata}
+    meta.update((name.removeprefix("tamp."), dict(values)) for name, values in run.metadata.items()
+                if name not in ("tamp.run", "tamp.statistics"))
+    plan = replace(run.plan, steps=tuple(steps if steps is not None else run.plan.steps))
+    write_run(path, plan, inputs if inputs is not None else run.inputs, meta, claimed_cost=run.claimed_cost)
+    return path
+
+
+def step_index(run, action):
+    """The first step (1-based) of this action."""
+    return next(i for i, s in enumerate(run.plan.steps, 1) if s.action == action)
+
+
+def motion_arg(step):
+    """The name of the step's motion value (a trajectory or an approach)."""
+    values = step.values
+    return next(a for a in step.args if isinstance(values.get(a), dict) and isinstance(values[a].get("value"), dict)
+                and ("positions" in values[a]["value"] or values[a]["value"].get("type") == "approach"))
+
+
+def corrupt(run, number, change):
+    """The plan with step `number`'s motion value changed in place by `change(value)`."""
+    steps = list(run.plan.steps)
+    step = steps[number - 1]
+    values = copy.deepcopy(step.values)
+    change(values[motion_arg(step)]["value"])
+    steps[number - 1] = replace(step, values=values)
+    return replace(run.plan, steps=tuple(steps))
+
+
+def failures_of(report, kind):
+    return [f for f in report.failures if f.kind == kind]
+
+
+# --------------------------------------------------------------------------- the valid run
+
+def test_the_planned_kitchen_is_geometrically_valid(run, scene):
+    report = validate_geometry(scene, run.plan)
+    assert report.valid, report.render()
+    segments = execution(run.plan)
+    moves = sum(1 for s in run.plan.steps if s.action.startswith("move"))
+    hand = sum(1 for s in run.plan.steps if s.action in ("pick", "place"))
+    assert report.checked.segments == len(segments) == moves + 2 * hand     # down and up at each pick/place
+    assert report.checked.samples == sum(len(s.trajectory.positions) for s in segments)
+    assert report.checked.interpolated > report.checked.samples     # 0.02 rad is finer than the samples
+    assert report.summary.startswith(f"geometry: {len(segments)} segments, ")
+    assert report.summary.endswith(" interpolated configurations checked at 0.02 rad: ok")
+    assert report.to_json()["checked"]["segments"] == len(segments)
+
+
+def test_tamp_validate_prints_the_geometry_line(kitchen_run, run):
+    code, out = invoke("validate", kitchen_run)
+    assert code == exitcodes.SUCCESS, out
+    lines = out.splitlines()
+    assert lines[0].startswith(f"{kitchen_run}: valid: {len(run.plan)} steps, cost ")
+    assert lines[1].startswith(f"  geometry: {len(execution(run.plan))} segments, ") and lines[1].endswith(": ok")
+    code, out = invoke("validate", kitchen_run, "--json", "--resolution", "0.05")
+    doc = json.loads(out)["plans"][0]
+    assert doc["valid"] and doc["geometry"]["valid"] and doc["geometry"]["resolution"] == 0.05
+    assert doc["geometry"]["scene"].endswith("scene.json")
+
+
+# --------------------------------------------------------------------------- corrupted runs
+
+def colliding_waypoint(scene, run, number, sample):
+    """A configuration near a move's sample, with the arm bent down into the table (found with the world)."""
+    seg = next(s for s in execution(run.plan) if s.step == number)
+    q = list(seg.trajectory.positions[sample])
+    with World(scene) as world:
+        for k in range(1, 100):
+            bent = list(q)
+            bent[1] = min(world.upper[1], q[1] + 0.02 * k)       # shoulder forward
+            bent[3] = max(world.lower[3], q[3] - 0.02 * k)       # elbow down
+            contacts = world.checker.contacts(bent)
+            if any("table" in (c.a, c.b) for c in contacts):
+                return bent
+    raise AssertionError("no bend of the arm reaches the table")
+
+
+def test_a_waypoint_in_the_table_is_a_collision_naming_both_bodies(run, scene):
+    number = step_index(run, "move-free")
+    sample = 14
+    bent = colliding_waypoint(scene, run, number, sample)
+
+    def push(value):
+        value["positions"][sample] = bent
+    report = validate_geometry(scene, corrupt(run, number, push))
+    assert not report.valid
+    hit = failures_of(report, "collision")
+    assert hit and hit[0].step == number, report.render()
+    first = hit[0]
+    assert "table" in first.bodies and any(b.startswith("panda_") for b in first.bodies)
+    assert first.action == run.plan.steps[number - 1].label
+    seg = next(s for s in execution(run.plan) if s.step == number)
+    assert seg.start_time < first.time <= seg.end_time
+    assert first.message.startswith(f"step {number} {first.action} at t={first.time:.2f} s: ")
+    assert re.fullmatch(r"panda_\w+ touches table \(penetration \d+\.\d mm(; \d+ more contacts?)?\)", first.detail)
+    assert first.depth > 0
+
+
+def test_a_motion_that_starts_elsewhere_is_a_jump(run, scene):
+    number = [i for i, s in enumerate(run.plan.steps, 1) if s.action == "move-free"][1]
+
+    def skip_start(value):              # the first samples dropped: it starts mid-way
+        t0 = value["times"][10]
+        value["positions"] = value["positions"][10:]
+        value["times"] = [t - t0 for t in value["times"][10:]]
+    report = validate_geometry(scene, corrupt(run, number, skip_start))
+    jumps = failures_of(report, "continuity")
+    assert [f.step for f in jumps] == [number], report.render()
+    assert f"from where step {number - 1} " in jumps[0].detail
+
+
+def test_a_joint_beyond_its_limit(run, scene):
+    number = step_index(run, "move-holding")
+    with World(scene) as world:
+        upper = world.joints[3].upper
+
+    def overextend(value):
+        value["positions"][5][3] = upper + 0.05
+    report = validate_geometry(scene, corrupt(run, number, overextend))
+    broken = failures_of(report, "joint-limit")
+    assert [f.step for f in broken] == [number], report.render()
+    assert broken[0].detail.startswith("panda_joint4 is at ")
+
+
+def test_a_motion_sped_up_breaks_the_velocity_limit(run, scene):
+    number = step_index(run, "move-holding")
+
+    def compress(value):
+        value["times"] = [t / 5 for t in value["times"]]
+    report = validate_geometry(scene, corrupt(run, number, compress))
+    fast = failures_of(report, "velocity")
+    assert [f.step for f in fast] == [number], report.render()
+    assert "beyond its limit" in fast[0].detail and fast[0].time is not None
+    assert not failures_of(report, "continuity")
+
+
+def test_a_place_away_from_the_hand(run, scene):
+    number = [i for i, s in enumerate(run.plan.steps, 1) if s.action == "place"][-1]
+
+    def shift(value):
+        value["pose"]["xyz"][0] += 0.05
+    report = validate_geometry(scene, corrupt(run, number, shift))
+    wrong = failures_of(report, "place")
+    assert [f.step for f in wrong] == [number], report.render()
+    assert "50.0 mm" in wrong[0].detail and "from where the hand holds it" in wrong[0].detail
+
+
+def test_a_pick_away_from_the_object(run, scene):
+    number = step_index(run, "pick")
+
+    def shift(value):
+        value["pose"]["xyz"][1] += 0.03
+    report = validate_geometry(scene, corrupt(run, number, shift))
+    assert [f.step for f in failures_of(report, "grasp")] == [number], report.render()
+
+
+def test_an_invalid_robot_run_fails_tamp_validate(run, tmp_path):
+    number = step_index(run, "move-holding")
+
+    def compress(value):
+        value["times"] = [t / 5 for t in value["times"]]
+    path = rewrite(run, tmp_path / "fast.mcap", corrupt(run, number, compress).steps)
+    junit = tmp_path / "junit.xml"
+    code, out = invoke("validate", path, "--junit", junit)
+    assert code == exitcodes.PLAN_INVALID, out
+    label = run.plan.steps[number - 1].label
+    assert out.splitlines()[0] == (f"{path}: INVALID: step {number} of {len(run.plan)}, {label}: "
+                                   "a joint moves faster than its velocity limit")
+    assert f"  geometry: {len(execution(run.plan))} segments, " in out and ": 1 failure" in out
+    assert f"  step {number} {label} at t=" in out
+    case = ET.parse(junit).getroot().find("testsuite/testcase/failure")
+    assert case.get("type") == "velocity"
+    code, out = invoke("validate", path, "--json")
+    doc = json.loads(out)
+    assert doc["exit_code"] == exitcodes.PLAN_INVALID
+    plan = doc["plans"][0]
+    assert not plan["valid"] and not plan["geometry"]["valid"]
+    assert plan["failures"][0]["kind"] == "velocity" and plan["failures"][0]["step"] == number
+    assert plan["geometry"]["failures"][0]["time"] > 0
+
+
+# --------------------------------------------------------------------------- where the scene comes from
+
+def without_scene(run):
+    return {role: f for role, f in run.inputs.items() if role != "scene"}
+
+
+def test_an_attached_scene_is_preferred_and_sits_beside_attached_code(run, tmp_path):
+    from tampcli import streams
+
+    inputs = dict(run.inputs)
+    inputs.setdefault("scene", KITCHEN / "scene.json")
+    path = rewrite(run, tmp_path / "scene.mcap", inputs=inputs, drop_metadata=("stream_code",))
+    attached = read_run(path)
+    scene, origin = scene_of_run(attached)
+    assert origin == "attached scene.json" and scene.name == "kitchen"
+    # the code runs from a temporary folder, where GeometricStreams.next_to looks for scene.json
+    symbolic = streams.validate_run(attached, allow_attached_code=True)
+    assert symbolic.valid
+    report = with_geometry(attached, symbolic.to_report(str(path), attached.plan))
+    assert report.valid and report.geometry.scene == "attached scene.json"
+
+
+def test_without_the_attachment_the_scene_beside_the_stream_code_stands_in(run, tmp_path):
+    bare = read_run(rewrite(run, tmp_path / "older.mcap", inputs=without_scene(run)))
+    scene, origin = scene_of_run(bare)
+    assert Path(origin) == KITCHEN / "scene.json" and scene.name == "kitchen"
+
+
+class Symbolic:
+    """A symbolic verdict that passes, standing in for the stream validation's."""
+    valid, headline, failures, name = True, "run.mcap: valid", (), "run.mcap"
+
+    def to_json(self):
+        return {"name": self.name, "valid": True, "failures": []}
+
+
+def test_without_any_scene_the_geometry_is_not_checked(run, tmp_path):
+    path = rewrite(run, tmp_path / "bare.mcap", inputs=without_scene(run), drop_metadata=("stream_code",))
+    report = with_geometry(read_run(path), Symbolic())
+    assert report.valid and report.geometry is None
+    assert report.render() == "run.mcap: valid\n  geometry: not checked: the run has no scene attachment and no " \
+                              "scene.json is beside its stream code"
+    assert report.to_json()["geometry"]["checked"] is False
