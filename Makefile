@@ -16,12 +16,16 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP)
 
-DEMO := examples/kitchen-symbolic
+# The kitchen end to end: a Panda plans the seed's pick-and-place (streams in pybullet, motions
+# from OMPL), records the run, checks it symbolically and geometrically, re-simulates it with
+# physics and renders it (runs/kitchen.gif). Open runs/kitchen.mcap in Foxglove to watch it.
+DEMO := examples/kitchen
 demo: $(STAMP)
 	@mkdir -p runs
 	$(BIN)/tamp check $(DEMO)/domain.pddl $(DEMO)/problem.pddl
-	$(BIN)/tamp plan $(DEMO)/domain.pddl $(DEMO)/problem.pddl --planner lama-first --plan-file runs/kitchen.plan
-	$(BIN)/tamp validate $(DEMO)/domain.pddl $(DEMO)/problem.pddl runs/kitchen.plan
+	$(BIN)/tamp plan $(DEMO)/domain.pddl $(DEMO)/problem.pddl --seed 1 -o runs/kitchen.mcap --plan-file runs/kitchen.plan
+	$(BIN)/tamp validate runs/kitchen.mcap
+	$(BIN)/tamp replay runs/kitchen.mcap -o runs/kitchen-replay.mcap --render runs/kitchen.gif
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
@@ -34,7 +38,7 @@ $(VENV)/.peers: $(STAMP)
 peers: $(VENV)/.peers
 
 # Each script prints its own figures and ratios against the peers measured in the same run.
-BENCHES := bench_frontend bench_ground bench_search bench_htn bench_streams bench_geometry
+BENCHES := bench_frontend bench_ground bench_search bench_htn bench_streams bench_geometry bench_robot
 bench: $(VENV)/.peers
 	@for b in $(BENCHES); do echo "== $$b"; $(BIN)/python benchmarks/$$b.py || exit 1; done
 

@@ -91,7 +91,7 @@ def box_grasps(obj: str, box: Box, gripper: GripperSpec, kinds=KINDS,
             width = sy if k % 2 == 0 else sx       # yaw 0: fingers close along the object's y
             if width <= gripper.max_opening:
                 out.append(_top(obj, sz, yaw, width, gripper, approach))
-    if "side" in kinds:
+    if "side" in kinds and sz / 2 >= gripper.side_clearance:
         for k in range(4):
             heading = k * math.pi / 2
             reach, width = (sx / 2, sy) if k % 2 == 0 else (sy / 2, sx)
@@ -108,6 +108,8 @@ def cylinder_grasp(obj: str, cylinder: Cylinder, gripper: GripperSpec, kind: str
     if kind == "top":
         return _top(obj, cylinder.height, angle, width, gripper, approach)
     if math.isinf(gripper.max_opening):     # a suction cup cannot hold a curved side
+        return None
+    if cylinder.height / 2 < gripper.side_clearance:
         return None
     return _side(obj, cylinder.radius, angle, False, width, gripper, approach)
 

@@ -18,6 +18,9 @@ class GripperSpec:
     open: tuple[float, ...] = ()
     max_opening: float = float("inf")     # widest object the fingers close on (m); inf: a suction tool
     depth: float = 0.0                    # how far the tool point goes past an object's face (m)
+    # how high above an object's bottom a side grasp's point must be for the fingers and the
+    # hand to clear the surface it stands on (m): flatter objects are grasped from the top only
+    side_clearance: float = 0.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -38,7 +41,7 @@ PANDA = RobotPreset(
     arm_joints=tuple(f"panda_joint{i}" for i in range(1, 8)),
     end_effector="panda_grasptarget",
     tool=Pose(),
-    gripper=GripperSpec(("panda_finger_joint1", "panda_finger_joint2"), (0.04, 0.04), 0.07, 0.02),
+    gripper=GripperSpec(("panda_finger_joint1", "panda_finger_joint2"), (0.04, 0.04), 0.07, 0.02, 0.03),
     home=(0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785),
     max_velocity=None,
     max_acceleration=(15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0),

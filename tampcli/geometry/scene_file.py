@@ -256,7 +256,7 @@ def _items(rep: Reporter, top: _Fields, key: str) -> list[Node]:
 
 ROBOT_FIELDS = ("name", "urdf", "base", "start", "joints", "end_effector", "tool", "gripper",
                 "max_velocity", "max_acceleration", "self_collision")
-GRIPPER_FIELDS = ("joints", "open", "max_opening", "depth")
+GRIPPER_FIELDS = ("joints", "open", "max_opening", "depth", "side_clearance")
 
 
 def _strings(rep: Reporter, node: Node, what: str, locs: dict, key: str) -> tuple[str, ...] | None:
@@ -328,7 +328,8 @@ def _robot(rep: Reporter, node: Node, names: _Names, scene_dir: Path | None) -> 
             joints=g_joints if g_joints is not None else gripper.joints,
             open=g_open if g_open is not None else (gripper.open if g_joints is None else (0.0,) * len(g_joints)),
             max_opening=g.number("max_opening", gripper.max_opening, positive=True),
-            depth=g.number("depth", gripper.depth, minimum=0.0))
+            depth=g.number("depth", gripper.depth, minimum=0.0),
+            side_clearance=g.number("side_clearance", gripper.side_clearance, minimum=0.0))
         if len(gripper.open) != len(gripper.joints):
             rep.error(g.loc("open"), f"the gripper has {len(gripper.joints)} joints but "
                                      f"{len(gripper.open)} 'open' values")

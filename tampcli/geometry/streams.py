@@ -227,6 +227,22 @@ class GeometricStreams:
         """A motion's cost: its joint-space length (optimistically the straight line)."""
         return paths.distance(q1, q2)
 
+    def statistics(self) -> dict:
+        """What the geometry did in this run: motion queries (and how long the median took),
+        configurations checked for collision."""
+        if self._world is None:
+            return {}
+        queries = self._planner.queries
+        times = sorted(q.seconds for q in queries)
+        return {
+            "motion_queries": len(queries),
+            "motion_queries_solved": sum(1 for q in queries if q.solved),
+            "motion_queries_direct": sum(1 for q in queries if q.planner == "direct"),
+            "motion_query_median_s": times[len(times) // 2] if times else 0.0,
+            "motion_planner": self.settings.motion.planner,
+            "collision_checks": self._world.checker.checks,
+        }
+
     @staticmethod
     def from_json(data):
         """A value back from its JSON form in a run file (a stream module's `from_json` hook)."""

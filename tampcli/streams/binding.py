@@ -164,7 +164,8 @@ def _plan_again(run: Run, queue: SkeletonQueue):
     queued ones can change that; HOPELESS: no skeleton, no binding queued, nothing left to change."""
     skeleton, closure = run.find_skeleton(run.limit, lambda inst: id(inst) not in queue.called)
     if skeleton is not None:
-        queue.called.clear()
+        # The instances called stay without placeholders until a search fails, as in the focused
+        # algorithm: otherwise the search keeps finding the skeleton whose bindings just failed.
         known = skeleton.signature in queue.by_signature
         return (KNOWN if known else FOUND), queue.add(skeleton)
     if queue.called:

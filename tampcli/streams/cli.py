@@ -75,6 +75,9 @@ def plan_with_streams(domain: str, problem: str | None, *, algorithm: str | None
                           heuristics=tuple(heuristics) if heuristics else None, seed=seed or 0,
                           time_limit=time_limit, max_samples=max_samples, tau=tau, search_options=search_options,
                           memory_limit=memory_limit)
+    geometry_statistics = getattr(getattr(task.code.module, "GEOMETRY", None), "statistics", None)
+    if callable(geometry_statistics):
+        solution.statistics.update(geometry_statistics())
     if solution.plan is not None:
         print_plan(solution.plan, quiet)
         if plan_file is not None:
@@ -149,6 +152,11 @@ def print_statistics(solution) -> None:
         ("time", f"{s['time']:.3f} s (planning {s['search_time']:.3f} s, "
                  f"stream code {s['sample_time']:.3f} s)"),
     ]
+    if "motion_queries" in s:
+        rows.append(("motion queries", f"{s['motion_queries']} ({s['motion_queries_direct']} straight, "
+                                       f"{s['motion_queries_solved']} solved; median "
+                                       f"{1000 * s['motion_query_median_s']:.1f} ms, {s['motion_planner']})"))
+        rows.append(("collision checks", str(s["collision_checks"])))
     if solution.plan is not None:
         rows.append(("plan length", str(len(solution.plan))))
         rows.append(("plan cost", f"{solution.plan.cost:g}"))

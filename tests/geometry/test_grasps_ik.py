@@ -15,6 +15,19 @@ def axis(pose, v):
     return quat_rotate(pose.orientation, v)
 
 
+def test_flat_objects_are_grasped_from_the_top_only():
+    # a plate 2 cm thick: the hand, grasping it from the side, would go through the counter
+    plate = box_grasps("plate", Box((0.06, 0.16, 0.02)), PANDA.gripper)
+    assert plate and {g.kind for g in plate} == {"top"}
+    assert {g.kind for g in box_grasps("b", Box((0.06, 0.06, 0.06)), PANDA.gripper)} == {"top", "side"}
+    coin = Cylinder(0.03, 0.04)
+    assert cylinder_grasp("c", coin, PANDA.gripper, "side", 0.0) is None
+    assert cylinder_grasp("c", coin, PANDA.gripper, "top", 0.0) is not None
+    no_clearance = GripperSpec(PANDA.gripper.joints, PANDA.gripper.open, PANDA.gripper.max_opening,
+                               PANDA.gripper.depth, 0.0)
+    assert cylinder_grasp("c", coin, no_clearance, "side", 0.0) is not None
+
+
 def test_box_grasps_fit_the_gripper():
     grasps = box_grasps("b", Box((0.05, 0.06, 0.1)), PANDA.gripper)
     assert {g.kind for g in grasps} == {"top", "side"}

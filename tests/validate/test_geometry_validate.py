@@ -122,25 +122,32 @@ def test_tamp_validate_prints_the_geometry_line(kitchen_run, run):
 
 # --------------------------------------------------------------------------- corrupted runs
 
-def colliding_waypoint(scene, run, number, sample):
-    """A configuration near a move's sample, with the arm bent down into the table (found with the world)."""
+FIXED = {"table", "counter", "pedestal"}
+
+
+def colliding_waypoint(scene, run, number):
+    """(sample index, configuration, body): a move's sample with the arm bent down into a fixed body,
+    found with the world (the plan differs from run to run, so every inner sample is tried)."""
     seg = next(s for s in execution(run.plan) if s.step == number)
-    q = list(seg.trajectory.positions[sample])
+    positions = seg.trajectory.positions
     with World(scene) as world:
-        for k in range(1, 100):
-            bent = list(q)
-            bent[1] = min(world.upper[1], q[1] + 0.02 * k)       # shoulder forward
-            bent[3] = max(world.lower[3], q[3] - 0.02 * k)       # elbow down
-            contacts = world.checker.contacts(bent)
-            if any("table" in (c.a, c.b) for c in contacts):
-                return bent
-    raise AssertionError("no bend of the arm reaches the table")
+        for sample in range(1, len(positions) - 1):
+            q = list(positions[sample])
+            for k in range(1, 100):
+                bent = list(q)
+                bent[1] = min(world.upper[1], q[1] + 0.02 * k)       # shoulder forward
+                bent[3] = max(world.lower[3], q[3] - 0.02 * k)       # elbow down
+                contacts = world.checker.contacts(bent)
+                for c in contacts:
+                    fixed = {c.a, c.b} & FIXED
+                    if fixed:
+                        return sample, bent, fixed.pop()
+    raise AssertionError("no bend of the arm reaches a fixed body")
 
 
 def test_a_waypoint_in_the_table_is_a_collision_naming_both_bodies(run, scene):
     number = step_index(run, "move-free")
-    sample = 14
-    bent = colliding_waypoint(scene, run, number, sample)
+    sample, bent, body = colliding_waypoint(scene, run, number)
 
     def push(value):
         value["positions"][sample] = bent
@@ -149,12 +156,13 @@ def test_a_waypoint_in_the_table_is_a_collision_naming_both_bodies(run, scene):
     hit = failures_of(report, "collision")
     assert hit and hit[0].step == number, report.render()
     first = hit[0]
-    assert "table" in first.bodies and any(b.startswith("panda_") for b in first.bodies)
+    assert body in first.bodies and any(b.startswith("panda_") for b in first.bodies)
     assert first.action == run.plan.steps[number - 1].label
     seg = next(s for s in execution(run.plan) if s.step == number)
     assert seg.start_time < first.time <= seg.end_time
     assert first.message.startswith(f"step {number} {first.action} at t={first.time:.2f} s: ")
-    assert re.fullmatch(r"panda_\w+ touches table \(penetration \d+\.\d mm(; \d+ more contacts?)?\)", first.detail)
+    assert re.fullmatch(r"panda_\w+ touches (table|counter|pedestal) \(penetration \d+\.\d mm(; \d+ more contacts?)?\)",
+                        first.detail)
     assert first.depth > 0
 
 
