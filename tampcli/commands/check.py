@@ -39,6 +39,8 @@ def domain_summary(domain, path: str) -> dict:
         "functions": [{"name": f.name, "arity": f.arity, "type": f.type} for f in domain.functions],
         "actions": [{"name": a.name, "parameters": _typed(a.params)} for a in domain.actions],
         "axioms": [{"predicate": x.predicate, "parameters": _typed(x.params)} for x in domain.axioms],
+        **({"tasks": [{"name": t.name, "parameters": _typed(t.params)} for t in domain.tasks],
+            "methods": [{"name": m.name, "task": m.task} for m in domain.methods]} if hasattr(domain, "tasks") else {}),
     }
 
 
@@ -114,7 +116,8 @@ def _domain_rows(d: dict):
         ("functions", len(d["functions"]), _names([f"{f['name']}/{f['arity']}" for f in d["functions"]])),
         ("actions", len(d["actions"]), _names([f"{a['name']}/{len(a['parameters'])}" for a in d["actions"]])),
         ("axioms", len(d["axioms"]), _names([x["predicate"] for x in d["axioms"]])),
-    ]
+    ] + ([("tasks", len(d["tasks"]), _names([f"{t['name']}/{len(t['parameters'])}" for t in d["tasks"]])),
+          ("methods", len(d["methods"]), _names([m["name"] for m in d["methods"]]))] if "tasks" in d else [])
 
 
 def _problem_rows(p: dict):
@@ -173,10 +176,16 @@ def _json_report(domain, problem, diagnostics, ok: bool) -> str:
 @click.option("--max-errors", type=click.IntRange(min=1), default=10, show_default=True,
               help="Stop after this many errors.")
 def command(domain_file, problem_file, strict, as_json, max_errors):
-    """Parse and check a PDDL domain, and a problem against it; print a summary."""
-    from ..lang.checks import check_domain, check_problem
+    """Parse and check a PDDL (or HDDL) domain, and a problem against it; print a summary."""
+    from ..lang.detect import is_hddl
     from ..lang.errors import Diagnostic, Reporter, SourceError
-    from ..lang.parser import parse_domain, parse_problem
+
+    if is_hddl(domain_file) or (problem_file is not None and is_hddl(problem_file)):
+        from ..htn.load import parse_htn_domain as parse_domain, parse_htn_problem as parse_problem
+        from ..lang.hddl_checks import check_htn_domain as check_domain, check_htn_problem as check_problem
+    else:
+        from ..lang.checks import check_domain, check_problem
+        from ..lang.parser import parse_domain, parse_problem
 
     reporter = Reporter(limit=max_errors, strict=strict)
     domain = problem = None

@@ -18,4 +18,9 @@ def is_hddl(path: str | Path) -> bool:
         text = p.read_text(encoding="utf-8", errors="replace")
     except OSError:
         return False
-    return bool(_HTN_MARK.search(_COMMENT.sub("", text)))
+    return is_hddl_text(text)
+
+
+def is_hddl_text(text: str, name: str = "") -> bool:
+    """`is_hddl` for a text already read (a run file's attachment, say)."""
+    return name.lower().endswith(".hddl") or bool(_HTN_MARK.search(_COMMENT.sub("", text)))

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from ..lang import check, parse_text
+from ..lang.detect import is_hddl_text
 from ..lang.model import Domain, Problem
 from ..record import Run, RunFileError
 
@@ -18,9 +19,18 @@ def task_of_run(run: Run) -> tuple[Domain, Problem]:
             have = ", ".join(sorted(run.inputs)) or "none"
             raise RunFileError(run.path, f"the run file has no {role} attachment (attachments: {have})")
     names = {role: source_name(run, role) for role in ("domain", "problem")}
-    domain = parse_text(run.inputs["domain"].text, names["domain"])
-    problem = parse_text(run.inputs["problem"].text, names["problem"])
+    hddl = any(is_hddl_text(run.inputs[r].text, run.inputs[r].name) for r in names)
+    grammar = "hddl" if hddl else "pddl"
+    domain = parse_text(run.inputs["domain"].text, names["domain"], grammar)
+    problem = parse_text(run.inputs["problem"].text, names["problem"], grammar)
     if not isinstance(domain, Domain) or not isinstance(problem, Problem):
-        raise RunFileError(run.path, "the attachments named domain and problem are not a PDDL domain and problem")
-    check(domain, problem, sources={names[r]: run.inputs[r].text for r in names})
+        raise RunFileError(run.path, f"the attachments named domain and problem are not a {grammar.upper()} "
+                                     "domain and problem")
+    sources = {names[r]: run.inputs[r].text for r in names}
+    if hddl:            # an HTN run: its primitive steps replay on the domain's actions
+        from ..htn.load import check_htn
+
+        check_htn(domain, problem, sources=sources)
+    else:
+        check(domain, problem, sources=sources)
     return domain, problem

@@ -143,3 +143,23 @@ def test_the_channel_is_documented():
     assert f"| `{DECOMPOSITION_TOPIC}` | `{HTN_DECOMPOSITION['title']}` |" in section
     for field in (*HTN_DECOMPOSITION["properties"], *HTN_DECOMPOSITION["properties"]["nodes"]["items"]["properties"]):
         assert f"`{field}`" in section, field
+
+
+def test_an_htn_run_replays_its_primitive_steps(coffee_run, capsys):
+    code, out, _ = run_cli(capsys, "replay", coffee_run)
+    assert code == exitcodes.SUCCESS, out
+    steps = read_run(coffee_run).plan.steps
+    assert f"{len(steps)} steps, domain domain.hddl" in out
+    assert all(s.label in out for s in steps)
+
+
+def test_tamp_check_reads_hddl(capsys, tmp_path):
+    code, out, _ = run_cli(capsys, "check", *FILES)
+    assert code == exitcodes.SUCCESS, out
+    assert "tasks" in out and "prepare-drink/1" in out and "methods" in out and out.rstrip().endswith("ok")
+    broken = tmp_path / "broken.hddl"
+    broken.write_text("(define (domain d) (:requirements :hierarchy)\n  (:task t :parameters ())\n"
+                      "  (:method m :parameters () :task (u) :ordered-subtasks (and)))\n")
+    code, out, err = run_cli(capsys, "check", broken)
+    assert code == exitcodes.INPUT_ERROR
+    assert f"{broken}:3:36: error: undefined task 'u'" in out + err
