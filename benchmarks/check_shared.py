@@ -4,8 +4,12 @@
 
 Classical: every domain file alone, and every problem with its domain (domain-pNN.pddl where
 there is one, else domain.pddl; orig-domain.pddl too). PDDLStream: every domain file alone,
-and domain.pddl with problem.pddl where the example has one. Warnings are fine and are
-counted by kind; an error is a failure.
+every stream file (stream.pddl, optimizer.pddl) parsed with the stream grammar and checked
+against domain.pddl, and domain.pddl with problem.pddl where the example has one, the
+predicates of its stream.pddl allowed in :init and objects taken from :init, as PDDLStream
+users write them (the problem is not checked against the streams: upstream builds the real
+instances in Python, see benchmarks/check_streams.py). Warnings are fine and are counted by
+kind; an error is a failure.
 """
 from __future__ import annotations
 
@@ -17,31 +21,22 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from tampcli.lang import Reporter, SourceError, parse_domain, parse_problem  # noqa: E402
+from tampcli.lang import Reporter, SourceError, parse_domain, parse_file, parse_problem  # noqa: E402
 from tampcli.lang.checks import check_domain, check_problem  # noqa: E402
+from tampcli.lang.stream_checks import check_streams, stream_problem_options  # noqa: E402
+from tampcli.lang.stream_model import StreamFile  # noqa: E402
 
 DEFAULT_DIR = Path(__file__).resolve().parents[2] / "shared" / "benchmarks"
-STREAM_KEYWORDS = {"and", "or", "not", "define", "stream", "imply", "exists", "forall", "="}
+NO_STREAMS = StreamFile("none")
 
 
-def stream_predicates(stream_file: Path) -> dict[str, int]:
-    """Predicates a PDDLStream stream file mentions, name -> arity.
+def run(label: str, domain_file: Path, problem_file: Path | None = None, stream_file: Path | None = None,
+        pddlstream: bool = False) -> list:
+    """Diagnostics of one check (a SourceError's included), as (severity, message) pairs.
 
-    A stand-in until tamp parses stream files (a later issue): atoms are `(name ?v ...)`
-    with only variables or @constants as arguments, anywhere outside comments.
-    """
-    if not stream_file.exists():
-        return {}
-    text = re.sub(r";[^\n]*", " ", stream_file.read_text()).lower()
-    out = {}
-    for name, args in re.findall(r"\(\s*([a-z][\w-]*)((?:\s+[?@][\w-]+)*)\s*\)", text):
-        if name not in STREAM_KEYWORDS:
-            out.setdefault(name, len(args.split()))
-    return out
-
-
-def run(label: str, domain_file: Path, problem_file: Path | None = None, **options) -> list:
-    """Diagnostics of one check (a SourceError's included), as (severity, message) pairs."""
+    A stream file without a problem: the stream file's own diagnostics against the domain (the
+    domain's are its own check's). A PDDLStream problem: checked with the predicates of its
+    stream file, if any, and objects from :init."""
     sources = {}
     reporter = None
     try:
@@ -49,10 +44,20 @@ def run(label: str, domain_file: Path, problem_file: Path | None = None, **optio
         sources[str(domain_file)] = domain_file.read_text(encoding="utf-8", errors="replace")
         reporter = Reporter(sources=sources, limit=50)
         check_domain(domain, reporter)
-        if problem_file is not None and not reporter.error_count:
+        streams = None
+        if stream_file is not None:
+            streams = parse_file(stream_file, grammar="stream")
+            sources[str(stream_file)] = stream_file.read_text(encoding="utf-8", errors="replace")
+        if reporter.error_count:
+            return list(reporter.diagnostics)
+        if problem_file is not None:
             problem = parse_problem(problem_file)
             sources[str(problem_file)] = problem_file.read_text(encoding="utf-8", errors="replace")
+            options = stream_problem_options(streams or NO_STREAMS) if pddlstream else {}
             check_problem(domain, problem, reporter, **options)
+        elif streams is not None:
+            reporter = Reporter(sources=sources, limit=50)
+            check_streams(domain, streams, reporter)
     except SourceError as exc:
         return list(exc.diagnostics)
     return list(reporter.diagnostics)
@@ -71,12 +76,17 @@ def tasks(root: Path):
                 yield f"classical/{folder.name}/{problem.name} with {d.name}", d, problem, {}
     pddlstream = root / "pddlstream"
     for folder in sorted(p for p in pddlstream.iterdir() if p.is_dir()):
+        domain = folder / "domain.pddl"
         for d in sorted(folder.glob("domain*.pddl")):
             yield f"pddlstream/{folder.name}/{d.name}", d, None, {}
+        for s in sorted(folder.glob("*.pddl")):
+            if not s.name.startswith(("domain", "problem")):
+                yield f"pddlstream/{folder.name}/{s.name}", domain, None, {"stream_file": s}
         problem = folder / "problem.pddl"
         if problem.exists():
-            options = dict(extra_predicates=stream_predicates(folder / "stream.pddl"), objects_from_init=True)
-            yield f"pddlstream/{folder.name}/problem.pddl", folder / "domain.pddl", problem, options
+            stream_file = folder / "stream.pddl"
+            options = {"stream_file": stream_file if stream_file.exists() else None, "pddlstream": True}
+            yield f"pddlstream/{folder.name}/problem.pddl", domain, problem, options
 
 
 def main(argv: list[str]) -> int:

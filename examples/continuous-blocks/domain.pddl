@@ -53,7 +53,7 @@
   (:derived (in ?b ?r)
     (exists (?p) (and (inside ?b ?p ?r) (at-pose ?b ?p))))
 
-  ; "every block standing somewhere is clear of ?b at ?p", written as a derived predicate that
-  ; names the pose first: a forall would be grounded for every pair of objects
+  ; "every block standing somewhere is clear of ?b at ?p", as a derived predicate that names the
+  ; pose first; the forall form grounds as small (tamp adds the action's static atoms to it)
   (:derived (unsafe ?b ?p)
     (exists (?b2 ?p2) (and (pose ?b ?p) (at-pose ?b2 ?p2) (not (cfree ?b ?p ?b2 ?p2))))))

@@ -33,6 +33,12 @@ def test_free_path(q1, q2):
     return q1 != q2 and not any(_segment_hits_box(q1, q2, box) for box in OBSTACLES)
 
 
+# A clipping test costs microseconds, a planner call that proposes one blocked segment tens of
+# milliseconds: test every pair of configurations once they are real, so that the planner only
+# ever sees the free segments among them (adaptive seed 0: 179 skeletons, 7.5 s -> 23, 0.7 s).
+test_free_path.eager = True
+
+
 def _segment_hits_box(p, q, box) -> bool:
     """Liang-Barsky clipping: does the segment p-q meet the box?"""
     t0, t1 = 0.0, 1.0

@@ -3,11 +3,14 @@
 What the grounder needs is a Datalog-like program, so every condition is reduced to
 conjunctions of literals, the way Fast Downward's translator does it:
 
-* negations are pushed down to atoms (NNF) and `imply` becomes `or`;
+* negations are pushed down to atoms and `imply` becomes `or` (`lang.nnf`, shared with the
+  stream evaluator), then quantified variables are renamed apart;
 * `forall` in a condition (precondition, effect condition, axiom body, goal) becomes the
   negation of a new derived predicate `@forall-N(free vars) <- exists vars: not body`.
   We never expand a `forall` over the objects of its type: followed by the DNF below,
-  expansion is exponential in the number of objects (miconic-fulladl), the axiom is linear;
+  expansion is exponential in the number of objects (miconic-fulladl), the axiom is linear.
+  The static atoms conjoined with the forall go into the axiom too (projected on its free
+  variables, `@relevant-N`), so it is instantiated only for bindings the condition can have;
 * disjunctions are moved to the top (DNF) and split: an action becomes several variants that
   share its name and arguments, an axiom several rules with the same head, an effect
   several effects. When an action's DNF would exceed `DNF_LIMIT` conjunctions, each
@@ -30,6 +33,7 @@ from dataclasses import dataclass, field
 
 from ..lang import model as m
 from ..lang.errors import UnsupportedError
+from ..lang.nnf import TRUE, Lit, NAnd, NOr, NQuant, conjoin, disjoin, free_variables, negate, nnf
 
 EQUALITY = "="
 TOTAL_COST = "total-cost"
@@ -113,108 +117,39 @@ class NormalTask:
         return predicate not in self.fluents and predicate not in self.derived and not predicate.startswith("@")
 
 
-# --------------------------------------------------------------------------- NNF nodes (internal)
+# --------------------------------------------------------------------------- NNF -> DNF
 
-@dataclass(frozen=True, slots=True)
-class _And:
-    parts: tuple
-
-
-@dataclass(frozen=True, slots=True)
-class _Or:
-    parts: tuple
-
-
-@dataclass(frozen=True, slots=True)
-class _Exists:
-    vars: tuple[str, ...]
-    body: object
-
-
-@dataclass(frozen=True, slots=True)
-class _Forall:
-    vars: tuple[str, ...]
-    body: object
-
-
-_TRUE = _And(())
-
-
-def _flatten(kind, parts) -> object:
-    """`kind(parts)` with nested nodes of the same kind merged in; a single part stands alone."""
-    flat = []
-    for p in parts:
-        if isinstance(p, kind):
-            flat.extend(p.parts)
-        else:
-            flat.append(p)
-    return flat[0] if len(flat) == 1 else kind(tuple(flat))
-
-
-def _conjoin(parts) -> object:
-    return _flatten(_And, parts)
-
-
-def _disjoin(parts) -> object:
-    return _flatten(_Or, parts)
-
-
-def _negate(node):
-    """The NNF of `not node`, for a node already in NNF."""
-    if isinstance(node, Literal):
-        return node.negate()
-    if isinstance(node, _And):
-        return _disjoin([_negate(p) for p in node.parts])
-    if isinstance(node, _Or):
-        return _conjoin([_negate(p) for p in node.parts])
-    if isinstance(node, _Exists):
-        return _Forall(node.vars, _negate(node.body))
-    return _Exists(node.vars, _negate(node.body))
-
-
-def _free_vars(node, bound=frozenset(), out=None) -> list[str]:
-    """Free variables in order of first occurrence."""
-    if out is None:
-        out = []
-    if isinstance(node, Literal):
-        for a in node.args:
-            if a.startswith("?") and a not in bound and a not in out:
-                out.append(a)
-    elif isinstance(node, (_And, _Or)):
-        for p in node.parts:
-            _free_vars(p, bound, out)
-    else:
-        _free_vars(node.body, bound | set(node.vars), out)
-    return out
-
+# The NNF trees here are `lang.nnf`'s with `Literal` leaves: variables renamed apart, each
+# quantifier's parameters under their fresh names (see `_Normalizer.literal_tree`).
 
 def _dnf_size(node) -> int:
     if isinstance(node, Literal):
         return 1
-    if isinstance(node, _And):
+    if isinstance(node, NAnd):
         size = 1
         for p in node.parts:
             size *= _dnf_size(p)
         return size
-    if isinstance(node, _Or):
+    if isinstance(node, NOr):
         return sum(_dnf_size(p) for p in node.parts)
     return _dnf_size(node.body)
 
 
 def _dnf(node) -> list[tuple[tuple[str, ...], tuple[Literal, ...]]]:
-    """Disjunction of (existential variables, conjunction of literals); no `_Forall` may remain."""
+    """Disjunction of (existential variables, conjunction of literals); no `forall` may remain."""
     if isinstance(node, Literal):
         return [((), (node,))]
-    if isinstance(node, _And):
+    if isinstance(node, NAnd):
         result = [((), ())]
         for part in node.parts:
             conjuncts = _dnf(part)
             result = [(v1 + v2, l1 + l2) for v1, l1 in result for v2, l2 in conjuncts]
         return result
-    if isinstance(node, _Or):
+    if isinstance(node, NOr):
         return [c for p in node.parts for c in _dnf(p)]
-    assert isinstance(node, _Exists)
-    return [(node.vars + v, lits) for v, lits in _dnf(node.body)]
+    assert isinstance(node, NQuant) and not node.universal
+    names = tuple([p.name for p in node.params])
+    return [(names + v, lits) for v, lits in _dnf(node.body)]
 
 
 # --------------------------------------------------------------------------- types
@@ -290,6 +225,7 @@ class _Normalizer:
         self.numeric_init = {(n.fluent.name, n.fluent.args): n.value for n in problem.numeric_init}
         self.axioms: list[AxiomSchema] = []
         self.counter = itertools.count()
+        self.projections: dict[tuple, str] = {}    # literal shape -> its projection predicate
 
     # ------------------------------------------------------------------ helpers
     @staticmethod
@@ -312,8 +248,9 @@ class _Normalizer:
         return changed
 
     def is_static(self, predicate: str) -> bool:
+        # the grounder's own static predicates (types, `@relevant-N`) have their rows in static_sets
         return (predicate not in self.fluents and predicate not in self.derived
-                and not predicate.startswith("@")) or predicate.startswith(TYPE_PREFIX)
+                and not predicate.startswith("@")) or predicate.startswith(TYPE_PREFIX) or predicate in self.static_sets
 
     def _bind(self, params, scope: dict, rename: dict) -> tuple[tuple[str, ...], dict]:
         """Fresh names for quantified variables (so no quantifier captures another's variable):
@@ -336,63 +273,110 @@ class _Normalizer:
         return Literal(pred, (var,))
 
     # ------------------------------------------------------------------ formulas -> NNF
-    def nnf(self, formula, scope: dict, rename: dict, negated: bool = False):
-        """NNF with fresh names for quantified variables; `scope` receives their types."""
-        f = formula
-        if isinstance(f, m.Atom):
-            return Literal(f.predicate, tuple([rename.get(a, a) for a in f.args]), negated)
-        if isinstance(f, m.Not):
-            return self.nnf(f.formula, scope, rename, not negated)
-        if isinstance(f, m.And):
-            parts = [self.nnf(p, scope, rename, negated) for p in f.parts]
-            return _disjoin(parts) if negated else _conjoin(parts)
-        if isinstance(f, m.Or):
-            parts = [self.nnf(p, scope, rename, negated) for p in f.parts]
-            return _conjoin(parts) if negated else _disjoin(parts)
-        if isinstance(f, m.Imply):
-            return self.nnf(m.Or((m.Not(f.condition), f.consequence)), scope, rename, negated)
-        if isinstance(f, (m.Exists, m.Forall)):
-            fresh, inner = self._bind(f.params, scope, rename)
-            body = self.nnf(f.body, scope, inner, negated)
-            universal = isinstance(f, m.Forall) != negated
-            return (_Forall if universal else _Exists)(fresh, body)
-        if isinstance(f, m.Comparison):
-            raise UnsupportedError(f"numeric condition ({f.op} ...){_where(f.loc)}: grounding supports "
-                                   "numeric fluents only as (increase (total-cost) ...) action costs")
-        raise TypeError(f"not a formula: {f!r}")
+    def literal_tree(self, formula, scope: dict, rename: dict):
+        """`formula` in NNF, its atoms as `Literal`s and its quantified variables under fresh
+        names; `scope` receives their types."""
+        return self._rename(nnf(formula), scope, rename)
 
-    def remove_forall(self, node, scope: dict, loc):
+    def _rename(self, node, scope: dict, rename: dict):
+        t = type(node)
+        if t is Lit:
+            atom = node.atom
+            return Literal(atom.predicate, tuple([rename.get(a, a) for a in atom.args]), not node.positive)
+        if t is NAnd or t is NOr:
+            # nnf() has already flattened the tree and renaming keeps its shape
+            return t(tuple([self._rename(p, scope, rename) for p in node.parts]))
+        if t is NQuant:
+            fresh, inner = self._bind(node.params, scope, rename)
+            params = tuple([m.TypedName(v, scope[v]) for v in fresh])
+            return NQuant(node.universal, params, self._rename(node.body, scope, inner))
+        f = node.comparison
+        raise UnsupportedError(f"numeric condition ({f.op} ...){_where(f.loc)}: grounding supports "
+                               "numeric fluents only as (increase (total-cost) ...) action costs")
+
+    def remove_forall(self, node, scope: dict, loc, context: tuple[NAnd, ...] = ()):
+        """Every `forall` -> a negated new derived predicate; `context`: the conjunctions above
+        `node` (their literals hold wherever `node` is read)."""
         if isinstance(node, Literal):
             return node
-        if isinstance(node, _And):
-            return _conjoin([self.remove_forall(p, scope, loc) for p in node.parts])
-        if isinstance(node, _Or):
-            return _disjoin([self.remove_forall(p, scope, loc) for p in node.parts])
-        if isinstance(node, _Exists):
-            return _Exists(node.vars, self.remove_forall(node.body, scope, loc))
-        free = tuple(_free_vars(node))
+        if isinstance(node, NAnd):
+            context += (node,)
+            return conjoin([self.remove_forall(p, scope, loc, context) for p in node.parts])
+        if isinstance(node, NOr):
+            return disjoin([self.remove_forall(p, scope, loc, context) for p in node.parts])
+        if not node.universal:
+            return NQuant(False, node.params, self.remove_forall(node.body, scope, loc, context))
+        free = tuple(free_variables(node))
         pred = f"@forall-{next(self.counter)}"
-        self.add_axiom(pred, free, _Exists(node.vars, _negate(node.body)), scope, loc)
+        body = NQuant(False, node.params, negate(node.body))
+        relevant = self._relevant(free, context)
+        if relevant:
+            body = conjoin([*relevant, body])
+        self.add_axiom(pred, free, body, scope, loc)
         return Literal(pred, free, negated=True)
+
+    def _relevant(self, free: tuple[str, ...], context: tuple[NAnd, ...]) -> list[Literal]:
+        """Static literals over the variables `free` that hold wherever the forall is read.
+
+        The forall's axiom `@forall(free) <- exists vars: not body` is read only as `(not
+        @forall(free))` next to the context, so it may as well assume the context: `A and not
+        F` is `A and not (F and A)`. Without it, a free variable that the body binds only
+        negatively (`(imply (at-pose ?b2 ?p2) (cfree ?b ?p ?b2 ?p2))` binds ?b ?p in no positive
+        atom) is instantiated for every object of its type: n^2 axioms per at-pose fact with
+        the hundreds of objects of a stream run. A context literal with other variables too
+        (`(kin ?b ?q ?p)`) is replaced by its projection on `free`, a new static predicate, so
+        that its other variables do not multiply the axiom's instances."""
+        wanted = set(free)
+        out = []
+        for lit in (p for conjunction in context for p in conjunction.parts):
+            if (not isinstance(lit, Literal) or lit.negated or lit.predicate == EQUALITY
+                    or not self.is_static(lit.predicate) or not wanted.intersection(lit.args)):
+                continue
+            others = [a for a in lit.args if a.startswith("?") and a not in wanted]
+            out.append(self._projection(lit, wanted) if others else lit)
+        return out
+
+    def _projection(self, lit: Literal, keep: set[str]) -> Literal:
+        """`lit` projected on its variables in `keep`: a static literal true where `lit` can be."""
+        kept = list(dict.fromkeys(a for a in lit.args if a in keep))
+        # the shape of the literal, variables numbered by first occurrence: one predicate per shape
+        numbers: dict[str, int] = {}
+        for a in lit.args:
+            if a.startswith("?"):
+                numbers.setdefault(a, len(numbers))
+        shape = (lit.predicate, tuple([numbers.get(a, a) for a in lit.args]), tuple([numbers[a] for a in kept]))
+        pred = self.projections.get(shape)
+        if pred is None:
+            pred = self.projections[shape] = f"@relevant-{len(self.projections)}"
+            rows: dict[tuple[str, ...], None] = {}
+            for row in self.static_facts.get(lit.predicate, ()):
+                binding: dict[str, str] = {}
+                if len(row) == len(lit.args) and all(
+                        binding.setdefault(a, v) == v if a.startswith("?") else a == v
+                        for a, v in zip(lit.args, row)):
+                    rows[tuple([binding[a] for a in kept])] = None
+            self.static_facts[pred] = list(rows)
+            self.static_sets[pred] = set(rows)
+        return Literal(pred, tuple(kept))
 
     def limit_dnf(self, node, scope: dict, loc):
         """Keep the DNF below DNF_LIMIT conjunctions by moving disjunctive conjuncts into axioms."""
         if _dnf_size(node) <= DNF_LIMIT:
             return node
-        if isinstance(node, _Or):
-            return _disjoin([self.limit_dnf(p, scope, loc) for p in node.parts])
-        if isinstance(node, _Exists):
-            return _Exists(node.vars, self.limit_dnf(node.body, scope, loc))
+        if isinstance(node, NOr):
+            return disjoin([self.limit_dnf(p, scope, loc) for p in node.parts])
+        if isinstance(node, NQuant):
+            return NQuant(False, node.params, self.limit_dnf(node.body, scope, loc))
         parts = []
         for p in node.parts:
             if _dnf_size(p) == 1:
                 parts.append(p)
             else:
-                free = tuple(_free_vars(p))
+                free = tuple(free_variables(p))
                 pred = f"@or-{next(self.counter)}"
                 self.add_axiom(pred, free, p, scope, loc)
                 parts.append(Literal(pred, free))
-        return _conjoin(parts)
+        return conjoin(parts)
 
     def condition(self, node, scope: dict, loc):
         """NNF tree -> list of (existential variables, literals)."""
@@ -486,7 +470,7 @@ class _Normalizer:
     def action(self, action: m.Action) -> list[ActionSchema]:
         scope = {p.name: p.types for p in action.params}
         declared = [p.name for p in action.params]
-        pre = self.condition(self.nnf(action.precondition, scope, {}), scope, action.loc)
+        pre = self.condition(self.literal_tree(action.precondition, scope, {}), scope, action.loc)
         effects, cost = self.effects(action, scope)
         variants = []
         for exvars, lits in pre:
@@ -529,11 +513,11 @@ class _Normalizer:
                 fresh, inner = self._bind(effect.params, scope, rename)
                 walk(effect.body, params + fresh, conds, inner, True)
             elif isinstance(effect, m.WhenEffect):
-                walk(effect.body, params, conds + (self.nnf(effect.condition, scope, rename),), rename, True)
+                walk(effect.body, params, conds + (self.literal_tree(effect.condition, scope, rename),), rename, True)
             elif isinstance(effect, (m.Atom, m.Not)):
                 atom = effect if isinstance(effect, m.Atom) else effect.formula
                 lit = Literal(atom.predicate, tuple([rename.get(a, a) for a in atom.args]), isinstance(effect, m.Not))
-                flat.append((params, _conjoin(conds) if conds else _TRUE, lit))
+                flat.append((params, conjoin(conds) if conds else TRUE, lit))
             elif isinstance(effect, m.NumericEffect):
                 if effect.fluent.name != TOTAL_COST or effect.fluent.args:
                     raise UnsupportedError(f"numeric effect ({effect.op} ({effect.fluent.name} ...)){_where(effect.loc)}"
@@ -559,12 +543,12 @@ class _Normalizer:
     # ------------------------------------------------------------------ goal
     def goal(self, goal: m.Formula) -> tuple[Literal, ...]:
         scope: dict = {}
-        tree = self.nnf(goal, scope, {})
-        parts = tree.parts if isinstance(tree, _And) else (tree,)
+        tree = self.literal_tree(goal, scope, {})
+        parts = tree.parts if isinstance(tree, NAnd) else (tree,)
         literals = [p for p in parts if isinstance(p, Literal)]
         complex_parts = [p for p in parts if not isinstance(p, Literal)]
         if complex_parts:
-            self.add_axiom(GOAL, (), _conjoin(complex_parts), scope, goal.loc)
+            self.add_axiom(GOAL, (), conjoin(complex_parts), scope, goal.loc)
             literals.append(Literal(GOAL, ()))
         resolved = self.resolve(literals, [])
         if resolved is None:
@@ -587,7 +571,8 @@ class _Normalizer:
         actions = [v for a in self.domain.actions for v in self.action(a)]
         for d in self.domain.axioms:
             scope = {p.name: p.types for p in d.params}
-            self.add_axiom(d.predicate, tuple(p.name for p in d.params), self.nnf(d.body, scope, {}), scope, d.loc)
+            self.add_axiom(d.predicate, tuple(p.name for p in d.params), self.literal_tree(d.body, scope, {}),
+                           scope, d.loc)
         goal = self.goal(self.problem.goal)
         declared = [p.name for p in self.domain.predicates]
         generated = sorted({a.predicate for a in self.axioms} - set(declared))

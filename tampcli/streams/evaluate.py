@@ -10,9 +10,11 @@ only ever become true), so supports only ever hold facts that must be true - amo
 tests behind `(forall (?b ?p) (imply (at-pose ?b ?p) (cfree ...)))` and behind a negated
 derived predicate such as `(not (unsafe ?p))`.
 
-Quantifiers do not try every object: `exists` joins the atoms its body needs true, `forall`
-the atoms its body's disjunction needs false (the guards of an `imply`), and only the
-variables left unbound run over the objects of their type.
+Formulas are read in negation normal form (`lang.nnf`, the grounder's too). Quantifiers do
+not try every object: `exists` joins the atoms its body needs true, `forall` the atoms its
+body's disjunction needs false (the guards of an `imply`; since nested disjunctions are
+merged, every atom of `(imply (and a b) c)`'s condition is one), and only the variables left
+unbound run over the objects of their type.
 """
 from __future__ import annotations
 
@@ -22,67 +24,15 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 from ..lang.model import (
-    OBJECT, And, AndEffect, Arithmetic, Atom, Comparison, Domain, Exists, Forall, ForallEffect, FunctionTerm,
-    Imply, Not, Number, NumericEffect, Or, WhenEffect, is_variable,
+    OBJECT, AndEffect, Arithmetic, Atom, Comparison, Domain, ForallEffect, FunctionTerm, Not, Number,
+    NumericEffect, WhenEffect, is_variable,
 )
+from ..lang.nnf import Lit, NAnd, NCompare, NOr, NQuant, literal_predicates, nnf
 from .facts import Fact, FactIndex, fact_of, join
 
 EMPTY: frozenset = frozenset()
 _COMPARE = {"<": operator.lt, "<=": operator.le, "=": operator.eq, ">=": operator.ge, ">": operator.gt}
 _ARITH = {"+": operator.add, "-": operator.sub, "*": operator.mul, "/": operator.truediv}
-
-
-# --------------------------------------------------------------------------- negation normal form
-
-@dataclass(frozen=True, slots=True)
-class Lit:
-    atom: Atom
-    positive: bool
-
-
-@dataclass(frozen=True, slots=True)
-class NAnd:
-    parts: tuple
-
-
-@dataclass(frozen=True, slots=True)
-class NOr:
-    parts: tuple
-
-
-@dataclass(frozen=True, slots=True)
-class NQuant:
-    universal: bool
-    params: tuple          # TypedName
-    body: object
-
-
-@dataclass(frozen=True, slots=True)
-class NCompare:
-    comparison: Comparison
-    positive: bool
-
-
-def nnf(f, positive: bool = True):
-    if isinstance(f, Atom):
-        return Lit(f, positive)
-    if isinstance(f, Not):
-        return nnf(f.formula, not positive)
-    if isinstance(f, And):
-        parts = tuple(nnf(p, positive) for p in f.parts)
-        return NAnd(parts) if positive else NOr(parts)
-    if isinstance(f, Or):
-        parts = tuple(nnf(p, positive) for p in f.parts)
-        return NOr(parts) if positive else NAnd(parts)
-    if isinstance(f, Imply):
-        return nnf(Or((Not(f.condition), f.consequence)), positive)
-    if isinstance(f, Exists):
-        return NQuant(not positive, f.params, nnf(f.body, positive))
-    if isinstance(f, Forall):
-        return NQuant(positive, f.params, nnf(f.body, positive))
-    if isinstance(f, Comparison):
-        return NCompare(f, positive)
-    raise TypeError(f"not a formula: {f!r}")
 
 
 def _top(node, kind) -> tuple:
@@ -384,19 +334,6 @@ def _smallest(supports) -> frozenset | None:
             if not best:
                 break
     return best
-
-
-def literal_predicates(node):
-    """(predicate, under negation) for every literal of an NNF formula."""
-    t = type(node)
-    if t is Lit:
-        yield node.atom.predicate, not node.positive
-    elif t is NAnd or t is NOr:
-        for p in node.parts:
-            yield from literal_predicates(p)
-    elif t is NQuant:
-        # in NNF only a literal's own sign decides monotonicity, under either quantifier
-        yield from literal_predicates(node.body)
 
 
 def cost_expression(effect):

@@ -178,11 +178,12 @@ def test_external_predicates_and_rules_need_no_sampling(tmp_path):
 
 
 def test_an_eager_test_is_called_as_soon_as_its_inputs_are_real(tmp_path):
+    # point-robot's test-free-path is eager; the same code with it lazy is the comparison
     code = tmp_path / "streams.py"
     code.write_text(f"exec(open({str(EXAMPLES / 'point-robot' / 'streams.py')!r}).read())\n"
-                    "test_free_path.eager = True\n")
-    task, eager = solve_example("point-robot", streams_code=str(code), algorithm="focused", seed=0)
-    _, lazy = solve_example("point-robot", algorithm="focused", seed=0)
+                    "test_free_path.eager = False\n")
+    task, eager = solve_example("point-robot", algorithm="focused", seed=0)
+    _, lazy = solve_example("point-robot", streams_code=str(code), algorithm="focused", seed=0)
     assert eager.solved and validate_plan(task, eager.plan).valid
     # every pair of real configurations is tested when it appears, so fewer skeletons are needed
     assert eager.statistics["skeletons"] < lazy.statistics["skeletons"]
