@@ -74,26 +74,31 @@ class InverseKinematics:
                 return q
         return None
 
-    def seeds(self, rng: random.Random, first: Sequence[float] | None = None) -> Iterator[Conf]:
+    def seeds(self, rng: random.Random, first: Sequence[float] | None = None,
+              include_start: bool = True) -> Iterator[Conf]:
         w = self.world
         if first is not None:
             yield tuple(first)
-        yield w.start_conf
+        if include_start:
+            yield w.start_conf
         while True:
             yield tuple(rng.uniform(j.lower, j.upper) for j in w.joints)
 
     def solutions(self, tool_pose: Pose, rng: random.Random, seed: Sequence[float] | None = None,
-                  collision_free: bool = True, limit: int | None = None) -> Iterator[Conf]:
+                  collision_free: bool = True, limit: int | None = None,
+                  include_start: bool = True) -> Iterator[Conf]:
         """Verified configurations placing the tool at `tool_pose`, one per successful seed.
 
         The world's objects and held object are as the caller set them; the arm is put back after
-        each solution. `limit` caps the seeds tried (default: the settings' `seeds`).
+        each solution. `limit` caps the seeds tried (default: the settings' `seeds`). The start
+        configuration is the first seed unless `include_start` is false (a caller asking for
+        another solution: from the start it would find the same one again).
         """
         w = self.world
         link_target = tool_pose * self._link_of_tool
         tries = limit if limit is not None else self.settings.seeds
         free: Callable | None = None
-        for _, start in zip(range(tries), self.seeds(rng, seed)):
+        for _, start in zip(range(tries), self.seeds(rng, seed, include_start)):
             with w.saved():
                 q = self._attempt(link_target, start)
                 if q is not None and collision_free:

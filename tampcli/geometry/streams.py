@@ -154,7 +154,9 @@ class GeometricStreams:
         found: set[tuple] = set()
         while failures < self.settings.ik_failures:
             with w.placed(park_others=True):
-                approach = plan_approach(w, self._ik, obj, pose, grasp, rng, self.settings.motion.resolution)
+                # after the first call, random seeds only: the start configuration gives the first answer again
+                approach = plan_approach(w, self._ik, obj, pose, grasp, rng, self.settings.motion.resolution,
+                                         include_start=not found and failures == 0)
             key = None if approach is None else tuple(round(v, 3) for v in approach.approach_conf)
             if approach is None or key in found:      # the solver found nothing new: a failure too
                 failures += 1

@@ -30,7 +30,9 @@ ALGORITHMS = {a.name: a for a in (
                           "p ~ exp(-failures / tau)", "tampcli.streams.binding:adaptive"),
 )}
 
-DEFAULT_ALGORITHM = "adaptive"
+# focused by default: on the robot examples its worst cases are far shorter (benchmarks/bench_robot.py),
+# and it depends on no clock, so --seed reproduces a run exactly
+DEFAULT_ALGORITHM = "focused"
 
 
 def algorithm(name: str) -> Algorithm:

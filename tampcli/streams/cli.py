@@ -21,7 +21,7 @@ def stream_options(command):
     """The options of stream planning, as a decorator for a click command."""
     options = [
         click.option("--algorithm", type=click.Choice(sorted(ALGORITHMS)), default=None,
-                     help="Plan with streams (PDDLStream), with this algorithm (default adaptive when a "
+                     help="Plan with streams (PDDLStream), with this algorithm (default focused when a "
                           "stream file is found next to the domain)."),
         click.option("--streams", "streams", default=None, metavar="FILE.py|MODULE",
                      help="The stream code (default: streams.py next to the domain)."),

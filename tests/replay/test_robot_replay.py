@@ -268,7 +268,8 @@ def test_the_command_prints_steps_poses_and_writes_the_simulation(kitchen_run, t
         grasps = [m["object"] for m in replayed.channels[topic] if m["event"] == "grasp"]
         assert grasps == [s.args[0] for s in replayed.plan.steps if s.action == "pick"], topic
     held = [m for m in replayed.channels["/sim/joint_states"] if m["holding"] == "cup"]
-    assert held and dict(zip(held[0]["name"], held[0]["position"]))["panda_finger_joint1"] < 0.035   # closed
+    fingers = [dict(zip(m["name"], m["position"]))["panda_finger_joint1"] for m in held]
+    assert held and min(fingers) < 0.035        # closed on the cup (it takes a few frames to close)
     # the replay log is a run file again, with its scene attached: it replays
     assert run_cli(capsys, "replay", out_path, "--no-physics")[0] == exitcodes.SUCCESS
 

@@ -35,7 +35,7 @@ def test_the_convention_needs_no_other_argument(tmp_path):
                                     "--plan-file", str(tmp_path / "plan.txt")])
     assert out.exit_code == 0, out.output
     assert "(pick b pb g1" in out.output and "(sample-placement a red)" in out.output
-    assert "adaptive (planner lazy-gbfs(hff), seed 1)" in out.output
+    assert "focused (planner lazy-gbfs(hff), seed 1)" in out.output
     assert read_run(tmp_path / "run.mcap").plan.steps[0].values
     assert (tmp_path / "plan.txt").read_text().splitlines()[-1].startswith("; cost = ")
 
