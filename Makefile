@@ -32,7 +32,7 @@ test: $(STAMP)
 
 # Peers are benchmark-only: never runtime dependencies of tamp.
 $(VENV)/.peers: $(STAMP)
-	$(BIN)/python -m pip install --quiet pddl up-fast-downward pyperplan || true
+	$(BIN)/python -m pip install --quiet pddl up-fast-downward pyperplan pymimir || true
 	touch $(VENV)/.peers
 
 peers: $(VENV)/.peers

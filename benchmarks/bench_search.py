@@ -7,14 +7,17 @@
 One process at a time, each planner on the same problem in turn, wall-clock times of the whole
 process (parse and translate included). Suites:
 
-  gbfs-hff     tamp -p gbfs -H hff             vs  pyperplan -s gbf -H hff      (target: >= 10x faster)
+  gbfs-hff     tamp -p gbfs -H hff             vs  pyperplan -s gbf -H hff      (target: >= 10x faster),
+                                                   pymimir's gbfs_eager with its FF heuristic (C++)
   lama-first   tamp -p lama-first              vs  fast-downward --alias lama-first   (median <= 2x FD)
   astar-lmcut  tamp -p astar -H lmcut          vs  fast-downward astar(lmcut()), pyperplan -s astar -H lmcut
                                                    (same optimal costs, median within 10x FD), on the
                                                    problems FD proved optimal in fd-reference.tsv
 
-Peers are optional (`make peers` installs them): a missing peer is reported and skipped. Results go to
-stdout and, as TSV, to bench-results/search-<suite>.tsv.
+Peers are optional (`make peers` installs pyperplan and Fast Downward; pymimir is `pip install pymimir`
+into the same venv): a missing peer is reported and skipped. Results go to stdout and, as TSV, to
+bench-results/search-<suite>.tsv. The start-up figures are medians of interleaved runs, wall-clock and
+CPU (a busy machine stretches wall-clock times of every planner, CPU times much less).
 """
 from __future__ import annotations
 
@@ -138,6 +141,44 @@ def run_pyperplan(search: str, heuristic: str, domain: Path, problem: Path, limi
                int(expanded.group(1)) if expanded else None, "timeout" if code is None else "")
 
 
+# pymimir (a C++ planning library with Python bindings) is driven through its Python API in a
+# process of its own, like the other peers; its grounder chatters on stdout, so the result is the
+# last line, marked
+MIMIR_RUNNER = """
+import sys, time
+import pymimir as pm
+domain, problem, limit, search = sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4]
+p = pm.Problem(pm.Domain(domain), problem)
+h = pm.FFHeuristic(p)
+expanded = [0]
+def count(state):
+    expanded[0] += 1
+run = pm.gbfs_eager if search == "gbfs_eager" else pm.gbfs_lazy
+start = time.perf_counter()
+r = run(p, p.get_initial_state(), h, max_time_seconds=limit, on_expand_state=count)
+seconds = time.perf_counter() - start
+print(f"MIMIR status={r.status} cost={r.solution_cost if r.solution is not None else None} "
+      f"expanded={expanded[0]} search={seconds:.4f}")
+"""
+
+
+def mimir_available() -> bool:
+    import importlib.util
+
+    return importlib.util.find_spec("pymimir") is not None
+
+
+def run_mimir(search: str, domain: Path, problem: Path, limit: float) -> Run:
+    with tempfile.TemporaryDirectory() as tmp:
+        code, text, seconds = timed([PYTHON, "-c", MIMIR_RUNNER, str(domain), str(problem), str(limit), search],
+                                    limit, tmp)
+    m = re.search(r"^MIMIR status=(\S+) cost=(\S+) expanded=(\d+) search=([0-9.]+)", text, re.MULTILINE)
+    solved = bool(m) and m.group(1) == "solved" and m.group(2) != "None"
+    return Run(f"pymimir {search} ff", solved, seconds, float(m.group(2)) if solved else None, None,
+               float(m.group(4)) if m else None, int(m.group(3)) if m else None,
+               "timeout" if code is None else ("" if code == 0 else f"exit {code}"))
+
+
 def downward_script() -> Path | None:
     try:
         import up_fast_downward
@@ -170,7 +211,7 @@ def run_downward(args: list[str], domain: Path, problem: Path, limit: float) -> 
 
 
 SUITES = {
-    "gbfs-hff": (["-p", "gbfs", "-H", "hff"], [("pyperplan", ("gbf", "hff"))]),
+    "gbfs-hff": (["-p", "gbfs", "-H", "hff"], [("pyperplan", ("gbf", "hff")), ("mimir", ("gbfs_eager",))]),
     "lama-first": (["-p", "lama-first"], [("fd", ["--alias", "lama-first"])]),
     "astar-lmcut": (["-p", "astar", "-H", "lmcut"], [("fd", ["--search", "astar(lmcut())"]),
                                                      ("pyperplan", ("astar", "lmcut"))]),
@@ -182,6 +223,8 @@ def run_peer(kind, args, domain, problem, limit) -> Run | None:
         return run_pyperplan(*args, domain, problem, limit) if pyperplan_command() else None
     if kind == "fd":
         return run_downward(args, domain, problem, limit) if downward_script() else None
+    if kind == "mimir":
+        return run_mimir(*args, domain, problem, limit) if mimir_available() else None
     raise ValueError(kind)
 
 
@@ -246,18 +289,33 @@ def summarize(name, rows, peers) -> None:
                 print(f"   optimal costs equal on {len(costs) - len(differ)}/{len(costs)}")
 
 
-def startup() -> None:
-    tiny = BENCHMARKS / "gripper"
-    cmds = {"tamp --version": [PYTHON, "-m", "tampcli", "--version"],
-            "tamp plan gripper/p01": [PYTHON, "-m", "tampcli", "plan", str(tiny / "domain.pddl"), str(tiny / "p01.pddl"),
-                                      "-q"]}
-    pp = pyperplan_command()
-    if pp:
-        cmds["pyperplan gripper/p01"] = [*pp, str(tiny / "domain.pddl"), str(tiny / "p01.pddl")]
-    print("\n== start-up (best of 5 wall-clock runs)")
-    for label, cmd in cmds.items():
-        best = min(timed(cmd, 60, tempfile.gettempdir())[2] for _ in range(5))
-        print(f"  {label:28s} {best:.3f} s")
+def startup(runs: int = 10) -> None:
+    """Wall-clock and CPU time of whole processes on a tiny task, interleaved so that a busy machine
+    slows every planner alike; the median of `runs`. The task is copied to a scratch folder first:
+    pyperplan writes its plan beside the problem file."""
+    import resource
+
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in ("domain.pddl", "p01.pddl"):
+            shutil.copy(BENCHMARKS / "gripper" / name, Path(tmp) / name)
+        domain, problem = str(Path(tmp) / "domain.pddl"), str(Path(tmp) / "p01.pddl")
+        cmds = {"python -c pass": [PYTHON, "-c", "pass"],
+                "tamp --version": [PYTHON, "-m", "tampcli", "--version"],
+                "tamp plan gripper/p01": [PYTHON, "-m", "tampcli", "plan", domain, problem, "-q"]}
+        pp = pyperplan_command()
+        if pp:
+            cmds["pyperplan gripper/p01"] = [*pp, domain, problem]
+        wall: dict[str, list[float]] = {label: [] for label in cmds}
+        cpu: dict[str, list[float]] = {label: [] for label in cmds}
+        for _ in range(runs):
+            for label, cmd in cmds.items():
+                before = resource.getrusage(resource.RUSAGE_CHILDREN)
+                wall[label].append(timed(cmd, 60, tmp)[2])
+                after = resource.getrusage(resource.RUSAGE_CHILDREN)
+                cpu[label].append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+    print(f"\n== start-up (median of {runs} runs, interleaved)")
+    for label in cmds:
+        print(f"  {label:28s} wall {statistics.median(wall[label]):.3f} s   cpu {statistics.median(cpu[label]):.3f} s")
 
 
 def main(argv=None) -> None:

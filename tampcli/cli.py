@@ -20,7 +20,7 @@ COMMANDS = {
     "ground": ("ground", "Ground a task by relaxed reachability; print counts and timings."),
     "plan": ("plan", "Find a plan for a domain and problem."),
     "planners": ("planners", "List the registered planners, searches and heuristics."),
-    "replay": ("replay", "Step through a run file: the facts each step adds and deletes."),
+    "replay": ("replay", "Step through a run file (facts added and deleted per step); robot runs: re-simulate with physics, render."),
     "validate": ("validate", "Check plans (run files or plan files) like VAL; exit 1 if invalid."),
 }
 

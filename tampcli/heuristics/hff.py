@@ -1,5 +1,9 @@
 """h_FF (Hoffmann & Nebel): the cost of a relaxed plan read off the h_add supporters, each action
-counted once; its preferred operators are the relaxed plan's actions applicable in the state."""
+counted once; its preferred operators are the relaxed plan's actions applicable in the state.
+
+The supporters are chosen by a fixed rule among the cheapest achievers (see
+hadd.additive_exploration), so the value is a function of the state alone, whatever order the
+exploration ran in."""
 from __future__ import annotations
 
 from . import DEAD_END, Heuristic
@@ -14,28 +18,27 @@ class HFF(Heuristic):
         super().__init__(task, cost_type)
         rt = relaxed_task(task, cost_type)
         explore = additive_exploration(rt)
-        goal = rt.goal
-        op_pre = rt.op_pre
-        op_cost = rt.op_cost
-        op_action = rt.op_action
+        goal = list(rt.goal)
         relaxed_state = rt.relaxed_state
-        op_pre_mask = []
-        for pre in op_pre:
+        true_bit = 1 << rt.true_fact
+        # per operator what the walk back needs, in one look-up: its action (axioms all share -1,
+        # cost 0, so counting them "once" is right too), that action's cost and its preconditions
+        steps = tuple(zip(rt.op_action, rt.op_cost, rt.op_pre))
+        pre_masks = []
+        for pre in rt.op_pre:
             m = 0
             for f in pre:
-                if f != rt.true_fact:
-                    m |= 1 << f
-            op_pre_mask.append(m)
+                m |= 1 << f
+            pre_masks.append(m & ~true_bit)
 
-        def relaxed_plan(state, preferred):
+        def evaluate(state):
             result = explore(state)
             if result is None:
                 return DEAD_END
             supporter = result[1]
-            here = relaxed_state(state) if preferred is not None else 0
             h = 0
             in_plan = set()
-            stack = list(goal)
+            stack = goal[:]
             pop = stack.pop
             extend = stack.extend
             while stack:
@@ -44,19 +47,40 @@ class HFF(Heuristic):
                 if op < 0:          # holds in the state, or already explained (marked below)
                     continue
                 supporter[f] = -1
-                a = op_action[op]
-                if a >= 0 and a not in in_plan:
+                a, c, pre = steps[op]
+                if a not in in_plan:
                     in_plan.add(a)
-                    h += op_cost[op]
-                if preferred is not None and a >= 0:
-                    m = op_pre_mask[op]
-                    if here & m == m:
-                        preferred.append(a)
-                extend(op_pre[op])
+                    h += c
+                extend(pre)
             return h
 
-        def evaluate(state):
-            return relaxed_plan(state, None)
+        def relaxed_plan(state, preferred):
+            result = explore(state)
+            if result is None:
+                return DEAD_END
+            supporter = result[1]
+            here = relaxed_state(state)
+            h = 0
+            in_plan = set()
+            stack = goal[:]
+            pop = stack.pop
+            extend = stack.extend
+            while stack:
+                f = pop()
+                op = supporter[f]
+                if op < 0:
+                    continue
+                supporter[f] = -1
+                a, c, pre = steps[op]
+                if a not in in_plan:
+                    in_plan.add(a)
+                    h += c
+                if a >= 0:
+                    m = pre_masks[op]
+                    if here & m == m:
+                        preferred.append(a)
+                extend(pre)
+            return h
 
         def evaluate_preferred(state):
             preferred = self.preferred = []

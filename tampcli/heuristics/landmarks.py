@@ -16,12 +16,24 @@ holds initially, is a disjunctive landmark ordered before it (`(lifting ?h crate
 
 A landmark's cost is its cheapest achiever's (1 for a derived fact: axioms are free, but a derived
 landmark still to reach means work remains).
+
+Last, reasonable orderings (Hoffmann, Porteous & Sebastia 2004, as LAMA uses them): a before b when
+achieving a would destroy b, so that a plan reaching b first has to reach it again. Between simple
+landmarks of the task's own facts: a goal b after every landmark that interferes with it, and any
+other b after the landmarks that interfere with it and are ordered before something b is ordered
+before. a interferes with b when every action adding a deletes b, when a and b cannot hold at once,
+or when something greedy-necessarily before a cannot hold with b. "Cannot hold at once" comes from
+the invariants found here: a predicate whose facts, grouped by all arguments but one, have at most
+one true member per group initially and after every action (an action adding a member deletes
+one it requires), like (at truck ?place) or (pointing sat ?dir). Kept apart from `parents`: they
+are heuristic (a plan may well reach b first), and an ordering that would close a cycle is dropped.
 """
 from __future__ import annotations
 
 from .relaxed import INFINITY, state_facts
 
 MAX_DISJUNCTION = 4
+_NONE = frozenset()
 
 
 class LandmarkGraph:
@@ -133,6 +145,81 @@ class LandmarkGraph:
             for j in state_facts(parents):
                 self.gn_children[j] |= 1 << i
         self.simple_mask = simple
+        self.reasonable: list[int] = [0] * len(self.masks)   # landmark id -> landmark ids reasonably before it
+        self._reasonable_orderings(rt, init)
+
+    def _reasonable_orderings(self, rt, init: int) -> None:
+        task = rt.task
+        n = rt.n_task_facts
+        derived = set(task.derived)
+        simple = {f: i for f, i in self.by_fact.items() if f < n and f not in derived}
+        if len(simple) < 2:
+            return
+        goal = set(task.goal)
+        deleted_by_all = _deleted_by_every_achiever(task, set(simple))
+        group = _exclusive_groups(task, init)
+
+        def exclusive(x, y):
+            return x != y and not group.get(x, _NONE).isdisjoint(group.get(y, _NONE))
+
+        before_simple = {}                      # fact -> simple landmark facts greedy-necessarily before it
+        for f, i in simple.items():
+            before_simple[f] = [self.masks[j].bit_length() - 1 for j in state_facts(self.gn_parents[i])
+                                if self.masks[j].bit_count() == 1 and self.masks[j].bit_length() - 1 in simple]
+
+        def interferes(a, b):
+            if deleted_by_all.get(a, 0) >> b & 1 or exclusive(a, b):
+                return True
+            return any(exclusive(c, b) for c in before_simple[a])
+
+        # ancestors over every ordering, so that no ordering added closes a cycle
+        count = len(self.masks)
+        ancestors = [0] * count
+        order = _topological(self.parents)
+        if order is None:
+            return
+        for i in order:
+            for j in state_facts(self.parents[i]):
+                ancestors[i] |= ancestors[j] | 1 << j
+        children = [0] * count
+        for i, parents in enumerate(self.parents):
+            for j in state_facts(parents):
+                children[j] |= 1 << i
+        # what must hold before a landmark or anything after it, by the sound orderings
+        needed_before = ancestors[:]
+        for i in reversed(order):
+            for k in state_facts(children[i]):
+                needed_before[i] |= needed_before[k]
+
+        def order_before(a_id, b_id):
+            if a_id == b_id or ancestors[a_id] >> b_id & 1 or ancestors[b_id] >> a_id & 1:
+                return                          # already ordered, or the ordering would close a cycle
+            if needed_before[a_id] >> b_id & 1:
+                # b must hold before a or something after a anyway: gating b on a would hold back
+                # whatever needs b first (the truck that must come back where it loads), and b
+                # lost again is counted by "needed again" where that applies
+                return
+            self.reasonable[b_id] |= 1 << a_id
+            gained = ancestors[a_id] | 1 << a_id
+            for k in range(count):
+                if k == b_id or ancestors[k] >> b_id & 1:
+                    ancestors[k] |= gained
+
+        for b, b_id in simple.items():
+            if init >> b & 1:
+                continue                        # holds already: accepted at the start whatever comes after
+            if b in goal:
+                candidates = [a for a in simple if a != b]
+            else:
+                candidates = []
+                for child in state_facts(children[b_id]):
+                    for j in state_facts(self.parents[child]):
+                        mask = self.masks[j]
+                        if mask.bit_count() == 1 and mask.bit_length() - 1 in simple:
+                            candidates.append(mask.bit_length() - 1)
+            for a in dict.fromkeys(candidates):
+                if a != b and interferes(a, b):
+                    order_before(simple[a], b_id)
 
     def __len__(self) -> int:
         return len(self.masks)
@@ -140,6 +227,78 @@ class LandmarkGraph:
     @property
     def disjunctive(self) -> int:
         return sum(1 for m in self.masks if m.bit_count() > 1)
+
+
+def _topological(parents: list[int]) -> list[int] | None:
+    """Landmark ids, each after its parents; None if the orderings have a cycle."""
+    left = [p.bit_count() for p in parents]
+    children = [[] for _ in parents]
+    for i, p in enumerate(parents):
+        for j in state_facts(p):
+            children[j].append(i)
+    ready = [i for i, k in enumerate(left) if not k]
+    out = []
+    while ready:
+        i = ready.pop()
+        out.append(i)
+        for c in children[i]:
+            left[c] -= 1
+            if not left[c]:
+                ready.append(c)
+    return out if len(out) == len(parents) else None
+
+
+def _achieving(task):
+    """(fact, the facts deleted when an action adds it) for every way an action adds a fact."""
+    for a in task.actions:
+        for f in a.add:
+            yield f, a.delete_mask
+        for ce in a.conditional:
+            for f in ce.add:
+                yield f, (a.delete_mask | ce.delete_mask) & ~ce.add_mask
+
+
+def _deleted_by_every_achiever(task, facts: set) -> dict[int, int]:
+    out: dict[int, int] = {}
+    for f, deleted in _achieving(task):
+        if f in facts:
+            out[f] = out.get(f, deleted) & deleted
+    return out
+
+
+def _exclusive_groups(task, init: int) -> dict[int, set]:
+    """fact -> its groups, each a set of facts of which at most one can hold (see the module doc)."""
+    derived = set(task.derived)
+    groups: dict[tuple, list[int]] = {}
+    for f, (pred, args) in enumerate(task.facts):
+        if f not in derived:
+            for k in range(len(args)):
+                groups.setdefault((pred, k, args[:k] + args[k + 1:]), []).append(f)
+    candidates = {g: members for g, members in groups.items()
+                  if len(members) > 1 and sum(init >> f & 1 for f in members) <= 1}
+    group_of: dict[int, list[tuple]] = {}
+    for g, members in candidates.items():
+        for f in members:
+            group_of.setdefault(f, []).append(g)
+    broken = set()
+    for a in task.actions:
+        for ce in a.conditional:
+            for f in ce.add:
+                broken.update(group_of.get(f, ()))   # conditional adds: not worth the analysis
+        added: dict[tuple, int] = {}
+        for f in a.add:
+            for g in group_of.get(f, ()):
+                added[g] = added.get(g, 0) + 1
+        for g, k in added.items():
+            # an action adding a member must delete one it requires, and add only one
+            if k > 1 or not any(p in group_of and g in group_of[p] and a.delete_mask >> p & 1 for p in a.pre):
+                broken.add(g)
+    out: dict[int, set] = {}
+    for g, members in candidates.items():
+        if g not in broken:
+            for f in members:
+                out.setdefault(f, set()).add(g)
+    return out
 
 
 def zhu_givan_labels(rt, init: int) -> list:

@@ -23,7 +23,9 @@ class LandmarkCount(Heuristic):
         graph = self.graph = LandmarkGraph(rt, task.init)
         negative, offset = rt.neg_mask, rt.n_task_facts
         masks = graph.masks
-        parents = graph.parents
+        # reasonable orderings gate acceptance as the others do: a landmark reached before what
+        # should come first has to be reached again
+        parents = [p | r for p, r in zip(graph.parents, graph.reasonable)]
         gn_children = graph.gn_children
         costs = graph.cost
         goal = graph.goal

@@ -13,7 +13,9 @@ from pathlib import Path
 
 from .errors import Diagnostic, SourceError, source_line
 from .model import Domain, Loc, Problem
-from .syntax_errors import TERMINAL_WORDS, loc_at, strip_comments, syntax_diagnostic
+
+# syntax_errors (difflib, its regexes) is imported only when a file has an error: every
+# `tamp plan` would pay for it otherwise
 
 GRAMMAR_DIR = Path(__file__).resolve().parent.parent / "grammars"
 
@@ -44,13 +46,21 @@ def _lark(grammar: str):
         maybe_placeholders=False,
         cache=True,
     )
+    return parser, builder
+
+
+@lru_cache(maxsize=None)
+def _terminal_words(grammar: str) -> dict[str, str]:
+    """How a syntax error names the grammar's keyword terminals (the others are in TERMINAL_WORDS)."""
+    from .syntax_errors import TERMINAL_WORDS
+
     words = {}
-    for term in parser.terminals:
+    for term in _lark(grammar)[0].terminals:
         if term.name in TERMINAL_WORDS:
             continue
         if type(term.pattern).__name__ == "PatternStr":
             words[term.name] = f"'{term.pattern.value}'"
-    return parser, builder, words
+    return words
 
 
 # --------------------------------------------------------------------------- reading
@@ -124,8 +134,12 @@ _PARENS = re.compile(r"[()]")
 
 def _check_nesting(lowered: str, name: str, original: str):
     """Reject absurd nesting before parsing: every later pass recurses over formulas."""
+    # cheap filter: most files never get near the limit (comments only add parentheses)
+    if lowered.count("(") < MAX_NESTING:
+        return
+    from .syntax_errors import loc_at, strip_comments
+
     stripped = strip_comments(lowered)
-    # cheap filter: most files never get near the limit
     if stripped.count("(") < MAX_NESTING:
         return
     depth = 0
@@ -149,7 +163,7 @@ def parse_text(text: str, name: str = "<string>", grammar: str = "pddl"):
     """Parse PDDL source text into a Domain or a Problem."""
     lowered = _lower(text)
     _check_nesting(lowered, name, text)
-    parser, builder, words = _lark(grammar)
+    parser, builder = _lark(grammar)
     import lark.exceptions as lx
 
     builder.file = name
@@ -161,7 +175,9 @@ def parse_text(text: str, name: str = "<string>", grammar: str = "pddl"):
                 d.source_line = source_line(text, d.loc.line)
         raise
     except lx.UnexpectedInput as exc:
-        raise SourceError(syntax_diagnostic(exc, text, lowered, name, words)) from None
+        from .syntax_errors import syntax_diagnostic
+
+        raise SourceError(syntax_diagnostic(exc, text, lowered, name, _terminal_words(grammar))) from None
     except lx.VisitError as exc:  # an error raised inside a transformer callback
         if isinstance(exc.orig_exc, SourceError):
             raise exc.orig_exc from None

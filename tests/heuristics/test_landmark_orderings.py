@@ -1,0 +1,89 @@
+"""Reasonable orderings of the landmark graph, and the landmark count that uses them."""
+from __future__ import annotations
+
+import planning_tasks as pt
+from tampcli.heuristics.landmarks import LandmarkGraph, _exclusive_groups
+from tampcli.heuristics.lmcount import LandmarkCount
+from tampcli.heuristics.relaxed import RelaxedTask
+
+
+def delivery(package_at: str, truck_at: str, package_to: str, truck_to: str):
+    """One truck among three places, one package; the truck must end somewhere too."""
+    b = pt.Builder("delivery")
+    for x in "abc":
+        for y in "abc":
+            if x != y:
+                b.action(f"drive {x} {y}", pre=[f"at truck {x}"], add=[f"at truck {y}"], delete=[f"at truck {x}"])
+    for x in "abc":
+        b.action(f"load {x}", pre=[f"at truck {x}", f"at pkg {x}"], add=["in pkg"], delete=[f"at pkg {x}"])
+        b.action(f"unload {x}", pre=[f"at truck {x}", "in pkg"], add=[f"at pkg {x}"], delete=["in pkg"])
+    return b.build([f"at truck {truck_at}", f"at pkg {package_at}"], [f"at pkg {package_to}", f"at truck {truck_to}"])
+
+
+def orderings(task):
+    rt = RelaxedTask(task)
+    graph = LandmarkGraph(rt, task.init)
+    name = {i: rt.fact_name(m.bit_length() - 1) for i, m in enumerate(graph.masks) if m.bit_count() == 1}
+    return {(name[j], name[i]) for i, r in enumerate(graph.reasonable) for j in range(len(graph.masks)) if r >> j & 1}
+
+
+def test_the_truck_goes_home_after_its_last_errand():
+    # the truck at c must fetch the package at b and bring it to c, then end at a: reaching a
+    # first would mean leaving it again
+    assert ("(at truck b)", "(at truck a)") in orderings(delivery("b", "c", "c", "a"))
+
+
+def test_no_ordering_holds_back_what_is_needed_first():
+    # the truck must be at a to load there before it is at b: "b before a" would keep the
+    # loading from counting until the truck had been to b
+    assert orderings(delivery("a", "c", "b", "a")) == set()
+
+
+def test_exclusive_groups_are_per_object():
+    task = delivery("b", "c", "c", "a")
+    groups = _exclusive_groups(task, task.init)
+    trucks = {task.fact_name(f) for f in groups}
+    # the truck is in one place at a time; the package is not (it can be in the truck, at none)
+    assert trucks == {"(at truck a)", "(at truck b)", "(at truck c)"}
+
+
+def test_landmark_count_with_reasonable_orderings_falls_to_zero_along_a_plan():
+    from tampcli.search import solve
+
+    task = delivery("b", "c", "c", "a")
+    plan = solve(task, "bfs").plan
+    heuristic = LandmarkCount(task, "one")
+    state = task.init
+    heuristic.notify_initial(state)
+    values = [heuristic.evaluate(state)]
+    for a in plan:
+        child = task.successor(state, task.actions[a])
+        heuristic.notify_transition(state, a, child)
+        state = child
+        values.append(heuristic.evaluate(state))
+    assert values[-1] == 0
+    assert values[0] >= 3                     # the package's trip and the truck's return
+
+
+def test_reasonable_orderings_never_form_a_cycle_with_the_others():
+    for seed in range(60):
+        task = pt.random_task(seed, n_facts=8, n_actions=14)
+        rt = RelaxedTask(task)
+        graph = LandmarkGraph(rt, task.init)
+        every = [p | r for p, r in zip(graph.parents, graph.reasonable)]
+        seen, stack = set(), []
+
+        def visit(i):
+            if i in stack:
+                raise AssertionError(f"cycle through landmark {i} in {task.name}")
+            if i in seen:
+                return
+            stack.append(i)
+            for j in range(len(every)):
+                if every[i] >> j & 1:
+                    visit(j)
+            stack.pop()
+            seen.add(i)
+
+        for i in range(len(every)):
+            visit(i)
