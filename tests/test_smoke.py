@@ -100,3 +100,21 @@ def test_planners_lists_searches_htn_planners_and_stream_algorithms():
     for wanted in [("configuration", "lama-first"), ("heuristic", "lmcut"), ("htn", "htn-dfs"), ("htn", "auto"),
                    ("stream", "adaptive")]:
         assert wanted in entries
+
+
+def test_the_motion_planner_flag_chooses_ompls_planner_or_says_what_exists():
+    pytest.importorskip("pybullet", reason="robot problems need the robot extra")
+    pytest.importorskip("ompl", reason="robot problems need the robot extra")
+    import json
+
+    listed = {e["name"] for e in json.loads(run_tamp("planners", "--json").stdout) if e["kind"] == "motion"}
+    assert {"rrtconnect", "rrt", "prm", "bitstar"} <= listed and "aorrtc" not in listed
+    kitchen = ROOT / "examples" / "kitchen"
+    files = [str(kitchen / "domain.pddl"), str(kitchen / "problem.pddl")]
+    out = run_tamp("plan", *files, "--motion-planner", "kpiece1", "--seed", "4")
+    assert out.returncode == 0, out.stderr
+    assert "kpiece1)" in out.stdout                          # the statistics' motion-query line
+    out = run_tamp("plan", *files, "--motion-planner", "prmstr")
+    assert out.returncode == 2 and "did you mean 'prmstar'?" in out.stderr
+    out = run_tamp("plan", str(EXAMPLE / "domain.pddl"), str(EXAMPLE / "problem.pddl"), "--motion-planner", "rrt")
+    assert out.returncode == 2 and "only for robot problems" in out.stderr

@@ -97,6 +97,11 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
             quiet=quiet, plan_file=plan_file, run_file=run_file, strict=strict,
             search_options=dict(lazy=lazy or None, weight=weight, preferred=preferred),
             geometry=dict(motion_planner=motion_planner, motion_time=motion_time, gui=gui))
+    robot_flags = [f for f, v in (("--motion-planner", motion_planner), ("--motion-time", motion_time),
+                                  ("--gui", gui)) if v]
+    if robot_flags:
+        raise UsageError(f"{', '.join(robot_flags)}: only for robot problems (streams with a scene); "
+                         f"{domain} is a classical problem")
     from ..registry import registry
 
     reg = registry()
