@@ -15,7 +15,8 @@ in the common case.
 * While an object is held, it does not collide with the hand's links (it is between the fingers).
 
 A contact counts when the bodies overlap by more than `tolerance` (1 mm): an object resting on a
-surface touches it at depth 0 and is not a collision.
+surface touches it at depth 0 and is not a collision. The planner's check (`compile`) allows the
+arm no overlap at all with a standing movable object: physics would push it.
 """
 from __future__ import annotations
 
@@ -133,6 +134,9 @@ class CollisionChecker:
         offset = w.attachment.object_in_link if w.attachment is not None else None
         off_pos, off_orn = (offset.position, offset.orientation) if offset else (None, None)
         ee, link_state, compose, place = w.ee_link, p.getLinkState, p.multiplyTransforms, p.resetBasePositionAndOrientation
+        # The arm may not overlap a standing object at all: an object pushed by a graze of less
+        # than the tolerance moves in the physics replay (the tolerance is for resting contacts).
+        loose = frozenset(w.body_ids[n] for n in w.movable) - {held}
 
         def conf_free(q) -> bool:
             counter.checks += 1
@@ -143,7 +147,10 @@ class CollisionChecker:
                 place(held, pos, orn, physicsClientId=cid)
             detect(physicsClientId=cid)
             for c in contacts(physicsClientId=cid):
-                if c[8] < limit:
+                depth = c[8]
+                if depth < limit:
+                    return False
+                if depth < 0.0 and ((c[1] == rid and c[2] in loose) or (c[2] == rid and c[1] in loose)):
                     return False
             return True
         return conf_free
