@@ -136,7 +136,7 @@ class CollisionChecker:
         ee, link_state, compose, place = w.ee_link, p.getLinkState, p.multiplyTransforms, p.resetBasePositionAndOrientation
         # The arm may not overlap a standing object at all: an object pushed by a graze of less
         # than the tolerance moves in the physics replay (the tolerance is for resting contacts).
-        loose = frozenset(w.body_ids[n] for n in w.movable) - {held}
+        loose = self._loose()
 
         def conf_free(q) -> bool:
             counter.checks += 1
@@ -167,16 +167,25 @@ class CollisionChecker:
         name = w.names.get(body, str(body))
         return f"{name}/{w.link_names[link]}" if body == w.robot_id else name
 
+    def _loose(self) -> frozenset[int]:
+        """The standing movable objects: the arm may not overlap them at all (see `compile`)."""
+        w = self.world
+        held = w.body_ids[w.attachment.body] if w.attachment is not None else None
+        return frozenset(w.body_ids[n] for n in w.movable) - {held}
+
     def contacts(self, q: Sequence[float] | None = None) -> list[Contact]:
-        """Every overlap deeper than the tolerance, named, at q (or now), deepest first."""
-        w, p, cid = self.world, self.p, self.world.client
+        """Every overlap `compile` rejects, named, at q (or now), deepest first: deeper than the
+        tolerance, or between the arm and a standing object at any depth."""
+        w, p, cid, rid = self.world, self.p, self.world.client, self.world.robot_id
+        loose = self._loose()
         with w.saved():
             if q is not None:
                 w.set_conf(q)
             p.performCollisionDetection(physicsClientId=cid)
             found = {}
             for c in p.getContactPoints(physicsClientId=cid):
-                if c[8] < -self.tolerance:
+                arm_on_object = c[8] < 0.0 and ((c[1] == rid and c[2] in loose) or (c[2] == rid and c[1] in loose))
+                if c[8] < -self.tolerance or arm_on_object:
                     key = (self._name(c[1], c[3]), self._name(c[2], c[4]))
                     if key not in found or -c[8] > found[key].depth:
                         found[key] = Contact(key[0], key[1], -c[8], tuple(c[5]))

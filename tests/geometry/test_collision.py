@@ -61,3 +61,23 @@ def test_object_pose_tests(world):
     # Resting on the table touches it, sinking into it does not pass.
     assert world.checker.pose_free("box", box, ["table"])
     assert not world.checker.pose_free("box", Pose.translation(0.5, 0.2, 0.73), ["table"])
+
+
+def test_the_arm_may_not_graze_a_standing_object_though_objects_may_rest_on_the_table(world):
+    # A graze shallower than the tolerance still pushes the object in the physics replay.
+    p, q = world.p, world.start_conf
+    with world.saved():
+        world.set_conf(q)
+        hand = world.link_pose(world.ee_link)
+        world.set_pose("box", Pose.translation(hand.position[0] + 0.2, hand.position[1], hand.position[2]))
+        box = world.body_ids["box"]
+        closest = min(p.getClosestPoints(box, world.robot_id, 1.0, physicsClientId=world.client), key=lambda c: c[8])
+        normal, gap = closest[7], closest[8]          # normal on the robot, pointing to the box
+        pose = world.pose("box")
+        graze = gap + 0.0005                          # 0.5 mm into the arm: under the 1 mm tolerance
+        world.set_pose("box", Pose.of(tuple(x - n * graze for x, n in zip(pose.position, normal)), pose.orientation))
+        assert not world.checker.conf_free(q)
+        contacts = world.checker.contacts(q)
+        assert contacts and {"box"} & {contacts[0].a, contacts[0].b}
+        assert contacts[0].depth < world.checker.tolerance
+    assert world.checker.conf_free(q)
