@@ -23,7 +23,7 @@ DEMO := examples/kitchen
 demo: $(STAMP)
 	@mkdir -p runs
 	$(BIN)/tamp check $(DEMO)/domain.pddl $(DEMO)/problem.pddl
-	$(BIN)/tamp plan $(DEMO)/domain.pddl $(DEMO)/problem.pddl --seed 1 -o runs/kitchen.mcap --plan-file runs/kitchen.plan
+	$(BIN)/tamp plan $(DEMO)/domain.pddl $(DEMO)/problem.pddl --seed 0 -o runs/kitchen.mcap --plan-file runs/kitchen.plan
 	$(BIN)/tamp validate runs/kitchen.mcap
 	$(BIN)/tamp replay runs/kitchen.mcap -o runs/kitchen-replay.mcap --render runs/kitchen.gif
 
