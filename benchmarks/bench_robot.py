@@ -42,13 +42,16 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str) -> dict:
         task = streams.load_task(folder / "domain.pddl", folder / "problem.pddl")
         configure_geometry(task, {}, seed)          # a fresh world, seeded: what `tamp plan --seed` does
         geometry = task.code.module.GEOMETRY
-        solution = streams.solve_task(task, algorithm=algorithm, seed=seed, time_limit=time_limit)
-        times.append(time.perf_counter() - start)
-        samples.append(solution.statistics["samples"])
-        queries = geometry.planner.queries
-        query_times.extend(q.seconds for q in queries)
-        straight += sum(1 for q in queries if q.planner == "direct")
-        checks.append(geometry.world.checker.checks)
+        try:
+            solution = streams.solve_task(task, algorithm=algorithm, seed=seed, time_limit=time_limit)
+            times.append(time.perf_counter() - start)
+            samples.append(solution.statistics["samples"])
+            queries = geometry.planner.queries
+            query_times.extend(q.seconds for q in queries)
+            straight += sum(1 for q in queries if q.planner == "direct")
+            checks.append(geometry.world.checker.checks)
+        finally:
+            geometry.close()
         if solution.plan is None:
             failures.append(f"seed {seed}: {solution.status}")
             continue
@@ -58,7 +61,6 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str) -> dict:
             valid += 1
         else:
             failures.append(f"seed {seed}: geometrically invalid: {report.failures[0].render()}")
-        geometry.close()
     return {"example": example, "runs": seeds, "solved": solved, "valid": valid,
             "median": statistics.median(times), "worst": max(times), "samples": statistics.median(samples),
             "queries": len(query_times), "straight": straight,

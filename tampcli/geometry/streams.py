@@ -29,6 +29,7 @@ from pathlib import Path
 
 from . import paths
 from .approach import Approach, plan_approach
+from .execution import motion_value
 from .checks import trajectory_pose_free
 from .grasps import APPROACH_DISTANCE, Grasp, sample_grasps
 from .ik import IkSettings, InverseKinematics
@@ -269,11 +270,10 @@ class GeometricStreams:
 
 def decode_value(data):
     """Pose, Grasp, Approach, Trajectory by their JSON keys; a list of numbers a configuration."""
+    motion = motion_value(data)
+    if motion is not None:
+        return motion
     if isinstance(data, dict):
-        if data.get("type") == "approach":
-            return Approach.from_json(data)
-        if "joint_names" in data and "positions" in data:
-            return Trajectory.from_json(data)
         if "tool_in_object" in data and "kind" in data:
             return Grasp.from_json(data)
         if "xyz" in data and set(data) <= {"xyz", "quat"}:

@@ -13,14 +13,20 @@ from .parser import parse_domain, parse_file, parse_problem, parse_text, read_so
 
 __all__ = [
     "Diagnostic", "Domain", "Problem", "Reporter", "SourceError", "TampError",
-    "check", "load_task", "parse_domain", "parse_file", "parse_problem", "parse_text", "read_source",
+    "check", "load_task", "parse_domain", "parse_file", "parse_problem", "parse_text", "read_source", "read_sources",
 ]
 
 
 def check(domain: Domain, problem: Problem | None = None, *, strict: bool = False,
           sources: dict[str, str] | None = None, limit: int = 20) -> list[Diagnostic]:
-    """Semantic checks; raises SourceError listing every error found (up to `limit`), returns the warnings."""
-    from .checks import check_domain, check_problem
+    """Semantic checks; raises SourceError listing every error found (up to `limit`), returns the warnings.
+    An HDDL model (hddl_model.HtnDomain) gets the HTN checks too."""
+    from .hddl_model import HtnDomain
+
+    if isinstance(domain, HtnDomain):
+        from .hddl_checks import check_htn_domain as check_domain, check_htn_problem as check_problem
+    else:
+        from .checks import check_domain, check_problem
 
     reporter = Reporter(sources=sources or {}, limit=limit, strict=strict)
     check_domain(domain, reporter)
@@ -34,12 +40,13 @@ def load_task(domain_path: str | Path, problem_path: str | Path, *, strict: bool
     """Parse and check a domain and a problem: (domain, problem, warnings)."""
     domain = parse_domain(domain_path)
     problem = parse_problem(problem_path)
-    sources = _sources(domain_path, problem_path)
+    sources = read_sources(domain_path, problem_path)
     warnings = check(domain, problem, strict=strict, sources=sources)
     return domain, problem, warnings
 
 
-def _sources(*paths) -> dict[str, str]:
+def read_sources(*paths) -> dict[str, str]:
+    """Each readable file's text by its path: what located errors quote their lines from."""
     out = {}
     for p in paths:
         try:

@@ -26,11 +26,5 @@ def task_of_run(run: Run) -> tuple[Domain, Problem]:
     if not isinstance(domain, Domain) or not isinstance(problem, Problem):
         raise RunFileError(run.path, f"the attachments named domain and problem are not a {grammar.upper()} "
                                      "domain and problem")
-    sources = {names[r]: run.inputs[r].text for r in names}
-    if hddl:            # an HTN run: its primitive steps replay on the domain's actions
-        from ..htn.load import check_htn
-
-        check_htn(domain, problem, sources=sources)
-    else:
-        check(domain, problem, sources=sources)
+    check(domain, problem, sources={names[r]: run.inputs[r].text for r in names})   # HDDL: the HTN checks too
     return domain, problem
