@@ -331,6 +331,9 @@ def main(argv=None) -> None:
     if not BENCHMARKS.exists():
         sys.exit(f"no benchmarks at {BENCHMARKS}")
     os.environ.setdefault("PYTHONHASHSEED", "0")
+    # peers installed from wheels have their bytecode compiled; an editable tamp under
+    # PYTHONDONTWRITEBYTECODE would compile every module it imports in every timed run
+    subprocess.run([PYTHON, "-m", "compileall", "-q", str(ROOT / "tampcli")], check=True, stdout=subprocess.DEVNULL)
     startup()
     if args.startup:
         return

@@ -36,7 +36,6 @@ a plugin may not replace a built-in name.
 """
 from __future__ import annotations
 
-import difflib
 import importlib
 from dataclasses import dataclass, field
 from typing import Any, Callable
@@ -151,6 +150,8 @@ class Registry:
             return entry
         names = [e.name for e in self.entries.values() if e.kind in kinds]
         what = "heuristic" if kinds == ("heuristic",) else "planner"
+        import difflib
+
         close = difflib.get_close_matches(name, names, n=3)
         hint = f"; did you mean {' or '.join(close)}?" if close else ""
         raise UsageError(f"unknown {what} {name!r}{hint} (`tamp planners` lists them: {', '.join(sorted(names))})")

@@ -16,7 +16,7 @@ import time
 import click
 
 from .. import exitcodes
-from ..streams.cli import stream_options
+from ..streams.options import stream_options
 
 DEFAULT_PLANNER = "lama-first"
 STATUS_DELAY = 1.0          # seconds of search before the live status line appears
@@ -87,9 +87,11 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
 
         return plan_command(domain, problem, "auto" if planner == DEFAULT_PLANNER else planner, time_limit,
                             plan_file, quiet, click.echo, run_file=run_file, trace=trace, strict=strict)
-    from ..streams.cli import plan_with_streams, wants_streams
+    from ..streams.options import wants_streams
 
     if wants_streams(domain, algorithm, streams, stream_file):
+        from ..streams.cli import plan_with_streams
+
         return plan_with_streams(
             domain, problem, algorithm=algorithm, streams=streams, stream_file=stream_file,
             planner=None if planner == DEFAULT_PLANNER else planner, heuristics=heuristics, seed=seed,
@@ -227,13 +229,9 @@ def _write_run(run_file, plan, domain, problem, settings, states) -> None:
 
 
 def _print_statistics(task, result, plan, timings) -> None:
-    from rich.console import Console
-    from rich.table import Table
+    from ..console import print_rows
 
     stats = result.statistics
-    table = Table(title=None, show_header=False, box=None, pad_edge=False)
-    table.add_column("what", style="bold")
-    table.add_column("value", justify="right")
     search = stats.search_time
     rows = [
         ("status", result.status.value + (", optimal" if plan is not None and result.optimal else "")),
@@ -258,9 +256,7 @@ def _print_statistics(task, result, plan, timings) -> None:
     if plan is not None:
         rows.append(("plan length", str(len(plan))))
         rows.append(("plan cost", f"{plan.cost:g}" + ("" if task.uses_costs else " (unit cost)")))
-    for what, value in rows:
-        table.add_row(what, value)
-    Console(stderr=False, highlight=False).print(table)
+    print_rows(rows)
 
 
 def _number(value) -> str:

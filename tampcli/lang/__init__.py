@@ -5,6 +5,7 @@
 """
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 from .errors import Diagnostic, Reporter, SourceError, TampError
@@ -21,9 +22,9 @@ def check(domain: Domain, problem: Problem | None = None, *, strict: bool = Fals
           sources: dict[str, str] | None = None, limit: int = 20) -> list[Diagnostic]:
     """Semantic checks; raises SourceError listing every error found (up to `limit`), returns the warnings.
     An HDDL model (hddl_model.HtnDomain) gets the HTN checks too."""
-    from .hddl_model import HtnDomain
-
-    if isinstance(domain, HtnDomain):
+    # an HDDL model exists only if its module was imported: a classical run need not import it
+    hddl_model = sys.modules.get(f"{__name__}.hddl_model")
+    if hddl_model is not None and isinstance(domain, hddl_model.HtnDomain):
         from .hddl_checks import check_htn_domain as check_domain, check_htn_problem as check_problem
     else:
         from .checks import check_domain, check_problem

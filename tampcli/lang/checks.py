@@ -14,7 +14,6 @@ not at hand.
 from __future__ import annotations
 
 import bisect
-import difflib
 import re
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -81,6 +80,8 @@ def expand_requirements(names) -> frozenset[str]:
 
 
 def _did_you_mean(name: str, candidates) -> str | None:
+    import difflib
+
     close = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
     return f"did you mean '{close[0]}'?" if close else None
 

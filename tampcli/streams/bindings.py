@@ -28,10 +28,8 @@ from typing import Any
 
 from ..lang.errors import Diagnostic, SourceError, TampError, UsageError
 from ..lang.stream_model import StreamFile
+from .options import CODE_FILE_NAMES, STREAM_FILE_NAMES
 from .protocol import Code
-
-STREAM_FILE_NAMES = ("stream.pddl", "streams.pddl")
-CODE_FILE_NAMES = ("streams.py", "stream.py")
 
 
 def python_name(name: str) -> str:

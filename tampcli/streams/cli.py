@@ -1,7 +1,7 @@
-"""What `tamp plan` needs to plan with streams: its extra options, when to use them, the run.
+"""What `tamp plan` needs to plan with streams: the run.
 
-`tamp plan` (tampcli/commands/plan.py) adds `stream_options` to its options and, when
-`wants_streams(...)` says so, hands over to `plan_with_streams(...)`, which prints the plan
+`tamp plan` (tampcli/commands/plan.py) adds `stream_options` (tampcli/streams/options.py) to its
+options and, when `wants_streams(...)` says so, hands over to `plan_with_streams(...)`, which prints the plan
 with its values, the statistics and (without a plan, or with --explain) the explanation,
 writes the plan file and the run file, and returns the exit code.
 """
@@ -11,48 +11,8 @@ from pathlib import Path
 
 import click
 
-from .algorithms import ALGORITHMS
-from .bindings import CODE_FILE_NAMES, STREAM_FILE_NAMES
 
 VALUE_WIDTH = 70
-
-
-def stream_options(command):
-    """The options of stream planning, as a decorator for a click command."""
-    options = [
-        click.option("--algorithm", type=click.Choice(sorted(ALGORITHMS)), default=None,
-                     help="Plan with streams (PDDLStream), with this algorithm (default focused when a "
-                          "stream file is found next to the domain)."),
-        click.option("--streams", "streams", default=None, metavar="FILE.py|MODULE",
-                     help="The stream code (default: streams.py next to the domain)."),
-        click.option("--stream-file", default=None, type=click.Path(exists=True, dir_okay=False),
-                     help="The stream declarations (default: stream.pddl next to the domain)."),
-        click.option("--tau", type=click.FloatRange(min=0, min_open=True), default=1.0, show_default=True,
-                     help="Adaptive algorithm: a binding that failed n times is sampled with p ~ exp(-n / tau)."),
-        click.option("--max-samples", type=click.IntRange(min=1), default=None, metavar="N",
-                     help="Stop after N stream calls."),
-        click.option("--explain", is_flag=True, default=False,
-                     help="Print the skeletons tried and per-stream statistics."),
-        click.option("--motion-planner", default=None, metavar="NAME",
-                     help="Robot problems: OMPL's geometric planner for the motion streams (default rrtconnect; "
-                          "`tamp planners` lists them: rrt, rrtstar, prm, prmstar, bitstar, kpiece1 ...)."),
-        click.option("--motion-time", type=click.FloatRange(min=0, min_open=True), default=None, metavar="SECONDS",
-                     help="Robot problems: the time limit of one motion query (default 2)."),
-        click.option("--gui", is_flag=True, default=False,
-                     help="Robot problems: show the pybullet world while planning (needs a display)."),
-    ]
-    for option in reversed(options):
-        command = option(command)
-    return command
-
-
-def wants_streams(domain: str, algorithm: str | None, streams: str | None, stream_file: str | None) -> bool:
-    """Plan with streams when asked to, or when the convention's stream file and code are next to the domain."""
-    if algorithm or streams or stream_file:
-        return True
-    folder = Path(domain).parent
-    return any((folder / n).is_file() for n in STREAM_FILE_NAMES) and any(
-        (folder / n).is_file() for n in CODE_FILE_NAMES)
 
 
 def plan_with_streams(domain: str, problem: str | None, *, algorithm: str | None = None, streams: str | None = None,
@@ -135,13 +95,9 @@ def print_plan(plan, quiet: bool = False) -> None:
 
 
 def print_statistics(solution) -> None:
-    from rich.console import Console
-    from rich.table import Table
+    from ..console import print_rows
 
     s = solution.statistics
-    table = Table(show_header=False, box=None, pad_edge=False)
-    table.add_column("what", style="bold")
-    table.add_column("value", justify="right")
     rows = [
         ("status", solution.status),
         ("algorithm", f"{s['algorithm']} (planner {s['planner']}, seed {s['seed']})"),
@@ -160,9 +116,7 @@ def print_statistics(solution) -> None:
     if solution.plan is not None:
         rows.append(("plan length", str(len(solution.plan))))
         rows.append(("plan cost", f"{solution.plan.cost:g}"))
-    for what, value in rows:
-        table.add_row(what, value)
-    Console(highlight=False).print(table)
+    print_rows(rows)
 
 
 def write_stream_run(path: str, solution, task) -> None:

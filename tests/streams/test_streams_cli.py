@@ -7,7 +7,8 @@ from click.testing import CliRunner
 from streams_helpers import EXAMPLES
 from tampcli import exitcodes
 from tampcli.record import read_run
-from tampcli.streams.cli import plan_with_streams, stream_options, wants_streams
+from tampcli.streams.cli import plan_with_streams
+from tampcli.streams.options import stream_options, wants_streams
 
 
 @click.command()

@@ -1,0 +1,32 @@
+"""Two-column "what  value" tables (the statistics of `tamp plan`), printed without rich unless
+the output is a terminal: rich costs some 20 ms to import, a fifth of a small task's whole run.
+
+The plain text is what rich prints for the same table when not on a terminal: the first column
+left-aligned, the second right-aligned, two spaces between.
+"""
+from __future__ import annotations
+
+import sys
+
+
+def print_rows(rows: list[tuple[str, str]]) -> None:
+    if sys.stdout.isatty():
+        from rich.console import Console
+        from rich.table import Table
+
+        table = Table(show_header=False, box=None, pad_edge=False)
+        table.add_column("what", style="bold")
+        table.add_column("value", justify="right")
+        for what, value in rows:
+            table.add_row(what, value)
+        Console(highlight=False).print(table)
+        return
+    sys.stdout.write(plain_rows(rows))
+
+
+def plain_rows(rows: list[tuple[str, str]]) -> str:
+    if not rows:
+        return ""
+    left = max(len(what) for what, _ in rows)
+    right = max(len(value) for _, value in rows)
+    return "".join(f"{what:<{left}}  {value:>{right}}\n" for what, value in rows)

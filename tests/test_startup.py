@@ -1,0 +1,52 @@
+"""What a classical `tamp plan` leaves unimported, and the plain statistics table it prints
+instead of importing rich (see tampcli/console.py)."""
+import io
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+from rich.console import Console
+from rich.table import Table
+
+from tampcli.console import plain_rows
+
+GRIPPER = Path(__file__).parent / "data" / "gripper"
+
+# module prefixes a classical plan has no use for: the stream machinery, HDDL, the robot stack,
+# run files, and rich (only for a terminal)
+NOT_FOR_CLASSICAL = ("rich", "tampcli.streams.cli", "tampcli.streams.bindings", "tampcli.lang.stream_model",
+                     "tampcli.lang.hddl_model", "tampcli.htn", "tampcli.geometry", "tampcli.record", "pybullet",
+                     "ompl", "mcap", "numpy")
+
+
+def test_plain_rows_match_what_rich_prints_off_a_terminal():
+    rows = [("status", "solved"), ("facts / actions / axioms", "20 / 36 / 0"), ("plan cost", "13 (unit cost)")]
+    table = Table(show_header=False, box=None, pad_edge=False)
+    table.add_column("what", style="bold")
+    table.add_column("value", justify="right")
+    for what, value in rows:
+        table.add_row(what, value)
+    out = io.StringIO()
+    Console(file=out, force_terminal=False, width=80, highlight=False).print(table)
+    assert plain_rows(rows) == out.getvalue()
+
+
+def test_classical_plan_imports_only_what_it_uses(tmp_path):
+    domain, problem = _tiny_task()
+    script = (
+        "import json, sys\n"
+        f"sys.argv = ['tamp', 'plan', {str(domain)!r}, {str(problem)!r}]\n"
+        "from tampcli.entry import main\n"
+        "try:\n    main()\nexcept SystemExit as exc:\n    code = exc.code\n"
+        "print(json.dumps([code, sorted(sys.modules)]))\n")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
+    code, modules = json.loads(done.stdout.splitlines()[-1])
+    assert code == 0, done.stderr
+    assert "plan cost" in done.stdout
+    loaded = [m for m in modules if any(m == p or m.startswith(p + ".") for p in NOT_FOR_CLASSICAL)]
+    assert loaded == []
+
+
+def _tiny_task():
+    return GRIPPER / "domain.pddl", GRIPPER / "p01.pddl"
