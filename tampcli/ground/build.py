@@ -1,7 +1,7 @@
 """From raw ground actions and axioms to the `Task`: fold constant facts, number the rest.
 
 A basic fact is constant when no action changes it: true if it is initially true and
-nothing deletes it, false if it is initially false and nothing adds it. A derived fact is
+nothing deletes it (an action that deletes and adds it does not delete it), false if it is initially false and nothing adds it. A derived fact is
 constantly false without axioms and constantly true with an axiom whose body is empty.
 Constant facts are taken out of every condition (an action, conditional effect or axiom
 whose condition they falsify goes with them), which can make more facts constant, so
@@ -29,12 +29,19 @@ def _statuses(raw: RawTask, actions, axioms) -> bytearray:
     added = bytearray(n)
     deleted = bytearray(n)
     for a in actions:
-        for f in a[4]:
+        adds = a[4]
+        for f in adds:
             added[f] = 1
+        # add wins over delete: a fact the action also adds unconditionally is not deleted by it
+        # (rovers' communicate actions delete and re-add (available ?r): available stays true)
         for f in a[5]:
-            deleted[f] = 1
+            if f not in adds:
+                deleted[f] = 1
         for _, _, f, is_add in a[6]:
-            (added if is_add else deleted)[f] = 1
+            if is_add:
+                added[f] = 1
+            elif f not in adds:
+                deleted[f] = 1
     status = bytearray(n)
     initial = bytearray(n)
     for f in raw.init:

@@ -137,6 +137,19 @@ def test_facts_that_no_action_changes_are_folded_away(tmp_path):
     assert a.pre == () and a.pre_neg == ()
 
 
+def test_a_fact_deleted_and_added_by_one_action_is_not_deleted(tmp_path):
+    # rovers' communicate actions: (not (available ?r)) ... (available ?r); add wins over delete, so
+    # (free) stays true in every state; (busy) is deleted for real (only conditionally re-added)
+    task = ground_text(tmp_path, HEADER + """(:predicates (free) (busy) (done ?x) (ok))
+      (:action talk :parameters (?x) :precondition (and (free) (busy))
+        :effect (and (not (free)) (free) (done ?x) (not (busy)) (when (ok) (busy))))
+      (:action fix :parameters () :precondition () :effect (ok)))""",
+                       problem("o1 o2", "(free) (busy)", "(and (done o1) (done o2))"))
+    assert sorted(name for name, _ in task.facts) == ["busy", "done", "done", "ok"]
+    busy = task.facts.index(("busy", ()))
+    assert [a.pre for a in task.actions if a.name == "talk"] == [(busy,), (busy,)]
+
+
 def test_unreachable_goal_gives_a_task_without_goal_state(tmp_path):
     task = ground_text(tmp_path, HEADER + """(:predicates (p ?x) (q ?x))
       (:action a :parameters (?x) :precondition (p ?x) :effect (q ?x)))""", problem("o1 o2", "(p o1)", "(q o2)"))
