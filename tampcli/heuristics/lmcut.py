@@ -11,6 +11,12 @@ task at every cut, each fact counts its reached achievers and the plateau's deat
 Where free operators form a cycle that only the plateau feeds, the counts keep the cycle alive, so
 the cut may hold a few more operators than FD's: still a landmark, so still admissible.
 
+Where preconditions tie for dearest, the supporter is the one with the highest id, in the first
+exploration (it settles last) and in the updates after a cut alike, so an update picks the supporter
+an exploration from scratch would. Keeping the old supporter on a tie instead gives much weaker
+values where ties abound: 5 instead of 8 (the optimum) in freecell p01's initial state, where A*
+then expanded 586 states instead of 8.
+
 Each fact keeps the list of operators it supports; entries go stale when a supporter changes (they
 are skipped by a check, and sets keep an operator from being counted twice).
 
@@ -160,7 +166,7 @@ class LMCut(Heuristic):
                         best = f
                         best_cost = c
                         for p in op_pre[op]:
-                            if hmax[p] > best_cost:
+                            if hmax[p] > best_cost or hmax[p] == best_cost and p > best:
                                 best, best_cost = p, hmax[p]
                         if best != f:
                             supporter[op] = best

@@ -194,3 +194,17 @@ def test_incremental_lmcut_from_the_parent_stays_admissible(task):
                     assert value == 0
                 if value == DEAD_END:
                     assert lmcut.evaluate(child) == DEAD_END
+
+
+def test_lmcut_breaks_supporter_ties_as_an_exploration_from_scratch_would():
+    """freecell p01 (optimum 8): with the old supporter kept on ties after a cut, LM-cut gave 5 in
+    the initial state and A* expanded 586 states; choosing as the first exploration does gives 8."""
+    from pathlib import Path
+
+    from tampcli.ground import ground
+    from tampcli.lang import load_task
+
+    folder = Path(__file__).parent.parent / "data" / "freecell"
+    domain, problem, _ = load_task(folder / "domain.pddl", folder / "p01.pddl")
+    task = ground(domain, problem)
+    assert LMCut(task).evaluate(task.init) == 8
