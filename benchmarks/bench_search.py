@@ -16,8 +16,9 @@ process (parse and translate included). Suites:
 
 Peers are optional (`make peers` installs pyperplan and Fast Downward; pymimir is `pip install pymimir`
 into the same venv): a missing peer is reported and skipped. Results go to stdout and, as TSV, to
-bench-results/search-<suite>.tsv. The start-up figures are medians of interleaved runs, wall-clock and
-CPU (a busy machine stretches wall-clock times of every planner, CPU times much less).
+bench-results/search-<suite>.tsv (search-<suite>-subset.tsv with --domains or --problems). The
+start-up figures are medians of interleaved runs, wall-clock and CPU (a busy machine stretches
+wall-clock times of every planner, CPU times much less).
 """
 from __future__ import annotations
 
@@ -249,12 +250,13 @@ def suite(name: str, domains, names, limit: float, every_problem: bool = False) 
         cells = [f"{domain_name}/{problem_name}", fmt(mine)] + [fmt(t) for t in theirs]
         ratios = [f"x{t.seconds / mine.seconds:.1f}" for t in theirs if t and t.solved and mine.solved]
         print("  " + " | ".join(cells) + ("  " + " ".join(ratios) if ratios else ""), flush=True)
-    summarize(name, rows, peers)
+    # a run over some domains or problems keeps the whole suite's last results
+    summarize(name, rows, peers, "" if not (domains or names) else "-subset")
 
 
-def summarize(name, rows, peers) -> None:
+def summarize(name, rows, peers, tag: str = "") -> None:
     RESULTS.mkdir(exist_ok=True)
-    with open(RESULTS / f"search-{name}.tsv", "w") as out:
+    with open(RESULTS / f"search-{name}{tag}.tsv", "w") as out:
         out.write("domain\tproblem\tplanner\tsolved\tseconds\tcost\tevaluated\texpanded\tsearch_seconds\tnote\n")
         for d, p, mine, theirs in rows:
             for r in (mine, *theirs):
