@@ -32,7 +32,7 @@ def test_plain_rows_match_what_rich_prints_off_a_terminal():
     assert plain_rows(rows) == out.getvalue()
 
 
-def test_classical_plan_imports_only_what_it_uses(tmp_path):
+def test_classical_plan_imports_only_what_it_uses():
     domain, problem = _tiny_task()
     script = (
         "import json, sys\n"

@@ -8,6 +8,7 @@ from dataclasses import replace
 
 import pytest
 from htn_helpers import COFFEE
+from run_fixtures import run_cli
 
 from tampcli import exitcodes
 from tampcli.htn import plan
@@ -21,16 +22,6 @@ from tampcli.record.htn import (
 )
 
 FILES = (COFFEE / "domain.hddl", COFFEE / "problem.hddl")
-
-
-def run_cli(capsys, *args) -> tuple[int, str, str]:
-    from tampcli.cli import main
-
-    capsys.readouterr()
-    with pytest.raises(SystemExit) as info:
-        main([str(a) for a in args])
-    out, err = capsys.readouterr()
-    return info.value.code, out, err
 
 
 @pytest.fixture
