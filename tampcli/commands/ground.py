@@ -40,11 +40,14 @@ def _dump(task) -> str:
               help="Also print every fact, ground action and axiom.")
 @click.option("--strict", is_flag=True, default=False, show_default=True,
               help="Treat the checker's warnings as errors.")
-def command(domain: str, problem: str, as_json: bool, dump: bool, strict: bool) -> int:
+@click.option("--keep-irrelevant", is_flag=True, default=False, show_default=True,
+              help="Keep the facts and actions that cannot help reach the goal (taken out by default).")
+def command(domain: str, problem: str, as_json: bool, dump: bool, strict: bool, keep_irrelevant: bool) -> int:
     """Ground PROBLEM of DOMAIN by relaxed reachability and print what came out.
 
     Counts: facts (reachable and not static; derived ones included), derived facts, ground
-    actions, axioms and axiom layers. Times (seconds) for each phase: parse, check,
+    actions, axioms and axiom layers, and the facts and actions taken out as irrelevant to the
+    goal (nothing relevant reads the fact; the action has no effect that helps). Times (seconds) for each phase: parse, check,
     normalize, ground (reachability, instantiation, axiom layers and task building).
     """
     from ..ground import GroundingStats, ground
@@ -59,11 +62,12 @@ def command(domain: str, problem: str, as_json: bool, dump: bool, strict: bool) 
     warnings = check(domain_model, problem_model, strict=strict, sources=sources)
     t2 = clock()
     stats = GroundingStats()
-    task = ground(domain_model, problem_model, stats=stats)
+    task = ground(domain_model, problem_model, stats=stats, keep_irrelevant=keep_irrelevant)
     times = {"parse": t1 - t0, "check": t2 - t1, "normalize": stats.times["normalize"],
              "ground": stats.total_time - stats.times["normalize"]}
     counts = {"facts": stats.facts, "derived facts": stats.derived_facts, "actions": stats.actions,
-              "axioms": stats.axioms, "axiom layers": stats.axiom_layers}
+              "axioms": stats.axioms, "axiom layers": stats.axiom_layers,
+              "irrelevant facts": stats.irrelevant_facts, "irrelevant actions": stats.irrelevant_actions}
     if as_json:
         click.echo(json.dumps({
             "domain": domain, "problem": problem, "task": task.name,

@@ -57,9 +57,11 @@ MESSAGES = {
                    "`tamp validate` and `tamp replay`; default: none.")
 @click.option("--trace", is_flag=True, default=False, help="With -o, also record the state after every step.")
 @click.option("--strict", is_flag=True, default=False, help="Treat the checker's warnings as errors.")
+@click.option("--keep-irrelevant", is_flag=True, default=False,
+              help="Search the whole grounded task, also the facts and actions that cannot help reach the goal.")
 @stream_options
 def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_limit, memory_limit, seed,
-            quiet, plan_file, run_file, trace, strict, algorithm, streams, stream_file, tau, max_samples,
+            quiet, plan_file, run_file, trace, strict, keep_irrelevant, algorithm, streams, stream_file, tau, max_samples,
             explain, motion_planner, motion_time, gui) -> int:
     """Find a plan for PROBLEM of DOMAIN.
 
@@ -114,7 +116,7 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     timings: dict[str, float] = {}
     try:
         with limits(time_limit, memory_bytes):
-            domain_model, problem_model, task = _load(domain, problem, strict, timings, quiet)
+            domain_model, problem_model, task = _load(domain, problem, strict, timings, quiet, keep_irrelevant)
             result = _search(task, planner, heuristics, quiet,
                              dict(lazy=lazy or None, weight=weight, preferred=preferred, seed=seed))
     except OutOfTime:
@@ -130,7 +132,8 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
         if run_file is not None:
             settings = {"planner": {"name": planner, "heuristics": list(heuristics), "lazy": lazy, "weight": weight,
                                     "preferred": preferred},
-                        "limits": {"time": time_limit, "memory": memory_limit}, "timings": timings, "seed": seed}
+                        "limits": {"time": time_limit, "memory": memory_limit}, "timings": timings, "seed": seed,
+                        "keep_irrelevant": keep_irrelevant}
             states = None
             if trace:
                 from ..replay import trace as trace_states
@@ -146,7 +149,7 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     return result.exit_code
 
 
-def _load(domain, problem, strict, timings, quiet):
+def _load(domain, problem, strict, timings, quiet, keep_irrelevant=False):
     from ..ground import ground
     from ..lang import load_task
 
@@ -158,7 +161,7 @@ def _load(domain, problem, strict, timings, quiet):
         for w in warnings:
             click.echo(w.render(), err=True)
     start = clock()
-    task = ground(domain_model, problem_model)
+    task = ground(domain_model, problem_model, keep_irrelevant=keep_irrelevant)
     timings["ground"] = clock() - start
     return domain_model, problem_model, task
 

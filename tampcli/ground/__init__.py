@@ -12,6 +12,7 @@ The phases, each a module:
   instantiate.py   reachable instances -> raw ground actions and axioms, static facts decided
   stratify.py      layers of the derived predicates
   build.py         constant facts folded away, the rest numbered compactly -> Task
+  relevance.py     what cannot help reach the goal taken out (keep_irrelevant=True keeps it)
   codegen.py       datalog.py and instantiate.py compile each schema into Python once per task
 
 The result is deterministic (fact and action order do not depend on hash seeds): facts are
@@ -30,12 +31,13 @@ from .build import build_task
 from .instantiate import instantiate
 from .normalize import normalize
 from .reachability import explore
+from .relevance import prune_irrelevant
 from .stratify import layers
 from .task import Task
 
 __all__ = ["ground", "GroundingStats", "Task"]
 
-PHASES = ("normalize", "reachability", "instantiate", "axioms", "build")
+PHASES = ("normalize", "reachability", "instantiate", "axioms", "build", "relevance")
 
 
 @dataclass
@@ -50,6 +52,8 @@ class GroundingStats:
     axiom_schemas: int = 0         # normalised axiom rules (forall, goal and disjunction axioms included)
     relaxed_atoms: int = 0         # fluent and derived atoms in the relaxed-reachable model
     relaxed_actions: int = 0       # action instances in that model, before static folding
+    irrelevant_facts: int = 0      # facts that nothing relevant to the goal reads, taken out
+    irrelevant_actions: int = 0    # actions with no useful effect (or none at all), taken out
     times: dict[str, float] = field(default_factory=dict)
 
     @property
@@ -57,8 +61,10 @@ class GroundingStats:
         return sum(self.times.values())
 
 
-def ground(domain: m.Domain, problem: m.Problem, stats: GroundingStats | None = None) -> Task:
-    """Ground `problem` of `domain` by relaxed reachability (see the module docstring)."""
+def ground(domain: m.Domain, problem: m.Problem, stats: GroundingStats | None = None,
+           keep_irrelevant: bool = False) -> Task:
+    """Ground `problem` of `domain` by relaxed reachability (see the module docstring); unless
+    `keep_irrelevant`, without the facts and actions that cannot matter for its goal."""
     if stats is None:
         stats = GroundingStats()
     clock = time.perf_counter
@@ -73,7 +79,10 @@ def ground(domain: m.Domain, problem: m.Problem, stats: GroundingStats | None = 
     t4 = clock()
     task = build_task(normal, raw, layer_of)
     t5 = clock()
-    stats.times.update(zip(PHASES, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4)))
+    if not keep_irrelevant:
+        task, (stats.irrelevant_facts, stats.irrelevant_actions, _) = prune_irrelevant(task)
+    t6 = clock()
+    stats.times.update(zip(PHASES, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4, t6 - t5)))
     stats.facts = len(task.facts)
     stats.derived_facts = len(task.derived)
     stats.actions = len(task.actions)

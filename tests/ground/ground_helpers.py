@@ -20,7 +20,7 @@ def load_text(tmp_path: Path, domain: str, problem: str):
 
 
 def ground_text(tmp_path: Path, domain: str, problem: str):
-    return ground(*load_text(tmp_path, domain, problem))
+    return ground(*load_text(tmp_path, domain, problem), keep_irrelevant=True)
 
 
 def load_data(name: str, problem: str = "p01.pddl"):

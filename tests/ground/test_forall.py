@@ -73,7 +73,7 @@ def test_a_forall_next_to_static_atoms_is_instantiated_only_where_they_hold(tmp_
         domain, problem = load_text(folder, blocks_domain(variant), blocks_problem(500))
         sizes[variant] = instances(domain, problem)
         stats = GroundingStats()
-        tasks[variant] = (ground(domain, problem, stats), stats)
+        tasks[variant] = (ground(domain, problem, stats, keep_irrelevant=True), stats)
     actions, axioms = sizes["forall"]
     # 12 kinematic (block, pose) pairs times a few reachable at-pose facts: tens, where
     # every pair of the 500 objects would give 500**2 times as many
@@ -89,7 +89,7 @@ def test_a_forall_next_to_static_atoms_is_instantiated_only_where_they_hold(tmp_
 def test_the_relevance_guard_keeps_the_meaning(tmp_path):
     # the naive semantics tries every triple of objects: a handful of them
     domain, problem = load_text(tmp_path, blocks_domain("forall"), blocks_problem(12, poses=4))
-    task = ground(domain, problem)
+    task = ground(domain, problem, keep_irrelevant=True)
     result = compare(domain, problem, task, limit=400)
     assert result["goal_states"] > 0
 
@@ -120,7 +120,7 @@ def test_guards_under_or_exists_and_in_effects_agree_with_the_naive_semantics(tm
     problem = f"""(define (problem guards-1) (:domain guards) (:objects o1 o2 o3)
       (:init {links} {oks} {init}) (:goal (and (done o2) (forall (?d) (imply (on ?d) (ok o3 ?d))))))"""
     domain, prob = load_text(tmp_path, GUARDS, problem)
-    result = compare(domain, prob, ground(domain, prob), limit=5000)
+    result = compare(domain, prob, ground(domain, prob, keep_irrelevant=True), limit=5000)
     assert result["states"] > 1
 
 

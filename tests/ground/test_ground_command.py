@@ -32,7 +32,9 @@ def test_json_counts_match_the_grounded_task(capsys):
     task = ground(domain, problem, stats)
     assert report["counts"] == {"facts": len(task.facts), "derived_facts": len(task.derived),
                                 "actions": len(task.actions), "axioms": len(task.axioms),
-                                "axiom_layers": len({a.layer for a in task.axioms})}
+                                "axiom_layers": len({a.layer for a in task.axioms}),
+                                "irrelevant_facts": stats.irrelevant_facts,
+                                "irrelevant_actions": stats.irrelevant_actions}
     assert set(report["times"]) == {"parse", "check", "normalize", "ground", "total"}
     assert set(report["ground_phases"]) == set(stats.times)
     assert all(t >= 0 for t in report["times"].values())
@@ -48,9 +50,17 @@ def test_table_output(capsys):
 
 def test_dump_lists_actions(capsys):
     folder = DATA / "tolls"
-    code, out, _ = run(capsys, "--dump", folder / "domain.pddl", folder / "p01.pddl")
+    code, out, _ = run(capsys, "--dump", "--keep-irrelevant", folder / "domain.pddl", folder / "p01.pddl")
     assert code == exitcodes.SUCCESS
     assert "(drive a b) cost 2" in out and "(at a)" in out
+
+
+def test_an_unreachable_goal_leaves_nothing_relevant(capsys):
+    # tolls p01 has no toll for c -> d, so (drive c d) does not exist and (visited d) is unreachable
+    folder = DATA / "tolls"
+    code, out, _ = run(capsys, "--dump", folder / "domain.pddl", folder / "p01.pddl")
+    assert code == exitcodes.SUCCESS
+    assert "; 0 actions" in out and "(drive a b)" not in out
 
 
 def test_unsupported_feature_exit_code(tmp_path):

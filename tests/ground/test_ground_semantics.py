@@ -33,7 +33,7 @@ CASES = [
 @pytest.mark.parametrize("name,limit", CASES, ids=[c[0] for c in CASES])
 def test_grounded_task_agrees_with_naive_semantics(name, limit):
     domain, problem = load_data(name)
-    result = compare(domain, problem, ground(domain, problem), limit=limit)
+    result = compare(domain, problem, ground(domain, problem, keep_irrelevant=True), limit=limit)
     assert result["states"] > 1
 
 
@@ -41,7 +41,7 @@ def test_small_state_spaces_are_explored_completely():
     # a full walk (no limit reached) also compares the set of all reachable states and goal reachability
     for name in ("tolls", "untyped", "equalities", "ipc/briefcaseworld", "ipc/childsnack", "ipc/miconic-fulladl"):
         domain, problem = load_data(name)
-        task = ground(domain, problem)
+        task = ground(domain, problem, keep_irrelevant=True)
         result = compare(domain, problem, task, limit=10_000)
         states, solvable = reachable(task)
         assert result["states"] == states
@@ -69,7 +69,7 @@ def test_wide_disjunction_goes_through_axioms_and_keeps_its_meaning(tmp_path):
     problem = """(define (problem wide-1) (:domain wide) (:objects o1 o2)
       (:init (b o1) (d o1) (h o1) (b o2) (c o2) (e o2) (g o2)) (:goal (and (done o1) (done o2))))"""
     domain_model, problem_model = load_text(tmp_path, DISJUNCTIVE, problem)
-    task = ground(domain_model, problem_model)
+    task = ground(domain_model, problem_model, keep_irrelevant=True)
     assert task.axioms   # 2**7 conjunctions exceed the DNF limit: the disjunctions became axioms
     result = compare(domain_model, problem_model, task, limit=10_000)
     assert result["goal_states"] > 0
