@@ -15,7 +15,12 @@ Where preconditions tie for dearest, the supporter is the one with the highest i
 exploration (it settles last) and in the updates after a cut alike, so an update picks the supporter
 an exploration from scratch would. Keeping the old supporter on a tie instead gives much weaker
 values where ties abound: 5 instead of 8 (the optimum) in freecell p01's initial state, where A*
-then expanded 586 states instead of 8.
+then expanded 586 states instead of 8. Among tied goals, the goal operator first prefers one that
+fewer free operators reach: the plateau grows backwards through free operators, so a goal that an
+earlier cut already paid for would pull the achievers of other goals into one cut, counted once
+where they should count apiece (visitall p07's initial state: 16 instead of its optimum 24, and
+A* expanded 37,258 states instead of 27; freecell p02 2,914 instead of 110). Any choice among
+tied preconditions gives landmarks, so this costs no admissibility.
 
 Each fact keeps the list of operators it supports; entries go stale when a supporter changes (they
 are skipped by a check, and sets keep an operator from being counted twice).
@@ -57,6 +62,24 @@ class LMCut(Heuristic):
         mask = (1 << shift) - 1
         negative, offset = rt.neg_mask, rt.n_task_facts
 
+        goal_pre = rt.goal                       # ascending ids; empty: the goal op needs TRUE only
+
+        def dearest_goal(hmax, cost, supporter):
+            """The goal operator's supporter: a dearest goal, the one fewest free reached operators add,
+            then the highest id."""
+            top = max([hmax[g] for g in goal_pre])
+            best = -1
+            fewest = INFINITY
+            for g in goal_pre:
+                if hmax[g] == top:
+                    k = 0
+                    for op in achievers[g]:
+                        if not cost[op] and supporter[op] >= 0:
+                            k += 1
+                    if k <= fewest:
+                        best, fewest = g, k
+            return best
+
         def cut_costs(state, cost, found):
             """LM-cut from `state` under `cost` (consumed); each cut is appended to `found` if given."""
             hmax = infinite[:]
@@ -90,6 +113,11 @@ class LMCut(Heuristic):
                                 heappush(heap, v << shift | e)
             if hmax[goal_fact] == INFINITY:
                 return DEAD_END
+            if goal_pre:
+                g = dearest_goal(hmax, cost, supporter)
+                if g != supporter[goal_op]:
+                    supporter[goal_op] = g
+                    supports[g].append(goal_op)
 
             is_start = unmarked[:]
             for f in start:
@@ -163,11 +191,15 @@ class LMCut(Heuristic):
                     for op in supports[f]:
                         if supporter[op] != f:
                             continue
-                        best = f
-                        best_cost = c
-                        for p in op_pre[op]:
-                            if hmax[p] > best_cost or hmax[p] == best_cost and p > best:
-                                best, best_cost = p, hmax[p]
+                        if op == goal_op:
+                            best = dearest_goal(hmax, cost, supporter)
+                            best_cost = hmax[best]
+                        else:
+                            best = f
+                            best_cost = c
+                            for p in op_pre[op]:
+                                if hmax[p] > best_cost or hmax[p] == best_cost and p > best:
+                                    best, best_cost = p, hmax[p]
                         if best != f:
                             supporter[op] = best
                             supports[best].append(op)

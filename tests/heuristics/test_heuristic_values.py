@@ -208,3 +208,21 @@ def test_lmcut_breaks_supporter_ties_as_an_exploration_from_scratch_would():
     domain, problem, _ = load_task(folder / "domain.pddl", folder / "p01.pddl")
     task = ground(domain, problem)
     assert LMCut(task).evaluate(task.init) == 8
+
+
+def test_lmcut_prefers_a_goal_no_free_operator_reaches_among_tied_goals():
+    """visitall p07 (optimum 24, Fast Downward's LM-cut 24): taking the highest-numbered of the tied
+    goals made the plateau grow back through moves earlier cuts had made free, so cuts merged the
+    moves into several cells: 16, and A* expanded 37,258 states."""
+    from pathlib import Path
+
+    from tampcli.ground import ground
+    from tampcli.lang import load_task
+    from tampcli.search import solve
+
+    folder = Path(__file__).parent.parent / "data" / "visitall"
+    domain, problem, _ = load_task(folder / "domain.pddl", folder / "p07.pddl")
+    task = ground(domain, problem)
+    assert LMCut(task).evaluate(task.init) == 24
+    result = solve(task, "astar", ("lmcut",))
+    assert result.cost == 24 and result.statistics.expanded < 100

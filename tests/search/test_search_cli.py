@@ -117,11 +117,12 @@ def test_planners_lists_the_registry(capsys):
 
 
 def test_anytime_search_stopped_by_the_time_limit_keeps_its_best_plan(capsys, tmp_path):
-    """LAMA needs far longer than the limit to prove its last plan optimal on logistics p01."""
-    logistics = (str(DATA / "logistics00" / "domain.pddl"), str(DATA / "logistics00" / "p01.pddl"))
+    """LAMA needs far longer than the limit to prove its last plan optimal on elevators p01 (its
+    first plan takes a fraction of a second)."""
+    elevators = (str(DATA / "elevators" / "domain.pddl"), str(DATA / "elevators" / "p01.pddl"))
     plan_file = tmp_path / "plan"
-    code, out, err = tamp(capsys, "plan", *logistics, "-p", "lama", "--time-limit", "1.5", "--plan-file", str(plan_file))
+    code, out, err = tamp(capsys, "plan", *elevators, "-p", "lama", "--time-limit", "1.5", "--plan-file", str(plan_file))
     assert code == exitcodes.SUCCESS
     assert "best found" in err and "out of time" in out
-    domain, problem, _ = load_task(*logistics)
+    domain, problem, _ = load_task(*elevators)
     assert validate_plan(domain, problem, read_plan_file(str(plan_file)).plan).valid
