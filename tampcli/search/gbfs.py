@@ -28,10 +28,11 @@ def eager_greedy(ctx) -> SearchResult:
     n_h = len(heuristics)
     single = evaluators[0] if len(evaluators) == 1 else None
     helpers = [h for h in heuristics if h.provides_preferred] if options.preferred else []
-    helper_lists = [(n_h + j, heuristics.index(h)) for j, h in enumerate(helpers)]
+    # with preferred operators, each heuristic also orders a list of the states they lead to (as FD)
+    helper_lists = [(n_h + i, i) for i in range(n_h)] if helpers else []
     path_dependent = [h for h in heuristics if h.path_dependent]
     lists = range(n_h)
-    open_list = Alternation([False] * n_h + [True] * len(helpers), options.boost)
+    open_list = Alternation([False] * n_h + [True] * len(helper_lists), options.boost)
     push = open_list.push
     pop = open_list.pop
     applicable, successor = ctx.successors.applicable, ctx.successors.successor

@@ -39,7 +39,11 @@ def lazy_search(ctx, weight=None, cost_type=None, bound=None) -> SearchResult:
     helpers = [i for i, h in enumerate(heuristics) if h.provides_preferred] if options.preferred else []
     evaluators = [h.evaluate_preferred if i in helpers else h.evaluate for i, h in enumerate(heuristics)]
     path_dependent = [h for h in heuristics if h.path_dependent]
-    open_list = Alternation([False] * n_h + [True] * len(helpers), options.boost)
+    # as Fast Downward: with preferred operators, every heuristic also orders a list of the states
+    # they lead to, whichever heuristics named them (lama's landmark count guides among h_FF's
+    # helpful actions that way: visitall p09 305 expansions instead of 7,855)
+    n_preferred = n_h if helpers else 0
+    open_list = Alternation([False] * n_h + [True] * n_preferred, options.boost)
     push, pop = open_list.push, open_list.pop
     if weight is None:
         wn, wd = 1, 0                   # key h
@@ -89,8 +93,8 @@ def lazy_search(ctx, weight=None, cost_type=None, bound=None) -> SearchResult:
             for i in range(n_h):
                 push(i, (g2 + wn * values[i]) << KEY_SHIFT | entry)
             if a in preferred:
-                for j, i in enumerate(helpers):
-                    push(n_h + j, (g2 + wn * values[i]) << KEY_SHIFT | entry)
+                for i in range(n_h):
+                    push(n_h + i, (g2 + wn * values[i]) << KEY_SHIFT | entry)
 
         while True:                     # take the next entry whose state is worth evaluating
             key = pop()

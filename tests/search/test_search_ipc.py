@@ -76,3 +76,18 @@ def test_optimal_costs_agree(name):
         assert result.optimal
         costs[heuristic] = check(name, result)
     assert len(costs) >= 1 and len(set(costs.values())) == 1, costs
+
+
+@pytest.mark.parametrize("planner", ["lama-first", "gbfs"])
+def test_every_heuristic_orders_the_states_helpful_actions_lead_to(planner):
+    """With preferred operators, the landmark count (which names no preferred operator itself) also
+    orders a list of the states h_FF's helpful actions lead to, as in Fast Downward: on visitall p07
+    lama-first expanded 313 states for a 56-step plan when only h_FF ordered that list (now 45 for
+    28 steps), eager gbfs 150 for 51 (now 37 for 32)."""
+    folder = DATA / "visitall"
+    domain, problem, _ = load_task(folder / "domain.pddl", folder / "p07.pddl")
+    task = ground(domain, problem)
+    heuristics = () if planner == "lama-first" else ("hff", "lmcount")
+    result = solve(task, planner, heuristics, preferred=True)
+    assert pt.replay(task, result.plan) <= 40
+    assert result.statistics.expanded < 100
