@@ -3,6 +3,7 @@
     python benchmarks/bench_search.py                         # every suite, every problem, 60 s each
     python benchmarks/bench_search.py --suite gbfs-hff --domains gripper,blocks --time-limit 20
     python benchmarks/bench_search.py --startup               # start-up times only
+    python benchmarks/bench_search.py --suite astar-lmcut --peers fd   # without pyperplan
 
 One process at a time, each planner on the same problem in turn, wall-clock times of the whole
 process (parse and translate included). Suites:
@@ -238,8 +239,10 @@ def fmt(run: Run | None) -> str:
     return f"{run.seconds:.2f}s cost {cost}"
 
 
-def suite(name: str, domains, names, limit: float, every_problem: bool = False) -> None:
+def suite(name: str, domains, names, limit: float, every_problem: bool = False, only_peers=None) -> None:
     tamp_args, peers = SUITES[name]
+    if only_peers is not None:
+        peers = [(kind, args) for kind, args in peers if kind in only_peers]
     only = proven_by_fd() if name == "astar-lmcut" and not every_problem else None
     rows = []
     print(f"\n== {name}: tamp {' '.join(tamp_args)} vs {', '.join(k for k, _ in peers)}  (limit {limit:g} s)")
@@ -250,8 +253,8 @@ def suite(name: str, domains, names, limit: float, every_problem: bool = False) 
         cells = [f"{domain_name}/{problem_name}", fmt(mine)] + [fmt(t) for t in theirs]
         ratios = [f"x{t.seconds / mine.seconds:.1f}" for t in theirs if t and t.solved and mine.solved]
         print("  " + " | ".join(cells) + ("  " + " ".join(ratios) if ratios else ""), flush=True)
-    # a run over some domains or problems keeps the whole suite's last results
-    summarize(name, rows, peers, "" if not (domains or names) else "-subset")
+    # a run over some domains, problems or peers keeps the whole suite's last results
+    summarize(name, rows, peers, "" if not (domains or names or only_peers is not None) else "-subset")
 
 
 def summarize(name, rows, peers, tag: str = "") -> None:
@@ -327,6 +330,8 @@ def main(argv=None) -> None:
     parser.add_argument("--problems", help="comma-separated problem names (p01,p02)")
     parser.add_argument("--time-limit", type=float, default=60.0)
     parser.add_argument("--startup", action="store_true", help="only measure start-up times")
+    parser.add_argument("--peers", help="comma-separated peers to run (pyperplan, fd, mimir; default: every one "
+                                        "the suite has)")
     parser.add_argument("--every-problem", action="store_true",
                         help="astar-lmcut: also problems whose optimum FD did not prove (fd-reference.tsv)")
     args = parser.parse_args(argv)
@@ -341,8 +346,9 @@ def main(argv=None) -> None:
         return
     domains = args.domains.split(",") if args.domains else None
     names = args.problems.split(",") if args.problems else None
+    only_peers = set(args.peers.split(",")) if args.peers else None
     for name in args.suite or list(SUITES):
-        suite(name, domains, names, args.time_limit, args.every_problem)
+        suite(name, domains, names, args.time_limit, args.every_problem, only_peers)
 
 
 if __name__ == "__main__":
