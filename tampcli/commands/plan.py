@@ -116,7 +116,8 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     timings: dict[str, float] = {}
     try:
         with limits(time_limit, memory_bytes):
-            domain_model, problem_model, task = _load(domain, problem, strict, timings, quiet, keep_irrelevant)
+            domain_model, problem_model, task, left_out = _load(domain, problem, strict, timings, quiet,
+                                                                keep_irrelevant)
             result = _search(task, planner, heuristics, quiet,
                              dict(lazy=lazy or None, weight=weight, preferred=preferred, seed=seed))
     except OutOfTime:
@@ -141,7 +142,7 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
                 states = trace_states(domain_model, problem_model, plan)
             _write_run(run_file, plan, domain, problem, settings, states)
     if not quiet:
-        _print_statistics(task, result, plan, timings)
+        _print_statistics(task, result, plan, timings, left_out)
     if plan is None:
         click.echo(MESSAGES.get(result.status.value, f"no plan: {result.status.value}"), err=True)
     elif result.status.value in ("out of time", "interrupted", "out of memory"):
@@ -150,7 +151,7 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
 
 
 def _load(domain, problem, strict, timings, quiet, keep_irrelevant=False):
-    from ..ground import ground
+    from ..ground import GroundingStats, ground
     from ..lang import load_task
 
     clock = time.perf_counter
@@ -161,9 +162,10 @@ def _load(domain, problem, strict, timings, quiet, keep_irrelevant=False):
         for w in warnings:
             click.echo(w.render(), err=True)
     start = clock()
-    task = ground(domain_model, problem_model, keep_irrelevant=keep_irrelevant)
+    stats = GroundingStats()
+    task = ground(domain_model, problem_model, stats, keep_irrelevant=keep_irrelevant)
     timings["ground"] = clock() - start
-    return domain_model, problem_model, task
+    return domain_model, problem_model, task, (stats.irrelevant_facts, stats.irrelevant_actions)
 
 
 def _search(task, planner, heuristics, quiet, options):
@@ -231,7 +233,8 @@ def _write_run(run_file, plan, domain, problem, settings, states) -> None:
         raise UsageError(f"-o {run_file}: cannot write it: {exc.strerror}") from None
 
 
-def _print_statistics(task, result, plan, timings) -> None:
+def _print_statistics(task, result, plan, timings, left_out=(0, 0)) -> None:
+    """`left_out`: how many facts and actions the grounding took out as irrelevant to the goal."""
     from ..console import print_rows
 
     stats = result.statistics
@@ -242,6 +245,11 @@ def _print_statistics(task, result, plan, timings) -> None:
         ("ground time", f"{timings.get('ground', 0):.3f} s"),
         ("search time", f"{search:.3f} s"),
         ("facts / actions / axioms", f"{len(task.facts)} / {len(task.actions)} / {len(task.axioms)}"),
+    ]
+    facts, actions = left_out
+    if facts or actions:
+        rows.append(("left out as irrelevant", f"{facts} facts, {actions} actions"))
+    rows += [
         ("expanded", f"{stats.expanded:,}"),
         ("generated", f"{stats.generated:,}"),
         ("evaluated", f"{stats.evaluated:,}"),

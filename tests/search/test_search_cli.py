@@ -126,3 +126,17 @@ def test_anytime_search_stopped_by_the_time_limit_keeps_its_best_plan(capsys, tm
     assert "best found" in err and "out of time" in out
     domain, problem, _ = load_task(*elevators)
     assert validate_plan(domain, problem, read_plan_file(str(plan_file)).plan).valid
+
+
+def test_statistics_say_what_the_grounding_left_out(capsys):
+    satellite = (str(DATA / "satellite" / "domain.pddl"), str(DATA / "satellite" / "p01.pddl"))
+    from tampcli.ground import GroundingStats, ground
+
+    stats = GroundingStats()
+    ground(*load_task(*satellite)[:2], stats)
+    assert stats.irrelevant_actions > 0
+    code, out, _ = tamp(capsys, "plan", *satellite)
+    assert code == exitcodes.SUCCESS
+    assert f"{stats.irrelevant_facts} facts, {stats.irrelevant_actions} actions" in out
+    code, out, _ = tamp(capsys, "plan", *satellite, "--keep-irrelevant")
+    assert code == exitcodes.SUCCESS and "left out as irrelevant" not in out
