@@ -47,8 +47,9 @@ def command(domain: str, problem: str, as_json: bool, dump: bool, strict: bool, 
 
     Counts: facts (reachable and not static; derived ones included), derived facts, ground
     actions, axioms and axiom layers, and the facts and actions taken out as irrelevant to the
-    goal (nothing relevant reads the fact; the action has no effect that helps). Times (seconds) for each phase: parse, check,
-    normalize, ground (reachability, instantiation, axiom layers and task building).
+    goal (nothing relevant reads the fact; the action has no effect that helps). Times (seconds)
+    for each phase: parse, check, normalize, ground (reachability, instantiation, axiom layers,
+    task building and the relevance pass).
     """
     from ..ground import GroundingStats, ground
     from ..lang import check, parse_domain, parse_problem

@@ -61,8 +61,8 @@ MESSAGES = {
               help="Search the whole grounded task, also the facts and actions that cannot help reach the goal.")
 @stream_options
 def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_limit, memory_limit, seed,
-            quiet, plan_file, run_file, trace, strict, keep_irrelevant, algorithm, streams, stream_file, tau, max_samples,
-            explain, motion_planner, motion_time, gui) -> int:
+            quiet, plan_file, run_file, trace, strict, keep_irrelevant, algorithm, streams, stream_file, tau,
+            max_samples, explain, motion_planner, motion_time, gui) -> int:
     """Find a plan for PROBLEM of DOMAIN.
 
     \b

@@ -83,7 +83,6 @@ def prune_irrelevant(task: Task) -> tuple[Task, tuple[int, int, int]]:
         return tuple(sorted(new_id[f] for f in fs if keep[f]))
 
     kept_actions = []
-    noops = 0
     for i, a in enumerate(actions):
         if not relevant[i]:
             continue
@@ -97,7 +96,6 @@ def prune_irrelevant(task: Task) -> tuple[Task, tuple[int, int, int]]:
         add = tuple(f for f in ids(a.add) if f not in pre or f in deleted_somewhere)
         delete = tuple(f for f in ids(a.delete) if f not in pre_neg)
         if not (add or delete or conditional):
-            noops += 1
             continue
         kept_actions.append(GroundAction(a.name, a.args, pre, pre_neg, add, delete, tuple(conditional), a.cost))
     kept_axioms = tuple(GroundAxiom(new_id[ax.head], ids(ax.body), ids(ax.body_neg), ax.layer)

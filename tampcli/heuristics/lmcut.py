@@ -19,7 +19,7 @@ then expanded 586 states instead of 8. Among tied goals, the goal operator first
 fewer free operators reach: the plateau grows backwards through free operators, so a goal that an
 earlier cut already paid for would pull the achievers of other goals into one cut, counted once
 where they should count apiece (visitall p07's initial state: 16 instead of its optimum 24, and
-A* expanded 37,258 states instead of 27; freecell p02 2,914 instead of 110). Any choice among
+A* expanded 37,258 states instead of 27; freecell p02 2,914 instead of 142). Any choice among
 tied preconditions gives landmarks, so this costs no admissibility.
 
 Each fact keeps the list of operators it supports; entries go stale when a supporter changes (they
