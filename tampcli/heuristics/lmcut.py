@@ -19,8 +19,14 @@ then expanded 586 states instead of 8. Among tied goals, the goal operator first
 fewer free operators reach: the plateau grows backwards through free operators, so a goal that an
 earlier cut already paid for would pull the achievers of other goals into one cut, counted once
 where they should count apiece (visitall p07's initial state: 16 instead of its optimum 24, and
-A* expanded 37,258 states instead of 27; freecell p02 2,914 instead of 142). Any choice among
-tied preconditions gives landmarks, so this costs no admissibility.
+A* expanded 37,258 states instead of 27; freecell p02 2,914 instead of 142). And while the plateau
+is marked, a free operator whose supporter ties with another precondition takes the first one
+already in the plateau or reached by no free operator, as Fast Downward does since its goal-zone
+and border detection (on by default in the FD we compare with; without them FD gets 5 on mprime
+p07's initial state, as tamp did, with them 7): the plateau grows less, the cuts stay apart.
+mprime p07 A* 665 -> 46 expansions, satellite p05 640 -> 68, freecell p02 142 -> 32; rovers,
+as in FD, loses (p05 26,156 -> 62,169; FD 53,192). Any choice among tied preconditions gives
+landmarks, so none of this costs admissibility.
 
 Each fact keeps the list of operators it supports; entries go stale when a supporter changes (they
 are skipped by a check, and sets keep an operator from being counted twice).
@@ -125,17 +131,29 @@ class LMCut(Heuristic):
             h = 0
             while hmax[goal_fact]:
                 zone = unmarked[:]               # the goal plateau
-                plateau = []
+                zone[goal_fact] = True
+                plateau = [goal_fact]
                 stack = [goal_fact]
                 while stack:
                     p = stack.pop()
-                    if zone[p]:
-                        continue
-                    zone[p] = True
-                    plateau.append(p)
                     for op in achievers[p]:
                         if not cost[op] and supporter[op] >= 0:
-                            stack.append(supporter[op])
+                            s = supporter[op]
+                            # a tie goes to a precondition in the plateau already, or one that no
+                            # free operator reaches, where the plateau stops (FD's goal-zone and
+                            # border detection)
+                            c = hmax[s]
+                            for q in op_pre[op]:
+                                if hmax[q] == c and (zone[q] or all(cost[o] for o in achievers[q])):
+                                    if q != s:
+                                        supporter[op] = q
+                                        supports[q].append(op)
+                                        s = q
+                                    break
+                            if not zone[s]:
+                                zone[s] = True
+                                plateau.append(s)
+                                stack.append(s)
 
                 # A fact is cut off from the state when the plateau holds all that justifies it:
                 # count each fact's live achievers, kill the plateau, propagate the deaths.

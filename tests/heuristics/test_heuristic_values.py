@@ -196,17 +196,21 @@ def test_incremental_lmcut_from_the_parent_stays_admissible(task):
                     assert lmcut.evaluate(child) == DEAD_END
 
 
-def test_lmcut_breaks_supporter_ties_as_an_exploration_from_scratch_would():
-    """freecell p01 (optimum 8): with the old supporter kept on ties after a cut, LM-cut gave 5 in
-    the initial state and A* expanded 586 states; choosing as the first exploration does gives 8."""
+def _ipc_task(domain: str, problem: str):
+    """A problem copied from the IPC into tests/data, grounded."""
     from pathlib import Path
 
     from tampcli.ground import ground
     from tampcli.lang import load_task
 
-    folder = Path(__file__).parent.parent / "data" / "freecell"
-    domain, problem, _ = load_task(folder / "domain.pddl", folder / "p01.pddl")
-    task = ground(domain, problem)
+    folder = Path(__file__).parent.parent / "data" / domain
+    return ground(*load_task(folder / "domain.pddl", folder / f"{problem}.pddl")[:2])
+
+
+def test_lmcut_breaks_supporter_ties_as_an_exploration_from_scratch_would():
+    """freecell p01 (optimum 8): with the old supporter kept on ties after a cut, LM-cut gave 5 in
+    the initial state and A* expanded 586 states; choosing as the first exploration does gives 8."""
+    task = _ipc_task("freecell", "p01")
     assert LMCut(task).evaluate(task.init) == 8
 
 
@@ -214,15 +218,21 @@ def test_lmcut_prefers_a_goal_no_free_operator_reaches_among_tied_goals():
     """visitall p07 (optimum 24, Fast Downward's LM-cut 24): taking the highest-numbered of the tied
     goals made the plateau grow back through moves earlier cuts had made free, so cuts merged the
     moves into several cells: 16, and A* expanded 37,258 states."""
-    from pathlib import Path
-
-    from tampcli.ground import ground
-    from tampcli.lang import load_task
     from tampcli.search import solve
 
-    folder = Path(__file__).parent.parent / "data" / "visitall"
-    domain, problem, _ = load_task(folder / "domain.pddl", folder / "p07.pddl")
-    task = ground(domain, problem)
+    task = _ipc_task("visitall", "p07")
     assert LMCut(task).evaluate(task.init) == 24
     result = solve(task, "astar", ("lmcut",))
     assert result.cost == 24 and result.statistics.expanded < 100
+
+
+def test_lmcut_breaks_ties_of_free_operators_towards_the_plateau_border():
+    """freecell p02 (optimum 14): while the plateau is marked, a free operator whose supporter ties
+    with another precondition takes one in the plateau or reached by no free operator (Fast
+    Downward's goal-zone and border detection); without that A* expanded 142 states."""
+    from tampcli.search import solve
+
+    task = _ipc_task("freecell", "p02")
+    assert LMCut(task).evaluate(task.init) == 13
+    result = solve(task, "astar", ("lmcut",))
+    assert result.cost == 14 and result.statistics.expanded < 60
