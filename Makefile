@@ -4,7 +4,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: install demo test bench peers clean
+.PHONY: install demo test bench peers parsers clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -29,6 +29,11 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
+
+# After editing grammars/*.lark: rebuild the parse tables tamp starts with (tampcli/lang/lalr).
+# Until then tamp notices and compiles the edited grammar with lark at every start.
+parsers: $(STAMP)
+	$(BIN)/python -m tampcli.lang.lalr.generate
 
 # Peers are benchmark-only: never runtime dependencies of tamp.
 $(VENV)/.peers: $(STAMP)

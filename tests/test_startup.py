@@ -14,8 +14,9 @@ from tampcli.console import plain_rows
 GRIPPER = Path(__file__).parent / "data" / "gripper"
 
 # module prefixes a classical plan has no use for: the stream machinery, HDDL, the robot stack,
-# run files, and rich (only for a terminal)
-NOT_FOR_CLASSICAL = ("rich", "tampcli.streams.cli", "tampcli.streams.bindings", "tampcli.lang.stream_model",
+# run files, rich (only for a terminal) and lark's grammar compiler (the parse tables are built
+# ahead of time: tampcli/lang/lalr)
+NOT_FOR_CLASSICAL = ("rich", "lark", "tampcli.streams.cli", "tampcli.streams.bindings", "tampcli.lang.stream_model",
                      "tampcli.lang.hddl_model", "tampcli.htn", "tampcli.geometry", "tampcli.record", "pybullet",
                      "ompl", "mcap", "numpy")
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import re
 
-from lark import Token, Transformer
+from .lalr import Token, Transformer
 
 from .errors import Diagnostic, SourceError
 from .model import (

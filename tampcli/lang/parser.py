@@ -17,7 +17,6 @@ from .model import Domain, Loc, Problem
 # syntax_errors (difflib, its regexes) is imported only when a file has an error: every
 # `tamp plan` would pay for it otherwise
 
-GRAMMAR_DIR = Path(__file__).resolve().parent.parent / "grammars"
 
 MAX_FILE_BYTES = 32 * 1024 * 1024   # larger than any IPC task by two orders of magnitude
 MAX_NESTING = 1000                  # deeper is no real PDDL, and later passes recurse
@@ -34,19 +33,11 @@ BUILDERS = {
 def _lark(grammar: str):
     import importlib
 
-    import lark
+    from .lalr import load_parser
 
     module_name, class_name = BUILDERS[grammar].split(":")
     builder = getattr(importlib.import_module(module_name), class_name)()
-    parser = lark.Lark.open(
-        str(GRAMMAR_DIR / f"{grammar}.lark"),
-        parser="lalr",
-        lexer="contextual",
-        transformer=builder,
-        maybe_placeholders=False,
-        cache=True,
-    )
-    return parser, builder
+    return load_parser(grammar, builder), builder
 
 
 @lru_cache(maxsize=None)
@@ -164,7 +155,7 @@ def parse_text(text: str, name: str = "<string>", grammar: str = "pddl"):
     lowered = _lower(text)
     _check_nesting(lowered, name, text)
     parser, builder = _lark(grammar)
-    import lark.exceptions as lx
+    from .lalr import runtime as lx
 
     builder.file = name
     try:

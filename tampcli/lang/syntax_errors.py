@@ -249,7 +249,7 @@ def _acceptable(exc, fallback) -> set[str]:
 
 def _would_shift(conf, stack: list, term: str) -> bool:
     """Whether the automaton, after every reduction `term` triggers, shifts it (or accepts, for the end)."""
-    from lark.parsers.lalr_analysis import Shift
+    from .lalr.runtime import Shift
 
     while True:
         action, arg = conf.states[stack[-1]].get(term, (None, None))
@@ -288,7 +288,7 @@ def _pos_of_end(text: str) -> int:
 
 
 def syntax_diagnostic(exc, text: str, lowered: str, name: str, words) -> Diagnostic:
-    import lark.exceptions as lx
+    from .lalr import runtime as lx
 
     stripped = strip_comments(lowered)
     token = getattr(exc, "token", None)
