@@ -5,7 +5,8 @@ plumbing: the same text for every grammar) followed by the grammar's serialised 
 This splits the two: `runtime.py` once, and `<grammar>_tables.py` per grammar, each stamped
 with the checksum of the grammar files it was built from. Starting `tamp` then needs
 neither lark's grammar compiler nor its cache (the runtime imports only the standard
-library), which is about a fifth of `tamp plan`'s start-up on a small task.
+library): loading the parser takes 10-12 ms instead of 30, `tamp plan` on a small task
+0.115 s instead of 0.14. The runtime keeps the licence its header states (MPL-2.0).
 """
 from __future__ import annotations
 
