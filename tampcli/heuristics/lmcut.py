@@ -200,6 +200,7 @@ class LMCut(Heuristic):
                         if v < hmax[e]:
                             hmax[e] = v
                             heappush(heap, v << shift | e)
+                goal_moved = False
                 while heap:
                     key = heappop(heap)
                     f = key & mask
@@ -210,14 +211,15 @@ class LMCut(Heuristic):
                         if supporter[op] != f:
                             continue
                         if op == goal_op:
-                            best = dearest_goal(hmax, cost, supporter)
-                            best_cost = hmax[best]
-                        else:
-                            best = f
-                            best_cost = c
-                            for p in op_pre[op]:
-                                if hmax[p] > best_cost or hmax[p] == best_cost and p > best:
-                                    best, best_cost = p, hmax[p]
+                            # nothing needs the goal fact's value before the update ends: choose the
+                            # goal operator's supporter once, among final values
+                            goal_moved = True
+                            continue
+                        best = f
+                        best_cost = c
+                        for p in op_pre[op]:
+                            if hmax[p] > best_cost or hmax[p] == best_cost and p > best:
+                                best, best_cost = p, hmax[p]
                         if best != f:
                             supporter[op] = best
                             supports[best].append(op)
@@ -226,6 +228,12 @@ class LMCut(Heuristic):
                             if v < hmax[e]:
                                 hmax[e] = v
                                 heappush(heap, v << shift | e)
+                if goal_moved:
+                    best = dearest_goal(hmax, cost, supporter)
+                    if best != supporter[goal_op]:
+                        supporter[goal_op] = best
+                        supports[best].append(goal_op)
+                    hmax[goal_fact] = min(hmax[goal_fact], hmax[best] + cost[goal_op])
             return h
 
         def evaluate(state):
