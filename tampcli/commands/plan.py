@@ -35,7 +35,8 @@ MESSAGES = {
 @click.argument("problem", type=click.Path(exists=True, dir_okay=False))
 @click.option("-p", "--planner", default=DEFAULT_PLANNER, show_default=True, metavar="NAME",
               help="A search (astar, gbfs, ...) or a named configuration (lama, lama-first, seq-opt-lmcut, ...); "
-                   "`tamp planners` lists them.")
+                   "`tamp planners` lists them. Or an expression with heuristics and options: 'astar(lmcut())', "
+                   "'lazy-gbfs(hff, lmcount, preferred=true)'.")
 @click.option("-H", "--heuristic", "heuristics", multiple=True, metavar="NAME",
               help="Heuristic of the search; repeat to alternate several (greedy and lazy searches).")
 @click.option("--lazy", is_flag=True, default=False, help="Lazy evaluation for gbfs and wastar.")
@@ -70,6 +71,7 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
       tamp plan domain.pddl p01.pddl                         # lama-first
       tamp plan domain.pddl p01.pddl -p astar -H lmcut       # optimal
       tamp plan domain.pddl p01.pddl -p gbfs -H hff --lazy --preferred
+      tamp plan domain.pddl p01.pddl -p 'wastar(hff, w=3)'   # or FD style: 'eager_wastar([ff()], w=3)'
       tamp plan domain.pddl p01.pddl -p lama --time-limit 60 --plan-file sas_plan
       tamp plan examples/kitchen/domain.pddl examples/kitchen/problem.pddl -o run.mcap
       tamp plan examples/kitchen/domain.pddl examples/kitchen/problem.pddl --motion-planner prm
@@ -81,6 +83,22 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
         memory_bytes = parse_memory(memory_limit) if memory_limit is not None else None
     except ValueError as exc:
         raise UsageError(f"--memory-limit: {exc}") from None
+
+    from ..search.spec import is_expression, parse_planner
+
+    extra_options: dict = {}        # search options only an expression can set (cost_type, boost, ...)
+    if is_expression(planner):
+        spec = parse_planner(planner)
+        if heuristics:
+            raise UsageError(f"--heuristic: {planner!r} names its heuristics already")
+        planner, heuristics = spec.planner, spec.heuristics
+        extra_options = dict(spec.options)
+        for key, flag in (("lazy", lazy or None), ("weight", weight), ("preferred", preferred)):
+            if key in extra_options and flag is not None and flag != extra_options[key]:
+                raise UsageError(f"--{key} contradicts {key}= in --planner")
+        lazy = extra_options.pop("lazy", lazy)
+        weight = extra_options.pop("weight", weight)
+        preferred = extra_options.pop("preferred", preferred)
 
     from ..lang.detect import is_hddl
 
@@ -99,7 +117,7 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
             planner=None if planner == DEFAULT_PLANNER else planner, heuristics=heuristics, seed=seed,
             time_limit=time_limit, memory_limit=memory_bytes, max_samples=max_samples, tau=tau, explain=explain,
             quiet=quiet, plan_file=plan_file, run_file=run_file, strict=strict,
-            search_options=dict(lazy=lazy or None, weight=weight, preferred=preferred),
+            search_options=dict(lazy=lazy or None, weight=weight, preferred=preferred, **extra_options),
             geometry=dict(motion_planner=motion_planner, motion_time=motion_time, gui=gui))
     robot_flags = [f for f, v in (("--motion-planner", motion_planner), ("--motion-time", motion_time),
                                   ("--gui", gui)) if v]
@@ -111,7 +129,14 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     reg = registry()
     for message in reg.plugin_errors:
         click.echo(f"warning: {message}", err=True)
-    reg.resolve(planner, tuple(heuristics))          # unknown names fail before any parsing
+    _, _, fixed = reg.resolve(planner, tuple(heuristics))   # unknown names fail before any parsing
+    written = dict(extra_options, lazy=lazy or None, weight=weight, preferred=preferred)
+    for key, value in written.items():
+        if value is not None and key in fixed and fixed[key] != value:
+            from ..search.spec import format_value
+
+            raise UsageError(f"configuration {planner!r} fixes {key}={format_value(fixed[key])}; "
+                             f"name its search to choose {key} yourself (`tamp planners` shows it)")
 
     timings: dict[str, float] = {}
     try:
@@ -119,7 +144,8 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
             domain_model, problem_model, task, left_out = _load(domain, problem, strict, timings, quiet,
                                                                 keep_irrelevant)
             result = _search(task, planner, heuristics, quiet,
-                             dict(lazy=lazy or None, weight=weight, preferred=preferred, seed=seed))
+                             dict(lazy=lazy or None, weight=weight, preferred=preferred, seed=seed,
+                                  **extra_options))
     except OutOfTime:
         click.echo("no plan: time limit reached before the search started", err=True)
         return exitcodes.OUT_OF_TIME
@@ -132,7 +158,7 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
         _write_outputs(plan, plan_file)
         if run_file is not None:
             settings = {"planner": {"name": planner, "heuristics": list(heuristics), "lazy": lazy, "weight": weight,
-                                    "preferred": preferred},
+                                    "preferred": preferred, **extra_options},
                         "limits": {"time": time_limit, "memory": memory_limit}, "timings": timings, "seed": seed,
                         "keep_irrelevant": keep_irrelevant}
             states = None

@@ -44,6 +44,8 @@ def command(as_json: bool) -> int:
     from rich.console import Console
     from rich.table import Table
 
+    from ..search.spec import format_planner
+
     console = Console(highlight=False)
     for kind, title in KINDS:
         table = Table(title=title, title_justify="left", title_style="bold", expand=False)
@@ -55,7 +57,7 @@ def command(as_json: bool) -> int:
             caps = reg.configuration_capabilities(e)
             description = e.description + ("" if e.origin == "tamp" else f" [{e.origin}]")
             if kind == "configuration":
-                description += f"\n[dim]= {e.search}({', '.join(e.heuristic_names)})[/dim]"
+                description += f"\n[dim]= {format_planner(e.search, e.heuristic_names, e.options)}[/dim]"
             table.add_row(e.name, description, _supports(caps),
                           caps.summary("heuristic" if kind == "heuristic" else "search"))
         console.print(table)

@@ -1,0 +1,191 @@
+"""Planner expressions in Fast Downward's style: another way to write `-p`, `-H` and their options.
+
+    astar(lmcut())                      = -p astar -H lmcut
+    lazy-gbfs(hff, lmcount, preferred=true)
+    lazy_greedy([ff(), lmcount()], preferred=[ff()])     (Fast Downward's names)
+    wastar(hff(), w=3)                  = -p wastar -H hff --weight 3
+
+A search takes heuristics (a name, optionally with an empty `()`, or a list of them in brackets)
+and then options, the search options of tampcli.search.context: `w` or `weight` (a number), `lazy`,
+`preferred`, `reopen_closed` and ehc's `fallback` (true or false; `preferred` may also list the heuristics whose
+preferred operators are used, as in Fast Downward: they must be among those given), `cost_type`
+(normal, one, plusone), `boost` and `bound` (integers). Fast Downward's search and heuristic names
+map to tamp's (`eager_greedy` -> gbfs, `ff` -> hff, ...). `tamp planners` prints each
+configuration in this form.
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+from ..lang.errors import UsageError
+
+SEARCH_ALIASES = {
+    "eager_greedy": "gbfs",
+    "lazy_greedy": "lazy-gbfs",
+    "eager_wastar": "wastar",
+    "lazy_wastar": "lazy-wastar",
+}
+HEURISTIC_ALIASES = {"ff": "hff", "add": "hadd", "max": "hmax"}
+# option -> the values it takes: "number", "int", "bool" or the allowed names
+OPTIONS = {"weight": "number", "lazy": "bool", "preferred": "bool", "reopen_closed": "bool",
+           "cost_type": ("normal", "one", "plusone"), "boost": "int", "bound": "int",
+           "fallback": "bool"}     # ehc: greedy best-first search when hill climbing fails
+OPTION_ALIASES = {"w": "weight"}
+
+_TOKEN = re.compile(r"\s*(?:(?P<name>[A-Za-z_][A-Za-z0-9_\-]*)|(?P<number>[0-9]+(?:\.[0-9]*)?)|(?P<punct>[()\[\],=]))")
+
+
+@dataclass(frozen=True)
+class PlannerSpec:
+    planner: str
+    heuristics: tuple[str, ...] = ()
+    options: dict = field(default_factory=dict)     # lazy, weight, preferred: only those written
+
+
+def is_expression(text: str) -> bool:
+    return "(" in text
+
+
+def parse_planner(text: str) -> PlannerSpec:
+    """`name(args)` -> PlannerSpec; a UsageError pointing at the column that is wrong."""
+    tokens = _tokenize(text)
+    pos = 0
+
+    def fail(message, at=None):
+        column = tokens[pos][2] if at is None else at
+        raise UsageError(f"--planner {text!r}: {message}\n  {text}\n  {' ' * column}^")
+
+    def peek():
+        return tokens[pos][1]
+
+    def take(expected=None):
+        nonlocal pos
+        kind, value, _ = tokens[pos]
+        if expected is not None and value != expected:
+            fail(f"expected '{expected}'" + (f", found '{value}'" if value else " before the end"))
+        pos += 1
+        return kind, value
+
+    def heuristic():
+        kind, name = take()
+        if kind != "name":
+            fail_back(f"expected a heuristic name, found '{name}'" if name else "expected a heuristic name")
+        if peek() == "(":
+            take("(")
+            if tokens[pos][0] == "end":
+                fail("expected ')' before the end")
+            if peek() != ")":
+                fail("tamp's heuristics take no options here (the search's options go after its heuristics)")
+            take(")")
+        return HEURISTIC_ALIASES.get(name, name)
+
+    def fail_back(message):
+        nonlocal pos
+        pos -= 1
+        fail(message)
+
+    def heuristic_list():
+        take("[")
+        names = []
+        if peek() != "]":
+            names.append(heuristic())
+            while peek() == ",":
+                take(",")
+                names.append(heuristic())
+        take("]")
+        return names
+
+    kind, name = take()
+    if kind != "name":
+        fail_back("expected a search or configuration name")
+    planner = SEARCH_ALIASES.get(name, name)
+    heuristics: list[str] = []
+    options: dict = {}
+    preferred_names = None
+    take("(")
+    while peek() != ")":
+        if tokens[pos][0] == "end":
+            fail("expected ')' before the end")
+        if heuristics or options:
+            take(",")
+        if peek() == "[":
+            heuristics += heuristic_list()
+            continue
+        if tokens[pos][0] == "name" and tokens[pos + 1][1] == "=":
+            start = tokens[pos][2]
+            _, written = take()
+            take("=")
+            key = OPTION_ALIASES.get(written, written)
+            if key not in OPTIONS:
+                fail(f"unknown option '{written}' (options: {', '.join(OPTIONS)}; w for weight)", at=start)
+            if key in options:
+                fail(f"option '{written}' given twice", at=start)
+            if key == "preferred" and peek() == "[":
+                preferred_names = heuristic_list()
+                options[key] = bool(preferred_names)
+                continue
+            options[key] = _value(written, OPTIONS[key], take(), fail_back)
+            continue
+        if options:
+            fail("heuristics come before the options")
+        heuristics.append(heuristic())
+    take(")")
+    if tokens[pos][0] != "end":
+        fail(f"unexpected '{peek()}' after the expression")
+    if preferred_names:
+        missing = [h for h in preferred_names if h not in heuristics]
+        if missing:
+            raise UsageError(f"--planner {text!r}: preferred=[{', '.join(missing)}] names heuristics the "
+                             f"search does not use ({', '.join(heuristics) or 'none'})")
+    return PlannerSpec(planner, tuple(heuristics), options)
+
+
+def _value(option: str, wanted, token, fail_back):
+    kind, text = token
+    if wanted == "bool":
+        if text not in ("true", "false"):
+            fail_back(f"'{option}' takes true or false")
+        return text == "true"
+    if wanted == "number" or wanted == "int":
+        if kind != "number" or wanted == "int" and "." in text:
+            fail_back(f"'{option}' takes {'an integer' if wanted == 'int' else 'a number'}")
+        return int(text) if wanted == "int" else float(text)
+    if text not in wanted:
+        fail_back(f"'{option}' takes one of {', '.join(wanted)}")
+    return text
+
+
+def format_value(value) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float) and value.is_integer():
+        return str(int(value))
+    return str(value)
+
+
+def format_planner(search: str, heuristics, options: dict) -> str:
+    """The expression parse_planner reads back as this search, heuristics and options."""
+    unknown = [k for k in options if k not in OPTIONS]
+    if unknown:
+        raise ValueError(f"options an expression cannot write: {', '.join(unknown)}")
+    parts = [*heuristics, *(f"{k}={format_value(v)}" for k, v in options.items())]
+    return f"{search}({', '.join(parts)})"
+
+
+def _tokenize(text: str) -> list[tuple[str, str, int]]:
+    """(kind, text, column) for every token, then ("end", "", column)."""
+    tokens = []
+    pos = 0
+    while True:
+        rest = text[pos:]
+        if not rest.strip():
+            tokens.append(("end", "", len(text.rstrip())))
+            return tokens
+        m = _TOKEN.match(text, pos)
+        if m is None:
+            column = pos + len(rest) - len(rest.lstrip())
+            raise UsageError(f"--planner {text!r}: unexpected character {text[column]!r}\n  {text}\n  {' ' * column}^")
+        kind = m.lastgroup
+        tokens.append((kind, m.group(kind), m.start(kind)))
+        pos = m.end()

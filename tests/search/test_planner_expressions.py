@@ -1,0 +1,97 @@
+"""`--planner 'astar(lmcut())'`: Fast Downward-style expressions for a search, its heuristics and
+options (tampcli/search/spec.py)."""
+import re
+
+import pytest
+
+from tampcli import exitcodes
+from tampcli.lang.errors import UsageError
+from tampcli.registry import registry
+from tampcli.search.spec import format_planner, parse_planner
+
+from test_search_cli import GRIPPER, tamp
+
+
+@pytest.mark.parametrize("text, planner, heuristics, options", [
+    ("astar(lmcut())", "astar", ("lmcut",), {}),
+    ("astar(lmcut)", "astar", ("lmcut",), {}),
+    ("wastar(hff, w=3)", "wastar", ("hff",), {"weight": 3.0}),
+    ("gbfs(hff, hadd, lazy=true, preferred=false)", "gbfs", ("hff", "hadd"), {"lazy": True, "preferred": False}),
+    ("lazy_greedy([ff(), lmcount()], preferred=[ff()], cost_type=one, reopen_closed=false)", "lazy-gbfs",
+     ("hff", "lmcount"), {"preferred": True, "cost_type": "one", "reopen_closed": False}),
+    ("eager_greedy([add()], boost=0, bound=40)", "gbfs", ("hadd",), {"boost": 0, "bound": 40}),
+    (" bfs ( ) ", "bfs", (), {}),
+])
+def test_expressions_parse(text, planner, heuristics, options):
+    spec = parse_planner(text)
+    assert (spec.planner, spec.heuristics, spec.options) == (planner, heuristics, options)
+
+
+@pytest.mark.parametrize("text, words, column", [
+    ("astar(lmcut", "expected ')' before the end", 11),
+    ("astar(lmcut(", "expected ')' before the end", 12),
+    ("astar(lmcut hmax)", "expected ','", 12),
+    ("astar(w=2, lmcut)", "heuristics come before the options", 11),
+    ("gbfs(hff, lazy=yes)", "'lazy' takes true or false", 15),
+    ("gbfs(hff, cost_type=two)", "'cost_type' takes one of normal, one, plusone", 20),
+    ("gbfs(hff, bound=1.5)", "'bound' takes an integer", 16),
+    ("gbfs(hff, speed=1)", "unknown option 'speed'", 10),
+    ("gbfs(hff, w=2, weight=3)", "given twice", 15),
+    ("lmcount(lm_factory=lm_rhw())", "unknown option 'lm_factory'", 8),
+    ("gbfs(lmcount(lm_factory=lm_rhw()))", "take no options", 13),
+    ("astar(lmcut()) astar", "unexpected 'astar'", 15),
+    ("astar(lm%cut)", "unexpected character '%'", 8),
+])
+def test_malformed_expressions_point_at_the_column(text, words, column):
+    with pytest.raises(UsageError) as info:
+        parse_planner(text)
+    message = str(info.value)
+    assert words in message
+    caret = message.splitlines()[-1]
+    assert caret.index("^") - 2 == column, message
+
+
+def test_preferred_may_name_only_the_searchs_heuristics():
+    with pytest.raises(UsageError, match=r"preferred=\[lmcount\] names heuristics the search does not use"):
+        parse_planner("lazy_greedy([ff()], preferred=[lmcount()])")
+
+
+def test_every_configuration_reads_back_from_what_tamp_planners_shows():
+    configurations = list(registry().of_kind("configuration"))
+    assert {"lama", "lama-first", "ff"} <= {e.name for e in configurations}
+    for entry in configurations:
+        spec = parse_planner(format_planner(entry.search, entry.heuristic_names, entry.options))
+        assert (spec.planner, spec.heuristics, spec.options) == (entry.search, tuple(entry.heuristic_names),
+                                                                  dict(entry.options))
+
+
+def _search_figures(out):
+    return {row: re.search(rf"{row}\s+([\d,]+)", out).group(1) for row in ("expanded", "evaluated", "plan cost")}
+
+
+@pytest.mark.parametrize("expression, flags", [
+    ("astar(lmcut())", ("-p", "astar", "-H", "lmcut")),
+    ("wastar(hff(), w=3)", ("-p", "wastar", "-H", "hff", "-w", "3")),
+    ("lazy_greedy([ff(), lmcount()], preferred=[ff()], cost_type=one, reopen_closed=false)", ("-p", "lama-first")),
+])
+def test_an_expression_plans_as_its_flags_do(capsys, expression, flags):
+    code, by_expression, _ = tamp(capsys, "plan", *GRIPPER, "-p", expression)
+    assert code == exitcodes.SUCCESS
+    code, by_flags, _ = tamp(capsys, "plan", *GRIPPER, *flags)
+    assert code == exitcodes.SUCCESS
+    assert _search_figures(by_expression) == _search_figures(by_flags)
+    assert by_expression.split("status")[0] == by_flags.split("status")[0]     # the same plan
+
+
+@pytest.mark.parametrize("args, words", [
+    (("-p", "astar(lmcut())", "-H", "hff"), "names its heuristics already"),
+    (("-p", "wastar(hff, w=3)", "-w", "2"), "--weight contradicts weight="),
+    (("-p", "lama-first(cost_type=normal)"), "configuration 'lama-first' fixes cost_type=one"),
+    (("-p", "lama-first", "--no-preferred"), "fixes preferred=true"),
+    (("-p", "astar(lmcut"), "expected ')' before the end"),
+])
+def test_contradictions_are_usage_errors(capsys, args, words):
+    code, out, err = tamp(capsys, "plan", *GRIPPER, *args)
+    assert code == exitcodes.USAGE_ERROR
+    assert words in err and "Traceback" not in err
+    assert out == ""
