@@ -13,6 +13,14 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import BinaryIO
 
+from . import exitcodes
+from .lang.errors import TampError
+
+
+class OutputError(TampError):
+    """An output file that cannot be written (the folder vanished, the disk is full, ...)."""
+    exit_code = exitcodes.USAGE_ERROR
+
 
 def write_atomically(path: str | Path, write: Callable[[BinaryIO], None]) -> Path:
     """Call `write(f)` on a temporary binary file beside `path`, then rename it to `path`.
@@ -25,7 +33,10 @@ def write_atomically(path: str | Path, write: Callable[[BinaryIO], None]) -> Pat
         mode = stat.S_IMODE(os.stat(target).st_mode)
     except FileNotFoundError:
         mode = 0o666 & ~_umask()
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    except OSError as exc:
+        raise OutputError(f"{path}: cannot write it: {exc.strerror or exc}") from None
     try:
         with os.fdopen(fd, "wb") as f:
             write(f)
@@ -33,9 +44,11 @@ def write_atomically(path: str | Path, write: Callable[[BinaryIO], None]) -> Pat
             os.fsync(f.fileno())
         os.chmod(tmp, mode)
         os.replace(tmp, target)
-    except BaseException:
+    except BaseException as exc:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
+        if isinstance(exc, OSError):
+            raise OutputError(f"{path}: cannot write it: {exc.strerror or exc}") from None
         raise
     return target
 

@@ -18,7 +18,7 @@ INTERRUPTED = 130           # Ctrl-C before anything was found
 TABLE = [
     (SUCCESS, "success: plan found, input valid, or plan valid"),
     (PLAN_INVALID, "tamp validate: the plan is invalid; tamp fmt --check: a file is not in canonical form"),
-    (USAGE_ERROR, "bad command line (unknown option, missing argument, file not found)"),
+    (USAGE_ERROR, "bad command line (unknown option, missing argument, file not found, an output file that cannot be written)"),
     (UNSOLVABLE, "the task is proved unsolvable"),
     (UNSOLVED_INCOMPLETE, "search ended without a plan and without a proof (incomplete planner)"),
     (OUT_OF_MEMORY, "memory limit reached without a plan"),

@@ -17,6 +17,7 @@ import click
 
 from .. import exitcodes
 from ..streams.options import stream_options
+from .paths import OutputPath
 
 DEFAULT_PLANNER = "lama-first"
 STATUS_DELAY = 1.0          # seconds of search before the live status line appears
@@ -50,9 +51,9 @@ MESSAGES = {
               help="Address-space limit, e.g. 4G or 500M (MiB without a unit).")
 @click.option("--seed", type=int, default=None, help="Shuffle successors with this seed (tie-breaking).")
 @click.option("-q", "--quiet", is_flag=True, default=False, help="Print only the plan: no statistics, no status line.")
-@click.option("--plan-file", type=click.Path(dir_okay=False, writable=True), default=None, metavar="PATH",
+@click.option("--plan-file", type=OutputPath(), default=None, metavar="PATH",
               help="Also write the plan in IPC / Fast Downward format.")
-@click.option("-o", "--output", "run_file", type=click.Path(dir_okay=False, writable=True), default=None,
+@click.option("-o", "--output", "run_file", type=OutputPath(), default=None,
               metavar="RUN.mcap",
               help="Also write a run file (MCAP: the plan, the input files, settings, statistics) for "
                    "`tamp validate` and `tamp replay`; default: none.")

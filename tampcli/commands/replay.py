@@ -9,6 +9,7 @@ from pathlib import Path
 import click
 
 from .. import exitcodes
+from .paths import OutputPath
 
 HELP = f"""Step through a run file: for each step, the facts it adds and deletes.
 
@@ -57,7 +58,7 @@ def _table(steps, title=None):
 @click.command("replay", help=HELP)
 @click.argument("run_file", type=click.Path(exists=True, dir_okay=False))
 @click.option("--step", "pause", is_flag=True, help="Show one step at a time; press Enter for the next (in a terminal).")
-@click.option("-o", "--output", type=click.Path(dir_okay=False, writable=True),
+@click.option("-o", "--output", type=OutputPath(),
               help="Write a replay log (MCAP) with the state after each step (a robot plan: its simulated motion).")
 @click.option("--render", "render_path", type=click.Path(),
               help="Robot plans: draw the replay into PATH.gif, or into a folder of PNG frames (PATH/).")

@@ -13,6 +13,7 @@ import time
 import click
 
 from .. import exitcodes
+from .paths import OutputPath
 
 HELP = f"""Check plans: each step's action, argument types and preconditions, the goal, the cost.
 
@@ -142,7 +143,7 @@ def _summary(outcomes) -> dict:
 @click.command("validate", help=HELP)
 @click.argument("files", nargs=-1, required=True, type=click.Path(exists=True, dir_okay=False))
 @click.option("--json", "as_json", is_flag=True, help="Print a machine-readable report (one JSON object) instead.")
-@click.option("--junit", "junit_path", type=click.Path(dir_okay=False, writable=True),
+@click.option("--junit", "junit_path", type=OutputPath(),
               help="Also write JUnit XML to this file: one test case per plan.")
 @click.option("--resolution", type=click.FloatRange(min=0, min_open=True), default=None, metavar="RAD",
               help="Robot runs: joint-space distance between the configurations checked for collisions "

@@ -114,5 +114,6 @@ def test_run_files_and_pddl_files_cannot_be_mixed(tmp_path, capsys):
 
 
 def test_an_unwritable_junit_path_is_a_usage_error(tmp_path, capsys):
-    code, _, err = run_cli(capsys, "validate", "--junit", tmp_path / "missing" / "r.xml", *DEPOTS, GOOD)
-    assert code == exitcodes.USAGE_ERROR and "cannot write it" in err
+    code, out, err = run_cli(capsys, "validate", "--junit", tmp_path / "missing" / "r.xml", *DEPOTS, GOOD)
+    assert code == exitcodes.USAGE_ERROR and "does not exist" in err
+    assert out == ""                    # refused before any plan is checked

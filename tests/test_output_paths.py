@@ -1,0 +1,59 @@
+"""Output files (plan files, run files, reports): a path that cannot be written is refused before
+the work starts, and a write that fails at the end is a clear usage error, never a traceback."""
+import errno
+import os
+import tempfile
+from pathlib import Path
+
+import pytest
+
+from tampcli import exitcodes
+from tampcli.cli import main
+
+GRIPPER = [str(Path(__file__).parent / "data" / "gripper" / name) for name in ("domain.pddl", "p01.pddl")]
+
+
+def tamp(capsys, *args):
+    with pytest.raises(SystemExit) as info:
+        main([str(a) for a in args])
+    out = capsys.readouterr()
+    return info.value.code, out.out, out.err
+
+
+@pytest.mark.parametrize("option", ["--plan-file", "-o"])
+def test_a_missing_folder_is_refused_before_planning(capsys, tmp_path, monkeypatch, option):
+    import tampcli.lang
+
+    def never(*args, **kwargs):
+        raise AssertionError("parsed although the output cannot be written")
+
+    monkeypatch.setattr(tampcli.lang, "load_task", never)
+    code, out, err = tamp(capsys, "plan", *GRIPPER, option, tmp_path / "missing" / "out")
+    assert code == exitcodes.USAGE_ERROR
+    assert "does not exist" in err and "Traceback" not in err
+    assert out == ""
+
+
+def test_a_directory_is_not_an_output_file(capsys, tmp_path):
+    code, _, err = tamp(capsys, "plan", *GRIPPER, "--plan-file", tmp_path)
+    assert code == exitcodes.USAGE_ERROR and "is a directory" in err
+
+
+def test_a_read_only_folder_is_refused(capsys, tmp_path, monkeypatch):
+    # os.access, as a user without root would see a folder with mode 0500 (root may write anywhere)
+    folder = os.path.realpath(tmp_path)
+    monkeypatch.setattr(os, "access", lambda path, mode: not (mode & os.W_OK and os.path.realpath(path) == folder))
+    code, _, err = tamp(capsys, "plan", *GRIPPER, "--plan-file", tmp_path / "plan")
+    assert code == exitcodes.USAGE_ERROR and "not writable" in err
+
+
+def test_a_write_that_fails_at_the_end_is_a_usage_error(capsys, tmp_path, monkeypatch):
+    def disk_full(*args, **kwargs):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(tempfile, "mkstemp", disk_full)
+    code, out, err = tamp(capsys, "plan", *GRIPPER, "--plan-file", tmp_path / "plan")
+    assert code == exitcodes.USAGE_ERROR
+    assert "cannot write it: No space left on device" in err and "Traceback" not in err
+    assert "(pick" in out                   # the plan itself was printed before
+    assert list(tmp_path.iterdir()) == []   # and nothing half-written is left
