@@ -13,7 +13,7 @@ OUT_OF_TIME = 23            # time limit hit before a plan was found (FD: SEARCH
 CRITICAL_ERROR = 30         # a bug in tamp: please report it (run with --debug for the traceback)
 INPUT_ERROR = 31            # a syntax or semantic error in an input file (FD: TRANSLATE_INPUT_ERROR)
 UNSUPPORTED = 34            # the chosen planner does not support a feature the task uses (FD: SEARCH_UNSUPPORTED)
-INTERRUPTED = 130           # Ctrl-C before anything was found
+INTERRUPTED = 130           # Ctrl-C (or SIGTERM) before anything was found
 
 TABLE = [
     (SUCCESS, "success: plan found, input valid, or plan valid"),
@@ -26,5 +26,5 @@ TABLE = [
     (CRITICAL_ERROR, "internal error in tamp (a bug: rerun with --debug and report it)"),
     (INPUT_ERROR, "syntax or semantic error in an input file"),
     (UNSUPPORTED, "the planner does not support a feature the task uses"),
-    (INTERRUPTED, "interrupted (Ctrl-C) before anything was found"),
+    (INTERRUPTED, "interrupted (Ctrl-C or SIGTERM) before anything was found"),
 ]

@@ -52,7 +52,8 @@ MESSAGES = {
 @click.option("--seed", type=int, default=None, help="Shuffle successors with this seed (tie-breaking).")
 @click.option("-q", "--quiet", is_flag=True, default=False, help="Print only the plan: no statistics, no status line.")
 @click.option("--plan-file", type=OutputPath(), default=None, metavar="PATH",
-              help="Also write the plan in IPC / Fast Downward format.")
+              help="Also write the plan in IPC / Fast Downward format; kept up to date with every better "
+                   "plan while an anytime search (lama) runs.")
 @click.option("-o", "--output", "run_file", type=OutputPath(), default=None,
               metavar="RUN.mcap",
               help="Also write a run file (MCAP: the plan, the input files, settings, statistics) for "
@@ -146,7 +147,7 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
                                                                 keep_irrelevant)
             result = _search(task, planner, heuristics, quiet,
                              dict(lazy=lazy or None, weight=weight, preferred=preferred, seed=seed,
-                                  **extra_options))
+                                  on_plan=_plan_file_keeper(task, plan_file), **extra_options))
     except OutOfTime:
         click.echo("no plan: time limit reached before the search started", err=True)
         return exitcodes.OUT_OF_TIME
@@ -208,6 +209,29 @@ def _search(task, planner, heuristics, quiet, options):
     finally:
         if status is not None:
             status.stop()
+
+
+def _plan_file_keeper(task, plan_file):
+    """With --plan-file, the file holds the best plan so far while an anytime search goes on: a
+    run killed outright (SIGKILL, a batch system's limit) still leaves its best plan behind."""
+    if plan_file is None:
+        return None
+    from ..atomic import OutputError, write_text_atomically
+    from ..plan import Plan, PlanStep
+
+    actions = task.actions
+    failed = []
+
+    def keep(cost, action_ids):
+        if failed:
+            return
+        steps = tuple(PlanStep(actions[a].name, actions[a].args, actions[a].cost) for a in action_ids)
+        try:
+            write_text_atomically(plan_file, Plan(steps, unit_cost=not task.uses_costs).to_ipc())
+        except OutputError:
+            failed.append(True)         # the search goes on; the write at the end reports why
+
+    return keep
 
 
 def _describe(planner, heuristics, lazy, weight) -> str:

@@ -41,8 +41,10 @@ def weight_ratio(weight: float) -> tuple[int, int]:
 
 class SearchContext:
     def __init__(self, task, heuristics: Sequence[HeuristicFactory] = (), options: SearchOptions | None = None,
-                 statistics: Statistics | None = None):
+                 statistics: Statistics | None = None, on_plan: Callable[[int, list[int]], None] | None = None):
+        """`on_plan(cost, action ids)` is called with every plan cheaper than the ones before."""
         self.task = task
+        self.on_plan = on_plan
         self.heuristic_factories = tuple(heuristics)
         self.options = options or SearchOptions()
         self.statistics = statistics or Statistics()
@@ -98,6 +100,8 @@ class SearchContext:
         if not self.plans or cost < self.plans[-1][0]:
             self.plans.append((cost, list(plan)))
             self.statistics.plans_found += 1
+            if self.on_plan is not None:
+                self.on_plan(cost, list(plan))
         return cost
 
     @property

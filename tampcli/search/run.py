@@ -11,7 +11,7 @@ from .result import SearchResult, Statistics, Status
 
 
 def solve(task, planner: str = "lama-first", heuristics=(), statistics: Statistics | None = None,
-          time_limit: float | None = None, **options) -> SearchResult:
+          time_limit: float | None = None, on_plan=None, **options) -> SearchResult:
     """Run a registered planner on a grounded task.
 
     `planner` names a search or a configuration, `heuristics` the heuristics of a search; `options`
@@ -19,6 +19,8 @@ def solve(task, planner: str = "lama-first", heuristics=(), statistics: Statisti
     own options win over these. Raises UnsupportedError when a part cannot handle the task, UsageError
     for unknown names. Time limit, memory limit and Ctrl-C end the search with the best plan so far;
     `time_limit` (seconds; enforced in the main thread only, see limits.py) sets one for this call.
+    `on_plan(cost, action ids)` hears of every plan as soon as it is found, each cheaper than the
+    last (an anytime search finds several): `tamp plan --plan-file` keeps the file up to date with it.
     """
     from ..registry import registry
 
@@ -31,7 +33,7 @@ def solve(task, planner: str = "lama-first", heuristics=(), statistics: Statisti
     search_options = SearchOptions(**{k: v for k, v in merged.items() if k in known})
     search_options.extra.update({k: v for k, v in merged.items() if k not in known})
     stats = statistics or Statistics()
-    ctx = SearchContext(task, [e.load() for e in heuristic_entries], search_options, stats)
+    ctx = SearchContext(task, [e.load() for e in heuristic_entries], search_options, stats, on_plan)
     search = search_entry.load()
 
     start = time.perf_counter()

@@ -13,6 +13,7 @@ from tampcli.validate import validate_plan
 DATA = Path(__file__).resolve().parent.parent / "data"
 GRIPPER = (str(DATA / "gripper" / "domain.pddl"), str(DATA / "gripper" / "p01.pddl"))
 BRIEFCASE = (str(DATA / "briefcaseworld" / "domain.pddl"), str(DATA / "briefcaseworld" / "p01.pddl"))
+ELEVATORS = (str(DATA / "elevators" / "domain.pddl"), str(DATA / "elevators" / "p01.pddl"))
 HERE = Path(__file__).resolve().parent / "data"
 TOKENS = str(HERE / "tokens-domain.pddl")
 
@@ -119,12 +120,11 @@ def test_planners_lists_the_registry(capsys):
 def test_anytime_search_stopped_by_the_time_limit_keeps_its_best_plan(capsys, tmp_path):
     """LAMA needs far longer than the limit to prove its last plan optimal on elevators p01 (its
     first plan takes a fraction of a second)."""
-    elevators = (str(DATA / "elevators" / "domain.pddl"), str(DATA / "elevators" / "p01.pddl"))
     plan_file = tmp_path / "plan"
-    code, out, err = tamp(capsys, "plan", *elevators, "-p", "lama", "--time-limit", "1.5", "--plan-file", str(plan_file))
+    code, out, err = tamp(capsys, "plan", *ELEVATORS, "-p", "lama", "--time-limit", "1.5", "--plan-file", str(plan_file))
     assert code == exitcodes.SUCCESS
     assert "best found" in err and "out of time" in out
-    domain, problem, _ = load_task(*elevators)
+    domain, problem, _ = load_task(*ELEVATORS)
     assert validate_plan(domain, problem, read_plan_file(str(plan_file)).plan).valid
 
 
@@ -140,3 +140,54 @@ def test_statistics_say_what_the_grounding_left_out(capsys):
     assert f"{stats.irrelevant_facts} facts, {stats.irrelevant_actions} actions" in out
     code, out, _ = tamp(capsys, "plan", *satellite, "--keep-irrelevant")
     assert code == exitcodes.SUCCESS and "left out as irrelevant" not in out
+
+
+def test_an_anytime_search_reports_each_cheaper_plan_as_it_is_found():
+    from tampcli.ground import ground
+    from tampcli.search import solve
+
+    domain, problem, _ = load_task(*ELEVATORS)
+    task = ground(domain, problem)
+    heard = []
+    result = solve(task, "lama", time_limit=3, on_plan=lambda cost, plan: heard.append((cost, plan)))
+    assert len(heard) >= 2, "elevators p01 should give LAMA more than one plan"
+    costs = [cost for cost, _ in heard]
+    assert costs == sorted(set(costs), reverse=True)            # each cheaper than the one before
+    assert heard[-1] == (result.cost, list(result.plan))
+    from tampcli.plan import Plan, PlanStep
+
+    actions = task.actions
+    for cost, plan in heard:
+        steps = tuple(PlanStep(actions[a].name, actions[a].args) for a in plan)
+        report = validate_plan(domain, problem, Plan(steps, unit_cost=False))
+        assert report.valid and report.cost == cost
+
+
+def test_sigterm_stops_an_anytime_search_with_its_plan_file_already_written(tmp_path):
+    """The plan file is written when the first plan is found, long before LAMA would end on its own;
+    SIGTERM then ends tamp as Ctrl-C does: exit 0 with the best plan."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    plan_file = tmp_path / "plan"
+    process = subprocess.Popen([sys.executable, "-m", "tampcli", "plan", *ELEVATORS, "-p", "lama",
+                                "--plan-file", str(plan_file)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True)
+    try:
+        deadline = time.monotonic() + 120
+        while not plan_file.exists() and process.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert plan_file.exists() and process.poll() is None, "no plan file while LAMA was still improving"
+        written_early = read_plan_file(str(plan_file)).plan
+        process.send_signal(signal.SIGTERM)
+        out, err = process.communicate(timeout=60)
+    finally:
+        process.kill()
+    assert process.returncode == exitcodes.SUCCESS, err
+    assert "interrupted" in err and "best found" in err
+    domain, problem, _ = load_task(*ELEVATORS)
+    final = read_plan_file(str(plan_file)).plan
+    assert validate_plan(domain, problem, written_early).valid
+    assert validate_plan(domain, problem, final).valid
