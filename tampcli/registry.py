@@ -248,6 +248,8 @@ def _builtins(r: Registry) -> None:
 
     r.add_configuration("lama", "LAMA 2011: anytime, h_FF + landmark count, preferred operators",
                         "iterated", ("hff", "lmcount"), {"preferred": True})
+    r.add_configuration("seq-sat-lama-2011", "lama under Fast Downward's other name for it",
+                        "iterated", ("hff", "lmcount"), {"preferred": True})
     r.add_configuration("lama-first", "LAMA's first iteration: lazy greedy h_FF + landmark count, preferred ops",
                         "lazy-gbfs", ("hff", "lmcount"), {"preferred": True, "cost_type": "one",
                                                           "reopen_closed": False})
