@@ -86,10 +86,10 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     except ValueError as exc:
         raise UsageError(f"--memory-limit: {exc}") from None
 
-    from ..search.spec import is_expression, parse_planner
-
     extra_options: dict = {}        # search options only an expression can set (cost_type, boost, ...)
-    if is_expression(planner):
+    if "(" in planner:              # an expression: astar(lmcut())
+        from ..search.spec import parse_planner
+
         spec = parse_planner(planner)
         if heuristics:
             raise UsageError(f"--heuristic: {planner!r} names its heuristics already")

@@ -43,10 +43,6 @@ class PlannerSpec:
     options: dict = field(default_factory=dict)     # lazy, weight, preferred: only those written
 
 
-def is_expression(text: str) -> bool:
-    return "(" in text
-
-
 def parse_planner(text: str) -> PlannerSpec:
     """`name(args)` -> PlannerSpec; a UsageError pointing at the column that is wrong."""
     tokens = _tokenize(text)
