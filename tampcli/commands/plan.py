@@ -145,9 +145,9 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
         with limits(time_limit, memory_bytes):
             domain_model, problem_model, task, left_out = _load(domain, problem, strict, timings, quiet,
                                                                 keep_irrelevant)
+            options = dict(lazy=lazy or None, weight=weight, preferred=preferred, seed=seed, **extra_options)
             result = _search(task, planner, heuristics, quiet,
-                             dict(lazy=lazy or None, weight=weight, preferred=preferred, seed=seed,
-                                  on_plan=_plan_file_keeper(task, plan_file), **extra_options))
+                             dict(options, on_plan=_plan_file_keeper(task, plan_file)))
     except OutOfTime:
         click.echo("no plan: time limit reached before the search started", err=True)
         return exitcodes.OUT_OF_TIME
@@ -155,7 +155,8 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
         click.echo("no plan: memory limit reached before the search started", err=True)
         return exitcodes.OUT_OF_MEMORY
 
-    plan = build_plan(task, result, _describe(planner, heuristics, lazy, weight), timings)
+    described = _describe(reg, planner, heuristics, options)
+    plan = build_plan(task, result, described, timings)
     if plan is not None:
         _write_outputs(plan, plan_file)
         if run_file is not None:
@@ -170,7 +171,7 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
                 states = trace_states(domain_model, problem_model, plan)
             _write_run(run_file, plan, domain, problem, settings, states)
     if not quiet:
-        _print_statistics(task, result, plan, timings, left_out)
+        _print_statistics(task, result, plan, timings, left_out, described)
     if plan is None:
         click.echo(MESSAGES.get(result.status.value, f"no plan: {result.status.value}"), err=True)
     elif result.status.value in ("out of time", "interrupted", "out of memory"):
@@ -234,15 +235,14 @@ def _plan_file_keeper(task, plan_file):
     return keep
 
 
-def _describe(planner, heuristics, lazy, weight) -> str:
-    if not heuristics and not lazy and weight is None:
-        return planner
-    inner = ", ".join(heuristics)
-    if lazy:
-        inner += (", " if inner else "") + "lazy"
-    if weight is not None:
-        inner += (", " if inner else "") + f"w={weight:g}"
-    return f"{planner}({inner})"
+def _describe(reg, planner, heuristics, options) -> str:
+    """What ran, as an expression `-p` reads back: `lama-first = lazy-gbfs(hff, lmcount, ...)`."""
+    from ..search.spec import format_planner
+
+    search, heuristic_entries, fixed = reg.resolve(planner, tuple(heuristics))
+    written = {k: v for k, v in options.items() if v is not None and k != "seed"}
+    expression = format_planner(search.name, [h.name for h in heuristic_entries], {**written, **fixed})
+    return expression if search.name == planner else f"{planner} = {expression}"
 
 
 def build_plan(task, result, planner: str, timings: dict):
@@ -284,13 +284,14 @@ def _write_run(run_file, plan, domain, problem, settings, states) -> None:
         raise UsageError(f"-o {run_file}: cannot write it: {exc.strerror}") from None
 
 
-def _print_statistics(task, result, plan, timings, left_out=(0, 0)) -> None:
+def _print_statistics(task, result, plan, timings, left_out=(0, 0), planner=None) -> None:
     """`left_out`: how many facts and actions the grounding took out as irrelevant to the goal."""
     from ..console import print_rows
 
     stats = result.statistics
     search = stats.search_time
-    rows = [
+    rows = [("planner", planner)] if planner else []
+    rows += [
         ("status", result.status.value + (", optimal" if plan is not None and result.optimal else "")),
         ("parse time", f"{timings.get('parse', 0):.3f} s"),
         ("ground time", f"{timings.get('ground', 0):.3f} s"),
