@@ -107,8 +107,21 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     if is_hddl(domain) or is_hddl(problem):
         from ..htn.commands import plan_command
 
-        return plan_command(domain, problem, "auto" if planner == DEFAULT_PLANNER else planner, time_limit,
-                            plan_file, quiet, click.echo, run_file=run_file, trace=trace, strict=strict)
+        ignored = [flag for flag, given in (("--heuristic", heuristics), ("--lazy", lazy), ("--weight", weight),
+                                            ("--preferred", preferred is not None), ("--seed", seed is not None),
+                                            ("--keep-irrelevant", keep_irrelevant), *((f"{k}=", True) for k in extra_options))
+                   if given]
+        if ignored:
+            raise UsageError(f"{', '.join(ignored)}: only for classical and stream planning; the HTN planners "
+                             f"(`tamp planners`) take none of these")
+
+        try:
+            with limits(None, memory_bytes):
+                return plan_command(domain, problem, "auto" if planner == DEFAULT_PLANNER else planner, time_limit,
+                                    plan_file, quiet, click.echo, run_file=run_file, trace=trace, strict=strict)
+        except MemoryError:
+            click.echo("no plan: memory limit reached", err=True)
+            return exitcodes.OUT_OF_MEMORY
     from ..streams.options import wants_streams
 
     if wants_streams(domain, algorithm, streams, stream_file):

@@ -106,3 +106,31 @@ def test_plan_prints_the_checker_warnings(tmp_path, capsys):
     with pytest.raises(SystemExit) as info:
         main(["plan", "--strict", str(domain), str(COFFEE / "problem.hddl")])
     assert info.value.code != 0
+
+
+@pytest.mark.parametrize("flags", [("-H", "hff"), ("-p", "htn-gbfs(hff)"), ("--lazy",), ("--seed", "1"),
+                                   ("-p", "htn-gbfs(cost_type=one)")])
+def test_search_flags_the_htn_planners_do_not_take_are_usage_errors(capsys, flags):
+    from tampcli import exitcodes
+    from tampcli.cli import main
+
+    with pytest.raises(SystemExit) as info:
+        main(["plan", str(COFFEE / "domain.hddl"), str(COFFEE / "problem.hddl"), *flags])
+    out = capsys.readouterr()
+    assert info.value.code == exitcodes.USAGE_ERROR
+    assert "the HTN planners" in out.err and out.out == ""
+
+
+def test_the_memory_limit_holds_for_htn_planning(capsys, monkeypatch):
+    import tampcli.htn.commands
+    from tampcli import exitcodes
+    from tampcli.cli import main
+
+    def out_of_memory(*args, **kwargs):
+        raise MemoryError
+
+    monkeypatch.setattr(tampcli.htn.commands, "plan_command", out_of_memory)
+    with pytest.raises(SystemExit) as info:
+        main(["plan", str(COFFEE / "domain.hddl"), str(COFFEE / "problem.hddl"), "--memory-limit", "1G"])
+    assert info.value.code == exitcodes.OUT_OF_MEMORY
+    assert "memory limit" in capsys.readouterr().err
