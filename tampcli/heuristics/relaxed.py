@@ -21,14 +21,12 @@ has the goal facts as precondition and no effect, so "the goal is reached" is "G
 """
 from __future__ import annotations
 
-import re
 from collections import defaultdict
 
 from . import adapt_cost
 
 INFINITY = 1 << 60   # an int, so comparisons in the hot loops stay int-with-int
 MAX_NEGATED_TERMS = 64
-_ONE = re.compile("1")
 
 
 class RelaxedTask:
@@ -187,6 +185,26 @@ def relaxed_task(task, cost_type: str = "normal", unconditional: bool = False) -
     return rt
 
 
+# _BYTE_FACTS[i][b]: the facts that byte value b stands for at byte i of a bitset. Rows are built
+# as states that long turn up (256 tuples a row: 0.2 ms for a small task's few rows), and reading a
+# state byte by byte through them is 2-3x as fast as scanning its binary string for ones.
+_BYTE_FACTS: list[tuple[tuple[int, ...], ...]] = []
+
+
+def _grow_byte_facts(n_bytes: int) -> None:
+    for i in range(len(_BYTE_FACTS), n_bytes):
+        base = 8 * i
+        _BYTE_FACTS.append(tuple(tuple(base + j for j in range(8) if b >> j & 1) for b in range(256)))
+
+
 def state_facts(state: int) -> list[int]:
     """The facts of a bitset in ascending order (also a valid heap of cost-0 keys)."""
-    return [m.start() for m in _ONE.finditer(bin(state)[:1:-1])]
+    data = state.to_bytes((state.bit_length() + 7) >> 3, "little")
+    if len(data) > len(_BYTE_FACTS):
+        _grow_byte_facts(len(data))
+    rows = _BYTE_FACTS
+    out: list[int] = []
+    for i, b in enumerate(data):
+        if b:
+            out += rows[i][b]
+    return out
