@@ -16,7 +16,7 @@ configuration in this form.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from typing import NamedTuple
 
 from ..lang.errors import UsageError
 
@@ -33,14 +33,13 @@ OPTIONS = {"weight": "number", "lazy": "bool", "preferred": "bool", "reopen_clos
            "fallback": "bool"}     # ehc: greedy best-first search when hill climbing fails
 OPTION_ALIASES = {"w": "weight"}
 
-_TOKEN = re.compile(r"\s*(?:(?P<name>[A-Za-z_][A-Za-z0-9_\-]*)|(?P<number>[0-9]+(?:\.[0-9]*)?)|(?P<punct>[()\[\],=]))")
+_TOKEN = r"\s*(?:(?P<name>[A-Za-z_][A-Za-z0-9_\-]*)|(?P<number>[0-9]+(?:\.[0-9]*)?)|(?P<punct>[()\[\],=]))"
 
 
-@dataclass(frozen=True)
-class PlannerSpec:
+class PlannerSpec(NamedTuple):
     planner: str
-    heuristics: tuple[str, ...] = ()
-    options: dict = field(default_factory=dict)     # lazy, weight, preferred: only those written
+    heuristics: tuple[str, ...]
+    options: dict                   # only the options written
 
 
 def parse_planner(text: str) -> PlannerSpec:
@@ -178,7 +177,7 @@ def _tokenize(text: str) -> list[tuple[str, str, int]]:
         if not rest.strip():
             tokens.append(("end", "", len(text.rstrip())))
             return tokens
-        m = _TOKEN.match(text, pos)
+        m = re.compile(_TOKEN).match(text, pos)       # re caches the compiled pattern
         if m is None:
             column = pos + len(rest) - len(rest.lstrip())
             raise UsageError(f"--planner {text!r}: unexpected character {text[column]!r}\n  {text}\n  {' ' * column}^")

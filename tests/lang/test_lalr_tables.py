@@ -6,6 +6,7 @@ from pathlib import Path
 import pytest
 
 from tampcli.lang import parser
+from tampcli.lang import lalr
 from tampcli.lang.lalr import generate, pddl_tables
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -34,7 +35,7 @@ def test_stale_tables_are_never_used(grammar, monkeypatch):
         return real_tables(name)
 
     monkeypatch.setattr(generate, "tables", spy)
-    monkeypatch.setattr(generate, "grammar_checksum", lambda: -1)
+    monkeypatch.setattr(lalr, "grammar_checksum", lambda: -1)
     parser._lark.cache_clear()
     parser._terminal_words.cache_clear()
     try:
@@ -55,7 +56,7 @@ def test_syntax_errors_read_the_same_with_recompiled_tables(monkeypatch):
         return str(info.value)
 
     expected = message()
-    monkeypatch.setattr(generate, "grammar_checksum", lambda: -1)
+    monkeypatch.setattr(lalr, "grammar_checksum", lambda: -1)
     parser._lark.cache_clear()
     parser._terminal_words.cache_clear()
     try:
@@ -67,4 +68,4 @@ def test_syntax_errors_read_the_same_with_recompiled_tables(monkeypatch):
 
 
 def test_tables_record_the_checksum_of_the_grammars():
-    assert pddl_tables.CHECKSUM == generate.grammar_checksum()
+    assert pddl_tables.CHECKSUM == lalr.grammar_checksum()

@@ -8,16 +8,28 @@ compiles it on the spot, so an edited grammar is never parsed with old tables.
 from __future__ import annotations
 
 import importlib
+import zlib
+from pathlib import Path
 
 from .runtime import Lark, Token, Transformer  # noqa: F401  (the builders' base classes)
 
+GRAMMAR_DIR = Path(__file__).resolve().parent.parent.parent / "grammars"
+
+
+def grammar_checksum() -> int:
+    """CRC-32 of every grammar file (grammars import from each other), in name order."""
+    crc = 0
+    for path in sorted(GRAMMAR_DIR.glob("*.lark")):
+        crc = zlib.crc32(path.name.encode() + b"\0" + path.read_bytes(), crc)
+    return crc
+
 
 def load_parser(grammar: str, transformer) -> Lark:
-    from . import generate
-
     tables = importlib.import_module(f"{__name__}.{grammar}_tables")
-    if tables.CHECKSUM == generate.grammar_checksum():
+    if tables.CHECKSUM == grammar_checksum():
         data, memo = tables.DATA, tables.MEMO
     else:
-        data, memo = generate.tables(grammar)
+        from .generate import tables as compile_tables     # lark itself, only now
+
+        data, memo = compile_tables(grammar)
     return Lark._load_from_dict(data, memo, transformer=transformer)

@@ -12,11 +12,11 @@ from __future__ import annotations
 
 import re
 import sys
-import zlib
 from pathlib import Path
 
+from . import GRAMMAR_DIR, grammar_checksum
+
 PACKAGE_DIR = Path(__file__).resolve().parent
-GRAMMAR_DIR = PACKAGE_DIR.parent.parent / "grammars"
 GRAMMARS = ("pddl", "hddl", "stream")
 LARK_OPTIONS = dict(parser="lalr", lexer="contextual", maybe_placeholders=False)
 
@@ -35,14 +35,6 @@ _NULL_LOGGER = '''class _NullLogger:
 
 logger = _NullLogger()
 '''
-
-
-def grammar_checksum() -> int:
-    """CRC-32 of every grammar file (grammars import from each other), in name order."""
-    crc = 0
-    for path in sorted(GRAMMAR_DIR.glob("*.lark")):
-        crc = zlib.crc32(path.name.encode() + b"\0" + path.read_bytes(), crc)
-    return crc
 
 
 def _compiled(grammar: str):
