@@ -88,19 +88,8 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
 
     extra_options: dict = {}        # search options only an expression can set (cost_type, boost, ...)
     if "(" in planner:              # an expression: astar(lmcut())
-        from ..search.spec import parse_planner
-
-        spec = parse_planner(planner)
-        if heuristics:
-            raise UsageError(f"--heuristic: {planner!r} names its heuristics already")
-        planner, heuristics = spec.planner, spec.heuristics
-        extra_options = dict(spec.options)
-        for key, flag in (("lazy", lazy or None), ("weight", weight), ("preferred", preferred)):
-            if key in extra_options and flag is not None and flag != extra_options[key]:
-                raise UsageError(f"--{key} contradicts {key}= in --planner")
-        lazy = extra_options.pop("lazy", lazy)
-        weight = extra_options.pop("weight", weight)
-        preferred = extra_options.pop("preferred", preferred)
+        planner, heuristics, lazy, weight, preferred, extra_options = _from_expression(
+            planner, heuristics, lazy, weight, preferred)
 
     from ..lang.detect import is_hddl
 
@@ -109,12 +98,12 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
 
         ignored = [flag for flag, given in (("--heuristic", heuristics), ("--lazy", lazy), ("--weight", weight),
                                             ("--preferred", preferred is not None), ("--seed", seed is not None),
-                                            ("--keep-irrelevant", keep_irrelevant), *((f"{k}=", True) for k in extra_options))
+                                            ("--keep-irrelevant", keep_irrelevant),
+                                            *((f"{k}=", True) for k in extra_options))
                    if given]
         if ignored:
             raise UsageError(f"{', '.join(ignored)}: only for classical and stream planning; the HTN planners "
                              f"(`tamp planners`) take none of these")
-
         try:
             with limits(None, memory_bytes):
                 return plan_command(domain, problem, "auto" if planner == DEFAULT_PLANNER else planner, time_limit,
@@ -145,13 +134,7 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     for message in reg.plugin_errors:
         click.echo(f"warning: {message}", err=True)
     _, _, fixed = reg.resolve(planner, tuple(heuristics))   # unknown names fail before any parsing
-    written = dict(extra_options, lazy=lazy or None, weight=weight, preferred=preferred)
-    for key, value in written.items():
-        if value is not None and key in fixed and fixed[key] != value:
-            from ..search.spec import format_value
-
-            raise UsageError(f"configuration {planner!r} fixes {key}={format_value(fixed[key])}; "
-                             f"name its search to choose {key} yourself (`tamp planners` shows it)")
+    _refuse_overrides(planner, fixed, dict(extra_options, lazy=lazy or None, weight=weight, preferred=preferred))
 
     timings: dict[str, float] = {}
     try:
@@ -190,6 +173,33 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     elif result.status.value in ("out of time", "interrupted", "out of memory"):
         click.echo(f"search stopped ({result.status.value}); the plan above is the best found", err=True)
     return result.exit_code
+
+
+def _from_expression(expression, heuristics, lazy, weight, preferred):
+    """-p 'astar(lmcut())' -> the planner, heuristics, the flags' values and the other options."""
+    from ..lang.errors import UsageError
+    from ..search.spec import parse_planner
+
+    spec = parse_planner(expression)
+    if heuristics:
+        raise UsageError(f"--heuristic: {expression!r} names its heuristics already")
+    options = dict(spec.options)
+    for key, flag in (("lazy", lazy or None), ("weight", weight), ("preferred", preferred)):
+        if key in options and flag is not None and flag != options[key]:
+            raise UsageError(f"--{key} contradicts {key}= in --planner")
+    return (spec.planner, spec.heuristics, options.pop("lazy", lazy), options.pop("weight", weight),
+            options.pop("preferred", preferred), options)
+
+
+def _refuse_overrides(planner, fixed: dict, written: dict) -> None:
+    """A configuration's options are what it is: a flag or option saying otherwise is an error, not ignored."""
+    for key, value in written.items():
+        if value is not None and key in fixed and fixed[key] != value:
+            from ..lang.errors import UsageError
+            from ..search.spec import format_value
+
+            raise UsageError(f"configuration {planner!r} fixes {key}={format_value(fixed[key])}; "
+                             f"name its search to choose {key} yourself (`tamp planners` shows it)")
 
 
 def _load(domain, problem, strict, timings, quiet, keep_irrelevant=False):
