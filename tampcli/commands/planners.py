@@ -34,7 +34,10 @@ def command(as_json: bool) -> int:
                 item = {"kind": kind, "name": e.name, "description": e.description, "origin": e.origin,
                         "capabilities": caps.__dict__}
                 if kind == "configuration":
-                    item.update(search=e.search, heuristics=list(e.heuristic_names), options=e.options)
+                    from ..search.spec import format_planner
+
+                    item.update(search=e.search, heuristics=list(e.heuristic_names), options=e.options,
+                                expression=format_planner(e.search, e.heuristic_names, e.options))
                 out.append(item)
         for kind, name, description, properties in _other_planners():
             out.append({"kind": kind, "name": name, "description": description, "properties": properties})

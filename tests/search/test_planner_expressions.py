@@ -106,3 +106,15 @@ def test_contradictions_are_usage_errors(capsys, args, words):
     assert code == exitcodes.USAGE_ERROR
     assert words in err and "Traceback" not in err
     assert out == ""
+
+
+def test_tamp_planners_json_gives_each_configuration_as_an_expression(capsys):
+    import json
+
+    code, out, _ = tamp(capsys, "planners", "--json")
+    assert code == exitcodes.SUCCESS
+    entries = {e["name"]: e for e in json.loads(out)}
+    assert entries["lama-first"]["expression"] == \
+        "lazy-gbfs(hff, lmcount, preferred=true, cost_type=one, reopen_closed=false)"
+    spec = parse_planner(entries["ff"]["expression"])
+    assert spec.planner == "ehc" and spec.options["fallback"] is True
