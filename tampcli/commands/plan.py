@@ -241,17 +241,15 @@ def _plan_file_keeper(task, plan_file):
     if plan_file is None:
         return None
     from ..atomic import OutputError, write_text_atomically
-    from ..plan import Plan, PlanStep
+    from ..plan import Plan
 
-    actions = task.actions
     failed = []
 
     def keep(cost, action_ids):
         if failed:
             return
-        steps = tuple(PlanStep(actions[a].name, actions[a].args, actions[a].cost) for a in action_ids)
         try:
-            write_text_atomically(plan_file, Plan(steps, unit_cost=not task.uses_costs).to_ipc())
+            write_text_atomically(plan_file, Plan(_steps(task, action_ids), unit_cost=not task.uses_costs).to_ipc())
         except OutputError:
             failed.append(True)         # the search goes on; the write at the end reports why
 
@@ -268,16 +266,22 @@ def _describe(reg, planner, heuristics, options) -> str:
     return expression if search.name == planner else f"{planner} = {expression}"
 
 
+def _steps(task, action_ids) -> tuple:
+    from ..plan import PlanStep
+
+    actions = task.actions
+    return tuple(PlanStep(actions[a].name, actions[a].args, actions[a].cost) for a in action_ids)
+
+
 def build_plan(task, result, planner: str, timings: dict):
     """The one Plan object every output is written from (None without a plan)."""
-    from ..plan import Plan, PlanStep
+    from ..plan import Plan
 
     if result.plan is None:
         return None
-    actions = task.actions
     stats = result.statistics
     return Plan(
-        steps=tuple(PlanStep(actions[a].name, actions[a].args, actions[a].cost) for a in result.plan),
+        steps=_steps(task, result.plan),
         unit_cost=not task.uses_costs,
         planner=planner,
         statistics={**timings, "search": stats.search_time, **stats.as_dict(), "status": result.status.value,

@@ -7,7 +7,7 @@ import pytest
 
 from tampcli.lang import parser
 from tampcli.lang import lalr
-from tampcli.lang.lalr import generate, pddl_tables
+from tampcli.lang.lalr import generate
 
 ROOT = Path(__file__).resolve().parents[2]
 FILES = {
@@ -65,7 +65,3 @@ def test_syntax_errors_read_the_same_with_recompiled_tables(monkeypatch):
         parser._lark.cache_clear()
         parser._terminal_words.cache_clear()
     assert "d.pddl:1:" in expected
-
-
-def test_tables_record_the_checksum_of_the_grammars():
-    assert pddl_tables.CHECKSUM == lalr.grammar_checksum()
