@@ -175,6 +175,19 @@ class Registry:
             raise UsageError(f"search {entry.name!r} takes {wanted} heuristic(s), got {len(heuristics)}")
         return entry, [self.get(h, ("heuristic",)) for h in heuristics], options
 
+    def refuse_overrides(self, planner: str, options: dict) -> None:
+        """A configuration's options are what it is: an option saying otherwise (None: not given) is
+        a UsageError rather than being overridden in silence."""
+        entry = self.get(planner, ("search", "configuration"))
+        if entry.kind != "configuration":
+            return
+        for key, value in options.items():
+            if value is not None and key in entry.options and entry.options[key] != value:
+                from .search.spec import format_value
+
+                raise UsageError(f"configuration {planner!r} fixes {key}={format_value(entry.options[key])}; "
+                                 f"name its search to choose {key} yourself (`tamp planners` shows it)")
+
     def configuration_capabilities(self, entry: Entry) -> Capabilities:
         """What a configuration can do: the weakest of its search and heuristics."""
         if entry.kind != "configuration":

@@ -133,8 +133,8 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     reg = registry()
     for message in reg.plugin_errors:
         click.echo(f"warning: {message}", err=True)
-    _, _, fixed = reg.resolve(planner, tuple(heuristics))   # unknown names fail before any parsing
-    _refuse_overrides(planner, fixed, dict(extra_options, lazy=lazy or None, weight=weight, preferred=preferred))
+    reg.resolve(planner, tuple(heuristics))          # unknown names and contradictions fail before parsing
+    reg.refuse_overrides(planner, dict(extra_options, lazy=lazy or None, weight=weight, preferred=preferred))
 
     timings: dict[str, float] = {}
     try:
@@ -189,17 +189,6 @@ def _from_expression(expression, heuristics, lazy, weight, preferred):
             raise UsageError(f"--{key} contradicts {key}= in --planner")
     return (spec.planner, spec.heuristics, options.pop("lazy", lazy), options.pop("weight", weight),
             options.pop("preferred", preferred), options)
-
-
-def _refuse_overrides(planner, fixed: dict, written: dict) -> None:
-    """A configuration's options are what it is: a flag or option saying otherwise is an error, not ignored."""
-    for key, value in written.items():
-        if value is not None and key in fixed and fixed[key] != value:
-            from ..lang.errors import UsageError
-            from ..search.spec import format_value
-
-            raise UsageError(f"configuration {planner!r} fixes {key}={format_value(fixed[key])}; "
-                             f"name its search to choose {key} yourself (`tamp planners` shows it)")
 
 
 def _load(domain, problem, strict, timings, quiet, keep_irrelevant=False):

@@ -15,8 +15,8 @@ def solve(task, planner: str = "lama-first", heuristics=(), statistics: Statisti
     """Run a registered planner on a grounded task.
 
     `planner` names a search or a configuration, `heuristics` the heuristics of a search; `options`
-    are SearchOptions fields (weight, lazy, preferred, seed, cost_type, bound, ...). A configuration's
-    own options win over these. Raises UnsupportedError when a part cannot handle the task, UsageError
+    are SearchOptions fields (weight, lazy, preferred, seed, cost_type, bound, ...); one that contradicts
+    what a configuration fixes is a UsageError (None means not given). Raises UnsupportedError when a part cannot handle the task, UsageError
     for unknown names. Time limit, memory limit and Ctrl-C end the search with the best plan so far;
     `time_limit` (seconds; enforced in the main thread only, see limits.py) sets one for this call.
     `on_plan(cost, action ids)` hears of every plan as soon as it is found, each cheaper than the
@@ -26,6 +26,7 @@ def solve(task, planner: str = "lama-first", heuristics=(), statistics: Statisti
 
     reg = registry()
     search_entry, heuristic_entries, fixed = reg.resolve(planner, tuple(heuristics))
+    reg.refuse_overrides(planner, options)
     reg.refuse_unsupported(task, [search_entry, *heuristic_entries])
     known = {f.name for f in fields(SearchOptions)} - {"extra"}
     merged = {k: v for k, v in options.items() if v is not None}

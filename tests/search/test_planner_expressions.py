@@ -118,3 +118,15 @@ def test_tamp_planners_json_gives_each_configuration_as_an_expression(capsys):
         "lazy-gbfs(hff, lmcount, preferred=true, cost_type=one, reopen_closed=false)"
     spec = parse_planner(entries["ff"]["expression"])
     assert spec.planner == "ehc" and spec.options["fallback"] is True
+
+
+def test_solve_refuses_what_contradicts_a_configuration_for_every_caller():
+    """The stream algorithms and library callers reach the searches through solve, not the CLI."""
+    from tampcli.ground import ground
+    from tampcli.lang import load_task
+    from tampcli.search import solve
+
+    task = ground(*load_task(*GRIPPER)[:2])
+    with pytest.raises(UsageError, match="fixes cost_type=one"):
+        solve(task, "lama-first", cost_type="normal")
+    assert solve(task, "lama-first", cost_type="one", preferred=None).plan is not None
