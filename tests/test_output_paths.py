@@ -47,12 +47,13 @@ def test_a_read_only_folder_is_refused(capsys, tmp_path, monkeypatch):
     assert code == exitcodes.USAGE_ERROR and "not writable" in err
 
 
-def test_a_write_that_fails_at_the_end_is_a_usage_error(capsys, tmp_path, monkeypatch):
+@pytest.mark.parametrize("option", ["--plan-file", "-o"])
+def test_a_write_that_fails_at_the_end_is_a_usage_error(capsys, tmp_path, monkeypatch, option):
     def disk_full(*args, **kwargs):
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
 
     monkeypatch.setattr(tempfile, "mkstemp", disk_full)
-    code, out, err = tamp(capsys, "plan", *GRIPPER, "--plan-file", tmp_path / "plan")
+    code, out, err = tamp(capsys, "plan", *GRIPPER, option, tmp_path / "out")
     assert code == exitcodes.USAGE_ERROR
     assert "cannot write it: No space left on device" in err and "Traceback" not in err
     assert "(pick" in out                   # the plan itself was printed before

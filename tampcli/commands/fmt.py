@@ -29,12 +29,8 @@ def _format(path: str) -> tuple[bytes, str]:
 
 def _replace(path: str, text: str):
     from ..atomic import write_text_atomically
-    from ..lang.errors import UsageError
 
-    try:
-        write_text_atomically(path, text)
-    except OSError as exc:
-        raise UsageError(f"{path}: cannot rewrite: {exc.strerror}") from None
+    write_text_atomically(path, text)
 
 
 def _files(n: int) -> str:

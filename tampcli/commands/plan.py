@@ -291,13 +291,9 @@ def _write_outputs(plan, plan_file) -> None:
 
 
 def _write_run(run_file, plan, domain, problem, settings, states) -> None:
-    from ..lang.errors import UsageError
     from ..record import write_run
 
-    try:
-        write_run(run_file, plan, {"domain": domain, "problem": problem}, settings, states)
-    except OSError as exc:
-        raise UsageError(f"-o {run_file}: cannot write it: {exc.strerror}") from None
+    write_run(run_file, plan, {"domain": domain, "problem": problem}, settings, states)
 
 
 def _print_statistics(task, result, plan, timings, left_out=(0, 0), planner=None) -> None:

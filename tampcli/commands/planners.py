@@ -25,6 +25,8 @@ def command(as_json: bool) -> int:
     """
     from ..registry import registry
 
+    from ..search.spec import format_planner
+
     reg = registry()
     if as_json:
         out = []
@@ -34,8 +36,6 @@ def command(as_json: bool) -> int:
                 item = {"kind": kind, "name": e.name, "description": e.description, "origin": e.origin,
                         "capabilities": caps.__dict__}
                 if kind == "configuration":
-                    from ..search.spec import format_planner
-
                     item.update(search=e.search, heuristics=list(e.heuristic_names), options=e.options,
                                 expression=format_planner(e.search, e.heuristic_names, e.options))
                 out.append(item)
@@ -46,8 +46,6 @@ def command(as_json: bool) -> int:
 
     from rich.console import Console
     from rich.table import Table
-
-    from ..search.spec import format_planner
 
     console = Console(highlight=False)
     for kind, title in KINDS:

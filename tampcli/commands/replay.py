@@ -83,7 +83,6 @@ def command(run_file, pause, output, render_path, no_physics, gui):
 def _symbolic_replay(run, run_file, pause, output):
     from rich.console import Console
 
-    from ..lang.errors import UsageError
     from ..replay import replay_run, write_replay
 
     console = Console(highlight=False)
@@ -100,10 +99,7 @@ def _symbolic_replay(run, run_file, pause, output):
         console.print(_table(replay.steps))
     click.echo(report.render())
     if output:
-        try:
-            write_replay(output, replay)
-        except OSError as exc:
-            raise UsageError(f"-o {output}: cannot write it: {exc.strerror}") from None
+        write_replay(output, replay)
         click.echo(f"wrote {output}: {len(replay.states)} states")
     return exitcodes.SUCCESS if report.valid else exitcodes.PLAN_INVALID
 
@@ -238,10 +234,7 @@ def _robot_replay(run, run_file, pause, output, render_path, physics, gui):
         what = "PNG frames" if written.is_dir() else "GIF frames"
         click.echo(f"wrote {render_path}: {count} {what} ({WIDTH}x{HEIGHT}, {FPS} fps)")
     if output:
-        try:
-            write_robot_replay(output, run, scene, sim)
-        except OSError as exc:
-            raise UsageError(f"-o {output}: cannot write it: {exc.strerror}") from None
+        write_robot_replay(output, run, scene, sim)
         click.echo(f"wrote {output}: {len(sim.frames)} frames, {len(sim.events)} events")
     return exitcodes.PLAN_INVALID if sim.failed else exitcodes.SUCCESS
 

@@ -181,8 +181,5 @@ def command(files, as_json, junit_path, resolution):
         click.echo(f"{summary['checked']} plan{'s' * (summary['checked'] != 1)} checked: {summary['valid']} valid, "
                    f"{summary['invalid']} invalid, {summary['unreadable']} unreadable")
     if junit_path:
-        try:
-            write_junit(junit_path, outcomes)
-        except OSError as exc:
-            raise UsageError(f"--junit {junit_path}: cannot write it: {exc.strerror}") from None
+        write_junit(junit_path, outcomes)
     return worst

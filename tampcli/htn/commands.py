@@ -72,7 +72,6 @@ def plan_command(domain, problem, planner: str, time_limit, plan_file, quiet: bo
 
 def write_run_file(path, outcome, domain, problem, planner: str, time_limit, states=None) -> None:
     """The run of a solved HDDL problem: the steps on /plan, the tree on /htn/decomposition."""
-    from ..lang.errors import UsageError
     from ..record import write_run
     from ..record.htn import decomposition_channel
 
@@ -81,11 +80,8 @@ def write_run_file(path, outcome, domain, problem, planner: str, time_limit, sta
                 "limits": {"time": time_limit},
                 "timings": {"parse": s.get("parse_s", 0.0), "ground": s.get("ground_s", 0.0),
                             "search": s.get("search_s", 0.0)}}
-    try:
-        write_run(path, outcome.plan, {"domain": domain, "problem": problem}, settings, states,
-                  channels=[decomposition_channel(outcome.decomposition)])
-    except OSError as exc:
-        raise UsageError(f"-o {path}: cannot write it: {exc.strerror}") from None
+    write_run(path, outcome.plan, {"domain": domain, "problem": problem}, settings, states,
+              channels=[decomposition_channel(outcome.decomposition)])
 
 
 def validate_command(domain, problem, plan_file, echo) -> int:
