@@ -58,3 +58,28 @@ def test_a_write_that_fails_at_the_end_is_a_usage_error(capsys, tmp_path, monkey
     assert "cannot write it: No space left on device" in err and "Traceback" not in err
     assert "(pick" in out                   # the plan itself was printed before
     assert list(tmp_path.iterdir()) == []   # and nothing half-written is left
+
+
+def test_the_run_file_holds_the_inputs_as_planned_even_if_they_change_meanwhile(capsys, tmp_path, monkeypatch):
+    import shutil
+
+    import tampcli.search
+    from tampcli.record import read_run
+
+    domain, problem = (tmp_path / "domain.pddl", tmp_path / "p01.pddl")
+    shutil.copy(GRIPPER[0], domain)
+    shutil.copy(GRIPPER[1], problem)
+    original = domain.read_text()
+    real_solve = tampcli.search.solve
+
+    def solve_while_the_files_go(*args, **kwargs):
+        domain.unlink()
+        problem.write_text("(define (problem other) (:domain gripper-strips))")
+        return real_solve(*args, **kwargs)
+
+    monkeypatch.setattr(tampcli.search, "solve", solve_while_the_files_go)
+    code, out, err = tamp(capsys, "plan", domain, problem, "-o", tmp_path / "run.mcap")
+    assert code == exitcodes.SUCCESS, err
+    run = read_run(tmp_path / "run.mcap")
+    assert run.inputs["domain"].text == original
+    assert run.inputs["problem"].text == Path(GRIPPER[1]).read_text()

@@ -141,6 +141,7 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
         with limits(time_limit, memory_bytes):
             domain_model, problem_model, task, left_out = _load(domain, problem, strict, timings, quiet,
                                                                 keep_irrelevant)
+            inputs = _read_inputs(domain, problem) if run_file is not None else None
             options = dict(lazy=lazy or None, weight=weight, preferred=preferred, seed=seed, **extra_options)
             result = _search(task, planner, heuristics, quiet,
                              dict(options, on_plan=_plan_file_keeper(task, plan_file)))
@@ -165,7 +166,7 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
                 from ..replay import trace as trace_states
 
                 states = trace_states(domain_model, problem_model, plan)
-            _write_run(run_file, plan, domain, problem, settings, states)
+            _write_run(run_file, plan, inputs, settings, states)
     if not quiet:
         _print_statistics(task, result, plan, timings, left_out, described)
     if plan is None:
@@ -290,10 +291,16 @@ def _write_outputs(plan, plan_file) -> None:
         write_text_atomically(plan_file, plan.to_ipc())
 
 
-def _write_run(run_file, plan, domain, problem, settings, states) -> None:
+def _read_inputs(domain, problem):
+    from ..record import read_inputs
+
+    return read_inputs({"domain": domain, "problem": problem})
+
+
+def _write_run(run_file, plan, inputs, settings, states) -> None:
     from ..record import write_run
 
-    write_run(run_file, plan, {"domain": domain, "problem": problem}, settings, states)
+    write_run(run_file, plan, inputs, settings, states)
 
 
 def _print_statistics(task, result, plan, timings, left_out=(0, 0), planner=None) -> None:

@@ -41,6 +41,11 @@ def plan_command(domain, problem, planner: str, time_limit, plan_file, quiet: bo
     start = time.perf_counter()
     domain_model, problem_model, warnings = load_htn(domain, problem, strict=strict)
     parsed = time.perf_counter()
+    inputs = None
+    if run_file:
+        from ..record import read_inputs
+
+        inputs = read_inputs({"domain": domain, "problem": problem})
     if not quiet:
         for w in warnings:
             echo(w.render(), err=True)
@@ -58,7 +63,7 @@ def plan_command(domain, problem, planner: str, time_limit, plan_file, quiet: bo
                 from ..replay import trace as trace_states
 
                 states = trace_states(domain_model, problem_model, outcome.plan)
-            write_run_file(run_file, outcome, domain, problem, planner, time_limit, states)
+            write_run_file(run_file, outcome, inputs, planner, time_limit, states)
     if not quiet:
         s = outcome.statistics
         echo(f"planner {outcome.planner}: {outcome.status.value}; {s.get('primitive_tasks', 0)} primitive and "
@@ -70,7 +75,7 @@ def plan_command(domain, problem, planner: str, time_limit, plan_file, quiet: bo
     return outcome.exit_code
 
 
-def write_run_file(path, outcome, domain, problem, planner: str, time_limit, states=None) -> None:
+def write_run_file(path, outcome, inputs, planner: str, time_limit, states=None) -> None:
     """The run of a solved HDDL problem: the steps on /plan, the tree on /htn/decomposition."""
     from ..record import write_run
     from ..record.htn import decomposition_channel
@@ -80,7 +85,7 @@ def write_run_file(path, outcome, domain, problem, planner: str, time_limit, sta
                 "limits": {"time": time_limit},
                 "timings": {"parse": s.get("parse_s", 0.0), "ground": s.get("ground_s", 0.0),
                             "search": s.get("search_s", 0.0)}}
-    write_run(path, outcome.plan, {"domain": domain, "problem": problem}, settings, states,
+    write_run(path, outcome.plan, inputs, settings, states,
               channels=[decomposition_channel(outcome.decomposition)])
 
 

@@ -9,7 +9,7 @@ The layout is in docs/run-format.md and tampcli/record/schemas.py.
 from .reader import Run, RunFileError, read_run
 from .robot import Frame, frames_from_segments, robot_channels
 from .schemas import FORMAT_VERSION
-from .writer import Channel, InputFile, LogLine, StateRecord, write_run
+from .writer import Channel, InputFile, LogLine, StateRecord, read_inputs, write_run
 
-__all__ = ["FORMAT_VERSION", "Channel", "Frame", "InputFile", "LogLine", "Run", "RunFileError", "StateRecord",
+__all__ = ["FORMAT_VERSION", "Channel", "Frame", "InputFile", "LogLine", "Run", "RunFileError", "StateRecord", "read_inputs",
            "frames_from_segments", "read_run", "robot_channels", "write_run"]

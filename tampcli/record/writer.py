@@ -71,6 +71,13 @@ def _input_file(role: str, source) -> InputFile:
     return InputFile(role, p.name, p.read_text(encoding="utf-8", errors="replace"))
 
 
+def read_inputs(inputs: Mapping[str, Path | str | InputFile]) -> dict[str, InputFile]:
+    """The input files as they are now, for `write_run` later: a command reads them when it has
+    parsed them, so the run holds the text that was planned on even if a file changes or
+    disappears while the planner runs."""
+    return {role: _input_file(role, source) for role, source in inputs.items()}
+
+
 def _json(obj) -> bytes:
     return json.dumps(obj, sort_keys=True, separators=(",", ":"), allow_nan=False).encode()
 

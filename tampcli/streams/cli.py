@@ -27,6 +27,11 @@ def plan_with_streams(domain: str, problem: str | None, *, algorithm: str | None
     from . import DEFAULT_ALGORITHM, DEFAULT_PLANNER, load_task, solve_task
 
     task = load_task(domain, problem, stream_file, streams, strict)
+    inputs = None
+    if run_file is not None:
+        from ..record import read_inputs
+
+        inputs = read_inputs(_input_files(task))
     configure_geometry(task, geometry or {}, seed or 0)
     if not quiet:
         for w in task.warnings:
@@ -45,7 +50,7 @@ def plan_with_streams(domain: str, problem: str | None, *, algorithm: str | None
 
             write_text_atomically(plan_file, solution.plan.to_ipc())
         if run_file is not None:
-            write_stream_run(run_file, solution, task)
+            write_stream_run(run_file, solution, task, inputs)
     if not quiet:
         print_statistics(solution)
     text = solution.report(explain)
@@ -119,17 +124,24 @@ def print_statistics(solution) -> None:
     print_rows(rows)
 
 
-def write_stream_run(path: str, solution, task) -> None:
-    """The run file: the plan with its values, the four input files, how it was found; for a
-    robot plan also its motion (tampcli/record/robot.py) and the scene file."""
-    from ..record import write_run
-
+def _input_files(task) -> dict:
     files = task.files
     inputs = {"domain": files.domain, "stream": files.stream}
     if files.problem is not None:
         inputs["problem"] = files.problem
     if files.code.endswith(".py"):
         inputs["code"] = Path(files.code)
+    return inputs
+
+
+def write_stream_run(path: str, solution, task, inputs: dict | None = None) -> None:
+    """The run file: the plan with its values, the input files (`inputs`: as `read_inputs` read
+    them when the task was loaded; read now if None), how it was found; for a robot plan also its
+    motion (tampcli/record/robot.py) and the scene file."""
+    from ..record import write_run
+
+    files = task.files
+    inputs = dict(_input_files(task) if inputs is None else inputs)
     stats = dict(solution.statistics)
     metadata = {"seed": stats.pop("seed"), "algorithm": stats.pop("algorithm"),
                 "streams": {name: s["calls"] for name, s in solution.streams.items()},
