@@ -6,7 +6,8 @@ STAMP  := $(VENV)/.installed
 
 .PHONY: install demo test bench peers parsers clean
 
-$(STAMP): pyproject.toml
+# the C source too: an edited kernel is compiled again by the editable install
+$(STAMP): pyproject.toml tampcli/heuristics/_exploration.c
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[dev,robot]'
@@ -49,3 +50,4 @@ bench: $(VENV)/.peers
 
 clean:
 	rm -rf $(VENV) build *.egg-info .pytest_cache
+	find tampcli -name "*.so" -delete

@@ -4,27 +4,33 @@ from __future__ import annotations
 
 from collections import Counter
 from heapq import heappop, heappush
+from typing import NamedTuple
 
 from . import DEAD_END, Heuristic
+from .kernel import compiled_exploration
 from .relaxed import INFINITY, relaxed_task, state_facts
 
 
-def additive_exploration(rt):
-    """A closure `explore(state)` -> the (cost, supporter) lists, or None when the goal is unreachable.
+class ExplorationTables(NamedTuple):
+    """The trigger lists the exploration walks (see exploration_tables); the compiled kernel
+    (tampcli/heuristics/kernel.py) walks the same lists in the same order."""
+    size: int                   # facts, then the partial sums
+    singles: tuple              # fact -> ((effect, op cost, op), ...)
+    moves: tuple                # fact -> the same, for the moves of its group
+    group: list                 # fact -> its group of moves, -1 if none
+    n_groups: int
+    pairs: tuple                # watched fact -> ((other, effect, op cost, op, handed), ...)
+    wide_pairs: tuple           # the same with the effects of an operator that has several
+    multis: tuple               # fact -> operators with more preconditions, counted down
+    counts: list                # operator -> how many preconditions it counts down
+    pre_lists: tuple            # operator -> its preconditions, partial sums in
+    sum_parts: tuple            # partial sum (by id - n_facts) -> its two parts
 
-    cost[f] is f's h_add value, exact for every fact no dearer than the dearest goal. supporter[f]
-    is an operator that reaches f at that cost (-1 for facts of the state), chosen by a rule that
-    does not depend on the order in which the exploration meets them: the one that fires first,
-    that is whose last precondition settles cheapest, then the lowest-numbered. (Where a partial
-    sum, below, stands in for some preconditions, it settles at their sum, and the operator fires
-    when its last stand-in does.) Preferring the operator that could fire first is what makes a
-    relaxed plan follow what is close to the state; ties by number alone guide greedy search much
-    worse (satellite p09: some 2000 expansions instead of 122). Free operators (axioms, actions of
-    cost 0) take part only by reaching a fact first: a free tie could close a cycle of supporters,
-    each justified by the next. `explore.stand_ins` is (the operators' preconditions with the
-    partial sums in, each partial sum's two parts), for tests that check the rule.
 
-    Generalised Dijkstra over facts, in buckets of equal cost (a heap holds only the distinct
+def exploration_tables(rt) -> ExplorationTables:
+    """The relaxed operators as the lists h_add's exploration triggers from each settled fact.
+
+    It is a generalised Dijkstra over facts, in buckets of equal cost (a heap holds only the distinct
     values, so a push is mostly a list append). Nearly all the time goes to the operators a
     settled fact triggers, so each kind has its own list and the shortest loop it can have: an
     operator with one precondition fires at once; a group of such "moves" is skipped as a whole
@@ -35,7 +41,6 @@ def additive_exploration(rt):
     left with more than two count their preconditions down.
     """
     n = rt.n_facts
-    true_fact = rt.true_fact
     op_eff = rt.op_eff
     op_cost = rt.op_cost
     goal_op = rt.goal_op
@@ -113,8 +118,35 @@ def additive_exploration(rt):
     pairs = tuple(map(tuple, pairs))
     wide_pairs = tuple(map(tuple, wide_pairs))
     multis = tuple(map(tuple, multis))
-    base_values = list(op_cost)
 
+    return ExplorationTables(size, singles, moves, group, n_groups, pairs, wide_pairs, multis, counts,
+                             tuple(map(tuple, pre_lists)), tuple(sum_parts))
+
+
+def additive_exploration(rt, tables: ExplorationTables | None = None):
+    """A closure `explore(state)` -> the (cost, supporter) lists, or None when the goal is unreachable.
+
+    cost[f] is f's h_add value, exact for every fact no dearer than the dearest goal. supporter[f]
+    is an operator that reaches f at that cost (-1 for facts of the state), chosen by a rule that
+    does not depend on the order in which the exploration meets them: the one that fires first,
+    that is whose last precondition settles cheapest, then the lowest-numbered. (Where a partial
+    sum (see exploration_tables) stands in for some preconditions, it settles at their sum, and the operator fires
+    when its last stand-in does.) Preferring the operator that could fire first is what makes a
+    relaxed plan follow what is close to the state; ties by number alone guide greedy search much
+    worse (satellite p09: some 2000 expansions instead of 122). Free operators (axioms, actions of
+    cost 0) take part only by reaching a fact first: a free tie could close a cycle of supporters,
+    each justified by the next. `explore.stand_ins` is (the operators' preconditions with the
+    partial sums in, each partial sum's two parts), for tests that check the rule.
+
+    `tables`: what exploration_tables(rt) returns, when the caller has it already.
+    """
+    t = tables or exploration_tables(rt)
+    size, singles, moves, group, n_groups = t.size, t.singles, t.moves, t.group, t.n_groups
+    pairs, wide_pairs, multis, counts = t.pairs, t.wide_pairs, t.multis, t.counts
+    true_fact = rt.true_fact
+    op_eff = rt.op_eff
+    op_cost = rt.op_cost
+    base_values = list(op_cost)
     is_goal = [False] * size
     for g in rt.goal:
         is_goal[g] = True
@@ -292,7 +324,7 @@ def additive_exploration(rt):
             del buckets[c]
         return None if remaining else (cost, supporter)
 
-    explore.stand_ins = (tuple(map(tuple, pre_lists)), tuple(sum_parts))
+    explore.stand_ins = (t.pre_lists, t.sum_parts)
     return explore
 
 
@@ -359,7 +391,12 @@ class HAdd(Heuristic):
     def __init__(self, task, cost_type="normal"):
         super().__init__(task, cost_type)
         rt = relaxed_task(task, cost_type)
-        explore = additive_exploration(rt)
+        tables = exploration_tables(rt)
+        compiled = compiled_exploration(rt, tables)
+        if compiled is not None:
+            self.evaluate = compiled.hadd if not rt.neg_mask else lambda state: compiled.hadd(rt.relaxed_state(state))
+            return
+        explore = additive_exploration(rt, tables)
         goal = rt.goal
 
         def evaluate(state):

@@ -7,7 +7,8 @@ exploration ran in."""
 from __future__ import annotations
 
 from . import DEAD_END, Heuristic
-from .hadd import additive_exploration
+from .hadd import additive_exploration, exploration_tables
+from .kernel import compiled_exploration
 from .relaxed import relaxed_task
 
 
@@ -17,9 +18,14 @@ class HFF(Heuristic):
     def __init__(self, task, cost_type="normal"):
         super().__init__(task, cost_type)
         rt = relaxed_task(task, cost_type)
-        explore = additive_exploration(rt)
-        goal = list(rt.goal)
+        tables = exploration_tables(rt)
         relaxed_state = rt.relaxed_state
+        compiled = compiled_exploration(rt, tables)
+        if compiled is not None:
+            self._use_compiled(compiled, None if not rt.neg_mask else relaxed_state)
+            return
+        explore = additive_exploration(rt, tables)
+        goal = list(rt.goal)
         true_bit = 1 << rt.true_fact
         # per operator what the walk back needs, in one look-up: its action (axioms all share -1,
         # cost 0, so counting them "once" is right too), that action's cost and its preconditions
@@ -87,4 +93,25 @@ class HFF(Heuristic):
             return relaxed_plan(state, preferred)
 
         self.evaluate = evaluate
+        self.evaluate_preferred = evaluate_preferred
+
+    def _use_compiled(self, compiled, relaxed_state) -> None:
+        """The same values from kernel.py's Exploration; `relaxed_state`: None where the task has no
+        negative conditions, so a state goes to the C code as it is."""
+        hff, hff_preferred = compiled.hff, compiled.hff_preferred
+        if relaxed_state is None:
+            self.evaluate = hff
+
+            def evaluate_preferred(state):
+                preferred = self.preferred = []
+                return hff_preferred(state, preferred)
+        else:
+            def evaluate(state):
+                return hff(relaxed_state(state))
+
+            def evaluate_preferred(state):
+                preferred = self.preferred = []
+                return hff_preferred(relaxed_state(state), preferred)
+
+            self.evaluate = evaluate
         self.evaluate_preferred = evaluate_preferred

@@ -1,0 +1,565 @@
+/* h_add's relaxed exploration and h_FF's relaxed plan, compiled.
+ *
+ * This is tampcli/heuristics/hadd.py's `additive_exploration` and hff.py's walk back, step for
+ * step: the same trigger lists (built in Python by hadd.exploration_tables and flattened by
+ * kernel.py), walked in the same order, with the same tie rules, so every cost, supporter,
+ * h value and preferred operator is the one the Python code gives (tests/heuristics/
+ * test_kernel.py compares them state by state). The Python code is the reference and the
+ * documentation; read it first. Order matters beyond the tie rules: a free operator (an axiom,
+ * an action of cost 0) keeps a fact it reached first, so the facts of one cost are settled in the
+ * order they were reached (here: a heap ordered by cost, then by when the fact was pushed, which
+ * is what the Python buckets do).
+ *
+ * Nothing is allocated per evaluation except when the heap or the walk's stack must grow.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <stdint.h>
+#include <string.h>
+
+typedef int64_t i64;
+#define INFINITE_COST ((i64)1 << 60)
+
+typedef struct { i64 cost; i64 seq; i64 fact; } HeapEntry;
+
+typedef struct {
+    PyObject_HEAD
+    Py_ssize_t size, n_ops, n_groups, n_goals, n_actions, state_bytes, true_fact;
+    /* trigger lists, each as offsets (size + 1) and flat entries */
+    i64 *move_off, *moves;        /* (effect, cost, op) */
+    i64 *single_off, *singles;    /* (effect, cost, op) */
+    i64 *pair_off, *pairs;        /* (other, this, first effect, effect count, cost, op) */
+    i64 *pair_effects;            /* the effect lists the pairs point into */
+    i64 *multi_off, *multis;      /* op */
+    i64 *group, *counts, *op_cost, *eff_off, *effs;
+    i64 *goal;                    /* the goal facts, in the order h_FF's walk starts from */
+    char *is_goal;
+    /* h_FF's walk back */
+    i64 *op_action, *pre_off, *pres;
+    i64 *plan_mark;               /* action + 1 -> the walk that counted it */
+    i64 walk;
+    /* per evaluation */
+    i64 *cost, *supporter, *level, *moved, *unsatisfied, *value;
+    i64 *wait_head, *wait_tail, *wait_next, *wait_entry;
+    Py_ssize_t wait_used, wait_capacity;
+    char *settled;
+    HeapEntry *heap;
+    Py_ssize_t heap_len, heap_capacity;
+    i64 seq;
+    i64 *stack;
+    Py_ssize_t stack_capacity;
+    unsigned char *bits;
+    PyObject *dead_end;
+} Exploration;
+
+static void *
+alloc_array(Py_ssize_t n, size_t item)
+{
+    void *p = PyMem_Calloc(n > 0 ? (size_t)n : 1, item);
+    if (p == NULL)
+        PyErr_NoMemory();
+    return p;
+}
+
+/* A sequence of ints as a fresh array; its length in *n. */
+static i64 *
+int_array(PyObject *seq, Py_ssize_t *n)
+{
+    PyObject *fast = PySequence_Fast(seq, "expected a sequence of ints");
+    if (fast == NULL)
+        return NULL;
+    Py_ssize_t len = PySequence_Fast_GET_SIZE(fast);
+    i64 *out = alloc_array(len, sizeof(i64));
+    if (out == NULL) {
+        Py_DECREF(fast);
+        return NULL;
+    }
+    PyObject **items = PySequence_Fast_ITEMS(fast);
+    for (Py_ssize_t i = 0; i < len; i++) {
+        long long v = PyLong_AsLongLong(items[i]);
+        if (v == -1 && PyErr_Occurred()) {
+            PyMem_Free(out);
+            Py_DECREF(fast);
+            return NULL;
+        }
+        out[i] = v;
+    }
+    Py_DECREF(fast);
+    if (n != NULL)
+        *n = len;
+    return out;
+}
+
+static void
+Exploration_dealloc(Exploration *self)
+{
+    i64 *arrays[] = {
+        self->move_off, self->moves, self->single_off, self->singles, self->pair_off, self->pairs,
+        self->pair_effects, self->multi_off, self->multis, self->group, self->counts, self->op_cost,
+        self->eff_off, self->effs, self->goal, self->op_action, self->pre_off, self->pres,
+        self->plan_mark, self->cost, self->supporter, self->level, self->moved, self->unsatisfied,
+        self->value, self->wait_head, self->wait_tail, self->wait_next, self->wait_entry, self->stack,
+    };
+    for (size_t i = 0; i < sizeof(arrays) / sizeof(arrays[0]); i++)
+        PyMem_Free(arrays[i]);
+    PyMem_Free(self->is_goal);
+    PyMem_Free(self->settled);
+    PyMem_Free(self->heap);
+    PyMem_Free(self->bits);
+    Py_XDECREF(self->dead_end);
+    Py_TYPE(self)->tp_free((PyObject *)self);
+}
+
+/* Exploration(size, true_fact, state_bytes, goal, move_off, moves, group, n_groups, single_off,
+ *             singles, pair_off, pairs, pair_effects, multi_off, multis, counts, op_cost, eff_off,
+ *             effs, op_action, pre_off, pres, dead_end): see kernel.py, which builds the lists. */
+static int
+Exploration_init(Exploration *self, PyObject *args, PyObject *kwargs)
+{
+    PyObject *goal, *move_off, *moves, *group, *single_off, *singles, *pair_off, *pairs, *pair_effects;
+    PyObject *multi_off, *multis, *counts, *op_cost, *eff_off, *effs, *op_action, *pre_off, *pres, *dead_end;
+    Py_ssize_t size, true_fact, state_bytes, n_groups, n_pair_entries, n_ops, n;
+    if (!PyArg_ParseTuple(args, "nnnOOOOnOOOOOOOOOOOOOOO", &size, &true_fact, &state_bytes, &goal, &move_off,
+                          &moves, &group, &n_groups, &single_off, &singles, &pair_off, &pairs, &pair_effects,
+                          &multi_off, &multis, &counts, &op_cost, &eff_off, &effs, &op_action, &pre_off,
+                          &pres, &dead_end))
+        return -1;
+    if (self->cost != NULL) {
+        PyErr_SetString(PyExc_RuntimeError, "an Exploration is built once");
+        return -1;
+    }
+    self->size = size;
+    self->true_fact = true_fact;
+    self->state_bytes = state_bytes;
+    self->n_groups = n_groups;
+    if (!(self->goal = int_array(goal, &self->n_goals)) || !(self->move_off = int_array(move_off, NULL)) ||
+        !(self->moves = int_array(moves, NULL)) || !(self->group = int_array(group, NULL)) ||
+        !(self->single_off = int_array(single_off, NULL)) || !(self->singles = int_array(singles, NULL)) ||
+        !(self->pair_off = int_array(pair_off, NULL)) || !(self->pairs = int_array(pairs, &n_pair_entries)) ||
+        !(self->pair_effects = int_array(pair_effects, NULL)) ||
+        !(self->multi_off = int_array(multi_off, NULL)) || !(self->multis = int_array(multis, NULL)) ||
+        !(self->counts = int_array(counts, &n_ops)) || !(self->op_cost = int_array(op_cost, NULL)) ||
+        !(self->eff_off = int_array(eff_off, NULL)) || !(self->effs = int_array(effs, NULL)) ||
+        !(self->op_action = int_array(op_action, NULL)) || !(self->pre_off = int_array(pre_off, NULL)) ||
+        !(self->pres = int_array(pres, NULL)))
+        return -1;
+    self->n_ops = n_ops;
+    self->n_actions = 0;
+    for (Py_ssize_t op = 0; op < n_ops; op++)
+        if (self->op_action[op] + 1 > self->n_actions)
+            self->n_actions = self->op_action[op] + 1;
+    n = size > 0 ? size : 1;
+    self->wait_capacity = n_pair_entries / 6 + 1;   /* a pair entry is handed over at most once */
+    if (!(self->is_goal = alloc_array(n, 1)) || !(self->settled = alloc_array(n, 1)) ||
+        !(self->cost = alloc_array(n, sizeof(i64))) || !(self->supporter = alloc_array(n, sizeof(i64))) ||
+        !(self->level = alloc_array(n, sizeof(i64))) || !(self->wait_head = alloc_array(n, sizeof(i64))) ||
+        !(self->wait_tail = alloc_array(n, sizeof(i64))) ||
+        !(self->wait_next = alloc_array(self->wait_capacity, sizeof(i64))) ||
+        !(self->wait_entry = alloc_array(self->wait_capacity, sizeof(i64))) ||
+        !(self->moved = alloc_array(n_groups, sizeof(i64))) ||
+        !(self->unsatisfied = alloc_array(n_ops, sizeof(i64))) ||
+        !(self->value = alloc_array(n_ops, sizeof(i64))) ||
+        !(self->plan_mark = alloc_array(self->n_actions + 1, sizeof(i64))) ||
+        !(self->bits = alloc_array(state_bytes, 1)))
+        return -1;
+    for (Py_ssize_t i = 0; i < self->n_goals; i++)
+        self->is_goal[self->goal[i]] = 1;
+    self->heap_capacity = 2 * n + 16;
+    self->stack_capacity = self->n_goals + 64;
+    if (!(self->heap = alloc_array(self->heap_capacity, sizeof(HeapEntry))) ||
+        !(self->stack = alloc_array(self->stack_capacity, sizeof(i64))))
+        return -1;
+    Py_INCREF(dead_end);
+    self->dead_end = dead_end;
+    return 0;
+}
+
+static inline int
+heap_less(const HeapEntry *a, const HeapEntry *b)
+{
+    return a->cost < b->cost || (a->cost == b->cost && a->seq < b->seq);
+}
+
+/* Room for n items in *array (of *capacity items of `item` bytes), growing it by doubling. */
+static int
+reserve(void **array, Py_ssize_t *capacity, Py_ssize_t n, size_t item)
+{
+    if (n <= *capacity)
+        return 0;
+    Py_ssize_t grown_capacity = 2 * n;
+    void *grown = PyMem_Realloc(*array, (size_t)grown_capacity * item);
+    if (grown == NULL) {
+        PyErr_NoMemory();
+        return -1;
+    }
+    *array = grown;
+    *capacity = grown_capacity;
+    return 0;
+}
+
+static int
+heap_push(Exploration *self, i64 cost, i64 fact)
+{
+    if (reserve((void **)&self->heap, &self->heap_capacity, self->heap_len + 1, sizeof(HeapEntry)) < 0)
+        return -1;
+    HeapEntry *h = self->heap;
+    HeapEntry item = {cost, self->seq++, fact};
+    Py_ssize_t i = self->heap_len++;
+    while (i > 0) {
+        Py_ssize_t parent = (i - 1) >> 1;
+        if (!heap_less(&item, &h[parent]))
+            break;
+        h[i] = h[parent];
+        i = parent;
+    }
+    h[i] = item;
+    return 0;
+}
+
+static HeapEntry
+heap_pop(Exploration *self)
+{
+    HeapEntry *h = self->heap;
+    HeapEntry top = h[0];
+    HeapEntry last = h[--self->heap_len];
+    Py_ssize_t n = self->heap_len, i = 0;
+    while (1) {
+        Py_ssize_t child = 2 * i + 1;
+        if (child >= n)
+            break;
+        if (child + 1 < n && heap_less(&h[child + 1], &h[child]))
+            child++;
+        if (!heap_less(&h[child], &last))
+            break;
+        h[i] = h[child];
+        i = child;
+    }
+    if (n > 0)
+        h[i] = last;
+    return top;
+}
+
+/* An operator firing at cost c reaches effect e at v: hadd.py's one update rule. */
+#define REACH(e, v, w, op)                                                           \
+    do {                                                                             \
+        i64 e_ = (e), v_ = (v);                                                      \
+        if (v_ <= cost[e_]) {                                                        \
+            if (v_ < cost[e_]) {                                                     \
+                cost[e_] = v_;                                                       \
+                supporter[e_] = (op);                                                \
+                level[e_] = c;                                                       \
+                if (heap_push(self, v_, e_) < 0)                                     \
+                    return -1;                                                       \
+            }                                                                        \
+            else if ((w) && c == level[e_] && (op) < supporter[e_])                  \
+                supporter[e_] = (op);                                                \
+        }                                                                            \
+    } while (0)
+
+/* Reads the state (a non-negative int, the relaxed state's bits) into self->bits. */
+static int
+read_state(Exploration *self, PyObject *state)
+{
+    if (!PyLong_Check(state)) {
+        PyErr_SetString(PyExc_TypeError, "a state is an int");
+        return -1;
+    }
+    memset(self->bits, 0, (size_t)self->state_bytes);
+    if (_PyLong_NumBits(state) > 8 * (size_t)self->state_bytes) {
+        PyErr_SetString(PyExc_ValueError, "the state has facts beyond the task's");
+        return -1;
+    }
+#if PY_VERSION_HEX >= 0x030D0000
+    if (PyLong_AsNativeBytes(state, self->bits, self->state_bytes,
+                             Py_ASNATIVEBYTES_LITTLE_ENDIAN | Py_ASNATIVEBYTES_UNSIGNED_BUFFER) < 0)
+        return -1;
+#else
+    if (_PyLong_AsByteArray((PyLongObject *)state, self->bits, (size_t)self->state_bytes, 1, 0) < 0)
+        return -1;
+#endif
+    return 0;
+}
+
+/* The exploration from the state in self->bits: 1 when every goal was reached, 0 when not,
+ * -1 on an error (out of memory). */
+static int
+explore(Exploration *self)
+{
+    const Py_ssize_t size = self->size;
+    i64 *cost = self->cost, *supporter = self->supporter, *level = self->level;
+    i64 *wait_head = self->wait_head, *wait_tail = self->wait_tail;
+    i64 *wait_next = self->wait_next, *wait_entry = self->wait_entry;
+    char *settled = self->settled;
+    const i64 *pairs = self->pairs, *pair_effects = self->pair_effects;
+    int counted_down = 0;
+    for (Py_ssize_t f = 0; f < size; f++) {
+        cost[f] = INFINITE_COST;
+        level[f] = INFINITE_COST;
+        supporter[f] = -1;
+        wait_head[f] = -1;
+    }
+    memset(settled, 0, (size_t)size);
+    for (Py_ssize_t g = 0; g < self->n_groups; g++)
+        self->moved[g] = INFINITE_COST;
+    self->heap_len = 0;
+    self->seq = 0;
+    self->wait_used = 0;
+    i64 c = 0;
+    cost[self->true_fact] = 0;
+    if (heap_push(self, 0, self->true_fact) < 0)
+        return -1;
+    for (Py_ssize_t i = 0; i < self->state_bytes; i++) {
+        unsigned b = self->bits[i];
+        for (int j = 0; b; j++, b >>= 1)
+            if (b & 1) {
+                i64 f = 8 * (i64)i + j;
+                cost[f] = 0;
+                if (heap_push(self, 0, f) < 0)
+                    return -1;
+            }
+    }
+    if (!self->n_goals)
+        return 1;
+    Py_ssize_t remaining = self->n_goals;
+    while (self->heap_len) {
+        HeapEntry top = heap_pop(self);
+        i64 f = top.fact;
+        c = top.cost;
+        if (cost[f] < c)
+            continue;                           /* settled before, at a lower cost */
+        settled[f] = 1;
+        if (self->is_goal[f] && !--remaining)
+            return 1;
+        i64 k, end;
+        if ((k = self->move_off[f]) < (end = self->move_off[f + 1])) {
+            i64 g = self->group[f], first_cost = self->moved[g];
+            if (first_cost == INFINITE_COST)
+                self->moved[g] = c;
+            if (first_cost >= c)                /* else a cheaper fact of its group got them all */
+                for (const i64 *m = self->moves + 3 * k; k < end; k++, m += 3) {
+                    i64 w = m[1];
+                    REACH(m[0], c + w, w, m[2]);
+                }
+        }
+        for (k = self->single_off[f], end = self->single_off[f + 1]; k < end; k++) {
+            const i64 *s = self->singles + 3 * k;
+            i64 w = s[1];
+            REACH(s[0], c + w, w, s[2]);
+        }
+        for (k = self->pair_off[f], end = self->pair_off[f + 1]; k < end; k++) {
+            const i64 *p = pairs + 6 * k;
+            i64 other = p[0];
+            if (settled[other]) {
+                i64 w = p[4], v = c + cost[other] + w;
+                for (i64 x = p[2], x_end = p[2] + p[3]; x < x_end; x++)
+                    REACH(pair_effects[x], v, w, p[5]);
+            }
+            else {                              /* hand it over to the other precondition */
+                i64 node = self->wait_used++;
+                wait_entry[node] = k;
+                wait_next[node] = -1;
+                if (wait_head[other] < 0)
+                    wait_head[other] = node;
+                else
+                    wait_next[wait_tail[other]] = node;
+                wait_tail[other] = node;
+            }
+        }
+        for (i64 node = wait_head[f]; node >= 0; node = wait_next[node]) {
+            const i64 *p = pairs + 6 * wait_entry[node];
+            i64 w = p[4], v = c + cost[p[1]] + w;
+            for (i64 x = p[2], x_end = p[2] + p[3]; x < x_end; x++)
+                REACH(pair_effects[x], v, w, p[5]);
+        }
+        if ((k = self->multi_off[f]) < (end = self->multi_off[f + 1])) {
+            i64 *unsatisfied = self->unsatisfied, *value = self->value;
+            if (!counted_down) {
+                memcpy(unsatisfied, self->counts, (size_t)self->n_ops * sizeof(i64));
+                memcpy(value, self->op_cost, (size_t)self->n_ops * sizeof(i64));
+                counted_down = 1;
+            }
+            for (; k < end; k++) {
+                i64 op = self->multis[k];
+                i64 v = value[op] += c;
+                if (!--unsatisfied[op]) {
+                    i64 w = self->op_cost[op];
+                    for (i64 x = self->eff_off[op], x_end = self->eff_off[op + 1]; x < x_end; x++)
+                        REACH(self->effs[x], v, w, op);
+                }
+            }
+        }
+    }
+    return remaining ? 0 : 1;
+}
+
+static int
+explore_state(Exploration *self, PyObject *state)
+{
+    return read_state(self, state) < 0 ? -1 : explore(self);
+}
+
+static PyObject *
+Exploration_hadd(Exploration *self, PyObject *state)
+{
+    int reached = explore_state(self, state);
+    if (reached < 0)
+        return NULL;
+    if (!reached)
+        return Py_NewRef(self->dead_end);
+    i64 h = 0;
+    for (Py_ssize_t i = 0; i < self->n_goals; i++)
+        h += self->cost[self->goal[i]];
+    return PyLong_FromLongLong(h);
+}
+
+/* hff.py's walk back over the supporters: h, and where `preferred` is a list, the relaxed plan's
+ * actions applicable in the state appended to it in the order the walk meets them. */
+static PyObject *
+relaxed_plan(Exploration *self, PyObject *state, PyObject *preferred)
+{
+    int reached = explore_state(self, state);
+    if (reached < 0)
+        return NULL;
+    if (!reached)
+        return Py_NewRef(self->dead_end);
+    i64 *supporter = self->supporter;
+    const unsigned char *bits = self->bits;
+    i64 walk = ++self->walk, h = 0;
+    Py_ssize_t top = 0;
+    if (reserve((void **)&self->stack, &self->stack_capacity, self->n_goals, sizeof(i64)) < 0)
+        return NULL;
+    for (Py_ssize_t i = 0; i < self->n_goals; i++)
+        self->stack[top++] = self->goal[i];
+    while (top) {
+        i64 f = self->stack[--top];
+        i64 op = supporter[f];
+        if (op < 0)
+            continue;                           /* holds in the state, or explained already */
+        supporter[f] = -1;
+        i64 a = self->op_action[op];
+        if (self->plan_mark[a + 1] != walk) {   /* axioms share action -1: counted once, cost 0 */
+            self->plan_mark[a + 1] = walk;
+            h += self->op_cost[op];
+        }
+        i64 first = self->pre_off[op], last = self->pre_off[op + 1];
+        if (preferred != NULL && a >= 0) {
+            int applicable = 1;
+            for (i64 x = first; x < last && applicable; x++) {
+                i64 p = self->pres[x];
+                if (p != self->true_fact && !(bits[p >> 3] >> (p & 7) & 1))
+                    applicable = 0;
+            }
+            if (applicable) {
+                PyObject *action = PyLong_FromLongLong(a);
+                if (action == NULL || PyList_Append(preferred, action) < 0) {
+                    Py_XDECREF(action);
+                    return NULL;
+                }
+                Py_DECREF(action);
+            }
+        }
+        if (reserve((void **)&self->stack, &self->stack_capacity, top + (last - first), sizeof(i64)) < 0)
+            return NULL;
+        for (i64 x = first; x < last; x++)
+            self->stack[top++] = self->pres[x];
+    }
+    return PyLong_FromLongLong(h);
+}
+
+static PyObject *
+Exploration_hff(Exploration *self, PyObject *state)
+{
+    return relaxed_plan(self, state, NULL);
+}
+
+static PyObject *
+Exploration_hff_preferred(Exploration *self, PyObject *args)
+{
+    PyObject *state, *preferred;
+    if (!PyArg_ParseTuple(args, "OO!", &state, &PyList_Type, &preferred))
+        return NULL;
+    return relaxed_plan(self, state, preferred);
+}
+
+static PyObject *
+int_list(const i64 *values, Py_ssize_t n)
+{
+    PyObject *out = PyList_New(n);
+    if (out == NULL)
+        return NULL;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        PyObject *v = PyLong_FromLongLong(values[i]);
+        if (v == NULL) {
+            Py_DECREF(out);
+            return NULL;
+        }
+        PyList_SET_ITEM(out, i, v);
+    }
+    return out;
+}
+
+/* What hadd.py's explore(state) returns: (cost, supporter) lists, or None. For tests. */
+static PyObject *
+Exploration_explore(Exploration *self, PyObject *state)
+{
+    int reached = explore_state(self, state);
+    if (reached < 0)
+        return NULL;
+    if (!reached)
+        Py_RETURN_NONE;
+    PyObject *cost = int_list(self->cost, self->size);
+    PyObject *supporter = int_list(self->supporter, self->size);
+    if (cost == NULL || supporter == NULL) {
+        Py_XDECREF(cost);
+        Py_XDECREF(supporter);
+        return NULL;
+    }
+    PyObject *out = PyTuple_Pack(2, cost, supporter);
+    Py_DECREF(cost);
+    Py_DECREF(supporter);
+    return out;
+}
+
+static PyMethodDef Exploration_methods[] = {
+    {"hadd", (PyCFunction)Exploration_hadd, METH_O, "hadd(state) -> h_add, or the dead-end value"},
+    {"hff", (PyCFunction)Exploration_hff, METH_O, "hff(state) -> h_FF, or the dead-end value"},
+    {"hff_preferred", (PyCFunction)Exploration_hff_preferred, METH_VARARGS,
+     "hff_preferred(state, preferred: list) -> h_FF; appends the preferred operators to the list"},
+    {"explore", (PyCFunction)Exploration_explore, METH_O,
+     "explore(state) -> (cost, supporter) lists, or None where the goal is unreachable"},
+    {NULL, NULL, 0, NULL},
+};
+
+static PyTypeObject ExplorationType = {
+    PyVarObject_HEAD_INIT(NULL, 0)
+    .tp_name = "tampcli.heuristics._exploration.Exploration",
+    .tp_basicsize = sizeof(Exploration),
+    .tp_dealloc = (destructor)Exploration_dealloc,
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "h_add's relaxed exploration and h_FF's relaxed plan over one task's trigger lists",
+    .tp_methods = Exploration_methods,
+    .tp_init = (initproc)Exploration_init,
+    .tp_new = PyType_GenericNew,
+};
+
+static struct PyModuleDef module = {
+    PyModuleDef_HEAD_INIT, "_exploration",
+    "The compiled relaxed exploration (see tampcli/heuristics/kernel.py).", -1, NULL,
+};
+
+PyMODINIT_FUNC
+PyInit__exploration(void)
+{
+    if (PyType_Ready(&ExplorationType) < 0)
+        return NULL;
+    PyObject *m = PyModule_Create(&module);
+    if (m == NULL)
+        return NULL;
+    Py_INCREF(&ExplorationType);
+    if (PyModule_AddObject(m, "Exploration", (PyObject *)&ExplorationType) < 0) {
+        Py_DECREF(&ExplorationType);
+        Py_DECREF(m);
+        return NULL;
+    }
+    return m;
+}

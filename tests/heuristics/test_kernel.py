@@ -1,0 +1,73 @@
+"""The compiled exploration (tampcli/heuristics/_exploration.c) gives what the Python code gives:
+the same cost and supporter of every fact, the same h_add and h_FF, the same preferred operators
+in the same order, on states sampled from every tests/data domain (action costs, conditional
+effects, negative conditions, axioms and free operators among them), under every cost type."""
+from __future__ import annotations
+
+import pytest
+from test_hff_reference import DOMAINS, ground_data, sampled_states
+
+from tampcli.heuristics import kernel
+from tampcli.heuristics.hadd import HAdd, additive_exploration, exploration_tables
+from tampcli.heuristics.hff import HFF
+from tampcli.heuristics.relaxed import RelaxedTask
+
+pytestmark = pytest.mark.skipif(
+    kernel.Exploration is None,
+    reason="tamp was installed without its compiled exploration (no C compiler at install time); "
+           "h_add and h_FF run the Python code, which the other tests check")
+
+
+@pytest.fixture(autouse=True)
+def compiled_allowed(monkeypatch):
+    monkeypatch.delenv("TAMP_PURE_PYTHON", raising=False)
+
+
+def _python_heuristic(cls, task, cost_type, monkeypatch):
+    with monkeypatch.context() as m:
+        m.setenv("TAMP_PURE_PYTHON", "1")
+        return cls(task, cost_type)
+
+
+@pytest.mark.parametrize("cost_type", ["normal", "one"])
+@pytest.mark.parametrize("domain", DOMAINS)
+def test_the_compiled_exploration_reaches_every_fact_as_the_python_one(domain, cost_type):
+    task = ground_data(domain)
+    rt = RelaxedTask(task, cost_type)
+    tables = exploration_tables(rt)
+    compiled = kernel.compiled_exploration(rt, tables)
+    assert compiled is not None
+    explore = additive_exploration(rt, tables)
+    for state in sampled_states(task):
+        assert compiled.explore(rt.relaxed_state(state)) == explore(state), f"{domain}: state {state:#x}"
+
+
+@pytest.mark.parametrize("cost_type", ["normal", "one"])
+@pytest.mark.parametrize("domain", DOMAINS)
+def test_compiled_and_python_heuristics_agree(domain, cost_type, monkeypatch):
+    task = ground_data(domain)
+    fast_ff, slow_ff = HFF(task, cost_type), _python_heuristic(HFF, task, cost_type, monkeypatch)
+    fast_add, slow_add = HAdd(task, cost_type), _python_heuristic(HAdd, task, cost_type, monkeypatch)
+    assert fast_ff.evaluate is not slow_ff.evaluate
+    for state in sampled_states(task):
+        assert fast_add.evaluate(state) == slow_add.evaluate(state)
+        assert fast_ff.evaluate(state) == slow_ff.evaluate(state)
+        assert fast_ff.evaluate_preferred(state) == slow_ff.evaluate_preferred(state)
+        assert fast_ff.preferred == slow_ff.preferred, f"{domain}: state {state:#x}"
+
+
+def test_pure_python_can_be_asked_for(monkeypatch):
+    task = ground_data("gripper")
+    rt = RelaxedTask(task)
+    monkeypatch.setenv("TAMP_PURE_PYTHON", "1")
+    assert kernel.compiled_exploration(rt, exploration_tables(rt)) is None
+
+
+def test_a_state_beyond_the_task_is_refused():
+    task = ground_data("gripper")
+    rt = RelaxedTask(task)
+    compiled = kernel.compiled_exploration(rt, exploration_tables(rt))
+    with pytest.raises(ValueError, match="beyond"):
+        compiled.hff(1 << (8 * ((rt.n_facts + 7) // 8)))
+    with pytest.raises(TypeError):
+        compiled.hff("state")
