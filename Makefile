@@ -6,8 +6,8 @@ STAMP  := $(VENV)/.installed
 
 .PHONY: install demo test bench peers parsers clean
 
-# the C source too: an edited kernel is compiled again by the editable install
-$(STAMP): pyproject.toml tampcli/heuristics/_exploration.c
+# the C sources too: an edited one is compiled again by the editable install
+$(STAMP): pyproject.toml $(wildcard tampcli/heuristics/*.c tampcli/heuristics/*.h)
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[dev,robot]'

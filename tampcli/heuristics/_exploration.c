@@ -12,13 +12,7 @@
  *
  * Nothing is allocated per evaluation except when the heap or the walk's stack must grow.
  */
-#define PY_SSIZE_T_CLEAN
-#include <Python.h>
-#include <stdint.h>
-#include <string.h>
-
-typedef int64_t i64;
-#define INFINITE_COST ((i64)1 << 60)
+#include "_kernel.h"
 
 typedef struct { i64 cost; i64 seq; i64 fact; } HeapEntry;
 
@@ -51,44 +45,6 @@ typedef struct {
     unsigned char *bits;
     PyObject *dead_end;
 } Exploration;
-
-static void *
-alloc_array(Py_ssize_t n, size_t item)
-{
-    void *p = PyMem_Calloc(n > 0 ? (size_t)n : 1, item);
-    if (p == NULL)
-        PyErr_NoMemory();
-    return p;
-}
-
-/* A sequence of ints as a fresh array; its length in *n. */
-static i64 *
-int_array(PyObject *seq, Py_ssize_t *n)
-{
-    PyObject *fast = PySequence_Fast(seq, "expected a sequence of ints");
-    if (fast == NULL)
-        return NULL;
-    Py_ssize_t len = PySequence_Fast_GET_SIZE(fast);
-    i64 *out = alloc_array(len, sizeof(i64));
-    if (out == NULL) {
-        Py_DECREF(fast);
-        return NULL;
-    }
-    PyObject **items = PySequence_Fast_ITEMS(fast);
-    for (Py_ssize_t i = 0; i < len; i++) {
-        long long v = PyLong_AsLongLong(items[i]);
-        if (v == -1 && PyErr_Occurred()) {
-            PyMem_Free(out);
-            Py_DECREF(fast);
-            return NULL;
-        }
-        out[i] = v;
-    }
-    Py_DECREF(fast);
-    if (n != NULL)
-        *n = len;
-    return out;
-}
 
 static void
 Exploration_dealloc(Exploration *self)
@@ -180,23 +136,6 @@ heap_less(const HeapEntry *a, const HeapEntry *b)
     return a->cost < b->cost || (a->cost == b->cost && a->seq < b->seq);
 }
 
-/* Room for n items in *array (of *capacity items of `item` bytes), growing it by doubling. */
-static int
-reserve(void **array, Py_ssize_t *capacity, Py_ssize_t n, size_t item)
-{
-    if (n <= *capacity)
-        return 0;
-    Py_ssize_t grown_capacity = 2 * n;
-    void *grown = PyMem_Realloc(*array, (size_t)grown_capacity * item);
-    if (grown == NULL) {
-        PyErr_NoMemory();
-        return -1;
-    }
-    *array = grown;
-    *capacity = grown_capacity;
-    return 0;
-}
-
 static int
 heap_push(Exploration *self, i64 cost, i64 fact)
 {
@@ -256,28 +195,10 @@ heap_pop(Exploration *self)
         }                                                                            \
     } while (0)
 
-/* Reads the state (a non-negative int, the relaxed state's bits) into self->bits. */
 static int
 read_state(Exploration *self, PyObject *state)
 {
-    if (!PyLong_Check(state)) {
-        PyErr_SetString(PyExc_TypeError, "a state is an int");
-        return -1;
-    }
-    memset(self->bits, 0, (size_t)self->state_bytes);
-    if (_PyLong_NumBits(state) > 8 * (size_t)self->state_bytes) {
-        PyErr_SetString(PyExc_ValueError, "the state has facts beyond the task's");
-        return -1;
-    }
-#if PY_VERSION_HEX >= 0x030D0000
-    if (PyLong_AsNativeBytes(state, self->bits, self->state_bytes,
-                             Py_ASNATIVEBYTES_LITTLE_ENDIAN | Py_ASNATIVEBYTES_UNSIGNED_BUFFER) < 0)
-        return -1;
-#else
-    if (_PyLong_AsByteArray((PyLongObject *)state, self->bits, (size_t)self->state_bytes, 1, 0) < 0)
-        return -1;
-#endif
-    return 0;
+    return read_bits(state, self->bits, self->state_bytes);
 }
 
 /* The exploration from the state in self->bits: 1 when every goal was reached, 0 when not,
@@ -550,16 +471,5 @@ static struct PyModuleDef module = {
 PyMODINIT_FUNC
 PyInit__exploration(void)
 {
-    if (PyType_Ready(&ExplorationType) < 0)
-        return NULL;
-    PyObject *m = PyModule_Create(&module);
-    if (m == NULL)
-        return NULL;
-    Py_INCREF(&ExplorationType);
-    if (PyModule_AddObject(m, "Exploration", (PyObject *)&ExplorationType) < 0) {
-        Py_DECREF(&ExplorationType);
-        Py_DECREF(m);
-        return NULL;
-    }
-    return m;
+    return module_with_type(&module, &ExplorationType, "Exploration");
 }

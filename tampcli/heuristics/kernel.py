@@ -1,13 +1,14 @@
-"""The compiled relaxed exploration: h_add and h_FF evaluated in C, with the values, supporters
-and preferred operators of the Python code (hadd.py, hff.py), which stays the reference.
+"""The compiled heuristics: h_add and h_FF (_exploration.c) and LM-cut (_lmcut.c) evaluated in
+C, with the values, supporters and preferred operators of the Python code (hadd.py, hff.py,
+lmcut.py), which stays the reference.
 
-The extension `_exploration` is built when tamp is installed with a C compiler at hand (setup in
-pyproject.toml: optional, so an install without one still works). Without it, or with
-TAMP_PURE_PYTHON=1 in the environment, h_add and h_FF run the Python exploration; `tamp planners
---json` and the statistics do not change, only the speed (docs/performance.md has the figures).
+The extensions are built when tamp is installed with a C compiler at hand (setup in
+pyproject.toml: optional, so an install without one still works). Without them, or with
+TAMP_PURE_PYTHON=1 in the environment, the heuristics run their Python code; values, plans and
+statistics do not change, only the speed (docs/performance.md has the figures).
 
-The C code walks the trigger lists of hadd.exploration_tables in the same order as the Python
-loop; this module flattens them into offset/entry arrays (CSR) once per task.
+The C code walks the same lists in the same order as the Python loops; this module flattens them
+into offset/entry arrays (CSR) once per task.
 """
 from __future__ import annotations
 
@@ -17,37 +18,49 @@ from . import DEAD_END
 
 try:
     from ._exploration import Exploration
-except ImportError:                 # built without a compiler: the Python exploration serves
+except ImportError:                 # built without a compiler: the Python code serves
     Exploration = None
+try:
+    from ._lmcut import LMCut
+except ImportError:
+    LMCut = None
 
 COST_LIMIT = 1 << 40                # the C code sums costs in 64 bits; INFINITY is 1 << 60
 
 
 def available() -> bool:
-    return Exploration is not None and not os.environ.get("TAMP_PURE_PYTHON")
+    """Both extensions built, and not turned off."""
+    return Exploration is not None and LMCut is not None and not os.environ.get("TAMP_PURE_PYTHON")
+
+
+def _usable(kind, rt) -> bool:
+    return (kind is not None and not os.environ.get("TAMP_PURE_PYTHON")
+            and all(0 <= c <= COST_LIMIT for c in rt.op_cost))
+
+
+def _flatten(lists, width=1):
+    """Offsets (one more than lists) and the entries of every list, each `width` ints, in one list."""
+    offsets, flat = [0], []
+    for entries in lists:
+        for entry in entries:
+            if width == 1:
+                flat.append(entry)
+            else:
+                flat.extend(entry)
+        offsets.append(len(flat) // width)
+    return offsets, flat
 
 
 def compiled_exploration(rt, tables):
     """An Exploration for this relaxed task (methods hadd, hff, hff_preferred, explore, each
     taking a relaxed state: rt.relaxed_state(state)), or None where the Python code must serve:
     no extension, TAMP_PURE_PYTHON set, or costs too large for 64-bit sums."""
-    if not available() or any(c < 0 or c > COST_LIMIT for c in rt.op_cost):
+    if not _usable(Exploration, rt):
         return None
     size = tables.size
 
-    def flatten(lists, width):
-        offsets, flat = [0], []
-        for entries in lists:
-            for entry in entries:
-                if width == 1:
-                    flat.append(entry)
-                else:
-                    flat.extend(entry)
-            offsets.append(len(flat) // width)
-        return offsets, flat
-
-    move_off, moves = flatten(tables.moves, 3)
-    single_off, singles = flatten(tables.singles, 3)
+    move_off, moves = _flatten(tables.moves, 3)
+    single_off, singles = _flatten(tables.singles, 3)
     # the pairs with one effect, then those with several, per fact: the Python loop's order
     pair_off, pairs, pair_effects = [0], [], []
     for f in range(size):
@@ -58,10 +71,26 @@ def compiled_exploration(rt, tables):
             pairs += (other, f, len(pair_effects), len(effects), w, op)
             pair_effects += effects
         pair_off.append(len(pairs) // 6)
-    multi_off, multis = flatten(tables.multis, 1)
-    eff_off, effs = flatten(rt.op_eff, 1)
-    pre_off, pres = flatten(rt.op_pre, 1)
+    multi_off, multis = _flatten(tables.multis)
+    eff_off, effs = _flatten(rt.op_eff)
+    pre_off, pres = _flatten(rt.op_pre)
     return Exploration(size, rt.true_fact, (rt.n_facts + 7) // 8, list(rt.goal), move_off, moves,
                        list(tables.group), tables.n_groups, single_off, singles, pair_off, pairs,
                        pair_effects, multi_off, multis, list(tables.counts), list(rt.op_cost), eff_off,
                        effs, list(rt.op_action), pre_off, pres, DEAD_END)
+
+
+def compiled_lmcut(rt):
+    """An LMCut for this relaxed task (built with unconditional=True, as lmcut.py's), with methods
+    evaluate(state) and evaluate_successor(parent, action_id, state) on relaxed states; or None
+    where the Python code must serve."""
+    if not _usable(LMCut, rt):
+        return None
+    goal_fact = rt.n_facts                      # lmcut.py's artificial effect of the goal operator
+    pre_off, pres = _flatten(rt.op_pre)
+    eff_off, effs = _flatten(rt.op_eff[:rt.goal_op] + ((goal_fact,),))
+    fops_off, fops = _flatten(rt.fact_ops + ((),))
+    ach_off, achs = _flatten(rt.achievers + ((rt.goal_op,),))
+    return LMCut(rt.n_facts + 1, rt.true_fact, (rt.n_facts + 7) // 8, list(rt.goal), pre_off, pres,
+                 eff_off, effs, fops_off, fops, ach_off, achs, list(rt.op_cost), list(rt.op_action),
+                 len(rt.task.actions), DEAD_END)

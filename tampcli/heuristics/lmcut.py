@@ -40,6 +40,7 @@ from __future__ import annotations
 from heapq import heappop, heappush
 
 from . import DEAD_END, Heuristic
+from .kernel import compiled_lmcut
 from .relaxed import INFINITY, relaxed_task, state_facts
 
 
@@ -49,6 +50,10 @@ class LMCut(Heuristic):
     def __init__(self, task, cost_type="normal"):
         super().__init__(task, cost_type)
         rt = relaxed_task(task, cost_type, unconditional=True)
+        compiled = compiled_lmcut(rt)
+        if compiled is not None:
+            self._use_compiled(compiled, rt)
+            return
         goal_fact = rt.n_facts                   # artificial: the goal operator's effect
         n = rt.n_facts + 1
         true_fact = rt.true_fact
@@ -159,13 +164,14 @@ class LMCut(Heuristic):
                 # count each fact's live achievers, kill the plateau, propagate the deaths.
                 live = reaching[:]
                 dead = zone[:]
-                blocked = set()                  # operators with an effect in the plateau
+                blocked = {}                     # operators with an effect in the plateau, in the
+                #                                  order met (a dict: the cut's order is fixed)
                 killed = set()
                 doomed = plateau[:]
                 for p in plateau:
                     for op in achievers[p]:
                         if supporter[op] >= 0 and op not in blocked:
-                            blocked.add(op)
+                            blocked[op] = None
                             for e in op_eff[op]:
                                 c = live[e] - 1
                                 live[e] = c
@@ -265,3 +271,15 @@ class LMCut(Heuristic):
 
         self.evaluate = evaluate
         self.evaluate_successor = evaluate_successor
+
+    def _use_compiled(self, compiled, rt) -> None:
+        """The same values from kernel.py's LMCut, which takes relaxed states."""
+        if not rt.neg_mask:
+            self.evaluate = compiled.evaluate
+            self.evaluate_successor = compiled.evaluate_successor
+            return
+        relaxed = rt.relaxed_state
+        evaluate, evaluate_successor = compiled.evaluate, compiled.evaluate_successor
+        self.evaluate = lambda state: evaluate(relaxed(state))
+        self.evaluate_successor = lambda parent, action_id, state: evaluate_successor(
+            relaxed(parent), action_id, relaxed(state))

@@ -1,7 +1,8 @@
-"""The compiled exploration (tampcli/heuristics/_exploration.c) gives what the Python code gives:
-the same cost and supporter of every fact, the same h_add and h_FF, the same preferred operators
-in the same order, on states sampled from every tests/data domain (action costs, conditional
-effects, negative conditions, axioms and free operators among them), under every cost type."""
+"""The compiled heuristics (tampcli/heuristics/_exploration.c, _lmcut.c) give what the Python code
+gives: the same cost and supporter of every fact, the same h_add, h_FF and LM-cut, the same
+preferred operators in the same order, the same LM-cut of a successor from its parent's cuts, on
+states sampled from every tests/data domain (action costs, conditional effects, negative
+conditions, axioms and free operators among them), under two cost types."""
 from __future__ import annotations
 
 import pytest
@@ -10,12 +11,13 @@ from test_hff_reference import DOMAINS, ground_data, sampled_states
 from tampcli.heuristics import kernel
 from tampcli.heuristics.hadd import HAdd, additive_exploration, exploration_tables
 from tampcli.heuristics.hff import HFF
+from tampcli.heuristics.lmcut import LMCut
 from tampcli.heuristics.relaxed import RelaxedTask
 
 pytestmark = pytest.mark.skipif(
-    kernel.Exploration is None,
-    reason="tamp was installed without its compiled exploration (no C compiler at install time); "
-           "h_add and h_FF run the Python code, which the other tests check")
+    kernel.Exploration is None or kernel.LMCut is None,
+    reason="tamp was installed without its compiled heuristics (no C compiler at install time); "
+           "the heuristics run their Python code, which the other tests check")
 
 
 @pytest.fixture(autouse=True)
@@ -54,6 +56,20 @@ def test_compiled_and_python_heuristics_agree(domain, cost_type, monkeypatch):
         assert fast_ff.evaluate(state) == slow_ff.evaluate(state)
         assert fast_ff.evaluate_preferred(state) == slow_ff.evaluate_preferred(state)
         assert fast_ff.preferred == slow_ff.preferred, f"{domain}: state {state:#x}"
+
+
+@pytest.mark.parametrize("cost_type", ["normal", "one"])
+@pytest.mark.parametrize("domain", DOMAINS)
+def test_compiled_and_python_lmcut_agree(domain, cost_type, monkeypatch):
+    task = ground_data(domain)
+    fast, slow = LMCut(task, cost_type), _python_heuristic(LMCut, task, cost_type, monkeypatch)
+    assert fast.evaluate is not slow.evaluate
+    for state in sampled_states(task):
+        assert fast.evaluate(state) == slow.evaluate(state), f"{domain}: state {state:#x}"
+        # a successor from the parent's cuts, as A* asks: every applicable action, then another parent
+        for i in [i for i, a in enumerate(task.actions) if a.applicable(state)][:6]:
+            child = task.successor(state, task.actions[i])
+            assert fast.evaluate_successor(state, i, child) == slow.evaluate_successor(state, i, child)
 
 
 def test_pure_python_can_be_asked_for(monkeypatch):

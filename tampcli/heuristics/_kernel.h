@@ -1,0 +1,111 @@
+/* What the compiled heuristics (_exploration.c, _lmcut.c) share: arrays from Python sequences,
+ * growing arrays, reading a state. */
+#ifndef TAMP_KERNEL_H
+#define TAMP_KERNEL_H
+
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <stdint.h>
+#include <string.h>
+
+typedef int64_t i64;
+#define INFINITE_COST ((i64)1 << 60)      /* relaxed.py's INFINITY */
+
+static void *
+alloc_array(Py_ssize_t n, size_t item)
+{
+    void *p = PyMem_Calloc(n > 0 ? (size_t)n : 1, item);
+    if (p == NULL)
+        PyErr_NoMemory();
+    return p;
+}
+
+/* A sequence of ints as a fresh array; its length in *n. */
+static i64 *
+int_array(PyObject *seq, Py_ssize_t *n)
+{
+    PyObject *fast = PySequence_Fast(seq, "expected a sequence of ints");
+    if (fast == NULL)
+        return NULL;
+    Py_ssize_t len = PySequence_Fast_GET_SIZE(fast);
+    i64 *out = alloc_array(len, sizeof(i64));
+    if (out == NULL) {
+        Py_DECREF(fast);
+        return NULL;
+    }
+    PyObject **items = PySequence_Fast_ITEMS(fast);
+    for (Py_ssize_t i = 0; i < len; i++) {
+        long long v = PyLong_AsLongLong(items[i]);
+        if (v == -1 && PyErr_Occurred()) {
+            PyMem_Free(out);
+            Py_DECREF(fast);
+            return NULL;
+        }
+        out[i] = v;
+    }
+    Py_DECREF(fast);
+    if (n != NULL)
+        *n = len;
+    return out;
+}
+
+/* Room for n items in *array (of *capacity items of `item` bytes), growing it by doubling. */
+static int
+reserve(void **array, Py_ssize_t *capacity, Py_ssize_t n, size_t item)
+{
+    if (n <= *capacity)
+        return 0;
+    Py_ssize_t grown_capacity = 2 * n;
+    void *grown = PyMem_Realloc(*array, (size_t)grown_capacity * item);
+    if (grown == NULL) {
+        PyErr_NoMemory();
+        return -1;
+    }
+    *array = grown;
+    *capacity = grown_capacity;
+    return 0;
+}
+
+/* Reads a state (a non-negative int: the relaxed state's bits) into bits[0..n_bytes). */
+static int
+read_bits(PyObject *state, unsigned char *bits, Py_ssize_t n_bytes)
+{
+    if (!PyLong_Check(state)) {
+        PyErr_SetString(PyExc_TypeError, "a state is an int");
+        return -1;
+    }
+    memset(bits, 0, (size_t)n_bytes);
+    if (_PyLong_NumBits(state) > 8 * (size_t)n_bytes) {
+        PyErr_SetString(PyExc_ValueError, "the state has facts beyond the task's");
+        return -1;
+    }
+#if PY_VERSION_HEX >= 0x030D0000
+    if (PyLong_AsNativeBytes(state, bits, n_bytes,
+                             Py_ASNATIVEBYTES_LITTLE_ENDIAN | Py_ASNATIVEBYTES_UNSIGNED_BUFFER) < 0)
+        return -1;
+#else
+    if (_PyLong_AsByteArray((PyLongObject *)state, bits, (size_t)n_bytes, 1, 0) < 0)
+        return -1;
+#endif
+    return 0;
+}
+
+/* The module of one type: what each extension's PyInit_ returns. */
+static PyObject *
+module_with_type(PyModuleDef *def, PyTypeObject *type, const char *name)
+{
+    if (PyType_Ready(type) < 0)
+        return NULL;
+    PyObject *m = PyModule_Create(def);
+    if (m == NULL)
+        return NULL;
+    Py_INCREF(type);
+    if (PyModule_AddObject(m, name, (PyObject *)type) < 0) {
+        Py_DECREF(type);
+        Py_DECREF(m);
+        return NULL;
+    }
+    return m;
+}
+
+#endif
