@@ -74,6 +74,13 @@ def command(as_json: bool) -> int:
             if k == kind:
                 table.add_row(name, description, properties)
         console.print(table)
+    from ..heuristics import kernel
+
+    if kernel.available():
+        console.print("hadd, hff and lmcut run compiled (tampcli/heuristics/*.c)")
+    else:
+        why = "TAMP_PURE_PYTHON is set" if kernel.Exploration and kernel.LMCut else "tamp was built without a C compiler"
+        console.print(f"hadd, hff and lmcut run their Python code ({why}): same results, several times slower")
     for message in reg.plugin_errors:
         click.echo(f"warning: {message}", err=True)
     return 0

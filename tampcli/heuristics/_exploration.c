@@ -10,7 +10,8 @@
  * order they were reached (here: a heap ordered by cost, then by when the fact was pushed, which
  * is what the Python buckets do).
  *
- * Nothing is allocated per evaluation except when the heap or the walk's stack must grow.
+ * Nothing is allocated per evaluation but the preferred operators handed back, and the heap or
+ * the walk's stack where they must grow.
  */
 #include "_kernel.h"
 
@@ -198,7 +199,7 @@ heap_pop(Exploration *self)
 static int
 read_state(Exploration *self, PyObject *state)
 {
-    return read_bits(state, self->bits, self->state_bytes);
+    return read_bits(state, self->bits, self->state_bytes, self->true_fact);
 }
 
 /* The exploration from the state in self->bits: 1 when every goal was reached, 0 when not,

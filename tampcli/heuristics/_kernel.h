@@ -66,16 +66,20 @@ reserve(void **array, Py_ssize_t *capacity, Py_ssize_t n, size_t item)
     return 0;
 }
 
-/* Reads a state (a non-negative int: the relaxed state's bits) into bits[0..n_bytes). */
+/* Reads a state (a non-negative int: the relaxed state's bits, each below n_facts) into
+ * bits[0..n_bytes). A bit at n_facts or above would index past the arrays: refused. */
 static int
-read_bits(PyObject *state, unsigned char *bits, Py_ssize_t n_bytes)
+read_bits(PyObject *state, unsigned char *bits, Py_ssize_t n_bytes, Py_ssize_t n_facts)
 {
     if (!PyLong_Check(state)) {
         PyErr_SetString(PyExc_TypeError, "a state is an int");
         return -1;
     }
     memset(bits, 0, (size_t)n_bytes);
-    if (_PyLong_NumBits(state) > 8 * (size_t)n_bytes) {
+    size_t n_bits = _PyLong_NumBits(state);
+    if (n_bits == (size_t)-1 && PyErr_Occurred())
+        return -1;
+    if (n_bits > (size_t)n_facts || n_bits > 8 * (size_t)n_bytes) {
         PyErr_SetString(PyExc_ValueError, "the state has facts beyond the task's");
         return -1;
     }

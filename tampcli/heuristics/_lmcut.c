@@ -497,7 +497,7 @@ value(LMCut *self, i64 h, i64 kept)
 static PyObject *
 LMCut_evaluate(LMCut *self, PyObject *state)
 {
-    if (read_bits(state, self->bits, self->state_bytes) < 0)
+    if (read_bits(state, self->bits, self->state_bytes, self->true_fact) < 0)
         return NULL;
     memcpy(self->cost, self->base_cost, (size_t)self->n_ops * sizeof(i64));
     return value(self, cut_costs(self, 0), 0);
@@ -519,7 +519,7 @@ LMCut_evaluate_successor(LMCut *self, PyObject *args)
             return NULL;
     }
     if (!same) {
-        if (read_bits(parent, self->bits, self->state_bytes) < 0)
+        if (read_bits(parent, self->bits, self->state_bytes, self->true_fact) < 0)
             return NULL;
         memcpy(self->cost, self->base_cost, (size_t)self->n_ops * sizeof(i64));
         Py_CLEAR(self->parent);
@@ -542,7 +542,7 @@ LMCut_evaluate_successor(LMCut *self, PyObject *args)
         for (i64 x = first; x < last; x++)
             cost[self->cut_ops[x]] -= self->cut_share[k];
     }
-    if (read_bits(state, self->bits, self->state_bytes) < 0)
+    if (read_bits(state, self->bits, self->state_bytes, self->true_fact) < 0)
         return NULL;
     memcpy(self->cost, cost, (size_t)self->n_ops * sizeof(i64));
     return value(self, cut_costs(self, 0), kept);

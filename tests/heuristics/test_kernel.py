@@ -79,11 +79,19 @@ def test_pure_python_can_be_asked_for(monkeypatch):
     assert kernel.compiled_exploration(rt, exploration_tables(rt)) is None
 
 
-def test_a_state_beyond_the_task_is_refused():
+@pytest.mark.parametrize("kind", ["exploration", "lmcut"])
+def test_a_state_beyond_the_task_is_refused(kind):
+    # a fact id at TRUE's or above would index past the C arrays: an error, not a crash
     task = ground_data("gripper")
-    rt = RelaxedTask(task)
-    compiled = kernel.compiled_exploration(rt, exploration_tables(rt))
-    with pytest.raises(ValueError, match="beyond"):
-        compiled.hff(1 << (8 * ((rt.n_facts + 7) // 8)))
+    rt = RelaxedTask(task, unconditional=kind == "lmcut")
+    compiled = (kernel.compiled_exploration(rt, exploration_tables(rt)) if kind == "exploration"
+                else kernel.compiled_lmcut(rt))
+    evaluate = compiled.hff if kind == "exploration" else compiled.evaluate
+    assert evaluate(task.init) == evaluate(task.init)
+    for bad in (1 << rt.true_fact, 1 << (rt.true_fact + 5), 1 << 200):
+        with pytest.raises(ValueError, match="beyond"):
+            evaluate(bad)
+    with pytest.raises(OverflowError):
+        evaluate(-1)
     with pytest.raises(TypeError):
-        compiled.hff("state")
+        evaluate("state")

@@ -191,3 +191,14 @@ def test_sigterm_stops_an_anytime_search_with_its_plan_file_already_written(tmp_
     final = read_plan_file(str(plan_file)).plan
     assert validate_plan(domain, problem, written_early).valid
     assert validate_plan(domain, problem, final).valid
+
+
+def test_planners_says_whether_the_heuristics_run_compiled(capsys, monkeypatch):
+    from tampcli.heuristics import kernel
+
+    monkeypatch.setenv("TAMP_PURE_PYTHON", "1")
+    _, out, _ = tamp(capsys, "planners")
+    assert "run their Python code" in out
+    monkeypatch.delenv("TAMP_PURE_PYTHON")
+    _, out, _ = tamp(capsys, "planners")
+    assert ("run compiled" in out) == kernel.available()
