@@ -302,7 +302,12 @@ explore(Exploration *self)
             }
             for (; k < end; k++) {
                 i64 op = self->multis[k];
-                i64 v = value[op] += c;
+                /* a sum past INFINITE_COST reaches nothing, in Python as here: held there, so that
+                 * many dear preconditions cannot overflow */
+                i64 v = value[op] + c;
+                if (v > INFINITE_COST)
+                    v = INFINITE_COST + 1;
+                value[op] = v;
                 if (!--unsatisfied[op]) {
                     i64 w = self->op_cost[op];
                     for (i64 x = self->eff_off[op], x_end = self->eff_off[op + 1]; x < x_end; x++)
@@ -320,6 +325,21 @@ explore_state(Exploration *self, PyObject *state)
     return read_state(self, state) < 0 ? -1 : explore(self);
 }
 
+/* The goals' costs summed in Python ints, where 64 bits would overflow. */
+static PyObject *
+goal_cost_sum(Exploration *self)
+{
+    PyObject *h = PyLong_FromLong(0);
+    for (Py_ssize_t i = 0; h != NULL && i < self->n_goals; i++) {
+        PyObject *c = PyLong_FromLongLong(self->cost[self->goal[i]]);
+        PyObject *sum = c == NULL ? NULL : PyNumber_Add(h, c);
+        Py_XDECREF(c);
+        Py_DECREF(h);
+        h = sum;
+    }
+    return h;
+}
+
 static PyObject *
 Exploration_hadd(Exploration *self, PyObject *state)
 {
@@ -330,7 +350,8 @@ Exploration_hadd(Exploration *self, PyObject *state)
         return Py_NewRef(self->dead_end);
     i64 h = 0;
     for (Py_ssize_t i = 0; i < self->n_goals; i++)
-        h += self->cost[self->goal[i]];
+        if (__builtin_add_overflow(h, self->cost[self->goal[i]], &h))
+            return goal_cost_sum(self);
     return PyLong_FromLongLong(h);
 }
 

@@ -25,7 +25,8 @@ from collections import defaultdict
 
 from . import adapt_cost
 
-INFINITY = 1 << 60   # an int, so comparisons in the hot loops stay int-with-int
+INFINITY = 1 << 60   # an int, so comparisons in the hot loops stay int-with-int; a relaxed cost this
+#                      high counts as unreachable (h_add doubling for 60 layers; no real task comes near)
 MAX_NEGATED_TERMS = 64
 
 
