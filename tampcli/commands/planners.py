@@ -77,10 +77,10 @@ def command(as_json: bool) -> int:
     from ..heuristics import kernel
 
     if kernel.available():
-        console.print("hadd, hff and lmcut run compiled (tampcli/heuristics/*.c)")
+        console.print("hmax, hadd, hff and lmcut run compiled (tampcli/heuristics/*.c)")
     else:
         why = "TAMP_PURE_PYTHON is set" if kernel.Exploration and kernel.LMCut else "tamp was built without a C compiler"
-        console.print(f"hadd, hff and lmcut run their Python code ({why}): same results, several times slower")
+        console.print(f"hmax, hadd, hff and lmcut run their Python code ({why}): same results, several times slower")
     for message in reg.plugin_errors:
         click.echo(f"warning: {message}", err=True)
     return 0

@@ -265,16 +265,16 @@ no_free_achiever(LMCut *self, i64 q)
         }                                                                         \
     } while (0)
 
-/* lmcut.py's cut_costs: LM-cut of the state in self->bits under self->cost (consumed). Returns
- * h, -1 for a dead end, -2 on an error. With `record`, each cut is kept as the parent's. */
-static i64
-cut_costs(LMCut *self, int record)
+/* The first h_max exploration from the state in self->bits under self->cost: h_max of every
+ * fact, every reached operator's supporter (the precondition that settled last), how many
+ * reached operators add each fact. With `to_goal`, it stops once the goal fact is settled
+ * (all h_max needs). 0, or -2 on an error. */
+static int
+hmax_exploration(LMCut *self, int to_goal)
 {
     const Py_ssize_t n = self->n, n_ops = self->n_ops;
-    const i64 goal_fact = self->goal_fact, goal_op = self->goal_op;
     i64 *hmax = self->hmax, *supporter = self->supporter, *unsatisfied = self->unsatisfied;
-    i64 *reaching = self->reaching, *cost = self->cost, *live = self->live;
-    char *zone = self->zone, *dead = self->dead;
+    i64 *reaching = self->reaching, *cost = self->cost;
     for (Py_ssize_t f = 0; f < n; f++) {
         hmax[f] = INFINITE_COST;
         reaching[f] = 0;
@@ -286,8 +286,6 @@ cut_costs(LMCut *self, int record)
     memcpy(unsatisfied, self->counts, (size_t)n_ops * sizeof(i64));
     self->sup_used = 0;
     self->heap_len = 0;
-    if (record)
-        self->n_cuts = 0;
     for (Py_ssize_t i = 0; i < self->state_bytes; i++) {
         unsigned b = self->bits[i];
         for (int j = 0; b; j++, b >>= 1)
@@ -308,6 +306,8 @@ cut_costs(LMCut *self, int record)
         i64 f = key.fact, c = key.cost;
         if (hmax[f] < c)
             continue;
+        if (to_goal && f == self->goal_fact)
+            return 0;
         for (i64 x = self->fops_off[f]; x < self->fops_off[f + 1]; x++) {
             i64 op = self->fops[x];
             if (--unsatisfied[op])
@@ -327,6 +327,23 @@ cut_costs(LMCut *self, int record)
             }
         }
     }
+    return 0;
+}
+
+/* lmcut.py's cut_costs: LM-cut of the state in self->bits under self->cost (consumed). Returns
+ * h, -1 for a dead end, -2 on an error. With `record`, each cut is kept as the parent's. */
+static i64
+cut_costs(LMCut *self, int record)
+{
+    const Py_ssize_t n = self->n;
+    const i64 goal_fact = self->goal_fact, goal_op = self->goal_op;
+    i64 *hmax = self->hmax, *supporter = self->supporter;
+    i64 *reaching = self->reaching, *cost = self->cost, *live = self->live;
+    char *zone = self->zone, *dead = self->dead;
+    if (record)
+        self->n_cuts = 0;
+    if (hmax_exploration(self, 0) < 0)
+        return -2;
     if (hmax[goal_fact] == INFINITE_COST)
         return -1;
     if (self->n_goals) {
@@ -503,6 +520,20 @@ LMCut_evaluate(LMCut *self, PyObject *state)
     return value(self, cut_costs(self, 0), 0);
 }
 
+/* hmax.py's value: the goal fact's h_max (built from the relaxed task with one operator per
+ * conditional effect, as hmax.py's, h_max is that task's). */
+static PyObject *
+LMCut_hmax(LMCut *self, PyObject *state)
+{
+    if (read_bits(state, self->bits, self->state_bytes, self->true_fact) < 0)
+        return NULL;
+    memcpy(self->cost, self->base_cost, (size_t)self->n_ops * sizeof(i64));
+    if (hmax_exploration(self, 1) < 0)
+        return NULL;
+    i64 h = self->hmax[self->goal_fact];
+    return h == INFINITE_COST ? Py_NewRef(self->dead_end) : PyLong_FromLongLong(h);
+}
+
 /* lmcut.py's evaluate_successor: the parent's cuts that do not hold the applied action are
  * landmarks of the successor, at the same cost shares. */
 static PyObject *
@@ -574,6 +605,7 @@ static PyMethodDef LMCut_methods[] = {
     {"evaluate", (PyCFunction)LMCut_evaluate, METH_O, "evaluate(state) -> h, or the dead-end value"},
     {"evaluate_successor", (PyCFunction)LMCut_evaluate_successor, METH_VARARGS,
      "evaluate_successor(parent, action_id, state) -> h, reusing the parent's cuts"},
+    {"hmax", (PyCFunction)LMCut_hmax, METH_O, "hmax(state) -> h_max, or the dead-end value"},
     {"parent_cuts", (PyCFunction)LMCut_parent_cuts, METH_NOARGS,
      "parent_cuts() -> [(ops, share), ...]: the cuts evaluate_successor keeps of the last parent"},
     {NULL, NULL, 0, NULL},

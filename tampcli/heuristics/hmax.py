@@ -5,6 +5,7 @@ from __future__ import annotations
 from heapq import heappop, heappush
 
 from . import DEAD_END, Heuristic
+from .kernel import compiled_lmcut
 from .relaxed import INFINITY, relaxed_task, state_facts
 
 
@@ -12,6 +13,11 @@ class HMax(Heuristic):
     def __init__(self, task, cost_type="normal"):
         super().__init__(task, cost_type)
         rt = relaxed_task(task, cost_type)
+        compiled = compiled_lmcut(rt)           # its first exploration is h_max's
+        if compiled is not None:
+            hmax, relaxed = compiled.hmax, rt.relaxed_state
+            self.evaluate = hmax if not rt.neg_mask else lambda state: hmax(relaxed(state))
+            return
         n = rt.n_facts
         true_fact = rt.true_fact
         goal_op = rt.goal_op

@@ -1,6 +1,6 @@
-"""The compiled heuristics: h_add and h_FF (_exploration.c) and LM-cut (_lmcut.c) evaluated in
-C, with the values, supporters and preferred operators of the Python code (hadd.py, hff.py,
-lmcut.py), which stays the reference.
+"""The compiled heuristics: h_add and h_FF (_exploration.c), LM-cut and h_max (_lmcut.c)
+evaluated in C, with the values, supporters and preferred operators of the Python code (hadd.py,
+hff.py, lmcut.py, hmax.py), which stays the reference.
 
 The extensions are built when tamp is installed with a C compiler at hand (setup in
 pyproject.toml: optional, so an install without one still works). Without them, or with
@@ -81,9 +81,9 @@ def compiled_exploration(rt, tables):
 
 
 def compiled_lmcut(rt):
-    """An LMCut for this relaxed task (built with unconditional=True, as lmcut.py's), with methods
-    evaluate(state) and evaluate_successor(parent, action_id, state) on relaxed states; or None
-    where the Python code must serve."""
+    """An LMCut for this relaxed task (lmcut.py's, built with unconditional=True, or hmax.py's),
+    with methods evaluate(state), evaluate_successor(parent, action_id, state) and hmax(state) on
+    relaxed states; or None where the Python code must serve."""
     if not _usable(LMCut, rt):
         return None
     goal_fact = rt.n_facts                      # lmcut.py's artificial effect of the goal operator

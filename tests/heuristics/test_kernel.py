@@ -1,5 +1,5 @@
 """The compiled heuristics (tampcli/heuristics/_exploration.c, _lmcut.c) give what the Python code
-gives: the same cost and supporter of every fact, the same h_add, h_FF and LM-cut, the same
+gives: the same cost and supporter of every fact, the same h_max, h_add, h_FF and LM-cut, the same
 preferred operators in the same order, the same LM-cut of a successor from its parent's cuts, on
 states sampled from every tests/data domain (action costs, conditional effects, negative
 conditions, axioms and free operators among them), under two cost types."""
@@ -11,6 +11,7 @@ from test_hff_reference import DOMAINS, ground_data, sampled_states
 from tampcli.heuristics import kernel
 from tampcli.heuristics.hadd import HAdd, additive_exploration, exploration_tables
 from tampcli.heuristics.hff import HFF
+from tampcli.heuristics.hmax import HMax
 from tampcli.heuristics.lmcut import LMCut
 from tampcli.heuristics.relaxed import RelaxedTask
 
@@ -50,8 +51,10 @@ def test_compiled_and_python_heuristics_agree(domain, cost_type, monkeypatch):
     task = ground_data(domain)
     fast_ff, slow_ff = HFF(task, cost_type), _python_heuristic(HFF, task, cost_type, monkeypatch)
     fast_add, slow_add = HAdd(task, cost_type), _python_heuristic(HAdd, task, cost_type, monkeypatch)
-    assert fast_ff.evaluate is not slow_ff.evaluate
+    fast_max, slow_max = HMax(task, cost_type), _python_heuristic(HMax, task, cost_type, monkeypatch)
+    assert fast_ff.evaluate is not slow_ff.evaluate and fast_max.evaluate is not slow_max.evaluate
     for state in sampled_states(task):
+        assert fast_max.evaluate(state) == slow_max.evaluate(state)
         assert fast_add.evaluate(state) == slow_add.evaluate(state)
         assert fast_ff.evaluate(state) == slow_ff.evaluate(state)
         assert fast_ff.evaluate_preferred(state) == slow_ff.evaluate_preferred(state)
