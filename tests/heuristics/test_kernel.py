@@ -98,3 +98,26 @@ def test_a_state_beyond_the_task_is_refused(kind):
         evaluate(-1)
     with pytest.raises(TypeError):
         evaluate("state")
+
+
+@pytest.mark.parametrize("seed", range(120))
+def test_compiled_and_python_agree_on_random_tasks(seed, monkeypatch):
+    # small random tasks reach what the benchmark domains may not: cost-0 actions tied with others,
+    # operators without preconditions, unreachable goals, negative and conditional conditions
+    import planning_tasks as pt
+
+    task = pt.random_task(seed, n_facts=9, n_actions=18, costs=seed % 2 == 0, negative=seed % 3 == 0,
+                          conditional=seed % 4 == 1)
+    states = pt.reachable_states(task)
+    for cls in (HMax, HAdd, HFF, LMCut):
+        fast, slow = cls(task, "normal"), _python_heuristic(cls, task, "normal", monkeypatch)
+        for state in states:
+            assert fast.evaluate(state) == slow.evaluate(state), f"{cls.__name__}, state {state:#x}"
+            if cls is HFF:
+                assert fast.evaluate_preferred(state) == slow.evaluate_preferred(state)
+                assert fast.preferred == slow.preferred
+            if cls is LMCut:
+                for i, a in enumerate(task.actions):
+                    if a.applicable(state):
+                        child = task.successor(state, a)
+                        assert fast.evaluate_successor(state, i, child) == slow.evaluate_successor(state, i, child)
