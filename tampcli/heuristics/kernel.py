@@ -34,8 +34,10 @@ def available() -> bool:
 
 
 def _usable(kind, rt) -> bool:
+    """The extension is there and may run this task: whole costs that 64-bit sums hold (a cost
+    of 2.5 is PDDL too; the Python code takes it)."""
     return (kind is not None and not os.environ.get("TAMP_PURE_PYTHON")
-            and all(0 <= c <= COST_LIMIT for c in rt.op_cost))
+            and all(type(c) is int and 0 <= c <= COST_LIMIT for c in rt.op_cost))
 
 
 def _flatten(lists, width=1):
@@ -54,7 +56,7 @@ def _flatten(lists, width=1):
 def compiled_exploration(rt, tables):
     """An Exploration for this relaxed task (methods hadd, hff, hff_preferred, explore, each
     taking a relaxed state: rt.relaxed_state(state)), or None where the Python code must serve:
-    no extension, TAMP_PURE_PYTHON set, or costs too large for 64-bit sums."""
+    no extension, TAMP_PURE_PYTHON set, fractional costs, or costs too large for 64-bit sums."""
     if not _usable(Exploration, rt):
         return None
     size = tables.size

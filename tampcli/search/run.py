@@ -2,9 +2,12 @@
 (PDDLStream runs classical searches through `solve`)."""
 from __future__ import annotations
 
+import math
 import time
-from dataclasses import fields
+from dataclasses import fields, replace
+from fractions import Fraction
 
+from ..lang.errors import UnsupportedError
 from .context import SearchContext, SearchOptions
 from .limits import OutOfTime, limits
 from .result import SearchResult, Statistics, Status
@@ -34,7 +37,16 @@ def solve(task, planner: str = "lama-first", heuristics=(), statistics: Statisti
     search_options = SearchOptions(**{k: v for k, v in merged.items() if k in known})
     search_options.extra.update({k: v for k, v in merged.items() if k not in known})
     stats = statistics or Statistics()
-    ctx = SearchContext(task, [e.load() for e in heuristic_entries], search_options, stats, on_plan)
+    searched, scale = whole_costs(task)
+    if scale != 1:
+        if search_options.bound is not None:
+            search_options.bound *= scale
+        if on_plan is not None:
+            heard = on_plan
+
+            def on_plan(cost, plan):
+                heard(cost / scale, plan)
+    ctx = SearchContext(searched, [e.load() for e in heuristic_entries], search_options, stats, on_plan)
     search = search_entry.load()
 
     start = time.perf_counter()
@@ -60,7 +72,33 @@ def solve(task, planner: str = "lama-first", heuristics=(), statistics: Statisti
         result.cost, result.plan = best
     if result.status is Status.SOLVED and not result.optimal:
         result.optimal = _proves_optimality(reg, search_entry, heuristic_entries, search_options, task)
+    if scale != 1 and result.cost is not None:
+        result.cost /= scale
     return result
+
+
+MAX_COST_SCALE = 10 ** 6
+
+
+def whole_costs(task):
+    """(task, 1) where every action cost is a whole number; else the task with each cost multiplied
+    by the least common multiple of their denominators as written (2.5 and 0.25: by 4), and that
+    factor. The searches and heuristics count in whole numbers (Fast Downward refuses such a
+    task); scaling every cost by one factor keeps which plans are cheapest, and plan costs are
+    reported from the task's own costs."""
+    costs = [a.cost for a in task.actions]
+    if all(type(c) is int for c in costs):
+        return task, 1
+    exact = [Fraction(str(c)) for c in costs]
+    scale = 1
+    for c in exact:
+        scale = math.lcm(scale, c.denominator)
+    if scale > MAX_COST_SCALE:
+        raise UnsupportedError(f"action costs {', '.join(sorted({str(c) for c in costs if c != int(c)})[:3])} "
+                               f"would have to be scaled by {scale} to be whole numbers; "
+                               f"write them with at most 6 decimals")
+    actions = tuple(replace(a, cost=int(c * scale)) for a, c in zip(task.actions, exact))
+    return replace(task, actions=actions), scale
 
 
 def _proves_optimality(reg, search_entry, heuristic_entries, options, task) -> bool:
