@@ -100,14 +100,9 @@ def test_a_state_beyond_the_task_is_refused(kind):
         evaluate("state")
 
 
-@pytest.mark.parametrize("seed", range(120))
-def test_compiled_and_python_agree_on_random_tasks(seed, monkeypatch):
-    # small random tasks reach what the benchmark domains may not: cost-0 actions tied with others,
-    # operators without preconditions, unreachable goals, negative and conditional conditions
+def _agree_on_every_reachable_state(task, monkeypatch):
     import planning_tasks as pt
 
-    task = pt.random_task(seed, n_facts=9, n_actions=18, costs=seed % 2 == 0, negative=seed % 3 == 0,
-                          conditional=seed % 4 == 1)
     states = pt.reachable_states(task)
     for cls in (HMax, HAdd, HFF, LMCut):
         fast, slow = cls(task, "normal"), _python_heuristic(cls, task, "normal", monkeypatch)
@@ -121,3 +116,23 @@ def test_compiled_and_python_agree_on_random_tasks(seed, monkeypatch):
                     if a.applicable(state):
                         child = task.successor(state, a)
                         assert fast.evaluate_successor(state, i, child) == slow.evaluate_successor(state, i, child)
+
+
+@pytest.mark.parametrize("seed", range(120))
+def test_compiled_and_python_agree_on_random_tasks(seed, monkeypatch):
+    # small random tasks reach what the benchmark domains may not: cost-0 actions tied with others,
+    # operators without preconditions, unreachable goals, negative and conditional conditions
+    import planning_tasks as pt
+
+    task = pt.random_task(seed, n_facts=9, n_actions=18, costs=seed % 2 == 0, negative=seed % 3 == 0,
+                          conditional=seed % 4 == 1)
+    _agree_on_every_reachable_state(task, monkeypatch)
+
+
+@pytest.mark.parametrize("name", ["gripper", "blocks", "roads", "briefcase", "lights", "one_token", "no_achiever",
+                                  "trivial"])
+def test_compiled_and_python_agree_on_the_hand_built_tasks(name, monkeypatch):
+    # layered axioms with negation (lights), a goal nothing achieves, a goal that holds already
+    import planning_tasks as pt
+
+    _agree_on_every_reachable_state(getattr(pt, name)(), monkeypatch)
