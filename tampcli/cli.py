@@ -12,7 +12,7 @@ import sys
 
 import click
 
-from . import __version__, exitcodes
+from . import __version__, exitcodes, startup
 
 # command name -> (module, one-line help); the help is here so `tamp --help` imports nothing
 COMMANDS = {
@@ -40,6 +40,8 @@ class LazyGroup(click.Group):
             if exc.name == f"tampcli.commands.{module_name}":
                 return None
             raise
+        if not getattr(module, "LOADS_WITHOUT_COLLECTOR", False):
+            startup.loaded()            # tampcli/startup.py: the collector is back on from here
         return module.command
 
     def format_commands(self, ctx, formatter):

@@ -8,6 +8,12 @@ def main():
 
         print(f"tamp, version {__version__}")
         sys.exit(0)
-    from .cli import main as cli_main
+    from . import startup
 
-    cli_main()
+    startup.begin()
+    try:
+        from .cli import main as cli_main
+
+        cli_main()
+    finally:
+        startup.loaded()    # where a command ended before loading anything

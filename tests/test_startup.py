@@ -51,3 +51,40 @@ def test_classical_plan_imports_only_what_it_uses():
 
 def _tiny_task():
     return GRIPPER / "domain.pddl", GRIPPER / "p01.pddl"
+
+
+def _collector_seen(command: list[str], probe: str) -> dict:
+    """Run tamp's entry point in a subprocess with `probe` (a module path and function) wrapped
+    to record whether the collector ran and how many objects were frozen when it was called."""
+    module, function = probe.rsplit(".", 1)
+    script = (
+        "import gc, importlib, json, sys\n"
+        f"sys.argv = ['tamp', *{command!r}]\n"
+        f"m = importlib.import_module({module!r})\n"
+        f"real = m.{function}\n"
+        "seen = {}\n"
+        "def probe(*a, **k):\n"
+        "    seen.update(enabled=gc.isenabled(), frozen=gc.get_freeze_count())\n"
+        "    return real(*a, **k)\n"
+        f"m.{function} = probe\n"
+        "from tampcli.entry import main\n"
+        "try:\n    main()\nexcept SystemExit as exc:\n    seen['code'] = exc.code\n"
+        "seen['enabled_at_exit'] = gc.isenabled()\n"
+        "print(json.dumps(seen))\n")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
+    return json.loads(done.stdout.splitlines()[-1])
+
+
+def test_the_search_runs_with_the_collector_on_and_the_start_up_frozen():
+    # tampcli/startup.py: start-up runs without the cyclic collector; the search must not
+    domain, problem = _tiny_task()
+    seen = _collector_seen(["plan", str(domain), str(problem)], "tampcli.search.solve")
+    assert seen["code"] == 0
+    assert seen["enabled"] is True and seen["frozen"] > 10_000    # the model, the task, the tables
+    assert seen["enabled_at_exit"] is True
+
+
+def test_other_commands_run_with_the_collector_on():
+    domain, problem = _tiny_task()
+    seen = _collector_seen(["check", str(domain), str(problem)], "tampcli.lang.parser.parse_domain")
+    assert seen["code"] == 0 and seen["enabled"] is True

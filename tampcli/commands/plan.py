@@ -15,9 +15,13 @@ import time
 
 import click
 
-from .. import exitcodes
+from .. import exitcodes, startup
 from ..streams.options import stream_options
 from .paths import OutputPath
+
+# tampcli/startup.py: this command turns the collector on once it has parsed and grounded (or
+# before it hands over to the HTN or stream planners)
+LOADS_WITHOUT_COLLECTOR = True
 
 DEFAULT_PLANNER = "lama-first"
 STATUS_DELAY = 1.0          # seconds of search before the live status line appears
@@ -96,6 +100,7 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     if is_hddl(domain) or is_hddl(problem):
         from ..htn.commands import plan_command
 
+        startup.loaded()
         ignored = [flag for flag, given in (("--heuristic", heuristics), ("--lazy", lazy), ("--weight", weight),
                                             ("--preferred", preferred is not None), ("--seed", seed is not None),
                                             ("--keep-irrelevant", keep_irrelevant),
@@ -116,6 +121,7 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     if wants_streams(domain, algorithm, streams, stream_file):
         from ..streams.cli import plan_with_streams
 
+        startup.loaded()
         return plan_with_streams(
             domain, problem, algorithm=algorithm, streams=streams, stream_file=stream_file,
             planner=None if planner == DEFAULT_PLANNER else planner, heuristics=heuristics, seed=seed,
@@ -207,6 +213,7 @@ def _load(domain, problem, strict, timings, quiet, keep_irrelevant=False):
     stats = GroundingStats()
     task = ground(domain_model, problem_model, stats, keep_irrelevant=keep_irrelevant)
     timings["ground"] = clock() - start
+    startup.loaded()
     return domain_model, problem_model, task, (stats.irrelevant_facts, stats.irrelevant_actions)
 
 
