@@ -79,8 +79,10 @@ def command(as_json: bool) -> int:
     if kernel.available():
         console.print("hmax, hadd, hff and lmcut run compiled (tampcli/heuristics/*.c)")
     else:
-        why = "TAMP_PURE_PYTHON is set" if kernel.Exploration and kernel.LMCut else "tamp was built without a C compiler"
-        console.print(f"hmax, hadd, hff and lmcut run their Python code ({why}): same results, several times slower")
+        why = ("TAMP_PURE_PYTHON is set" if kernel.Exploration and kernel.LMCut
+               else "tamp was built without a C compiler")
+        console.print(f"hmax, hadd, hff and lmcut run their Python code ({why}): "
+                      "same results, several times slower")
     for message in reg.plugin_errors:
         click.echo(f"warning: {message}", err=True)
     return 0

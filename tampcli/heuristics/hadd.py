@@ -130,8 +130,8 @@ def additive_exploration(rt, tables: ExplorationTables | None = None):
     is an operator that reaches f at that cost (-1 for facts of the state), chosen by a rule that
     does not depend on the order in which the exploration meets them: the one that fires first,
     that is whose last precondition settles cheapest, then the lowest-numbered. (Where a partial
-    sum (see exploration_tables) stands in for some preconditions, it settles at their sum, and the operator fires
-    when its last stand-in does.) Preferring the operator that could fire first is what makes a
+    sum (see exploration_tables) stands in for some preconditions, it settles at their sum, and the
+    operator fires when its last stand-in does.) Preferring the operator that could fire first is what makes a
     relaxed plan follow what is close to the state; ties by number alone guide greedy search much
     worse (satellite p09: some 2000 expansions instead of 122). Free operators (axioms, actions of
     cost 0) take part only by reaching a fact first: a free tie could close a cycle of supporters,
@@ -394,7 +394,8 @@ class HAdd(Heuristic):
         tables = exploration_tables(rt)
         compiled = compiled_exploration(rt, tables)
         if compiled is not None:
-            self.evaluate = compiled.hadd if not rt.neg_mask else lambda state: compiled.hadd(rt.relaxed_state(state))
+            hadd, relaxed = compiled.hadd, rt.relaxed_state
+            self.evaluate = hadd if not rt.neg_mask else lambda state: hadd(relaxed(state))
             return
         explore = additive_exploration(rt, tables)
         goal = rt.goal
