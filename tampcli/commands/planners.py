@@ -45,6 +45,7 @@ def command(as_json: bool) -> int:
         return 0
 
     from rich.console import Console
+    from rich.markup import escape
     from rich.table import Table
 
     console = Console(highlight=False)
@@ -74,6 +75,9 @@ def command(as_json: bool) -> int:
             if k == kind:
                 table.add_row(name, description, properties)
         console.print(table)
+        if not table.rows and kind == "motion":
+            console.print(escape("none: OMPL's Python bindings are not installed (pip install 'tamp[robot]')"),
+                          soft_wrap=True)
     from ..heuristics import kernel
 
     if kernel.available():
@@ -99,12 +103,14 @@ def _other_planners() -> list[tuple[str, str, str, str]]:
         properties = ", ".join(w for w, on in (("partial order", p.partial_order), ("complete", p.complete)) if on)
         rows.append(("htn", p.name, p.description, properties or "total order"))
     rows.extend(("stream", a.name, a.description, "") for a in ALGORITHMS.values())
+    from ..lang.errors import UnsupportedError
+
     try:
         from ..geometry.motion import MotionSettings, motion_planners
 
         default = MotionSettings().planner
         rows.extend(("motion", name, description, "default" if name == default else "")
                     for name, description in motion_planners().items())
-    except ImportError:             # the robot extra (ompl) is not installed: nothing to list
+    except (ImportError, UnsupportedError):     # the robot extra (ompl) is not installed: none to list
         pass
     return rows

@@ -202,3 +202,21 @@ def test_planners_says_whether_the_heuristics_run_compiled(capsys, monkeypatch):
     monkeypatch.delenv("TAMP_PURE_PYTHON")
     _, out, _ = tamp(capsys, "planners")
     assert ("run compiled" in out) == kernel.available()
+
+
+def test_planners_lists_everything_else_without_the_robot_extra(capsys, monkeypatch):
+    # an install without ompl (no robot extra): the motion planners are simply not there
+    from tampcli.geometry import motion
+    from tampcli.lang.errors import UnsupportedError
+
+    def no_ompl():
+        raise UnsupportedError("motion planning needs OMPL's Python bindings")
+
+    monkeypatch.setattr(motion, "_ompl", no_ompl)
+    code, out, err = tamp(capsys, "planners")
+    assert code == 0, err
+    assert "lama-first" in out and "OMPL's Python bindings are not installed (pip install 'tamp[robot]')" in out
+    code, out, _ = tamp(capsys, "planners", "--json")
+    assert code == 0
+    kinds = {e["kind"] for e in json.loads(out)}
+    assert "motion" not in kinds and {"configuration", "htn", "stream"} <= kinds
