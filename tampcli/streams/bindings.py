@@ -26,7 +26,8 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-from ..lang.errors import Diagnostic, SourceError, TampError, UsageError
+from .. import exitcodes
+from ..lang.errors import Diagnostic, SourceError, TampError, UnsupportedError, UsageError
 from ..lang.stream_model import StreamFile
 from .options import CODE_FILE_NAMES, STREAM_FILE_NAMES
 from .protocol import Code
@@ -121,7 +122,7 @@ def load_module(code: str | ModuleType) -> ModuleType:
             spec.loader.exec_module(module)
         except Exception as exc:
             del sys.modules[name]
-            raise TampError(f"{code}: importing the stream code failed: {type(exc).__name__}: {exc}") from exc
+            raise _import_failure(code, exc) from exc
         finally:
             sys.path.remove(str(resolved.parent))
         return module
@@ -129,6 +130,23 @@ def load_module(code: str | ModuleType) -> ModuleType:
         return importlib.import_module(code)
     except ImportError as exc:
         raise UsageError(f"--streams {code}: neither a .py file nor an importable module ({exc})") from None
+
+
+# what the robot extra installs (pyproject.toml): stream code that needs them cannot run without it
+ROBOT_MODULES = ("pybullet", "pybullet_data", "ompl", "numpy")
+
+
+def _import_failure(code: str, exc: Exception) -> TampError:
+    """The error for stream code that raised while being imported: a missing robot extra is
+    unsupported here (exit 34), an error tamp located (a scene file's, say) keeps its exit code,
+    anything else is an error in that input file (31), not in tamp."""
+    missing = exc.name if isinstance(exc, ImportError) else None
+    if missing and missing.split(".")[0] in ROBOT_MODULES:
+        return UnsupportedError(f"{code} needs {missing.split('.')[0]}, which comes with the robot extra: "
+                                f"pip install 'tamp[robot]'")
+    error = TampError(f"{code}: importing the stream code failed: {type(exc).__name__}: {exc}")
+    error.exit_code = exc.exit_code if isinstance(exc, TampError) else exitcodes.INPUT_ERROR
+    return error
 
 
 @dataclass(frozen=True)

@@ -58,3 +58,42 @@ def test_streams_are_wanted_when_asked_for_or_found_next_to_the_domain():
     assert wants_streams(files("point-robot")[0], None, None, None)
     assert not wants_streams(str(EXAMPLES / "kitchen-symbolic" / "domain.pddl"), None, None, None)
     assert wants_streams(str(EXAMPLES / "kitchen-symbolic" / "domain.pddl"), "focused", None, None)
+
+
+def _with_stream_code(tmp_path, source: str):
+    """continuous-blocks with its streams.py replaced by `source`."""
+    import shutil
+
+    for name in ("domain.pddl", "problem.pddl", "stream.pddl"):
+        shutil.copy(EXAMPLES / "continuous-blocks" / name, tmp_path / name)
+    (tmp_path / "streams.py").write_text(source)
+    return str(tmp_path / "domain.pddl"), str(tmp_path / "problem.pddl")
+
+
+def _tamp_plan(capsys, domain, problem):
+    import pytest
+
+    from tampcli.cli import main
+
+    with pytest.raises(SystemExit) as info:
+        main(["plan", domain, problem])
+    return info.value.code, capsys.readouterr().err
+
+
+def test_stream_code_that_needs_the_robot_extra_is_unsupported_without_it(tmp_path, monkeypatch, capsys):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "pybullet", None)          # as if pybullet were not installed
+    code, err = _tamp_plan(capsys, *_with_stream_code(tmp_path, "import pybullet\n"))
+    assert code == exitcodes.UNSUPPORTED
+    assert "needs pybullet" in err and "tamp[robot]" in err
+
+
+def test_stream_code_that_fails_is_an_input_error_and_a_located_error_keeps_its_code(tmp_path, capsys):
+    code, err = _tamp_plan(capsys, *_with_stream_code(tmp_path, "raise RuntimeError('broken on purpose')\n"))
+    assert code == exitcodes.INPUT_ERROR
+    assert "importing the stream code failed: RuntimeError: broken on purpose" in err
+    assert "Traceback" not in err
+    code, err = _tamp_plan(capsys, *_with_stream_code(
+        tmp_path, "from tampcli.lang.errors import UnsupportedError\nraise UnsupportedError('no such robot')\n"))
+    assert code == exitcodes.UNSUPPORTED and "no such robot" in err
