@@ -97,3 +97,14 @@ def test_stream_code_that_fails_is_an_input_error_and_a_located_error_keeps_its_
     code, err = _tamp_plan(capsys, *_with_stream_code(
         tmp_path, "from tampcli.lang.errors import UnsupportedError\nraise UnsupportedError('no such robot')\n"))
     assert code == exitcodes.UNSUPPORTED and "no such robot" in err
+
+
+def test_a_robot_example_without_the_robot_extra_says_how_to_get_it(monkeypatch, capsys):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "pybullet", None)          # as if pybullet were not installed
+    for name in [m for m in sys.modules if m.startswith("tamp_streams_")]:
+        monkeypatch.delitem(sys.modules, name)                  # stream modules an earlier test imported
+    code, err = _tamp_plan(capsys, *files("kitchen"))
+    assert code == exitcodes.UNSUPPORTED
+    assert "robot streams need pybullet" in err and "tamp[robot]" in err
