@@ -188,18 +188,27 @@ def _shape(rep: Reporter, f: _Fields, what: str, scene_dir: Path | None, allow_u
     name = f.string("urdf")
     if name is None:
         return None
-    path = resolve_urdf(name, scene_dir)
+    path = _find_urdf(rep, f, name, what, scene_dir)
     if path is None:
-        rep.error(f.loc("urdf"), f"no URDF file {name!r}", hint=_urdf_hint(scene_dir))
         return None
     return UrdfShape(str(path), f.number("scale", 1.0, positive=True))
 
 
-def _urdf_hint(scene_dir: Path | None) -> str:
+def _find_urdf(rep: Reporter, f: _Fields, name: str, what: str, scene_dir: Path | None) -> Path | None:
+    """The URDF file `name` of `what`, or None after a located error."""
+    path = resolve_urdf(name, scene_dir)
+    if path is not None:
+        return path
     data = pybullet_data_path()
+    if data is None:
+        # it may well be one of pybullet_data's robots: what is missing is the robot extra
+        from ..lang.errors import UnsupportedError
+        raise UnsupportedError(f"the URDF {name!r} of {what} is not beside the scene, and pybullet_data, "
+                               f"where it may be, comes with the robot extra: pip install 'tamp[robot]'")
     places = ["an absolute path"] + ([f"the scene's folder {scene_dir}"] if scene_dir else [])
-    places.append(f"pybullet_data ({data})" if data else "pybullet_data (pybullet is not installed)")
-    return "looked for " + ", ".join(places)
+    rep.error(f.loc("urdf"), f"no URDF file {name!r}",
+              hint="looked for " + ", ".join([*places, f"pybullet_data ({data})"]))
+    return None
 
 
 class _Names:
@@ -285,9 +294,7 @@ def _robot(rep: Reporter, node: Node, names: _Names, scene_dir: Path | None) -> 
     name = names.take(node.value.get("name"), "the robot", "robot") if "name" in f else names.take(
         Node("string", "robot", node.loc), "the robot", "robot")
     urdf_name = f.string("urdf", required=True)
-    urdf = resolve_urdf(urdf_name, scene_dir) if urdf_name else None
-    if urdf_name and urdf is None:
-        rep.error(f.loc("urdf"), f"no URDF file {urdf_name!r}", hint=_urdf_hint(scene_dir))
+    urdf = _find_urdf(rep, f, urdf_name, "the robot", scene_dir) if urdf_name else None
     preset = preset_for(urdf) if urdf else None
 
     joints = None

@@ -108,3 +108,17 @@ def test_a_robot_example_without_the_robot_extra_says_how_to_get_it(monkeypatch,
     code, err = _tamp_plan(capsys, *files("kitchen"))
     assert code == exitcodes.UNSUPPORTED
     assert "robot streams need pybullet" in err and "tamp[robot]" in err
+
+
+def test_a_scene_whose_robot_may_be_in_pybullet_data_needs_the_robot_extra(monkeypatch):
+    # what replay and validate meet first when pybullet is not installed: the scene's robot URDF
+    import pytest
+
+    from tampcli.geometry import robots, scene_file
+    from tampcli.lang.errors import UnsupportedError
+
+    text = (EXAMPLES / "kitchen" / "scene.json").read_text()
+    for module in (robots, scene_file):                                      # as without pybullet
+        monkeypatch.setattr(module, "pybullet_data_path", lambda: None)
+    with pytest.raises(UnsupportedError, match=r"franka_panda/panda.urdf.*pip install 'tamp\[robot\]'"):
+        scene_file.parse_scene(text, "scene.json", EXAMPLES / "kitchen")
