@@ -58,17 +58,6 @@ class StreamSettings:
     gui: bool = False
 
 
-def _require_robot_extra() -> None:
-    """Robot streams run in pybullet: without it (tamp installed without the robot extra), say so
-    before the scene file's robot is looked for in pybullet_data and not found."""
-    try:
-        import pybullet  # noqa: F401
-    except ImportError:
-        from ..lang.errors import UnsupportedError
-        raise UnsupportedError("robot streams need pybullet and OMPL, which come with the robot extra: "
-                               "pip install 'tamp[robot]'") from None
-
-
 @dataclass
 class GeometricStreams:
     scene: Scene
@@ -79,7 +68,6 @@ class GeometricStreams:
     def next_to(cls, module_file: str | Path, settings: StreamSettings = StreamSettings()) -> GeometricStreams:
         """The streams of the scene file beside a stream module (or a domain file)."""
         folder = Path(module_file).resolve().parent
-        _require_robot_extra()
         for name in SCENE_FILE_NAMES:
             if (folder / name).is_file():
                 return cls(load_scene(folder / name), settings)
@@ -88,7 +76,6 @@ class GeometricStreams:
 
     @classmethod
     def from_file(cls, path: str | Path, settings: StreamSettings = StreamSettings()) -> GeometricStreams:
-        _require_robot_extra()
         return cls(load_scene(path), settings)
 
     def configure(self, **changes) -> None:

@@ -28,7 +28,7 @@ PARKING = 1000.0              # metres: where objects out of a query wait, far f
 
 def import_pybullet():
     """pybullet, imported without the "pybullet build time" line it writes to stderr."""
-    if "pybullet" in sys.modules:
+    if sys.modules.get("pybullet") is not None:    # None: an import that failed, or was blocked
         return sys.modules["pybullet"]
     try:
         saved = os.dup(2)

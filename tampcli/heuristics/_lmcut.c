@@ -315,16 +315,10 @@ hmax_exploration(LMCut *self, int to_goal)
             supporter[op] = f;
             if (support(self, f, op) < 0)
                 return -2;
-            i64 v = c + cost[op];
-            for (i64 y = self->eff_off[op]; y < self->eff_off[op + 1]; y++) {
-                i64 e = self->effs[y];
-                reaching[e]++;
-                if (v < hmax[e]) {
-                    hmax[e] = v;
-                    if (push(self, v, e) < 0)
-                        return -2;
-                }
-            }
+            for (i64 y = self->eff_off[op]; y < self->eff_off[op + 1]; y++)
+                reaching[self->effs[y]]++;
+            if (lower_effects(self, op, c + cost[op]) < 0)
+                return -2;
         }
     }
     return 0;
@@ -579,35 +573,11 @@ LMCut_evaluate_successor(LMCut *self, PyObject *args)
     return value(self, cut_costs(self, 0), kept);
 }
 
-/* The last parent's cuts as [(ops, share), ...], for tests. */
-static PyObject *
-LMCut_parent_cuts(LMCut *self, PyObject *unused)
-{
-    (void)unused;
-    PyObject *out = PyList_New(0);
-    for (Py_ssize_t k = 0; out != NULL && k < self->n_cuts; k++) {
-        PyObject *ops = PyList_New(0);
-        for (i64 x = self->cut_off[k]; ops != NULL && x < self->cut_off[k + 1]; x++) {
-            PyObject *op = PyLong_FromLongLong(self->cut_ops[x]);
-            if (op == NULL || PyList_Append(ops, op) < 0)
-                Py_CLEAR(ops);
-            Py_XDECREF(op);
-        }
-        PyObject *item = ops == NULL ? NULL : Py_BuildValue("(NL)", ops, (long long)self->cut_share[k]);
-        if (item == NULL || PyList_Append(out, item) < 0)
-            Py_CLEAR(out);
-        Py_XDECREF(item);
-    }
-    return out;
-}
-
 static PyMethodDef LMCut_methods[] = {
     {"evaluate", (PyCFunction)LMCut_evaluate, METH_O, "evaluate(state) -> h, or the dead-end value"},
     {"evaluate_successor", (PyCFunction)LMCut_evaluate_successor, METH_VARARGS,
      "evaluate_successor(parent, action_id, state) -> h, reusing the parent's cuts"},
     {"hmax", (PyCFunction)LMCut_hmax, METH_O, "hmax(state) -> h_max, or the dead-end value"},
-    {"parent_cuts", (PyCFunction)LMCut_parent_cuts, METH_NOARGS,
-     "parent_cuts() -> [(ops, share), ...]: the cuts evaluate_successor keeps of the last parent"},
     {NULL, NULL, 0, NULL},
 };
 

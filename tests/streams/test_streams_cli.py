@@ -107,7 +107,7 @@ def test_a_robot_example_without_the_robot_extra_says_how_to_get_it(monkeypatch,
         monkeypatch.delitem(sys.modules, name)                  # stream modules an earlier test imported
     code, err = _tamp_plan(capsys, *files("kitchen"))
     assert code == exitcodes.UNSUPPORTED
-    assert "robot streams need pybullet" in err and "tamp[robot]" in err
+    assert "need pybullet" in err and "tamp[robot]" in err
 
 
 def test_a_scene_whose_robot_may_be_in_pybullet_data_needs_the_robot_extra(monkeypatch):
