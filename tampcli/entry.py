@@ -17,3 +17,4 @@ def main():
         cli_main()
     finally:
         startup.loaded()    # where a command ended before loading anything
+        startup.end()

@@ -7,15 +7,25 @@ without (docs/performance.md), and grounding a large task gains too. The
 console entry point turns the collector off (`begin`); a command turns it back on once it has
 loaded what it works on (`loaded`), after moving everything alive then into the permanent
 generation (gc.freeze), where later collections, and the one at exit, no longer traverse it.
-Library callers never see any of this: only `tampcli.entry` calls `begin`.
+Library callers never see any of this: only `tampcli.entry` calls `begin` and `end`.
+
+The entry point also installs the bytecode cache for the methods `dataclasses` writes
+(tampcli/dataclass_code.py) for the whole run, and writes what it compiled at the end.
 """
 from __future__ import annotations
 
 import gc
+import sys
+
+_dataclass_code = None
 
 
 def begin() -> None:
+    global _dataclass_code
     gc.disable()
+    from .dataclass_code import DataclassCode
+
+    _dataclass_code = DataclassCode().install()
 
 
 def loaded() -> None:
@@ -23,3 +33,13 @@ def loaded() -> None:
     if not gc.isenabled():
         gc.freeze()
         gc.enable()
+
+
+def end() -> None:
+    """The process is about to exit: keep the dataclass methods it compiled, as Python keeps .pyc files."""
+    global _dataclass_code
+    if _dataclass_code is not None:
+        _dataclass_code.uninstall()
+        if not sys.dont_write_bytecode:
+            _dataclass_code.save()
+        _dataclass_code = None

@@ -32,4 +32,6 @@ def load_parser(grammar: str, transformer) -> Lark:
         from .generate import tables as compile_tables     # lark itself, only now
 
         data, memo = compile_tables(grammar)
-    return Lark._load_from_dict(data, memo, transformer=transformer)
+    from .lexer import PLUGINS
+
+    return Lark._load_from_dict(data, memo, transformer=transformer, _plugins=PLUGINS)

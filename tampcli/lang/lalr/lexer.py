@@ -1,0 +1,116 @@
+"""lark's contextual lexer, with each terminal's regular expression compiled once.
+
+lark gives every parser state its own scanner: one regular expression, the alternation of the
+terminals that state accepts, plus one more per name-like terminal to re-type keywords. Each is
+compiled the first time a state is met, and `re` compiles in Python: parsing a small domain met
+35 states and spent a third of its time in 52 such compilations, at every start.
+
+`FirstMatchScanner` gives the same tokens from the terminals' own expressions, compiled once for
+all states: an alternation returns its first alternative that matches, so trying the state's
+terminals one by one in lark's order finds the same terminal and the same text. Keywords are
+re-typed by looking the matched text up, as lark's second scanner would have found it. Passed
+to lark as its ContextualLexer plugin (`load_parser`); the rest of lark's lexer is untouched.
+"""
+from __future__ import annotations
+
+from .runtime import BasicLexer, CallChain, ContextualLexer, PatternRE, PatternStr
+
+
+class FirstMatchScanner:
+    """lark's Scanner interface (`match`, `fullmatch`, `allowed_types`) over precompiled terminals.
+
+    `patterns` holds, for each terminal, its compiled expression or, for a literal string, the
+    string itself: `startswith` finds those with no expression at all.
+    """
+
+    def __init__(self, terminals, patterns):
+        self.terminals = terminals
+        self.allowed_types = {t.name for t in terminals}
+        # plain strings, as lark's scanner reports them (the tables' names are Tokens)
+        names = [str(t.name) for t in terminals]
+        self._patterns = tuple(zip(patterns, names))
+        self._matchers = tuple((None, pattern, name) if type(pattern) is str else (pattern.match, None, name)
+                               for name, pattern in zip(names, patterns))
+
+    def match(self, text, pos):
+        string, end = text.text, text.end
+        for match, literal, name in self._matchers:
+            if match is None:
+                if string.startswith(literal, pos, end):
+                    return literal, name
+            else:
+                found = match(string, pos, end)
+                if found is not None:
+                    return found.group(0), name
+        return None
+
+    def fullmatch(self, text: str):
+        for pattern, name in self._patterns:
+            if text == pattern if type(pattern) is str else pattern.fullmatch(text) is not None:
+                return name
+        return None
+
+
+class KeywordRetyping:
+    """A name-like token spelled as a keyword the state accepts takes the keyword's type."""
+
+    def __init__(self, keywords: dict[str, str]):
+        self.keywords = keywords
+
+    def __call__(self, token):
+        keyword = self.keywords.get(token.value)
+        if keyword is not None:
+            token.type = keyword
+        return token
+
+
+class SharedPatternLexer(BasicLexer):
+    compiled: dict       # terminal name -> compiled expression or literal, shared by every state's lexer
+
+    def _pattern(self, terminal):
+        """The terminal's compiled expression, or its string where it is a literal one."""
+        pattern = self.compiled.get(terminal.name)
+        if pattern is None:
+            if type(terminal.pattern) is PatternStr and not terminal.pattern.flags and not self.g_regex_flags:
+                pattern = terminal.pattern.value
+            else:
+                pattern = self.re.compile(terminal.pattern.to_regexp(), self.g_regex_flags)
+            self.compiled[terminal.name] = pattern
+        return pattern
+
+    def _build_scanner(self):
+        strings = [t for t in self.terminals if type(t.pattern) is PatternStr]
+        embedded = set()
+        self.callback = {}
+        for regexp in (t for t in self.terminals if type(t.pattern) is PatternRE):
+            keywords = {}
+            for string in strings:
+                value = string.pattern.value
+                found = self._pattern(regexp).match(value) if string.priority == regexp.priority else None
+                if found is not None and found.group(0) == value:
+                    if string.pattern.flags:        # `"and"i`: lark's own scanner would be needed
+                        raise NotImplementedError(f"keyword terminal with flags: {string.name}")
+                    keywords.setdefault(value, str(string.name))
+                    if string.pattern.flags <= regexp.pattern.flags:
+                        embedded.add(string.name)
+            if keywords:
+                self.callback[regexp.name] = KeywordRetyping(keywords)
+        for type_, f in self.user_callbacks.items():
+            if type_ in self.callback:
+                self.callback[type_] = CallChain(self.callback[type_], f, lambda t, type_=type_: t.type == type_)
+            else:
+                self.callback[type_] = f
+        terminals = [t for t in self.terminals if t.name not in embedded]
+        return FirstMatchScanner(terminals, [self._pattern(t) for t in terminals])
+
+
+class SharedPatternContextualLexer(ContextualLexer):
+    def __init__(self, conf, states, always_accept=()):
+        class StateLexer(SharedPatternLexer):
+            compiled = {}
+
+        self.BasicLexer = StateLexer
+        super().__init__(conf, states, always_accept)
+
+
+PLUGINS = {"ContextualLexer": SharedPatternContextualLexer}
