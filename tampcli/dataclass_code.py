@@ -34,8 +34,9 @@ _OWN_PREFIX = "tampcli."
 class DataclassCode:
     def __init__(self, path: str | None = None):
         self.path = path or CACHE_FILE
-        # module name -> its marshalled {source text: code}, unmarshalled when the module is imported
-        self.stored: dict[str, bytes] = _read(self.path)
+        # module name -> its marshalled {source text: code} (a view into the file's bytes),
+        # unmarshalled when the module is imported
+        self.stored: dict[str, memoryview | dict] = _read(self.path)
         # what this run's imports used: a module's dataclasses are all defined when it is
         # imported, so this is each imported module's table as it stands now
         self.used: dict[str, dict] = {}
@@ -59,7 +60,7 @@ class DataclassCode:
 
     def _stored_code(self, module: str, source: str):
         codes = self.stored.get(module)
-        if type(codes) is bytes:
+        if type(codes) is memoryview:
             try:
                 codes = marshal.loads(codes)
             except (EOFError, ValueError, TypeError):
@@ -83,11 +84,12 @@ class DataclassCode:
         """Write the table if this run compiled anything; False where that is not possible."""
         if not (self.compiled or always):
             return True
-        modules = {module: codes for module, codes in self.stored.items() if type(codes) is bytes}
+        modules = {module: codes for module, codes in self.stored.items() if type(codes) is memoryview}
         modules.update((module, marshal.dumps(codes)) for module, codes in self.used.items())
         tmp = f"{self.path}.{os.getpid()}.tmp"
         try:
-            data = marshal.dumps((_WRITTEN_BY, modules))
+            index = marshal.dumps((_WRITTEN_BY, [(module, len(payload)) for module, payload in modules.items()]))
+            data = b"".join([len(index).to_bytes(8, "little"), index, *modules.values()])
             os.makedirs(os.path.dirname(self.path), exist_ok=True)
             with open(tmp, "wb") as f:
                 f.write(data)
@@ -107,14 +109,23 @@ def _compile(source: str):
 
 
 def _read(path: str) -> dict:
+    """The file: the length of an index, the index (who wrote it; each module and the length of its
+    table), then the modules' tables one after the other, so only the imported ones are unmarshalled."""
     try:
         with open(path, "rb") as f:
-            written_by, modules = marshal.loads(f.read())
+            data = f.read()
+        end = 8 + int.from_bytes(data[:8], "little")
+        written_by, index = marshal.loads(data[8:end])
+        if written_by != _WRITTEN_BY:
+            return {}
+        view = memoryview(data)
+        stored = {}
+        for module, length in index:
+            stored[module] = view[end:end + length]
+            end += length
     except (OSError, EOFError, ValueError, TypeError):
         return {}
-    if written_by != _WRITTEN_BY or type(modules) is not dict:
-        return {}
-    return {module: codes for module, codes in modules.items() if type(codes) is bytes}
+    return stored if end == len(data) else {}
 
 
 def warm() -> int:

@@ -10,6 +10,7 @@ from typing import Any
 
 @dataclass(frozen=True, slots=True)
 class PlanStep:
+    """One action of a plan with its arguments and cost."""
     action: str
     args: tuple[str, ...]
     cost: int | float = 1
@@ -22,6 +23,7 @@ class PlanStep:
 
 @dataclass(frozen=True, slots=True)
 class Plan:
+    """A plan as every output writes it (stdout, --plan-file, the run file), with who found it."""
     steps: tuple[PlanStep, ...]
     unit_cost: bool = True                         # the task has no action costs
     planner: str = ""                              # the configuration that found it, e.g. "astar(lmcut())"

@@ -47,6 +47,7 @@ ENTRY_POINT_GROUP = "tamp.planners"
 
 @dataclass(frozen=True)
 class Capabilities:
+    """What a planner or heuristic handles; a planner refuses a task needing more (exit 34)."""
     action_costs: bool = True          # takes action costs into account (else treats every action as cost 1)
     conditional_effects: bool = True
     axioms: bool = True                # derived predicates
@@ -66,6 +67,7 @@ class Capabilities:
 
 @dataclass(frozen=True)
 class Entry:
+    """One registered search, heuristic or configuration: its name, one-line description, target and capabilities."""
     kind: str                          # "search" | "heuristic" | "configuration"
     name: str
     description: str

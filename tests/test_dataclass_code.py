@@ -104,14 +104,36 @@ def test_a_warm_table_compiles_nothing_and_an_edited_class_replaces_its_entry(tm
     module = define(edited, "tampcli.probe", changed)
     assert changed.compiled > 0 and module.Counter().limit == 10
     assert changed.save()
-    written_by, modules = marshal.loads(Path(path).read_bytes())
-    texts = marshal.loads(modules["tampcli.probe"])
+    texts = _tables(path)["tampcli.probe"]
     assert len(texts) == len(changed.used["tampcli.probe"])     # the old Counter's methods are gone
     assert not any("limit" not in text for text in texts if "def __init__(self,count" in text)
 
 
-@pytest.mark.parametrize("content", [b"", b"not marshal", marshal.dumps((0, {})), marshal.dumps([1, 2]),
-                                     marshal.dumps((sys.hexversion, {"tampcli.probe": b"\x00garbage"}))])
+def _tables(path) -> dict:
+    """Each module's {source text: code} as the file holds it."""
+    return {module: marshal.loads(codes) for module, codes in dataclass_code._read(str(path)).items()}
+
+
+def _file(written_by: int, payloads: dict, extra: bytes = b"") -> bytes:
+    index = marshal.dumps((written_by, [(module, len(p)) for module, p in payloads.items()]))
+    return len(index).to_bytes(8, "little") + index + b"".join(payloads.values()) + extra
+
+
+GOOD = {"tampcli.probe": marshal.dumps({"def f(): pass": compile("1", "<string>", "exec")})}
+
+
+def test_the_file_format_is_read_back(tmp_path):
+    path = tmp_path / "t.marshal"
+    path.write_bytes(_file(sys.hexversion, GOOD))
+    assert bytes(dataclass_code._read(str(path))["tampcli.probe"]) == GOOD["tampcli.probe"]
+    cache = DataclassCode(str(path))
+    define(CLASSES, "tampcli.probe", cache)
+    assert cache.save()
+    assert set(_tables(path)["tampcli.probe"]) == set(cache.used["tampcli.probe"])
+
+
+@pytest.mark.parametrize("content", [b"", b"not marshal", b"\xff" * 8 + b"x", _file(0, GOOD), _file(sys.hexversion, GOOD, b"tail"),
+                                     marshal.dumps([1, 2]), _file(sys.hexversion, {"tampcli.probe": b"\x00garbage"})])
 def test_an_unreadable_table_is_ignored_and_rewritten(tmp_path, content):
     path = tmp_path / "table.marshal"
     path.write_bytes(content)
@@ -177,7 +199,6 @@ def test_warm_defines_every_module_s_classes(tmp_path):
               "print(table.warm())\n")
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
-    written_by, modules = marshal.loads(table.read_bytes())
-    assert written_by == sys.hexversion
+    modules = _tables(table)
     assert {"tampcli.lang.model", "tampcli.ground.task", "tampcli.validate.report", "tampcli.htn.task"} <= set(modules)
-    assert int(done.stdout.split()[-1]) == sum(len(marshal.loads(codes)) for codes in modules.values()) > 300
+    assert int(done.stdout.split()[-1]) == sum(len(codes) for codes in modules.values()) > 300

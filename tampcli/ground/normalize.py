@@ -48,6 +48,7 @@ FALSE = "@false"   # a fact that never holds: the goal of a task whose goal is c
 
 @dataclass(frozen=True, slots=True)
 class Literal:
+    """An atom of the normal form (variables renamed apart), maybe negated."""
     predicate: str
     args: tuple[str, ...]
     negated: bool = False
@@ -76,6 +77,7 @@ class EffectSchema:
 
 @dataclass(frozen=True, slots=True)
 class ActionSchema:
+    """An action with its precondition as a conjunction of literals, ready to be instantiated."""
     name: str
     args: tuple[str, ...]          # printed terms, one per declared parameter (variables or constants)
     params: tuple[str, ...]        # every variable the precondition binds (declared ones, then existentials)
@@ -87,6 +89,7 @@ class ActionSchema:
 
 @dataclass(frozen=True, slots=True)
 class AxiomSchema:
+    """A derived-predicate rule with its body as a conjunction of literals."""
     predicate: str
     args: tuple[str, ...]          # head terms
     params: tuple[str, ...]        # every variable of the rule
@@ -96,6 +99,7 @@ class AxiomSchema:
 
 @dataclass(frozen=True)
 class NormalTask:
+    """The domain and problem in normal form: the grounder's input."""
     name: str
     objects: tuple[str, ...]
     actions: tuple[ActionSchema, ...]

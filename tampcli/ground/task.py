@@ -54,6 +54,7 @@ class ConditionalEffect:
 
 @dataclass(frozen=True, slots=True)
 class GroundAction:
+    """An instantiated action over fact ids: precondition, effects, cost; the masks are its bitsets."""
     name: str
     args: tuple[str, ...]
     pre: tuple[int, ...]
@@ -109,6 +110,7 @@ class GroundAxiom:
 
 @dataclass(frozen=True, slots=True)
 class Task:
+    """The grounded task every planner searches: facts by id, the initial state as a bitset, the goal, actions and axioms."""
     name: str
     facts: tuple[tuple[str, tuple[str, ...]], ...]   # fact id -> (predicate, args)
     init: int                                        # bitset, axioms already closed

@@ -287,6 +287,7 @@ class _Scope:
 
 @dataclass
 class _Checker:
+    """One run of the semantic checks over a domain (and problem), reporting to `reporter`."""
     domain: Domain
     reporter: Reporter
     problem: Problem | None = None

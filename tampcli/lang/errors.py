@@ -21,6 +21,7 @@ class TampError(Exception):
 
 @dataclass
 class Diagnostic:
+    """A located error or warning, rendered as file:line:col, the source line and what was expected."""
     loc: Loc | None
     message: str
     severity: str = "error"              # "error" | "warning"

@@ -56,6 +56,7 @@ class TypedName:
 
 @dataclass(frozen=True, slots=True)
 class PredicateDef:
+    """`(p ?x - t ...)` in :predicates."""
     name: str
     params: tuple[TypedName, ...]
     loc: Loc | None = loc_field()
@@ -67,6 +68,7 @@ class PredicateDef:
 
 @dataclass(frozen=True, slots=True)
 class FunctionDef:
+    """`(f ?x - t ...)` in :functions; `type` is what `- number` (or an object type) declares."""
     name: str
     params: tuple[TypedName, ...]
     type: str = NUMBER
@@ -81,6 +83,7 @@ class FunctionDef:
 
 @dataclass(frozen=True, slots=True)
 class Number:
+    """A numeric constant in an expression."""
     value: int | float
     loc: Loc | None = loc_field()
 
@@ -119,24 +122,28 @@ class Atom:
 
 @dataclass(frozen=True, slots=True)
 class Not:
+    """`(not f)`; around an Atom in an effect, a delete."""
     formula: "Formula"
     loc: Loc | None = loc_field()
 
 
 @dataclass(frozen=True, slots=True)
 class And:
+    """`(and f ...)`; with no parts, the empty (true) condition."""
     parts: tuple["Formula", ...]
     loc: Loc | None = loc_field()
 
 
 @dataclass(frozen=True, slots=True)
 class Or:
+    """`(or f ...)`; with no parts, false."""
     parts: tuple["Formula", ...]
     loc: Loc | None = loc_field()
 
 
 @dataclass(frozen=True, slots=True)
 class Imply:
+    """`(imply condition consequence)`."""
     condition: "Formula"
     consequence: "Formula"
     loc: Loc | None = loc_field()
@@ -144,6 +151,7 @@ class Imply:
 
 @dataclass(frozen=True, slots=True)
 class Exists:
+    """`(exists (?x - t ...) body)`."""
     params: tuple[TypedName, ...]
     body: "Formula"
     loc: Loc | None = loc_field()
@@ -151,6 +159,7 @@ class Exists:
 
 @dataclass(frozen=True, slots=True)
 class Forall:
+    """`(forall (?x - t ...) body)` in a condition."""
     params: tuple[TypedName, ...]
     body: "Formula"
     loc: Loc | None = loc_field()
@@ -174,12 +183,14 @@ TRUE = And(())
 
 @dataclass(frozen=True, slots=True)
 class AndEffect:
+    """`(and e ...)` in an effect; with no parts, no change."""
     parts: tuple["Effect", ...]
     loc: Loc | None = loc_field()
 
 
 @dataclass(frozen=True, slots=True)
 class ForallEffect:
+    """`(forall (?x - t ...) body)` in an effect: the body for every binding."""
     params: tuple[TypedName, ...]
     body: "Effect"
     loc: Loc | None = loc_field()
@@ -187,6 +198,7 @@ class ForallEffect:
 
 @dataclass(frozen=True, slots=True)
 class WhenEffect:
+    """`(when condition body)`: a conditional effect."""
     condition: Formula
     body: "Effect"
     loc: Loc | None = loc_field()
@@ -209,6 +221,7 @@ Effect = Union[Atom, Not, AndEffect, ForallEffect, WhenEffect, NumericEffect]
 
 @dataclass(frozen=True, slots=True)
 class Action:
+    """`(:action name :parameters (...) :precondition ... :effect ...)`."""
     name: str
     params: tuple[TypedName, ...]
     precondition: Formula = TRUE
@@ -227,6 +240,7 @@ class DerivedPredicate:
 
 @dataclass(frozen=True, slots=True)
 class Domain:
+    """`(define (domain name) ...)`: every section in the order of the file."""
     name: str
     requirements: tuple[str, ...] = ()
     types: tuple[TypeDef, ...] = ()
@@ -268,6 +282,7 @@ class NumericInit:
 
 @dataclass(frozen=True, slots=True)
 class Metric:
+    """`(:metric minimize|maximize expression)`."""
     direction: str  # "minimize" | "maximize"
     expression: NumExpr
     loc: Loc | None = loc_field()
@@ -275,6 +290,7 @@ class Metric:
 
 @dataclass(frozen=True, slots=True)
 class Problem:
+    """`(define (problem name) (:domain d) ...)`; `init` holds the true atoms, `numeric_init` the fluents' values."""
     name: str
     domain_name: str
     requirements: tuple[str, ...] = ()

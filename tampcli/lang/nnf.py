@@ -23,6 +23,7 @@ from .model import (
 
 @dataclass(frozen=True, slots=True)
 class Lit:
+    """An atom or its negation: a leaf of a formula in negation normal form."""
     atom: Atom
     positive: bool = True
 
@@ -40,6 +41,7 @@ class Lit:
 
 @dataclass(frozen=True, slots=True)
 class NCompare:
+    """A numeric comparison or its negation: the other kind of leaf."""
     comparison: Comparison
     positive: bool = True
 
@@ -62,11 +64,13 @@ class NCompare:
 
 @dataclass(frozen=True, slots=True)
 class NAnd:
+    """A conjunction of NNF formulas."""
     parts: tuple
 
 
 @dataclass(frozen=True, slots=True)
 class NOr:
+    """A disjunction of NNF formulas."""
     parts: tuple
 
 

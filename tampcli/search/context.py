@@ -16,6 +16,7 @@ from .result import SearchResult, Statistics, Status
 
 @dataclass
 class SearchOptions:
+    """The options every search accepts; each search reads the ones it understands."""
     weight: float | None = None         # weighted A*: f = g + weight * h (None: the search's default)
     lazy: bool = False                  # greedy search: lazy evaluation (FD's lazy_greedy)
     preferred: bool = False             # use the heuristics' preferred operators

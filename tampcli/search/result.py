@@ -54,6 +54,7 @@ class Statistics:
 
 @dataclass
 class SearchResult:
+    """What a search returns: how it ended, the plan as action indices, its cost, whether it is proved optimal."""
     status: Status
     plan: list[int] | None = None        # indices into task.actions
     cost: int | None = None              # in the task's own costs

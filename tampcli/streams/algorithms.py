@@ -9,6 +9,7 @@ from ..lang.errors import UsageError
 
 @dataclass(frozen=True)
 class Algorithm:
+    """A PDDLStream algorithm as `tamp planners` lists it and `--algorithm` picks it."""
     name: str
     description: str
     target: str                 # "module:function", the function taking a Run

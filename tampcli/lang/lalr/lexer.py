@@ -13,6 +13,8 @@ to lark as its ContextualLexer plugin (`load_parser`); the rest of lark's lexer 
 """
 from __future__ import annotations
 
+from copy import copy
+
 from .runtime import BasicLexer, CallChain, ContextualLexer, PatternRE, PatternStr
 
 
@@ -105,12 +107,41 @@ class SharedPatternLexer(BasicLexer):
 
 
 class SharedPatternContextualLexer(ContextualLexer):
+    """lark's ContextualLexer, but a state's lexer is made when the parser first reaches the state
+    (a small domain reaches 35 of the PDDL grammar's 264 states, which need 73 lexers)."""
+
     def __init__(self, conf, states, always_accept=()):
         class StateLexer(SharedPatternLexer):
             compiled = {}
 
-        self.BasicLexer = StateLexer
-        super().__init__(conf, states, always_accept)
+        terminals_by_name = conf.terminals_by_name
+        every_terminal = copy(conf)
+        every_terminal.terminals = list(conf.terminals)
+        also_accepted = set(conf.ignore) | set(always_accept)
+        lexer_by_accepts = {}
+
+        def lexer_of(state):
+            accepts = frozenset(states[state])
+            lexer = lexer_by_accepts.get(accepts)
+            if lexer is None:
+                lexer_conf = copy(every_terminal)
+                lexer_conf.terminals = [terminals_by_name[n] for n in accepts | also_accepted if n in terminals_by_name]
+                lexer = lexer_by_accepts[accepts] = StateLexer(lexer_conf)
+            return lexer
+
+        self.lexers = _MadeOnFirstUse(lexer_of)
+        every_terminal.skip_validation = True
+        self.root_lexer = StateLexer(every_terminal)        # lark's: it words errors
+
+
+class _MadeOnFirstUse(dict):
+    def __init__(self, make):
+        super().__init__()
+        self.make = make
+
+    def __missing__(self, key):
+        value = self[key] = self.make(key)
+        return value
 
 
 PLUGINS = {"ContextualLexer": SharedPatternContextualLexer}
