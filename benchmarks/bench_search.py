@@ -306,7 +306,9 @@ def startup(runs: int = 10) -> None:
         domain, problem = str(Path(tmp) / "domain.pddl"), str(Path(tmp) / "p01.pddl")
         cmds = {"python -c pass": [PYTHON, "-c", "pass"],
                 "tamp --version": [PYTHON, "-m", "tampcli", "--version"],
-                "tamp plan gripper/p01": [PYTHON, "-m", "tampcli", "plan", domain, problem, "-q"]}
+                # as a user types it: plan and statistics printed (and no short option: click
+                # looks each one up as a long option first, and that failure imports difflib)
+                "tamp plan gripper/p01": [PYTHON, "-m", "tampcli", "plan", domain, problem]}
         pp = pyperplan_command()
         if pp:
             cmds["pyperplan gripper/p01"] = [*pp, domain, problem]
@@ -339,8 +341,10 @@ def main(argv=None) -> None:
         sys.exit(f"no benchmarks at {BENCHMARKS}")
     os.environ.setdefault("PYTHONHASHSEED", "0")
     # peers installed from wheels have their bytecode compiled; an editable tamp under
-    # PYTHONDONTWRITEBYTECODE would compile every module it imports in every timed run
+    # PYTHONDONTWRITEBYTECODE would compile every module it imports in every timed run (and the
+    # methods its dataclasses get: tampcli/dataclass_code.py), as `make install` does once
     subprocess.run([PYTHON, "-m", "compileall", "-q", str(ROOT / "tampcli")], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run([PYTHON, "-m", "tampcli.dataclass_code"], check=True, stdout=subprocess.DEVNULL)
     startup()
     if args.startup:
         return

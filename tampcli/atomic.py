@@ -8,9 +8,7 @@ from __future__ import annotations
 import contextlib
 import os
 import stat
-import tempfile
 from collections.abc import Callable
-from pathlib import Path
 from typing import BinaryIO
 
 from . import exitcodes
@@ -22,19 +20,19 @@ class OutputError(TampError):
     exit_code = exitcodes.USAGE_ERROR
 
 
-def write_atomically(path: str | Path, write: Callable[[BinaryIO], None]) -> Path:
+def write_atomically(path: str | os.PathLike, write: Callable[[BinaryIO], None]) -> str:
     """Call `write(f)` on a temporary binary file beside `path`, then rename it to `path`.
 
     A symbolic link is followed (its target is replaced); an existing file keeps its
     permissions, a new one gets the umask's.
     """
-    target = Path(os.path.realpath(path))
+    target = os.path.realpath(path)
     try:
         mode = stat.S_IMODE(os.stat(target).st_mode)
     except FileNotFoundError:
         mode = 0o666 & ~_umask()
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+        fd, tmp = _new_temporary(target)
     except OSError as exc:
         raise OutputError(f"{path}: cannot write it: {exc.strerror or exc}") from None
     try:
@@ -53,10 +51,24 @@ def write_atomically(path: str | Path, write: Callable[[BinaryIO], None]) -> Pat
     return target
 
 
-def write_text_atomically(path: str | Path, text: str) -> Path:
+def write_text_atomically(path: str | os.PathLike, text: str) -> str:
     """`text` as UTF-8 with '\\n' line ends, written atomically."""
     data = text.encode("utf-8")
     return write_atomically(path, lambda f: f.write(data))
+
+
+def _new_temporary(target: str) -> tuple[int, str]:
+    """A new file beside `target`, open for writing, readable by its owner only until renamed: what
+    tempfile.mkstemp does, without importing tempfile (shutil, bz2, lzma, random: 6 ms of every
+    `tamp plan --plan-file`)."""
+    for _ in range(100):
+        folder, name = os.path.split(target)
+        tmp = os.path.join(folder, f".{name}.{os.urandom(6).hex()}.tmp")
+        try:
+            return os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0), 0o600), tmp
+        except FileExistsError:
+            continue
+    raise FileExistsError(f"no unused temporary name beside {target}")
 
 
 def _umask() -> int:

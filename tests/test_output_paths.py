@@ -2,12 +2,12 @@
 the work starts, and a write that fails at the end is a clear usage error, never a traceback."""
 import errno
 import os
-import tempfile
+import stat
 from pathlib import Path
 
 import pytest
 
-from tampcli import exitcodes
+from tampcli import atomic, exitcodes
 from tampcli.cli import main
 
 GRIPPER = [str(Path(__file__).parent / "data" / "gripper" / name) for name in ("domain.pddl", "p01.pddl")]
@@ -52,7 +52,7 @@ def test_a_write_that_fails_at_the_end_is_a_usage_error(capsys, tmp_path, monkey
     def disk_full(*args, **kwargs):
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
 
-    monkeypatch.setattr(tempfile, "mkstemp", disk_full)
+    monkeypatch.setattr(atomic, "_new_temporary", disk_full)
     code, out, err = tamp(capsys, "plan", *GRIPPER, option, tmp_path / "out")
     assert code == exitcodes.USAGE_ERROR
     assert "cannot write it: No space left on device" in err and "Traceback" not in err
@@ -83,3 +83,16 @@ def test_the_run_file_holds_the_inputs_as_planned_even_if_they_change_meanwhile(
     run = read_run(tmp_path / "run.mcap")
     assert run.inputs["domain"].text == original
     assert run.inputs["problem"].text == Path(GRIPPER[1]).read_text()
+
+
+def test_the_temporary_file_is_new_private_and_beside_the_target(tmp_path, monkeypatch):
+    target = tmp_path / "plan"
+    draws = iter([b"\x00" * 6, b"\x00" * 6, b"\x01" * 6])
+    monkeypatch.setattr(os, "urandom", lambda n: next(draws))
+    first_fd, first = atomic._new_temporary(target)
+    second_fd, second = atomic._new_temporary(target)     # the same name is taken: drawn again
+    os.close(first_fd)
+    os.close(second_fd)
+    assert first != second and {os.path.dirname(first), os.path.dirname(second)} == {str(tmp_path)}
+    assert os.path.basename(first).startswith(".plan.") and first.endswith(".tmp")
+    assert stat.S_IMODE(os.stat(first).st_mode) == 0o600

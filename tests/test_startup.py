@@ -14,11 +14,12 @@ from tampcli.console import plain_rows
 GRIPPER = Path(__file__).parent / "data" / "gripper"
 
 # module prefixes a classical plan has no use for: the stream machinery, HDDL, the robot stack,
-# run files, rich (only for a terminal) and lark's grammar compiler (the parse tables are built
-# ahead of time: tampcli/lang/lalr)
+# run files, rich (only for a terminal), lark's grammar compiler (the parse tables are built
+# ahead of time: tampcli/lang/lalr), and fractions with decimal's large extension (only for
+# decimal action costs)
 NOT_FOR_CLASSICAL = ("rich", "lark", "tampcli.streams.cli", "tampcli.streams.bindings", "tampcli.lang.stream_model",
                      "tampcli.lang.hddl_model", "tampcli.htn", "tampcli.geometry", "tampcli.record", "pybullet",
-                     "ompl", "mcap", "numpy")
+                     "ompl", "mcap", "numpy", "fractions", "decimal", "_decimal")
 
 
 def test_plain_rows_match_what_rich_prints_off_a_terminal():

@@ -5,8 +5,8 @@
 """
 from __future__ import annotations
 
+import os
 import sys
-from pathlib import Path
 
 from .errors import Diagnostic, Reporter, SourceError, TampError
 from .model import Domain, Problem
@@ -37,7 +37,7 @@ def check(domain: Domain, problem: Problem | None = None, *, strict: bool = Fals
     return reporter.warnings
 
 
-def load_task(domain_path: str | Path, problem_path: str | Path, *, strict: bool = False):
+def load_task(domain_path: str | os.PathLike, problem_path: str | os.PathLike, *, strict: bool = False):
     """Parse and check a domain and a problem: (domain, problem, warnings)."""
     domain = parse_domain(domain_path)
     problem = parse_problem(problem_path)
@@ -51,7 +51,8 @@ def read_sources(*paths) -> dict[str, str]:
     out = {}
     for p in paths:
         try:
-            out[str(p)] = strip_bom(Path(p).read_text(encoding="utf-8", errors="replace"))
+            with open(p, encoding="utf-8", errors="replace") as f:
+                out[str(p)] = strip_bom(f.read())
         except OSError:
             pass
     return out

@@ -1,21 +1,21 @@
 """Which language a file is written in, told cheaply (no parsing), so a command can pick its front end."""
 from __future__ import annotations
 
+import os
 import re
-from pathlib import Path
 
 # what only HDDL has: a compound task, a method, an initial task network
 _HTN_MARK = re.compile(r"\(\s*:(htn|method|task)\b", re.IGNORECASE)
 _COMMENT = re.compile(r";[^\n]*")
 
 
-def is_hddl(path: str | Path) -> bool:
+def is_hddl(path: str | os.PathLike) -> bool:
     """Whether a file is HDDL: its extension says so, or it declares tasks, methods or an (:htn ...)."""
-    p = Path(path)
-    if p.suffix.lower() == ".hddl":
+    if os.path.splitext(path)[1].lower() == ".hddl":
         return True
     try:
-        text = p.read_text(encoding="utf-8", errors="replace")
+        with open(path, encoding="utf-8", errors="replace") as f:
+            text = f.read()
     except OSError:
         return False
     return is_hddl_text(text)

@@ -8,8 +8,8 @@ into located errors worded for a person.
 from __future__ import annotations
 
 import re
+import os
 from functools import lru_cache
-from pathlib import Path
 
 from .errors import Diagnostic, SourceError, source_line
 from .model import Domain, Loc, Problem
@@ -57,18 +57,18 @@ def _terminal_words(grammar: str) -> dict[str, str]:
 # --------------------------------------------------------------------------- reading
 
 
-def read_source(path: str | Path, max_bytes: int = MAX_FILE_BYTES) -> str:
+def read_source(path: str | os.PathLike, max_bytes: int = MAX_FILE_BYTES) -> str:
     """The text of a PDDL file, or a located error if it is not a text file we can parse."""
     name = str(path)
-    p = Path(path)
     try:
-        size = p.stat().st_size
+        size = os.stat(path).st_size
         if size > max_bytes:
             raise SourceError(Diagnostic(
                 Loc(name, 1, 1),
                 f"file is {size / 2**20:.1f} MiB, larger than the limit of {max_bytes / 2**20:.0f} MiB",
                 hint="no planning task needs this much text; raise the limit with TAMP_MAX_FILE_MB if yours does"))
-        data = p.read_bytes()
+        with open(path, "rb") as f:
+            data = f.read()
     except FileNotFoundError:
         raise SourceError(Diagnostic(None, f"{name}: no such file")) from None
     except IsADirectoryError:
@@ -175,7 +175,7 @@ def parse_text(text: str, name: str = "<string>", grammar: str = "pddl"):
         raise
 
 
-def parse_file(path: str | Path, grammar: str = "pddl"):
+def parse_file(path: str | os.PathLike, grammar: str = "pddl"):
     import os
 
     limit = int(float(os.environ.get("TAMP_MAX_FILE_MB", MAX_FILE_BYTES / 1024 / 1024)) * 1024 * 1024)
@@ -193,9 +193,9 @@ def _parse_kind(path, kind, other):
     return result
 
 
-def parse_domain(path: str | Path) -> Domain:
+def parse_domain(path: str | os.PathLike) -> Domain:
     return _parse_kind(path, Domain, "problem")
 
 
-def parse_problem(path: str | Path) -> Problem:
+def parse_problem(path: str | os.PathLike) -> Problem:
     return _parse_kind(path, Problem, "domain")

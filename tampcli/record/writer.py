@@ -176,7 +176,7 @@ def write_run(path: str | Path, plan: Plan, inputs: Mapping[str, Path | str | In
             writer.add_metadata(s.METADATA_PREFIX + name, {str(k): s.encode_value(v) for k, v in values.items()})
         writer.finish()
 
-    return write_atomically(path, write)
+    return Path(write_atomically(path, write))
 
 
 def _write_states(writer, channel: int, plan: Plan, states: list[StateRecord]):

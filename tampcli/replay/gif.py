@@ -206,4 +206,4 @@ def encode_gif(images: Sequence, delay: float = 0.1, loop: int = 0) -> bytes:
 def write_gif(path: str | Path, images: Sequence, delay: float = 0.1, loop: int = 0) -> Path:
     """`encode_gif` written atomically (a temporary file renamed into place)."""
     data = encode_gif(images, delay, loop)
-    return write_atomically(path, lambda f: f.write(data))
+    return Path(write_atomically(path, lambda f: f.write(data)))

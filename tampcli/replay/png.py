@@ -41,7 +41,7 @@ def encode_png(rgb) -> bytes:
 
 def write_png(path: str | Path, rgb) -> Path:
     data = encode_png(rgb)
-    return write_atomically(path, lambda f: f.write(data))
+    return Path(write_atomically(path, lambda f: f.write(data)))
 
 
 def _only_frames(folder: Path) -> bool:

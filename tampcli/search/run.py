@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import fields, replace
-from fractions import Fraction
 
 from ..lang.errors import UnsupportedError
 from .context import SearchContext, SearchOptions
@@ -89,6 +88,8 @@ def whole_costs(task):
     costs = [a.cost for a in task.actions]
     if all(type(c) is int for c in costs):
         return task, 1
+    from fractions import Fraction      # (and decimal, a large extension module) only for such a task
+
     exact = [Fraction(str(c)) for c in costs]
     scale = 1
     for c in exact:

@@ -14,7 +14,7 @@ incremental.py, focused.py and binding.py (binding and adaptive); docs/streams.m
 """
 from __future__ import annotations
 
-from pathlib import Path
+import os
 from types import ModuleType
 
 from .algorithms import ALGORITHMS, DEFAULT_ALGORITHM
@@ -36,7 +36,8 @@ DEFAULT_PLANNER = "lazy-gbfs"
 DEFAULT_HEURISTICS = ("hff",)
 
 
-def load_task(domain: str | Path, problem: str | Path | None = None, stream_file: str | Path | None = None,
+def load_task(domain: str | os.PathLike, problem: str | os.PathLike | None = None,
+              stream_file: str | os.PathLike | None = None,
               streams: str | ModuleType | None = None, strict: bool = False):
     """Parse, check and bind a PDDLStream problem (files found by the convention unless given)."""
     from .bindings import find_files
@@ -50,7 +51,8 @@ def load_task(domain: str | Path, problem: str | Path | None = None, stream_file
     return load(files, module, strict)
 
 
-def solve(domain: str | Path, problem: str | Path | None = None, stream_file: str | Path | None = None,
+def solve(domain: str | os.PathLike, problem: str | os.PathLike | None = None,
+          stream_file: str | os.PathLike | None = None,
           streams: str | ModuleType | None = None, *, algorithm: str = DEFAULT_ALGORITHM,
           planner: str = DEFAULT_PLANNER, heuristics: tuple[str, ...] | None = None, seed: int = 0,
           time_limit: float | None = None, max_samples: int | None = None, tau: float = 1.0,
@@ -100,7 +102,8 @@ def solve_task(task, *, algorithm: str = DEFAULT_ALGORITHM, planner: str = DEFAU
         return run.failure(INTERRUPTED)
 
 
-def validate(plan, domain: str | Path, problem: str | Path | None = None, stream_file: str | Path | None = None,
+def validate(plan, domain: str | os.PathLike, problem: str | os.PathLike | None = None,
+             stream_file: str | os.PathLike | None = None,
              streams: str | ModuleType | None = None, **options):
     """Check a stream plan: the symbolic plan, and every certified fact it relies on, by calling
     the test streams again (see validation.py); returns a StreamValidation."""

@@ -2,7 +2,7 @@
 of the stream machinery (tampcli/streams/cli.py, which runs the streams, imports much more)."""
 from __future__ import annotations
 
-from pathlib import Path
+import os
 
 import click
 
@@ -45,6 +45,6 @@ def wants_streams(domain: str, algorithm: str | None, streams: str | None, strea
     """Plan with streams when asked to, or when the convention's stream file and code are next to the domain."""
     if algorithm or streams or stream_file:
         return True
-    folder = Path(domain).parent
-    return any((folder / n).is_file() for n in STREAM_FILE_NAMES) and any(
-        (folder / n).is_file() for n in CODE_FILE_NAMES)
+    folder = os.path.dirname(domain)
+    return any(os.path.isfile(os.path.join(folder, n)) for n in STREAM_FILE_NAMES) and any(
+        os.path.isfile(os.path.join(folder, n)) for n in CODE_FILE_NAMES)

@@ -43,4 +43,4 @@ def junit_xml(outcomes: list[Outcome], suite_name: str = "tamp validate") -> byt
 
 def write_junit(path: str | Path, outcomes: list[Outcome]) -> Path:
     data = junit_xml(outcomes)
-    return write_atomically(path, lambda f: f.write(data))
+    return Path(write_atomically(path, lambda f: f.write(data)))

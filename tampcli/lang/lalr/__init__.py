@@ -8,19 +8,21 @@ compiles it on the spot, so an edited grammar is never parsed with old tables.
 from __future__ import annotations
 
 import importlib
+import os
 import zlib
-from pathlib import Path
 
 from .runtime import Lark, Token, Transformer  # noqa: F401  (the builders' base classes)
 
-GRAMMAR_DIR = Path(__file__).resolve().parent.parent.parent / "grammars"
+# a path string: pathlib (and the urllib.parse and ipaddress it imports) costs a classical start 4 ms
+GRAMMAR_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__)))), "grammars")
 
 
 def grammar_checksum() -> int:
     """CRC-32 of every grammar file (grammars import from each other), in name order."""
     crc = 0
-    for path in sorted(GRAMMAR_DIR.glob("*.lark")):
-        crc = zlib.crc32(path.name.encode() + b"\0" + path.read_bytes(), crc)
+    for name in sorted(n for n in os.listdir(GRAMMAR_DIR) if n.endswith(".lark")):   # (glob: a regex)
+        with open(os.path.join(GRAMMAR_DIR, name), "rb") as f:
+            crc = zlib.crc32(name.encode() + b"\0" + f.read(), crc)
     return crc
 
 

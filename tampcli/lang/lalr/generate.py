@@ -40,7 +40,7 @@ logger = _NullLogger()
 def _compiled(grammar: str):
     import lark
 
-    return lark.Lark.open(str(GRAMMAR_DIR / f"{grammar}.lark"), **LARK_OPTIONS)
+    return lark.Lark.open(str(Path(GRAMMAR_DIR) / f"{grammar}.lark"), **LARK_OPTIONS)
 
 
 def tables(grammar: str) -> tuple[dict, dict]:
