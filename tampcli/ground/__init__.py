@@ -80,7 +80,7 @@ def ground(domain: m.Domain, problem: m.Problem, stats: GroundingStats | None = 
     task = build_task(normal, raw, layer_of)
     t5 = clock()
     if not keep_irrelevant:
-        task, (stats.irrelevant_facts, stats.irrelevant_actions, _) = prune_irrelevant(task)
+        task, (stats.irrelevant_facts, stats.irrelevant_actions, _) = prune_irrelevant(task, ascending=True)
     t6 = clock()
     stats.times.update(zip(PHASES, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4, t6 - t5)))
     stats.facts = len(task.facts)

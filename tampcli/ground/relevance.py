@@ -31,46 +31,13 @@ from __future__ import annotations
 from .task import ConditionalEffect, GroundAction, GroundAxiom, Task
 
 
-def prune_irrelevant(task: Task) -> tuple[Task, tuple[int, int, int]]:
-    """The pruned task and how many (facts, actions, axioms) went."""
+def prune_irrelevant(task: Task, ascending: bool = False) -> tuple[Task, tuple[int, int, int]]:
+    """The pruned task and how many (facts, actions, axioms) went. `ascending`: every fact tuple of
+    the task is in ascending order (build_task makes them so); where no fact goes then, an action
+    that loses nothing is kept as it is instead of being made again (freecell p08: 64 of 9,558 go)."""
     n = len(task.facts)
-    pos = bytearray(n)           # needed true
-    neg = bytearray(n)           # needed false
-    for f in task.goal:
-        pos[f] = 1
-    for f in task.goal_neg:
-        neg[f] = 1
-    axioms_of: dict[int, list[GroundAxiom]] = {}
-    for ax in task.axioms:
-        axioms_of.setdefault(ax.head, []).append(ax)
     actions = task.actions
-    relevant = bytearray(len(actions))
-    # a fact's mark arrives before or after the actions that read it: sweep until nothing changes
-    # (a few sweeps: each one follows every chain of preconditions one more step at least)
-    changed = True
-    while changed:
-        changed = False
-        for d, axs in axioms_of.items():
-            if pos[d] or neg[d]:
-                for ax in axs:
-                    if pos[d]:
-                        changed |= _mark(ax.body, pos) | _mark(ax.body_neg, neg)
-                    if neg[d]:
-                        changed |= _mark(ax.body, neg) | _mark(ax.body_neg, pos)
-        for i, a in enumerate(actions):
-            if not relevant[i] and (_useful(a.add, a.delete, pos, neg)
-                                    or any(_useful(ce.add, ce.delete, pos, neg) for ce in a.conditional)):
-                relevant[i] = 1
-                changed = True
-                _mark(a.pre, pos)
-                _mark(a.pre_neg, neg)
-            if relevant[i]:
-                for ce in a.conditional:
-                    if _useful(ce.add, ce.delete, pos, neg):
-                        changed |= _mark(ce.condition, pos) | _mark(ce.condition_neg, neg)
-                    if _useful(ce.add, ce.delete, neg, pos):       # harmful
-                        changed |= _mark(ce.condition, neg) | _mark(ce.condition_neg, pos)
-
+    pos, neg, relevant = relevance_marks(task)
     keep = [pos[f] or neg[f] for f in range(n)]
     new_id = [-1] * n
     facts = []
@@ -79,8 +46,15 @@ def prune_irrelevant(task: Task) -> tuple[Task, tuple[int, int, int]]:
             new_id[f] = len(facts)
             facts.append(task.facts[f])
 
-    def ids(fs):
-        return tuple(sorted(new_id[f] for f in fs if keep[f]))
+    if ascending and len(facts) == n:
+        def ids(fs):
+            return fs
+    else:
+        def ids(fs):
+            out = [new_id[f] for f in fs if keep[f]]
+            if len(out) > 1:
+                out.sort()
+            return tuple(out)
 
     kept_actions = []
     for i, a in enumerate(actions):
@@ -90,14 +64,26 @@ def prune_irrelevant(task: Task) -> tuple[Task, tuple[int, int, int]]:
         for ce in a.conditional:
             add, delete = ids(ce.add), ids(ce.delete)
             if add or delete:
-                conditional.append(ConditionalEffect(ids(ce.condition), ids(ce.condition_neg), add, delete))
+                condition, condition_neg = ids(ce.condition), ids(ce.condition_neg)
+                same = (add is ce.add and delete is ce.delete and condition is ce.condition
+                        and condition_neg is ce.condition_neg)
+                conditional.append(ce if same else ConditionalEffect(condition, condition_neg, add, delete))
         pre, pre_neg = ids(a.pre), ids(a.pre_neg)
         deleted_somewhere = {f for ce in conditional for f in ce.delete}
-        add = tuple(f for f in ids(a.add) if f not in pre or f in deleted_somewhere)
-        delete = tuple(f for f in ids(a.delete) if f not in pre_neg)
+        add = ids(a.add)
+        if any(f in pre for f in add):
+            add = tuple(f for f in add if f not in pre or f in deleted_somewhere)
+        delete = ids(a.delete)
+        if any(f in pre_neg for f in delete):
+            delete = tuple(f for f in delete if f not in pre_neg)
         if not (add or delete or conditional):
             continue
-        kept_actions.append(GroundAction(a.name, a.args, pre, pre_neg, add, delete, tuple(conditional), a.cost))
+        if (pre is a.pre and pre_neg is a.pre_neg and add is a.add and delete is a.delete
+                and len(conditional) == len(a.conditional)
+                and all(new is old for new, old in zip(conditional, a.conditional))):
+            kept_actions.append(a)
+        else:
+            kept_actions.append(GroundAction(a.name, a.args, pre, pre_neg, add, delete, tuple(conditional), a.cost))
     kept_axioms = tuple(GroundAxiom(new_id[ax.head], ids(ax.body), ids(ax.body_neg), ax.layer)
                         for ax in task.axioms if keep[ax.head])
     init = 0
@@ -109,6 +95,90 @@ def prune_irrelevant(task: Task) -> tuple[Task, tuple[int, int, int]]:
     return pruned, (n - len(facts), len(actions) - len(kept_actions), len(task.axioms) - len(kept_axioms))
 
 
+def relevance_marks(task: Task) -> tuple[bytearray, bytearray, bytearray]:
+    """(needed true, needed false, relevant action) flags: the least marking closed under the rules
+    of the module docstring, found with a worklist (each fact enters it at most once a polarity),
+    so the cost is the size of the task rather than a sweep over it per step of the longest chain."""
+    n = len(task.facts)
+    actions = task.actions
+    pos = bytearray(n)
+    neg = bytearray(n)
+    relevant = bytearray(len(actions))
+    # which (action, conditional effect or -1) add / delete each fact
+    adders: list[list[tuple[int, int]]] = [[] for _ in range(n)]
+    deleters: list[list[tuple[int, int]]] = [[] for _ in range(n)]
+    for i, a in enumerate(actions):
+        for f in a.add:
+            adders[f].append((i, -1))
+        for f in a.delete:
+            deleters[f].append((i, -1))
+        for c, ce in enumerate(a.conditional):
+            for f in ce.add:
+                adders[f].append((i, c))
+            for f in ce.delete:
+                deleters[f].append((i, c))
+    axioms_of: dict[int, list[GroundAxiom]] = {}
+    for ax in task.axioms:
+        axioms_of.setdefault(ax.head, []).append(ax)
+    useful_done: set[tuple[int, int]] = set()
+    harmful_done: set[tuple[int, int]] = set()
+    todo: list[tuple[int, bool]] = []          # (fact, needed true) newly marked
+
+    def mark(facts, flags, polarity):
+        for f in facts:
+            if not flags[f]:
+                flags[f] = 1
+                todo.append((f, polarity))
+
+    def useful(i, c):                   # conditional effect c of relevant action i helps
+        if (i, c) not in useful_done:
+            useful_done.add((i, c))
+            ce = actions[i].conditional[c]
+            mark(ce.condition, pos, True)
+            mark(ce.condition_neg, neg, False)
+
+    def harmful(i, c):                  # it hurts: what keeps it from firing helps
+        if (i, c) not in harmful_done:
+            harmful_done.add((i, c))
+            ce = actions[i].conditional[c]
+            mark(ce.condition, neg, False)
+            mark(ce.condition_neg, pos, True)
+
+    def make_relevant(i):
+        if relevant[i]:
+            return
+        relevant[i] = 1
+        a = actions[i]
+        mark(a.pre, pos, True)
+        mark(a.pre_neg, neg, False)
+        for c, ce in enumerate(a.conditional):     # marks made before it was relevant count too
+            if _useful(ce.add, ce.delete, pos, neg):
+                useful(i, c)
+            if _useful(ce.add, ce.delete, neg, pos):
+                harmful(i, c)
+
+    mark(task.goal, pos, True)
+    mark(task.goal_neg, neg, False)
+    while todo:
+        f, needed_true = todo.pop()
+        for ax in axioms_of.get(f, ()):
+            if needed_true:
+                mark(ax.body, pos, True)
+                mark(ax.body_neg, neg, False)
+            else:
+                mark(ax.body, neg, False)
+                mark(ax.body_neg, pos, True)
+        helping, hurting = (adders[f], deleters[f]) if needed_true else (deleters[f], adders[f])
+        for i, c in helping:
+            make_relevant(i)
+            if c >= 0:
+                useful(i, c)
+        for i, c in hurting:
+            if c >= 0 and relevant[i]:
+                harmful(i, c)
+    return pos, neg, relevant
+
+
 def _useful(add, delete, pos, neg) -> bool:
     for f in add:
         if pos[f]:
@@ -117,12 +187,3 @@ def _useful(add, delete, pos, neg) -> bool:
         if neg[f]:
             return True
     return False
-
-
-def _mark(facts, flags) -> bool:
-    new = False
-    for f in facts:
-        if not flags[f]:
-            flags[f] = 1
-            new = True
-    return new

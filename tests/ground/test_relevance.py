@@ -12,7 +12,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "search"))
 import planning_tasks as pt  # noqa: E402
 from ground_helpers import ground_text, load_text  # noqa: E402
 from tampcli.ground import GroundingStats, ground  # noqa: E402
-from tampcli.ground.relevance import prune_irrelevant  # noqa: E402
+from tampcli.ground.relevance import prune_irrelevant, relevance_marks  # noqa: E402
 from tampcli.lang import load_task  # noqa: E402
 from tampcli.search import solve  # noqa: E402
 
@@ -165,3 +165,68 @@ def test_an_unsolvable_task_stays_unsolvable(tmp_path):
     task = ground(domain, problem)
     assert not task.actions
     assert solve(task, "astar", ("blind",)).plan is None
+
+
+@pytest.mark.parametrize("domain", ["depots", "satellite", "psr-middle", "miconic-fulladl", "schedule", "freecell"])
+def test_the_ascending_shortcut_prunes_the_same_task(domain):
+    # ground() tells prune_irrelevant that build_task's fact tuples are ascending: where no fact
+    # goes, an action that loses nothing is the very object it was; the task is the same either way
+    d, p, _ = load_task(DATA / domain / "domain.pddl", DATA / domain / "p01.pddl")
+    whole = ground(d, p, keep_irrelevant=True)
+    shortcut, counted = prune_irrelevant(whole, ascending=True)
+    assert (shortcut, counted) == prune_irrelevant(whole)
+    originals = {id(a) for a in whole.actions}
+    reused = [a for a in shortcut.actions if id(a) in originals]
+    if counted[0] == 0:                 # no fact went: every action equal to one of the whole task is it
+        unchanged = set(whole.actions)
+        assert reused and reused == [a for a in shortcut.actions if a in unchanged]
+    else:
+        assert reused == []
+
+
+@pytest.mark.parametrize("seed", range(200))
+def test_random_tasks_mark_what_the_sweeps_marked(seed):
+    # the worklist's marks against the rules of the module docstring applied in sweeps until
+    # nothing changes, the way the first version computed them
+    whole = pt.random_task(seed, n_facts=8, n_actions=14, negative=seed % 2 == 0, conditional=seed % 3 != 2)
+    assert relevance_marks(whole) == _marks_by_sweeps(whole)
+
+
+def _marks_by_sweeps(task):
+    n = len(task.facts)
+    pos, neg, relevant = bytearray(n), bytearray(n), bytearray(len(task.actions))
+
+    def mark(facts, flags):
+        new = False
+        for f in facts:
+            if not flags[f]:
+                flags[f] = new = 1
+        return bool(new)
+
+    def useful(add, delete, needed, unwanted):
+        return any(needed[f] for f in add) or any(unwanted[f] for f in delete)
+
+    mark(task.goal, pos)
+    mark(task.goal_neg, neg)
+    changed = True
+    while changed:
+        changed = False
+        for ax in task.axioms:
+            if pos[ax.head]:
+                changed |= mark(ax.body, pos) | mark(ax.body_neg, neg)
+            if neg[ax.head]:
+                changed |= mark(ax.body, neg) | mark(ax.body_neg, pos)
+        for i, a in enumerate(task.actions):
+            if not relevant[i] and (useful(a.add, a.delete, pos, neg)
+                                    or any(useful(ce.add, ce.delete, pos, neg) for ce in a.conditional)):
+                relevant[i] = 1
+                changed = True
+                mark(a.pre, pos)
+                mark(a.pre_neg, neg)
+            if relevant[i]:
+                for ce in a.conditional:
+                    if useful(ce.add, ce.delete, pos, neg):
+                        changed |= mark(ce.condition, pos) | mark(ce.condition_neg, neg)
+                    if useful(ce.add, ce.delete, neg, pos):
+                        changed |= mark(ce.condition, neg) | mark(ce.condition_neg, pos)
+    return pos, neg, relevant
