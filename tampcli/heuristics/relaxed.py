@@ -187,15 +187,16 @@ def relaxed_task(task, cost_type: str = "normal", unconditional: bool = False) -
 
 
 # _BYTE_FACTS[i][b]: the facts that byte value b stands for at byte i of a bitset. Rows are built
-# as states that long turn up (256 tuples a row: 0.2 ms for a small task's few rows), and reading a
-# state byte by byte through them is 2-3x as fast as scanning its binary string for ones.
+# as states that long turn up (256 tuples a row, each row the first one shifted: 0.07 ms), and reading
+# a state byte by byte through them is 2-3x as fast as scanning its binary string for ones.
+_FIRST_BYTE = tuple(tuple(j for j in range(8) if b >> j & 1) for b in range(256))
 _BYTE_FACTS: list[tuple[tuple[int, ...], ...]] = []
 
 
 def _grow_byte_facts(n_bytes: int) -> None:
     for i in range(len(_BYTE_FACTS), n_bytes):
         base = 8 * i
-        _BYTE_FACTS.append(tuple(tuple(base + j for j in range(8) if b >> j & 1) for b in range(256)))
+        _BYTE_FACTS.append(tuple([tuple([base + j for j in facts]) for facts in _FIRST_BYTE]))
 
 
 def state_facts(state: int) -> list[int]:
