@@ -7,15 +7,18 @@
  * test_kernel.py compares them state by state). The Python code is the reference and the
  * documentation; read it first. Order matters beyond the tie rules: a free operator (an axiom,
  * an action of cost 0) keeps a fact it reached first, so the facts of one cost are settled in the
- * order they were reached (here: a heap ordered by cost, then by when the fact was pushed, which
- * is what the Python buckets do).
+ * order they were reached, as the Python buckets do. Here too: one first-in first-out list of
+ * facts per cost reached, and a heap of those costs (an exploration reaches few distinct costs),
+ * so a push is a hash lookup and an append, and a pop takes the front of the cheapest list.
  *
- * Nothing is allocated per evaluation but the preferred operators handed back, and the heap or
+ * Nothing is allocated per evaluation but the preferred operators handed back, and the queue or
  * the walk's stack where they must grow.
  */
 #include "_kernel.h"
 
-typedef struct { i64 cost; i64 seq; i64 fact; } HeapEntry;
+/* the facts pushed at one cost, first in first out: a list of nodes */
+typedef struct { i64 fact, next; } Node;
+typedef struct { i64 cost, head, tail; int queued; } Bucket;
 
 typedef struct {
     PyObject_HEAD
@@ -38,9 +41,18 @@ typedef struct {
     i64 *wait_head, *wait_tail, *wait_next, *wait_entry;
     Py_ssize_t wait_used, wait_capacity;
     char *settled;
-    HeapEntry *heap;
-    Py_ssize_t heap_len, heap_capacity;
-    i64 seq;
+    /* the queue: nodes, buckets, a heap of the non-empty buckets by cost, and a hash table from
+     * cost to bucket whose slots count as empty unless stamped in this exploration */
+    Node *nodes;
+    Py_ssize_t n_nodes, node_capacity;
+    Bucket *buckets;
+    Py_ssize_t n_buckets, bucket_capacity;
+    i64 *order;
+    Py_ssize_t order_len, order_capacity;
+    i64 *slot_bucket, *slot_stamp;
+    Py_ssize_t slot_mask;
+    i64 stamp;
+    i64 last_cost, last_bucket;                 /* the bucket of the previous push: most pushes' */
     i64 *stack;
     Py_ssize_t stack_capacity;
     unsigned char *bits;
@@ -56,12 +68,14 @@ Exploration_dealloc(Exploration *self)
         self->eff_off, self->effs, self->goal, self->op_action, self->pre_off, self->pres,
         self->plan_mark, self->cost, self->supporter, self->level, self->moved, self->unsatisfied,
         self->value, self->wait_head, self->wait_tail, self->wait_next, self->wait_entry, self->stack,
+        self->order, self->slot_bucket, self->slot_stamp,
     };
     for (size_t i = 0; i < sizeof(arrays) / sizeof(arrays[0]); i++)
         PyMem_Free(arrays[i]);
     PyMem_Free(self->is_goal);
     PyMem_Free(self->settled);
-    PyMem_Free(self->heap);
+    PyMem_Free(self->nodes);
+    PyMem_Free(self->buckets);
     PyMem_Free(self->bits);
     Py_XDECREF(self->dead_end);
     Py_TYPE(self)->tp_free((PyObject *)self);
@@ -121,9 +135,15 @@ Exploration_init(Exploration *self, PyObject *args, PyObject *kwargs)
         return -1;
     for (Py_ssize_t i = 0; i < self->n_goals; i++)
         self->is_goal[self->goal[i]] = 1;
-    self->heap_capacity = 2 * n + 16;
+    self->node_capacity = 2 * n + 16;
+    self->bucket_capacity = self->order_capacity = 64;
+    self->slot_mask = 127;                      /* twice the buckets, a power of two, minus one */
     self->stack_capacity = self->n_goals + 64;
-    if (!(self->heap = alloc_array(self->heap_capacity, sizeof(HeapEntry))) ||
+    if (!(self->nodes = alloc_array(self->node_capacity, sizeof(Node))) ||
+        !(self->buckets = alloc_array(self->bucket_capacity, sizeof(Bucket))) ||
+        !(self->order = alloc_array(self->order_capacity, sizeof(i64))) ||
+        !(self->slot_bucket = alloc_array(self->slot_mask + 1, sizeof(i64))) ||
+        !(self->slot_stamp = alloc_array(self->slot_mask + 1, sizeof(i64))) ||
         !(self->stack = alloc_array(self->stack_capacity, sizeof(i64))))
         return -1;
     Py_INCREF(dead_end);
@@ -131,52 +151,151 @@ Exploration_init(Exploration *self, PyObject *args, PyObject *kwargs)
     return 0;
 }
 
-static inline int
-heap_less(const HeapEntry *a, const HeapEntry *b)
+static inline Py_ssize_t
+slot_of(const Exploration *self, i64 cost)
 {
-    return a->cost < b->cost || (a->cost == b->cost && a->seq < b->seq);
+    return (Py_ssize_t)(((uint64_t)cost * 0x9E3779B97F4A7C15ull) >> 40) & self->slot_mask;
 }
 
+/* Twice the slots, the buckets of this exploration hashed in again. */
 static int
-heap_push(Exploration *self, i64 cost, i64 fact)
+grow_slots(Exploration *self)
 {
-    if (reserve((void **)&self->heap, &self->heap_capacity, self->heap_len + 1, sizeof(HeapEntry)) < 0)
+    Py_ssize_t n = 2 * (self->slot_mask + 1);
+    i64 *slot_bucket = alloc_array(n, sizeof(i64)), *slot_stamp = alloc_array(n, sizeof(i64));
+    if (slot_bucket == NULL || slot_stamp == NULL) {
+        PyMem_Free(slot_bucket);
+        PyMem_Free(slot_stamp);
         return -1;
-    HeapEntry *h = self->heap;
-    HeapEntry item = {cost, self->seq++, fact};
-    Py_ssize_t i = self->heap_len++;
+    }
+    PyMem_Free(self->slot_bucket);
+    PyMem_Free(self->slot_stamp);
+    self->slot_bucket = slot_bucket;
+    self->slot_stamp = slot_stamp;
+    self->slot_mask = n - 1;
+    for (Py_ssize_t b = 0; b < self->n_buckets; b++) {
+        Py_ssize_t i = slot_of(self, self->buckets[b].cost);
+        while (slot_stamp[i] == self->stamp)
+            i = (i + 1) & self->slot_mask;
+        slot_stamp[i] = self->stamp;
+        slot_bucket[i] = b;
+    }
+    return 0;
+}
+
+/* The heap of queued buckets, by cost (distinct: one bucket a cost). */
+static void
+order_push(Exploration *self, i64 b)
+{
+    i64 *h = self->order;
+    const Bucket *buckets = self->buckets;
+    i64 cost = buckets[b].cost;
+    Py_ssize_t i = self->order_len++;
     while (i > 0) {
         Py_ssize_t parent = (i - 1) >> 1;
-        if (!heap_less(&item, &h[parent]))
+        if (buckets[h[parent]].cost <= cost)
             break;
         h[i] = h[parent];
         i = parent;
     }
-    h[i] = item;
-    return 0;
+    h[i] = b;
 }
 
-static HeapEntry
-heap_pop(Exploration *self)
+static void
+order_pop(Exploration *self)
 {
-    HeapEntry *h = self->heap;
-    HeapEntry top = h[0];
-    HeapEntry last = h[--self->heap_len];
-    Py_ssize_t n = self->heap_len, i = 0;
+    i64 *h = self->order;
+    const Bucket *buckets = self->buckets;
+    i64 last = h[--self->order_len];
+    i64 cost = buckets[last].cost;
+    Py_ssize_t n = self->order_len, i = 0;
     while (1) {
         Py_ssize_t child = 2 * i + 1;
         if (child >= n)
             break;
-        if (child + 1 < n && heap_less(&h[child + 1], &h[child]))
+        if (child + 1 < n && buckets[h[child + 1]].cost < buckets[h[child]].cost)
             child++;
-        if (!heap_less(&h[child], &last))
+        if (buckets[h[child]].cost >= cost)
             break;
         h[i] = h[child];
         i = child;
     }
     if (n > 0)
         h[i] = last;
-    return top;
+}
+
+static inline void
+queue_reset(Exploration *self)
+{
+    self->n_nodes = 0;
+    self->n_buckets = 0;
+    self->order_len = 0;
+    self->stamp++;
+    self->last_bucket = -1;
+}
+
+/* `fact` at the end of the list of `cost`. */
+static int
+queue_push(Exploration *self, i64 cost, i64 fact)
+{
+    i64 b = -1;
+    if (self->last_bucket >= 0 && self->last_cost == cost) {
+        b = self->last_bucket;
+        goto append;
+    }
+    Py_ssize_t i = slot_of(self, cost);
+    while (self->slot_stamp[i] == self->stamp) {
+        if (self->buckets[self->slot_bucket[i]].cost == cost) {
+            b = self->slot_bucket[i];
+            break;
+        }
+        i = (i + 1) & self->slot_mask;
+    }
+    if (b < 0) {                                /* the first fact at this cost */
+        if (reserve((void **)&self->buckets, &self->bucket_capacity, self->n_buckets + 1, sizeof(Bucket)) < 0 ||
+            reserve((void **)&self->order, &self->order_capacity, self->n_buckets + 1, sizeof(i64)) < 0)
+            return -1;
+        b = self->n_buckets++;
+        self->buckets[b] = (Bucket){cost, -1, -1, 0};
+        self->slot_stamp[i] = self->stamp;
+        self->slot_bucket[i] = b;
+        if (2 * self->n_buckets > self->slot_mask && grow_slots(self) < 0)
+            return -1;
+    }
+    self->last_cost = cost;
+    self->last_bucket = b;
+append:
+    if (reserve((void **)&self->nodes, &self->node_capacity, self->n_nodes + 1, sizeof(Node)) < 0)
+        return -1;
+    i64 node = self->n_nodes++;
+    self->nodes[node] = (Node){fact, -1};
+    Bucket *bucket = &self->buckets[b];
+    if (bucket->tail < 0)
+        bucket->head = node;
+    else
+        self->nodes[bucket->tail].next = node;
+    bucket->tail = node;
+    if (!bucket->queued) {
+        bucket->queued = 1;
+        order_push(self, b);
+    }
+    return 0;
+}
+
+/* The front of the cheapest list (the queue is not empty). */
+static inline i64
+queue_pop(Exploration *self, i64 *cost)
+{
+    Bucket *bucket = &self->buckets[self->order[0]];
+    i64 node = bucket->head;
+    *cost = bucket->cost;
+    bucket->head = self->nodes[node].next;
+    if (bucket->head < 0) {
+        bucket->tail = -1;
+        bucket->queued = 0;
+        order_pop(self);
+    }
+    return self->nodes[node].fact;
 }
 
 /* An operator firing at cost c reaches effect e at v: hadd.py's one update rule. */
@@ -188,7 +307,7 @@ heap_pop(Exploration *self)
                 cost[e_] = v_;                                                       \
                 supporter[e_] = (op);                                                \
                 level[e_] = c;                                                       \
-                if (heap_push(self, v_, e_) < 0)                                     \
+                if (queue_push(self, v_, e_) < 0)                                     \
                     return -1;                                                       \
             }                                                                        \
             else if ((w) && c == level[e_] && (op) < supporter[e_])                  \
@@ -223,12 +342,11 @@ explore(Exploration *self)
     memset(settled, 0, (size_t)size);
     for (Py_ssize_t g = 0; g < self->n_groups; g++)
         self->moved[g] = INFINITE_COST;
-    self->heap_len = 0;
-    self->seq = 0;
+    queue_reset(self);
     self->wait_used = 0;
     i64 c = 0;
     cost[self->true_fact] = 0;
-    if (heap_push(self, 0, self->true_fact) < 0)
+    if (queue_push(self, 0, self->true_fact) < 0)
         return -1;
     for (Py_ssize_t i = 0; i < self->state_bytes; i++) {
         unsigned b = self->bits[i];
@@ -236,17 +354,15 @@ explore(Exploration *self)
             if (b & 1) {
                 i64 f = 8 * (i64)i + j;
                 cost[f] = 0;
-                if (heap_push(self, 0, f) < 0)
+                if (queue_push(self, 0, f) < 0)
                     return -1;
             }
     }
     if (!self->n_goals)
         return 1;
     Py_ssize_t remaining = self->n_goals;
-    while (self->heap_len) {
-        HeapEntry top = heap_pop(self);
-        i64 f = top.fact;
-        c = top.cost;
+    while (self->order_len) {
+        i64 f = queue_pop(self, &c);
         if (cost[f] < c)
             continue;                           /* settled before, at a lower cost */
         settled[f] = 1;
