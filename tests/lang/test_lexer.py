@@ -97,3 +97,39 @@ def test_keywords_are_retyped_only_where_the_state_accepts_them():
     assert error is None
     spelled_and = [kind for kind, value, *_ in tokens if value == "and"]
     assert "AND" in spelled_and and "NAME" in {k.rpartition("__")[2] for k in spelled_and}
+
+
+def test_keywords_with_flags_are_retyped_as_lark_does():
+    # tamp's grammars have none (the text is lower-cased first), but a grammar may: `"and"i`
+    lark = pytest.importorskip("lark", reason="lark (the dev extra) compiles the test grammar")
+    from lark.grammar import Rule
+    from lark.lexer import TerminalDef
+
+    grammar = r'''
+        start: item+
+        item: "and"i NAME | "or" NAME | NAME
+        NAME: /[a-zA-Z]+/
+        %ignore " "
+    '''
+    data, memo = lark.Lark(grammar, parser="lalr", lexer="contextual").memo_serialize([TerminalDef, Rule])
+
+    def tokens(plugins, text):
+        parser = runtime.Lark._load_from_dict(data, memo, **({"_plugins": plugins} if plugins else {}))
+        seen = []
+        lex = parser.parser.lexer.lex
+
+        def recording(lexer_state, parser_state):
+            for token in lex(lexer_state, parser_state):
+                seen.append((token.type, str(token), token.column))
+                yield token
+
+        parser.parser.lexer.lex = recording
+        try:
+            parser.parse(text)
+        except Exception as exc:    # noqa: BLE001 (the very exception is compared)
+            seen.append((type(exc).__name__, str(exc)))
+        return seen
+
+    for text in ("AND x or y z", "And Or x", "or and", "x and"):
+        assert tokens(lexer.PLUGINS, text) == tokens(None, text)
+    assert ("AND", "AND", 1) in tokens(lexer.PLUGINS, "AND x or y z")

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from copy import copy
 
-from .runtime import BasicLexer, CallChain, ContextualLexer, PatternRE, PatternStr
+from .runtime import BasicLexer, CallChain, ContextualLexer, PatternRE, PatternStr, Scanner, UnlessCallback
 
 
 class FirstMatchScanner:
@@ -85,17 +85,21 @@ class SharedPatternLexer(BasicLexer):
         embedded = set()
         self.callback = {}
         for regexp in (t for t in self.terminals if type(t.pattern) is PatternRE):
-            keywords = {}
+            unless = []
             for string in strings:
                 value = string.pattern.value
                 found = self._pattern(regexp).match(value) if string.priority == regexp.priority else None
                 if found is not None and found.group(0) == value:
-                    if string.pattern.flags:        # `"and"i`: lark's own scanner would be needed
-                        raise NotImplementedError(f"keyword terminal with flags: {string.name}")
-                    keywords.setdefault(value, str(string.name))
+                    unless.append(string)
                     if string.pattern.flags <= regexp.pattern.flags:
                         embedded.add(string.name)
-            if keywords:
+            if any(string.pattern.flags for string in unless):     # `"and"i`: lark's own way
+                self.callback[regexp.name] = UnlessCallback(Scanner(unless, self.g_regex_flags, self.re,
+                                                                    self.use_bytes))
+            elif unless:
+                keywords = {}
+                for string in unless:
+                    keywords.setdefault(string.pattern.value, str(string.name))
                 self.callback[regexp.name] = KeywordRetyping(keywords)
         for type_, f in self.user_callbacks.items():
             if type_ in self.callback:
