@@ -65,3 +65,30 @@ def test_syntax_errors_read_the_same_with_recompiled_tables(monkeypatch):
         parser._lark.cache_clear()
         parser._terminal_words.cache_clear()
     assert "d.pddl:1:" in expected
+
+
+@pytest.mark.parametrize("grammar", sorted(FILES))
+def test_tables_name_terminals_with_plain_strings(grammar):
+    # a Token-named terminal (lark names imported ones so) keys the parse table with a Python __eq__
+    import importlib
+
+    from tampcli.lang.lalr.runtime import Token
+
+    tables = importlib.import_module(f"tampcli.lang.lalr.{grammar}_tables")
+
+    def tokens(value):
+        if isinstance(value, Token):
+            yield value
+        elif isinstance(value, dict):
+            for k, v in value.items():
+                yield from tokens(k)
+                yield from tokens(v)
+        elif isinstance(value, (list, tuple)):
+            for v in value:
+                yield from tokens(v)
+
+    assert list(tokens(tables.DATA)) == [] and list(tokens(tables.MEMO)) == []
+    assert list(tokens(generate._plain({"a": [generate._plain(Token("TERMINAL", "LPAR"))]}))) == []
+    loaded = parser._lark(grammar)[0]
+    assert all(type(name) is str for state in loaded.parser.parser.parser.parse_table.states.values()
+               for name in state)

@@ -48,7 +48,21 @@ def tables(grammar: str) -> tuple[dict, dict]:
     from lark.grammar import Rule
     from lark.lexer import TerminalDef
 
-    return _compiled(grammar).memo_serialize([TerminalDef, Rule])
+    data, memo = _compiled(grammar).memo_serialize([TerminalDef, Rule])
+    return _plain(data), _plain(memo)
+
+
+def _plain(value):
+    """`value` with lark's Tokens as plain strings. lark names the terminals a grammar imports
+    (LPAR, RPAR, NAME: the commonest) with Tokens, which then key the parse table: every lookup of
+    one ran Token.__eq__, a Python method, where a string compares in C."""
+    if isinstance(value, str):
+        return str(value)               # a Token is a str: its plain text
+    if isinstance(value, dict):
+        return {_plain(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return type(value)(_plain(v) for v in value)
+    return value
 
 
 def runtime_source() -> str:
@@ -71,8 +85,7 @@ def runtime_source() -> str:
 
 def tables_source(grammar: str) -> str:
     data, memo = tables(grammar)
-    return (HEADER + f'"""Parse tables of grammars/{grammar}.lark."""\n'
-            "from .runtime import Token  # noqa: F401  (the tables spell terminal names as Tokens)\n\n"
+    return (HEADER + f'"""Parse tables of grammars/{grammar}.lark."""\n\n'
             f"CHECKSUM = {grammar_checksum()}\n"
             f"DATA = {data!r}\n"
             f"MEMO = {memo!r}\n")
