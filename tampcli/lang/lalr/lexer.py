@@ -19,20 +19,17 @@ from .runtime import BasicLexer, CallChain, ContextualLexer, PatternRE, PatternS
 
 
 class FirstMatchScanner:
-    """lark's Scanner interface (`match`, `fullmatch`, `allowed_types`) over precompiled terminals.
+    """What lark's lexer asks of a scanner (`match`, `allowed_types`), over precompiled terminals.
 
     `patterns` holds, for each terminal, its compiled expression or, for a literal string, the
     string itself: `startswith` finds those with no expression at all.
     """
 
     def __init__(self, terminals, patterns):
-        self.terminals = terminals
         self.allowed_types = {t.name for t in terminals}
-        # plain strings, as lark's scanner reports them (the tables' names are Tokens)
-        names = [str(t.name) for t in terminals]
-        self._patterns = tuple(zip(patterns, names))
-        self._matchers = tuple((None, pattern, name) if type(pattern) is str else (pattern.match, None, name)
-                               for name, pattern in zip(names, patterns))
+        # plain strings, as lark's scanner reports them
+        self._matchers = tuple((None, pattern, str(t.name)) if type(pattern) is str
+                               else (pattern.match, None, str(t.name)) for t, pattern in zip(terminals, patterns))
 
     def match(self, text, pos):
         string, end = text.text, text.end
@@ -44,12 +41,6 @@ class FirstMatchScanner:
                 found = match(string, pos, end)
                 if found is not None:
                     return found.group(0), name
-        return None
-
-    def fullmatch(self, text: str):
-        for pattern, name in self._patterns:
-            if text == pattern if type(pattern) is str else pattern.fullmatch(text) is not None:
-                return name
         return None
 
 
