@@ -10,6 +10,7 @@ effects and then the axioms, with counters instead of fixpoint rounds.
 """
 from __future__ import annotations
 
+import os
 from collections import Counter, defaultdict
 
 from ..heuristics.relaxed import state_facts
@@ -40,10 +41,20 @@ class SuccessorGenerator:
         key_mask = 0
         for f in (*plain, *negated):
             key_mask |= 1 << f
+        order = list.sort if rng is None else rng.shuffle
+        compiled = _compiled_applicable(task, unkeyed, plain, negated)
+        if compiled is not None:
+            def applicable(state):
+                out = compiled(state)
+                order(out)
+                return out
+
+            self.applicable = applicable
+            self.successor = successor_function(task)
+            return
         plain_buckets = tuple(tuple(plain.get(f, ())) for f in range(n))
         negated_buckets = tuple(tuple(negated.get(f, ())) for f in range(n))
         unkeyed = tuple(unkeyed)
-        order = list.sort if rng is None else rng.shuffle
 
         def applicable(state):
             out = [i for neg, i in unkeyed if not state & neg]
@@ -60,6 +71,40 @@ class SuccessorGenerator:
 
         self.applicable = applicable
         self.successor = successor_function(task)
+
+
+def _compiled_applicable(task, unkeyed, plain, negated):
+    """_successors.c's walk of the same files (None without the extension, or under
+    TAMP_PURE_PYTHON): it gives the list the Python walk below collects, before the sort."""
+    if os.environ.get("TAMP_PURE_PYTHON"):
+        return None
+    try:
+        from ._successors import Applicable
+    except ImportError:                 # built without a compiler: the Python walk serves
+        return None
+    actions = task.actions
+    entry_action, pre_off, pres, neg_off, negs = [], [0], [], [0], []
+
+    def file(i):
+        a = actions[i]
+        entry_action.append(i)
+        pres.extend(a.pre)
+        pre_off.append(len(pres))
+        negs.extend(a.pre_neg)
+        neg_off.append(len(negs))
+
+    for _, i in unkeyed:
+        file(i)
+    unkeyed_entries = list(range(len(entry_action)))
+    file_off = [len(entry_action)]
+    for f in range(len(task.facts)):
+        for _, i in plain.get(f, ()):
+            file(i)
+        for _, _, i in negated.get(f, ()):
+            file(i)
+        file_off.append(len(entry_action))
+    return Applicable(len(task.facts), (len(task.facts) + 7) // 8, entry_action, pre_off, pres, neg_off, negs,
+                      unkeyed_entries, file_off).applicable
 
 
 def successor_function(task):
