@@ -67,10 +67,15 @@ reserve(void **array, Py_ssize_t *capacity, Py_ssize_t n, size_t item)
 }
 
 /* Reads a state (a non-negative int: the relaxed state's bits, each below n_facts) into
- * bits[0..n_bytes). A bit at n_facts or above would index past the arrays: refused. */
+ * bits[0..n_bytes). A bit at n_facts or above would index past the arrays: refused; so is an object
+ * whose init never ran (no bits buffer). */
 static int
 read_bits(PyObject *state, unsigned char *bits, Py_ssize_t n_bytes, Py_ssize_t n_facts)
 {
+    if (bits == NULL) {                 /* made with __new__ but never given its tables: every method reads first */
+        PyErr_SetString(PyExc_RuntimeError, "built without its tables (call the type, not __new__)");
+        return -1;
+    }
     if (!PyLong_Check(state)) {
         PyErr_SetString(PyExc_TypeError, "a state is an int");
         return -1;

@@ -136,3 +136,12 @@ def test_compiled_and_python_agree_on_the_hand_built_tasks(name, monkeypatch):
     import planning_tasks as pt
 
     _agree_on_every_reachable_state(getattr(pt, name)(), monkeypatch)
+
+
+@pytest.mark.parametrize("kind, call", [("exploration", lambda o: o.hff(0)), ("exploration", lambda o: o.hadd(0)),
+                                        ("lmcut", lambda o: o.evaluate(0)), ("lmcut", lambda o: o.hmax(0)),
+                                        ("lmcut", lambda o: o.evaluate_successor(0, 0, 0))])
+def test_an_object_never_given_its_tables_refuses_to_work(kind, call):
+    cls = kernel.Exploration if kind == "exploration" else kernel.LMCut
+    with pytest.raises(RuntimeError, match="without its tables"):
+        call(cls.__new__(cls))              # (it read through null arrays before)

@@ -84,3 +84,8 @@ def test_a_state_beyond_the_task_is_refused():
         finder(1 << (len(task.facts) + 3))
     with pytest.raises(TypeError):
         finder("not a state")
+
+
+def test_a_finder_never_given_its_files_refuses_to_work():
+    with pytest.raises(RuntimeError, match="without its tables"):
+        Applicable.__new__(Applicable).applicable(0)
