@@ -508,14 +508,8 @@ relaxed_plan(Exploration *self, PyObject *state, PyObject *preferred)
                 if (p != self->true_fact && !(bits[p >> 3] >> (p & 7) & 1))
                     applicable = 0;
             }
-            if (applicable) {
-                PyObject *action = PyLong_FromLongLong(a);
-                if (action == NULL || PyList_Append(preferred, action) < 0) {
-                    Py_XDECREF(action);
-                    return NULL;
-                }
-                Py_DECREF(action);
-            }
+            if (applicable && append_int(preferred, a) < 0)
+                return NULL;
         }
         if (reserve((void **)&self->stack, &self->stack_capacity, top + (last - first), sizeof(i64)) < 0)
             return NULL;

@@ -99,6 +99,18 @@ read_bits(PyObject *state, unsigned char *bits, Py_ssize_t n_bytes, Py_ssize_t n
     return 0;
 }
 
+/* `value` appended to the list `out` as a Python int; -1 on an error. */
+static inline int
+append_int(PyObject *out, i64 value)
+{
+    PyObject *v = PyLong_FromLongLong(value);
+    if (v == NULL)
+        return -1;
+    int failed = PyList_Append(out, v);
+    Py_DECREF(v);
+    return failed;
+}
+
 /* The module of one type: what each extension's PyInit_ returns. */
 static PyObject *
 module_with_type(PyModuleDef *def, PyTypeObject *type, const char *name)

@@ -79,17 +79,6 @@ applies(const Applicable *self, i64 e)
     return 1;
 }
 
-static int
-append_action(PyObject *out, i64 action)
-{
-    PyObject *id = PyLong_FromLongLong(action);
-    if (id == NULL)
-        return -1;
-    int failed = PyList_Append(out, id);
-    Py_DECREF(id);
-    return failed;
-}
-
 static PyObject *
 Applicable_call(Applicable *self, PyObject *state)
 {
@@ -100,7 +89,7 @@ Applicable_call(Applicable *self, PyObject *state)
         return NULL;
     for (Py_ssize_t k = 0; k < self->n_unkeyed; k++) {
         i64 e = self->unkeyed[k];
-        if (applies(self, e) && append_action(out, self->action[e]) < 0)
+        if (applies(self, e) && append_int(out, self->action[e]) < 0)
             goto error;
     }
     for (Py_ssize_t i = 0; i < self->state_bytes; i++) {
@@ -110,7 +99,7 @@ Applicable_call(Applicable *self, PyObject *state)
                 continue;
             i64 f = 8 * (i64)i + j;
             for (i64 e = self->file_off[f], end = self->file_off[f + 1]; e < end; e++)
-                if (applies(self, e) && append_action(out, self->action[e]) < 0)
+                if (applies(self, e) && append_int(out, self->action[e]) < 0)
                     goto error;
         }
     }

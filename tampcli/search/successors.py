@@ -38,39 +38,42 @@ class SuccessorGenerator:
                 negated[min(a.pre, key=likelihood)].append((a.pre_mask, a.pre_neg_mask, i))
             else:
                 plain[min(a.pre, key=likelihood)].append((a.pre_mask, i))
-        key_mask = 0
-        for f in (*plain, *negated):
-            key_mask |= 1 << f
         order = list.sort if rng is None else rng.shuffle
         compiled = _compiled_applicable(task, unkeyed, plain, negated)
-        if compiled is not None:
-            def applicable(state):
-                out = compiled(state)
-                order(out)
-                return out
-
-            self.applicable = applicable
-            self.successor = successor_function(task)
-            return
-        plain_buckets = tuple(tuple(plain.get(f, ())) for f in range(n))
-        negated_buckets = tuple(tuple(negated.get(f, ())) for f in range(n))
-        unkeyed = tuple(unkeyed)
+        walk = compiled if compiled is not None else _python_walk(n, unkeyed, plain, negated)
 
         def applicable(state):
-            out = [i for neg, i in unkeyed if not state & neg]
-            append = out.append
-            for f in state_facts(state & key_mask):
-                for pre, i in plain_buckets[f]:
-                    if state & pre == pre:
-                        append(i)
-                for pre, neg, i in negated_buckets[f]:
-                    if state & pre == pre and not state & neg:
-                        append(i)
+            out = walk(state)
             order(out)
             return out
 
         self.applicable = applicable
         self.successor = successor_function(task)
+
+
+def _python_walk(n, unkeyed, plain, negated):
+    """The actions that apply in a state: the unkeyed ones, then the files of the key facts that
+    hold, in ascending order (_successors.c walks the same files the same way)."""
+    key_mask = 0
+    for f in (*plain, *negated):
+        key_mask |= 1 << f
+    plain_buckets = tuple(tuple(plain.get(f, ())) for f in range(n))
+    negated_buckets = tuple(tuple(negated.get(f, ())) for f in range(n))
+    unkeyed = tuple(unkeyed)
+
+    def walk(state):
+        out = [i for neg, i in unkeyed if not state & neg]
+        append = out.append
+        for f in state_facts(state & key_mask):
+            for pre, i in plain_buckets[f]:
+                if state & pre == pre:
+                    append(i)
+            for pre, neg, i in negated_buckets[f]:
+                if state & pre == pre and not state & neg:
+                    append(i)
+        return out
+
+    return walk
 
 
 def _compiled_applicable(task, unkeyed, plain, negated):

@@ -44,8 +44,14 @@ def _run(grammar: str, text: str, plugins: dict | None):
     module_name, class_name = parser.BUILDERS[grammar].split(":")
     builder = getattr(importlib.import_module(module_name), class_name)()
     tables = importlib.import_module(f"tampcli.lang.lalr.{grammar}_tables")
-    options = {"_plugins": plugins} if plugins else {}
-    lark = runtime.Lark._load_from_dict(tables.DATA, tables.MEMO, transformer=builder, **options)
+    return _recorded(tables.DATA, tables.MEMO, text, plugins, transformer=builder)
+
+
+def _recorded(data, memo, text: str, plugins: dict | None, **options):
+    """The tokens (and the error, if any) of parsing `text` with the parser serialised in `data`."""
+    if plugins:
+        options["_plugins"] = plugins
+    lark = runtime.Lark._load_from_dict(data, memo, **options)
     seen = []
     lex = lark.parser.lexer.lex
 
@@ -114,22 +120,8 @@ def test_keywords_with_flags_are_retyped_as_lark_does():
     data, memo = lark.Lark(grammar, parser="lalr", lexer="contextual").memo_serialize([TerminalDef, Rule])
 
     def tokens(plugins, text):
-        parser = runtime.Lark._load_from_dict(data, memo, **({"_plugins": plugins} if plugins else {}))
-        seen = []
-        lex = parser.parser.lexer.lex
-
-        def recording(lexer_state, parser_state):
-            for token in lex(lexer_state, parser_state):
-                seen.append((token.type, str(token), token.column))
-                yield token
-
-        parser.parser.lexer.lex = recording
-        try:
-            parser.parse(text)
-        except Exception as exc:    # noqa: BLE001 (the very exception is compared)
-            seen.append((type(exc).__name__, str(exc)))
-        return seen
+        return _recorded(data, memo, text, plugins)
 
     for text in ("AND x or y z", "And Or x", "or and", "x and"):
         assert tokens(lexer.PLUGINS, text) == tokens(None, text)
-    assert ("AND", "AND", 1) in tokens(lexer.PLUGINS, "AND x or y z")
+    assert ("AND", "AND") in [kind_and_text[:2] for kind_and_text in tokens(lexer.PLUGINS, "AND x or y z")[0]]

@@ -38,9 +38,10 @@ def _both(task, monkeypatch, seed=None):
 
 def _agree(task, states, monkeypatch):
     compiled, python = _both(task, monkeypatch)
-    # two walks: the compiled one holds the C finder, the Python one its files
-    assert "compiled" in compiled.applicable.__code__.co_freevars
-    assert "compiled" not in python.applicable.__code__.co_freevars
+    # two walks: the compiled one is the C finder's method, the Python one a function
+    walks = [g.applicable.__closure__[g.applicable.__code__.co_freevars.index("walk")].cell_contents
+             for g in (compiled, python)]
+    assert type(walks[0]).__name__ == "builtin_function_or_method" and type(walks[1]).__name__ == "function"
     for state in states:
         expected = sorted(i for i, a in enumerate(task.actions) if a.applicable(state))
         assert compiled.applicable(state) == python.applicable(state) == expected
