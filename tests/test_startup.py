@@ -15,9 +15,11 @@ GRIPPER = Path(__file__).parent / "data" / "gripper"
 
 # module prefixes a classical plan has no use for: the stream machinery, HDDL, the robot stack,
 # run files, rich (only for a terminal), lark's grammar compiler (the parse tables are built
-# ahead of time: tampcli/lang/lalr), and fractions with decimal's large extension (only for
+# ahead of time: tampcli/lang/lalr) and its runtime with the tables it loads (only to report a
+# syntax error: tamp parses with its own driver), and fractions with decimal's large extension (only for
 # decimal action costs)
-NOT_FOR_CLASSICAL = ("rich", "lark", "tampcli.streams.cli", "tampcli.streams.bindings", "tampcli.lang.stream_model",
+NOT_FOR_CLASSICAL = ("rich", "lark", "tampcli.lang.lalr.runtime", "tampcli.lang.lalr.lexer",
+                     "tampcli.lang.lalr.pddl_tables", "tampcli.lang.syntax_errors", "tampcli.streams.cli", "tampcli.streams.bindings", "tampcli.lang.stream_model",
                      "tampcli.lang.hddl_model", "tampcli.htn", "tampcli.geometry", "tampcli.record", "pybullet",
                      "ompl", "mcap", "numpy", "fractions", "decimal", "_decimal")
 

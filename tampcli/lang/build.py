@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import re
 
-from .lalr import Token, Transformer
+from .lalr import Token
 
 from .errors import Diagnostic, SourceError
 from .model import (
@@ -58,7 +58,7 @@ class _Section(tuple):
     """(keyword, loc, payload) for a domain or problem section."""
 
 
-class ModelBuilder(Transformer):
+class ModelBuilder:
     file = "<string>"
 
     def _loc(self, tok: Token) -> Loc:

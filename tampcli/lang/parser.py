@@ -30,7 +30,8 @@ BUILDERS = {
 
 
 @lru_cache(maxsize=None)
-def _lark(grammar: str):
+def _parser(grammar: str):
+    """The automaton of `grammar` with its builder (which holds the current file name)."""
     import importlib
 
     from .lalr import load_parser
@@ -41,12 +42,20 @@ def _lark(grammar: str):
 
 
 @lru_cache(maxsize=None)
+def _lark(grammar: str):
+    """lark's runtime parser of `grammar`: loaded only to report a syntax error."""
+    from .lalr import load_lark
+
+    return load_lark(grammar)
+
+
+@lru_cache(maxsize=None)
 def _terminal_words(grammar: str) -> dict[str, str]:
     """How a syntax error names the grammar's keyword terminals (the others are in TERMINAL_WORDS)."""
     from .syntax_errors import TERMINAL_WORDS
 
     words = {}
-    for term in _lark(grammar)[0].terminals:
+    for term in _lark(grammar).terminals:
         if term.name in TERMINAL_WORDS:
             continue
         if type(term.pattern).__name__ == "PatternStr":
@@ -154,8 +163,8 @@ def parse_text(text: str, name: str = "<string>", grammar: str = "pddl"):
     """Parse PDDL source text into a Domain or a Problem."""
     lowered = _lower(text)
     _check_nesting(lowered, name, text)
-    parser, builder = _lark(grammar)
-    from .lalr import runtime as lx
+    parser, builder = _parser(grammar)
+    from .lalr import NotParsed
 
     builder.file = name
     try:
@@ -165,14 +174,22 @@ def parse_text(text: str, name: str = "<string>", grammar: str = "pddl"):
             if d.source_line is None and d.loc is not None and d.loc.file == name:
                 d.source_line = source_line(text, d.loc.line)
         raise
-    except lx.UnexpectedInput as exc:
-        from .syntax_errors import syntax_diagnostic
+    except NotParsed:
+        pass
+    raise _syntax_error(text, lowered, name, grammar)
 
-        raise SourceError(syntax_diagnostic(exc, text, lowered, name, _terminal_words(grammar))) from None
-    except lx.VisitError as exc:  # an error raised inside a transformer callback
-        if isinstance(exc.orig_exc, SourceError):
-            raise exc.orig_exc from None
-        raise
+
+def _syntax_error(text: str, lowered: str, name: str, grammar: str) -> SourceError:
+    """The located report of a text the automaton could not take: lark's runtime parses it again
+    (building only its own trees) for the expected terminals and the state stack at the error."""
+    from .lalr import runtime as lx
+    from .syntax_errors import syntax_diagnostic
+
+    try:
+        _lark(grammar).parse(lowered)
+    except lx.UnexpectedInput as exc:
+        return SourceError(syntax_diagnostic(exc, text, lowered, name, _terminal_words(grammar)))
+    raise AssertionError(f"{name}: tamp's parser and lark's disagree on this text (please report it)")
 
 
 def parse_file(path: str | os.PathLike, grammar: str = "pddl"):

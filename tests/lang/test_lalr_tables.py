@@ -37,11 +37,13 @@ def test_stale_tables_are_never_used(grammar, monkeypatch):
     monkeypatch.setattr(generate, "tables", spy)
     monkeypatch.setattr(lalr, "grammar_checksum", lambda: -1)
     parser._lark.cache_clear()
+    parser._parser.cache_clear()
     parser._terminal_words.cache_clear()
     try:
         recompiled = [parser.parse_file(path, grammar) for path in FILES[grammar]]
     finally:
         parser._lark.cache_clear()
+        parser._parser.cache_clear()
         parser._terminal_words.cache_clear()
     assert compiled == [grammar]
     assert recompiled == with_tables
@@ -58,11 +60,13 @@ def test_syntax_errors_read_the_same_with_recompiled_tables(monkeypatch):
     expected = message()
     monkeypatch.setattr(lalr, "grammar_checksum", lambda: -1)
     parser._lark.cache_clear()
+    parser._parser.cache_clear()
     parser._terminal_words.cache_clear()
     try:
         assert message() == expected
     finally:
         parser._lark.cache_clear()
+        parser._parser.cache_clear()
         parser._terminal_words.cache_clear()
     assert "d.pddl:1:" in expected
 
@@ -89,6 +93,6 @@ def test_tables_name_terminals_with_plain_strings(grammar):
 
     assert list(tokens(tables.DATA)) == [] and list(tokens(tables.MEMO)) == []
     assert list(tokens(generate._plain({"a": [generate._plain(Token("TERMINAL", "LPAR"))]}))) == []
-    loaded = parser._lark(grammar)[0]
+    loaded = parser._lark(grammar)
     assert all(type(name) is str for state in loaded.parser.parser.parser.parse_table.states.values()
                for name in state)

@@ -41,10 +41,8 @@ def _grammar(path: Path) -> str:
 
 def _run(grammar: str, text: str, plugins: dict | None):
     """Every token the lexer gives while `text` is parsed, and the error that stops it (if any)."""
-    module_name, class_name = parser.BUILDERS[grammar].split(":")
-    builder = getattr(importlib.import_module(module_name), class_name)()
     tables = importlib.import_module(f"tampcli.lang.lalr.{grammar}_tables")
-    return _recorded(tables.DATA, tables.MEMO, text, plugins, transformer=builder)
+    return _recorded(tables.DATA, tables.MEMO, text, plugins)
 
 
 def _recorded(data, memo, text: str, plugins: dict | None, **options):
@@ -72,13 +70,12 @@ def _recorded(data, memo, text: str, plugins: dict | None, **options):
 
 def test_lark_itself_is_compared():
     # the comparison means something only if the reference run is lark's own lexer
-    module_name, class_name = parser.BUILDERS["pddl"].split(":")
     tables = importlib.import_module("tampcli.lang.lalr.pddl_tables")
     plain = runtime.Lark._load_from_dict(tables.DATA, tables.MEMO)
     ours = runtime.Lark._load_from_dict(tables.DATA, tables.MEMO, _plugins=lexer.PLUGINS)
     assert type(plain.parser.lexer) is runtime.ContextualLexer
     assert isinstance(ours.parser.lexer, lexer.SharedPatternContextualLexer)
-    assert type(parser._lark("pddl")[0].parser.lexer) is lexer.SharedPatternContextualLexer
+    assert type(parser._lark("pddl").parser.lexer) is lexer.SharedPatternContextualLexer
 
 
 @pytest.mark.parametrize("path", FILES, ids=[str(p.relative_to(ROOT)) for p in FILES])

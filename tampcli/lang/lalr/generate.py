@@ -83,19 +83,89 @@ def runtime_source() -> str:
     return HEADER + runtime + "Shift = 0\nReduce = 1\n"
 
 
-def tables_source(grammar: str) -> str:
-    data, memo = tables(grammar)
-    return (HEADER + f'"""Parse tables of grammars/{grammar}.lark."""\n\n'
+def automaton(data: dict, memo: dict) -> dict:
+    """The plain tables driver.py runs, read off the lark parser `data` and `memo` describe,
+    loaded with tamp's lexer (lexer.py) so the scanners are the ones lark would use."""
+    from . import runtime
+    from .lexer import PLUGINS, KeywordRetyping
+
+    lark = runtime.Lark._load_from_dict(data, memo, _plugins=PLUGINS)
+    table = lark.parser.parser.parser.parse_table
+    rule_index = {id(rule): i for i, rule in enumerate(lark.rules)}
+    actions = []
+    for state in range(len(table.states)):
+        actions.append({symbol: (arg if action is runtime.Shift else ~rule_index[id(arg)])
+                        for symbol, (action, arg) in table.states[state].items()})
+    rules = [(rule.origin.name, len(rule.expansion),
+              rule.alias or rule.options.template_source or rule.origin.name,
+              bool(rule.options.expand1 and not rule.alias), _kept_children(rule.expansion))
+             for rule in lark.rules]
+    scanners, retype, patterns, state_scanner, index_of_lexer = [], [], {}, [], {}
+    for state in range(len(table.states)):
+        state_lexer = lark.parser.lexer.lexers[state]
+        if id(state_lexer) not in index_of_lexer:
+            index_of_lexer[id(state_lexer)] = len(scanners)
+            scanner = state_lexer._build_scanner()
+            order = []
+            for match, literal, name in scanner._matchers:
+                order.append((name, literal))
+                if literal is None:
+                    patterns[name] = (match.__self__.pattern, match.__self__.flags)
+            keywords = {}
+            for name, callback in state_lexer.callback.items():
+                if type(callback) is not KeywordRetyping:
+                    raise SystemExit(f"terminal {name}: keywords with flags (such as \"and\"i) are not supported by "
+                                     "tamp's parser; the input is lower-cased, so write them in lower case")
+                keywords[name] = dict(callback.keywords)
+            scanners.append(tuple(order))
+            retype.append(keywords)
+        state_scanner.append(index_of_lexer[id(state_lexer)])
+    return dict(ACTIONS=actions, RULES=rules, START=table.start_states["start"], END=table.end_states["start"],
+                SCANNERS=scanners, PATTERNS=patterns, RETYPE=retype, STATE_SCANNER=state_scanner,
+                IGNORE=frozenset(lark.lexer_conf.ignore))
+
+
+def _kept_children(expansion):
+    """Which children a reduction hands on, as lark's child filter (no placeholders) decides:
+    (index, inline) for each symbol that is not a filtered-out token, inline for `_rules`; None
+    where all are handed on as they are."""
+    kept = tuple((i, not symbol.is_term and symbol.name.startswith("_"))
+                 for i, symbol in enumerate(expansion) if not (symbol.is_term and symbol.filter_out))
+    if len(kept) == len(expansion) and not any(inline for _, inline in kept):
+        return None
+    return kept
+
+
+def automaton_source(grammar: str, data: dict, memo: dict) -> str:
+    fields = automaton(data, memo)
+    body = "".join(f"{name} = {value!r}\n" for name, value in fields.items())
+    return (HEADER + f'"""The LALR automaton of grammars/{grammar}.lark, as tampcli/lang/lalr/driver.py runs it."""\n\n'
+            f"CHECKSUM = {grammar_checksum()}\n" + body)
+
+
+def tables_source(grammar: str, data: dict, memo: dict) -> str:
+    return (HEADER + f'"""Parse tables of grammars/{grammar}.lark, as lark serialises them (for its runtime, which\n'
+            f'reports syntax errors: tamp parses with the automaton in {grammar}_automaton.py)."""\n\n'
             f"CHECKSUM = {grammar_checksum()}\n"
             f"DATA = {data!r}\n"
             f"MEMO = {memo!r}\n")
 
 
-def tables_are_fresh(grammar: str) -> bool:
-    """Tables are fresh when built from the grammars as they are now (compared by checksum:
-    lark numbers parser states differently from run to run, so the text is not reproducible)."""
-    path = PACKAGE_DIR / f"{grammar}_tables.py"
+def _is_fresh(path: Path) -> bool:
+    """Fresh when built from the grammars as they are now (compared by checksum: lark numbers
+    parser states differently from run to run, so the text is not reproducible)."""
     return path.exists() and f"\nCHECKSUM = {grammar_checksum()}\n" in path.read_text()
+
+
+def stale_files(grammar: str) -> list[Path]:
+    paths = [PACKAGE_DIR / f"{grammar}_tables.py", PACKAGE_DIR / f"{grammar}_automaton.py"]
+    return [path for path in paths if not _is_fresh(path)]
+
+
+def _committed_tables(grammar: str) -> tuple[dict, dict]:
+    namespace: dict = {}
+    exec((PACKAGE_DIR / f"{grammar}_tables.py").read_text(), namespace)
+    return namespace["DATA"], namespace["MEMO"]
 
 
 def _write(path: Path, text: str):
@@ -108,7 +178,7 @@ def main(argv=None) -> int:
     """Rewrite stale tables; `--check`: only say whether any are stale (exit 1);
     `--runtime`: also rewrite runtime.py from the installed lark (to move to a new lark)."""
     argv = sys.argv[1:] if argv is None else argv
-    stale = [g for g in GRAMMARS if not tables_are_fresh(g)]
+    stale = [g for g in GRAMMARS if stale_files(g)]
     if "--check" in argv:
         if stale:
             print(f"stale parse tables: {', '.join(stale)}; run `make parsers`", file=sys.stderr)
@@ -116,7 +186,13 @@ def main(argv=None) -> int:
         print("parse tables are up to date")
         return 0
     for grammar in stale:
-        _write(PACKAGE_DIR / f"{grammar}_tables.py", tables_source(grammar))
+        tables_path = PACKAGE_DIR / f"{grammar}_tables.py"
+        if _is_fresh(tables_path):      # the automaton alone is missing or stale: keep lark's numbering
+            data, memo = _committed_tables(grammar)
+        else:
+            data, memo = tables(grammar)
+            _write(tables_path, tables_source(grammar, data, memo))
+        _write(PACKAGE_DIR / f"{grammar}_automaton.py", automaton_source(grammar, data, memo))
     if "--runtime" in argv:
         _write(PACKAGE_DIR / "runtime.py", runtime_source())
     print(f"regenerated tables: {', '.join(stale)}" if stale else "parse tables are up to date")
