@@ -14,6 +14,10 @@ The phases, each a module:
   build.py         constant facts folded away, the rest numbered compactly -> Task
   relevance.py     what cannot help reach the goal taken out (keep_irrelevant=True keeps it)
   codegen.py       datalog.py and instantiate.py compile each schema into Python once per task
+                   (functions that differ only in the globals they read share one compilation)
+
+Until pruning is done, the task's actions are `ActionDraft` tuples; each action kept is made a
+`GroundAction` once, at the end (task.made).
 
 The result is deterministic (fact and action order do not depend on hash seeds): facts are
 numbered by predicate in declaration order, then in order of discovery.
@@ -33,7 +37,7 @@ from .normalize import normalize
 from .reachability import explore
 from .relevance import prune_irrelevant
 from .stratify import layers
-from .task import Task
+from .task import Task, made
 
 __all__ = ["ground", "GroundingStats", "Task"]
 
@@ -77,12 +81,15 @@ def ground(domain: m.Domain, problem: m.Problem, stats: GroundingStats | None = 
     t3 = clock()
     layer_of = layers(normal.axioms, normal.derived)
     t4 = clock()
-    task = build_task(normal, raw, layer_of)
+    task = build_task(normal, raw, layer_of, drafts=True)
     t5 = clock()
     if not keep_irrelevant:
-        task, (stats.irrelevant_facts, stats.irrelevant_actions, _) = prune_irrelevant(task, ascending=True)
+        task, (stats.irrelevant_facts, stats.irrelevant_actions, _) = prune_irrelevant(
+            task, ascending=True, drafts=True)
     t6 = clock()
-    stats.times.update(zip(PHASES, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4, t6 - t5)))
+    task = made(task)
+    t7 = clock()
+    stats.times.update(zip(PHASES, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4 + t7 - t6, t6 - t5)))
     stats.facts = len(task.facts)
     stats.derived_facts = len(task.derived)
     stats.actions = len(task.actions)

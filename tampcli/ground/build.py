@@ -19,7 +19,7 @@ from ..lang.errors import UnsupportedError
 from .instantiate import RawTask
 from .normalize import FALSE as FALSE_FACT
 from .normalize import NormalTask
-from .task import ConditionalEffect, GroundAction, GroundAxiom, Task
+from .task import ActionDraft, ConditionalEffect, EffectDraft, GroundAction, GroundAxiom, Task
 
 VARIABLE, TRUE, FALSE = 0, 1, 2
 
@@ -125,7 +125,9 @@ def _fold_axioms(status, axioms):
     return out
 
 
-def build_task(task: NormalTask, raw: RawTask, layer_of: dict[str, int]) -> Task:
+def build_task(task: NormalTask, raw: RawTask, layer_of: dict[str, int], drafts: bool = False) -> Task:
+    """The task, its actions `ActionDraft`s if `drafts` (see task.made)."""
+    make_action, make_effect = (ActionDraft, EffectDraft) if drafts else (_action, _effect)
     actions, axioms = raw.actions, raw.axioms
     status = _statuses(raw, actions, axioms)
     while True:
@@ -164,7 +166,11 @@ def build_task(task: NormalTask, raw: RawTask, layer_of: dict[str, int]) -> Task
 
     def without(deleted, added):
         # add wins over delete, so a fact both added and deleted is only added
-        return tuple([f for f in deleted if f not in added]) if deleted and added else deleted
+        if deleted and added:
+            for f in deleted:
+                if f in added:
+                    return tuple([f for f in deleted if f not in added])
+        return deleted
 
     if unsolvable:   # a fact that never holds, so that every search reports the task unsolvable
         goal_ids, goal_neg_ids = (len(facts),), ()
@@ -175,6 +181,7 @@ def build_task(task: NormalTask, raw: RawTask, layer_of: dict[str, int]) -> Task
     names = [a.name for a in task.actions]
     ground_actions = []
     seen = set()
+    unique = _unique_instances(task)
     for schema, args, pre, pre_neg, add, delete, effects, cost in actions:
         if not (add or delete or effects):
             continue
@@ -187,7 +194,7 @@ def build_task(task: NormalTask, raw: RawTask, layer_of: dict[str, int]) -> Task
             conditional = []
             for (c, cn), (fa, fd) in merged.items():
                 added = ids(fa)
-                conditional.append(ConditionalEffect(c, cn, added, without(ids(fd), added)))
+                conditional.append(make_effect((c, cn, added, without(ids(fd), added))))
             conditional = tuple(conditional)
         if cost.__class__ is float and cost.is_integer():
             cost = int(cost)
@@ -196,9 +203,11 @@ def build_task(task: NormalTask, raw: RawTask, layer_of: dict[str, int]) -> Task
         name = names[schema]
         added = ids(add)
         key = (name, args, ids(pre), ids(pre_neg), added, without(ids(delete), added), conditional, cost)
-        if key not in seen:
+        if unique:
+            ground_actions.append(make_action(key))
+        elif key not in seen:
             seen.add(key)
-            ground_actions.append(GroundAction(*key))
+            ground_actions.append(make_action(key))
 
     ground_axioms = [GroundAxiom(new_id[head], ids(body), ids(neg), layer_of[task.axioms[k].predicate])
                      for head, body, neg, k in axioms]
@@ -217,6 +226,25 @@ def build_task(task: NormalTask, raw: RawTask, layer_of: dict[str, int]) -> Task
     return result
 
 
+def _unique_instances(task: NormalTask) -> bool:
+    """Whether no two instances can be the same ground action: true unless an action has several
+    variants (a disjunctive precondition) or parameters that its arguments do not show (an
+    existential one). Two instances of one variant with the same arguments then have the same
+    binding, and the model has each binding once; so the set of seen actions can stay empty."""
+    names = [a.name for a in task.actions]
+    if len(set(names)) < len(names):
+        return False
+    return all(set(a.params) <= set(a.args) for a in task.actions)
+
+
+def _action(fields: tuple) -> GroundAction:
+    return GroundAction(*fields)
+
+
+def _effect(fields: tuple) -> ConditionalEffect:
+    return ConditionalEffect(*fields)
+
+
 def _relevant(raw: RawTask, status, actions, axioms, goal, goal_neg) -> bytearray:
     """Which facts to keep: every non-constant basic fact, and the non-constant derived facts
     that some condition or the goal reads, directly or through other axioms."""
@@ -225,6 +253,8 @@ def _relevant(raw: RawTask, status, actions, axioms, goal, goal_neg) -> bytearra
     for f, s in enumerate(status):
         if s == VARIABLE and f not in derived:
             keep[f] = 1
+    if not derived:
+        return keep
     wanted = [*goal, *goal_neg]
     for a in actions:
         wanted.extend(a[2])

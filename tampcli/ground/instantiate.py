@@ -16,7 +16,7 @@ from collections import defaultdict
 from dataclasses import dataclass, field
 
 from ..lang import model as m
-from .codegen import Source, execute, tuple_expr
+from .codegen import Function, define, tuple_expr
 from .normalize import EQUALITY, FALSE, ActionSchema, AxiomSchema, Literal, NormalTask
 from .reachability import action_predicate, axiom_predicate, effect_predicate
 
@@ -46,20 +46,31 @@ class _Generator:
         self.fact_slot = {p: f"F{i}" for i, p in enumerate(fact_preds)}
         self.static_slot: dict[str, str] = {}
         self.group_slot: dict[str, str] = {}
-        self.src = Source()
+        self.functions: list[Function] = []
+        self.fn = Function("")     # the function being generated
         self.n_costs = 0
+
+    def start(self, name: str):
+        """A new function `name(out, i)`: i is the schema's index, a parameter so that schemas
+        instantiated alike share their code (see codegen)."""
+        self.fn = Function(name, "out, i")
+        self.functions.append(self.fn)
+        self.n_costs = 0
+
+    def fact(self, pred: str) -> str:
+        return self.fn.use(self.fact_slot[pred])
 
     def static(self, pred: str) -> str:
         slot = self.static_slot.get(pred)
         if slot is None:
             slot = self.static_slot[pred] = f"S{len(self.static_slot)}"
-        return slot
+        return self.fn.use(slot)
 
     def group(self, pred: str) -> str:
         slot = self.group_slot.get(pred)
         if slot is None:
             slot = self.group_slot[pred] = f"E{len(self.group_slot)}"
-        return slot
+        return self.fn.use(slot)
 
     # ------------------------------------------------------------------ pieces
     @staticmethod
@@ -74,16 +85,16 @@ class _Generator:
             names[p] = f"v{len(names)}"
         target = ", ".join(names[p] for p in params)
         if loop:
-            self.src.add(depth, f"for {target if params else '_'} in {source}:")
+            self.fn.add(depth, f"for {target if params else '_'} in {source}:")
         elif params:
-            self.src.add(depth, f"{target}{',' if len(params) == 1 else ''} = {source}")
+            self.fn.add(depth, f"{target}{',' if len(params) == 1 else ''} = {source}")
 
     def conditions(self, depth: int, names: dict, literals, joined: bool, fail: str, prefix: str):
         """Code that fails on a static or impossible condition; returns (positive id expressions,
         name of the list of negative ids or None)."""
-        src = self.src
+        src = self.fn
         positive = []
-        negative = None
+        negative = []    # lookups of the negated atoms: None where an atom is unreachable
         is_static = self.task.is_static
         for n, lit in enumerate(literals):
             key = self.key(names, lit)
@@ -100,28 +111,27 @@ class _Generator:
                 if not lit.negated:   # a predicate without any reachable atom
                     src.add(depth, fail)
             elif lit.negated:
-                if negative is None:
-                    negative = f"{prefix}n"
-                    src.add(depth, f"{negative} = []")
-                src.add(depth, f"f = {self.fact_slot[lit.predicate]}.get({key})")
-                src.add(depth, f"if f is not None: {negative}.append(f)")
+                negative.append(f"{self.fact(lit.predicate)}.get({key})")
             elif joined:
-                positive.append(f"{self.fact_slot[lit.predicate]}[{key}]")
+                positive.append(f"{self.fact(lit.predicate)}[{key}]")
             else:
                 var = f"{prefix}p{n}"
-                src.add(depth, f"{var} = {self.fact_slot[lit.predicate]}.get({key})")
+                src.add(depth, f"{var} = {self.fact(lit.predicate)}.get({key})")
                 src.add(depth, f"if {var} is None: {fail}")
                 positive.append(var)
-        return positive, negative
+        if not negative:
+            return positive, None
+        src.add(depth, f"{prefix}n = known({', '.join(negative)})")
+        return positive, f"{prefix}n"
 
     def effect(self, depth: int, names: dict, effect, joined: bool, fail: str, j: int):
-        src = self.src
+        src = self.fn
         positive, negative = self.conditions(depth, names, effect.condition, joined, fail, f"e{j}")
         lit = effect.literal
         key = self.key(names, lit)
-        slot = self.fact_slot.get(lit.predicate)
-        if slot is None:   # no atom of the predicate is reachable: a delete does nothing, an add never fires
+        if lit.predicate not in self.fact_slot:   # no atom of it is reachable: a delete does nothing, an add never fires
             return
+        slot = self.fact(lit.predicate)
         if lit.negated:
             src.add(depth, f"x = {slot}.get({key})")
             if not (positive or negative or effect.condition or effect.params):
@@ -149,8 +159,8 @@ class _Generator:
             self.n_costs += 1
             var = f"c{self.n_costs}"
             key = tuple_expr([self.term(names, a) for a in expr.args]) if expr.args else "()"
-            self.src.add(depth, f"{var} = N.get(({expr.name!r}, {key}))")
-            self.src.add(depth, f"if {var} is None: continue")
+            self.fn.add(depth, f"{var} = N.get(({expr.name!r}, {key}))")
+            self.fn.add(depth, f"if {var} is None: continue")
             return var
         operands = [self.cost(depth, names, e) for e in expr.operands]
         if len(operands) == 1:
@@ -159,44 +169,76 @@ class _Generator:
 
     # ------------------------------------------------------------------ schemas
     def action(self, i: int, action: ActionSchema):
-        src = self.src
+        self.start(f"A{i}")
+        src = self.fn
         names: dict[str, str] = {}
-        src.add(1, f"def A{i}(out):")
-        src.add(2, f"for b in {self.group(action_predicate(i))}:")
-        self.unpack(3, names, action.params, "b", loop=False)
-        positive, negative = self.conditions(3, names, action.precondition, True, "continue", "")
+        src.add(1, f"for b in {self.group(action_predicate(i))}:")
+        self.unpack(2, names, action.params, "b", loop=False)
+        positive, negative = self.conditions(2, names, action.precondition, True, "continue", "")
         if self.task.uses_costs:
-            cost = self.cost(3, names, action.cost) if action.cost is not None else "0"
+            cost = self.cost(2, names, action.cost) if action.cost is not None else "0"
         else:
             cost = "1"
-        src.add(3, "ad = []; dl = []; ce = []")
-        for j, effect in enumerate(action.effects):
+        adds, deletes = self.plain_effects(names, action)
+        others = [(j, e) for j, e in enumerate(action.effects) if e.params or e.condition]
+        if others:
+            src.add(2, f"ad = {adds}; dl = {deletes}; ce = []")
+            adds, deletes, conditional = "ad", "dl", "ce"
+        else:
+            conditional = "()"
+        for j, effect in others:
             if effect.params:
                 inner = dict(names)
-                self.unpack(3, inner, effect.params, f"{self.group(effect_predicate(i, j))}.get(b, ())", loop=True)
-                self.effect(4, inner, effect, True, "continue", j)
-            elif effect.condition:
-                src.add(3, "for _ in ONCE:")
-                self.effect(4, names, effect, False, "break", j)
+                self.unpack(2, inner, effect.params, f"{self.group(effect_predicate(i, j))}.get(b, ())", loop=True)
+                self.effect(3, inner, effect, True, "continue", j)
             else:
-                self.effect(3, names, effect, False, "continue", j)
-        args = tuple_expr([self.term(names, a) for a in action.args]) if action.args else "()"
+                src.add(2, "for _ in ONCE:")
+                self.effect(3, names, effect, False, "break", j)
+        if action.args and action.args == action.params:
+            args = "b"   # the binding is the arguments' tuple
+        else:
+            args = tuple_expr([self.term(names, a) for a in action.args]) if action.args else "()"
         pre = tuple_expr(positive) if positive else "()"
-        src.add(3, f"out(({i}, {args}, {pre}, {negative or '()'}, ad, dl, ce, {cost}))")
+        src.add(2, f"out((i, {args}, {pre}, {negative or '()'}, {adds}, {deletes}, {conditional}, {cost}))")
+
+    def plain_effects(self, names: dict, action: ActionSchema) -> tuple[str, str]:
+        """List displays of the ids that the effects without condition or parameters add and delete
+        (one expression each, where a statement per effect would compile slower). The order of
+        the ids does not matter: build.py sorts them."""
+        required = {(lit.predicate, lit.args) for lit in action.precondition if not lit.negated}
+        adds, deletes, maybe = [], [], []
+        for effect in action.effects:
+            lit = effect.literal
+            if effect.params or effect.condition or lit.predicate not in self.fact_slot:
+                continue   # (no atom of the predicate is reachable: a delete does nothing, an add never fires)
+            slot = self.fact(lit.predicate)
+            if not lit.negated:
+                adds.append(f"{slot}[{self.key(names, lit)}]")
+            elif (lit.predicate, lit.args) in required:
+                deletes.append(f"{slot}[{self.key(names, lit)}]")   # the precondition has it: reachable
+            else:
+                maybe.append(f"{slot}.get({self.key(names, lit)})")
+        if maybe:
+            return f"[{', '.join(adds)}]", f"known({', '.join(deletes + maybe)})"
+        return f"[{', '.join(adds)}]", f"[{', '.join(deletes)}]"
 
     def axiom(self, k: int, axiom: AxiomSchema):
-        src = self.src
+        self.start(f"X{k}")
+        src = self.fn
         names: dict[str, str] = {}
-        src.add(1, f"def X{k}(out):")
         if axiom.predicate not in self.fact_slot:   # no instance is reachable
-            src.add(2, "pass")
             return
-        src.add(2, f"for b in {self.group(axiom_predicate(k))}:")
-        self.unpack(3, names, axiom.params, "b", loop=False)
-        positive, negative = self.conditions(3, names, axiom.body, True, "continue", "")
+        src.add(1, f"for b in {self.group(axiom_predicate(k))}:")
+        self.unpack(2, names, axiom.params, "b", loop=False)
+        positive, negative = self.conditions(2, names, axiom.body, True, "continue", "")
         head = self.key(names, Literal(axiom.predicate, axiom.args))
-        src.add(3, f"out(({self.fact_slot[axiom.predicate]}[{head}], {tuple_expr(positive) if positive else '()'}, "
-                   f"{negative or '()'}, {k}))")
+        src.add(2, f"out(({self.fact(axiom.predicate)}[{head}], {tuple_expr(positive) if positive else '()'}, "
+                   f"{negative or '()'}, i))")
+
+
+def _known(*facts) -> list[int]:
+    """The ids among `facts`, without the Nones of atoms that are not reachable."""
+    return [f for f in facts if f is not None]
 
 
 def instantiate(task: NormalTask, model: dict[str, dict[tuple, None]]) -> RawTask:
@@ -219,11 +261,8 @@ def instantiate(task: NormalTask, model: dict[str, dict[tuple, None]]) -> RawTas
         gen.action(i, action)
     for k, axiom in enumerate(task.axioms):
         gen.axiom(k, axiom)
-    gen.src.add(1, "RESULT = [" + ", ".join(f"A{i}" for i in range(len(task.actions))) + "], ["
-                + ", ".join(f"X{k}" for k in range(len(task.axioms))) + "]")
-    source = "\n".join(line[4:] for line in gen.src.lines) + "\n"   # generated one level deep
 
-    namespace = {"N": task.numeric_init, "ONCE": ONCE}
+    namespace = {"N": task.numeric_init, "ONCE": ONCE, "known": _known}
     namespace.update((gen.fact_slot[p], ids[p]) for p in fact_preds)
     namespace.update((slot, set(task.static_facts.get(p, ()))) for p, slot in gen.static_slot.items())
     for pred, slot in gen.group_slot.items():
@@ -238,13 +277,13 @@ def instantiate(task: NormalTask, model: dict[str, dict[tuple, None]]) -> RawTas
             namespace[slot] = grouped
         else:
             namespace[slot] = model.get(pred, {})
-    action_fns, axiom_fns = execute(source, "<instantiate>", namespace)
+    define(gen.functions, "<instantiate>", namespace)
     actions: list[tuple] = []
-    for fn in action_fns:
-        fn(actions.append)
+    for i in range(len(task.actions)):
+        namespace[f"A{i}"](actions.append, i)
     axioms: list[tuple] = []
-    for fn in axiom_fns:
-        fn(axioms.append)
+    for k in range(len(task.axioms)):
+        namespace[f"X{k}"](axioms.append, k)
 
     raw = RawTask(facts, derived, [ids[p][args] for p, rows in task.init.items() for args in rows], actions, axioms)
     for lit in task.goal:

@@ -28,13 +28,15 @@ left do the same to every fact that is left, and no condition reads a fact that 
 """
 from __future__ import annotations
 
-from .task import ConditionalEffect, GroundAction, GroundAxiom, Task
+from .task import ActionDraft, ConditionalEffect, EffectDraft, GroundAction, GroundAxiom, Task
 
 
-def prune_irrelevant(task: Task, ascending: bool = False) -> tuple[Task, tuple[int, int, int]]:
+def prune_irrelevant(task: Task, ascending: bool = False, drafts: bool = False) -> tuple[Task, tuple[int, int, int]]:
     """The pruned task and how many (facts, actions, axioms) went. `ascending`: every fact tuple of
     the task is in ascending order (build_task makes them so); where no fact goes then, an action
-    that loses nothing is kept as it is instead of being made again (freecell p08: 64 of 9,558 go)."""
+    that loses nothing is kept as it is instead of being made again (freecell p08: 64 of 9,558 go).
+    `drafts`: the task's actions are `ActionDraft`s, and so are those of the result."""
+    make_action, make_effect = (ActionDraft, EffectDraft) if drafts else (_action, _effect)
     n = len(task.facts)
     actions = task.actions
     pos, neg, relevant = relevance_marks(task)
@@ -49,6 +51,17 @@ def prune_irrelevant(task: Task, ascending: bool = False) -> tuple[Task, tuple[i
     if ascending and len(facts) == n:
         def ids(fs):
             return fs
+    elif ascending:
+        # renumbering keeps the order of the facts left, so an ascending tuple stays ascending;
+        # actions share many tuples (an action's delete is often its precondition)
+        renumbered, left = new_id.__getitem__, (-1).__ne__
+        known: dict[tuple, tuple] = {}
+
+        def ids(fs):
+            out = known.get(fs)
+            if out is None:
+                out = known[fs] = tuple(filter(left, map(renumbered, fs)))
+            return out
     else:
         def ids(fs):
             out = [new_id[f] for f in fs if keep[f]]
@@ -57,8 +70,8 @@ def prune_irrelevant(task: Task, ascending: bool = False) -> tuple[Task, tuple[i
             return tuple(out)
 
     kept_actions = []
-    for i, a in enumerate(actions):
-        if not relevant[i]:
+    for a, is_relevant in zip(actions, relevant):
+        if not is_relevant:
             continue
         conditional = []
         for ce in a.conditional:
@@ -67,23 +80,22 @@ def prune_irrelevant(task: Task, ascending: bool = False) -> tuple[Task, tuple[i
                 condition, condition_neg = ids(ce.condition), ids(ce.condition_neg)
                 same = (add is ce.add and delete is ce.delete and condition is ce.condition
                         and condition_neg is ce.condition_neg)
-                conditional.append(ce if same else ConditionalEffect(condition, condition_neg, add, delete))
-        pre, pre_neg = ids(a.pre), ids(a.pre_neg)
-        deleted_somewhere = {f for ce in conditional for f in ce.delete}
-        add = ids(a.add)
-        if any(f in pre for f in add):
+                conditional.append(ce if same else make_effect((condition, condition_neg, add, delete)))
+        old_pre, old_pre_neg, old_add, old_delete = a.pre, a.pre_neg, a.add, a.delete
+        pre, pre_neg, add, delete = ids(old_pre), ids(old_pre_neg), ids(old_add), ids(old_delete)
+        if pre and add and not set(pre).isdisjoint(add):
+            deleted_somewhere = {f for ce in conditional for f in ce.delete}
             add = tuple(f for f in add if f not in pre or f in deleted_somewhere)
-        delete = ids(a.delete)
-        if any(f in pre_neg for f in delete):
+        if pre_neg and delete and not set(pre_neg).isdisjoint(delete):
             delete = tuple(f for f in delete if f not in pre_neg)
         if not (add or delete or conditional):
             continue
-        if (pre is a.pre and pre_neg is a.pre_neg and add is a.add and delete is a.delete
+        if (pre is old_pre and pre_neg is old_pre_neg and add is old_add and delete is old_delete
                 and len(conditional) == len(a.conditional)
                 and all(new is old for new, old in zip(conditional, a.conditional))):
             kept_actions.append(a)
         else:
-            kept_actions.append(GroundAction(a.name, a.args, pre, pre_neg, add, delete, tuple(conditional), a.cost))
+            kept_actions.append(make_action((a.name, a.args, pre, pre_neg, add, delete, tuple(conditional), a.cost)))
     kept_axioms = tuple(GroundAxiom(new_id[ax.head], ids(ax.body), ids(ax.body_neg), ax.layer)
                         for ax in task.axioms if keep[ax.head])
     init = 0
@@ -95,6 +107,14 @@ def prune_irrelevant(task: Task, ascending: bool = False) -> tuple[Task, tuple[i
     return pruned, (n - len(facts), len(actions) - len(kept_actions), len(task.axioms) - len(kept_axioms))
 
 
+def _action(fields: tuple) -> GroundAction:
+    return GroundAction(*fields)
+
+
+def _effect(fields: tuple) -> ConditionalEffect:
+    return ConditionalEffect(*fields)
+
+
 def relevance_marks(task: Task) -> tuple[bytearray, bytearray, bytearray]:
     """(needed true, needed false, relevant action) flags: the least marking closed under the rules
     of the module docstring, found with a worklist (each fact enters it at most once a polarity),
@@ -104,19 +124,21 @@ def relevance_marks(task: Task) -> tuple[bytearray, bytearray, bytearray]:
     pos = bytearray(n)
     neg = bytearray(n)
     relevant = bytearray(len(actions))
-    # which (action, conditional effect or -1) add / delete each fact
-    adders: list[list[tuple[int, int]]] = [[] for _ in range(n)]
-    deleters: list[list[tuple[int, int]]] = [[] for _ in range(n)]
+    # which actions add / delete each fact unconditionally, and which (action, conditional effect)
+    adders: list[list[int]] = [[] for _ in range(n)]
+    deleters: list[list[int]] = [[] for _ in range(n)]
+    effect_adders: list[list[tuple[int, int]]] = [[] for _ in range(n)]
+    effect_deleters: list[list[tuple[int, int]]] = [[] for _ in range(n)]
     for i, a in enumerate(actions):
         for f in a.add:
-            adders[f].append((i, -1))
+            adders[f].append(i)
         for f in a.delete:
-            deleters[f].append((i, -1))
+            deleters[f].append(i)
         for c, ce in enumerate(a.conditional):
             for f in ce.add:
-                adders[f].append((i, c))
+                effect_adders[f].append((i, c))
             for f in ce.delete:
-                deleters[f].append((i, c))
+                effect_deleters[f].append((i, c))
     axioms_of: dict[int, list[GroundAxiom]] = {}
     for ax in task.axioms:
         axioms_of.setdefault(ax.head, []).append(ax)
@@ -168,13 +190,18 @@ def relevance_marks(task: Task) -> tuple[bytearray, bytearray, bytearray]:
             else:
                 mark(ax.body, neg, False)
                 mark(ax.body_neg, pos, True)
-        helping, hurting = (adders[f], deleters[f]) if needed_true else (deleters[f], adders[f])
-        for i, c in helping:
+        if needed_true:
+            helping, effects_helping, effects_hurting = adders[f], effect_adders[f], effect_deleters[f]
+        else:
+            helping, effects_helping, effects_hurting = deleters[f], effect_deleters[f], effect_adders[f]
+        for i in helping:
+            if not relevant[i]:
+                make_relevant(i)
+        for i, c in effects_helping:
             make_relevant(i)
-            if c >= 0:
-                useful(i, c)
-        for i, c in hurting:
-            if c >= 0 and relevant[i]:
+            useful(i, c)
+        for i, c in effects_hurting:
+            if relevant[i]:
                 harmful(i, c)
     return pos, neg, relevant
 

@@ -11,7 +11,8 @@ when the task has them and 1 for every action otherwise.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from operator import itemgetter
 
 
 def mask_of(facts) -> int:
@@ -184,3 +185,78 @@ class Task:
 
     def state_facts(self, state: int) -> list[str]:
         return [self.fact_name(f) for f in facts_of(state)]
+
+
+# ---------------------------------------------------------------------- drafts, while grounding
+
+class EffectDraft(tuple):
+    """(condition, condition_neg, add, delete): a `ConditionalEffect` not made yet, read the same way."""
+    __slots__ = ()
+    condition = property(itemgetter(0))
+    condition_neg = property(itemgetter(1))
+    add = property(itemgetter(2))
+    delete = property(itemgetter(3))
+
+
+class ActionDraft(tuple):
+    """(name, args, pre, pre_neg, add, delete, conditional, cost), conditional effects as `EffectDraft`s:
+    a `GroundAction` not made yet, read the same way. Grounding builds its actions as drafts and
+    makes each kept one once, after pruning: making a `GroundAction` (its frozen fields and masks)
+    is most of what building and pruning a task cost (satellite p07: 804 built, 587 kept)."""
+    __slots__ = ()
+    name = property(itemgetter(0))
+    args = property(itemgetter(1))
+    pre = property(itemgetter(2))
+    pre_neg = property(itemgetter(3))
+    add = property(itemgetter(4))
+    delete = property(itemgetter(5))
+    conditional = property(itemgetter(6))
+    cost = property(itemgetter(7))
+
+
+def made(task: Task) -> Task:
+    """`task` with its `ActionDraft`s made `GroundAction`s."""
+    actions = []
+    for a in task.actions:
+        if a[6]:
+            effects = tuple([ConditionalEffect(*ce) for ce in a[6]])
+            actions.append(_new_action(a[0], a[1], a[2], a[3], a[4], a[5], effects, a[7]))
+        else:
+            actions.append(_new_action(*a))
+    return replace(task, actions=tuple(actions))
+
+
+def _action_maker():
+    """A function that makes `GroundAction(name, ..., cost)` by setting its slots directly. The
+    dataclass's `__init__` sets each frozen field through `object.__setattr__` and then calls
+    `__post_init__`: 1.7 us an action where this takes 1.0 (satellite p07 makes 587). The masks are
+    those of `GroundAction.__post_init__`; tests/ground/test_ground_build.py compares every slot."""
+    setters = {name: getattr(GroundAction, name).__set__ for name in GroundAction.__slots__}
+    set_name, set_args, set_pre, set_pre_neg = (setters.pop(n) for n in ("name", "args", "pre", "pre_neg"))
+    set_add, set_delete, set_conditional, set_cost = (setters.pop(n) for n in ("add", "delete", "conditional", "cost"))
+    set_pre_mask, set_pre_neg_mask, set_add_mask, set_delete_mask = (
+        setters.pop(n) for n in ("pre_mask", "pre_neg_mask", "add_mask", "delete_mask"))
+    assert not setters, f"GroundAction has slots the maker does not set: {sorted(setters)}"
+    new = object.__new__
+
+    def make(name, args, pre, pre_neg, add, delete, conditional=(), cost=1) -> GroundAction:
+        action = new(GroundAction)
+        set_name(action, name)
+        set_args(action, args)
+        set_pre(action, pre)
+        set_pre_neg(action, pre_neg)
+        set_add(action, add)
+        set_delete(action, delete)
+        set_conditional(action, conditional)
+        set_cost(action, cost)
+        add_mask = mask_of(add)
+        set_pre_mask(action, mask_of(pre))
+        set_pre_neg_mask(action, mask_of(pre_neg))
+        set_add_mask(action, add_mask)
+        set_delete_mask(action, mask_of(delete) & ~add_mask)   # add wins over delete, as in __post_init__
+        return action
+
+    return make
+
+
+_new_action = _action_maker()
