@@ -165,3 +165,11 @@ def test_a_text_both_parsers_refuse_is_reported_by_lark():
         parser.parse_text("(define (domain d) (:predicates (p ?x)) (:action a :effect (p ?x) extra))", "d.pddl")
     message = str(info.value)
     assert "d.pddl:1:" in message and "extra" in message
+
+
+@pytest.mark.parametrize("grammar", GRAMMARS)
+def test_committed_automaton_is_what_lark_tables_give(grammar):
+    # the automaton is derived data: rebuilt from the committed lark tables it is the same
+    module = _automaton(grammar)
+    rebuilt = generate.automaton(*generate._committed_tables(grammar))
+    assert rebuilt == {name: getattr(module, name) for name in rebuilt}

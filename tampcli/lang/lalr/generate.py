@@ -2,11 +2,11 @@
 
 Lark's standalone tool writes a parser as its runtime (lexer, LALR driver, transformer
 plumbing: the same text for every grammar) followed by the grammar's serialised tables.
-This splits the two: `runtime.py` once, and `<grammar>_tables.py` per grammar, each stamped
-with the checksum of the grammar files it was built from. Starting `tamp` then needs
-neither lark's grammar compiler nor its cache (the runtime imports only the standard
-library): loading the parser takes 10-12 ms instead of 30, `tamp plan` on a small task
-0.115 s instead of 0.14. The runtime keeps the licence its header states (MPL-2.0).
+This splits the two: `runtime.py` once, and `<grammar>_tables.py` per grammar, and adds
+`<grammar>_automaton.py`, the same automaton and scanners as plain data for driver.py,
+which parses every correct file (lark's runtime and tables report syntax errors). Each is
+stamped with the checksum of the grammar files it was built from. Starting `tamp` then
+needs no lark code at all. The runtime keeps the licence its header states (MPL-2.0).
 """
 from __future__ import annotations
 

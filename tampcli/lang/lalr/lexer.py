@@ -9,7 +9,8 @@ compiled the first time a state is met, and `re` compiles in Python: parsing a s
 all states: an alternation returns its first alternative that matches, so trying the state's
 terminals one by one in lark's order finds the same terminal and the same text. Keywords are
 re-typed by looking the matched text up, as lark's second scanner would have found it. Passed
-to lark as its ContextualLexer plugin (`load_parser`); the rest of lark's lexer is untouched.
+to lark as its ContextualLexer plugin (`load_lark`); the rest of lark's lexer is untouched. The
+driver's scanners (driver.py) are read off this lexer when the tables are made (generate.py).
 """
 from __future__ import annotations
 
