@@ -19,7 +19,7 @@ from ..lang.errors import UnsupportedError
 from .instantiate import RawTask
 from .normalize import FALSE as FALSE_FACT
 from .normalize import NormalTask
-from .task import ActionDraft, ConditionalEffect, EffectDraft, GroundAction, GroundAxiom, Task
+from .task import GroundAxiom, Task, makers
 
 VARIABLE, TRUE, FALSE = 0, 1, 2
 
@@ -127,7 +127,7 @@ def _fold_axioms(status, axioms):
 
 def build_task(task: NormalTask, raw: RawTask, layer_of: dict[str, int], drafts: bool = False) -> Task:
     """The task, its actions `ActionDraft`s if `drafts` (see task.made)."""
-    make_action, make_effect = (ActionDraft, EffectDraft) if drafts else (_action, _effect)
+    make_action, make_effect = makers(drafts)
     actions, axioms = raw.actions, raw.axioms
     status = _statuses(raw, actions, axioms)
     while True:
@@ -235,14 +235,6 @@ def _unique_instances(task: NormalTask) -> bool:
     if len(set(names)) < len(names):
         return False
     return all(set(a.params) <= set(a.args) for a in task.actions)
-
-
-def _action(fields: tuple) -> GroundAction:
-    return GroundAction(*fields)
-
-
-def _effect(fields: tuple) -> ConditionalEffect:
-    return ConditionalEffect(*fields)
 
 
 def _relevant(raw: RawTask, status, actions, axioms, goal, goal_neg) -> bytearray:

@@ -28,7 +28,7 @@ left do the same to every fact that is left, and no condition reads a fact that 
 """
 from __future__ import annotations
 
-from .task import ActionDraft, ConditionalEffect, EffectDraft, GroundAction, GroundAxiom, Task
+from .task import GroundAxiom, Task, makers
 
 
 def prune_irrelevant(task: Task, ascending: bool = False, drafts: bool = False) -> tuple[Task, tuple[int, int, int]]:
@@ -36,7 +36,7 @@ def prune_irrelevant(task: Task, ascending: bool = False, drafts: bool = False) 
     the task is in ascending order (build_task makes them so); where no fact goes then, an action
     that loses nothing is kept as it is instead of being made again (freecell p08: 64 of 9,558 go).
     `drafts`: the task's actions are `ActionDraft`s, and so are those of the result."""
-    make_action, make_effect = (ActionDraft, EffectDraft) if drafts else (_action, _effect)
+    make_action, make_effect = makers(drafts)
     n = len(task.facts)
     actions = task.actions
     pos, neg, relevant = relevance_marks(task)
@@ -105,14 +105,6 @@ def prune_irrelevant(task: Task, ascending: bool = False, drafts: bool = False) 
     pruned = Task(task.name, tuple(facts), init, ids(task.goal), ids(task.goal_neg), tuple(kept_actions),
                   kept_axioms, ids(task.derived), task.uses_costs)
     return pruned, (n - len(facts), len(actions) - len(kept_actions), len(task.axioms) - len(kept_axioms))
-
-
-def _action(fields: tuple) -> GroundAction:
-    return GroundAction(*fields)
-
-
-def _effect(fields: tuple) -> ConditionalEffect:
-    return ConditionalEffect(*fields)
 
 
 def relevance_marks(task: Task) -> tuple[bytearray, bytearray, bytearray]:

@@ -53,6 +53,13 @@ class ConditionalEffect:
         object.__setattr__(self, "delete_mask", mask_of(self.delete))
 
 
+def _action_masks(pre, pre_neg, add, delete) -> tuple[int, int, int, int]:
+    """An action's (pre, pre_neg, add, delete) bitsets; add wins over delete (PDDL semantics:
+    deletes first, then adds)."""
+    add_mask = mask_of(add)
+    return mask_of(pre), mask_of(pre_neg), add_mask, mask_of(delete) & ~add_mask
+
+
 @dataclass(frozen=True, slots=True)
 class GroundAction:
     """An instantiated action over fact ids: precondition, effects, cost; the masks are its bitsets."""
@@ -70,11 +77,11 @@ class GroundAction:
     delete_mask: int = field(init=False, compare=False, repr=False)
 
     def __post_init__(self):
-        object.__setattr__(self, "pre_mask", mask_of(self.pre))
-        object.__setattr__(self, "pre_neg_mask", mask_of(self.pre_neg))
-        object.__setattr__(self, "add_mask", mask_of(self.add))
-        # add wins over delete (PDDL semantics: deletes first, then adds)
-        object.__setattr__(self, "delete_mask", mask_of(self.delete) & ~self.add_mask)
+        pre_mask, pre_neg_mask, add_mask, delete_mask = _action_masks(self.pre, self.pre_neg, self.add, self.delete)
+        object.__setattr__(self, "pre_mask", pre_mask)
+        object.__setattr__(self, "pre_neg_mask", pre_neg_mask)
+        object.__setattr__(self, "add_mask", add_mask)
+        object.__setattr__(self, "delete_mask", delete_mask)
 
     @property
     def label(self) -> str:
@@ -229,8 +236,8 @@ def made(task: Task) -> Task:
 def _action_maker():
     """A function that makes `GroundAction(name, ..., cost)` by setting its slots directly. The
     dataclass's `__init__` sets each frozen field through `object.__setattr__` and then calls
-    `__post_init__`: 1.7 us an action where this takes 1.0 (satellite p07 makes 587). The masks are
-    those of `GroundAction.__post_init__`; tests/ground/test_ground_build.py compares every slot."""
+    `__post_init__`: 1.7 us an action where this takes 1.0 (satellite p07 makes 587). The masks come
+    from the same `_action_masks`; tests/ground/test_ground_build.py compares every slot."""
     setters = {name: getattr(GroundAction, name).__set__ for name in GroundAction.__slots__}
     set_name, set_args, set_pre, set_pre_neg = (setters.pop(n) for n in ("name", "args", "pre", "pre_neg"))
     set_add, set_delete, set_conditional, set_cost = (setters.pop(n) for n in ("add", "delete", "conditional", "cost"))
@@ -249,14 +256,22 @@ def _action_maker():
         set_delete(action, delete)
         set_conditional(action, conditional)
         set_cost(action, cost)
-        add_mask = mask_of(add)
-        set_pre_mask(action, mask_of(pre))
-        set_pre_neg_mask(action, mask_of(pre_neg))
+        pre_mask, pre_neg_mask, add_mask, delete_mask = _action_masks(pre, pre_neg, add, delete)
+        set_pre_mask(action, pre_mask)
+        set_pre_neg_mask(action, pre_neg_mask)
         set_add_mask(action, add_mask)
-        set_delete_mask(action, mask_of(delete) & ~add_mask)   # add wins over delete, as in __post_init__
+        set_delete_mask(action, delete_mask)
         return action
 
     return make
 
 
 _new_action = _action_maker()
+
+
+def makers(drafts: bool):
+    """(make an action, make a conditional effect), each from its fields as one tuple: `ActionDraft`
+    and `EffectDraft` while grounding (`drafts`), `GroundAction` and `ConditionalEffect` otherwise."""
+    if drafts:
+        return ActionDraft, EffectDraft
+    return (lambda fields: GroundAction(*fields)), (lambda fields: ConditionalEffect(*fields))
