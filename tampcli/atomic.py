@@ -9,10 +9,13 @@ import contextlib
 import os
 import stat
 from collections.abc import Callable
-from typing import BinaryIO
 
 from . import exitcodes
 from .lang.errors import TampError
+
+TYPE_CHECKING = False   # typing costs ~2 ms of start-up (docs/performance.md); type checkers take this as true
+if TYPE_CHECKING:
+    from typing import BinaryIO
 
 
 class OutputError(TampError):

@@ -5,7 +5,10 @@ The IPC plan text and the MCAP run file are two views of one Plan.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+
+TYPE_CHECKING = False   # typing costs ~2 ms of start-up (docs/performance.md); type checkers take this as true
+if TYPE_CHECKING:
+    from typing import Any
 
 
 @dataclass(frozen=True, slots=True)

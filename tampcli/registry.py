@@ -37,10 +37,14 @@ a plugin may not replace a built-in name.
 from __future__ import annotations
 
 import importlib
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable
 
 from .lang.errors import UnsupportedError, UsageError
+
+TYPE_CHECKING = False   # typing costs ~2 ms of start-up (docs/performance.md); type checkers take this as true
+if TYPE_CHECKING:
+    from typing import Any
 
 ENTRY_POINT_GROUP = "tamp.planners"
 

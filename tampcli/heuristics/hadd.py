@@ -2,29 +2,28 @@
 when every precondition is paid for separately. Not admissible, informative, cheap."""
 from __future__ import annotations
 
-from collections import Counter
+from collections import Counter, namedtuple
 from heapq import heappop, heappush
-from typing import NamedTuple
 
 from . import DEAD_END, Heuristic
 from .kernel import compiled_exploration
 from .relaxed import INFINITY, relaxed_task, state_facts
 
-
-class ExplorationTables(NamedTuple):
-    """The trigger lists the exploration walks (see exploration_tables); the compiled kernel
-    (tampcli/heuristics/kernel.py) walks the same lists in the same order."""
-    size: int                   # facts, then the partial sums
-    singles: tuple              # fact -> ((effect, op cost, op), ...)
-    moves: tuple                # fact -> the same, for the moves of its group
-    group: list                 # fact -> its group of moves, -1 if none
-    n_groups: int
-    pairs: tuple                # watched fact -> ((other, effect, op cost, op, handed), ...)
-    wide_pairs: tuple           # the same with the effects of an operator that has several
-    multis: tuple               # fact -> operators with more preconditions, counted down
-    counts: list                # operator -> how many preconditions it counts down
-    pre_lists: tuple            # operator -> its preconditions, partial sums in
-    sum_parts: tuple            # partial sum (by id - n_facts) -> its two parts
+ExplorationTables = namedtuple("ExplorationTables", (
+    "size",                     # int: facts, then the partial sums
+    "singles",                  # tuple: fact -> ((effect, op cost, op), ...)
+    "moves",                    # tuple: fact -> the same, for the moves of its group
+    "group",                    # list: fact -> its group of moves, -1 if none
+    "n_groups",                 # int
+    "pairs",                    # tuple: watched fact -> ((other, effect, op cost, op, handed), ...)
+    "wide_pairs",               # tuple: the same with the effects of an operator that has several
+    "multis",                   # tuple: fact -> operators with more preconditions, counted down
+    "counts",                   # list: operator -> how many preconditions it counts down
+    "pre_lists",                # tuple: operator -> its preconditions, partial sums in
+    "sum_parts",                # tuple: partial sum (by id - n_facts) -> its two parts
+), module=__name__)
+ExplorationTables.__doc__ = """The trigger lists the exploration walks (see exploration_tables); the compiled kernel
+(tampcli/heuristics/kernel.py) walks the same lists in the same order."""
 
 
 def exploration_tables(rt) -> ExplorationTables:

@@ -10,18 +10,16 @@ a variable starts with '?', anything else is an object or constant name.
 """
 from __future__ import annotations
 
+from collections import namedtuple
 from dataclasses import dataclass, field
-from typing import NamedTuple, Union
 
 OBJECT = "object"
 NUMBER = "number"
 
 
-class Loc(NamedTuple):
+class Loc(namedtuple("Loc", ("file", "line", "col"), module=__name__)):   # str, int, int
     """Where something stands in a source file (1-based line and column)."""
-    file: str
-    line: int
-    col: int
+    __slots__ = ()
 
     def __str__(self) -> str:
         return f"{self.file}:{self.line}:{self.col}"
@@ -104,7 +102,7 @@ class Arithmetic:
     loc: Loc | None = loc_field()
 
 
-NumExpr = Union[Number, FunctionTerm, Arithmetic]
+NumExpr = Number | FunctionTerm | Arithmetic
 
 
 # --------------------------------------------------------------------------- formulas
@@ -174,7 +172,7 @@ class Comparison:
     loc: Loc | None = loc_field()
 
 
-Formula = Union[Atom, Not, And, Or, Imply, Exists, Forall, Comparison]
+Formula = Atom | Not | And | Or | Imply | Exists | Forall | Comparison
 
 TRUE = And(())
 
@@ -214,7 +212,7 @@ class NumericEffect:
 
 
 # A literal effect is an Atom (add) or Not(Atom) (delete).
-Effect = Union[Atom, Not, AndEffect, ForallEffect, WhenEffect, NumericEffect]
+Effect = Atom | Not | AndEffect | ForallEffect | WhenEffect | NumericEffect
 
 
 # --------------------------------------------------------------------------- domain
@@ -303,4 +301,4 @@ class Problem:
     domain_name_loc: Loc | None = loc_field()
 
 
-PddlFile = Union[Domain, Problem]
+PddlFile = Domain | Problem

@@ -7,11 +7,15 @@ so a time limit or Ctrl-C in the middle still leaves the best plan found so far.
 """
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Callable, Sequence
 
 from ..heuristics import DEAD_END
 from .result import SearchResult, Statistics, Status
+
+TYPE_CHECKING = False   # typing costs ~2 ms of start-up (docs/performance.md); type checkers take this as true
+if TYPE_CHECKING:
+    from typing import Any
 
 
 @dataclass
@@ -28,7 +32,7 @@ class SearchOptions:
     extra: dict[str, Any] = field(default_factory=dict)   # options of third-party searches
 
 
-HeuristicFactory = Callable[..., Any]   # (task, cost_type) -> Heuristic
+HeuristicFactory = Callable[..., "Any"]   # (task, cost_type) -> Heuristic
 
 
 def weight_ratio(weight: float) -> tuple[int, int]:

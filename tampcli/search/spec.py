@@ -16,7 +16,7 @@ configuration in this form.
 from __future__ import annotations
 
 import re
-from typing import NamedTuple
+from collections import namedtuple
 
 from ..lang.errors import UsageError
 
@@ -36,10 +36,11 @@ OPTION_ALIASES = {"w": "weight"}
 _TOKEN = r"\s*(?:(?P<name>[A-Za-z_][A-Za-z0-9_\-]*)|(?P<number>[0-9]+(?:\.[0-9]*)?)|(?P<punct>[()\[\],=]))"
 
 
-class PlannerSpec(NamedTuple):
-    planner: str
-    heuristics: tuple[str, ...]
-    options: dict                   # only the options written
+PlannerSpec = namedtuple("PlannerSpec", (
+    "planner",                      # str
+    "heuristics",                   # tuple[str, ...]
+    "options",                      # dict: only the options written
+), module=__name__)
 
 
 def parse_planner(text: str) -> PlannerSpec:
