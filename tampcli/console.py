@@ -1,5 +1,7 @@
-"""Two-column "what  value" tables (the statistics of `tamp plan`), printed without rich unless
-the output is a terminal: rich costs some 20 ms to import, a fifth of a small task's whole run.
+"""Printing for the commands that run without click or rich on their usual path (`tamp plan`):
+lines (`echo`, as click.echo prints text) and two-column "what  value" tables (the statistics),
+printed without rich unless the output is a terminal: rich costs some 20 ms to import, a fifth of
+a small task's whole run.
 
 The plain text is what rich prints for the same table when not on a terminal: the first column
 left-aligned, the second right-aligned, two spaces between.
@@ -7,6 +9,14 @@ left-aligned, the second right-aligned, two spaces between.
 from __future__ import annotations
 
 import sys
+
+
+def echo(message: str = "", err: bool = False) -> None:
+    """One line on stdout (stderr with `err`), flushed; the stream is looked up at each call, so
+    click's test runner and pytest's capture see it."""
+    stream = sys.stderr if err else sys.stdout
+    stream.write(f"{message}\n")
+    stream.flush()
 
 
 def print_rows(rows: list[tuple[str, str]]) -> None:

@@ -6,6 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
 from rich.console import Console
 from rich.table import Table
 
@@ -16,9 +17,10 @@ GRIPPER = Path(__file__).parent / "data" / "gripper"
 # module prefixes a classical plan has no use for: the stream machinery, HDDL, the robot stack,
 # run files, rich (only for a terminal), lark's grammar compiler (the parse tables are built
 # ahead of time: tampcli/lang/lalr) and its runtime with the tables it loads (only to report a
-# syntax error: tamp parses with its own driver), and fractions with decimal's large extension (only for
-# decimal action costs)
-NOT_FOR_CLASSICAL = ("rich", "lark", "tampcli.lang.lalr.runtime", "tampcli.lang.lalr.lexer",
+# syntax error: tamp parses with its own driver), fractions with decimal's large extension (only for
+# decimal action costs), click (a plain command line is read without it: tampcli/commands/options.py),
+# typing (annotations only) and threading (the live status line, only on a terminal)
+NOT_FOR_CLASSICAL = ("click", "typing", "threading", "rich", "lark", "tampcli.lang.lalr.runtime", "tampcli.lang.lalr.lexer",
                      "tampcli.lang.lalr.pddl_tables", "tampcli.lang.syntax_errors", "tampcli.streams.cli", "tampcli.streams.bindings", "tampcli.lang.stream_model",
                      "tampcli.lang.hddl_model", "tampcli.htn", "tampcli.geometry", "tampcli.record", "pybullet",
                      "ompl", "mcap", "numpy", "fractions", "decimal", "_decimal")
@@ -50,6 +52,40 @@ def test_classical_plan_imports_only_what_it_uses():
     assert "plan cost" in done.stdout
     loaded = [m for m in modules if any(m == p or m.startswith(p + ".") for p in NOT_FOR_CLASSICAL)]
     assert loaded == []
+
+
+def _after_entry(command: list[str], epilogue: str) -> str:
+    """Run tamp's entry point on `command` in a fresh process (it must succeed), then `epilogue`;
+    the last line it prints."""
+    script = (
+        "import sys\n"
+        f"sys.argv = ['tamp', *{command!r}]\n"
+        "from tampcli.entry import main\n"
+        "try:\n    main()\nexcept SystemExit as exc:\n    assert exc.code == 0, exc.code\n"
+        f"{epilogue}\n")
+    done = subprocess.run([sys.executable, "-c", script], check=False, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    return done.stdout.splitlines()[-1]
+
+
+@pytest.mark.skipif(sys.version_info >= (3, 12), reason="from Python 3.12 dataclasses calls inspect for every class")
+def test_a_classical_plan_never_loads_inspect():
+    # tampcli/startup.py defers it: dataclasses imports it but needs it only for a class without a docstring
+    domain, problem = _tiny_task()
+    last = _after_entry(["plan", str(domain), str(problem)],
+                        "import dataclasses\n"
+                        "print(type(dataclasses.inspect).__name__, 'signature' in vars(dataclasses.inspect))")
+    assert last == "_DeferredModule False"
+
+
+def test_inspect_loads_in_place_when_a_command_needs_it():
+    # click's options clean their help text with inspect.cleandoc: `tamp check` goes through click
+    domain, _ = _tiny_task()
+    last = _after_entry(["check", str(domain)],
+                        "import dataclasses, inspect\n"
+                        "print(dataclasses.inspect.cleandoc('  a\\n  b') == 'a\\nb', inspect.signature(len),\n"
+                        "      dataclasses.inspect.signature is inspect.signature, type(sys.modules['inspect']).__name__)")
+    assert last == "True (obj, /) True module"
 
 
 def _tiny_task():

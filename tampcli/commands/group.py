@@ -1,18 +1,17 @@
-"""The `tamp` command line. It only wires packages together: parse arguments, call, print, exit.
+"""The click group of every `tamp` command: what reads any command line the plain reader
+(tampcli/cli.py, tampcli/commands/options.py) leaves to click.
 
 Subcommands live in `tampcli.commands.<name>` and are imported only when used, so
-`tamp --version` and `tamp plan` on a tiny task start fast.
+`tamp --help` and `tamp check` start fast.
 """
 from __future__ import annotations
 
 import importlib
-import os
-import signal
-import sys
 
 import click
 
-from . import __version__, exitcodes, startup
+from .. import __version__, exitcodes, startup
+from ..console import echo
 
 # command name -> (module, one-line help); the help is here so `tamp --help` imports nothing
 COMMANDS = {
@@ -54,15 +53,6 @@ class LazyGroup(click.Group):
             formatter.write_dl([(str(code), text) for code, text in exitcodes.TABLE])
 
 
-def debug_enabled() -> bool:
-    ctx = click.get_current_context(silent=True)
-    while ctx is not None:
-        if ctx.obj and ctx.obj.get("debug"):
-            return True
-        ctx = ctx.parent
-    return bool(os.environ.get("TAMP_DEBUG"))
-
-
 @click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"], "show_default": True})
 @click.version_option(__version__, "--version", prog_name="tamp")
 @click.option("--debug", is_flag=True, help="Show Python tracebacks for errors.")
@@ -73,56 +63,15 @@ def cli(ctx, debug):
     ctx.obj["debug"] = debug
 
 
-def _terminate_as_interrupt(signum, frame):
-    raise KeyboardInterrupt
-
-
-def main(argv=None):
-    # SIGTERM (`timeout`, a batch system, a CI runner) ends a command as Ctrl-C does: an anytime
-    # search stops with its best plan and writes its outputs; nothing is left half-written
+def click_main(argv):
+    """Run the command line with click: click's own outcomes as exit codes; the rest ends as every command does (tampcli/exits.py)."""
     try:
-        previous = signal.signal(signal.SIGTERM, _terminate_as_interrupt)
-    except ValueError:              # not the main thread: signals are not ours to handle
-        previous = None
-    try:
-        _main(argv)
-    finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
-
-
-def _main(argv):
-    from .lang.errors import TampError
-
-    try:
-        rv = cli.main(args=argv, prog_name="tamp", standalone_mode=False)
+        return cli.main(args=argv, prog_name="tamp", standalone_mode=False)
     except click.exceptions.Exit as exc:
-        sys.exit(exc.exit_code)
+        return exc.exit_code
     except click.ClickException as exc:
         exc.show()
-        sys.exit(exitcodes.USAGE_ERROR)
+        return exitcodes.USAGE_ERROR
     except click.exceptions.Abort:
-        click.echo("interrupted", err=True)
-        sys.exit(exitcodes.INTERRUPTED)
-    except KeyboardInterrupt:
-        click.echo("interrupted", err=True)
-        sys.exit(exitcodes.INTERRUPTED)
-    except TampError as exc:
-        if debug_enabled() or "--debug" in (argv or sys.argv):
-            raise
-        click.echo(exc.render(), err=True)
-        sys.exit(exc.exit_code)
-    except Exception:
-        if "--debug" in (argv if argv is not None else sys.argv) or os.environ.get("TAMP_DEBUG"):
-            raise
-        import traceback
-
-        last = traceback.extract_tb(sys.exc_info()[2])[-1]
-        click.echo(f"internal error: {sys.exc_info()[1]!r} at {os.path.basename(last.filename)}:{last.lineno}\n"
-                   "this is a bug in tamp; rerun with --debug for the traceback and report it", err=True)
-        sys.exit(exitcodes.CRITICAL_ERROR)
-    sys.exit(rv if isinstance(rv, int) else 0)
-
-
-if __name__ == "__main__":  # pragma: no cover
-    main()
+        echo("interrupted", err=True)
+        return exitcodes.INTERRUPTED

@@ -3,9 +3,9 @@ that could not be written at the end (a missing or read-only folder, a directory
 planning is never lost to a typo in `--plan-file`."""
 from __future__ import annotations
 
-import os
-
 import click
+
+from .options import output_folder_problem
 
 
 class OutputPath(click.Path):
@@ -14,9 +14,7 @@ class OutputPath(click.Path):
 
     def convert(self, value, param, ctx):
         path = super().convert(value, param, ctx)
-        folder = os.path.dirname(os.path.realpath(path)) or "."
-        if not os.path.isdir(folder):
-            self.fail(f"{path}: the folder {folder} does not exist", param, ctx)
-        if not os.access(folder, os.W_OK | os.X_OK):
-            self.fail(f"{path}: the folder {folder} is not writable", param, ctx)
+        problem = output_folder_problem(path)
+        if problem is not None:
+            self.fail(problem, param, ctx)
         return path

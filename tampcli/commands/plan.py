@@ -10,14 +10,12 @@ it found one), 11 proved unsolvable, 12 incomplete search gave up, 22/23 memory/
 from __future__ import annotations
 
 import sys
-import threading
 import time
 
-import click
-
 from .. import exitcodes, startup
-from ..streams.options import stream_options
-from .paths import OutputPath
+from ..console import echo
+from ..streams.options import STREAM_OPTIONS
+from .options import Argument, InputFile, Integer, Option, OutputFile, Real, click_command
 
 # tampcli/startup.py: this command turns the collector on once it has parsed and grounded (or
 # before it hands over to the HTN or stream planners)
@@ -35,41 +33,52 @@ MESSAGES = {
 }
 
 
-@click.command("plan")
-@click.argument("domain", type=click.Path(exists=True, dir_okay=False))
-@click.argument("problem", type=click.Path(exists=True, dir_okay=False))
-@click.option("-p", "--planner", default=DEFAULT_PLANNER, show_default=True, metavar="NAME",
-              help="A search (astar, gbfs, ...) or a named configuration (lama, lama-first, seq-opt-lmcut, ...); "
-                   "`tamp planners` lists them. Or an expression with heuristics and options: 'astar(lmcut())', "
-                   "'lazy-gbfs(hff, lmcount, preferred=true)'.")
-@click.option("-H", "--heuristic", "heuristics", multiple=True, metavar="NAME",
-              help="Heuristic of the search; repeat to alternate several (greedy and lazy searches).")
-@click.option("--lazy", is_flag=True, default=False, help="Lazy evaluation for gbfs and wastar.")
-@click.option("-w", "--weight", type=click.FloatRange(min=0), default=None, metavar="W",
-              help="Weight of h in wastar / lazy-wastar (default 5) or astar (default 1).")
-@click.option("--preferred/--no-preferred", default=None,
-              help="Use the heuristics' preferred operators (configurations choose for themselves).")
-@click.option("--time-limit", type=click.FloatRange(min=0, min_open=True), default=None, metavar="SECONDS",
-              help="Wall-clock limit for the whole command (parse, ground and search).")
-@click.option("--memory-limit", default=None, metavar="SIZE",
-              help="Address-space limit, e.g. 4G or 500M (MiB without a unit).")
-@click.option("--seed", type=int, default=None, help="Shuffle successors with this seed (tie-breaking).")
-@click.option("-q", "--quiet", is_flag=True, default=False, help="Print only the plan: no statistics, no status line.")
-@click.option("--plan-file", type=OutputPath(), default=None, metavar="PATH",
-              help="Also write the plan in IPC / Fast Downward format; kept up to date with every better "
-                   "plan while an anytime search (lama) runs.")
-@click.option("-o", "--output", "run_file", type=OutputPath(), default=None,
-              metavar="RUN.mcap",
-              help="Also write a run file (MCAP: the plan, the input files, settings, statistics) for "
-                   "`tamp validate` and `tamp replay`; default: none.")
-@click.option("--trace", is_flag=True, default=False, help="With -o, also record the state after every step.")
-@click.option("--strict", is_flag=True, default=False, help="Treat the checker's warnings as errors.")
-@click.option("--keep-irrelevant", is_flag=True, default=False,
-              help="Search the whole grounded task, also the facts and actions that cannot help reach the goal.")
-@stream_options
-def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_limit, memory_limit, seed,
-            quiet, plan_file, run_file, trace, strict, keep_irrelevant, algorithm, streams, stream_file, tau,
-            max_samples, explain, motion_planner, motion_time, gui) -> int:
+# the command line: data for click and for the plain reader (tampcli/commands/options.py)
+PARAMETERS = (
+    Argument("domain", InputFile()),
+    Argument("problem", InputFile()),
+    Option("-p", "--planner", default=DEFAULT_PLANNER, show_default=True, metavar="NAME",
+           help="A search (astar, gbfs, ...) or a named configuration (lama, lama-first, seq-opt-lmcut, ...); "
+                "`tamp planners` lists them. Or an expression with heuristics and options: 'astar(lmcut())', "
+                "'lazy-gbfs(hff, lmcount, preferred=true)'."),
+    Option("-H", "--heuristic", dest="heuristics", multiple=True, metavar="NAME",
+           help="Heuristic of the search; repeat to alternate several (greedy and lazy searches)."),
+    Option("--lazy", flag=True, default=False, help="Lazy evaluation for gbfs and wastar."),
+    Option("-w", "--weight", type=Real(min=0), metavar="W",
+           help="Weight of h in wastar / lazy-wastar (default 5) or astar (default 1)."),
+    Option("--preferred/--no-preferred",
+           help="Use the heuristics' preferred operators (configurations choose for themselves)."),
+    Option("--time-limit", type=Real(min=0, min_open=True), metavar="SECONDS",
+           help="Wall-clock limit for the whole command (parse, ground and search)."),
+    Option("--memory-limit", metavar="SIZE", help="Address-space limit, e.g. 4G or 500M (MiB without a unit)."),
+    Option("--seed", type=Integer(), help="Shuffle successors with this seed (tie-breaking)."),
+    Option("-q", "--quiet", flag=True, default=False, help="Print only the plan: no statistics, no status line."),
+    Option("--plan-file", type=OutputFile(), metavar="PATH",
+           help="Also write the plan in IPC / Fast Downward format; kept up to date with every better "
+                "plan while an anytime search (lama) runs."),
+    Option("-o", "--output", dest="run_file", type=OutputFile(), metavar="RUN.mcap",
+           help="Also write a run file (MCAP: the plan, the input files, settings, statistics) for "
+                "`tamp validate` and `tamp replay`; default: none."),
+    Option("--trace", flag=True, default=False, help="With -o, also record the state after every step."),
+    Option("--strict", flag=True, default=False, help="Treat the checker's warnings as errors."),
+    Option("--keep-irrelevant", flag=True, default=False,
+           help="Search the whole grounded task, also the facts and actions that cannot help reach the goal."),
+    *STREAM_OPTIONS,
+)
+
+
+def __getattr__(name):
+    # the click command, made on first use: a plain `tamp plan` never imports click (options.py)
+    if name == "command":
+        global command
+        command = click_command("plan", run, PARAMETERS)
+        return command
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def run(domain, problem, planner, heuristics, lazy, weight, preferred, time_limit, memory_limit, seed,
+        quiet, plan_file, run_file, trace, strict, keep_irrelevant, algorithm, streams, stream_file, tau,
+        max_samples, explain, motion_planner, motion_time, gui) -> int:
     """Find a plan for PROBLEM of DOMAIN.
 
     \b
@@ -112,9 +121,9 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
         try:
             with limits(None, memory_bytes):
                 return plan_command(domain, problem, "auto" if planner == DEFAULT_PLANNER else planner, time_limit,
-                                    plan_file, quiet, click.echo, run_file=run_file, trace=trace, strict=strict)
+                                    plan_file, quiet, echo, run_file=run_file, trace=trace, strict=strict)
         except MemoryError:
-            click.echo("no plan: memory limit reached", err=True)
+            echo("no plan: memory limit reached", err=True)
             return exitcodes.OUT_OF_MEMORY
     from ..streams.options import wants_streams
 
@@ -138,7 +147,7 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
 
     reg = registry()
     for message in reg.plugin_errors:
-        click.echo(f"warning: {message}", err=True)
+        echo(f"warning: {message}", err=True)
     reg.resolve(planner, tuple(heuristics))          # unknown names and contradictions fail before parsing
     reg.refuse_overrides(planner, dict(extra_options, lazy=lazy or None, weight=weight, preferred=preferred))
 
@@ -152,10 +161,10 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
             result = _search(task, planner, heuristics, quiet,
                              dict(options, on_plan=_plan_file_keeper(task, plan_file)))
     except OutOfTime:
-        click.echo("no plan: time limit reached before the search started", err=True)
+        echo("no plan: time limit reached before the search started", err=True)
         return exitcodes.OUT_OF_TIME
     except MemoryError:
-        click.echo("no plan: memory limit reached before the search started", err=True)
+        echo("no plan: memory limit reached before the search started", err=True)
         return exitcodes.OUT_OF_MEMORY
 
     described = _describe(reg, planner, heuristics, options)
@@ -176,9 +185,9 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     if not quiet:
         _print_statistics(task, result, plan, timings, left_out, described)
     if plan is None:
-        click.echo(MESSAGES.get(result.status.value, f"no plan: {result.status.value}"), err=True)
+        echo(MESSAGES.get(result.status.value, f"no plan: {result.status.value}"), err=True)
     elif result.status.value in ("out of time", "interrupted", "out of memory"):
-        click.echo(f"search stopped ({result.status.value}); the plan above is the best found", err=True)
+        echo(f"search stopped ({result.status.value}); the plan above is the best found", err=True)
     return result.exit_code
 
 
@@ -208,7 +217,7 @@ def _load(domain, problem, strict, timings, quiet, keep_irrelevant=False):
     timings["parse"] = clock() - start
     if not quiet:
         for w in warnings:
-            click.echo(w.render(), err=True)
+            echo(w.render(), err=True)
     start = clock()
     stats = GroundingStats()
     task = ground(domain_model, problem_model, stats, keep_irrelevant=keep_irrelevant)
@@ -291,7 +300,7 @@ def _write_outputs(plan, plan_file) -> None:
     width = len(str(len(plan)))
     label_width = max((len(s.label) for s in plan.steps), default=0)
     for i, step in enumerate(plan.steps, 1):
-        click.echo(f"{i:>{width}}  {step.label:<{label_width}}  {step.cost:g}")
+        echo(f"{i:>{width}}  {step.label:<{label_width}}  {step.cost:g}")
     if plan_file is not None:
         from ..atomic import write_text_atomically
 
@@ -361,6 +370,8 @@ class StatusLine:
         self.stats = stats
         self.planner = planner
         self.delay = delay
+        import threading  # only on a terminal: a plain run has no other use for it
+
         self.started = time.monotonic()
         self._lock = threading.Lock()
         self._stopped = False

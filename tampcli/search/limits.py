@@ -10,7 +10,6 @@ from __future__ import annotations
 import contextlib
 import re
 import signal
-import threading
 
 
 class OutOfTime(BaseException):
@@ -31,14 +30,17 @@ def parse_memory(text: str) -> int:
 
 @contextlib.contextmanager
 def limits(time_limit: float | None = None, memory_limit: int | None = None):
-    in_main = threading.current_thread() is threading.main_thread()
     old_handler = old_rlimit = None
     resource = None
-    if time_limit is not None and in_main:
+    if time_limit is not None:
         def on_alarm(signum, frame):
             raise OutOfTime()
-        old_handler = signal.signal(signal.SIGALRM, on_alarm)
-        signal.setitimer(signal.ITIMER_REAL, max(time_limit, 0.001))
+        try:
+            old_handler = signal.signal(signal.SIGALRM, on_alarm)
+        except ValueError:          # not the main thread (asking threading costs a small task 0.5 ms)
+            old_handler = None
+        else:
+            signal.setitimer(signal.ITIMER_REAL, max(time_limit, 0.001))
     if memory_limit is not None:
         try:
             import resource

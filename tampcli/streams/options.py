@@ -4,40 +4,38 @@ from __future__ import annotations
 
 import os
 
-import click
-
+from ..commands.options import Choice, InputFile, Integer, Option, Real
 from .algorithms import ALGORITHMS
 
 STREAM_FILE_NAMES = ("stream.pddl", "streams.pddl")
 CODE_FILE_NAMES = ("streams.py", "stream.py")
 
+# the options of stream planning (tampcli/commands/options.py: data for click and the plain reader)
+STREAM_OPTIONS = (
+    Option("--algorithm", type=Choice(sorted(ALGORITHMS)),
+           help="Plan with streams (PDDLStream), with this algorithm (default focused when a "
+                "stream file is found next to the domain)."),
+    Option("--streams", metavar="FILE.py|MODULE",
+           help="The stream code (default: streams.py next to the domain)."),
+    Option("--stream-file", type=InputFile(),
+           help="The stream declarations (default: stream.pddl next to the domain)."),
+    Option("--tau", type=Real(min=0, min_open=True), default=1.0, show_default=True,
+           help="Adaptive algorithm: a binding that failed n times is sampled with p ~ exp(-n / tau)."),
+    Option("--max-samples", type=Integer(min=1), metavar="N", help="Stop after N stream calls."),
+    Option("--explain", flag=True, default=False, help="Print the skeletons tried and per-stream statistics."),
+    Option("--motion-planner", metavar="NAME",
+           help="Robot problems: OMPL's geometric planner for the motion streams (default rrtconnect; "
+                "`tamp planners` lists them: rrt, rrtstar, prm, prmstar, bitstar, kpiece1 ...)."),
+    Option("--motion-time", type=Real(min=0, min_open=True), metavar="SECONDS",
+           help="Robot problems: the time limit of one motion query (default 2)."),
+    Option("--gui", flag=True, default=False, help="Robot problems: show the pybullet world while planning (needs a display)."),
+)
+
 
 def stream_options(command):
-    """The options of stream planning, as a decorator for a click command."""
-    options = [
-        click.option("--algorithm", type=click.Choice(sorted(ALGORITHMS)), default=None,
-                     help="Plan with streams (PDDLStream), with this algorithm (default focused when a "
-                          "stream file is found next to the domain)."),
-        click.option("--streams", "streams", default=None, metavar="FILE.py|MODULE",
-                     help="The stream code (default: streams.py next to the domain)."),
-        click.option("--stream-file", default=None, type=click.Path(exists=True, dir_okay=False),
-                     help="The stream declarations (default: stream.pddl next to the domain)."),
-        click.option("--tau", type=click.FloatRange(min=0, min_open=True), default=1.0, show_default=True,
-                     help="Adaptive algorithm: a binding that failed n times is sampled with p ~ exp(-n / tau)."),
-        click.option("--max-samples", type=click.IntRange(min=1), default=None, metavar="N",
-                     help="Stop after N stream calls."),
-        click.option("--explain", is_flag=True, default=False,
-                     help="Print the skeletons tried and per-stream statistics."),
-        click.option("--motion-planner", default=None, metavar="NAME",
-                     help="Robot problems: OMPL's geometric planner for the motion streams (default rrtconnect; "
-                          "`tamp planners` lists them: rrt, rrtstar, prm, prmstar, bitstar, kpiece1 ...)."),
-        click.option("--motion-time", type=click.FloatRange(min=0, min_open=True), default=None, metavar="SECONDS",
-                     help="Robot problems: the time limit of one motion query (default 2)."),
-        click.option("--gui", is_flag=True, default=False,
-                     help="Robot problems: show the pybullet world while planning (needs a display)."),
-    ]
-    for option in reversed(options):
-        command = option(command)
+    """The stream options as a decorator for a click command."""
+    for option in reversed(STREAM_OPTIONS):
+        command = option.decorator()(command)
     return command
 
 
