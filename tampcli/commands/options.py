@@ -2,7 +2,7 @@
 command line is read from them without importing click.
 
 `tamp plan` is what a user (and a benchmark script) runs hundreds of times on small tasks, and
-importing click is about a sixth of such a run (docs/performance.md). So `tamp plan`'s parameters
+importing click was an eighth of such a run (docs/performance.md). So `tamp plan`'s parameters
 are declared here once, in a small vocabulary click understands, and two readers share them:
 - `click_command` makes the click command, which every run with --help, a mistake, or anything
   unusual goes through, with click's messages and exit codes;
