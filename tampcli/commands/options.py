@@ -154,11 +154,11 @@ class Option:
         if self.on_off:
             self.on, self.off = names[0].split("/")
             self.spellings = {self.on: True, self.off: False}
-            longest = self.on
+            first_long = self.on
         else:
             self.spellings = {name: True for name in names}
-            longest = max(names, key=len)
-        self.dest = dest or longest.lstrip("-").replace("-", "_")
+            first_long = next((name for name in names if name.startswith("--")), names[0])   # click's rule
+        self.dest = dest or first_long.lstrip("-").replace("-", "_").lower()
 
     def decorator(self):
         import click
