@@ -17,8 +17,8 @@ def _terminate_as_interrupt(signum, frame):
     raise KeyboardInterrupt
 
 
-def run_to_exit(command, argv) -> None:
-    """Run `command()` and exit with its code: an int it returns (0 otherwise), the error code of
+def run_to_exit(command, argv: list[str]) -> None:
+    """Run `command()` (for the command line `argv`) and exit with its code: an int it returns (0 otherwise), the error code of
     a TampError it raises (tampcli/lang/errors.py), 130 on Ctrl-C or SIGTERM, 30 on a bug. With
     --debug (or TAMP_DEBUG set) errors are raised with their traceback instead."""
     # SIGTERM (`timeout`, a batch system, a CI runner) ends a command as Ctrl-C does: an anytime
@@ -28,7 +28,7 @@ def run_to_exit(command, argv) -> None:
     except ValueError:              # not the main thread: signals are not ours to handle
         previous = None
     try:
-        code = _run(command, sys.argv if argv is None else argv)
+        code = _run(command, argv)
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
