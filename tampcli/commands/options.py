@@ -168,8 +168,9 @@ class Option:
         if self.flag:
             extra["is_flag"] = True
         elif not self.on_off:
-            if self.type.click() is not None:
-                extra["type"] = self.type.click()
+            click_type = self.type.click()
+            if click_type is not None:
+                extra["type"] = click_type
             if self.metavar:
                 extra["metavar"] = self.metavar
         if self.multiple:
@@ -179,13 +180,18 @@ class Option:
         return click.option(*declared, default=self.default, help=self.help, **extra)
 
 
+def with_parameters(callback, parameters):
+    """`callback` with click's decorators for `parameters`, in their order on the command line."""
+    for parameter in reversed(parameters):
+        callback = parameter.decorator()(callback)
+    return callback
+
+
 def click_command(name: str, callback, parameters):
     """The click command running `callback` with `parameters`; its help is the callback's docstring."""
     import click
 
-    for parameter in reversed(parameters):
-        callback = parameter.decorator()(callback)
-    return click.command(name)(callback)
+    return click.command(name)(with_parameters(callback, parameters))
 
 
 def read_plain(argv: list[str], parameters) -> dict | None:

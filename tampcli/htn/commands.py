@@ -5,7 +5,7 @@
     ...
     return validate_command(domain, problem, plan_file, echo)
 
-`echo(text, err=False)` prints (click.echo). The plan goes to stdout in the IPC 2020 HTN
+`echo(text, err=False)` prints (tampcli.console.echo). The plan goes to stdout in the IPC 2020 HTN
 format, and to `plan_file` (written to a temporary name, then renamed), and `run_file` gets the
 run (MCAP, with the decomposition on /htn/decomposition); statistics go to stderr.
 Both return the exit code of tampcli/exitcodes.py.

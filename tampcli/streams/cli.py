@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import click
+from ..console import echo
 
 
 VALUE_WIDTH = 70
@@ -35,7 +35,7 @@ def plan_with_streams(domain: str, problem: str | None, *, algorithm: str | None
     configure_geometry(task, geometry or {}, seed or 0)
     if not quiet:
         for w in task.warnings:
-            click.echo(w.render(), err=True)
+            echo(w.render(), err=True)
     solution = solve_task(task, algorithm=algorithm or DEFAULT_ALGORITHM, planner=planner or DEFAULT_PLANNER,
                           heuristics=tuple(heuristics) if heuristics else None, seed=seed or 0,
                           time_limit=time_limit, max_samples=max_samples, tau=tau, search_options=search_options,
@@ -55,7 +55,7 @@ def plan_with_streams(domain: str, problem: str | None, *, algorithm: str | None
         print_statistics(solution)
     text = solution.report(explain)
     if text:
-        click.echo(text, err=solution.plan is None)
+        echo(text, err=solution.plan is None)
     return solution.exit_code
 
 
@@ -86,7 +86,7 @@ def print_plan(plan, quiet: bool = False) -> None:
     label_width = max((len(s.label) for s in plan.steps), default=0)
     shown: set[str] = set()
     for i, step in enumerate(plan.steps, 1):
-        click.echo(f"{i:>{width}}  {step.label:<{label_width}}  {step.cost:g}")
+        echo(f"{i:>{width}}  {step.label:<{label_width}}  {step.cost:g}")
         if quiet:
             continue
         for name, entry in (step.values or {}).items():
@@ -96,7 +96,7 @@ def print_plan(plan, quiet: bool = False) -> None:
             text = str(entry["value"])
             if len(text) > VALUE_WIDTH:
                 text = text[:VALUE_WIDTH - 3] + "..."
-            click.echo(f"{'':>{width}}      {name} = {text}  ({entry['stream']} {' '.join(entry['inputs'])})")
+            echo(f"{'':>{width}}      {name} = {text}  ({entry['stream']} {' '.join(entry['inputs'])})")
 
 
 def print_statistics(solution) -> None:
@@ -177,7 +177,7 @@ def _robot_record(plan, task):
     try:
         segments = execution(plan)
     except ExecutionError as exc:       # the plan is still worth recording; its motion is not
-        click.echo(f"warning: the run file records no robot motion: {exc}", err=True)
+        echo(f"warning: the run file records no robot motion: {exc}", err=True)
         return None
     scene, world = geometry.scene, geometry.world
     with world.saved():                 # the streams' world: later calls must find it as it was

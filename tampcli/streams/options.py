@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 
-from ..commands.options import Choice, InputFile, Integer, Option, Real
+from ..commands.options import Choice, InputFile, Integer, Option, Real, with_parameters
 from .algorithms import ALGORITHMS
 
 STREAM_FILE_NAMES = ("stream.pddl", "streams.pddl")
@@ -34,9 +34,7 @@ STREAM_OPTIONS = (
 
 def stream_options(command):
     """The stream options as a decorator for a click command."""
-    for option in reversed(STREAM_OPTIONS):
-        command = option.decorator()(command)
-    return command
+    return with_parameters(command, STREAM_OPTIONS)
 
 
 def wants_streams(domain: str, algorithm: str | None, streams: str | None, stream_file: str | None) -> bool:
