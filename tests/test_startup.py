@@ -21,7 +21,7 @@ GRIPPER = Path(__file__).parent / "data" / "gripper"
 # decimal action costs), click (a plain command line is read without it: tampcli/commands/options.py),
 # typing (annotations only) and threading (the live status line, only on a terminal)
 NOT_FOR_CLASSICAL = ("click", "typing", "threading", "rich", "lark", "tampcli.lang.lalr.runtime", "tampcli.lang.lalr.lexer",
-                     "tampcli.lang.lalr.pddl_tables", "tampcli.lang.syntax_errors", "tampcli.streams.cli", "tampcli.streams.bindings", "tampcli.lang.stream_model",
+                     "tampcli.lang.lalr.pddl_tables", "tampcli.lang.syntax_errors", "tampcli.streams.cli", "tampcli.streams.stream_code", "tampcli.lang.stream_model",
                      "tampcli.lang.hddl_model", "tampcli.htn", "tampcli.geometry", "tampcli.record", "pybullet",
                      "ompl", "mcap", "numpy", "fractions", "decimal", "_decimal")
 

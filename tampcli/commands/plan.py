@@ -143,7 +143,7 @@ def run(domain, problem, planner, heuristics, lazy, weight, preferred, time_limi
     if robot_flags:
         raise UsageError(f"{', '.join(robot_flags)}: only for robot problems (streams with a scene); "
                          f"{domain} is a classical problem")
-    from ..registry import registry
+    from ..search.registry import registry
 
     reg = registry()
     for message in reg.plugin_errors:

@@ -21,9 +21,9 @@ def command(as_json: bool) -> int:
     """List every registered planner: configurations, searches and heuristics, with what they support.
 
     Third-party packages add entries through the `tamp.planners` entry-point group
-    (see tampcli/registry.py for the protocol).
+    (see tampcli/search/registry.py for the protocol).
     """
-    from ..registry import registry
+    from ..search.registry import registry
 
     from ..search.spec import format_planner
 
@@ -78,10 +78,10 @@ def command(as_json: bool) -> int:
         if not table.rows and kind == "motion":
             console.print(escape("none: OMPL's Python bindings are not installed (pip install 'tamp[robot]')"),
                           soft_wrap=True)
-    from ..heuristics import kernel
+    from ..search.heuristics import kernel
 
     if kernel.available():
-        console.print("hmax, hadd, hff and lmcut run compiled (tampcli/heuristics/*.c)")
+        console.print("hmax, hadd, hff and lmcut run compiled (tampcli/search/heuristics/*.c)")
     else:
         why = ("TAMP_PURE_PYTHON is set" if kernel.Exploration and kernel.LMCut
                else "tamp was built without a C compiler")

@@ -8,7 +8,7 @@
   from its precondition and its subtasks' `reached` facts to its task's. The goal is `reached`
   of every task and the problem's goal; a node's state sets `reached` of every task that is not
   in its network, so what remains to be shown reachable is exactly the network. h_FF / h_add of
-  tampcli.heuristics then estimate the actions still needed, from the current state. A task
+  tampcli.search.heuristics then estimate the actions still needed, from the current state. A task
   that cannot be reached in this relaxation cannot be done at all: the node is a dead end.
 """
 from __future__ import annotations
@@ -45,8 +45,8 @@ class RelaxedComposition:
     """`evaluate(state, network_mask)`: the network mask has bit `task` set for each task in it."""
 
     def __init__(self, htn: HtnTask, kind: str = "rc-ff"):
-        from ..heuristics.hadd import HAdd
-        from ..heuristics.hff import HFF
+        from ..search.heuristics.hadd import HAdd
+        from ..search.heuristics.hff import HFF
 
         cl = htn.classical
         n = len(cl.facts)

@@ -23,7 +23,7 @@ from __future__ import annotations
 import heapq
 import time
 
-from ..heuristics import DEAD_END
+from ..search.heuristics import DEAD_END
 from .decomposition import APPLY, DECOMPOSE
 from .dfs import successor_function
 from .heuristics import HEURISTICS, RelaxedComposition, tdg_costs

@@ -1,8 +1,8 @@
 """Classical heuristic search over grounded tasks (tampcli.ground.task.Task).
 
-Each search is a plugin named in tampcli.registry; `solve(task, planner, heuristics, **options)`
+Each search is a plugin named in tampcli.search.registry; `solve(task, planner, heuristics, **options)`
 runs one by name. Searches work on int bitset states through the successor generator
-(successors.py) and know heuristics only through the protocol of tampcli.heuristics.
+(successors.py) and know heuristics only through the protocol of tampcli.search.heuristics.
 """
 from .context import SearchContext, SearchOptions
 from .result import SearchResult, Statistics, Status

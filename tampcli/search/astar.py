@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from heapq import heappop, heappush
 
-from ..heuristics import DEAD_END, adapt_cost
+from .heuristics import DEAD_END, adapt_cost
 from .context import weight_ratio
 from .lazy import lazy_wastar
 from .result import SearchResult, Status

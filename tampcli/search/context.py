@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
-from ..heuristics import DEAD_END
+from .heuristics import DEAD_END
 from .result import SearchResult, Statistics, Status
 
 TYPE_CHECKING = False   # typing costs ~2 ms of start-up (docs/performance.md); type checkers take this as true
@@ -25,7 +25,7 @@ class SearchOptions:
     lazy: bool = False                  # greedy search: lazy evaluation (FD's lazy_greedy)
     preferred: bool = False             # use the heuristics' preferred operators
     seed: int | None = None             # shuffle successors with this seed (None: action order)
-    cost_type: str = "normal"           # the costs g and the heuristics see (see tampcli.heuristics)
+    cost_type: str = "normal"           # the costs g and the heuristics see (see tampcli.search.heuristics)
     bound: int | None = None            # prune paths whose real cost reaches this
     reopen_closed: bool = True
     boost: int = 1000                   # preferred-operator queue boost on progress (FD's default)

@@ -5,7 +5,7 @@ dry, which proves nothing, unless the option `fallback` asks for FF's rescue, a 
 best-first search from scratch."""
 from __future__ import annotations
 
-from ..heuristics import DEAD_END
+from .heuristics import DEAD_END
 from .gbfs import eager_greedy
 from .result import SearchResult, Status
 from .space import SearchSpace

@@ -4,7 +4,7 @@ alternating between one open list per heuristic and one per preferred-operator h
 exhausting the open lists proves the task unsolvable (dead ends are pruned only when safe)."""
 from __future__ import annotations
 
-from ..heuristics import DEAD_END
+from .heuristics import DEAD_END
 from .lazy import lazy_greedy
 from .openlists import Alternation
 from .result import SearchResult, Status

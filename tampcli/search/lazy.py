@@ -6,7 +6,7 @@ Complete: exhausting the queues (with the bound, if any) proves that no (cheaper
 from __future__ import annotations
 
 
-from ..heuristics import DEAD_END, adapt_cost
+from .heuristics import DEAD_END, adapt_cost
 from .context import weight_ratio
 from .openlists import Alternation
 from .result import SearchResult, Status

@@ -24,7 +24,7 @@ def solve(task, planner: str = "lama-first", heuristics=(), statistics: Statisti
     `on_plan(cost, action ids)` hears of every plan as soon as it is found, each cheaper than the
     last (an anytime search finds several): `tamp plan --plan-file` keeps the file up to date with it.
     """
-    from ..registry import registry
+    from .registry import registry
 
     reg = registry()
     search_entry, heuristic_entries, fixed = reg.resolve(planner, tuple(heuristics))

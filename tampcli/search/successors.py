@@ -13,7 +13,7 @@ from __future__ import annotations
 import os
 from collections import Counter, defaultdict
 
-from ..heuristics.relaxed import state_facts
+from .heuristics.relaxed import state_facts
 
 
 class SuccessorGenerator:

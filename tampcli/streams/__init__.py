@@ -22,7 +22,7 @@ from .algorithms import ALGORITHMS, DEFAULT_ALGORITHM
 
 def __getattr__(name):  # the heavier parts load on first use, so `tamp plan --help` stays fast
     if name == "StreamProblem":
-        from .bindings import StreamProblem
+        from .stream_code import StreamProblem
         return StreamProblem
     if name == "StreamSolution":
         from .result import StreamSolution
@@ -40,7 +40,7 @@ def load_task(domain: str | os.PathLike, problem: str | os.PathLike | None = Non
               stream_file: str | os.PathLike | None = None,
               streams: str | ModuleType | None = None, strict: bool = False):
     """Parse, check and bind a PDDLStream problem (files found by the convention unless given)."""
-    from .bindings import find_files
+    from .stream_code import find_files
     from .loading import load
 
     module = streams if isinstance(streams, ModuleType) else None
@@ -74,7 +74,7 @@ def solve_task(task, *, algorithm: str = DEFAULT_ALGORITHM, planner: str = DEFAU
     """Plan for a loaded StreamTask (see `load_task`); `time_limit` (seconds) and `memory_limit`
     (bytes) hold for the whole run, which applies them itself (do not nest it in another
     `tampcli.search.limits`: one alarm would cancel the other)."""
-    from ..registry import registry
+    from ..search.registry import registry
     from ..search.limits import OutOfTime, limits
     from .algorithms import algorithm as find_algorithm
     from .engine import Run, StreamOptions

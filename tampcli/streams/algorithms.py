@@ -26,9 +26,9 @@ ALGORITHMS = {a.name: a for a in (
                          "skeleton needs; on failure block what was called and plan again",
               "tampcli.streams.focused:focused"),
     Algorithm("binding", "focused, with a queue of skeletons whose bindings share samples",
-              "tampcli.streams.binding:binding"),
+              "tampcli.streams.adaptive:binding"),
     Algorithm("adaptive", "binding, choosing between planning and sampling by time spent and by "
-                          "p ~ exp(-failures / tau)", "tampcli.streams.binding:adaptive"),
+                          "p ~ exp(-failures / tau)", "tampcli.streams.adaptive:adaptive"),
 )}
 
 # focused by default: on the robot examples its worst cases are far shorter (benchmarks/bench_robot.py),

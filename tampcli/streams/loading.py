@@ -19,7 +19,7 @@ from ..lang.errors import Diagnostic, SourceError, TampError
 from ..lang.model import Atom, Domain, FunctionDef, PredicateDef, Problem, TypedName, is_variable
 from ..lang.stream_checks import changed_predicates, check_streams, stream_problem_options
 from ..lang.stream_model import StreamFile
-from .bindings import CodeBindings, StreamFiles, StreamProblem, bind, load_module, module_problem, problem_values
+from .stream_code import CodeBindings, StreamFiles, StreamProblem, bind, load_module, module_problem, problem_values
 from .facts import FactIndex
 from .values import ValueTable
 

@@ -204,7 +204,7 @@ def validate_run_file(run, streams=None, allow_attached_code: bool = False) -> S
     from pathlib import Path
 
     from ..lang.errors import TampError
-    from .bindings import load_module
+    from .stream_code import load_module
     from .loading import load_texts
 
     for role in ("domain", "stream"):

@@ -6,7 +6,7 @@ import pytest
 
 from tampcli import exitcodes
 from tampcli.lang.errors import UsageError
-from tampcli.registry import registry
+from tampcli.search.registry import registry
 from tampcli.search.spec import format_planner, parse_planner
 
 from test_search_cli import GRIPPER, tamp

@@ -71,10 +71,10 @@ def test_unsolvable_and_incomplete_exit_codes(capsys):
 
 
 def test_unsupported_feature_exit_code(capsys, monkeypatch):
-    from tampcli.registry import Capabilities, Entry, registry
+    from tampcli.search.registry import Capabilities, Entry, registry
 
     monkeypatch.setitem(registry().entries, "test-no-conditional", Entry(
-        "heuristic", "test-no-conditional", "refuses conditional effects", "tampcli.heuristics.hmax:HMax",
+        "heuristic", "test-no-conditional", "refuses conditional effects", "tampcli.search.heuristics.hmax:HMax",
         Capabilities(conditional_effects=False)))
     code, out, err = tamp(capsys, "plan", *BRIEFCASE, "-p", "astar", "-H", "test-no-conditional")
     assert code == exitcodes.UNSUPPORTED
@@ -194,7 +194,7 @@ def test_sigterm_stops_an_anytime_search_with_its_plan_file_already_written(tmp_
 
 
 def test_planners_says_whether_the_heuristics_run_compiled(capsys, monkeypatch):
-    from tampcli.heuristics import kernel
+    from tampcli.search.heuristics import kernel
 
     monkeypatch.setenv("TAMP_PURE_PYTHON", "1")
     _, out, _ = tamp(capsys, "planners")

@@ -79,8 +79,8 @@ def test_lama_improves_until_optimal():
 def test_anytime_plans_get_strictly_cheaper():
     from tampcli.search.context import SearchContext, SearchOptions
     from tampcli.search.lama import iterated
-    from tampcli.heuristics.hff import HFF
-    from tampcli.heuristics.lmcount import LandmarkCount
+    from tampcli.search.heuristics.hff import HFF
+    from tampcli.search.heuristics.lmcount import LandmarkCount
 
     for task in [pt.roads(), *RANDOM]:
         if task.has_conditional_effects:
@@ -119,11 +119,11 @@ def test_options_reach_the_search():
 
 
 def test_a_part_that_cannot_handle_a_feature_is_refused(monkeypatch):
-    from tampcli.registry import Capabilities, Entry, registry
+    from tampcli.search.registry import Capabilities, Entry, registry
 
     reg = registry()
     monkeypatch.setitem(reg.entries, "test-strips-only", Entry(
-        "heuristic", "test-strips-only", "no conditional effects, no axioms", "tampcli.heuristics.hmax:HMax",
+        "heuristic", "test-strips-only", "no conditional effects, no axioms", "tampcli.search.heuristics.hmax:HMax",
         Capabilities(admissible=True, conditional_effects=False, axioms=False)))
     for task, words in ((pt.briefcase(), "conditional effects"), (pt.lights(), "derived predicates")):
         with pytest.raises(UnsupportedError) as info:

@@ -3,7 +3,7 @@ import pytest
 
 import planning_tasks as pt
 from tampcli import exitcodes
-from tampcli.registry import Capabilities, Registry, registry
+from tampcli.search.registry import Capabilities, Registry, registry
 from tampcli.search import Status, solve
 from tampcli.search.limits import limits, parse_memory
 from tampcli.search.result import SearchResult
@@ -79,7 +79,7 @@ def test_plugins_join_through_entry_points(monkeypatch):
 
     def register(reg):
         calls.append(reg)
-        reg.add_heuristic("test-zero", "always 0", "tampcli.heuristics.blind:Blind", Capabilities(admissible=True))
+        reg.add_heuristic("test-zero", "always 0", "tampcli.search.heuristics.blind:Blind", Capabilities(admissible=True))
 
         def first_plan(ctx):
             result = solve(ctx.task, "bfs")

@@ -114,7 +114,7 @@ def test_an_impossible_region_is_explained(tmp_path):
 
 @pytest.mark.parametrize("algorithm", ALGORITHMS)
 def test_fluent_streams_are_called_in_the_state_the_plan_reaches(algorithm):
-    import tampcli.streams.bindings as bindings
+    import tampcli.streams.stream_code as bindings
 
     module = bindings.load_module(str(DATA / "lift" / "streams.py"))
     module.CALLS.clear()

@@ -10,7 +10,7 @@ import pytest
 from streams_helpers import EXAMPLES
 from tampcli.lang import SourceError, parse_text
 from tampcli.lang.errors import UsageError
-from tampcli.streams.bindings import bind, find_files, python_name
+from tampcli.streams.stream_code import bind, find_files, python_name
 from tampcli.streams.protocol import Code, Sampler, StreamCodeError, number, truth
 from tampcli.streams.values import Origin, ValueTable, from_json, to_json
 

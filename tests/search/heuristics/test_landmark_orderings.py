@@ -2,9 +2,9 @@
 from __future__ import annotations
 
 import planning_tasks as pt
-from tampcli.heuristics.landmarks import LandmarkGraph, _exclusive_groups
-from tampcli.heuristics.lmcount import LandmarkCount
-from tampcli.heuristics.relaxed import RelaxedTask
+from tampcli.search.heuristics.landmarks import LandmarkGraph, _exclusive_groups
+from tampcli.search.heuristics.lmcount import LandmarkCount
+from tampcli.search.heuristics.relaxed import RelaxedTask
 
 
 def delivery(package_at: str, truck_at: str, package_to: str, truck_to: str):

@@ -2,16 +2,16 @@
 import pytest
 
 import planning_tasks as pt
-from tampcli.heuristics import DEAD_END
-from tampcli.heuristics.blind import Blind
-from tampcli.heuristics.goalcount import GoalCount
-from tampcli.heuristics.hadd import HAdd
-from tampcli.heuristics.hff import HFF
-from tampcli.heuristics.hmax import HMax
-from tampcli.heuristics.landmarks import LandmarkGraph
-from tampcli.heuristics.lmcount import LandmarkCount
-from tampcli.heuristics.lmcut import LMCut
-from tampcli.heuristics.relaxed import RelaxedTask
+from tampcli.search.heuristics import DEAD_END
+from tampcli.search.heuristics.blind import Blind
+from tampcli.search.heuristics.goalcount import GoalCount
+from tampcli.search.heuristics.hadd import HAdd
+from tampcli.search.heuristics.hff import HFF
+from tampcli.search.heuristics.hmax import HMax
+from tampcli.search.heuristics.landmarks import LandmarkGraph
+from tampcli.search.heuristics.lmcount import LandmarkCount
+from tampcli.search.heuristics.lmcut import LMCut
+from tampcli.search.heuristics.relaxed import RelaxedTask
 
 HAND = [pt.gripper(2), pt.blocks(3), pt.roads(), pt.briefcase(), pt.lights(), pt.one_token(), pt.no_achiever(),
         pt.trivial()]
@@ -203,7 +203,7 @@ def _ipc_task(domain: str, problem: str):
     from tampcli.ground import ground
     from tampcli.lang import load_task
 
-    folder = Path(__file__).parent.parent / "data" / domain
+    folder = Path(__file__).parents[2] / "data" / domain
     return ground(*load_task(folder / "domain.pddl", folder / f"{problem}.pddl")[:2])
 
 

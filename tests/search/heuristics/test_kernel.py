@@ -1,4 +1,4 @@
-"""The compiled heuristics (tampcli/heuristics/_exploration.c, _lmcut.c) give what the Python code
+"""The compiled heuristics (tampcli/search/heuristics/_exploration.c, _lmcut.c) give what the Python code
 gives: the same cost and supporter of every fact, the same h_max, h_add, h_FF and LM-cut, the same
 preferred operators in the same order, the same LM-cut of a successor from its parent's cuts, on
 states sampled from every tests/data domain (action costs, conditional effects, negative
@@ -8,12 +8,12 @@ from __future__ import annotations
 import pytest
 from test_hff_reference import DOMAINS, ground_data, sampled_states
 
-from tampcli.heuristics import kernel
-from tampcli.heuristics.hadd import HAdd, additive_exploration, exploration_tables
-from tampcli.heuristics.hff import HFF
-from tampcli.heuristics.hmax import HMax
-from tampcli.heuristics.lmcut import LMCut
-from tampcli.heuristics.relaxed import RelaxedTask
+from tampcli.search.heuristics import kernel
+from tampcli.search.heuristics.hadd import HAdd, additive_exploration, exploration_tables
+from tampcli.search.heuristics.hff import HFF
+from tampcli.search.heuristics.hmax import HMax
+from tampcli.search.heuristics.lmcut import LMCut
+from tampcli.search.heuristics.relaxed import RelaxedTask
 
 pytestmark = pytest.mark.skipif(
     kernel.Exploration is None or kernel.LMCut is None,

@@ -1,6 +1,6 @@
 """h_add and h_FF against plain reference computations, on states sampled from the tests/data domains.
 
-The fast exploration (tampcli/heuristics/hadd.py) shares partial sums of preconditions, skips the
+The fast exploration (tampcli/search/heuristics/hadd.py) shares partial sums of preconditions, skips the
 moves of a group once a cheaper fact of the group has made them, and stops at the last goal; the
 references below do none of that: h_add is the least fixpoint of its equations, found by sweeping
 over every operator until nothing changes, and the relaxed plan follows, from the goals back, the
@@ -18,13 +18,13 @@ from pathlib import Path
 import pytest
 
 import planning_tasks as pt
-from tampcli.heuristics import DEAD_END
-from tampcli.heuristics.hadd import HAdd, additive_exploration
-from tampcli.heuristics.hff import HFF
-from tampcli.heuristics.hmax import HMax
-from tampcli.heuristics.relaxed import INFINITY, RelaxedTask
+from tampcli.search.heuristics import DEAD_END
+from tampcli.search.heuristics.hadd import HAdd, additive_exploration
+from tampcli.search.heuristics.hff import HFF
+from tampcli.search.heuristics.hmax import HMax
+from tampcli.search.heuristics.relaxed import INFINITY, RelaxedTask
 
-DATA = Path(__file__).resolve().parent.parent / "data"
+DATA = Path(__file__).resolve().parents[2] / "data"
 DOMAINS = ["gripper", "blocks", "logistics00", "satellite", "rovers", "depots", "storage", "freecell",
            "visitall", "childsnack", "elevators", "miconic-fulladl", "briefcaseworld", "psr-middle",
            "sokoban", "schedule", "mprime", "parcprinter"]

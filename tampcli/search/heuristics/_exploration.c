@@ -1,9 +1,9 @@
 /* h_add's relaxed exploration and h_FF's relaxed plan, compiled.
  *
- * This is tampcli/heuristics/hadd.py's `additive_exploration` and hff.py's walk back, step for
+ * This is tampcli/search/heuristics/hadd.py's `additive_exploration` and hff.py's walk back, step for
  * step: the same trigger lists (built in Python by hadd.exploration_tables and flattened by
  * kernel.py), walked in the same order, with the same tie rules, so every cost, supporter,
- * h value and preferred operator is the one the Python code gives (tests/heuristics/
+ * h value and preferred operator is the one the Python code gives (tests/search/heuristics/
  * test_kernel.py compares them state by state). The Python code is the reference and the
  * documentation; read it first. Order matters beyond the tie rules: a free operator (an axiom,
  * an action of cost 0) keeps a fact it reached first, so the facts of one cost are settled in the
@@ -585,7 +585,7 @@ static PyMethodDef Exploration_methods[] = {
 
 static PyTypeObject ExplorationType = {
     PyVarObject_HEAD_INIT(NULL, 0)
-    .tp_name = "tampcli.heuristics._exploration.Exploration",
+    .tp_name = "tampcli.search.heuristics._exploration.Exploration",
     .tp_basicsize = sizeof(Exploration),
     .tp_dealloc = (destructor)Exploration_dealloc,
     .tp_flags = Py_TPFLAGS_DEFAULT,
@@ -597,7 +597,7 @@ static PyTypeObject ExplorationType = {
 
 static struct PyModuleDef module = {
     PyModuleDef_HEAD_INIT, "_exploration",
-    "The compiled relaxed exploration (see tampcli/heuristics/kernel.py).", -1, NULL,
+    "The compiled relaxed exploration (see tampcli/search/heuristics/kernel.py).", -1, NULL,
 };
 
 PyMODINIT_FUNC

@@ -1,8 +1,8 @@
-/* LM-cut, compiled: tampcli/heuristics/lmcut.py step for step (read it first: it is the
+/* LM-cut, compiled: tampcli/search/heuristics/lmcut.py step for step (read it first: it is the
  * reference and says why each rule is there). The same first h_max exploration, the same goal
  * operator's supporter, the same plateau marking with its tie rule, the same cut, the same
  * incremental h_max update after each cut, and the same reuse of the parent's cuts for a
- * successor; tests/heuristics/test_kernel.py compares the values state by state.
+ * successor; tests/search/heuristics/test_kernel.py compares the values state by state.
  *
  * Order matters even where it seems not to: the h_max update after a cut starts from the cut's
  * operators in turn, and one may lower the supporter of another before that one is looked at, so
@@ -583,18 +583,18 @@ static PyMethodDef LMCut_methods[] = {
 
 static PyTypeObject LMCutType = {
     PyVarObject_HEAD_INIT(NULL, 0)
-    .tp_name = "tampcli.heuristics._lmcut.LMCut",
+    .tp_name = "tampcli.search.heuristics._lmcut.LMCut",
     .tp_basicsize = sizeof(LMCut),
     .tp_dealloc = (destructor)LMCut_dealloc,
     .tp_flags = Py_TPFLAGS_DEFAULT,
-    .tp_doc = "LM-cut over one task's relaxed operators (see tampcli/heuristics/lmcut.py)",
+    .tp_doc = "LM-cut over one task's relaxed operators (see tampcli/search/heuristics/lmcut.py)",
     .tp_methods = LMCut_methods,
     .tp_init = (initproc)LMCut_init,
     .tp_new = PyType_GenericNew,
 };
 
 static struct PyModuleDef module = {
-    PyModuleDef_HEAD_INIT, "_lmcut", "LM-cut compiled (see tampcli/heuristics/kernel.py).", -1,
+    PyModuleDef_HEAD_INIT, "_lmcut", "LM-cut compiled (see tampcli/search/heuristics/kernel.py).", -1,
     NULL, NULL, NULL, NULL, NULL,
 };
 

@@ -23,7 +23,7 @@ ExplorationTables = namedtuple("ExplorationTables", (
     "sum_parts",                # tuple: partial sum (by id - n_facts) -> its two parts
 ), module=__name__)
 ExplorationTables.__doc__ = """The trigger lists the exploration walks (see exploration_tables); the compiled kernel
-(tampcli/heuristics/kernel.py) walks the same lists in the same order."""
+(tampcli/search/heuristics/kernel.py) walks the same lists in the same order."""
 
 
 def exploration_tables(rt) -> ExplorationTables:

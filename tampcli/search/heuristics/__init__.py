@@ -1,4 +1,4 @@
-"""Heuristics: estimates of the cost from a state to the goal, each a named plugin (tampcli.registry).
+"""Heuristics: estimates of the cost from a state to the goal, each a named plugin (tampcli.search.registry).
 
 The protocol a heuristic follows, so that a search can use any of them without knowing which:
 

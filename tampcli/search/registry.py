@@ -7,7 +7,7 @@ together and refuse, with UnsupportedError, a combination that cannot handle the
 Three kinds of entry, each with a one-line description and its Capabilities:
 
 * heuristic: `factory(task, cost_type="normal")` returns an object following the protocol of
-  tampcli.heuristics (`evaluate(state)`, optional preferred operators, path dependence);
+  tampcli.search.heuristics (`evaluate(state)`, optional preferred operators, path dependence);
 * search: `search(ctx: tampcli.search.context.SearchContext) -> SearchResult`, taking between
   `heuristics[0]` and `heuristics[1]` heuristics (None: any number) from `ctx.heuristics()`;
 * configuration: a search with fixed heuristics and options (`--planner lama-first`), usable
@@ -23,7 +23,7 @@ entry point in the group "tamp.planners" whose object is a function taking the R
     myplanner = "my_package.tamp_plugin:register"
 
     # my_package/tamp_plugin.py
-    from tampcli.registry import Capabilities
+    from tampcli.search.registry import Capabilities
     def register(registry):
         registry.add_heuristic("hmine", "my heuristic", "my_package.heuristic:MyHeuristic",
                                Capabilities(conditional_effects=False))
@@ -40,7 +40,7 @@ import importlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from .lang.errors import UnsupportedError, UsageError
+from ..lang.errors import UnsupportedError, UsageError
 
 TYPE_CHECKING = False   # typing costs ~2 ms of start-up (docs/performance.md); type checkers take this as true
 if TYPE_CHECKING:
@@ -189,7 +189,7 @@ class Registry:
             return
         for key, value in options.items():
             if value is not None and key in entry.options and entry.options[key] != value:
-                from .search.spec import format_value
+                from .spec import format_value
 
                 raise UsageError(f"configuration {planner!r} fixes {key}={format_value(entry.options[key])}; "
                                  f"name its search to choose {key} yourself (`tamp planners` shows it)")
@@ -232,7 +232,7 @@ class Registry:
 
 
 def _builtins(r: Registry) -> None:
-    H = "tampcli.heuristics."
+    H = "tampcli.search.heuristics."
     S = "tampcli.search."
     r.add_heuristic("blind", "0 at goal states, the cheapest action cost elsewhere", H + "blind:Blind",
                     Capabilities(admissible=True))
