@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import io
 import json
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -18,6 +19,7 @@ from . import schemas as s
 from .writer import InputFile, LogLine, StateRecord
 
 MAGIC = b"\x89MCAP0\r\n"
+MAX_RUN_SIZE = 256 * 2**20      # bytes a run file may hold or decompress to, unless the caller says otherwise
 _LEVEL_NAMES = {v: k for k, v in s.LEVELS.items() if k != "warn"}
 
 
@@ -62,16 +64,23 @@ def _describe(data: bytes) -> str:
     return f"it starts with the text '{shown}'"
 
 
-def _records(path: str, data: bytes) -> list:
+def _records(path: str, data: bytes, limit: int) -> list:
     from mcap.exceptions import EndOfFile, McapError
-    from mcap.records import Footer
+    from mcap.records import Chunk, Footer
     from mcap.stream_reader import CRCValidationError, StreamReader
 
     out = []
-    reader = StreamReader(io.BytesIO(data), validate_crcs=True, record_size_limit=len(data))
+    # chunks come whole and are opened here, within the limit: mcap would trust their declared size
+    reader = StreamReader(io.BytesIO(data), validate_crcs=True, emit_chunks=True, record_size_limit=len(data))
+    budget = [limit]
     try:
         for record in reader.records:  # one at a time: the count says where it broke
-            out.append(record)  # noqa: PERF402
+            if isinstance(record, Chunk):
+                out.extend(_open_chunk(path, record, budget))
+            else:
+                out.append(record)
+    except RunFileError:
+        raise
     except EndOfFile:
         raise RunFileError(path, f"corrupt: an MCAP record after the first {len(out)} runs past the end of "
                                  "the file") from None
@@ -87,6 +96,41 @@ def _records(path: str, data: bytes) -> list:
         raise RunFileError(path, "truncated: the MCAP footer is missing")
     _check_summary(path, data, out[-1])
     return out
+
+
+def _open_chunk(path: str, chunk, budget: list) -> list:
+    """The records of a chunk, decompressed to at most what is left of the run's size limit; a
+    chunk whose declared or actual size passes it is refused before the memory is spent."""
+    import dataclasses
+
+    from mcap.stream_reader import breakup_chunk
+
+    size = chunk.uncompressed_size
+    if size > budget[0]:
+        raise RunFileError(path, f"a chunk declares {size:,} bytes uncompressed, more than the run size limit "
+                                 f"leaves ({budget[0]:,} bytes; --max-run-size)")
+    data = _decompress(path, chunk.compression, chunk.data, size)
+    if len(data) != size:
+        holds = "more" if len(data) > size else f"only {len(data):,}"
+        raise RunFileError(path, f"corrupt: a chunk declares {size:,} bytes uncompressed and holds {holds}")
+    budget[0] -= size
+    return breakup_chunk(dataclasses.replace(chunk, compression="", data=data), validate_crc=True)
+
+
+def _decompress(path: str, compression: str, data: bytes, size: int) -> bytes:
+    """At most `size + 1` bytes of the chunk's data: one more than declared shows the lie."""
+    if compression == "":
+        return data
+    if compression == "zstd":
+        import zstandard
+
+        with zstandard.ZstdDecompressor().stream_reader(io.BytesIO(data)) as stream:
+            return stream.read(size + 1)
+    if compression == "lz4":
+        import lz4.frame
+
+        return lz4.frame.LZ4FrameDecompressor().decompress(data, max_length=size + 1)
+    raise RunFileError(path, f"a chunk is compressed with {compression!r}, which tamp does not read (zstd, lz4)")
 
 
 def _check_summary(path: str, data: bytes, footer):
@@ -110,9 +154,15 @@ def _check_version(path: str, version: str):
                                  f"({'a newer' if major > s.FORMAT_MAJOR else 'an older'} tamp wrote it)")
 
 
+def _no_constant(name: str):
+    raise ValueError(f"{name} is not a JSON number")
+
+
 def _decode(path: str, topic: str, record) -> dict:
     try:
-        value = json.loads(record.data)
+        value = json.loads(record.data, parse_constant=_no_constant)
+    except RecursionError:
+        raise RunFileError(path, f"corrupt: a message on {topic} is nested too deeply") from None
     except ValueError as exc:
         raise RunFileError(path, f"corrupt: a message on {topic} is not JSON ({exc})") from None
     if not isinstance(value, dict):
@@ -120,19 +170,23 @@ def _decode(path: str, topic: str, record) -> dict:
     return value
 
 
-def read_run(path: str | Path) -> Run:
-    """The run in `path`; raises RunFileError (exit 31) when the file is not a readable run file."""
+def read_run(path: str | Path, max_size: int = MAX_RUN_SIZE) -> Run:
+    """The run in `path`; raises RunFileError (exit 31) when the file is not a readable run file,
+    or when it, or what its chunks decompress to, is larger than `max_size` bytes."""
     from mcap.records import Attachment, Channel, Message, Metadata, Schema
 
     name = str(path)
     try:
-        data = Path(path).read_bytes()
+        with open(path, "rb") as file:      # whatever it is (a pipe, /dev/zero): never more than the limit
+            data = file.read(max_size + 1)
     except FileNotFoundError:
         raise RunFileError(name, "no such file") from None
     except IsADirectoryError:
         raise RunFileError(name, "is a directory, not a run file") from None
     except OSError as exc:
         raise RunFileError(name, f"cannot read it: {exc.strerror}") from None
+    if len(data) > max_size:
+        raise RunFileError(name, f"larger than the run size limit ({max_size:,} bytes; --max-run-size)")
     if not data:
         raise RunFileError(name, "the file is empty (0 bytes), not an MCAP run file")
     if not data.startswith(MAGIC):
@@ -140,7 +194,7 @@ def read_run(path: str | Path) -> Run:
     if not data.endswith(MAGIC) or len(data) < 2 * len(MAGIC):
         raise RunFileError(name, f"truncated: the file ({len(data)} bytes) does not end with MCAP's closing magic "
                                  "bytes (cut short, or the writer was interrupted)")
-    records = _records(name, data)
+    records = _records(name, data, max_size)
 
     schemas = {r.id: r for r in records if isinstance(r, Schema)}
     topics = {}
@@ -179,7 +233,7 @@ def read_run(path: str | Path) -> Run:
         if isinstance(r, Attachment):
             role, file_name = s.split_attachment_name(r.name)
             inputs[role] = InputFile(role, file_name, r.data.decode("utf-8", errors="replace"))
-    states = _states(by_topic[s.STATE_TOPIC]) if s.STATE_TOPIC in by_topic else None
+    states = _states(name, by_topic[s.STATE_TOPIC]) if s.STATE_TOPIC in by_topic else None
     log = tuple(_log_line(m) for m in by_topic.get(s.LOG_TOPIC, []))
     claimed = run_info.get("cost")
     others = {topic: tuple(messages) for topic, messages in by_topic.items() if topic not in s.CHANNELS}
@@ -190,25 +244,56 @@ def read_run(path: str | Path) -> Run:
 
 
 def _plan_steps(path: str, messages: list[dict]) -> list[PlanStep]:
-    try:
-        ordered = sorted(messages, key=lambda m: int(m["index"]))
-        steps = [PlanStep(str(m["action"]), tuple(str(a) for a in m["args"]), m.get("cost", 1), m.get("values"))
-                 for m in ordered]
-        indices = [int(m["index"]) for m in ordered]
-    except (KeyError, TypeError, ValueError) as exc:
-        raise RunFileError(path, f"corrupt: a plan step on {s.PLAN_TOPIC} lacks or mistypes {exc}") from None
-    if indices != list(range(1, len(indices) + 1)):
+    steps, indices = [], []
+    for m in messages:
+        where = f"corrupt: plan step {m.get('index', len(steps) + 1)!r} on {s.PLAN_TOPIC}"
+        index, action, args, cost, values = (m.get(k) for k in ("index", "action", "args", "cost", "values"))
+        if not isinstance(index, int) or isinstance(index, bool):
+            raise RunFileError(path, f"{where}: 'index' is not a whole number")
+        if not isinstance(action, str):
+            raise RunFileError(path, f"{where}: 'action' is not a string")
+        if not isinstance(args, list) or not all(isinstance(a, str) for a in args):
+            raise RunFileError(path, f"{where}: 'args' is not a list of strings")
+        if cost is None:
+            cost = 1
+        elif not _is_number(cost) or cost < 0:
+            raise RunFileError(path, f"{where}: 'cost' is not a non-negative number")
+        if values is not None and not (isinstance(values, dict) and all(isinstance(v, dict) for v in values.values())):
+            raise RunFileError(path, f"{where}: 'values' is not an object of objects")
+        indices.append(index)
+        steps.append(PlanStep(action, tuple(args), cost, values))
+    order = sorted(range(len(steps)), key=indices.__getitem__)
+    if [indices[i] for i in order] != list(range(1, len(indices) + 1)):
         raise RunFileError(path, f"corrupt: the plan steps on {s.PLAN_TOPIC} are not numbered 1..{len(indices)}")
-    return steps
+    return [steps[i] for i in order]
 
 
-def _states(messages: list[dict]) -> tuple[StateRecord, ...]:
-    ordered = sorted(messages, key=lambda m: m.get("step", 0))
-    return tuple(StateRecord(tuple(m.get("facts", ())), dict(m.get("fluents") or {})) for m in ordered)
+def _is_number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _states(path: str, messages: list[dict]) -> tuple[StateRecord, ...]:
+    records = []
+    for m in messages:
+        step, facts, fluents = m.get("step", 0), m.get("facts", []), m.get("fluents") or {}
+        where = f"corrupt: a state on {s.STATE_TOPIC}"
+        if not isinstance(step, int) or isinstance(step, bool):
+            raise RunFileError(path, f"{where}: 'step' is not a whole number")
+        if not isinstance(facts, list) or not all(isinstance(f, str) for f in facts):
+            raise RunFileError(path, f"{where} (step {step}): 'facts' is not a list of strings")
+        if not isinstance(fluents, dict) or not all(_is_number(v) for v in fluents.values()):
+            raise RunFileError(path, f"{where} (step {step}): 'fluents' is not an object of numbers")
+        records.append((step, StateRecord(tuple(facts), dict(fluents))))
+    records.sort(key=lambda r: r[0])
+    return tuple(r for _, r in records)
 
 
 def _log_line(m: dict) -> LogLine:
-    stamp = m.get("timestamp") or {}
-    time = stamp.get("sec", 0) + stamp.get("nsec", 0) / s.SECOND
+    # a log line is shown, never acted on: whatever is malformed in it is shown as empty
+    stamp = m.get("timestamp")
+    stamp = stamp if isinstance(stamp, dict) else {}
+    sec, nsec = stamp.get("sec", 0), stamp.get("nsec", 0)
+    time = (sec if _is_number(sec) else 0) + (nsec if _is_number(nsec) else 0) / s.SECOND
+    line = m.get("line", 0)
     return LogLine(str(m.get("message", "")), _LEVEL_NAMES.get(m.get("level"), "unknown"), time,
-                   str(m.get("name", "")), str(m.get("file", "")), int(m.get("line", 0)))
+                   str(m.get("name", "")), str(m.get("file", "")), line if isinstance(line, int) else 0)

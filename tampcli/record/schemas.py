@@ -275,7 +275,11 @@ def decode_value(text: str):
     """The inverse of encode_value, as far as it can tell: JSON numbers, booleans, null, lists
     and objects come back as values, everything else as the string it is."""
     try:
-        value = json.loads(text)
-    except ValueError:
+        value = json.loads(text, parse_constant=_no_constant)
+    except (ValueError, RecursionError):     # not JSON (or a hostile nesting): the text it is
         return text
     return text if isinstance(value, str) else value
+
+
+def _no_constant(name: str):
+    raise ValueError(name)
