@@ -106,27 +106,6 @@ def _symbolic_replay(run, run_file, pause, output):
 
 # --------------------------------------------------------------------------- robot plans
 
-def scene_of_run(run):
-    """The scene a robot run was planned in, and where its relative paths start from.
-
-    The run's 'scene' attachment, read with the stream code's folder as its own (URDFs named
-    relative to the scene file were beside it); a run written before scenes were attached names
-    only its stream code, and the scene.json beside that is taken."""
-    from ..geometry.scene_file import load_scene, parse_scene
-    from ..record import RunFileError
-
-    code = run.metadata.get("tamp.run", {}).get("stream_code")
-    folder = Path(code).parent if isinstance(code, str) and code else None
-    scene_input = run.inputs.get("scene")
-    if scene_input is not None:
-        where = folder if folder is not None and folder.is_dir() else None
-        return parse_scene(scene_input.text, f"{run.path}:scene/{scene_input.name}", where)
-    if folder is not None and (folder / "scene.json").is_file():
-        return load_scene(folder / "scene.json")
-    raise RunFileError(run.path, "a robot plan, but the run holds no scene (no 'scene' attachment"
-                       + (f", and no scene.json beside its stream code {code})" if code else ")"))
-
-
 def _check_render_path(path: str):
     from ..lang.errors import UsageError
     from ..replay.robot import is_folder_target
@@ -204,7 +183,12 @@ def _robot_replay(run, run_file, pause, output, render_path, physics, gui):
         segments = execution(run.plan)
     except ExecutionError as exc:
         raise RunFileError(run.path, f"its motions do not make one timeline: {exc}") from None
-    scene = scene_of_run(run)
+    from ..record.robot import scene_of_run
+
+    found = scene_of_run(run)
+    if found is None:
+        raise RunFileError(run.path, "a robot plan, but the run attaches no scene")
+    scene = found[0]
     from ..replay.robot import simulate
 
     sim = simulate(scene, segments, physics=physics, gui=gui)
@@ -267,9 +251,6 @@ def write_robot_replay(path, run, scene, sim):
     log.sort(key=lambda line: line.time)
     metadata = {name.removeprefix("tamp."): values for name, values in run.metadata.items()
                 if name not in ("tamp.run", "tamp.statistics")}
-    code = run.metadata.get("tamp.run", {}).get("stream_code")
-    if code:
-        metadata["stream_code"] = code
     robot = dict(metadata.get("robot") or {})
     robot.update(frames=len(sim.frames), duration=sim.duration)
     metadata["robot"] = robot

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import time
+from pathlib import Path
 
 import click
 
@@ -30,6 +31,11 @@ A robot run (stream values that are motions, and a scene) is also re-checked in 
 pybullet world: collisions along every motion at --resolution, joint, velocity and
 acceleration limits, motions that meet, grasps and placements where the plan says.
 
+A stream run's tests are re-run with the stream code only when you name it (--streams) or
+trust the run's own (--trust-run-code): a run file never decides what code runs. Without
+either, everything else is checked and the skipped tests are listed; they do not change the
+exit code.
+
 \b
 Exit codes: {exitcodes.SUCCESS} every plan valid; {exitcodes.PLAN_INVALID} a plan is invalid; {exitcodes.INPUT_ERROR} an input (run, domain,
 problem or plan file) cannot be read; the worst outcome wins.
@@ -48,9 +54,10 @@ def _looks_like_run(path: str) -> bool:
         return False
 
 
-def _check_runs(paths, resolution=None):
+def _check_runs(paths, resolution=None, streams=None, trust_run_code=False, max_run_size=None):
     from ..lang.errors import TampError
     from ..record import read_run
+    from ..record.reader import MAX_RUN_SIZE
     from ..validate import validate_plan
     from ..validate.junit import Outcome
     from ..validate.runs import task_of_run
@@ -58,7 +65,7 @@ def _check_runs(paths, resolution=None):
     for path in paths:
         start = time.perf_counter()
         try:
-            run = read_run(path)
+            run = read_run(path, max_run_size or MAX_RUN_SIZE)
             from ..record.htn import is_htn_run
 
             if is_htn_run(run):  # HDDL: the HTN verifier, on the /plan steps and the /htn/decomposition tree
@@ -71,11 +78,12 @@ def _check_runs(paths, resolution=None):
             if "stream" in run.inputs:  # PDDLStream: re-check the certified facts by calling the streams again
                 from ..streams import validate_run
 
-                report = validate_run(run).to_report(path, run.plan)
+                report = validate_run(run, streams, trust_run_code).to_report(path, run.plan)
                 # A robot plan's motions are re-checked in a fresh world: samplers' values are not trusted.
                 from ..validate.geometry import DEFAULT_RESOLUTION, with_geometry
 
-                report = with_geometry(run, report, resolution or DEFAULT_RESOLUTION)
+                folder = Path(streams).parent if streams and streams.endswith(".py") else None
+                report = with_geometry(run, report, resolution or DEFAULT_RESOLUTION, folder)
             else:
                 report = validate_plan(domain, problem, run.plan, claimed_cost=run.claimed_cost,
                                        check_step_costs=True, name=path)
@@ -148,13 +156,21 @@ def _summary(outcomes) -> dict:
 @click.option("--resolution", type=click.FloatRange(min=0, min_open=True), default=None, metavar="RAD",
               help="Robot runs: joint-space distance between the configurations checked for collisions "
                    "(default: the motion planner's, 0.02).")
-def command(files, as_json, junit_path, resolution):
+@click.option("--streams", "streams", metavar="FILE.py|MODULE",
+              help="Stream runs: the stream code to re-run their tests with. A run file never decides what "
+                   "code runs: without this (or --trust-run-code) the tests are reported as skipped.")
+@click.option("--trust-run-code", is_flag=True,
+              help="Stream runs: run the stream code attached to the run (or the module it names).")
+@click.option("--max-run-size", type=click.IntRange(min=1), default=None, metavar="MiB",
+              help="Refuse a run file that holds, or decompresses to, more than this (default 256).")
+def command(files, as_json, junit_path, resolution, streams, trust_run_code, max_run_size):
     from ..lang.errors import UsageError
     from ..validate.junit import write_junit
 
     runs = [_looks_like_run(f) for f in files]
     if all(runs) or len(files) < 3:  # one or two files can only be runs: a plan file needs a domain and problem
-        results = _check_runs(files, resolution)
+        results = _check_runs(files, resolution, streams, trust_run_code,
+                              max_run_size and max_run_size * 2**20)
     elif not any(runs):
         results = _check_plan_files(files[0], files[1], files[2:])
     else:

@@ -47,10 +47,13 @@ def motion_value(data) -> Trajectory | Approach | None:
     if isinstance(data, (Trajectory, Approach)):
         return data
     if isinstance(data, dict):
-        if data.get("type") == "approach":
-            return Approach.from_json(data)
-        if "joint_names" in data and "positions" in data and "times" in data:
-            return Trajectory.from_json(data)
+        try:
+            if data.get("type") == "approach":
+                return Approach.from_json(data)
+            if "joint_names" in data and "positions" in data and "times" in data:
+                return Trajectory.from_json(data)
+        except (ValueError, TypeError, KeyError, AttributeError) as exc:
+            raise ExecutionError(f"a motion value does not read: {exc}") from None
     return None
 
 

@@ -82,7 +82,14 @@ def resolve_urdf(name: str, scene_dir: Path | None) -> Path | None:
     data = pybullet_data_path()
     if data is not None and not os.path.isabs(name):
         candidates.append(data / name)
-    return next((c.resolve() for c in candidates if c.is_file()), None)
+    return next((c.resolve() for c in candidates if _is_file(c)), None)
+
+
+def _is_file(path: Path) -> bool:
+    try:
+        return path.is_file()
+    except OSError:             # a name too long for the file system, say: no such file
+        return False
 
 
 def preset_for(urdf: Path) -> RobotPreset | None:

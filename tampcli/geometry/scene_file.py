@@ -6,8 +6,10 @@ Errors are collected, not raised one at a time: a file with three bad fields get
 from __future__ import annotations
 
 import difflib
+import os
 import math
 import re
+from dataclasses import dataclass
 from pathlib import Path
 
 from ..lang.errors import Reporter, SourceError, UsageError
@@ -161,7 +163,7 @@ def _color(rep: Reporter, f: _Fields, what: str):
 SHAPE_KEYS = ("box", "cylinder", "urdf")
 
 
-def _shape(rep: Reporter, f: _Fields, what: str, scene_dir: Path | None, allow_urdf: bool):
+def _shape(rep: Reporter, f: _Fields, what: str, files: UrdfFiles, allow_urdf: bool):
     given = [k for k in SHAPE_KEYS if k in f]
     allowed = SHAPE_KEYS if allow_urdf else SHAPE_KEYS[:2]
     if not given:
@@ -188,15 +190,44 @@ def _shape(rep: Reporter, f: _Fields, what: str, scene_dir: Path | None, allow_u
     name = f.string("urdf")
     if name is None:
         return None
-    path = _find_urdf(rep, f, name, what, scene_dir)
+    path = _find_urdf(rep, f, name, what, files)
     if path is None:
         return None
     return UrdfShape(str(path), f.number("scale", 1.0, positive=True))
 
 
-def _find_urdf(rep: Reporter, f: _Fields, name: str, what: str, scene_dir: Path | None) -> Path | None:
+@dataclass(frozen=True)
+class UrdfFiles:
+    """Where a scene's URDF names lead: its folder (None: it has none) and pybullet_data. The
+    scene a run file attaches is data from elsewhere: its names may lead nowhere outside those
+    two folders (no absolute path, no '..'), so a run cannot make tamp open /etc/... or /proc/...."""
+    folder: Path | None = None
+    attached: bool = False
+
+    def refusal(self, name: str) -> str | None:
+        if not self.attached:
+            return None
+        if os.path.isabs(name) or name.startswith("~"):
+            return f"the URDF {name!r} is an absolute path: an attached scene may only name files in its folder or in pybullet_data"
+        if ".." in Path(name).parts:
+            return f"the URDF {name!r} climbs out of the scene's folder: an attached scene may only name files in its folder or in pybullet_data"
+        return None
+
+    def find(self, name: str) -> Path | None:
+        path = resolve_urdf(name, self.folder)
+        if path is None or not self.attached:
+            return path
+        roots = [r.resolve() for r in (self.folder, pybullet_data_path()) if r is not None]
+        return path if any(path.is_relative_to(r) for r in roots) else None   # a link out of them
+
+
+def _find_urdf(rep: Reporter, f: _Fields, name: str, what: str, files: UrdfFiles) -> Path | None:
     """The URDF file `name` of `what`, or None after a located error."""
-    path = resolve_urdf(name, scene_dir)
+    refusal = files.refusal(name)
+    if refusal is not None:
+        rep.error(f.loc("urdf"), refusal)
+        return None
+    path = files.find(name)
     if path is not None:
         return path
     data = pybullet_data_path()
@@ -205,7 +236,8 @@ def _find_urdf(rep: Reporter, f: _Fields, name: str, what: str, scene_dir: Path 
         from ..lang.errors import UnsupportedError
         raise UnsupportedError(f"the URDF {name!r} of {what} is not beside the scene, and pybullet_data, "
                                f"where it may be, comes with the robot extra: pip install 'tamp[robot]'")
-    places = ["an absolute path"] + ([f"the scene's folder {scene_dir}"] if scene_dir else [])
+    places = ([] if files.attached else ["an absolute path"]) + (
+        [f"the scene's folder {files.folder}"] if files.folder else [])
     rep.error(f.loc("urdf"), f"no URDF file {name!r}",
               hint="looked for " + ", ".join([*places, f"pybullet_data ({data})"]))
     return None
@@ -288,13 +320,13 @@ def _limits(rep: Reporter, f: _Fields, key: str):
     return _numbers(rep, value, f"field {key!r} of the robot", positive=True)
 
 
-def _robot(rep: Reporter, node: Node, names: _Names, scene_dir: Path | None) -> RobotSpec | None:
+def _robot(rep: Reporter, node: Node, names: _Names, files: UrdfFiles) -> RobotSpec | None:
     f = _Fields(node, "the robot", rep, ROBOT_FIELDS)
     locs = {k: f.loc(k) for k in node.value}
     name = names.take(node.value.get("name"), "the robot", "robot") if "name" in f else names.take(
         Node("string", "robot", node.loc), "the robot", "robot")
     urdf_name = f.string("urdf", required=True)
-    urdf = _find_urdf(rep, f, urdf_name, "the robot", scene_dir) if urdf_name else None
+    urdf = _find_urdf(rep, f, urdf_name, "the robot", files) if urdf_name else None
     preset = preset_for(urdf) if urdf else None
 
     joints = None
@@ -366,12 +398,12 @@ BODY_FIELDS = ("name", "box", "cylinder", "urdf", "scale", "pose", "color")
 MOVABLE_FIELDS = ("name", "box", "cylinder", "urdf", "mass", "pose", "color")
 
 
-def _body(rep, node: Node, index: int, names: _Names, scene_dir, movable: bool) -> Body | None:
+def _body(rep, node: Node, index: int, names: _Names, files: UrdfFiles, movable: bool) -> Body | None:
     section = "movable" if movable else "fixed"
     what = _label(node, f"{section} body", f"{section}[{index}]")
     f = _Fields(node, what, rep, MOVABLE_FIELDS if movable else BODY_FIELDS)
     name = names.take(f.get("name", ("string",), "a name", required=True), what, section)
-    shape = _shape(rep, f, what, scene_dir, allow_urdf=not movable)
+    shape = _shape(rep, f, what, files, allow_urdf=not movable)
     mass = f.number("mass", 0.1, positive=True) if movable else 0.0
     pose = _pose(rep, node.value.get("pose"), f"the pose of {what}")
     color = _color(rep, f, what)
@@ -453,8 +485,10 @@ def _region(rep, node: Node, index: int, names: _Names, surfaces: dict[str, Surf
 TOP_FIELDS = ("version", "name", "robot", "fixed", "movable", "surfaces", "regions")
 
 
-def parse_scene(text: str, file: str = "<string>", scene_dir: Path | None = None) -> Scene:
-    """A Scene from scene-file text; every problem found is reported in one SourceError."""
+def parse_scene(text: str, file: str = "<string>", scene_dir: Path | None = None, attached: bool = False) -> Scene:
+    """A Scene from scene-file text; every problem found is reported in one SourceError.
+    `attached`: the text comes from a run file (UrdfFiles: its URDFs stay inside known folders)."""
+    files = UrdfFiles(scene_dir, attached)
     root = parse_json(text, file)
     rep = Reporter(sources={file: text})
     if root.kind != "object":
@@ -467,9 +501,9 @@ def parse_scene(text: str, file: str = "<string>", scene_dir: Path | None = None
                   expected=f"version {FORMAT_VERSION}")
     names = _Names(rep)
     robot_node = top.get("robot", ("object",), "an object", required=True)
-    robot = _robot(rep, robot_node, names, scene_dir) if robot_node else None
-    fixed = [_body(rep, n, i, names, scene_dir, False) for i, n in enumerate(_items(rep, top, "fixed"))]
-    movable = [_body(rep, n, i, names, scene_dir, True) for i, n in enumerate(_items(rep, top, "movable"))]
+    robot = _robot(rep, robot_node, names, files) if robot_node else None
+    fixed = [_body(rep, n, i, names, files, False) for i, n in enumerate(_items(rep, top, "fixed"))]
+    movable = [_body(rep, n, i, names, files, True) for i, n in enumerate(_items(rep, top, "movable"))]
     bodies = {b.name: b for b in fixed + movable if b}
     surfaces = [_surface(rep, n, i, names, bodies) for i, n in enumerate(_items(rep, top, "surfaces"))]
     by_name = {s.name: s for s in surfaces if s}

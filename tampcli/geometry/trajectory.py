@@ -77,9 +77,21 @@ class Trajectory:
     @staticmethod
     def from_json(data: dict) -> Trajectory:
         attachment = data.get("attachment")
-        return Trajectory(tuple(data["joint_names"]), tuple(tuple(float(v) for v in row) for row in data["positions"]),
-                          tuple(float(t) for t in data["times"]),
+        names = data["joint_names"]
+        if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+            raise ValueError("'joint_names' is not a list of names")
+        rows = data["positions"]
+        if not isinstance(rows, list) or not all(isinstance(row, list) and len(row) == len(names) for row in rows):
+            raise ValueError(f"'positions' is not a list of rows of {len(names)} numbers")
+        return Trajectory(tuple(names), tuple(tuple(_finite(v, "positions") for v in row) for row in rows),
+                          tuple(_finite(t, "times") for t in data["times"]),
                           Attachment.from_json(attachment) if attachment else None)
+
+
+def _finite(value, field: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ValueError(f"{field!r} holds {value!r}, not a finite number")
+    return float(value)
 
 
 def _profile(velocity: float, acceleration: float) -> tuple[float, float, float]:

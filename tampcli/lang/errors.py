@@ -12,8 +12,9 @@ from .model import Loc
 
 
 class TampError(Exception):
-    """An error the user can act on; `exit_code` is what the command returns."""
-    exit_code = exitcodes.CRITICAL_ERROR
+    """An error the user can act on (never a bug in tamp: that is exit 30); `exit_code` is what the
+    command returns: bad input unless a subclass says otherwise."""
+    exit_code = exitcodes.INPUT_ERROR
 
     def render(self, color: bool = False) -> str:
         return str(self)

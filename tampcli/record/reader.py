@@ -20,6 +20,7 @@ from .writer import InputFile, LogLine, StateRecord
 
 MAGIC = b"\x89MCAP0\r\n"
 MAX_RUN_SIZE = 256 * 2**20      # bytes a run file may hold or decompress to, unless the caller says otherwise
+MAX_DEPTH = 64                  # levels of nesting in a message: tamp writes at most a handful
 _LEVEL_NAMES = {v: k for k, v in s.LEVELS.items() if k != "warn"}
 
 
@@ -167,7 +168,20 @@ def _decode(path: str, topic: str, record) -> dict:
         raise RunFileError(path, f"corrupt: a message on {topic} is not JSON ({exc})") from None
     if not isinstance(value, dict):
         raise RunFileError(path, f"corrupt: a message on {topic} is not a JSON object")
+    if _depth(value) > MAX_DEPTH:
+        raise RunFileError(path, f"corrupt: a message on {topic} is nested deeper than {MAX_DEPTH} levels")
     return value
+
+
+def _depth(value) -> int:
+    """How deeply lists and objects nest in a decoded JSON value (walked without recursion)."""
+    deepest, todo = 0, [(value, 1)]
+    while todo:
+        item, depth = todo.pop()
+        if isinstance(item, (list, dict)):
+            deepest = max(deepest, depth)
+            todo.extend((child, depth + 1) for child in (item.values() if isinstance(item, dict) else item))
+    return deepest
 
 
 def read_run(path: str | Path, max_size: int = MAX_RUN_SIZE) -> Run:
@@ -236,10 +250,12 @@ def read_run(path: str | Path, max_size: int = MAX_RUN_SIZE) -> Run:
     states = _states(name, by_topic[s.STATE_TOPIC]) if s.STATE_TOPIC in by_topic else None
     log = tuple(_log_line(m) for m in by_topic.get(s.LOG_TOPIC, []))
     claimed = run_info.get("cost")
+    if claimed is not None and not (_is_number(claimed) and claimed >= 0):
+        raise RunFileError(name, f"corrupt: the plan's cost in {s.RUN_METADATA} is {claimed!r}, not a non-negative number")
     others = {topic: tuple(messages) for topic, messages in by_topic.items() if topic not in s.CHANNELS}
     schema_names = {topic: schemas[r.schema_id].name for r in records
                     if isinstance(r, Channel) and (topic := r.topic) and r.schema_id in schemas}
-    return Run(name, version, plan, claimed if isinstance(claimed, (int, float)) else None, inputs, metadata,
+    return Run(name, version, plan, claimed, inputs, metadata,
                states, log, others, schema_names)
 
 

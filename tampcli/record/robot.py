@@ -443,3 +443,18 @@ def _box_from_aabb(world, body: int, link: int, shape_frame: Pose):
     low = [min(pt[i] for pt in points) for i in range(3)]
     high = [max(pt[i] for pt in points) for i in range(3)]
     return tuple((a + b) / 2 for a, b in zip(low, high)), tuple(b - a for a, b in zip(low, high))
+
+
+def scene_of_run(run, folder: Path | None = None):
+    """(Scene, where it came from) of a robot run, or None when the run attaches no scene.
+
+    The attached scene is data from elsewhere: its URDF names resolve in pybullet_data, or in
+    `folder` when the caller names one (the folder of the stream code the user gave), never in a
+    folder the run names (tampcli.geometry.scene_file.UrdfFiles)."""
+    from ..geometry.scene_file import parse_scene
+
+    attached = run.inputs.get("scene")
+    if attached is None:
+        return None
+    return parse_scene(attached.text, f"{run.path}[{attached.name}]", folder, attached=True), f"attached {attached.name}"
+

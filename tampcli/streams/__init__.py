@@ -113,13 +113,12 @@ def validate(plan, domain: str | os.PathLike, problem: str | os.PathLike | None 
     return validate_plan(task, plan, **options)
 
 
-def validate_run(run, streams: str | ModuleType | None = None, allow_attached_code: bool = False):
+def validate_run(run, streams: str | ModuleType | None = None, trust_run_code: bool = False):
     """Validate a stream run file (a `tampcli.record.Run`) from its own attachments.
 
-    The stream code is `streams` if given, else the module the run names (metadata
-    `stream_module`) or the code file recorded beside it (`stream_code`, if it still exists),
-    else - only with `allow_attached_code`, since it runs code stored in the file - the
-    attached `code` file."""
+    The stream code is `streams` if given (a path, a module name or a module); with
+    `trust_run_code`, the code the run attaches (or the module it names); otherwise none, and
+    the tests that need it are reported as skipped (streams/validation.py)."""
     from .validation import validate_run_file
 
-    return validate_run_file(run, streams, allow_attached_code)
+    return validate_run_file(run, streams, trust_run_code)

@@ -158,8 +158,29 @@ class CodeBindings:
     module: ModuleType
 
 
-def bind(streams: StreamFile, module: ModuleType) -> CodeBindings:
-    """Find each declaration's code in `module`; a located error listing every one missing."""
+class CodeNotLoaded(TampError):
+    """A call of stream code that was not loaded: validating a run without the code it was planned with."""
+
+
+def unloaded(streams: StreamFile) -> CodeBindings:
+    """Bindings for a stream file without its code: every call raises CodeNotLoaded."""
+
+    def placeholder(name: str) -> Code:
+        def not_loaded(*args, **kwargs):
+            raise CodeNotLoaded(f"the code of '{name}' was not loaded")
+
+        return Code(name, not_loaded, "(not loaded)")
+
+    return CodeBindings({s.name: placeholder(s.name) for s in streams.streams},
+                        {f.name: placeholder(f.name) for f in streams.functions},
+                        {p.name: placeholder(p.name) for p in streams.predicates}, None)
+
+
+def bind(streams: StreamFile, module: ModuleType | None) -> CodeBindings:
+    """Find each declaration's code in `module` (None: no code, `unloaded`); a located error
+    listing every one missing."""
+    if module is None:
+        return unloaded(streams)
     explicit = {python_name(k): v for k, v in (getattr(module, "STREAMS", None) or {}).items()}
     attributes = {}
     for attr in dir(module):
@@ -192,6 +213,8 @@ def _module_label(module: ModuleType) -> str:
 
 def problem_values(module: ModuleType, problem) -> dict[str, Any]:
     """Object name -> value from the module's `VALUES` or `values(problem)` (names lower case)."""
+    if module is None:
+        return {}
     source = getattr(module, "values", None)
     values = source(problem) if callable(source) else getattr(module, "VALUES", None) or {}
     if not isinstance(values, dict):
@@ -200,7 +223,10 @@ def problem_values(module: ModuleType, problem) -> dict[str, Any]:
     return {str(k).lower(): v for k, v in values.items()}
 
 
-def module_problem(module: ModuleType) -> StreamProblem:
+def module_problem(module: ModuleType | None) -> StreamProblem:
+    if module is None:
+        raise CodeNotLoaded("there is no problem file: the stream code builds the problem (problem()), and it "
+                            "was not loaded")
     make = getattr(module, "problem", None)
     if not callable(make):
         raise UsageError(f"no problem file given and {_module_label(module)} has no problem() function")

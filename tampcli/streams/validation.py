@@ -10,6 +10,7 @@ reported as taken from the run otherwise.
 """
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass, field
 
 from ..plan import Plan
@@ -22,7 +23,9 @@ from .preimage import trace_plan
 from .protocol import Code, truth
 from .values import Origin, Value, from_json
 
-RETESTED, CHECKED, RECORDED = "re-tested", "checked", "recorded"
+RETESTED, CHECKED, RECORDED, SKIPPED = "re-tested", "checked", "recorded", "skipped"
+HOW_TO_CHECK_ALL = ("they need the stream code, which tamp runs only when named: rerun with --streams PATH, "
+                    "or with --trust-run-code to run the code attached to the run")
 
 
 @dataclass(frozen=True)
@@ -31,6 +34,7 @@ class FactCheck:
     state: int                  # the state it is needed in (0: initial)
     stream: str
     how: str                    # re-tested | checked (by check_<stream>) | recorded (taken from the run)
+                                # | skipped (a test, and its code was not loaded)
     ok: bool
 
     def render(self) -> str:
@@ -45,6 +49,10 @@ class StreamValidation:
     checks: list[FactCheck] = field(default_factory=list)
 
     @property
+    def skipped(self) -> list[FactCheck]:
+        return [c for c in self.checks if c.how == SKIPPED]
+
+    @property
     def failed_checks(self) -> list[FactCheck]:
         return [c for c in self.checks if not c.ok]
 
@@ -52,11 +60,22 @@ class StreamValidation:
         lines = ["plan valid" if self.valid else "plan INVALID"]
         if self.failure:
             lines.append(f"  {self.failure}")
-        counts = {how: sum(1 for c in self.checks if c.how == how) for how in (RETESTED, CHECKED, RECORDED)}
-        lines.append(f"  {len(self.checks)} certified facts relied on: {counts[RETESTED]} re-tested, "
-                     f"{counts[CHECKED]} checked, {counts[RECORDED]} taken from the run")
+        lines.append("  " + self.counts())
         lines.extend("  " + c.render() for c in self.failed_checks)
+        if self.skipped:
+            lines.append("  " + self.skipped_note())
         return "\n".join(lines)
+
+    def counts(self) -> str:
+        counts = {how: sum(1 for c in self.checks if c.how == how) for how in (RETESTED, CHECKED, RECORDED, SKIPPED)}
+        skipped = f", {counts[SKIPPED]} skipped" if counts[SKIPPED] else ""
+        return (f"{len(self.checks)} certified facts relied on: {counts[RETESTED]} re-tested, "
+                f"{counts[CHECKED]} checked, {counts[RECORDED]} taken from the run{skipped}")
+
+    def skipped_note(self) -> str:
+        streams = sorted({c.stream for c in self.skipped})
+        return (f"note: {len(self.skipped)} test{'s' * (len(self.skipped) != 1)} not re-run "
+                f"({', '.join(streams)}): {HOW_TO_CHECK_ALL}")
 
     def to_report(self, name: str, plan: Plan):
         """The same verdict as a `tampcli.validate.ValidationReport` (what `tamp validate` prints):
@@ -74,8 +93,9 @@ class StreamValidation:
             failures.append(Failure("goal" if step is None else "precondition",
                                     f"{where} relies on {fact_text(c.fact)}, which '{c.stream}' does not certify "
                                     "for the plan's values", step, action))
+        notes = (self.skipped_note(),) if self.skipped else ()
         return ValidationReport(name, self.valid, len(plan.steps), len(plan.steps), plan.cost, None, plan.unit_cost,
-                                tuple(failures), tuple(s.cost for s in plan.steps))
+                                tuple(failures), tuple(s.cost for s in plan.steps), notes)
 
     def to_json(self) -> dict:
         return {"valid": self.valid, "failure": self.failure,
@@ -85,7 +105,7 @@ class StreamValidation:
 
 def validate_plan(task, plan: Plan, decode=None) -> StreamValidation:
     """Check `plan` (steps with the values `solve` records) against a loaded StreamTask."""
-    module = task.code.module
+    module = task.code.module           # None: validating without the stream code
     decode = decode or getattr(module, "from_json", None) or from_json
     run = Run(task, StreamOptions(algorithm="validate"))
     ev = run.ev
@@ -118,12 +138,19 @@ def validate_plan(task, plan: Plan, decode=None) -> StreamValidation:
 def _plan_values(ev, plan: Plan, decode) -> dict[tuple, dict[int, Value]]:
     """Give the plan's objects their recorded values; (stream, inputs, call) -> {output index: object}."""
     groups: dict[tuple, dict[int, Value]] = {}
-    for step in plan.steps:
+    for number, step in enumerate(plan.steps, 1):
         for name, entry in (step.values or {}).items():
             if not isinstance(entry, dict) or "value" not in entry:
                 continue
-            origins = [Origin(o["stream"], tuple(o.get("inputs", ())), int(o.get("output", 0)), int(o.get("call", 0)))
-                       for o in [entry, *entry.get("also", ())] if "stream" in o]
+            origins = _origins(name, number, entry)
+            for origin in origins:
+                stream = ev.task.streams.stream(origin.stream)
+                if stream is None or not 0 <= origin.output < len(stream.outputs):
+                    from ..lang.errors import TampError
+
+                    has = "is not declared" if stream is None else f"has {len(stream.outputs)} outputs"
+                    raise TampError(f"the run's value {name!r} of step {number} says it is output {origin.output} "
+                                    f"of stream {origin.stream!r}, which {has}")
             known = ev.values.get(name)
             if known is not None and known.origin is None:
                 obj = known                      # a problem object: the module's value stands
@@ -133,6 +160,28 @@ def _plan_values(ev, plan: Plan, decode) -> dict[tuple, dict[int, Value]]:
             for origin in origins:
                 groups.setdefault((origin.stream, origin.inputs, origin.call), {})[origin.output] = obj
     return groups
+
+
+def _origins(name: str, step: int, entry: dict) -> list[Origin]:
+    """Where the run says value `name` came from; a located error when the record is malformed."""
+    from ..lang.errors import TampError
+
+    also = entry.get("also", [])
+    records = [entry, *also] if isinstance(also, list) else None
+    origins = []
+    for o in records or ():
+        if not isinstance(o, dict) or "stream" not in o:
+            continue
+        stream, inputs, output, call = o["stream"], o.get("inputs", []), o.get("output", 0), o.get("call", 0)
+        if not (isinstance(stream, str) and isinstance(inputs, list) and all(isinstance(i, str) for i in inputs)
+                and all(isinstance(n, int) and not isinstance(n, bool) for n in (output, call))):
+            records = None
+            break
+        origins.append(Origin(stream, tuple(inputs), output, call))
+    if records is None:
+        raise TampError(f"the run's value {name!r} of step {step} is malformed: 'stream' must be a name, "
+                        "'inputs' a list of names, 'output' and 'call' whole numbers, 'also' a list")
+    return origins
 
 
 def _recorded_facts(ev, groups) -> dict[Fact, tuple[str, tuple, tuple]]:
@@ -171,6 +220,8 @@ def _check(ev, fact: Fact, k: int, trace, candidates, recorded, module) -> FactC
     if fact in candidates:
         name, b = candidates[fact]
         stream = task.streams.stream(name)
+        if task.code.module is None:
+            return FactCheck(fact, k, name, SKIPPED, True)
         args = tuple(values[b[v]].value for v in stream.input_names)
         fluents = None
         if stream.fluents:
@@ -198,36 +249,53 @@ def _hook(module, stream_name: str) -> Code | None:
 
 
 
-def validate_run_file(run, streams=None, allow_attached_code: bool = False) -> StreamValidation:
-    """`validate_plan` for a run file read with `tampcli.record.read_run` (see streams.validate_run)."""
-    import tempfile
-    from pathlib import Path
+def validate_run_file(run, streams=None, trust_run_code: bool = False) -> StreamValidation:
+    """`validate_plan` for a run file read with `tampcli.record.read_run` (see streams.validate_run).
+
+    A run file never decides what code runs: `streams` is code the caller names; `trust_run_code`
+    runs what the run attaches (or the module it names); without either, the tests that need code
+    are reported as skipped."""
+    import contextlib
 
     from ..lang.errors import TampError
-    from .stream_code import load_module
     from .loading import load_texts
+    from .stream_code import load_module
 
     for role in ("domain", "stream"):
         if role not in run.inputs:
             raise TampError(f"{run.path}: the run file has no {role} attachment: it is not a stream run")
     texts = {role: (f"{run.path}[{run.inputs[role].name}]", run.inputs[role].text)
              for role in ("domain", "problem", "stream") if role in run.inputs}
-    recorded = run.metadata.get("tamp.run", {})
-    source = streams or recorded.get("stream_module")
-    code_path = recorded.get("stream_code")
-    if source is None and code_path and Path(code_path).is_file():
-        source = code_path
-    if source is None:
-        if "code" not in run.inputs or not allow_attached_code:
-            raise TampError(f"{run.path}: name the stream code to validate with (--streams FILE.py); the run's "
-                            "attached code runs only when allowed")
-        folder = tempfile.mkdtemp(prefix="tamp-streams-")
-        source = str(Path(folder) / run.inputs["code"].name)
-        Path(source).write_text(run.inputs["code"].text, encoding="utf-8")
+    with contextlib.ExitStack() as stack:
+        module = None
+        if streams is not None:
+            module = load_module(streams)
+        elif trust_run_code:
+            module = load_module(stack.enter_context(_attached_code(run)))
+        task = load_texts(texts, module)
+        return validate_plan(task, run.plan)
+
+
+@contextlib.contextmanager
+def _attached_code(run):
+    """The run's own code, to import: the attached file in a private folder (with the attached
+    scene beside it, where robot stream code looks), removed afterwards; or the module it names."""
+    import tempfile
+    from pathlib import Path
+
+    from ..lang.errors import TampError
+
+    if "code" not in run.inputs:
+        named = run.metadata.get("tamp.run", {}).get("stream_module")
+        if not isinstance(named, str) or not named:
+            raise TampError(f"{run.path}: --trust-run-code: the run attaches no stream code and names no module")
+        yield named
+        return
+    with tempfile.TemporaryDirectory(prefix="tamp-run-code-") as folder:
+        path = Path(folder) / "streams.py"          # names of tamp's choosing: attachment names are never paths
+        path.write_text(run.inputs["code"].text, encoding="utf-8")
         if "scene" in run.inputs:
-            # Robot stream code finds its scene beside itself (GeometricStreams.next_to(__file__)).
             from ..geometry.streams import SCENE_FILE_NAMES
 
             (Path(folder) / SCENE_FILE_NAMES[0]).write_text(run.inputs["scene"].text, encoding="utf-8")
-    task = load_texts(texts, load_module(source))
-    return validate_plan(task, run.plan)
+        yield str(path)

@@ -162,7 +162,7 @@ def from_json(data: Any) -> Any:
     if isinstance(data, list):
         return tuple(from_json(v) for v in data)
     if isinstance(data, dict):
-        if set(data) == {"float"}:
+        if set(data) == {"float"} and data["float"] in ("nan", "inf", "-inf"):     # what to_json writes
             return float(data["float"])
         return {k: from_json(v) for k, v in data.items()}
     return data

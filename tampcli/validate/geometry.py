@@ -319,30 +319,7 @@ def _where(pose: Pose) -> str:
 
 # --------------------------------------------------------------------------- runs
 
-def scene_of_run(run):
-    """(Scene, where it came from) for a run file, or None.
-
-    The run's `scene` attachment when it has one; else the scene file beside the stream code the
-    run recorded (metadata `stream_code`), which is how runs written before the attachment
-    existed still validate, as long as the example folder is there."""
-    from ..geometry.scene_file import load_scene, parse_scene
-    from ..geometry.streams import SCENE_FILE_NAMES
-
-    code = run.metadata.get("tamp.run", {}).get("stream_code")
-    folder = Path(code).parent if isinstance(code, str) and code else None
-    if "scene" in run.inputs:
-        attached = run.inputs["scene"]
-        # URDFs named relative to the scene resolve against the folder the run was planned in.
-        scene_dir = folder if folder is not None and folder.is_dir() else None
-        return parse_scene(attached.text, f"{run.path}[{attached.name}]", scene_dir), f"attached {attached.name}"
-    if folder is not None:
-        for name in SCENE_FILE_NAMES:
-            if (folder / name).is_file():
-                return load_scene(folder / name), str(folder / name)
-    return None
-
-
-def with_geometry(run, symbolic, resolution: float = DEFAULT_RESOLUTION):
+def with_geometry(run, symbolic, resolution: float = DEFAULT_RESOLUTION, scene_folder: Path | None = None):
     """The symbolic report of a stream run, with the geometric check added when it is a robot plan.
 
     Anything else is returned unchanged, so a run without motions reads as it always did."""
@@ -352,10 +329,11 @@ def with_geometry(run, symbolic, resolution: float = DEFAULT_RESOLUTION):
         robot = True                      # motion values that do not read: validate_geometry says so
     if not robot:
         return symbolic
-    found = scene_of_run(run)
+    from ..record.robot import scene_of_run
+
+    found = scene_of_run(run, scene_folder)
     if found is None:
-        return RobotRunReport(symbolic, None, "geometry: not checked: the run has no scene attachment and no "
-                                              "scene.json is beside its stream code")
+        return RobotRunReport(symbolic, None, "geometry: not checked: the run has no scene attachment")
     scene, origin = found
     return RobotRunReport(symbolic, validate_geometry(scene, run.plan, resolution, scene_origin=origin))
 

@@ -75,6 +75,7 @@ class ValidationReport:
     unit_cost: bool                       # the problem has no metric: every step costs 1
     failures: tuple[Failure, ...] = ()
     step_costs: tuple[int | float, ...] = ()
+    notes: tuple[str, ...] = ()           # what was not checked, and how to check it
 
     @property
     def headline(self) -> str:
@@ -87,7 +88,7 @@ class ValidationReport:
         return f"{self.name}: INVALID: {KINDS[first.kind]}"
 
     def render(self) -> str:
-        return "\n".join([self.headline, *(f.render() for f in self.failures)])
+        return "\n".join([self.headline, *(f.render() for f in self.failures), *("  " + n for n in self.notes)])
 
     def to_json(self) -> dict:
         return {
@@ -100,4 +101,5 @@ class ValidationReport:
             "unit_cost": self.unit_cost,
             "step_costs": list(self.step_costs),
             "failures": [f.to_json() for f in self.failures],
+            "notes": list(self.notes),
         }

@@ -358,15 +358,14 @@ def test_render_into_a_folder_of_pngs(kitchen_sim, kitchen_scene, tmp_path):
 
 # --------------------------------------------------------------------------- scenes, errors, options
 
-def test_a_run_without_a_scene_attachment_uses_the_scene_beside_its_stream_code(kitchen_run, tmp_path, capsys):
+def test_a_run_without_a_scene_attachment_is_not_replayed_from_a_folder_it_names(kitchen_run, tmp_path, capsys):
+    # the run names a stream code file with a scene.json beside it: the run does not choose the files tamp opens
     run = read_run(kitchen_run)
     inputs = {role: f for role, f in run.inputs.items() if role != "scene"}
     old = write_run(tmp_path / "old.mcap", run.plan, inputs, {"stream_code": str(KITCHEN / "streams.py")})
-    code, out, _ = run_cli(capsys, "replay", old, "--no-physics")
-    assert code == exitcodes.SUCCESS and "scene kitchen" in out
-    lost = write_run(tmp_path / "lost.mcap", run.plan, inputs, {"stream_code": str(tmp_path / "streams.py")})
-    code, _, err = run_cli(capsys, "replay", lost)
-    assert code == exitcodes.INPUT_ERROR and "holds no scene" in err
+    assert (KITCHEN / "scene.json").is_file()
+    code, _, err = run_cli(capsys, "replay", old, "--no-physics")
+    assert code == exitcodes.INPUT_ERROR and "attaches no scene" in err
 
 
 def test_an_unreadable_run_file_exits_31(tmp_path, capsys):

@@ -66,15 +66,23 @@ def test_a_run_file_validates_from_its_attachments(tmp_path):
     assert streams.validate_run(run).valid
 
 
-def test_attached_code_runs_only_when_allowed(tmp_path):
+def test_attached_code_runs_only_when_trusted(tmp_path, monkeypatch):
     task, solution = solve_example("point-robot", algorithm="focused", seed=0)
     path = tmp_path / "run.mcap"
     write_stream_run(str(path), solution, task)
     run = read_run(path)
-    run.metadata["tamp.run"].pop("stream_code")
-    with pytest.raises(TampError, match="name the stream code"):
-        streams.validate_run(run)
-    assert streams.validate_run(run, allow_attached_code=True).valid
+    # the run names its code file (which exists here): it is not imported for saying so
+    imported = []
+    monkeypatch.setattr("tampcli.streams.stream_code.load_module", lambda code: imported.append(code))
+    untrusted = streams.validate_run(run)
+    assert imported == [] and untrusted.valid and untrusted.skipped
+    assert all(c.how != "re-tested" for c in untrusted.checks)
+    assert "--streams PATH" in untrusted.render() and "not re-run" in untrusted.render()
+    monkeypatch.undo()
+    trusted = streams.validate_run(run, trust_run_code=True)
+    assert trusted.valid and not trusted.skipped and any(c.how == "re-tested" for c in trusted.checks)
+    named = streams.validate_run(run, streams=str(EXAMPLES / "point-robot" / "streams.py"))
+    assert named.valid and not named.skipped
 
 
 def test_the_verdict_reads_as_the_validators_report():

@@ -24,7 +24,8 @@ from tampcli.cli import cli
 from tampcli.geometry.execution import execution
 from tampcli.geometry.world import World
 from tampcli.record import read_run, write_run
-from tampcli.validate.geometry import scene_of_run, validate_geometry, with_geometry
+from tampcli.record.robot import scene_of_run
+from tampcli.validate.geometry import validate_geometry, with_geometry
 
 ROOT = Path(__file__).resolve().parents[2]
 KITCHEN = ROOT / "examples" / "kitchen"
@@ -265,16 +266,19 @@ def test_an_attached_scene_is_preferred_and_sits_beside_attached_code(run, tmp_p
     scene, origin = scene_of_run(attached)
     assert origin == "attached scene.json" and scene.name == "kitchen"
     # the code runs from a temporary folder, where GeometricStreams.next_to looks for scene.json
-    symbolic = streams.validate_run(attached, allow_attached_code=True)
+    symbolic = streams.validate_run(attached, trust_run_code=True)
     assert symbolic.valid
     report = with_geometry(attached, symbolic.to_report(str(path), attached.plan))
     assert report.valid and report.geometry.scene == "attached scene.json"
 
 
-def test_without_the_attachment_the_scene_beside_the_stream_code_stands_in(run, tmp_path):
+def test_without_the_attachment_no_scene_is_looked_for_where_the_run_says(run, tmp_path):
+    # the run records its stream code's path, and a scene.json is there: a run file does not
+    # decide which files tamp opens
     bare = read_run(rewrite(run, tmp_path / "older.mcap", inputs=without_scene(run)))
-    scene, origin = scene_of_run(bare)
-    assert Path(origin) == KITCHEN / "scene.json" and scene.name == "kitchen"
+    assert (KITCHEN / "scene.json").is_file() and scene_of_run(bare) is None
+    report = with_geometry(bare, Symbolic())
+    assert report.geometry is None and "no scene attachment" in report.render()
 
 
 class Symbolic:
@@ -289,6 +293,5 @@ def test_without_any_scene_the_geometry_is_not_checked(run, tmp_path):
     path = rewrite(run, tmp_path / "bare.mcap", inputs=without_scene(run), drop_metadata=("stream_code",))
     report = with_geometry(read_run(path), Symbolic())
     assert report.valid and report.geometry is None
-    assert report.render() == "run.mcap: valid\n  geometry: not checked: the run has no scene attachment and no " \
-                              "scene.json is beside its stream code"
+    assert report.render() == "run.mcap: valid\n  geometry: not checked: the run has no scene attachment"
     assert report.to_json()["geometry"]["checked"] is False
