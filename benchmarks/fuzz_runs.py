@@ -100,12 +100,16 @@ def fuzz(cases: int, seed: int, kinds: set[str], quiet: bool = False, keep: Path
             mutant, what = run_mutations.mutate(parts[kind], rnd)
             path = folder / f"mutant-{n}.mcap"
             path.write_bytes(run_mutations.write_records(mutant))
+            verdicts = {}
             for command in (["validate", str(path)], ["replay", str(path), *replay_options]):
                 sink = io.StringIO()
                 with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(sink):
                     code, took = run(command)
                 slowest = max(slowest, took)
                 codes[(command[0], code if isinstance(code, int) else "failure")] += 1
+                verdicts[command[0]] = code
+                if command[0] == "replay" and kind != "robot" and verdicts["validate"] == 0 and code != 0:
+                    code = f"replay refuses (exit {code}) a run validate accepts"
                 if not isinstance(code, int) or code not in DOCUMENTED:
                     failures.append((n, kind, what, command[0], code, sink.getvalue().strip()[-400:]))
                     if keep is not None:

@@ -90,7 +90,8 @@ def _symbolic_replay(run, run_file, pause, output):
     report = replay.report
     # plain lines through click (rich would wrap them at its width); only the table through rich
     click.echo(f"{run_file}: {len(replay.run.plan.steps)} steps, "
-               f"domain {replay.run.inputs['domain'].name}, problem {replay.run.inputs['problem'].name}")
+               + ", ".join(f"{role} {replay.run.inputs[role].name}" for role in ("domain", "problem", "stream")
+                           if role in replay.run.inputs))
     if pause:
         for s in replay.steps:
             console.print(_table([s]))

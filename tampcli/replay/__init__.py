@@ -50,6 +50,8 @@ def trace(domain, problem, plan) -> tuple[StateRecord, ...]:
 
 
 def replay_run(run: Run) -> Replay:
+    if "stream" in run.inputs:
+        return _replay_stream_run(run)
     domain, problem = task_of_run(run)
     execution = execute(domain, problem, run.plan, claimed_cost=run.claimed_cost, check_step_costs=True,
                         name=run.path)
@@ -63,6 +65,29 @@ def replay_run(run: Run) -> Replay:
             tuple(sorted(fact_text(f) for f in after - before)), tuple(sorted(fact_text(f) for f in before - after)),
             tuple((fact_text(key), old, new) for key, old, new in change.fluents)))
     return Replay(run, tuple(steps), state_records(execution), execution.report)
+
+
+def _replay_stream_run(run: Run) -> Replay:
+    """A stream run, stepped as its validation applies it: with the objects the streams made and
+    the facts they certified (no stream code runs: tampcli/streams/validation.py)."""
+    from ..streams import validate_run
+    from ..streams.facts import fact_text as stream_fact_text
+
+    validation = validate_run(run)
+    states = validation.trace.states
+    steps = []
+    for k in range(1, len(states)):
+        before, after = states[k - 1], states[k]
+        derived_before, derived_after = set(before.derived), set(after.derived)
+        steps.append(ReplayStep(
+            k, run.plan.steps[k - 1].label.lower(), run.plan.steps[k - 1].cost,
+            tuple(sorted(stream_fact_text(f) for f in after.basic - before.basic)),
+            tuple(sorted(stream_fact_text(f) for f in before.basic - after.basic)),
+            tuple(sorted(stream_fact_text(f) for f in derived_after - derived_before)),
+            tuple(sorted(stream_fact_text(f) for f in derived_before - derived_after)), ()))
+    records = tuple(StateRecord(tuple(sorted(stream_fact_text(f) for f in {*s.basic, *s.derived})), {})
+                    for s in states)
+    return Replay(run, tuple(steps), records, validation.to_report(run.path, run.plan))
 
 
 def step_summary(step: ReplayStep) -> str:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 from dataclasses import dataclass, field
+from typing import Any
 
 from ..plan import Plan
 from .closure import apply_rules
@@ -47,6 +48,7 @@ class StreamValidation:
     valid: bool
     failure: str | None = None                      # the replay's first failure, in words
     checks: list[FactCheck] = field(default_factory=list)
+    trace: Any = field(default=None, repr=False)    # the plan applied (preimage.Trace): states, steps
 
     @property
     def skipped(self) -> list[FactCheck]:
@@ -121,7 +123,7 @@ def validate_plan(task, plan: Plan, decode=None) -> StreamValidation:
     evaluator = Evaluator(task.domain, world)
     steps = [(s.action, tuple(s.args)) for s in plan.steps]
     trace = trace_plan(evaluator, task.domain, steps, run.initial_basic, task.problem.goal)
-    result = StreamValidation(trace.valid, trace.failure)
+    result = StreamValidation(trace.valid, trace.failure, trace=trace)
     for fact, k in trace.needed():
         check = _check(ev, fact, k, trace, candidates, recorded, module)
         if check is not None:

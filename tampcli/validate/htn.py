@@ -387,4 +387,18 @@ def verify_htn_run(run) -> tuple[HtnDomain, HtnReport]:
         parsed = parsed_plan(decomposition, run.path)
     except ValueError as exc:
         raise RunFileError(run.path, f"corrupt: the decomposition on {DECOMPOSITION_TOPIC}: {exc}") from None
-    return domain, verify_htn_plan(domain, problem, parsed, run.path)
+    report = verify_htn_plan(domain, problem, parsed, run.path)
+    if report.valid:
+        # the run's /plan steps (what replay steps through) must be the tree's, at the costs recorded
+        recorded = execute(domain, problem, run.plan, claimed_cost=run.claimed_cost, check_step_costs=True,
+                           name=run.path).report
+        def lowered(name, args):
+            return name.lower(), tuple(a.lower() for a in args)
+
+        failures = list(recorded.failures)
+        if [lowered(s.action, s.args) for s in run.plan.steps] != [lowered(s.name, s.args) for s in parsed.steps]:
+            failures.insert(0, Failure("structure", "the run's steps on /plan are not the primitive steps of "
+                                                    "its decomposition"))
+        if failures:
+            report = HtnReport(report.name, False, report.steps, report.decompositions, tuple(failures))
+    return domain, report

@@ -2,6 +2,7 @@
 unreadable input an error (the distinction CI systems draw between the two)."""
 from __future__ import annotations
 
+import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,6 +21,15 @@ class Outcome:
     suite: str = ""                 # e.g. the domain's name
 
 
+# characters XML 1.0 cannot hold at all, even escaped: an input's control characters would make
+# the report ill-formed, so each is written as its Python escape instead
+_NOT_XML = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ud800-\udfff\ufffe\uffff]")
+
+
+def _text(value: str | None) -> str | None:
+    return None if value is None else _NOT_XML.sub(lambda m: repr(m[0])[1:-1], value)
+
+
 def junit_xml(outcomes: list[Outcome], suite_name: str = "tamp validate") -> bytes:
     failures = sum(1 for o in outcomes if o.report is not None and not o.report.valid)
     errors = sum(1 for o in outcomes if o.report is None)
@@ -28,15 +38,15 @@ def junit_xml(outcomes: list[Outcome], suite_name: str = "tamp validate") -> byt
     root = ET.Element("testsuites", name=suite_name, **counts)
     suite = ET.SubElement(root, "testsuite", name=suite_name, skipped="0", **counts)
     for o in outcomes:
-        case = ET.SubElement(suite, "testcase", name=o.name, time=f"{o.seconds:.3f}",
+        case = ET.SubElement(suite, "testcase", name=_text(o.name), time=f"{o.seconds:.3f}",
                              classname=f"tamp.validate.{o.suite}" if o.suite else "tamp.validate")
         if o.report is None:
-            ET.SubElement(case, "error", message=o.error or "unreadable", type="unreadable-input").text = o.error
+            ET.SubElement(case, "error", message=_text(o.error or "unreadable"), type="unreadable-input").text = _text(o.error)
         elif not o.report.valid:
             first = o.report.failures[0]
-            ET.SubElement(case, "failure", message=o.report.headline, type=first.kind).text = o.report.render()
+            ET.SubElement(case, "failure", message=_text(o.report.headline), type=first.kind).text = _text(o.report.render())
         else:
-            ET.SubElement(case, "system-out").text = o.report.headline
+            ET.SubElement(case, "system-out").text = _text(o.report.headline)
     ET.indent(root)
     return ET.tostring(root, encoding="utf-8", xml_declaration=True) + b"\n"
 

@@ -119,3 +119,14 @@ def test_an_attached_scene_names_no_file_outside_its_folders(urdf, message):
     from tampcli.geometry.scene_file import UrdfFiles
 
     assert UrdfFiles(None, attached=False).refusal(urdf) is None
+
+
+def test_replay_accepts_the_stream_runs_validate_accepts(stream_run, tmp_path, capsys):
+    code, out, err = run_cli(capsys, "validate", stream_run)
+    assert code == exitcodes.SUCCESS, err
+    code, out, err = run_cli(capsys, "replay", stream_run, "-o", tmp_path / "replayed.mcap")
+    assert code == exitcodes.SUCCESS, out + err
+    first = read_run(stream_run).plan.steps[0]
+    made = [a for a in first.args if a in (first.values or {})]
+    assert made and all(name in out for name in made)             # the streams' objects are stepped through
+    assert read_run(tmp_path / "replayed.mcap").states is not None

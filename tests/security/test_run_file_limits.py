@@ -174,3 +174,16 @@ def test_a_hostile_metadata_value_stays_text(tmp_path):
     assert decode_value("[" * 10_000) == "[" * 10_000
     assert decode_value("NaN") == "NaN"
     assert decode_value(json.dumps({"a": [1, 2]})) == {"a": [1, 2]}
+
+
+def test_junit_from_inputs_with_control_characters_is_well_formed():
+    import xml.etree.ElementTree as ET
+
+    from tampcli.validate.junit import Outcome, junit_xml
+
+    nasty = "run\x1b[31m\x00\x08.mcap: error: (on a\x0cb) \ud800"
+    xml = junit_xml([Outcome(nasty, error=nasty)])
+    root = ET.fromstring(xml)                       # ill-formed XML raises here
+    case = root.find("testsuite/testcase")
+    assert case.get("name") == "run\\x1b[31m\\x00\\x08.mcap: error: (on a\\x0cb) \\ud800"
+    assert case.find("error").text == case.get("name")
