@@ -13,8 +13,6 @@ $(STAMP): pyproject.toml $(wildcard tampcli/search/heuristics/*.c tampcli/search
 	$(BIN)/python -m pip install --quiet -e '.[dev,robot]'
 	@# byte-compile once: with PYTHONDONTWRITEBYTECODE set, every start would compile the sources again
 	$(BIN)/python -m compileall -q tampcli
-	@# and the methods @dataclass writes, which Python never caches (tampcli/dataclass_code.py)
-	$(BIN)/python -m tampcli.dataclass_code
 	touch $(STAMP)
 
 install: $(STAMP)

@@ -2,7 +2,7 @@
 
     python benchmarks/bench_search.py                         # every suite, every problem, 60 s each
     python benchmarks/bench_search.py --suite gbfs-hff --domains gripper,blocks --time-limit 20
-    python benchmarks/bench_search.py --startup               # start-up times only
+    python benchmarks/bench_search.py --startup               # start-up against its budget only
     python benchmarks/bench_search.py --suite astar-lmcut --peers fd   # without pyperplan
 
 One process at a time, each planner on the same problem in turn, wall-clock times of the whole
@@ -294,20 +294,24 @@ def summarize(name, rows, peers, tag: str = "") -> None:
                 print(f"   optimal costs equal on {len(costs) - len(differ)}/{len(costs)}")
 
 
+# The start-up budget (issue 18): `tamp plan` on a tiny task within this wall time and this
+# multiple of pyperplan's on the same task in the same run.
+STARTUP_BUDGET_SECONDS = 0.1
+STARTUP_BUDGET_RATIO = 2.0
+TINY_TASK = ROOT / "tests" / "data" / "gripper"
+
+
 def startup(runs: int = 10) -> None:
-    """Wall-clock and CPU time of whole processes on a tiny task, interleaved so that a busy machine
-    slows every planner alike; the median of `runs`. The task is copied to a scratch folder first:
-    pyperplan writes its plan beside the problem file."""
+    """Wall-clock and CPU time of whole processes on a tiny task (gripper p01), interleaved so that
+    a busy machine slows every planner alike; the median of `runs`, against the start-up budget.
+    The task is copied to a scratch folder first: pyperplan writes its plan beside the problem file."""
     import resource
 
     with tempfile.TemporaryDirectory() as tmp:
         for name in ("domain.pddl", "p01.pddl"):
-            shutil.copy(BENCHMARKS / "gripper" / name, Path(tmp) / name)
+            shutil.copy(TINY_TASK / name, Path(tmp) / name)
         domain, problem = str(Path(tmp) / "domain.pddl"), str(Path(tmp) / "p01.pddl")
         cmds = {"python -c pass": [PYTHON, "-c", "pass"],
-                "tamp --version": [PYTHON, "-m", "tampcli", "--version"],
-                # as a user types it: plan and statistics printed (and no short option: click
-                # looks each one up as a long option first, and that failure imports difflib)
                 "tamp plan gripper/p01": [PYTHON, "-m", "tampcli", "plan", domain, problem]}
         pp = pyperplan_command()
         if pp:
@@ -317,12 +321,25 @@ def startup(runs: int = 10) -> None:
         for _ in range(runs):
             for label, cmd in cmds.items():
                 before = resource.getrusage(resource.RUSAGE_CHILDREN)
-                wall[label].append(timed(cmd, 60, tmp)[2])
+                code, text, seconds = timed(cmd, 60, tmp)
+                if code != 0:
+                    sys.exit(f"{label} failed ({code}):\n{text}")
+                wall[label].append(seconds)
                 after = resource.getrusage(resource.RUSAGE_CHILDREN)
                 cpu[label].append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
     print(f"\n== start-up (median of {runs} runs, interleaved)")
     for label in cmds:
         print(f"  {label:28s} wall {statistics.median(wall[label]):.3f} s   cpu {statistics.median(cpu[label]):.3f} s")
+    tamp = statistics.median(wall["tamp plan gripper/p01"])
+    verdict = "within" if tamp <= STARTUP_BUDGET_SECONDS else "OVER"
+    line = f"  budget: tamp plan {tamp:.3f} s ({verdict} {STARTUP_BUDGET_SECONDS} s)"
+    if pp:
+        ratio = tamp / statistics.median(wall["pyperplan gripper/p01"])
+        verdict = "within" if ratio <= STARTUP_BUDGET_RATIO else "OVER"
+        line += f", {ratio:.2f}x pyperplan's ({verdict} {STARTUP_BUDGET_RATIO:g}x)"
+    else:
+        line += ", pyperplan not installed (make peers): no ratio"
+    print(line)
 
 
 def main(argv=None) -> None:
@@ -337,17 +354,15 @@ def main(argv=None) -> None:
     parser.add_argument("--every-problem", action="store_true",
                         help="astar-lmcut: also problems whose optimum FD did not prove (fd-reference.tsv)")
     args = parser.parse_args(argv)
-    if not BENCHMARKS.exists():
-        sys.exit(f"no benchmarks at {BENCHMARKS}")
     os.environ.setdefault("PYTHONHASHSEED", "0")
     # peers installed from wheels have their bytecode compiled; an editable tamp under
-    # PYTHONDONTWRITEBYTECODE would compile every module it imports in every timed run (and the
-    # methods its dataclasses get: tampcli/dataclass_code.py), as `make install` does once
+    # PYTHONDONTWRITEBYTECODE would compile every module it imports in every timed run, as `make install` does once
     subprocess.run([PYTHON, "-m", "compileall", "-q", str(ROOT / "tampcli")], check=True, stdout=subprocess.DEVNULL)
-    subprocess.run([PYTHON, "-m", "tampcli.dataclass_code"], check=True, stdout=subprocess.DEVNULL)
     startup()
     if args.startup:
         return
+    if not BENCHMARKS.exists():
+        sys.exit(f"no benchmarks at {BENCHMARKS}")
     domains = args.domains.split(",") if args.domains else None
     names = args.problems.split(",") if args.problems else None
     only_peers = set(args.peers.split(",")) if args.peers else None

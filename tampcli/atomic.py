@@ -8,14 +8,12 @@ from __future__ import annotations
 import contextlib
 import os
 import stat
+import tempfile
 from collections.abc import Callable
+from typing import BinaryIO
 
 from . import exitcodes
 from .lang.errors import TampError
-
-TYPE_CHECKING = False   # typing costs ~2 ms of start-up (docs/performance.md); type checkers take this as true
-if TYPE_CHECKING:
-    from typing import BinaryIO
 
 
 class OutputError(TampError):
@@ -61,17 +59,9 @@ def write_text_atomically(path: str | os.PathLike, text: str) -> str:
 
 
 def _new_temporary(target: str) -> tuple[int, str]:
-    """A new file beside `target`, open for writing, readable by its owner only until renamed: what
-    tempfile.mkstemp does, without importing tempfile (shutil, bz2, lzma, random: 6 ms of every
-    `tamp plan --plan-file`)."""
-    for _ in range(100):
-        folder, name = os.path.split(target)
-        tmp = os.path.join(folder, f".{name}.{os.urandom(6).hex()}.tmp")
-        try:
-            return os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0), 0o600), tmp
-        except FileExistsError:
-            continue
-    raise FileExistsError(f"no unused temporary name beside {target}")
+    """A new file beside `target`, open for writing, readable by its owner only until renamed."""
+    folder, name = os.path.split(target)
+    return tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=folder)
 
 
 def _umask() -> int:

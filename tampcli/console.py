@@ -1,7 +1,7 @@
 """Printing for the commands that run without click or rich on their usual path (`tamp plan`):
 lines (`echo`, as click.echo prints text) and two-column "what  value" tables (the statistics),
-printed without rich unless the output is a terminal: rich costs some 20 ms to import, a fifth of
-a small task's whole run.
+printed without rich unless the output is a terminal (importing rich is a large share of a small
+task's run: docs/performance.md).
 
 The plain text is what rich prints for the same table when not on a terminal: the first column
 left-aligned, the second right-aligned, two spaces between.

@@ -1,20 +1,7 @@
-"""The console-script entry point: answers `tamp --version` before importing anything heavy."""
-import sys
+"""The console-script entry point (`tamp`, `python -m tampcli`)."""
 
 
 def main():
-    if sys.argv[1:] == ["--version"]:
-        from . import __version__
+    from .cli import main as cli_main
 
-        print(f"tamp, version {__version__}")
-        sys.exit(0)
-    from . import startup
-
-    startup.begin()
-    try:
-        from .cli import main as cli_main
-
-        cli_main()
-    finally:
-        startup.loaded()    # where a command ended before loading anything
-        startup.end()
+    cli_main()

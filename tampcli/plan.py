@@ -5,10 +5,7 @@ The IPC plan text and the MCAP run file are two views of one Plan.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-
-TYPE_CHECKING = False   # typing costs ~2 ms of start-up (docs/performance.md); type checkers take this as true
-if TYPE_CHECKING:
-    from typing import Any
+from typing import Any
 
 
 @dataclass(frozen=True, slots=True)

@@ -85,12 +85,10 @@ def test_the_run_file_holds_the_inputs_as_planned_even_if_they_change_meanwhile(
     assert run.inputs["problem"].text == Path(GRIPPER[1]).read_text()
 
 
-def test_the_temporary_file_is_new_private_and_beside_the_target(tmp_path, monkeypatch):
+def test_the_temporary_file_is_new_private_and_beside_the_target(tmp_path):
     target = tmp_path / "plan"
-    draws = iter([b"\x00" * 6, b"\x00" * 6, b"\x01" * 6])
-    monkeypatch.setattr(os, "urandom", lambda n: next(draws))
-    first_fd, first = atomic._new_temporary(target)
-    second_fd, second = atomic._new_temporary(target)     # the same name is taken: drawn again
+    first_fd, first = atomic._new_temporary(str(target))
+    second_fd, second = atomic._new_temporary(str(target))
     os.close(first_fd)
     os.close(second_fd)
     assert first != second and {os.path.dirname(first), os.path.dirname(second)} == {str(tmp_path)}

@@ -9,6 +9,7 @@ p05: 376 join functions, 44 texts to compile).
 """
 from __future__ import annotations
 
+import re
 from types import CodeType, FunctionType
 
 PLACEHOLDER = "_G"   # + a number; no generator names anything else so
@@ -39,8 +40,6 @@ class Function:
 
     def source(self) -> str:
         """The function as it behaves, placeholders replaced: for reading only."""
-        import re   # for reading only: not imported for grounding
-
         actual = {p: name for name, p in self.globals.items()}
         body = re.sub(PLACEHOLDER + r"\d+", lambda m: actual[m.group(0)], self.body())
         return f"def {self.name}({self.params}):\n{body}"

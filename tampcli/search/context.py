@@ -9,13 +9,10 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 from .heuristics import DEAD_END
 from .result import SearchResult, Statistics, Status
-
-TYPE_CHECKING = False   # typing costs ~2 ms of start-up (docs/performance.md); type checkers take this as true
-if TYPE_CHECKING:
-    from typing import Any
 
 
 @dataclass

@@ -37,7 +37,7 @@ def limits(time_limit: float | None = None, memory_limit: int | None = None):
             raise OutOfTime()
         try:
             old_handler = signal.signal(signal.SIGALRM, on_alarm)
-        except ValueError:          # not the main thread (asking threading costs a small task 0.5 ms)
+        except ValueError:          # not the main thread: no deadline
             old_handler = None
         else:
             signal.setitimer(signal.ITIMER_REAL, max(time_limit, 0.001))

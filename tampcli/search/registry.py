@@ -39,12 +39,9 @@ from __future__ import annotations
 import importlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 from ..lang.errors import UnsupportedError, UsageError
-
-TYPE_CHECKING = False   # typing costs ~2 ms of start-up (docs/performance.md); type checkers take this as true
-if TYPE_CHECKING:
-    from typing import Any
 
 ENTRY_POINT_GROUP = "tamp.planners"
 

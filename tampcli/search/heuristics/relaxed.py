@@ -186,9 +186,9 @@ def relaxed_task(task, cost_type: str = "normal", unconditional: bool = False) -
     return rt
 
 
-# _BYTE_FACTS[i][b]: the facts that byte value b stands for at byte i of a bitset. Rows are built
-# as states that long turn up (256 tuples a row, each row the first one shifted: 0.07 ms), and reading
-# a state byte by byte through them is 2-3x as fast as scanning its binary string for ones.
+# _BYTE_FACTS[i][b]: the facts that byte value b stands for at byte i of a bitset (256 tuples a row,
+# each row the first one shifted), built as states that long turn up; reading a state byte by byte
+# through them is faster than scanning its binary string for ones (docs/performance.md).
 _FIRST_BYTE = tuple(tuple(j for j in range(8) if b >> j & 1) for b in range(256))
 _BYTE_FACTS: list[tuple[tuple[int, ...], ...]] = []
 
