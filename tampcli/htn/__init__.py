@@ -1,8 +1,9 @@
 """HTN planning on HDDL: grounding, planners, the IPC 2020 plan format.
 
     from tampcli import htn
+    from tampcli.htn.ipc_format import write_plan
     plan = htn.plan("domain.hddl", "problem.hddl", planner="auto", time_limit=60)
-    print(plan.decomposition.to_ipc())
+    print(write_plan(plan.decomposition))
 
 `PLANNERS` names the planners, with a one-line description and what they support, for the
 registry and `tamp planners`.

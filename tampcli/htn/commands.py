@@ -35,6 +35,7 @@ def plan_command(domain, problem, planner: str, time_limit, plan_file, quiet: bo
     state after every step in it. Nothing is written without a plan."""
     import time
 
+    from .ipc_format import write_plan
     from .load import load_htn
     from .planners import plan_loaded
 
@@ -53,7 +54,7 @@ def plan_command(domain, problem, planner: str, time_limit, plan_file, quiet: bo
                           **options)
     outcome.statistics.update(parse_s=parsed - start)
     if outcome.decomposition is not None:
-        text = outcome.decomposition.to_ipc()
+        text = write_plan(outcome.decomposition)
         echo(text.rstrip("\n"))
         if plan_file:
             write_atomically(plan_file, text)

@@ -38,11 +38,6 @@ class Decomposition:
     nodes: tuple[Decomposed, ...]  # compound tasks, in the order they were decomposed
     root: tuple[int, ...]          # the initial network's tasks
 
-    def to_ipc(self) -> str:
-        from .ipc_format import write_plan
-
-        return write_plan(self)
-
 
 # A trace is None or (event, previous trace); an event is
 #   (DECOMPOSE, node uid, method index, child uids)   or   (APPLY, node uid, action index)

@@ -6,7 +6,7 @@ from tampcli.htn import PLANNERS, load_htn, plan, plan_task
 from tampcli.htn.dfs import ordered_methods
 from tampcli.htn.ground import ground_htn
 from tampcli.htn.heuristics import tdg_costs
-from tampcli.htn.ipc_format import read_plan
+from tampcli.htn.ipc_format import read_plan, write_plan
 from tampcli.lang.errors import UnsupportedError, UsageError
 from tampcli.search.result import Status
 from tampcli.validate.htn import verify_htn_plan
@@ -19,7 +19,7 @@ PCP = (DATA / "pcp-po" / "domain-p04.hddl", DATA / "pcp-po" / "p04.hddl")
 def assert_valid(files, outcome):
     assert outcome.status is Status.SOLVED, outcome.status
     domain, problem, _ = load_htn(*files)
-    report = verify_htn_plan(domain, problem, read_plan(outcome.decomposition.to_ipc(), "plan"))
+    report = verify_htn_plan(domain, problem, read_plan(write_plan(outcome.decomposition), "plan"))
     assert report.valid, report.render()
     assert [s.action for s in outcome.plan.steps] == [s.action for s in outcome.decomposition.steps]
     return outcome

@@ -4,7 +4,7 @@ from htn_helpers import COFFEE, DATA, parse
 
 from tampcli.htn import plan_task
 from tampcli.htn.ground import ground_htn
-from tampcli.htn.ipc_format import read_plan
+from tampcli.htn.ipc_format import read_plan, write_plan
 from tampcli.htn.split import is_choice, split_choices
 from tampcli.validate.htn import verify_htn_plan
 
@@ -62,7 +62,7 @@ def test_the_grounding_shrinks_and_plans_stay_the_domains(task):
     assert count(split, "@choose:m:@1") == 2 * 2 and count(split, "@choose:m:@2") == 2 * 2
     for htn in (plain, split):
         outcome = plan_task(htn, "htn-gbfs", 30)
-        text = outcome.decomposition.to_ipc()
+        text = write_plan(outcome.decomposition)
         assert "@choose" not in text and "@root" not in text
         assert "-> m " in text and "-> all " in text
         assert verify_htn_plan(domain, problem, read_plan(text, "p.plan")).valid
@@ -79,4 +79,4 @@ def test_plans_are_valid_with_and_without_choice_tasks(files):
     domain, problem, _ = load_htn(*files)
     for split in (True, False):
         outcome = plan_task(ground_htn(domain, problem, split=split), "auto", 30)
-        assert verify_htn_plan(domain, problem, read_plan(outcome.decomposition.to_ipc(), "p")).valid
+        assert verify_htn_plan(domain, problem, read_plan(write_plan(outcome.decomposition), "p")).valid

@@ -43,7 +43,7 @@ def verdict(text, files=TRANSPORT):
 
 def test_what_tamp_writes_is_what_it_reads_and_valid():
     outcome = plan(*TRANSPORT)
-    text = outcome.decomposition.to_ipc()
+    text = write_plan(outcome.decomposition)
     assert text == GOOD
     parsed = read_plan(text, "p.plan")
     assert [s.id for s in parsed.steps] == list(range(8)) and parsed.root == (8, 13)
