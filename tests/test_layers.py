@@ -10,6 +10,8 @@ from pathlib import Path
 
 import pytest
 
+from tampcli.ground.stratify import _sccs   # Tarjan's algorithm
+
 ROOT = Path(__file__).resolve().parent.parent
 PACKAGE = ROOT / "tampcli"
 ARCHITECTURE = ROOT / "docs" / "architecture.md"
@@ -109,38 +111,8 @@ def unit(module: str) -> str:
 
 
 def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
-    """The strongly connected components with more than one member (Tarjan's algorithm)."""
-    index: dict[str, int] = {}
-    low: dict[str, int] = {}
-    stack: list[str] = []
-    on_stack: set[str] = set()
-    found = []
-
-    def visit(v: str) -> None:
-        index[v] = low[v] = len(index)
-        stack.append(v)
-        on_stack.add(v)
-        for w in sorted(graph.get(v, ())):
-            if w not in index:
-                visit(w)
-                low[v] = min(low[v], low[w])
-            elif w in on_stack:
-                low[v] = min(low[v], index[w])
-        if low[v] == index[v]:
-            component = []
-            while True:
-                w = stack.pop()
-                on_stack.discard(w)
-                component.append(w)
-                if w == v:
-                    break
-            if len(component) > 1:
-                found.append(sorted(component))
-
-    for v in sorted(graph):
-        if v not in index:
-            visit(v)
-    return found
+    """The strongly connected components with more than one member, each sorted."""
+    return sorted(sorted(c) for c in _sccs(sorted(graph), graph) if len(c) > 1)
 
 
 def package_graph(graph: dict[str, set[str]]) -> dict[str, set[str]]:
