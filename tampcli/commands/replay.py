@@ -1,5 +1,5 @@
 """`tamp replay run.mcap`: the plan step by step, with the facts each step adds and deletes;
-for a robot plan, its motions re-simulated with physics (tampcli/replay/robot.py)."""
+for a robot plan, its motions re-simulated with physics (tampcli/replay/simulation.py)."""
 from __future__ import annotations
 
 import os
@@ -129,7 +129,7 @@ def scene_of_run(run):
 
 def _check_render_path(path: str):
     from ..lang.errors import UsageError
-    from ..replay.robot import is_folder_target
+    from ..replay.rendering import is_folder_target
 
     if not is_folder_target(path) and Path(path).suffix.lower() != ".gif":
         raise UsageError(f"--render {path}: give a .gif file, or a folder (a path ending in '/') for PNG frames")
@@ -205,7 +205,7 @@ def _robot_replay(run, run_file, pause, output, render_path, physics, gui):
     except ExecutionError as exc:
         raise RunFileError(run.path, f"its motions do not make one timeline: {exc}") from None
     scene = scene_of_run(run)
-    from ..replay.robot import simulate
+    from ..replay.simulation import simulate
 
     sim = simulate(scene, segments, physics=physics, gui=gui)
     console = Console(highlight=False)
@@ -225,7 +225,7 @@ def _robot_replay(run, run_file, pause, output, render_path, physics, gui):
     if not physics:
         click.echo("note: without physics nothing falls or slides; drop --no-physics to check the placements")
     if render_path:
-        from ..replay.robot import FPS, HEIGHT, WIDTH, render
+        from ..replay.rendering import FPS, HEIGHT, WIDTH, render
 
         try:
             written, count = render(scene, sim.frames, render_path)

@@ -24,14 +24,8 @@ from tampcli import exitcodes
 from tampcli.geometry.execution import MOVE, Segment, execution
 from tampcli.record import read_run, write_run
 from tampcli.replay import gif, png
-from tampcli.replay.robot import (
-    CONTACT,
-    DISPLACED,
-    FELL,
-    planned_poses,
-    render,
-    simulate,
-)
+from tampcli.replay.rendering import render
+from tampcli.replay.simulation import CONTACT, DISPLACED, FELL, planned_poses, simulate
 
 ROOT = Path(__file__).resolve().parents[2]
 KITCHEN = ROOT / "examples" / "kitchen"
