@@ -1,17 +1,21 @@
-"""JSON that remembers where every value and key stood, so a scene error can name file:line:col.
+"""JSON that remembers where every value and key stood, so an error in a file can name file:line:col.
 
 The standard library's json module drops positions, so this is a small recursive-descent
 reader of RFC 8259 JSON plus `//` line comments (scene files are written by hand). It returns
-`Node`s; `Node.plain()` gives back ordinary Python values.
+`Node`s; `Node.plain()` gives back ordinary Python values. `Fields` reads one object's fields
+with their types checked, reporting each mistake (a wrong type, a missing or unknown field, a
+number out of range) as a located error, so that a file with three bad fields gets three errors.
 """
 from __future__ import annotations
 
 import bisect
+import difflib
+import math
 import re
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..lang.errors import Diagnostic, SourceError, source_line
+from ..lang.errors import Diagnostic, Reporter, SourceError, source_line
 from ..lang.model import Loc
 
 KINDS = ("object", "array", "string", "number", "boolean", "null")
@@ -168,3 +172,98 @@ def parse_json(text: str, file: str = "<string>") -> Node:
     if reader.peek():
         reader.fail("unexpected content after the top-level value")
     return node
+
+
+# --------------------------------------------------------------------------- reading fields
+
+KIND_WORDS = {"object": "an object", "array": "an array", "string": "a string", "number": "a number",
+              "boolean": "true or false", "null": "null"}
+
+
+class Fields:
+    """One JSON object's fields, read with their types checked; unknown fields are reported."""
+
+    def __init__(self, node: Node, what: str, rep: Reporter, known: tuple[str, ...]):
+        self.node, self.what, self.rep = node, what, rep
+        for key, loc in node.key_locs.items():
+            if key not in known:
+                close = difflib.get_close_matches(key, known, n=1)
+                rep.error(loc, f"unknown field {key!r} in {what}", context=(),
+                          hint=f"did you mean {close[0]!r}?" if close else f"known fields: {', '.join(known)}")
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.node.value
+
+    def loc(self, key: str) -> Loc:
+        value = self.node.value.get(key)
+        return value.loc if value is not None else self.node.loc
+
+    def key_loc(self, key: str) -> Loc:
+        return self.node.key_locs.get(key, self.node.loc)
+
+    def get(self, key: str, kinds: tuple[str, ...], expected: str, required: bool = False) -> Node | None:
+        value = self.node.value.get(key)
+        if value is None:
+            if required:
+                self.rep.error(self.node.loc, f"{self.what} has no {key!r} field", expected=expected)
+            return None
+        if value.kind not in kinds:
+            self.wrong(value, key, expected)
+            return None
+        return value
+
+    def wrong(self, value: Node, key: str, expected: str):
+        self.rep.error(value.loc, f"field {key!r} of {self.what} must be {expected}, "
+                                  f"not {KIND_WORDS[value.kind]}")
+
+    def string(self, key: str, default: str | None = None, required: bool = False) -> str | None:
+        value = self.get(key, ("string",), "a string", required)
+        return default if value is None else value.value
+
+    def number(self, key: str, default: float | None = None, *, required: bool = False,
+               minimum: float | None = None, positive: bool = False) -> float | None:
+        value = self.get(key, ("number",), "a number", required)
+        if value is None:
+            return default
+        return checked_number(self.rep, value, f"field {key!r} of {self.what}", minimum, positive)
+
+    def boolean(self, key: str, default: bool) -> bool:
+        value = self.get(key, ("boolean",), "true or false")
+        return default if value is None else value.value
+
+    def numbers(self, key: str, length: int | None = None, *, required: bool = False,
+                positive: bool = False, minimum: float | None = None) -> tuple[float, ...] | None:
+        expected = f"an array of {length} numbers" if length else "an array of numbers"
+        value = self.get(key, ("array",), expected, required)
+        if value is None:
+            return None
+        return checked_numbers(self.rep, value, f"field {key!r} of {self.what}", length, positive, minimum)
+
+
+def checked_number(rep: Reporter, node: Node, what: str, minimum=None, positive=False) -> float | None:
+    """The number, or None (reported) when it is out of range: nothing is built from a bad value."""
+    x = float(node.value)
+    if not math.isfinite(x):
+        rep.error(node.loc, f"{what} must be finite")
+    elif positive and x <= 0:
+        rep.error(node.loc, f"{what} must be positive, not {node.value}")
+    elif minimum is not None and x < minimum:
+        rep.error(node.loc, f"{what} must be at least {minimum}, not {node.value}")
+    else:
+        return x
+    return None
+
+
+def checked_numbers(rep: Reporter, node: Node, what: str, length=None, positive=False, minimum=None):
+    """The array's numbers, or None (reported) when one is not a number or out of range, or the
+    length is not `length`."""
+    if length is not None and len(node.value) != length:
+        rep.error(node.loc, f"{what} must have {length} numbers, not {len(node.value)}")
+        return None
+    out = []
+    for i, item in enumerate(node.value):
+        if item.kind != "number":
+            rep.error(item.loc, f"item {i + 1} of {what} must be a number, not {KIND_WORDS[item.kind]}")
+            return None
+        out.append(checked_number(rep, item, f"item {i + 1} of {what}", minimum, positive))
+    return None if None in out else tuple(out)

@@ -5,109 +5,19 @@ Errors are collected, not raised one at a time: a file with three bad fields get
 """
 from __future__ import annotations
 
-import difflib
 import math
 import re
 from pathlib import Path
 
 from ..lang.errors import Reporter, SourceError, UsageError
 from ..lang.model import Loc
-from .jsonpos import Node, parse_json
+from .jsonpos import KIND_WORDS, Fields, Node, checked_number, checked_numbers, parse_json
 from .poses import Pose, quat_from_rpy, quat_rotate
 from .robots import GripperSpec, preset_for, pybullet_data_path, resolve_urdf
 from .scene import Body, Box, Cylinder, RobotSpec, Scene, Surface, UrdfShape
 
 FORMAT_VERSION = 1
 NAME = re.compile(r"[a-z][a-z0-9_-]*")
-_KIND_WORDS = {"object": "an object", "array": "an array", "string": "a string", "number": "a number",
-               "boolean": "true or false", "null": "null"}
-
-
-class _Fields:
-    """One JSON object's fields, read with their types checked; unknown fields are reported."""
-
-    def __init__(self, node: Node, what: str, rep: Reporter, known: tuple[str, ...]):
-        self.node, self.what, self.rep = node, what, rep
-        for key, loc in node.key_locs.items():
-            if key not in known:
-                close = difflib.get_close_matches(key, known, n=1)
-                rep.error(loc, f"unknown field {key!r} in {what}", context=(),
-                          hint=f"did you mean {close[0]!r}?" if close else f"known fields: {', '.join(known)}")
-
-    def __contains__(self, key: str) -> bool:
-        return key in self.node.value
-
-    def loc(self, key: str) -> Loc:
-        value = self.node.value.get(key)
-        return value.loc if value is not None else self.node.loc
-
-    def key_loc(self, key: str) -> Loc:
-        return self.node.key_locs.get(key, self.node.loc)
-
-    def get(self, key: str, kinds: tuple[str, ...], expected: str, required: bool = False) -> Node | None:
-        value = self.node.value.get(key)
-        if value is None:
-            if required:
-                self.rep.error(self.node.loc, f"{self.what} has no {key!r} field", expected=expected)
-            return None
-        if value.kind not in kinds:
-            self.wrong(value, key, expected)
-            return None
-        return value
-
-    def wrong(self, value: Node, key: str, expected: str):
-        self.rep.error(value.loc, f"field {key!r} of {self.what} must be {expected}, "
-                                  f"not {_KIND_WORDS[value.kind]}")
-
-    def string(self, key: str, default: str | None = None, required: bool = False) -> str | None:
-        value = self.get(key, ("string",), "a string", required)
-        return default if value is None else value.value
-
-    def number(self, key: str, default: float | None = None, *, required: bool = False,
-               minimum: float | None = None, positive: bool = False) -> float | None:
-        value = self.get(key, ("number",), "a number", required)
-        if value is None:
-            return default
-        return _check_number(self.rep, value, f"field {key!r} of {self.what}", minimum, positive)
-
-    def boolean(self, key: str, default: bool) -> bool:
-        value = self.get(key, ("boolean",), "true or false")
-        return default if value is None else value.value
-
-    def numbers(self, key: str, length: int | None = None, *, required: bool = False,
-                positive: bool = False, minimum: float | None = None) -> tuple[float, ...] | None:
-        expected = f"an array of {length} numbers" if length else "an array of numbers"
-        value = self.get(key, ("array",), expected, required)
-        if value is None:
-            return None
-        return _numbers(self.rep, value, f"field {key!r} of {self.what}", length, positive, minimum)
-
-
-def _check_number(rep: Reporter, node: Node, what: str, minimum=None, positive=False) -> float | None:
-    """The number, or None (reported) when it is out of range: nothing is built from a bad value."""
-    x = float(node.value)
-    if not math.isfinite(x):
-        rep.error(node.loc, f"{what} must be finite")
-    elif positive and x <= 0:
-        rep.error(node.loc, f"{what} must be positive, not {node.value}")
-    elif minimum is not None and x < minimum:
-        rep.error(node.loc, f"{what} must be at least {minimum}, not {node.value}")
-    else:
-        return x
-    return None
-
-
-def _numbers(rep: Reporter, node: Node, what: str, length=None, positive=False, minimum=None):
-    if length is not None and len(node.value) != length:
-        rep.error(node.loc, f"{what} must have {length} numbers, not {len(node.value)}")
-        return None
-    out = []
-    for i, item in enumerate(node.value):
-        if item.kind != "number":
-            rep.error(item.loc, f"item {i + 1} of {what} must be a number, not {_KIND_WORDS[item.kind]}")
-            return None
-        out.append(_check_number(rep, item, f"item {i + 1} of {what}", minimum, positive))
-    return None if None in out else tuple(out)
 
 
 # --------------------------------------------------------------------------- poses, shapes, names
@@ -117,12 +27,12 @@ def _pose(rep: Reporter, node: Node | None, what: str) -> Pose:
     if node is None:
         return Pose()
     if node.kind == "array":
-        xyz = _numbers(rep, node, what, 3)
+        xyz = checked_numbers(rep, node, what, 3)
         return Pose.translation(*xyz) if xyz else Pose()
     if node.kind != "object":
         rep.error(node.loc, f"{what} must be [x, y, z] or an object with 'xyz' and 'rpy', 'rpy_deg' or 'quat'")
         return Pose()
-    f = _Fields(node, what, rep, ("xyz", "rpy", "rpy_deg", "quat"))
+    f = Fields(node, what, rep, ("xyz", "rpy", "rpy_deg", "quat"))
     xyz = f.numbers("xyz", 3) or (0.0, 0.0, 0.0)
     given = [k for k in ("rpy", "rpy_deg", "quat") if k in f]
     if len(given) > 1:
@@ -143,14 +53,14 @@ def _pose(rep: Reporter, node: Node | None, what: str) -> Pose:
     return Pose(xyz, quat_from_rpy(*rpy)) if rpy else Pose.translation(*xyz)
 
 
-def _color(rep: Reporter, f: _Fields, what: str):
+def _color(rep: Reporter, f: Fields, what: str):
     value = f.get("color", ("array",), "[r, g, b] or [r, g, b, a], each 0 to 1")
     if value is None:
         return None
     if len(value.value) not in (3, 4):
         rep.error(value.loc, f"field 'color' of {what} must have 3 or 4 numbers, not {len(value.value)}")
         return None
-    c = _numbers(rep, value, f"field 'color' of {what}", minimum=0.0)
+    c = checked_numbers(rep, value, f"field 'color' of {what}", minimum=0.0)
     if c is None:
         return None
     if any(x > 1 for x in c):
@@ -161,7 +71,7 @@ def _color(rep: Reporter, f: _Fields, what: str):
 SHAPE_KEYS = ("box", "cylinder", "urdf")
 
 
-def _shape(rep: Reporter, f: _Fields, what: str, scene_dir: Path | None, allow_urdf: bool):
+def _shape(rep: Reporter, f: Fields, what: str, scene_dir: Path | None, allow_urdf: bool):
     given = [k for k in SHAPE_KEYS if k in f]
     allowed = SHAPE_KEYS if allow_urdf else SHAPE_KEYS[:2]
     if not given:
@@ -178,7 +88,7 @@ def _shape(rep: Reporter, f: _Fields, what: str, scene_dir: Path | None, allow_u
         node = f.get("cylinder", ("object",), '{"radius": r, "height": h}')
         if node is None:
             return None
-        c = _Fields(node, f"the cylinder of {what}", rep, ("radius", "height"))
+        c = Fields(node, f"the cylinder of {what}", rep, ("radius", "height"))
         r, h = c.number("radius", required=True, positive=True), c.number("height", required=True, positive=True)
         return Cylinder(r, h) if r and h else None
     if not allow_urdf:
@@ -194,7 +104,7 @@ def _shape(rep: Reporter, f: _Fields, what: str, scene_dir: Path | None, allow_u
     return UrdfShape(str(path), f.number("scale", 1.0, positive=True))
 
 
-def _find_urdf(rep: Reporter, f: _Fields, name: str, what: str, scene_dir: Path | None) -> Path | None:
+def _find_urdf(rep: Reporter, f: Fields, name: str, what: str, scene_dir: Path | None) -> Path | None:
     """The URDF file `name` of `what`, or None after a located error."""
     path = resolve_urdf(name, scene_dir)
     if path is not None:
@@ -226,7 +136,7 @@ class _Names:
         if node is None:
             return None
         if node.kind != "string":
-            self.rep.error(node.loc, f"the name of {what} must be a string, not {_KIND_WORDS[node.kind]}")
+            self.rep.error(node.loc, f"the name of {what} must be a string, not {KIND_WORDS[node.kind]}")
             return None
         name = node.value.lower()
         if not NAME.fullmatch(name):
@@ -250,14 +160,14 @@ def _label(node: Node, kind: str, fallback: str) -> str:
     return f"{kind} {name.value.lower()!r}" if name is not None and name.kind == "string" else fallback
 
 
-def _items(rep: Reporter, top: _Fields, key: str) -> list[Node]:
+def _items(rep: Reporter, top: Fields, key: str) -> list[Node]:
     node = top.get(key, ("array",), "an array of objects")
     if node is None:
         return []
     out = []
     for i, item in enumerate(node.value):
         if item.kind != "object":
-            rep.error(item.loc, f"{key}[{i}] must be an object, not {_KIND_WORDS[item.kind]}")
+            rep.error(item.loc, f"{key}[{i}] must be an object, not {KIND_WORDS[item.kind]}")
         else:
             out.append(item)
     return out
@@ -279,17 +189,17 @@ def _strings(rep: Reporter, node: Node, what: str, locs: dict, key: str) -> tupl
     return tuple(out)
 
 
-def _limits(rep: Reporter, f: _Fields, key: str):
+def _limits(rep: Reporter, f: Fields, key: str):
     value = f.get(key, ("number", "array"), "a number (every joint) or an array (one per joint)")
     if value is None:
         return None
     if value.kind == "number":
-        return _check_number(rep, value, f"field {key!r} of the robot", positive=True)
-    return _numbers(rep, value, f"field {key!r} of the robot", positive=True)
+        return checked_number(rep, value, f"field {key!r} of the robot", positive=True)
+    return checked_numbers(rep, value, f"field {key!r} of the robot", positive=True)
 
 
 def _robot(rep: Reporter, node: Node, names: _Names, scene_dir: Path | None) -> RobotSpec | None:
-    f = _Fields(node, "the robot", rep, ROBOT_FIELDS)
+    f = Fields(node, "the robot", rep, ROBOT_FIELDS)
     locs = {k: f.loc(k) for k in node.value}
     name = names.take(node.value.get("name"), "the robot", "robot") if "name" in f else names.take(
         Node("string", "robot", node.loc), "the robot", "robot")
@@ -307,7 +217,7 @@ def _robot(rep: Reporter, node: Node, names: _Names, scene_dir: Path | None) -> 
     start, start_named = None, ()
     start_node = f.get("start", ("array", "object"), "an array of joint values or an object joint -> value")
     if start_node is not None and start_node.kind == "array":
-        start = _numbers(rep, start_node, "field 'start' of the robot")
+        start = checked_numbers(rep, start_node, "field 'start' of the robot")
         for i, item in enumerate(start_node.value):
             locs[f"start[{i}]"] = item.loc
     elif start_node is not None:
@@ -317,7 +227,7 @@ def _robot(rep: Reporter, node: Node, names: _Names, scene_dir: Path | None) -> 
             if value.kind != "number":
                 rep.error(value.loc, f"the start value of joint {joint!r} must be a number")
             else:
-                pairs.append((joint, _check_number(rep, value, f"the start value of joint {joint!r}")))
+                pairs.append((joint, checked_number(rep, value, f"the start value of joint {joint!r}")))
         start_named = tuple(pairs)
 
     gripper = preset.gripper if preset and preset.gripper else GripperSpec()
@@ -325,7 +235,7 @@ def _robot(rep: Reporter, node: Node, names: _Names, scene_dir: Path | None) -> 
     if gripper_node is not None and gripper_node.kind == "null":
         gripper = GripperSpec()
     elif gripper_node is not None:
-        g = _Fields(gripper_node, "the gripper", rep, GRIPPER_FIELDS)
+        g = Fields(gripper_node, "the gripper", rep, GRIPPER_FIELDS)
         gj = g.get("joints", ("array",), "an array of joint names")
         g_joints = _strings(rep, gj, "field 'joints' of the gripper", locs, "gripper.joints") if gj else None
         g_open = g.numbers("open")
@@ -369,7 +279,7 @@ MOVABLE_FIELDS = ("name", "box", "cylinder", "urdf", "mass", "pose", "color")
 def _body(rep, node: Node, index: int, names: _Names, scene_dir, movable: bool) -> Body | None:
     section = "movable" if movable else "fixed"
     what = _label(node, f"{section} body", f"{section}[{index}]")
-    f = _Fields(node, what, rep, MOVABLE_FIELDS if movable else BODY_FIELDS)
+    f = Fields(node, what, rep, MOVABLE_FIELDS if movable else BODY_FIELDS)
     name = names.take(f.get("name", ("string",), "a name", required=True), what, section)
     shape = _shape(rep, f, what, scene_dir, allow_urdf=not movable)
     mass = f.number("mass", 0.1, positive=True) if movable else 0.0
@@ -397,7 +307,7 @@ REGION_FIELDS = ("name", "surface", "center", "size")
 
 def _surface(rep, node: Node, index: int, names: _Names, bodies: dict[str, Body]) -> Surface | None:
     what = _label(node, "surface", f"surfaces[{index}]")
-    f = _Fields(node, what, rep, SURFACE_FIELDS)
+    f = Fields(node, what, rep, SURFACE_FIELDS)
     name_node = f.get("name", ("string",), "a name", required=True)
     body_name = (f.string("body") or (name_node.value if name_node else "")).lower()
     name = names.take(name_node, what, "surface", may_share=body_name)
@@ -428,7 +338,7 @@ def _surface(rep, node: Node, index: int, names: _Names, bodies: dict[str, Body]
 
 def _region(rep, node: Node, index: int, names: _Names, surfaces: dict[str, Surface]) -> Surface | None:
     what = _label(node, "region", f"regions[{index}]")
-    f = _Fields(node, what, rep, REGION_FIELDS)
+    f = Fields(node, what, rep, REGION_FIELDS)
     name = names.take(f.get("name", ("string",), "a name", required=True), what, "region")
     surface_name = (f.string("surface", required=True) or "").lower()
     surface = surfaces.get(surface_name)
@@ -460,7 +370,7 @@ def parse_scene(text: str, file: str = "<string>", scene_dir: Path | None = None
     if root.kind != "object":
         rep.error(root.loc, "a scene file must be a JSON object", expected='{"robot": {...}, "fixed": [...], ...}')
         rep.raise_if_errors()
-    top = _Fields(root, "the scene", rep, TOP_FIELDS)
+    top = Fields(root, "the scene", rep, TOP_FIELDS)
     version = top.number("version", FORMAT_VERSION)
     if version != FORMAT_VERSION:
         rep.error(top.loc("version"), f"scene format version {version:g} is not supported",
