@@ -236,8 +236,8 @@ def made(task: Task) -> Task:
 def _action_maker():
     """A function that makes `GroundAction(name, ..., cost)` by setting its slots directly. The
     dataclass's `__init__` sets each frozen field through `object.__setattr__` and then calls
-    `__post_init__`: 1.7 us an action where this takes 1.0 (satellite p07 makes 587). The masks come
-    from the same `_action_masks`; tests/ground/test_ground_build.py compares every slot."""
+    `__post_init__`, slower (docs/performance.md, grounding). The masks come from the same
+    `_action_masks`; tests/ground/test_ground_build.py compares every slot."""
     setters = {name: getattr(GroundAction, name).__set__ for name in GroundAction.__slots__}
     set_name, set_args, set_pre, set_pre_neg = (setters.pop(n) for n in ("name", "args", "pre", "pre_neg"))
     set_add, set_delete, set_conditional, set_cost = (setters.pop(n) for n in ("add", "delete", "conditional", "cost"))
