@@ -33,7 +33,7 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
 
-# After editing grammars/*.lark: rebuild the parse tables tamp starts with (tampcli/lang/lalr).
+# After editing grammars/*.lark: rebuild the LALR automata tamp parses with (tampcli/lang/lalr).
 # Until then tamp notices and compiles the edited grammar with lark at every start.
 parsers: $(STAMP)
 	$(BIN)/python -m tampcli.lang.lalr.generate
@@ -46,7 +46,7 @@ $(VENV)/.peers: $(STAMP)
 peers: $(VENV)/.peers
 
 # Each script prints its own figures and ratios against the peers measured in the same run.
-BENCHES := bench_frontend bench_ground bench_search bench_htn bench_streams bench_geometry bench_robot
+BENCHES := bench_frontend bench_parse bench_ground bench_search bench_htn bench_streams bench_geometry bench_robot
 bench: $(VENV)/.peers
 	@for b in $(BENCHES); do echo "== $$b"; $(BIN)/python benchmarks/$$b.py || exit 1; done
 

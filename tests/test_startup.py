@@ -15,13 +15,12 @@ from tampcli.console import plain_rows
 GRIPPER = Path(__file__).parent / "data" / "gripper"
 
 # module prefixes a classical plan has no use for: the stream machinery, HDDL, the robot stack,
-# run files, rich (only for a terminal), lark's grammar compiler (the parse tables are built
-# ahead of time: tampcli/lang/lalr) and its runtime with the tables it loads (only to report a
-# syntax error: tamp parses with its own driver), fractions with decimal's large extension (only for
+# run files, rich (only for a terminal), lark (the parse tables are built ahead of time:
+# tampcli/lang/lalr; lark parses a text again only to report a syntax error), fractions with decimal's large extension (only for
 # decimal action costs), click (a plain command line is read without it: tampcli/commands/options.py),
 # typing (annotations only) and threading (the live status line, only on a terminal)
-NOT_FOR_CLASSICAL = ("click", "typing", "threading", "rich", "lark", "tampcli.lang.lalr.runtime", "tampcli.lang.lalr.lexer",
-                     "tampcli.lang.lalr.pddl_tables", "tampcli.lang.syntax_errors", "tampcli.streams.cli", "tampcli.streams.stream_code", "tampcli.lang.stream_model",
+NOT_FOR_CLASSICAL = ("click", "typing", "threading", "rich", "lark", "tampcli.lang.lalr.generate",
+                     "tampcli.lang.syntax_errors", "tampcli.streams.cli", "tampcli.streams.stream_code", "tampcli.lang.stream_model",
                      "tampcli.lang.hddl_model", "tampcli.htn", "tampcli.geometry", "tampcli.record", "pybullet",
                      "ompl", "mcap", "numpy", "fractions", "decimal", "_decimal")
 

@@ -1,9 +1,10 @@
-"""PDDL files -> model, with lark's LALR parser building the model directly (no parse tree).
+"""PDDL files -> model, with an LALR parser building the model directly (no parse tree).
 
-The grammar is data (`grammars/*.lark`); the transformer in `build.py` turns each reduced
-rule into model objects; this module reads files, guards against inputs that are not PDDL
-at all (binary, too large, nested absurdly deep), runs lark, and turns lark's exceptions
-into located errors worded for a person.
+The grammar is data (`grammars/*.lark`); tamp's driver runs lark's automaton of it (`lalr/`)
+and the builder in `build.py` turns each reduced rule into model objects; this module reads
+files, guards against inputs that are not PDDL at all (binary, too large, nested absurdly
+deep), parses, and has lark itself parse a text the driver refuses, whose exceptions become
+located errors worded for a person.
 """
 from __future__ import annotations
 
@@ -43,7 +44,7 @@ def _parser(grammar: str):
 
 @lru_cache(maxsize=None)
 def _lark(grammar: str):
-    """lark's runtime parser of `grammar`: loaded only to report a syntax error."""
+    """lark's parser of `grammar`: compiled only to report a syntax error."""
     from .lalr import load_lark
 
     return load_lark(grammar)
@@ -180,14 +181,15 @@ def parse_text(text: str, name: str = "<string>", grammar: str = "pddl"):
 
 
 def _syntax_error(text: str, lowered: str, name: str, grammar: str) -> SourceError:
-    """The located report of a text the automaton could not take: lark's runtime parses it again
-    (building only its own trees) for the expected terminals and the state stack at the error."""
-    from .lalr import runtime as lx
+    """The located report of a text the automaton could not take: lark parses it again (building
+    only its own trees) for the expected terminals and the state stack at the error."""
+    from lark.exceptions import UnexpectedInput
+
     from .syntax_errors import syntax_diagnostic
 
     try:
         _lark(grammar).parse(lowered)
-    except lx.UnexpectedInput as exc:
+    except UnexpectedInput as exc:
         return SourceError(syntax_diagnostic(exc, text, lowered, name, _terminal_words(grammar)))
     raise AssertionError(f"{name}: tamp's parser and lark's disagree on this text (please report it)")
 

@@ -249,7 +249,7 @@ def _acceptable(exc, fallback) -> set[str]:
 
 def _would_shift(conf, stack: list, term: str) -> bool:
     """Whether the automaton, after every reduction `term` triggers, shifts it (or accepts, for the end)."""
-    from .lalr.runtime import Shift
+    from lark.parsers.lalr_analysis import Shift
 
     while True:
         action, arg = conf.states[stack[-1]].get(term, (None, None))
@@ -288,15 +288,15 @@ def _pos_of_end(text: str) -> int:
 
 
 def syntax_diagnostic(exc, text: str, lowered: str, name: str, words) -> Diagnostic:
-    from .lalr import runtime as lx
+    from lark.exceptions import UnexpectedCharacters, UnexpectedEOF
 
     stripped = strip_comments(lowered)
     token = getattr(exc, "token", None)
-    at_end = isinstance(exc, lx.UnexpectedEOF) or (token is not None and token.type == "$END")
+    at_end = isinstance(exc, UnexpectedEOF) or (token is not None and token.type == "$END")
 
     if at_end:
         pos = _pos_of_end(stripped)
-    elif isinstance(exc, lx.UnexpectedCharacters):
+    elif isinstance(exc, UnexpectedCharacters):
         pos = exc.pos_in_stream
     else:
         pos = token.start_pos if token.start_pos is not None else 0
@@ -315,7 +315,7 @@ def syntax_diagnostic(exc, text: str, lowered: str, name: str, words) -> Diagnos
     loc = loc_at(text, pos, name)
     m = _WORD.match(lowered, pos)
     word = m.group() if m else lowered[pos:pos + 1]
-    if isinstance(exc, lx.UnexpectedCharacters):
+    if isinstance(exc, UnexpectedCharacters):
         char = text[pos] if pos < len(text) else ""
         if word.startswith(":") or (char.isalpha() and char.isascii()):
             message = f"unexpected '{word}'"

@@ -1,9 +1,10 @@
-"""tamp's LALR driver (tampcli/lang/lalr/driver.py) parses exactly as lark's runtime does.
+"""tamp's LALR driver (tampcli/lang/lalr/driver.py) parses exactly as lark does.
 
-The reference is lark's runtime on lark's serialised tables, building lark's own trees; the
-driver, given no builder, builds its Trees by the same rules, so a whole parse compares as
-one value: every rule reduced (under its callback name), every child kept, every token with its
-type and position. Texts either parse the same or both fail, at the same place.
+The reference is lark itself, compiling grammars/*.lark and building its own trees; the driver,
+given no builder, builds its Trees by the same rules, so a whole parse compares as one value:
+every rule reduced (under its callback name), every child kept, every token with its type and
+position (so the driver's scanners are compared with lark's contextual lexer too). Texts either
+parse the same or both fail, at the same place.
 """
 from __future__ import annotations
 
@@ -12,32 +13,53 @@ import random
 import re
 from pathlib import Path
 
+import lark
 import pytest
 
 from tampcli.lang import parser
-from tampcli.lang.lalr import NotParsed, Parser, Token, Tree, generate, lexer, runtime
+from tampcli.lang.lalr import NotParsed, Parser, Token, Tree, generate, load_lark
 
-from test_lexer import BROKEN, FILES, ROOT, _grammar
-
+ROOT = Path(__file__).resolve().parents[2]
+FILES = sorted(p for folder in ("tests/data", "tests/lang/corpus", "examples") for p in (ROOT / folder).rglob("*")
+               if p.suffix in (".pddl", ".hddl"))
 GRAMMARS = ("pddl", "hddl", "stream")
+
+# inputs that stop in the lexer or the parser, in every section and around the long-token terminals
+BROKEN = [
+    "(define (domain d) (:action a :parameters (?x) :precondition (and (p ?x) & )))",
+    "(define (domain d) (:predicates (p ?x) (q)) (:action a :effect (and (p c) (not (q)) (increase (f) 1.5e3))))",
+    "(define (problem p) (:domain d) (:objects a b c - t d) (:init (p a) (p b)\n(q a b) ; note\n(= (f a) 2)) (:goal (and)))",
+    "(define (problem p) (:domain d) (:objects a b - (either t u)) (:init (p a) (p b) ?x) (:goal (p a)))",
+    "(define (domain d) (:types a b - c) (:constants and or - a) (:predicates (and ?x)))",
+    "(define (domain d) (:requirements :strips :typing) (:action and :parameters () :effect ()))",
+    "(define (domain d) (:derived (p ?x) (exists (?y) (and (q ?x ?y) (not (= ?x ?y))))) $",
+    "(define (problem p) (:domain d) (:init) (:goal (< (f) 3)) (:metric minimize (total-cost)) extra)",
+    "(define (domain d) (:functions (f ?x) - number (total-cost)) (:action a :effect (assign (f c) (- 1))))",
+    "(define",
+    ")",
+    "",
+    "(define (domain d) (:action a :parameters (?x - t ?y) :precondition (forall (?z) (imply (p ?z) (q ?z)))))",
+]
+
+
+def _grammar(path: Path) -> str:
+    text = path.read_text(encoding="utf-8", errors="replace").lower()
+    if path.suffix == ".hddl":
+        return "hddl"
+    return "stream" if "(define (stream" in " ".join(text.split()) else "pddl"
 
 
 def _automaton(grammar: str):
     return importlib.import_module(f"tampcli.lang.lalr.{grammar}_automaton")
 
 
-def _lark(grammar: str):
-    tables = importlib.import_module(f"tampcli.lang.lalr.{grammar}_tables")
-    return runtime.Lark._load_from_dict(tables.DATA, tables.MEMO, _plugins=lexer.PLUGINS)
-
-
-_LARKS = {grammar: _lark(grammar) for grammar in GRAMMARS}
+_LARKS = {grammar: load_lark(grammar) for grammar in GRAMMARS}
 
 
 def _shape(value):
-    if isinstance(value, (Tree, runtime.Tree)):
+    if isinstance(value, (Tree, lark.Tree)):
         return (value.data, [_shape(child) for child in value.children])
-    if isinstance(value, (Token, runtime.Token)):
+    if isinstance(value, (Token, lark.Token)):
         return (str(value.type), str(value), value.line, value.column, value.start_pos)
     raise AssertionError(f"unexpected value in a parse: {value!r}")
 
@@ -48,7 +70,7 @@ def _outcome(parse, text: str):
         return "parsed", _shape(parse(text))
     except NotParsed as exc:
         return "failed", exc.pos
-    except runtime.UnexpectedInput as exc:
+    except lark.UnexpectedInput as exc:
         token = getattr(exc, "token", None)
         if token is not None and token.type == "$END":
             return "failed", len(text)
@@ -144,20 +166,33 @@ def test_keywords_spelled_as_names_are_names_where_a_name_is_expected():
     assert [c.name for c in domain.constants] == ["and"]
 
 
-def test_keywords_with_flags_are_refused_when_tables_are_made():
-    lark = pytest.importorskip("lark", reason="lark (the dev extra) compiles the test grammar")
-    from lark.grammar import Rule
-    from lark.lexer import TerminalDef
+def test_keywords_are_retyped_only_where_the_state_accepts_them():
+    # `and` is a name where a name is expected and the keyword inside a formula
+    text = ("(define (domain d) (:constants and - t) (:predicates (p ?x)) "
+            "(:action a :precondition (and (p and)) :effect (p and)))")
+    kind, shape = _both("pddl", text)[0]
+    assert kind == "parsed"
+    # the keyword of (and ...) is filtered out of the parse, the names are kept
+    assert [token[0] for token in _tokens(shape) if token[1] == "and"] == ["NAME", "NAME"]
 
+
+def _tokens(shape):
+    if len(shape) == 2:
+        for child in shape[1]:
+            yield from _tokens(child)
+    else:
+        yield shape
+
+
+def test_keywords_with_flags_are_refused_when_tables_are_made():
     grammar = r'''
         start: item+
         item: "and"i NAME | NAME
         NAME: /[a-zA-Z]+/
         %ignore " "
     '''
-    data, memo = lark.Lark(grammar, parser="lalr", lexer="contextual").memo_serialize([TerminalDef, Rule])
     with pytest.raises(SystemExit, match="keywords with flags"):
-        generate.automaton(generate._plain(data), generate._plain(memo))
+        generate.automaton(lark.Lark(grammar, parser="lalr", lexer="contextual"))
 
 
 def test_a_text_both_parsers_refuse_is_reported_by_lark():
@@ -165,11 +200,3 @@ def test_a_text_both_parsers_refuse_is_reported_by_lark():
         parser.parse_text("(define (domain d) (:predicates (p ?x)) (:action a :effect (p ?x) extra))", "d.pddl")
     message = str(info.value)
     assert "d.pddl:1:" in message and "extra" in message
-
-
-@pytest.mark.parametrize("grammar", GRAMMARS)
-def test_committed_automaton_is_what_lark_tables_give(grammar):
-    # the automaton is derived data: rebuilt from the committed lark tables it is the same
-    module = _automaton(grammar)
-    rebuilt = generate.automaton(*generate._committed_tables(grammar))
-    assert rebuilt == {name: getattr(module, name) for name in rebuilt}

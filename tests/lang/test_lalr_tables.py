@@ -1,4 +1,4 @@
-"""The parsers tamp starts with: tables generated ahead of time from grammars/*.lark."""
+"""The parsers tamp starts with: automata generated ahead of time from grammars/*.lark."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -19,22 +19,29 @@ FILES = {
 
 
 def test_committed_tables_match_the_grammars():
-    assert generate.main(["--check"]) == 0, "a grammar changed: run `make parsers` and commit the tables"
+    assert generate.main(["--check"]) == 0, "a grammar changed: run `make parsers` and commit the automata"
+
+
+def test_an_edited_grammar_makes_the_committed_tables_stale(monkeypatch):
+    real = lalr.grammar_checksum()
+    monkeypatch.setattr(generate, "grammar_checksum", lambda: real + 1)
+    assert [g for g in generate.GRAMMARS if not generate.is_fresh(g)] == list(generate.GRAMMARS)
+    assert generate.main(["--check"]) == 1
 
 
 @pytest.mark.parametrize("grammar", sorted(FILES))
 def test_stale_tables_are_never_used(grammar, monkeypatch):
     """After a grammar edit (before `make parsers`) lark compiles the grammar on the spot; the
-    parser it gives builds the same models as the committed tables."""
+    automaton read off it builds the same models as the committed one."""
     with_tables = [parser.parse_file(path, grammar) for path in FILES[grammar]]
     compiled = []
-    real_tables = generate.tables
+    real_automaton = generate.automaton
 
-    def spy(name):
-        compiled.append(name)
-        return real_tables(name)
+    def spy(lark_parser):
+        compiled.append(Path(lark_parser.source_path).stem)
+        return real_automaton(lark_parser)
 
-    monkeypatch.setattr(generate, "tables", spy)
+    monkeypatch.setattr(generate, "automaton", spy)
     monkeypatch.setattr(lalr, "grammar_checksum", lambda: -1)
     parser._lark.cache_clear()
     parser._parser.cache_clear()
@@ -76,23 +83,22 @@ def test_tables_name_terminals_with_plain_strings(grammar):
     # a Token-named terminal (lark names imported ones so) keys the parse table with a Python __eq__
     import importlib
 
-    from tampcli.lang.lalr.runtime import Token
+    import lark
 
-    tables = importlib.import_module(f"tampcli.lang.lalr.{grammar}_tables")
-
-    def tokens(value):
-        if isinstance(value, Token):
+    def strings(value):
+        if isinstance(value, str):
             yield value
         elif isinstance(value, dict):
             for k, v in value.items():
-                yield from tokens(k)
-                yield from tokens(v)
-        elif isinstance(value, (list, tuple)):
+                yield from strings(k)
+                yield from strings(v)
+        elif isinstance(value, (list, tuple, frozenset)):
             for v in value:
-                yield from tokens(v)
+                yield from strings(v)
 
-    assert list(tokens(tables.DATA)) == [] and list(tokens(tables.MEMO)) == []
-    assert list(tokens(generate._plain({"a": [generate._plain(Token("TERMINAL", "LPAR"))]}))) == []
-    loaded = parser._lark(grammar)
-    assert all(type(name) is str for state in loaded.parser.parser.parser.parse_table.states.values()
-               for name in state)
+    committed = importlib.import_module(f"tampcli.lang.lalr.{grammar}_automaton")
+    compiled = generate.automaton(lalr.load_lark(grammar))
+    for tables in (compiled, {name: getattr(committed, name) for name in compiled}):
+        found = list(strings(tables))
+        assert len(found) > 1000 and all(type(s) is str for s in found)
+    assert any(isinstance(t.name, lark.Token) for t in lalr.load_lark(grammar).terminals)   # what is converted

@@ -1,17 +1,15 @@
 """The LALR automaton tamp parses with: lark's tables, run by one loop that calls the builder.
 
-lark's runtime is general (any lexer, tree shaping by wrapper chains, interactive parsing,
-error recovery) and pays for it on every token: a generator step, a parser-state method, a
-Token made through a deprecation shim, a callback table keyed by Rule objects whose
-`__eq__` is Python. Loading it also costs a start 5 ms of imports and 5 ms of deserialising
-Rule and TerminalDef objects. This module runs the same automaton from plain tables
-(`<grammar>_automaton.py`, written by generate.py from the lark parser) in one function:
-the same tokens (the contextual lexer's scanners, in lark's order), the same reductions and
-the same children handed to the same builder methods, as lark's inline transformer would.
+lark's parser is general (any lexer, tree shaping by wrapper chains, interactive parsing,
+error recovery) and pays for it on every token, and importing lark is a good part of a small
+task's start (docs/performance.md). This module runs the same automaton from plain tables
+(`<grammar>_automaton.py`, written by generate.py from lark's parser) in one function: the
+same tokens (the contextual lexer's scanners, in lark's order), the same reductions and the
+same children handed to the same builder methods, as lark's inline transformer would.
 
 It only parses correct input. At the first token it cannot take it raises `NotParsed`, and
-the caller parses the text again with lark's runtime, whose exceptions carry what the syntax
-error report needs (expected terminals, the state stack); a wrong file costs a second parse.
+the caller parses the text again with lark, whose exceptions carry what the syntax error
+report needs (expected terminals, the state stack); a wrong file costs a second parse.
 """
 from __future__ import annotations
 
