@@ -17,7 +17,7 @@ import lark
 import pytest
 
 from tampcli.lang import parser
-from tampcli.lang.lalr import NotParsed, Parser, Token, Tree, generate, load_lark
+from tampcli.lang.lalr import NotParsed, Parser, Token, Tree, load_lark, tables_of
 
 ROOT = Path(__file__).resolve().parents[2]
 FILES = sorted(p for folder in ("tests/data", "tests/lang/corpus", "examples") for p in (ROOT / folder).rglob("*")
@@ -192,7 +192,7 @@ def test_keywords_with_flags_are_refused_when_tables_are_made():
         %ignore " "
     '''
     with pytest.raises(SystemExit, match="keywords with flags"):
-        generate.automaton(lark.Lark(grammar, parser="lalr", lexer="contextual"))
+        tables_of(lark.Lark(grammar, parser="lalr", lexer="contextual"))
 
 
 def test_a_text_both_parsers_refuse_is_reported_by_lark():

@@ -35,13 +35,13 @@ def test_stale_tables_are_never_used(grammar, monkeypatch):
     automaton read off it builds the same models as the committed one."""
     with_tables = [parser.parse_file(path, grammar) for path in FILES[grammar]]
     compiled = []
-    real_automaton = generate.automaton
+    real_load_lark = lalr.load_lark
 
-    def spy(lark_parser):
-        compiled.append(Path(lark_parser.source_path).stem)
-        return real_automaton(lark_parser)
+    def spy(name):
+        compiled.append(name)
+        return real_load_lark(name)
 
-    monkeypatch.setattr(generate, "automaton", spy)
+    monkeypatch.setattr(lalr, "load_lark", spy)
     monkeypatch.setattr(lalr, "grammar_checksum", lambda: -1)
     parser._lark.cache_clear()
     parser._parser.cache_clear()
@@ -97,7 +97,7 @@ def test_tables_name_terminals_with_plain_strings(grammar):
                 yield from strings(v)
 
     committed = importlib.import_module(f"tampcli.lang.lalr.{grammar}_automaton")
-    compiled = generate.automaton(lalr.load_lark(grammar))
+    compiled = lalr.tables_of(lalr.load_lark(grammar))
     for tables in (compiled, {name: getattr(committed, name) for name in compiled}):
         found = list(strings(tables))
         assert len(found) > 1000 and all(type(s) is str for s in found)

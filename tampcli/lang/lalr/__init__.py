@@ -14,7 +14,7 @@ import os
 import types
 import zlib
 
-from .driver import NotParsed, Parser, Token, Tree  # noqa: F401  (what the builders receive)
+from .driver import NotParsed, Parser, Token, Tree, tables_of  # noqa: F401  (what the builders receive)
 
 # a path string: pathlib (and the urllib.parse and ipaddress it imports) costs a classical start 4 ms
 GRAMMAR_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__)))), "grammars")
@@ -34,9 +34,7 @@ def load_parser(grammar: str, builder) -> Parser:
     """The automaton of `grammar`, calling `builder`'s methods as it reduces."""
     tables = importlib.import_module(f"{__name__}.{grammar}_automaton")
     if tables.CHECKSUM != grammar_checksum():
-        from .generate import automaton
-
-        tables = types.SimpleNamespace(**automaton(load_lark(grammar)))
+        tables = types.SimpleNamespace(**tables_of(load_lark(grammar)))
     return Parser(tables, builder)
 
 

@@ -7,9 +7,10 @@ task's start (docs/performance.md). This module runs the same automaton from pla
 same tokens (the contextual lexer's scanners, in lark's order), the same reductions and the
 same children handed to the same builder methods, as lark's inline transformer would.
 
-It only parses correct input. At the first token it cannot take it raises `NotParsed`, and
-the caller parses the text again with lark, whose exceptions carry what the syntax error
-report needs (expected terminals, the state stack); a wrong file costs a second parse.
+`tables_of` reads the tables off lark's parser (generate.py writes them as modules). The driver
+only parses correct input. At the first token it cannot take it raises `NotParsed`, and the
+caller parses the text again with lark, whose exceptions carry what the syntax error report
+needs (expected terminals, the state stack); a wrong file costs a second parse.
 """
 from __future__ import annotations
 
@@ -185,3 +186,64 @@ class Parser:
                 if token is _END and state_stack[-1] == end_state:
                     return value
         raise NotParsed(length)
+
+
+def tables_of(parser) -> dict:
+    """The tables `Parser` runs (its `tables` attributes), read off `parser`, a lark.Lark (LALR).
+
+    Every name is a plain string: lark names the terminals a grammar imports with Tokens, whose
+    `__eq__` is Python, where a string compares in C.
+    """
+    from lark.lexer import PatternStr
+    from lark.parsers.lalr_analysis import Shift
+
+    table = parser.parser.parser.parser.parse_table
+    rule_index = {id(rule): i for i, rule in enumerate(parser.rules)}
+    actions = [{str(symbol): (arg if action is Shift else ~rule_index[id(arg)])
+                for symbol, (action, arg) in table.states[state].items()}
+               for state in range(len(table.states))]
+    rules = [(str(rule.origin.name), len(rule.expansion),
+              str(rule.alias or rule.options.template_source or rule.origin.name),
+              bool(rule.options.expand1 and not rule.alias), _kept_children(rule.expansion))
+             for rule in parser.rules]
+    scanners, retype, patterns, state_scanner, index_of_lexer = [], [], {}, [], {}
+    for state in range(len(table.states)):
+        state_lexer = parser.parser.lexer.lexers[state]
+        if id(state_lexer) not in index_of_lexer:
+            index_of_lexer[id(state_lexer)] = len(scanners)
+            # lark's scanner tries its terminals as one alternation, which returns the first that
+            # matches: the driver tries them one by one in the same order
+            order = []
+            for terminal in state_lexer.scanner.terminals:
+                name = str(terminal.name)
+                if type(terminal.pattern) is PatternStr and not terminal.pattern.flags and not state_lexer.g_regex_flags:
+                    order.append((name, terminal.pattern.value))
+                else:
+                    order.append((name, None))
+                    patterns[name] = (terminal.pattern.to_regexp(), state_lexer.g_regex_flags)
+            keywords = {}
+            for name, callback in state_lexer.callback.items():   # lark's UnlessCallback: a name spelled as a keyword
+                spelled = callback.scanner.terminals
+                if any(keyword.pattern.flags for keyword in spelled):
+                    raise SystemExit(f"terminal {name}: keywords with flags (such as \"and\"i) are not supported by "
+                                     "tamp's parser; the input is lower-cased, so write them in lower case")
+                keywords[str(name)] = {}
+                for keyword in spelled:       # lark retypes to the first that matches
+                    keywords[str(name)].setdefault(keyword.pattern.value, str(keyword.name))
+            scanners.append(tuple(order))
+            retype.append(keywords)
+        state_scanner.append(index_of_lexer[id(state_lexer)])
+    return dict(ACTIONS=actions, RULES=rules, START=table.start_states["start"], END=table.end_states["start"],
+                SCANNERS=scanners, PATTERNS=patterns, RETYPE=retype, STATE_SCANNER=state_scanner,
+                IGNORE=frozenset(str(name) for name in parser.lexer_conf.ignore))
+
+
+def _kept_children(expansion):
+    """Which children a reduction hands on, as lark's child filter (no placeholders) decides:
+    (index, inline) for each symbol that is not a filtered-out token, inline for `_rules`; None
+    where all are handed on as they are."""
+    kept = tuple((i, not symbol.is_term and symbol.name.startswith("_"))
+                 for i, symbol in enumerate(expansion) if not (symbol.is_term and symbol.filter_out))
+    if len(kept) == len(expansion) and not any(inline for _, inline in kept):
+        return None
+    return kept
