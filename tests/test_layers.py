@@ -30,12 +30,6 @@ ALLOWED = {
     ("tampcli.streams.cli", "tampcli.record"),
     ("tampcli.streams.cli", "tampcli.record.robot"),
     ("tampcli.streams.validation", "tampcli.validate"),
-    # removed when branch lark lands: lang/lalr/runtime.py (lexer.py <-> runtime.py) deleted
-    ("tampcli.lang.lalr.runtime", "tampcli.lang.lalr.lexer"),
-    ("tampcli.lang.lalr.runtime", "tampcli.lang.lalr"),
-    # removed when branch lark lands: lang/lalr/__init__.py <-> generate.py (generate reads the
-    # grammar folder and checksum from __init__, which calls generate when the tables are stale)
-    ("tampcli.lang.lalr.generate", "tampcli.lang.lalr"),
 }
 
 
