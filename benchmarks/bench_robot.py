@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from tampcli import streams  # noqa: E402
-from tampcli.streams.cli import configure_geometry  # noqa: E402
+from tampcli.commands.stream_plan import configure_geometry  # noqa: E402
 from tampcli.validate.geometry import validate_geometry  # noqa: E402
 
 EXAMPLES = ("kitchen", "blocked", "clean-and-cook")

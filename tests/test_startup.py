@@ -18,10 +18,10 @@ GRIPPER = Path(__file__).parent / "data" / "gripper"
 # run files, rich (only for a terminal), lark's grammar compiler (the parse tables are built
 # ahead of time: tampcli/lang/lalr) and its runtime with the tables it loads (only to report a
 # syntax error: tamp parses with its own driver), fractions with decimal's large extension (only for
-# decimal action costs), click (a plain command line is read without it: tampcli/commands/options.py),
-# typing (annotations only) and threading (the live status line, only on a terminal)
-NOT_FOR_CLASSICAL = ("click", "typing", "threading", "rich", "lark", "tampcli.lang.lalr.runtime", "tampcli.lang.lalr.lexer",
-                     "tampcli.lang.lalr.pddl_tables", "tampcli.lang.syntax_errors", "tampcli.streams.cli", "tampcli.streams.stream_code", "tampcli.lang.stream_model",
+# decimal action costs)
+NOT_FOR_CLASSICAL = ("rich", "lark", "tampcli.lang.lalr.runtime", "tampcli.lang.lalr.lexer",
+                     "tampcli.lang.lalr.pddl_tables", "tampcli.lang.syntax_errors", "tampcli.commands.stream_plan",
+                     "tampcli.commands.htn_plan", "tampcli.streams.stream_code", "tampcli.lang.stream_model",
                      "tampcli.lang.hddl_model", "tampcli.htn", "tampcli.geometry", "tampcli.record", "pybullet",
                      "ompl", "mcap", "numpy", "fractions", "decimal", "_decimal")
 

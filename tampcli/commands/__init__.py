@@ -1,1 +1,3 @@
-"""One module per `tamp` subcommand; `cli.py` loads them lazily so start-up stays fast."""
+"""The command layer: `<verb>_command.py` per `tamp` subcommand, loaded lazily by the click group
+(group.py); `tamp plan`'s planner families (classical_plan.py, htn_plan.py, stream_plan.py) and the
+one writer of their outputs (plan_output.py)."""

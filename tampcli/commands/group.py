@@ -1,7 +1,6 @@
-"""The click group of every `tamp` command: what reads any command line the plain reader
-(tampcli/cli.py, tampcli/commands/options.py) leaves to click.
+"""The click group of every `tamp` command: what reads every command line.
 
-Subcommands live in `tampcli.commands.<name>` and are imported only when used, so
+Subcommands live in `tampcli.commands.<name>_command` and are imported only when used, so
 `tamp --help` and `tamp check` start fast.
 """
 from __future__ import annotations
@@ -10,18 +9,18 @@ import importlib
 
 import click
 
-from .. import __version__, exitcodes, startup
+from .. import __version__, exitcodes
 from ..console import echo
 
-# command name -> (module, one-line help); the help is here so `tamp --help` imports nothing
+# command name -> one-line help (the command is in <name>_command.py); here so `tamp --help` imports nothing
 COMMANDS = {
-    "check": ("check", "Parse and check PDDL files; print a summary."),
-    "fmt": ("fmt", "Print a PDDL file in canonical form (or --check that it is)."),
-    "ground": ("ground", "Ground a task by relaxed reachability; print counts and timings."),
-    "plan": ("plan", "Find a plan for a domain and problem."),
-    "planners": ("planners", "List the registered planners, searches and heuristics."),
-    "replay": ("replay", "Step through a run file (facts added and deleted per step); robot runs: re-simulate with physics, render."),
-    "validate": ("validate", "Check plans (run files or plan files) like VAL; exit 1 if invalid."),
+    "check": "Parse and check PDDL files; print a summary.",
+    "fmt": "Print a PDDL file in canonical form (or --check that it is).",
+    "ground": "Ground a task by relaxed reachability; print counts and timings.",
+    "plan": "Find a plan for a domain and problem.",
+    "planners": "List the registered planners, searches and heuristics.",
+    "replay": "Step through a run file (facts added and deleted per step); robot runs: re-simulate with physics, render.",
+    "validate": "Check plans (run files or plan files) like VAL; exit 1 if invalid.",
 }
 
 
@@ -32,19 +31,17 @@ class LazyGroup(click.Group):
     def get_command(self, ctx, name):
         if name not in COMMANDS:
             return None
-        module_name, _ = COMMANDS[name]
+        module_name = f"tampcli.commands.{name}_command"
         try:
-            module = importlib.import_module(f"tampcli.commands.{module_name}")
+            module = importlib.import_module(module_name)
         except ModuleNotFoundError as exc:
-            if exc.name == f"tampcli.commands.{module_name}":
+            if exc.name == module_name:
                 return None
             raise
-        if not getattr(module, "LOADS_WITHOUT_COLLECTOR", False):
-            startup.loaded()            # tampcli/startup.py: the collector is back on from here
         return module.command
 
     def format_commands(self, ctx, formatter):
-        rows = [(name, COMMANDS[name][1]) for name in self.list_commands(ctx)]
+        rows = [(name, COMMANDS[name]) for name in self.list_commands(ctx)]
         with formatter.section("Commands"):
             formatter.write_dl(rows)
 
@@ -64,7 +61,7 @@ def cli(ctx, debug):
 
 
 def click_main(argv):
-    """Run the command line with click: click's own outcomes as exit codes; the rest ends as every command does (tampcli/exits.py)."""
+    """Run the command line with click: click's own outcomes as exit codes; the rest ends as every command does (error_handling.py)."""
     try:
         return cli.main(args=argv, prog_name="tamp", standalone_mode=False)
     except click.exceptions.Exit as exc:

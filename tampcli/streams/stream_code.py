@@ -29,7 +29,7 @@ from typing import Any
 from .. import exitcodes
 from ..lang.errors import Diagnostic, SourceError, TampError, UnsupportedError, UsageError
 from ..lang.stream_model import StreamFile
-from .options import CODE_FILE_NAMES, STREAM_FILE_NAMES
+from .file_names import CODE_FILE_NAMES, STREAM_FILE_NAMES
 from .protocol import Code
 
 

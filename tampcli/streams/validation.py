@@ -58,25 +58,6 @@ class StreamValidation:
         lines.extend("  " + c.render() for c in self.failed_checks)
         return "\n".join(lines)
 
-    def to_report(self, name: str, plan: Plan):
-        """The same verdict as a `tampcli.validate.ValidationReport` (what `tamp validate` prints):
-        a failed check is a precondition failure of the step that relies on the fact."""
-        from ..validate import Failure, ValidationReport
-
-        failures = []
-        if self.failure and not self.failed_checks:
-            kind = "goal" if "goal" in self.failure else "precondition"
-            failures.append(Failure(kind, self.failure))
-        for c in self.failed_checks:
-            step = c.state + 1 if c.state < len(plan.steps) else None
-            action = plan.steps[c.state].label if step is not None else None
-            where = f"step {step} {action}" if step is not None else "the goal"
-            failures.append(Failure("goal" if step is None else "precondition",
-                                    f"{where} relies on {fact_text(c.fact)}, which '{c.stream}' does not certify "
-                                    "for the plan's values", step, action))
-        return ValidationReport(name, self.valid, len(plan.steps), len(plan.steps), plan.cost, None, plan.unit_cost,
-                                tuple(failures), tuple(s.cost for s in plan.steps))
-
     def to_json(self) -> dict:
         return {"valid": self.valid, "failure": self.failure,
                 "checks": [{"fact": fact_text(c.fact), "state": c.state, "stream": c.stream, "how": c.how,

@@ -122,14 +122,14 @@ def test_search_flags_the_htn_planners_do_not_take_are_usage_errors(capsys, flag
 
 
 def test_the_memory_limit_holds_for_htn_planning(capsys, monkeypatch):
-    import tampcli.htn.commands
+    import tampcli.htn.planners
     from tampcli import exitcodes
     from tampcli.cli import main
 
     def out_of_memory(*args, **kwargs):
         raise MemoryError
 
-    monkeypatch.setattr(tampcli.htn.commands, "plan_command", out_of_memory)
+    monkeypatch.setattr(tampcli.htn.planners, "plan_loaded", out_of_memory)
     with pytest.raises(SystemExit) as info:
         main(["plan", str(COFFEE / "domain.hddl"), str(COFFEE / "problem.hddl"), "--memory-limit", "1G"])
     assert info.value.code == exitcodes.OUT_OF_MEMORY

@@ -210,18 +210,20 @@ def test_decomposition_survives_json():
     assert from_json(to_json(d), d.steps) == d
 
 
-def test_plan_and_validate_commands(tmp_path):
-    from tampcli.htn.commands import is_htn_plan_text, plan_command, validate_command
+def test_plan_and_validate_commands(tmp_path, capsys):
+    from tampcli.cli import main
 
-    out, err = [], []
-
-    def echo(text, err_=False, **kw):
-        (err if kw.get("err", err_) else out).append(text)
+    def tamp(*args):
+        with pytest.raises(SystemExit) as info:
+            main([str(a) for a in args])
+        return info.value.code, capsys.readouterr()
 
     plan_file = tmp_path / "plan.txt"
-    assert plan_command(*TRANSPORT, "auto", 30, plan_file, False, echo) == 0
-    assert out[0] == GOOD.rstrip("\n") and plan_file.read_text() == GOOD and is_htn_plan_text(GOOD)
-    assert "htn-dfs: solved" in err[0]
-    assert validate_command(*TRANSPORT, plan_file, echo) == 0 and "valid HTN plan" in out[-1]
+    code, out = tamp("plan", *TRANSPORT, "--plan-file", plan_file)
+    assert code == 0 and plan_file.read_text() == GOOD
+    assert out.out.startswith(GOOD) and "htn-dfs" in out.out and "plan length" in out.out
+    code, out = tamp("validate", *TRANSPORT, plan_file)
+    assert code == 0 and "valid HTN plan" in out.out
     plan_file.write_text(GOOD.replace("m_load_ordering_0 1", "m_laod_ordering_0 1"))
-    assert validate_command(*TRANSPORT, plan_file, echo) == 1 and "INVALID: line 13" in out[-1]
+    code, out = tamp("validate", *TRANSPORT, plan_file)
+    assert code == 1 and "INVALID: line 13" in out.out

@@ -53,11 +53,26 @@ def test_quiet_prints_only_the_plan(capsys):
 
 @pytest.mark.parametrize("args", [("-p", "gbfs", "-H", "hff", "--lazy", "--preferred"), ("-p", "wastar", "-w", "2"),
                                   ("-p", "ehc", "-H", "hadd"), ("-p", "gbfs", "-H", "hff", "-H", "lmcount"),
-                                  ("-p", "lama", "--time-limit", "30"), ("--seed", "3", "--memory-limit", "4G")])
+                                  ("-p", "lama", "--time-limit", "30"), ("--seed", "3", "--memory-limit", "4G"),
+                                  ("--planner=gbfs", "--heuristic", "hff", "--heuristic=lmcount", "--no-preferred"),
+                                  ("-w", "2.5", "--keep-irrelevant", "--strict", "--trace")])
 def test_search_options(capsys, args):
     code, out, _ = tamp(capsys, "plan", *GRIPPER, *args)
     assert code == 0
     assert "plan length" in out
+
+
+def test_options_may_stand_between_the_files(capsys):
+    code, out, _ = tamp(capsys, "plan", "--quiet", GRIPPER[0], "-p", "astar", "-Hblind", GRIPPER[1])
+    assert code == 0 and "(pick" in out and "plan length" not in out
+
+
+def test_an_input_error_is_a_located_error_and_its_exit_code(capsys, tmp_path):
+    broken = tmp_path / "p.pddl"
+    broken.write_text("(define (problem p) (:domain gripper-strips) (:objects a b")
+    code, out, err = tamp(capsys, "plan", GRIPPER[0], str(broken))
+    assert code == exitcodes.INPUT_ERROR
+    assert "p.pddl:1:" in err and "Traceback" not in err and out == ""
 
 
 def test_unsolvable_and_incomplete_exit_codes(capsys):

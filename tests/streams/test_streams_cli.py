@@ -1,39 +1,35 @@
 """The options and output of planning with streams, as `tamp plan` will show them."""
 from __future__ import annotations
 
-import click
-from click.testing import CliRunner
+from collections import namedtuple
+
+import pytest
 
 from streams_helpers import EXAMPLES
 from tampcli import exitcodes
+from tampcli.cli import main
+from tampcli.commands.plan_command import wants_streams
 from tampcli.record import read_run
-from tampcli.streams.cli import plan_with_streams
-from tampcli.streams.options import stream_options, wants_streams
 
 
-@click.command()
-@click.argument("domain")
-@click.argument("problem")
-@click.option("--seed", type=int, default=None)
-@click.option("-o", "--output", default=None)
-@click.option("--plan-file", default=None)
-@stream_options
-def plan(domain, problem, seed, output, plan_file, algorithm, streams, stream_file, tau, max_samples, explain,
-         motion_planner, motion_time, gui):
-    """A stand-in for `tamp plan` with only the stream options, wired as tampcli/commands/plan.py wires them."""
-    raise SystemExit(plan_with_streams(domain, problem, algorithm=algorithm, streams=streams, stream_file=stream_file,
-                                       seed=seed, tau=tau, max_samples=max_samples, explain=explain,
-                                       run_file=output, plan_file=plan_file,
-                                       geometry=dict(motion_planner=motion_planner, motion_time=motion_time, gui=gui)))
+Ended = namedtuple("Ended", "exit_code output")
+
+
+def plan(capsys, *args) -> Ended:
+    """`tamp plan ARGS`: the exit code, and stdout and stderr together."""
+    with pytest.raises(SystemExit) as info:
+        main(["plan", *map(str, args)])
+    out = capsys.readouterr()
+    return Ended(info.value.code, out.out + out.err)
 
 
 def files(name):
     return str(EXAMPLES / name / "domain.pddl"), str(EXAMPLES / name / "problem.pddl")
 
 
-def test_the_convention_needs_no_other_argument(tmp_path):
-    out = CliRunner().invoke(plan, [*files("continuous-blocks"), "--seed", "1", "-o", str(tmp_path / "run.mcap"),
-                                    "--plan-file", str(tmp_path / "plan.txt")])
+def test_the_convention_needs_no_other_argument(tmp_path, capsys):
+    out = plan(capsys, *files("continuous-blocks"), "--seed", "1", "-o", tmp_path / "run.mcap",
+               "--plan-file", tmp_path / "plan.txt")
     assert out.exit_code == 0, out.output
     assert "(pick b pb g1" in out.output and "(sample-placement a red)" in out.output
     assert "focused (planner lazy-gbfs(hff), seed 1)" in out.output
@@ -41,15 +37,15 @@ def test_the_convention_needs_no_other_argument(tmp_path):
     assert (tmp_path / "plan.txt").read_text().splitlines()[-1].startswith("; cost = ")
 
 
-def test_explain_prints_skeletons_and_stream_statistics():
-    out = CliRunner().invoke(plan, [*files("point-robot"), "--algorithm", "focused", "--explain"])
+def test_explain_prints_skeletons_and_stream_statistics(capsys):
+    out = plan(capsys, *files("point-robot"), "--algorithm", "focused", "--explain")
     assert out.exit_code == 0
     assert "skeleton 1: (move q0 #q" in out.output and "-> solved" in out.output
     assert "test-free-path" in out.output.split("streams:")[1]
 
 
-def test_without_a_plan_the_exit_code_and_the_reasons():
-    out = CliRunner().invoke(plan, [*files("point-robot"), "--algorithm", "focused", "--max-samples", "2"])
+def test_without_a_plan_the_exit_code_and_the_reasons(capsys):
+    out = plan(capsys, *files("point-robot"), "--algorithm", "focused", "--max-samples", "2")
     assert out.exit_code == exitcodes.UNSOLVED_INCOMPLETE
     assert "no plan: sample limit" in out.output and "the sample limit (2) ended the run" in out.output
 
@@ -71,10 +67,6 @@ def _with_stream_code(tmp_path, source: str):
 
 
 def _tamp_plan(capsys, domain, problem):
-    import pytest
-
-    from tampcli.cli import main
-
     with pytest.raises(SystemExit) as info:
         main(["plan", domain, problem])
     return info.value.code, capsys.readouterr().err
@@ -112,8 +104,6 @@ def test_a_robot_example_without_the_robot_extra_says_how_to_get_it(monkeypatch,
 
 def test_a_scene_whose_robot_may_be_in_pybullet_data_needs_the_robot_extra(monkeypatch):
     # what replay and validate meet first when pybullet is not installed: the scene's robot URDF
-    import pytest
-
     from tampcli.geometry import robots, scene_file
     from tampcli.lang.errors import UnsupportedError
 

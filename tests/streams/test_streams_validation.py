@@ -10,8 +10,9 @@ from streams_helpers import EXAMPLES, solve_example
 from tampcli import streams
 from tampcli.lang.errors import TampError
 from tampcli.record import read_run
-from tampcli.streams.cli import write_stream_run
+from tampcli.commands.stream_plan import write_stream_run
 from tampcli.streams.validation import validate_plan
+from tampcli.validate.stream_report import stream_report
 
 
 def moved(plan, stream: str, value):
@@ -79,8 +80,8 @@ def test_attached_code_runs_only_when_allowed(tmp_path):
 
 def test_the_verdict_reads_as_the_validators_report():
     task, solution = solve_example("continuous-blocks", algorithm="focused", seed=0)
-    good = validate_plan(task, solution.plan).to_report("run.mcap", solution.plan)
+    good = stream_report(validate_plan(task, solution.plan), "run.mcap", solution.plan)
     assert good.valid and not good.failures
     bad_plan = moved(solution.plan, "sample-placement", [7.0, 0.0])
-    bad = validate_plan(task, bad_plan).to_report("run.mcap", bad_plan)
+    bad = stream_report(validate_plan(task, bad_plan), "run.mcap", bad_plan)
     assert not bad.valid and bad.failures[0].kind == "precondition" and bad.failures[0].step is not None

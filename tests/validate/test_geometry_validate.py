@@ -25,6 +25,7 @@ from tampcli.geometry.execution import execution
 from tampcli.geometry.world import World
 from tampcli.record import read_run, write_run
 from tampcli.validate.geometry import scene_of_run, validate_geometry, with_geometry
+from tampcli.validate.stream_report import stream_report
 
 ROOT = Path(__file__).resolve().parents[2]
 KITCHEN = ROOT / "examples" / "kitchen"
@@ -267,7 +268,7 @@ def test_an_attached_scene_is_preferred_and_sits_beside_attached_code(run, tmp_p
     # the code runs from a temporary folder, where GeometricStreams.next_to looks for scene.json
     symbolic = streams.validate_run(attached, allow_attached_code=True)
     assert symbolic.valid
-    report = with_geometry(attached, symbolic.to_report(str(path), attached.plan))
+    report = with_geometry(attached, stream_report(symbolic, str(path), attached.plan))
     assert report.valid and report.geometry.scene == "attached scene.json"
 
 

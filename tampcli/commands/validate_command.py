@@ -13,7 +13,7 @@ import time
 import click
 
 from .. import exitcodes
-from .paths import OutputPath
+from .output_path import OutputPath
 
 HELP = f"""Check plans: each step's action, argument types and preconditions, the goal, the cost.
 
@@ -70,8 +70,9 @@ def _check_runs(paths, resolution=None):
             domain, problem = task_of_run(run)
             if "stream" in run.inputs:  # PDDLStream: re-check the certified facts by calling the streams again
                 from ..streams import validate_run
+                from ..validate.stream_report import stream_report
 
-                report = validate_run(run).to_report(path, run.plan)
+                report = stream_report(validate_run(run), path, run.plan)
                 # A robot plan's motions are re-checked in a fresh world: samplers' values are not trusted.
                 from ..validate.geometry import DEFAULT_RESOLUTION, with_geometry
 

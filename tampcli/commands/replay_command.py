@@ -9,7 +9,7 @@ from pathlib import Path
 import click
 
 from .. import exitcodes
-from .paths import OutputPath
+from .output_path import OutputPath
 
 HELP = f"""Step through a run file: for each step, the facts it adds and deletes.
 
@@ -248,8 +248,9 @@ def write_robot_replay(path, run, scene, sim):
     /sim (docs/run-format.md: one 3D view shows both, so where they part is seen), and each
     event on /log."""
     from ..geometry.world import World
-    from ..record import InputFile, LogLine, write_run
+    from ..record import LogLine, write_run
     from ..record.robot import PERIOD, frames_from_segments, robot_channels
+    from .robot_run import scene_input
 
     with World(scene) as world:     # the channels pose a world frame by frame; a fresh one
         planned = frames_from_segments(world, sim.segments, PERIOD)
@@ -257,7 +258,7 @@ def write_robot_replay(path, run, scene, sim):
         channels += robot_channels(scene, world, sim.frames, prefix=SIM_PREFIX)
     inputs = dict(run.inputs)
     if "scene" not in inputs and scene.source is not None:
-        inputs["scene"] = InputFile("scene", Path(scene.path or "scene.json").name, scene.source)
+        inputs["scene"] = scene_input(scene)
     log = [LogLine(f"step {index} {label}: {start:.2f}-{end:.2f} s", time=start, name="tamp replay")
            for index, label in sim.steps.items() for start, end in [sim.step_span(index)]]
     log += [LogLine(str(e), level="error" if e.failure else "warning", time=e.time, name="tamp replay")

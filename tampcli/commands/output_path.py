@@ -3,9 +3,9 @@ that could not be written at the end (a missing or read-only folder, a directory
 planning is never lost to a typo in `--plan-file`."""
 from __future__ import annotations
 
-import click
+import os
 
-from .options import output_folder_problem
+import click
 
 
 class OutputPath(click.Path):
@@ -14,7 +14,9 @@ class OutputPath(click.Path):
 
     def convert(self, value, param, ctx):
         path = super().convert(value, param, ctx)
-        problem = output_folder_problem(path)
-        if problem is not None:
-            self.fail(problem, param, ctx)
+        folder = os.path.dirname(os.path.realpath(path)) or "."
+        if not os.path.isdir(folder):
+            self.fail(f"{path}: the folder {folder} does not exist", param, ctx)
+        if not os.access(folder, os.W_OK | os.X_OK):
+            self.fail(f"{path}: the folder {folder} is not writable", param, ctx)
         return path

@@ -1,16 +1,13 @@
-"""How a command ends: its exit code, and one screen for the user when something goes wrong.
-
-Shared by the click command line (tampcli/cli.py) and the plain one (tampcli/entry.py), so a
-command ends the same way whichever read its arguments: tampcli/exitcodes.py has the codes.
-"""
+"""How every command ends: its exit code, and one screen for the user when something goes wrong
+(an input error, a bug, Ctrl-C or SIGTERM); tampcli/exitcodes.py has the codes."""
 from __future__ import annotations
 
 import os
 import signal
 import sys
 
-from . import exitcodes
-from .console import echo
+from .. import exitcodes
+from ..console import echo
 
 
 def _terminate_as_interrupt(signum, frame):
@@ -36,7 +33,7 @@ def run_to_exit(command, argv: list[str]) -> None:
 
 
 def _run(command, argv) -> int:
-    from .lang.errors import TampError
+    from ..lang.errors import TampError
 
     debug = "--debug" in argv or bool(os.environ.get("TAMP_DEBUG"))
     try:

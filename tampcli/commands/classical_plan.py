@@ -1,0 +1,240 @@
+"""Classical planning for `tamp plan`: parse, ground, search (tampcli.search); the result for
+the writer (plan_output.py). Exit codes follow tampcli/exitcodes.py: 0 with a plan (also when a
+limit or Ctrl-C stopped an anytime search after it found one), 11 proved unsolvable, 12 incomplete
+search gave up, 22/23 memory/time limit, 34 the planner does not support a feature of the task.
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+from .. import exitcodes
+from ..console import echo
+from .plan_output import PlanResult, RunContents
+
+STATUS_DELAY = 1.0          # seconds of search before the live status line appears
+
+MESSAGES = {
+    "unsolvable": "no plan: the task is proved unsolvable",
+    "incomplete": "no plan: the search gave up without a proof (the planner is incomplete)",
+    "out of time": "no plan: time limit reached",
+    "out of memory": "no plan: memory limit reached",
+    "interrupted": "no plan: interrupted",
+}
+
+
+def plan_classical(domain, problem, output, *, planner, heuristics, search_options: dict, seed, time_limit,
+                   memory_limit, memory_bytes, strict, keep_irrelevant, trace) -> PlanResult:
+    """`search_options`: lazy, weight, preferred and the options only an expression sets (None:
+    the planner's own); `memory_limit` as given on the command line, `memory_bytes` as read."""
+    from ..search.limits import OutOfTime, limits
+    from ..search.registry import registry
+
+    reg = registry()
+    for message in reg.plugin_errors:
+        echo(f"warning: {message}", err=True)
+    reg.resolve(planner, tuple(heuristics))          # unknown names and contradictions fail before parsing
+    reg.refuse_overrides(planner, search_options)
+
+    timings: dict[str, float] = {}
+    try:
+        with limits(time_limit, memory_bytes):
+            domain_model, problem_model, task, left_out = _load(domain, problem, strict, timings, output,
+                                                                keep_irrelevant)
+            output.keep_inputs({"domain": domain, "problem": problem})
+
+            def keep_best(cost, action_ids):
+                output.keep_best(_plan(task, action_ids))
+
+            result = _search(task, planner, heuristics, output.quiet,
+                             dict(search_options, seed=seed, on_plan=keep_best if output.plan_file else None))
+    except OutOfTime:
+        return PlanResult(None, exitcodes.OUT_OF_TIME,
+                          notes=[("no plan: time limit reached before the search started", True)])
+    except MemoryError:
+        return PlanResult(None, exitcodes.OUT_OF_MEMORY,
+                          notes=[("no plan: memory limit reached before the search started", True)])
+
+    described = _describe(reg, planner, heuristics, search_options)
+    plan = build_plan(task, result, described, timings)
+    if plan is None:
+        notes = [(MESSAGES.get(result.status.value, f"no plan: {result.status.value}"), True)]
+    elif result.status.value in ("out of time", "interrupted", "out of memory"):
+        notes = [(f"search stopped ({result.status.value}); the plan above is the best found", True)]
+    else:
+        notes = []
+
+    def run() -> RunContents:
+        settings = {"planner": {"name": planner, "heuristics": list(heuristics), **search_options,
+                                "lazy": bool(search_options.get("lazy"))},
+                    "limits": {"time": time_limit, "memory": memory_limit}, "timings": timings, "seed": seed,
+                    "keep_irrelevant": keep_irrelevant}
+        states = None
+        if trace:
+            from ..replay import trace as trace_states
+
+            states = trace_states(domain_model, problem_model, plan)
+        return RunContents(settings, states)
+
+    return PlanResult(plan, result.exit_code, _statistics(task, result, plan, timings, left_out, described),
+                      notes, run)
+
+
+def _load(domain, problem, strict, timings, output, keep_irrelevant=False):
+    from ..ground import GroundingStats, ground
+    from ..lang import load_task
+
+    clock = time.perf_counter
+    start = clock()
+    domain_model, problem_model, warnings = load_task(domain, problem, strict=strict)
+    timings["parse"] = clock() - start
+    output.warnings(warnings)
+    start = clock()
+    stats = GroundingStats()
+    task = ground(domain_model, problem_model, stats, keep_irrelevant=keep_irrelevant)
+    timings["ground"] = clock() - start
+    return domain_model, problem_model, task, (stats.irrelevant_facts, stats.irrelevant_actions)
+
+
+def _search(task, planner, heuristics, quiet, options):
+    from ..search import Statistics, solve
+
+    stats = Statistics()
+    status = None
+    if not quiet and sys.stderr.isatty():
+        status = StatusLine(stats, planner)
+        status.start()
+    try:
+        return solve(task, planner, tuple(heuristics), statistics=stats, **options)
+    finally:
+        if status is not None:
+            status.stop()
+
+
+def _describe(reg, planner, heuristics, options) -> str:
+    """What ran, as an expression `-p` reads back: `lama-first = lazy-gbfs(hff, lmcount, ...)`."""
+    from ..search.spec import format_planner
+
+    search, heuristic_entries, fixed = reg.resolve(planner, tuple(heuristics))
+    written = {k: v for k, v in options.items() if v is not None and k != "seed"}
+    expression = format_planner(search.name, [h.name for h in heuristic_entries], {**written, **fixed})
+    return expression if search.name == planner else f"{planner} = {expression}"
+
+
+def _steps(task, action_ids) -> tuple:
+    from ..plan import PlanStep
+
+    actions = task.actions
+    return tuple(PlanStep(actions[a].name, actions[a].args, actions[a].cost) for a in action_ids)
+
+
+def _plan(task, action_ids):
+    from ..plan import Plan
+
+    return Plan(_steps(task, action_ids), unit_cost=not task.uses_costs)
+
+
+def build_plan(task, result, planner: str, timings: dict):
+    """The one Plan object every output is written from (None without a plan)."""
+    from ..plan import Plan
+
+    if result.plan is None:
+        return None
+    stats = result.statistics
+    return Plan(
+        steps=_steps(task, result.plan),
+        unit_cost=not task.uses_costs,
+        planner=planner,
+        statistics={**timings, "search": stats.search_time, **stats.as_dict(), "status": result.status.value,
+                    "optimal": result.optimal},
+    )
+
+
+def _statistics(task, result, plan, timings, left_out=(0, 0), planner=None) -> list[tuple[str, str]]:
+    """The statistics rows; `left_out`: how many facts and actions the grounding took out as irrelevant to the goal."""
+    stats = result.statistics
+    search = stats.search_time
+    rows = [("planner", planner)] if planner else []
+    rows += [
+        ("status", result.status.value + (", optimal" if plan is not None and result.optimal else "")),
+        ("parse time", f"{timings.get('parse', 0):.3f} s"),
+        ("ground time", f"{timings.get('ground', 0):.3f} s"),
+        ("search time", f"{search:.3f} s"),
+        ("facts / actions / axioms", f"{len(task.facts)} / {len(task.actions)} / {len(task.axioms)}"),
+    ]
+    facts, actions = left_out
+    if facts or actions:
+        rows.append(("left out as irrelevant", f"{facts} facts, {actions} actions"))
+    rows += [
+        ("expanded", f"{stats.expanded:,}"),
+        ("generated", f"{stats.generated:,}"),
+        ("evaluated", f"{stats.evaluated:,}"),
+    ]
+    if stats.dead_ends:
+        rows.append(("dead ends", f"{stats.dead_ends:,}"))
+    if stats.reopened:
+        rows.append(("reopened", f"{stats.reopened:,}"))
+    if stats.plans_found > 1:
+        rows.append(("plans found", f"{stats.plans_found}"))
+    if stats.initial_h is not None:
+        rows.append(("initial h", _number(stats.initial_h)))
+    if search > 0 and stats.expanded:
+        rows.append(("expansions / s", f"{stats.expanded / search:,.0f}"))
+    if plan is not None:
+        rows.append(("plan length", str(len(plan))))
+        rows.append(("plan cost", f"{plan.cost:g}" + ("" if task.uses_costs else " (unit cost)")))
+    return rows
+
+
+def _number(value) -> str:
+    return "dead end" if value == float("inf") else f"{value:g}"
+
+
+class StatusLine:
+    """A transient rich line on stderr: expansions, best h, g, elapsed; appears after STATUS_DELAY s.
+
+    It runs in a background thread and only reads the Statistics counters the search updates."""
+
+    def __init__(self, stats, planner: str, delay: float = STATUS_DELAY):
+        self.stats = stats
+        self.planner = planner
+        self.delay = delay
+        import threading  # only on a terminal: a plain run has no other use for it
+
+        self.started = time.monotonic()
+        self._lock = threading.Lock()
+        self._stopped = False
+        self._live = None
+        self._timer = threading.Timer(delay, self._show)
+        self._timer.daemon = True
+
+    def start(self) -> None:
+        self._timer.start()
+
+    def _show(self) -> None:
+        from rich.console import Console
+        from rich.live import Live
+
+        with self._lock:
+            if self._stopped:
+                return
+            self._live = Live(get_renderable=self.render, console=Console(stderr=True), refresh_per_second=4,
+                              transient=True)
+            self._live.start()
+
+    def render(self):
+        from rich.text import Text
+
+        s = self.stats
+        best = "-" if s.best_h is None else _number(s.best_h)
+        layer = "" if s.f is None else f"f {_number(s.f)}, "
+        return Text(f"{self.planner}: {s.expanded:,} expanded, {s.evaluated:,} evaluated, {layer}best h {best}, "
+                    f"g {s.g}, {time.monotonic() - self.started:.1f} s", style="dim")
+
+    def stop(self) -> None:
+        with self._lock:
+            self._stopped = True
+            self._timer.cancel()
+            if self._live is not None:
+                self._live.stop()
+                self._live = None

@@ -1,0 +1,72 @@
+"""HTN planning for `tamp plan` on HDDL files (tampcli.htn): the result for the writer
+(plan_output.py), whose plan is printed and written in the IPC 2020 HTN format and whose run
+file has the decomposition on /htn/decomposition (tampcli/record/htn.py)."""
+from __future__ import annotations
+
+import time
+
+from .. import exitcodes
+from .plan_output import PlanResult, RunContents
+
+NO_PLAN = {
+    "unsolvable": "no plan: grounding proved that the initial task network cannot be decomposed",
+    "incomplete": "no plan: the search gave up without a proof (the HTN planners are incomplete)",
+    "out of time": "no plan: time limit reached",
+}
+
+
+def plan_htn(domain, problem, output, *, planner: str, time_limit, memory_bytes, strict: bool = False,
+             trace: bool = False) -> PlanResult:
+    """`trace`: the run file also holds the state after every step."""
+    from ..search.limits import limits
+
+    try:
+        with limits(None, memory_bytes):        # the planners keep the time limit themselves
+            return _plan(domain, problem, output, planner, time_limit, strict, trace)
+    except MemoryError:
+        return PlanResult(None, exitcodes.OUT_OF_MEMORY, notes=[("no plan: memory limit reached", True)])
+
+
+def _plan(domain, problem, output, planner, time_limit, strict, trace) -> PlanResult:
+    from ..htn.load import load_htn
+    from ..htn.planners import plan_loaded
+
+    start = time.perf_counter()
+    domain_model, problem_model, warnings = load_htn(domain, problem, strict=strict)
+    parsed = time.perf_counter()
+    output.keep_inputs({"domain": domain, "problem": problem})
+    output.warnings(warnings)
+    outcome = plan_loaded(domain_model, problem_model, planner=planner, time_limit=time_limit, started=start)
+    s = outcome.statistics
+    s.update(parse_s=parsed - start)
+    rows = [
+        ("planner", outcome.planner),
+        ("status", outcome.status.value),
+        ("parse time", f"{s.get('parse_s', 0):.3f} s"),
+        ("ground time", f"{s.get('ground_s', 0):.3f} s"),
+        ("search time", f"{s.get('search_s', 0):.3f} s"),
+        ("tasks", f"{s.get('primitive_tasks', 0)} primitive, {s.get('compound_tasks', 0)} compound"),
+        ("methods", str(s.get("methods", 0))),
+        ("expanded", f"{s.get('expanded', 0):,}"),
+    ]
+    notes = []
+    if outcome.plan is None:
+        notes.append((NO_PLAN.get(outcome.status.value, f"no plan: {outcome.status.value}"), True))
+    else:
+        rows.append(("plan length", str(len(outcome.plan))))
+
+    def run() -> RunContents:
+        from ..record.htn import decomposition_channel
+
+        settings = {"planner": {"name": planner, "used": outcome.planner},
+                    "limits": {"time": time_limit},
+                    "timings": {"parse": s.get("parse_s", 0.0), "ground": s.get("ground_s", 0.0),
+                                "search": s.get("search_s", 0.0)}}
+        states = None
+        if trace:
+            from ..replay import trace as trace_states
+
+            states = trace_states(domain_model, problem_model, outcome.plan)
+        return RunContents(settings, states, channels=(decomposition_channel(outcome.decomposition),))
+
+    return PlanResult(outcome.plan, outcome.exit_code, rows, notes, run)

@@ -1,0 +1,121 @@
+"""Planning with streams (PDDLStream, tampcli.streams) for `tamp plan`: the result for the
+writer (plan_output.py), with the bound values on every step, and for a robot plan its motion in
+the run file (robot_run.py).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from .plan_output import PlanOutput, PlanResult, RunContents
+
+
+def plan_with_streams(domain: str, problem: str | None, output: PlanOutput, *, algorithm: str | None = None,
+                      streams: str | None = None, stream_file: str | None = None, planner: str | None = None,
+                      heuristics=(), seed: int | None = None, time_limit: float | None = None,
+                      max_samples: int | None = None, tau: float = 1.0, explain: bool = False, strict: bool = False,
+                      search_options: dict | None = None, memory_limit: int | None = None,
+                      geometry: dict | None = None) -> PlanResult:
+    """The time and memory limits hold for the whole run (call this outside
+    `tampcli.search.limits`: it sets them itself). `geometry`: the robot options (`motion_planner`,
+    `motion_time`, `gui`), for a stream module with GEOMETRY."""
+    from ..streams import DEFAULT_ALGORITHM, DEFAULT_PLANNER, load_task, solve_task
+
+    task = load_task(domain, problem, stream_file, streams, strict)
+    output.keep_inputs(input_files(task))
+    configure_geometry(task, geometry or {}, seed or 0)
+    output.warnings(task.warnings)
+    solution = solve_task(task, algorithm=algorithm or DEFAULT_ALGORITHM, planner=planner or DEFAULT_PLANNER,
+                          heuristics=tuple(heuristics) if heuristics else None, seed=seed or 0,
+                          time_limit=time_limit, max_samples=max_samples, tau=tau, search_options=search_options,
+                          memory_limit=memory_limit)
+    geometry_statistics = getattr(getattr(task.code.module, "GEOMETRY", None), "statistics", None)
+    if callable(geometry_statistics):
+        solution.statistics.update(geometry_statistics())
+    text = solution.report(explain)
+    notes = [(text, solution.plan is None)] if text else []
+    return PlanResult(solution.plan, solution.exit_code, _statistics(solution), notes,
+                      lambda: run_contents(solution, task))
+
+
+def write_stream_run(path: str, solution, task) -> None:
+    """The run file of a solved stream task, with its input files as they are now."""
+    output = PlanOutput(run_file=path)
+    output.keep_inputs(input_files(task))
+    output.write_run(solution.plan, run_contents(solution, task))
+
+
+def configure_geometry(task, options: dict, seed: int) -> None:
+    """Hand the robot options to the stream module's geometric streams (tampcli.geometry.streams)."""
+    asked = {k: v for k, v in options.items() if v not in (None, False)}
+    geometry = getattr(task.code.module, "GEOMETRY", None)
+    if geometry is None or not hasattr(geometry, "configure"):
+        if asked:
+            from ..lang.errors import UsageError
+
+            flags = ", ".join("--" + k.replace("_", "-") for k in asked)
+            raise UsageError(f"{flags}: only for robot problems, whose stream module has GEOMETRY "
+                             "(tampcli.geometry.streams.GeometricStreams); this one has none")
+        return
+    changes = {"seed": seed}
+    if "motion_planner" in asked:
+        changes["planner"] = asked["motion_planner"]
+    if "motion_time" in asked:
+        changes["time_limit"] = asked["motion_time"]
+    if "gui" in asked:
+        changes["gui"] = True
+    geometry.configure(**changes)
+
+
+def _statistics(solution) -> list[tuple[str, str]]:
+    s = solution.statistics
+    rows = [
+        ("status", solution.status),
+        ("algorithm", f"{s['algorithm']} (planner {s['planner']}, seed {s['seed']})"),
+        ("samples", str(s["samples"])),
+        ("skeletons", str(s["skeletons"])),
+        ("planner calls", str(s["planner_calls"])),
+        ("objects made", str(s["objects"])),
+        ("time", f"{s['time']:.3f} s (planning {s['search_time']:.3f} s, "
+                 f"stream code {s['sample_time']:.3f} s)"),
+    ]
+    if "motion_queries" in s:
+        rows.append(("motion queries", f"{s['motion_queries']} ({s['motion_queries_direct']} straight, "
+                                       f"{s['motion_queries_solved']} solved; median "
+                                       f"{1000 * s['motion_query_median_s']:.1f} ms, {s['motion_planner']})"))
+        rows.append(("collision checks", str(s["collision_checks"])))
+    if solution.plan is not None:
+        rows.append(("plan length", str(len(solution.plan))))
+        rows.append(("plan cost", f"{solution.plan.cost:g}"))
+    return rows
+
+
+def input_files(task) -> dict:
+    """The files of a stream task by role, for the run file."""
+    files = task.files
+    inputs = {"domain": files.domain, "stream": files.stream}
+    if files.problem is not None:
+        inputs["problem"] = files.problem
+    if files.code.endswith(".py"):
+        inputs["code"] = Path(files.code)
+    return inputs
+
+
+def run_contents(solution, task) -> RunContents:
+    """The run file: the plan with its values, how it was found; for a robot plan also its motion
+    (tampcli/record/robot.py) and the scene file."""
+    from .robot_run import robot_record
+
+    files = task.files
+    stats = dict(solution.statistics)
+    metadata = {"seed": stats.pop("seed"), "algorithm": stats.pop("algorithm"),
+                "streams": {name: s["calls"] for name, s in solution.streams.items()},
+                "stream_statistics": stats}
+    if files.code.endswith(".py"):
+        metadata["stream_code"] = str(Path(files.code).resolve())
+    else:
+        metadata["stream_module"] = files.code
+    contents = RunContents(metadata)
+    geometry = getattr(getattr(task.code, "module", None), "GEOMETRY", None)
+    if geometry is not None:
+        robot_record(solution.plan, geometry, contents)
+    return contents
