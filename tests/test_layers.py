@@ -16,21 +16,9 @@ ROOT = Path(__file__).resolve().parent.parent
 PACKAGE = ROOT / "tampcli"
 ARCHITECTURE = ROOT / "docs" / "architecture.md"
 
-# Known violations other branches remove, as (importer, imported) module pairs; the checks run on
-# the graph without them. Empty this once those branches are merged.
-ALLOWED = {
-    # removed when branch cmds lands: commands/options.py <-> commands/paths.py
-    ("tampcli.commands.paths", "tampcli.commands.options"),
-    # removed when branch cmds lands: the command code of htn and streams moves into commands/
-    ("tampcli.htn.commands", "tampcli.record"),
-    ("tampcli.htn.commands", "tampcli.record.htn"),
-    ("tampcli.htn.commands", "tampcli.replay"),
-    ("tampcli.htn.commands", "tampcli.validate.htn"),
-    ("tampcli.streams.options", "tampcli.commands.options"),
-    ("tampcli.streams.cli", "tampcli.record"),
-    ("tampcli.streams.cli", "tampcli.record.robot"),
-    ("tampcli.streams.validation", "tampcli.validate"),
-}
+# Known violations, as (importer, imported) module pairs, that the checks leave out of the graph:
+# none. An entry needs a reason written beside it.
+ALLOWED: set[tuple[str, str]] = set()
 
 
 def read_layers(text: str) -> list[list[str]]:

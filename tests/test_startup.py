@@ -18,9 +18,10 @@ GRIPPER = Path(__file__).parent / "data" / "gripper"
 # of time, tampcli/lang/lalr; lark parses a text again only to report a syntax error) and
 # fractions with decimal's large extension (only for decimal action costs)
 NOT_FOR_CLASSICAL = ("rich", "lark", "tampcli.lang.lalr.generate", "tampcli.lang.syntax_errors",
-                     "tampcli.streams.cli", "tampcli.streams.stream_code", "tampcli.lang.stream_model",
-                     "tampcli.lang.hddl_model", "tampcli.htn", "tampcli.geometry", "tampcli.record", "tampcli.replay",
-                     "tampcli.validate", "pybullet", "ompl", "mcap", "numpy", "fractions", "decimal", "_decimal")
+                     "tampcli.commands.stream_plan", "tampcli.commands.htn_plan", "tampcli.commands.robot_run",
+                     "tampcli.streams.stream_code", "tampcli.lang.stream_model", "tampcli.lang.hddl_model",
+                     "tampcli.htn", "tampcli.geometry", "tampcli.record", "tampcli.replay", "tampcli.validate",
+                     "pybullet", "ompl", "mcap", "numpy", "fractions", "decimal", "_decimal")
 
 
 def test_plain_rows_match_what_rich_prints_off_a_terminal():

@@ -72,6 +72,7 @@ def _replay_stream_run(run: Run) -> Replay:
     the facts they certified (no stream code runs: tampcli/streams/validation.py)."""
     from ..streams import validate_run
     from ..streams.facts import fact_text as stream_fact_text
+    from ..validate.stream_report import stream_report
 
     validation = validate_run(run)
     states = validation.trace.states
@@ -87,7 +88,7 @@ def _replay_stream_run(run: Run) -> Replay:
             tuple(sorted(stream_fact_text(f) for f in derived_before - derived_after)), ()))
     records = tuple(StateRecord(tuple(sorted(stream_fact_text(f) for f in {*s.basic, *s.derived})), {})
                     for s in states)
-    return Replay(run, tuple(steps), records, validation.to_report(run.path, run.plan))
+    return Replay(run, tuple(steps), records, stream_report(validation, run.path, run.plan))
 
 
 def step_summary(step: ReplayStep) -> str:

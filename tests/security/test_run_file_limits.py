@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import io
 import json
-import resource
 import subprocess
 import sys
 from pathlib import Path
@@ -21,7 +20,7 @@ from tampcli.record import writer as run_writer
 
 BOMB = 1 << 31          # what a bomb declares or expands to: 2 GiB
 WALL_BOUND = 60         # seconds a refusal may take at most on a loaded machine (it takes well under one)
-MEMORY_BOUND = 400      # MiB of peak resident memory for the whole refusing process
+MEMORY_BOUND = 200      # MiB of peak resident memory for the whole refusing process (it needs ~25)
 
 
 def _chunk_bytes(chunk) -> bytes:
@@ -72,17 +71,20 @@ def good(tmp_path_factory):
     return make_run(tmp_path_factory.mktemp("runs") / "run.mcap", "depots").read_bytes()
 
 
+# `tamp` as its own process, reporting its own peak resident memory (VmHWM, KiB: ru_maxrss would
+# count the forking parent's) on its last stderr line
+PEAK_REPORTING = ("import re, sys\nfrom tampcli.cli import main\ntry:\n    main(sys.argv[1:])\nfinally:\n"
+                  "    status = open('/proc/self/status').read()\n"
+                  "    sys.stderr.write('peak %s\\n' % re.search(r'VmHWM:\\s*(\\d+)', status)[1])\n")
+
+
 def _refuse_in_a_process(path: Path, *extra) -> tuple[int, str, float]:
     """`tamp validate path` in its own process: (exit code, stderr, peak MiB)."""
-    proc = subprocess.Popen([sys.executable, "-m", "tampcli", "validate", str(path), *extra],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        _, err = proc.communicate(timeout=WALL_BOUND)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        pytest.fail(f"tamp validate on {path.name} ran past {WALL_BOUND} s")
-    # the largest peak of any child reaped so far: a bound on this one's
-    return proc.returncode, err, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    proc = subprocess.run([sys.executable, "-c", PEAK_REPORTING, "validate", str(path), *extra],
+                          capture_output=True, text=True, timeout=WALL_BOUND)
+    *lines, peak = proc.stderr.splitlines()
+    assert peak.startswith("peak "), proc.stderr
+    return proc.returncode, "".join(line + "\n" for line in lines), int(peak.split()[1]) / 1024
 
 
 def test_a_chunk_declaring_gigabytes_is_refused_before_it_is_opened(tmp_path, good):
