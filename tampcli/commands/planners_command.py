@@ -78,6 +78,10 @@ def command(as_json: bool) -> int:
         if not table.rows and kind == "motion":
             console.print(escape("none: OMPL's Python bindings are not installed (pip install 'tamp[robot]')"),
                           soft_wrap=True)
+    from ..ground.normalize import NUMERIC_FLUENTS
+
+    console.print(NUMERIC_FLUENTS.replace(" (tamp planners)", "") + ": a task with others exits 34, naming the first",
+                  soft_wrap=True)
     from ..search.heuristics import kernel
 
     if kernel.available():

@@ -37,6 +37,10 @@ from ..lang.nnf import TRUE, Lit, NAnd, NOr, NQuant, conjoin, disjoin, free_vari
 
 EQUALITY = "="
 TOTAL_COST = "total-cost"
+TOTAL_TIME = "total-time"
+# what a planner is told of a numeric task it cannot take (exit 34), and `tamp planners` says
+NUMERIC_FLUENTS = ("numeric fluents are parsed and checked, but no tamp planner searches them yet, "
+                   "only (increase (total-cost) ...) action costs (tamp planners)")
 DNF_LIMIT = 64
 TYPE_PREFIX = "@type:"
 OBJECT_TYPE = TYPE_PREFIX + m.OBJECT
@@ -295,8 +299,7 @@ class _Normalizer:
             params = tuple([m.TypedName(v, scope[v]) for v in fresh])
             return NQuant(node.universal, params, self._rename(node.body, scope, inner))
         f = node.comparison
-        raise UnsupportedError(f"numeric condition ({f.op} ...){_where(f.loc)}: grounding supports "
-                               "numeric fluents only as (increase (total-cost) ...) action costs")
+        raise UnsupportedError(f"numeric condition ({f.op} ...){_where(f.loc)}: {NUMERIC_FLUENTS}")
 
     def remove_forall(self, node, scope: dict, loc, context: tuple[NAnd, ...] = ()):
         """Every `forall` -> a negated new derived predicate; `context`: the conjunctions above
@@ -525,8 +528,7 @@ class _Normalizer:
             elif isinstance(effect, m.NumericEffect):
                 if effect.fluent.name != TOTAL_COST or effect.fluent.args:
                     raise UnsupportedError(f"numeric effect ({effect.op} ({effect.fluent.name} ...)){_where(effect.loc)}"
-                                           f" in action '{action.name}': grounding supports numeric fluents only as "
-                                           "(increase (total-cost) ...) action costs")
+                                           f" in action '{action.name}': {NUMERIC_FLUENTS}")
                 if effect.op != "increase":
                     raise UnsupportedError(f"({effect.op} (total-cost) ...){_where(effect.loc)} in action "
                                            f"'{action.name}': only (increase (total-cost) ...) is supported")
@@ -565,10 +567,13 @@ class _Normalizer:
         if metric is None:
             return self.domain.uses_action_costs
         expr = metric.expression
-        if metric.direction == "minimize" and isinstance(expr, m.FunctionTerm) and expr.name == TOTAL_COST:
-            return True
+        if metric.direction == "minimize" and isinstance(expr, m.FunctionTerm) and not expr.args:
+            if expr.name == TOTAL_COST:
+                return True
+            if expr.name == TOTAL_TIME:     # sequential plans: one step, one time unit (lang/checks.py warns)
+                return False
         raise UnsupportedError(f"metric ({metric.direction} ...){_where(metric.loc)}: only "
-                               "(:metric minimize (total-cost)) is supported")
+                               "(:metric minimize (total-cost)) and (:metric minimize (total-time)) are supported")
 
     def run(self) -> NormalTask:
         uses_costs = self.uses_costs()

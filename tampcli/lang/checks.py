@@ -47,6 +47,8 @@ from .model import (
 
 # --------------------------------------------------------------------------- requirements
 
+TOTAL_TIME = "total-time"      # predefined by PDDL 2.1 (a plan's makespan)
+
 REQUIREMENT_IMPLIES = {
     ":adl": (":strips", ":typing", ":disjunctive-preconditions", ":equality", ":quantified-preconditions",
              ":conditional-effects"),
@@ -540,6 +542,12 @@ class _Checker:
                     self.warn(name_loc, "'total-cost' is used but not declared in :functions", scope.context,
                               hint="declare it: (:functions (total-cost) - number)")
                 return
+            if term.name == TOTAL_TIME and not term.args:      # PDDL 2.1 defines it
+                if TOTAL_TIME not in self._warned_requirements:
+                    self._warned_requirements.add(TOTAL_TIME)
+                    self.warn(name_loc, "'total-time' of a plan without durative actions is its number of steps: "
+                                        "tamp minimises the plan's length", scope.context, strict_error=False)
+                return
             if term.name in self.predicates:
                 self.error(name_loc, f"'{term.name}' is a predicate, not a function", scope.context)
             else:
@@ -684,6 +692,9 @@ class _Checker:
     def check_problem_parts(self, objects_from_init: bool):
         p = self.problem
         ctx = (f"in problem '{p.name}'",)
+        if p.name[:1].isdigit():
+            self.warn(p.loc, f"the problem's name '{p.name}' starts with a digit, which PDDL's names may not", ctx,
+                      hint="planners accept this (generated files do it); --strict makes it an error")
         if p.domain_name != self.domain.name:
             self.warn(p.domain_name_loc or p.loc,
                       f"the problem is for domain '{p.domain_name}', but the domain is '{self.domain.name}'", ctx,

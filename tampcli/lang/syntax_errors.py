@@ -36,6 +36,7 @@ TERMINAL_WORDS = {
     "LPAR": "'('",
     "RPAR": "')'",
     "NAME": "a name",
+    "PROBLEM_NAME": "a name",
     "VARIABLE": "a variable (?x)",
     "NUMBER": "a number",
     "REQUIREMENT": "a requirement (:strips, :typing, ...)",
@@ -270,7 +271,7 @@ def _would_shift(conf, stack: list, term: str) -> bool:
 
 def _describe_token(token, word: str) -> str:
     kind = _terminal_name(token.type)
-    if kind == "NAME" or kind == "NAME_RUN":
+    if kind in ("NAME", "NAME_RUN", "PROBLEM_NAME"):
         return f"name '{word}'"
     if kind == "VARIABLE":
         return f"variable '{word}'"
