@@ -4,6 +4,7 @@ file has the decomposition on /htn/decomposition (tampcli/record/htn.py)."""
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 from .. import exitcodes
 from .plan_output import PlanResult, RunContents
@@ -37,6 +38,14 @@ def _plan(domain, problem, output, planner, time_limit, strict, trace) -> PlanRe
     output.keep_inputs({"domain": domain, "problem": problem})
     output.warnings(warnings)
     outcome = plan_loaded(domain_model, problem_model, planner=planner, time_limit=time_limit, started=start)
+    plan = outcome.plan
+    if plan is not None and plan.decomposition is not None:
+        # printed with the files' own spelling, which the IPC 2020 verifier compares
+        from ..lang.parser import read_source
+        from ..lang.spelling import original_spellings
+
+        spelling = original_spellings(read_source(domain), read_source(problem))
+        plan = replace(plan, decomposition=replace(plan.decomposition, spelling=spelling))
     s = outcome.statistics
     s.update(parse_s=parsed - start)
     rows = [
@@ -69,4 +78,4 @@ def _plan(domain, problem, output, planner, time_limit, strict, trace) -> PlanRe
             states = trace_states(domain_model, problem_model, outcome.plan)
         return RunContents(settings, states, channels=(decomposition_channel(outcome.decomposition),))
 
-    return PlanResult(outcome.plan, outcome.exit_code, rows, notes, run)
+    return PlanResult(plan, outcome.exit_code, rows, notes, run)

@@ -10,7 +10,7 @@ into the tree.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from .split import is_choice
 from .task import HtnTask
@@ -37,6 +37,8 @@ class Decomposition:
     steps: tuple[Step, ...]        # in plan order
     nodes: tuple[Decomposed, ...]  # compound tasks, in the order they were decomposed
     root: tuple[int, ...]          # the initial network's tasks
+    # lower-case name -> as the files spell it, for printing (tampcli/lang/spelling.py); None: as is
+    spelling: dict[str, str] | None = field(default=None, compare=False)
 
 
 # A trace is None or (event, previous trace); an event is

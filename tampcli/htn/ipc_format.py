@@ -22,14 +22,50 @@ from .decomposition import Decomposition
 BEGIN, END = "==>", "<=="
 
 
-def write_plan(d: Decomposition) -> str:
+def write_plan(d: Decomposition, spelling: dict[str, str] | None = None) -> str:
+    """The plan text, names spelled as `spelling` (default: the decomposition's own) says, and the
+    root's and each method's subtasks listed in the order they are executed, as the IPC 2020
+    verifier matches them."""
+    spelling = spelling if spelling is not None else d.spelling or {}
+
+    def names(*words: str) -> list[str]:
+        return [spelling.get(w, w) for w in words]
+
+    order = _execution_order(d)
     lines = [BEGIN]
-    lines.extend(" ".join((str(s.id), s.action, *s.args)) for s in d.steps)
-    lines.append(" ".join(("root", *map(str, d.root))))
+    lines.extend(" ".join((str(s.id), *names(s.action, *s.args))) for s in d.steps)
+    lines.append(" ".join(("root", *map(str, order(d.root)))))
     for n in d.nodes:
-        lines.append(" ".join((str(n.id), n.task, *n.args, "->", n.method, *map(str, n.children))))
+        lines.append(" ".join((str(n.id), *names(n.task, *n.args), "->", *names(n.method),
+                               *map(str, order(n.children)))))
     lines.append(END)
     return "\n".join(lines) + "\n"
+
+
+def _execution_order(d: Decomposition):
+    """A function putting sibling ids in the order their first steps are executed; a subtask with
+    no step below it keeps its place after the sibling listed before it."""
+    children = {n.id: n.children for n in d.nodes}
+    first: dict[int, float] = {s.id: s.id for s in d.steps}
+
+    def first_step(x: int, depth: int = 0) -> float:
+        if x not in first:
+            first[x] = float("inf")          # a cycle (the verifier reports it) ends here
+            below = [first_step(c, depth + 1) for c in children.get(x, ())] if depth < 10_000 else []
+            first[x] = min(below, default=float("inf"))
+        return first[x]
+
+    def order(ids) -> tuple[int, ...]:
+        keys, last = [], -1.0
+        for i, x in enumerate(ids):
+            key = first_step(x)
+            if key == float("inf"):
+                key = last                    # an empty subtask stays behind its predecessor
+            last = key
+            keys.append((key, i))
+        return tuple(ids[i] for _, i in sorted(keys))
+
+    return order
 
 
 @dataclass(frozen=True, slots=True)

@@ -18,6 +18,7 @@ Every failure names the line of the plan and, for decompositions, the method.
 from __future__ import annotations
 
 import difflib
+import functools
 import itertools
 from dataclasses import dataclass
 
@@ -64,6 +65,24 @@ class HtnReport:
     def to_json(self) -> dict:
         return {"name": self.name, "valid": self.valid, "steps": self.steps,
                 "decompositions": self.decompositions, "failures": [f.to_json() for f in self.failures]}
+
+
+@functools.lru_cache(maxsize=4096)
+def ordering_closure(ordering: tuple[tuple[str, str], ...]) -> tuple[tuple[str, str], ...]:
+    """Every (a, b) with a ordered before b, directly or through other subtasks."""
+    after: dict[str, set[str]] = {}
+    for a, b in ordering:
+        after.setdefault(a, set()).add(b)
+    closure = []
+    for a in list(after):
+        seen, todo = set(), list(after[a])
+        while todo:
+            b = todo.pop()
+            if b not in seen:
+                seen.add(b)
+                todo.extend(after.get(b, ()))
+        closure.extend((a, b) for b in sorted(seen))
+    return tuple(closure)
 
 
 def _unify(pattern, values, binding: dict) -> dict | None:
@@ -203,7 +222,8 @@ class _Verifier:
         return None if found is None else (dict(assignment), found)
 
     def check_ordering(self, net: TaskNetwork, assignment: dict[str, int], spans, line: int, owner: str):
-        for a, b in net.ordering:
+        # the closure: a subtask with no steps below it still orders the ones before and after it
+        for a, b in ordering_closure(net.ordering):
             sa, sb = spans.get(assignment.get(a)), spans.get(assignment.get(b))
             if sa is None or sb is None or sa[1] < sb[0]:
                 continue
@@ -296,7 +316,7 @@ class _Verifier:
         x = node
         while x in context:
             net, assignment, sub = context[x]
-            for a, b in net.ordering:
+            for a, b in ordering_closure(net.ordering):
                 if b == sub and (s := spans.get(assignment.get(a))) is not None:
                     lo = max(lo, s[1] + 1)
                 if a == sub and own is None and (s := spans.get(assignment.get(b))) is not None:
