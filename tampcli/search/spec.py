@@ -3,6 +3,7 @@
     astar(lmcut())                      = -p astar -H lmcut
     lazy-gbfs(hff, lmcount, preferred=true)
     lazy_greedy([ff(), lmcount()], preferred=[ff()])     (Fast Downward's names)
+    let(h, ff(), lazy_greedy([h], preferred=[h]))        (and its named heuristics)
     wastar(hff(), w=3)                  = -p wastar -H hff --weight 3
 
 A search takes heuristics (a name, optionally with an empty `()`, or a list of them in brackets)
@@ -47,6 +48,7 @@ def parse_planner(text: str) -> PlannerSpec:
     """`name(args)` -> PlannerSpec; a UsageError pointing at the column that is wrong."""
     tokens = _tokenize(text)
     pos = 0
+    lets = 0
 
     def fail(message, at=None):
         column = tokens[pos][2] if at is None else at
@@ -63,16 +65,24 @@ def parse_planner(text: str) -> PlannerSpec:
         pos += 1
         return kind, value
 
+    bound: dict[str, str] = {}          # let(name, heuristic, ...): name -> the heuristic
+
     def heuristic():
         kind, name = take()
         if kind != "name":
             fail_back(f"expected a heuristic name, found '{name}'" if name else "expected a heuristic name")
+        if name in bound and peek() != "(":
+            return bound[name]
         if peek() == "(":
             take("(")
             if tokens[pos][0] == "end":
                 fail("expected ')' before the end")
             if peek() != ")":
-                fail("tamp's heuristics take no options here (the search's options go after its heuristics)")
+                option = tokens[pos][1] if tokens[pos + 1][1] == "=" else None
+                hint = (" (for transform=adapt_costs(one), give the search cost_type=one)" if option == "transform"
+                        else " (the search's options go after its heuristics)")
+                fail(f"tamp's heuristics take no options{f' such as {option}=' if option else ''}: "
+                     f"'{name}' runs with its own settings{hint}")
             take(")")
         return HEURISTIC_ALIASES.get(name, name)
 
@@ -93,6 +103,16 @@ def parse_planner(text: str) -> PlannerSpec:
         return names
 
     kind, name = take()
+    while name == "let" and peek() == "(":     # Fast Downward's let(h, ff(), search(...)): a named heuristic
+        take("(")
+        kind, variable = take()
+        if kind != "name":
+            fail_back("let: expected the name to give the heuristic")
+        take(",")
+        bound[variable] = heuristic()
+        take(",")
+        lets += 1
+        kind, name = take()
     if kind != "name":
         fail_back("expected a search or configuration name")
     planner = SEARCH_ALIASES.get(name, name)
@@ -127,6 +147,8 @@ def parse_planner(text: str) -> PlannerSpec:
             fail("heuristics come before the options")
         heuristics.append(heuristic())
     take(")")
+    for _ in range(lets):
+        take(")")
     if tokens[pos][0] != "end":
         fail(f"unexpected '{peek()}' after the expression")
     if preferred_names:
