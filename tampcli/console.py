@@ -3,8 +3,9 @@ lines (`echo`, as click.echo prints text) and two-column "what  value" tables (t
 printed without rich unless the output is a terminal (importing rich is a large share of a small
 task's run: docs/performance.md).
 
-The plain text is what rich prints for the same table when not on a terminal: the first column
-left-aligned, the second right-aligned, two spaces between.
+The plain text is what rich prints for the same table when not on a terminal: both columns
+left-aligned (a long value, such as a planner expression, would push right-aligned numbers far
+out), two spaces between.
 """
 from __future__ import annotations
 
@@ -26,7 +27,7 @@ def print_rows(rows: list[tuple[str, str]]) -> None:
 
         table = Table(show_header=False, box=None, pad_edge=False)
         table.add_column("what", style="bold")
-        table.add_column("value", justify="right")
+        table.add_column("value")
         for what, value in rows:
             table.add_row(what, value)
         Console(highlight=False).print(table)
@@ -38,5 +39,4 @@ def plain_rows(rows: list[tuple[str, str]]) -> str:
     if not rows:
         return ""
     left = max(len(what) for what, _ in rows)
-    right = max(len(value) for _, value in rows)
-    return "".join(f"{what:<{left}}  {value:>{right}}\n" for what, value in rows)
+    return "".join(f"{what:<{left}}  {value}".rstrip() + "\n" for what, value in rows)

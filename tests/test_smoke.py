@@ -17,8 +17,9 @@ def run_tamp(*args):
     return subprocess.run([sys.executable, "-m", "tampcli", *args], capture_output=True, text=True, cwd=ROOT)
 
 
-def test_version():
-    out = run_tamp("--version")
+@pytest.mark.parametrize("flag", ["--version", "-V"])
+def test_version(flag):
+    out = run_tamp(flag)
     assert out.returncode == 0
     assert __version__ in out.stdout
 

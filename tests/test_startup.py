@@ -25,15 +25,18 @@ NOT_FOR_CLASSICAL = ("rich", "lark", "tampcli.lang.lalr.generate", "tampcli.lang
 
 
 def test_plain_rows_match_what_rich_prints_off_a_terminal():
-    rows = [("status", "solved"), ("facts / actions / axioms", "20 / 36 / 0"), ("plan cost", "13 (unit cost)")]
+    rows = [("planner", "lama-first = lazy-gbfs(hff, lmcount, preferred=true, cost_type=one)"),
+            ("status", "solved"), ("facts / actions / axioms", "20 / 36 / 0"), ("plan cost", "13 (unit cost)")]
     table = Table(show_header=False, box=None, pad_edge=False)
     table.add_column("what", style="bold")
-    table.add_column("value", justify="right")
+    table.add_column("value")
     for what, value in rows:
         table.add_row(what, value)
     out = io.StringIO()
-    Console(file=out, force_terminal=False, width=80, highlight=False).print(table)
-    assert plain_rows(rows) == out.getvalue()
+    Console(file=out, force_terminal=False, width=200, highlight=False).print(table)
+    assert plain_rows(rows) == "".join(line.rstrip() + "\n" for line in out.getvalue().splitlines())
+    # a long value does not push the short ones to the right
+    assert "status                    solved\n" in plain_rows(rows)
 
 
 def test_classical_plan_imports_only_what_it_uses():

@@ -157,7 +157,10 @@ class Registry:
 
         close = difflib.get_close_matches(name, names, n=3)
         hint = f"; did you mean {' or '.join(close)}?" if close else ""
-        raise UsageError(f"unknown {what} {name!r}{hint} (`tamp planners` lists them: {', '.join(sorted(names))})")
+        # the name may well be the broken plugin's
+        broken = "".join(f"\n  note: {message}" for message in self.plugin_errors)
+        raise UsageError(f"unknown {what} {name!r}{hint} (`tamp planners` lists them: {', '.join(sorted(names))})"
+                         + broken)
 
     def resolve(self, planner: str, heuristics: tuple[str, ...] = ()) -> tuple[Entry, list[Entry], dict]:
         """(search entry, heuristic entries, option overrides) for a planner name and --heuristic names."""

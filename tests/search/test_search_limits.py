@@ -111,3 +111,8 @@ def test_plugins_join_through_entry_points(monkeypatch):
     assert reg.configuration_capabilities(reg.get("test-config")).optimal
     with pytest.raises(ValueError, match="already registered"):
         reg.add_heuristic("test-zero", "again", "x:y")
+    # a name the broken plugin would have added: the lookup says the plugin failed, and why
+    from tampcli.lang.errors import UsageError
+
+    with pytest.raises(UsageError, match=r"unknown planner 'bad-config'(.|\n)*plugin 'bad' .* failed to load: plugin bug"):
+        reg.get("bad-config", ("search", "configuration"))
