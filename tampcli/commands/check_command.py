@@ -208,7 +208,7 @@ def command(domain_file, problem_file, strict, as_json, max_errors):
     warnings = [d for d in reporter.diagnostics if d.severity == "warning"]
     if as_json:
         click.echo(_json_report(domain, problem, reporter.diagnostics, ok=not errors))
-        return exitcodes.INPUT_ERROR if errors else exitcodes.SUCCESS
+        return SourceError(errors).exit_code if errors else exitcodes.SUCCESS
     if errors:
         shown = list(errors)
         if len(errors) >= max_errors:

@@ -54,6 +54,18 @@ def _looks_like_run(path: str) -> bool:
         return False
 
 
+def _looks_like_definition(path: str) -> bool:
+    """Whether a file starts a PDDL or HDDL definition, `(define` after comments (a cheap look, not a parse)."""
+    import re
+
+    try:
+        with open(path, "rb") as f:
+            head = f.read(4096).decode("utf-8", errors="replace")
+    except OSError:
+        return False
+    return re.match(r"(\s|;[^\n]*\n)*\(\s*define\b", head, re.IGNORECASE) is not None
+
+
 def _check_runs(paths, resolution=None, streams=None, trust_run_code=False, max_run_size=None):
     from ..lang.errors import TampError
     from ..record import read_run
@@ -169,6 +181,9 @@ def command(files, as_json, junit_path, resolution, streams, trust_run_code, max
     from ..validate.junit import write_junit
 
     runs = [_looks_like_run(f) for f in files]
+    if len(files) == 2 and all(_looks_like_definition(f) for f in files):
+        raise UsageError(f"a plan file is missing: {files[0]} and {files[1]} are a domain and a problem; "
+                         "give the plan after them: tamp validate DOMAIN PROBLEM PLAN [PLAN ...]")
     if all(runs) or len(files) < 3:  # one or two files can only be runs: a plan file needs a domain and problem
         results = _check_runs(files, resolution, streams, trust_run_code,
                               max_run_size and max_run_size * 2**20)

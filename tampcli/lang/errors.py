@@ -30,6 +30,7 @@ class Diagnostic:
     context: tuple[str, ...] = ()        # innermost last: ("in action 'stack'", "in :effect")
     source_line: str | None = None       # the offending line, filled in by the reporter
     hint: str | None = None
+    unsupported: bool = False            # a feature tamp lacks, not a mistake in the file: exit 34, not 31
 
     def render(self) -> str:
         where = f"{self.loc}: " if self.loc else ""
@@ -71,6 +72,9 @@ class SourceError(TampError):
         if isinstance(diagnostics, Diagnostic):
             diagnostics = [diagnostics]
         self.diagnostics = diagnostics
+        errors = [d for d in diagnostics if d.severity == "error"]
+        if errors and errors[0].unsupported:
+            self.exit_code = exitcodes.UNSUPPORTED
         super().__init__(self.render())
 
     @property

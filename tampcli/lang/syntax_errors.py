@@ -475,9 +475,11 @@ def _explain(diag: Diagnostic, word: str, kind: str, stack, expected, text: str,
         # '(at 10 (p a))', '(preference p (q))': a name that would be a predicate, until the '('
         _at_head(diag, stack[-1], text, name)
         diag.message = unsupported[stack[-1].head]
+        diag.unsupported = True
     elif word in unsupported and (opened_by_word or word.startswith(":")):
         diag.message = unsupported[word] + ("" if f"'{word}'" in unsupported[word] else f" ('{word}')")
         diag.expected = None
+        diag.unsupported = word not in HTN_ITEMS   # HDDL read as PDDL is the wrong reader, not a missing feature
     elif f"'{word}'" in expected:
         pass
     elif word == "=" and "in :effect" in diag.context:

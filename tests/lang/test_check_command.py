@@ -153,3 +153,11 @@ def test_a_missing_file_is_a_usage_error():
     out = tamp("check", str(ROOT / "no-such-domain.pddl"))
     assert out.returncode == exitcodes.USAGE_ERROR
     assert "does not exist" in out.stderr and "Traceback" not in out.stderr
+
+
+def test_a_durative_action_exits_34_in_check_and_in_check_json():
+    path = str(CORPUS / "syntax" / "durative-action.pddl")
+    out = tamp("check", path)
+    assert out.returncode == exitcodes.UNSUPPORTED == 34
+    assert "durative actions (PDDL 2.1 temporal planning) are not supported" in out.stderr
+    assert invoke("--json", path).return_value == exitcodes.UNSUPPORTED

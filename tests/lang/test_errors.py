@@ -345,3 +345,25 @@ def test_problem_naming_another_domain_warns_and_is_an_error_under_strict():
 def test_correct_problem_has_no_diagnostics():
     _, _, warnings = load_task(PROBLEM_DOMAIN, CORPUS / "problem" / "ok.pddl")
     assert warnings == []
+
+
+UNSUPPORTED_FEATURES = ["durative-action.pddl", "constraints.pddl", "timed-initial-literal.pddl", "preference.pddl"]
+
+
+@pytest.mark.parametrize("name", UNSUPPORTED_FEATURES)
+def test_a_feature_tamp_lacks_is_exit_34_not_31(name):
+    """README's exit-code table: 34 is a feature the planner does not support; 31 a mistake in the file."""
+    from tampcli import exitcodes
+
+    with pytest.raises(SourceError) as info:
+        parse_file(CORPUS / "syntax" / name)
+    assert info.value.exit_code == exitcodes.UNSUPPORTED
+
+
+def test_hddl_read_as_pddl_and_typos_stay_exit_31():
+    from tampcli import exitcodes
+
+    for name in ("hddl-task.pddl", "misspelt-precondition.pddl"):
+        with pytest.raises(SourceError) as info:
+            parse_file(CORPUS / "syntax" / name)
+        assert info.value.exit_code == exitcodes.INPUT_ERROR, name

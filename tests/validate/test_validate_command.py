@@ -117,3 +117,10 @@ def test_an_unwritable_junit_path_is_a_usage_error(tmp_path, capsys):
     code, out, err = run_cli(capsys, "validate", "--junit", tmp_path / "missing" / "r.xml", *DEPOTS, GOOD)
     assert code == exitcodes.USAGE_ERROR and "does not exist" in err
     assert out == ""                    # refused before any plan is checked
+
+
+def test_a_domain_and_problem_without_a_plan_say_the_plan_file_is_missing(capsys):
+    code, out, err = run_cli(capsys, "validate", *DEPOTS)
+    assert code == exitcodes.USAGE_ERROR
+    assert "a plan file is missing" in err and "tamp validate DOMAIN PROBLEM PLAN" in err
+    assert "looks like a plan file" not in err
