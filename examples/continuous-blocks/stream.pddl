@@ -1,39 +1,38 @@
-; The streams of continuous-blocks; their code is streams.py (s-name -> s_name).
 (define (stream continuous-blocks)
-  (:stream sample-placement            ; a pose of ?b inside region ?r
+  (:stream sample-placement
     :inputs (?b ?r)
     :domain (placeable ?b ?r)
     :outputs (?p)
     :certified (and (pose ?b ?p) (inside ?b ?p ?r)))
 
-  (:stream sample-grasp                ; the one grasp: from above
+  (:stream sample-grasp
     :inputs (?b)
     :domain (block ?b)
     :outputs (?g)
     :certified (grasp ?b ?g))
 
-  (:stream inverse-kinematics          ; where the gripper is when it holds ?b at ?p
+  (:stream inverse-kinematics
     :inputs (?b ?p ?g)
     :domain (and (pose ?b ?p) (grasp ?b ?g))
     :outputs (?q)
     :certified (and (conf ?q) (kin ?b ?q ?p ?g)))
 
-  (:stream plan-motion                 ; up to the carry height, across, down
+  (:stream plan-motion
     :inputs (?q1 ?q2)
     :domain (and (conf ?q1) (conf ?q2))
     :outputs (?t)
     :certified (and (traj ?t) (motion ?q1 ?t ?q2)))
 
-  (:stream test-cfree                  ; two blocks do not overlap
+  (:stream test-cfree
     :inputs (?b1 ?p1 ?b2 ?p2)
     :domain (and (pose ?b1 ?p1) (pose ?b2 ?p2))
     :certified (cfree ?b1 ?p1 ?b2 ?p2))
 
-  (:stream test-traj-free              ; the gripper's path misses every block, where they are now
+  (:stream test-traj-free
     :inputs (?t)
     :domain (traj ?t)
     :fluents (at-pose)
     :certified (traj-free ?t))
 
-  (:function (distance ?q1 ?q2)
-    (and (conf ?q1) (conf ?q2))))
+  (:function (distance ?q1 ?q2) (and (conf ?q1) (conf ?q2)))
+)

@@ -1,32 +1,30 @@
-; The geometric streams of tamp's robot domain; their code is tampcli.geometry.streams, bound to
-; this folder's scene.json by streams.py.
 (define (stream robot-pick-place)
-  (:stream sample-pose                 ; a stable pose of ?o on ?r, clear of the fixed bodies
+  (:stream sample-pose
     :inputs (?o ?r)
     :domain (stackable ?o ?r)
     :outputs (?p)
     :certified (and (pose ?o ?p) (supported ?o ?p ?r)))
 
-  (:stream sample-grasp                ; top and side grasps that fit the gripper
+  (:stream sample-grasp
     :inputs (?o)
     :domain (graspable ?o)
     :outputs (?g)
     :certified (grasp ?o ?g))
 
-  (:stream inverse-kinematics          ; the pre-grasp configuration and the straight reach down
+  (:stream inverse-kinematics
     :inputs (?o ?p ?g)
     :domain (and (pose ?o ?p) (grasp ?o ?g))
     :outputs (?q ?t)
     :certified (and (conf ?q) (traj ?t) (kin ?o ?p ?g ?q ?t)))
 
-  (:stream plan-free-motion            ; OMPL, around the objects where they stand
+  (:stream plan-free-motion
     :inputs (?q1 ?q2)
     :domain (and (conf ?q1) (conf ?q2))
     :fluents (at-pose)
     :outputs (?t)
     :certified (free-motion ?q1 ?t ?q2))
 
-  (:stream plan-holding-motion         ; OMPL, the object attached to the hand
+  (:stream plan-holding-motion
     :inputs (?q1 ?q2 ?o ?g)
     :domain (and (conf ?q1) (conf ?q2) (grasp ?o ?g))
     :fluents (at-pose)
@@ -48,5 +46,5 @@
     :domain (and (traj ?t) (pose ?o2 ?p2))
     :certified (cfree-traj-pose ?t ?o2 ?p2))
 
-  (:function (distance ?q1 ?q2)
-    (and (conf ?q1) (conf ?q2))))
+  (:function (distance ?q1 ?q2) (and (conf ?q1) (conf ?q2)))
+)

@@ -1,4 +1,4 @@
-"""The model -> canonical PDDL text.
+"""The model -> canonical PDDL text (HDDL: hddl_writer.py, stream files: stream_writer.py).
 
 `write(parse_file(f))` prints a file back in one canonical form, and parsing that text
 gives the same model again (`loc` aside). The form:
@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 
 from .model import (
-    NUMBER, OBJECT, Action, And, AndEffect, Arithmetic, Atom, Comparison, DerivedPredicate, Domain, Exists,
+    NUMBER, OBJECT, TRUE, Action, And, AndEffect, Arithmetic, Atom, Comparison, DerivedPredicate, Domain, Exists,
     Forall, ForallEffect, FunctionDef, FunctionTerm, Imply, Metric, Not, Number, NumericEffect, Or,
     PredicateDef, Problem, TypedName, WhenEffect,
 )
@@ -319,7 +319,8 @@ def _derived(x: DerivedPredicate) -> str:
     return head + "\n    " + _render(x.body, 4, 4, 1, WIDTH, body) + ")"
 
 
-def write_domain(domain: Domain) -> str:
+def write_domain(domain: Domain, hierarchy: list[str] = ()) -> str:
+    """`hierarchy`: blocks written between the declarations and the actions (HDDL's tasks and methods)."""
     d = domain
     blocks = [f"(define (domain {d.name})"]
     if d.requirements:
@@ -332,6 +333,7 @@ def write_domain(domain: Domain) -> str:
         blocks.append(_lines_block(":predicates", [_predicate(p) for p in d.predicates]))
     if d.functions:
         blocks.append(_lines_block(":functions", _functions(d.functions)))
+    blocks.extend(hierarchy)
     for a in d.actions:
         blocks.append("")
         blocks.append(_action(a))
@@ -346,7 +348,9 @@ def _metric(m: Metric) -> str:
     return _after(f"  (:metric {m.direction} ", m.expression, 2, 1) + ")"
 
 
-def write_problem(problem: Problem) -> str:
+def write_problem(problem: Problem, network: str | None = None) -> str:
+    """`network`: HDDL's (:htn ...) block, written after the objects; with it, a goal that is
+    true (none given) is left out."""
     p = problem
     blocks = [f"(define (problem {p.name})", f"  (:domain {p.domain_name})"]
     if p.requirements:
@@ -355,8 +359,11 @@ def write_problem(problem: Problem) -> str:
         blocks.append(_words_block(":objects", _typed_groups(((o.name, o.types) for o in p.objects), OBJECT)))
     facts = [_atom(a.predicate, a.args) for a in p.init]
     facts.extend(f"(= {_atom(n.fluent.name, n.fluent.args)} {write_number(n.value)})" for n in p.numeric_init)
+    if network is not None:
+        blocks.append(network)
     blocks.append(_lines_block(":init", facts))
-    blocks.append(_after("  (:goal ", p.goal, 2, 1) + ")")
+    if network is None or p.goal != TRUE:
+        blocks.append(_after("  (:goal ", p.goal, 2, 1) + ")")
     if p.metric is not None:
         blocks.append(_metric(p.metric))
     blocks.append(")")
@@ -364,7 +371,19 @@ def write_problem(problem: Problem) -> str:
 
 
 def write(model) -> str:
-    """Canonical PDDL for a Domain or a Problem; a formula, effect or expression writes as by write_formula."""
+    """Canonical text for a Domain or a Problem (PDDL or HDDL) or a stream file; a formula, effect or
+    expression writes as by write_formula."""
+    from .hddl_model import HtnDomain, HtnProblem
+    from .stream_model import StreamFile
+
+    if isinstance(model, (HtnDomain, HtnProblem)):
+        from .hddl_writer import write_hddl
+
+        return write_hddl(model)
+    if isinstance(model, StreamFile):
+        from .stream_writer import write_stream_file
+
+        return write_stream_file(model)
     if isinstance(model, Domain):
         return write_domain(model)
     if isinstance(model, Problem):

@@ -1,12 +1,15 @@
 """Syntax errors and requirement warnings in HDDL files, as a person reads them."""
 import pytest
-from htn_helpers import COFFEE, parse
+from htn_helpers import COFFEE, DATA, parse
 
 from tampcli.htn.load import check_htn
 from tampcli.lang.errors import SourceError
 
-DOMAIN = (COFFEE / "domain.hddl").read_text()
-PROBLEM = (COFFEE / "problem.hddl").read_text()
+# examples/htn-coffee as a person wrote it (comments, several items on a line), before tamp fmt:
+# the positions below are in these files
+HANDWRITTEN = DATA / "coffee-handwritten"
+DOMAIN = (HANDWRITTEN / "domain.hddl").read_text()
+PROBLEM = (HANDWRITTEN / "problem.hddl").read_text()
 
 
 def syntax_error(text: str):
