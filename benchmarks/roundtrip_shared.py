@@ -1,22 +1,24 @@
-"""Round-trip every benchmark PDDL file through the writer and print a summary.
+"""Round-trip every benchmark PDDL, HDDL and stream file through the writers and print a summary.
 
     .venv/bin/python benchmarks/roundtrip_shared.py [ROOT]
 
-ROOT (default $TAMP_BENCHMARKS, else /work/shared/benchmarks) holds classical/<domain>/*.pddl
-and pddlstream/<example>/*.pddl; of the latter only domain and problem files are taken (stream
-and optimizer declarations are another language). For each file it checks
+ROOT (default $TAMP_BENCHMARKS, else /work/shared/benchmarks) holds classical/<domain>/*.pddl,
+htn/<domain>/*.hddl and pddlstream/<example>/*.pddl (domains, problems, stream files; each file
+read with the grammar tamp picks for it). For each file it checks
 
     parse(write(parse(f))) == parse(f)              (the model, locations aside)
     write(parse(write(parse(f)))) == write(parse(f))  (the text: idempotence)
 
-and that no written line is wider than the writer's WIDTH. Exit status 1 if any file fails.
-These files are not in the repository (the pddlstream ones are GPL), so the tests do not use
-this script; tests/lang/test_writer.py runs the same checks on the IPC files in tests/data/.
+and that no written line is wider than the writer's WIDTH: a failure for the classical and
+pddlstream files, counted but allowed for HDDL, whose generated files have atoms and predicate
+declarations longer than a line (the writers never break an atom). Exit status 1 if any file
+fails. These files are not in the repository (the pddlstream ones are GPL), so the tests do not
+use this script; tests/lang/test_writer.py and test_hddl_stream_writer.py run the same checks on
+the files in tests/data/ and examples/.
 """
 from __future__ import annotations
 
 import os
-import re
 import sys
 import time
 from pathlib import Path
@@ -24,43 +26,40 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from tampcli.lang import SourceError, parse_file, parse_text  # noqa: E402
-from tampcli.lang.syntax_errors import strip_comments  # noqa: E402
-from tampcli.lang.writer import WIDTH, write  # noqa: E402
+from tampcli.lang.canonical import write  # noqa: E402
+from tampcli.lang.detect import grammar_of  # noqa: E402
+from tampcli.lang.writer import WIDTH  # noqa: E402
 
 DEFAULT_ROOT = "/work/shared/benchmarks"
-_HEADER = re.compile(r"\(\s*define\s*\(\s*(domain|problem|stream)\b")
+WIDE_ALLOWED = {"htn"}
 
 
 def files(root: Path) -> list[tuple[str, Path]]:
-    """(suite, path) for every classical file and every pddlstream domain or problem file."""
+    """(suite, path) for every classical, HTN and pddlstream file."""
     out = [("classical", p) for p in sorted((root / "classical").glob("*/*.pddl"))]
-    for p in sorted((root / "pddlstream").glob("*/*.pddl")):
-        m = _HEADER.search(strip_comments(p.read_text(encoding="utf-8", errors="replace").lower()))
-        if m and m.group(1) in ("domain", "problem"):
-            out.append(("pddlstream", p))
+    out += [("htn", p) for p in sorted((root / "htn").glob("*/*.hddl"))]
+    out += [("pddlstream", p) for p in sorted((root / "pddlstream").glob("*/*.pddl"))]
     return out
 
 
-def roundtrip(path: Path) -> tuple[str, str, str | None]:
-    """(kind, written text, None) when the file round-trips, (kind, text, what went wrong) otherwise."""
+def roundtrip(path: Path) -> tuple[str, str, str | None, int]:
+    """(kind, written text, what went wrong or None, lines wider than WIDTH)."""
+    grammar = grammar_of(path)
     try:
-        model = parse_file(path)
+        model = parse_file(path, grammar)
     except SourceError as exc:
-        return "?", "", f"does not parse: {exc.first.message}"
+        return "?", "", f"does not parse: {exc.first.message}", 0
     kind = type(model).__name__.lower()
     text = write(model)
     try:
-        again = parse_text(text, f"{path} (written)")
+        again = parse_text(text, f"{path} (written)", grammar)
     except SourceError as exc:
-        return kind, text, f"written text does not parse: {exc.render()}"
+        return kind, text, f"written text does not parse: {exc.render()}", 0
     if again != model:
-        return kind, text, "model differs after the round trip"
+        return kind, text, "model differs after the round trip", 0
     if write(again) != text:
-        return kind, text, "writing is not idempotent"
-    wide = [i for i, line in enumerate(text.splitlines(), 1) if len(line) > WIDTH]
-    if wide:
-        return kind, text, f"{len(wide)} lines wider than {WIDTH} columns (first: line {wide[0]})"
-    return kind, text, None
+        return kind, text, "writing is not idempotent", 0
+    return kind, text, None, sum(1 for line in text.splitlines() if len(line) > WIDTH)
 
 
 def main(argv: list[str]) -> int:
@@ -72,8 +71,14 @@ def main(argv: list[str]) -> int:
     counts: dict[tuple[str, str], list[int]] = {}
     failures = []
     size_in = size_out = 0
+    wide_files = 0
     for suite, path in files(root):
-        kind, text, problem = roundtrip(path)
+        kind, text, problem, wide = roundtrip(path)
+        if problem is None and wide:
+            if suite in WIDE_ALLOWED:
+                wide_files += 1
+            else:
+                problem = f"{wide} lines wider than {WIDTH} columns"
         ok_total = counts.setdefault((suite, kind), [0, 0])
         ok_total[1] += 1
         if problem is None:
@@ -84,11 +89,13 @@ def main(argv: list[str]) -> int:
             failures.append((path, problem))
     elapsed = time.perf_counter() - start
     for (suite, kind), (ok, total) in sorted(counts.items()):
-        print(f"{suite:11} {kind:8} {ok:4} / {total:<4} round-trip")
+        print(f"{suite:11} {kind:14} {ok:4} / {total:<4} round-trip")
     ok = sum(c[0] for c in counts.values())
     total = sum(c[1] for c in counts.values())
-    print(f"{'total':20} {ok:4} / {total:<4} ({size_in / 1e3:.0f} kB read, {size_out / 1e3:.0f} kB written, "
+    print(f"{'total':26} {ok:4} / {total:<4} ({size_in / 1e3:.0f} kB read, {size_out / 1e3:.0f} kB written, "
           f"{elapsed:.2f} s)")
+    if wide_files:
+        print(f"{wide_files} HDDL files have lines wider than {WIDTH} columns (unbreakable atoms)")
     for path, problem in failures:
         print(f"FAIL {path}: {problem}")
     return 1 if failures else 0

@@ -1,5 +1,8 @@
 """`tamp check DOMAIN [PROBLEM]`: parse and check PDDL files, print what they declare.
 
+Beside a PDDLStream or robot domain it checks the stream file, the stream code's names and
+the scene file too (stream_check.py); a stream file or a scene file may be checked alone.
+
 Errors stop the command with exit code 31 (located, worded, at most --max-errors of them);
 warnings (a feature used without its requirement, a problem naming another domain, ...)
 are printed after the summary and become errors under --strict.
@@ -134,30 +137,58 @@ def _problem_rows(p: dict):
     return rows
 
 
-def print_summary(domain: dict, problem: dict | None, warnings):
+def _stream_rows(s: dict):
+    return [
+        ("streams", len(s["streams"]), _names([x["name"] for x in s["streams"]])),
+        ("functions", len(s["functions"]), _names(s["functions"])),
+        ("predicates", len(s["predicates"]), _names(s["predicates"])),
+        ("rules", s["rules"], ""),
+    ] + ([("optimizers", len(s["optimizers"]), _names(s["optimizers"]))] if s["optimizers"] else [])
+
+
+def _scene_rows(s: dict):
+    return [("robot", 1, s["robot"])] + [(key, len(s[key]), _names(s[key]))
+                                         for key in ("fixed", "movable", "surfaces", "regions")]
+
+
+def print_summary(domain: dict | None, problem: dict | None, warnings, streams: dict | None = None,
+                  scene: dict | None = None, checked: list[str] = ()):
     from rich.console import Console
     from rich.text import Text
 
     console = Console(highlight=False)
     # titles as plain Text: a file name may hold '[' that rich would read as markup
-    console.print(Text(f"domain {domain['name']} ({domain['file']})", style="bold"))
-    console.print(_table(_domain_rows(domain)))
+    if domain:
+        console.print(Text(f"domain {domain['name']} ({domain['file']})", style="bold"))
+        console.print(_table(_domain_rows(domain)))
     if problem:
         console.print(Text(f"problem {problem['name']} for domain {problem['domain']} ({problem['file']})",
                            style="bold"))
         console.print(_table(_problem_rows(problem)))
+    if streams:
+        console.print(Text(f"stream file {streams['name']} ({streams['file']})", style="bold"))
+        console.print(_table(_stream_rows(streams)))
+    if scene:
+        console.print(Text(f"scene {scene['name']} ({scene['file']})", style="bold"))
+        console.print(_table(_scene_rows(scene)))
+    if checked:
+        click.echo(f"checked {', '.join(checked)}")
     for w in warnings:
         click.echo(w.render(), err=True)
     verdict = "ok" if not warnings else f"ok, {len(warnings)} warning{'s' if len(warnings) > 1 else ''}"
     click.echo(verdict)
 
 
-def _json_report(domain, problem, diagnostics, ok: bool) -> str:
+def _json_report(domain, problem, diagnostics, ok: bool, streams=None, scene=None, checked=(), notes=()) -> str:
     return json.dumps({
         "ok": ok,
+        "files": list(checked),
+        "notes": list(notes),
         "counts": counts(domain, problem),
         "domain": domain,
         "problem": problem,
+        "streams": streams,
+        "scene": scene,
         "errors": [d.to_json() for d in diagnostics if d.severity == "error"],
         "warnings": [d.to_json() for d in diagnostics if d.severity == "warning"],
     }, indent=2)
@@ -172,42 +203,53 @@ def _json_report(domain, problem, diagnostics, ok: bool) -> str:
 @click.option("--strict", is_flag=True, default=False, show_default="off",
               help="Treat warnings (missing requirements, a problem naming another domain, ...) as errors.")
 @click.option("--json", "as_json", is_flag=True, default=False, show_default="off",
-              help="Print a machine-readable report (counts, names, warnings, errors with file, line, column).")
+              help="Print a machine-readable report (files checked, counts, names, warnings, errors with file, "
+                   "line, column).")
 @click.option("--max-errors", type=click.IntRange(min=1), default=10, show_default=True,
               help="Stop after this many errors.")
 def command(domain_file, problem_file, strict, as_json, max_errors):
-    """Parse and check a PDDL (or HDDL) domain, and a problem against it; print a summary."""
-    from ..lang.detect import is_hddl
-    from ..lang.errors import Diagnostic, Reporter, SourceError
+    """Parse and check a PDDL (or HDDL) domain, and a problem against it; print a summary.
 
-    if is_hddl(domain_file) or (problem_file is not None and is_hddl(problem_file)):
-        from ..htn.load import parse_htn_domain as parse_domain, parse_htn_problem as parse_problem
-        from ..lang.hddl_checks import check_htn_domain as check_domain, check_htn_problem as check_problem
-    else:
-        from ..lang.checks import check_domain, check_problem
-        from ..lang.parser import parse_domain, parse_problem
+    \b
+    Beside a PDDLStream or robot domain, as `tamp plan` finds them, also:
+      stream.pddl  parsed and checked against the domain and problem
+      streams.py   every stream, function and predicate has code (names read, code not run)
+      scene.json   read as the robot streams read it
+    DOMAIN may also be a stream file or a scene file alone. The files checked are listed.
+    """
+    from ..lang.detect import grammar_of
+    from ..lang.errors import Diagnostic, Reporter, SourceError, UsageError
 
+    alone = "scene" if domain_file.lower().endswith(".json") else grammar_of(domain_file)
+    if alone in ("scene", "stream") and problem_file is not None:
+        raise UsageError(f"{domain_file} is a {alone} file: check it alone (tamp check {domain_file}), or check "
+                         "the domain beside it (tamp check DOMAIN [PROBLEM])")
     reporter = Reporter(limit=max_errors, strict=strict)
-    domain = problem = None
+    domain = problem = streams = scene = None
+    checked = [domain_file] + ([problem_file] if problem_file else [])
+    code_note = None
     try:
-        domain_model = parse_domain(domain_file)
-        domain = domain_summary(domain_model, domain_file)
-        reporter.sources[str(domain_file)] = _text(domain_file)
-        check_domain(domain_model, reporter)
-        if problem_file is not None:
-            problem_model = parse_problem(problem_file)
-            problem = problem_summary(problem_model, problem_file)
-            if not reporter.error_count:
-                reporter.sources[str(problem_file)] = _text(problem_file)
-                check_problem(domain_model, problem_model, reporter)
+        if alone == "scene":
+            scene = _check_scene_alone(domain_file, reporter)
+        elif alone == "stream":
+            from .stream_check import check_stream_file_alone
+
+            reporter.sources[str(domain_file)] = _text(domain_file)
+            streams = check_stream_file_alone(domain_file, reporter)
+        else:
+            domain, problem, found = _check_task(domain_file, problem_file, alone == "hddl", reporter)
+            if found is not None:
+                streams, scene, code_note = found.streams, found.scene_summary, found.code_note
+                checked += found.checked
     except SourceError as exc:
         reporter.diagnostics.extend(exc.diagnostics)
     _add_source_lines(reporter.diagnostics)
+    notes = [code_note] if code_note else []
 
     errors = [d for d in reporter.diagnostics if d.severity == "error"]
     warnings = [d for d in reporter.diagnostics if d.severity == "warning"]
     if as_json:
-        click.echo(_json_report(domain, problem, reporter.diagnostics, ok=not errors))
+        click.echo(_json_report(domain, problem, reporter.diagnostics, not errors, streams, scene, checked, notes))
         return SourceError(errors).exit_code if errors else exitcodes.SUCCESS
     if errors:
         shown = list(errors)
@@ -218,8 +260,42 @@ def command(domain_file, problem_file, strict, as_json, max_errors):
             shown.append(Diagnostic(None, f"and {len(warnings)} warning{'s' if len(warnings) > 1 else ''}, "
                                           "shown once the errors are fixed", severity="note"))
         raise SourceError(shown)
-    print_summary(domain, problem, warnings)
+    shown = [f"{c} ({code_note})" if code_note and c.endswith(".py") else c for c in checked]
+    print_summary(domain, problem, warnings, streams, scene, shown)
     return exitcodes.SUCCESS
+
+
+def _check_task(domain_file, problem_file, hddl: bool, reporter):
+    """(domain summary, problem summary, the files beside the domain that were checked)."""
+    if hddl:
+        from ..htn.load import parse_htn_domain as parse_domain, parse_htn_problem as parse_problem
+    else:
+        from ..lang.parser import parse_domain, parse_problem
+
+    domain_model = parse_domain(domain_file)
+    domain = domain_summary(domain_model, domain_file)
+    reporter.sources[str(domain_file)] = _text(domain_file)
+    problem_model = problem = None
+    if problem_file is not None:
+        problem_model = parse_problem(problem_file)
+        problem = problem_summary(problem_model, problem_file)
+        reporter.sources[str(problem_file)] = _text(problem_file)
+    if hddl:
+        from ..lang.hddl_checks import check_htn_domain, check_htn_problem
+
+        check_htn_domain(domain_model, reporter)
+        if problem_model is not None and not reporter.error_count:
+            check_htn_problem(domain_model, problem_model, reporter)
+        return domain, problem, None
+    from .stream_check import check_with_companions
+
+    return domain, problem, check_with_companions(domain_model, problem_model, domain_file, reporter)
+
+
+def _check_scene_alone(path, reporter):
+    from .stream_check import check_scene
+
+    return check_scene(path, reporter)
 
 
 def _add_source_lines(diagnostics):

@@ -23,7 +23,7 @@ def _format(path: str) -> tuple[bytes, str]:
     """(the file's bytes, its canonical text); raises SourceError when it does not parse."""
     from ..lang.detect import grammar_of, grammar_of_text
     from ..lang.parser import decode_source, parse_file, parse_text
-    from ..lang.writer import write
+    from ..lang.canonical import write
 
     if path == STDIN:
         data = sys.stdin.buffer.read()

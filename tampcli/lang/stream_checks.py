@@ -87,8 +87,10 @@ def function_uses(domain: Domain) -> list[FunctionTerm]:
 
 
 class _StreamChecker:
-    def __init__(self, domain: Domain, streams: StreamFile, reporter: Reporter, problem: Problem | None):
+    def __init__(self, domain: Domain, streams: StreamFile, reporter: Reporter, problem: Problem | None,
+                 alone: bool = False):
         self.domain, self.streams, self.reporter, self.problem = domain, streams, reporter, problem
+        self.alone = alone        # no domain at hand: its predicates are unknown, not missing
         self.locate = _Locator(reporter.sources)
         self.declared = {p.name: p.arity for p in domain.predicates}
         self.changed = changed_predicates(domain)
@@ -133,7 +135,7 @@ class _StreamChecker:
     def unknown(self, predicate: str, loc, context):
         """A :domain fact that neither the domain nor a stream declares: an error when the initial
         state has none either, a warning without a problem at hand (its :init may have them)."""
-        if self.initial is not None and predicate in self.initial:
+        if self.alone or (self.initial is not None and predicate in self.initial):
             return
         candidates = set(self.declared) | set(self.certified) | set(self.initial or ())
         hint = _did_you_mean(predicate, candidates)
@@ -179,7 +181,7 @@ class _StreamChecker:
                 if inp.name not in constrained:
                     self.error(inp.loc, f"input '{inp.name}' is in no :domain fact, so the stream cannot be "
                                         "instantiated", ctx, hint=f"add a fact such as (conf {inp.name})")
-            for fluent in s.fluents:
+            for fluent in () if self.alone else s.fluents:
                 if fluent not in self.declared:
                     self.error(s.loc, f"fluent '{fluent}' is not a predicate of the domain", ctx,
                                hint=_did_you_mean(fluent, self.declared))
@@ -235,9 +237,11 @@ class _StreamChecker:
                       hint="write its variables as streams to plan with them")
 
 
-def check_streams(domain: Domain, streams: StreamFile, reporter: Reporter, problem: Problem | None = None) -> None:
-    """Report every problem found in a stream file, read against its (checked) domain and problem."""
-    checker = _StreamChecker(domain, streams, reporter, problem)
+def check_streams(domain: Domain | None, streams: StreamFile, reporter: Reporter,
+                  problem: Problem | None = None) -> None:
+    """Report every problem found in a stream file, read against its (checked) domain and problem;
+    without a domain (None), only what the file says of itself."""
+    checker = _StreamChecker(domain or Domain(streams.name), streams, reporter, problem, alone=domain is None)
     checker.check_streams()
     checker.check_rules()
     checker.check_externals()

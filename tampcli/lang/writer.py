@@ -1,4 +1,5 @@
-"""The model -> canonical PDDL text (HDDL: hddl_writer.py, stream files: stream_writer.py).
+"""The model -> canonical PDDL text (HDDL: hddl_writer.py, stream files: stream_writer.py, any of them:
+canonical.py).
 
 `write(parse_file(f))` prints a file back in one canonical form, and parsing that text
 gives the same model again (`loc` aside). The form:
@@ -371,21 +372,10 @@ def write_problem(problem: Problem, network: str | None = None) -> str:
 
 
 def write(model) -> str:
-    """Canonical text for a Domain or a Problem (PDDL or HDDL) or a stream file; a formula, effect or
-    expression writes as by write_formula."""
-    from .hddl_model import HtnDomain, HtnProblem
-    from .stream_model import StreamFile
-
-    if isinstance(model, (HtnDomain, HtnProblem)):
-        from .hddl_writer import write_hddl
-
-        return write_hddl(model)
-    if isinstance(model, StreamFile):
-        from .stream_writer import write_stream_file
-
-        return write_stream_file(model)
-    if isinstance(model, Domain):
+    """Canonical PDDL for a Domain or a Problem; a formula, effect or expression writes as by write_formula.
+    HDDL and stream-file models are canonical.write's (an HTN domain here would lose its tasks)."""
+    if type(model) is Domain:
         return write_domain(model)
-    if isinstance(model, Problem):
+    if type(model) is Problem:
         return write_problem(model)
     return write_formula(model)

@@ -70,16 +70,26 @@ def load_texts(texts: dict[str, tuple[str, str]], module: ModuleType, files: Str
     else:
         problem, values = _problem_from_python(module_problem(module), domain)
     reporter = Reporter(sources=sources, strict=strict)
-    completed = complete_domain(domain, streams, problem)
-    check_domain(completed, reporter)
-    if not reporter.error_count:
-        check_problem(completed, problem, reporter, **stream_problem_options(streams))
-        check_streams(domain, streams, reporter, problem)
+    check_stream_task(domain, streams, problem, reporter)
     reporter.raise_if_errors()
-    warnings = [d for d in reporter.warnings if not any(text in d.message for text in _LENIENT)]
+    warnings = reporter.warnings
     code = bind(streams, module)
     return build_task(domain, problem, streams, code, {**problem_values(module, problem), **values}, files,
                       sources, warnings)
+
+
+def check_stream_task(domain: Domain, streams: StreamFile, problem: Problem | None, reporter: Reporter) -> None:
+    """The checks of a PDDLStream task (the domain completed as PDDLStream lets one be, the problem,
+    the stream file); the warnings about those leniencies are dropped: every shared PDDLStream
+    domain would print them."""
+    completed = complete_domain(domain, streams, problem)
+    check_domain(completed, reporter)
+    if not reporter.error_count:
+        if problem is not None:
+            check_problem(completed, problem, reporter, **stream_problem_options(streams))
+        check_streams(domain, streams, reporter, problem)
+    reporter.diagnostics[:] = [d for d in reporter.diagnostics
+                               if d.severity != "warning" or not any(text in d.message for text in _LENIENT)]
 
 
 def _parse(named: tuple[str, str], kind, role: str, grammar: str = "pddl"):
@@ -116,12 +126,12 @@ def build_task(domain: Domain, problem: Problem, streams: StreamFile, code: Code
         sources=dict(sources or {}), warnings=list(warnings))
 
 
-def complete_domain(domain: Domain, streams: StreamFile, problem: Problem) -> Domain:
+def complete_domain(domain: Domain, streams: StreamFile, problem: Problem | None) -> Domain:
     """The domain with what PDDLStream lets a domain leave out: the predicates only the stream file
     or the initial state use, the stream file's functions, `total-cost`."""
     declared = {p.name for p in domain.predicates}
     arities = dict(streams.predicate_arities())
-    for atom in problem.init:
+    for atom in problem.init if problem is not None else ():
         arities.setdefault(atom.predicate, len(atom.args))
     extra = [PredicateDef(name, tuple(TypedName(f"?x{i}") for i in range(arity)))
              for name, arity in sorted(arities.items()) if name not in declared]

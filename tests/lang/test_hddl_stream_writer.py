@@ -10,7 +10,7 @@ from tampcli import exitcodes
 from tampcli.cli import main
 from tampcli.lang.detect import grammar_of
 from tampcli.lang.parser import parse_file, parse_text
-from tampcli.lang.writer import write
+from tampcli.lang.canonical import write
 
 ROOT = Path(__file__).resolve().parents[2]
 HDDL_FILES = sorted([*(ROOT / "tests").rglob("*.hddl"), *(ROOT / "examples").rglob("*.hddl")])
