@@ -155,3 +155,11 @@ def test_a_plain_pddl_folder_checks_only_its_files(capsys):
     code, out, _ = check(capsys, *task(folder))
     assert code == exitcodes.SUCCESS
     assert f"checked {folder / 'domain.pddl'}, {folder / 'problem.pddl'}\n" in out
+
+
+def test_what_only_the_domain_can_tell_is_checked_beside_it_not_alone(blocks, capsys):
+    edit(blocks / "stream.pddl", ":certified (and (pose ?b ?p) (inside ?b ?p ?r))",
+         ":certified (and (pose ?b ?p) (at-pose ?b ?p))")
+    code, _, err = check(capsys, *task(blocks))
+    assert code == exitcodes.INPUT_ERROR and "'at-pose' is certified here, but actions change it" in err
+    assert check(capsys, blocks / "stream.pddl")[0] == exitcodes.SUCCESS
