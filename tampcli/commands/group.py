@@ -14,6 +14,7 @@ from ..console import echo
 
 # command name -> one-line help (the command is in <name>_command.py); here so `tamp --help` imports nothing
 COMMANDS = {
+    "bench": "Run a suite of problems and planner configurations (here or on a Dask cluster); report on its results.",
     "check": "Parse and check PDDL files; print a summary.",
     "fmt": "Print a PDDL file in canonical form (or --check that it is).",
     "ground": "Ground a task by relaxed reachability; print counts and timings.",

@@ -1,0 +1,64 @@
+"""Runs on a Dask cluster (the `cluster` extra: `pip install 'tamp[cluster]'`).
+
+Each run is one task that calls the same `run_one` as a local sweep, on a worker: the workers
+must see the suite's files at the same paths (one machine, or a shared file system) and have
+tamp installed. Give each worker one thread (`dask worker --nthreads 1`): a task is a planner
+process, and two planners on one core measure each other. Dask rather than Ray: it starts
+faster, in less memory, from a smaller install (docs/bench.md has the measurements).
+"""
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Iterator
+
+from ..lang.errors import TampError, UsageError
+from .runner import run_one
+from .suite import Run
+
+CONNECT_TIMEOUT = 30        # seconds to reach a scheduler before giving up
+LOCAL_HOST = "127.0.0.1"
+
+
+def _distributed():
+    try:
+        import distributed
+    except ImportError:
+        raise UsageError("--dask and --cluster need Dask: pip install 'tamp[cluster]' "
+                         "(dask and distributed)") from None
+    return distributed
+
+
+def run_dask(runs: list[Run], address: str) -> Iterator[dict]:
+    """The rows of `runs` as they end on the cluster whose scheduler is at `address`."""
+    distributed = _distributed()
+    try:
+        client = distributed.Client(address, timeout=CONNECT_TIMEOUT)
+    except (OSError, TimeoutError) as exc:
+        raise UsageError(f"--dask {address}: no Dask scheduler answers there: {exc}") from None
+    with client:
+        futures = [client.submit(run_one, run, pure=False, key=f"tamp-bench-{i}") for i, run in enumerate(runs)]
+        try:
+            for future in distributed.as_completed(futures):
+                yield future.result()
+        except BaseException:
+            client.cancel(futures)
+            raise
+
+
+@contextlib.contextmanager
+def local_dask_cluster(workers: int = 2) -> Iterator[str]:
+    """A real Dask cluster on 127.0.0.1 (a scheduler, `workers` worker processes of one thread), for
+    as long as the block runs; its scheduler's address."""
+    distributed = _distributed()
+    try:
+        cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                           host=LOCAL_HOST, dashboard_address=None)
+    except Exception as exc:                # what a cluster that cannot start raises is Dask's business
+        raise ClusterError(f"--cluster local: Dask could not start a cluster on {LOCAL_HOST}: {exc}") from None
+    with cluster:
+        yield cluster.scheduler_address
+
+
+class ClusterError(TampError):
+    """A cluster that cannot be started."""
+    exit_code = UsageError.exit_code
