@@ -48,11 +48,13 @@ def run_dask(runs: list[Run], address: str) -> Iterator[dict]:
 @contextlib.contextmanager
 def local_dask_cluster(workers: int = 2) -> Iterator[str]:
     """A real Dask cluster on 127.0.0.1 (a scheduler, `workers` worker processes of one thread), for
-    as long as the block runs; its scheduler's address."""
+    as long as the block runs; its scheduler's address. Every port it opens is on 127.0.0.1 and
+    chosen free (the scheduler's HTTP server too: by default it takes 8787 and one cluster blocks
+    the next)."""
     distributed = _distributed()
     try:
         cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                           host=LOCAL_HOST, dashboard_address=None)
+                                           host=LOCAL_HOST, dashboard_address=f"{LOCAL_HOST}:0")
     except Exception as exc:                # what a cluster that cannot start raises is Dask's business
         raise ClusterError(f"--cluster local: Dask could not start a cluster on {LOCAL_HOST}: {exc}") from None
     with cluster:
