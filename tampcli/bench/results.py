@@ -62,8 +62,9 @@ class ResultsFile:
         self.path = path
         self.rows = {key(row): row for row in read_results(path, missing_ok=True)}
 
-    def check_definitions(self, configs) -> None:
-        """A configuration of the suite must mean what it meant when the file's rows were run."""
+    def check_definitions(self, configs, time_limit: float, memory_limit: str) -> None:
+        """A configuration of the suite must mean what it meant when the file's rows were run, under
+        the same limits: a results file holds one sweep."""
         defined = {c.name: c.definition for c in configs}
         for row in self.rows.values():
             if row["config"] in defined and row.get("planner") != defined[row["config"]]:
@@ -71,6 +72,11 @@ class ResultsFile:
                     f"{self.path}: its runs of {row['config']} were run as {row.get('planner')!r}; the suite "
                     f"now says {defined[row['config']]!r}\n  hint: give another results file (-o), or rename "
                     f"the configuration")
+            if (row.get("time_limit"), row.get("memory_limit")) != (time_limit, memory_limit):
+                raise UsageError(
+                    f"{self.path}: its runs were run with time_limit {row.get('time_limit')} and memory_limit "
+                    f"{row.get('memory_limit')}; the suite now says {time_limit} and {memory_limit}\n"
+                    f"  hint: give another results file (-o)")
 
     def done(self, run_key) -> bool:
         return run_key in self.rows

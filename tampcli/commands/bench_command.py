@@ -72,7 +72,7 @@ def run_command(suite_file, results_path, jobs, dask_address, cluster, dry_run):
     suite = load_suite(suite_file)
     results_path = results_path or os.path.splitext(os.path.basename(suite_file))[0] + ".jsonl"
     results = ResultsFile(results_path)
-    results.check_definitions(suite.configs)
+    results.check_definitions(suite.configs, suite.time_limit, suite.memory_limit)
     runs = suite.runs()
     todo = [r for r in runs if not results.done(r.key)]
     echo(f"{suite.name}: {len(suite.problems)} problems x {len(suite.configs)} configurations x "

@@ -73,3 +73,13 @@ def test_dask_and_a_local_cluster_at_once_are_refused(tmp_path, capsys):
     code, _, err = tamp(capsys, "bench", SMOKE, "-o", tmp_path / "r.jsonl", "--dask", "tcp://127.0.0.1:1",
                         "--cluster", "local")
     assert code == exitcodes.USAGE_ERROR and "not both" in err
+
+
+def test_changed_limits_are_refused_on_resume(smoke_local, tmp_path, capsys):
+    suite = tmp_path / "smoke.toml"
+    suite.write_text(SMOKE.read_text().replace("time_limit = 60", "time_limit = 30")
+                     .replace("../../tests", str(SMOKE.parents[2] / "tests")))
+    path = tmp_path / "results.jsonl"
+    shutil.copy(smoke_local[0], path)
+    code, _, err = tamp(capsys, "bench", suite, "-o", path)
+    assert code == exitcodes.USAGE_ERROR and "time_limit 60.0" in err and "30.0" in err
