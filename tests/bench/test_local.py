@@ -4,6 +4,8 @@ from __future__ import annotations
 import json
 import shutil
 
+import pytest
+
 from tampcli import exitcodes
 from tampcli.bench.results import FIELDS, key, read_results
 
@@ -43,15 +45,18 @@ def test_a_repeated_call_runs_only_what_is_missing(smoke_local, tmp_path, capsys
     assert rows == before                               # and nothing else ran again: times unchanged
 
 
-def test_a_changed_configuration_is_refused_on_resume(smoke_local, tmp_path, capsys):
+@pytest.mark.parametrize("old, new, words", [
+    ('"astar(lmcut())"', '"astar(hmax())"', ["astar-lmcut", "astar(hmax())", "-o"]),   # a configuration
+    ("time_limit = 60", "time_limit = 30", ["time_limit 60.0", "30.0", "-o"]),        # the limits
+])
+def test_a_changed_suite_is_refused_on_resume(smoke_local, tmp_path, capsys, old, new, words):
     suite = tmp_path / "smoke.toml"
-    suite.write_text(SMOKE.read_text().replace('"astar(lmcut())"', '"astar(hmax())"')
-                     .replace("../../tests", str(SMOKE.parents[2] / "tests")))
+    suite.write_text(SMOKE.read_text().replace(old, new).replace("../../tests", str(SMOKE.parents[2] / "tests")))
     path = tmp_path / "results.jsonl"
     shutil.copy(smoke_local[0], path)
     code, _, err = tamp(capsys, "bench", suite, "-o", path)
     assert code == exitcodes.USAGE_ERROR
-    assert "astar-lmcut" in err and "astar(hmax())" in err and "-o" in err
+    assert all(w in err for w in words), err
 
 
 def test_dry_run_lists_the_runs_and_runs_none(tmp_path, capsys):
@@ -74,12 +79,3 @@ def test_dask_and_a_local_cluster_at_once_are_refused(tmp_path, capsys):
                         "--cluster", "local")
     assert code == exitcodes.USAGE_ERROR and "not both" in err
 
-
-def test_changed_limits_are_refused_on_resume(smoke_local, tmp_path, capsys):
-    suite = tmp_path / "smoke.toml"
-    suite.write_text(SMOKE.read_text().replace("time_limit = 60", "time_limit = 30")
-                     .replace("../../tests", str(SMOKE.parents[2] / "tests")))
-    path = tmp_path / "results.jsonl"
-    shutil.copy(smoke_local[0], path)
-    code, _, err = tamp(capsys, "bench", suite, "-o", path)
-    assert code == exitcodes.USAGE_ERROR and "time_limit 60.0" in err and "30.0" in err
