@@ -1,6 +1,7 @@
 """Dask (distributed) against Ray as the engine of `tamp bench --cluster`: a local cluster of 2
 workers on 127.0.0.1, measured on this machine.
 
+    pip install dask distributed ray      # both engines: neither is a dependency of tamp
     python benchmarks/bench_cluster.py [--repeat 3]
 
 For each engine: the seconds from nothing to a cluster that has run a first task on both
@@ -8,11 +9,12 @@ workers (start-up), the resident memory of the cluster's processes then (schedul
 Ray's daemons) and of the client's own import, the round trip of one empty task submitted
 and awaited alone (the per-run overhead `tamp bench` pays), and 40 runs of a short process
 (`python -c pass`) two at a time, beside a local thread pool of 2 doing the same. The figures
-go to docs/bench.md; an engine that is not installed is reported and left out.
+are in docs/bench.md; an engine that is not installed is reported and left out.
 """
 from __future__ import annotations
 
 import argparse
+import json
 import statistics
 import subprocess
 import sys
@@ -123,7 +125,7 @@ def one(engine: str) -> dict:
     out = subprocess.run([sys.executable, __file__, "--one", engine], capture_output=True, text=True, timeout=600)
     if out.returncode != 0:
         raise RuntimeError(f"{engine}: {out.stderr.strip().splitlines()[-1] if out.stderr.strip() else out.returncode}")
-    return eval(out.stdout.strip().splitlines()[-1], {})   # our own child's dict literal
+    return json.loads(out.stdout.strip().splitlines()[-1])
 
 
 def main() -> None:
@@ -132,7 +134,7 @@ def main() -> None:
     parser.add_argument("--one", choices=["dask", "ray", "threads"])
     args = parser.parse_args()
     if args.one:
-        print(repr({"dask": measure_dask, "ray": measure_ray, "threads": measure_threads}[args.one]()))
+        print(json.dumps({"dask": measure_dask, "ray": measure_ray, "threads": measure_threads}[args.one]()))
         return
     print(f"load average {psutil.getloadavg()[0]:.1f} on {psutil.cpu_count()} cores; median of {args.repeat}")
     keys = ["import_s", "client_mb", "startup_s", "memory_mb", "round_trip_ms", "runs_s", "stop_s"]

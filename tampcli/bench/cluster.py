@@ -29,7 +29,9 @@ def _distributed():
 
 
 def run_dask(runs: list[Run], address: str) -> Iterator[dict]:
-    """The rows of `runs` as they end on the cluster whose scheduler is at `address`."""
+    """The rows of `runs` as they end on the cluster whose scheduler is at `address`. A run the
+    cluster lost (its worker died) gives no row, so that the next call runs it again; when the
+    others are done, a ClusterError says how many were lost."""
     distributed = _distributed()
     try:
         client = distributed.Client(address, timeout=CONNECT_TIMEOUT)
@@ -37,12 +39,21 @@ def run_dask(runs: list[Run], address: str) -> Iterator[dict]:
         raise UsageError(f"--dask {address}: no Dask scheduler answers there: {exc}") from None
     with client:
         futures = [client.submit(run_one, run, pure=False, key=f"tamp-bench-{i}") for i, run in enumerate(runs)]
+        lost = []
         try:
             for future in distributed.as_completed(futures):
-                yield future.result()
+                try:
+                    row = future.result()
+                except Exception as exc:        # the worker died, or the task could not reach it
+                    lost.append(exc)
+                    continue
+                yield row
         except BaseException:
             client.cancel(futures)
             raise
+    if lost:
+        raise ClusterError(f"{len(lost)} run{'s' * (len(lost) > 1)} lost on the cluster (the first: {lost[0]!r}); "
+                           f"they are not in the results file\n  hint: run the same command again to retry them")
 
 
 @contextlib.contextmanager

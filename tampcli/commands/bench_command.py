@@ -61,7 +61,8 @@ def run_command(suite_file, results_path, jobs, dask_address, cluster, dry_run):
 
     \b
     Exit codes: 0 the sweep ran (whatever the planners' outcomes); 2 bad command line, a
-    results file of a changed suite, no cluster; 31 a suite or results file that cannot be read.
+    results file of a changed suite, no cluster, runs the cluster lost; 31 a suite or results
+    file that cannot be read; 130 interrupted (the runs that ended are kept).
     """
     from ..bench.results import ResultsFile
     from ..bench.suite import load_suite
@@ -117,8 +118,8 @@ def _sweep(todo, results, jobs, dask_address, cluster) -> None:
                 valid = {True: "valid", False: "INVALID", None: ""}[row.get("valid")]
                 echo(f"[{i:>{width}}/{len(todo)}] {row['problem']}  {row['config']}  seed {row['seed']}: "
                      f"{row['status']} {valid}  {row['wall_time']:.2f} s".rstrip())
-        except KeyboardInterrupt:
-            results.finish()        # the runs that ended are kept, in order
+        except BaseException:       # Ctrl-C, runs lost on a cluster: the runs that ended are kept, in order
+            results.finish()
             raise
 
 

@@ -110,3 +110,15 @@ def test_no_scheduler_at_the_address_is_a_usage_error(tmp_path, capsys, monkeypa
     monkeypatch.setattr(cluster, "CONNECT_TIMEOUT", 2)
     code, _, err = tamp(capsys, "bench", SMOKE, "-o", tmp_path / "r.jsonl", "--dask", f"tcp://{HOST}:9")
     assert code == exitcodes.USAGE_ERROR and "no Dask scheduler answers" in err
+
+
+def test_runs_the_cluster_loses_give_no_rows_and_a_usage_error(dask_scheduler, tmp_path, capsys, monkeypatch):
+    import json
+
+    from tampcli.bench import cluster
+
+    monkeypatch.setattr(cluster, "run_one", json.dumps)     # fails on the worker: a Run is no JSON
+    path = tmp_path / "cluster.jsonl"
+    code, _, err = tamp(capsys, "bench", SMOKE, "-o", path, "--dask", dask_scheduler[0])
+    assert code == exitcodes.USAGE_ERROR and "6 runs lost on the cluster" in err and "again" in err
+    assert read_results(str(path)) == []
