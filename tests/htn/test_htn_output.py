@@ -77,3 +77,11 @@ def test_execution_order_moves_siblings_listed_out_of_order():
                       nodes=(Decomposed(2, "t", (), "m", (1, 3, 0)), Decomposed(3, "e", (), "m-e", ())), root=(2,))
     assert "2 t -> m 0 1 3" in write_plan(d)             # 3 (empty) stays behind 1, its predecessor
     assert "2 T -> M 0 1 3" in write_plan(d, spelling={"t": "T", "m": "M"})
+
+
+def test_a_name_is_spelled_as_declared_not_as_first_seen():
+    from tampcli.lang.spelling import original_spellings
+
+    domain = "(define (domain D) (:types A) (:constants a - A) (:task Do-It :parameters (?x - A)))"
+    problem = "(define (problem p) (:domain D) (:objects Box-1 box-2 - A) (:init))"
+    assert original_spellings(domain, problem) == {"a": "a", "do-it": "Do-It", "box-1": "Box-1", "box-2": "box-2"}
