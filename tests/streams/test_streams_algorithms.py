@@ -73,13 +73,54 @@ def test_focused_and_adaptive_sample_far_less_than_incremental_on_the_blocking_e
     assert samples["incremental"] >= 5 * samples["adaptive"]
 
 
-@pytest.mark.parametrize("algorithm", ALGORITHMS)
-def test_a_seed_makes_a_run_reproducible(algorithm):
-    def steps(seed):
-        plan = solve_example("point-robot", algorithm=algorithm, seed=seed)[1].plan
-        return [(s.label, s.values) for s in plan.steps]
+# incremental, focused and binding depend on no clock; adaptive also weighs the time spent sampling
+# against the time spent planning, so a busy machine may change its course for one seed
+CLOCK_FREE = ("incremental", "focused", "binding")
+TIMES = ("time", "search_time", "ground_time", "sample_time")
 
-    assert steps(4) == steps(4)
+
+def sampled(solution) -> list:
+    """The values the plan binds that streams made, in plan order."""
+    return [v["value"] for s in solution.plan.steps for v in (s.values or {}).values() if "stream" in v]
+
+
+def run_record(solution) -> tuple:
+    """Everything a run decides: its plan with the values it binds, its counters, each stream's calls."""
+    return ([(s.label, s.values) for s in solution.plan.steps],
+            {k: v for k, v in solution.statistics.items() if k not in TIMES},
+            {name: {k: v for k, v in s.items() if k != "time"} for name, s in solution.streams.items()})
+
+
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+def test_two_seeds_sample_different_values(algorithm):
+    # point-robot's configurations are drawn uniformly in the room (rounded to a millimetre)
+    first = sampled(solve_example("point-robot", algorithm=algorithm, seed=4)[1])
+    second = sampled(solve_example("point-robot", algorithm=algorithm, seed=5)[1])
+    assert first and second and not set(map(tuple, first)) & set(map(tuple, second))
+
+
+@pytest.mark.parametrize("algorithm", CLOCK_FREE)
+def test_one_seed_twice_is_the_same_run(algorithm):
+    first = solve_example("point-robot", algorithm=algorithm, seed=4)[1]
+    second = solve_example("point-robot", algorithm=algorithm, seed=4)[1]
+    assert first.solved and run_record(first) == run_record(second)
+
+
+def test_stream_code_drawing_from_the_random_module_follows_the_seed(tmp_path):
+    code = tmp_path / "streams.py"
+    code.write_text(f"exec(open({str(EXAMPLES / 'point-robot' / 'streams.py')!r}).read())\n"
+                    "import random\n"
+                    "def sample_conf(region):\n"
+                    "    while True:\n"
+                    "        q = (round(random.uniform(region[0], region[2]), 3),\n"
+                    "             round(random.uniform(region[1], region[3]), 3))\n"
+                    "        yield None if any(_inside(q, box) for box in OBSTACLES) else q\n")
+
+    def run(seed):
+        return solve_example("point-robot", streams_code=str(code), algorithm="focused", seed=seed)[1]
+
+    assert run_record(run(4)) == run_record(run(4))
+    assert not set(map(tuple, sampled(run(4)))) & set(map(tuple, sampled(run(5))))
 
 
 def test_a_task_can_be_solved_twice():
