@@ -24,6 +24,9 @@ PANDA_TABLE = {
 }
 
 WALL = {"name": "wall", "box": [0.3, 0.02, 0.35], "pose": [0.5, 0, 0.875]}
+# Hand down on either side of the wall: the straight joint-space line sweeps through it.
+LEFT = (0.3, 0.35, 0.0, -2.1, 0.0, 2.45, 0.8)
+RIGHT = (-0.3, 0.35, 0.0, -2.1, 0.0, 2.45, 0.8)
 
 
 def panda_table(wall: bool = False, **robot) -> str:

@@ -3,7 +3,7 @@ import json
 from itertools import pairwise
 
 import pytest
-from scenes import CAGED
+from scenes import CAGED, LEFT, RIGHT
 
 from tampcli.geometry import paths
 from tampcli.lang.errors import UsageError
@@ -11,9 +11,6 @@ from tampcli.lang.errors import UsageError
 ompl = pytest.importorskip("ompl", reason="motion planning needs OMPL's bindings (the robot extra)")
 from tampcli.geometry.motion import MotionPlanner, MotionSettings, motion_planners
 
-# Hand down on either side of the wall: the straight joint-space line sweeps through it.
-LEFT = (0.3, 0.35, 0.0, -2.1, 0.0, 2.45, 0.8)
-RIGHT = (-0.3, 0.35, 0.0, -2.1, 0.0, 2.45, 0.8)
 ABOVE_WALL = (0.0, -0.194, 0.0, -2.045, 0.0, 1.851, 0.785)    # fingertips 4 cm above the wall's top
 
 

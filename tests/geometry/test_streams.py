@@ -1,6 +1,11 @@
 """The geometric streams, called through tampcli.streams' protocol as the planner calls them."""
+import json
+import os
 import random
+import subprocess
+import sys
 from itertools import pairwise
+from pathlib import Path
 
 import pytest
 from scenes import panda_table
@@ -145,3 +150,51 @@ def test_motion_streams_read_the_obstacles_whatever_the_at_pose_spelling(geo, sp
     pose = geo.values()["p0-cup"]
     assert geo._poses([(spelling, "cup", pose), ("on", "cup", "table")]) == {"cup": pose}
     assert geo._poses([(spelling, "cup", pose)], held="cup") == {}
+
+
+# One sample-pose drawn with the streams' own generator and one planned motion around the wall,
+# after configure(seed=...). In a fresh process each: OMPL takes its seed only before its first
+# sampler exists, so a second seed in one process would not reach it.
+SEEDED_DRAWS = """
+import json, sys
+from scenes import LEFT, RIGHT, panda_table
+from tampcli.geometry.scene_file import parse_scene
+from tampcli.geometry.streams import GeometricStreams
+
+geo = GeometricStreams(parse_scene(panda_table(wall=True), "scene.json"))
+geo.configure(seed=int(sys.argv[1]))
+pose = next(p for p in geo.sample_pose("box", "counter") if p is not None)
+motion = next(t for t in geo.plan_free_motion(LEFT, RIGHT) if t is not None)
+print(json.dumps({"pose": [pose.position, pose.orientation], "motion": motion.positions,
+                  "planners": [q.planner for q in geo.planner.queries]}))
+"""
+
+
+def seeded_draws(seed: int) -> dict:
+    import tampcli
+
+    here = Path(__file__).resolve().parent
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(Path(tampcli.__file__).resolve().parents[1]),
+                                                       os.environ.get("PYTHONPATH", "")]))
+    done = subprocess.run([sys.executable, "-c", SEEDED_DRAWS, str(seed)], cwd=here, env=env,
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    return json.loads(done.stdout)
+
+
+def test_the_seed_given_to_configure_decides_the_samples_and_the_motions():
+    first, again, other = seeded_draws(3), seeded_draws(3), seeded_draws(4)
+    assert first["planners"] == ["rrtconnect"]          # the motion went through OMPL
+    assert first == again
+    assert first["pose"] != other["pose"]
+    assert first["motion"] != other["motion"]
+
+
+def test_the_plan_command_hands_its_seed_to_the_geometry():
+    from tampcli import streams
+    from tampcli.streams.cli import configure_geometry
+
+    kitchen = Path(__file__).resolve().parents[2] / "examples" / "kitchen"
+    task = streams.load_task(kitchen / "domain.pddl", kitchen / "problem.pddl")
+    configure_geometry(task, {}, 7)
+    assert task.code.module.GEOMETRY.settings.seed == 7
