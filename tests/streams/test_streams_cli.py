@@ -1,7 +1,14 @@
 """The options and output of planning with streams, as `tamp plan` will show them."""
 from __future__ import annotations
 
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
 import click
+import pytest
 from click.testing import CliRunner
 
 from streams_helpers import EXAMPLES
@@ -60,6 +67,69 @@ def test_streams_are_wanted_when_asked_for_or_found_next_to_the_domain():
     assert wants_streams(str(EXAMPLES / "kitchen-symbolic" / "domain.pddl"), "focused", None, None)
 
 
+ONE_SCREEN = 24     # lines
+
+
+def _distributions(requirements):
+    """The installed distributions of `requirements` and of everything they need (no extras)."""
+    from importlib import metadata
+
+    seen, todo, out = set(), list(requirements), []
+    while todo:
+        name = re.match(r"[A-Za-z0-9._-]+", todo.pop()).group(0).lower().replace("_", "-")
+        if name in seen:
+            continue
+        seen.add(name)
+        try:
+            dist = metadata.distribution(name)
+        except metadata.PackageNotFoundError:
+            continue            # a requirement of another platform
+        out.append(dist)
+        todo += [r for r in dist.requires or () if "extra ==" not in r]
+    return out
+
+
+def _top_level(dist) -> set[str]:
+    """The names a distribution installs at the top of site-packages (packages, modules, its dist-info)."""
+    return {Path(str(f)).parts[0] for f in dist.files or ()} - {"..", "__pycache__"}
+
+
+@pytest.fixture(scope="module")
+def tamp_without_robot_extra(tmp_path_factory):
+    """`tamp` run where the robot extra is really absent: `python -S` leaves site-packages (where
+    the extra is installed) off sys.path, and PYTHONPATH gives back this tamp and its base
+    dependencies only, each linked into a folder of its own."""
+    from importlib import metadata
+
+    requirements = metadata.requires("tamp") or []
+    base = [r for r in requirements if "extra ==" not in r]
+    robot = [r for r in requirements if re.search(r"extra == .robot.", r)]
+    folder = tmp_path_factory.mktemp("base-dependencies")
+    for dist in _distributions(base):
+        for name in _top_level(dist):
+            if not (folder / name).exists():
+                (folder / name).symlink_to(dist.locate_file(name))
+    extra_modules = sorted({m.removesuffix(".py") for d in _distributions(robot) for m in _top_level(d)
+                            if m.isidentifier() or m.endswith(".py")} | {re.match(r"\w+", r).group(0) for r in robot})
+    import tampcli
+
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(Path(tampcli.__file__).resolve().parents[1]), str(folder)]))
+
+    def run(*args):
+        done = subprocess.run([sys.executable, "-S", *args], env=env, capture_output=True, text=True, timeout=120)
+        return done.returncode, done.stdout, done.stderr
+
+    _, found, _ = run("-c", f"import importlib.util; print(*[m for m in {extra_modules!r} if importlib.util.find_spec(m)])")
+    if found.strip():
+        pytest.skip(f"{found.strip()} (the robot extra) comes with this Python itself, outside site-packages: "
+                    "its absence cannot be made real here")
+
+    def tamp(*args) -> tuple[int, str]:
+        code, _, err = run("-m", "tampcli", *map(str, args))
+        return code, err
+    return tamp
+
+
 def _with_stream_code(tmp_path, source: str):
     """continuous-blocks with its streams.py replaced by `source`."""
     import shutil
@@ -71,8 +141,6 @@ def _with_stream_code(tmp_path, source: str):
 
 
 def _tamp_plan(capsys, domain, problem):
-    import pytest
-
     from tampcli.cli import main
 
     with pytest.raises(SystemExit) as info:
@@ -80,13 +148,11 @@ def _tamp_plan(capsys, domain, problem):
     return info.value.code, capsys.readouterr().err
 
 
-def test_stream_code_that_needs_the_robot_extra_is_unsupported_without_it(tmp_path, monkeypatch, capsys):
-    import sys
-
-    monkeypatch.setitem(sys.modules, "pybullet", None)          # as if pybullet were not installed
-    code, err = _tamp_plan(capsys, *_with_stream_code(tmp_path, "import pybullet\n"))
+def test_stream_code_that_needs_the_robot_extra_is_unsupported_without_it(tmp_path, tamp_without_robot_extra):
+    code, err = tamp_without_robot_extra("plan", *_with_stream_code(tmp_path, "import pybullet\n"))
     assert code == exitcodes.UNSUPPORTED
-    assert "needs pybullet" in err and "tamp[robot]" in err
+    assert "needs pybullet" in err and "pip install 'tamp[robot]'" in err
+    assert "Traceback" not in err and len(err.splitlines()) <= ONE_SCREEN
 
 
 def test_stream_code_that_fails_is_an_input_error_and_a_located_error_keeps_its_code(tmp_path, capsys):
@@ -99,21 +165,15 @@ def test_stream_code_that_fails_is_an_input_error_and_a_located_error_keeps_its_
     assert code == exitcodes.UNSUPPORTED and "no such robot" in err
 
 
-def test_a_robot_example_without_the_robot_extra_says_how_to_get_it(monkeypatch, capsys):
-    import sys
-
-    monkeypatch.setitem(sys.modules, "pybullet", None)          # as if pybullet were not installed
-    for name in [m for m in sys.modules if m.startswith("tamp_streams_")]:
-        monkeypatch.delitem(sys.modules, name)                  # stream modules an earlier test imported
-    code, err = _tamp_plan(capsys, *files("kitchen"))
+def test_a_robot_example_without_the_robot_extra_says_how_to_get_it(tamp_without_robot_extra):
+    code, err = tamp_without_robot_extra("plan", *files("kitchen"))
     assert code == exitcodes.UNSUPPORTED
-    assert "need pybullet" in err and "tamp[robot]" in err
+    assert "pybullet" in err and "pip install 'tamp[robot]'" in err
+    assert "Traceback" not in err and len(err.splitlines()) <= ONE_SCREEN
 
 
 def test_a_scene_whose_robot_may_be_in_pybullet_data_needs_the_robot_extra(monkeypatch):
     # what replay and validate meet first when pybullet is not installed: the scene's robot URDF
-    import pytest
-
     from tampcli.geometry import robots, scene_file
     from tampcli.lang.errors import UnsupportedError
 
