@@ -128,10 +128,13 @@ def test_blocked_without_moving_the_obstacle_there_is_no_plan(tmp_path):
     assert "(graspable obstacle)" in problem
     fixed = tmp_path / "fixed-obstacle.pddl"
     fixed.write_text(problem.replace("(graspable obstacle)", ""))
+    # a sample budget, not a clock: the same skeletons on any machine (focused, seed 0: eight of them)
     code, out = tamp("plan", BLOCKED / "domain.pddl", fixed, "--algorithm", "focused", "--seed", "0",
-                     "--time-limit", "4")
-    assert code in (exitcodes.UNSOLVED_INCOMPLETE, exitcodes.OUT_OF_TIME, exitcodes.UNSOLVABLE), out
-    assert "test-cfree-traj-pose" in out
+                     "--max-samples", "30", "--time-limit", TIME_LIMIT)
+    assert code == exitcodes.UNSOLVED_INCOMPLETE, out
+    assert "the sample limit (30) ended the run" in out
+    assert "failed: test-cfree-traj-pose(" in out
+    assert "stream 'plan-free-motion' was never called: no skeleton got as far as needing it" in out
 
 
 def test_blocked_plan_moves_the_obstacle_first_and_validates(tmp_path):
