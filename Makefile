@@ -30,8 +30,9 @@ demo: $(STAMP)
 	$(BIN)/tamp validate runs/kitchen.mcap
 	$(BIN)/tamp replay runs/kitchen.mcap -o runs/kitchen-replay.mcap --render runs/kitchen.gif
 
+# every test, spread over the machine's cores (pytest-xdist, a dev dependency)
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n auto
 
 # After editing grammars/*.lark: rebuild the parse tables tamp starts with (tampcli/lang/lalr).
 # Until then tamp notices and compiles the edited grammar with lark at every start.

@@ -7,9 +7,14 @@ sequential plan validator, or by VAL's Validate where unified-planning cannot pa
 domain. They must agree on the verdict, on why an invalid plan fails (a malformed step, an
 inapplicable step, the goal, the cost) and, for valid plans, on the cost. The counts are
 printed at the end of the test session (conftest.py).
+
+By default one plan of each domain is checked (drawn with a fixed seed: the same ones on every run),
+since every domain brings its own features; TAMP_FULL_SWEEP=1 checks every plan (.ci/run does).
 """
 from __future__ import annotations
 
+import os
+import random
 from functools import cache
 from pathlib import Path
 
@@ -26,22 +31,26 @@ pytest.importorskip("unified_planning", reason="the mutation test compares with 
                                                "(a dev dependency: pip install -e .[dev])")
 
 DATA = Path(__file__).resolve().parent.parent / "data"
-TALLY = {"mutants": 0, "agreements": 0, "by_oracle": {}, "invalid": 0, "disagreements": []}
+FULL_SWEEP = os.environ.get("TAMP_FULL_SWEEP") == "1"
 
 MALFORMED = {"unknown-action", "arity", "unknown-object", "type"}
 STEP = {"precondition", "undefined-value"}
 
 
 def _plan_cases():
-    cases = []
+    by_domain = {}
     for plan in sorted(DATA.glob("*/plans-fd/*.plan")):
         folder = plan.parent.parent
         problem = folder / f"{plan.name.split('.')[0]}.pddl"
         domain = folder / f"domain-{problem.stem}.pddl"
         domain = domain if domain.exists() else folder / "domain.pddl"
         if problem.exists() and domain.exists():
-            cases.append(pytest.param(domain, problem, plan, id=f"{folder.name}/{plan.name}"))
-    return cases
+            by_domain.setdefault(folder.name, []).append(pytest.param(domain, problem, plan,
+                                                                      id=f"{folder.name}/{plan.name}"))
+    if FULL_SWEEP:
+        return [case for cases in by_domain.values() for case in cases]
+    sample = random.Random(0)
+    return [sample.choice(cases) for cases in by_domain.values()]
 
 
 @cache
@@ -69,7 +78,7 @@ def _oracle_reason(verdict: oracles.Verdict) -> str:
 
 
 @pytest.mark.parametrize("domain,problem,plan", _plan_cases())
-def test_tamp_agrees_with_independent_validator_on_every_mutant(domain, problem, plan):
+def test_tamp_agrees_with_independent_validator_on_every_mutant(domain, problem, plan, record_property):
     oracle = _oracle(domain, problem)
     if oracle is None:
         pytest.skip(f"unified-planning cannot parse {domain.parent.name} and VAL's Validate is not installed "
@@ -84,6 +93,7 @@ def test_tamp_agrees_with_independent_validator_on_every_mutant(domain, problem,
         return world.objects(d.action(step.action).params[i].types)
 
     disagreements = []
+    tally = {"oracle": oracle.name, "mutants": 0, "invalid": 0, "agreements": 0}
     cases = plan_mutants.mutants(str(plan.relative_to(DATA)), original.plan.steps, baseline.cost,
                                  objects_like, sorted(world.types_of))
     for mutant in cases:
@@ -101,17 +111,13 @@ def test_tamp_agrees_with_independent_validator_on_every_mutant(domain, problem,
             agree = _tamp_reason(ours) == "cost" and float(ours.cost) == their_cost
         else:
             agree = _tamp_reason(ours) == _oracle_reason(theirs)
-        TALLY["mutants"] += 1
-        TALLY["invalid"] += not ours.valid
-        by = TALLY["by_oracle"].setdefault(oracle.name, [0, 0])
-        by[0] += 1
-        if agree:
-            TALLY["agreements"] += 1
-            by[1] += 1
-        else:
+        tally["mutants"] += 1
+        tally["invalid"] += not ours.valid
+        tally["agreements"] += agree
+        if not agree:
             disagreements.append(f"{plan.relative_to(DATA)} [{mutant.name}]: tamp: {ours.headline} "
                                  f"(cost {ours.cost}); {oracle.name}: valid={theirs.valid} cost={theirs.cost} "
                                  f"{theirs.note[:200]}")
-    TALLY["disagreements"] += disagreements
+    record_property(plan_mutants.TALLY, tally)
     assert not disagreements, "\n".join(disagreements)
     assert len(cases) >= 8  # even a one-step plan gets drop, arguments, duplicate, truncate and cost mutants
