@@ -13,8 +13,6 @@ from dataclasses import dataclass
 
 from tampcli.plan import PlanStep
 
-TALLY = "mutation tally"    # the user property under which each case of test_mutations.py records its counts
-
 
 @dataclass(frozen=True)
 class Mutant:

@@ -118,6 +118,6 @@ def test_tamp_agrees_with_independent_validator_on_every_mutant(domain, problem,
             disagreements.append(f"{plan.relative_to(DATA)} [{mutant.name}]: tamp: {ours.headline} "
                                  f"(cost {ours.cost}); {oracle.name}: valid={theirs.valid} cost={theirs.cost} "
                                  f"{theirs.note[:200]}")
-    record_property(plan_mutants.TALLY, tally)
+    record_property("mutation tally", tally)        # added up in the session's summary (tests/conftest.py)
     assert not disagreements, "\n".join(disagreements)
     assert len(cases) >= 8  # even a one-step plan gets drop, arguments, duplicate, truncate and cost mutants
