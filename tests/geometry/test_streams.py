@@ -170,20 +170,25 @@ print(json.dumps({"pose": [pose.position, pose.orientation], "motion": motion.po
 """
 
 
-def seeded_draws(seed: int) -> dict:
+def seeded_draws(*seeds: int) -> list[dict]:
+    """SEEDED_DRAWS's answer for each seed, each from a process of its own (run side by side)."""
     import tampcli
 
     here = Path(__file__).resolve().parent
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(Path(tampcli.__file__).resolve().parents[1]),
                                                        os.environ.get("PYTHONPATH", "")]))
-    done = subprocess.run([sys.executable, "-c", SEEDED_DRAWS, str(seed)], cwd=here, env=env,
-                          capture_output=True, text=True, timeout=120)
-    assert done.returncode == 0, done.stderr
-    return json.loads(done.stdout)
+    runs = [subprocess.Popen([sys.executable, "-c", SEEDED_DRAWS, str(seed)], cwd=here, env=env, text=True,
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE) for seed in seeds]
+    out = []
+    for run in runs:
+        stdout, stderr = run.communicate(timeout=120)
+        assert run.returncode == 0, stderr
+        out.append(json.loads(stdout))
+    return out
 
 
 def test_the_seed_given_to_configure_decides_the_samples_and_the_motions():
-    first, again, other = seeded_draws(3), seeded_draws(3), seeded_draws(4)
+    first, again, other = seeded_draws(3, 3, 4)
     assert first["planners"] == ["rrtconnect"]          # the motion went through OMPL
     assert first == again
     assert first["pose"] != other["pose"]
