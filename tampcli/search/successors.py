@@ -1,16 +1,15 @@
 """Successor generation: which actions apply in a state, and the state each one leads to.
 
 `applicable(state)` lists action ids in ascending order (the grounder's order, so tie-breaking
-does not depend on the index; shuffled with a seeded generator instead) but does not test every
-action: each action is filed under one of its precondition
-facts, the one least likely to hold (guessed from the initial state: a fact of a predicate of which
-few groundings hold, such as `(at truck1 depot3)`, is a selective key), and only the buckets of
-facts that hold are tested. `successor(state, action_id)` applies deletes, adds, conditional
-effects and then the axioms, with counters instead of fixpoint rounds.
+does not depend on how the actions are filed; shuffled with a seeded generator instead) but does not
+test every action: each action is filed under one of its precondition facts, the one least likely
+to hold (guessed from the initial state: a fact of a predicate of which few groundings hold, such as
+`(at truck1 depot3)`, is a selective key), and only the files of facts that hold are tested.
+`successor(state, action_id)` applies deletes, adds, conditional effects and then the axioms, with
+counters instead of fixpoint rounds.
 """
 from __future__ import annotations
 
-import os
 from collections import Counter, defaultdict
 
 from .heuristics.relaxed import state_facts
@@ -19,8 +18,6 @@ from .heuristics.relaxed import state_facts
 class SuccessorGenerator:
     def __init__(self, task, rng=None):
         """`rng` (a random.Random): shuffle the applicable actions instead of sorting them."""
-        actions = task.actions
-        n = len(task.facts)
         total = Counter(pred for pred, _ in task.facts)
         holding = Counter(task.facts[f][0] for f in state_facts(task.init))
 
@@ -28,86 +25,28 @@ class SuccessorGenerator:
             pred = task.facts[f][0]
             return (holding[pred] + 0.5) / total[pred], f
 
-        plain = defaultdict(list)       # key fact -> [(pre_mask, action_id)]
-        negated = defaultdict(list)     # key fact -> [(pre_mask, pre_neg_mask, action_id)]
-        unkeyed = []                    # actions without positive preconditions
-        for i, a in enumerate(actions):
-            if not a.pre:
-                unkeyed.append((a.pre_neg_mask, i))
-            elif a.pre_neg:
-                negated[min(a.pre, key=likelihood)].append((a.pre_mask, a.pre_neg_mask, i))
+        files = defaultdict(list)       # key fact -> [(pre_mask, pre_neg_mask, action id)]
+        unkeyed = []                    # the same, of the actions without positive preconditions
+        for i, a in enumerate(task.actions):
+            entry = (a.pre_mask, a.pre_neg_mask, i)
+            if a.pre:
+                files[min(a.pre, key=likelihood)].append(entry)
             else:
-                plain[min(a.pre, key=likelihood)].append((a.pre_mask, i))
-        order = list.sort if rng is None else rng.shuffle
-        compiled = _compiled_applicable(task, unkeyed, plain, negated)
-        walk = compiled if compiled is not None else _python_walk(n, unkeyed, plain, negated)
-
-        def applicable(state):
-            out = walk(state)
-            order(out)
-            return out
-
-        self.applicable = applicable
+                unkeyed.append(entry)
+        self._unkeyed = tuple(unkeyed)
+        self._files = tuple(tuple(files.get(f, ())) for f in range(len(task.facts)))
+        self._key_mask = sum(1 << f for f in files)
+        self._order = list.sort if rng is None else rng.shuffle
         self.successor = successor_function(task)
 
-
-def _python_walk(n, unkeyed, plain, negated):
-    """The actions that apply in a state: the unkeyed ones, then the files of the key facts that
-    hold, in ascending order (_successors.c walks the same files the same way)."""
-    key_mask = 0
-    for f in (*plain, *negated):
-        key_mask |= 1 << f
-    plain_buckets = tuple(tuple(plain.get(f, ())) for f in range(n))
-    negated_buckets = tuple(tuple(negated.get(f, ())) for f in range(n))
-    unkeyed = tuple(unkeyed)
-
-    def walk(state):
-        out = [i for neg, i in unkeyed if not state & neg]
-        append = out.append
-        for f in state_facts(state & key_mask):
-            for pre, i in plain_buckets[f]:
-                if state & pre == pre:
-                    append(i)
-            for pre, neg, i in negated_buckets[f]:
+    def applicable(self, state: int) -> list[int]:
+        out = [i for _, neg, i in self._unkeyed if not state & neg]
+        for f in state_facts(state & self._key_mask):
+            for pre, neg, i in self._files[f]:
                 if state & pre == pre and not state & neg:
-                    append(i)
+                    out.append(i)
+        self._order(out)
         return out
-
-    return walk
-
-
-def _compiled_applicable(task, unkeyed, plain, negated):
-    """_successors.c's walk of the same files (None without the extension, or under
-    TAMP_PURE_PYTHON): it gives the list the Python walk below collects, before the sort."""
-    if os.environ.get("TAMP_PURE_PYTHON"):
-        return None
-    try:
-        from ._successors import Applicable
-    except ImportError:                 # built without a compiler: the Python walk serves
-        return None
-    actions = task.actions
-    entry_action, pre_off, pres, neg_off, negs = [], [0], [], [0], []
-
-    def file(i):
-        a = actions[i]
-        entry_action.append(i)
-        pres.extend(a.pre)
-        pre_off.append(len(pres))
-        negs.extend(a.pre_neg)
-        neg_off.append(len(negs))
-
-    for _, i in unkeyed:
-        file(i)
-    unkeyed_entries = list(range(len(entry_action)))
-    file_off = [len(entry_action)]
-    for f in range(len(task.facts)):
-        for _, i in plain.get(f, ()):
-            file(i)
-        for _, _, i in negated.get(f, ()):
-            file(i)
-        file_off.append(len(entry_action))
-    return Applicable(len(task.facts), (len(task.facts) + 7) // 8, entry_action, pre_off, pres, neg_off, negs,
-                      unkeyed_entries, file_off).applicable
 
 
 def successor_function(task):
