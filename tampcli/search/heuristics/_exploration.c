@@ -1,15 +1,14 @@
 /* h_add's relaxed exploration and h_FF's relaxed plan, compiled.
  *
- * This is tampcli/search/heuristics/hadd.py's `additive_exploration` and hff.py's walk back, step for
- * step: the same trigger lists (built in Python by hadd.exploration_tables and flattened by
- * kernel.py), walked in the same order, with the same tie rules, so every cost, supporter,
- * h value and preferred operator is the one the Python code gives (tests/search/heuristics/
- * test_kernel.py compares them state by state). The Python code is the reference and the
- * documentation; read it first. Order matters beyond the tie rules: a free operator (an axiom,
- * an action of cost 0) keeps a fact it reached first, so the facts of one cost are settled in the
- * order they were reached, as the Python buckets do. Here too: one first-in first-out list of
- * facts per cost reached, and a heap of those costs (an exploration reaches few distinct costs),
- * so a push is a hash lookup and an append, and a pop takes the front of the cheapest list.
+ * This is hadd.py's `explore` and hff.py's `relaxed_plan`, step for step: the same operators
+ * counted down in the same order, with the same tie rule, so every cost, supporter, h value and
+ * preferred operator is the Python code's (tests/search/heuristics/test_kernel.py compares them
+ * state by state). The Python code is the reference and the documentation; read it first. Order
+ * matters beyond the tie rule: a free operator (an axiom, an action of cost 0) keeps a fact it
+ * reached first, so the facts of one cost leave the queue in the order they were reached, as they
+ * leave hadd.py's heap of (cost, order of the push). Here that is one first-in first-out list of
+ * facts per cost reached and a heap of those costs (an exploration reaches few distinct costs), so a
+ * push is a hash lookup and an append, and a pop takes the front of the cheapest list.
  *
  * Nothing is allocated per evaluation but the preferred operators handed back, and the queue or
  * the walk's stack where they must grow.
@@ -22,25 +21,16 @@ typedef struct { i64 cost, head, tail; int queued; } Bucket;
 
 typedef struct {
     PyObject_HEAD
-    Py_ssize_t size, n_ops, n_groups, n_goals, n_actions, state_bytes, true_fact;
-    /* trigger lists, each as offsets (size + 1) and flat entries */
-    i64 *move_off, *moves;        /* (effect, cost, op) */
-    i64 *single_off, *singles;    /* (effect, cost, op) */
-    i64 *pair_off, *pairs;        /* (other, this, first effect, effect count, cost, op) */
-    i64 *pair_effects;            /* the effect lists the pairs point into */
-    i64 *multi_off, *multis;      /* op */
-    i64 *group, *counts, *op_cost, *eff_off, *effs;
+    Py_ssize_t n_facts, n_ops, n_goals, n_actions, state_bytes, true_fact;
+    /* the relaxed task (relaxed.py's RelaxedTask), each list as offsets and flat entries */
+    i64 *fact_op_off, *fact_ops;  /* fact -> the operators it is a precondition of */
+    i64 *pre_count, *op_cost, *eff_off, *effs, *op_action, *pre_off, *pres;
     i64 *goal;                    /* the goal facts, in the order h_FF's walk starts from */
     char *is_goal;
-    /* h_FF's walk back */
-    i64 *op_action, *pre_off, *pres;
     i64 *plan_mark;               /* action + 1 -> the walk that counted it */
     i64 walk;
     /* per evaluation */
-    i64 *cost, *supporter, *level, *moved, *unsatisfied, *value;
-    i64 *wait_head, *wait_tail, *wait_next, *wait_entry;
-    Py_ssize_t wait_used, wait_capacity;
-    char *settled;
+    i64 *cost, *supporter, *level, *unsatisfied, *value;
     /* the queue: nodes, buckets, a heap of the non-empty buckets by cost, and a hash table from
      * cost to bucket whose slots count as empty unless stamped in this exploration */
     Node *nodes;
@@ -63,17 +53,14 @@ static void
 Exploration_dealloc(Exploration *self)
 {
     i64 *arrays[] = {
-        self->move_off, self->moves, self->single_off, self->singles, self->pair_off, self->pairs,
-        self->pair_effects, self->multi_off, self->multis, self->group, self->counts, self->op_cost,
-        self->eff_off, self->effs, self->goal, self->op_action, self->pre_off, self->pres,
-        self->plan_mark, self->cost, self->supporter, self->level, self->moved, self->unsatisfied,
-        self->value, self->wait_head, self->wait_tail, self->wait_next, self->wait_entry, self->stack,
-        self->order, self->slot_bucket, self->slot_stamp,
+        self->fact_op_off, self->fact_ops, self->pre_count, self->op_cost, self->eff_off, self->effs,
+        self->op_action, self->pre_off, self->pres, self->goal, self->plan_mark, self->cost,
+        self->supporter, self->level, self->unsatisfied, self->value, self->stack, self->order,
+        self->slot_bucket, self->slot_stamp,
     };
     for (size_t i = 0; i < sizeof(arrays) / sizeof(arrays[0]); i++)
         PyMem_Free(arrays[i]);
     PyMem_Free(self->is_goal);
-    PyMem_Free(self->settled);
     PyMem_Free(self->nodes);
     PyMem_Free(self->buckets);
     PyMem_Free(self->bits);
@@ -81,53 +68,44 @@ Exploration_dealloc(Exploration *self)
     Py_TYPE(self)->tp_free((PyObject *)self);
 }
 
-/* Exploration(size, true_fact, state_bytes, goal, move_off, moves, group, n_groups, single_off,
- *             singles, pair_off, pairs, pair_effects, multi_off, multis, counts, op_cost, eff_off,
- *             effs, op_action, pre_off, pres, dead_end): see kernel.py, which builds the lists. */
+/* Exploration(n_facts, true_fact, state_bytes, goal, fact_op_off, fact_ops, pre_count, op_cost,
+ *             eff_off, effs, op_action, pre_off, pres, dead_end): see kernel.py, which builds the lists. */
 static int
 Exploration_init(Exploration *self, PyObject *args, PyObject *kwargs)
 {
-    PyObject *goal, *move_off, *moves, *group, *single_off, *singles, *pair_off, *pairs, *pair_effects;
-    PyObject *multi_off, *multis, *counts, *op_cost, *eff_off, *effs, *op_action, *pre_off, *pres, *dead_end;
-    Py_ssize_t size, true_fact, state_bytes, n_groups, n_pair_entries, n_ops, n;
-    if (!PyArg_ParseTuple(args, "nnnOOOOnOOOOOOOOOOOOOOO", &size, &true_fact, &state_bytes, &goal, &move_off,
-                          &moves, &group, &n_groups, &single_off, &singles, &pair_off, &pairs, &pair_effects,
-                          &multi_off, &multis, &counts, &op_cost, &eff_off, &effs, &op_action, &pre_off,
-                          &pres, &dead_end))
+    PyObject *goal, *fact_op_off, *fact_ops, *pre_count, *op_cost, *eff_off, *effs, *op_action, *pre_off;
+    PyObject *pres, *dead_end;
+    Py_ssize_t n_facts, true_fact, state_bytes, n_ops, n_offsets;
+    if (!PyArg_ParseTuple(args, "nnnOOOOOOOOOOO", &n_facts, &true_fact, &state_bytes, &goal, &fact_op_off,
+                          &fact_ops, &pre_count, &op_cost, &eff_off, &effs, &op_action, &pre_off, &pres,
+                          &dead_end))
         return -1;
     if (self->cost != NULL) {
         PyErr_SetString(PyExc_RuntimeError, "an Exploration is built once");
         return -1;
     }
-    self->size = size;
+    self->n_facts = n_facts;
     self->true_fact = true_fact;
     self->state_bytes = state_bytes;
-    self->n_groups = n_groups;
-    if (!(self->goal = int_array(goal, &self->n_goals)) || !(self->move_off = int_array(move_off, NULL)) ||
-        !(self->moves = int_array(moves, NULL)) || !(self->group = int_array(group, NULL)) ||
-        !(self->single_off = int_array(single_off, NULL)) || !(self->singles = int_array(singles, NULL)) ||
-        !(self->pair_off = int_array(pair_off, NULL)) || !(self->pairs = int_array(pairs, &n_pair_entries)) ||
-        !(self->pair_effects = int_array(pair_effects, NULL)) ||
-        !(self->multi_off = int_array(multi_off, NULL)) || !(self->multis = int_array(multis, NULL)) ||
-        !(self->counts = int_array(counts, &n_ops)) || !(self->op_cost = int_array(op_cost, NULL)) ||
-        !(self->eff_off = int_array(eff_off, NULL)) || !(self->effs = int_array(effs, NULL)) ||
-        !(self->op_action = int_array(op_action, NULL)) || !(self->pre_off = int_array(pre_off, NULL)) ||
-        !(self->pres = int_array(pres, NULL)))
+    if (!(self->goal = int_array(goal, &self->n_goals)) ||
+        !(self->fact_op_off = int_array(fact_op_off, &n_offsets)) ||
+        !(self->fact_ops = int_array(fact_ops, NULL)) || !(self->pre_count = int_array(pre_count, &n_ops)) ||
+        !(self->op_cost = int_array(op_cost, NULL)) || !(self->eff_off = int_array(eff_off, NULL)) ||
+        !(self->effs = int_array(effs, NULL)) || !(self->op_action = int_array(op_action, NULL)) ||
+        !(self->pre_off = int_array(pre_off, NULL)) || !(self->pres = int_array(pres, NULL)))
         return -1;
+    if (n_offsets != n_facts + 1) {
+        PyErr_SetString(PyExc_ValueError, "fact_op_off needs one entry more than there are facts");
+        return -1;
+    }
     self->n_ops = n_ops;
     self->n_actions = 0;
     for (Py_ssize_t op = 0; op < n_ops; op++)
         if (self->op_action[op] + 1 > self->n_actions)
             self->n_actions = self->op_action[op] + 1;
-    n = size > 0 ? size : 1;
-    self->wait_capacity = n_pair_entries / 6 + 1;   /* a pair entry is handed over at most once */
-    if (!(self->is_goal = alloc_array(n, 1)) || !(self->settled = alloc_array(n, 1)) ||
-        !(self->cost = alloc_array(n, sizeof(i64))) || !(self->supporter = alloc_array(n, sizeof(i64))) ||
-        !(self->level = alloc_array(n, sizeof(i64))) || !(self->wait_head = alloc_array(n, sizeof(i64))) ||
-        !(self->wait_tail = alloc_array(n, sizeof(i64))) ||
-        !(self->wait_next = alloc_array(self->wait_capacity, sizeof(i64))) ||
-        !(self->wait_entry = alloc_array(self->wait_capacity, sizeof(i64))) ||
-        !(self->moved = alloc_array(n_groups, sizeof(i64))) ||
+    Py_ssize_t n = n_facts > 0 ? n_facts : 1;
+    if (!(self->is_goal = alloc_array(n, 1)) || !(self->cost = alloc_array(n, sizeof(i64))) ||
+        !(self->supporter = alloc_array(n, sizeof(i64))) || !(self->level = alloc_array(n, sizeof(i64))) ||
         !(self->unsatisfied = alloc_array(n_ops, sizeof(i64))) ||
         !(self->value = alloc_array(n_ops, sizeof(i64))) ||
         !(self->plan_mark = alloc_array(self->n_actions + 1, sizeof(i64))) ||
@@ -298,53 +276,28 @@ queue_pop(Exploration *self, i64 *cost)
     return self->nodes[node].fact;
 }
 
-/* An operator firing at cost c reaches effect e at v: hadd.py's one update rule. */
-#define REACH(e, v, w, op)                                                           \
-    do {                                                                             \
-        i64 e_ = (e), v_ = (v);                                                      \
-        if (v_ <= cost[e_]) {                                                        \
-            if (v_ < cost[e_]) {                                                     \
-                cost[e_] = v_;                                                       \
-                supporter[e_] = (op);                                                \
-                level[e_] = c;                                                       \
-                if (queue_push(self, v_, e_) < 0)                                     \
-                    return -1;                                                       \
-            }                                                                        \
-            else if ((w) && c == level[e_] && (op) < supporter[e_])                  \
-                supporter[e_] = (op);                                                \
-        }                                                                            \
-    } while (0)
-
 static int
 read_state(Exploration *self, PyObject *state)
 {
     return read_bits(state, self->bits, self->state_bytes, self->true_fact);
 }
 
-/* The exploration from the state in self->bits: 1 when every goal was reached, 0 when not,
+/* hadd.py's explore from the state in self->bits: 1 when every goal was reached, 0 when not,
  * -1 on an error (out of memory). */
 static int
 explore(Exploration *self)
 {
-    const Py_ssize_t size = self->size;
     i64 *cost = self->cost, *supporter = self->supporter, *level = self->level;
-    i64 *wait_head = self->wait_head, *wait_tail = self->wait_tail;
-    i64 *wait_next = self->wait_next, *wait_entry = self->wait_entry;
-    char *settled = self->settled;
-    const i64 *pairs = self->pairs, *pair_effects = self->pair_effects;
-    int counted_down = 0;
-    for (Py_ssize_t f = 0; f < size; f++) {
+    i64 *unsatisfied = self->unsatisfied, *value = self->value;
+    const i64 *op_cost = self->op_cost, *effs = self->effs, *eff_off = self->eff_off;
+    for (Py_ssize_t f = 0; f < self->n_facts; f++) {
         cost[f] = INFINITE_COST;
         level[f] = INFINITE_COST;
         supporter[f] = -1;
-        wait_head[f] = -1;
     }
-    memset(settled, 0, (size_t)size);
-    for (Py_ssize_t g = 0; g < self->n_groups; g++)
-        self->moved[g] = INFINITE_COST;
+    memcpy(unsatisfied, self->pre_count, (size_t)self->n_ops * sizeof(i64));
+    memcpy(value, op_cost, (size_t)self->n_ops * sizeof(i64));
     queue_reset(self);
-    self->wait_used = 0;
-    i64 c = 0;
     cost[self->true_fact] = 0;
     if (queue_push(self, 0, self->true_fact) < 0)
         return -1;
@@ -362,73 +315,34 @@ explore(Exploration *self)
         return 1;
     Py_ssize_t remaining = self->n_goals;
     while (self->order_len) {
+        i64 c;
         i64 f = queue_pop(self, &c);
         if (cost[f] < c)
             continue;                           /* settled before, at a lower cost */
-        settled[f] = 1;
         if (self->is_goal[f] && !--remaining)
             return 1;
-        i64 k, end;
-        if ((k = self->move_off[f]) < (end = self->move_off[f + 1])) {
-            i64 g = self->group[f], first_cost = self->moved[g];
-            if (first_cost == INFINITE_COST)
-                self->moved[g] = c;
-            if (first_cost >= c)                /* else a cheaper fact of its group got them all */
-                for (const i64 *m = self->moves + 3 * k; k < end; k++, m += 3) {
-                    i64 w = m[1];
-                    REACH(m[0], c + w, w, m[2]);
+        for (i64 k = self->fact_op_off[f], end = self->fact_op_off[f + 1]; k < end; k++) {
+            i64 op = self->fact_ops[k];
+            /* a sum past INFINITE_COST reaches nothing, in Python as here: held there, so that
+             * many dear preconditions cannot overflow */
+            i64 v = value[op] + c;
+            if (v > INFINITE_COST)
+                v = INFINITE_COST + 1;
+            value[op] = v;
+            if (--unsatisfied[op])
+                continue;
+            i64 w = op_cost[op];
+            for (i64 x = eff_off[op], x_end = eff_off[op + 1]; x < x_end; x++) {
+                i64 e = effs[x];
+                if (v < cost[e]) {
+                    cost[e] = v;
+                    supporter[e] = op;
+                    level[e] = c;
+                    if (queue_push(self, v, e) < 0)
+                        return -1;
                 }
-        }
-        for (k = self->single_off[f], end = self->single_off[f + 1]; k < end; k++) {
-            const i64 *s = self->singles + 3 * k;
-            i64 w = s[1];
-            REACH(s[0], c + w, w, s[2]);
-        }
-        for (k = self->pair_off[f], end = self->pair_off[f + 1]; k < end; k++) {
-            const i64 *p = pairs + 6 * k;
-            i64 other = p[0];
-            if (settled[other]) {
-                i64 w = p[4], v = c + cost[other] + w;
-                for (i64 x = p[2], x_end = p[2] + p[3]; x < x_end; x++)
-                    REACH(pair_effects[x], v, w, p[5]);
-            }
-            else {                              /* hand it over to the other precondition */
-                i64 node = self->wait_used++;
-                wait_entry[node] = k;
-                wait_next[node] = -1;
-                if (wait_head[other] < 0)
-                    wait_head[other] = node;
-                else
-                    wait_next[wait_tail[other]] = node;
-                wait_tail[other] = node;
-            }
-        }
-        for (i64 node = wait_head[f]; node >= 0; node = wait_next[node]) {
-            const i64 *p = pairs + 6 * wait_entry[node];
-            i64 w = p[4], v = c + cost[p[1]] + w;
-            for (i64 x = p[2], x_end = p[2] + p[3]; x < x_end; x++)
-                REACH(pair_effects[x], v, w, p[5]);
-        }
-        if ((k = self->multi_off[f]) < (end = self->multi_off[f + 1])) {
-            i64 *unsatisfied = self->unsatisfied, *value = self->value;
-            if (!counted_down) {
-                memcpy(unsatisfied, self->counts, (size_t)self->n_ops * sizeof(i64));
-                memcpy(value, self->op_cost, (size_t)self->n_ops * sizeof(i64));
-                counted_down = 1;
-            }
-            for (; k < end; k++) {
-                i64 op = self->multis[k];
-                /* a sum past INFINITE_COST reaches nothing, in Python as here: held there, so that
-                 * many dear preconditions cannot overflow */
-                i64 v = value[op] + c;
-                if (v > INFINITE_COST)
-                    v = INFINITE_COST + 1;
-                value[op] = v;
-                if (!--unsatisfied[op]) {
-                    i64 w = self->op_cost[op];
-                    for (i64 x = self->eff_off[op], x_end = self->eff_off[op + 1]; x < x_end; x++)
-                        REACH(self->effs[x], v, w, op);
-                }
+                else if (v == cost[e] && w && c == level[e] && op < supporter[e])
+                    supporter[e] = op;
             }
         }
     }
@@ -551,7 +465,7 @@ int_list(const i64 *values, Py_ssize_t n)
     return out;
 }
 
-/* What hadd.py's explore(state) returns: (cost, supporter) lists, or None. For tests. */
+/* What hadd.py's explore(rt, state) returns: (cost, supporter) lists, or None. For tests. */
 static PyObject *
 Exploration_explore(Exploration *self, PyObject *state)
 {
@@ -560,8 +474,8 @@ Exploration_explore(Exploration *self, PyObject *state)
         return NULL;
     if (!reached)
         Py_RETURN_NONE;
-    PyObject *cost = int_list(self->cost, self->size);
-    PyObject *supporter = int_list(self->supporter, self->size);
+    PyObject *cost = int_list(self->cost, self->n_facts);
+    PyObject *supporter = int_list(self->supporter, self->n_facts);
     if (cost == NULL || supporter == NULL) {
         Py_XDECREF(cost);
         Py_XDECREF(supporter);
@@ -589,7 +503,7 @@ static PyTypeObject ExplorationType = {
     .tp_basicsize = sizeof(Exploration),
     .tp_dealloc = (destructor)Exploration_dealloc,
     .tp_flags = Py_TPFLAGS_DEFAULT,
-    .tp_doc = "h_add's relaxed exploration and h_FF's relaxed plan over one task's trigger lists",
+    .tp_doc = "h_add's relaxed exploration and h_FF's relaxed plan over one relaxed task",
     .tp_methods = Exploration_methods,
     .tp_init = (initproc)Exploration_init,
     .tp_new = PyType_GenericNew,

@@ -15,44 +15,38 @@ class HMax(Heuristic):
         rt = relaxed_task(task, cost_type)
         compiled = compiled_lmcut(rt)           # its first exploration is h_max's
         if compiled is not None:
-            hmax, relaxed = compiled.hmax, rt.relaxed_state
-            self.evaluate = hmax if not rt.neg_mask else lambda state: hmax(relaxed(state))
+            fast, relaxed = compiled.hmax, rt.relaxed_state
+            self.evaluate = fast if not rt.neg_mask else lambda state: fast(relaxed(state))
             return
-        n = rt.n_facts
-        true_fact = rt.true_fact
-        goal_op = rt.goal_op
-        fact_ops = rt.fact_ops
-        op_eff = rt.op_eff
-        op_cost = rt.op_cost
-        infinite_costs = [INFINITY] * n
-        counts = list(rt.pre_count)
-        negative, offset = rt.neg_mask, rt.n_task_facts
 
         def evaluate(state):
-            cost = infinite_costs[:]
-            unsatisfied = counts[:]
-            heap = state_facts(state | (negative & ~state) << offset if negative else state)
-            heap.append(true_fact)
-            for f in heap:
-                cost[f] = 0
-            while heap:
-                key = heappop(heap)
-                c = key // n
-                f = key - c * n
-                if cost[f] < c:
-                    continue
-                for op in fact_ops[f]:
-                    u = unsatisfied[op] - 1
-                    unsatisfied[op] = u
-                    if not u:
-                        # facts leave the heap in cost order, so the last precondition is the dearest
-                        if op == goal_op:
-                            return c
-                        v = c + op_cost[op]
-                        for e in op_eff[op]:
-                            if v < cost[e]:
-                                cost[e] = v
-                                heappush(heap, v * n + e)
-            return DEAD_END
+            return hmax(rt, rt.relaxed_state(state))
 
         self.evaluate = evaluate
+
+
+def hmax(rt, state: int):
+    """h_max of `state` (a relaxed state), or DEAD_END: a Dijkstra over facts in which an operator
+    fires when its last precondition leaves the queue, as dear as that one plus its own cost."""
+    cost = [INFINITY] * rt.n_facts
+    unsatisfied = list(rt.pre_count)
+    queue = [(0, f) for f in [*state_facts(state), rt.true_fact]]     # ascending: a heap already
+    for _, f in queue:
+        cost[f] = 0
+    while queue:
+        c, f = heappop(queue)
+        if cost[f] < c:
+            continue
+        for op in rt.fact_ops[f]:
+            unsatisfied[op] -= 1
+            if unsatisfied[op]:
+                continue
+            # facts leave in cost order, so the last precondition is the dearest
+            if op == rt.goal_op:
+                return c
+            v = c + rt.op_cost[op]
+            for e in rt.op_eff[op]:
+                if v < cost[e]:
+                    cost[e] = v
+                    heappush(queue, (v, e))
+    return DEAD_END

@@ -1,14 +1,15 @@
 """The compiled heuristics: h_add and h_FF (_exploration.c), LM-cut and h_max (_lmcut.c)
-evaluated in C, with the values, supporters and preferred operators of the Python code (hadd.py,
-hff.py, lmcut.py, hmax.py), which stays the reference.
+evaluated in C, with the values, supporters and preferred operators of the Python code (hadd.explore,
+hff.relaxed_plan, lmcut.py, hmax.py), which is the reference: tests/search/heuristics/test_kernel.py
+compares the two state by state.
 
 The extensions are built when tamp is installed with a C compiler at hand (setup in
 pyproject.toml: optional, so an install without one still works). Without them, or with
 TAMP_PURE_PYTHON=1 in the environment, the heuristics run their Python code; values, plans and
 statistics do not change, only the speed (docs/performance.md has the figures).
 
-The C code walks the same lists in the same order as the Python loops; this module flattens them
-into offset/entry arrays (CSR) once per task.
+The C code walks the relaxed task's lists (relaxed.py) in the same order as the Python code; this
+module flattens them into offset/entry arrays (CSR) once per task.
 """
 from __future__ import annotations
 
@@ -40,46 +41,27 @@ def _usable(kind, rt) -> bool:
             and all(type(c) is int and 0 <= c <= COST_LIMIT for c in rt.op_cost))
 
 
-def _flatten(lists, width=1):
-    """Offsets (one more than lists) and the entries of every list, each `width` ints, in one list."""
+def _flatten(lists):
+    """Offsets (one more than lists) and the entries of every list, in one list."""
     offsets, flat = [0], []
     for entries in lists:
-        for entry in entries:
-            if width == 1:
-                flat.append(entry)
-            else:
-                flat.extend(entry)
-        offsets.append(len(flat) // width)
+        flat.extend(entries)
+        offsets.append(len(flat))
     return offsets, flat
 
 
-def compiled_exploration(rt, tables):
+def compiled_exploration(rt):
     """An Exploration for this relaxed task (methods hadd, hff, hff_preferred, explore, each
     taking a relaxed state: rt.relaxed_state(state)), or None where the Python code must serve:
     no extension, TAMP_PURE_PYTHON set, fractional costs, or costs too large for 64-bit sums."""
     if not _usable(Exploration, rt):
         return None
-    size = tables.size
-
-    move_off, moves = _flatten(tables.moves, 3)
-    single_off, singles = _flatten(tables.singles, 3)
-    # the pairs with one effect, then those with several, per fact: the Python loop's order
-    pair_off, pairs, pair_effects = [0], [], []
-    for f in range(size):
-        for other, effect, w, op, _ in tables.pairs[f]:
-            pairs += (other, f, len(pair_effects), 1, w, op)
-            pair_effects.append(effect)
-        for other, effects, w, op, _ in tables.wide_pairs[f]:
-            pairs += (other, f, len(pair_effects), len(effects), w, op)
-            pair_effects += effects
-        pair_off.append(len(pairs) // 6)
-    multi_off, multis = _flatten(tables.multis)
+    fact_op_off, fact_ops = _flatten(rt.fact_ops)
     eff_off, effs = _flatten(rt.op_eff)
     pre_off, pres = _flatten(rt.op_pre)
-    return Exploration(size, rt.true_fact, (rt.n_facts + 7) // 8, list(rt.goal), move_off, moves,
-                       list(tables.group), tables.n_groups, single_off, singles, pair_off, pairs,
-                       pair_effects, multi_off, multis, list(tables.counts), list(rt.op_cost), eff_off,
-                       effs, list(rt.op_action), pre_off, pres, DEAD_END)
+    return Exploration(rt.n_facts, rt.true_fact, (rt.n_facts + 7) // 8, list(rt.goal), fact_op_off, fact_ops,
+                       list(rt.pre_count), list(rt.op_cost), eff_off, effs, list(rt.op_action), pre_off, pres,
+                       DEAD_END)
 
 
 def compiled_lmcut(rt):

@@ -69,8 +69,6 @@ class LMCut(Heuristic):
         no_supporter = [-1] * n_ops
         unmarked = [False] * n
         no_achievers = [0] * n
-        shift = n.bit_length()
-        mask = (1 << shift) - 1
         negative, offset = rt.neg_mask, rt.n_task_facts
 
         goal_pre = rt.goal                       # ascending ids; empty: the goal op needs TRUE only
@@ -102,11 +100,9 @@ class LMCut(Heuristic):
             start.append(true_fact)
             for f in start:
                 hmax[f] = 0
-            heap = start[:]                      # keys c << shift | f with c = 0
+            heap = [(0, f) for f in start]       # ascending: a heap already
             while heap:
-                key = heappop(heap)
-                f = key & mask
-                c = key >> shift
+                c, f = heappop(heap)
                 if hmax[f] < c:
                     continue
                 supported = supports[f]
@@ -121,7 +117,7 @@ class LMCut(Heuristic):
                             reaching[e] += 1
                             if v < hmax[e]:
                                 hmax[e] = v
-                                heappush(heap, v << shift | e)
+                                heappush(heap, (v, e))
             if hmax[goal_fact] == INFINITY:
                 return DEAD_END
             if goal_pre:
@@ -168,28 +164,26 @@ class LMCut(Heuristic):
                 #                                  order met (a dict: the cut's order is fixed)
                 killed = set()
                 doomed = plateau[:]
+
+                def lose(op):
+                    # one live achiever fewer for each effect of `op`; a fact left with none dies
+                    for e in op_eff[op]:
+                        live[e] -= 1
+                        if not live[e] and not dead[e] and not is_start[e]:
+                            dead[e] = True
+                            doomed.append(e)
+
                 for p in plateau:
                     for op in achievers[p]:
                         if supporter[op] >= 0 and op not in blocked:
                             blocked[op] = None
-                            for e in op_eff[op]:
-                                c = live[e] - 1
-                                live[e] = c
-                                if not c and not dead[e] and not is_start[e]:
-                                    dead[e] = True
-                                    doomed.append(e)
+                            lose(op)
                 while doomed:
                     f = doomed.pop()
                     for op in supports[f]:
-                        if supporter[op] != f or op in blocked or op in killed:
-                            continue
-                        killed.add(op)
-                        for e in op_eff[op]:
-                            c = live[e] - 1
-                            live[e] = c
-                            if not c and not dead[e] and not is_start[e]:
-                                dead[e] = True
-                                doomed.append(e)
+                        if supporter[op] == f and op not in blocked and op not in killed:
+                            killed.add(op)
+                            lose(op)
                 cut = [op for op in blocked if not dead[supporter[op]]]
 
                 least = min([cost[op] for op in cut])
@@ -205,12 +199,10 @@ class LMCut(Heuristic):
                     for e in op_eff[op]:
                         if v < hmax[e]:
                             hmax[e] = v
-                            heappush(heap, v << shift | e)
+                            heappush(heap, (v, e))
                 goal_moved = False
                 while heap:
-                    key = heappop(heap)
-                    f = key & mask
-                    c = key >> shift
+                    c, f = heappop(heap)
                     if hmax[f] < c:
                         continue
                     for op in supports[f]:
@@ -233,7 +225,7 @@ class LMCut(Heuristic):
                         for e in op_eff[op]:
                             if v < hmax[e]:
                                 hmax[e] = v
-                                heappush(heap, v << shift | e)
+                                heappush(heap, (v, e))
                 if goal_moved:
                     best = dearest_goal(hmax, cost, supporter)
                     if best != supporter[goal_op]:

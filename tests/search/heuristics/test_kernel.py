@@ -1,5 +1,5 @@
-"""The compiled heuristics (tampcli/search/heuristics/_exploration.c, _lmcut.c) give what the Python code
-gives: the same cost and supporter of every fact, the same h_max, h_add, h_FF and LM-cut, the same
+"""The compiled heuristics (tampcli/search/heuristics/_exploration.c, _lmcut.c) give what the Python
+reference gives (hadd.explore, hff.relaxed_plan, hmax.py, lmcut.py): the same cost and supporter of every fact, the same h_max, h_add, h_FF and LM-cut, the same
 preferred operators in the same order, the same LM-cut of a successor from its parent's cuts, on
 states sampled from every tests/data domain (action costs, conditional effects, negative
 conditions, axioms and free operators among them), under two cost types."""
@@ -9,8 +9,8 @@ import pytest
 from test_hff_reference import DOMAINS, ground_data, sampled_states
 
 from tampcli.search.heuristics import kernel
-from tampcli.search.heuristics.hadd import HAdd, additive_exploration, exploration_tables
-from tampcli.search.heuristics.hff import HFF
+from tampcli.search.heuristics.hadd import HAdd, explore
+from tampcli.search.heuristics.hff import HFF, relaxed_plan
 from tampcli.search.heuristics.hmax import HMax
 from tampcli.search.heuristics.lmcut import LMCut
 from tampcli.search.heuristics.relaxed import RelaxedTask
@@ -37,12 +37,14 @@ def _python_heuristic(cls, task, cost_type, monkeypatch):
 def test_the_compiled_exploration_reaches_every_fact_as_the_python_one(domain, cost_type):
     task = ground_data(domain)
     rt = RelaxedTask(task, cost_type)
-    tables = exploration_tables(rt)
-    compiled = kernel.compiled_exploration(rt, tables)
+    compiled = kernel.compiled_exploration(rt)
     assert compiled is not None
-    explore = additive_exploration(rt, tables)
     for state in sampled_states(task):
-        assert compiled.explore(rt.relaxed_state(state)) == explore(state), f"{domain}: state {state:#x}"
+        relaxed = rt.relaxed_state(state)
+        assert compiled.explore(relaxed) == explore(rt, relaxed), f"{domain}: state {state:#x}"
+        preferred, expected = [], []
+        assert compiled.hff_preferred(relaxed, preferred) == relaxed_plan(rt, relaxed, expected)
+        assert preferred == expected
 
 
 @pytest.mark.parametrize("cost_type", ["normal", "one"])
@@ -79,18 +81,21 @@ def test_pure_python_can_be_asked_for(monkeypatch):
     task = ground_data("gripper")
     rt = RelaxedTask(task)
     monkeypatch.setenv("TAMP_PURE_PYTHON", "1")
-    assert kernel.compiled_exploration(rt, exploration_tables(rt)) is None
+    assert kernel.compiled_exploration(rt) is None
+    assert kernel.compiled_lmcut(rt) is None
 
 
 @pytest.mark.parametrize("kind", ["exploration", "lmcut"])
-def test_a_state_beyond_the_task_is_refused(kind):
+def test_a_state_beyond_the_task_is_refused(kind, monkeypatch):
     # a fact id at TRUE's or above would index past the C arrays: an error, not a crash
     task = ground_data("gripper")
     rt = RelaxedTask(task, unconditional=kind == "lmcut")
-    compiled = (kernel.compiled_exploration(rt, exploration_tables(rt)) if kind == "exploration"
-                else kernel.compiled_lmcut(rt))
-    evaluate = compiled.hff if kind == "exploration" else compiled.evaluate
-    assert evaluate(task.init) == evaluate(task.init)
+    if kind == "exploration":
+        evaluate, reference = kernel.compiled_exploration(rt).hff, relaxed_plan(rt, rt.relaxed_state(task.init))
+    else:
+        evaluate, reference = kernel.compiled_lmcut(rt).evaluate, _python_heuristic(
+            LMCut, task, "normal", monkeypatch).evaluate(task.init)
+    assert evaluate(task.init) == reference == 9
     for bad in (1 << rt.true_fact, 1 << (rt.true_fact + 5), 1 << 200):
         with pytest.raises(ValueError, match="beyond"):
             evaluate(bad)
