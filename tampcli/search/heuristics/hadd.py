@@ -32,11 +32,12 @@ def explore(rt, state: int):
     fact justified by the next. That makes the order of the queue part of the result: facts of one
     cost leave in the order they were reached, and a fact counts down its operators by number.
     """
+    fact_ops, op_eff, op_cost = rt.fact_ops, rt.op_eff, rt.op_cost
     cost = [INFINITY] * rt.n_facts
     supporter = [-1] * rt.n_facts
     fired_at = [INFINITY] * rt.n_facts      # the cost at which the supporter fired
     unsatisfied = list(rt.pre_count)
-    value = list(rt.op_cost)                # the operator's cost, plus its preconditions' as they leave
+    value = list(op_cost)                   # the operator's cost, plus its preconditions' as they leave
     goals_left = set(rt.goal)
     queue = []                              # (cost, order of the push, fact)
     pushes = count()
@@ -52,17 +53,17 @@ def explore(rt, state: int):
         goals_left.discard(f)
         if not goals_left:
             return cost, supporter
-        for op in rt.fact_ops[f]:
+        for op in fact_ops[f]:
             value[op] += c
             unsatisfied[op] -= 1
             if unsatisfied[op]:
                 continue
             v = value[op]
-            for e in rt.op_eff[op]:
+            for e in op_eff[op]:
                 if v < cost[e]:
                     cost[e], supporter[e], fired_at[e] = v, op, c
                     heappush(queue, (v, next(pushes), e))
-                elif v == cost[e] and rt.op_cost[op] and c == fired_at[e] and op < supporter[e]:
+                elif v == cost[e] and op_cost[op] and c == fired_at[e] and op < supporter[e]:
                     supporter[e] = op
     return None
 
