@@ -1,13 +1,16 @@
 """Successor generation: which actions apply in a state, and the state each one leads to.
 
-`applicable(state)` tests every action's preconditions and lists the ids of those that hold in
-ascending order (the grounder's order), or shuffled with a seeded generator. `successor(state,
-action_id)` applies deletes, adds, conditional effects and then the axioms, with counters instead
-of fixpoint rounds.
+`applicable(state)` lists action ids in ascending order (the grounder's order, so tie-breaking
+does not depend on how the actions are filed; shuffled with a seeded generator instead) but does not
+test every action: each action is filed under one of its precondition facts, the one least likely
+to hold (guessed from the initial state: a fact of a predicate of which few groundings hold, such as
+`(at truck1 depot3)`, is a selective key), and only the files of facts that hold are tested.
+`successor(state, action_id)` applies deletes, adds, conditional effects and then the axioms, with
+counters instead of fixpoint rounds.
 """
 from __future__ import annotations
 
-from collections import defaultdict
+from collections import Counter, defaultdict
 
 from .heuristics.relaxed import state_facts
 
@@ -15,14 +18,34 @@ from .heuristics.relaxed import state_facts
 class SuccessorGenerator:
     def __init__(self, task, rng=None):
         """`rng` (a random.Random): shuffle the applicable actions instead of sorting them."""
-        self._preconditions = tuple((a.pre_mask, a.pre_neg_mask) for a in task.actions)
-        self._shuffle = None if rng is None else rng.shuffle
+        total = Counter(pred for pred, _ in task.facts)
+        holding = Counter(task.facts[f][0] for f in state_facts(task.init))
+
+        def likelihood(f):
+            pred = task.facts[f][0]
+            return (holding[pred] + 0.5) / total[pred], f
+
+        files = defaultdict(list)       # key fact -> [(pre_mask, pre_neg_mask, action id)]
+        unkeyed = []                    # the same, of the actions without positive preconditions
+        for i, a in enumerate(task.actions):
+            entry = (a.pre_mask, a.pre_neg_mask, i)
+            if a.pre:
+                files[min(a.pre, key=likelihood)].append(entry)
+            else:
+                unkeyed.append(entry)
+        self._unkeyed = tuple(unkeyed)
+        self._files = tuple(tuple(files.get(f, ())) for f in range(len(task.facts)))
+        self._key_mask = sum(1 << f for f in files)
+        self._order = list.sort if rng is None else rng.shuffle
         self.successor = successor_function(task)
 
     def applicable(self, state: int) -> list[int]:
-        out = [i for i, (pre, neg) in enumerate(self._preconditions) if state & pre == pre and not state & neg]
-        if self._shuffle is not None:
-            self._shuffle(out)
+        out = [i for _, neg, i in self._unkeyed if not state & neg]
+        for f in state_facts(state & self._key_mask):
+            for pre, neg, i in self._files[f]:
+                if state & pre == pre and not state & neg:
+                    out.append(i)
+        self._order(out)
         return out
 
 
