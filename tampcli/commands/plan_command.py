@@ -60,15 +60,19 @@ DEFAULT_PLANNER = "lama-first"
               help="Stop after N stream calls.")
 @click.option("--explain", is_flag=True, default=False, help="Print the skeletons tried and per-stream statistics.")
 @click.option("--motion-planner", default=None, metavar="NAME",
-              help="Robot problems: OMPL's geometric planner for the motion streams (default rrtconnect; "
-                   "`tamp planners` lists them: rrt, rrtstar, prm, prmstar, bitstar, kpiece1 ...).")
+              help="Robot problems: the motion streams' planner, one of OMPL's geometric planners (default "
+                   "rrtconnect; rrt, rrtstar, prm, bitstar, kpiece1 ...) or a trajectory optimiser from the "
+                   "straight line (chomp, stomp, trajopt); `tamp planners` lists them.")
+@click.option("--smooth", default=None, metavar="OPTIMISER",
+              help="Robot problems: refine each sampled motion with a trajectory optimiser (chomp, stomp, "
+                   "trajopt); a motion it cannot free stays as sampled.")
 @click.option("--motion-time", type=click.FloatRange(min=0, min_open=True), default=None, metavar="SECONDS",
               help="Robot problems: the time limit of one motion query (default 2).")
 @click.option("--gui", is_flag=True, default=False,
               help="Robot problems: show the pybullet world while planning (needs a display).")
 def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_limit, memory_limit, seed,
             quiet, plan_file, run_file, trace, strict, keep_irrelevant, algorithm, streams, stream_file, tau,
-            max_samples, explain, motion_planner, motion_time, gui) -> int:
+            max_samples, explain, motion_planner, smooth, motion_time, gui) -> int:
     """Find a plan for PROBLEM of DOMAIN.
 
     \b
@@ -80,6 +84,7 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
       tamp plan domain.pddl p01.pddl -p lama --time-limit 60 --plan-file sas_plan
       tamp plan examples/kitchen/domain.pddl examples/kitchen/problem.pddl -o run.mcap
       tamp plan examples/kitchen/domain.pddl examples/kitchen/problem.pddl --motion-planner prm
+      tamp plan examples/kitchen/domain.pddl examples/kitchen/problem.pddl --smooth trajopt
     """
     from ..lang.detect import is_hddl
     from ..lang.errors import UsageError
@@ -119,10 +124,10 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
             planner=None if planner == DEFAULT_PLANNER else planner, heuristics=heuristics, seed=seed,
             time_limit=time_limit, memory_limit=memory_bytes, max_samples=max_samples, tau=tau, explain=explain,
             strict=strict, search_options=search_options,
-            geometry=dict(motion_planner=motion_planner, motion_time=motion_time, gui=gui))
+            geometry=dict(motion_planner=motion_planner, smooth=smooth, motion_time=motion_time, gui=gui))
     else:
-        robot_flags = [f for f, v in (("--motion-planner", motion_planner), ("--motion-time", motion_time),
-                                      ("--gui", gui)) if v]
+        robot_flags = [f for f, v in (("--motion-planner", motion_planner), ("--smooth", smooth),
+                                      ("--motion-time", motion_time), ("--gui", gui)) if v]
         if robot_flags:
             raise UsageError(f"{', '.join(robot_flags)}: only for robot problems (streams with a scene); "
                              f"{domain} is a classical problem")

@@ -64,7 +64,8 @@ def command(as_json: bool) -> int:
                           caps.summary("heuristic" if kind == "heuristic" else "search"))
         console.print(table)
     titles = {"htn": "HTN planners (HDDL input, --planner NAME)", "stream": "Stream algorithms (--algorithm NAME)",
-              "motion": "Motion planners (robot problems, --motion-planner NAME; OMPL)"}
+              "motion": "Motion planners (robot problems, --motion-planner NAME; OMPL, and the "
+                        "optimisers, also as --smooth NAME)"}
     others = _other_planners()
     for kind, title in titles.items():
         table = Table(title=title, title_justify="left", title_style="bold", expand=False)
@@ -106,10 +107,10 @@ def _other_planners() -> list[tuple[str, str, str, str]]:
     from ..lang.errors import UnsupportedError
 
     try:
-        from ..geometry.motion import MotionSettings, motion_planners
+        from ..geometry.motion import MotionSettings, motion_planners, planner_options
 
         default = MotionSettings().planner
-        rows.extend(("motion", name, description, "default" if name == default else "")
+        rows.extend(("motion", name, description, "default" if name == default else planner_options(name))
                     for name, description in motion_planners().items())
     except (ImportError, UnsupportedError):     # the robot extra (ompl) is not installed: none to list
         pass

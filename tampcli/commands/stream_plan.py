@@ -17,7 +17,7 @@ def plan_with_streams(domain: str, problem: str | None, output: PlanOutput, *, a
                       geometry: dict | None = None) -> PlanResult:
     """The time and memory limits hold for the whole run (call this outside
     `tampcli.search.limits`: it sets them itself). `geometry`: the robot options (`motion_planner`,
-    `motion_time`, `gui`), for a stream module with GEOMETRY."""
+    `smooth`, `motion_time`, `gui`), for a stream module with GEOMETRY."""
     from ..streams import DEFAULT_ALGORITHM, DEFAULT_PLANNER, load_task, solve_task
 
     task = load_task(domain, problem, stream_file, streams, strict)
@@ -59,6 +59,8 @@ def configure_geometry(task, options: dict, seed: int) -> None:
     changes = {"seed": seed}
     if "motion_planner" in asked:
         changes["planner"] = asked["motion_planner"]
+    if "smooth" in asked:
+        changes["smooth"] = asked["smooth"]
     if "motion_time" in asked:
         changes["time_limit"] = asked["motion_time"]
     if "gui" in asked:

@@ -9,16 +9,23 @@ A query first tries the straight segment; most TAMP motions between nearby confi
 nothing more. Otherwise the planner runs until its first exact solution (optimizing planners
 too, unless `optimize`), the result is verified at our own resolution (paths.py, the one
 `tamp validate` uses) and shortcut with segments checked the same way.
+
+The trajectory optimisers (optimise/: `chomp`, `stomp`, `trajopt`) are motion planners too: as
+the planner they start from the straight segment; as `smooth` they refine the sampling
+planner's path, which is kept when the optimiser ends in collision. An optimiser that ends in
+collision from the straight segment fails the query (the stream then yields nothing); a second
+query between the same ends starts from the segment bent by smooth noise instead.
 """
 from __future__ import annotations
 
 import math
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from ..lang.errors import UsageError
 from . import paths
+from .optimise import DESCRIPTIONS as OPTIMISERS
 from .world import Conf, World
 
 DESCRIPTIONS = {
@@ -55,15 +62,33 @@ def _ompl():
 
 
 def motion_planners() -> dict[str, str]:
-    """Every geometric planner of the installed bindings: name -> one-line description."""
+    """Every geometric planner of the installed bindings and the optimisers: name -> one-line description."""
     ob, og, _ = _ompl()
-    found = {}
+    found = dict(OPTIMISERS)
     for attr in dir(og):
         cls = getattr(og, attr)
         name = attr.lower()
         if isinstance(cls, type) and issubclass(cls, ob.Planner) and cls is not ob.Planner and name not in BROKEN:
             found[name] = DESCRIPTIONS.get(name, f"OMPL's {attr}")
     return dict(sorted(found.items()))
+
+
+def planner_options(name: str) -> str:
+    """An optimiser's parameters and their defaults, for `tamp planners` ("" for OMPL's planners)."""
+    if name not in OPTIMISERS:
+        return ""
+    from .optimise import optimiser_class
+    return ", ".join(f"{k}={v}" for k, v in optimiser_class(name).parameters().items())
+
+
+def check_planner(name: str, smooth: str | None = None) -> None:
+    """A usage error now for an unknown planner or smoother, not at the first motion."""
+    if name.lower() not in OPTIMISERS:
+        planner_class(name)
+    if smooth is not None and smooth.lower() not in OPTIMISERS:
+        raise UsageError(f"no trajectory optimiser {smooth!r} to smooth with; choose one of: {', '.join(OPTIMISERS)}")
+    if smooth is not None and name.lower() in OPTIMISERS:
+        raise UsageError(f"--smooth refines a sampling planner's path; {name!r} is an optimiser already")
 
 
 def planner_class(name: str):
@@ -88,6 +113,9 @@ class MotionSettings:
     time_limit: float = 2.0                         # seconds per query
     simplify: bool = True                           # shortcut the solution (paths.shortcut)
     optimize: bool = False                          # let optimizing planners use the whole time limit
+    smooth: str | None = None                       # an optimiser (optimise/) refining the planner's path
+    waypoints: int = 32                             # an optimised trajectory's free configurations
+    margin: float = 0.03                            # m: the clearance the optimisers aim for
 
 
 @dataclass(frozen=True, slots=True)
@@ -99,6 +127,7 @@ class MotionQuery:
     solved: bool
     status: str
     waypoints: int = 0
+    optimisation: dict | None = None   # the optimiser's report (costs.Result.to_json) and its status
 
 
 @dataclass
@@ -109,6 +138,17 @@ class MotionPlanner:
     queries: list[MotionQuery] = field(default_factory=list)
 
     def __post_init__(self):
+        self._optimiser = None
+        self._failed_ends: set[tuple[Conf, Conf]] = set()
+        name = self.settings.planner.lower()
+        if name in OPTIMISERS:
+            check_planner(name)
+            self._optimiser = name
+            self._setup = None
+            return
+        self._ompl_setup()
+
+    def _ompl_setup(self):
         global _seeded
         ob, og, ou = _ompl()
         self._ob, self._og = ob, og
@@ -151,20 +191,79 @@ class MotionPlanner:
         with w.saved():
             free = w.checker.compile()
             result = self._plan(free, tuple(start), tuple(goal))
-        path, planner, status = result
+        path, planner, status, optimisation = result
         self.queries.append(MotionQuery(planner, time.perf_counter() - begin, w.checker.checks - checks0,
-                                        path is not None, status, len(path) if path else 0))
+                                        path is not None, status, len(path) if path else 0, optimisation))
         return path
+
+    def timed(self, path: Sequence[Conf], attachment=None):
+        """The path as a Trajectory, timed by the better of the trapezoid and toppra
+        (trajectory.py), with the last query's planner and optimiser report (run files keep it)."""
+        from .trajectory import best_timing
+        w = self.world
+        with w.saved():
+            trajectory = best_timing(w, w.checker.compile(), path, attachment, self.settings.resolution)
+        last = self.queries[-1] if self.queries else None
+        info = {"planner": last.planner if last else "given"}
+        if last is not None and last.optimisation is not None:
+            info.update((k, v) for k, v in last.optimisation.items() if k != "status")
+        info["timing"] = trajectory.motion["timing"]
+        return replace(trajectory, motion=info)
 
     def _plan(self, free, start: Conf, goal: Conf):
         res = self.settings.resolution
         if not free(start):
-            return None, "direct", "invalid start"
+            return None, "direct", "invalid start", None
         if not free(goal):
-            return None, "direct", "invalid goal"
+            return None, "direct", "invalid goal", None
         if paths.segment_free(free, start, goal, res):
-            return ((start, goal) if start != goal else (start,)), "direct", "exact"
+            return ((start, goal) if start != goal else (start,)), "direct", "exact", None
+        if self._optimiser is not None:
+            result = self._optimise(self._optimiser, free, start, goal, None)
+            report = {**result.to_json(), "status": result.status}
+            if not result.solved:
+                self._failed_ends.add((start, goal))
+                return None, self._optimiser, result.status, report
+            return result.path, self._optimiser, "exact", report
+        path, name, status = self._sample(free, start, goal)
+        smoother = self.settings.smooth
+        if path is None or smoother is None:
+            return path, name, status, None
+        result = self._optimise(smoother.lower(), free, start, goal, path)
+        if not result.solved:          # the sampled path stays: it is free
+            return path, name, f"exact (not smoothed: {smoother} {result.status})", None
+        return result.path, name, "exact", {**result.to_json(), "status": result.status}
+
+    def _optimise(self, name: str, free, start: Conf, goal: Conf, initial):
+        """One optimiser run from the straight segment (initial None) or from a path."""
+        import numpy as np
+
+        from .optimise import optimiser_class
+        from .optimise.costs import CostModel
+        s = self.settings
+        model = CostModel(self.world, free, start, goal, s.waypoints, s.margin, resolution=s.resolution)
+        cls = optimiser_class(name)
+        attempt = len(self.queries)
+        settings = cls.Settings(seed=self.seed + attempt) if name == "stomp" else cls.Settings()
+        optimiser = cls(settings)
+        if initial is not None:
+            initial = model.resample(initial)
+        elif (start, goal) in self._failed_ends:   # the straight start failed before: bend it
+            rng = np.random.default_rng(self.seed + attempt)
+            chol = np.linalg.cholesky(model.A_inv)
+            noise = chol @ rng.standard_normal((model.n, model.dof))
+            initial = model.line() + 0.5 * noise / np.sqrt(np.max(np.diag(model.A_inv)))
+        optimiser.setup(model, initial)
+        try:
+            return optimiser.solve(s.time_limit)
+        finally:
+            optimiser.clear()
+
+    def _sample(self, free, start: Conf, goal: Conf):
+        if self._setup is None:
+            self._ompl_setup()
         n = self._n
+        res = self.settings.resolution
 
         def valid(state) -> bool:
             return free([state[i] for i in range(n)])

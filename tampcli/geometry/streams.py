@@ -33,12 +33,12 @@ from .execution import motion_value
 from .checks import trajectory_pose_free
 from .grasps import APPROACH_DISTANCE, Grasp, sample_grasps
 from .ik import IkSettings, InverseKinematics
-from .motion import MotionPlanner, MotionSettings, planner_class
+from .motion import MotionPlanner, MotionSettings, check_planner
 from .placements import MAX_FAILURES, is_on, sample_placements
 from .poses import Pose
 from .scene import Scene
 from .scene_file import load_scene
-from .trajectory import Trajectory, timed
+from .trajectory import Trajectory
 from .world import Conf, World
 
 SCENE_FILE_NAMES = ("scene.json",)
@@ -83,7 +83,7 @@ class GeometricStreams:
         (planner, resolution, time_limit ...) or StreamSettings' own. The world is rebuilt."""
         motion_fields = {f.name for f in fields(MotionSettings)}
         motion = replace(self.settings.motion, **{k: changes.pop(k) for k in list(changes) if k in motion_fields})
-        planner_class(motion.planner)          # an unknown name is a usage error now, not at the first motion
+        check_planner(motion.planner, motion.smooth)   # an unknown name is a usage error now, not at the first motion
         self.settings = replace(self.settings, motion=motion, **changes)
         self.close()
 
@@ -172,8 +172,9 @@ class GeometricStreams:
         for _ in range(self.settings.motion_attempts):
             with w.placed(poses=poses, attachment=attachment, park_others=True):
                 path = self._planner.plan(q1, q2)
-            if path is not None:
-                yield timed(w, path, attachment)
+                trajectory = None if path is None else self._planner.timed(path, attachment)
+            if trajectory is not None:
+                yield trajectory
                 return
             yield None
 
@@ -242,7 +243,9 @@ class GeometricStreams:
             "motion_queries_solved": sum(1 for q in queries if q.solved),
             "motion_queries_direct": sum(1 for q in queries if q.planner == "direct"),
             "motion_query_median_s": times[len(times) // 2] if times else 0.0,
-            "motion_planner": self.settings.motion.planner,
+            "motion_planner": self.settings.motion.planner + (f"+{self.settings.motion.smooth}"
+                                                              if self.settings.motion.smooth else ""),
+            "motion_queries_optimised": sum(1 for q in queries if q.optimisation is not None),
             "collision_checks": self._world.checker.checks,
         }
 

@@ -8,15 +8,22 @@ joint j moves at most max_velocity[j] and accelerates at most max_acceleration[j
 
 Samples are `sample_period` apart within a segment, so a consumer that interpolates linearly
 between samples (validate, replay, Foxglove) stays on the path and within the limits.
+
+`time_optimal` is the other timing: toppra (the `optimise` extra) runs a cubic spline through
+the waypoints as fast as the limits allow, without stopping at each. On the dense, smooth paths
+the optimisers make that is far shorter; on a sampling planner's few sharp corners the spline
+swings wide of the checked segments. `best_timing` makes both and keeps the shorter one that
+keeps the limits and whose samples are collision-free (docs/motion.md has the measurements).
 """
 from __future__ import annotations
 
 import bisect
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from itertools import pairwise
 
+from . import paths
 from .world import Attachment
 
 SAMPLE_PERIOD = 0.05          # seconds between samples within a segment
@@ -28,6 +35,8 @@ class Trajectory:
     positions: tuple[tuple[float, ...], ...]   # one row per sample, one column per joint
     times: tuple[float, ...]                   # seconds from the trajectory's start, increasing
     attachment: Attachment | None = None       # the object carried along, if any
+    # how it was made: planner, optimiser, iterations, costs, min_clearance, timing (for run files)
+    motion: dict | None = field(default=None, compare=False)
 
     def __post_init__(self):
         if len(self.positions) != len(self.times):
@@ -65,13 +74,15 @@ class Trajectory:
     def reversed(self) -> Trajectory:
         end = self.times[-1]
         return Trajectory(self.joint_names, self.positions[::-1], tuple(end - t for t in self.times[::-1]),
-                          self.attachment)
+                          self.attachment, self.motion)
 
     def to_json(self) -> dict:
         out = {"joint_names": list(self.joint_names), "positions": [list(row) for row in self.positions],
                "times": list(self.times)}
         if self.attachment is not None:
             out["attachment"] = self.attachment.to_json()
+        if self.motion is not None:
+            out["motion"] = self.motion
         return out
 
     @staticmethod
@@ -85,7 +96,8 @@ class Trajectory:
             raise ValueError(f"'positions' is not a list of rows of {len(names)} numbers")
         return Trajectory(tuple(names), tuple(tuple(_finite(v, "positions") for v in row) for row in rows),
                           tuple(_finite(t, "times") for t in data["times"]),
-                          Attachment.from_json(attachment) if attachment else None)
+                          Attachment.from_json(attachment) if attachment else None,
+                          data["motion"] if isinstance(data.get("motion"), dict) else None)
 
 
 def _finite(value, field: str) -> float:
@@ -144,6 +156,56 @@ def timed(world, path: Sequence[Sequence[float]], attachment: Attachment | None 
     """`time_parameterize` with the world's planning joints and their limits."""
     return time_parameterize(path, world.joint_names, [j.max_velocity for j in world.joints],
                              [j.max_acceleration for j in world.joints], attachment=attachment)
+
+
+def time_optimal(path: Sequence[Sequence[float]], joint_names: Sequence[str], max_velocity: Sequence[float],
+                 max_acceleration: Sequence[float], sample_period: float = SAMPLE_PERIOD,
+                 attachment: Attachment | None = None, scale: float = 0.95) -> Trajectory | None:
+    """toppra's time-optimal timing of a clamped cubic spline through the waypoints (parameterised
+    by joint-space length), within `scale` of the limits; None without toppra or if it finds none."""
+    try:
+        import numpy as np
+        import toppra
+    except ImportError:
+        return None
+    import logging
+    logging.getLogger("toppra").setLevel(logging.ERROR)      # it logs every solve at INFO
+    points = [tuple(float(v) for v in path[0])]
+    points += [tuple(float(v) for v in q) for q in path[1:] if math.dist(q, points[-1]) > 1e-9]
+    if len(points) < 2:
+        return None
+    lengths = np.r_[0.0, np.cumsum([math.dist(a, b) for a, b in pairwise(points)])]
+    spline = toppra.SplineInterpolator(lengths / lengths[-1], np.array(points), bc_type="clamped")
+    v, a = scale * np.asarray(max_velocity, float), scale * np.asarray(max_acceleration, float)
+    constraints = [toppra.constraint.JointVelocityConstraint(np.column_stack([-v, v])),
+                   toppra.constraint.JointAccelerationConstraint(np.column_stack([-a, a]))]
+    grid = np.linspace(0.0, 1.0, max(100, 4 * len(points)))
+    solved = toppra.algorithm.TOPPRA(constraints, spline, gridpoints=grid,
+                                     parametrizer="ParametrizeConstAccel").compute_trajectory(0.0, 0.0)
+    if solved is None:
+        return None
+    total = float(solved.duration)
+    steps = max(2, math.ceil(total / sample_period))
+    times = [total * k / steps for k in range(steps + 1)]
+    rows = [tuple(float(x) for x in row) for row in solved(np.array(times))]
+    rows[0], rows[-1] = points[0], points[-1]
+    return Trajectory(tuple(joint_names), tuple(rows), tuple(times), attachment)
+
+
+def best_timing(world, free, path: Sequence[Sequence[float]], attachment: Attachment | None = None,
+                resolution: float = paths.DEFAULT_RESOLUTION) -> Trajectory:
+    """The trapezoid's or toppra's timing, whichever is shorter and valid (see the module);
+    `motion["timing"]` says which. `free`: the world's compiled check, as the path was planned."""
+    trapezoid = timed(world, path, attachment)
+    chosen, how = trapezoid, "trapezoid"
+    if len(path) > 2:
+        v, a = [j.max_velocity for j in world.joints], [j.max_acceleration for j in world.joints]
+        optimal = time_optimal(path, world.joint_names, v, a, attachment=attachment)
+        if (optimal is not None and optimal.duration < trapezoid.duration and check_limits(optimal, v, a) is None
+                and all(world.within_limits(q) for q in optimal.positions)
+                and paths.first_collision(free, optimal.positions, resolution) is None):
+            chosen, how = optimal, "toppra"
+    return replace(chosen, motion={"timing": how})
 
 
 def check_limits(trajectory: Trajectory, max_velocity: Sequence[float], max_acceleration: Sequence[float] | None = None,

@@ -288,7 +288,16 @@ def _trajectory_message(segment) -> dict:
     return {"step": segment.step, "action": segment.action, "kind": segment.kind,
             "joint_names": list(trajectory.joint_names), "positions": [list(row) for row in trajectory.positions],
             "times": [offset + t for t in trajectory.times], "holding": segment.holding,
-            "attachment": attachment.to_json() if attachment is not None else None}
+            "attachment": attachment.to_json() if attachment is not None else None,
+            **_motion_fields(trajectory.motion)}
+
+
+def _motion_fields(motion: dict | None) -> dict:
+    """How a planned motion was made (geometry/motion.py), the fields it has of the schema's."""
+    if not motion:
+        return {}
+    return {key: motion[key] for key in ("planner", "optimiser", "iterations", "costs", "min_clearance", "timing")
+            if key in motion}
 
 
 # ----------------------------------------------------------------------------- the scene

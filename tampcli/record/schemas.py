@@ -223,6 +223,14 @@ TRAJECTORY = {
         "attachment": {"type": ["object", "null"], "description": "how the held object hangs from the hand",
                        "properties": {"object": {"type": "string"}, "link": {"type": "string"},
                                       "pose": _TAMP_POSE}},
+        "planner": {"type": "string", "description": "the motion planner that found it ('direct': the straight segment)"},
+        "optimiser": {"type": ["string", "null"], "description": "the trajectory optimiser that made or smoothed it"},
+        "iterations": {"type": "integer", "minimum": 0, "description": "the optimiser's iterations"},
+        "costs": {"type": "object", "additionalProperties": {"type": "number"},
+                  "description": "the optimiser's final cost terms (smoothness, obstacle, limits)"},
+        "min_clearance": {"type": ["number", "null"], "description": "m: the least distance to an obstacle along it, "
+                                                                   "capped at the optimiser's look-ahead"},
+        "timing": {"type": "string", "enum": ["trapezoid", "toppra"], "description": "the time parameterisation"},
     },
     "required": ["step", "action", "kind", "joint_names", "positions", "times", "holding"],
 }

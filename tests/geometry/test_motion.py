@@ -9,7 +9,7 @@ from tampcli.geometry import paths
 from tampcli.lang.errors import UsageError
 
 ompl = pytest.importorskip("ompl", reason="motion planning needs OMPL's bindings (the robot extra)")
-from tampcli.geometry.motion import MotionPlanner, MotionSettings, motion_planners
+from tampcli.geometry.motion import OPTIMISERS, MotionPlanner, MotionSettings, motion_planners
 
 # Hand down on either side of the wall: the straight joint-space line sweeps through it.
 LEFT = (0.3, 0.35, 0.0, -2.1, 0.0, 2.45, 0.8)
@@ -76,14 +76,15 @@ def test_blocked_motion_fails(make_world):
 
 
 def test_every_exposed_planner_solves_a_query(make_world):
-    """One free 1-joint query needing a detour, for each planner the bindings expose."""
+    """One free 1-joint query needing a detour, for each planner the bindings expose (the
+    optimisers are local: from the straight segment they need not find the detour)."""
     scene = json.loads(json.dumps(CAGED))
     scene["robot"]["joints"] = ["panda_joint1", "panda_joint2"]
     scene["robot"]["start"] = {"panda_joint1": 0.0, "panda_joint2": 1.5, "panda_joint4": -0.3}
     w = make_world(json.dumps(scene))
     names = motion_planners()
     assert {"rrtconnect", "rrt", "rrtstar", "prm", "prmstar", "bitstar"} <= set(names)
-    for name in names:
+    for name in (n for n in names if n not in OPTIMISERS):
         mp = MotionPlanner(w, MotionSettings(planner=name, time_limit=2.0))
         path = mp.plan((0.0, 1.5), (2.5, 1.5))       # joint 2 must raise the arm to pass between the walls
         assert path is not None, (name, mp.queries)

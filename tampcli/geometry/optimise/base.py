@@ -1,0 +1,59 @@
+"""What the three optimisers share: OMPL's planner shape (setup, solve(time), clear) over a cost model.
+
+`setup(model, initial)` takes the query's cost model (costs.py) and the trajectory to start from
+(the straight line when none is given, or a sampled path resampled to the model's waypoints);
+`solve(time_limit)` runs until the method converges, its iteration budget is spent or the time
+is up, and returns a `Result`: solved when the final path is free at the checker's resolution.
+Nothing is printed or written: a failure is a `Result` that says so.
+"""
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import fields
+
+import numpy as np
+
+from .costs import CostModel, Result
+
+
+class Optimiser:
+    name = ""
+    Settings = None            # each method's dataclass of parameters
+
+    def __init__(self, settings=None):
+        self.settings = settings if settings is not None else self.Settings()
+        self.model: CostModel | None = None
+        self.initial: np.ndarray | None = None
+        self.history: list[float] = []        # the total cost after each iteration
+
+    @classmethod
+    def parameters(cls) -> dict:
+        """Parameter name -> default, for `tamp planners`."""
+        return {f.name: f.default for f in fields(cls.Settings)}
+
+    def setup(self, model: CostModel, initial: Sequence[Sequence[float]] | np.ndarray | None = None):
+        self.model = model
+        self.initial = model.line() if initial is None else model.clip(np.array(initial, float))
+        self.history = []
+
+    def clear(self):
+        self.model, self.initial, self.history = None, None, []
+
+    def solve(self, time_limit: float) -> Result:
+        if self.model is None:
+            raise RuntimeError(f"{self.name}: solve() before setup()")
+        begin = time.perf_counter()
+        x, iterations, status = self._run(begin + time_limit)
+        solved = x is not None and self.model.collision_free(x)
+        if not solved:
+            status = f"still in collision after {iterations} iterations" + (f" ({status})" if status else "")
+        return self.model.result(self.name, x, solved, status or "converged", iterations,
+                                 time.perf_counter() - begin)
+
+    def total(self, x: np.ndarray) -> float:
+        """The objective every method reports (the model's terms summed)."""
+        return sum(self.model.terms(x).values())
+
+    def _run(self, deadline: float) -> tuple[np.ndarray | None, int, str]:
+        raise NotImplementedError

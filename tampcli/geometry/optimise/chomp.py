@@ -1,0 +1,53 @@
+"""CHOMP (Ratliff et al., 2009): covariant gradient descent on smoothness plus obstacle cost.
+
+Each iteration takes the gradient of the whole objective (the smoothness term's A x + b, the
+obstacle term's hinge slopes through the link Jacobians, the joint-limit term) and steps along
+A^-1 times it: the metric A spreads a push at one waypoint smoothly over its neighbours, so the
+update keeps the trajectory smooth instead of denting it. The step is the gradient's times
+`rate`, scaled down as a whole when a joint would move more than `max_step`, then clipped to
+the joint limits. It stops when no waypoint is within the margin and the objective has stopped
+falling, or after `iterations`.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .base import Optimiser
+
+
+@dataclass(frozen=True, slots=True)
+class ChompSettings:
+    iterations: int = 200          # gradient steps at most
+    rate: float = 0.5              # the fraction of the preconditioned gradient taken per step
+    max_step: float = 0.1          # rad: no joint of any waypoint moves more in one step
+    tolerance: float = 1e-4        # relative fall of the objective that counts as converged
+
+
+class CHOMP(Optimiser):
+    name = "chomp"
+    Settings = ChompSettings
+
+    def _run(self, deadline: float):
+        m, s = self.model, self.settings
+        x = self.initial.copy()
+        previous = None
+        for iteration in range(1, s.iterations + 1):
+            obstacle, obstacle_gradient = m.obstacle(x)
+            limits, limits_gradient = m.limits(x)
+            total = m.smoothness(x) + obstacle + limits
+            self.history.append(total)
+            if previous is not None and obstacle == 0.0 and previous - total <= s.tolerance * max(total, 1e-9):
+                return x, iteration - 1, "converged"
+            previous = total
+            if time.perf_counter() > deadline:
+                return x, iteration - 1, "time limit"
+            gradient = m.smoothness_gradient(x) + obstacle_gradient + limits_gradient
+            step = s.rate * (m.A_inv @ gradient)
+            largest = float(np.max(np.abs(step)))
+            if largest > s.max_step:
+                step *= s.max_step / largest
+            x = m.clip(x - step)
+        return x, s.iterations, "iteration budget spent"

@@ -1,0 +1,75 @@
+"""STOMP (Kalakrishnan et al., 2011): stochastic trajectory optimisation, no gradients.
+
+Each iteration draws `rollouts` noisy copies of the trajectory, the noise sampled from
+N(0, A^-1) (smooth: A is the smoothness metric, so the samples bend the whole trajectory rather
+than jitter single waypoints), scaled to `noise` rad at most and shrinking by `decay` per
+iteration. Every rollout is scored per waypoint (its obstacle cost, its local squared velocity
+and acceleration, its joint-limit excursion); at each waypoint the rollouts are weighted by
+exp(-h * normalised cost) and their noise averaged with those weights. The update is that
+average smoothed by M (A^-1 with each column scaled to peak at 1/N). The best trajectory seen
+is kept. The noise comes from a numpy generator seeded with `seed`: one seed, one result.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .base import Optimiser
+
+
+@dataclass(frozen=True, slots=True)
+class StompSettings:
+    iterations: int = 60           # updates at most
+    rollouts: int = 12             # noisy trajectories per update
+    noise: float = 0.25            # rad: the largest standard deviation of a waypoint's noise
+    decay: float = 0.96            # the noise shrinks by this factor per iteration
+    sensitivity: float = 10.0      # h: how sharply low-cost rollouts win
+    patience: int = 5              # iterations without a better free trajectory before it stops
+    seed: int = 0
+
+
+class STOMP(Optimiser):
+    name = "stomp"
+    Settings = StompSettings
+
+    def _run(self, deadline: float):
+        m, s = self.model, self.settings
+        rng = np.random.default_rng(s.seed)
+        covariance = m.A_inv
+        chol = np.linalg.cholesky(covariance)
+        scale = s.noise / np.sqrt(np.max(np.diag(covariance)))
+        smoother = covariance / (np.max(covariance, axis=0, keepdims=True) * m.n)
+        theta = self.initial.copy()
+        best, best_cost, best_free = theta, self.total(theta), m.collision_free(theta)
+        self.history.append(best_cost)
+        stale = 0
+        for iteration in range(1, s.iterations + 1):
+            if time.perf_counter() > deadline:
+                return best, iteration - 1, "time limit"
+            sigma = scale * s.decay ** iteration
+            noise = [chol @ rng.standard_normal(theta.shape) * sigma for _ in range(s.rollouts)]
+            costs = np.array([self._per_waypoint(m.clip(theta + e)) for e in noise])   # (K, N)
+            low, high = costs.min(axis=0), costs.max(axis=0)
+            weights = np.exp(-s.sensitivity * (costs - low) / np.maximum(high - low, 1e-12))
+            weights /= weights.sum(axis=0)
+            delta = np.einsum("kn,knd->nd", weights, np.array(noise))
+            theta = m.clip(theta + smoother @ delta)
+            cost = self.total(theta)
+            self.history.append(cost)
+            if cost < best_cost:
+                free = m.collision_free(theta)
+                if free or not best_free:
+                    best, best_cost, best_free, stale = theta, cost, free, 0
+                    continue
+            stale += 1
+            if best_free and stale >= s.patience:
+                return best, iteration, "converged"
+        return best, s.iterations, "iteration budget spent"
+
+    def _per_waypoint(self, x: np.ndarray) -> np.ndarray:
+        m = self.model
+        over = np.maximum(x - m.upper, 0.0) + np.maximum(m.lower - x, 0.0)
+        return (m.weights.obstacle * m.obstacle_per_waypoint(x) + m.smoothness_per_waypoint(x)
+                + m.weights.limits * np.sum(over * over, axis=1))
