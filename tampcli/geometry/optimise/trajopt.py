@@ -1,7 +1,7 @@
 """TrajOpt (Schulman et al., 2013): sequential convex optimisation with a trust region and penalties.
 
 The objective is the model's smoothness (exactly quadratic) plus `penalty` times the hinge
-max(0, margin - d) of every link-obstacle distance d. Each outer step linearises the distances
+max(0, margin + overshoot - d) of every link-obstacle distance d. Each outer step linearises the distances
 at the current trajectory, d(x + dx) ~ d + g'dx, not only at the waypoints but along every
 segment between them (sampled `continuous_step` apart, the term shared by the segment's two ends
 as (1 - u) and u): a trajectory whose waypoints are clear but whose segments cut a corner is
@@ -41,6 +41,9 @@ class TrajOptSettings:
     accept: float = 0.1            # the fraction of the predicted improvement a step must achieve
     continuous_step: float = 0.05  # rad between the distance samples along a segment
     tolerance: float = 1e-4        # a predicted improvement below this (relative) ends a round
+    # m beyond the margin that the hinge aims at: the linearised distance falls a little short of
+    # the true one on curved links, and this keeps the result outside the margin
+    overshoot: float = 0.003
 
 
 def _osqp():
@@ -93,7 +96,8 @@ class TrajOpt(Optimiser):
 
     def _merit(self, x, penalty, terms) -> float:
         m = self.model
-        hinge = sum(max(0.0, m.margin - d) for _, _, d, _ in terms)
+        target = m.margin + self.settings.overshoot
+        hinge = sum(max(0.0, target - d) for _, _, d, _ in terms)
         return m.smoothness(x) + m.limits(x)[0] + penalty * hinge
 
     def _subproblem(self, osqp, sparse, hessian, x, terms, penalty, region):
@@ -113,7 +117,7 @@ class TrajOpt(Optimiser):
             rows.append(k)
             cols.append(size + k)
             vals.append(1.0)
-            lower.append(m.margin - dist)
+            lower.append(m.margin + self.settings.overshoot - dist)
         count = len(terms)
         hinge = sparse.csc_matrix((vals, (rows, cols)), shape=(count, size + count))
         box = sparse.identity(size + count, format="csc")
@@ -128,8 +132,8 @@ class TrajOpt(Optimiser):
         q = np.concatenate([gradient, np.full(count, penalty)])
         solver = osqp.OSQP()
         solver.setup(P=sparse.triu(P, format="csc"), q=q, A=constraints, l=l, u=u, verbose=False,
-                     eps_abs=1e-4, eps_rel=1e-4, max_iter=4000, polish=True)
-        out = solver.solve()
+                     eps_abs=1e-4, eps_rel=1e-4, max_iter=4000, polishing=True)
+        out = solver.solve(raise_error=False)
         # solved, solved inaccurately, or stopped at the iteration cap: the step is judged by the
         # true merit anyway, so an approximate optimum is as good as an exact one
         if out.info.status_val not in (1, 2, 7) or out.x is None or not np.all(np.isfinite(out.x)):

@@ -1,0 +1,162 @@
+"""The trajectory optimisers (tampcli/geometry/optimise): through a box, CHOMP's descent, STOMP's
+seed, failures reported, toppra's timing, and the kitchen example planned with each."""
+import json
+from pathlib import Path
+
+import pytest
+from scenes import CAGED
+
+np = pytest.importorskip("numpy", reason="the optimisers need numpy (the robot extra)")
+pytest.importorskip("pybullet", reason="robot worlds need pybullet (the robot extra)")
+pytest.importorskip("osqp", reason="TrajOpt's QPs need OSQP (the optimise extra: pip install 'tamp[optimise]')")
+
+from click.testing import CliRunner
+
+from tampcli import exitcodes
+from tampcli.cli import cli
+from tampcli.geometry import paths
+from tampcli.geometry.optimise import DESCRIPTIONS, optimiser_class
+from tampcli.geometry.optimise.costs import CostModel, summed_squared_acceleration
+from tampcli.geometry.optimise.stomp import StompSettings
+from tampcli.record import read_run
+
+# A Panda standing on the floor and a 16 cm box in front of it at hand height; the hand swings
+# from one side of the box to the other, and the straight joint-space line goes through it.
+BOX_SCENE = {"version": 1, "name": "box", "robot": {"urdf": "franka_panda/panda.urdf", "base": [0, 0, 0]},
+             "fixed": [{"name": "box", "box": [0.16, 0.16, 0.16], "pose": [0.55, 0.0, 0.45]}]}
+LEFT = (0.5, 0.3, 0.0, -1.9, 0.0, 2.2, 0.8)
+RIGHT = (-0.5, 0.3, 0.0, -1.9, 0.0, 2.2, 0.8)
+KITCHEN = Path(__file__).resolve().parents[2] / "examples" / "kitchen"
+
+
+@pytest.fixture(scope="module")
+def box_world():
+    from tampcli.geometry.scene_file import parse_scene
+    from tampcli.geometry.world import World
+    w = World(parse_scene(json.dumps(BOX_SCENE), "scene.json"))
+    yield w
+    w.close()
+
+
+def _model(world, start, goal, **options):
+    return CostModel(world, world.checker.compile(), start, goal, **options)
+
+
+def _solve(name, model, initial=None, settings=None):
+    optimiser = optimiser_class(name)(settings)
+    optimiser.setup(model, initial)
+    return optimiser, optimiser.solve(10.0)
+
+
+@pytest.mark.parametrize("name", sorted(DESCRIPTIONS))
+def test_a_trajectory_through_a_box_comes_out_free_with_the_margin(box_world, name):
+    with box_world.saved():
+        model = _model(box_world, LEFT, RIGHT)
+        free = box_world.checker.compile()
+        assert not paths.segment_free(free, LEFT, RIGHT)
+        assert model.min_clearance([LEFT]) >= model.margin and model.min_clearance([RIGHT]) >= model.margin
+        _, result = _solve(name, model)
+        assert result.solved, result.status
+        assert result.path[0] == LEFT and result.path[-1] == RIGHT
+        assert paths.first_collision(free, result.path) is None
+        assert result.min_clearance >= model.margin
+        assert model.min_clearance(result.path) == pytest.approx(result.min_clearance)
+        assert result.costs["obstacle"] == 0.0 and result.iterations > 0
+
+
+def test_chomp_cost_falls_monotonically_on_a_convex_case(make_world):
+    """No obstacle near: the objective is the smoothness alone, a convex quadratic; from a bent
+    start every covariant step lowers it, down to the straight line's."""
+    w = make_world(json.dumps({"version": 1, "robot": {"urdf": "franka_panda/panda.urdf"}}))
+    start, goal = (0.5, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8), (-0.5, 0.2, 0.3, -1.6, 0.2, 2.0, 0.4)
+    with w.saved():
+        model = _model(w, start, goal)
+        bent = model.line() + 0.3 * np.sin(np.linspace(0.0, np.pi, model.n))[:, None]
+        assert model.terms(bent)["obstacle"] == 0.0 and model.limits(bent)[0] == 0.0
+        chomp, result = _solve("chomp", model, bent)
+        history = chomp.history
+        assert len(history) > 3
+        assert all(b < a for a, b in zip(history, history[1:]))
+        assert history[-1] == pytest.approx(model.smoothness(model.line()), rel=1e-2)
+        assert result.solved
+
+
+def test_stomp_is_reproducible_for_a_seed_and_not_across_seeds(box_world):
+    with box_world.saved():
+        model = _model(box_world, LEFT, RIGHT)
+        runs = [_solve("stomp", model, settings=StompSettings(seed=seed))[1] for seed in (3, 3, 4)]
+    assert runs[0].solved and runs[0].path == runs[1].path and runs[0].costs == runs[1].costs
+    assert runs[2].path != runs[0].path
+
+
+@pytest.mark.parametrize("name", sorted(DESCRIPTIONS))
+def test_a_query_left_in_collision_is_reported_not_returned(make_world, name):
+    """One joint between two walls: turning either way the hand meets one, so no optimiser frees it."""
+    from tampcli.geometry.motion import MotionPlanner, MotionSettings
+    scene = json.loads(json.dumps(CAGED))
+    scene["robot"]["start"] = {"panda_joint1": 0.0, "panda_joint2": 1.5, "panda_joint4": -0.3}
+    w = make_world(json.dumps(scene))
+    mp = MotionPlanner(w, MotionSettings(planner=name, time_limit=5.0))
+    for _ in range(2):          # the second query starts from a bent line: still nothing
+        assert mp.plan((0.0,), (2.9,)) is None
+        query = mp.queries[-1]
+        assert query.planner == name and not query.solved
+        assert query.status.startswith("still in collision after")
+        assert query.optimisation["optimiser"] == name and query.optimisation["min_clearance"] < 0
+    assert w.conf() == pytest.approx(w.start_conf)
+
+
+def test_an_unknown_smoother_is_a_usage_error():
+    from tampcli.geometry.motion import check_planner
+    from tampcli.lang.errors import UsageError
+    with pytest.raises(UsageError, match="no trajectory optimiser 'rrt'"):
+        check_planner("rrtconnect", "rrt")
+    with pytest.raises(UsageError, match="optimiser already"):
+        check_planner("chomp", "trajopt")
+
+
+def test_toppra_times_an_optimised_path_faster_within_the_limits(box_world):
+    pytest.importorskip("toppra", reason="the time-optimal timing is the optimise extra's (toppra)")
+    from tampcli.geometry.trajectory import best_timing, check_limits, timed
+    with box_world.saved():
+        model = _model(box_world, LEFT, RIGHT)
+        _, result = _solve("trajopt", model)
+        free = box_world.checker.compile()
+        chosen = best_timing(box_world, free, result.path)
+        straight = best_timing(box_world, free, [LEFT, (0.5, 0.3, 0.0, -1.9, 0.0, 2.2, 0.5)])
+    trapezoid = timed(box_world, result.path)
+    assert chosen.motion == {"timing": "toppra"} and chosen.duration < trapezoid.duration / 2
+    v, a = [j.max_velocity for j in box_world.joints], [j.max_acceleration for j in box_world.joints]
+    assert check_limits(chosen, v, a) is None
+    assert chosen.start == LEFT and chosen.end == RIGHT
+    assert straight.motion == {"timing": "trapezoid"}
+
+
+def test_the_smoothness_figure_is_zero_on_a_line_and_grows_with_a_corner():
+    line = [(0.0, 0.0), (0.5, 0.5), (1.0, 1.0)]
+    assert summed_squared_acceleration(line) == pytest.approx(0.0, abs=1e-9)
+    assert summed_squared_acceleration([(0.0, 0.0), (1.0, 0.0), (1.0, 1.0)]) > 1.0
+
+
+def _tamp(*args):
+    result = CliRunner().invoke(cli, [str(a) for a in args], catch_exceptions=False, standalone_mode=False)
+    return result.return_value, result.output
+
+
+@pytest.mark.parametrize("options", [("--motion-planner", "chomp"), ("--motion-planner", "stomp"),
+                                     ("--motion-planner", "trajopt"),
+                                     ("--motion-planner", "rrtconnect", "--smooth", "trajopt")],
+                         ids=["chomp", "stomp", "trajopt", "smooth-trajopt"])
+def test_the_kitchen_plans_with_each_and_the_run_validates(tmp_path, options):
+    pytest.importorskip("ompl", reason="the kitchen's motion streams need OMPL (the robot extra)")
+    run = tmp_path / "run.mcap"
+    code, out = _tamp("plan", KITCHEN / "domain.pddl", KITCHEN / "problem.pddl", "-q", "-o", run,
+                      "--time-limit", "120", *options)
+    assert code == exitcodes.SUCCESS, out
+    code, out = _tamp("validate", run)
+    assert code == exitcodes.SUCCESS and "geometry:" in out, out
+    moves = [m for m in read_run(run).channels["/trajectory"] if m.get("planner")]
+    optimised = [m for m in moves if m.get("optimiser")]
+    assert optimised, [m["planner"] for m in moves]        # the kitchen needs one motion planned
+    assert all(m["optimiser"] == options[-1] and m["iterations"] > 0 and m["min_clearance"] >= 0
+               and set(m["costs"]) == {"smoothness", "obstacle", "limits"} for m in optimised)
