@@ -21,12 +21,12 @@ from .base import Optimiser
 
 @dataclass(frozen=True, slots=True)
 class StompSettings:
-    iterations: int = 60           # updates at most
+    iterations: int = 80           # updates at most
     rollouts: int = 12             # noisy trajectories per update
     noise: float = 0.25            # rad: the largest standard deviation of a waypoint's noise
     decay: float = 0.96            # the noise shrinks by this factor per iteration
     sensitivity: float = 10.0      # h: how sharply low-cost rollouts win
-    patience: int = 5              # iterations without a better free trajectory before it stops
+    patience: int = 10             # iterations without a better free trajectory before it stops
     seed: int = 0
 
 

@@ -132,7 +132,7 @@ class TrajOpt(Optimiser):
         q = np.concatenate([gradient, np.full(count, penalty)])
         solver = osqp.OSQP()
         solver.setup(P=sparse.triu(P, format="csc"), q=q, A=constraints, l=l, u=u, verbose=False,
-                     eps_abs=1e-4, eps_rel=1e-4, max_iter=4000, polishing=True)
+                     eps_abs=1e-3, eps_rel=1e-3, max_iter=1000, polishing=True)
         out = solver.solve(raise_error=False)
         # solved, solved inaccurately, or stopped at the iteration cap: the step is judged by the
         # true merit anyway, so an approximate optimum is as good as an exact one

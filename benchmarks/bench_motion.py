@@ -1,0 +1,303 @@
+"""Motion planners against trajectory optimisers on the robot examples' queries and a cluttered shelf.
+
+    python benchmarks/bench_motion.py [--seeds N] [--shelf-seeds N] [--time-limit S]
+
+Queries:
+* examples: each robot example (kitchen, blocked, clean-and-cook) is planned for every seed with
+  the default planner, and every motion query that the straight segment could not answer is
+  kept with the world as it was (the objects' poses, what the hand held);
+* shelf: a Panda before a two-level shelf with 4 to 8 boxes on its boards (seed-dependent), the
+  hand reaching into the compartments from the front; queries between those configurations and
+  the start whose straight segment collides.
+
+Methods, on every query: RRTConnect with shortcutting (the default planner); CHOMP, STOMP and
+TrajOpt from the straight segment; the three as smoothers of that same RRTConnect path (their
+time is RRTConnect's plus theirs; a smoother that cannot free its result keeps the sampled path,
+which still counts as solved but not smoothed).
+
+Figures per method and query set: success rate, planning time (median, p95), joint-space path
+length, summed squared acceleration (the path resampled to 64 points equally spaced in
+joint-space length and run in unit time: costs.summed_squared_acceleration), the least
+clearance, the share of queries keeping 1 cm of clearance (or the ends' own clearance where an
+end is closer, since the ends are given), and the time-parameterised duration (the timing the
+streams use: the shorter valid of trapezoid and toppra) with each timing's median. Then the
+ratios to RRTConnect and issue 22's targets. Results also go to bench-results/motion.tsv.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import random
+import statistics
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from tampcli import streams  # noqa: E402
+from tampcli.commands.stream_plan import configure_geometry  # noqa: E402
+from tampcli.geometry import paths  # noqa: E402
+from tampcli.geometry.ik import InverseKinematics  # noqa: E402
+from tampcli.geometry.motion import MotionPlanner, MotionSettings  # noqa: E402
+from tampcli.geometry.optimise import DESCRIPTIONS, optimiser_class  # noqa: E402
+from tampcli.geometry.optimise.costs import CostModel, summed_squared_acceleration  # noqa: E402
+from tampcli.geometry.poses import Pose  # noqa: E402
+from tampcli.geometry.scene_file import parse_scene  # noqa: E402
+from tampcli.geometry.trajectory import best_timing, time_optimal, timed  # noqa: E402
+from tampcli.geometry.world import World  # noqa: E402
+
+EXAMPLES = ("kitchen", "blocked", "clean-and-cook")
+OPTIMISERS = tuple(sorted(DESCRIPTIONS))
+CLEARANCE = 0.01          # m: issue 22's clearance target
+FORWARD = (0.0, 0.7071067811865476, 0.0, 0.7071067811865476)   # the tool's z along +x: into the shelf
+
+
+@dataclass
+class Query:
+    family: str
+    scene_text: str               # the scene file's text (a world is built per scene, not per query)
+    snapshot: object              # world.Snapshot: the arm, the objects, what is held
+    start: tuple
+    goal: tuple
+
+
+# --------------------------------------------------------------------------- the queries
+
+def example_queries(example: str, seeds: int, time_limit: float) -> list[Query]:
+    folder = ROOT / "examples" / example
+    text = (folder / "scene.json").read_text()
+    out = []
+    for seed in range(seeds):
+        task = streams.load_task(folder / "domain.pddl", folder / "problem.pddl")
+        configure_geometry(task, {}, seed)
+        geometry = task.code.module.GEOMETRY
+        planner = geometry.planner
+        plan = planner.plan
+
+        def recording(q1, q2, plan=plan, world=geometry.world):
+            free = world.checker.compile()
+            with world.saved():
+                needs_planning = free(q1) and free(q2) and not paths.segment_free(free, q1, q2)
+            if needs_planning:
+                out.append(Query(example, text, world.snapshot(), tuple(q1), tuple(q2)))
+            return plan(q1, q2)
+
+        planner.plan = recording          # this benchmark's own tap on the streams' queries
+        try:
+            streams.solve_task(task, seed=seed, time_limit=time_limit)
+        finally:
+            geometry.close()
+    return out
+
+
+def shelf_scene(seed: int) -> str:
+    rng = random.Random(seed)
+    fixed = [
+        {"name": "pedestal", "box": [0.2, 0.2, 0.7], "pose": [0, 0, 0.35]},
+        {"name": "cabinet", "box": [0.35, 0.9, 0.7], "pose": [0.62, 0, 0.35]},          # the bottom board's stand
+        {"name": "back", "box": [0.02, 0.9, 0.62], "pose": [0.8, 0, 1.01]},
+        {"name": "side-left", "box": [0.35, 0.02, 0.62], "pose": [0.62, 0.45, 1.01]},
+        {"name": "side-right", "box": [0.35, 0.02, 0.62], "pose": [0.62, -0.45, 1.01]},
+        {"name": "shelf", "box": [0.35, 0.9, 0.02], "pose": [0.62, 0, 1.0]},
+        {"name": "top", "box": [0.35, 0.9, 0.02], "pose": [0.62, 0, 1.32]},
+    ]
+    for k in range(4 + seed % 5):
+        level = rng.choice((0.7, 1.01))
+        size = [rng.uniform(0.05, 0.09), rng.uniform(0.05, 0.12), rng.uniform(0.08, 0.2)]
+        fixed.append({"name": f"box{k}", "box": size,
+                      "pose": [rng.uniform(0.55, 0.75), rng.uniform(-0.38, 0.38), level + size[2] / 2]})
+    return json.dumps({"version": 1, "name": f"shelf-{seed}",
+                       "robot": {"urdf": "franka_panda/panda.urdf", "base": [0, 0, 0.7]}, "fixed": fixed})
+
+
+def shelf_queries(seed: int, per_seed: int = 6) -> list[Query]:
+    text = shelf_scene(seed)
+    world = World(parse_scene(text, "shelf.json"))
+    rng = random.Random(seed)
+    try:
+        ik = InverseKinematics(world)
+        free = world.checker.compile()
+        confs = [world.start_conf]
+        for _ in range(60):
+            if len(confs) >= 5:
+                break
+            target = Pose((rng.uniform(0.42, 0.55), rng.uniform(-0.3, 0.3), rng.choice((0.8, 0.88, 1.1, 1.18))), FORWARD)
+            q = ik.solve(target, rng)
+            if q is not None:
+                confs.append(tuple(q))
+        out = []
+        pairs = [(a, b) for i, a in enumerate(confs) for b in confs[i + 1:]]
+        rng.shuffle(pairs)
+        with world.saved():
+            for a, b in pairs:
+                if len(out) >= per_seed:
+                    break
+                if free(a) and free(b) and not paths.segment_free(free, a, b):
+                    out.append(Query("shelf", text, world.snapshot(), a, b))
+        return out
+    finally:
+        world.close()
+
+
+# --------------------------------------------------------------------------- the methods
+
+def measure(world, query: Query, time_limit: float, seed: int) -> dict[str, dict]:
+    """Every method on one query: name -> {solved, seconds, path}."""
+    out = {}
+    world.restore(query.snapshot)
+    rrt = MotionPlanner(world, MotionSettings(planner="rrtconnect", time_limit=time_limit), seed=seed)
+    begin = time.perf_counter()
+    sampled = rrt.plan(query.start, query.goal)
+    rrt_seconds = time.perf_counter() - begin
+    out["rrtconnect"] = {"solved": sampled is not None, "seconds": rrt_seconds, "path": sampled}
+    for name in OPTIMISERS:
+        world.restore(query.snapshot)
+        planner = MotionPlanner(world, MotionSettings(planner=name, time_limit=time_limit), seed=seed)
+        begin = time.perf_counter()
+        path = planner.plan(query.start, query.goal)
+        out[name] = {"solved": path is not None, "seconds": time.perf_counter() - begin, "path": path}
+        world.restore(query.snapshot)
+        smoothed, seconds, changed = sampled, rrt_seconds, False
+        if sampled is not None:
+            with world.saved():
+                free = world.checker.compile()
+                model = CostModel(world, free, query.start, query.goal)
+                cls = optimiser_class(name)
+                optimiser = cls(cls.Settings(seed=seed) if name == "stomp" else None)
+                optimiser.setup(model, model.resample(sampled))
+                result = optimiser.solve(time_limit)
+                seconds += result.seconds
+                if result.solved:
+                    smoothed, changed = result.path, True
+        out[f"rrtconnect+{name}"] = {"solved": sampled is not None, "seconds": seconds, "path": smoothed,
+                                     "smoothed": changed}
+    world.restore(query.snapshot)
+    with world.saved():
+        free = world.checker.compile()
+        model = CostModel(world, free, query.start, query.goal)
+        ends = min(model.min_clearance([query.start]), model.min_clearance([query.goal]))
+        for row in out.values():
+            path = row["path"]
+            if path is None:
+                continue
+            row["length"] = paths.path_length(path)
+            row["ssa"] = summed_squared_acceleration(path)
+            row["clearance"] = model.min_clearance(path)
+            row["clear_ok"] = row["clearance"] >= min(CLEARANCE, ends - 1e-4)
+            chosen = best_timing(world, free, path, None if world.attachment is None else world.attachment)
+            row["duration"], row["timing"] = chosen.duration, chosen.motion["timing"]
+            row["trapezoid"] = timed(world, path).duration
+            optimal = time_optimal(path, world.joint_names, [j.max_velocity for j in world.joints],
+                                   [j.max_acceleration for j in world.joints]) if len(path) > 2 else None
+            row["toppra"] = optimal.duration if optimal is not None else row["trapezoid"]
+    return out
+
+
+# --------------------------------------------------------------------------- the report
+
+def _p95(values):
+    values = sorted(values)
+    return values[min(len(values) - 1, round(0.95 * (len(values) - 1)))] if values else float("nan")
+
+
+def summarise(rows: list[dict]) -> dict:
+    solved = [r for r in rows if r["solved"]]
+    med = (lambda key: statistics.median(r[key] for r in solved) if solved else float("nan"))
+    return {"queries": len(rows), "success": len(solved) / len(rows) if rows else float("nan"),
+            "time_median": statistics.median(r["seconds"] for r in rows) if rows else float("nan"),
+            "time_p95": _p95([r["seconds"] for r in rows]),
+            "length": med("length"), "ssa": med("ssa"), "clearance": med("clearance"),
+            "clearance_min": min((r["clearance"] for r in solved), default=float("nan")),
+            "clear_ok": sum(r["clear_ok"] for r in solved) / len(solved) if solved else float("nan"),
+            "duration": med("duration"), "trapezoid": med("trapezoid"), "toppra": med("toppra"),
+            "toppra_kept": sum(r["timing"] == "toppra" for r in solved) / len(solved) if solved else float("nan"),
+            "smoothed": (sum(r.get("smoothed", False) for r in solved) / len(solved)) if solved else float("nan")}
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", type=int, default=20, help="seeds of each robot example")
+    parser.add_argument("--shelf-seeds", type=int, default=10)
+    parser.add_argument("--time-limit", type=float, default=2.0, help="seconds per query and method")
+    parser.add_argument("--examples", default=",".join(EXAMPLES))
+    args = parser.parse_args(argv)
+
+    queries: list[Query] = []
+    for example in args.examples.split(","):
+        if example:
+            queries += example_queries(example, args.seeds, 60.0)
+    for seed in range(args.shelf_seeds):
+        queries += shelf_queries(seed)
+    families = sorted({q.family for q in queries})
+    print(f"{len(queries)} queries: " + ", ".join(f"{f} {sum(q.family == f for q in queries)}" for f in families))
+
+    results: dict[tuple[str, str], list[dict]] = {}
+    worlds: dict[str, World] = {}
+    try:
+        for k, query in enumerate(queries):
+            world = worlds.get(query.scene_text)
+            if world is None:
+                world = worlds[query.scene_text] = World(parse_scene(query.scene_text, "scene.json"))
+            for method, row in measure(world, query, args.time_limit, seed=k).items():
+                results.setdefault((query.family, method), []).append(row)
+    finally:
+        for world in worlds.values():
+            world.close()
+
+    methods = ["rrtconnect", *OPTIMISERS, *(f"rrtconnect+{n}" for n in OPTIMISERS)]
+    groups = [*(("examples" if f != "shelf" else f) for f in families)]
+    table = []
+    for group in dict.fromkeys(groups):
+        for method in methods:
+            rows = [r for (f, m), rs in results.items() if m == method and (f == group or (group == "examples" and f != "shelf")) for r in rs]
+            table.append((group, method, summarise(rows)))
+    header = ("set", "method", "queries", "success", "time med s", "time p95 s", "length rad", "sum acc^2",
+              "clearance med m", "clearance min m", ">=1cm", "duration s", "trapezoid s", "toppra s", "toppra kept")
+    print("\t".join(header))
+    lines = []
+    for group, method, s in table:
+        cells = (group, method, s["queries"], f"{s['success']:.0%}", f"{s['time_median']:.3f}", f"{s['time_p95']:.3f}",
+                 f"{s['length']:.2f}", f"{s['ssa']:.1f}", f"{s['clearance']:.3f}", f"{s['clearance_min']:.3f}",
+                 f"{s['clear_ok']:.0%}", f"{s['duration']:.2f}", f"{s['trapezoid']:.2f}", f"{s['toppra']:.2f}",
+                 f"{s['toppra_kept']:.0%}")
+        lines.append("\t".join(str(c) for c in cells))
+        print(lines[-1])
+    print("\nratios to rrtconnect (per set): sum acc^2 rrt / method, time method / rrt, duration method / rrt")
+    met = True
+    by = {(g, m): s for g, m, s in table}
+    for group in dict.fromkeys(groups):
+        base = by[(group, "rrtconnect")]
+        for method in methods[1:]:
+            s = by[(group, method)]
+            print(f"  {group:9s} {method:20s} acc {base['ssa'] / s['ssa'] if s['ssa'] else float('inf'):7.1f}x  "
+                  f"time {s['time_median'] / base['time_median']:6.2f}x  duration {s['duration'] / base['duration']:5.2f}x"
+                  f"  smoothed {s['smoothed']:.0%}" if "+" in method else
+                  f"  {group:9s} {method:20s} acc {base['ssa'] / s['ssa'] if s['ssa'] else float('inf'):7.1f}x  "
+                  f"time {s['time_median'] / base['time_median']:6.2f}x  duration {s['duration'] / base['duration']:5.2f}x")
+    print("\ntargets (issue 22):")
+    for group in dict.fromkeys(groups):
+        base = by[(group, "rrtconnect")]
+        for name in OPTIMISERS:
+            s = by[(group, f"rrtconnect+{name}")]
+            ok = (base["ssa"] / s["ssa"] >= 5 if s["ssa"] else True) and s["clear_ok"] >= 0.95 \
+                and s["time_median"] <= 2 * base["time_median"]
+            met &= ok
+            print(f"  {group}: smoother {name}: acc {base['ssa'] / s['ssa'] if s['ssa'] else float('inf'):.1f}x (>= 5x), "
+                  f">= 1 cm on {s['clear_ok']:.0%} (>= 95%), time {s['time_median'] / base['time_median']:.2f}x (<= 2x): "
+                  f"{'met' if ok else 'MISSED'}")
+        if group == "examples":
+            s = by[(group, "trajopt")]
+            met &= s["success"] >= 0.9
+            print(f"  examples: trajopt from the straight segment solves {s['success']:.0%} (>= 90%): "
+                  f"{'met' if s['success'] >= 0.9 else 'MISSED'}")
+    out = ROOT / "bench-results"
+    out.mkdir(exist_ok=True)
+    (out / "motion.tsv").write_text("\t".join(header) + "\n" + "\n".join(lines) + "\n")
+    return 0 if met else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
