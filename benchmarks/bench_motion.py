@@ -174,6 +174,12 @@ def measure(world, query: Query, time_limit: float, seed: int) -> dict[str, dict
                     smoothed, changed = result.path, True
         out[f"rrtconnect+{name}"] = {"solved": sampled is not None, "seconds": seconds, "path": smoothed,
                                      "smoothed": changed}
+    add_figures(world, query, out)
+    return out
+
+
+def add_figures(world, query: Query, out: dict[str, dict]) -> None:
+    """Each solved row's length, smoothness, clearance and durations, measured the same way."""
     world.restore(query.snapshot)
     with world.saved():
         free = world.checker.compile()
@@ -183,17 +189,63 @@ def measure(world, query: Query, time_limit: float, seed: int) -> dict[str, dict
             path = row["path"]
             if path is None:
                 continue
+            if row.pop("check", False):       # a peer's answer: tamp's checker has the last word
+                row["solved"] = (row["solved"] and paths.first_collision(free, path) is None
+                                 and all(world.within_limits(q, 1e-6) for q in path))
+                if not row["solved"]:
+                    continue
             row["length"] = paths.path_length(path)
             row["ssa"] = summed_squared_acceleration(path)
             row["clearance"] = model.min_clearance(path)
             row["clear_ok"] = row["clearance"] >= min(CLEARANCE, ends - 1e-4)
-            chosen = best_timing(world, free, path, None if world.attachment is None else world.attachment)
+            chosen = best_timing(world, free, path, world.attachment)
             row["duration"], row["timing"] = chosen.duration, chosen.motion["timing"]
             row["trapezoid"] = timed(world, path).duration
             optimal = time_optimal(path, world.joint_names, [j.max_velocity for j in world.joints],
                                    [j.max_acceleration for j in world.joints]) if len(path) > 2 else None
             row["toppra"] = optimal.duration if optimal is not None else row["trapezoid"]
+
+
+# --------------------------------------------------------------------------- Drake, a peer
+
+def drake_query(world, query: Query) -> dict:
+    """What peer_drake.py needs of a query: the robot, every obstacle where it stands, what is held."""
+    from tampcli.geometry.scene import Box, Cylinder
+    from tampcli.geometry.world import PARKING
+
+    def shape(body) -> dict:
+        if isinstance(body.shape, Box):
+            return {"box": list(body.shape.size)}
+        if isinstance(body.shape, Cylinder):
+            return {"cylinder": {"radius": body.shape.radius, "height": body.shape.height}}
+        raise ValueError(f"{body.name}: a mesh body, which the Drake peer does not rebuild")
+
+    world.restore(query.snapshot)
+    held = world.attachment
+    bodies = []
+    for body in world.scene.bodies:
+        pose = world.pose(body.name)
+        if (held is not None and body.name == held.body) or abs(pose.position[2]) > PARKING / 2:
+            continue
+        bodies.append({**shape(body), "pose": pose.to_json()})
+    robot = world.scene.robot
+    out = {"urdf": str(robot.urdf), "urdf_dir": str(Path(robot.urdf).parent), "base_link": world.link_names[-1],
+           "base": robot.base.to_json(), "bodies": bodies, "joint_names": list(world.joint_names),
+           "fixed_joints": dict(zip(robot.gripper.joints, robot.gripper.open)),
+           "start": list(query.start), "goal": list(query.goal), "held": None}
+    if held is not None:
+        out["held"] = {**shape(world.scene.body(held.body)), "link": held.link, "pose": held.object_in_link.to_json()}
     return out
+
+
+def run_drake(python: str, worlds: dict, queries: list[Query]) -> list[dict]:
+    import subprocess
+    import tempfile
+    with tempfile.TemporaryDirectory() as folder:
+        asked, answered = Path(folder) / "queries.json", Path(folder) / "results.json"
+        asked.write_text(json.dumps([drake_query(worlds[q.scene_text], q) for q in queries]))
+        subprocess.run([python, str(ROOT / "benchmarks" / "peer_drake.py"), str(asked), str(answered)], check=True)
+        return json.loads(answered.read_text())
 
 
 # --------------------------------------------------------------------------- the report
@@ -223,6 +275,9 @@ def main(argv=None) -> int:
     parser.add_argument("--shelf-seeds", type=int, default=10)
     parser.add_argument("--time-limit", type=float, default=2.0, help="seconds per query and method")
     parser.add_argument("--examples", default=",".join(EXAMPLES))
+    parser.add_argument("--drake-python", default=None, metavar="PYTHON",
+                        help="a Python with `drake` installed: run Drake's KinematicTrajectoryOptimization "
+                             "(peer_drake.py) on the same queries")
     args = parser.parse_args(argv)
 
     queries: list[Query] = []
@@ -243,11 +298,19 @@ def main(argv=None) -> int:
                 world = worlds[query.scene_text] = World(parse_scene(query.scene_text, "scene.json"))
             for method, row in measure(world, query, args.time_limit, seed=k).items():
                 results.setdefault((query.family, method), []).append(row)
+        if args.drake_python:
+            for query, answer in zip(queries, run_drake(args.drake_python, worlds, queries)):
+                row = {"solved": answer["solved"], "seconds": answer["seconds"],
+                       "path": [tuple(q) for q in answer["path"]] if answer["path"] else None, "check": True}
+                add_figures(worlds[query.scene_text], query, {"drake": row})
+                results.setdefault((query.family, "drake"), []).append(row)
     finally:
         for world in worlds.values():
             world.close()
 
     methods = ["rrtconnect", *OPTIMISERS, *(f"rrtconnect+{n}" for n in OPTIMISERS)]
+    if args.drake_python:
+        methods.append("drake")
     groups = [*(("examples" if f != "shelf" else f) for f in families)]
     table = []
     for group in dict.fromkeys(groups):

@@ -12,9 +12,10 @@ It knows nothing of the symbolic planners; tampcli.streams calls its streams lik
     placements   stable placements on surfaces and in regions
     ik           verified inverse kinematics from several seeds
     paths        straight joint-space segments at a resolution, shortcutting
-    motion       OMPL motion planning, every geometric planner of the bindings by name
+    motion       OMPL motion planning, every geometric planner of the bindings by name, and the optimisers
+    optimise     trajectory optimisation: CHOMP, STOMP, TrajOpt over one cost model (docs/motion.md)
     approach     the pre-grasp <-> grasp motion of a pick or a place
-    trajectory   time parameterisation under velocity and acceleration limits
+    trajectory   time parameterisation under velocity and acceleration limits (trapezoid, toppra)
     checks       trajectory collision checks (for streams and tamp validate), reachability
     streams      the PDDLStream streams over a scene (sample-pose, inverse-kinematics, ...)
 
