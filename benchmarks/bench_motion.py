@@ -42,7 +42,7 @@ from tampcli.commands.stream_plan import configure_geometry  # noqa: E402
 from tampcli.geometry import paths  # noqa: E402
 from tampcli.geometry.ik import InverseKinematics  # noqa: E402
 from tampcli.geometry.motion import MotionPlanner, MotionSettings  # noqa: E402
-from tampcli.geometry.optimise import DESCRIPTIONS, optimiser_class  # noqa: E402
+from tampcli.geometry.optimise import DESCRIPTIONS, make_optimiser  # noqa: E402
 from tampcli.geometry.optimise.costs import CostModel, summed_squared_acceleration  # noqa: E402
 from tampcli.geometry.poses import Pose  # noqa: E402
 from tampcli.geometry.scene_file import parse_scene  # noqa: E402
@@ -165,8 +165,7 @@ def measure(world, query: Query, time_limit: float, seed: int) -> dict[str, dict
             with world.saved():
                 free = world.checker.compile()
                 model = CostModel(world, free, query.start, query.goal)
-                cls = optimiser_class(name)
-                optimiser = cls(cls.Settings(seed=seed) if name == "stomp" else None)
+                optimiser = make_optimiser(name, seed)
                 optimiser.setup(model, model.resample(sampled))
                 result = optimiser.solve(time_limit)
                 seconds += result.seconds

@@ -238,14 +238,12 @@ class MotionPlanner:
         """One optimiser run from the straight segment (initial None) or from a path."""
         import numpy as np
 
-        from .optimise import optimiser_class
+        from .optimise import make_optimiser
         from .optimise.costs import CostModel
         s = self.settings
         model = CostModel(self.world, free, start, goal, s.waypoints, s.margin, resolution=s.resolution)
-        cls = optimiser_class(name)
         attempt = len(self.queries)
-        settings = cls.Settings(seed=self.seed + attempt) if name == "stomp" else cls.Settings()
-        optimiser = cls(settings)
+        optimiser = make_optimiser(name, self.seed + attempt)
         if initial is not None:
             initial = model.resample(initial)
         elif (start, goal) in self._failed_ends:   # the straight start failed before: bend it

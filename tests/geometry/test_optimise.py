@@ -81,6 +81,20 @@ def test_chomp_cost_falls_monotonically_on_a_convex_case(make_world):
         assert result.solved
 
 
+def test_trajopt_learns_the_self_collision_the_check_finds(make_world):
+    """No obstacle: the straight line folds the hand into the arm's base, which the cost model
+    does not measure until the final check names the pair; then TrajOpt pushes it apart."""
+    w = make_world(json.dumps({"version": 1, "robot": {"urdf": "franka_panda/panda.urdf"}}))
+    start, goal = (1.29, -1.82, 1.92, -1.48, -2.39, 0.38, 0.89), (2.22, -0.81, 2.84, -2.83, 2.1, 1.46, -2.48)
+    with w.saved():
+        model = _model(w, start, goal)
+        assert not paths.segment_free(w.checker.compile(), start, goal)
+        _, result = _solve("trajopt", model)
+        assert result.solved, result.status
+        assert model.self_pairs
+        assert paths.first_collision(w.checker.compile(), result.path) is None
+
+
 def test_stomp_is_reproducible_for_a_seed_and_not_across_seeds(box_world):
     with box_world.saved():
         model = _model(box_world, LEFT, RIGHT)

@@ -31,3 +31,11 @@ def optimiser_class(name: str):
         from .trajopt import TrajOpt
         return TrajOpt
     raise KeyError(name)
+
+
+def make_optimiser(name: str, seed: int = 0):
+    """An optimiser of that name with its default settings, seeded if it draws random numbers."""
+    from dataclasses import fields
+    cls = optimiser_class(name)
+    seeded = any(f.name == "seed" for f in fields(cls.Settings))
+    return cls(cls.Settings(seed=seed) if seeded else None)

@@ -4,6 +4,8 @@
 (the straight line when none is given, or a sampled path resampled to the model's waypoints);
 `solve(time_limit)` runs until the method converges, its iteration budget is spent or the time
 is up, and returns a `Result`: solved when the final path is free at the checker's resolution.
+If that check finds the arm against itself, the method runs on (twice at most) from where it
+stopped with that link pair measured.
 Nothing is printed or written: a failure is a `Result` that says so.
 """
 from __future__ import annotations
@@ -36,6 +38,7 @@ class Optimiser:
         self.model = model
         self.initial = model.line() if initial is None else model.clip(np.array(initial, float))
         self.history = []
+        self._measured = set(model.self_pairs)
 
     def clear(self):
         self.model, self.initial, self.history = None, None, []
@@ -44,8 +47,17 @@ class Optimiser:
         if self.model is None:
             raise RuntimeError(f"{self.name}: solve() before setup()")
         begin = time.perf_counter()
-        x, iterations, status = self._run(begin + time_limit)
+        deadline = begin + time_limit
+        x, iterations, status = self._run(deadline)
         solved = x is not None and self.model.collision_free(x)
+        for _ in range(2):         # the check found the arm against itself: go on with that pair measured
+            if solved or x is None or not self.model.self_pairs - self._measured or time.perf_counter() > deadline:
+                break
+            self._measured = set(self.model.self_pairs)
+            self.initial = x
+            x, more, status = self._run(deadline)
+            iterations += more
+            solved = self.model.collision_free(x)
         if not solved:
             status = f"still in collision after {iterations} iterations" + (f" ({status})" if status else "")
         return self.model.result(self.name, x, solved, status or "converged", iterations,

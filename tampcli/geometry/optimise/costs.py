@@ -13,6 +13,9 @@ equal steps, so the finite differences are velocities and accelerations of that 
   is the contact normal through the link's point Jacobian (calculateJacobian). CHOMP and STOMP
   use CHOMP's smoothed hinge of the distance; TrajOpt the hinge itself (`hinge_terms`).
 * Joint limits: the squared excursion beyond them (the optimisers also clip to them).
+* Self-collision: measuring every pair of the arm's links would cost more than all the rest, so
+  a pair is measured only once the final check has found it in contact (`collision_free` learns
+  it); TrajOpt's next penalty round then pushes it apart.
 
 The links of the first moving part (Panda's link 1) only turn about the mount's axis, so their
 distance to the fixed bodies is left out: it cannot change, and the mount touches the table.
@@ -64,6 +67,7 @@ class Result:
 
 
 HELD = -2           # the pair's first member when it is the held object
+SELF = -100         # a self-collision pair's second member: SELF - the other link
 
 
 class CostModel:
@@ -179,6 +183,7 @@ class CostModel:
         moving = [j for j in sorted(w.link_names) if j >= 0 and w.joint_info_raw(j)[2] != p.JOINT_FIXED]
         self._dof_joints = moving
         self._columns = [moving.index(j) for j in w.joint_indices]
+        self.self_pairs: set[tuple[int, int]] = set()
         self.queries = 0
 
     def _set(self, q: Sequence[float]):
@@ -209,6 +214,11 @@ class CostModel:
                     key = (HELD, bid)
                     if key not in nearest or c[8] < nearest[key][8]:
                         nearest[key] = c
+        for a, b in self.self_pairs:
+            for c in p.getClosestPoints(rid, rid, reach, linkIndexA=a, linkIndexB=b, physicsClientId=cid):
+                key = (a, SELF - b)
+                if key not in nearest or c[8] < nearest[key][8]:
+                    nearest[key] = c
         if not gradients:
             return [Contact(c[8], None, key) for key, c in nearest.items()]
         joint_values = None
@@ -217,12 +227,17 @@ class CostModel:
             if joint_values is None:
                 joint_values = [s[0] for s in p.getJointStates(rid, self._dof_joints, physicsClientId=cid)]
             link = self.world.ee_link if key[0] == HELD else key[0]
-            out.append(Contact(c[8], self._gradient(link, c[5], c[7], joint_values), key))
+            gradient = self._gradient(link, c[5], c[7], joint_values)
+            if key[1] <= SELF:                  # both ends move: the other link's point moves against the normal
+                gradient = gradient - self._gradient(SELF - key[1], c[6], c[7], joint_values)
+            out.append(Contact(c[8], gradient, key))
         return out
 
     def _gradient(self, link: int, point, normal_on_b, joint_values) -> np.ndarray:
         """d distance / d q: the normal (from the obstacle to the link) through the point's Jacobian."""
         p, rid, cid = self._p, self._rid, self._cid
+        if link not in self._moving:
+            return np.zeros(self.dof)
         s = p.getLinkState(rid, link, computeForwardKinematics=1, physicsClientId=cid)
         inv_pos, inv_orn = p.invertTransform(s[0], s[1])     # calculateJacobian's frame: the link's centre of mass
         local, _ = p.multiplyTransforms(inv_pos, inv_orn, point, (0, 0, 0, 1))
@@ -284,15 +299,27 @@ class CostModel:
         return {"smoothness": self.smoothness(x), "obstacle": obstacle, "limits": self.limits(x)[0]}
 
     def collision_free(self, x: np.ndarray) -> bool:
-        return paths.first_collision(self.free, self.as_path(x), self.resolution) is None
+        """The checker's verdict on the whole path; a self-collision it finds is measured from now on."""
+        q = paths.first_collision(self.free, self.as_path(x), self.resolution)
+        if q is None:
+            return True
+        p, rid, cid = self._p, self._rid, self._cid
+        self._set(q)
+        p.performCollisionDetection(physicsClientId=cid)
+        for c in p.getContactPoints(rid, rid, physicsClientId=cid):
+            if c[8] < -self.world.checker.tolerance:
+                self.self_pairs.add((c[3], c[4]))
+        return False
 
     def min_clearance(self, path: Sequence[Sequence[float]]) -> float:
-        """The smallest signed distance along the path at the resolution, capped at margin + look-ahead."""
+        """The smallest signed distance to an obstacle along the path at the resolution, capped at
+    margin + look-ahead."""
         reach = self.margin + self.lookahead
         out = reach
         for q in paths.interpolate(path, self.resolution):
             for c in self.contacts(q, False, reach):
-                out = min(out, c.distance)
+                if c.pair[1] > SELF:          # obstacles only: the arm's own links are not clearance
+                    out = min(out, c.distance)
         return out
 
     def result(self, optimiser: str, x: np.ndarray | None, solved: bool, status: str, iterations: int,

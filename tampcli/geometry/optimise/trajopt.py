@@ -36,7 +36,7 @@ class TrajOptSettings:
     penalty: float = 20.0          # the hinge's first weight
     penalty_growth: float = 10.0
     penalty_rounds: int = 3
-    trust_region: float = 0.2      # rad: the first bound on any joint's move per step
+    trust_region: float = 0.4      # rad: the first bound on any joint's move per step
     min_trust_region: float = 1e-3
     accept: float = 0.1            # the fraction of the predicted improvement a step must achieve
     continuous_step: float = 0.05  # rad between the distance samples along a segment
@@ -132,7 +132,7 @@ class TrajOpt(Optimiser):
         q = np.concatenate([gradient, np.full(count, penalty)])
         solver = osqp.OSQP()
         solver.setup(P=sparse.triu(P, format="csc"), q=q, A=constraints, l=l, u=u, verbose=False,
-                     eps_abs=1e-3, eps_rel=1e-3, max_iter=1000, polishing=True)
+                     eps_abs=1e-3, eps_rel=1e-3, max_iter=1000, polishing=False)
         out = solver.solve(raise_error=False)
         # solved, solved inaccurately, or stopped at the iteration cap: the step is judged by the
         # true merit anyway, so an approximate optimum is as good as an exact one
