@@ -227,8 +227,11 @@ def drake_query(world, query: Query) -> dict:
         if (held is not None and body.name == held.body) or abs(pose.position[2]) > PARKING / 2:
             continue
         bodies.append({**shape(body), "pose": pose.to_json()})
+    with world.saved():
+        model = CostModel(world, world.checker.compile(), query.start, query.goal)
+        ends = min(model.min_clearance([query.start]), model.min_clearance([query.goal]))
     robot = world.scene.robot
-    out = {"urdf": str(robot.urdf), "urdf_dir": str(Path(robot.urdf).parent), "base_link": world.link_names[-1],
+    out = {"min_distance": max(5e-4, min(CLEARANCE, ends - 1e-3)), "urdf": str(robot.urdf), "urdf_dir": str(Path(robot.urdf).parent), "base_link": world.link_names[-1],
            "base": robot.base.to_json(), "bodies": bodies, "joint_names": list(world.joint_names),
            "fixed_joints": dict(zip(robot.gripper.joints, robot.gripper.open)),
            "start": list(query.start), "goal": list(query.goal), "held": None}

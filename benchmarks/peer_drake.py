@@ -8,7 +8,7 @@ the boxes and cylinders where the snapshot has them, a held object on the end-ef
 excluded from colliding with the robot), and solved as Drake's manipulation notes do: a B-spline
 of 10 control points, duration and path-length costs, position and velocity bounds, the ends
 fixed at rest; first without collisions from the straight line, then again with a minimum
-distance of 1 mm at 25 points along the path. Each result is the spline sampled at 64 points;
+distance at 48 points inside the path (1 cm, or less where an end is closer: the ends are given). Each result is the spline sampled at 64 points;
 bench_motion.py checks it with tamp's own collision checker.
 """
 from __future__ import annotations
@@ -37,7 +37,7 @@ from pydrake.all import (
 )
 
 CONTROL_POINTS = 10
-COLLISION_SAMPLES = 25
+COLLISION_SAMPLES = 50
 SAMPLES = 64
 
 
@@ -118,8 +118,9 @@ def solve(query: dict) -> dict:
     prog.SetInitialGuess(trajopt.control_points(), guess)
     result = Solve(prog)
     trajopt.SetInitialGuess(trajopt.ReconstructTrajectory(result))
-    constraint = MinimumDistanceLowerBoundConstraint(plant, 0.001, plant_context, None, 0.01)
-    for s in np.linspace(0, 1, COLLISION_SAMPLES):
+    bound = query["min_distance"]
+    constraint = MinimumDistanceLowerBoundConstraint(plant, bound, plant_context, None, bound + 0.01)
+    for s in np.linspace(0, 1, COLLISION_SAMPLES)[1:-1]:
         trajopt.AddPathPositionConstraint(constraint, s)
     result = Solve(prog)
     seconds = time.perf_counter() - begin
