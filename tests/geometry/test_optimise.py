@@ -129,6 +129,17 @@ def test_an_unknown_smoother_is_a_usage_error():
         check_planner("chomp", "trajopt")
 
 
+@pytest.mark.parametrize("options, words", [(("--smooth", "rrt"), "no trajectory optimiser 'rrt'"),
+                                            (("--motion-planner", "stomp", "--smooth", "chomp"), "optimiser already")])
+def test_smoothing_options_that_cannot_work_are_usage_errors(capsys, options, words):
+    from tampcli.cli import main
+    with pytest.raises(SystemExit) as exit_info:
+        main(["plan", str(KITCHEN / "domain.pddl"), str(KITCHEN / "problem.pddl"), *options])
+    assert exit_info.value.code == exitcodes.USAGE_ERROR
+    err = capsys.readouterr().err
+    assert words in err and "Traceback" not in err
+
+
 def test_toppra_times_an_optimised_path_faster_within_the_limits(box_world):
     pytest.importorskip("toppra", reason="the time-optimal timing is the optimise extra's (toppra)")
     from tampcli.geometry.trajectory import best_timing, check_limits, timed
