@@ -2,6 +2,7 @@
 (an input error, a bug, Ctrl-C or SIGTERM); tampcli/exitcodes.py has the codes."""
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import sys
@@ -9,8 +10,38 @@ import sys
 from .. import exitcodes
 from ..console import echo
 
+# Every pass over a formula recurses, a few frames per level of nesting: room for the deepest
+# text the parser accepts (tampcli/lang/parser.py MAX_NESTING), whatever the pass
+RECURSION_LIMIT = 20_000
+
+_interrupted_frames: list = []      # what a signal interrupted, kept alive until the process ends
+_held: list = []                    # the signals that arrived inside held_signals(), while it lasts
+
+
+@contextlib.contextmanager
+def held_signals():
+    """Ctrl-C and SIGTERM wait until the block ends: the outputs of a plan that was found (and
+    printed) are written whole. Returns the list of signals that arrived meanwhile."""
+    _held.append([])
+    try:
+        yield _held[-1]
+    finally:
+        _held.pop()
+
 
 def _terminate_as_interrupt(signum, frame):
+    if _held:                       # outputs being written: they finish first, then the process ends
+        _held[-1].append(signum)
+        _interrupted_frames.append(frame)
+        return
+    # The interrupted frames hold the search's open list and closed set (GBs in a long run).
+    # Kept, they are not freed object by object (seconds) while the exception unwinds; the
+    # process ends with os._exit once its outputs are written (run_to_exit). No garbage
+    # collection either: each would walk all of it again, for the little work that is left.
+    import gc
+
+    gc.disable()
+    _interrupted_frames.append(frame)
     raise KeyboardInterrupt
 
 
@@ -20,15 +51,22 @@ def run_to_exit(command, argv: list[str]) -> None:
     --debug (or TAMP_DEBUG set) errors are raised with their traceback instead."""
     # SIGTERM (`timeout`, a batch system, a CI runner) ends a command as Ctrl-C does: an anytime
     # search stops with its best plan and writes its outputs; nothing is left half-written
-    try:
-        previous = signal.signal(signal.SIGTERM, _terminate_as_interrupt)
-    except ValueError:              # not the main thread: signals are not ours to handle
-        previous = None
+    previous = {}
+    for signum in (signal.SIGTERM, signal.SIGINT):
+        try:
+            previous[signum] = signal.signal(signum, _terminate_as_interrupt)
+        except ValueError:          # not the main thread: signals are not ours to handle
+            break
+    sys.setrecursionlimit(max(sys.getrecursionlimit(), RECURSION_LIMIT))
     try:
         code = _run(command, argv)
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+    if _interrupted_frames:         # the outputs are written: end now, without freeing memory
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
     sys.exit(code)
 
 

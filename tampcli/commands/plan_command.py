@@ -11,9 +11,43 @@ from __future__ import annotations
 import click
 
 from ..streams.algorithms import ALGORITHMS
-from .output_path import OutputPath
+from .output_path import OutputPath, refuse_overwriting
 
 DEFAULT_PLANNER = "lama-first"
+MAX_TIME_LIMIT = 10 ** 9            # seconds (31 years): the alarm clock takes no more
+MAX_MEMORY_LIMIT = 2 ** 50          # bytes (1 PiB): more than any machine's address space holds
+
+
+class Seconds(click.ParamType):
+    """A time limit: a positive finite number of seconds (nan, inf or 1e308 are refused, not run)."""
+    name = "seconds"
+
+    def convert(self, value, param, ctx):
+        import math
+
+        try:
+            seconds = float(value)
+        except (TypeError, ValueError):
+            self.fail(f"{value!r} is not a number of seconds", param, ctx)
+        if not math.isfinite(seconds) or not 0 < seconds <= MAX_TIME_LIMIT:
+            self.fail(f"{value!r}: give a number of seconds above 0 and at most {MAX_TIME_LIMIT:,}", param, ctx)
+        return seconds
+
+
+class MemorySize(click.ParamType):
+    """A memory limit as written (4G, 500M; MiB without a unit), checked while the command line is read."""
+    name = "size"
+
+    def convert(self, value, param, ctx):
+        from ..search.limits import parse_memory
+
+        try:
+            size = parse_memory(value)
+        except ValueError as exc:
+            self.fail(str(exc), param, ctx)
+        if not 0 < size <= MAX_MEMORY_LIMIT:
+            self.fail(f"{value!r}: give a size above 0 and at most 1024T", param, ctx)
+        return value
 
 
 @click.command("plan")
@@ -30,9 +64,9 @@ DEFAULT_PLANNER = "lama-first"
               help="Weight of h in wastar / lazy-wastar (default 5) or astar (default 1).")
 @click.option("--preferred/--no-preferred", default=None,
               help="Use the heuristics' preferred operators (configurations choose for themselves).")
-@click.option("--time-limit", type=click.FloatRange(min=0, min_open=True), default=None, metavar="SECONDS",
+@click.option("--time-limit", type=Seconds(), default=None, metavar="SECONDS",
               help="Wall-clock limit for the whole command (parse, ground and search).")
-@click.option("--memory-limit", default=None, metavar="SIZE",
+@click.option("--memory-limit", type=MemorySize(), default=None, metavar="SIZE",
               help="Address-space limit, e.g. 4G or 500M (MiB without a unit).")
 @click.option("--seed", type=int, default=None, help="Shuffle successors with this seed (tie-breaking).")
 @click.option("-q", "--quiet", is_flag=True, default=False, help="Print only the plan: no statistics, no status line.")
@@ -86,10 +120,8 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     from ..search.limits import parse_memory
     from .plan_output import PlanOutput
 
-    try:
-        memory_bytes = parse_memory(memory_limit) if memory_limit is not None else None
-    except ValueError as exc:
-        raise UsageError(f"--memory-limit: {exc}") from None
+    memory_bytes = parse_memory(memory_limit) if memory_limit is not None else None
+    refuse_overwriting({"--plan-file": plan_file, "-o": run_file}, _input_files(domain, problem, streams, stream_file))
 
     extra_options: dict = {}        # search options only an expression can set (cost_type, boost, ...)
     if "(" in planner:              # an expression: astar(lmcut())
@@ -133,6 +165,17 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
                                 memory_limit=memory_limit, memory_bytes=memory_bytes, strict=strict,
                                 keep_irrelevant=keep_irrelevant, trace=trace)
     return output.write(result)
+
+
+def _input_files(domain, problem, streams, stream_file) -> list[str]:
+    """The files `tamp plan` may read: its arguments, and the stream files next to the domain."""
+    import os
+
+    from ..streams.file_names import CODE_FILE_NAMES, STREAM_FILE_NAMES
+
+    folder = os.path.dirname(domain)
+    return [domain, problem, *(f for f in (streams, stream_file) if f and os.path.isfile(f)),
+            *(os.path.join(folder, name) for name in (*STREAM_FILE_NAMES, *CODE_FILE_NAMES))]
 
 
 def wants_streams(domain: str, algorithm: str | None, streams: str | None, stream_file: str | None) -> bool:

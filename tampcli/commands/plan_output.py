@@ -90,7 +90,17 @@ class PlanOutput:
             self._best_failed = True
 
     def write(self, result: PlanResult) -> int:
-        """Every output of `result`; its exit code."""
+        """Every output of `result`; its exit code. Ctrl-C or SIGTERM meanwhile waits until they
+        are all written, and the exit code stays the result's (0 with a plan)."""
+        from .error_handling import held_signals
+
+        with held_signals() as signals:
+            self._write(result)
+            if signals:
+                echo("interrupted while writing the outputs: they were finished first", err=True)
+        return result.exit_code
+
+    def _write(self, result: PlanResult) -> None:
         plan = result.plan
         if plan is not None:
             self._print_plan(plan)
@@ -106,7 +116,6 @@ class PlanOutput:
             print_rows(result.statistics)
         for text, err in result.notes:
             echo(text, err=err)
-        return result.exit_code
 
     def write_run(self, plan: Plan, contents: RunContents) -> None:
         from ..record import write_run

@@ -14,7 +14,7 @@ from pathlib import Path
 import click
 
 from .. import exitcodes
-from .output_path import OutputPath
+from .output_path import OutputPath, refuse_overwriting
 
 HELP = f"""Check plans: each step's action, argument types and preconditions, the goal, the cost.
 
@@ -168,6 +168,7 @@ def command(files, as_json, junit_path, resolution, streams, trust_run_code, max
     from ..lang.errors import UsageError
     from ..validate.junit import write_junit
 
+    refuse_overwriting({"--junit": junit_path}, files)
     runs = [_looks_like_run(f) for f in files]
     if all(runs) or len(files) < 3:  # one or two files can only be runs: a plan file needs a domain and problem
         results = _check_runs(files, resolution, streams, trust_run_code,

@@ -47,12 +47,19 @@ def load_task(domain_path: str | os.PathLike, problem_path: str | os.PathLike, *
 
 
 def read_sources(*paths) -> dict[str, str]:
-    """Each readable file's text by its path: what located errors quote their lines from."""
+    """Each readable regular file's text by its path: what located errors quote their lines from
+    (a pipe or a device was read once already; it is not read again)."""
+    import stat
+
+    from .parser import MAX_FILE_BYTES
+
     out = {}
     for p in paths:
         try:
+            if not stat.S_ISREG(os.stat(p).st_mode):
+                continue
             with open(p, encoding="utf-8", errors="replace") as f:
-                out[str(p)] = strip_bom(f.read())
+                out[str(p)] = strip_bom(f.read(MAX_FILE_BYTES))
         except OSError:
             pass
     return out

@@ -71,20 +71,22 @@ def read_source(path: str | os.PathLike, max_bytes: int = MAX_FILE_BYTES) -> str
     """The text of a PDDL file, or a located error if it is not a text file we can parse."""
     name = str(path)
     try:
-        size = os.stat(path).st_size
-        if size > max_bytes:
-            raise SourceError(Diagnostic(
-                Loc(name, 1, 1),
-                f"file is {size / 2**20:.1f} MiB, larger than the limit of {max_bytes / 2**20:.0f} MiB",
-                hint="no planning task needs this much text; raise the limit with TAMP_MAX_FILE_MB if yours does"))
         with open(path, "rb") as f:
-            data = f.read()
+            size = os.fstat(f.fileno()).st_size
+            if size <= max_bytes:
+                # one byte past the limit, whatever the file is: a device or a pipe has no size to stat
+                data = f.read(max_bytes + 1)
+                size = len(data)
     except FileNotFoundError:
         raise SourceError(Diagnostic(None, f"{name}: no such file")) from None
     except IsADirectoryError:
         raise SourceError(Diagnostic(None, f"{name}: is a directory, not a PDDL file")) from None
     except PermissionError:
         raise SourceError(Diagnostic(None, f"{name}: permission denied")) from None
+    if size > max_bytes:
+        raise SourceError(Diagnostic(
+            Loc(name, 1, 1), f"file is {size / 2**20:.1f} MiB, larger than the limit of {max_bytes / 2**20:.0f} MiB",
+            hint="no planning task needs this much text; raise the limit with TAMP_MAX_FILE_MB if yours does"))
     return decode_source(data, name)
 
 
@@ -204,10 +206,12 @@ def parse_file(path: str | os.PathLike, grammar: str = "pddl"):
 def _parse_kind(path, kind, other):
     result = parse_file(path)
     if not isinstance(result, kind):
-        text = read_source(path)
+        from . import read_sources
+
+        text = read_sources(path).get(str(path))
         raise SourceError(Diagnostic(
             result.loc, f"this is a {other} file, but a {kind.__name__.lower()} file is expected here",
-            source_line=source_line(text, result.loc.line) if result.loc else None,
+            source_line=source_line(text, result.loc.line) if result.loc and text else None,
             hint="the domain comes first: tamp COMMAND DOMAIN PROBLEM"))
     return result
 
