@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import json
 import sys
-from pathlib import Path
 
 import click
 
@@ -235,10 +234,10 @@ def _add_source_lines(diagnostics):
 
 
 def _text(path) -> str:
-    try:
-        return Path(path).read_text(encoding="utf-8", errors="replace")
-    except OSError:  # the parser has read it already; a vanished file only costs the source line
-        return ""
+    """The text to quote lines from; "" for a vanished file, a pipe or a device (the parser has read it already)."""
+    from ..lang import read_sources
+
+    return read_sources(path).get(str(path), "")
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -18,11 +18,15 @@ NO_PLAN = {
 def plan_htn(domain, problem, output, *, planner: str, time_limit, memory_bytes, strict: bool = False,
              trace: bool = False) -> PlanResult:
     """`trace`: the run file also holds the state after every step."""
-    from ..search.limits import limits
+    from ..search.limits import OutOfTime, limits
 
     try:
-        with limits(None, memory_bytes):        # the planners keep the time limit themselves
+        # the planners stop themselves at the deadline; the alarm ends what has no clock of its
+        # own (parsing, grounding) at the same deadline
+        with limits(time_limit, memory_bytes):
             return _plan(domain, problem, output, planner, time_limit, strict, trace)
+    except OutOfTime:
+        return PlanResult(None, exitcodes.OUT_OF_TIME, notes=[("no plan: time limit reached", True)])
     except MemoryError:
         return PlanResult(None, exitcodes.OUT_OF_MEMORY, notes=[("no plan: memory limit reached", True)])
 

@@ -9,7 +9,8 @@ from pathlib import Path
 import click
 
 from .. import exitcodes
-from .output_path import OutputPath
+from .limit_options import Seconds
+from .output_path import OutputPath, refuse_overwriting
 
 HELP = f"""Step through a run file: for each step, the facts it adds and deletes.
 
@@ -32,7 +33,8 @@ does) and the simulated one beside it (/sim/tf, ...: one 3D view shows both), wi
 Exit codes: {exitcodes.SUCCESS} the plan replays to its goal (a robot plan: it does not fail physically);
 {exitcodes.PLAN_INVALID} a step cannot be applied or the goal is not reached (the steps before are still
 shown and written), or a robot plan fails physically (an object fell, tipped or ended far from
-its planned place; a grasp missed); {exitcodes.INPUT_ERROR} the run file cannot be read.
+its planned place; a grasp missed); {exitcodes.OUT_OF_TIME} --time-limit reached; {exitcodes.INPUT_ERROR} the run file cannot be read,
+or its motions last longer than a replay simulates (60 s for each step with motions).
 """
 
 
@@ -65,12 +67,29 @@ def _table(steps, title=None):
 @click.option("--no-physics", is_flag=True,
               help="Robot plans: play the trajectories back as planned (no gravity, nothing falls); contacts are still found.")
 @click.option("--gui", is_flag=True, help="Robot plans: show the simulation in pybullet's window, in real time (needs a display).")
-def command(run_file, pause, output, render_path, no_physics, gui):
+@click.option("--time-limit", type=Seconds(), default=None, metavar="SECONDS",
+              help="Wall-clock limit for the whole replay (exit 23 when reached).")
+@click.option("--max-run-size", type=click.IntRange(min=1), default=None, metavar="MiB",
+              help="Refuse a run file that holds, or decompresses to, more than this (default 256).")
+def command(run_file, pause, output, render_path, no_physics, gui, time_limit, max_run_size):
+    from ..search.limits import OutOfTime, limits
+
+    refuse_overwriting({"-o": output, "--render": render_path}, [run_file])
+    try:
+        with limits(time_limit):
+            return _replay(run_file, pause, output, render_path, no_physics, gui, max_run_size)
+    except OutOfTime:
+        click.echo(f"replay stopped: time limit of {time_limit:g} s reached", err=True)
+        return exitcodes.OUT_OF_TIME
+
+
+def _replay(run_file, pause, output, render_path, no_physics, gui, max_run_size):
     from ..geometry.execution import is_robot_plan
     from ..lang.errors import UsageError
     from ..record import read_run
+    from ..record.reader import MAX_RUN_SIZE
 
-    run = read_run(run_file)
+    run = read_run(run_file, max_run_size * 2**20 if max_run_size else MAX_RUN_SIZE)
     if is_robot_plan(run.plan):
         return _robot_replay(run, run_file, pause, output, render_path, not no_physics, gui)
     for given, flag in ((render_path, "--render"), (no_physics, "--no-physics"), (gui, "--gui")):
@@ -190,8 +209,13 @@ def _robot_replay(run, run_file, pause, output, render_path, physics, gui):
     if found is None:
         raise RunFileError(run.path, "a robot plan, but the run attaches no scene")
     scene = found[0]
-    from ..replay.simulation import simulate
+    from ..replay.simulation import MAX_STEP_SECONDS, duration_limit, simulate
 
+    span = segments[-1].end_time if segments else 0.0
+    if span > duration_limit(segments):
+        raise RunFileError(run.path, f"its motions last {span:,.1f} s, longer than a replay simulates "
+                                     f"({MAX_STEP_SECONDS:g} s for each of its {len({s.step for s in segments})} "
+                                     "steps with motions)")
     sim = simulate(scene, segments, physics=physics, gui=gui)
     console = Console(highlight=False)
     click.echo(f"{run_file}: robot plan, {len(run.plan.steps)} steps, scene {scene.name}, "

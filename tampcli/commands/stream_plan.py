@@ -18,15 +18,34 @@ def plan_with_streams(domain: str, problem: str | None, output: PlanOutput, *, a
     """The time and memory limits hold for the whole run (call this outside
     `tampcli.search.limits`: it sets them itself). `geometry`: the robot options (`motion_planner`,
     `motion_time`, `gui`), for a stream module with GEOMETRY."""
+    import time
+
+    from .. import exitcodes
+    from ..search.limits import OutOfTime, limits
     from ..streams import DEFAULT_ALGORITHM, DEFAULT_PLANNER, load_task, solve_task
 
-    task = load_task(domain, problem, stream_file, streams, strict)
-    output.keep_inputs(input_files(task))
-    configure_geometry(task, geometry or {}, seed or 0)
+    started = time.monotonic()
+    try:
+        # loading runs the stream module, which may build a pybullet world and load meshes: under
+        # the time limit (a single pybullet call is not interrupted; the alarm ends the run after
+        # it), and not under the memory limit, which pybullet's C++ would meet with an abort
+        with limits(time_limit):
+            task = load_task(domain, problem, stream_file, streams, strict)
+            output.keep_inputs(input_files(task))
+            configure_geometry(task, geometry or {}, seed or 0)
+            robot = getattr(task.code.module, "GEOMETRY", None)
+            if robot is not None and hasattr(robot, "world"):
+                robot.world         # built now: the memory check below sees it, the time limit covers it
+    except OutOfTime:
+        return PlanResult(None, exitcodes.OUT_OF_TIME, notes=[("no plan: time limit reached while loading", True)])
+    short = _memory_short(task, memory_limit)
+    if short:
+        return PlanResult(None, exitcodes.OUT_OF_MEMORY, notes=[(short, True)])
     output.warnings(task.warnings)
+    left = None if time_limit is None else max(time_limit - (time.monotonic() - started), 0.001)
     solution = solve_task(task, algorithm=algorithm or DEFAULT_ALGORITHM, planner=planner or DEFAULT_PLANNER,
                           heuristics=tuple(heuristics) if heuristics else None, seed=seed or 0,
-                          time_limit=time_limit, max_samples=max_samples, tau=tau, search_options=search_options,
+                          time_limit=left, max_samples=max_samples, tau=tau, search_options=search_options,
                           memory_limit=memory_limit)
     geometry_statistics = getattr(getattr(task.code.module, "GEOMETRY", None), "statistics", None)
     if callable(geometry_statistics):
@@ -35,6 +54,31 @@ def plan_with_streams(domain: str, problem: str | None, output: PlanOutput, *, a
     notes = [(text, solution.plan is None)] if text else []
     return PlanResult(solution.plan, solution.exit_code, _statistics(solution), notes,
                       lambda: run_contents(solution, task))
+
+
+PYBULLET_ROOM = 64 * 2**20     # address space a loaded robot world may still take while planning
+
+
+def _memory_short(task, memory_limit: int | None) -> str | None:
+    """Why the memory limit cannot hold for planning `task`, if it cannot: the loaded task takes
+    it already, or (a robot problem) leaves pybullet less than PYBULLET_ROOM, whose C++ would end
+    the process on an allocation that fails instead of raising MemoryError."""
+    import re
+
+    if memory_limit is None:
+        return None
+    try:
+        with open("/proc/self/status") as f:
+            used = int(re.search(r"VmSize:\s*(\d+)", f.read())[1]) * 1024
+    except (OSError, TypeError):    # no /proc: nothing to check against
+        return None
+    robot = getattr(task.code.module, "GEOMETRY", None) is not None
+    needed = used + (PYBULLET_ROOM if robot else 0)
+    if needed <= memory_limit:
+        return None
+    what = "the loaded task and its robot world take" if robot else "the loaded task takes"
+    return (f"no plan: memory limit reached: {what} {used / 2**20:.0f} MiB of address space, and the limit "
+            f"is {memory_limit / 2**20:.0f} MiB (give at least {-(-needed // 2**20)}M)")
 
 
 def write_stream_run(path: str, solution, task) -> None:

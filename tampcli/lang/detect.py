@@ -10,12 +10,19 @@ _COMMENT = re.compile(r";[^\n]*")
 
 
 def is_hddl(path: str | os.PathLike) -> bool:
-    """Whether a file is HDDL: its extension says so, or it declares tasks, methods or an (:htn ...)."""
+    """Whether a file is HDDL: its extension says so, or it declares tasks, methods or an (:htn ...)
+    (a pipe or a device is read only by the parser: PDDL, unless named .hddl)."""
     if os.path.splitext(path)[1].lower() == ".hddl":
         return True
+    import stat
+
+    from .parser import MAX_FILE_BYTES
+
     try:
+        if not stat.S_ISREG(os.stat(path).st_mode):     # a pipe read here would be gone for the parser
+            return False
         with open(path, encoding="utf-8", errors="replace") as f:
-            text = f.read()
+            text = f.read(MAX_FILE_BYTES)
     except OSError:
         return False
     return is_hddl_text(text)

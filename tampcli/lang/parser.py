@@ -206,9 +206,10 @@ def parse_file(path: str | os.PathLike, grammar: str = "pddl"):
 def _parse_kind(path, kind, other):
     result = parse_file(path)
     if not isinstance(result, kind):
-        from . import read_sources
+        import stat
 
-        text = read_sources(path).get(str(path))
+        # a pipe or a device was read once already: its line is not quoted
+        text = read_source(path) if stat.S_ISREG(os.stat(path).st_mode) else None
         raise SourceError(Diagnostic(
             result.loc, f"this is a {other} file, but a {kind.__name__.lower()} file is expected here",
             source_line=source_line(text, result.loc.line) if result.loc and text else None,

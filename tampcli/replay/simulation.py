@@ -24,6 +24,7 @@ from ..record.robot import Frame
 RATE = 240                  # physics steps per second (pybullet's default time step)
 FRAME_PERIOD = 0.05         # seconds between recorded frames
 SETTLE = 1.0                # seconds simulated after the last motion, for objects to come to rest
+MAX_STEP_SECONDS = 60.0     # simulated seconds a plan step's motions may last: a run file's times decide no more
 
 FALL_DROP = 0.02            # m: a free object whose centre sinks this much below where it was left fell
 END_OFFSET = 0.01           # m: an object resting this far from its planned pose is displaced
@@ -252,6 +253,12 @@ def _segment_at(segments: Sequence[Segment], k: int, t: float) -> int:
     while k + 1 < len(segments) and t >= segments[k].end_time - 1e-12:
         k += 1
     return k
+
+
+def duration_limit(segments: Sequence[Segment]) -> float:
+    """The longest timeline a replay simulates: MAX_STEP_SECONDS for each plan step with motions
+    (a real motion lasts seconds; a run file that says it takes hours is refused, not run)."""
+    return MAX_STEP_SECONDS * len({s.step for s in segments})
 
 
 def simulate(scene: Scene, segments: Sequence[Segment], *, rate: int = RATE, frame_period: float = FRAME_PERIOD,

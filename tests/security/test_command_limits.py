@@ -1,0 +1,389 @@
+"""Hostile inputs and command lines for `tamp plan` and `tamp replay`: limits that hold for the
+whole command, outputs that would overwrite inputs, values no limit can hold, nesting, files that
+are not regular, signals. Each input is built here; the resource cases run tamp as its own
+process, bounded by a subprocess timeout, and read its peak memory from /proc (VmHWM)."""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+from tampcli import exitcodes
+from tampcli.cli import main
+
+ROOT = Path(__file__).resolve().parents[2]
+GRIPPER = [str(ROOT / "tests" / "data" / "gripper" / name) for name in ("domain.pddl", "p01.pddl")]
+KITCHEN = ROOT / "examples" / "kitchen"
+WALL_BOUND = 60         # seconds any case here may take on a loaded machine (the limits are a few seconds)
+
+# tamp in its own process, reporting its peak resident memory (VmHWM, KiB) on its last stderr line
+PEAK_REPORTING = ("import re, sys\nfrom tampcli.cli import main\ntry:\n    main(sys.argv[1:])\nfinally:\n"
+                  "    status = open('/proc/self/status').read()\n"
+                  "    sys.stderr.write('peak %s\\n' % re.search(r'VmHWM:\\s*(\\d+)', status)[1])\n")
+
+
+def tamp(capsys, *args):
+    with pytest.raises(SystemExit) as info:
+        main([str(a) for a in args])
+    out = capsys.readouterr()
+    return info.value.code, out.out, out.err
+
+
+def tamp_process(*args, timeout=WALL_BOUND, cwd=None) -> tuple[int, str, str, float]:
+    """(exit code, stdout, stderr without the peak line, peak MiB) of `tamp args` run as a process."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    proc = subprocess.run([sys.executable, "-c", PEAK_REPORTING, *map(str, args)], capture_output=True,
+                          text=True, timeout=timeout, env=env, cwd=cwd)
+    *lines, peak = proc.stderr.splitlines()
+    assert peak.startswith("peak "), proc.stderr
+    return proc.returncode, proc.stdout, "".join(line + "\n" for line in lines), int(peak.split()[1]) / 1024
+
+
+# --------------------------------------------------------------------------- limits on the command line
+
+@pytest.mark.parametrize("option, value", [("--time-limit", "nan"), ("--time-limit", "inf"),
+                                           ("--time-limit", "1e308"), ("--time-limit", "0"),
+                                           ("--memory-limit", "99999999999999G"), ("--memory-limit", "0"),
+                                           ("--memory-limit", "lots")])
+def test_a_limit_no_run_can_hold_is_a_usage_error(capsys, monkeypatch, option, value):
+    import tampcli.lang
+
+    monkeypatch.setattr(tampcli.lang, "load_task", lambda *a, **k: pytest.fail("planned with " + value))
+    code, out, err = tamp(capsys, "plan", *GRIPPER, option, value)
+    assert code == exitcodes.USAGE_ERROR
+    assert f"Invalid value for '{option}'" in err and "Traceback" not in err and out == ""
+
+
+def test_replay_refuses_a_time_limit_no_run_can_hold(capsys, tmp_path):
+    (tmp_path / "r.mcap").write_bytes(b"")
+    code, _, err = tamp(capsys, "replay", tmp_path / "r.mcap", "--time-limit", "inf")
+    assert code == exitcodes.USAGE_ERROR and "Invalid value for '--time-limit'" in err
+
+
+# --------------------------------------------------------------------------- outputs onto inputs
+
+@pytest.fixture
+def gripper_copy(tmp_path):
+    import shutil
+
+    for name in GRIPPER:
+        shutil.copy(name, tmp_path)
+    return tmp_path / "domain.pddl", tmp_path / "p01.pddl"
+
+
+@pytest.mark.parametrize("option, target", [("--plan-file", "problem"), ("-o", "domain"), ("--plan-file", "domain")])
+def test_an_output_onto_an_input_is_refused_before_planning(capsys, monkeypatch, gripper_copy, option, target):
+    import tampcli.lang
+
+    domain, problem = gripper_copy
+    before = {p: p.read_bytes() for p in gripper_copy}
+    monkeypatch.setattr(tampcli.lang, "load_task", lambda *a, **k: pytest.fail("planned"))
+    path = {"domain": domain, "problem": problem}[target]
+    # the same file by another name: a relative path from the folder
+    monkeypatch.chdir(path.parent)
+    code, out, err = tamp(capsys, "plan", domain, problem, option, path.name)
+    assert code == exitcodes.USAGE_ERROR
+    assert f"{option} {path.name}: that is an input of this command" in err and out == ""
+    assert {p: p.read_bytes() for p in gripper_copy} == before
+
+
+def test_two_outputs_onto_one_file_are_refused(capsys, tmp_path):
+    code, _, err = tamp(capsys, "plan", *GRIPPER, "--plan-file", tmp_path / "x", "-o", tmp_path / "x")
+    assert code == exitcodes.USAGE_ERROR and "--plan-file and -o name the same file" in err
+
+
+@pytest.mark.parametrize("option", ["-o", "--plan-file"])
+def test_an_empty_output_name_is_refused_before_planning(capsys, monkeypatch, option):
+    import tampcli.lang
+
+    monkeypatch.setattr(tampcli.lang, "load_task", lambda *a, **k: pytest.fail("planned"))
+    code, out, err = tamp(capsys, "plan", *GRIPPER, option, "")
+    assert code == exitcodes.USAGE_ERROR and "an empty file name" in err and out == ""
+
+
+def test_validate_junit_onto_its_run_and_replay_onto_its_input_are_refused(capsys, tmp_path):
+    from run_fixtures import make_run
+
+    run = make_run(tmp_path / "r.mcap", "depots")
+    before = run.read_bytes()
+    code, out, err = tamp(capsys, "validate", run, "--junit", run)
+    assert code == exitcodes.USAGE_ERROR and "--junit" in err and "that is an input of this command" in err
+    code, out, err = tamp(capsys, "replay", run, "-o", run)
+    assert code == exitcodes.USAGE_ERROR and "-o" in err and "that is an input of this command" in err
+    assert out == "" and run.read_bytes() == before
+
+
+# --------------------------------------------------------------------------- input files that are not files
+
+def test_a_device_as_a_pddl_file_is_read_no_further_than_the_cap(capsys):
+    code, out, err, peak = tamp_process("check", "/dev/zero", GRIPPER[1])
+    assert code == exitcodes.INPUT_ERROR
+    assert "/dev/zero:1:1: error: file is 32.0 MiB, larger than the limit of 32 MiB" in err
+    assert peak < 200       # 32 MiB read, not the endless device
+
+
+def test_a_pipe_as_a_pddl_file_is_read_once_and_capped(tmp_path):
+    fifo = tmp_path / "domain.pddl"
+    os.mkfifo(fifo)
+
+    def endless():
+        with open(fifo, "wb") as f:
+            try:
+                while True:
+                    f.write(b"; a comment\n" * 4096)
+            except BrokenPipeError:
+                pass
+    writer = threading.Thread(target=endless, daemon=True)
+    writer.start()
+    code, _, err, peak = tamp_process("check", fifo, GRIPPER[1])
+    assert code == exitcodes.INPUT_ERROR and "larger than the limit of 32 MiB" in err
+    assert peak < 200
+
+    def once():
+        with open(fifo, "wb") as f:
+            f.write(Path(GRIPPER[0]).read_bytes())
+    threading.Thread(target=once, daemon=True).start()
+    code, out, err, _ = tamp_process("check", fifo, GRIPPER[1])     # not opened a second time to quote lines
+    assert code == exitcodes.SUCCESS, err
+
+
+# --------------------------------------------------------------------------- nesting
+
+def _nested(kind: str, depth: int, leaf: str) -> str:
+    heads = {"and": "(and ", "or": "(or ", "not": "(not ", "imply": "(imply (p) ", "exists": "(exists (?x) "}
+    return heads[kind] * depth + leaf + ")" * depth
+
+
+@pytest.mark.parametrize("kind", ["and", "or", "not", "imply", "exists"])
+@pytest.mark.parametrize("command", ["check", "ground", "plan", "validate"])
+def test_the_deepest_nesting_the_parser_accepts_goes_through_every_pass(tmp_path, kind, command):
+    from tampcli.lang.parser import MAX_NESTING
+
+    # exists nests cost grounding time that grows fast with depth (a few levels less keep it short)
+    depth = (MAX_NESTING - 10) if kind != "exists" or command in ("check", "validate") else 300
+    depth -= depth % 2          # an even number of nots: the precondition holds
+    domain = tmp_path / "d.pddl"
+    domain.write_text("(define (domain deep) (:requirements :adl) (:predicates (p) (q))\n"
+                      f"(:action a :parameters () :precondition {_nested(kind, depth, '(p)')} :effect (q)))")
+    problem = tmp_path / "p.pddl"
+    problem.write_text(f"(define (problem x) (:domain deep) (:objects o) (:init (p)) (:goal {_nested('and', depth, '(q)')}))")
+    plan = tmp_path / "plan"
+    plan.write_text("(a)\n")
+    args = [command, domain, problem] + ([plan] if command == "validate" else [])
+    code, out, err, _ = tamp_process(*args)
+    assert code == exitcodes.SUCCESS, err
+    assert "RecursionError" not in err
+
+
+def test_nesting_past_the_limit_is_a_located_error(tmp_path):
+    from tampcli.lang.parser import MAX_NESTING
+
+    domain = tmp_path / "d.pddl"
+    domain.write_text("(define (domain deep) (:predicates (p) (q))\n"
+                      f"(:action a :parameters () :precondition {_nested('and', MAX_NESTING, '(p)')} :effect (q)))")
+    code, _, err, _ = tamp_process("check", domain, GRIPPER[1])
+    assert code == exitcodes.INPUT_ERROR
+    assert f"d.pddl:2:" in err and f"nested more than {MAX_NESTING} levels deep" in err
+
+
+# --------------------------------------------------------------------------- the time limit holds for the whole command
+
+def _exploding_htn(folder: Path, objects: int = 40) -> tuple[Path, Path]:
+    """An HDDL task whose one method has five parameters over `objects` objects: grounding it
+    takes far longer than any time limit given here."""
+    domain = folder / "domain.hddl"
+    domain.write_text("""(define (domain blow) (:requirements :hierarchy :typing)
+  (:types obj) (:predicates (p ?a - obj) (done))
+  (:task goal :parameters ())
+  (:method m :parameters (?a ?b ?c ?d ?e - obj) :task (goal) :ordered-subtasks (and (act ?a ?b ?c ?d ?e)))
+  (:action act :parameters (?a ?b ?c ?d ?e - obj)
+    :precondition (and (p ?a) (p ?b) (p ?c) (p ?d) (p ?e)) :effect (done)))""")
+    names = [f"o{i}" for i in range(objects)]
+    problem = folder / "p.hddl"
+    problem.write_text(f"(define (problem b) (:domain blow) (:objects {' '.join(names)} - obj) "
+                       f"(:htn :ordered-subtasks (goal)) (:init {' '.join(f'(p {n})' for n in names)}))")
+    return domain, problem
+
+
+def test_the_time_limit_ends_htn_grounding(tmp_path):
+    domain, problem = _exploding_htn(tmp_path)
+    code, out, err, peak = tamp_process("plan", domain, problem, "--time-limit", "2", timeout=30)
+    assert code == exitcodes.OUT_OF_TIME, err
+    assert "no plan: time limit reached" in out + err
+    assert peak < 1000
+
+
+def _big_mesh_scene(folder: Path) -> Path:
+    """The kitchen with one more fixed body: a URDF whose mesh is a ~25 MB OBJ."""
+    import shutil
+
+    for f in KITCHEN.iterdir():
+        if f.is_file():
+            shutil.copy(f, folder)
+    n = 500
+    with open(folder / "statue.obj", "w") as obj:
+        obj.writelines(f"v {i / n:.6f} {j / n:.6f} {(i * j) % 7 / 700:.6f}\n" for i in range(n) for j in range(n))
+        obj.writelines(f"f {a} {a + 1} {a + n}\nf {a + 1} {a + n + 1} {a + n}\n"
+                       for i in range(n - 1) for j in range(n - 1) for a in [i * n + j + 1])
+    (folder / "statue.urdf").write_text(
+        '<?xml version="1.0"?><robot name="statue"><link name="base"><inertial><mass value="0"/>'
+        '<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>'
+        '<visual><geometry><mesh filename="statue.obj"/></geometry></visual>'
+        '<collision><geometry><mesh filename="statue.obj"/></geometry></collision></link></robot>')
+    scene = (folder / "scene.json").read_text()
+    (folder / "scene.json").write_text(scene.replace(
+        '"fixed": [\n', '"fixed": [\n    {"name": "statue", "urdf": "statue.urdf", "pose": [-1.5, -1.5, 0]},\n'))
+    return folder
+
+
+def test_the_time_limit_covers_loading_a_robot_world(tmp_path):
+    pytest.importorskip("pybullet", reason="robot problems need pybullet: pip install 'tamp[robot]'")
+    folder = _big_mesh_scene(tmp_path)
+    # the limit ends the run after the pybullet call under way; without it the world is loaded
+    # twice and the search runs on
+    code, out, err, _ = tamp_process("plan", folder / "domain.pddl", folder / "problem.pddl", "--time-limit", "0.5",
+                                     timeout=30)
+    assert code == exitcodes.OUT_OF_TIME, err
+    assert "no plan: time limit reached while loading" in err
+
+
+def test_a_memory_limit_that_leaves_pybullet_no_room_is_exit_22():
+    pytest.importorskip("pybullet", reason="robot problems need pybullet: pip install 'tamp[robot]'")
+    code, out, err, _ = tamp_process("plan", KITCHEN / "domain.pddl", KITCHEN / "problem.pddl", "--memory-limit",
+                                     "200M")
+    assert code == exitcodes.OUT_OF_MEMORY, err
+    assert err.count("\n") == 1 and "no plan: memory limit reached: the loaded task and its robot world take" in err
+    assert "give at least" in err
+
+
+# --------------------------------------------------------------------------- replay
+
+@pytest.fixture(scope="module")
+def kitchen_run(tmp_path_factory):
+    pytest.importorskip("pybullet", reason="robot replays need pybullet: pip install 'tamp[robot]'")
+    path = tmp_path_factory.mktemp("kitchen") / "run.mcap"
+    code, _, err, _ = tamp_process("plan", KITCHEN / "domain.pddl", KITCHEN / "problem.pddl", "--algorithm", "focused",
+                                   "-q", "-o", path)
+    assert code == 0, err
+    return path
+
+
+def _slowed(run_path: Path, out: Path, factor: float) -> Path:
+    """The run with every trajectory's times multiplied by `factor`: the same motion, said to last longer."""
+    import json
+    from dataclasses import replace
+
+    from tampcli.record import read_run, write_run
+
+    def stretch(data):
+        if isinstance(data, dict):
+            if "times" in data and "positions" in data:
+                data["times"] = [t * factor for t in data["times"]]
+            for v in data.values():
+                stretch(v)
+        elif isinstance(data, list):
+            for v in data:
+                stretch(v)
+        return data
+
+    run = read_run(run_path)
+    steps = tuple(replace(s, values=stretch(json.loads(json.dumps(s.values)))) for s in run.plan.steps)
+    write_run(out, replace(run.plan, steps=steps), run.inputs, {})
+    return out
+
+
+def test_replay_refuses_motions_longer_than_it_simulates(kitchen_run, tmp_path):
+    from tampcli.replay.simulation import MAX_STEP_SECONDS
+
+    slow = _slowed(kitchen_run, tmp_path / "slow.mcap", 1000)
+    assert slow.stat().st_size < 100_000
+    code, out, err, peak = tamp_process("replay", slow, timeout=30)
+    assert code == exitcodes.INPUT_ERROR
+    assert err.count("\n") == 1 and "longer than a replay simulates" in err and f"{MAX_STEP_SECONDS:g} s for each" in err
+    assert peak < 400
+
+
+def test_replay_stops_at_its_time_limit(kitchen_run, tmp_path):
+    slow = _slowed(kitchen_run, tmp_path / "slow.mcap", 40)       # within the cap, minutes of physics
+    code, out, err, _ = tamp_process("replay", slow, "--time-limit", "2", timeout=30)
+    assert code == exitcodes.OUT_OF_TIME
+    assert "replay stopped: time limit of 2 s reached" in err
+
+
+def test_replay_takes_the_run_size_limit(tmp_path, capsys):
+    from run_fixtures import make_run
+
+    run = make_run(tmp_path / "r.mcap", "depots")
+    assert tamp(capsys, "replay", run)[0] == exitcodes.SUCCESS
+    (tmp_path / "big.mcap").write_bytes(run.read_bytes() + b"\0" * (1 << 20))
+    code, _, err = tamp(capsys, "replay", tmp_path / "big.mcap", "--max-run-size", "1")
+    assert code == exitcodes.INPUT_ERROR and "larger than the run size limit" in err
+
+
+# --------------------------------------------------------------------------- signals
+
+def _rss_mib(pid: int) -> float:
+    with open(f"/proc/{pid}/status") as f:
+        return int(f.read().split("VmRSS:")[1].split()[0]) / 1024
+
+
+def test_sigterm_ends_a_large_search_at_once(tmp_path):
+    # an anytime search (lama) on a gripper task big enough to fill GBs: it finds a plan, then
+    # searches on; SIGTERM once it holds 1.5 GB
+    objects = " ".join(f"ball{i}" for i in range(1, 41))
+    problem = tmp_path / "p.pddl"
+    problem.write_text(
+        "(define (problem big) (:domain gripper-strips) (:objects rooma roomb left right " + objects + ")\n"
+        "(:init (room rooma) (room roomb) (gripper left) (gripper right) (at-robby rooma) (free left) (free right) "
+        + " ".join(f"(ball ball{i}) (at ball{i} rooma)" for i in range(1, 41)) + ")\n"
+        "(:goal (and " + " ".join(f"(at ball{i} roomb)" for i in range(1, 41)) + ")))")
+    plan_file = tmp_path / "plan"
+    proc = subprocess.Popen([sys.executable, "-m", "tampcli", "plan", GRIPPER[0], problem, "-p", "lama",
+                             "--plan-file", plan_file, "-o", tmp_path / "run.mcap"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    try:
+        while proc.poll() is None and _rss_mib(proc.pid) < 1500:
+            time.sleep(0.1)
+        assert proc.poll() is None, proc.communicate()
+        proc.send_signal(signal.SIGTERM)
+        out, err = proc.communicate(timeout=3)       # the old teardown took seconds more at this size
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == exitcodes.SUCCESS, err
+    assert "search stopped (interrupted); the plan above is the best found" in err
+    from tampcli.record import read_run
+
+    assert plan_file.read_text().startswith("(") and len(read_run(tmp_path / "run.mcap").plan) > 0
+
+
+def test_a_signal_while_the_outputs_are_written_waits_for_them(capsys, tmp_path, monkeypatch):
+    from tampcli.commands import error_handling, plan_output
+    from tampcli.record import read_run
+
+    real = plan_output.PlanOutput.write_run
+    ended = []
+
+    def signalled_while_writing(self, plan, contents):
+        os.kill(os.getpid(), signal.SIGTERM)        # delivered here, in the middle of the outputs
+        real(self, plan, contents)
+
+    monkeypatch.setattr(plan_output.PlanOutput, "write_run", signalled_while_writing)
+    monkeypatch.setattr(error_handling.os, "_exit", lambda code: (ended.append(code), sys.exit(code)))
+    monkeypatch.setattr(error_handling, "_interrupted_frames", [])
+    import gc
+
+    try:
+        code, out, err = tamp(capsys, "plan", *GRIPPER, "-o", tmp_path / "run.mcap", "--plan-file", tmp_path / "plan")
+    finally:
+        gc.enable()
+    assert code == exitcodes.SUCCESS and ended == [exitcodes.SUCCESS]
+    assert "interrupted while writing the outputs: they were finished first" in err
+    assert len(read_run(tmp_path / "run.mcap").plan) == len((tmp_path / "plan").read_text().splitlines()) - 1
