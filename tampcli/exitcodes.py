@@ -3,7 +3,7 @@
 Where the meaning is the same, the number is Fast Downward's driver's, so scripts
 written for `fast-downward.py` read tamp's codes unchanged.
 """
-SUCCESS = 0                 # plan found / file valid / plan valid
+SUCCESS = 0                 # plan found (also when a limit or a signal stopped the search after it) / file valid / plan valid
 PLAN_INVALID = 1            # tamp validate: the plan is not valid; tamp fmt --check: not canonical
 USAGE_ERROR = 2             # bad command line (click's own code)
 UNSOLVABLE = 11             # proved unsolvable (FD: SEARCH_UNSOLVABLE)
@@ -13,12 +13,14 @@ OUT_OF_TIME = 23            # time limit hit before a plan was found (FD: SEARCH
 CRITICAL_ERROR = 30         # a bug in tamp: please report it (run with --debug for the traceback)
 INPUT_ERROR = 31            # a syntax or semantic error in an input file (FD: TRANSLATE_INPUT_ERROR)
 UNSUPPORTED = 34            # the chosen planner does not support a feature the task uses (FD: SEARCH_UNSUPPORTED)
-INTERRUPTED = 130           # Ctrl-C (or SIGTERM) before anything was found
+INTERRUPTED = 130           # Ctrl-C (or SIGTERM) before anything was found; after a plan was found: SUCCESS,
+                            # and a signal during the final writes waits until they are done
 
 TABLE = [
-    (SUCCESS, "success: plan found, input valid, or plan valid"),
+    (SUCCESS, "success: plan found (also one found before a limit, Ctrl-C or SIGTERM stopped the search), input valid, or plan valid"),
     (PLAN_INVALID, "tamp validate: the plan is invalid; tamp fmt --check: a file is not in canonical form"),
-    (USAGE_ERROR, "bad command line (unknown option, missing argument, file not found, an output file that cannot be written)"),
+    (USAGE_ERROR, "bad command line (unknown option, missing argument, file not found, an output file that cannot be written "
+                  "or would overwrite an input, a limit no run can hold)"),
     (UNSOLVABLE, "the task is proved unsolvable"),
     (UNSOLVED_INCOMPLETE, "search ended without a plan and without a proof (incomplete planner)"),
     (OUT_OF_MEMORY, "memory limit reached without a plan"),
