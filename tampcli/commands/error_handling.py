@@ -57,10 +57,12 @@ def run_to_exit(command, argv: list[str]) -> None:
             previous[signum] = signal.signal(signum, _terminate_as_interrupt)
         except ValueError:          # not the main thread: signals are not ours to handle
             break
-    sys.setrecursionlimit(max(sys.getrecursionlimit(), RECURSION_LIMIT))
+    recursion_limit = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(recursion_limit, RECURSION_LIMIT))
     try:
         code = _run(command, argv)
     finally:
+        sys.setrecursionlimit(recursion_limit)
         for signum, handler in previous.items():
             signal.signal(signum, handler)
     if _interrupted_frames:         # the outputs are written: end now, without freeing memory

@@ -84,13 +84,17 @@ def command(run_file, pause, output, render_path, no_physics, gui, time_limit, m
 
 
 def _replay(run_file, pause, output, render_path, no_physics, gui, max_run_size):
-    from ..geometry.execution import is_robot_plan
+    from ..geometry.execution import ExecutionError, is_robot_plan
     from ..lang.errors import UsageError
-    from ..record import read_run
+    from ..record import RunFileError, read_run
     from ..record.reader import MAX_RUN_SIZE
 
     run = read_run(run_file, max_run_size * 2**20 if max_run_size else MAX_RUN_SIZE)
-    if is_robot_plan(run.plan):
+    try:
+        robot = is_robot_plan(run.plan)
+    except ExecutionError as exc:       # a motion value that does not read is bad input
+        raise RunFileError(run.path, str(exc)) from None
+    if robot:
         return _robot_replay(run, run_file, pause, output, render_path, not no_physics, gui)
     for given, flag in ((render_path, "--render"), (no_physics, "--no-physics"), (gui, "--gui")):
         if given:

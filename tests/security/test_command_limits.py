@@ -309,6 +309,23 @@ def test_replay_refuses_motions_longer_than_it_simulates(kitchen_run, tmp_path):
     assert peak < 400
 
 
+def test_replay_of_a_motion_value_that_does_not_read_is_bad_input(kitchen_run, tmp_path):
+    import json
+    from dataclasses import replace
+
+    from tampcli.record import read_run, write_run
+
+    run = read_run(kitchen_run)
+    values = json.loads(json.dumps(run.plan.steps[0].values))
+    motion = next(e["value"] for e in values.values() if isinstance(e.get("value"), dict) and "positions" in e["value"])
+    motion["positions"] = [[1.0, 2.0]] * len(motion["times"])       # rows of 2 numbers for a 7-joint arm
+    steps = (replace(run.plan.steps[0], values=values), *run.plan.steps[1:])
+    write_run(tmp_path / "bad.mcap", replace(run.plan, steps=steps), run.inputs, {})
+    code, _, err, _ = tamp_process("replay", tmp_path / "bad.mcap")
+    assert code == exitcodes.INPUT_ERROR, err
+    assert err.count("\n") == 1 and "a motion value does not read" in err
+
+
 def test_replay_stops_at_its_time_limit(kitchen_run, tmp_path):
     slow = _slowed(kitchen_run, tmp_path / "slow.mcap", 40)       # within the cap, minutes of physics
     code, out, err, _ = tamp_process("replay", slow, "--time-limit", "2", timeout=30)

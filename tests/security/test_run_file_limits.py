@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import io
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -143,9 +144,10 @@ def _run_with_plan_message(tmp_path, monkeypatch, payload: bytes) -> Path:
 
 
 HOSTILE_STEPS = {
-    "nested": (b"[" * 10_000 + b"]" * 10_000, "nested too deeply"),
+    # deeper than the JSON reader recurses, or within it and deeper than a message may nest
+    "nested": (b"[" * 10_000 + b"]" * 10_000, "nested too deeply|is not a JSON object"),
     "nested-object": (b'{"index": 1, "action": "a", "args": ' + b"[" * 10_000 + b"]" * 10_000 + b"}",
-                      "nested too deeply"),
+                      "nested (too deeply|deeper than 64 levels)"),
     "nan-cost": (b'{"index": 1, "action": "drive", "args": [], "cost": NaN}', "NaN is not a JSON number"),
     "args-not-a-list": (b'{"index": 1, "action": "drive", "args": 7}', "'args' is not a list of strings"),
     "args-objects": (b'{"index": 1, "action": "drive", "args": [{"a": 1}]}', "'args' is not a list of strings"),
@@ -167,7 +169,7 @@ def test_malformed_plan_messages_are_bad_input_with_one_line(tmp_path, monkeypat
     for command in ("validate", "replay"):
         code, out, err = run_cli(capsys, command, path)
         assert code == exitcodes.INPUT_ERROR, (command, err)
-        assert err.strip().count("\n") == 0 and message.split()[0].strip("'") in err, (command, err)
+        assert err.strip().count("\n") == 0 and re.search(message, err), (command, err)
 
 
 def test_a_hostile_metadata_value_stays_text(tmp_path):
