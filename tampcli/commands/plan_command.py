@@ -11,7 +11,8 @@ from __future__ import annotations
 import click
 
 from ..streams.algorithms import ALGORITHMS
-from .output_path import OutputPath
+from .limit_options import MemorySize, Seconds
+from .output_path import OutputPath, refuse_overwriting
 
 DEFAULT_PLANNER = "lama-first"
 
@@ -30,9 +31,9 @@ DEFAULT_PLANNER = "lama-first"
               help="Weight of h in wastar / lazy-wastar (default 5) or astar (default 1).")
 @click.option("--preferred/--no-preferred", default=None,
               help="Use the heuristics' preferred operators (configurations choose for themselves).")
-@click.option("--time-limit", type=click.FloatRange(min=0, min_open=True), default=None, metavar="SECONDS",
+@click.option("--time-limit", type=Seconds(), default=None, metavar="SECONDS",
               help="Wall-clock limit for the whole command (parse, ground and search).")
-@click.option("--memory-limit", default=None, metavar="SIZE",
+@click.option("--memory-limit", type=MemorySize(), default=None, metavar="SIZE",
               help="Address-space limit, e.g. 4G or 500M (MiB without a unit).")
 @click.option("--seed", type=int, default=None, help="Shuffle successors with this seed (tie-breaking).")
 @click.option("-q", "--quiet", is_flag=True, default=False, help="Print only the plan: no statistics, no status line.")
@@ -91,10 +92,8 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     from ..search.limits import parse_memory
     from .plan_output import PlanOutput
 
-    try:
-        memory_bytes = parse_memory(memory_limit) if memory_limit is not None else None
-    except ValueError as exc:
-        raise UsageError(f"--memory-limit: {exc}") from None
+    memory_bytes = parse_memory(memory_limit) if memory_limit is not None else None
+    refuse_overwriting({"--plan-file": plan_file, "-o": run_file}, _input_files(domain, problem, streams, stream_file))
 
     extra_options: dict = {}        # search options only an expression can set (cost_type, boost, ...)
     if "(" in planner:              # an expression: astar(lmcut())
@@ -138,6 +137,17 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
                                 memory_limit=memory_limit, memory_bytes=memory_bytes, strict=strict,
                                 keep_irrelevant=keep_irrelevant, trace=trace)
     return output.write(result)
+
+
+def _input_files(domain, problem, streams, stream_file) -> list[str]:
+    """The files `tamp plan` may read: its arguments, and the stream files next to the domain."""
+    import os
+
+    from ..streams.file_names import CODE_FILE_NAMES, STREAM_FILE_NAMES
+
+    folder = os.path.dirname(domain)
+    return [domain, problem, *(f for f in (streams, stream_file) if f and os.path.isfile(f)),
+            *(os.path.join(folder, name) for name in (*STREAM_FILE_NAMES, *CODE_FILE_NAMES))]
 
 
 def wants_streams(domain: str, algorithm: str | None, streams: str | None, stream_file: str | None) -> bool:

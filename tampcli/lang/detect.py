@@ -11,15 +11,28 @@ _STREAM_HEADER = re.compile(r"\(\s*define\s*\(\s*stream\b", re.IGNORECASE)
 
 
 def is_hddl(path: str | os.PathLike) -> bool:
-    """Whether a file is HDDL: its extension says so, or it declares tasks, methods or an (:htn ...)."""
+    """Whether a file is HDDL: its extension says so, or it declares tasks, methods or an (:htn ...)
+    (a pipe or a device is read only by the parser: PDDL, unless named .hddl)."""
     if os.path.splitext(path)[1].lower() == ".hddl":
         return True
+    text = _head(path)
+    return text is not None and is_hddl_text(text)
+
+
+def _head(path) -> str | None:
+    """A regular file's text up to the parser's cap; None for anything else (a pipe read here would
+    be gone for the parser, a device never ends) or a file that cannot be read."""
+    import stat
+
+    from .parser import MAX_FILE_BYTES
+
     try:
+        if not stat.S_ISREG(os.stat(path).st_mode):
+            return None
         with open(path, encoding="utf-8", errors="replace") as f:
-            text = f.read()
+            return f.read(MAX_FILE_BYTES)
     except OSError:
-        return False
-    return is_hddl_text(text)
+        return None
 
 
 def is_hddl_text(text: str, name: str = "") -> bool:
@@ -32,12 +45,8 @@ def grammar_of(path: str | os.PathLike) -> str:
     file (`(define (stream NAME) ...)`), otherwise "pddl"."""
     if os.path.splitext(path)[1].lower() == ".hddl":
         return "hddl"
-    try:
-        with open(path, encoding="utf-8", errors="replace") as f:
-            text = f.read()
-    except OSError:
-        return "pddl"   # the parser says what is wrong with the file
-    return grammar_of_text(text)
+    text = _head(path)
+    return "pddl" if text is None else grammar_of_text(text)   # None: the parser says what is wrong
 
 
 def grammar_of_text(text: str, name: str = "") -> str:
