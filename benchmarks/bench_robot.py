@@ -1,6 +1,7 @@
-"""Robot TAMP benchmark: the pybullet examples over 20 seeds each.
+"""Robot TAMP benchmark: the pybullet examples over 20 seeds each, and the rearrangement family.
 
     python benchmarks/bench_robot.py [--seeds N] [--time-limit S] [--algorithm NAME] [--examples a,b]
+    python benchmarks/bench_robot.py --family 1-8 [--regions K] [--two-obstacles] [--plot FILE.png]
 
 For each robot example (kitchen, blocked, clean-and-cook: those present), every seed is planned
 in this process as `tamp plan` would (the stream module's world rebuilt and reseeded per run),
@@ -11,12 +12,19 @@ the median query time over all of them) and the collision checks made. Then the 
 issue 7: kitchen median under 5 s, median motion query under 20 ms. (bench_geometry.py measures
 collision checks per second and the validity check against bare pybullet.)
 Exit status 1 when a target is missed or a run fails.
+
+`--family A-B` runs examples/rearrange/generate.py's scenes instead: for each n in A..B, seed s
+plans the scene of (n, K regions, s) with seed s (a new scene per seed). Per n: solved, valid,
+median, p95 and worst wall time, median stream calls; the targets of issue 26 (every run solved
+within the time limit; `--two-obstacles` also plans the two-obstacle scene, within 30 s). With
+`--plot`, and matplotlib importable (not a dependency), the time per n is drawn to a PNG.
 """
 from __future__ import annotations
 
 import argparse
 import statistics
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -30,14 +38,16 @@ from tampcli.validate.geometry import validate_geometry  # noqa: E402
 EXAMPLES = ("kitchen", "blocked", "clean-and-cook")
 KITCHEN_MEDIAN = 5.0          # seconds
 MOTION_QUERY_MEDIAN = 0.020   # seconds
+TWO_OBSTACLES_LIMIT = 30.0    # seconds
 
 
-def run(example: str, seeds: int, time_limit: float, algorithm: str) -> dict:
-    folder = ROOT / "examples" / example
+def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=None) -> dict:
+    """`folders(seed)`, when given, is the folder to plan for each seed (a generated scene)."""
     times, samples, query_times, checks = [], [], [], []
     solved = valid = straight = 0
     failures = []
     for seed in range(seeds):
+        folder = folders(seed) if folders is not None else ROOT / "examples" / example
         start = time.perf_counter()
         task = streams.load_task(folder / "domain.pddl", folder / "problem.pddl")
         configure_geometry(task, {}, seed)          # a fresh world, seeded: what `tamp plan --seed` does
@@ -61,11 +71,72 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str) -> dict:
             valid += 1
         else:
             failures.append(f"seed {seed}: geometrically invalid: {report.failures[0].render()}")
-    return {"example": example, "runs": seeds, "solved": solved, "valid": valid,
-            "median": statistics.median(times), "worst": max(times), "samples": statistics.median(samples),
+    return {"example": example, "runs": seeds, "solved": solved, "valid": valid, "times": times,
+            "median": statistics.median(times), "p95": _percentile(times, 0.95), "worst": max(times),
+            "samples": statistics.median(samples),
             "queries": len(query_times), "straight": straight,
             "query_median": statistics.median(query_times) if query_times else 0.0,
             "checks": statistics.median(checks), "failures": failures}
+
+
+def _percentile(values, q: float) -> float:
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, round(q * (len(ordered) - 1)))]
+
+
+def family(sizes, regions: int, seeds: int, time_limit: float, algorithm: str, two_obstacles: bool,
+           plot: str | None) -> int:
+    sys.path.insert(0, str(ROOT / "examples" / "rearrange"))
+    import generate
+
+    print(f"rearrangement family, {regions} regions, {seeds} seeds per n, algorithm {algorithm}, "
+          f"time limit {time_limit:g} s")
+    print(f"{'scene':<16}{'solved':>8}{'valid':>7}{'median s':>10}{'p95 s':>8}{'worst s':>9}{'calls':>8}")
+    results = []
+    with tempfile.TemporaryDirectory() as tmp:
+        cases = [(f"n={n}", lambda s, n=n: generate.write(f"{tmp}/n{n}-s{s}", *generate.rearrange(n, regions, s)))
+                 for n in sizes]
+        if two_obstacles:
+            folder = generate.write(f"{tmp}/two-obstacles", *generate.two_obstacles())
+            cases.append(("two-obstacles", lambda s: folder))
+        for name, folders in cases:
+            limit = min(time_limit, TWO_OBSTACLES_LIMIT) if name == "two-obstacles" else time_limit
+            r = run(name, seeds, limit, algorithm, folders)
+            results.append(r)
+            print(f"{name:<16}{r['solved']:>5}/{r['runs']:<2}{r['valid']:>7}{r['median']:>10.2f}{r['p95']:>8.2f}"
+                  f"{r['worst']:>9.2f}{r['samples']:>8.0f}", flush=True)
+            for f in r["failures"]:
+                print(f"    {f}")
+    ok = all(not r["failures"] for r in results)
+    print(f"target: every run solved and valid within its limit: {'met' if ok else 'MISSED'}")
+    if plot:
+        _plot(results, time_limit, plot)
+    return 0 if ok else 1
+
+
+def _plot(results, time_limit: float, path: str) -> None:
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("no plot: matplotlib is not installed")
+        return
+    sized = [r for r in results if r["example"].startswith("n=")]
+    ns = [int(r["example"][2:]) for r in sized]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for n, r in zip(ns, sized):
+        ax.scatter([n] * len(r["times"]), r["times"], s=12, color="0.6")
+    ax.plot(ns, [r["median"] for r in sized], "o-", label="median")
+    ax.plot(ns, [r["worst"] for r in sized], "s--", label="worst")
+    ax.axhline(time_limit, color="red", linewidth=0.8, label="time limit")
+    ax.set_xlabel("boxes (n)")
+    ax.set_ylabel("wall time per run (s)")
+    ax.set_yscale("log")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    print(f"plot: {path}")
 
 
 def main(argv=None) -> int:
@@ -74,6 +145,10 @@ def main(argv=None) -> int:
     parser.add_argument("--time-limit", type=float, default=60.0)
     parser.add_argument("--algorithm", default="adaptive")
     parser.add_argument("--examples", default=",".join(EXAMPLES))
+    parser.add_argument("--family", metavar="A-B", help="the rearrangement family for n = A..B instead")
+    parser.add_argument("--regions", type=int, default=3, help="the family's k (regions)")
+    parser.add_argument("--two-obstacles", action="store_true", help="with --family: the two-obstacle scene too")
+    parser.add_argument("--plot", metavar="FILE.png", help="with --family: time per n, if matplotlib is there")
     args = parser.parse_args(argv)
     try:
         import ompl  # noqa: F401
@@ -81,6 +156,11 @@ def main(argv=None) -> int:
     except ImportError as exc:
         print(f"skipped: the robot extra is not installed ({exc})")
         return 0
+    if args.family:
+        low, _, high = args.family.partition("-")
+        sizes = range(int(low), int(high or low) + 1)
+        return family(sizes, args.regions, args.seeds, args.time_limit, args.algorithm, args.two_obstacles,
+                      args.plot)
     names = [n for n in args.examples.split(",") if (ROOT / "examples" / n / "scene.json").is_file()]
     print(f"robot examples, {args.seeds} seeds each, algorithm {args.algorithm}, time limit {args.time_limit:g} s")
     header = (f"{'example':<16}{'solved':>8}{'valid':>7}{'median s':>10}{'worst s':>9}{'samples':>9}"

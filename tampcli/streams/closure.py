@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 from ..lang.stream_model import StreamDef
-from .facts import Fact, FactIndex, fact_of, join
+from .facts import Fact, FactIndex, fact_of, join, join_using
 from .instances import Evaluations, StreamInstance, instance_key
 from .values import Origin, Value
 
@@ -84,64 +84,129 @@ class Optimistic:
 
 
 def optimistic_closure(ev: Evaluations, limit: float, usable: Callable[[StreamInstance], bool],
-                       optimistic_streams: Callable[[StreamDef], bool] = lambda s: True) -> Optimistic:
+                       optimistic_streams: Callable[[StreamDef], bool] = lambda s: True,
+                       kept: IncrementalClosure | None = None) -> Optimistic:
     """Real facts plus what usable instances (complexity <= limit) could certify, to a fixpoint.
 
     `optimistic_streams(s)` says whether stream s takes part at all (the incremental algorithm
-    lets only fluent streams be optimistic)."""
-    real_instances(ev)
-    out = Optimistic(ev.facts.copy())
-    facts = out.facts
-    seen: set[tuple] = set()
-    streams = [s for s in ev.task.streams.streams if optimistic_streams(s)]
-    rules = ev.task.streams.rules
-    changed = True
-    while changed:
-        changed = False
-        for s in streams:
-            for b in list(join(s.domain, facts)):
-                inputs = tuple(ev.values[b[v]] for v in s.input_names)
-                key = instance_key(s.name, inputs)
-                if key in seen:
+    lets only fluent streams be optimistic). `kept`, the closure of the run's previous
+    iterations, is brought up to date instead of built again."""
+    kept = kept if kept is not None else IncrementalClosure()
+    return kept.closure(ev, limit, usable, optimistic_streams)
+
+
+class IncrementalClosure:
+    """Every certifier any iteration could use at one complexity limit, kept between iterations.
+
+    Between two iterations of an algorithm only three things change: new real facts (samples),
+    the instances the algorithm lets take part (`usable`), and, rarely, the limit. So the
+    certifiers of every instance not exhausted, usable or not, are kept with the facts they
+    certify (the *universe*); new facts are joined only against what is there already
+    (semi-naive evaluation: every binding is found once, when its last fact arrives). An
+    iteration's closure is then one pass over the certifiers in the order they were made
+    (every certifier after those of its domain facts): a certifier takes part when its instance
+    is usable and its domain facts are real or certified by one taking part. A new limit, or
+    other streams taking part, starts the universe again."""
+
+    def __init__(self):
+        self.key: tuple | None = None
+
+    def _start(self, ev: Evaluations, key: tuple, streams: list[StreamDef]) -> None:
+        self.key = key
+        self.facts = FactIndex()
+        self.certifiers: list[tuple[Certifier, tuple[Fact, ...]]] = []   # with the facts each certifies
+        self.seen: set[tuple] = set()
+        self.cut = False
+        self.real_seen: dict[str, int] = {}          # real facts merged so far, per predicate
+        self.consumers: dict[str, list[tuple[object, int]]] = {}    # predicate -> (stream or rule, atom index)
+        for consumer in [*streams, *ev.task.streams.rules]:
+            for i, atom in enumerate(consumer.domain):
+                self.consumers.setdefault(atom.predicate, []).append((consumer, i))
+
+    def closure(self, ev: Evaluations, limit: float, usable, optimistic_streams) -> Optimistic:
+        apply_rules(ev)
+        streams = [s for s in ev.task.streams.streams if optimistic_streams(s)]
+        key = (limit, tuple(s.name for s in streams))
+        if key != self.key:
+            self._start(ev, key, streams)
+        self._grow(ev, limit)
+        return self._select(ev, limit, usable)
+
+    def _grow(self, ev: Evaluations, limit: float) -> None:
+        """Bring the universe up to date with the real facts, to a fixpoint."""
+        todo: list[Fact] = []
+        for predicate, facts in ev.facts.by_predicate.items():
+            start = self.real_seen.get(predicate, 0)
+            todo.extend(f for f in facts[start:] if self.facts.add(f))
+            self.real_seen[predicate] = len(facts)
+        while todo:
+            fact = todo.pop()
+            for consumer, i in self.consumers.get(fact[0], ()):
+                for b in list(join_using(consumer.domain, i, fact, self.facts)):
+                    if isinstance(consumer, StreamDef):
+                        todo.extend(self._instance(ev, consumer, b, limit))
+                    else:
+                        todo.extend(self._rule(ev, consumer, b))
+
+    def _instance(self, ev: Evaluations, s: StreamDef, b: dict, limit: float) -> list[Fact]:
+        """The certifier of stream s under binding b (if new and within the limit); the new facts."""
+        inputs = tuple(ev.values[b[v]] for v in s.input_names)
+        key = instance_key(s.name, inputs)
+        if key in self.seen:
+            return []
+        self.seen.add(key)
+        new: list[Fact] = []
+        real = None
+        if all(not v.optimistic for v in inputs) and not s.fluents:
+            real = ev.instance(s, inputs)
+            if s.is_test and not real.exhausted and ev.task.code.streams[s.name].eager:
+                for outputs in ev.call(real):          # decided now: a real fact or none
+                    new.extend(f for f in real.certified_facts(outputs) if self.facts.add(f))
+            if real.exhausted:
+                return new
+            complexity = real.complexity
+        else:
+            complexity = 1 + max((v.level for v in inputs), default=0)
+        if complexity > limit:           # real instances only get more complex: out at this limit
+            self.cut = True
+            return new
+        outputs = tuple(ev.values.optimistic((key, i), var, Origin(s.name, key[1], i), complexity)
+                        for i, var in enumerate(s.output_names))
+        binding = dict(b)
+        binding.update(zip(s.output_names, (o.name for o in outputs)))
+        certified = tuple(fact_of(a, binding) for a in s.certified)
+        self.certifiers.append((Certifier(s, inputs, outputs, tuple(fact_of(a, b) for a in s.domain), real,
+                                          complexity), certified))
+        new.extend(f for f in certified if self.facts.add(f))
+        return new
+
+    def _rule(self, ev: Evaluations, rule, b: dict) -> list[Fact]:
+        domain_facts = tuple(fact_of(a, b) for a in rule.domain)
+        key = ("rule", id(rule), domain_facts)
+        if key in self.seen or all(f in ev.facts for f in domain_facts):
+            return []           # real facts: apply_rules has their consequences already
+        self.seen.add(key)
+        certified = tuple(fact_of(a, b) for a in rule.certified)
+        certifier = Certifier(None, tuple(ev.values[b[v]] for v in rule.input_names), (), domain_facts)
+        self.certifiers.append((certifier, certified))
+        return [f for f in certified if self.facts.add(f)]
+
+    def _select(self, ev: Evaluations, limit: float, usable) -> Optimistic:
+        """This iteration's closure: the certifiers taking part, in the order they were made."""
+        out = Optimistic(ev.facts.copy(), cut=self.cut)
+        facts = out.facts
+        for certifier, certified in self.certifiers:
+            real = certifier.real
+            if real is not None:
+                if real.exhausted or not usable(real):
                     continue
-                seen.add(key)
-                real = None
-                if all(not v.optimistic for v in inputs) and not s.fluents:
-                    real = ev.instance(s, inputs)
-                    if s.is_test and not real.exhausted and ev.task.code.streams[s.name].eager:
-                        for outputs in ev.call(real):          # decided now: a real fact or none
-                            for fact in real.certified_facts(outputs):
-                                changed |= facts.add(fact)
-                    if real.exhausted or not usable(real):
-                        continue
-                    complexity = real.complexity
-                else:
-                    complexity = 1 + max((v.level for v in inputs), default=0)
-                if complexity > limit:
+                if real.complexity > limit:
                     out.cut = True
                     continue
-                outputs = tuple(ev.values.optimistic((key, i), var, Origin(s.name, key[1], i), complexity)
-                                for i, var in enumerate(s.output_names))
-                out.objects.update((o.name, o) for o in outputs)
-                binding = dict(b)
-                binding.update(zip(s.output_names, (o.name for o in outputs)))
-                certifier = Certifier(s, inputs, outputs, tuple(fact_of(a, b) for a in s.domain), real, complexity)
-                for atom in s.certified:
-                    fact = fact_of(atom, binding)
-                    if facts.add(fact):
-                        out.certifier[fact] = certifier
-                        changed = True
-        for rule in rules:
-            for b in list(join(rule.domain, facts)):
-                domain_facts = tuple(fact_of(a, b) for a in rule.domain)
-                if not any(out.is_optimistic(f) for f in domain_facts):
-                    continue       # real facts: apply_rules has their consequences already
-                certifier = Certifier(None, tuple(ev.values[b[v]] for v in rule.input_names), (),
-                                      domain_facts)
-                for atom in rule.certified:
-                    fact = fact_of(atom, b)
-                    if facts.add(fact):
-                        out.certifier[fact] = certifier
-                        changed = True
-    return out
-
+            if not all(f in facts for f in certifier.domain_facts):
+                continue
+            for fact in certified:
+                if facts.add(fact):
+                    out.certifier[fact] = certifier
+            out.objects.update((o.name, o) for o in certifier.outputs)
+        return out

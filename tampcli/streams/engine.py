@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 
 from ..lang.errors import TampError
 from ..plan import Plan, PlanStep
-from .closure import Optimistic, optimistic_closure
+from .closure import IncrementalClosure, Optimistic, optimistic_closure
 from .evaluate import Evaluator, State, World, cost_expression, evaluate_cost
 from .facts import Fact, FactIndex
 from .fluents import blocked_domain, projection, rename_atoms
@@ -56,6 +56,7 @@ class Run:
         self.skeleton_count = 0
         self.records: list[SkeletonRecord] = []
         self.last_closure: Optimistic | None = None
+        self.universe = IncrementalClosure()     # the closure, kept up to date between iterations
         self.initial_basic = frozenset(f for f in task.init if f[0] in task.fluent_predicates)
         self._costs = {a.name: cost_expression(a.effect) for a in task.domain.actions}
         self._numeric = {(n.fluent.name, *n.fluent.args): n.value for n in task.problem.numeric_init}
@@ -137,7 +138,7 @@ class Run:
             self.search_time += time.perf_counter() - started
 
     def _find_skeleton(self, limit: float, usable, optimistic_streams):
-        closure = optimistic_closure(self.ev, limit, usable, optimistic_streams)
+        closure = optimistic_closure(self.ev, limit, usable, optimistic_streams, self.universe)
         self.last_closure = closure
         domain, goal = self.task.domain, self.task.problem.goal
         if self.ev.fluent_failures:

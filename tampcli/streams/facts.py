@@ -74,6 +74,22 @@ def join(atoms: tuple[Atom, ...] | list[Atom], index: FactIndex, binding: dict[s
     yield from _join(todo, equalities, index, binding, contains or index.facts.__contains__)
 
 
+def join_using(atoms, position: int, fact: Fact, index: FactIndex) -> Iterator[dict[str, str]]:
+    """The bindings of `join(atoms, index)` in which atom `position` is `fact`: the new bindings
+    a new fact brings (semi-naive evaluation)."""
+    atom = atoms[position]
+    if len(atom.args) + 1 != len(fact):
+        return
+    binding: dict[str, str] = {}
+    for term, value in zip(atom.args, fact[1:]):
+        if is_variable(term):
+            if binding.setdefault(term, value) != value:
+                return
+        elif term != value:
+            return
+    yield from join([a for k, a in enumerate(atoms) if k != position], index, binding)
+
+
 def _join(todo, equalities, index, binding, contains):
     if not todo:
         for eq in equalities:
