@@ -30,7 +30,9 @@ STREAM_MODULE = '''"""The stream code of a generated rearrangement scene: tamp's
 from tampcli.geometry.streams import GeometricStreams
 
 GEOMETRY = GeometricStreams.next_to(__file__)
-STREAMS = GEOMETRY.streams()
+# the collision tests are cheap: decided as soon as their inputs are real, a skeleton only ever
+# relies on pairs known to be free
+STREAMS = GEOMETRY.streams(eager=("test-cfree-pose-pose", "test-cfree-approach-pose", "test-cfree-traj-pose"))
 values = GEOMETRY.values
 from_json = GEOMETRY.from_json
 '''

@@ -251,9 +251,10 @@ class GeometricStreams:
         """A value back from its JSON form in a run file (a stream module's `from_json` hook)."""
         return decode_value(data)
 
-    def streams(self) -> dict:
-        """Stream name -> code, for a stream module's STREAMS."""
-        return {
+    def streams(self, eager: Iterable[str] = ()) -> dict:
+        """Stream name -> code, for a stream module's STREAMS; the tests named in `eager` are
+        called as soon as their inputs are real (docs/streams.md), not when a skeleton needs them."""
+        code = {
             "sample-pose": self.sample_pose,
             "sample-grasp": self.sample_grasp,
             "inverse-kinematics": self.inverse_kinematics,
@@ -266,6 +267,16 @@ class GeometricStreams:
             "test-reachable": self.test_reachable,
             "distance": self.distance,
         }
+        for name in eager:
+            code[name] = _eager(code[name])
+        return code
+
+
+def _eager(test):
+    def eager_test(*args):
+        return test(*args)
+    eager_test.eager = True
+    return eager_test
 
 
 def decode_value(data):

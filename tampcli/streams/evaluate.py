@@ -81,12 +81,30 @@ class World:
 
 
 class State:
-    """The basic facts of one state and the derived facts they imply (computed on creation)."""
+    """The basic facts of one state; the derived facts they imply, found as they are asked for.
 
-    def __init__(self, basic: frozenset[Fact], derived: FactIndex | None = None):
+    A plan step asks about a few derived facts (`(unsafe-pose o p)` for its own o and p), while
+    the state implies them for every object and value: so each is decided when first asked
+    (and remembered), and the whole set is computed only for a join that needs to list the
+    facts of a derived predicate, or for a recursive one."""
+
+    def __init__(self, basic: frozenset[Fact], evaluator: Evaluator | None = None):
         self.basic = basic
         self.basic_index = FactIndex(basic)
-        self.derived = derived if derived is not None else FactIndex()
+        self._evaluator = evaluator
+        self._derived: FactIndex | None = None if evaluator is not None else FactIndex()
+        self.answers: dict[Fact, bool] = {}       # derived facts decided one by one
+
+    @property
+    def derived(self) -> FactIndex:
+        """Every derived fact of the state."""
+        if self._derived is None:
+            self._derived = self._evaluator.all_derived(self)
+        return self._derived
+
+    @property
+    def derived_known(self) -> bool:
+        return self._derived is not None
 
 
 class _View:
@@ -119,6 +137,7 @@ class Evaluator:
         for a in domain.axioms:
             self.axioms.setdefault(a.predicate, []).append((a.params, nnf(a.body)))
         self._strata = self._stratify()
+        self._recursive = self._recursive_predicates()
         self._nnf: dict[int, object] = {}
 
     def nnf_of(self, formula):
@@ -130,8 +149,13 @@ class Evaluator:
 
     # ------------------------------------------------------------------ states
     def state(self, basic) -> State:
-        """A state with its derived facts: stratum by stratum, each to a fixpoint."""
-        st = State(frozenset(basic))
+        """A state; its derived facts are found when asked for (`derived_holds`)."""
+        return State(frozenset(basic), self)
+
+    def all_derived(self, st: State) -> FactIndex:
+        """Every derived fact of a state: stratum by stratum, each to a fixpoint."""
+        derived = FactIndex()
+        st._derived = derived             # the fixpoint reads the facts found so far
         view = _View(self, st)
         for stratum in self._strata:
             changed = True
@@ -143,9 +167,43 @@ class Evaluator:
                         for b in self._candidates(core, {}, variables, st, view, positive=True):
                             if self.holds(core, b, st):
                                 fact = (pred, *[b[p.name] for p in params])
-                                if st.derived.add(fact):
+                                if derived.add(fact):
                                     changed = True
-        return st
+        return derived
+
+    def derived_holds(self, fact: Fact, st: State) -> bool:
+        """Whether a derived fact holds in st: one of its axioms' bodies with the head bound."""
+        if st.derived_known or fact[0] in self._recursive:
+            return fact in st.derived
+        answer = st.answers.get(fact)
+        if answer is None:
+            answer = st.answers[fact] = any(
+                self._body_holds(params, body, fact, st) for params, body in self.axioms[fact[0]])
+        return answer
+
+    def _body_holds(self, params, body, fact: Fact, st: State) -> bool:
+        objects = self.world.objects
+        for p, value in zip(params, fact[1:]):
+            if OBJECT not in p.types and value in objects and value not in self.world.objects_of(p.types):
+                return False
+        return self.holds(body, dict(zip((p.name for p in params), fact[1:])), st)
+
+    def _recursive_predicates(self) -> frozenset[str]:
+        """Derived predicates that depend on themselves: decided only by the whole fixpoint."""
+        uses = {p: {q for _, body in rules for q, _ in literal_predicates(body) if q in self.axioms}
+                for p, rules in self.axioms.items()}
+        out = set()
+        for p in uses:
+            seen, todo = set(), list(uses[p])
+            while todo:
+                q = todo.pop()
+                if q == p:
+                    out.add(p)
+                    break
+                if q not in seen:
+                    seen.add(q)
+                    todo.extend(uses[q])
+        return frozenset(out)
 
     def _stratify(self) -> list[list[str]]:
         level = {p: 0 for p in self.axioms}
@@ -169,7 +227,7 @@ class Evaluator:
         if pred == "=":
             return fact[1] == fact[2]
         if pred in self.derived:
-            return fact in st.derived
+            return self.derived_holds(fact, st)
         w = self.world
         if pred in w.fluent_predicates:
             return fact in st.basic
