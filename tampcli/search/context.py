@@ -26,6 +26,7 @@ class SearchOptions:
     bound: int | None = None            # prune paths whose real cost reaches this
     reopen_closed: bool = True
     boost: int = 1000                   # preferred-operator queue boost on progress (FD's default)
+    max_expansions: int | None = None   # greedy searches give up (incomplete) after this many
     extra: dict[str, Any] = field(default_factory=dict)   # options of third-party searches
 
 

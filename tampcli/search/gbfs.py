@@ -65,6 +65,8 @@ def eager_greedy(ctx) -> SearchResult:
         if state & goal == goal and not state & goal_neg:
             return ctx.solution(space.plan(sid))
         stats.expanded += 1
+        if options.max_expansions is not None and stats.expanded > options.max_expansions:
+            return SearchResult(Status.INCOMPLETE, statistics=stats, message="expansion limit")
         gs = g[sid]
         stats.g = gs
         ops = applicable(state)

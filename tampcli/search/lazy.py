@@ -77,6 +77,8 @@ def lazy_search(ctx, weight=None, cost_type=None, bound=None) -> SearchResult:
         if state & goal == goal and not state & goal_neg:
             return ctx.solution(space.plan(sid))
         stats.expanded += 1
+        if options.max_expansions is not None and stats.expanded > options.max_expansions:
+            return SearchResult(Status.INCOMPLETE, statistics=stats, message="expansion limit")
         gs, rgs = g[sid], real_g[sid]
         stats.g = gs
         ops = applicable(state)

@@ -162,7 +162,8 @@ def _plan_again(run: Run, queue: SkeletonQueue):
 
     KNOWN: the skeleton was queued already; STUCK: no skeleton, and only new samples for the
     queued ones can change that; HOPELESS: no skeleton, no binding queued, nothing left to change."""
-    skeleton, closure = run.find_skeleton(run.limit, lambda inst: id(inst) not in queue.called)
+    skeleton, closure = run.find_skeleton(run.limit, lambda inst: id(inst) not in queue.called,
+                                          budgeted=bool(queue.called))
     if skeleton is not None:
         # The instances called stay without placeholders until a search fails, as in the focused
         # algorithm: otherwise the search keeps finding the skeleton whose bindings just failed.

@@ -26,6 +26,15 @@ from .values import Value, to_json
 
 MAX_RECORDS = 50        # skeletons kept for the explanation
 STALL_LIMIT = 50        # planner calls in a row without a sample before a run gives up
+# A search that finds no plan must exhaust the optimistic task, which grows exponentially with
+# the objects. When the algorithm has something to change after a failed search - instances it
+# disabled (focused's block-and-retry), instances the complexity limit left out - the search
+# gives up after this many times the expansions of the largest search that found a plan (at
+# least the floor), and the algorithm goes on as after a failed search: it re-enables the
+# instances or raises the limit. With nothing to change the search is never cut, so
+# unsolvability is still proved.
+SEARCH_BUDGET_FACTOR = 10
+SEARCH_BUDGET_FLOOR = 2000
 
 
 @dataclass(frozen=True)
@@ -52,6 +61,7 @@ class Run:
         self._samples_seen = 0
         self.ground_time = 0.0
         self.search_time = 0.0
+        self.most_expansions = 0         # of a search that found a plan
         self.limit = 0
         self.skeleton_count = 0
         self.records: list[SkeletonRecord] = []
@@ -128,29 +138,32 @@ class Run:
         return Evaluator(self.task.domain, self._world(self.ev.facts, names, real=True))
 
     # ------------------------------------------------------------------ skeletons
-    def find_skeleton(self, limit: float, usable, optimistic_streams=lambda s: True):
-        """(skeleton or None, the closure it was planned over)."""
+    def find_skeleton(self, limit: float, usable, optimistic_streams=lambda s: True, budgeted: bool = False):
+        """(skeleton or None, the closure it was planned over). `budgeted`: some instances are
+        disabled; then, or when the limit left some out, the search may give up (SEARCH_BUDGET_FACTOR)."""
         started = time.perf_counter()
         try:
-            return self._find_skeleton(limit, usable, optimistic_streams)
+            return self._find_skeleton(limit, usable, optimistic_streams, budgeted)
         finally:
             # all of it is the search's side of the adaptive balance, the closure included
             self.search_time += time.perf_counter() - started
 
-    def _find_skeleton(self, limit: float, usable, optimistic_streams):
+    def _find_skeleton(self, limit: float, usable, optimistic_streams, budgeted: bool):
         closure = optimistic_closure(self.ev, limit, usable, optimistic_streams, self.universe)
         self.last_closure = closure
         domain, goal = self.task.domain, self.task.problem.goal
         if self.ev.fluent_failures:
             domain, renamed = blocked_domain(domain, self.task.streams, self.ev.fluent_failures)
             goal = rename_atoms(goal, renamed)
-        result = symbolic_plan(self.ev, closure, self.options.planner, domain, goal)
+        budget = max(SEARCH_BUDGET_FLOOR, SEARCH_BUDGET_FACTOR * self.most_expansions) if budgeted or closure.cut else None
+        result = symbolic_plan(self.ev, closure, self.options.planner, domain, goal, budget)
         self.planner_calls += 1
         self.stalls = 0 if self.ev.samples > self._samples_seen else self.stalls + 1
         self._samples_seen = self.ev.samples
         self.ground_time += result.ground_time
         if result.steps is None:
             return None, closure
+        self.most_expansions = max(self.most_expansions, result.expanded)
         trace = trace_plan(self.optimistic_evaluator(closure), self.task.domain, result.steps, self.initial_basic,
                            self.task.problem.goal)
         if not trace.valid:
@@ -159,7 +172,8 @@ class Run:
         entries, needed = stream_plan(trace, closure)
         entries = order_fluent_entries(_split_fluent_tests(entries, trace, closure))
         self.skeleton_count += 1
-        skeleton = Skeleton(self.skeleton_count, tuple(result.steps), tuple(entries), tuple(needed))
+        skeleton = Skeleton(self.skeleton_count, tuple(result.steps), tuple(entries), tuple(needed),
+                            result.actions)
         self.records.append(SkeletonRecord(skeleton.number, skeleton.describe()))
         del self.records[:-MAX_RECORDS]
         return skeleton, closure

@@ -1,17 +1,22 @@
 """The focused algorithm: plan with placeholders, then sample exactly what the plan needs.
 
 Each iteration plans over the real facts plus the optimistic closure of the instances still
-enabled, then calls the skeleton's stream plan in order, one sample per instance, stopping
-at the first call that certifies nothing. Every instance called is disabled (it makes no
-placeholders) until planning fails, so the next plan either uses the real values just made
-or turns to other instances: that is the "block and retry". When planning fails with nothing
-disabled, the complexity limit goes up; when it fails with nothing left out by the limit
-either, no plan exists whatever the streams produce.
+enabled, then calls the skeleton's stream plan in order, one sample per instance, up to the
+first call that certifies nothing. When the skeleton came from a large task (more than
+LARGE_TASK ground actions: many objects), the entries that do not depend on the failed one
+are still called: their values are what the next plan can use, and a sample costs far less
+than planning again in such a task (on small ones the samples would mostly go unused). Every
+instance called is disabled (it makes no placeholders) until planning fails, so the next
+plan either uses the real values just made or turns to other instances: that is the "block
+and retry". When planning fails with nothing disabled, the complexity limit goes up; when it
+fails with nothing left out by the limit either, no plan exists whatever the streams produce.
 """
 from __future__ import annotations
 
 from .engine import Run
 from .result import UNSOLVABLE
+
+LARGE_TASK = 500
 
 
 def focused(run: Run):
@@ -21,7 +26,8 @@ def focused(run: Run):
         stop = run.stop_reason()
         if stop:
             return run.failure(stop)
-        skeleton, closure = run.find_skeleton(run.limit, lambda inst: id(inst) not in disabled)
+        skeleton, closure = run.find_skeleton(run.limit, lambda inst: id(inst) not in disabled,
+                                              budgeted=bool(disabled))
         if skeleton is None:
             if disabled:
                 disabled.clear()
@@ -32,20 +38,23 @@ def focused(run: Run):
             continue
         mapping = {}
         failed = None
+        keep_going = skeleton.actions > LARGE_TASK
         for entry in skeleton.entries:
+            if failed and not keep_going:
+                break
             if entry.certifier.stream is None:      # a rule: true once its domain facts are
                 continue
             inst = run.instance_for(entry, mapping, skeleton.steps)
             if inst is None:
-                failed = f"{entry.label}: an input was not made"
-                break
+                failed = failed or f"{entry.label}: an input was not made"
+                continue
             disabled.add(id(inst))
             made = run.ev.call(inst) if not inst.exhausted else []
             if not made and entry.certifier.real is None and inst.outputs:
                 made = [inst.outputs[-1]]            # placeholders' inputs became values already used
             if not made:
-                failed = f"{inst.label()} certified nothing"
-                break
+                failed = failed or f"{inst.label()} certified nothing"
+                continue
             mapping = run.bind(entry, mapping, made[0])
             if run.stop_reason():
                 failed = "stopped: " + run.stop_reason()

@@ -32,6 +32,7 @@ class Skeleton:
     steps: tuple[tuple[str, tuple[str, ...]], ...]
     entries: tuple[Entry, ...]
     needed: tuple[Fact, ...]                      # the optimistic facts the plan relies on
+    actions: int = 0                              # ground actions of the task it was found in
 
     @property
     def signature(self) -> tuple:

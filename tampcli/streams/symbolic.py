@@ -39,6 +39,7 @@ class SymbolicResult:
     search_time: float
     facts: int = 0
     actions: int = 0
+    expanded: int = 0
 
 
 def build_problem(ev: Evaluations, closure: Optimistic, domain=None, goal=None) -> Problem:
@@ -91,8 +92,10 @@ def object_types(ev: Evaluations, name: str) -> tuple[str, ...]:
     return ("object",)
 
 
-def plan(ev: Evaluations, closure: Optimistic, config: PlannerConfig, domain=None, goal=None) -> SymbolicResult:
-    """Ground the task the facts of `closure` describe and search it with the configured planner."""
+def plan(ev: Evaluations, closure: Optimistic, config: PlannerConfig, domain=None, goal=None,
+         max_expansions: int | None = None) -> SymbolicResult:
+    """Ground the task the facts of `closure` describe and search it with the configured planner
+    (a greedy search gives up after `max_expansions`, when given)."""
     from ..ground import ground
     from ..search.run import solve
 
@@ -101,11 +104,13 @@ def plan(ev: Evaluations, closure: Optimistic, config: PlannerConfig, domain=Non
     grounded = ground(domain or ev.task.domain, problem)
     ground_time = time.perf_counter() - start
     start = time.perf_counter()
-    result = solve(grounded, config.planner, config.heuristics, **dict(config.options))
+    options = dict(config.options)
+    if max_expansions is not None:
+        options["max_expansions"] = max_expansions
+    result = solve(grounded, config.planner, config.heuristics, **options)
     search_time = time.perf_counter() - start
+    sizes = (len(grounded.facts), len(grounded.actions), result.statistics.expanded)
     if result.plan is None:
-        return SymbolicResult(None, result.status.value, ground_time, search_time, len(grounded.facts),
-                              len(grounded.actions))
+        return SymbolicResult(None, result.status.value, ground_time, search_time, *sizes)
     steps = [(grounded.actions[a].name, grounded.actions[a].args) for a in result.plan]
-    return SymbolicResult(steps, Status.SOLVED.value, ground_time, search_time, len(grounded.facts),
-                          len(grounded.actions))
+    return SymbolicResult(steps, Status.SOLVED.value, ground_time, search_time, *sizes)
