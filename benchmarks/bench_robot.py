@@ -41,7 +41,7 @@ MOTION_QUERY_MEDIAN = 0.020   # seconds
 TWO_OBSTACLES_LIMIT = 30.0    # seconds
 
 
-def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=None) -> dict:
+def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=None, planner: str | None = None) -> dict:
     """`folders(seed)`, when given, is the folder to plan for each seed (a generated scene)."""
     times, samples, query_times, checks = [], [], [], []
     solved = valid = straight = 0
@@ -53,7 +53,8 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=Non
         configure_geometry(task, {}, seed)          # a fresh world, seeded: what `tamp plan --seed` does
         geometry = task.code.module.GEOMETRY
         try:
-            solution = streams.solve_task(task, algorithm=algorithm, seed=seed, time_limit=time_limit)
+            solution = streams.solve_task(task, algorithm=algorithm, seed=seed, time_limit=time_limit,
+                                          **({"planner": planner} if planner else {}))
             times.append(time.perf_counter() - start)
             samples.append(solution.statistics["samples"])
             queries = geometry.planner.queries
@@ -85,12 +86,12 @@ def _percentile(values, q: float) -> float:
 
 
 def family(sizes, regions: int, seeds: int, time_limit: float, algorithm: str, two_obstacles: bool,
-           plot: str | None) -> int:
+           plot: str | None, planner: str | None) -> int:
     sys.path.insert(0, str(ROOT / "examples" / "rearrange"))
     import generate
 
     print(f"rearrangement family, {regions} regions, {seeds} seeds per n, algorithm {algorithm}, "
-          f"time limit {time_limit:g} s")
+          f"planner {planner or 'the default'}, time limit {time_limit:g} s")
     print(f"{'scene':<16}{'solved':>8}{'valid':>7}{'median s':>10}{'p95 s':>8}{'worst s':>9}{'calls':>8}")
     results = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -101,7 +102,7 @@ def family(sizes, regions: int, seeds: int, time_limit: float, algorithm: str, t
             cases.append(("two-obstacles", lambda s: folder))
         for name, folders in cases:
             limit = min(time_limit, TWO_OBSTACLES_LIMIT) if name == "two-obstacles" else time_limit
-            r = run(name, seeds, limit, algorithm, folders)
+            r = run(name, seeds, limit, algorithm, folders, planner)
             results.append(r)
             print(f"{name:<16}{r['solved']:>5}/{r['runs']:<2}{r['valid']:>7}{r['median']:>10.2f}{r['p95']:>8.2f}"
                   f"{r['worst']:>9.2f}{r['samples']:>8.0f}", flush=True)
@@ -149,6 +150,7 @@ def main(argv=None) -> int:
     parser.add_argument("--regions", type=int, default=3, help="the family's k (regions)")
     parser.add_argument("--two-obstacles", action="store_true", help="with --family: the two-obstacle scene too")
     parser.add_argument("--plot", metavar="FILE.png", help="with --family: time per n, if matplotlib is there")
+    parser.add_argument("--planner", help="the inner symbolic planner (default: the stream algorithms' own)")
     args = parser.parse_args(argv)
     try:
         import ompl  # noqa: F401
@@ -160,7 +162,7 @@ def main(argv=None) -> int:
         low, _, high = args.family.partition("-")
         sizes = range(int(low), int(high or low) + 1)
         return family(sizes, args.regions, args.seeds, args.time_limit, args.algorithm, args.two_obstacles,
-                      args.plot)
+                      args.plot, args.planner)
     names = [n for n in args.examples.split(",") if (ROOT / "examples" / n / "scene.json").is_file()]
     print(f"robot examples, {args.seeds} seeds each, algorithm {args.algorithm}, time limit {args.time_limit:g} s")
     header = (f"{'example':<16}{'solved':>8}{'valid':>7}{'median s':>10}{'worst s':>9}{'samples':>9}"

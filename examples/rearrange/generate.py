@@ -41,7 +41,9 @@ ROBOT = {"urdf": "franka_panda/panda.urdf", "base": [0, 0, 0.7]}
 PEDESTAL = {"name": "pedestal", "box": [0.2, 0.2, 0.7], "pose": [0, 0, 0.35], "color": [0.3, 0.3, 0.35]}
 TABLE_X, TABLE_DEPTH, TABLE_WIDTH, TABLE_TOP = 0.5, 0.4, 0.9, 0.7
 REGION_X, REGION_DEPTH = 0.56, 0.2          # the regions' centre line and depth along x (the table's back half)
-BOX = (0.04, 0.04, 0.1)                     # every box: fits the gripper (7 cm) every way round
+# every box fits the gripper (7 cm) every way round, and is too flat for a side grasp (the Panda's
+# side grasps of a 10 cm box at table height found no IK solution: each was a failed skeleton)
+BOX = (0.04, 0.04, 0.05)
 GAP = 0.025                                 # the least gap between two boxes' footprints at the start
 POST_RADIUS, POST_HEIGHT = 0.015, 0.2
 COLORS = ([0.9, 0.2, 0.2], [0.2, 0.4, 0.9], [0.2, 0.7, 0.3], [0.9, 0.7, 0.1],

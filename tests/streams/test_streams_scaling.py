@@ -1,0 +1,99 @@
+"""What makes the stream algorithms scale with the objects: the optimistic closure kept between
+iterations, derived facts decided when asked for, the search budget.
+
+Each is checked against what it replaces: the closure brought up to date after samples and with
+instances disabled equals one built from nothing; a derived fact asked about alone has the
+truth value the whole fixpoint gives it; a budgeted search gives up, an unbudgeted one does not.
+"""
+from __future__ import annotations
+
+import random
+
+from streams_helpers import example_files
+
+from tampcli import streams
+from tampcli.streams.closure import IncrementalClosure, optimistic_closure
+from tampcli.streams.engine import Run, StreamOptions
+
+
+def _run(name: str, seed: int = 0) -> Run:
+    domain, problem = example_files(name)
+    return Run(streams.load_task(domain, problem), StreamOptions(algorithm="focused", seed=seed))
+
+
+def _shape(closure):
+    """What an algorithm sees of a closure: its facts, who certifies each optimistic one, the cut."""
+    return (set(closure.facts.facts), {f: c.label for f, c in closure.certifier.items()}, closure.cut)
+
+
+def test_the_kept_closure_equals_one_built_afresh_after_samples_and_with_instances_disabled():
+    run = _run("continuous-blocks")
+    kept = IncrementalClosure()
+    rng = random.Random(0)
+    disabled: set[int] = set()
+    compared = 0
+    for _ in range(8):
+        def usable(inst):
+            return id(inst) not in disabled
+        closure = optimistic_closure(run.ev, 3, usable, kept=kept)
+        fresh = optimistic_closure(run.ev, 3, usable)
+        assert _shape(closure) == _shape(fresh)
+        for certifier in closure.certifier.values():
+            assert certifier.real is None or (usable(certifier.real) and not certifier.real.exhausted)
+            assert all(f in closure.facts for f in certifier.domain_facts)
+        compared += len(closure.certifier)
+        real = sorted({c.real for c in closure.certifier.values() if c.real is not None}, key=lambda i: i.label())
+        for inst in rng.sample(real, min(3, len(real))):
+            run.ev.call(inst)                 # new real facts: the kept closure has to grow
+            disabled.add(id(inst))            # and leave these out
+    assert compared > 0 and run.ev.samples > 0
+
+
+def test_the_kept_closure_starts_again_at_a_new_limit():
+    run = _run("continuous-blocks")
+    kept = IncrementalClosure()
+    low = optimistic_closure(run.ev, 1, lambda inst: True, kept=kept)
+    high = optimistic_closure(run.ev, 3, lambda inst: True, kept=kept)
+    assert _shape(high) == _shape(optimistic_closure(run.ev, 3, lambda inst: True))
+    assert len(high.certifier) > len(low.certifier)
+
+
+def test_a_derived_fact_asked_about_alone_has_the_truth_value_of_the_whole_fixpoint():
+    run = _run("continuous-blocks")
+    closure = optimistic_closure(run.ev, 3, lambda inst: True)
+    basic = set(run.initial_basic)
+    # states with block a moved to each pose the closure has for it (inside a region or not)
+    states = [frozenset(basic)] + [
+        frozenset(basic - {f for f in basic if f[:2] == ("at-pose", "a")} | {("at-pose", "a", p[2])})
+        for p in closure.facts.of("pose") if p[1] == "a"]
+    asked = held = 0
+    for evaluator in (run.optimistic_evaluator(closure), run.real_evaluator()):
+        objects = sorted(evaluator.world.objects)
+        for basic_facts in states:
+            everything = set(evaluator.state(basic_facts).derived.facts)     # the whole fixpoint at once
+            state = evaluator.state(basic_facts)
+            for predicate, rules in evaluator.axioms.items():
+                pick = random.Random(predicate)
+                candidates = {f for f in everything if f[0] == predicate}
+                candidates |= {(predicate, *pick.choices(objects, k=len(rules[0][0]))) for _ in range(20)}
+                for fact in sorted(candidates):
+                    assert evaluator.derived_holds(fact, state) == (fact in everything), fact
+                    asked += 1
+            held += len(everything)
+            assert not state.derived_known      # answered one by one, without the fixpoint
+    assert held > 0 and asked > held
+
+
+def test_a_budgeted_search_gives_up_and_an_unbudgeted_one_does_not():
+    from tampcli.ground import ground
+    from tampcli.lang.parser import parse_domain, parse_problem
+    from tampcli.search.result import Status
+    from tampcli.search.run import solve
+
+    from streams_helpers import ROOT
+
+    gripper = ROOT / "tests" / "data" / "gripper"
+    task = ground(parse_domain(gripper / "domain.pddl"), parse_problem(gripper / "p01.pddl"))
+    assert solve(task, "lazy-gbfs", ("hff",), max_expansions=1).status == Status.INCOMPLETE
+    assert solve(task, "gbfs", ("hff",), max_expansions=1).status == Status.INCOMPLETE
+    assert solve(task, "lazy-gbfs", ("hff",)).status == Status.SOLVED
