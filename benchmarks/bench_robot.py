@@ -71,7 +71,7 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=Non
         if report.valid:
             valid += 1
         else:
-            failures.append(f"seed {seed}: geometrically invalid: {report.failures[0].render()}")
+            failures.append(f"seed {seed}: geometrically invalid: {report.failures[0].message}")
     return {"example": example, "runs": seeds, "solved": solved, "valid": valid, "times": times,
             "median": statistics.median(times), "p95": _percentile(times, 0.95), "worst": max(times),
             "samples": statistics.median(samples),
