@@ -26,13 +26,14 @@ from .values import Value, to_json
 
 MAX_RECORDS = 50        # skeletons kept for the explanation
 STALL_LIMIT = 50        # planner calls in a row without a sample before a run gives up
-# A search with instances disabled (focused's block-and-retry) that finds no plan must exhaust
-# the optimistic task, which grows exponentially with the objects: it gives up after this many
-# times the expansions of the largest search that found a plan (at least the floor), and the
-# algorithm re-enables the instances as after a failed search. A search over a closure the
-# complexity limit cut is not budgeted: raising the limit too early makes every later task far
-# larger (on n = 5 rearrangements, 17,000 -> 150,000 ground actions). With nothing disabled
-# the search is never cut, so unsolvability at a limit is still proved.
+# A search that finds no plan must exhaust the optimistic task, which grows exponentially with
+# the objects. When the algorithm has something to change after a failed search - instances it
+# disabled (focused's block-and-retry), instances the complexity limit left out - the search
+# gives up after this many times the expansions of the largest search that found a plan (at
+# least the floor), and the algorithm goes on as after a failed search: it re-enables the
+# instances or raises the limit. With nothing to change the search is never cut, so
+# unsolvability is still proved. (Budgeting only the searches with instances disabled solved
+# 2/5 instead of 5/5 rearrangements of 7 boxes: docs/performance.md.)
 SEARCH_BUDGET_FACTOR = 10
 SEARCH_BUDGET_FLOOR = 2000
 
@@ -140,7 +141,7 @@ class Run:
     # ------------------------------------------------------------------ skeletons
     def find_skeleton(self, limit: float, usable, optimistic_streams=lambda s: True, budgeted: bool = False):
         """(skeleton or None, the closure it was planned over). `budgeted`: some instances are
-        disabled, so the search may give up (SEARCH_BUDGET_FACTOR)."""
+        disabled; then, or when the limit left some out, the search may give up (SEARCH_BUDGET_FACTOR)."""
         started = time.perf_counter()
         try:
             return self._find_skeleton(limit, usable, optimistic_streams, budgeted)
@@ -155,7 +156,7 @@ class Run:
         if self.ev.fluent_failures:
             domain, renamed = blocked_domain(domain, self.task.streams, self.ev.fluent_failures)
             goal = rename_atoms(goal, renamed)
-        budget = max(SEARCH_BUDGET_FLOOR, SEARCH_BUDGET_FACTOR * self.most_expansions) if budgeted else None
+        budget = max(SEARCH_BUDGET_FLOOR, SEARCH_BUDGET_FACTOR * self.most_expansions) if budgeted or closure.cut else None
         result = symbolic_plan(self.ev, closure, self.options.planner, domain, goal, budget)
         self.planner_calls += 1
         self.stalls = 0 if self.ev.samples > self._samples_seen else self.stalls + 1
