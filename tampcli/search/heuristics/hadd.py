@@ -73,16 +73,9 @@ class HAdd(Heuristic):
         super().__init__(task, cost_type)
         rt = relaxed_task(task, cost_type)
         compiled = compiled_exploration(rt)
-        if compiled is not None:
-            hadd, relaxed = compiled.hadd, rt.relaxed_state
-            self.evaluate = hadd if not rt.neg_mask else lambda state: hadd(relaxed(state))
-            return
 
-        def evaluate(state):
-            result = explore(rt, rt.relaxed_state(state))
-            if result is None:
-                return DEAD_END
-            cost = result[0]
-            return sum(cost[g] for g in rt.goal)
+        def hadd(relaxed):
+            result = explore(rt, relaxed)
+            return DEAD_END if result is None else sum(result[0][g] for g in rt.goal)
 
-        self.evaluate = evaluate
+        self.evaluate = rt.on_states(compiled.hadd if compiled is not None else hadd)

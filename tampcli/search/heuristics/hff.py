@@ -56,10 +56,7 @@ class HFF(Heuristic):
             def hff_preferred(relaxed, preferred):
                 return relaxed_plan(rt, relaxed, preferred)
         relaxed_state = rt.relaxed_state
-        if rt.neg_mask or compiled is None:
-            self.evaluate = lambda state: hff(relaxed_state(state))
-        else:                       # the state is its own relaxed state: straight to the C code
-            self.evaluate = hff
+        self.evaluate = rt.on_states(hff)
 
         def evaluate_preferred(state):
             preferred = self.preferred = []

@@ -14,15 +14,7 @@ class HMax(Heuristic):
         super().__init__(task, cost_type)
         rt = relaxed_task(task, cost_type)
         compiled = compiled_lmcut(rt)           # its first exploration is h_max's
-        if compiled is not None:
-            fast, relaxed = compiled.hmax, rt.relaxed_state
-            self.evaluate = fast if not rt.neg_mask else lambda state: fast(relaxed(state))
-            return
-
-        def evaluate(state):
-            return hmax(rt, rt.relaxed_state(state))
-
-        self.evaluate = evaluate
+        self.evaluate = rt.on_states(compiled.hmax if compiled is not None else lambda relaxed: hmax(rt, relaxed))
 
 
 def hmax(rt, state: int):

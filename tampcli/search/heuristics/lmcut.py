@@ -266,12 +266,10 @@ class LMCut(Heuristic):
 
     def _use_compiled(self, compiled, rt) -> None:
         """The same values from kernel.py's LMCut, which takes relaxed states."""
+        self.evaluate = rt.on_states(compiled.evaluate)
         if not rt.neg_mask:
-            self.evaluate = compiled.evaluate
             self.evaluate_successor = compiled.evaluate_successor
             return
-        relaxed = rt.relaxed_state
-        evaluate, evaluate_successor = compiled.evaluate, compiled.evaluate_successor
-        self.evaluate = lambda state: evaluate(relaxed(state))
+        relaxed, evaluate_successor = rt.relaxed_state, compiled.evaluate_successor
         self.evaluate_successor = lambda parent, action_id, state: evaluate_successor(
             relaxed(parent), action_id, relaxed(state))

@@ -110,6 +110,14 @@ class RelaxedTask:
         """The state's facts plus "not x" for every negatively used x that does not hold in it."""
         return state | (self.neg_mask & ~state) << self.n_task_facts
 
+    def on_states(self, of_relaxed):
+        """`of_relaxed` (a function of a relaxed state) as a function of a task state: itself when
+        no fact is used negatively, where a state is its own relaxed state."""
+        if not self.neg_mask:
+            return of_relaxed
+        relaxed = self.relaxed_state
+        return lambda state: of_relaxed(relaxed(state))
+
     def predicate(self, fact: int) -> str:
         n = self.n_task_facts
         if fact == self.true_fact:
