@@ -45,10 +45,11 @@ def _plan(domain, problem, output, planner, time_limit, strict, trace) -> PlanRe
     plan = outcome.plan
     if plan is not None and plan.decomposition is not None:
         # printed with the files' own spelling, which the IPC 2020 verifier compares
-        from ..lang.parser import read_source
+        from ..lang import read_sources
         from ..lang.spelling import original_spellings
 
-        spelling = original_spellings(read_source(domain), read_source(problem))
+        # regular files only: a pipe was read once already (its names then print in lower case)
+        spelling = original_spellings(*read_sources(domain, problem).values())
         plan = replace(plan, decomposition=replace(plan.decomposition, spelling=spelling))
     s = outcome.statistics
     s.update(parse_s=parsed - start)

@@ -108,8 +108,10 @@ def _on_line(line: int) -> str:
 
 
 class _Verifier:
-    def __init__(self, domain: HtnDomain, problem: HtnProblem, plan, name: str):
+    def __init__(self, domain: HtnDomain, problem: HtnProblem, plan, name: str, recorded: Plan | None = None,
+                 claimed_cost=None):
         self.domain, self.problem, self.plan, self.name = domain, problem, plan, name
+        self.recorded, self.claimed_cost = recorded, claimed_cost
         self.failures: list[Failure] = []
         self.methods = {m.name: m for m in domain.methods}
         self.tasks = {t.name for t in domain.tasks}
@@ -351,7 +353,11 @@ class _Verifier:
     def run(self) -> HtnReport:
         steps = tuple(PlanStep(s.name, s.args) for s in self.plan.steps)
         locs = [self.plan.loc(s.line) if s.line else None for s in self.plan.steps]
-        execution = execute(self.domain, self.problem, Plan(steps), name=self.name, step_locs=locs)
+        if self.recorded is None:
+            execution = execute(self.domain, self.problem, Plan(steps), name=self.name, step_locs=locs)
+        else:   # a run's /plan: the tree's steps, whose recorded costs are checked in the same execution
+            execution = execute(self.domain, self.problem, self.recorded, claimed_cost=self.claimed_cost,
+                                check_step_costs=True, name=self.name, step_locs=locs)
         self.sim = execution.simulator
         self.failures.extend(execution.report.failures)
         self.check_tree()
@@ -362,9 +368,11 @@ class _Verifier:
         return HtnReport(self.name, not failures, len(steps), len(self.decs), tuple(failures))
 
 
-def verify_htn_plan(domain: HtnDomain, problem: HtnProblem, plan, name: str = "plan") -> HtnReport:
-    """The verdict on a parsed IPC 2020 HTN plan (`tampcli.htn.ipc_format.read_plan`)."""
-    return _Verifier(domain, problem, plan, name).run()
+def verify_htn_plan(domain: HtnDomain, problem: HtnProblem, plan, name: str = "plan", recorded: Plan | None = None,
+                    claimed_cost=None) -> HtnReport:
+    """The verdict on a parsed IPC 2020 HTN plan (`tampcli.htn.ipc_format.read_plan`). `recorded`:
+    the same steps with the costs a run recorded for them (and `claimed_cost`, its total), checked too."""
+    return _Verifier(domain, problem, plan, name, recorded, claimed_cost).run()
 
 
 def verify_htn_plan_file(domain: HtnDomain, problem: HtnProblem, path) -> HtnReport:
@@ -407,18 +415,11 @@ def verify_htn_run(run) -> tuple[HtnDomain, HtnReport]:
         parsed = parsed_plan(decomposition, run.path)
     except ValueError as exc:
         raise RunFileError(run.path, f"corrupt: the decomposition on {DECOMPOSITION_TOPIC}: {exc}") from None
-    report = verify_htn_plan(domain, problem, parsed, run.path)
-    if report.valid:
-        # the run's /plan steps (what replay steps through) must be the tree's, at the costs recorded
-        recorded = execute(domain, problem, run.plan, claimed_cost=run.claimed_cost, check_step_costs=True,
-                           name=run.path).report
-        def lowered(name, args):
-            return name.lower(), tuple(a.lower() for a in args)
+    # the run's /plan steps (what replay steps through) must be the tree's, at the costs recorded
+    def lowered(name, args):
+        return name.lower(), tuple(a.lower() for a in args)
 
-        failures = list(recorded.failures)
-        if [lowered(s.action, s.args) for s in run.plan.steps] != [lowered(s.name, s.args) for s in parsed.steps]:
-            failures.insert(0, Failure("structure", "the run's steps on /plan are not the primitive steps of "
-                                                    "its decomposition"))
-        if failures:
-            report = HtnReport(report.name, False, report.steps, report.decompositions, tuple(failures))
-    return domain, report
+    if [lowered(s.action, s.args) for s in run.plan.steps] != [lowered(s.name, s.args) for s in parsed.steps]:
+        failure = Failure("structure", "the run's steps on /plan are not the primitive steps of its decomposition")
+        return domain, HtnReport(run.path, False, len(parsed.steps), len(parsed.decompositions), (failure,))
+    return domain, verify_htn_plan(domain, problem, parsed, run.path, run.plan, run.claimed_cost)
