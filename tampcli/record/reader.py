@@ -73,11 +73,12 @@ def _records(path: str, data: bytes, limit: int) -> list:
     out = []
     # chunks come whole and are opened here, within the limit: mcap would trust their declared size
     reader = StreamReader(io.BytesIO(data), validate_crcs=True, emit_chunks=True, record_size_limit=len(data))
-    budget = [limit]
+    left = limit                        # what the chunks may still decompress to
     try:
         for record in reader.records:  # one at a time: the count says where it broke
             if isinstance(record, Chunk):
-                out.extend(_open_chunk(path, record, budget))
+                out.extend(_open_chunk(path, record, left))
+                left -= record.uncompressed_size
             else:
                 out.append(record)
     except RunFileError:
@@ -99,22 +100,21 @@ def _records(path: str, data: bytes, limit: int) -> list:
     return out
 
 
-def _open_chunk(path: str, chunk, budget: list) -> list:
-    """The records of a chunk, decompressed to at most what is left of the run's size limit; a
-    chunk whose declared or actual size passes it is refused before the memory is spent."""
+def _open_chunk(path: str, chunk, left: int) -> list:
+    """The records of a chunk, decompressed to at most `left` bytes (what is left of the run's size
+    limit); a chunk whose declared or actual size passes it is refused before the memory is spent."""
     import dataclasses
 
     from mcap.stream_reader import breakup_chunk
 
     size = chunk.uncompressed_size
-    if size > budget[0]:
+    if size > left:
         raise RunFileError(path, f"a chunk declares {size:,} bytes uncompressed, more than the run size limit "
-                                 f"leaves ({budget[0]:,} bytes; --max-run-size)")
+                                 f"leaves ({left:,} bytes; --max-run-size)")
     data = _decompress(path, chunk.compression, chunk.data, size)
     if len(data) != size:
         holds = "more" if len(data) > size else f"only {len(data):,}"
         raise RunFileError(path, f"corrupt: a chunk declares {size:,} bytes uncompressed and holds {holds}")
-    budget[0] -= size
     return breakup_chunk(dataclasses.replace(chunk, compression="", data=data), validate_crc=True)
 
 
