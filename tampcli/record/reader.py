@@ -16,7 +16,7 @@ from .. import exitcodes
 from ..lang.errors import TampError
 from ..plan import Plan, PlanStep
 from . import schemas as s
-from .writer import InputFile, LogLine, StateRecord
+from .writer import InputFile, LogLine, StateRecord, shift_stamps
 
 MAGIC = b"\x89MCAP0\r\n"
 MAX_RUN_SIZE = 256 * 2**20      # bytes a run file may hold or decompress to, unless the caller says otherwise
@@ -159,7 +159,7 @@ def _no_constant(name: str):
     raise ValueError(f"{name} is not a JSON number")
 
 
-def _decode(path: str, topic: str, record) -> dict:
+def _decode(path: str, topic: str, record, origin: int) -> dict:
     try:
         value = json.loads(record.data, parse_constant=_no_constant)
     except RecursionError:
@@ -172,7 +172,7 @@ def _decode(path: str, topic: str, record) -> dict:
     data = record.data
     if data.count(b"[") + data.count(b"{") > MAX_DEPTH and _depth(value) > MAX_DEPTH:
         raise RunFileError(path, f"corrupt: a message on {topic} is nested deeper than {MAX_DEPTH} levels")
-    return value
+    return shift_stamps(value, -origin) if origin and b'"timestamp"' in data else value
 
 
 def _depth(value) -> int:
@@ -233,12 +233,16 @@ def read_run(path: str | Path, max_size: int | None = None) -> Run:
     version = next(r.metadata["format_version"] for r in records
                    if isinstance(r, Metadata) and r.name == s.RUN_METADATA)
     _check_version(name, version)
+    origin = run_info.get(s.CLOCK_ORIGIN, 0)       # format 1.0 wrote the run's clock as it is
+    if not (isinstance(origin, int) and not isinstance(origin, bool) and origin >= 0):
+        raise RunFileError(name, f"corrupt: {s.CLOCK_ORIGIN} in {s.RUN_METADATA} is {origin!r}, "
+                                 "not a whole number of nanoseconds")
 
     by_topic: dict[str, list[dict]] = {}
     for r in records:
         if isinstance(r, Message) and r.channel_id in topics:
             topic = topics[r.channel_id]
-            by_topic.setdefault(topic, []).append(_decode(name, topic, r))
+            by_topic.setdefault(topic, []).append(_decode(name, topic, r, origin))
     steps = _plan_steps(name, by_topic.get(s.PLAN_TOPIC, []))
     if "steps" in run_info and run_info["steps"] != len(steps):
         raise RunFileError(name, f"truncated or corrupt: {run_info['steps']} plan steps recorded, "

@@ -7,10 +7,10 @@ from __future__ import annotations
 
 import json
 
-FORMAT_VERSION = "1.0"       # major.minor: readers take any minor version of their major
+FORMAT_VERSION = "1.1"       # major.minor: readers take any minor version of their major
 FORMAT_MAJOR = 1
 
-PROFILE = ""                 # no MCAP well-known profile applies: messages are plain JSON
+PROFILE = "tamp"             # not a well-known MCAP profile: docs/run-format.md says what it requires
 MESSAGE_ENCODING = "json"
 SCHEMA_ENCODING = "jsonschema"
 
@@ -26,6 +26,7 @@ PDDL_MEDIA_TYPE = "text/x-pddl"
 TEXT_MEDIA_TYPE = "text/plain"
 
 SECOND = 1_000_000_000       # message times are nanoseconds on the run's own clock
+CLOCK_ORIGIN = "clock_origin_ns"   # tamp.run key: the wall-clock moment (ns since 1970) of that clock's 0
 
 _STRINGS = {"type": "array", "items": {"type": "string"}}
 _NUMBERS = {"type": "array", "items": {"type": "number"}}

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .. import __version__
+from .. import STARTED_NS, __version__
 from ..plan import Plan
 from . import schemas as s
 from ..atomic import write_atomically
@@ -97,9 +97,25 @@ def _log_level(level) -> int:
         raise ValueError(f"unknown log level {level!r}; use one of {', '.join(sorted(s.LEVELS))}") from None
 
 
-def _run_metadata(plan: Plan, claimed_cost, extra: dict[str, Any]) -> dict[str, str]:
+def shift_stamps(value, by: int):
+    """`value` with every `timestamp` ({sec, nsec}) in it moved by `by` nanoseconds: the writer moves
+    a message's stamps from the run's clock to the wall clock, the reader moves them back."""
+    if isinstance(value, list):
+        return [shift_stamps(v, by) if isinstance(v, (dict, list)) else v for v in value]
+    if not isinstance(value, dict):
+        return value
+    out = {k: shift_stamps(v, by) if isinstance(v, (dict, list)) else v for k, v in value.items()}
+    stamp = value.get("timestamp")
+    if isinstance(stamp, dict) and isinstance(stamp.get("sec"), int) and isinstance(stamp.get("nsec"), int):
+        ns = max(0, stamp["sec"] * s.SECOND + stamp["nsec"] + by)
+        out["timestamp"] = {**stamp, "sec": ns // s.SECOND, "nsec": ns % s.SECOND}
+    return out
+
+
+def _run_metadata(plan: Plan, claimed_cost, origin: int, extra: dict[str, Any]) -> dict[str, str]:
     run = {
         "format_version": s.FORMAT_VERSION,
+        s.CLOCK_ORIGIN: origin,
         "tamp_version": __version__,
         "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
         "planner": plan.planner,
@@ -116,7 +132,8 @@ def _run_metadata(plan: Plan, claimed_cost, extra: dict[str, Any]) -> dict[str, 
 
 def write_run(path: str | Path, plan: Plan, inputs: Mapping[str, Path | str | InputFile],
               metadata: Mapping[str, Any] | None = None, states: Sequence | None = None,
-              log: Iterable[LogLine | str] = (), *, claimed_cost=None, channels: Sequence[Channel] = ()) -> Path:
+              log: Iterable[LogLine | str] = (), *, claimed_cost=None, channels: Sequence[Channel] = (),
+              clock_origin_ns: int | None = None) -> Path:
     """Write the run file `path` atomically and return its path.
 
     `inputs`: role ('domain', 'problem', ...) -> the file (a path, or an InputFile), stored as
@@ -125,7 +142,10 @@ def write_run(path: str | Path, plan: Plan, inputs: Mapping[str, Path | str | In
     `tamp.run` record. `states`: the initial state, then the state after each step, each an
     iterable of facts ('(at a b)' or ('at', 'a', 'b')) or a StateRecord. `log`: planner log
     lines. `claimed_cost`: the total to record if not the sum of the steps' costs. `channels`:
-    further channels (`Channel`), each registered with its own schema.
+    further channels (`Channel`), each registered with its own schema. Every time given here is
+    on the run's own clock (seconds or nanoseconds since its start); the file holds them moved to
+    the wall clock, its 0 at `clock_origin_ns` (default: when this process started tamp), so
+    Foxglove shows when the run happened; `read_run` moves them back.
     """
     from mcap.writer import CompressionType, Writer
 
@@ -138,6 +158,7 @@ def write_run(path: str | Path, plan: Plan, inputs: Mapping[str, Path | str | In
         raise ValueError(f"{len(state_records)} states for {len(plan.steps)} steps: "
                          "give the initial state and the state after every step")
     lines = [LogLine(x) if isinstance(x, str) else x for x in log]
+    origin = STARTED_NS if clock_origin_ns is None else int(clock_origin_ns)
     for step in plan.steps:
         if not math.isfinite(step.cost):
             raise ValueError(f"step {step.label} has cost {step.cost}, which a run file cannot record")
@@ -145,6 +166,11 @@ def write_run(path: str | Path, plan: Plan, inputs: Mapping[str, Path | str | In
     def write(f):
         writer = Writer(f, compression=CompressionType.ZSTD, enable_data_crcs=True)  # so readers catch any flipped byte
         writer.start(profile=s.PROFILE, library=f"tamp {__version__}")
+
+        def add(channel: int, ns: int, message: dict, sequence: int):
+            at = origin + int(ns)
+            writer.add_message(channel, at, _json(shift_stamps(message, origin)), at, sequence=sequence)
+
         channel_ids = {}
         for topic, schema in s.CHANNELS.items():
             schema_id = writer.register_schema(schema["title"], s.SCHEMA_ENCODING, s.schema_bytes(schema))
@@ -152,25 +178,25 @@ def write_run(path: str | Path, plan: Plan, inputs: Mapping[str, Path | str | In
         for i, step in enumerate(plan.steps, 1):
             msg = {"index": i, "action": step.action, "args": list(step.args), "cost": _number(step.cost),
                    "values": step.values}
-            writer.add_message(channel_ids[s.PLAN_TOPIC], i * s.SECOND, _json(msg), i * s.SECOND, sequence=i)
+            add(channel_ids[s.PLAN_TOPIC], i * s.SECOND, msg, i)
         if state_records is not None:
-            _write_states(writer, channel_ids[s.STATE_TOPIC], plan, state_records)
+            _write_states(add, channel_ids[s.STATE_TOPIC], plan, state_records)
         for n, line in enumerate(lines):
             ns = max(0, round(line.time * s.SECOND))
             msg = {"timestamp": {"sec": ns // s.SECOND, "nsec": ns % s.SECOND}, "level": _log_level(line.level),
                    "message": line.message, "name": line.name, "file": line.file, "line": line.line}
-            writer.add_message(channel_ids[s.LOG_TOPIC], ns, _json(msg), ns, sequence=n)
+            add(channel_ids[s.LOG_TOPIC], ns, msg, n)
         for extra in channels:
             if extra.topic in s.CHANNELS:
                 raise ValueError(f"channel {extra.topic} is one of the run file's own")
             schema_id = writer.register_schema(extra.schema["title"], s.SCHEMA_ENCODING, s.schema_bytes(extra.schema))
             channel_id = writer.register_channel(extra.topic, s.MESSAGE_ENCODING, schema_id)
             for n, (ns, payload) in enumerate(extra.messages):
-                writer.add_message(channel_id, int(ns), _json(payload), int(ns), sequence=n)
+                add(channel_id, ns, payload, n)
         for file in files:
             writer.add_attachment(create_time=0, log_time=0, name=s.attachment_name(file.role, file.name),
                                   media_type=s.media_type(file.name), data=file.text.encode("utf-8"))
-        writer.add_metadata(s.RUN_METADATA, _run_metadata(plan, claimed_cost, scalars))
+        writer.add_metadata(s.RUN_METADATA, _run_metadata(plan, claimed_cost, origin, scalars))
         writer.add_metadata(s.STATISTICS_METADATA, {k: s.encode_value(v) for k, v in plan.statistics.items()})
         for name, values in records.items():
             writer.add_metadata(s.METADATA_PREFIX + name, {str(k): s.encode_value(v) for k, v in values.items()})
@@ -179,7 +205,7 @@ def write_run(path: str | Path, plan: Plan, inputs: Mapping[str, Path | str | In
     return Path(write_atomically(path, write))
 
 
-def _write_states(writer, channel: int, plan: Plan, states: list[StateRecord]):
+def _write_states(add, channel: int, plan: Plan, states: list[StateRecord]):
     previous: set[str] | None = None
     for k, st in enumerate(states):
         facts = set(st.facts)
@@ -188,5 +214,5 @@ def _write_states(writer, channel: int, plan: Plan, states: list[StateRecord]):
         if previous is not None:
             msg["added"] = sorted(facts - previous)
             msg["deleted"] = sorted(previous - facts)
-        writer.add_message(channel, k * s.SECOND, _json(msg), k * s.SECOND, sequence=k)
+        add(channel, k * s.SECOND, msg, k)
         previous = facts

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import re
 import sys
+import time
 from itertools import pairwise
 from pathlib import Path
 
@@ -28,6 +29,7 @@ from tampcli.geometry.poses import Pose
 from tampcli.geometry.scene_file import parse_scene
 from tampcli.geometry.trajectory import timed
 from tampcli.geometry.world import World
+from tampcli.record.writer import shift_stamps
 from tampcli.plan import Plan, PlanStep
 from tampcli.record import (
     Frame,
@@ -210,7 +212,10 @@ def test_frames_are_in_time_order_on_the_timeline(run, run_file, segments):
     assert max(b - a for a, b in pairwise(stamps)) <= 0.05 + 1e-9
     with open(run_file, "rb") as f:
         log_times = [m.log_time for _, _, m in make_reader(f).iter_messages(topics=["/tf"])]
-    assert log_times == [round(t * 1e9) for t in stamps]
+    # the file holds the wall clock: 0 on the run's clock is when the process started tamp
+    origin = run.metadata["tamp.run"]["clock_origin_ns"]
+    assert log_times == [origin + round(t * 1e9) for t in stamps]
+    assert abs(origin - time.time_ns()) < 3600 * 1e9
     joint_times = [_seconds(m["timestamp"]) for m in run.channels["/joint_states"]]
     assert joint_times == stamps
     starts = [m["times"][0] for m in run.channels["/trajectory"]]
@@ -292,7 +297,8 @@ def test_every_robot_link_with_a_mesh_is_drawn_as_that_mesh_embedded(run, world,
     assert schema.name == "foxglove.SceneUpdate"
     entity = json.loads(schema.data)["properties"]["entities"]["items"]
     assert entity["properties"]["models"]["items"]["title"] == "foxglove.ModelPrimitive"
-    assert json.loads(message.data)["entities"] == update["entities"]
+    origin = run.metadata["tamp.run"]["clock_origin_ns"]
+    assert json.loads(message.data)["entities"] == shift_stamps(update, origin)["entities"]
 
 
 def test_trajectory_messages_are_the_segments_on_the_run_clock(run, segments):

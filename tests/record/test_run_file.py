@@ -90,7 +90,8 @@ def test_the_mcap_library_alone_decodes_every_channel_with_its_schema(tmp_path):
     assert {k: len(v) for k, v in seen.items()} == {
         ("/plan", "tamp.PlanStep"): len(plan), ("/state", "tamp.State"): len(plan) + 1, ("/log", "foxglove.Log"): 1}
     plan_messages = seen[("/plan", "tamp.PlanStep")]
-    assert [t for t, _ in plan_messages] == [i * 10 ** 9 for i in range(1, len(plan) + 1)]
+    origin = read_run(path).metadata["tamp.run"]["clock_origin_ns"]      # the run's clock on the wall clock
+    assert [t - origin for t, _ in plan_messages] == [i * 10 ** 9 for i in range(1, len(plan) + 1)]
     assert [m["action"] for _, m in plan_messages] == [s.action for s in plan.steps]
     second = seen[("/state", "tamp.State")][1][1]
     assert second["added"] == ["(at a b1)"] and second["deleted"] == ["(at a b)"]
@@ -124,7 +125,7 @@ def test_a_failed_write_leaves_the_previous_file_and_no_temporary(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run.mcap"]
 
 
-def _write_version(tmp_path, version: str) -> Path:
+def _write_version(tmp_path, version: str, clock_origin: str | None = None) -> Path:
     """A blocks run as a writer of format `version` would write it: copied record by record
     with the mcap library, the version in tamp.run changed."""
     from mcap.reader import make_reader
@@ -154,6 +155,8 @@ def _write_version(tmp_path, version: str) -> Path:
             values = dict(record.metadata)
             if record.name == "tamp.run":
                 values["format_version"] = version
+                if clock_origin is not None:
+                    values["clock_origin_ns"] = clock_origin
             w.add_metadata(record.name, values)
         w.finish()
     return out
@@ -191,3 +194,41 @@ def test_an_older_minimal_file_without_optional_records_is_read(tmp_path):
         w.finish()
     run = read_run(path)
     assert len(run.plan) == 6 and run.claimed_cost is None and run.states is None and run.log == ()
+
+
+def test_message_times_are_on_the_wall_clock_and_read_back_on_the_runs_clock(tmp_path):
+    from mcap.reader import make_reader
+
+    origin = 1_766_000_000 * 10 ** 9 + 123          # an afternoon in December 2025
+    plan = costed_plan("blocks")
+    log = [LogLine("search started", "info", 0.25)]
+    path = write_run(tmp_path / "run.mcap", plan, dict(zip(("domain", "problem"), task_files("blocks"))),
+                     log=log, clock_origin_ns=origin, channels=[_stamped_channel()])
+    with open(path, "rb") as f:
+        reader = make_reader(f)
+        assert reader.get_header().profile == "tamp"
+        raw = [(ch.topic, m.log_time, json.loads(m.data)) for _, ch, m in reader.iter_messages()]
+    plan_times = [t - origin for topic, t, _ in raw if topic == "/plan"]
+    assert plan_times == [i * 10 ** 9 for i in range(1, len(plan) + 1)]
+    (log_message,) = [m for topic, _, m in raw if topic == "/log"]
+    assert log_message["timestamp"] == {"sec": 1_766_000_000, "nsec": 250_000_123}
+    (tick,) = [m for topic, _, m in raw if topic == "/tick"]
+    assert tick["items"][0]["timestamp"] == {"sec": 1_766_000_002, "nsec": 123}      # nested stamps move too
+    run = read_run(path)
+    assert run.metadata["tamp.run"]["clock_origin_ns"] == origin
+    assert run.log[0].time == pytest.approx(0.25)
+    assert run.channels["/tick"][0] == {"items": [{"timestamp": {"sec": 2, "nsec": 0}}], "n": 1}
+
+
+def _stamped_channel():
+    from tampcli.record.writer import Channel
+
+    schema = {"title": "test.Tick", "type": "object"}
+    return Channel("/tick", schema, [(2 * 10 ** 9, {"items": [{"timestamp": {"sec": 2, "nsec": 0}}], "n": 1})])
+
+
+@pytest.mark.parametrize("origin", ["-5", "\"soon\"", "true", "1.5"])
+def test_a_clock_origin_that_is_not_a_whole_number_of_nanoseconds_is_corrupt(tmp_path, origin):
+    path = _write_version(tmp_path, FORMAT_VERSION, clock_origin=origin)
+    with pytest.raises(RunFileError, match="clock_origin_ns"):
+        read_run(path)

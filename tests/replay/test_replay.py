@@ -42,7 +42,8 @@ def test_the_command_prints_a_table_and_writes_a_replay_log(tmp_path, capsys):
     with open(out_path, "rb") as f:
         messages = [(ch.topic, m.log_time, json.loads(m.data)) for _, ch, m in make_reader(f).iter_messages()]
     states = [(t, body) for topic, t, body in messages if topic == "/state"]
-    assert [t for t, _ in states] == [k * 10 ** 9 for k in range(14)]
+    origin = read_run(out_path).metadata["tamp.run"]["clock_origin_ns"]
+    assert [t - origin for t, _ in states] == [k * 10 ** 9 for k in range(14)]
     assert states[1][1]["action"] == costed_plan("gripper").steps[0].label
     assert states[1][1]["added"] and states[1][1]["deleted"]
     logs = [body for topic, _, body in messages if topic == "/log"]

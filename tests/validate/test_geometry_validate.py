@@ -31,7 +31,7 @@ from tampcli.validate.stream_report import stream_report
 ROOT = Path(__file__).resolve().parents[2]
 KITCHEN = ROOT / "examples" / "kitchen"
 # tamp.run keys write_run fills in itself; a rewritten run gets them anew
-RESERVED = {"format_version", "tamp_version", "created", "planner", "steps", "cost", "unit_cost"}
+RESERVED = {"format_version", "clock_origin_ns", "tamp_version", "created", "planner", "steps", "cost", "unit_cost"}
 
 
 def invoke(*args):
