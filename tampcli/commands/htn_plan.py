@@ -11,6 +11,7 @@ from .plan_output import PlanResult, RunContents
 
 NO_PLAN = {
     "unsolvable": "no plan: grounding proved that the initial task network cannot be decomposed",
+    "unsolvable-searched": "no plan: proved unsolvable (the search went through every task network it could reach)",
     "incomplete": "no plan: the search gave up without a proof (the HTN planners are incomplete)",
     "out of time": "no plan: time limit reached",
 }
@@ -65,7 +66,9 @@ def _plan(domain, problem, output, planner, time_limit, strict, trace) -> PlanRe
     ]
     notes = []
     if outcome.plan is None:
-        notes.append((NO_PLAN.get(outcome.status.value, f"no plan: {outcome.status.value}"), True))
+        searched = outcome.status.value == "unsolvable" and "expanded" in s
+        key = "unsolvable-searched" if searched else outcome.status.value
+        notes.append((NO_PLAN.get(key, f"no plan: {outcome.status.value}"), True))
     else:
         rows.append(("plan length", str(len(outcome.plan))))
 

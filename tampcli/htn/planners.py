@@ -50,7 +50,8 @@ PLANNERS: tuple[HtnPlannerInfo, ...] = (
                    "ordering allows: fast, finds no plan that needs interleaving", "tampcli.htn.dfs:solve", True,
                    options={"linearize": True}),
     HtnPlannerInfo("htn-gbfs", "partial-order progression search (interleaves subtasks of different methods), "
-                   "greedy best-first on the relaxed-composition h_FF heuristic", "tampcli.htn.progression:solve",
+                   "greedy best-first on the relaxed-composition h_FF heuristic; running out of networks proves "
+                   "that no plan exists (exit 11)", "tampcli.htn.progression:solve",
                    True),
     HtnPlannerInfo("htn-wastar", "htn-gbfs as weighted A* (g + 2h): shorter plans, slower",
                    "tampcli.htn.progression:solve", True, options={"weight": 2.0}),
@@ -83,7 +84,8 @@ class HtnOutcome:
         return self.status.exit_code
 
 
-_STATUS = {"solved": Status.SOLVED, "timeout": Status.OUT_OF_TIME, "exhausted": Status.INCOMPLETE}
+_STATUS = {"solved": Status.SOLVED, "timeout": Status.OUT_OF_TIME, "exhausted": Status.INCOMPLETE,
+           "unsolvable": Status.UNSOLVABLE}
 _PLAN_HAS_DECOMPOSITION = any(f.name == "decomposition" for f in fields(Plan))
 
 
@@ -119,7 +121,7 @@ def plan_task(htn: HtnTask, planner: str = AUTO, time_limit: float | None = None
         given = {k: v for k, v in options.items() if k in accepted or len(schedule) == 1}  # a portfolio drops
         status, trace, root_uid, search_stats = solve(htn, budget, **{**info.options, **given})  # what one lacks
         stats.update(search_stats)
-        if status == "solved":
+        if status in ("solved", "unsolvable"):
             break
     stats["search_s"] = time.perf_counter() - start
     if status != "solved":
