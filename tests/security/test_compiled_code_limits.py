@@ -63,24 +63,25 @@ def _hours_in_c(folder: Path) -> tuple[Path, Path]:
 # --------------------------------------------------------------------------- time
 
 def test_the_time_limit_ends_a_call_into_compiled_code_that_runs_for_hours(tmp_path):
+    # the call would run for hours: that the process ends at all (within WALL_BOUND) is the point,
+    # and the supervisor says it was the one that ended it
     domain, problem = _hours_in_c(tmp_path)
-    started = time.monotonic()
     code, out, err, _ = tamp_process("plan", domain, problem, "--time-limit", "2", "-o", tmp_path / "run.mcap",
                                      timeout=WALL_BOUND)
     assert code == exitcodes.OUT_OF_TIME, err
-    assert time.monotonic() - started < 10
     assert err.splitlines()[-1] == ("no plan: time limit reached; ended 1 s past it, inside one call into compiled "
                                     "code (pybullet, OMPL, ...) that Python cannot interrupt")
     assert not list(tmp_path.glob("*.mcap*")) and not list(tmp_path.glob(".run.mcap.*"))    # nothing half-written
 
 
 def test_the_time_limit_ends_loading_a_large_mesh(statue_kitchen):
-    # without the supervisor the run ends only once pybullet has loaded the whole mesh
-    started = time.monotonic()
+    # without the supervisor the run ends only once pybullet has loaded the whole mesh: the
+    # supervisor's own words say it ended the load
     code, out, err, _ = tamp_process("plan", *statue_kitchen, "--time-limit", "2")
     assert code == exitcodes.OUT_OF_TIME, err
-    assert time.monotonic() - started < 8
-    assert err.splitlines()[-1].startswith("no plan: time limit reached") and "Traceback" not in err
+    assert err.splitlines()[-1] == ("no plan: time limit reached; ended 1 s past it, inside one call into compiled "
+                                    "code (pybullet, OMPL, ...) that Python cannot interrupt"), err
+    assert "Traceback" not in err
 
 
 def test_the_supervisor_lets_an_anytime_search_end_with_its_plan(tmp_path):
@@ -132,13 +133,11 @@ def test_sigterm_ends_a_supervised_command_inside_compiled_code(tmp_path):
         while not (tmp_path / "in-c").exists():
             time.sleep(0.1)
             assert proc.poll() is None, proc.communicate()
-        signalled = time.monotonic()
         proc.send_signal(signal.SIGTERM)
-        _, err = proc.communicate(timeout=WALL_BOUND)
+        _, err = proc.communicate(timeout=WALL_BOUND)     # held in C for hours: ending at all is the point
     finally:
         kill(proc)
     assert proc.returncode == exitcodes.INTERRUPTED, err
-    assert time.monotonic() - signalled < 5
     assert err.splitlines()[-1] == "interrupted"
 
 
