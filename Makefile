@@ -10,7 +10,7 @@ STAMP  := $(VENV)/.installed
 $(STAMP): pyproject.toml $(wildcard tampcli/search/heuristics/*.c tampcli/search/heuristics/*.h)
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev,robot,optimise,cluster,plot,learn,llm,llm-server]'
+	$(BIN)/python -m pip install --quiet -e '.[dev,robot,optimise,cluster,ray,plot,learn,llm,llm-server]'
 	@# byte-compile once: with PYTHONDONTWRITEBYTECODE set, every start would compile the sources again
 	$(BIN)/python -m compileall -q tampcli
 	touch $(STAMP)

@@ -1,77 +1,27 @@
-"""Runs on a Dask cluster (the `cluster` extra: `pip install 'tamp[cluster]'`).
+"""What the cluster engines share (dask_cluster.py, ray_cluster.py): the address a local cluster
+keeps to, how long to wait for one, and the error a sweep ends with when a cluster cannot be
+reached or started or lost some runs.
 
 Each run is one task that calls the same `run_one` as a local sweep, on a worker: the workers
 must see the suite's files at the same paths (one machine, or a shared file system) and have
-tamp installed. Give each worker one thread (`dask worker --nthreads 1`): a task is a planner
-process, and two planners on one core measure each other. Dask rather than Ray: it starts
-faster, in less memory, from a smaller install (docs/bench.md has the measurements).
+tamp installed. A task is a planner process: one task per worker core, or two planners on one
+core measure each other.
 """
 from __future__ import annotations
 
-import contextlib
-from collections.abc import Iterator
-
 from ..lang.errors import TampError, UsageError
-from .runner import run_one
-from .suite import Run
 
-CONNECT_TIMEOUT = 30        # seconds to reach a scheduler before giving up
+CONNECT_TIMEOUT = 30        # seconds to reach a cluster before giving up
 LOCAL_HOST = "127.0.0.1"
 
 
-def _distributed():
-    try:
-        import distributed
-    except ImportError:
-        raise UsageError("--dask and --cluster need Dask: pip install 'tamp[cluster]' "
-                         "(dask and distributed)") from None
-    return distributed
-
-
-def run_dask(runs: list[Run], address: str) -> Iterator[dict]:
-    """The rows of `runs` as they end on the cluster whose scheduler is at `address`. A run the
-    cluster lost (its worker died) gives no row, so that the next call runs it again; when the
-    others are done, a ClusterError says how many were lost."""
-    distributed = _distributed()
-    try:
-        client = distributed.Client(address, timeout=CONNECT_TIMEOUT)
-    except (OSError, TimeoutError) as exc:
-        raise UsageError(f"--dask {address}: no Dask scheduler answers there: {exc}") from None
-    with client:
-        futures = [client.submit(run_one, run, pure=False, key=f"tamp-bench-{i}") for i, run in enumerate(runs)]
-        lost = []
-        try:
-            for future in distributed.as_completed(futures):
-                try:
-                    row = future.result()
-                except Exception as exc:        # the worker died, or the task could not reach it
-                    lost.append(exc)
-                    continue
-                yield row
-        except BaseException:
-            client.cancel(futures)
-            raise
-    if lost:
-        raise ClusterError(f"{len(lost)} run{'s' * (len(lost) > 1)} lost on the cluster (the first: {lost[0]!r}); "
-                           f"they are not in the results file\n  hint: run the same command again to retry them")
-
-
-@contextlib.contextmanager
-def local_dask_cluster(workers: int = 2) -> Iterator[str]:
-    """A real Dask cluster on 127.0.0.1 (a scheduler, `workers` worker processes of one thread), for
-    as long as the block runs; its scheduler's address. Every port it opens is on 127.0.0.1 and
-    chosen free (the scheduler's HTTP server too: by default it takes 8787 and one cluster blocks
-    the next)."""
-    distributed = _distributed()
-    try:
-        cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                           host=LOCAL_HOST, dashboard_address=f"{LOCAL_HOST}:0")
-    except Exception as exc:                # what a cluster that cannot start raises is Dask's business
-        raise ClusterError(f"--cluster local: Dask could not start a cluster on {LOCAL_HOST}: {exc}") from None
-    with cluster:
-        yield cluster.scheduler_address
-
-
 class ClusterError(TampError):
-    """A cluster that cannot be started."""
+    """A cluster that cannot be started, or that lost runs."""
     exit_code = UsageError.exit_code
+
+
+def lost_runs(lost: list[BaseException]) -> ClusterError:
+    """The error a sweep ends with after the runs it could do: the lost ones have no row, so the
+    same command run again retries them."""
+    return ClusterError(f"{len(lost)} run{'s' * (len(lost) > 1)} lost on the cluster (the first: {lost[0]!r}); "
+                        f"they are not in the results file\n  hint: run the same command again to retry them")

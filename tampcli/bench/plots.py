@@ -1,16 +1,19 @@
 """A report's plots, with matplotlib (the `plot` extra): solved runs over time per configuration
-(a "cactus" plot), each problem's time under two configurations against each other, and an HTML
-page with the tables and both. Each is returned as bytes or text; the command writes the files.
+(a "cactus" plot), each problem's time under two configurations against each other, the time by
+problem size of generated problems, and an HTML page with the tables and the plots. Each is
+returned as bytes or text; the command writes the files.
 """
 from __future__ import annotations
 
 import html
 import io
+import statistics
 
 from .report import Report
 
 CACTUS = "cactus.png"
 SCATTER = "scatter.png"
+SIZES = "sizes.png"
 PAGE = "index.html"
 
 
@@ -83,6 +86,38 @@ def scatter(report: Report, x: str, y: str) -> bytes:
     return _png(figure)
 
 
+def by_size(report: Report) -> bytes:
+    """Per (domain, configuration), every solved run's time at its problem's size and a line through
+    the medians, each median marked with the seeds solved there."""
+    plt = _pyplot()
+    from matplotlib.ticker import MaxNLocator
+
+    figure, axes = plt.subplots(figsize=(6.4, 4.2))
+    domains = sorted({d for d, _ in report.sizes()})
+    for domain in domains:
+        for config in report.configs:
+            points = [(n, *report.by_size(domain, n, config)) for d, n in report.sizes() if d == domain]
+            solved = [(n, runs, times) for n, runs, times in points if times]
+            if not solved:
+                continue
+            label = config if len(domains) == 1 else f"{domain} {config}"
+            medians = [statistics.median(times) for _, _, times in solved]
+            line, = axes.plot([n for n, _, _ in solved], medians, marker="o", label=f"{label}: median")
+            axes.scatter([n for n, _, times in solved for _ in times], [t for _, _, times in solved for t in times],
+                         s=10, alpha=0.4, color=line.get_color())
+            for (n, runs, times), median in zip(solved, medians):
+                axes.annotate(f"{len(times)}/{runs}", (n, median), textcoords="offset points", xytext=(4, 4),
+                              fontsize=7, color=line.get_color())
+    axes.set_yscale("log")
+    axes.xaxis.set_major_locator(MaxNLocator(integer=True))
+    axes.set_xlabel("problem size (the generator's size)")
+    axes.set_ylabel("wall time of a solved run (s)")
+    axes.grid(True, which="both", alpha=0.3)
+    if axes.lines:
+        axes.legend(loc="upper left")
+    return _png(figure)
+
+
 def page(report: Report, source: str, scatter_pair: tuple[str, str] | None) -> str:
     def table(header, body):
         head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
@@ -92,6 +127,9 @@ def page(report: Report, source: str, scatter_pair: tuple[str, str] | None) -> s
              "<h2>Coverage per domain</h2>", table(*report.coverage_table()),
              "<h2>Scores and time ratios</h2>", table(*report.summary_table()),
              f'<h2>Solved over time</h2><img src="{CACTUS}" alt="cactus plot">']
+    if report.sizes():
+        parts += ["<h2>Time by problem size</h2>", table(*report.size_table()),
+                  f'<img src="{SIZES}" alt="time by problem size">']
     if scatter_pair:
         parts.append(f"<h2>{html.escape(scatter_pair[0])} against {html.escape(scatter_pair[1])}</h2>"
                      f'<img src="{SCATTER}" alt="per-problem time scatter">')

@@ -1,5 +1,6 @@
-"""What a results file says, as tables: coverage per domain and configuration, and per
-configuration its scores and its time against a baseline's. Plain data (lists of cells); the
+"""What a results file says, as tables: coverage per domain and configuration, per
+configuration its scores and its time against a baseline's, and for generated problems the time
+by problem size. Plain data (lists of cells); the
 command prints them with rich, plots.py draws and writes them as HTML.
 
 A run counts as solved when its status is "solved" and `tamp validate` did not find the plan
@@ -85,6 +86,33 @@ class Report:
                          "-" if ratio is None else f"{ratio:.2f}", str(len(ratios))])
         return header, body
 
+    def sizes(self) -> list[tuple[str, int]]:
+        """(domain, size) of every generated problem, in order; none for problem files."""
+        return sorted({(_domain(r), r["size"]) for r in self.rows
+                       if r.get("size") is not None})
+
+    def size_table(self) -> tuple[list[str], list[list[str]]]:
+        """Per generated (domain, size): for each configuration, the seeds solved and the median and
+        worst time of those solved ('-' where none was)."""
+        header = ["domain", "size"] + [f"{c} {what}" for c in self.configs
+                                       for what in ("solved", "median s", "worst s")]
+        body = []
+        for domain, size in self.sizes():
+            cells = []
+            for config in self.configs:
+                runs, times = self.by_size(domain, size, config)
+                cells += [f"{len(times)}/{runs}",
+                          *(f"{f(times):.2f}" if times else "-" for f in (statistics.median, max))]
+            body.append([domain, str(size), *cells])
+        return header, body
+
+    def by_size(self, domain: str, size: int, config: str) -> tuple[int, list[float]]:
+        """The runs of `config` on the generated problem of `domain` and `size`, and the wall times of
+        those solved."""
+        rows = [r for r in self.rows if r.get("size") == size and r["config"] == config
+                and _domain(r) == domain]
+        return len(rows), sorted(r["wall_time"] for r in rows if solved(r))
+
     def times(self, config: str) -> list[float]:
         """Wall times of the solved runs of `config`, every seed, in order (a cactus curve)."""
         return sorted(r["wall_time"] for r in self.rows if r["config"] == config and solved(r))
@@ -101,11 +129,15 @@ class Report:
 def _outcome(rows: list[dict]) -> Outcome:
     good = [r for r in rows if solved(r)]
     costs = [r["plan_cost"] for r in good if r.get("plan_cost") is not None]
-    return Outcome(domain=rows[0].get("domain") or rows[0]["problem"].split("/")[0], runs=len(rows),
+    return Outcome(domain=_domain(rows[0]), runs=len(rows),
                    solved=len(good) / len(rows),
                    time=statistics.median(r["wall_time"] for r in good) if good else None,
                    cost=min(costs) if costs else None,
                    time_score=statistics.fmean(time_score(r) for r in rows))
+
+
+def _domain(row: dict) -> str:
+    return row.get("domain") or row["problem"].split("/")[0]
 
 
 def _quality(best: float | None, cost: float) -> float:

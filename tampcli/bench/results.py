@@ -13,8 +13,9 @@ import os
 from ..atomic import write_text_atomically
 from ..lang.errors import TampError, UsageError
 
-FIELDS = ("problem", "domain", "config", "seed", "status", "exit_code", "wall_time", "cpu_time", "peak_memory_mb",
-          "expansions", "plan_cost", "plan_length", "valid", "planner", "time_limit", "memory_limit", "error")
+FIELDS = ("problem", "domain", "size", "config", "seed", "status", "exit_code", "wall_time", "cpu_time",
+          "peak_memory_mb", "expansions", "plan_cost", "plan_length", "valid", "planner", "time_limit",
+          "memory_limit", "error")
 # what differs from one sweep of a suite to the next on the same machine, even when nothing else does
 MEASURED = ("wall_time", "cpu_time", "peak_memory_mb")
 

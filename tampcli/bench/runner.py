@@ -1,5 +1,6 @@
 """One run of a suite: the planner as a separate process under the suite's limits, its plan
-checked by `tamp validate`, the outcome as one results row (results.py).
+checked by `tamp validate`, the outcome as one results row (results.py). A generated problem is
+written first, by its generator's command, into the run's folder (not timed).
 
 The same function runs in a local thread (`tamp bench -j`) and on a cluster's worker, so a run
 means the same wherever it runs; its commands start with the worker's own Python. The time
@@ -20,6 +21,7 @@ import sys
 import tempfile
 import threading
 import time
+from dataclasses import replace
 
 from .. import exitcodes
 from ..search.limits import parse_memory
@@ -59,6 +61,10 @@ def planner_command(run: Run, plan: str, run_file: str | None) -> list[str]:
 def run_one(run: Run) -> dict:
     """The results row of `run` (results.py names the fields)."""
     with tempfile.TemporaryDirectory(prefix="tamp-bench-") as folder:
+        if run.problem.generator is not None:
+            run, failure = _generate(run, os.path.join(folder, "problem"))
+            if failure is not None:
+                return dict(_row(run, "error", failure[0], 0.0, 0.0, 0.0, None), error=failure[1])
         plan = os.path.join(folder, "plan")
         run_file = os.path.join(folder, "run.mcap") if run.run_files and not run.config.peer else None
         out_path, err_path = os.path.join(folder, "stdout"), os.path.join(folder, "stderr")
@@ -70,19 +76,42 @@ def run_one(run: Run) -> dict:
             stderr = f.read()
         plan_found = _best_plan(plan)
         status = _status(code, killed, plan_found is not None)
-        row = dict(problem=run.problem.name, domain=run.problem.domain_name, config=run.config.name,
-                   seed=run.seed, status=status, exit_code=code, wall_time=round(wall, 3), cpu_time=round(cpu, 3),
-                   peak_memory_mb=round(peak, 1),
-                   expansions=_expansions(stdout + "\n" + stderr, run),
-                   plan_cost=None, plan_length=None, valid=None,
-                   planner=run.config.definition, time_limit=run.time_limit, memory_limit=run.memory_limit,
-                   error=None)
+        row = _row(run, status, code, wall, cpu, peak, _expansions(stdout + "\n" + stderr, run))
         if status == "solved":
             row.update(_validate(run, run_file or plan_found))
         else:
             lines = [line for line in stderr.splitlines() if line.strip()]
             row["error"] = lines[-1][:ERROR_WIDTH] if lines else None
         return row
+
+
+def _row(run: Run, status: str, code: int, wall: float, cpu: float, peak: float, expansions: int | None) -> dict:
+    return dict(problem=run.problem.name, domain=run.problem.domain_name, size=run.problem.size,
+                config=run.config.name, seed=run.seed, status=status, exit_code=code, wall_time=round(wall, 3),
+                cpu_time=round(cpu, 3), peak_memory_mb=round(peak, 1), expansions=expansions,
+                plan_cost=None, plan_length=None, valid=None,
+                planner=run.config.definition, time_limit=run.time_limit, memory_limit=run.memory_limit,
+                error=None)
+
+
+def _generate(run: Run, folder: str) -> tuple[Run, tuple[int, str] | None]:
+    """`run` with its problem written into `folder` (made here) by its generator, and None; or, when the
+    generator failed, `run` and (its exit code, why)."""
+    generator = run.problem.generator
+    values = dict(python=sys.executable, size=run.problem.size, seed=run.seed, folder=folder)
+    command = [token.format(**values) for token in shlex.split(generator.command)]
+    os.makedirs(folder)
+    try:
+        done = subprocess.run(command, cwd=generator.cwd, capture_output=True, text=True, stdin=subprocess.DEVNULL,
+                              timeout=run.time_limit)
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        return run, (127, f"generator: {exc}"[:ERROR_WIDTH])
+    problem, domain = (os.path.join(folder, name) for name in (generator.problem, generator.domain))
+    if done.returncode != 0 or not (os.path.isfile(problem) and os.path.isfile(domain)):
+        lines = [line for line in done.stderr.splitlines() if line.strip()]
+        why = lines[-1] if done.returncode != 0 and lines else f"wrote no {generator.problem} and {generator.domain}"
+        return run, (done.returncode or 1, f"generator: {why}"[:ERROR_WIDTH])
+    return replace(run, problem=replace(run.problem, problem=problem, domain=domain)), None
 
 
 def _limited(command, folder, out, err, run: Run):

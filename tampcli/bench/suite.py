@@ -1,6 +1,7 @@
-"""A benchmark suite, read from TOML: the problems (globs), the planner configurations
-(`tamp plan -p` expressions, or peers' commands), the limits and the seeds; and the runs it
-asks for, one per (problem, configuration, seed). docs/bench.md documents the keys.
+"""A benchmark suite, read from TOML: the problems (globs, or a generator's command and sizes),
+the planner configurations (`tamp plan -p` expressions, or peers' commands), the limits and the
+seeds; and the runs it asks for, one per (problem, configuration, seed). docs/bench.md documents
+the keys.
 """
 from __future__ import annotations
 
@@ -21,8 +22,10 @@ from ..lang.errors import TampError
 from ..search.limits import parse_memory as memory_bytes   # as `tamp plan --memory-limit` reads sizes
 
 TOP_KEYS = {"name", "problems", "time_limit", "memory_limit", "seeds", "repetitions", "configs", "peers",
-            "run_files", "validate_args"}
+            "run_files", "validate_args", "generate"}
 PEER_KEYS = {"command", "expansions"}
+GENERATE_KEYS = {"command", "sizes", "problem", "domain"}
+GENERATE_PLACEHOLDERS = {"python", "size", "seed", "folder"}
 CONFIG_KEYS = {"planner", "args"}
 PLACEHOLDERS = {"python", "domain", "problem", "plan", "seed", "time_limit", "memory_limit", "memory_mb"}
 DEFAULT_TIME_LIMIT = 300.0
@@ -51,11 +54,23 @@ class Config:
 
 
 @dataclass(frozen=True)
+class Generator:
+    """A command that writes a problem of a size for a seed into a folder (its placeholders are
+    GENERATE_PLACEHOLDERS), run from the suite's folder; the files it writes there."""
+    command: str
+    cwd: str
+    problem: str = "problem.pddl"
+    domain: str = "domain.pddl"
+
+
+@dataclass(frozen=True)
 class Problem:
-    name: str                         # "<folder>/<file>": unique in a suite
-    domain_name: str                  # the folder: the report's domain
-    problem: str                      # absolute paths
+    name: str                         # "<folder>/<file>", or "<generator>/n<size>": unique in a suite
+    domain_name: str                  # the folder, or the generator's name: the report's domain
+    problem: str                      # absolute paths; of a generated problem, its generator's file names
     domain: str
+    size: int | None = None           # a generated problem's size
+    generator: Generator | None = None
 
 
 @dataclass(frozen=True)
@@ -105,7 +120,12 @@ def load_suite(path: str) -> Suite:
         raise SuiteError(f"{path}: error: {message}" + (f"\n  hint: {hint}" if hint else ""))
 
     _known(doc, TOP_KEYS, "", fail)
-    problems = _problems(doc.get("problems"), folder, fail)
+    generated = _generated(doc.get("generate", {}), folder, fail)
+    problems = _problems(doc.get("problems"), folder, fail) if "problems" in doc or not generated else []
+    taken = {p.name for p in problems} & {p.name for p in generated}
+    if taken:
+        fail(f"generate: {', '.join(sorted(taken))} is the name of a problem file too", "rename the generator")
+    problems = sorted(problems + generated, key=lambda p: p.name)
     configs = _configs(doc, fail)
     seeds = _seeds(doc, fail)
     time_limit = doc.get("time_limit", DEFAULT_TIME_LIMIT)
@@ -135,8 +155,8 @@ def _problems(patterns, folder: Path, fail) -> list[Problem]:
     if isinstance(patterns, str):
         patterns = [patterns]
     if not patterns or not isinstance(patterns, list) or not all(isinstance(p, str) for p in patterns):
-        fail("problems: give a list of globs of problem files, relative to the suite file",
-             'problems = ["../tests/data/gripper/p0[12].pddl"]')
+        fail("problems: give a list of globs of problem files, relative to the suite file (or a [generate.NAME] "
+             "table)", 'problems = ["../tests/data/gripper/p0[12].pddl"]')
     found: dict[str, Problem] = {}
     for pattern in patterns:
         files = sorted(f for f in glob.glob(str(folder / pattern), recursive=True)
@@ -170,6 +190,45 @@ def domain_of(problem: str) -> str | None:
     return None
 
 
+def _generated(generators, folder: Path, fail) -> list[Problem]:
+    """The problems of [generate.NAME] tables: NAME/n<size> for each of its sizes."""
+    if not isinstance(generators, dict):
+        fail("generate: give tables, [generate.NAME] command = \"... {size} {seed} {folder}\" and sizes = [...]")
+    out = []
+    for name, value in generators.items():
+        where = f"generate.{name}"
+        if not isinstance(value, dict) or not isinstance(value.get("command"), str):
+            fail(f"{where}: give command = \"... {{size}} {{seed}} {{folder}}\" and sizes = [1, 2, ...]")
+        _known(value, GENERATE_KEYS, f"{where}.", fail)
+        _check_command(value["command"], f"{where}.command", GENERATE_PLACEHOLDERS, fail)
+        if "{folder}" not in value["command"]:
+            fail(f"{where}.command: it must write into {{folder}}, the run's folder, and does not name it")
+        sizes = value.get("sizes")
+        if not isinstance(sizes, list) or not sizes or not all(isinstance(n, int) and not isinstance(n, bool)
+                                                                for n in sizes) or len(set(sizes)) != len(sizes):
+            fail(f"{where}.sizes = {sizes!r}: give a list of different whole numbers")
+        files = {key: value.get(key, default) for key, default in (("problem", "problem.pddl"),
+                                                                    ("domain", "domain.pddl"))}
+        if not all(isinstance(f, str) and f for f in files.values()):
+            fail(f"{where}: problem and domain are the names of the files the command writes in {{folder}}")
+        generator = Generator(value["command"], str(folder), **files)
+        out += [Problem(f"{name}/n{n}", name, generator.problem, generator.domain, n, generator) for n in sizes]
+    return out
+
+
+def _check_command(command: str, where: str, placeholders: set[str], fail) -> None:
+    """A command template splits like a shell line and uses only the placeholders it may."""
+    used = set(re.findall(r"{(\w+)}", command))
+    if used - placeholders:
+        fail(f"{where}: unknown placeholder{'s' * (len(used - placeholders) > 1)} "
+             f"{', '.join('{' + p + '}' for p in sorted(used - placeholders))}",
+             f"the placeholders are {', '.join('{' + p + '}' for p in sorted(placeholders))}")
+    try:
+        shlex.split(command)
+    except ValueError as exc:
+        fail(f"{where}: {exc}")
+
+
 def _configs(doc: dict, fail) -> list[Config]:
     configs = doc.get("configs", {})
     peers = doc.get("peers", {})
@@ -194,15 +253,7 @@ def _configs(doc: dict, fail) -> list[Config]:
         if not isinstance(value, dict) or not isinstance(value.get("command"), str):
             fail(f"peers.{name}: give command = \"... {{domain}} {{problem}} ... {{plan}}\"")
         _known(value, PEER_KEYS, f"peers.{name}.", fail)
-        used = set(re.findall(r"{(\w+)}", value["command"]))
-        if used - PLACEHOLDERS:
-            fail(f"peers.{name}.command: unknown placeholder{'s' * (len(used - PLACEHOLDERS) > 1)} "
-                 f"{', '.join('{' + p + '}' for p in sorted(used - PLACEHOLDERS))}",
-                 f"the placeholders are {', '.join('{' + p + '}' for p in sorted(PLACEHOLDERS))}")
-        try:
-            shlex.split(value["command"])
-        except ValueError as exc:
-            fail(f"peers.{name}.command: {exc}")
+        _check_command(value["command"], f"peers.{name}.command", PLACEHOLDERS, fail)
         expansions = value.get("expansions")
         if expansions is not None:
             try:

@@ -1,6 +1,6 @@
-"""`tamp bench`: run a suite, here or on a Dask cluster, and report on its results file.
+"""`tamp bench`: run a suite, here or on a Dask or Ray cluster, and report on its results file.
 
-    tamp bench SUITE.toml [-o RESULTS.jsonl] [-j N | --dask ADDRESS | --cluster local]
+    tamp bench SUITE.toml [-o RESULTS.jsonl] [-j N | --dask ADDRESS | --cluster local | --ray ADDRESS]
     tamp bench report RESULTS.jsonl [--plot DIR]
 
 The suite format, the results format and the report's figures are in docs/bench.md.
@@ -34,6 +34,7 @@ def command():
       tamp bench SUITE.toml                  every (problem, configuration, seed) on the local cores
       tamp bench SUITE.toml --cluster local  the same on a Dask cluster of 2 workers on 127.0.0.1
       tamp bench SUITE.toml --dask tcp://HOST:8786
+      tamp bench SUITE.toml --ray HOST:6379        on a Ray cluster (--ray local: a new one on 127.0.0.1)
       tamp bench report RESULTS.jsonl --plot DIR
 
     docs/bench.md describes the suite file and the results file.
@@ -45,15 +46,19 @@ def command():
 @click.option("-o", "--output", "results_path", type=OutputPath(), default=None, metavar="RESULTS.jsonl",
               help="The results file; runs already in it are skipped (default: SUITE.jsonl here).")
 @click.option("-j", "--jobs", type=click.IntRange(min=1), default=None,
-              help="Runs at a time on this machine (default: its cores); with --cluster local, the workers "
-                   "(default 2).")
+              help="Runs at a time on this machine (default: its cores); with --cluster local or --ray local, "
+                   "the workers (default 2).")
 @click.option("--dask", "dask_address", metavar="ADDRESS", default=None,
               help="Run on the Dask cluster whose scheduler is there (tcp://host:8786); its workers must see "
                    "the suite's files at the same paths.")
 @click.option("--cluster", type=click.Choice(["local"]), default=None,
               help="Start a Dask cluster on 127.0.0.1 for this sweep and run on it.")
+@click.option("--ray", "ray_address", metavar="ADDRESS", default=None,
+              help="Run on the Ray cluster whose head is there (HOST:6379, or ray://HOST:10001 by Ray Client); "
+                   "`local` starts one on 127.0.0.1 for this sweep. Its nodes must see the suite's files at the "
+                   "same paths.")
 @click.option("--dry-run", is_flag=True, help="List the runs to do, run none.")
-def run_command(suite_file, results_path, jobs, dask_address, cluster, dry_run):
+def run_command(suite_file, results_path, jobs, dask_address, cluster, ray_address, dry_run):
     """Run every (problem, configuration, seed) of SUITE.toml as its own process under the
     suite's limits, and write one row per run to the results file (JSON lines).
 
@@ -68,8 +73,11 @@ def run_command(suite_file, results_path, jobs, dask_address, cluster, dry_run):
     from ..bench.suite import load_suite
     from ..lang.errors import UsageError
 
-    if dask_address and cluster:
-        raise UsageError("give --dask ADDRESS or --cluster local, not both")
+    engines = [name for name, given in (("--dask", dask_address), ("--cluster", cluster), ("--ray", ray_address))
+               if given]
+    if len(engines) > 1:
+        raise UsageError(f"give one of --dask ADDRESS, --cluster local, --ray ADDRESS, "
+                         f"not both {' and '.join(engines)}")
     suite = load_suite(suite_file)
     results_path = results_path or os.path.splitext(os.path.basename(suite_file))[0] + ".jsonl"
     results = ResultsFile(results_path)
@@ -84,7 +92,7 @@ def run_command(suite_file, results_path, jobs, dask_address, cluster, dry_run):
             echo(f"  {r.problem.name}  {r.config.name}  seed {r.seed}")
         return exitcodes.SUCCESS
     if todo:
-        _sweep(todo, results, jobs, dask_address, cluster)
+        _sweep(todo, results, jobs, dask_address, cluster, ray_address)
     rows = results.finish()
     mine = {r.key for r in runs}
     counts = Counter(row["status"] for row in rows if (row["problem"], row["config"], row["seed"]) in mine)
@@ -95,18 +103,23 @@ def run_command(suite_file, results_path, jobs, dask_address, cluster, dry_run):
     return exitcodes.SUCCESS
 
 
-def _sweep(todo, results, jobs, dask_address, cluster) -> None:
+def _sweep(todo, results, jobs, dask_address, cluster, ray_address) -> None:
     from contextlib import ExitStack
 
     with ExitStack() as stack:
         if cluster == "local":
-            from ..bench.cluster import local_dask_cluster
+            from ..bench.dask_cluster import local_dask_cluster
 
             dask_address = stack.enter_context(local_dask_cluster(jobs or 2))
         if dask_address:
-            from ..bench.cluster import run_dask
+            from ..bench.dask_cluster import run_dask
 
             rows = run_dask(todo, dask_address)
+        elif ray_address:
+            from ..bench.ray_cluster import ray_connection, run_ray
+
+            stack.enter_context(ray_connection(ray_address, jobs or 2))
+            rows = run_ray(todo)
         else:
             from ..bench.local import run_local
 
@@ -128,7 +141,8 @@ def _sweep(todo, results, jobs, dask_address, cluster) -> None:
 @click.option("--baseline", default=None, metavar="CONFIG",
               help="The configuration times are compared with (default: the first by name).")
 @click.option("--plot", "plot_dir", type=click.Path(file_okay=False), default=None, metavar="DIR",
-              help="Also write cactus.png, scatter.png and index.html there (needs matplotlib: the `plot` extra).")
+              help="Also write cactus.png, scatter.png, sizes.png (generated problems) and index.html there "
+                   "(needs matplotlib: the `plot` extra).")
 @click.option("--scatter", nargs=2, default=None, metavar="X Y",
               help="The two configurations of the scatter plot (default: the baseline and the next).")
 def report_command(results_path, baseline, plot_dir, scatter):
@@ -161,8 +175,10 @@ def report_command(results_path, baseline, plot_dir, scatter):
     console = Console(highlight=False)
     if not console.is_terminal:
         console.width = 160         # a file or a pipe: rows whole, not folded at 80 columns
-    for title, (header, body) in (("coverage", report.coverage_table()),
-                                  ("scores and time ratios", report.summary_table())):
+    tables = [("coverage", report.coverage_table()), ("scores and time ratios", report.summary_table())]
+    if report.sizes():
+        tables.append(("time by problem size", report.size_table()))
+    for title, (header, body) in tables:
         table = Table(title=title, title_justify="left")
         for i, name in enumerate(header):
             table.add_column(name, justify="left" if i == 0 else "right")
@@ -197,6 +213,8 @@ def _plots(report, results_path, plot_dir, scatter) -> None:
     files = {plots.CACTUS: plots.cactus(report)}
     if pair:
         files[plots.SCATTER] = plots.scatter(report, *pair)
+    if report.sizes():
+        files[plots.SIZES] = plots.by_size(report)
     for name, data in files.items():
         write_atomically(os.path.join(plot_dir, name), lambda f, data=data: f.write(data))
     write_text_atomically(os.path.join(plot_dir, plots.PAGE), plots.page(report, results_path, pair))

@@ -10,10 +10,9 @@ import sys
 import time
 
 import pytest
-from bench_support import SMOKE, tamp
+from bench_support import SMOKE, gives_the_local_rows, lost_runs_give_no_rows, tamp
 
 from tampcli import exitcodes
-from tampcli.bench.results import read_results, without_measurements
 
 distributed = pytest.importorskip(
     "distributed", reason="Dask is not installed: pip install 'tamp[cluster]' (make test installs it)")
@@ -84,24 +83,12 @@ def test_the_test_cluster_listens_on_127_0_0_1_only(dask_scheduler):
     assert _listening(dask_scheduler[1]) == {HOST}
 
 
-def _same_rows(path, local_rows):
-    rows = read_results(str(path))
-    assert [without_measurements(r) for r in rows] == [without_measurements(r) for r in local_rows]
-    assert all(r["status"] == "solved" and r["valid"] for r in rows)
-
-
 def test_the_smoke_suite_on_a_dask_cluster_gives_the_local_results(dask_scheduler, smoke_local, tmp_path, capsys):
-    path = tmp_path / "cluster.jsonl"
-    code, out, _ = tamp(capsys, "bench", SMOKE, "-o", path, "--dask", dask_scheduler[0])
-    assert code == exitcodes.SUCCESS, out
-    _same_rows(path, smoke_local[1])
+    gives_the_local_rows(capsys, tmp_path / "cluster.jsonl", smoke_local[1], "--dask", dask_scheduler[0])
 
 
 def test_cluster_local_starts_its_own_cluster_and_gives_the_local_results(smoke_local, tmp_path, capsys):
-    path = tmp_path / "cluster.jsonl"
-    code, out, _ = tamp(capsys, "bench", SMOKE, "-o", path, "--cluster", "local")
-    assert code == exitcodes.SUCCESS, out
-    _same_rows(path, smoke_local[1])
+    gives_the_local_rows(capsys, tmp_path / "cluster.jsonl", smoke_local[1], "--cluster", "local")
 
 
 def test_no_scheduler_at_the_address_is_a_usage_error(tmp_path, capsys, monkeypatch):
@@ -113,12 +100,6 @@ def test_no_scheduler_at_the_address_is_a_usage_error(tmp_path, capsys, monkeypa
 
 
 def test_runs_the_cluster_loses_give_no_rows_and_a_usage_error(dask_scheduler, tmp_path, capsys, monkeypatch):
-    import json
+    from tampcli.bench import dask_cluster
 
-    from tampcli.bench import cluster
-
-    monkeypatch.setattr(cluster, "run_one", json.dumps)     # fails on the worker: a Run is no JSON
-    path = tmp_path / "cluster.jsonl"
-    code, _, err = tamp(capsys, "bench", SMOKE, "-o", path, "--dask", dask_scheduler[0])
-    assert code == exitcodes.USAGE_ERROR and "6 runs lost on the cluster" in err and "again" in err
-    assert read_results(str(path)) == []
+    lost_runs_give_no_rows(capsys, monkeypatch, dask_cluster, tmp_path / "cluster.jsonl", "--dask", dask_scheduler[0])

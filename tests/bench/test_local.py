@@ -74,8 +74,10 @@ def test_a_bad_suite_is_an_input_error_on_one_screen(tmp_path, capsys):
     assert "'*.pddl' matches no problem file" in err and len(err.splitlines()) <= 3
 
 
-def test_dask_and_a_local_cluster_at_once_are_refused(tmp_path, capsys):
-    code, _, err = tamp(capsys, "bench", SMOKE, "-o", tmp_path / "r.jsonl", "--dask", "tcp://127.0.0.1:1",
-                        "--cluster", "local")
-    assert code == exitcodes.USAGE_ERROR and "not both" in err
+@pytest.mark.parametrize("engines", [["--dask", "tcp://127.0.0.1:1", "--cluster", "local"],
+                                     ["--cluster", "local", "--ray", "local"],
+                                     ["--dask", "tcp://127.0.0.1:1", "--ray", "127.0.0.1:1"]])
+def test_two_engines_at_once_are_refused(tmp_path, capsys, engines):
+    code, _, err = tamp(capsys, "bench", SMOKE, "-o", tmp_path / "r.jsonl", *engines)
+    assert code == exitcodes.USAGE_ERROR and f"not both {engines[0]} and {engines[2]}" in err
 

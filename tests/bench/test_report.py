@@ -93,3 +93,31 @@ def test_without_matplotlib_the_plots_are_skipped_and_said_so(tmp_path, capsys, 
     code, out, err = tamp(capsys, "bench", "report", _results(tmp_path), "--plot", folder)
     assert code == exitcodes.SUCCESS and "coverage" in out
     assert "plots skipped: matplotlib is not installed" in err and not folder.exists()
+
+
+SIZED = [dict(row("fam/n1", "fast", time=1.0), size=1), dict(row("fam/n1", "fast", seed=1, time=3.0), size=1),
+         dict(row("fam/n2", "fast", time=8.0), size=2),
+         dict(row("fam/n2", "fast", seed=1, status="out-of-time", time=100.0), size=2),
+         dict(row("fam/n2", "slow", time=50.0, valid=False), size=2)]
+
+
+def test_generated_problems_are_tabled_by_size_with_the_seeds_solved_and_their_times():
+    report = Report(ROWS + SIZED)
+    assert report.sizes() == [("fam", 1), ("fam", 2)]
+    header, body = report.size_table()
+    assert header[:5] == ["domain", "size", "fast solved", "fast median s", "fast worst s"]
+    assert body == [["fam", "1", "2/2", "2.00", "3.00", "0/0", "-", "-"],
+                    ["fam", "2", "1/2", "8.00", "8.00", "0/1", "-", "-"]]     # the invalid plan is unsolved
+    assert Report(ROWS).sizes() == []
+
+
+@pytest.mark.skipif(not plots.have_matplotlib(),
+                    reason="matplotlib is not installed: pip install 'tamp[plot]' (make test installs it)")
+def test_generated_problems_get_the_time_by_size_plot_and_table(tmp_path, capsys):
+    folder = tmp_path / "plots"
+    code, out, _ = tamp(capsys, "bench", "report", _results(tmp_path, ROWS + SIZED), "--plot", folder)
+    assert code == exitcodes.SUCCESS and "time by problem size" in out
+    assert (folder / plots.SIZES).read_bytes().startswith(b"\x89PNG\r\n\x1a\n")
+    assert f'src="{plots.SIZES}"' in (folder / plots.PAGE).read_text()
+    code, out, _ = tamp(capsys, "bench", "report", _results(tmp_path), "--plot", folder / "none")
+    assert "time by problem size" not in out and not (folder / "none" / plots.SIZES).exists()

@@ -8,7 +8,7 @@ import pytest
 from bench_support import DATA
 
 from tampcli.bench import runner
-from tampcli.bench.suite import Config, Problem, Run
+from tampcli.bench.suite import Config, Generator, Problem, Run
 
 GRIPPER = Problem("gripper/p01.pddl", "gripper", str(DATA / "gripper" / "p01.pddl"),
                   str(DATA / "gripper" / "domain.pddl"))
@@ -86,3 +86,27 @@ def test_tamp_configurations_run_tamp_plan_with_the_limits_and_the_seed():
 def test_with_run_files_a_tamp_run_is_validated_from_its_run_file():
     row = runner.run_one(Run(GRIPPER, Config("c", "gbfs(hff())"), 0, 60, "2G", run_files=True))
     assert (row["status"], row["valid"]) == ("solved", True) and row["plan_length"] >= 11
+
+
+def generated(command: str) -> Run:
+    generator = Generator(command, str(DATA))
+    return Run(Problem("family/n1", "family", generator.problem, generator.domain, 1, generator),
+               Config("c", "gbfs(hff())"), 0, 60, "2G")
+
+
+def test_a_generated_problem_is_written_into_the_run_s_folder_then_planned():
+    # the generator copies gripper p01 for its size and seed, from the suite's folder (tests/data here)
+    row = runner.run_one(generated(python("import shutil, sys; assert sys.argv[1:3] == ['1', '0'];"
+                                          "shutil.copy('gripper/p01.pddl', sys.argv[3] + '/problem.pddl');"
+                                          "shutil.copy('gripper/domain.pddl', sys.argv[3] + '/domain.pddl')")
+                                   + " {size} {seed} {folder}"))
+    assert (row["problem"], row["size"], row["status"], row["valid"]) == ("family/n1", 1, "solved", True)
+    assert row["plan_length"] == 11
+
+
+@pytest.mark.parametrize("code, words", [
+    ("import sys; print('no such size', file=sys.stderr); raise SystemExit(3)", "generator: no such size"),
+    ("import sys; open(sys.argv[1] + '/problem.pddl', 'w')", "generator: wrote no problem.pddl and domain.pddl")])
+def test_a_generator_that_fails_gives_an_error_row_and_no_run(code, words):
+    row = runner.run_one(generated(python(code) + " {folder}"))
+    assert row["status"] == "error" and row["error"] == words and row["wall_time"] == 0.0

@@ -78,3 +78,28 @@ def test_two_problems_of_one_name_are_refused(tmp_path):
                  files=("a/d/domain.pddl", "a/d/p01.pddl", "b/d/domain.pddl", "b/d/p01.pddl"))
     with pytest.raises(SuiteError, match="two problems are named d/p01.pddl"):
         load_suite(path)
+
+
+def test_a_generator_gives_a_problem_per_size_beside_the_problem_files(tmp_path):
+    suite = load_suite(write(tmp_path, 'problems = ["d/*.pddl"]\nseeds = [0, 1]\n[configs]\na = "gbfs"\n'
+                                       '[generate.family]\ncommand = "{python} gen.py {size} {seed} {folder}"\n'
+                                       'sizes = [2, 1]\nproblem = "p.pddl"\n'))
+    assert [(p.name, p.domain_name, p.size) for p in suite.problems] == [
+        ("d/p01.pddl", "d", None), ("d/p02.pddl", "d", None), ("family/n1", "family", 1), ("family/n2", "family", 2)]
+    generator = suite.problems[2].generator
+    assert (generator.problem, generator.domain, generator.cwd) == ("p.pddl", "domain.pddl", str(tmp_path))
+    assert len(suite.runs()) == 4 * 2
+
+
+@pytest.mark.parametrize("table, words", [
+    ('command = "gen {size} {seed} {folder} {n}"\nsizes = [1]', "unknown placeholder {n}"),
+    ('command = "gen {size} {seed}"\nsizes = [1]', "must write into {folder}"),
+    ('command = "gen {folder}"\nsizes = [1, 1]', "sizes = [1, 1]: give a list of different whole numbers"),
+    ('command = "gen {folder}"', "sizes = None"),
+    ('command = "gen {folder}"\nsizes = [1]\nscenes = 3', "unknown key 'generate.g.scenes'"),
+])
+def test_a_bad_generator_is_an_input_error_naming_what_is_wrong(tmp_path, table, words):
+    path = write(tmp_path, f'[configs]\na = "gbfs"\n[generate.g]\n{table}\n')
+    with pytest.raises(SuiteError) as error:
+        load_suite(path)
+    assert words in str(error.value)
