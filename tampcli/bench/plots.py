@@ -90,7 +90,7 @@ def by_size(report: Report) -> bytes:
     """Per (domain, configuration), every solved run's time at its problem's size and a line through
     the medians, each median marked with the seeds solved there."""
     plt = _pyplot()
-    from matplotlib.ticker import MaxNLocator
+    from matplotlib.ticker import FuncFormatter, MaxNLocator, ScalarFormatter
 
     figure, axes = plt.subplots(figsize=(6.4, 4.2))
     domains = sorted({d for d, _ in report.sizes()})
@@ -109,8 +109,11 @@ def by_size(report: Report) -> bytes:
                 axes.annotate(f"{len(times)}/{runs}", (n, median), textcoords="offset points", xytext=(4, 4),
                               fontsize=7, color=line.get_color())
     axes.set_yscale("log")
+    axes.yaxis.set_major_formatter(ScalarFormatter())
+    # the 2s and 5s between the powers of ten named too: a curve of a few seconds may cross no power
+    axes.yaxis.set_minor_formatter(FuncFormatter(lambda t, _: f"{t:g}" if f"{t:g}".lstrip("0.")[:1] in "25" else ""))
     axes.xaxis.set_major_locator(MaxNLocator(integer=True))
-    axes.set_xlabel("problem size (the generator's size)")
+    axes.set_xlabel("problem size ({size} of its generator)")
     axes.set_ylabel("wall time of a solved run (s)")
     axes.grid(True, which="both", alpha=0.3)
     if axes.lines:

@@ -1,6 +1,8 @@
 """Suite files (tampcli/bench/suite.py): the runs they ask for, and worded errors for the rest."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 from bench_support import SMOKE
 
@@ -103,3 +105,10 @@ def test_a_bad_generator_is_an_input_error_naming_what_is_wrong(tmp_path, table,
     with pytest.raises(SuiteError) as error:
         load_suite(path)
     assert words in str(error.value)
+
+
+def test_the_rearrange_suite_asks_for_sizes_one_to_eight_ten_seeds_each():
+    suite = load_suite(str(SMOKE.parent / "rearrange.toml"))
+    assert [(p.name, p.size) for p in suite.problems] == [(f"rearrange/n{n}", n) for n in range(1, 9)]
+    assert suite.seeds == list(range(10)) and suite.run_files
+    assert Path(suite.problems[0].generator.cwd, "../rearrange/generate.py").is_file()
