@@ -77,7 +77,7 @@ def run_command(suite_file, results_path, jobs, dask_address, cluster, ray_addre
                if given]
     if len(engines) > 1:
         raise UsageError(f"give one of --dask ADDRESS, --cluster local, --ray ADDRESS, "
-                         f"not both {' and '.join(engines)}")
+                         f"not {' and '.join(engines)} together")
     suite = load_suite(suite_file)
     results_path = results_path or os.path.splitext(os.path.basename(suite_file))[0] + ".jsonl"
     results = ResultsFile(results_path)

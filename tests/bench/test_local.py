@@ -79,5 +79,5 @@ def test_a_bad_suite_is_an_input_error_on_one_screen(tmp_path, capsys):
                                      ["--dask", "tcp://127.0.0.1:1", "--ray", "127.0.0.1:1"]])
 def test_two_engines_at_once_are_refused(tmp_path, capsys, engines):
     code, _, err = tamp(capsys, "bench", SMOKE, "-o", tmp_path / "r.jsonl", *engines)
-    assert code == exitcodes.USAGE_ERROR and f"not both {engines[0]} and {engines[2]}" in err
+    assert code == exitcodes.USAGE_ERROR and f"not {engines[0]} and {engines[2]} together" in err
 
