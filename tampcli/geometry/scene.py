@@ -54,7 +54,7 @@ class Body:
 class Surface:
     """A horizontal rectangle objects are placed on; a region is a part of a surface."""
     name: str
-    body: str                                  # the fixed body it belongs to
+    body: str                                  # the body it lies on; a movable one carries it along
     pose: Pose                                 # world frame: centre of the rectangle, z up
     size: tuple[float, float]                  # extents along the pose's x and y (m)
     within: str | None = None                  # a region: the surface it is part of

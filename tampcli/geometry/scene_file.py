@@ -346,11 +346,10 @@ def _surface(rep, node: Node, index: int, names: _Names, bodies: dict[str, Body]
     body = bodies.get(body_name)
     if body_name in names.failed:
         return names.fail(name)     # its body's entry had an error, reported already
-    if body is None or body.movable:
+    if body is None:
         where = f.loc("body") if "body" in f else f.loc("name")
-        fixed = sorted(n for n, b in bodies.items() if not b.movable)
-        rep.error(where, f"{what} is on {body_name!r}, which is not a fixed body of the scene",
-                  hint=f"fixed bodies: {', '.join(fixed) or 'none'}")
+        rep.error(where, f"{what} is on {body_name!r}, which is not a body of the scene",
+                  hint=f"bodies: {', '.join(sorted(bodies)) or 'none'}")
         return names.fail(name)
     face = _top_face(body)
     local = _pose(rep, node.value.get("pose"), f"the pose of {what}") if "pose" in f else (face[0] if face else None)
@@ -360,7 +359,7 @@ def _surface(rep, node: Node, index: int, names: _Names, bodies: dict[str, Body]
             rep.error(node.loc, f"{what} is on the URDF body {body_name!r}: give its 'pose' (in the body's frame) "
                                 "and 'size'", expected='"pose": {"xyz": [x, y, z]}, "size": [sx, sy]')
         return names.fail(name)
-    world = body.pose * local
+    world = body.pose * local       # a movable body's: at its start pose (placements.surface_at moves it)
     if quat_rotate(world.orientation, (0.0, 0.0, 1.0))[2] < 1 - 1e-6:
         rep.error(f.loc("pose") if "pose" in f else node.loc, f"{what} is not horizontal",
                   hint="a surface's z axis must point up in the world")

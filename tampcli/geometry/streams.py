@@ -2,8 +2,9 @@
 
 The stream names are those of PDDLStream's pybullet examples (`sample-pose`, `sample-grasp`,
 `inverse-kinematics`, `plan-free-motion`, `plan-holding-motion`, `test-cfree-pose-pose`,
-`test-cfree-approach-pose`, `test-cfree-traj-pose`), plus `test-supported`, `test-reachable` and
-the cost function `distance`. An example's `streams.py` next to its domain needs only
+`test-cfree-approach-pose`, `test-cfree-traj-pose`), plus `sample-pose-on` (on another object's
+surface, where that object stands), `test-supported`, `test-reachable` and the cost function
+`distance`. An example's `streams.py` next to its domain needs only
 
     from tampcli.geometry.streams import GeometricStreams
     GEOMETRY = GeometricStreams.next_to(__file__)      # reads scene.json beside it
@@ -34,7 +35,7 @@ from .checks import bounding_box, boxes_apart, trajectory_pose_free
 from .grasps import APPROACH_DISTANCE, Grasp, sample_grasps
 from .ik import IkSettings, InverseKinematics
 from .motion import MotionPlanner, MotionSettings, check_planner
-from .placements import MAX_FAILURES, is_on, sample_placements
+from .placements import MAX_FAILURES, is_on, sample_placements, surface_at
 from .poses import Pose
 from .scene import Scene
 from .scene_file import load_scene
@@ -134,11 +135,32 @@ class GeometricStreams:
     def sample_pose(self, obj: str, place: str, rng=None) -> Iterator[Pose]:
         """sample-pose: stable poses of obj on a surface or region, clear of the fixed bodies and
         the robot's base."""
+        return self._placements(obj, self._fixed_place(place), rng)
+
+    def _fixed_place(self, place: str):
+        """A surface or region that stays where the scene has it: one on a movable object moves
+        with the object, so a pose on it needs the object's pose too (sample-pose-on)."""
+        surface = self.scene.place(place)
+        if self.scene.body(surface.body).movable:
+            raise ValueError(f"{place!r} lies on the movable object {surface.body!r}: its poses come from "
+                             "sample-pose-on, which is given where the object stands")
+        return surface
+
+    def _placements(self, obj: str, surface, rng, square: bool = False) -> Iterator[Pose]:
         # No world context is held across a yield (other calls run in between): the obstacles are
         # named instead, and each sample is checked and undone on its own.
         fixed = [b.name for b in self.scene.fixed] + [self.scene.robot.name]     # the robot: its base
-        yield from sample_placements(self.world, obj, self.scene.place(place), self._rng_of(rng), fixed,
-                                     self.settings.placement_failures)
+        return sample_placements(self.world, obj, surface, self._rng_of(rng), fixed,
+                                 self.settings.placement_failures, square)
+
+    def sample_pose_on(self, obj: str, place: str, support: str, support_pose: Pose, rng=None) -> Iterator[Pose]:
+        """sample-pose-on: stable poses of obj on a surface or region of the movable object
+        `support` standing at `support_pose` (a pose value of the state, not its start pose),
+        square to it and clear of the fixed bodies and the robot's base."""
+        surface = self.scene.place(place)
+        if surface.body != support:
+            raise ValueError(f"{place!r} lies on {surface.body!r}, not on {support!r}")
+        return self._placements(obj, surface_at(self.scene, surface, support_pose), rng, square=True)
 
     def sample_grasp(self, obj: str, rng=None) -> Iterator[Grasp]:
         """sample-grasp: top and side grasps that fit the gripper."""
@@ -234,7 +256,7 @@ class GeometricStreams:
         return trajectory_pose_free(w, motion, o2, p2, res)
 
     def test_supported(self, obj: str, pose: Pose, place: str) -> bool:
-        return is_on(self.scene.body(obj), pose, self.scene.place(place))
+        return is_on(self.scene.body(obj), pose, self._fixed_place(place))
 
     def test_reachable(self, obj: str, pose: Pose, grasp: Grasp, rng=None) -> bool:
         with self.world.placed(poses={obj: pose}, park_others=True):
@@ -272,6 +294,7 @@ class GeometricStreams:
         called as soon as their inputs are real (docs/streams.md), not when a skeleton needs them."""
         code = {
             "sample-pose": self.sample_pose,
+            "sample-pose-on": self.sample_pose_on,
             "sample-grasp": self.sample_grasp,
             "inverse-kinematics": self.inverse_kinematics,
             "plan-free-motion": self.plan_free_motion,

@@ -12,7 +12,8 @@ put them at each moment, checking
 * the joint limits, and the velocity and acceleration limits (`check_limits`);
 * that each motion starts where the one before ended (the first at the scene's start);
 * that the hand closes on an object where the object is, carries it in the grasp it closed
-  with, and lets go of it at the pose the plan says, resting on a surface.
+  with, and lets go of it at the pose the plan says, resting on a surface (one on another object
+  where that object stands then); and that it takes away no object another one stands on.
 
 The object being picked is an obstacle while the empty hand goes down to it, and the placed one
 while the empty hand leaves it, as in the streams' own approach checks (approach.py): a grasp
@@ -29,7 +30,7 @@ from pathlib import Path
 from ..geometry import paths
 from ..geometry.checks import first_collision, timed_samples
 from ..geometry.execution import Segment, execution, is_robot_plan
-from ..geometry.placements import is_on
+from ..geometry.placements import is_on, surfaces_at
 from ..geometry.poses import Pose
 from ..geometry.trajectory import Trajectory, check_limits
 from ..plan import Plan
@@ -51,7 +52,7 @@ KINDS = {
     "joints": "a motion moves other joints than the robot's planning joints",
     "grasp": "the hand does not hold the object where the plan says",
     "place": "the object is not released where the plan places it",
-    "support": "a placed object rests on no surface",
+    "support": "an object rests on no surface",
     "timeline": "the plan's motions do not make one timeline",
 }
 
@@ -276,6 +277,7 @@ class _Walk:
                                     "hang elsewhere than it stands")
         self.held = seg.attachment
         del self.poses[name]
+        self._left_standing(seg, name, here)
 
     def _open(self, seg: Segment):
         """The hand opens at the start of a place's retreat: the object stays where it hangs."""
@@ -288,10 +290,25 @@ class _Walk:
             self.fail(seg, "place", f"the plan places {name} {off} from where the hand holds it")
         self.held = None
         self.poses[name] = pose
+        if not self._supports(name, pose):
+            self.fail(seg, "support", f"{name} is placed at {_where(pose)}, on no surface or region of the scene"
+                                      " where it is now")
+
+    def _supports(self, name: str, pose: Pose, poses: dict[str, Pose] | None = None) -> list:
+        """The surfaces and regions `name` at `pose` rests on, one on a movable object where the
+        object stands now (in `poses`, default the walk's)."""
         scene = self.world.scene
         body = scene.body(name)
-        if not any(is_on(body, pose, s) for s in scene.surfaces + scene.regions):
-            self.fail(seg, "support", f"{name} is placed at {_where(pose)}, on no surface or region of the scene")
+        return [s for s in surfaces_at(scene, self.poses if poses is None else poses)
+                if s.body != name and is_on(body, pose, s)]
+
+    def _left_standing(self, seg: Segment, taken: str, stood: Pose):
+        """What stood on the object the hand has just taken from `stood`: it rests on nothing now."""
+        before = {**self.poses, taken: stood}
+        for name, pose in self.poses.items():
+            under = self._supports(name, pose, before)
+            if under and all(s.body == taken for s in under):
+                self.fail(seg, "support", f"{name} stands on {under[0].name} of {taken}, which the pick takes away")
 
     def _carried(self, seg: Segment):
         """A motion carries just what the hand holds, in the grasp it closed with."""
