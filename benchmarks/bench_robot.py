@@ -37,7 +37,7 @@ from tampcli import streams  # noqa: E402
 from tampcli.commands.stream_plan import configure_geometry  # noqa: E402
 from tampcli.validate.geometry import validate_geometry  # noqa: E402
 
-EXAMPLES = ("kitchen", "blocked", "clean-and-cook")
+EXAMPLES = ("kitchen", "blocked", "clean-and-cook", "stacking")
 KITCHEN_MEDIAN = 5.0          # seconds
 MOTION_QUERY_MEDIAN = 0.020   # seconds
 TWO_OBSTACLES_LIMIT = 30.0    # seconds

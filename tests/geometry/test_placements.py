@@ -58,3 +58,61 @@ def test_placements_keep_off_the_robot_base(world):
     table = world.scene.place("table")
     for pose, _ in zip(sample_placements(world, "box", table, rng), range(40)):
         assert world.checker.pose_free("box", pose, ["robot"])
+
+
+def _stacking_scene():
+    """panda_table's scene with a surface on the box and a cube to put there."""
+    import json
+
+    from scenes import panda_table
+
+    scene = json.loads(panda_table())
+    scene["movable"].append({"name": "cube", "box": [0.04, 0.04, 0.04], "pose": [0.3, -0.3, 0.72]})
+    scene["movable"].append({"name": "slab", "box": [0.05, 0.05, 0.02], "pose": [0.3, 0.3, 0.71]})
+    scene["surfaces"].append({"name": "box-top", "body": "box"})
+    return json.dumps(scene)
+
+
+@pytest.fixture(scope="module")
+def stacking_world():
+    from tampcli.geometry.scene_file import parse_scene
+    from tampcli.geometry.world import World
+
+    w = World(parse_scene(_stacking_scene(), "scene.json"))
+    yield w
+    w.close()
+
+
+def test_a_surface_on_a_movable_object_moves_with_it(stacking_world):
+    import math
+
+    from tampcli.geometry.placements import surface_at, surfaces_at
+
+    scene = stacking_world.scene
+    top, cube = scene.place("box-top"), scene.body("cube")
+    moved = Pose.from_rpy((0.4, -0.1, 0.75), (0.0, 0.0, 0.5))      # the box set down elsewhere, turned
+    there = surface_at(scene, top, moved)
+    assert there.pose.position == pytest.approx((0.4, -0.1, 0.8))
+    assert surface_at(scene, top, scene.body("box").pose).pose.position == pytest.approx(top.pose.position)
+    poses = [p for p, _ in zip(sample_placements(stacking_world, "cube", there, random.Random(3), square=True),
+                               range(8))]
+    assert len(poses) == 8
+    for pose in poses:
+        assert is_on(cube, pose, there) and not is_on(cube, pose, top)
+        assert pose.position[2] == pytest.approx(0.82)
+        turn = (there.pose.inverse() * pose).distance(Pose())[1]     # square to the box: a quarter turn
+        assert min(abs(turn - k * math.pi / 2) for k in range(3)) < 1e-6
+    # where the box is decides where its surface is; in the hand (not in the poses) it is nowhere
+    assert [s.name for s in surfaces_at(scene, {"cup": scene.body("cup").pose})] == ["table", "counter", "corner"]
+    found = {s.name: s for s in surfaces_at(scene, {"box": moved})}
+    assert found["box-top"].pose.position == pytest.approx(there.pose.position)
+
+
+def test_a_block_as_wide_as_the_top_stands_centred_on_it(stacking_world):
+    top = stacking_world.scene.place("box-top")
+    poses = [p for p, _ in zip(sample_placements(stacking_world, "slab", top, random.Random(0), square=True,
+                                                 max_failures=5), range(4))]
+    assert len(poses) == 4
+    assert all(p.position[:2] == pytest.approx(top.pose.position[:2]) for p in poses)
+    # at a random yaw a 5 cm square almost never fits on a 5 cm square
+    assert list(sample_placements(stacking_world, "slab", top, random.Random(0), max_failures=5)) == []

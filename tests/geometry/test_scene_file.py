@@ -53,6 +53,26 @@ def test_poses_in_every_form():
     assert a.orientation == pytest.approx((0, 0, math.sqrt(0.5), math.sqrt(0.5)))
 
 
+def test_a_surface_on_a_movable_object_lies_on_it_where_it_starts():
+    scene = json.loads(panda_table())
+    scene["movable"][0]["pose"] = {"xyz": [0.5, 0.2, 0.75], "rpy_deg": [0, 0, 30]}
+    scene["surfaces"].append({"name": "box-top", "body": "box"})
+    s = parse_scene(json.dumps(scene))
+    top = s.place("box-top")
+    assert top.body == "box" and top.size == pytest.approx((0.05, 0.05))
+    assert top.pose.position == pytest.approx((0.5, 0.2, 0.8))          # the box's top face
+    assert top.pose.distance(s.body("box").pose)[1] == pytest.approx(0.0, abs=1e-9)   # turned with it
+    assert s.names()["box-top"] == "surface"
+
+
+def test_a_surface_may_not_take_a_movable_objects_name():
+    scene = json.loads(panda_table())
+    scene["surfaces"].append({"name": "box"})
+    text = json.dumps(scene)
+    found = errors(text)
+    assert len(found) == 1 and "already used" in found[0].message
+
+
 def test_kuka_out_of_the_box():
     s = parse_scene('{"robot": {"urdf": "kuka_iiwa/model.urdf"}}')
     assert s.robot.end_effector == "lbr_iiwa_link_7" and s.robot.gripper.joints == ()
@@ -66,7 +86,8 @@ def test_kuka_out_of_the_box():
     (lambda s: s["movable"][0].update(urdf="x.urdf") or s["movable"][0].pop("box"), '"x.urdf"',
      "must be a box or a cylinder"),
     (lambda s: s["robot"].update(urdf="nowhere/robot.urdf"), '"nowhere/robot.urdf"', "no URDF file"),
-    (lambda s: s["surfaces"].append({"name": "shelf"}), '"shelf"', "not a fixed body"),
+    (lambda s: s["surfaces"].append({"name": "shelf"}), '"shelf"', "'shelf', which is not a body of the scene"),
+    (lambda s: s["surfaces"].append({"name": "lid", "body": "bx"}), '"bx"', "'bx', which is not a body"),
     (lambda s: s["regions"][0].update(size=[3, 3]), "[3, 3]", "reaches past the edge"),
     (lambda s: s["movable"][1].update(pose={"xyz": [0, 0, 0], "rpy": [0, 0, 0], "quat": [0, 0, 0, 1]}),
      '"quat"', "gives both 'rpy' and 'quat'"),

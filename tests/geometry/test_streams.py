@@ -16,7 +16,7 @@ from tampcli.geometry.placements import is_on
 from tampcli.geometry.poses import Pose
 from tampcli.geometry.scene_file import parse_scene
 from tampcli.geometry.trajectory import Trajectory, check_limits
-from tampcli.streams.protocol import Code, Sampler, truth
+from tampcli.streams.protocol import Code, Sampler, StreamCodeError, truth
 
 pytest.importorskip("pybullet", reason="robot streams need pybullet (the robot extra)")
 pytest.importorskip("ompl", reason="motion streams need OMPL's bindings (the robot extra)")
@@ -309,3 +309,24 @@ def test_cfree_approach_pose_agrees_with_the_walk_along_the_line(geo):
             assert geo.test_cfree_approach_pose("box", box, grasp, "cup", cup) == walked, (k, dy)
             verdicts.add(walked)
     assert verdicts == {True, False}
+
+
+def test_sample_pose_on_follows_the_support_where_the_state_has_it():
+    scene = json.loads(panda_table())
+    scene["movable"].append({"name": "cube", "box": [0.04, 0.04, 0.04], "pose": [0.3, -0.3, 0.72]})
+    scene["surfaces"].append({"name": "box-top", "body": "box"})
+    g = GeometricStreams(parse_scene(json.dumps(scene), "scene.json"))
+    try:
+        moved = Pose.translation(0.35, 0.1, 0.75)            # where the plan has put the box by then
+        pose = draw(g, "sample-pose-on", "cube", "box-top", "box", moved)
+        assert pose.position == pytest.approx((0.35, 0.1, 0.82), abs=0.005)
+        # a block's top is no place for sample-pose (the scene's pose of the box is its start),
+        # nor for sample-pose-on with another object than the one it lies on
+        for name, inputs in (("sample-pose", ("cube", "box-top")),
+                             ("sample-pose-on", ("cube", "box-top", "cup", moved))):
+            with pytest.raises(StreamCodeError, match="box-top"):
+                draw(g, name, *inputs)
+        with pytest.raises(ValueError, match="sample-pose-on"):
+            g.test_supported("cube", pose, "box-top")
+    finally:
+        g.close()
