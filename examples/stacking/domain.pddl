@@ -93,6 +93,7 @@
       (supported-on ?o ?p ?r ?pb)
       (top ?r ?b)
       (at-pose ?b ?pb)
+      (not (covered ?b))
       (at-grasp ?o ?g)
       (at-conf ?q)
       (not (unsafe-pose ?o ?p))

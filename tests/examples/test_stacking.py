@@ -42,11 +42,12 @@ def test_three_blocks_are_stacked_and_the_tower_stands(tmp_path, seed):
     run = read_run(run_path)
     steps = run.plan.steps
     labels = [s.label for s in steps]
-    picks = [s.args[0] for s in steps if s.action == "pick"]
-    assert picks[0] == "b3", labels                      # b3 comes off b1 before anything else
-    assert "b1" not in picks
+    assert "b1" not in [s.args[0] for s in steps if s.action == "pick"]
+    first_b3 = next(i for i, s in enumerate(steps) if s.action == "pick" and s.args[0] == "b3")
     last_b2 = max(i for i, s in enumerate(steps) if s.action == "stack" and s.args[0] == "b2")
     last_b3 = max(i for i, s in enumerate(steps) if s.action == "stack" and s.args[0] == "b3")
+    assert first_b3 < last_b2, labels                    # b3 comes off b1 before b2 goes on it
+    # b3 goes onto b2's top where b2 then stands, the pose b2's stack gave it
     assert last_b2 < last_b3 and steps[last_b3].args[-3:] == ("b2-top", "b2", steps[last_b2].args[1]), labels
 
     code, out = tamp("replay", run_path)

@@ -88,7 +88,7 @@ def test_taking_a_block_from_under_another_is_refused(stacked):
     steps = list(stacked.plan.steps)
     first = stack_steps(stacked, "b3", "b2")[0][0]      # b3 set on b2 where b2 starts ...
     assert steps[first - 1].args[-1] == "p0-b2", [s.label for s in steps]
-    pick_b2 = next(i for i, s in enumerate(steps, 1) if s.action == "pick" and s.args[0] == "b2")
+    pick_b2 = next(i for i, s in enumerate(steps, 1) if i > first and s.action == "pick" and s.args[0] == "b2")
     assert pick_b2 > first + 4                           # ... and moved off it before b2 is picked
     cut = steps[:first] + steps[pick_b2 - 2:]            # from the motion to b2's grasp on
     report = validate_geometry(scene_of_run(stacked)[0], replace(stacked.plan, steps=tuple(cut)))
