@@ -6,18 +6,11 @@ import stat
 from pathlib import Path
 
 import pytest
+from cli_support import tamp
 
 from tampcli import atomic, exitcodes
-from tampcli.cli import main
 
 GRIPPER = [str(Path(__file__).parent / "data" / "gripper" / name) for name in ("domain.pddl", "p01.pddl")]
-
-
-def tamp(capsys, *args):
-    with pytest.raises(SystemExit) as info:
-        main([str(a) for a in args])
-    out = capsys.readouterr()
-    return info.value.code, out.out, out.err
 
 
 @pytest.mark.parametrize("option", ["--plan-file", "-o"])

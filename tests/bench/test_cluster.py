@@ -10,7 +10,8 @@ import sys
 import time
 
 import pytest
-from bench_support import SMOKE, tamp
+from bench_support import SMOKE
+from cli_support import tamp
 
 from tampcli import exitcodes
 from tampcli.bench.results import read_results, without_measurements

@@ -9,7 +9,8 @@ import pytest
 from tampcli import exitcodes
 from tampcli.bench.results import FIELDS, key, read_results
 
-from bench_support import SMOKE, tamp
+from bench_support import SMOKE
+from cli_support import tamp
 
 
 def test_the_smoke_suite_gives_a_valid_row_per_problem_configuration_and_seed(smoke_local):

@@ -4,7 +4,7 @@ from __future__ import annotations
 import json
 
 import pytest
-from bench_support import tamp
+from cli_support import tamp
 
 from tampcli import exitcodes
 from tampcli.bench import plots

@@ -2,6 +2,7 @@
 import json
 
 import pytest
+from cli_support import tamp
 from htn_helpers import COFFEE, DATA, feature
 
 from tampcli.htn import load_htn, plan
@@ -213,26 +214,19 @@ def test_decomposition_survives_json():
 
 
 def test_plan_and_validate_commands(tmp_path, capsys):
-    from tampcli.cli import main
-
-    def tamp(*args):
-        with pytest.raises(SystemExit) as info:
-            main([str(a) for a in args])
-        return info.value.code, capsys.readouterr()
-
     plan_file = tmp_path / "plan.txt"
-    code, out = tamp("plan", *TRANSPORT, "--plan-file", plan_file)
+    code, out, err = tamp(capsys, "plan", *TRANSPORT, "--plan-file", plan_file)
     assert code == 0 and plan_file.read_text() == GOOD
-    assert out.out == GOOD and "htn-dfs" in out.err and "plan length" in out.err      # a pipe: the plan file's text
-    (tmp_path / "piped.txt").write_text(out.out)
-    code, out = tamp("validate", *TRANSPORT, tmp_path / "piped.txt")
-    assert code == 0 and "valid HTN plan" in out.out
-    code, out = tamp("validate", *TRANSPORT, plan_file)
-    assert code == 0 and "valid HTN plan" in out.out
-    code, out = tamp("plan", *TRANSPORT, "--json")
-    doc = json.loads(out.out)
+    assert out == GOOD and "htn-dfs" in err and "plan length" in err      # a pipe: the plan file's text
+    (tmp_path / "piped.txt").write_text(out)
+    code, out, err = tamp(capsys, "validate", *TRANSPORT, tmp_path / "piped.txt")
+    assert code == 0 and "valid HTN plan" in out
+    code, out, err = tamp(capsys, "validate", *TRANSPORT, plan_file)
+    assert code == 0 and "valid HTN plan" in out
+    code, out, err = tamp(capsys, "plan", *TRANSPORT, "--json")
+    doc = json.loads(out)
     assert code == doc["exit_code"] == 0 and doc["plan_text"] == GOOD and doc["planner"].startswith("htn-dfs")
     assert doc["length"] == len(doc["plan"]) and doc["statistics"]["methods"] > 0
     plan_file.write_text(GOOD.replace("m_load_ordering_0 1", "m_laod_ordering_0 1"))
-    code, out = tamp("validate", *TRANSPORT, plan_file)
-    assert code == 1 and "INVALID: line 13" in out.out
+    code, out, err = tamp(capsys, "validate", *TRANSPORT, plan_file)
+    assert code == 1 and "INVALID: line 13" in out

@@ -8,8 +8,9 @@ import pytest
 
 pytest.importorskip("numpy", reason="fitting models needs numpy: pip install 'tamp[learn]'")
 
+from cli_support import tamp
+
 from tampcli import exitcodes
-from tampcli.cli import main
 from tampcli.learn import heuristic, sampler_model
 from tampcli.learn.model_file import MAX_MODEL_SIZE, ModelFileError, header, model_text
 from tampcli.learn.samples import Sample
@@ -87,13 +88,6 @@ def test_a_malformed_heuristic_model_is_a_located_error(tmp_path):
     path = write(tmp_path, model)
     with pytest.raises(ModelFileError, match=r"weights: expected 2 numbers, found 1"):
         heuristic.load(path)
-
-
-def tamp(capsys, *args):
-    with pytest.raises(SystemExit) as exit_info:
-        main([str(a) for a in args])
-    out = capsys.readouterr()
-    return exit_info.value.code, out.out, out.err
 
 
 def test_plan_with_a_malformed_heuristic_model_exits_31_with_one_line(capsys, tmp_path):

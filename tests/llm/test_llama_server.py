@@ -11,9 +11,9 @@ import re
 from pathlib import Path
 
 import pytest
+from cli_support import tamp
 
 from tampcli import exitcodes
-from tampcli.cli import main
 from tampcli.lang import load_task
 
 openai = pytest.importorskip("openai", reason="the llm extra is not installed: run `make install`")
@@ -25,13 +25,6 @@ from tampcli.llm.openai_chat import OpenAIChat  # noqa: E402
 DATA = Path(__file__).resolve().parent.parent / "data"
 GRIPPER = (str(DATA / "gripper" / "domain.pddl"), str(DATA / "gripper" / "p01.pddl"))
 BLOCKS = (str(DATA / "blocks" / "domain.pddl"), str(DATA / "blocks" / "p01.pddl"))
-
-
-def tamp(capsys, *args):
-    with pytest.raises(SystemExit) as exit_info:
-        main(list(args))
-    out = capsys.readouterr()
-    return exit_info.value.code, out.out, out.err
 
 
 def llm_messages(run: Path) -> list[dict]:

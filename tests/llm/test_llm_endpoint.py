@@ -5,9 +5,10 @@ import socket
 from pathlib import Path
 
 import pytest
+from cli_support import tamp
 from mcap.reader import make_reader
 from scripted_server import ScriptedServer
-from test_llm_plan import GRIPPER, RIGHT, printed_plan, proposal, tamp
+from test_llm_plan import GRIPPER, RIGHT, printed_plan, proposal
 
 from tampcli import exitcodes
 

@@ -4,10 +4,11 @@ validate` on it says there is no plan (exit 1)."""
 import json
 
 import pytest
+from cli_support import tamp
 from mcap.reader import make_reader
 from scripted_server import ScriptedServer
 from test_llm_goal import goal
-from test_llm_plan import GRIPPER, RIGHT, proposal, tamp
+from test_llm_plan import GRIPPER, RIGHT, proposal
 
 from tampcli import exitcodes
 from tampcli.record import read_run

@@ -4,9 +4,10 @@ or cannot be reached (exit 11) is reported, not planned."""
 import json
 
 import pytest
+from cli_support import tamp
 from mcap.reader import make_reader
 from scripted_server import ScriptedServer
-from test_llm_plan import GRIPPER, answer, proposal, tamp
+from test_llm_plan import GRIPPER, answer, proposal
 
 from tampcli import exitcodes
 

@@ -5,11 +5,11 @@ import json
 from pathlib import Path
 
 import pytest
+from cli_support import tamp
 from mcap.reader import make_reader
 from scripted_server import ScriptedServer
 
 from tampcli import exitcodes
-from tampcli.cli import main
 from tampcli.lang import load_task
 from tampcli.plan import Plan, PlanStep
 from tampcli.validate import validate_plan
@@ -40,13 +40,6 @@ def answer(key: str, name_key: str, params: dict, calls) -> str:
 
 def proposal(steps) -> str:
     return answer("steps", "action", PARAMS, steps)
-
-
-def tamp(capsys, *args):
-    with pytest.raises(SystemExit) as exit_info:
-        main(list(args))
-    out = capsys.readouterr()
-    return exit_info.value.code, out.out, out.err
 
 
 def printed_plan(out: str) -> Plan:

@@ -9,7 +9,8 @@ from tampcli.lang.errors import UsageError
 from tampcli.search.registry import registry
 from tampcli.search.spec import format_planner, parse_planner
 
-from test_search_cli import GRIPPER, tamp
+from cli_support import tamp
+from test_search_cli import GRIPPER
 
 
 @pytest.mark.parametrize("text, planner, heuristics, options", [

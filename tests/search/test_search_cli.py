@@ -3,9 +3,9 @@ import json
 from pathlib import Path
 
 import pytest
+from cli_support import tamp
 
 from tampcli import exitcodes
-from tampcli.cli import main
 from tampcli.lang import load_task
 from tampcli.planfile import parse_plan_text, read_plan_file
 from tampcli.validate import validate_plan
@@ -16,13 +16,6 @@ BRIEFCASE = (str(DATA / "briefcaseworld" / "domain.pddl"), str(DATA / "briefcase
 ELEVATORS = (str(DATA / "elevators" / "domain.pddl"), str(DATA / "elevators" / "p01.pddl"))
 HERE = Path(__file__).resolve().parent / "data"
 TOKENS = str(HERE / "tokens-domain.pddl")
-
-
-def tamp(capsys, *args):
-    with pytest.raises(SystemExit) as exit_info:
-        main(list(args))
-    out = capsys.readouterr()
-    return exit_info.value.code, out.out, out.err
 
 
 @pytest.fixture
