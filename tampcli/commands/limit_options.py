@@ -1,6 +1,7 @@
 """The click types of the limit options (--time-limit, --memory-limit): a value no limit can
 hold (nan, inf, 1e308 seconds, more memory than any machine has) is a usage error (exit 2)
-while the command line is read, not a failure in the middle of the run."""
+while the command line is read, not a failure in the middle of the run. And `--max-run-size`,
+the one option of the commands that read run files (validate, replay)."""
 from __future__ import annotations
 
 import click
@@ -39,3 +40,11 @@ class MemorySize(click.ParamType):
         if not 0 < size <= MAX_MEMORY_LIMIT:
             self.fail(f"{value!r}: give a size above 0 and at most 1024T", param, ctx)
         return value
+
+
+def max_run_size_option(command):
+    """--max-run-size MiB, given to the command in bytes (None: the reader's own limit, MAX_RUN_SIZE
+    in tampcli/record/reader.py, not imported here: a classical `tamp plan` loads this module)."""
+    return click.option("--max-run-size", type=click.IntRange(min=1), default=None, metavar="MiB",
+                        callback=lambda ctx, param, mib: mib and mib * 2**20,
+                        help="Refuse a run file that holds, or decompresses to, more than this (default 256).")(command)

@@ -7,7 +7,7 @@ from pathlib import Path
 import click
 
 from .. import exitcodes
-from .limit_options import Seconds
+from .limit_options import Seconds, max_run_size_option
 from .output_path import OutputPath, refuse_overwriting
 
 HELP = f"""Step through a run file: for each step, the facts it adds and deletes.
@@ -67,8 +67,7 @@ def _table(steps, title=None):
 @click.option("--gui", is_flag=True, help="Robot plans: show the simulation in pybullet's window, in real time (needs a display).")
 @click.option("--time-limit", type=Seconds(), default=None, metavar="SECONDS",
               help="Wall-clock limit for the whole replay (exit 23 when reached).")
-@click.option("--max-run-size", type=click.IntRange(min=1), default=None, metavar="MiB",
-              help="Refuse a run file that holds, or decompresses to, more than this (default 256).")
+@max_run_size_option
 @click.option("--json", "as_json", is_flag=True, default=False,
               help="Print one JSON document instead: each step's facts (a robot plan: its simulation), the verdict "
                    "(docs/cli.md).")
@@ -96,7 +95,7 @@ def _replay(run_file, pause, output, render_path, no_physics, gui, max_run_size,
     from ..record import RunFileError, read_run
     from ..record.schemas import RUN_METADATA
 
-    run = read_run(run_file, max_run_size and max_run_size * 2**20)
+    run = read_run(run_file, max_run_size)
     ended = run.metadata.get(RUN_METADATA, {})
     if "no_plan" in ended:          # a failed run kept for its model's answers (/llm): as validate says
         why = f"the run has no plan: it exited {ended.get('exit_code', '?')}: {ended['no_plan']}"

@@ -14,6 +14,7 @@ from pathlib import Path
 import click
 
 from .. import exitcodes
+from .limit_options import max_run_size_option
 from .output_path import OutputPath, refuse_overwriting
 
 HELP = f"""Check plans: each step's action, argument types and preconditions, the goal, the cost.
@@ -240,8 +241,7 @@ def _summary(outcomes) -> dict:
                    "code runs: without this (or --trust-run-code) the tests are reported as skipped.")
 @click.option("--trust-run-code", is_flag=True,
               help="Stream runs: run the stream code attached to the run (or the module it names).")
-@click.option("--max-run-size", type=click.IntRange(min=1), default=None, metavar="MiB",
-              help="Refuse a run file that holds, or decompresses to, more than this (default 256).")
+@max_run_size_option
 def command(files, as_json, junit_path, resolution, streams, trust_run_code, max_run_size):
     from ..lang.errors import UsageError
     from ..validate.junit import write_junit
@@ -252,8 +252,7 @@ def command(files, as_json, junit_path, resolution, streams, trust_run_code, max
         raise UsageError(f"a plan file is missing: {files[0]} and {files[1]} are a domain and a problem; "
                          "give the plan after them: tamp validate DOMAIN PROBLEM PLAN [PLAN ...]")
     if all(runs) or len(files) < 3:  # one or two files can only be runs: a plan file needs a domain and problem
-        results = _check_runs(files, resolution, streams, trust_run_code,
-                              max_run_size and max_run_size * 2**20)
+        results = _check_runs(files, resolution, streams, trust_run_code, max_run_size)
     elif not any(runs):
         results = _check_plan_files(files[0], files[1], files[2:], resolution)
     else:
