@@ -91,7 +91,7 @@ def command(domain, problem, pose_noise, grasp_noise, slip, disturb, strategy, m
     from ..execute.noise import NoiseModel
     from ..lang.errors import UsageError
     from ..record import read_inputs
-    from ..streams import load_task
+    from ..streams import load_task, task_geometry
     from .plan_command import _input_files
     from .validate_command import _looks_like_run
     from .plan_output import write_execution_run
@@ -108,7 +108,7 @@ def command(domain, problem, pose_noise, grasp_noise, slip, disturb, strategy, m
         raise UsageError("give a domain and a problem, or a run file (tamp plan -o)")
     else:
         task = load_task(domain, problem, streams=streams)
-    geometry = getattr(task.code.module, "GEOMETRY", None)
+    geometry = task_geometry(task)
     if geometry is None or not hasattr(geometry, "scene"):
         raise UsageError(f"{domain}: tamp execute runs robot problems, whose stream module has GEOMETRY "
                          "(tampcli.geometry.streams.GeometricStreams); this one has none")

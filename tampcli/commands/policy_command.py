@@ -102,7 +102,7 @@ def command(instruction, scene, run_file, seed, explain, monologue, saycan, step
 
 def _load(scene: str, files: list[Path], seed: int):
     from ..lang.errors import UsageError
-    from ..streams import load_task
+    from ..streams import load_task, task_geometry
     from .stream_plan import configure_geometry
 
     missing = [f.name for f in files if not f.is_file()]
@@ -110,7 +110,7 @@ def _load(scene: str, files: list[Path], seed: int):
         raise UsageError(f"{scene}: a policy runs in the scene's robot problem, and {files[0].parent} has no "
                          f"{', '.join(missing)} (examples/kitchen has them all)")
     task = load_task(files[0], files[1], files[2], str(files[3]))
-    geometry = getattr(task.code.module, "GEOMETRY", None)
+    geometry = task_geometry(task)
     if geometry is None or Path(geometry.scene.path or "").resolve() != Path(scene).resolve():
         raise UsageError(f"{files[3]}: its GEOMETRY is not the streams of {scene} "
                          "(GeometricStreams.next_to(__file__), as in examples/kitchen/streams.py)")

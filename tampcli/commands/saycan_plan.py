@@ -41,13 +41,13 @@ def plan_saycan_in_scene(domain: str, problem: str, output, llm, seed, explain: 
     (tampcli/llm/policy/saycan_scene.py), the problem's goal the instruction and the end."""
     from .. import exitcodes
     from ..lang.errors import UsageError
-    from ..streams import load_task
+    from ..streams import load_task, task_geometry
     from .plan_output import PlanResult
     from .policy_command import policy_result
     from .stream_plan import configure_geometry, input_files
 
     task = load_task(domain, problem)
-    if getattr(task.code.module, "GEOMETRY", None) is None or task.files.problem is None:
+    if task_geometry(task) is None or task.files.problem is None:
         raise UsageError(f"{domain}: -p saycan plans classical problems and robot problems (a stream module "
                          "with GEOMETRY and a problem file); this stream problem has neither")
     output.keep_inputs(input_files(task))

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ..streams import task_geometry
 from .plan_output import PlanOutput, PlanResult, RunContents
 
 
@@ -34,7 +35,7 @@ def plan_with_streams(domain: str, problem: str | None, output: PlanOutput, *, a
             task = load_task(domain, problem, stream_file, streams, strict)
             output.keep_inputs(input_files(task))
             configure_geometry(task, geometry or {}, seed or 0)
-            robot = _geometry(task)
+            robot = task_geometry(task)
             if robot is not None and hasattr(robot, "world"):
                 robot.world         # built now: the memory check below sees it, the time limit covers it
     except OutOfTime:
@@ -49,7 +50,7 @@ def plan_with_streams(domain: str, problem: str | None, output: PlanOutput, *, a
                           heuristics=tuple(heuristics) if heuristics else None, seed=seed or 0,
                           time_limit=left, max_samples=max_samples, tau=tau, search_options=search_options,
                           memory_limit=memory_limit, sampler_source=sampler_source)
-    geometry_statistics = getattr(_geometry(task), "statistics", None)
+    geometry_statistics = getattr(task_geometry(task), "statistics", None)
     if callable(geometry_statistics):
         solution.statistics.update(geometry_statistics())
     text = solution.report(explain)
@@ -80,7 +81,7 @@ def _memory_short(task, memory_limit: int | None) -> str | None:
             used = int(re.search(r"VmSize:\s*(\d+)", f.read())[1]) * 1024
     except (OSError, TypeError):    # no /proc: nothing to check against
         return None
-    robot = _geometry(task) is not None
+    robot = task_geometry(task) is not None
     needed = used + (PYBULLET_ROOM if robot else 0)
     if needed <= memory_limit:
         return None
@@ -99,7 +100,7 @@ def write_stream_run(path: str, solution, task) -> None:
 def configure_geometry(task, options: dict, seed: int) -> None:
     """Hand the robot options to the stream module's geometric streams (tampcli.geometry.streams)."""
     asked = {k: v for k, v in options.items() if v not in (None, False)}
-    geometry = _geometry(task)
+    geometry = task_geometry(task)
     if geometry is None or not hasattr(geometry, "configure"):
         if asked:
             _refuse_without_geometry(", ".join("--" + k.replace("_", "-") for k in asked))
@@ -122,11 +123,6 @@ def configure_geometry(task, options: dict, seed: int) -> None:
                              "(-o run.mcap, in Foxglove, or `tamp replay run.mcap --render out.gif`)")
         changes["gui"] = True
     geometry.configure(**changes)
-
-
-def _geometry(task):
-    """The stream module's GEOMETRY (tampcli.geometry.streams.GeometricStreams): a robot problem's; or None."""
-    return getattr(getattr(task.code, "module", None), "GEOMETRY", None)
 
 
 def _refuse_without_geometry(flags: str):
@@ -173,7 +169,7 @@ def input_files(task) -> dict:
 def _sampler_source(task, sampler_model: str | None, recording: bool):
     """The learned samplers (and the log of learnable samples for the run file), or None: the
     streams' own samplers, unlogged."""
-    geometry = _geometry(task)
+    geometry = task_geometry(task)
     if sampler_model is None and not (recording and geometry is not None):
         return None
     if geometry is None:
@@ -199,7 +195,7 @@ def run_contents(solution, task, sampler_source=None) -> RunContents:
     else:
         metadata["stream_module"] = files.code
     contents = RunContents(metadata)
-    geometry = _geometry(task)
+    geometry = task_geometry(task)
     if geometry is not None:
         robot_record(solution.plan, geometry, contents)
     if sampler_source is not None:

@@ -136,8 +136,9 @@ def _with_scene_geometry(task, plan, report, resolution):
     """A robot plan's report with its motions re-checked in a fresh world of the scene its
     stream code reads (the scene.json beside it); any other report unchanged."""
     from ..geometry.execution import is_robot_plan
+    from ..streams import task_geometry
 
-    scene = getattr(getattr(task.code.module, "GEOMETRY", None), "scene", None)
+    scene = getattr(task_geometry(task), "scene", None)
     try:
         robot = scene is not None and is_robot_plan(plan)
     except (ValueError, KeyError, TypeError):

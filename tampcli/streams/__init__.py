@@ -30,7 +30,7 @@ def __getattr__(name):  # the heavier parts load on first use, so `tamp plan --h
     raise AttributeError(name)
 
 __all__ = ["ALGORITHMS", "DEFAULT_ALGORITHM", "StreamProblem", "StreamSolution", "load_task", "solve", "solve_task",
-           "validate", "validate_run"]
+           "task_geometry", "validate", "validate_run"]
 
 DEFAULT_PLANNER = "lazy-gbfs"
 DEFAULT_HEURISTICS = ("hff",)
@@ -42,11 +42,16 @@ ROBOT_PLANNER = "seq-sat-ff"
 MANY_OBJECTS = 3
 
 
+def task_geometry(task):
+    """The stream module's GEOMETRY (tampcli.geometry.streams.GeometricStreams): a robot task's;
+    None for any other task (a stream module without it, a classical task)."""
+    return getattr(getattr(getattr(task, "code", None), "module", None), "GEOMETRY", None)
+
+
 def default_planner(task) -> str:
     """The inner planner when none is named: ROBOT_PLANNER for a robot task with MANY_OBJECTS
     movable objects or more, else DEFAULT_PLANNER."""
-    geometry = getattr(getattr(getattr(task, "code", None), "module", None), "GEOMETRY", None)
-    movable = getattr(getattr(geometry, "scene", None), "movable", ())
+    movable = getattr(getattr(task_geometry(task), "scene", None), "movable", ())
     return ROBOT_PLANNER if len(movable) >= MANY_OBJECTS else DEFAULT_PLANNER
 
 
