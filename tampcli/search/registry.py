@@ -42,6 +42,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from ..lang.errors import UnsupportedError, UsageError
+from .spec import format_value, parse_call
 
 ENTRY_POINT_GROUP = "tamp.planners"
 
@@ -186,18 +187,10 @@ class Registry:
 
     def heuristic(self, written: str) -> Entry:
         """A heuristic by name, or with arguments for its factory: `learned(model=h.json)`."""
-        name, has_arguments, rest = written.partition("(")
-        entry = self.get(name.strip(), ("heuristic",))
-        if not has_arguments:
+        name, arguments = parse_call(written, "heuristic")
+        entry = self.get(name, ("heuristic",))
+        if arguments is None:
             return entry
-        if not rest.endswith(")"):
-            raise UsageError(f"heuristic {written!r}: expected ')' at the end")
-        arguments = {}
-        for item in filter(None, (a.strip() for a in rest[:-1].split(","))):
-            key, equals, value = item.partition("=")
-            if not equals or not key.strip().isidentifier():
-                raise UsageError(f"heuristic {written!r}: arguments are key=value, not {item!r}")
-            arguments[key.strip()] = value.strip()
         accepted = set(entry.arguments)
         unknown = sorted(set(arguments) - accepted)
         if unknown:
@@ -215,8 +208,6 @@ class Registry:
             return
         for key, value in options.items():
             if value is not None and key in entry.options and entry.options[key] != value:
-                from .spec import format_value
-
                 raise UsageError(f"configuration {planner!r} fixes {key}={format_value(entry.options[key])}; "
                                  f"name its search to choose {key} yourself (`tamp planners` shows it)")
 

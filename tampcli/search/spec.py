@@ -161,6 +161,27 @@ def parse_planner(text: str) -> PlannerSpec:
     return PlannerSpec(planner, tuple(heuristics), options)
 
 
+def parse_call(text: str, what: str) -> tuple[str, dict[str, str] | None]:
+    """`name` -> (name, None); `name(key=value, ...)` -> (name, {key: value as written}): a
+    heuristic with its factory's arguments, `learned(model=h.json)`. A value is any text up to the
+    next comma (a path), so it is not read with the tokens of a planner expression."""
+    name, has_arguments, rest = text.partition("(")
+    if not has_arguments:
+        return name.strip(), None
+    if not rest.endswith(")"):
+        raise UsageError(f"{what} {text!r}: expected ')' at the end")
+    arguments: dict[str, str] = {}
+    for item in filter(None, (a.strip() for a in rest[:-1].split(","))):
+        key, equals, value = item.partition("=")
+        key = key.strip()
+        if not equals or not key.isidentifier():
+            raise UsageError(f"{what} {text!r}: arguments are key=value, not {item!r}")
+        if key in arguments:
+            raise UsageError(f"{what} {text!r}: {key!r} given twice")
+        arguments[key] = value.strip()
+    return name.strip(), arguments
+
+
 def _value(option: str, wanted, token, fail_back):
     kind, text = token
     if wanted == "bool or planner" and kind == "name" and text not in ("true", "false"):

@@ -7,7 +7,7 @@ import pytest
 from tampcli import exitcodes
 from tampcli.lang.errors import UsageError
 from tampcli.search.registry import registry
-from tampcli.search.spec import format_planner, parse_planner
+from tampcli.search.spec import format_planner, parse_call, parse_planner
 
 from cli_support import tamp
 from test_search_cli import GRIPPER
@@ -50,6 +50,27 @@ def test_malformed_expressions_point_at_the_column(text, words, column):
     assert words in message
     caret = message.splitlines()[-1]
     assert caret.index("^") - 2 == column, message
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("learned", ("learned", None)),
+    ("learned()", ("learned", {})),
+    (" learned( model = /tmp/a b/h.json ) ", None),                # no ')' at the very end
+    ("learned( model = /tmp/a b/h.json )", ("learned", {"model": "/tmp/a b/h.json"})),
+])
+def test_a_heuristic_call_keeps_its_values_as_written(text, expected):
+    if expected is None:
+        with pytest.raises(UsageError, match="expected '\\)' at the end"):
+            parse_call(text, "heuristic")
+    else:
+        assert parse_call(text, "heuristic") == expected
+
+
+@pytest.mark.parametrize("text, words", [("learned(model)", "arguments are key=value, not 'model'"),
+                                         ("learned(model=a, model=b)", "'model' given twice")])
+def test_malformed_heuristic_calls_are_usage_errors(text, words):
+    with pytest.raises(UsageError, match=re.escape(words)):
+        registry().heuristic(text)
 
 
 def test_preferred_may_name_only_the_searchs_heuristics():
