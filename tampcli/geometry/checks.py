@@ -31,29 +31,44 @@ class Collision:
         return f"at t = {self.time:.3f} s: {what}"
 
 
-def timed_samples(trajectory: Trajectory, resolution: float = paths.DEFAULT_RESOLUTION) -> Iterator[tuple[float, tuple]]:
-    """(time, configuration) along the trajectory, at most `resolution` apart in joint space."""
+@dataclass(slots=True)
+class Walked:
+    """The configurations a walk handed out: the trajectories' own samples, and those between."""
+    samples: int = 0
+    interpolated: int = 0
+
+
+def timed_samples(trajectory: Trajectory, resolution: float = paths.DEFAULT_RESOLUTION,
+                  walked: Walked | None = None) -> Iterator[tuple[float, tuple]]:
+    """(time, configuration) along the trajectory, at most `resolution` apart in joint space;
+    `walked` counts each as it is handed out, so a walk stopped early counts what it took."""
+    walked = Walked() if walked is None else walked
     pos, times = trajectory.positions, trajectory.times
+    walked.samples += 1
     yield times[0], tuple(pos[0])
     for k in range(1, len(pos)):
         a, b, t0, t1 = pos[k - 1], pos[k], times[k - 1], times[k]
         steps = max(1, math.ceil(math.dist(a, b) / resolution))
         for i in range(1, steps + 1):
             u = i / steps
+            if i == steps:
+                walked.samples += 1
+            else:
+                walked.interpolated += 1
             yield t0 + (t1 - t0) * u, (tuple(b) if i == steps else tuple(x + (y - x) * u for x, y in zip(a, b)))
 
 
 def first_collision(world: World, trajectory: Trajectory, resolution: float = paths.DEFAULT_RESOLUTION,
-                    against: str | None = None) -> Collision | None:
+                    against: str | None = None, walked: Walked | None = None) -> Collision | None:
     """The first sample of the trajectory (its attachment carried) that collides, or None: the
     one swept-motion check, of the motion streams, the cfree trajectory/pose test and `tamp
     validate` alike, so that what planning accepted validation accepts.
 
     The world's objects stay where the caller put them; with `against`, only that body's
-    contacts count (`CollisionChecker.compile`)."""
+    contacts count (`CollisionChecker.compile`); `walked` counts the configurations checked."""
     with world.placed(attachment=trajectory.attachment, poses={}):
         free = world.checker.compile(against)
-        for t, q in timed_samples(trajectory, resolution):
+        for t, q in timed_samples(trajectory, resolution, walked):
             if not free(q):
                 return Collision(t, q, tuple(world.checker.contacts(q)))
     return None

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from ..geometry import paths
-from ..geometry.checks import first_collision, timed_samples
+from ..geometry.checks import Walked, first_collision
 from ..geometry.execution import Segment, execution, is_robot_plan
 from ..geometry.placements import is_on
 from ..geometry.poses import Pose
@@ -145,8 +145,7 @@ def validate_geometry(scene, plan: Plan, resolution: float = DEFAULT_RESOLUTION,
         walk = _Walk(world, resolution)
         for segment in segments:
             walk.segment(segment)
-    return GeometryReport(tuple(walk.failures), Checked(len(segments), walk.samples, walk.interpolated),
-                          resolution, scene_origin)
+    return GeometryReport(tuple(walk.failures), walk.checked(len(segments)), resolution, scene_origin)
 
 
 def validate_executed(scene, plan: Plan, steps: Sequence[dict], resolution: float = DEFAULT_RESOLUTION, *,
@@ -186,8 +185,7 @@ def validate_executed(scene, plan: Plan, steps: Sequence[dict], resolution: floa
                 walk.stood({name: Pose.from_json(p) for name, p in record.get("poses", {}).items()},
                            record.get("holding"))
             walk.segment(segment)
-    return GeometryReport(tuple(walk.failures), Checked(len(segments), walk.samples, walk.interpolated),
-                          resolution, scene_origin)
+    return GeometryReport(tuple(walk.failures), walk.checked(len(segments)), resolution, scene_origin)
 
 
 def _first_start(segments: Sequence[Segment], step: int) -> float:
@@ -204,10 +202,13 @@ class _Walk:
         self.held = None                  # the Attachment the hand closed with
         self.previous: Segment | None = None
         self.failures: list[GeometryFailure] = []
-        self.samples = self.interpolated = 0
+        self.walked = Walked()              # what the collision check walked, up to each first collision
         self.max_velocity = [j.max_velocity for j in world.joints]
         self.max_acceleration = [j.max_acceleration for j in world.joints]
         self.robot_prefix = world.scene.robot.name + "/"
+
+    def checked(self, segments: int) -> Checked:
+        return Checked(segments, self.walked.samples, self.walked.interpolated)
 
     def stood(self, poses: dict[str, Pose], holding: str | None) -> None:
         """The objects where they truly stood as a step began, the hand holding `holding`."""
@@ -331,17 +332,7 @@ class _Walk:
         has put them and the hand holding what it closed on."""
         w, traj = self.world, seg.trajectory
         with w.placed(poses=self.poses):
-            found = first_collision(w, replace(traj, attachment=self.held), self.resolution)
-        until = None if found is None else found.time
-        rows, k, checked = traj.positions, 0, 0     # the next recorded sample: the rest are interpolated
-        for t, q in timed_samples(traj, self.resolution):
-            if until is not None and t > until:
-                break
-            checked += 1
-            if k < len(rows) and q == rows[k]:
-                k += 1
-        self.samples += k
-        self.interpolated += checked - k
+            found = first_collision(w, replace(traj, attachment=self.held), self.resolution, walked=self.walked)
         if found is not None:
             self._collision(seg, seg.start_time + found.time - traj.times[0], found.contacts)
 

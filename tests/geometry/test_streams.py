@@ -4,14 +4,14 @@ import os
 import random
 import subprocess
 import sys
-from itertools import pairwise
+from itertools import islice, pairwise
 from pathlib import Path
 
 import pytest
 from scenes import panda_table
 
 from tampcli.geometry.approach import Approach
-from tampcli.geometry.checks import first_collision, timed_samples, trajectory_pose_free
+from tampcli.geometry.checks import Walked, first_collision, timed_samples, trajectory_pose_free
 from tampcli.geometry.placements import is_on
 from tampcli.geometry.poses import Pose
 from tampcli.geometry.scene_file import parse_scene
@@ -130,6 +130,16 @@ def test_traj_pose_finds_an_object_in_the_way(geo):
     # The samples walked are dense: consecutive ones at most the resolution apart.
     samples = [q for _, q in timed_samples(motion)]
     assert max(sum((a - b) ** 2 for a, b in zip(x, y)) ** 0.5 for x, y in pairwise(samples)) <= 0.02 + 1e-9
+
+
+def test_a_walk_counts_what_it_handed_out_and_no_more():
+    motion = Trajectory(("a", "b"), ((0.0, 0.0), (0.1, 0.0), (0.1, 0.0), (0.1, 0.05)), (0.0, 1.0, 1.0, 2.0))
+    walked = Walked()
+    every = list(timed_samples(motion, 0.02, walked))
+    assert walked == Walked(samples=4, interpolated=len(every) - 4) and len(every) == 4 + 4 + 2
+    walked = Walked()
+    taken = list(islice(timed_samples(motion, 0.02, walked), 8))     # stopped inside the third gap
+    assert walked == Walked(samples=3, interpolated=5) and taken == every[:8]
 
 
 def test_supported_and_reachable(geo):
