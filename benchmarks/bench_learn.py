@@ -21,12 +21,14 @@ from __future__ import annotations
 
 import argparse
 import json
-import re
 import statistics
 import subprocess
 import sys
 import time
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_search import statistic  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 SHARED = ROOT.parent / "shared" / "benchmarks" / "classical"
@@ -44,11 +46,6 @@ def tamp(*args, time_limit: float = 120.0) -> tuple[int, str, float]:
     return done.returncode, done.stdout + done.stderr, time.perf_counter() - start
 
 
-def stat(text: str, name: str) -> float | None:
-    found = re.search(rf"^{name}\s+([0-9][0-9,]*(?:\.[0-9]+)?)", text, re.MULTILINE)     # 12,345 too
-    return float(found.group(1).replace(",", "")) if found else None
-
-
 def seeds(text: str) -> list[int]:
     low, _, high = text.partition("-")
     return list(range(int(low), int(high or low) + 1))
@@ -64,8 +61,8 @@ def plan_example(example: str, seed: int, work: Path, model: Path | None = None,
     if record:
         args += ["-o", run_file]
     code, out, wall = tamp(*args, time_limit=time_limit)
-    planning = re.search(r"^time\s+([0-9.]+) s", out, re.MULTILINE)
-    return {"solved": code == 0, "calls": stat(out, "samples"), "time": float(planning.group(1)) if planning else wall,
+    planning = statistic(out, "time")
+    return {"solved": code == 0, "calls": statistic(out, "samples"), "time": wall if planning is None else planning,
             "run": run_file if record and code == 0 else None}
 
 
@@ -118,9 +115,9 @@ def samplers(args) -> int:
 def search_stats(domain: Path, problem: Path, heuristic: str, time_limit: float) -> dict:
     code, out, wall = tamp("plan", domain, problem, "-p", "gbfs", "-H", heuristic, "--preferred",
                            "--time-limit", time_limit, time_limit=time_limit)
-    search_time = re.search(r"^search time\s+([0-9.]+) s", out, re.MULTILINE)
-    return {"solved": code == 0, "expansions": stat(out, "expanded"), "length": stat(out, "plan length"),
-            "time": float(search_time.group(1)) if search_time else wall, "code": code}
+    search_time = statistic(out, "search time")
+    return {"solved": code == 0, "expansions": statistic(out, "expanded"), "length": statistic(out, "plan length"),
+            "time": wall if search_time is None else search_time, "code": code}
 
 
 def heuristic(args) -> int:

@@ -113,9 +113,11 @@ def timed(cmd: list[str], limit: float, cwd: str | None = None) -> tuple[int | N
     return None if killed else proc.returncode, text, seconds, usage.ru_maxrss
 
 
-def _row(text: str, name: str) -> str | None:
-    m = re.search(rf"^\s*{re.escape(name)}\s+(.+?)\s*$", text, re.MULTILINE)
-    return m.group(1) if m else None
+def statistic(text: str, name: str) -> float | None:
+    """The number that begins row `name` of tamp's statistics (`expanded   12,345`, `search time
+    0.032 s`), or None when the output has no such row."""
+    m = re.search(rf"^\s*{re.escape(name)}\s+([0-9][0-9,]*(?:\.[0-9]+)?)", text, re.MULTILINE)
+    return float(m.group(1).replace(",", "")) if m else None
 
 
 def run_tamp(args: list[str], domain: Path, problem: Path, limit: float) -> Run:
@@ -127,13 +129,10 @@ def run_tamp(args: list[str], domain: Path, problem: Path, limit: float) -> Run:
         if plan_file.exists():
             m = re.search(r"; cost = ([0-9.]+)", plan_file.read_text())
             cost = float(m.group(1)) if m else None
-    evaluated = _row(text, "evaluated")
-    expanded = _row(text, "expanded")
-    search = _row(text, "search time")
+    evaluated, expanded = statistic(text, "evaluated"), statistic(text, "expanded")
     return Run("tamp " + " ".join(args), code == 0 and cost is not None, seconds, cost,
-               int(evaluated.replace(",", "")) if evaluated else None,
-               float(search.split()[0]) if search else None,
-               int(expanded.replace(",", "")) if expanded else None,
+               None if evaluated is None else int(evaluated), statistic(text, "search time"),
+               None if expanded is None else int(expanded),
                "" if code == 0 else f"exit {code}", peak)
 
 
