@@ -10,7 +10,7 @@ import math
 import random
 from collections.abc import Iterable, Iterator
 
-from .poses import Pose, quat_from_rpy, quat_rotate
+from .poses import Pose, quat_from_rpy, quat_rotate, quat_yaw
 from .scene import Body, Box, Cylinder, Surface
 
 MAX_FAILURES = 50            # consecutive rejected samples before a placement stream gives up
@@ -43,9 +43,7 @@ def is_on(body: Body, pose: Pose, surface: Surface, tolerance: float = 0.005) ->
     upright = quat_rotate(local.orientation, (0.0, 0.0, 1.0))[2] >= math.cos(math.radians(2))
     if not upright or abs(lz - half_height(body)) > tolerance:
         return False
-    qx, qy, qz, qw = local.orientation
-    yaw = math.atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
-    fx, fy = footprint(body, yaw)
+    fx, fy = footprint(body, quat_yaw(local.orientation))
     return abs(lx) + fx <= surface.size[0] / 2 + 1e-9 and abs(ly) + fy <= surface.size[1] / 2 + 1e-9
 
 

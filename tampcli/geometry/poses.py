@@ -57,6 +57,12 @@ def quat_from_rpy(roll: float, pitch: float, yaw: float) -> Quat:
             cr * cp * cy + sr * sp * sy)
 
 
+def quat_yaw(q: Quat) -> float:
+    """The yaw of q (radians, -pi..pi): quat_from_rpy's third angle, the turn about z."""
+    qx, qy, qz, qw = q
+    return math.atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
+
+
 def quat_from_axis_angle(axis: Vec3, angle: float) -> Quat:
     n = math.sqrt(axis[0] ** 2 + axis[1] ** 2 + axis[2] ** 2)
     s = math.sin(angle / 2) / n

@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 
 from ..geometry.grasps import Grasp
-from ..geometry.poses import Pose, quat_rotate
+from ..geometry.poses import Pose, quat_rotate, quat_yaw
 
 FAR = 0.5        # metres: an object farther than this counts as no neighbour at all
 FEATURE_NAMES = {
@@ -70,8 +70,7 @@ def pose_features(scene, obj: str, place: str, pose) -> list[float] | None:
         return None
     surface = scene.place(place)
     local = surface.pose.inverse() * pose
-    qx, qy, qz, qw = local.orientation
-    yaw = math.atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
+    yaw = quat_yaw(local.orientation)
     distance, _ = _neighbour(scene, obj, pose.position)
     return [local.position[0] / (surface.size[0] / 2), local.position[1] / (surface.size[1] / 2),
             math.cos(2 * yaw), math.sin(2 * yaw), distance]

@@ -3,7 +3,7 @@ import random
 
 import pytest
 
-from tampcli.geometry.poses import Pose, quat_from_rpy, quat_rotate
+from tampcli.geometry.poses import Pose, quat_from_rpy, quat_rotate, quat_yaw
 
 
 def random_pose(rng):
@@ -31,3 +31,9 @@ def test_rpy_matches_pybullet():
 def test_yaw_turns_x_towards_y():
     x = quat_rotate(quat_from_rpy(0, 0, math.pi / 2), (1, 0, 0))
     assert math.dist(x, (0, 1, 0)) < 1e-12
+
+
+def test_quat_yaw_reads_back_the_yaw_written():
+    for yaw in (-3.0, -1.2, 0.0, 0.5, 2.9):
+        assert abs(quat_yaw(quat_from_rpy(0, 0, yaw)) - yaw) < 1e-12
+        assert abs(quat_yaw(quat_from_rpy(0.01, -0.02, yaw)) - yaw) < 0.001      # a slight tilt barely moves it
