@@ -46,3 +46,11 @@ class Plan:
             cost = int(cost)
         lines.append(f"; cost = {cost} ({kind})")
         return "\n".join(lines) + "\n"
+
+
+def grounded_plan(task, action_ids, **about) -> Plan:
+    """The Plan of a grounded task's actions by id (a tampcli.ground Task: their names, arguments
+    and costs), unit cost when the task has no action costs; `about`: planner, statistics."""
+    actions = task.actions
+    return Plan(tuple(PlanStep(actions[a].name, actions[a].args, actions[a].cost) for a in action_ids),
+                unit_cost=not task.uses_costs, **about)

@@ -9,6 +9,7 @@ import time
 
 from .. import exitcodes
 from ..console import echo
+from ..plan import grounded_plan
 from .plan_output import PlanResult, RunContents
 
 STATUS_DELAY = 1.0          # seconds of search before the live status line (or the first progress line) appears
@@ -48,7 +49,7 @@ def plan_classical(domain, problem, output, *, planner, heuristics, search_optio
             output.keep_inputs({"domain": domain, "problem": problem})
 
             def keep_best(cost, action_ids):
-                output.keep_best(_plan(task, action_ids))
+                output.keep_best(grounded_plan(task, action_ids))
 
             if planner == "llm":        # a driver above search: the model proposes, tamp checks (tampcli/llm)
                 result = _plan_with_model(domain_model, problem_model, task, llm, search_options, seed)
@@ -152,27 +153,14 @@ def _describe(reg, planner, heuristics, options) -> str:
     return expression if search.name == planner else f"{planner} = {expression}"
 
 
-def _steps(task, action_ids) -> tuple:
-    from ..plan import PlanStep
-
-    actions = task.actions
-    return tuple(PlanStep(actions[a].name, actions[a].args, actions[a].cost) for a in action_ids)
-
-
-def _plan(task, action_ids, **about):
-    from ..plan import Plan
-
-    return Plan(_steps(task, action_ids), unit_cost=not task.uses_costs, **about)
-
-
 def build_plan(task, result, planner: str, timings: dict):
     """The one Plan object every output is written from (None without a plan)."""
     if result.plan is None:
         return None
     stats = result.statistics
-    return _plan(task, result.plan, planner=planner,
-                 statistics={**timings, "search": stats.search_time, **stats.as_dict(),
-                             "status": result.status.value, "optimal": result.optimal})
+    return grounded_plan(task, result.plan, planner=planner,
+                         statistics={**timings, "search": stats.search_time, **stats.as_dict(),
+                                     "status": result.status.value, "optimal": result.optimal})
 
 
 def _statistics(task, result, plan, timings, left_out=(0, 0), planner=None) -> list[tuple[str, str]]:

@@ -15,7 +15,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field, replace
 
-from ..plan import Plan, PlanStep
+from ..plan import Plan, PlanStep, grounded_plan
 from ..search.limits import OutOfTime
 from ..search.result import SearchResult, Statistics, Status
 from ..validate import validate_plan
@@ -108,7 +108,7 @@ def plan_with_model(domain, problem, task, chat: ChatModel, *, rounds: int = 3, 
     options = dict(search_options or {})
     try:
         ids, how = repair(task, _grounded(task, proposal), fallback, options, stats)
-        if ids is not None and not validate_plan(domain, problem, _lifted(task, ids)).valid:
+        if ids is not None and not validate_plan(domain, problem, grounded_plan(task, ids)).valid:
             ids, how = _search(task, fallback, options, stats), "fallback"   # the promise: never a wrong plan
     except (Stopped, OutOfTime) as stop:      # OutOfTime: the limit struck between two searches
         status = stop.status if isinstance(stop, Stopped) else Status.OUT_OF_TIME
@@ -131,10 +131,6 @@ def _grounded(task, steps: list[PlanStep]) -> list[int | None]:
     """Each step's grounded action id; None for a step that names no action of the task."""
     index = {(a.name, a.args): i for i, a in enumerate(task.actions)}
     return [index.get((s.action, tuple(s.args))) for s in steps]
-
-
-def _lifted(task, ids) -> Plan:
-    return Plan(tuple(PlanStep(task.actions[a].name, task.actions[a].args, task.actions[a].cost) for a in ids))
 
 
 def _reaches_goal(task, ids) -> bool:

@@ -18,6 +18,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Callable
 
+from ..plan import grounded_plan
 from ..search.result import SearchResult, Statistics, Status
 from ..validate import validate_plan
 from .chat import ChatModel, Conversation, Exchange
@@ -147,9 +148,8 @@ def plan_with_saycan(domain, problem, task, chat: ChatModel, *, steps: int = MAX
         if plan is None:
             return SayCanOutcome(SearchResult(Status.UNSOLVABLE, statistics=stats), choices, False, "fallback",
                                  exchanges)
-    from .planner import _lifted
 
-    report = validate_plan(domain, problem, _lifted(task, plan))
+    report = validate_plan(domain, problem, grounded_plan(task, plan))
     if not report.valid:            # tamp's own grounding and validator disagree: never return such a plan
         message = "saycan's plan failed tamp's validator: " + "; ".join(f.render() for f in report.failures)
         return SayCanOutcome(SearchResult(Status.INCOMPLETE, statistics=stats, message=message), choices,
