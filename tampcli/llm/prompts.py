@@ -24,16 +24,25 @@ class AnswerError(ValueError):
     """An answer that is not the JSON asked for; the message says where, for the next prompt."""
 
 
-def read_json(answer: str, key: str) -> list:
-    """The list under `key` of a JSON answer (code fences around it are tolerated)."""
+def answer_document(answer: str):
+    """The JSON document of an answer (code fences around it are tolerated): the one reader of
+    the model's answers; AnswerError `not valid JSON (where)` when it is none."""
     text = answer.strip()
     if text.startswith("```"):
         text = text.strip("`").split("\n", 1)[-1] if "\n" in text else text.strip("`")
     try:
-        document = json.loads(text)
+        return json.loads(text)
     except json.JSONDecodeError as exc:
-        raise AnswerError(f"your answer is not valid JSON ({exc.msg} at line {exc.lineno} column {exc.colno}); "
-                          f"answer with one JSON object of the form asked for, nothing else") from None
+        raise AnswerError(f"not valid JSON ({exc.msg} at line {exc.lineno} column {exc.colno})") from None
+
+
+def read_json(answer: str, key: str) -> list:
+    """The list under `key` of a JSON answer; AnswerError in words for the next prompt."""
+    try:
+        document = answer_document(answer)
+    except AnswerError as exc:
+        raise AnswerError(f"your answer is {exc}; answer with one JSON object of the form asked for, "
+                          "nothing else") from None
     if not isinstance(document, dict) or not isinstance(document.get(key), list):
         raise AnswerError(f'your answer must be a JSON object with a list under "{key}"')
     return document[key]

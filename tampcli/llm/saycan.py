@@ -13,7 +13,6 @@ returned; without the goal reached, `fallback` (a planner name) continues by sea
 the steps end, or from the start (tampcli.llm.planner.repair)."""
 from __future__ import annotations
 
-import json
 import time
 from dataclasses import dataclass, field
 from typing import Callable
@@ -22,7 +21,7 @@ from ..plan import grounded_plan
 from ..search.result import SearchResult, Statistics, Status
 from ..validate import validate_plan
 from .chat import ChatModel, Conversation, Exchange
-from .prompts import SYSTEM, task_text
+from .prompts import SYSTEM, answer_document, task_text
 
 MAX_STEPS = 100         # steps taken before saycan gives up (or hands over to its fallback)
 MAX_CANDIDATES = 20     # candidates listed in one request
@@ -87,10 +86,7 @@ def step_request(intro: str, task, state: int, taken: list[str], labels: list[st
 
 def read_scores(answer: str) -> dict[str, float]:
     """Label (spaces and case as tamp writes them) -> score clipped to 0..1; ValueError in words."""
-    try:
-        document = json.loads(answer)
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"not JSON ({exc.msg})") from None
+    document = answer_document(answer)      # an AnswerError is a ValueError
     items = document.get("scores") if isinstance(document, dict) else None
     if not isinstance(items, list):
         raise ValueError('no list under "scores"')

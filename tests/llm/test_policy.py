@@ -34,6 +34,18 @@ def policy(code):
     return json.dumps({"code": code})
 
 
+@pytest.mark.parametrize("answer, code", [
+    (policy(RIGHT), RIGHT),
+    ("```json\n" + policy(RIGHT) + "\n```", RIGHT),         # the JSON asked for, fenced
+    ("```python\n" + RIGHT + "```", RIGHT),                  # the policy alone, fenced
+    ('{"code": "  "}', None),
+])
+def test_the_policy_is_read_from_the_answer_however_it_is_wrapped(answer, code):
+    from tampcli.llm.policy.loop import answer_code
+
+    assert answer_code(answer) == code
+
+
 def tamp_policy(server, *args):
     return click_main(["policy", "put the cup on the counter", "--scene", SCENE, "--llm-url", server.url, *args])
 

@@ -89,7 +89,7 @@ def test_the_argmax_is_of_usefulness_times_affordance_and_ties_go_to_the_first_l
     choice = choose(answer, [0, 1, 2], ["(a)", "(b)", "(c)"], 0, {}, lambda state, a: affordances[a], 1)
     assert choice.chosen == "(b)"                           # 0.45 < 0.5 = 0.5: the first of the ties
     unread = choose("not json", [0, 1], ["(a)", "(b)"], 0, {}, None, 1)
-    assert unread.chosen == "(a)" and unread.unread.startswith("not JSON")
+    assert unread.chosen == "(a)" and unread.unread.startswith("not valid JSON")
 
 
 def test_saycan_and_the_policy_modes_are_listed_by_tamp_planners(capsys):

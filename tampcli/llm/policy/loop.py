@@ -4,11 +4,11 @@ exec (interpreter.py, scene_skills.py), validates the plan that came out, and fe
 or failure back in words for up to `rounds` rounds."""
 from __future__ import annotations
 
-import json
 import re
 from dataclasses import dataclass, field, replace
 
 from ..chat import ChatModel, Conversation
+from ..prompts import AnswerError, answer_document
 from .checker import Refusal, SceneNames, check_policy
 from .interpreter import Interpreter, PolicyFailure
 from .scene_skills import SceneSkills
@@ -63,8 +63,8 @@ def scene_text(skills: SceneSkills) -> str:
 def answer_code(text: str) -> str | None:
     """The policy in an answer: the schema's "code", else a fenced block, else the text itself."""
     try:
-        document = json.loads(text)
-    except ValueError:
+        document = answer_document(text)
+    except AnswerError:
         fenced = FENCE.search(text)
         return fenced.group(1) if fenced else (text if text.strip() else None)
     code = document.get("code") if isinstance(document, dict) else None

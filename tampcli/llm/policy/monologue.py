@@ -13,6 +13,7 @@ from __future__ import annotations
 from typing import Callable
 
 from ..chat import ChatModel, Conversation
+from ..prompts import AnswerError, answer_document
 from .checker import SceneNames, check_policy
 from .interpreter import Interpreter, PolicyFailure
 from .loop import PolicyOutcome, Round, answer_code, scene_text, validated
@@ -92,11 +93,9 @@ def act(model: ChatModel, instruction: str, task, steps: int = MAX_STEPS, seed: 
 
 
 def _done(answer: str) -> bool:
-    import json
-
     try:
-        document = json.loads(answer)
-    except ValueError:
+        document = answer_document(answer)
+    except AnswerError:
         return answer.strip().lower().strip(".") == "done"
     return isinstance(document, dict) and document.get("done") is True and not str(document.get("code", "")).strip()
 
