@@ -119,8 +119,9 @@ def _load(scene: str, files: list[Path], seed: int):
 
 
 def policy_result(outcome, task, model, explain: bool, seed: int = 0, mode: str = "policy", choices=(),
-                  model_rows=()):
-    """The writer's PlanResult: the plan and what the rounds came to; the run file's contents."""
+                  model_rows=(), no_plan: tuple[str, int] | None = None):
+    """The writer's PlanResult: the plan and what the rounds came to; the run file's contents.
+    `no_plan`: why there is none and the exit code, where the caller knows better than the mode."""
     from .. import exitcodes
     from .plan_output import PlanResult, RunContents
     from .robot_run import robot_record
@@ -138,15 +139,18 @@ def policy_result(outcome, task, model, explain: bool, seed: int = 0, mode: str 
             notes.append((f"{what} {number}: ran, and stopped at {round_.failure}", True))
         elif round_.code is None:
             notes.append((f"{what} {number}: the answer held nothing to run", True))
-    if outcome.plan is None:
+    if outcome.plan is None and no_plan is None:
         why = {"policy": f"none of the model's {len(outcome.rounds)} policies kept to the skill API and ran to the "
                          "end (--llm-rounds; --explain shows them)",
                "monologue": f"the model did not carry the instruction out (say done) in {len(outcome.rounds)} "
                             "steps (--steps)",
                "saycan": "the steps chosen did not end with (done) within --steps, or the best one could not be "
                          "done (--explain shows the scores)"}[mode]
+        no_plan = why, exitcodes.MODEL_REJECTED
+    if outcome.plan is None:
+        why, code = no_plan
         notes.append((f"no plan: {why}", True))
-        return PlanResult(None, exitcodes.MODEL_REJECTED, notes=notes, exchanges=tuple(model.exchanges))
+        return PlanResult(None, code, notes=notes, exchanges=tuple(model.exchanges))
     done = f"policy accepted in round {len(outcome.rounds)}" if mode == "policy" else f"done after {len(outcome.rounds)} steps"
     notes.append((f"{done}; tamp's validator: {outcome.validation.render().splitlines()[0]}", True))
     notes.extend((f"the policy said: {m}", True) for m in outcome.messages)

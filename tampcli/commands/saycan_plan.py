@@ -42,7 +42,6 @@ def plan_saycan_in_scene(domain: str, problem: str, output, llm, seed, explain: 
     from .. import exitcodes
     from ..lang.errors import UsageError
     from ..streams import load_task, task_geometry
-    from .plan_output import PlanResult
     from .policy_command import policy_result
     from .stream_plan import configure_geometry, input_files
 
@@ -59,9 +58,6 @@ def plan_saycan_in_scene(domain: str, problem: str, output, llm, seed, explain: 
     model = llm.chat()
     outcome, choices = saycan_in_scene(model, f"reach the goal {goal}", task, steps or MAX_STEPS, seed or 0,
                                        until_goal=True)
-    result = policy_result(outcome, task, model, explain, seed or 0, "saycan", choices, llm.rows())
-    if outcome.plan is None:
-        result = PlanResult(None, exitcodes.UNSOLVED_INCOMPLETE, notes=result.notes[:-1] + [(
-            f"no plan: the goal does not hold after the {len(outcome.rounds)} steps chosen with the model", True)],
-            exchanges=result.exchanges)
-    return result
+    return policy_result(outcome, task, model, explain, seed or 0, "saycan", choices, llm.rows(),
+                         no_plan=(f"the goal does not hold after the {len(outcome.rounds)} steps chosen with the "
+                                  "model", exitcodes.UNSOLVED_INCOMPLETE))

@@ -76,3 +76,12 @@ def test_tamp_plan_saycan_on_the_robot_problem_ends_when_its_goal_holds(tmp_path
     recorded = read_run(run)
     assert "(:goal (and (on cup counter) (on plate table)))" in recorded.inputs["problem"].text
     assert click_main(["validate", str(run)]) == exitcodes.SUCCESS
+
+
+def test_tamp_plan_saycan_that_stops_short_of_the_goal_says_so_once(capsys):
+    with ScriptedServer([following(["(grasp plate)"], favourite="(done)")]) as server:
+        code = click_main(["plan", str(KITCHEN / "domain.pddl"), str(KITCHEN / "problem.pddl"), "-p", "saycan",
+                           "--llm-url", server.url])
+    err = capsys.readouterr().err
+    assert code == exitcodes.UNSOLVED_INCOMPLETE, err
+    assert err.count("no plan: ") == 1 and "no plan: the goal does not hold after the" in err
