@@ -132,6 +132,35 @@ def test_place_skips_a_spot_where_another_object_stands(monkeypatch):
     assert placed != on_the_plate and skills.poses["cup"] != "p1"      # p1: the first sample, refused
 
 
+def test_a_transfer_carries_the_attachment_the_pick_closed_with(monkeypatch):
+    """One attachment from the pick on: the motion checked and recorded carries the pick's, even
+    where the motion stream's (from the grasp alone) is off from it by a fraction of a millimetre."""
+    from dataclasses import replace
+
+    from tampcli.geometry.execution import execution
+    from tampcli.geometry.poses import Pose
+    from tampcli.llm.policy.scene_skills import SceneSkills
+    from tampcli.streams import load_task
+
+    kitchen = Path(SCENE).parent
+    task = load_task(kitchen / "domain.pddl", kitchen / "problem.pddl")
+    geometry = task.code.module.GEOMETRY
+    planned = geometry.plan_holding_motion
+
+    def nominal(*args, **kwargs):
+        for motion in planned(*args, **kwargs):
+            yield None if motion is None else replace(motion, attachment=replace(
+                motion.attachment, object_in_link=motion.attachment.object_in_link * Pose((0.0003, 0.0, 0.0))))
+    monkeypatch.setattr(geometry, "plan_holding_motion", nominal)
+    skills = SceneSkills(task)
+    skills.call("grasp", ("cup",))
+    skills.call("place", ("cup", "counter"))
+    segments = execution(skills.plan())
+    pick = next(s for s in segments if s.kind == "pick" and s.attachment is not None)
+    transfer = next(s for s in segments if s.action.startswith("(move-holding"))
+    assert transfer.attachment == pick.attachment
+
+
 def test_in_the_blocked_scene_the_geometry_says_why_and_the_model_moves_the_obstacle(tmp_path, capsys):
     blocked = str(Path(SCENE).parents[1] / "blocked" / "scene.json")
     answers = ["grasp('target')\nplace('target', 'counter')\n",

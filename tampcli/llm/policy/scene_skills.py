@@ -12,7 +12,7 @@ from __future__ import annotations
 import copy
 import itertools
 import random
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from ...plan import Plan, PlanStep
 from ...streams.values import to_json
@@ -290,16 +290,11 @@ class SceneSkills:
             raise SkillFailure(f"no collision-free motion to {target} found")
 
     def _timed_motion_free(self, motion, poses: dict) -> bool:
-        """The motion misses everything as tamp validate walks it: its timed samples, the held
-        object hanging as the pick closed on it (the motion stream plans with the grasp's nominal
-        hold, which IK reaches to within half a millimetre)."""
-        from dataclasses import replace
-
+        """The motion misses everything as tamp validate walks it: its timed samples, carrying
+        its own attachment (the pick's: `_try_move`)."""
         from ...geometry.checks import first_collision
 
         world = self.geometry.world
-        if self.carried is not None:
-            motion = replace(motion, attachment=self.carried)
         with world.placed(poses=poses, park_others=True):
             return first_collision(world, motion) is None
 
@@ -327,6 +322,10 @@ class SceneSkills:
             motion = next((m for m in motions if m is not None), None)
             if motion is None:
                 break
+            if self.carried is not None:
+                # the object hangs as the pick closed on it: the motion checked, recorded and walked by
+                # tamp validate carries that one attachment, not the motion stream's from the grasp alone
+                motion = replace(motion, attachment=self.carried)
             if not self._timed_motion_free(motion, poses):
                 continue
             (trajectory,) = self._made(stream, inputs, (motion,), "t")
