@@ -92,15 +92,15 @@ def command(domain, problem, pose_noise, grasp_noise, slip, disturb, strategy, m
     from ..lang.errors import UsageError
     from ..record import read_inputs
     from ..streams import load_task, task_geometry
-    from .plan_command import _input_files
-    from .validate_command import _looks_like_run
+    from .plan_command import plan_input_files
+    from .validate_command import looks_like_run
     from .plan_output import write_execution_run
     from .robot_run import scene_input
     from .stream_plan import configure_geometry, input_files
 
-    refuse_overwriting({"-o": run_file}, [f for f in _input_files(domain, problem, streams, None) if f is not None])
+    refuse_overwriting({"-o": run_file}, [f for f in plan_input_files(domain, problem, streams, None) if f is not None])
     recorded = None
-    if _looks_like_run(domain):
+    if looks_like_run(domain):
         if problem is not None:
             raise UsageError(f"{problem}: give a run file alone, or a domain and a problem")
         task, recorded, attached = _task_of_run(domain, streams)
@@ -152,6 +152,7 @@ def _task_of_run(path: str, streams: str | None):
     from ..record import read_run
     from ..streams.loading import load_texts
     from ..streams.stream_code import load_module
+    from ..streams.validation import attached_texts
 
     run = read_run(path)
     missing = [role for role in ("domain", "problem", "stream") if role not in run.inputs]
@@ -160,6 +161,5 @@ def _task_of_run(path: str, streams: str | None):
     if streams is None:
         raise UsageError(f"{path}: name the stream code to replan with (--streams FILE.py): a run file never "
                          "decides what code runs")
-    texts = {role: (f"{path}[{run.inputs[role].name}]", run.inputs[role].text) for role in ("domain", "problem", "stream")}
-    task = load_texts(texts, load_module(streams))
+    task = load_texts(attached_texts(run), load_module(streams))
     return task, run.plan, {**run.inputs, "code": streams}

@@ -125,7 +125,8 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     from .plan_output import PlanOutput
 
     memory_bytes = parse_memory(memory_limit) if memory_limit is not None else None
-    refuse_overwriting({"--plan-file": plan_file, "-o": run_file}, _input_files(domain, problem, streams, stream_file))
+    refuse_overwriting({"--plan-file": plan_file, "-o": run_file},
+                       plan_input_files(domain, problem, streams, stream_file))
     supervise(time_limit, memory_bytes)
 
     extra_options: dict = {}        # search options only an expression can set (cost_type, boost, ...)
@@ -181,7 +182,7 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     return output.write(result)
 
 
-def _input_files(domain, problem, streams, stream_file) -> list[str]:
+def plan_input_files(domain, problem, streams, stream_file) -> list[str]:
     """The files `tamp plan` may read: its arguments, and the stream files next to the domain."""
     import os
 

@@ -48,7 +48,8 @@ problem or plan file) cannot be read; the worst outcome wins.
 """
 
 
-def _looks_like_run(path: str) -> bool:
+def looks_like_run(path: str) -> bool:
+    """Whether a file is a run file: named .mcap, or starting with the MCAP magic bytes."""
     if path.lower().endswith(".mcap"):
         return True
     from ..record.reader import MAGIC
@@ -248,7 +249,7 @@ def command(files, as_json, junit_path, resolution, streams, trust_run_code, max
     from ..validate.junit import write_junit
 
     refuse_overwriting({"--junit": junit_path}, files)
-    runs = [_looks_like_run(f) for f in files]
+    runs = [looks_like_run(f) for f in files]
     if len(files) == 2 and all(_looks_like_definition(f) for f in files):
         raise UsageError(f"a plan file is missing: {files[0]} and {files[1]} are a domain and a problem; "
                          "give the plan after them: tamp validate DOMAIN PROBLEM PLAN [PLAN ...]")

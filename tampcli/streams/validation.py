@@ -246,8 +246,7 @@ def validate_run_file(run, streams=None, trust_run_code: bool = False) -> Stream
     for role in ("domain", "stream"):
         if role not in run.inputs:
             raise TampError(f"{run.path}: the run file has no {role} attachment: it is not a stream run")
-    texts = {role: (f"{run.path}[{run.inputs[role].name}]", run.inputs[role].text)
-             for role in ("domain", "problem", "stream") if role in run.inputs}
+    texts = attached_texts(run)
     with contextlib.ExitStack() as stack:
         module = None
         if streams is not None:
@@ -256,6 +255,13 @@ def validate_run_file(run, streams=None, trust_run_code: bool = False) -> Stream
             module = load_module(stack.enter_context(_attached_code(run)))
         task = load_texts(texts, module)
         return validate_plan(task, run.plan)
+
+
+def attached_texts(run) -> dict[str, tuple[str, str]]:
+    """A stream run's attached domain, problem and stream file as `load_texts` takes them: role ->
+    (the name messages give it, `run.mcap[domain.pddl]`; its text), for the roles the run attaches."""
+    return {role: (f"{run.path}[{run.inputs[role].name}]", run.inputs[role].text)
+            for role in ("domain", "problem", "stream") if role in run.inputs}
 
 
 @contextlib.contextmanager
