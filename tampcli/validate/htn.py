@@ -392,20 +392,11 @@ def verify_htn_run(run) -> tuple[HtnDomain, HtnReport]:
     SourceError."""
     from ..htn.ipc_format import parsed_plan
     from ..htn.load import check_htn
-    from ..lang.parser import parse_text
     from ..record import RunFileError
     from ..record.htn import DECOMPOSITION_TOPIC, decomposition_of
-    from .runs import source_name
+    from .runs import parsed_attachments
 
-    for role in ("domain", "problem"):
-        if role not in run.inputs:
-            have = ", ".join(sorted(run.inputs)) or "none"
-            raise RunFileError(run.path, f"the run file has no {role} attachment (attachments: {have})")
-    names = {role: source_name(run, role) for role in ("domain", "problem")}
-    domain = parse_text(run.inputs["domain"].text, names["domain"], grammar="hddl")
-    problem = parse_text(run.inputs["problem"].text, names["problem"], grammar="hddl")
-    if not isinstance(domain, HtnDomain) or not isinstance(problem, HtnProblem):
-        raise RunFileError(run.path, "the attachments named domain and problem are not an HDDL domain and problem")
+    domain, problem, names = parsed_attachments(run, "hddl", (HtnDomain, HtnProblem))
     check_htn(domain, problem, sources={names[r]: run.inputs[r].text for r in names})
     decomposition = decomposition_of(run)
     if decomposition is None:
