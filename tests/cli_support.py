@@ -7,7 +7,9 @@ from tampcli.cli import main
 
 
 def tamp(capsys, *args):
-    """(exit code, stdout, stderr) of `tamp ARGS`."""
+    """(exit code, stdout, stderr) of `tamp ARGS`: only its own output (what the test printed before is
+    dropped), exit codes and one-line errors as the command line gives them (cli.main)."""
+    capsys.readouterr()
     with pytest.raises(SystemExit) as exit_info:
         main([str(a) for a in args])
     out = capsys.readouterr()

@@ -7,8 +7,8 @@ import xml.etree.ElementTree as ET
 from dataclasses import replace
 
 import pytest
+from cli_support import tamp
 from htn_helpers import COFFEE
-from run_fixtures import run_cli
 
 from tampcli import exitcodes
 from tampcli.htn import plan
@@ -27,7 +27,7 @@ FILES = (COFFEE / "domain.hddl", COFFEE / "problem.hddl")
 @pytest.fixture
 def coffee_run(tmp_path, capsys):
     path = tmp_path / "coffee.mcap"
-    code, out, _ = run_cli(capsys, "plan", *FILES, "-o", path)
+    code, out, _ = tamp(capsys, "plan", *FILES, "-o", path)
     assert code == exitcodes.SUCCESS and out.startswith("==>")
     return path
 
@@ -57,16 +57,16 @@ def test_the_run_holds_steps_inputs_and_the_decomposition(coffee_run):
 
 def test_trace_records_the_states(tmp_path, capsys):
     path = tmp_path / "traced.mcap"
-    assert run_cli(capsys, "plan", *FILES, "-o", path, "--trace", "-q")[0] == exitcodes.SUCCESS
+    assert tamp(capsys, "plan", *FILES, "-o", path, "--trace", "-q")[0] == exitcodes.SUCCESS
     run = read_run(path)
     assert len(run.states) == len(run.plan) + 1 and "(in-cup coffee blue-mug)" in run.states[-1].facts
 
 
 def test_validate_accepts_the_run(coffee_run, capsys, tmp_path):
-    code, out, _ = run_cli(capsys, "validate", coffee_run)
+    code, out, _ = tamp(capsys, "validate", coffee_run)
     assert code == exitcodes.SUCCESS and f"{coffee_run}: valid HTN plan: 7 steps, 3 decompositions" in out
     junit = tmp_path / "j.xml"
-    code, out, _ = run_cli(capsys, "validate", coffee_run, "--json", "--junit", junit)
+    code, out, _ = tamp(capsys, "validate", coffee_run, "--json", "--junit", junit)
     doc = json.loads(out)
     assert code == 0 and doc["plans"][0]["valid"] and doc["plans"][0]["decompositions"] == 3
     case = ET.parse(junit).getroot().find("testsuite/testcase")
@@ -77,10 +77,10 @@ def test_a_renamed_method_is_named(coffee_run, capsys, tmp_path):
     run = read_run(coffee_run)
     message = copy.deepcopy(run.channels[DECOMPOSITION_TOPIC][0])
     next(n for n in message["nodes"] if n["method"] == "buy-beans")["method"] = "buy-bean"
-    code, out, _ = run_cli(capsys, "validate", rewrite(run, tmp_path / "bad.mcap", message=message))
+    code, out, _ = tamp(capsys, "validate", rewrite(run, tmp_path / "bad.mcap", message=message))
     assert code == exitcodes.PLAN_INVALID
     assert "the domain has no method 'buy-bean'" in out and "did you mean 'buy-beans'?" in out
-    code, out, _ = run_cli(capsys, "validate", tmp_path / "bad.mcap", "--json")
+    code, out, _ = tamp(capsys, "validate", tmp_path / "bad.mcap", "--json")
     assert json.loads(out)["plans"][0]["failures"][0]["kind"] == "unknown-method"
 
 
@@ -88,7 +88,7 @@ def test_swapped_steps_are_named(coffee_run, capsys, tmp_path):
     run = read_run(coffee_run)
     steps = list(run.plan.steps)
     steps[0], steps[1] = steps[1], steps[0]   # buy at the market before walking there
-    code, out, _ = run_cli(capsys, "validate", rewrite(run, tmp_path / "swapped.mcap", steps=steps))
+    code, out, _ = tamp(capsys, "validate", rewrite(run, tmp_path / "swapped.mcap", steps=steps))
     assert code == exitcodes.PLAN_INVALID
     assert "step 1 (buy market) cannot be applied" in out
     assert "method 'buy-beans' orders" in out and "(go-to market)" in out
@@ -103,7 +103,7 @@ def test_a_malformed_decomposition_is_unreadable(coffee_run, capsys, tmp_path, d
     run = read_run(coffee_run)
     message = copy.deepcopy(run.channels[DECOMPOSITION_TOPIC][0])
     damage(message)
-    code, _, err = run_cli(capsys, "validate", rewrite(run, tmp_path / "bad.mcap", message=message))
+    code, _, err = tamp(capsys, "validate", rewrite(run, tmp_path / "bad.mcap", message=message))
     assert code == exitcodes.INPUT_ERROR and says in err
 
 
@@ -112,7 +112,7 @@ def test_an_htn_run_without_the_channel_is_unreadable(coffee_run, capsys, tmp_pa
     write_run(tmp_path / "bare.mcap", run.plan, run.inputs)
     bare = read_run(tmp_path / "bare.mcap")
     assert is_htn_run(bare) and decomposition_of(bare) is None and plan_of(bare).decomposition is None
-    code, _, err = run_cli(capsys, "validate", tmp_path / "bare.mcap")
+    code, _, err = tamp(capsys, "validate", tmp_path / "bare.mcap")
     assert code == exitcodes.INPUT_ERROR and f"without {DECOMPOSITION_TOPIC}" in err
 
 
@@ -121,7 +121,7 @@ def test_no_run_file_without_a_plan(tmp_path, capsys):
     problem.write_text(FILES[1].read_text().replace("(sold-out corner-shop)",
                                                      "(sold-out corner-shop) (sold-out market)"))
     path = tmp_path / "run.mcap"
-    code, _, err = run_cli(capsys, "plan", FILES[0], problem, "-o", path)
+    code, _, err = tamp(capsys, "plan", FILES[0], problem, "-o", path)
     assert code in (exitcodes.UNSOLVABLE, exitcodes.UNSOLVED_INCOMPLETE) and "no plan" in err
     assert not path.exists() and list(tmp_path.iterdir()) == [problem]
 
@@ -137,7 +137,7 @@ def test_the_channel_is_documented():
 
 
 def test_an_htn_run_replays_its_primitive_steps(coffee_run, capsys):
-    code, out, _ = run_cli(capsys, "replay", coffee_run)
+    code, out, _ = tamp(capsys, "replay", coffee_run)
     assert code == exitcodes.SUCCESS, out
     steps = read_run(coffee_run).plan.steps
     assert f"{len(steps)} steps, domain domain.hddl" in out
@@ -145,12 +145,12 @@ def test_an_htn_run_replays_its_primitive_steps(coffee_run, capsys):
 
 
 def test_tamp_check_reads_hddl(capsys, tmp_path):
-    code, out, _ = run_cli(capsys, "check", *FILES)
+    code, out, _ = tamp(capsys, "check", *FILES)
     assert code == exitcodes.SUCCESS, out
     assert "tasks" in out and "prepare-drink/1" in out and "methods" in out and out.rstrip().endswith("ok")
     broken = tmp_path / "broken.hddl"
     broken.write_text("(define (domain d) (:requirements :hierarchy)\n  (:task t :parameters ())\n"
                       "  (:method m :parameters () :task (u) :ordered-subtasks (and)))\n")
-    code, out, err = run_cli(capsys, "check", broken)
+    code, out, err = tamp(capsys, "check", broken)
     assert code == exitcodes.INPUT_ERROR
     assert f"{broken}:3:36: error: undefined task 'u'" in out + err

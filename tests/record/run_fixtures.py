@@ -38,16 +38,3 @@ def make_run(path: Path, domain: str, problem: str = "p01", **options) -> Path:
                                     "timings": {"parse": 0.01, "search": 0.2}})
     return write_run(path, options.pop("plan", None) or costed_plan(domain, problem),
                      {"domain": domain_path, "problem": problem_path}, **options)
-
-
-def run_cli(capsys, *args) -> tuple[int, str, str]:
-    """The real command line in-process (cli.main: exit codes, one-line errors): (code, stdout, stderr)."""
-    import pytest
-
-    from tampcli.cli import main
-
-    capsys.readouterr()
-    with pytest.raises(SystemExit) as info:
-        main([str(a) for a in args])
-    out, err = capsys.readouterr()
-    return info.value.code, out, err

@@ -4,7 +4,8 @@ from __future__ import annotations
 import random
 
 import pytest
-from run_fixtures import DATA, make_run, run_cli
+from cli_support import tamp
+from run_fixtures import DATA, make_run
 
 from tampcli import exitcodes
 from tampcli.record import RunFileError, read_run
@@ -56,7 +57,7 @@ def test_commands_print_one_line_and_exit_31(tmp_path, capsys, good_run, command
     data, words = _cases(good_run)[case]
     path = tmp_path / f"{case}.mcap"
     path.write_bytes(data)
-    code, out, err = run_cli(capsys, command, path)
+    code, out, err = tamp(capsys, command, path)
     assert code == exitcodes.INPUT_ERROR
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(str(path)) and words in lines[0]
@@ -80,7 +81,7 @@ def test_one_unreadable_run_among_good_ones_still_checks_the_rest(tmp_path, caps
     good = make_run(tmp_path / "good.mcap", "gripper")
     bad = tmp_path / "bad.mcap"
     bad.write_bytes(good.read_bytes()[:300])
-    code, out, err = run_cli(capsys, "validate", good, bad, good)
+    code, out, err = tamp(capsys, "validate", good, bad, good)
     assert code == exitcodes.INPUT_ERROR and err.startswith(f"{bad}: error: ")
     assert out.count("valid: 13 steps") == 2
     assert "3 plans checked: 2 valid, 0 invalid, 1 unreadable" in out

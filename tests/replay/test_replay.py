@@ -4,7 +4,8 @@ from __future__ import annotations
 import json
 from dataclasses import replace
 
-from run_fixtures import costed_plan, make_run, run_cli
+from cli_support import tamp
+from run_fixtures import costed_plan, make_run
 
 from tampcli import exitcodes
 from tampcli.record import read_run
@@ -35,7 +36,7 @@ def test_the_command_prints_a_table_and_writes_a_replay_log(tmp_path, capsys):
 
     run = make_run(tmp_path / "run.mcap", "gripper")
     out_path = tmp_path / "replay.mcap"
-    code, out, _ = run_cli(capsys, "replay", run, "-o", out_path)
+    code, out, _ = tamp(capsys, "replay", run, "-o", out_path)
     assert code == exitcodes.SUCCESS
     assert "adds" in out and "deletes" in out and "(carry " in out
     assert f"wrote {out_path}: 14 states" in out
@@ -48,7 +49,7 @@ def test_the_command_prints_a_table_and_writes_a_replay_log(tmp_path, capsys):
     logs = [body for topic, _, body in messages if topic == "/log"]
     assert len(logs) == 13 and logs[0]["message"].startswith("step 1 (")
     # the replay log is itself a run file
-    assert run_cli(capsys, "validate", out_path)[0] == exitcodes.SUCCESS
+    assert tamp(capsys, "validate", out_path)[0] == exitcodes.SUCCESS
 
 
 def test_a_plan_that_breaks_replays_up_to_the_failing_step(tmp_path, capsys):
@@ -56,7 +57,7 @@ def test_a_plan_that_breaks_replays_up_to_the_failing_step(tmp_path, capsys):
     broken = replace(plan, steps=plan.steps[:2] + plan.steps[3:])
     run = make_run(tmp_path / "run.mcap", "blocks", plan=broken, claimed_cost=plan.cost)
     out_path = tmp_path / "replay.mcap"
-    code, out, _ = run_cli(capsys, "replay", run, "-o", out_path)
+    code, out, _ = tamp(capsys, "replay", run, "-o", out_path)
     assert code == exitcodes.PLAN_INVALID
     assert "INVALID: step 3 of 5" in out
     replayed = read_run(out_path)
@@ -66,7 +67,7 @@ def test_a_plan_that_breaks_replays_up_to_the_failing_step(tmp_path, capsys):
 
 
 def test_step_mode_pauses_only_in_a_terminal(tmp_path, capsys):
-    code, out, _ = run_cli(capsys, "replay", "--step", make_run(tmp_path / "run.mcap", "visitall"))
+    code, out, _ = tamp(capsys, "replay", "--step", make_run(tmp_path / "run.mcap", "visitall"))
     assert code == exitcodes.SUCCESS and "(move" in out
 
 
@@ -85,7 +86,7 @@ def test_trace_gives_the_states_a_run_file_records(tmp_path):
 
 def test_json_is_one_document_with_each_steps_facts_and_the_verdict(tmp_path, capsys):
     replay = replay_run(read_run(make_run(tmp_path / "run.mcap", "blocks")))
-    code, out, err = run_cli(capsys, "replay", tmp_path / "run.mcap", "--json", "-o", tmp_path / "replay.mcap")
+    code, out, err = tamp(capsys, "replay", tmp_path / "run.mcap", "--json", "-o", tmp_path / "replay.mcap")
     assert code == exitcodes.SUCCESS
     doc = json.loads(out)
     assert doc["schema"] == "tamp.replay/1" and doc["kind"] == "symbolic" and doc["valid"] is True
@@ -94,7 +95,7 @@ def test_json_is_one_document_with_each_steps_facts_and_the_verdict(tmp_path, ca
         (s.label, set(s.added), set(s.deleted)) for s in replay.steps]
     assert "wrote" in err                   # stdout holds the document alone
     elevators = make_run(tmp_path / "el.mcap", "elevators")
-    doc = json.loads(run_cli(capsys, "replay", elevators, "--json")[1])
+    doc = json.loads(tamp(capsys, "replay", elevators, "--json")[1])
     assert doc["steps"][0]["fluents"] == [{"name": "(total-cost)", "before": 0, "after": 7}]
 
 
@@ -102,12 +103,12 @@ def test_json_of_a_plan_that_breaks_exits_1_and_says_where(tmp_path, capsys):
     plan = costed_plan("blocks")
     broken = replace(plan, steps=plan.steps[:2] + plan.steps[3:])
     run = make_run(tmp_path / "run.mcap", "blocks", plan=broken, claimed_cost=plan.cost)
-    code, out, _ = run_cli(capsys, "replay", run, "--json")
+    code, out, _ = tamp(capsys, "replay", run, "--json")
     doc = json.loads(out)
     assert code == doc["exit_code"] == exitcodes.PLAN_INVALID and doc["valid"] is False
     assert len(doc["steps"]) == 2 and doc["report"]["failures"][0]["step"] == 3
 
 
 def test_json_and_step_are_refused_together(tmp_path, capsys):
-    code, _, err = run_cli(capsys, "replay", make_run(tmp_path / "run.mcap", "blocks"), "--json", "--step")
+    code, _, err = tamp(capsys, "replay", make_run(tmp_path / "run.mcap", "blocks"), "--json", "--step")
     assert code == exitcodes.USAGE_ERROR and "--json and --step" in err

@@ -18,7 +18,7 @@ pytest.importorskip("pybullet", reason="robot replays need pybullet: pip install
 np = pytest.importorskip("numpy", reason="rendering needs numpy: pip install 'tamp[robot]'")
 
 from click.testing import CliRunner
-from run_fixtures import run_cli
+from cli_support import tamp
 
 from tampcli import exitcodes
 from tampcli.geometry.execution import MOVE, Segment, execution
@@ -245,7 +245,7 @@ def test_the_kitchen_plan_works_with_physics(kitchen_run, kitchen_sim, kitchen_s
 
 def test_the_command_prints_steps_poses_and_writes_the_simulation(kitchen_run, tmp_path, capsys):
     out_path = tmp_path / "replay.mcap"
-    code, out, err = run_cli(capsys, "replay", kitchen_run, "-o", out_path)
+    code, out, err = tamp(capsys, "replay", kitchen_run, "-o", out_path)
     assert code == exitcodes.SUCCESS, out + err
     steps = len(read_run(kitchen_run).plan)
     assert f"robot plan, {steps} steps, scene kitchen, physics" in out
@@ -265,11 +265,11 @@ def test_the_command_prints_steps_poses_and_writes_the_simulation(kitchen_run, t
     fingers = [dict(zip(m["name"], m["position"]))["panda_finger_joint1"] for m in held]
     assert held and min(fingers) < 0.035        # closed on the cup (it takes a few frames to close)
     # the replay log is a run file again, with its scene attached: it replays
-    assert run_cli(capsys, "replay", out_path, "--no-physics")[0] == exitcodes.SUCCESS
+    assert tamp(capsys, "replay", out_path, "--no-physics")[0] == exitcodes.SUCCESS
 
 
 def test_json_is_one_document_with_each_steps_span_and_the_simulation(kitchen_run, tmp_path, capsys):
-    code, out, err = run_cli(capsys, "replay", kitchen_run, "--json", "--no-physics")
+    code, out, err = tamp(capsys, "replay", kitchen_run, "--json", "--no-physics")
     assert code == exitcodes.SUCCESS, err
     doc = json.loads(out)
     plan = read_run(kitchen_run).plan
@@ -313,7 +313,7 @@ def raised_place(run_path: Path, scene, out: Path, lift: float = 0.1) -> Path:
 
 def test_a_place_in_mid_air_drops_the_object_and_fails(kitchen_run, kitchen_scene, tmp_path, capsys):
     run = raised_place(kitchen_run, kitchen_scene, tmp_path / "raised.mcap")
-    code, out, _ = run_cli(capsys, "replay", run)
+    code, out, _ = tamp(capsys, "replay", run)
     assert code == exitcodes.PLAN_INVALID
     plan = read_run(run).plan
     last = max(i for i, s in enumerate(plan.steps, 1) if s.action == "place")
@@ -324,7 +324,7 @@ def test_a_place_in_mid_air_drops_the_object_and_fails(kitchen_run, kitchen_scen
     assert [(e.body, e.step) for e in fell] == [(body, last)] and fell[0].failure
     assert [e.body for e in sim.events if e.kind == DISPLACED] == [body]
     # played back without physics, nothing falls: the kinematic playback has nothing to report
-    code, out, _ = run_cli(capsys, "replay", run, "--no-physics")
+    code, out, _ = tamp(capsys, "replay", run, "--no-physics")
     assert code == exitcodes.SUCCESS and "kinematic playback" in out
 
 
@@ -345,7 +345,7 @@ def test_an_arm_driven_into_the_table_is_a_contact(kitchen_scene):
 
 def test_render_writes_an_animated_gif(kitchen_run, tmp_path, capsys):
     out = tmp_path / "out.gif"
-    code, text, _ = run_cli(capsys, "replay", kitchen_run, "--no-physics", "--render", out)
+    code, text, _ = tamp(capsys, "replay", kitchen_run, "--no-physics", "--render", out)
     assert code == exitcodes.SUCCESS and f"wrote {out}:" in text
     width, height, _, loop, frames = read_gif(out.read_bytes())
     assert (width, height, loop) == (320, 240, 0) and len(frames) > 10
@@ -371,29 +371,29 @@ def test_a_run_without_a_scene_attachment_is_not_replayed_from_a_folder_it_names
     inputs = {role: f for role, f in run.inputs.items() if role != "scene"}
     old = write_run(tmp_path / "old.mcap", run.plan, inputs, {"stream_code": str(KITCHEN / "streams.py")})
     assert (KITCHEN / "scene.json").is_file()
-    code, _, err = run_cli(capsys, "replay", old, "--no-physics")
+    code, _, err = tamp(capsys, "replay", old, "--no-physics")
     assert code == exitcodes.INPUT_ERROR and "attaches no scene" in err
 
 
 def test_an_unreadable_run_file_exits_31(tmp_path, capsys):
     bad = tmp_path / "bad.mcap"
     bad.write_bytes(b"\x89MCAP0\r\n" + bytes(40))
-    code, _, err = run_cli(capsys, "replay", bad, "--render", tmp_path / "x.gif")
+    code, _, err = tamp(capsys, "replay", bad, "--render", tmp_path / "x.gif")
     assert code == exitcodes.INPUT_ERROR and "bad.mcap" in err
 
 
 def test_options_are_checked_before_simulating(kitchen_run, tmp_path, capsys, monkeypatch):
-    code, _, err = run_cli(capsys, "replay", kitchen_run, "--render", tmp_path / "out.mp4")
+    code, _, err = tamp(capsys, "replay", kitchen_run, "--render", tmp_path / "out.mp4")
     assert code == exitcodes.USAGE_ERROR and ".gif" in err
     monkeypatch.delenv("DISPLAY", raising=False)
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
     monkeypatch.setattr("sys.platform", "linux")
-    code, _, err = run_cli(capsys, "replay", kitchen_run, "--gui")
+    code, _, err = tamp(capsys, "replay", kitchen_run, "--gui")
     assert code == exitcodes.USAGE_ERROR and "display" in err
 
 
 def test_robot_options_on_a_symbolic_run_are_refused(tmp_path, capsys):
     from run_fixtures import make_run
 
-    code, _, err = run_cli(capsys, "replay", make_run(tmp_path / "run.mcap", "blocks"), "--no-physics")
+    code, _, err = tamp(capsys, "replay", make_run(tmp_path / "run.mcap", "blocks"), "--no-physics")
     assert code == exitcodes.USAGE_ERROR and "robot plans only" in err

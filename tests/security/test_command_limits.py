@@ -17,7 +17,7 @@ import pytest
 
 from tampcli import exitcodes
 
-from run_fixtures import run_cli
+from cli_support import tamp
 from tamp_process import ROOT, WALL_BOUND, kill, rss_mib, start, tamp_process
 
 GRIPPER = [str(ROOT / "tests" / "data" / "gripper" / name) for name in ("domain.pddl", "p01.pddl")]
@@ -34,14 +34,14 @@ def test_a_limit_no_run_can_hold_is_a_usage_error(capsys, monkeypatch, option, v
     import tampcli.lang
 
     monkeypatch.setattr(tampcli.lang, "load_task", lambda *a, **k: pytest.fail("planned with " + value))
-    code, out, err = run_cli(capsys, "plan", *GRIPPER, option, value)
+    code, out, err = tamp(capsys, "plan", *GRIPPER, option, value)
     assert code == exitcodes.USAGE_ERROR
     assert f"Invalid value for '{option}'" in err and "Traceback" not in err and out == ""
 
 
 def test_replay_refuses_a_time_limit_no_run_can_hold(capsys, tmp_path):
     (tmp_path / "r.mcap").write_bytes(b"")
-    code, _, err = run_cli(capsys, "replay", tmp_path / "r.mcap", "--time-limit", "inf")
+    code, _, err = tamp(capsys, "replay", tmp_path / "r.mcap", "--time-limit", "inf")
     assert code == exitcodes.USAGE_ERROR and "Invalid value for '--time-limit'" in err
 
 
@@ -66,14 +66,14 @@ def test_an_output_onto_an_input_is_refused_before_planning(capsys, monkeypatch,
     path = {"domain": domain, "problem": problem}[target]
     # the same file by another name: a relative path from the folder
     monkeypatch.chdir(path.parent)
-    code, out, err = run_cli(capsys, "plan", domain, problem, option, path.name)
+    code, out, err = tamp(capsys, "plan", domain, problem, option, path.name)
     assert code == exitcodes.USAGE_ERROR
     assert f"{option} {path.name}: that is an input of this command" in err and out == ""
     assert {p: p.read_bytes() for p in gripper_copy} == before
 
 
 def test_two_outputs_onto_one_file_are_refused(capsys, tmp_path):
-    code, _, err = run_cli(capsys, "plan", *GRIPPER, "--plan-file", tmp_path / "x", "-o", tmp_path / "x")
+    code, _, err = tamp(capsys, "plan", *GRIPPER, "--plan-file", tmp_path / "x", "-o", tmp_path / "x")
     assert code == exitcodes.USAGE_ERROR and "--plan-file and -o name the same file" in err
 
 
@@ -82,7 +82,7 @@ def test_an_empty_output_name_is_refused_before_planning(capsys, monkeypatch, op
     import tampcli.lang
 
     monkeypatch.setattr(tampcli.lang, "load_task", lambda *a, **k: pytest.fail("planned"))
-    code, out, err = run_cli(capsys, "plan", *GRIPPER, option, "")
+    code, out, err = tamp(capsys, "plan", *GRIPPER, option, "")
     assert code == exitcodes.USAGE_ERROR and "an empty file name" in err and out == ""
 
 
@@ -91,9 +91,9 @@ def test_validate_junit_onto_its_run_and_replay_onto_its_input_are_refused(capsy
 
     run = make_run(tmp_path / "r.mcap", "depots")
     before = run.read_bytes()
-    code, out, err = run_cli(capsys, "validate", run, "--junit", run)
+    code, out, err = tamp(capsys, "validate", run, "--junit", run)
     assert code == exitcodes.USAGE_ERROR and "--junit" in err and "that is an input of this command" in err
-    code, out, err = run_cli(capsys, "replay", run, "-o", run)
+    code, out, err = tamp(capsys, "replay", run, "-o", run)
     assert code == exitcodes.USAGE_ERROR and "-o" in err and "that is an input of this command" in err
     assert out == "" and run.read_bytes() == before
 
@@ -307,9 +307,9 @@ def test_replay_takes_the_run_size_limit(tmp_path, capsys):
     from run_fixtures import make_run
 
     run = make_run(tmp_path / "r.mcap", "depots")
-    assert run_cli(capsys, "replay", run)[0] == exitcodes.SUCCESS
+    assert tamp(capsys, "replay", run)[0] == exitcodes.SUCCESS
     (tmp_path / "big.mcap").write_bytes(run.read_bytes() + b"\0" * (1 << 20))
-    code, _, err = run_cli(capsys, "replay", tmp_path / "big.mcap", "--max-run-size", "1")
+    code, _, err = tamp(capsys, "replay", tmp_path / "big.mcap", "--max-run-size", "1")
     assert code == exitcodes.INPUT_ERROR and "larger than the run size limit" in err
 
 
@@ -385,7 +385,7 @@ def test_a_signal_while_the_outputs_are_written_waits_for_them(capsys, tmp_path,
     import gc
 
     try:
-        code, out, err = run_cli(capsys, "plan", *GRIPPER, "-o", tmp_path / "run.mcap", "--plan-file", tmp_path / "plan")
+        code, out, err = tamp(capsys, "plan", *GRIPPER, "-o", tmp_path / "run.mcap", "--plan-file", tmp_path / "plan")
     finally:
         gc.enable()
     assert code == exitcodes.SUCCESS and ended == [exitcodes.SUCCESS]

@@ -8,7 +8,7 @@ import json
 from pathlib import Path
 
 import pytest
-from run_fixtures import run_cli
+from cli_support import tamp
 
 from tampcli import exitcodes
 from tampcli.record import InputFile, read_run, write_run
@@ -56,7 +56,7 @@ def _hostile(stream_run: Path, tmp_path: Path) -> tuple[Path, Path, Path]:
 
 def test_validate_runs_no_code_the_run_names_or_attaches(stream_run, tmp_path, capsys):
     path, attached_mark, named_mark = _hostile(stream_run, tmp_path)
-    code, out, err = run_cli(capsys, "validate", path)
+    code, out, err = tamp(capsys, "validate", path)
     assert not attached_mark.exists() and not named_mark.exists()
     assert code == exitcodes.SUCCESS, err
     assert "not re-run" in out and "--streams PATH" in out and "--trust-run-code" in out
@@ -64,7 +64,7 @@ def test_validate_runs_no_code_the_run_names_or_attaches(stream_run, tmp_path, c
 
 def test_replay_runs_no_code_either(stream_run, tmp_path, capsys):
     path, attached_mark, named_mark = _hostile(stream_run, tmp_path)
-    run_cli(capsys, "replay", path)
+    tamp(capsys, "replay", path)
     assert not attached_mark.exists() and not named_mark.exists()
 
 
@@ -75,7 +75,7 @@ def test_trusted_attached_code_runs_from_a_private_folder_that_is_removed(stream
     scratch = tmp_path / "tmp"
     scratch.mkdir()
     monkeypatch.setattr(tempfile, "tempdir", str(scratch))
-    code, out, err = run_cli(capsys, "validate", path, "--trust-run-code")
+    code, out, err = tamp(capsys, "validate", path, "--trust-run-code")
     assert code == exitcodes.SUCCESS, err
     assert attached_mark.exists() and not named_mark.exists()       # the attachment, not the named file
     assert "not re-run" not in out
@@ -85,7 +85,7 @@ def test_trusted_attached_code_runs_from_a_private_folder_that_is_removed(stream
 
 def test_named_code_runs_and_checks_everything(stream_run, tmp_path, capsys):
     path, attached_mark, named_mark = _hostile(stream_run, tmp_path)
-    code, out, err = run_cli(capsys, "validate", path, "--streams", EXAMPLES / "point-robot" / "streams.py")
+    code, out, err = tamp(capsys, "validate", path, "--streams", EXAMPLES / "point-robot" / "streams.py")
     assert code == exitcodes.SUCCESS, err
     assert "not re-run" not in out and not attached_mark.exists() and not named_mark.exists()
 
@@ -121,9 +121,9 @@ def test_an_attached_scene_names_no_file_outside_its_folders(urdf, message):
 
 
 def test_replay_accepts_the_stream_runs_validate_accepts(stream_run, tmp_path, capsys):
-    code, out, err = run_cli(capsys, "validate", stream_run)
+    code, out, err = tamp(capsys, "validate", stream_run)
     assert code == exitcodes.SUCCESS, err
-    code, out, err = run_cli(capsys, "replay", stream_run, "-o", tmp_path / "replayed.mcap")
+    code, out, err = tamp(capsys, "replay", stream_run, "-o", tmp_path / "replayed.mcap")
     assert code == exitcodes.SUCCESS, out + err
     first = read_run(stream_run).plan.steps[0]
     made = [a for a in first.args if a in (first.values or {})]

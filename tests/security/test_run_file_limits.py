@@ -160,14 +160,14 @@ HOSTILE_STEPS = {
 
 @pytest.mark.parametrize("case", sorted(HOSTILE_STEPS))
 def test_malformed_plan_messages_are_bad_input_with_one_line(tmp_path, monkeypatch, capsys, case):
-    from run_fixtures import run_cli
+    from cli_support import tamp
 
     payload, message = HOSTILE_STEPS[case]
     path = _run_with_plan_message(tmp_path, monkeypatch, payload)
     with pytest.raises(RunFileError, match=message):
         read_run(path)
     for command in ("validate", "replay"):
-        code, out, err = run_cli(capsys, command, path)
+        code, out, err = tamp(capsys, command, path)
         assert code == exitcodes.INPUT_ERROR, (command, err)
         assert err.strip().count("\n") == 0 and re.search(message, err), (command, err)
 

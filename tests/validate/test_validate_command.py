@@ -12,7 +12,8 @@ import pytest
 from tampcli import exitcodes
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "record"))
-from run_fixtures import DATA, costed_plan, make_run, run_cli, task_files
+from cli_support import tamp
+from run_fixtures import DATA, costed_plan, make_run, task_files
 
 DEPOTS = [DATA / "depots" / "domain.pddl", DATA / "depots" / "p01.pddl"]
 GOOD = DATA / "depots" / "plans-fd" / "p01.sat.plan"
@@ -29,14 +30,14 @@ def broken(tmp_path):
 
 
 def test_valid_plan_files_exit_0_with_a_summary(capsys):
-    code, out, _ = run_cli(capsys, "validate", *DEPOTS, GOOD, DATA / "depots" / "plans" / "p01.plan")
+    code, out, _ = tamp(capsys, "validate", *DEPOTS, GOOD, DATA / "depots" / "plans" / "p01.plan")
     assert code == exitcodes.SUCCESS
     assert f"{GOOD}: valid: 10 steps, cost 10 (unit cost)" in out
     assert out.strip().splitlines()[-1] == "2 plans checked: 2 valid, 0 invalid, 0 unreadable"
 
 
 def test_an_invalid_plan_names_the_step_the_false_literal_and_its_cause(capsys, broken):
-    code, out, _ = run_cli(capsys, "validate", *DEPOTS, broken, GOOD)
+    code, out, _ = tamp(capsys, "validate", *DEPOTS, broken, GOOD)
     assert code == exitcodes.PLAN_INVALID
     assert f"{broken}: INVALID: step 3 of 9, (lift hoist1 crate0 pallet1 distributor0)" not in out  # lift is fine
     assert f"{broken}: INVALID: step 4 of 9, (load hoist1 crate0 truck1 distributor0)" in out
@@ -47,7 +48,7 @@ def test_an_invalid_plan_names_the_step_the_false_literal_and_its_cause(capsys, 
 
 
 def test_json_report(capsys, broken):
-    code, out, _ = run_cli(capsys, "validate", "--json", *DEPOTS, GOOD, broken)
+    code, out, _ = tamp(capsys, "validate", "--json", *DEPOTS, GOOD, broken)
     doc = json.loads(out)
     assert code == exitcodes.PLAN_INVALID == doc["exit_code"]
     assert [p["valid"] for p in doc["plans"]] == [True, False]
@@ -60,7 +61,7 @@ def test_junit_xml_has_a_test_case_per_plan(tmp_path, capsys, broken):
     junit = tmp_path / "report.xml"
     unreadable = tmp_path / "garbage.plan"
     unreadable.write_text("this is not a plan\n")
-    code, _, err = run_cli(capsys, "validate", "--junit", junit, *DEPOTS, GOOD, broken, unreadable)
+    code, _, err = tamp(capsys, "validate", "--junit", junit, *DEPOTS, GOOD, broken, unreadable)
     assert code == exitcodes.INPUT_ERROR
     assert f"{unreadable}:1:1: error: expected a plan step" in err
     suite = ET.parse(junit).getroot().find("testsuite")
@@ -76,7 +77,7 @@ def test_junit_xml_has_a_test_case_per_plan(tmp_path, capsys, broken):
 def test_a_wrong_claimed_cost_is_invalid(tmp_path, capsys):
     plan = tmp_path / "p01.plan"
     plan.write_text((DATA / "elevators" / "plans-fd" / "p01.sat.plan").read_text().replace("cost = 93", "cost = 90"))
-    code, out, _ = run_cli(capsys, "validate", *task_files("elevators"), plan)
+    code, out, _ = tamp(capsys, "validate", *task_files("elevators"), plan)
     assert code == exitcodes.PLAN_INVALID
     assert "the plan claims cost 90, but its steps cost 93 in total" in out
 
@@ -84,13 +85,13 @@ def test_a_wrong_claimed_cost_is_invalid(tmp_path, capsys):
 def test_a_domain_that_does_not_parse_makes_every_plan_unreadable(tmp_path, capsys):
     domain = tmp_path / "domain.pddl"
     domain.write_text("(define (domain d) (:predicates (p)) (:action a :effect (p))")
-    code, _, err = run_cli(capsys, "validate", domain, DEPOTS[1], GOOD)
+    code, _, err = tamp(capsys, "validate", domain, DEPOTS[1], GOOD)
     assert code == exitcodes.INPUT_ERROR and f"{domain}:" in err
 
 
 def test_run_files_of_every_domain_validate(tmp_path, capsys):
     runs = [make_run(tmp_path / f"{name}.mcap", name) for name in DOMAINS]
-    code, out, _ = run_cli(capsys, "validate", *runs)
+    code, out, _ = tamp(capsys, "validate", *runs)
     assert code == exitcodes.SUCCESS, out
     assert f"{len(runs)} plans checked: {len(runs)} valid, 0 invalid, 0 unreadable" in out
     assert len(runs) == 18
@@ -102,25 +103,25 @@ def test_a_run_whose_recorded_step_cost_is_wrong_is_invalid(tmp_path, capsys):
     steps = list(plan.steps)
     steps[push] = replace(steps[push], cost=0)
     path = make_run(tmp_path / "run.mcap", "sokoban", plan=replace(plan, steps=tuple(steps)))
-    code, out, _ = run_cli(capsys, "validate", path)
+    code, out, _ = tamp(capsys, "validate", path)
     assert code == exitcodes.PLAN_INVALID
     assert f"step {push + 1} {plan.steps[push].label} is recorded with cost 0, but it costs 1" in out
 
 
 def test_run_files_and_pddl_files_cannot_be_mixed(tmp_path, capsys):
     run = make_run(tmp_path / "run.mcap", "blocks")
-    code, _, err = run_cli(capsys, "validate", *DEPOTS, run)
+    code, _, err = tamp(capsys, "validate", *DEPOTS, run)
     assert code == exitcodes.USAGE_ERROR and "either run files" in err
 
 
 def test_an_unwritable_junit_path_is_a_usage_error(tmp_path, capsys):
-    code, out, err = run_cli(capsys, "validate", "--junit", tmp_path / "missing" / "r.xml", *DEPOTS, GOOD)
+    code, out, err = tamp(capsys, "validate", "--junit", tmp_path / "missing" / "r.xml", *DEPOTS, GOOD)
     assert code == exitcodes.USAGE_ERROR and "does not exist" in err
     assert out == ""                    # refused before any plan is checked
 
 
 def test_a_domain_and_problem_without_a_plan_say_the_plan_file_is_missing(capsys):
-    code, out, err = run_cli(capsys, "validate", *DEPOTS)
+    code, out, err = tamp(capsys, "validate", *DEPOTS)
     assert code == exitcodes.USAGE_ERROR
     assert "a plan file is missing" in err and "tamp validate DOMAIN PROBLEM PLAN" in err
     assert "looks like a plan file" not in err
