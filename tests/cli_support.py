@@ -14,3 +14,14 @@ def tamp(capsys, *args):
         main([str(a) for a in args])
     out = capsys.readouterr()
     return exit_info.value.code, out.out, out.err
+
+
+def invoke_tamp(*args) -> tuple[int, str]:
+    """(exit code, stdout and stderr as one text) of `tamp ARGS` through click's CliRunner: without
+    cli.main around the command, an exception is raised rather than turned into an exit code."""
+    from click.testing import CliRunner
+
+    from tampcli.cli import cli
+
+    result = CliRunner().invoke(cli, [str(a) for a in args], catch_exceptions=False, standalone_mode=False)
+    return result.return_value, result.output

@@ -14,10 +14,9 @@ import pytest
 pytest.importorskip("pybullet", reason="robot examples need the robot extra: pip install 'tamp[robot]'")
 pytest.importorskip("ompl", reason="robot examples need the robot extra: pip install 'tamp[robot]'")
 
-from click.testing import CliRunner
+from cli_support import invoke_tamp
 
 from tampcli import exitcodes
-from tampcli.cli import cli
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "examples" / "rearrange"))
@@ -26,19 +25,14 @@ import generate  # noqa: E402
 TIME_LIMIT = "120"          # a safety net: these scenes solve in seconds
 
 
-def tamp(*args) -> tuple[int, str]:
-    result = CliRunner().invoke(cli, [str(a) for a in args], catch_exceptions=False, standalone_mode=False)
-    return result.return_value, result.output
-
-
 @pytest.mark.parametrize("n, seed", [(3, 0), (3, 1), (4, 2)])
 def test_a_plain_plan_of_a_generated_scene_validates(tmp_path, n, seed):
     folder = generate.write(tmp_path / "scene", *generate.rearrange(n, 3, seed))
     run = tmp_path / "run.mcap"
-    code, out = tamp("plan", folder / "domain.pddl", folder / "problem.pddl", "-o", run, "--seed", seed,
-                     "--time-limit", TIME_LIMIT)
+    code, out = invoke_tamp("plan", folder / "domain.pddl", folder / "problem.pddl", "-o", run, "--seed", seed,
+                            "--time-limit", TIME_LIMIT)
     assert code == exitcodes.SUCCESS, out
     assert "planner seq-sat-ff" in out
-    code, out = tamp("validate", run)
+    code, out = invoke_tamp("validate", run)
     assert code == exitcodes.SUCCESS, out
     assert "geometry:" in out and ": ok" in out

@@ -19,10 +19,9 @@ import pytest
 pytest.importorskip("pybullet", reason="robot examples need the robot extra: pip install 'tamp[robot]'")
 pytest.importorskip("ompl", reason="robot examples need the robot extra: pip install 'tamp[robot]'")
 
-from click.testing import CliRunner
+from cli_support import invoke_tamp
 
 from tampcli import exitcodes
-from tampcli.cli import cli
 from tampcli.planfile import parse_plan_text
 from tampcli.record import read_run
 
@@ -32,20 +31,15 @@ CLEAN_AND_COOK = ROOT / "examples" / "clean-and-cook"
 TIME_LIMIT = "60"          # a safety net: every seed of both examples solves in well under 10 s
 
 
-def tamp(*args) -> tuple[int, str]:
-    result = CliRunner().invoke(cli, [str(a) for a in args], catch_exceptions=False, standalone_mode=False)
-    return result.return_value, result.output
-
-
 def plan_example(folder: Path, run: Path, *options) -> list:
-    code, out = tamp("plan", folder / "domain.pddl", folder / "problem.pddl", "-q", "-o", run,
-                     "--time-limit", TIME_LIMIT, *options)
+    code, out = invoke_tamp("plan", folder / "domain.pddl", folder / "problem.pddl", "-q", "-o", run,
+                            "--time-limit", TIME_LIMIT, *options)
     assert code == exitcodes.SUCCESS, out
     return list(read_run(run).plan.steps)
 
 
 def assert_validates(run: Path):
-    code, out = tamp("validate", run)
+    code, out = invoke_tamp("validate", run)
     assert code == exitcodes.SUCCESS, out
     assert "valid" in out and "geometry:" in out
 
@@ -63,7 +57,7 @@ def index(steps, action: str, *args) -> int:
 def test_blocked_symbolic_abstraction_picks_the_target_at_once():
     """(a) Without geometry, nothing says the obstacle is in the way: two steps."""
     symbolic = BLOCKED / "symbolic"
-    code, out = tamp("plan", symbolic / "domain.pddl", symbolic / "problem.pddl", "-q")
+    code, out = invoke_tamp("plan", symbolic / "domain.pddl", symbolic / "problem.pddl", "-q")
     assert code == exitcodes.SUCCESS, out
     steps = [s.label for s in parse_plan_text(out).plan.steps]     # -q: the IPC plan
     assert steps == ["(pick target table)", "(place target counter)"]
@@ -129,8 +123,8 @@ def test_blocked_without_moving_the_obstacle_there_is_no_plan(tmp_path):
     fixed = tmp_path / "fixed-obstacle.pddl"
     fixed.write_text(problem.replace("(graspable obstacle)", ""))
     # a sample budget, not a clock: the same skeletons on any machine (focused, seed 0: eight of them)
-    code, out = tamp("plan", BLOCKED / "domain.pddl", fixed, "--algorithm", "focused", "--seed", "0",
-                     "--max-samples", "30", "--time-limit", TIME_LIMIT)
+    code, out = invoke_tamp("plan", BLOCKED / "domain.pddl", fixed, "--algorithm", "focused", "--seed", "0",
+                            "--max-samples", "30", "--time-limit", TIME_LIMIT)
     assert code == exitcodes.UNSOLVED_INCOMPLETE, out
     assert "the sample limit (30) ended the run" in out
     assert "failed: test-cfree-traj-pose(" in out

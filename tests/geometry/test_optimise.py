@@ -10,10 +10,9 @@ np = pytest.importorskip("numpy", reason="the optimisers need numpy (the robot e
 pytest.importorskip("pybullet", reason="robot worlds need pybullet (the robot extra)")
 pytest.importorskip("osqp", reason="TrajOpt's QPs need OSQP (the optimise extra: pip install 'tamp[optimise]')")
 
-from click.testing import CliRunner
+from cli_support import invoke_tamp
 
 from tampcli import exitcodes
-from tampcli.cli import cli
 from tampcli.geometry import paths
 from tampcli.geometry.optimise import DESCRIPTIONS, optimiser_class
 from tampcli.geometry.optimise.costs import CostModel, summed_squared_acceleration
@@ -189,11 +188,6 @@ def test_the_smoothness_figure_is_zero_on_a_line_and_grows_with_a_corner():
     assert summed_squared_acceleration([(0.0, 0.0), (1.0, 0.0), (1.0, 1.0)]) > 1.0
 
 
-def _tamp(*args):
-    result = CliRunner().invoke(cli, [str(a) for a in args], catch_exceptions=False, standalone_mode=False)
-    return result.return_value, result.output
-
-
 @pytest.mark.parametrize("options", [("--motion-planner", "chomp"), ("--motion-planner", "stomp"),
                                      ("--motion-planner", "trajopt"),
                                      ("--motion-planner", "rrtconnect", "--smooth", "trajopt")],
@@ -201,10 +195,10 @@ def _tamp(*args):
 def test_the_kitchen_plans_with_each_and_the_run_validates(tmp_path, options):
     pytest.importorskip("ompl", reason="the kitchen's motion streams need OMPL (the robot extra)")
     run = tmp_path / "run.mcap"
-    code, out = _tamp("plan", KITCHEN / "domain.pddl", KITCHEN / "problem.pddl", "-q", "-o", run,
-                      "--time-limit", "120", *options)
+    code, out = invoke_tamp("plan", KITCHEN / "domain.pddl", KITCHEN / "problem.pddl", "-q", "-o", run,
+                            "--time-limit", "120", *options)
     assert code == exitcodes.SUCCESS, out
-    code, out = _tamp("validate", run)
+    code, out = invoke_tamp("validate", run)
     assert code == exitcodes.SUCCESS and "geometry:" in out, out
     moves = [m for m in read_run(run).channels["/trajectory"] if m.get("planner")]
     optimised = [m for m in moves if m.get("optimiser")]

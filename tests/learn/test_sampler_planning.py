@@ -9,10 +9,9 @@ import pytest
 pytest.importorskip("pybullet", reason="robot problems need the robot extra: pip install 'tamp[robot]'")
 pytest.importorskip("ompl", reason="robot problems need the robot extra: pip install 'tamp[robot]'")
 
-from click.testing import CliRunner
+from cli_support import invoke_tamp
 
 from tampcli import exitcodes
-from tampcli.cli import cli
 from tampcli.learn import sampler_model
 from tampcli.learn.model_file import model_text
 from tampcli.learn.samples import SAMPLES_TOPIC, Sample, read_samples
@@ -23,14 +22,9 @@ BLOCKED = ROOT / "examples" / "blocked"
 CLEAN_AND_COOK = ROOT / "examples" / "clean-and-cook"
 
 
-def tamp(*args) -> tuple[int, str]:
-    result = CliRunner().invoke(cli, [str(a) for a in args], catch_exceptions=False, standalone_mode=False)
-    return result.return_value, result.output
-
-
 def plan(folder: Path, run: Path, *options) -> None:
-    code, out = tamp("plan", folder / "domain.pddl", folder / "problem.pddl", "-q", "-o", run,
-                     "--time-limit", "120", *options)
+    code, out = invoke_tamp("plan", folder / "domain.pddl", folder / "problem.pddl", "-q", "-o", run,
+                            "--time-limit", "120", *options)
     assert code == exitcodes.SUCCESS, out
 
 
@@ -54,7 +48,7 @@ def misleading_model(path: Path) -> Path:
 def test_a_model_that_never_saw_the_problem_still_plans_and_the_run_says_which_sampler_made_what(tmp_path):
     run = tmp_path / "run.mcap"
     plan(BLOCKED, run, "--seed", "0", "--sampler", misleading_model(tmp_path / "model.json"))
-    code, out = tamp("validate", run)
+    code, out = invoke_tamp("validate", run)
     assert code == exitcodes.SUCCESS, out
     samples, summary = read_samples([run])
     assert {s.sampler for s in samples} == {"learned", "hand-made"}
@@ -70,7 +64,7 @@ def test_runs_written_with_the_hand_made_samplers_train_a_model_the_planner_take
     samples, _ = read_samples(runs)
     assert samples and {s.sampler for s in samples} == {"hand-made"}
     model = tmp_path / "model.json"
-    code, out = tamp("learn", *runs, "-o", model)
+    code, out = invoke_tamp("learn", *runs, "-o", model)
     assert code == exitcodes.SUCCESS, out
     assert set(sampler_model.load(str(model))) == {"sample-pose", "sample-grasp"}
     assert model_text(train_sampler(runs, 0)) == model.read_text()

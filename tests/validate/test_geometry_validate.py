@@ -14,13 +14,12 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
-from click.testing import CliRunner
+from cli_support import invoke_tamp
 
 pytest.importorskip("pybullet", reason="robot runs need pybullet (the robot extra)")
 pytest.importorskip("ompl", reason="planning the kitchen needs OMPL's bindings (the robot extra)")
 
 from tampcli import exitcodes
-from tampcli.cli import cli
 from tampcli.geometry.execution import execution
 from tampcli.geometry.world import World
 from tampcli.record import read_run, write_run
@@ -34,16 +33,11 @@ KITCHEN = ROOT / "examples" / "kitchen"
 RESERVED = {"format_version", "tamp_version", "created", "planner", "steps", "cost", "unit_cost"}
 
 
-def invoke(*args):
-    result = CliRunner().invoke(cli, [str(a) for a in args], catch_exceptions=False, standalone_mode=False)
-    return result.return_value, result.output
-
-
 @pytest.fixture(scope="module")
 def kitchen_run(tmp_path_factory):
     path = tmp_path_factory.mktemp("kitchen") / "run.mcap"
-    code, out = invoke("plan", KITCHEN / "domain.pddl", KITCHEN / "problem.pddl", "--algorithm", "focused", "-q",
-                       "-o", path)
+    code, out = invoke_tamp("plan", KITCHEN / "domain.pddl", KITCHEN / "problem.pddl", "--algorithm", "focused", "-q",
+                            "-o", path)
     assert code == exitcodes.SUCCESS, out
     return path
 
@@ -111,12 +105,12 @@ def test_the_planned_kitchen_is_geometrically_valid(run, scene):
 
 
 def test_tamp_validate_prints_the_geometry_line(kitchen_run, run):
-    code, out = invoke("validate", kitchen_run)
+    code, out = invoke_tamp("validate", kitchen_run)
     assert code == exitcodes.SUCCESS, out
     lines = out.splitlines()
     assert lines[0].startswith(f"{kitchen_run}: valid: {len(run.plan)} steps, cost ")
     assert lines[1].startswith(f"  geometry: {len(execution(run.plan))} segments, ") and lines[1].endswith(": ok")
-    code, out = invoke("validate", kitchen_run, "--json", "--resolution", "0.05")
+    code, out = invoke_tamp("validate", kitchen_run, "--json", "--resolution", "0.05")
     doc = json.loads(out)["plans"][0]
     assert doc["valid"] and doc["geometry"]["valid"] and doc["geometry"]["resolution"] == 0.05
     assert doc["geometry"]["scene"].endswith("scene.json")
@@ -175,7 +169,7 @@ def test_a_robot_plan_file_is_validated_with_its_geometry_in_the_scene_beside_th
 
     files = (KITCHEN / "domain.pddl", KITCHEN / "problem.pddl")
     (tmp_path / "plan.txt").write_text(plan_text(run.plan))
-    code, out = invoke("validate", *files, tmp_path / "plan.txt")
+    code, out = invoke_tamp("validate", *files, tmp_path / "plan.txt")
     assert code == exitcodes.SUCCESS, out
     assert out.splitlines()[1].startswith(f"  geometry: {len(execution(run.plan))} segments, ")
     number = step_index(run, "move-free")
@@ -184,7 +178,7 @@ def test_a_robot_plan_file_is_validated_with_its_geometry_in_the_scene_beside_th
     def push(value):
         value["positions"][sample] = bent
     (tmp_path / "bent.txt").write_text(plan_text(corrupt(run, number, push)))
-    code, out = invoke("validate", *files, tmp_path / "bent.txt")
+    code, out = invoke_tamp("validate", *files, tmp_path / "bent.txt")
     assert code == exitcodes.PLAN_INVALID and f"step {number} " in out and body in out, out
 
 
@@ -253,7 +247,7 @@ def test_an_invalid_robot_run_fails_tamp_validate(run, tmp_path):
         value["times"] = [t / 5 for t in value["times"]]
     path = rewrite(run, tmp_path / "fast.mcap", corrupt(run, number, compress).steps)
     junit = tmp_path / "junit.xml"
-    code, out = invoke("validate", path, "--junit", junit)
+    code, out = invoke_tamp("validate", path, "--junit", junit)
     assert code == exitcodes.PLAN_INVALID, out
     label = run.plan.steps[number - 1].label
     assert out.splitlines()[0] == (f"{path}: INVALID: step {number} of {len(run.plan)}, {label}: "
@@ -262,7 +256,7 @@ def test_an_invalid_robot_run_fails_tamp_validate(run, tmp_path):
     assert f"  step {number} {label} at t=" in out
     case = ET.parse(junit).getroot().find("testsuite/testcase/failure")
     assert case.get("type") == "velocity"
-    code, out = invoke("validate", path, "--json")
+    code, out = invoke_tamp("validate", path, "--json")
     doc = json.loads(out)
     assert doc["exit_code"] == exitcodes.PLAN_INVALID
     plan = doc["plans"][0]
