@@ -14,6 +14,7 @@ from pathlib import Path
 import click
 
 from .. import exitcodes
+from .limit_options import max_run_size_option
 from .output_path import OutputPath, refuse_overwriting
 
 HELP = f"""Check plans: each step's action, argument types and preconditions, the goal, the cost.
@@ -47,7 +48,8 @@ problem or plan file) cannot be read; the worst outcome wins.
 """
 
 
-def _looks_like_run(path: str) -> bool:
+def looks_like_run(path: str) -> bool:
+    """Whether a file is a run file: named .mcap, or starting with the MCAP magic bytes."""
     if path.lower().endswith(".mcap"):
         return True
     from ..record.reader import MAGIC
@@ -135,8 +137,9 @@ def _with_scene_geometry(task, plan, report, resolution):
     """A robot plan's report with its motions re-checked in a fresh world of the scene its
     stream code reads (the scene.json beside it); any other report unchanged."""
     from ..geometry.execution import is_robot_plan
+    from ..streams import task_geometry
 
-    scene = getattr(getattr(task.code.module, "GEOMETRY", None), "scene", None)
+    scene = getattr(task_geometry(task), "scene", None)
     try:
         robot = scene is not None and is_robot_plan(plan)
     except (ValueError, KeyError, TypeError):
@@ -240,20 +243,18 @@ def _summary(outcomes) -> dict:
                    "code runs: without this (or --trust-run-code) the tests are reported as skipped.")
 @click.option("--trust-run-code", is_flag=True,
               help="Stream runs: run the stream code attached to the run (or the module it names).")
-@click.option("--max-run-size", type=click.IntRange(min=1), default=None, metavar="MiB",
-              help="Refuse a run file that holds, or decompresses to, more than this (default 256).")
+@max_run_size_option
 def command(files, as_json, junit_path, resolution, streams, trust_run_code, max_run_size):
     from ..lang.errors import UsageError
     from ..validate.junit import write_junit
 
     refuse_overwriting({"--junit": junit_path}, files)
-    runs = [_looks_like_run(f) for f in files]
+    runs = [looks_like_run(f) for f in files]
     if len(files) == 2 and all(_looks_like_definition(f) for f in files):
         raise UsageError(f"a plan file is missing: {files[0]} and {files[1]} are a domain and a problem; "
                          "give the plan after them: tamp validate DOMAIN PROBLEM PLAN [PLAN ...]")
     if all(runs) or len(files) < 3:  # one or two files can only be runs: a plan file needs a domain and problem
-        results = _check_runs(files, resolution, streams, trust_run_code,
-                              max_run_size and max_run_size * 2**20)
+        results = _check_runs(files, resolution, streams, trust_run_code, max_run_size)
     elif not any(runs):
         results = _check_plan_files(files[0], files[1], files[2:], resolution)
     else:

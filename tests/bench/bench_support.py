@@ -1,27 +1,17 @@
-"""What the bench tests share: paths, `tamp` run in this process, and what a sweep on a cluster
-must give."""
+"""What the bench tests share: paths, and what a sweep on a cluster must give."""
 from __future__ import annotations
 
 import json
 from pathlib import Path
 
-import pytest
+from cli_support import tamp
 
 from tampcli import exitcodes
 from tampcli.bench.results import read_results, without_measurements
-from tampcli.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
 SMOKE = ROOT / "examples" / "bench" / "smoke.toml"
 DATA = ROOT / "tests" / "data"
-
-
-def tamp(capsys, *args):
-    """(exit code, stdout, stderr) of `tamp ARGS`."""
-    with pytest.raises(SystemExit) as exit_info:
-        main([str(a) for a in args])
-    out = capsys.readouterr()
-    return exit_info.value.code, out.out, out.err
 
 
 def gives_the_local_rows(capsys, path, local_rows, *engine) -> None:

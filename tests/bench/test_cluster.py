@@ -10,7 +10,8 @@ import sys
 import time
 
 import pytest
-from bench_support import SMOKE, gives_the_local_rows, lost_runs_give_no_rows, tamp
+from bench_support import SMOKE, gives_the_local_rows, lost_runs_give_no_rows
+from cli_support import tamp
 
 from tampcli import exitcodes
 

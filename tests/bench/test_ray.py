@@ -14,7 +14,8 @@ import time
 from pathlib import Path
 
 import pytest
-from bench_support import SMOKE, gives_the_local_rows, lost_runs_give_no_rows, tamp
+from bench_support import SMOKE, gives_the_local_rows, lost_runs_give_no_rows
+from cli_support import tamp
 
 from tampcli import exitcodes
 from tampcli.bench.ray_cluster import SINGLE_MACHINE

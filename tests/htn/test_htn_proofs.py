@@ -2,7 +2,7 @@
 networks is a proof that no plan exists (exit 11), not a give-up (exit 12)."""
 from __future__ import annotations
 
-from run_fixtures import run_cli
+from cli_support import tamp
 
 from tampcli import exitcodes
 from tampcli.htn.progression import _canonical, _same_network
@@ -50,11 +50,11 @@ def test_a_network_merged_on_its_key_alone_is_searched_before_giving_up(tmp_path
     (tmp_path / "d.hddl").write_text(WIRING)
     (tmp_path / "p.hddl").write_text(WIRING_PROBLEM)
     (tmp_path / "plan.txt").write_text("")
-    code, out, err = run_cli(capsys, "plan", tmp_path / "d.hddl", tmp_path / "p.hddl", "-p", "htn-gbfs",
+    code, out, err = tamp(capsys, "plan", tmp_path / "d.hddl", tmp_path / "p.hddl", "-p", "htn-gbfs",
                              "--plan-file", tmp_path / "plan.txt")
     assert code == exitcodes.SUCCESS, err
     assert "m-first" in out
-    code, _, err = run_cli(capsys, "validate", tmp_path / "d.hddl", tmp_path / "p.hddl", tmp_path / "plan.txt")
+    code, _, err = tamp(capsys, "validate", tmp_path / "d.hddl", tmp_path / "p.hddl", tmp_path / "plan.txt")
     assert code == exitcodes.SUCCESS, err
 
 
@@ -87,6 +87,6 @@ def test_symmetric_instances_are_matched_by_backtracking():
 def test_an_exhausted_partial_order_search_is_a_proof(tmp_path, capsys):
     (tmp_path / "d.hddl").write_text(DOMAIN)
     (tmp_path / "p.hddl").write_text(PROBLEM)
-    code, out, err = run_cli(capsys, "plan", tmp_path / "d.hddl", tmp_path / "p.hddl", "-p", "htn-gbfs")
+    code, out, err = tamp(capsys, "plan", tmp_path / "d.hddl", tmp_path / "p.hddl", "-p", "htn-gbfs")
     assert code == exitcodes.UNSOLVABLE, err
     assert "proved unsolvable" in err and "gave up" not in err
