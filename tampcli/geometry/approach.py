@@ -3,7 +3,13 @@
 A pick runs it forward with the hand empty, closes the hand, and runs it back carrying the
 object (the retreat); a place runs it forward carrying the object and back empty. One Approach
 value serves both, as PDDLStream's `Kin ?o ?p ?g ?q ?t` facts do: `executed(holding)` gives the
-two concrete trajectories, with their attachments, for the hand's state before the step.
+two concrete trajectories, with their attachments, for the hand's state before the step. A
+hand with fingers closes (or opens) while the arm stands at the grasp for `GRIP_SECONDS`: the
+retreat starts with that wait.
+
+At the grasp configuration, and only there, the hand may touch the object it closes on (a
+suction face lies on it, closed fingers press on it): the IK and the motion checks say so
+(`checks.first_collision`'s `grasp`); while held, the object never collides with the hand.
 """
 from __future__ import annotations
 
@@ -19,6 +25,9 @@ from .trajectory import Trajectory, timed
 from .world import Attachment, Conf, World
 
 MAX_JOINT_JUMP = 1.0          # rad: an approach whose two ends differ more is not a short straight motion
+# seconds the arm waits at the grasp while the fingers close or open: the Panda's fingers move at
+# up to 0.2 m/s (its URDF), so they cross the whole 4 cm stroke in a fifth of this
+GRIP_SECONDS = 0.5
 
 
 @dataclass(frozen=True, slots=True)
@@ -40,9 +49,16 @@ class Approach:
     def executed(self, holding: bool) -> tuple[Trajectory, Trajectory]:
         """(in, out) for a hand that holds the object before the step (a place) or not (a pick)."""
         forward, back = self.path, self.path.reversed()
+        if self.attachment.fingers:
+            back = _waiting(back, GRIP_SECONDS)
         carried = Trajectory(forward.joint_names, forward.positions, forward.times, self.attachment)
         carried_back = Trajectory(back.joint_names, back.positions, back.times, self.attachment)
         return (carried, back) if holding else (forward, carried_back)
+
+    @property
+    def touching(self) -> tuple[str, Conf]:
+        """Where the hand may touch the object: `checks.first_collision`'s `grasp`."""
+        return self.object, self.grasp_conf
 
     def to_json(self) -> dict:
         return {"type": "approach", "object": self.object, "pose": self.pose.to_json(),
@@ -61,15 +77,27 @@ def plan_approach(world: World, ik: InverseKinematics, obj: str, pose: Pose, gra
     """IK for the grasp, IK for the pre-grasp seeded from it, and a free straight motion between,
     both empty-handed and carrying the object. The world is as the caller arranged it, with the
     object at `pose`; it is left as it was."""
-    attachment = world.attachment_for(obj, grasp.tool_in_object)
+    attachment = world.attachment_for(obj, grasp.tool_in_object, grasp.width)
     with world.placed(poses={obj: pose}):
-        for grasp_conf in ik.solutions(grasp.tool_pose(pose), rng, limit=seeds, include_start=include_start):
+        touching = world.checker.compile(touching=obj)
+        for grasp_conf in ik.solutions(grasp.tool_pose(pose), rng, collision_free=False, limit=seeds,
+                                       include_start=include_start):
+            with world.saved():
+                if not touching(grasp_conf):
+                    continue
             approach_conf = ik.solve(grasp.approach_pose(pose), rng, seed=grasp_conf, limit=2)
             if approach_conf is None or paths.distance(grasp_conf, approach_conf) > MAX_JOINT_JUMP:
                 continue
             approach = Approach(obj, pose, grasp, attachment, timed(world, [approach_conf, grasp_conf]))
             # each way it is run (a pick's, a place's), by the check `tamp validate` makes of it
-            if all(first_collision(world, t, resolution) is None
+            if all(first_collision(world, t, resolution, grasp=approach.touching) is None
                    for holding in (False, True) for t in approach.executed(holding)):
                 return approach
     return None
+
+
+def _waiting(trajectory: Trajectory, seconds: float) -> Trajectory:
+    """The trajectory after `seconds` standing still at its start."""
+    times = (0.0, *(t - trajectory.times[0] + seconds for t in trajectory.times))
+    return Trajectory(trajectory.joint_names, (trajectory.positions[0], *trajectory.positions), times,
+                      trajectory.attachment, trajectory.motion)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import random
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
 from . import paths
@@ -44,19 +44,28 @@ def timed_samples(trajectory: Trajectory, resolution: float = paths.DEFAULT_RESO
 
 
 def first_collision(world: World, trajectory: Trajectory, resolution: float = paths.DEFAULT_RESOLUTION,
-                    against: str | None = None) -> Collision | None:
+                    against: str | None = None, grasp: tuple[str, Sequence[float]] | None = None) -> Collision | None:
     """The first sample of the trajectory (its attachment carried) that collides, or None: the
     one swept-motion check, of the motion streams, the cfree trajectory/pose test and `tamp
     validate` alike, so that what planning accepted validation accepts.
 
     The world's objects stay where the caller put them; with `against`, only that body's
-    contacts count (`CollisionChecker.compile`)."""
+    contacts count (`CollisionChecker.compile`). `grasp` is (the object the hand closes on or
+    opens from, the grasp configuration): there, and only there, the hand may touch it."""
     with world.placed(attachment=trajectory.attachment, poses={}):
         free = world.checker.compile(against)
+        touching, at = grasp if grasp is not None else (None, None)
+        gripping = world.checker.compile(against, touching) if grasp is not None else None
         for t, q in timed_samples(trajectory, resolution):
             if not free(q):
-                return Collision(t, q, tuple(world.checker.contacts(q)))
+                if gripping is not None and _same(q, at) and gripping(q):
+                    continue
+                return Collision(t, q, tuple(world.checker.contacts(q, touching if _same(q, at) else None)))
     return None
+
+
+def _same(q: Sequence[float], conf: Sequence[float] | None) -> bool:
+    return conf is not None and all(abs(a - b) <= 1e-9 for a, b in zip(q, conf))
 
 
 def trajectory_pose_free(world: World, trajectory: Trajectory, name: str, pose: Pose,

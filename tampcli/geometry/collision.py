@@ -13,6 +13,9 @@ in the common case.
 * The robot's base part and the fixed bodies are never checked against each other (it stands
   on them and neither moves).
 * While an object is held, it does not collide with the hand's links (it is between the fingers).
+* At the grasp configuration the hand touches the object it closes on (a suction face lies on
+  it, fingers press on it): a check asked for one object (`touching`) ignores the hand's
+  contacts with that object, and nothing else.
 
 A contact counts when the bodies overlap by more than `tolerance` (1 mm): an object resting on a
 surface touches it at depth 0 and is not a collision. The planner's check (`compile`) allows the
@@ -117,7 +120,7 @@ class CollisionChecker:
 
     # ----------------------------------------------------------------------- the hot check
 
-    def compile(self, against: str | None = None) -> Callable[[Sequence[float]], bool]:
+    def compile(self, against: str | None = None, touching: str | None = None) -> Callable[[Sequence[float]], bool]:
         """A validity check for the world as it is now (what is held, where things are).
 
         It sets the arm to q (moving the held object along), asks pybullet for contacts, and is
@@ -128,6 +131,7 @@ class CollisionChecker:
         With `against` (a body's name) only that body's contacts count: the cfree
         trajectory/pose test, by the same contacts and the same rule as the whole check, so
         that a motion free of each object in turn is free of them all in `tamp validate`.
+        With `touching`, the hand may touch that object (the grasp configuration, see the module).
         """
         w, p = self.world, self.p
         cid, rid, joints = w.client, w.robot_id, list(w.joint_indices)
@@ -142,6 +146,7 @@ class CollisionChecker:
         # than the tolerance moves in the physics replay (the tolerance is for resting contacts).
         loose, rejected = self._loose(), _rejected
         only = {} if against is None else {"bodyA": w.body_ids[against]}
+        grip = self._grip(touching)
 
         def conf_free(q) -> bool:
             counter.checks += 1
@@ -152,7 +157,7 @@ class CollisionChecker:
                 place(held, pos, orn, physicsClientId=cid)
             detect(physicsClientId=cid)
             for c in contacts(physicsClientId=cid, **only):
-                if rejected(c, limit, rid, loose):
+                if rejected(c, limit, rid, loose) and not (grip and _gripping(c, rid, *grip)):
                     return False
             return True
         return conf_free
@@ -175,18 +180,22 @@ class CollisionChecker:
         held = w.body_ids[w.attachment.body] if w.attachment is not None else None
         return frozenset(w.body_ids[n] for n in w.movable) - {held}
 
-    def contacts(self, q: Sequence[float] | None = None) -> list[Contact]:
+    def _grip(self, touching: str | None) -> tuple[int, frozenset[int]] | None:
+        """(the object the hand touches, the hand's links), for `_gripping`."""
+        return None if touching is None else (self.world.body_ids[touching], self.world.hand_links)
+
+    def contacts(self, q: Sequence[float] | None = None, touching: str | None = None) -> list[Contact]:
         """Every overlap `compile` rejects, named, at q (or now), deepest first: deeper than the
         tolerance, or between the arm and a standing object at any depth."""
         w, p, cid, rid = self.world, self.p, self.world.client, self.world.robot_id
-        loose = self._loose()
+        loose, grip = self._loose(), self._grip(touching)
         with w.saved():
             if q is not None:
                 w.set_conf(q)
             p.performCollisionDetection(physicsClientId=cid)
             found = {}
             for c in p.getContactPoints(physicsClientId=cid):
-                if _rejected(c, -self.tolerance, rid, loose):
+                if _rejected(c, -self.tolerance, rid, loose) and not (grip and _gripping(c, rid, *grip)):
                     key = (self._name(c[1], c[3]), self._name(c[2], c[4]))
                     if key not in found or -c[8] > found[key].depth:
                         found[key] = Contact(key[0], key[1], -c[8], tuple(c[5]))
@@ -236,3 +245,9 @@ def _rejected(contact, limit: float, robot: int, loose: frozenset[int]) -> bool:
         return True
     a, b = contact[1], contact[2]
     return depth < 0.0 and ((a == robot and b in loose) or (b == robot and a in loose))
+
+
+def _gripping(contact, robot: int, body: int, hand: frozenset[int]) -> bool:
+    """Whether a contact is between a link of the hand and `body`, the object it closes on."""
+    a, b = contact[1], contact[2]
+    return (a == robot and b == body and contact[3] in hand) or (b == robot and a == body and contact[4] in hand)

@@ -32,6 +32,8 @@ class Segment:
     holding: str | None             # the object in the hand during the segment
     grasped: tuple[str, Pose] | None = None   # PICK: the object and its pose when the hand closes
     released: tuple[str, Pose] | None = None  # PLACE: the object and the pose it is left at
+    # PICK / PLACE: the object and the grasp configuration, where the hand may touch it
+    touching: tuple[str, tuple[float, ...]] | None = None
 
     @property
     def end_time(self) -> float:
@@ -88,17 +90,18 @@ def execution(plan: Plan, held: str | None = None) -> list[Segment]:
                 raise ExecutionError(f"step {index} {step.label}: the hand holds {held}, "
                                      f"so it cannot pick {motion.object}")
             down, up = motion.executed(holding=placing)
+            touching = motion.touching
             if placing:
-                segments.append(Segment(index, step.label, PLACE, down, clock, held))
+                segments.append(Segment(index, step.label, PLACE, down, clock, held, touching=touching))
                 clock += down.duration
                 segments.append(Segment(index, step.label, PLACE, up, clock, None,
-                                        released=(motion.object, motion.pose)))
+                                        released=(motion.object, motion.pose), touching=touching))
                 held = None
             else:
-                segments.append(Segment(index, step.label, PICK, down, clock, None))
+                segments.append(Segment(index, step.label, PICK, down, clock, None, touching=touching))
                 clock += down.duration
                 segments.append(Segment(index, step.label, PICK, up, clock, motion.object,
-                                        grasped=(motion.object, motion.pose)))
+                                        grasped=(motion.object, motion.pose), touching=touching))
                 held = motion.object
             clock += up.duration
     return segments

@@ -21,6 +21,14 @@ class GripperSpec:
     # how high above an object's bottom a side grasp's point must be for the fingers and the
     # hand to clear the surface it stands on (m): flatter objects are grasped from the top only
     side_clearance: float = 0.0
+    # each finger joint's value when its pad is at the closing axis' centre (m): a finger at
+    # width / 2 + pad_offset touches an object `width` wide
+    pad_offset: float = 0.0
+    force: float = 0.0                    # N each finger presses with when closed; 0: the URDF's effort limit
+
+    def closed(self, width: float) -> tuple[float, ...]:
+        """The finger values whose pads close on an object `width` wide (never wider than open)."""
+        return tuple(min(o, width / 2 + self.pad_offset) for o in self.open)
 
 
 @dataclass(frozen=True, slots=True)
@@ -36,12 +44,14 @@ class RobotPreset:
 
 # Franka's datasheet limits; the URDF's velocity limits are the datasheet's too. The tool frame is
 # pybullet_data's panda_grasptarget, between the fingertips, z out of the hand, fingers along y.
-# Fingers open to 0.04 each leave 7.2 cm between the pads (measured on the collision meshes).
+# A finger at q leaves its pad q - 1.1 mm from the centre (measured on the collision meshes); the
+# force is the datasheet's continuous grasping force (the URDF's effort limit says 20 N).
 PANDA = RobotPreset(
     arm_joints=tuple(f"panda_joint{i}" for i in range(1, 8)),
     end_effector="panda_grasptarget",
     tool=Pose(),
-    gripper=GripperSpec(("panda_finger_joint1", "panda_finger_joint2"), (0.04, 0.04), 0.07, 0.02, 0.03),
+    gripper=GripperSpec(("panda_finger_joint1", "panda_finger_joint2"), (0.04, 0.04), 0.07, 0.02, 0.03,
+                        pad_offset=0.0011, force=70.0),
     home=(0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785),
     max_velocity=None,
     max_acceleration=(15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0),

@@ -191,7 +191,7 @@ class GeometricStreams:
 
     def plan_holding_motion(self, q1: Conf, q2: Conf, obj: str, grasp: Grasp, fluents=()) -> Iterator[Trajectory | None]:
         """plan-holding-motion: q1 to q2 carrying obj in grasp."""
-        attachment = self.world.attachment_for(obj, grasp.tool_in_object)
+        attachment = self.world.attachment_for(obj, grasp.tool_in_object, grasp.width)
         return self._motion(tuple(q1), tuple(q2), self._poses(fluents, held=obj), attachment)
 
     # ----------------------------------------------------------------------- tests

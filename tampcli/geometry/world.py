@@ -66,17 +66,23 @@ class JointInfo:
 
 @dataclass(frozen=True, slots=True)
 class Attachment:
-    """A held object: it moves with the end-effector link at a fixed transform (the grasp)."""
+    """A held object: it moves with the end-effector link at a fixed transform (the grasp), the
+    fingers closed on it."""
     body: str                     # the movable object's name
     link: str                     # the end-effector link's name
     object_in_link: Pose          # the object's pose in the link frame
+    fingers: tuple[float, ...] = ()   # the finger joints' values while holding; (): as they are (suction)
 
     def to_json(self) -> dict:
-        return {"object": self.body, "link": self.link, "pose": self.object_in_link.to_json()}
+        out = {"object": self.body, "link": self.link, "pose": self.object_in_link.to_json()}
+        if self.fingers:
+            out["fingers"] = list(self.fingers)
+        return out
 
     @staticmethod
     def from_json(data: dict) -> Attachment:
-        return Attachment(data["object"], data["link"], Pose.from_json(data["pose"]))
+        fingers = tuple(float(v) for v in data.get("fingers", ()))
+        return Attachment(data["object"], data["link"], Pose.from_json(data["pose"]), fingers)
 
 
 @dataclass(frozen=True, slots=True)
@@ -116,8 +122,7 @@ class World:
         hand = {self.rigid_part[self.ee_link]} | {self.rigid_part[j] for j in self.gripper_joints}
         self.hand_links = frozenset(link for link, root in self.rigid_part.items() if root in hand)
         self.set_conf(self.start_conf)
-        for index, value in zip(self.gripper_joints, scene.robot.gripper.open):
-            p.resetJointState(self.robot_id, index, value, physicsClientId=self.client)
+        self.set_fingers(scene.robot.gripper.open)
         from .collision import (
             CollisionChecker,  # it needs the world's bodies, so it comes after them
         )
@@ -304,24 +309,42 @@ class World:
         """Forward kinematics: the tool frame in the world, now or at q."""
         return self.link_pose(self.ee_link, q) * self.tool
 
+    def fingers(self) -> tuple[float, ...]:
+        states = self.p.getJointStates(self.robot_id, self.gripper_joints, physicsClientId=self.client)
+        return tuple(s[0] for s in states)
+
+    def set_fingers(self, values: Sequence[float]):
+        for index, value in zip(self.gripper_joints, values):
+            self.p.resetJointState(self.robot_id, index, value, physicsClientId=self.client)
+
     # ----------------------------------------------------------------------- holding
 
-    def attachment_for(self, body: str, tool_in_object: Pose) -> Attachment:
-        """The attachment of a grasp given as the tool's pose in the object's frame."""
-        return Attachment(body, self.link_names[self.ee_link], self.tool * tool_in_object.inverse())
+    def attachment_for(self, body: str, tool_in_object: Pose, width: float | None = None) -> Attachment:
+        """The attachment of a grasp given as the tool's pose in the object's frame, the fingers
+        closed to `width` (the object's extent between them; None: left open)."""
+        gripper = self.scene.robot.gripper
+        fingers = gripper.closed(width) if width is not None and gripper.joints else ()
+        return Attachment(body, self.link_names[self.ee_link], self.tool * tool_in_object.inverse(), fingers)
 
     def attach(self, attachment: Attachment):
         if attachment.body not in self.movable:
             raise ValueError(f"{attachment.body!r} is not a movable object of the scene")
         if self.attachment is not None:
             self.detach()
+        self._hold(attachment)
+        self._carry()
+
+    def _hold(self, attachment: Attachment):
         self.attachment = attachment
         self.checker.hold(self.body_ids[attachment.body])
-        self._carry()
+        if attachment.fingers:
+            self.set_fingers(attachment.fingers)
 
     def detach(self):
         if self.attachment is not None:
             self.checker.release(self.body_ids[self.attachment.body])
+            if self.attachment.fingers:
+                self.set_fingers(self.scene.robot.gripper.open)
             self.attachment = None
 
     def _carry(self):
@@ -339,8 +362,7 @@ class World:
         for name, pose in snap.poses:
             self.set_pose(name, pose)
         if snap.attachment is not None and self.attachment is None:
-            self.attachment = snap.attachment
-            self.checker.hold(self.body_ids[snap.attachment.body])
+            self._hold(snap.attachment)
         self.set_conf(snap.conf)
 
     @contextmanager

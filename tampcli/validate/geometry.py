@@ -331,7 +331,7 @@ class _Walk:
         has put them and the hand holding what it closed on."""
         w, traj = self.world, seg.trajectory
         with w.placed(poses=self.poses):
-            found = first_collision(w, replace(traj, attachment=self.held), self.resolution)
+            found = first_collision(w, replace(traj, attachment=self.held), self.resolution, grasp=seg.touching)
         until = None if found is None else found.time
         rows, k, checked = traj.positions, 0, 0     # the next recorded sample: the rest are interpolated
         for t, q in timed_samples(traj, self.resolution):
