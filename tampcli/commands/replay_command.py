@@ -18,10 +18,11 @@ really does. Derived facts that change are listed after the basic ones, marked '
 one per second of log time) with a log line per step (/log, foxglove.Log), for Foxglove.
 
 A robot plan (one whose steps carry trajectories) is re-simulated instead, in a fresh pybullet
-world with gravity: the arm follows each trajectory with its joint motors, a grasp holds the
-object in the hand, released objects are left to fall and settle. Printed: each step's sim time
-and events (an object that falls, tips over or ends away from its planned place, a grasp that
-misses, the arm touching a fixed body), then each object's final pose against the planned one.
+world with gravity: the arm follows each trajectory with its joint motors, the fingers hold a
+grasped object by friction (a suction tool by a fixed constraint), released objects are left to
+fall and settle. Printed: each step's sim time and events (an object that falls, tips over,
+slips in the hand or ends away from its planned place, a grasp that misses, the arm touching a
+fixed body), then each object's final pose against the planned one.
 The scene is the run's own (its 'scene' attachment), else the scene.json beside its stream code.
 `-o replay.mcap` writes the planned motion (/tf, /joint_states, /scene, ... as `tamp plan`
 does) and the simulated one beside it (/sim/tf, ...: one 3D view shows both), with the events on
@@ -30,9 +31,9 @@ does) and the simulated one beside it (/sim/tf, ...: one 3D view shows both), wi
 \b
 Exit codes: {exitcodes.SUCCESS} the plan replays to its goal (a robot plan: it does not fail physically);
 {exitcodes.PLAN_INVALID} a step cannot be applied or the goal is not reached (the steps before are still
-shown and written), or a robot plan fails physically (an object fell, tipped or ended far from
-its planned place; a grasp missed); {exitcodes.OUT_OF_TIME} --time-limit reached; {exitcodes.INPUT_ERROR} the run file cannot be read,
-or its motions last longer than a replay simulates (60 s for each step with motions).
+shown and written), or a robot plan fails physically (an object fell, tipped, slipped in the
+hand or ended far from its planned place; a grasp missed); {exitcodes.OUT_OF_TIME} --time-limit reached;
+{exitcodes.INPUT_ERROR} the run file cannot be read, or its motions last longer than a replay simulates (60 s for each step with motions).
 """
 
 

@@ -6,7 +6,8 @@
 
 A `Frame` is one sampled moment: every joint's position by name and every movable object's
 world pose. `frames_from_segments` makes them by kinematic playback of the plan's timeline;
-`tamp replay` makes them from a physics simulation. Either way `robot_channels` turns them into
+`tamp replay` makes them from a physics simulation. The fingers close on an object (to its width)
+while the arm waits at the grasp, and open again at the release. Either way `robot_channels` turns them into
 `/tf` (every link and object frame), `/joint_states`, `/scene` (what to draw in those frames),
 `/trajectory` (the planned motions) and `/attachments` (grasps and releases); docs/run-format.md
 describes them. Both functions leave the world as they found it.
@@ -19,6 +20,7 @@ from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
+from ..geometry.approach import GRIP_SECONDS
 from ..geometry.poses import Pose
 from . import schemas as s
 from .writer import Channel
@@ -55,14 +57,20 @@ def frames_from_segments(world, segments: Sequence, period: float = PERIOD) -> l
             world.set_pose(body.name, body.pose)
         for segment in segments:
             trajectory = segment.trajectory
+            before = world.fingers()
             _enter(world, segment)
+            after = world.fingers()
             for t in _sample_times(trajectory.duration, period):
                 world.set_conf(_planning_conf(world, trajectory.joint_names, trajectory.at(trajectory.times[0] + t)))
+                if before != after:     # the fingers close or open while the arm waits (approach.py)
+                    u = min(1.0, t / GRIP_SECONDS)
+                    world.set_fingers([a + (b - a) * u for a, b in zip(before, after)])
                 frame = _frame(world, segment.start_time + t, segment.step)
                 if frames and frame.time - frames[-1].time <= _SAME_TIME:
                     frames[-1] = frame
                 else:
                     frames.append(frame)
+            world.set_fingers(after)
     return frames
 
 

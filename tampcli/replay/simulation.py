@@ -3,11 +3,13 @@
 The planner checks its motions kinematically: the arm passes through free configurations and a
 placed object is put down where a stable placement was sampled. `simulate` runs the same
 timeline (`geometry.execution`) in a fresh pybullet world with gravity on: the arm tracks each
-trajectory with its joints' position motors (at their real force limits), a grasp is a fixed
-constraint between the hand and the object, and a released object is left to gravity. What goes
-wrong is reported as `Event`s: an object that falls, tips over or comes to rest away from where
-the plan put it, a grasp that closes on nothing, the arm touching a fixed body. (rendering.py
-draws the frames.)
+trajectory with its joints' position motors (at their real force limits), and a released object
+is left to gravity. A hand with fingers holds by friction: the fingers close on the object with
+the gripper's force (robots.py: the Panda's datasheet 70 N) against pads of `PAD_FRICTION`, so a
+grasp off the object's centre, or too weak for its weight, lets it slip. A suction tool holds by
+a fixed constraint between the tool and the object. What goes wrong is reported as `Event`s: an
+object that falls, tips over, slips in the hand or comes to rest away from where the plan put
+it, a grasp that closes on nothing, the arm touching a fixed body. (rendering.py draws the frames.)
 """
 from __future__ import annotations
 
@@ -16,6 +18,7 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
+from ..geometry.approach import GRIP_SECONDS
 from ..geometry.execution import Segment
 from ..geometry.poses import Pose, quat_rotate
 from ..geometry.scene import Scene
@@ -31,17 +34,25 @@ END_OFFSET = 0.01           # m: an object resting this far from its planned pos
 TIP_ANGLE = math.radians(15)  # an object whose up axis turns this far tipped over
 GRASP_SLACK = 0.02          # m: how far from the planned grasp the object may be when the hand closes
 DEFAULT_FORCE = 100.0       # N or N m, for a joint whose URDF gives no effort limit
-CONSTRAINT_FORCE = 1000.0   # N: a grasp holds far more than any object's weight
+CONSTRAINT_FORCE = 1000.0   # N: a suction cup's hold, far more than any object's weight
+# Friction coefficient of the finger pads. Bullet multiplies the two bodies' coefficients, and the
+# objects keep pybullet's default 0.5: pad on object is 0.5, about hard plastic on wood or cardboard.
+PAD_FRICTION = 1.0
+DEFAULT_FINGER_SPEED = 0.1  # m/s, for a finger whose URDF gives no velocity limit
+CENTRING = 5000.0           # N/m: how much harder a finger pushes for each metre it is farther from the middle
+CENTRING_DAMPING = 10.0     # N s/m: and for each m/s it moves faster than the other
+SLIP_DISTANCE = 0.01        # m: a held object this far from where the fingers closed on it slipped
+SLIP_ANGLE = math.radians(10)   # or turned this far in the hand
 
-FELL, TIPPED, DISPLACED, MISSED, CONTACT = "fell", "tipped", "displaced", "missed", "contact"
-FAILURES = frozenset({FELL, TIPPED, DISPLACED, MISSED})
+FELL, TIPPED, DISPLACED, MISSED, SLIPPED, CONTACT = "fell", "tipped", "displaced", "missed", "slipped", "contact"
+FAILURES = frozenset({FELL, TIPPED, DISPLACED, MISSED, SLIPPED})
 
 
 @dataclass(frozen=True, slots=True)
 class Event:
     time: float                 # seconds from the plan's start (a contact: when it began)
     step: int | None            # the plan step under way; None once the plan has ended
-    kind: str                   # FELL, TIPPED, DISPLACED, MISSED or CONTACT
+    kind: str                   # FELL, TIPPED, DISPLACED, MISSED, SLIPPED or CONTACT
     body: str                   # the object; for a contact the robot link, "robot/panda_hand"
     detail: str                 # what happened, in words
     other: str | None = None    # a contact: the fixed body touched
@@ -262,9 +273,11 @@ def duration_limit(segments: Sequence[Segment]) -> float:
 
 
 def simulate(scene: Scene, segments: Sequence[Segment], *, rate: int = RATE, frame_period: float = FRAME_PERIOD,
-             physics: bool = True, settle: float = SETTLE, gui: bool = False) -> Simulation:
+             physics: bool = True, settle: float = SETTLE, gui: bool = False,
+             grip_force: float | None = None) -> Simulation:
     """Run the plan's timeline in a fresh world (see the module); with `physics` off, the arm is
-    set to each configuration and the held object carried along, nothing falls."""
+    set to each configuration and the held object carried along, nothing falls. `grip_force`
+    (N per finger) replaces the gripper's own."""
     from ..geometry.world import World
 
     started = time.perf_counter()
@@ -272,7 +285,7 @@ def simulate(scene: Scene, segments: Sequence[Segment], *, rate: int = RATE, fra
     world = World(scene, gui=gui)
     try:
         if physics:
-            sim = _Physics(world, segments, rate, frame_period, settle, gui)
+            sim = _Physics(world, segments, rate, frame_period, settle, gui, grip_force)
         else:
             sim = _Kinematic(world, segments, rate, frame_period, settle, gui)
         frames, events, error = sim.run()
@@ -330,12 +343,11 @@ class _Run:
         return Frame(t, joints, poses, step, self.holding)
 
     def closed_fingers(self, name: str, object_in_link: Pose) -> list[float]:
-        """Finger positions that just touch the object: half its width along the closing axis."""
+        """Finger positions whose pads just touch the object: its width along the closing axis."""
         body = self.world.scene.body(name)
         tool_in_object = (object_in_link.inverse() * self.world.tool)
         axis = quat_rotate(tool_in_object.orientation, (0.0, 1.0, 0.0))   # the fingers close along y
-        half = _half_extent(body.shape, axis)
-        return [min(o, half) for o in self.open]
+        return list(self.world.scene.robot.gripper.closed(2 * _half_extent(body.shape, axis)))
 
     def run(self):
         segments, rate = self.segments, self.rate
@@ -410,7 +422,7 @@ def _half_extent(shape, axis) -> float:
 
 
 class _Physics(_Run):
-    def __init__(self, world, segments, rate, frame_period, settle, gui):
+    def __init__(self, world, segments, rate, frame_period, settle, gui, grip_force: float | None = None):
         super().__init__(world, segments, rate, frame_period, settle, gui)
         p, cid, rid = self.p, self.cid, self.rid
         from ..geometry.collision import HELD, OBSTACLE, ROBOT
@@ -425,7 +437,11 @@ class _Physics(_Run):
                 p.setCollisionFilterGroupMask(bid, link, OBSTACLE, ROBOT | OBSTACLE | HELD, physicsClientId=cid)
         self.arm = list(world.joint_indices)
         self.forces = [self._force(j) for j in self.arm]
-        self.finger_forces = [self._force(j) for j in self.fingers]
+        force = grip_force if grip_force is not None else world.scene.robot.gripper.force
+        self.finger_forces = [force or self._force(j) for j in self.fingers]
+        self.finger_speeds = [world.joint_info_raw(j)[11] or DEFAULT_FINGER_SPEED for j in self.fingers]
+        for link in self.fingers:
+            p.changeDynamics(rid, link, lateralFriction=PAD_FRICTION, physicsClientId=cid)
         # Joints that neither plan nor grip hold where the scene set them (else they sag).
         self.others = [j for j in self.moving if j not in self.arm and j not in self.fingers]
         self.others_at = [p.getJointState(rid, j, physicsClientId=cid)[0] for j in self.others]
@@ -433,16 +449,17 @@ class _Physics(_Run):
             world.set_conf(self.conf(self.segments[0], self.segments[0].trajectory.start, world.conf()))
         self.constraint: int | None = None
         self.worst = 0.0
-        self.hand_free_after: dict[str, float] = {}     # released object -> when the hand has backed off
+        # while the fingers hold an object: (when they have closed on it, its pose in the hand then)
+        self.grip: tuple[float, Pose | None] | None = None
+        self.slipped = False
 
     def _force(self, joint: int) -> float:
         force = self.world.joint_info_raw(joint)[10]
         return force if force > 0 else DEFAULT_FORCE
 
-    def _hand_collisions(self, body: int, enable: bool):
-        # The fingers close on the object: between them it would be pushed out of the grasp.
-        for link in self.world.hand_links:
-            self.p.setCollisionFilterPair(body, self.rid, -1, link, int(enable), physicsClientId=self.cid)
+    def _in_hand(self, name: str) -> Pose:
+        w = self.world
+        return w.link_pose(w.ee_link).inverse() * w.pose(name)
 
     def enter(self, seg: Segment, t: float):
         w, p, cid = self.world, self.p, self.cid
@@ -460,17 +477,11 @@ class _Physics(_Run):
                     t, seg.step, MISSED, name, f"the hand closed {math.dist(actual.position, planned.position) * 100:.1f}"
                     f" cm from {name}: nothing was grasped"))
                 return
-            bid = w.body_ids[name]
-            self._hand_collisions(bid, False)
-            # pybullet places a constraint's parent frame relative to the link's centre of mass
-            state = p.getLinkState(self.rid, w.ee_link, computeForwardKinematics=1, physicsClientId=cid)
-            com = Pose.of(state[0], state[1])
-            in_com = com.inverse() * w.pose(name)
-            self.constraint = p.createConstraint(self.rid, w.ee_link, bid, -1, p.JOINT_FIXED, (0, 0, 0),
-                                                 in_com.position, (0, 0, 0), in_com.orientation, (0, 0, 0, 1),
-                                                 physicsClientId=cid)
-            p.changeConstraint(self.constraint, maxForce=CONSTRAINT_FORCE, physicsClientId=cid)
-            self.finger_target = self.closed_fingers(name, actual)
+            if self.fingers:
+                self.finger_target = self.closed_fingers(name, actual)
+                self.grip, self.slipped = (t + GRIP_SECONDS, None), False
+            else:
+                self.constraint = self._suction(name)
             self.holding = name
             self.tracker.hold(name)
         if seg.released is not None and self.holding is not None:
@@ -479,26 +490,75 @@ class _Physics(_Run):
                 p.removeConstraint(self.constraint, physicsClientId=cid)
                 self.constraint = None
             self.finger_target = list(self.open)
-            self.holding = None
+            self.holding, self.grip = None, None
             self.tracker.free(name)
-            # the fingers still straddle it: they may touch it again once the hand has backed off
-            self.hand_free_after[name] = seg.end_time
+
+    def _squeeze(self):
+        """Closed on the object, the fingers push with the gripper's force, as one motor drives both
+        (the Franka hand's fingers are geared): each pushes towards the other, and the farther
+        one from the middle a little more, so that the object between them stays centred."""
+        p, cid, rid = self.p, self.cid, self.rid
+        states = p.getJointStates(rid, self.fingers, physicsClientId=cid)
+        at, speed = [st[0] for st in states], [st[1] for st in states]
+        middle, drift = sum(at) / len(at), sum(speed) / len(speed)
+        forces = [-f - CENTRING * (q - middle) - CENTRING_DAMPING * (v - drift)
+                  for f, q, v in zip(self.finger_forces, at, speed)]
+        p.setJointMotorControlArray(rid, self.fingers, p.VELOCITY_CONTROL, forces=[0.0] * len(at),
+                                    physicsClientId=cid)
+        p.setJointMotorControlArray(rid, self.fingers, p.TORQUE_CONTROL, forces=forces, physicsClientId=cid)
+
+    def _suction(self, name: str) -> int:
+        w, p, cid = self.world, self.p, self.cid
+        # pybullet places a constraint's parent frame relative to the link's centre of mass
+        state = p.getLinkState(self.rid, w.ee_link, computeForwardKinematics=1, physicsClientId=cid)
+        in_com = Pose.of(state[0], state[1]).inverse() * w.pose(name)
+        constraint = p.createConstraint(self.rid, w.ee_link, w.body_ids[name], -1, p.JOINT_FIXED, (0, 0, 0),
+                                        in_com.position, (0, 0, 0), in_com.orientation, (0, 0, 0, 1),
+                                        physicsClientId=cid)
+        p.changeConstraint(constraint, maxForce=CONSTRAINT_FORCE, physicsClientId=cid)
+        return constraint
+
+    def _check_slip(self, t: float, step: int | None):
+        """Once the fingers have closed, the object must stay where they closed on it."""
+        since, closed = self.grip
+        if t < since or self.slipped:
+            return
+        now = self._in_hand(self.holding)
+        if closed is None:
+            self.grip = (since, now)
+            return
+        moved, turned = closed.distance(now)
+        if moved > SLIP_DISTANCE or turned > SLIP_ANGLE:
+            self.slipped = True
+            body = self.world.scene.body(self.holding)
+            self.tracker.events.append(Event(
+                t, step, SLIPPED, self.holding,
+                f"{self.holding} slipped in the hand: {moved * 100:.1f} cm and {math.degrees(turned):.0f} deg "
+                f"from where the fingers closed on it (they press {self.finger_forces[0]:g} N each at friction "
+                f"{self._friction(self.holding):g}; it weighs {body.mass * 9.81:.1f} N)"))
+
+    def _friction(self, name: str) -> float:
+        """The pads' friction coefficient on the object, as Bullet combines the two."""
+        own = self.p.getDynamicsInfo(self.world.body_ids[name], -1, physicsClientId=self.cid)[1]
+        return round(PAD_FRICTION * own, 3)
 
     def advance(self, n, t, target, velocity, step):
         p, cid, rid = self.p, self.cid, self.rid
-        for name, after in list(self.hand_free_after.items()):
-            if t >= after:
-                self._hand_collisions(self.world.body_ids[name], True)
-                del self.hand_free_after[name]
         p.setJointMotorControlArray(rid, self.arm, p.POSITION_CONTROL, targetPositions=list(target),
                                     targetVelocities=velocity, forces=self.forces, physicsClientId=cid)
-        if self.fingers:
-            p.setJointMotorControlArray(rid, self.fingers, p.POSITION_CONTROL, targetPositions=self.finger_target,
-                                        forces=self.finger_forces, physicsClientId=cid)
+        if self.grip is not None and t >= self.grip[0]:
+            self._squeeze()
+        else:       # closing to the object's width (or opening), at the fingers' speed limit
+            for joint, goal, force, speed in zip(self.fingers, self.finger_target, self.finger_forces,
+                                                 self.finger_speeds):
+                p.setJointMotorControl2(rid, joint, p.POSITION_CONTROL, targetPosition=goal, force=force,
+                                        maxVelocity=speed, physicsClientId=cid)
         if self.others:
             p.setJointMotorControlArray(rid, self.others, p.POSITION_CONTROL, targetPositions=self.others_at,
                                         physicsClientId=cid)
         p.stepSimulation(physicsClientId=cid)
+        if self.grip is not None:
+            self._check_slip(t, step)
         actual = self.world.conf()
         self.worst = max(self.worst, max(abs(a - b) for a, b in zip(actual, target)))
         self.contacts.check(t, step, lambda bid: p.getContactPoints(rid, bid, physicsClientId=cid), 0.0)

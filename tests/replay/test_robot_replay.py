@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import random
+import re
 import struct
 import zlib
 from dataclasses import replace
@@ -25,7 +26,7 @@ from tampcli.geometry.execution import MOVE, Segment, execution
 from tampcli.record import read_run, write_run
 from tampcli.replay import gif, png
 from tampcli.replay.rendering import render
-from tampcli.replay.simulation import CONTACT, DISPLACED, FELL, planned_poses, simulate
+from tampcli.replay.simulation import CONTACT, DISPLACED, FELL, SLIPPED, planned_poses, simulate
 
 ROOT = Path(__file__).resolve().parents[2]
 KITCHEN = ROOT / "examples" / "kitchen"
@@ -318,7 +319,10 @@ def test_a_place_in_mid_air_drops_the_object_and_fails(kitchen_run, kitchen_scen
     plan = read_run(run).plan
     last = max(i for i, s in enumerate(plan.steps, 1) if s.action == "place")
     body = plan.steps[last - 1].args[0]
-    assert f"FAILED: {body} fell" in out and f"{body} ended 10.0 cm from where the plan left it" in out
+    assert f"FAILED: {body} fell" in out
+    # 10 cm lower than planned, give or take what opening the fingers shifts it by
+    ended = re.search(rf"{body} ended ([0-9.]+) cm from where the plan left it", out)
+    assert ended and float(ended.group(1)) == pytest.approx(10.0, abs=0.3)
     sim = simulate(kitchen_scene, execution(plan))
     fell = [e for e in sim.events if e.kind == FELL]
     assert [(e.body, e.step) for e in fell] == [(body, last)] and fell[0].failure
@@ -397,3 +401,39 @@ def test_robot_options_on_a_symbolic_run_are_refused(tmp_path, capsys):
 
     code, _, err = run_cli(capsys, "replay", make_run(tmp_path / "run.mcap", "blocks"), "--no-physics")
     assert code == exitcodes.USAGE_ERROR and "robot plans only" in err
+
+
+def test_the_fingers_close_to_the_objects_width_after_the_approach_and_open_at_the_release(kitchen_run,
+                                                                                           kitchen_scene):
+    from tampcli.geometry.approach import GRIP_SECONDS
+
+    gripper = kitchen_scene.robot.gripper
+    closed = 0.06 / 2 + gripper.pad_offset      # the cup and the plate are 6 cm across every grasp that fits
+    states = read_run(kitchen_run).channels["/joint_states"]
+    rows = [(m["timestamp"]["sec"] + m["timestamp"]["nsec"] * 1e-9, m["holding"],
+             dict(zip(m["name"], m["position"]))["panda_finger_joint1"]) for m in states]
+    grasped = {}                                 # object -> when the hand closed on it
+    for t, holding, finger in rows:
+        if holding is not None:
+            since = grasped.setdefault(holding, t)
+            if t >= since + GRIP_SECONDS:
+                assert finger == pytest.approx(closed, abs=1e-9), (t, holding)
+        else:
+            grasped.clear()
+    assert {h for _, h, _ in rows} == {None, "cup", "plate"}
+    fingers = [f for *_, f in rows]
+    assert fingers[0] == fingers[-1] == pytest.approx(gripper.open[0])      # open before and after
+    closing = [f for _, h, f in rows if h is not None and closed + 1e-6 < f < gripper.open[0] - 1e-6]
+    opening = [f for _, h, f in rows if h is None and closed + 1e-6 < f < gripper.open[0] - 1e-6]
+    assert closing and opening                   # neither is a jump: the arm waits while they move
+
+
+def test_a_grip_too_weak_for_the_objects_weight_slips_and_fails(kitchen_run, kitchen_scene, kitchen_sim):
+    plan = read_run(kitchen_run).plan
+    weak = simulate(kitchen_scene, execution(plan), grip_force=1.0)
+    slipped = [e for e in weak.events if e.kind == SLIPPED]
+    picked = [s.args[0] for s in plan.steps if s.action == "pick"]
+    assert [e.body for e in slipped] == picked and all(e.failure for e in slipped) and weak.failed
+    assert "slipped in the hand" in slipped[0].detail and "press 1 N each at friction 0.5" in slipped[0].detail
+    # the gripper's own force holds both (test_the_kitchen_plan_works_with_physics: no event at all)
+    assert not any(e.kind == SLIPPED for e in kitchen_sim.events)
