@@ -310,6 +310,8 @@ class World:
         return self.link_pose(self.ee_link, q) * self.tool
 
     def fingers(self) -> tuple[float, ...]:
+        if not self.gripper_joints:         # pybullet answers no joints with None
+            return ()
         states = self.p.getJointStates(self.robot_id, self.gripper_joints, physicsClientId=self.client)
         return tuple(s[0] for s in states)
 

@@ -437,3 +437,21 @@ def test_a_grip_too_weak_for_the_objects_weight_slips_and_fails(kitchen_run, kit
     assert "slipped in the hand" in slipped[0].detail and "press 1 N each at friction 0.5" in slipped[0].detail
     # the gripper's own force holds both (test_the_kitchen_plan_works_with_physics: no event at all)
     assert not any(e.kind == SLIPPED for e in kitchen_sim.events)
+
+
+def test_the_kitchen_with_the_iiwa_and_its_suction_tool_plans_validates_and_replays(tmp_path, capsys):
+    import shutil
+
+    folder = tmp_path / "kitchen-iiwa"
+    shutil.copytree(KITCHEN, folder)
+    scene = (folder / "scene.json").read_text()
+    assert '"franka_panda/panda.urdf"' in scene
+    (folder / "scene.json").write_text(scene.replace('"franka_panda/panda.urdf"', '"kuka_iiwa/model.urdf"'))
+    run = tmp_path / "run.mcap"
+    code, out, err = run_cli(capsys, "plan", folder / "domain.pddl", folder / "problem.pddl", "--seed", "0",
+                             "--time-limit", "60", "-q", "-o", run)
+    assert code == exitcodes.SUCCESS, out + err
+    code, out, err = run_cli(capsys, "validate", run)
+    assert code == exitcodes.SUCCESS and "geometry:" in out and ": ok" in out, out + err
+    code, out, err = run_cli(capsys, "replay", run)
+    assert code == exitcodes.SUCCESS and "the plan works physically" in out, out + err
