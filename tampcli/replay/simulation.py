@@ -39,8 +39,10 @@ CONSTRAINT_FORCE = 1000.0   # N: a suction cup's hold, far more than any object'
 # objects keep pybullet's default 0.5: pad on object is 0.5, about hard plastic on wood or cardboard.
 PAD_FRICTION = 1.0
 DEFAULT_FINGER_SPEED = 0.1  # m/s, for a finger whose URDF gives no velocity limit
-CENTRING = 5000.0           # N/m: how much harder a finger pushes for each metre it is farther from the middle
-CENTRING_DAMPING = 10.0     # N s/m: and for each m/s it moves faster than the other
+CENTRING = 1000.0           # N/m: how much harder a finger pushes for each metre it is farther from the middle
+CENTRING_DAMPING = 5.0      # N s/m: and for each m/s it moves faster than the other
+# Bullet's default 50 lets a held object creep in the fingers (a stick turned 6 deg in one transfer)
+SOLVER_ITERATIONS = 150
 SLIP_DISTANCE = 0.01        # m: a held object this far from where the fingers closed on it slipped
 SLIP_ANGLE = math.radians(10)   # or turned this far in the hand
 
@@ -427,7 +429,8 @@ class _Physics(_Run):
         p, cid, rid = self.p, self.cid, self.rid
         from ..geometry.collision import HELD, OBSTACLE, ROBOT
 
-        p.setPhysicsEngineParameter(fixedTimeStep=1.0 / rate, physicsClientId=cid)
+        p.setPhysicsEngineParameter(fixedTimeStep=1.0 / rate, numSolverIterations=SOLVER_ITERATIONS,
+                                    physicsClientId=cid)
         # The planner's collision groups keep resting objects from colliding with what they rest
         # on (it never asks); with gravity on they must, or everything sinks through the table.
         for bid in world.body_ids.values():
@@ -451,6 +454,7 @@ class _Physics(_Run):
         self.worst = 0.0
         # while the fingers hold an object: (when they have closed on it, its pose in the hand then)
         self.grip: tuple[float, Pose | None] | None = None
+        self.squeeze_from = 0.0                     # when the fingers, closed on the object, start pressing
         self.slipped = False
 
     def _force(self, joint: int) -> float:
@@ -479,6 +483,9 @@ class _Physics(_Run):
                 return
             if self.fingers:
                 self.finger_target = self.closed_fingers(name, actual)
+                # closing takes the fingers a fraction of the wait; pressing then jolts the object, so
+                # where it sits in the hand is taken once the wait is over
+                self.squeeze_from = t + GRIP_SECONDS / 2
                 self.grip, self.slipped = (t + GRIP_SECONDS, None), False
             else:
                 self.constraint = self._suction(name)
@@ -546,7 +553,7 @@ class _Physics(_Run):
         p, cid, rid = self.p, self.cid, self.rid
         p.setJointMotorControlArray(rid, self.arm, p.POSITION_CONTROL, targetPositions=list(target),
                                     targetVelocities=velocity, forces=self.forces, physicsClientId=cid)
-        if self.grip is not None and t >= self.grip[0]:
+        if self.grip is not None and t >= self.squeeze_from:
             self._squeeze()
         else:       # closing to the object's width (or opening), at the fingers' speed limit
             for joint, goal, force, speed in zip(self.fingers, self.finger_target, self.finger_forces,

@@ -15,8 +15,8 @@ put them at each moment, checking
   with, and lets go of it at the pose the plan says, resting on a surface.
 
 The object being picked is an obstacle while the empty hand goes down to it, and the placed one
-while the empty hand leaves it, as in the streams' own approach checks (approach.py): a grasp
-that pushes into its object is a collision there too.
+while the empty hand leaves it, as in the streams' own approach checks (approach.py): only at
+the grasp configuration may the hand touch it (a suction face on it, fingers closed on it).
 """
 from __future__ import annotations
 
