@@ -16,8 +16,8 @@ put them at each moment, checking
   where that object stands then); and that it takes away no object another one stands on.
 
 The object being picked is an obstacle while the empty hand goes down to it, and the placed one
-while the empty hand leaves it, as in the streams' own approach checks (approach.py): a grasp
-that pushes into its object is a collision there too.
+while the empty hand leaves it, as in the streams' own approach checks (approach.py): only at
+the grasp configuration may the hand touch it (a suction face on it, fingers closed on it).
 """
 from __future__ import annotations
 
@@ -349,7 +349,8 @@ class _Walk:
         has put them and the hand holding what it closed on."""
         w, traj = self.world, seg.trajectory
         with w.placed(poses=self.poses):
-            found = first_collision(w, replace(traj, attachment=self.held), self.resolution, walked=self.walked)
+            found = first_collision(w, replace(traj, attachment=self.held), self.resolution, walked=self.walked,
+                                    grasp=seg.touching)
         if found is not None:
             self._collision(seg, seg.start_time + found.time - traj.times[0], found.contacts)
 

@@ -17,7 +17,7 @@ from click.testing import CliRunner
 from tampcli import exitcodes
 from tampcli.cli import cli
 from tampcli.geometry.execution import execution
-from tampcli.geometry.placements import is_on, surface_at
+from tampcli.geometry.placements import half_height, surface_at
 from tampcli.record import read_run
 from tampcli.record.robot import scene_of_run
 from tampcli.replay.simulation import simulate
@@ -53,12 +53,15 @@ def test_three_blocks_are_stacked_and_the_tower_stands(tmp_path, seed):
     code, out = tamp("replay", run_path)
     assert code == exitcodes.SUCCESS and "the plan works physically" in out, out
 
-    # the same simulation, looked at closer: each block rests on the top of the block under it
+    # the same simulation, looked at closer: each block rests upright on the top of the block under
+    # it, its centre over that top (held by friction, a block may shift a few mm in the hand)
     scene = scene_of_run(run)[0]
     sim = simulate(scene, execution(run.plan))
     assert not sim.failed, sim.summary()
     final = sim.final_poses
     for obj, top, support in (("b2", "b1-top", "b1"), ("b3", "b2-top", "b2")):
-        assert is_on(scene.body(obj), final[obj], surface_at(scene, scene.place(top), final[support]),
-                     tolerance=0.002), (obj, final[obj])
-    assert all(o.offset < 0.002 and o.tilt < 0.02 for o in sim.objects), [(o.name, o.offset) for o in sim.objects]
+        surface = surface_at(scene, scene.place(top), final[support])
+        lx, ly, lz = (surface.pose.inverse() * final[obj]).position
+        assert abs(lx) < surface.size[0] / 2 and abs(ly) < surface.size[1] / 2, (obj, final[obj])
+        assert abs(lz - half_height(scene.body(obj))) < 0.002, (obj, final[obj])
+    assert all(o.offset < 0.01 and o.tilt < 0.02 for o in sim.objects), [(o.name, o.offset) for o in sim.objects]
