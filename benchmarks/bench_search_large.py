@@ -6,9 +6,10 @@
 
 For each problem and search, one row per planner: expansions, evaluations, search time, time per
 expansion, whole-process wall time and peak memory (the process tree's largest resident set), then
-the ratios tamp/FD of expansions, time per expansion and wall time. The two planners run in turn in
-this process tree, so a loaded machine stretches both alike; the load average is printed with the
-table.
+the ratios tamp/FD of expansions, time per expansion, wall time and process (CPU) time. The two
+planners run in turn in this process tree, so a loaded machine stretches both alike; the load
+average is printed with the table. On a shared machine compare the CPU ratio: it is what each
+process tree used, whatever else runs beside it.
 
 Problems: the largest (last) problem of each shared classical domain, and the hold-out problems of
 issue 27 where a copy of aibasel/downward-benchmarks is found (--holdout, or $TAMP_HOLDOUT, or
@@ -20,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import statistics
 import sys
 from pathlib import Path
@@ -71,6 +73,19 @@ def per_expansion_ms(run) -> float | None:
     return None
 
 
+def process_seconds() -> float:
+    """CPU seconds of the waited-for children so far (each run's process tree, its own children included)."""
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def cpu_run(run_planner, *args):
+    """(the planner's Run, the CPU seconds its process tree used)."""
+    before = process_seconds()
+    run = run_planner(*args)
+    return run, process_seconds() - before
+
+
 def cell(value, pattern: str) -> str:
     return "-" if value is None else format(value, pattern)
 
@@ -98,9 +113,10 @@ def main(argv=None) -> None:
     chosen = [p for p in large_problems(holdout) if only is None or p[0] in only]
     RESULTS.mkdir(exist_ok=True)
     tsv = open(RESULTS / "search-large.tsv", "w")
-    tsv.write("suite\tproblem\tplanner\tsolved\tseconds\tcost\texpanded\tevaluated\tsearch_seconds\tpeak_kb\tnote\n")
+    tsv.write("suite\tproblem\tplanner\tsolved\tseconds\tcpu_seconds\tcost\texpanded\tevaluated\tsearch_seconds\t"
+              "peak_kb\tnote\n")
     header = (f"  {'problem':32s} {'planner':5s} {'expanded':>9s} {'evaluated':>9s} {'search s':>8s} "
-              f"{'ms/exp':>7s} {'wall s':>7s} {'peak MB':>7s}  ratios tamp/FD: expanded, ms/exp, wall")
+              f"{'ms/exp':>7s} {'wall s':>7s} {'cpu s':>7s} {'peak MB':>7s}  ratios tamp/FD: expanded, ms/exp, wall, cpu")
     for name in args.suite or list(SUITES):
         tamp_args, fd_args = SUITES[name]
         print(f"\n== {name}: tamp {' '.join(tamp_args)} vs fd {' '.join(fd_args)}  (limit {args.time_limit:g} s, "
@@ -108,30 +124,34 @@ def main(argv=None) -> None:
         print(header)
         walls = []
         for label, domain, problem in chosen:
-            mine = run_tamp(tamp_args, domain, problem, args.time_limit)
-            theirs = run_downward(fd_args, domain, problem, args.time_limit)
-            for who, run in (("tamp", mine), ("fd", theirs)):
+            mine, mine_cpu = cpu_run(run_tamp, tamp_args, domain, problem, args.time_limit)
+            theirs, theirs_cpu = cpu_run(run_downward, fd_args, domain, problem, args.time_limit)
+            for who, run, cpu in (("tamp", mine, mine_cpu), ("fd", theirs, theirs_cpu)):
                 status = "" if run.solved else f"  unsolved ({run.note or 'no plan'})"
                 print(f"  {label if who == 'tamp' else '':32s} {who:5s} {cell(run.expanded, ',d'):>9s} "
                       f"{cell(run.evaluated, ',d'):>9s} {cell(run.search_seconds, '.2f'):>8s} "
-                      f"{cell(per_expansion_ms(run), '.3f'):>7s} {run.seconds:7.2f} "
+                      f"{cell(per_expansion_ms(run), '.3f'):>7s} {run.seconds:7.2f} {cpu:7.2f} "
                       f"{cell(run.peak_kb and run.peak_kb / 1024, '.0f'):>7s}{status}", end="")
-                tsv.write(f"{name}\t{label}\t{who}\t{run.solved}\t{run.seconds:.3f}\t{run.cost}\t{run.expanded}\t"
+                tsv.write(f"{name}\t{label}\t{who}\t{run.solved}\t{run.seconds:.3f}\t{cpu:.3f}\t{run.cost}\t{run.expanded}\t"
                           f"{run.evaluated}\t{run.search_seconds}\t{run.peak_kb}\t{run.note}\n")
                 if who == "tamp":
                     print()
             if mine.solved and theirs.solved:
-                walls.append((mine.seconds, theirs.seconds))
+                walls.append((mine.seconds, theirs.seconds, mine_cpu, theirs_cpu))
                 print(f"  {cell(ratio(mine.expanded, theirs.expanded), '.2f')} "
                       f"{cell(ratio(per_expansion_ms(mine), per_expansion_ms(theirs)), '.1f')} "
-                      f"{mine.seconds / theirs.seconds:.2f}", flush=True)
+                      f"{mine.seconds / theirs.seconds:.2f} {cell(ratio(mine_cpu, theirs_cpu), '.2f')}", flush=True)
             else:
                 print(flush=True)
         if walls:
-            over = [(m, t) for m, t in walls if t >= 2.0]
+            over = [(m, t) for m, t, _, _ in walls if t >= 2.0]
             print(f"-- {name}: wall time tamp/FD on {len(walls)} both solved: median "
-                  f"{statistics.median(m / t for m, t in walls):.2f}; where FD needs >= 2 s ({len(over)}): "
+                  f"{statistics.median(m / t for m, t, _, _ in walls):.2f}; where FD needs >= 2 s ({len(over)}): "
                   + (f"max {max(m / t for m, t in over):.2f} (target <= 2)" if over else "none"))
+            over_cpu = [(m, t) for _, _, m, t in walls if t >= 2.0 and m]
+            print(f"-- {name}: CPU time tamp/FD: median {statistics.median(m / t for _, _, m, t in walls if t):.2f}; "
+                  f"where FD needs >= 2 CPU s ({len(over_cpu)}): "
+                  + (f"max {max(m / t for m, t in over_cpu):.2f} (target <= 2)" if over_cpu else "none"))
     tsv.close()
     print(f"\nload average after the runs: {os.getloadavg()[0]:.1f}")
 

@@ -7,13 +7,21 @@ to hold (guessed from the initial state: a fact of a predicate of which few grou
 `(at truck1 depot3)`, is a selective key), and only the files of facts that hold are tested.
 `successor(state, action_id)` applies deletes, adds, conditional effects and then the axioms: a
 layer that reads none of its own heads in one sweep of the axioms filed (the same way) under body
-facts that hold, a recursive one with counters instead of fixpoint rounds.
+facts that hold, a recursive one with counters instead of fixpoint rounds. The closure is compiled
+(_axioms.c, every layer by counters) where the extension was built and TAMP_PURE_PYTHON is not set;
+the Python code is its reference (tests/search/test_compiled_axioms.py).
 """
 from __future__ import annotations
 
+import os
 from collections import Counter, defaultdict
 
 from .heuristics.relaxed import state_facts
+
+try:
+    from ._axioms import AxiomClosure
+except ImportError:                 # built without a compiler: the Python closure serves
+    AxiomClosure = None
 
 
 class SuccessorGenerator:
@@ -117,6 +125,9 @@ class AxiomEvaluator:
         by_layer = defaultdict(list)
         for ax in task.axioms:
             by_layer[ax.layer].append(ax)
+        compiled = compiled_closure(task, [by_layer[layer] for layer in sorted(by_layer)])
+        if compiled is not None:
+            self.close = compiled.close
         self.layers = []                # (sweep, counters): one of them None
         for layer in sorted(by_layer):
             axioms = by_layer[layer]
@@ -164,3 +175,37 @@ class AxiomEvaluator:
                         state |= head_bits[j]
                         queue.append(heads[j])
         return state
+
+
+def compiled_closure(task, layers):
+    """An AxiomClosure (method close(state)) for the axioms of `layers` (lists of axioms, lowest
+    layer first), or None where the Python code must serve: no extension, or TAMP_PURE_PYTHON set.
+    Per layer: each distinct positive body fact gets a local id and the list of the layer's axioms
+    that name it; per axiom its head's local id in its layer (-1 if no body of the layer names it)."""
+    if AxiomClosure is None or os.environ.get("TAMP_PURE_PYTHON"):
+        return None
+    layer_off, local_off = [0], [0]
+    head, head_local, count, neg_off, negs, local_fact, occ_off, occ = [], [], [], [0], [], [], [0], []
+    for axioms in layers:
+        first = len(head)
+        local = {}                          # fact -> local id, ids from len(local_fact) on
+        naming = defaultdict(list)          # fact -> the axioms of this layer that name it
+        for j, ax in enumerate(axioms, first):
+            body = sorted(set(ax.body))
+            for f in body:
+                naming[f].append(j)
+            count.append(len(body))
+            negs.extend(sorted(set(ax.body_neg)))
+            neg_off.append(len(negs))
+        for f in sorted(naming):
+            local[f] = len(local_fact)
+            local_fact.append(f)
+            occ.extend(naming[f])
+            occ_off.append(len(occ))
+        for ax in axioms:
+            head.append(ax.head)
+            head_local.append(local.get(ax.head, -1))
+        layer_off.append(len(head))
+        local_off.append(len(local_fact))
+    return AxiomClosure(len(task.facts), list(task.derived), layer_off, head, head_local, count, neg_off, negs,
+                        local_off, local_fact, occ_off, occ)
