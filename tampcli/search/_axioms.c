@@ -41,30 +41,6 @@ AxiomClosure_dealloc(AxiomClosure *self)
     Py_TYPE(self)->tp_free((PyObject *)self);
 }
 
-/* Offsets of n_items lists into n_entries entries: starting at 0, never falling, ending at n_entries. */
-static int
-check_offsets(const i64 *off, Py_ssize_t n_off, Py_ssize_t n_items, Py_ssize_t n_entries, const char *name)
-{
-    int ok = n_off == n_items + 1 && off[0] == 0 && off[n_items] == n_entries;
-    for (Py_ssize_t i = 0; ok && i < n_items; i++)
-        ok = off[i] <= off[i + 1];
-    if (!ok)
-        PyErr_Format(PyExc_ValueError, "%s: offsets that do not fit their entries", name);
-    return ok ? 0 : -1;
-}
-
-/* Every entry in [low, limit). */
-static int
-check_range(const i64 *v, Py_ssize_t n, i64 low, i64 limit, const char *name)
-{
-    for (Py_ssize_t i = 0; i < n; i++)
-        if (v[i] < low || v[i] >= limit) {
-            PyErr_Format(PyExc_ValueError, "%s: entry %lld out of range", name, (long long)v[i]);
-            return -1;
-        }
-    return 0;
-}
-
 /* AxiomClosure(n_facts, derived, layer_off, head, head_local, count, neg_off, negs, local_off,
  *              local_fact, occ_off, occ): see successors.py's compiled_closure, which builds them. */
 static int

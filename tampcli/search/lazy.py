@@ -2,9 +2,17 @@
 queued with the state's own heuristic values and evaluated only when taken from the queue, so
 states that are never expanded are never evaluated. With preferred operators, successors reached by
 a helpful action also go into preferred lists, which the alternation favours after progress.
-Complete: exhausting the queues (with the bound, if any) proves that no (cheaper) plan exists."""
+Complete: exhausting the queues (with the bound, if any) proves that no (cheaper) plan exists.
+
+Where all successors of a state share their key (greedy search, or every action of one cost),
+they go into each queue as one entry, a run: its key is that of its first successor not yet taken,
+and taking one puts the run back with the next successor's key. Keys count successors as if each
+had its own entry (a run spans as many counter values as it has successors, in order), so the
+queues give up successors in the same order as one entry per successor would, for a fraction of
+the pushes: most successors of a lazy search are never taken."""
 from __future__ import annotations
 
+from heapq import heappop, heapreplace
 
 from .heuristics import DEAD_END, adapt_cost
 from .context import weight_ratio
@@ -12,12 +20,14 @@ from .openlists import Alternation
 from .result import SearchResult, Status
 from .space import SearchSpace
 
-ACTION_BITS = 24
-ID_BITS = 40
+POSITION_BITS = 24                      # successor within its run
+RUN_BITS = 40
 COUNTER_BITS = 40
-ACTION_MASK = (1 << ACTION_BITS) - 1
-ID_MASK = (1 << ID_BITS) - 1
-KEY_SHIFT = ACTION_BITS + ID_BITS + COUNTER_BITS
+POSITION_MASK = (1 << POSITION_BITS) - 1
+RUN_MASK = (1 << RUN_BITS) - 1
+COUNTER_SHIFT = POSITION_BITS + RUN_BITS
+KEY_SHIFT = COUNTER_SHIFT + COUNTER_BITS
+NEXT = (1 << COUNTER_SHIFT) + 1         # the key of a run's next successor: counter and position + 1
 
 
 def lazy_greedy(ctx) -> SearchResult:
@@ -44,7 +54,7 @@ def lazy_search(ctx, weight=None, cost_type=None, bound=None) -> SearchResult:
     # helpful actions that way: visitall p09 305 expansions instead of 7,855)
     n_preferred = n_h if helpers else 0
     open_list = Alternation([False] * n_h + [True] * n_preferred, options.boost)
-    push, pop = open_list.push, open_list.pop
+    push, choose = open_list.push, open_list.choose
     if weight is None:
         wn, wd = 1, 0                   # key h
     else:
@@ -55,8 +65,10 @@ def lazy_search(ctx, weight=None, cost_type=None, bound=None) -> SearchResult:
     reopen = options.reopen_closed and weight is not None
     expansion_limit = options.max_expansions if options.max_expansions is not None else float("inf")
     goal, goal_neg = task.goal_mask, task.goal_neg_mask
-    if len(task.actions) > ACTION_MASK:
+    if len(task.actions) > POSITION_MASK:
         raise ValueError("too many actions for lazy search's packed queue entries")
+    one_key = not wd or len(set(costs)) <= 1        # all successors of a state share their key
+    runs: list[tuple[int, list[int]]] = []          # (state id, successors' actions), where one_key
 
     space = SearchSpace()
     index, states, parent, via, g = space.index, space.states, space.parent, space.via, space.g
@@ -87,24 +99,51 @@ def lazy_search(ctx, weight=None, cost_type=None, bound=None) -> SearchResult:
         preferred = set()
         for i in helpers:
             preferred.update(heuristics[i].preferred)
-        for a in ops:
-            if bound is not None and rgs + real_costs[a] >= bound:
-                continue
-            counter += 1
-            entry = (counter << ID_BITS | sid) << ACTION_BITS | a
-            g2 = wd * (gs + costs[a])
+        if bound is not None:
+            ops = [a for a in ops if rgs + real_costs[a] < bound]
+        if not one_key:
+            # keys differ by action cost: one entry per successor, the action where a run's
+            # position goes and the state id where its run index goes
+            for a in ops:
+                entry = (counter << RUN_BITS | sid) << POSITION_BITS | a
+                counter += 1
+                g2 = wd * (gs + costs[a])
+                for i in range(n_h):
+                    push(i, (g2 + wn * values[i]) << KEY_SHIFT | entry)
+                if a in preferred:
+                    for i in range(n_h):
+                        push(n_h + i, (g2 + wn * values[i]) << KEY_SHIFT | entry)
+        elif ops:
+            g2 = wd * (gs + costs[ops[0]])
+            entry = (counter << RUN_BITS | len(runs)) << POSITION_BITS
+            runs.append((sid, ops))
             for i in range(n_h):
                 push(i, (g2 + wn * values[i]) << KEY_SHIFT | entry)
-            if a in preferred:
-                for i in range(n_h):
-                    push(n_h + i, (g2 + wn * values[i]) << KEY_SHIFT | entry)
+            if preferred:
+                chosen = [a for a in ops if a in preferred]
+                if chosen:
+                    entry = (counter << RUN_BITS | len(runs)) << POSITION_BITS
+                    runs.append((sid, chosen))
+                    for i in range(n_h):
+                        push(n_h + i, (g2 + wn * values[i]) << KEY_SHIFT | entry)
+            counter += len(ops)
 
-        while True:                     # take the next entry whose state is worth evaluating
-            key = pop()
-            if key is None:
+        while True:                     # take the next successor whose state is worth evaluating
+            heap = choose()
+            if heap is None:
                 return SearchResult(Status.UNSOLVABLE, statistics=stats)
-            a = key & ACTION_MASK
-            p = (key >> ACTION_BITS) & ID_MASK
+            key = heap[0]
+            position = key & POSITION_MASK
+            if one_key:
+                p, run = runs[(key >> POSITION_BITS) & RUN_MASK]
+                a = run[position]
+                if position + 1 < len(run):
+                    heapreplace(heap, key + NEXT)
+                else:
+                    heappop(heap)
+            else:
+                heappop(heap)
+                a, p = position, (key >> POSITION_BITS) & RUN_MASK
             parent_state = states[p]
             state = successor(parent_state, a)
             g2 = g[p] + costs[a]

@@ -24,9 +24,15 @@ class Alternation:
         heappush(self.heaps[i], key)
 
     def pop(self) -> int | None:
+        heap = self.choose()
+        return None if heap is None else heappop(heap)
+
+    def choose(self) -> list | None:
+        """The heap whose turn it is (counted as used), or None when all are empty; the caller
+        takes its smallest key."""
         single = self._single
         if single is not None:
-            return heappop(single) if single else None
+            return single if single else None
         heaps, priorities = self.heaps, self.priorities
         best = -1
         for i, heap in enumerate(heaps):
@@ -35,7 +41,7 @@ class Alternation:
         if best < 0:
             return None
         priorities[best] += 1
-        return heappop(heaps[best])
+        return heaps[best]
 
     def boost(self) -> None:
         for i in self.preferred_lists:

@@ -7,9 +7,10 @@ to hold (guessed from the initial state: a fact of a predicate of which few grou
 `(at truck1 depot3)`, is a selective key), and only the files of facts that hold are tested.
 `successor(state, action_id)` applies deletes, adds, conditional effects and then the axioms: a
 layer that reads none of its own heads in one sweep of the axioms filed (the same way) under body
-facts that hold, a recursive one with counters instead of fixpoint rounds. The closure is compiled
-(_axioms.c, every layer by counters) where the extension was built and TAMP_PURE_PYTHON is not set;
-the Python code is its reference (tests/search/test_compiled_axioms.py).
+facts that hold, a recursive one with counters instead of fixpoint rounds. The closure and the
+test of the files are compiled (_axioms.c, every layer by counters; _filed.c, the same files in the
+same order) where the extensions were built and TAMP_PURE_PYTHON is not set; the Python code is
+their reference (tests/search/test_compiled_axioms.py, test_compiled_successors.py).
 """
 from __future__ import annotations
 
@@ -20,8 +21,9 @@ from .heuristics.relaxed import state_facts
 
 try:
     from ._axioms import AxiomClosure
-except ImportError:                 # built without a compiler: the Python closure serves
-    AxiomClosure = None
+    from ._filed import Filed
+except ImportError:                 # built without a compiler: the Python code serves
+    AxiomClosure = Filed = None
 
 
 class SuccessorGenerator:
@@ -45,14 +47,30 @@ class FiledMasks:
     def __init__(self, entries, likelihood, n_facts):
         files = defaultdict(list)       # key fact -> [(mask, negative mask, value)]
         unkeyed = []                    # the same, of the entries without positive facts
-        for facts, mask, neg_mask, value in entries:
+        entries = list(entries)
+        filed_ids = defaultdict(list)   # key fact -> entry ids, for the compiled test
+        for e, (facts, mask, neg_mask, value) in enumerate(entries):
             if facts:
-                files[min(facts, key=likelihood)].append((mask, neg_mask, value))
+                key = min(facts, key=likelihood)
+                files[key].append((mask, neg_mask, value))
+                filed_ids[key].append(e)
             else:
                 unkeyed.append((mask, neg_mask, value))
         self._unkeyed = tuple(unkeyed)
         self._files = tuple(tuple(files.get(f, ())) for f in range(n_facts))
         self._key_mask = sum(1 << f for f in files)
+        if Filed is not None and not os.environ.get("TAMP_PURE_PYTHON"):
+            pos_off, pos, neg_off, negs, file_off, filed = [0], [], [0], [], [0], []
+            for facts, _, neg_mask, _ in entries:
+                pos.extend(sorted(set(facts)))
+                pos_off.append(len(pos))
+                negs.extend(state_facts(neg_mask))
+                neg_off.append(len(negs))
+            for f in range(n_facts):
+                filed.extend(filed_ids.get(f, ()))
+                file_off.append(len(filed))
+            self.matching = Filed(n_facts, tuple(value for *_, value in entries), pos_off, pos, neg_off, negs,
+                                  file_off, filed, [e for e, entry in enumerate(entries) if not entry[0]]).matching
 
     def matching(self, state: int) -> list:
         """The values of the entries whose mask holds in `state` and negative mask does not, unkeyed

@@ -1,5 +1,6 @@
-/* What the compiled heuristics (_exploration.c, _lmcut.c) share: arrays from Python sequences,
- * growing arrays, reading a state. */
+/* What the compiled heuristics (_exploration.c, _lmcut.c) and the compiled successor code
+ * (../_axioms.c, ../_filed.c) share: arrays from Python sequences, growing arrays, checking
+ * offset tables, reading a state. */
 #ifndef TAMP_KERNEL_H
 #define TAMP_KERNEL_H
 
@@ -109,6 +110,30 @@ append_int(PyObject *out, i64 value)
     int failed = PyList_Append(out, v);
     Py_DECREF(v);
     return failed;
+}
+
+/* Offsets of n_items lists into n_entries entries: starting at 0, never falling, ending at n_entries. */
+static inline int
+check_offsets(const i64 *off, Py_ssize_t n_off, Py_ssize_t n_items, Py_ssize_t n_entries, const char *name)
+{
+    int ok = n_off == n_items + 1 && off[0] == 0 && off[n_items] == n_entries;
+    for (Py_ssize_t i = 0; ok && i < n_items; i++)
+        ok = off[i] <= off[i + 1];
+    if (!ok)
+        PyErr_Format(PyExc_ValueError, "%s: offsets that do not fit their entries", name);
+    return ok ? 0 : -1;
+}
+
+/* Every entry in [low, limit). */
+static inline int
+check_range(const i64 *v, Py_ssize_t n, i64 low, i64 limit, const char *name)
+{
+    for (Py_ssize_t i = 0; i < n; i++)
+        if (v[i] < low || v[i] >= limit) {
+            PyErr_Format(PyExc_ValueError, "%s: entry %lld out of range", name, (long long)v[i]);
+            return -1;
+        }
+    return 0;
 }
 
 /* The module of one type: what each extension's PyInit_ returns. */
