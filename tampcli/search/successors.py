@@ -7,13 +7,23 @@ to hold (guessed from the initial state: a fact of a predicate of which few grou
 `(at truck1 depot3)`, is a selective key), and only the files of facts that hold are tested.
 `successor(state, action_id)` applies deletes, adds, conditional effects and then the axioms: a
 layer that reads none of its own heads in one sweep of the axioms filed (the same way) under body
-facts that hold, a recursive one with counters instead of fixpoint rounds.
+facts that hold, a recursive one with counters instead of fixpoint rounds. The closure and the
+test of the files are compiled (_axioms.c, every layer by counters; _filed.c, the same files in the
+same order) where the extensions were built and TAMP_PURE_PYTHON is not set; the Python code is
+their reference (tests/search/test_compiled_axioms.py, test_compiled_successors.py).
 """
 from __future__ import annotations
 
+import os
 from collections import Counter, defaultdict
 
 from .heuristics.relaxed import state_facts
+
+try:
+    from ._axioms import AxiomClosure
+    from ._filed import Filed
+except ImportError:                 # built without a compiler: the Python code serves
+    AxiomClosure = Filed = None
 
 
 class SuccessorGenerator:
@@ -37,14 +47,30 @@ class FiledMasks:
     def __init__(self, entries, likelihood, n_facts):
         files = defaultdict(list)       # key fact -> [(mask, negative mask, value)]
         unkeyed = []                    # the same, of the entries without positive facts
-        for facts, mask, neg_mask, value in entries:
+        entries = list(entries)
+        filed_ids = defaultdict(list)   # key fact -> entry ids, for the compiled test
+        for e, (facts, mask, neg_mask, value) in enumerate(entries):
             if facts:
-                files[min(facts, key=likelihood)].append((mask, neg_mask, value))
+                key = min(facts, key=likelihood)
+                files[key].append((mask, neg_mask, value))
+                filed_ids[key].append(e)
             else:
                 unkeyed.append((mask, neg_mask, value))
         self._unkeyed = tuple(unkeyed)
         self._files = tuple(tuple(files.get(f, ())) for f in range(n_facts))
         self._key_mask = sum(1 << f for f in files)
+        if Filed is not None and not os.environ.get("TAMP_PURE_PYTHON"):
+            pos_off, pos, neg_off, negs, file_off, filed = [0], [], [0], [], [0], []
+            for facts, _, neg_mask, _ in entries:
+                pos.extend(sorted(set(facts)))
+                pos_off.append(len(pos))
+                negs.extend(state_facts(neg_mask))
+                neg_off.append(len(negs))
+            for f in range(n_facts):
+                filed.extend(filed_ids.get(f, ()))
+                file_off.append(len(filed))
+            self.matching = Filed(n_facts, tuple(value for *_, value in entries), pos_off, pos, neg_off, negs,
+                                  file_off, filed, [e for e, entry in enumerate(entries) if not entry[0]]).matching
 
     def matching(self, state: int) -> list:
         """The values of the entries whose mask holds in `state` and negative mask does not, unkeyed
@@ -117,6 +143,9 @@ class AxiomEvaluator:
         by_layer = defaultdict(list)
         for ax in task.axioms:
             by_layer[ax.layer].append(ax)
+        compiled = compiled_closure(task, [by_layer[layer] for layer in sorted(by_layer)])
+        if compiled is not None:
+            self.close = compiled.close
         self.layers = []                # (sweep, counters): one of them None
         for layer in sorted(by_layer):
             axioms = by_layer[layer]
@@ -164,3 +193,37 @@ class AxiomEvaluator:
                         state |= head_bits[j]
                         queue.append(heads[j])
         return state
+
+
+def compiled_closure(task, layers):
+    """An AxiomClosure (method close(state)) for the axioms of `layers` (lists of axioms, lowest
+    layer first), or None where the Python code must serve: no extension, or TAMP_PURE_PYTHON set.
+    Per layer: each distinct positive body fact gets a local id and the list of the layer's axioms
+    that name it; per axiom its head's local id in its layer (-1 if no body of the layer names it)."""
+    if AxiomClosure is None or os.environ.get("TAMP_PURE_PYTHON"):
+        return None
+    layer_off, local_off = [0], [0]
+    head, head_local, count, neg_off, negs, local_fact, occ_off, occ = [], [], [], [0], [], [], [0], []
+    for axioms in layers:
+        first = len(head)
+        local = {}                          # fact -> local id, ids from len(local_fact) on
+        naming = defaultdict(list)          # fact -> the axioms of this layer that name it
+        for j, ax in enumerate(axioms, first):
+            body = sorted(set(ax.body))
+            for f in body:
+                naming[f].append(j)
+            count.append(len(body))
+            negs.extend(sorted(set(ax.body_neg)))
+            neg_off.append(len(negs))
+        for f in sorted(naming):
+            local[f] = len(local_fact)
+            local_fact.append(f)
+            occ.extend(naming[f])
+            occ_off.append(len(occ))
+        for ax in axioms:
+            head.append(ax.head)
+            head_local.append(local.get(ax.head, -1))
+        layer_off.append(len(head))
+        local_off.append(len(local_fact))
+    return AxiomClosure(len(task.facts), list(task.derived), layer_off, head, head_local, count, neg_off, negs,
+                        local_off, local_fact, occ_off, occ)
