@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 .PHONY: install demo test bench peers parsers clean
 
 # the C sources too: an edited one is compiled again by the editable install
-$(STAMP): pyproject.toml $(wildcard tampcli/search/heuristics/*.c tampcli/search/heuristics/*.h)
+$(STAMP): pyproject.toml $(wildcard tampcli/search/*.c tampcli/search/heuristics/*.c tampcli/search/heuristics/*.h)
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[dev,robot,optimise,cluster,ray,plot,learn,llm,llm-server]'
