@@ -8,7 +8,10 @@ in this process as `tamp plan` would (the stream module's world rebuilt and rese
 and the plan is checked by the geometric validator. Prints per example: runs solved and valid,
 median and worst wall time (loading the task and its world included), median samples drawn,
 the motion-planning queries (how many, how many needed OMPL rather than the straight segment,
-the median query time over all of them) and the collision checks made. Then the targets of
+the median query time over all of them), the collision checks made, the largest carried tilt
+(degrees from upright, over every seed's plan) and the hand path ratio (the plan's hand path
+over its motions' straight distances: the median over seeds, and in brackets the worst single
+motion of any seed). Then the targets of
 issue 7: kitchen median under 5 s, median motion query under 20 ms. (bench_geometry.py measures
 collision checks per second and the validity check against bare pybullet.)
 Exit status 1 when a target is missed or a run fails.
@@ -24,6 +27,7 @@ within the time limit; `--two-obstacles` also plans the two-obstacle scene, with
 from __future__ import annotations
 
 import argparse
+import math
 import statistics
 import sys
 import tempfile
@@ -46,6 +50,7 @@ TWO_OBSTACLES_LIMIT = 30.0    # seconds
 def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=None, planner: str | None = None) -> dict:
     """`folders(seed)`, when given, is the folder to plan for each seed (a generated scene)."""
     times, cpu, samples, query_times, checks = [], [], [], [], []
+    tilts, ratios, worst_ratios = [], [], []
     solved = valid = straight = 0
     failures = []
     for seed in range(seeds):
@@ -71,6 +76,12 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=Non
             continue
         solved += 1
         report = validate_geometry(geometry.scene, solution.plan)
+        lengths = report.paths
+        if lengths.max_tilt is not None:
+            tilts.append(math.degrees(lengths.max_tilt.tilt))
+        if lengths.ratio is not None:
+            ratios.append(lengths.ratio)
+            worst_ratios.append(lengths.worst_ratio or 1.0)
         if report.valid:
             valid += 1
         else:
@@ -81,7 +92,9 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=Non
             "samples": statistics.median(samples),
             "queries": len(query_times), "straight": straight,
             "query_median": statistics.median(query_times) if query_times else 0.0,
-            "checks": statistics.median(checks), "failures": failures}
+            "checks": statistics.median(checks), "failures": failures,
+            "max_tilt": max(tilts, default=0.0), "hand_ratio": statistics.median(ratios) if ratios else 0.0,
+            "worst_ratio": max(worst_ratios, default=0.0)}
 
 
 def percentile(values, q: float) -> float:
@@ -184,12 +197,13 @@ def main(argv=None) -> int:
     names = [n for n in args.examples.split(",") if (ROOT / "examples" / n / "scene.json").is_file()]
     print(f"robot examples, {args.seeds} seeds each, algorithm {args.algorithm}, time limit {args.time_limit:g} s")
     header = (f"{'example':<16}{'solved':>8}{'valid':>7}{'median s':>10}{'worst s':>9}{'samples':>9}"
-              f"{'queries':>9}{'OMPL':>6}{'query ms':>10}{'checks':>9}")
+              f"{'queries':>9}{'OMPL':>6}{'query ms':>10}{'checks':>9}{'max tilt':>10}{'hand ratio':>12}")
     print(header)
     results, ok = _table(names, lambda name: run(name, args.seeds, args.time_limit, args.algorithm), lambda r: (
         f"{r['example']:<16}{r['solved']:>5}/{r['runs']:<2}{r['valid']:>7}{r['median']:>10.2f}{r['worst']:>9.2f}"
         f"{r['samples']:>9.0f}{r['queries']:>9}{r['queries'] - r['straight']:>6}"
-        f"{1000 * r['query_median']:>10.1f}{r['checks']:>9.0f}"))
+        f"{1000 * r['query_median']:>10.1f}{r['checks']:>9.0f}{r['max_tilt']:>9.1f}d"
+        f"{r['hand_ratio']:>6.2f} ({r['worst_ratio']:.1f})"))
     kitchen = next((r for r in results if r["example"] == "kitchen"), None)
     if kitchen is not None:
         met = kitchen["median"] < KITCHEN_MEDIAN

@@ -27,7 +27,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
 from ..lang.errors import UsageError
-from . import paths
+from . import paths, upright
 from .optimise import DESCRIPTIONS as OPTIMISERS
 from .world import Conf, World
 
@@ -217,12 +217,13 @@ class MotionPlanner:
              resolution: float | None = None) -> tuple[Conf, ...] | None:
         """A collision-free path start -> goal in the world as it is now, or None; its segments
         checked at `resolution` (default: the settings'), the sampling planner's at the settings'.
+        A held object with a keep_upright bound stays within it (upright.constrained).
 
         The world is left as it was. Start and goal must be within the joint limits."""
         w = self.world
         begin, checks0 = time.perf_counter(), w.checker.checks
         with w.saved():
-            free = w.checker.compile()
+            free = upright.constrained(w, w.checker.compile())
             result = self._plan(free, tuple(start), tuple(goal), resolution or self.settings.resolution)
         path, planner, status, optimisation = result
         self.queries.append(MotionQuery(planner, time.perf_counter() - begin, w.checker.checks - checks0,
@@ -236,7 +237,8 @@ class MotionPlanner:
         from .trajectory import best_timing
         w = self.world
         with w.saved():
-            trajectory = best_timing(w, w.checker.compile(), path, attachment, self.settings.resolution, walk_kept)
+            free = upright.constrained(w, w.checker.compile())
+            trajectory = best_timing(w, free, path, attachment, self.settings.resolution, walk_kept)
         if trajectory is None:
             return None
         last = self.queries[-1] if self.queries else None

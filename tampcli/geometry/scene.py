@@ -48,6 +48,7 @@ class Body:
     mass: float = 0.0                          # kg; 0 for fixed bodies
     color: Rgba | None = None
     loc: Loc | None = loc_field()
+    keep_upright: float | None = None          # rad: the largest tilt while carried (upright.py); None: any
 
 
 @dataclass(frozen=True, slots=True)

@@ -305,7 +305,7 @@ def _robot(rep: Reporter, node: Node, names: _Names, files: UrdfFiles) -> RobotS
 
 
 BODY_FIELDS = ("name", "box", "cylinder", "urdf", "scale", "pose", "color")
-MOVABLE_FIELDS = ("name", "box", "cylinder", "urdf", "mass", "pose", "color")
+MOVABLE_FIELDS = ("name", "box", "cylinder", "urdf", "mass", "pose", "color", "keep_upright")
 
 
 def _body(rep, node: Node, index: int, names: _Names, files: UrdfFiles, movable: bool) -> Body | None:
@@ -317,9 +317,20 @@ def _body(rep, node: Node, index: int, names: _Names, files: UrdfFiles, movable:
     mass = f.number("mass", 0.1, positive=True) if movable else 0.0
     pose = _pose(rep, node.value.get("pose"), f"the pose of {what}")
     color = _color(rep, f, what)
+    upright = _keep_upright(rep, f, what) if movable else None
     if name is None or shape is None:
         return names.fail(name)
-    return Body(name, shape, pose, movable, mass, color, loc=node.loc)
+    return Body(name, shape, pose, movable, mass, color, loc=node.loc, keep_upright=upright)
+
+
+def _keep_upright(rep: Reporter, f: Fields, what: str) -> float | None:
+    """`keep_upright`: degrees from 0 to 180 (180 allows any tilt), read as radians."""
+    degrees = f.number("keep_upright", minimum=0)
+    if degrees is not None and degrees > 180:
+        rep.error(f.loc("keep_upright"), f"field 'keep_upright' of {what} must be at most 180 degrees, not {degrees:g}",
+                  expected="the largest tilt from upright while carried, in degrees from 0 to 180")
+        return None
+    return None if degrees is None else math.radians(degrees)
 
 
 def _top_face(body: Body) -> tuple[Pose, tuple[float, float]] | None:

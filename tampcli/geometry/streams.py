@@ -27,7 +27,7 @@ from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 
-from . import paths
+from . import paths, upright
 from .approach import Approach, plan_approach
 from .execution import motion_value
 from .checks import bounding_box, boxes_apart, trajectory_pose_free
@@ -158,6 +158,8 @@ class GeometricStreams:
                 # after the first call, random seeds only: the start configuration gives the first answer again
                 approach = plan_approach(w, self._ik, obj, pose, grasp, rng, self.settings.motion.resolution,
                                          include_start=not found and failures == 0)
+            if approach is not None and not self._upright(approach):
+                approach = None
             key = None if approach is None else tuple(round(v, 3) for v in approach.approach_conf)
             if approach is None or key in found:      # the solver found nothing new: a failure too
                 failures += 1
@@ -166,6 +168,13 @@ class GeometricStreams:
                 failures = 0
                 found.add(key)
                 yield approach.approach_conf, approach
+
+    def _upright(self, approach: Approach) -> bool:
+        """Whether the approach's carrying ways keep the object within its keep_upright bound,
+        walked as `tamp validate` walks them."""
+        res = self.settings.motion.resolution
+        return all(upright.first_tilt(self.world, t, res) is None
+                   for holding in (False, True) for t in approach.executed(holding) if t.attachment is not None)
 
     def _motion(self, q1: Conf, q2: Conf, poses: dict, attachment=None) -> Iterator[Trajectory | None]:
         """The planner's path, timed, and kept only if `tamp validate`'s walk of the timed motion

@@ -12,7 +12,11 @@ put them at each moment, checking
 * the joint limits, and the velocity and acceleration limits (`check_limits`);
 * that each motion starts where the one before ended (the first at the scene's start);
 * that the hand closes on an object where the object is, carries it in the grasp it closed
-  with, and lets go of it at the pose the plan says, resting on a surface.
+  with, and lets go of it at the pose the plan says, resting on a surface;
+* that a carried object with a `keep_upright` bound stays within it (geometry/upright.py).
+
+The report also gives each motion's joint-space and hand path lengths and the carried object's
+largest tilt (geometry/path_stats.py).
 
 The object being picked is an obstacle while the empty hand goes down to it, and the placed one
 while the empty hand leaves it, as in the streams' own approach checks (approach.py): a grasp
@@ -29,9 +33,11 @@ from pathlib import Path
 from ..geometry import paths
 from ..geometry.checks import first_collision, timed_samples
 from ..geometry.execution import Segment, execution, is_robot_plan
+from ..geometry.path_stats import PlanLengths, measure
 from ..geometry.placements import is_on
 from ..geometry.poses import Pose
 from ..geometry.trajectory import Trajectory, check_limits
+from ..geometry.upright import first_tilt
 from ..plan import Plan
 from .report import Failure
 
@@ -52,6 +58,7 @@ KINDS = {
     "grasp": "the hand does not hold the object where the plan says",
     "place": "the object is not released where the plan places it",
     "support": "a placed object rests on no surface",
+    "upright": "a carried object tilts beyond its keep_upright bound",
     "timeline": "the plan's motions do not make one timeline",
 }
 
@@ -107,6 +114,7 @@ class GeometryReport:
     checked: Checked
     resolution: float                     # rad between checked configurations
     scene: str | None = None              # where the scene came from, for the reader
+    paths: PlanLengths | None = None      # the motions' lengths and carried tilts
 
     @property
     def valid(self) -> bool:
@@ -121,11 +129,17 @@ class GeometryReport:
                 f"{c.interpolated} interpolated configurations checked at {self.resolution:g} rad: {verdict}")
 
     def render(self) -> str:
-        return "\n".join([self.summary, *(f"  {f.message}" for f in self.failures)])
+        return "\n".join([self.summary, *self.path_lines(), *(f"  {f.message}" for f in self.failures)])
+
+    def path_lines(self) -> list[str]:
+        return [self.paths.summary] if self.paths is not None and self.paths.motions else []
 
     def to_json(self) -> dict:
-        return {"valid": self.valid, "resolution": self.resolution, "scene": self.scene,
-                "checked": self.checked.to_json(), "failures": [f.to_json() for f in self.failures]}
+        out = {"valid": self.valid, "resolution": self.resolution, "scene": self.scene,
+               "checked": self.checked.to_json(), "failures": [f.to_json() for f in self.failures]}
+        if self.paths is not None:
+            out["paths"] = self.paths.to_json()
+        return out
 
 
 # --------------------------------------------------------------------------- the check
@@ -146,7 +160,7 @@ def validate_geometry(scene, plan: Plan, resolution: float = DEFAULT_RESOLUTION,
         for segment in segments:
             walk.segment(segment)
     return GeometryReport(tuple(walk.failures), Checked(len(segments), walk.samples, walk.interpolated),
-                          resolution, scene_origin)
+                          resolution, scene_origin, PlanLengths(tuple(walk.lengths)))
 
 
 def validate_executed(scene, plan: Plan, steps: Sequence[dict], resolution: float = DEFAULT_RESOLUTION, *,
@@ -187,7 +201,7 @@ def validate_executed(scene, plan: Plan, steps: Sequence[dict], resolution: floa
                            record.get("holding"))
             walk.segment(segment)
     return GeometryReport(tuple(walk.failures), Checked(len(segments), walk.samples, walk.interpolated),
-                          resolution, scene_origin)
+                          resolution, scene_origin, PlanLengths(tuple(walk.lengths)))
 
 
 def _first_start(segments: Sequence[Segment], step: int) -> float:
@@ -208,6 +222,7 @@ class _Walk:
         self.max_velocity = [j.max_velocity for j in world.joints]
         self.max_acceleration = [j.max_acceleration for j in world.joints]
         self.robot_prefix = world.scene.robot.name + "/"
+        self.lengths = []                 # path_stats.MotionLengths of each segment
 
     def stood(self, poses: dict[str, Pose], holding: str | None) -> None:
         """The objects where they truly stood as a step began, the hand holding `holding`."""
@@ -234,6 +249,7 @@ class _Walk:
         elif seg.released is not None:
             self._open(seg)
         self._carried(seg)
+        self._upright(seg)
         self._collisions(seg)       # before the limits: a waypoint in the table breaks both, the contact says more
         self._limits(seg)
         self.previous = seg
@@ -305,6 +321,16 @@ class _Walk:
         elif own.link != held.link or _offset(own.object_in_link, held.object_in_link):
             self.fail(seg, "grasp", f"the {seg.kind} carries {held.body} in another grasp than the hand "
                                     f"closed with ({_offset(own.object_in_link, held.object_in_link) or own.link})")
+
+    def _upright(self, seg: Segment):
+        """The held object within its keep_upright bound, at the samples the collision walk takes."""
+        carried = replace(seg.trajectory, attachment=self.held)
+        self.lengths.append(measure(self.world, carried, seg.step, seg.kind, self.resolution))
+        found = first_tilt(self.world, carried, self.resolution)
+        if found is not None:
+            self.fail(seg, "upright", f"{self.held.body} tilts {math.degrees(found.angle):.1f} deg from upright, "
+                                      f"beyond its keep_upright bound of {math.degrees(found.bound):g} deg",
+                      seg.start_time + found.time - seg.trajectory.times[0])
 
     def _limits(self, seg: Segment):
         traj, w = seg.trajectory, self.world
@@ -453,6 +479,7 @@ class RobotRunReport:
         lines = [self.headline, *(f.render() for f in self.symbolic.failures)]
         if self.geometry is not None:
             lines.append("  " + self.geometry.summary)
+            lines.extend("  " + line for line in self.geometry.path_lines())
             lines.extend(f"  {f.message}" for f in self.geometry.failures)
         elif self.note:
             lines.append("  " + self.note)
