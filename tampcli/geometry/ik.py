@@ -4,9 +4,15 @@ pybullet's solver starts from the arm's current configuration and may stop short
 joint limits or land in a collision, so a solution is only returned after it is clipped to the
 limits, checked by forward kinematics (the tool within `POSITION_TOLERANCE` and
 `ANGLE_TOLERANCE` of the target) and, unless asked otherwise, found collision-free.
+
+The seeds after the given ones are drawn around a configuration to stay near (the given seed,
+else the start), each wider than the one before, rather than anywhere within the limits: the
+solver lands near its seed, and answers in one arm posture make motions between them short
+where a random seed's elbow-flipped answer sends the hand around the arm.
 """
 from __future__ import annotations
 
+import math
 import random
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
@@ -21,6 +27,9 @@ ANGLE_TOLERANCE = 5e-3        # rad
 @dataclass(frozen=True, slots=True)
 class IkSettings:
     seeds: int = 12               # starting configurations tried: the given one, the start, then random
+    spread: float | None = 0.25   # rad: the first random seed's spread about the configuration to stay
+                                  # near, growing by as much per seed; None: uniform within the limits
+    candidates: int = 2           # answers found before the nearest to that configuration is given
     refinements: int = 4          # solver restarts from its own last answer, per seed
     iterations: int = 100         # pybullet's maxNumIterations per call
     residual: float = 1e-6        # pybullet's residualThreshold
@@ -81,13 +90,20 @@ class InverseKinematics:
             yield tuple(first)
         if include_start:
             yield w.start_conf
+        spread, near = self.settings.spread, tuple(first) if first is not None else w.start_conf
+        k = 0
         while True:
-            yield tuple(rng.uniform(j.lower, j.upper) for j in w.joints)
+            k += 1
+            if spread is None:
+                yield tuple(rng.uniform(j.lower, j.upper) for j in w.joints)
+            else:
+                yield tuple(_near(rng, v, spread * k, j.lower, j.upper) for v, j in zip(near, w.joints))
 
     def solutions(self, tool_pose: Pose, rng: random.Random, seed: Sequence[float] | None = None,
                   collision_free: bool = True, limit: int | None = None,
                   include_start: bool = True) -> Iterator[Conf]:
-        """Verified configurations placing the tool at `tool_pose`, one per successful seed.
+        """Verified configurations placing the tool at `tool_pose`, one per successful seed;
+        without a given seed, in batches of `candidates`, each nearest to the start first.
 
         The world's objects and held object are as the caller set them; the arm is put back after
         each solution. `limit` caps the seeds tried (default: the settings' `seeds`). The start
@@ -97,7 +113,11 @@ class InverseKinematics:
         w = self.world
         link_target = tool_pose * self._link_of_tool
         tries = limit if limit is not None else self.settings.seeds
+        near = tuple(seed) if seed is not None else w.start_conf
+        # from a given seed the first answer is near it already; otherwise the nearest of a few
+        batch = 1 if seed is not None else self.settings.candidates
         free: Callable | None = None
+        found: list[Conf] = []
         for _, start in zip(range(tries), self.seeds(rng, seed, include_start)):
             with w.saved():
                 q = self._attempt(link_target, start)
@@ -105,9 +125,21 @@ class InverseKinematics:
                     free = free or w.checker.compile()
                     q = q if free(q) else None
             if q is not None:
-                yield q
+                found.append(q)
+            if len(found) >= batch:
+                found.sort(key=lambda c: math.dist(c, near))
+                yield from found
+                found = []
+        yield from sorted(found, key=lambda c: math.dist(c, near))
 
     def solve(self, tool_pose: Pose, rng: random.Random, seed: Sequence[float] | None = None,
               collision_free: bool = True, limit: int | None = None) -> Conf | None:
         """The first verified configuration, or None after every seed failed."""
         return next(self.solutions(tool_pose, rng, seed, collision_free, limit), None)
+
+
+def _near(rng: random.Random, value: float, spread: float, lower: float, upper: float) -> float:
+    """A joint value about `value`; a draw past the limits is redrawn anywhere within them (not
+    clipped: seeds piled on a limit would find the same answers)."""
+    x = rng.gauss(value, spread)
+    return x if lower <= x <= upper else rng.uniform(lower, upper)

@@ -85,3 +85,51 @@ def test_unreachable_pose_gives_none(world):
     from tampcli.geometry.poses import Pose
     ik = InverseKinematics(world)
     assert ik.solve(Pose.translation(3.0, 0.0, 1.0), random.Random(0)) is None
+
+
+def hand_path(world, a, b) -> float:
+    """How far the tool travels along the straight joint-space motion a -> b (m)."""
+    from tampcli.geometry import paths
+    return paths.path_length([world.tool_pose(q).position for q in paths.segment(a, b)])
+
+
+def grasp_targets(world, name, count):
+    rng = random.Random(5)
+    body, pose = world.scene.body(name), world.pose(name)
+    return [g.tool_pose(pose) for g, _ in zip(sample_grasps(name, body.shape, world.scene.robot.gripper, rng),
+                                               range(count))]
+
+
+def test_ik_seeded_from_the_current_configuration_moves_the_hand_less(world):
+    """From where the arm holds the box, the cup's grasps: the answers seeded from there are
+    reached with a shorter hand path than answers from random seeds."""
+    from tampcli.geometry.ik import IkSettings
+    anywhere = InverseKinematics(world, IkSettings(spread=None, candidates=1))
+    current = InverseKinematics(world).solve(grasp_targets(world, "box", 1)[0], random.Random(0))
+    seeded, random_seeded = [], []        # the hand's way beyond the straight distance (m)
+    start = world.tool_pose(current).position
+    for k, target in enumerate(grasp_targets(world, "cup", 4)):
+        near = InverseKinematics(world).solve(target, random.Random(k), seed=current)
+        far = next(anywhere.solutions(target, random.Random(k), include_start=False), None)
+        straight = math.dist(start, target.position)
+        if near is not None and far is not None:
+            seeded.append(hand_path(world, current, near) - straight)
+            random_seeded.append(hand_path(world, current, far) - straight)
+    assert len(seeded) >= 3
+    assert sum(seeded) < 0.5 * sum(random_seeded), (seeded, random_seeded)
+
+
+def test_ik_answers_without_a_seed_stay_near_the_start(world):
+    """Seeds drawn about the start, the nearest of two answers first: the answers lie nearer the
+    start in joint space, and the hand reaches them on a shorter path, than from uniform seeds."""
+    from tampcli.geometry import paths
+    from tampcli.geometry.ik import IkSettings
+    targets = grasp_targets(world, "cup", 4) + grasp_targets(world, "box", 4)
+    results = {}
+    for label, settings in (("near", IkSettings()), ("uniform", IkSettings(spread=None, candidates=1))):
+        ik, rng = InverseKinematics(world, settings), random.Random(3)
+        answers = [q for t in targets for q, _ in zip(ik.solutions(t, rng, include_start=False), range(2))]
+        results[label] = (sum(paths.distance(q, world.start_conf) for q in answers) / len(answers),
+                          sum(hand_path(world, world.start_conf, q) for q in answers) / len(answers))
+    assert results["near"][0] < results["uniform"][0], results
+    assert results["near"][1] < results["uniform"][1], results
