@@ -22,6 +22,7 @@ parameters each planner declares (`declared_parameters`, optimise/parameters.py)
 from __future__ import annotations
 
 import math
+import random
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
@@ -51,6 +52,7 @@ DESCRIPTIONS = {
 BROKEN = {
     "aorrtc": "constructing it makes the interpreter crash at exit (ompl 2.0.1's bindings)",
 }
+DEFAULT_PLANNER = "rrtconnect"
 _seeded = False
 
 
@@ -129,10 +131,11 @@ def planner_class(name: str):
 
 @dataclass(frozen=True, slots=True)
 class MotionSettings:
-    planner: str = "rrtconnect"
+    planner: str = DEFAULT_PLANNER
     resolution: float = paths.DEFAULT_RESOLUTION   # rad between checked configurations
     time_limit: float = 2.0                         # seconds per query
-    simplify: bool = True                           # shortcut the solution (paths.shortcut)
+    simplify: bool = True                           # shortcut the solution (paths.shortcut, _cut_corners)
+    corner_cuts: int = 40                           # random shortcuts tried inside the segments
     optimize: bool = False                          # let optimizing planners use the whole time limit
     smooth: str | None = None                       # an optimiser (optimise/) refining the planner's path
     waypoints: int = 32                             # an optimised trajectory's free configurations
@@ -187,7 +190,9 @@ class MotionPlanner:
         if not _seeded:     # OMPL's seed only takes effect before its first sampler exists
             ou.RNG.setSeed(self.seed)
             _seeded = True
-        self._cls = planner_class(self.settings.planner)
+        # an optimiser's queries under a tilt bound fall back on the default sampling planner
+        self._sampler = self.settings.planner.lower() if self._optimiser is None else DEFAULT_PLANNER
+        self._cls = planner_class(self._sampler)
         n = len(self.world.joints)
         space = ob.RealVectorStateSpace(n)
         bounds = ob.RealVectorBounds(n)
@@ -258,6 +263,11 @@ class MotionPlanner:
         if self._optimiser is not None:
             result = self._optimise(self._optimiser, free, start, goal, None, {}, self._options)
             report = {**result.to_json(), "status": result.status}
+            if not result.solved and upright.bound_of(self.world, self.world.attachment) is not None:
+                # the optimisers' costs know nothing of a tilt bound: the sampling planner keeps it
+                path, name, status = self._sample(free, start, goal, res)
+                if path is not None:
+                    return path, name, f"{status} ({self._optimiser} {result.status} under keep_upright)", None
             if not result.solved:
                 self._failed_ends.add((start, goal))
                 return None, self._optimiser, result.status, report
@@ -308,7 +318,7 @@ class MotionPlanner:
         ss.setStateValidityChecker(valid)
         ss.setStartAndGoalStates(self._state(start), self._state(goal))
         status = ss.solve(self.settings.time_limit)
-        name = self.settings.planner.lower()
+        name = self._sampler
         kind = status.getStatus()
         if kind != self._ob.PlannerStatus.EXACT_SOLUTION:
             return None, name, status.asString().lower()
@@ -320,8 +330,30 @@ class MotionPlanner:
             return None, name, "path failed verification"
         if self.settings.simplify:
             path = paths.shortcut(free, path, res)
+            path = _cut_corners(free, path, res, random.Random(self.seed + len(self.queries)),
+                                self.settings.corner_cuts)
         return tuple(path), name, "exact"
 
 
 def _always_valid(state) -> bool:
     return True
+
+
+def _cut_corners(free, path: list[Conf], res: float, rng: random.Random, tries: int) -> list[Conf]:
+    """The path with random shortcuts between points inside its segments: the waypoint
+    shortcut (paths.shortcut) keeps every corner of a sampling planner's zigzag, which the
+    hand follows around the arm; a straight free segment from inside one segment to inside a
+    later one removes the corners between."""
+    for _ in range(tries):
+        if len(path) < 3:
+            break
+        i, j = sorted(rng.sample(range(len(path) - 1), 2))
+        u, v = rng.random(), rng.random()
+        a = tuple(x + (y - x) * u for x, y in zip(path[i], path[i + 1]))
+        b = tuple(x + (y - x) * v for x, y in zip(path[j], path[j + 1]))
+        around = paths.path_length([a, *path[i + 1:j + 1], b])
+        # a cut passes closer to the obstacles than the planner's segments (it is chosen for being
+        # short): it is checked twice as finely, so the timed motion's samples do not graze them
+        if math.dist(a, b) < around - 1e-6 and paths.segment_free(free, a, b, res / 2):
+            path = [*path[:i + 1], a, b, *path[j + 1:]]
+    return path

@@ -91,3 +91,18 @@ def test_every_exposed_planner_solves_a_query(make_world):
 def test_unknown_planner_is_a_usage_error(world):
     with pytest.raises(UsageError, match="did you mean 'rrtconnect'"):
         MotionPlanner(world, MotionSettings(planner="rrtconect"))
+
+
+def test_corner_cuts_shorten_the_sampled_path_and_keep_it_free(wall_world):
+    """Around the wall, the waypoint shortcut alone leaves the planner's zigzag corners; the
+    random shortcuts inside its segments make the paths shorter, still free at every sample."""
+    free = wall_world.checker.compile()
+    lengths = {}
+    for cuts in (0, 40):
+        mp = MotionPlanner(wall_world, MotionSettings(corner_cuts=cuts, time_limit=5.0), seed=1)
+        found = [mp.plan(LEFT, RIGHT) for _ in range(4)]
+        assert all(p is not None and p[0] == LEFT and p[-1] == RIGHT for p in found)
+        with wall_world.saved():
+            assert all(paths.first_collision(free, p) is None for p in found)
+        lengths[cuts] = sum(paths.path_length(p) for p in found)
+    assert lengths[40] < 0.8 * lengths[0], lengths
