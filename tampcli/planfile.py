@@ -110,6 +110,13 @@ def parse_plan_text(text: str, name: str = "<plan>") -> PlanFile:
         loc = Loc(name, number, line.index("(") + 1)
         steps.append((time, len(steps), PlanStep(words[0], tuple(words[1:])), loc))
     if values:
+        # a value is written after the first step using it: the later steps naming it get it too
+        known: dict[str, dict] = {}
+        for i, (_, _, step, _) in enumerate(steps):
+            known.update(values.get(i, {}))
+            reused = {a: known[a] for a in step.args if a in known and a not in values.get(i, {})}
+            if reused:
+                values[i] = {**values.get(i, {}), **reused}
         steps = [(t, i, PlanStep(step.action, step.args, step.cost, values.get(i)), loc) for t, i, step, loc in steps]
     steps.sort(key=lambda s: (s[0], s[1]))
     unit = kind is None or kind.strip().lower() != "general cost"

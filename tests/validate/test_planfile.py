@@ -60,3 +60,17 @@ def test_binary_file_is_refused_with_its_name(tmp_path):
     path.write_bytes(b"(a)\n\x00\x01\x02")
     with pytest.raises(SourceError, match="sas_plan.1:2:1"):
         read_plan_file(path)
+
+
+def test_a_value_written_once_reaches_every_step_that_names_it():
+    """`tamp plan` writes a value after the first step using it: a place and a later pick of the
+    same approach both get its motion back."""
+    text = ("(place cup p8 g1 q15 t29)\n"
+            '; value t29 = {"value": {"type": "approach"}, "stream": "inverse-kinematics"}\n'
+            '; value p8 = {"value": {"xyz": [0, 0, 0]}, "stream": "sample-pose"}\n'
+            "(move-free q15 t31 q8)\n"
+            "(pick cup p8 g1 q15 t29)\n")
+    steps = parse_plan_text(text).plan.steps
+    assert set(steps[0].values) == {"t29", "p8"}
+    assert steps[1].values is None
+    assert steps[2].values == steps[0].values
