@@ -51,7 +51,7 @@ def plan_with_streams(domain: str, problem: str | None, output: PlanOutput, *, a
                           memory_limit=memory_limit, sampler_source=sampler_source)
     geometry_statistics = getattr(_geometry(task), "statistics", None)
     if callable(geometry_statistics):
-        solution.statistics.update(geometry_statistics())
+        solution.statistics.update(geometry_statistics(solution.plan))
     text = solution.report(explain)
     notes = [(text, solution.plan is None)] if text else []
     s = solution.statistics
@@ -153,6 +153,12 @@ def _statistics(solution) -> list[tuple[str, str]]:
                                        f"{s['motion_queries_solved']} solved; median "
                                        f"{1000 * s['motion_query_median_s']:.1f} ms, {s['motion_planner']})"))
         rows.append(("collision checks", str(s["collision_checks"])))
+    if "plan_hand_path" in s:
+        ratio = f" (ratio {s['plan_hand_path_ratio']:.2f})" if "plan_hand_path_ratio" in s else ""
+        tilt = (f", max carried tilt {s['plan_max_carried_tilt_deg']:.1f} deg"
+                if "plan_max_carried_tilt_deg" in s else "")
+        rows.append(("paths", f"joint {s['plan_joint_path']:.2f} rad, hand {s['plan_hand_path']:.2f} m for "
+                              f"{s['plan_hand_straight']:.2f} m straight{ratio}{tilt}"))
     if solution.plan is not None:
         rows.append(("plan length", str(len(solution.plan))))
         rows.append(("plan cost", f"{solution.plan.cost:g}"))

@@ -29,11 +29,12 @@ from pathlib import Path
 
 from . import paths, upright
 from .approach import Approach, plan_approach
-from .execution import motion_value
+from .execution import is_robot_plan, motion_value
 from .checks import bounding_box, boxes_apart, trajectory_pose_free
 from .grasps import APPROACH_DISTANCE, Grasp, sample_grasps
 from .ik import IkSettings, InverseKinematics
 from .motion import MotionPlanner, MotionSettings, check_planner
+from .path_stats import plan_lengths
 from .placements import MAX_FAILURES, is_on, sample_placements
 from .poses import Pose
 from .scene import Scene
@@ -253,13 +254,17 @@ class GeometricStreams:
         """A motion's cost: its joint-space length (optimistically the straight line)."""
         return paths.distance(q1, q2)
 
-    def statistics(self) -> dict:
+    def statistics(self, plan=None) -> dict:
         """What the geometry did in this run: motion queries (and how long the median took),
-        configurations checked for collision."""
+        configurations checked for collision; with the plan found, its motions' joint-space and
+        hand path lengths and largest carried tilt (path_stats.py)."""
         if self._world is None:
             return {}
         queries = self._planner.queries
         times = sorted(q.seconds for q in queries)
+        lengths = {}
+        if plan is not None and is_robot_plan(plan):
+            lengths = plan_lengths(self._world, plan, self.settings.motion.resolution).statistics()
         return {
             "motion_queries": len(queries),
             "motion_queries_solved": sum(1 for q in queries if q.solved),
@@ -269,6 +274,7 @@ class GeometricStreams:
                                                               if self.settings.motion.smooth else ""),
             "motion_queries_optimised": sum(1 for q in queries if q.optimisation is not None),
             "collision_checks": self._world.checker.checks,
+            **lengths,
         }
 
     @staticmethod

@@ -327,9 +327,9 @@ class _Walk:
         carried = replace(seg.trajectory, attachment=self.held)
         self.lengths.append(measure(self.world, carried, seg.step, seg.kind, self.resolution))
         found = first_tilt(self.world, carried, self.resolution)
-        if found is not None:
-            self.fail(seg, "upright", f"{self.held.body} tilts {math.degrees(found.angle):.1f} deg from upright, "
-                                      f"beyond its keep_upright bound of {math.degrees(found.bound):g} deg",
+        if found is not None:     # at the first sample beyond the bound, saying how far it goes
+            self.fail(seg, "upright", f"{self.held.body} tilts up to {math.degrees(self.lengths[-1].tilt):.1f} deg "
+                                      f"from upright, beyond its keep_upright bound of {math.degrees(found.bound):g} deg",
                       seg.start_time + found.time - seg.trajectory.times[0])
 
     def _limits(self, seg: Segment):

@@ -127,29 +127,30 @@ def test_tamp_validate_prints_the_geometry_line(kitchen_run, run):
 FIXED = {"table", "counter", "pedestal"}
 
 
-def colliding_waypoint(scene, run, number):
-    """(sample index, configuration, body): a move's sample with the arm bent down into a fixed body,
-    found with the world (the plan differs from run to run, so every inner sample is tried)."""
-    seg = next(s for s in execution(run.plan) if s.step == number)
-    positions = seg.trajectory.positions
+def colliding_waypoint(scene, run):
+    """(step, sample index, configuration, body): a move-free's sample with the arm bent down into
+    a fixed body, found with the world (the plan differs from run to run, so every move-free and
+    every inner sample is tried: an arm leaning back bends into nothing)."""
+    moves = [i for i, s in enumerate(run.plan.steps, 1) if s.action == "move-free"]
     with World(scene) as world:
-        for sample in range(1, len(positions) - 1):
-            q = list(positions[sample])
-            for k in range(1, 100):
-                bent = list(q)
-                bent[1] = min(world.upper[1], q[1] + 0.02 * k)       # shoulder forward
-                bent[3] = max(world.lower[3], q[3] - 0.02 * k)       # elbow down
-                contacts = world.checker.contacts(bent)
-                for c in contacts:
-                    fixed = {c.a, c.b} & FIXED
-                    if fixed:
-                        return sample, bent, fixed.pop()
+        for number in moves:
+            seg = next(s for s in execution(run.plan) if s.step == number)
+            positions = seg.trajectory.positions
+            for sample in range(1, len(positions) - 1):
+                q = list(positions[sample])
+                for k in range(1, 100):
+                    bent = list(q)
+                    bent[1] = min(world.upper[1], q[1] + 0.02 * k)       # shoulder forward
+                    bent[3] = max(world.lower[3], q[3] - 0.02 * k)       # elbow down
+                    for c in world.checker.contacts(bent):
+                        fixed = {c.a, c.b} & FIXED
+                        if fixed:
+                            return number, sample, bent, fixed.pop()
     raise AssertionError("no bend of the arm reaches a fixed body")
 
 
 def test_a_waypoint_in_the_table_is_a_collision_naming_both_bodies(run, scene):
-    number = step_index(run, "move-free")
-    sample, bent, body = colliding_waypoint(scene, run, number)
+    number, sample, bent, body = colliding_waypoint(scene, run)
 
     def push(value):
         value["positions"][sample] = bent
@@ -178,8 +179,7 @@ def test_a_robot_plan_file_is_validated_with_its_geometry_in_the_scene_beside_th
     code, out = invoke("validate", *files, tmp_path / "plan.txt")
     assert code == exitcodes.SUCCESS, out
     assert out.splitlines()[1].startswith(f"  geometry: {len(execution(run.plan))} segments, ")
-    number = step_index(run, "move-free")
-    sample, bent, body = colliding_waypoint(scene, run, number)
+    number, sample, bent, body = colliding_waypoint(scene, run)
 
     def push(value):
         value["positions"][sample] = bent
@@ -316,3 +316,58 @@ def test_without_any_scene_the_geometry_is_not_checked(run, tmp_path):
     assert report.valid and report.geometry is None
     assert report.render() == "run.mcap: valid\n  geometry: not checked: the run has no scene attachment"
     assert report.to_json()["geometry"]["checked"] is False
+
+
+# --------------------------------------------------------------------------- keep_upright
+
+def with_bound(scene, name, degrees):
+    """The scene with `name`'s keep_upright bound set (None: no bound)."""
+    import math
+    bound = None if degrees is None else math.radians(degrees)
+    return replace(scene, movable=tuple(replace(b, keep_upright=bound) if b.name == name else b
+                                        for b in scene.movable))
+
+
+def tipped_carry(run):
+    """The plan with a middle sample of its first carrying move bent at the wrist (the carried
+    object leans about 45 degrees there), the step's number and the object it carries."""
+    number = step_index(run, "move-holding")
+    seg = next(s for s in execution(run.plan) if s.step == number)
+
+    def tip(value):
+        middle = len(value["positions"]) // 2
+        value["positions"][middle][5] += 0.8
+    return corrupt(run, number, tip), number, seg.holding
+
+
+def test_a_carried_object_tilted_beyond_its_bound_is_named_with_its_tilt(run, scene):
+    plan, number, carried = tipped_carry(run)
+    report = validate_geometry(with_bound(scene, carried, 15), plan)
+    tilted = failures_of(report, "upright")
+    assert [f.step for f in tilted] == [number], report.render()
+    found = re.search(rf"{carried} tilts up to (\d+\.\d) deg from upright, beyond its keep_upright bound of 15 deg",
+                      tilted[0].detail)
+    assert found and float(found.group(1)) > 30, tilted[0].detail
+    assert tilted[0].message.startswith(f"step {number} ")
+    assert report.to_json()["failures"][0]["kind"] in {f.kind for f in report.failures}
+
+
+def test_without_the_bound_the_tilt_is_no_failure_but_is_reported(run, scene):
+    plan, number, carried = tipped_carry(run)
+    report = validate_geometry(with_bound(scene, carried, None), plan)
+    assert not failures_of(report, "upright"), report.render()
+    worst = report.paths.max_tilt
+    assert worst.carried == carried and worst.step == number and worst.tilt > 0.3
+    assert "max carried tilt" in report.render()
+
+
+def test_the_report_gives_joint_and_hand_path_lengths(run, scene):
+    report = validate_geometry(scene, run.plan)
+    lengths = report.paths
+    assert len(lengths.motions) == report.checked.segments
+    for m in lengths.motions:
+        assert m.hand >= m.straight - 1e-9 and m.joint >= 0     # no path is shorter than the straight line
+    assert lengths.ratio >= 1.0
+    doc = report.to_json()["paths"]
+    assert doc["plan_hand_path"] == pytest.approx(lengths.hand, abs=1e-3)
+    assert len(doc["motions"]) == len(lengths.motions)
