@@ -328,20 +328,37 @@ def with_bound(scene, name, degrees):
                                         for b in scene.movable))
 
 
-def tipped_carry(run):
-    """The plan with a middle sample of its first carrying move bent at the wrist (the carried
-    object leans about 45 degrees there), the step's number and the object it carries."""
+def tipped_carry(run, scene):
+    """The plan with a middle sample of its first carrying move bent at a joint of the wrist or
+    the elbow, the one that tilts the carried object most there (which it is depends on the
+    grasp), the step's number and the object it carries."""
+    from tampcli.geometry.upright import hanging_up, tilt_of
     number = step_index(run, "move-holding")
     seg = next(s for s in execution(run.plan) if s.step == number)
+    middle = len(seg.trajectory.positions) // 2
+    q = seg.trajectory.positions[middle]
+    with World(scene) as world:
+        up = hanging_up(world, seg.attachment)
+
+        def bent(bend):
+            joint, by = bend
+            out = list(q)
+            out[joint] = min(max(out[joint] + by, world.lower[joint]), world.upper[joint])
+            return out
+
+        def tilt(bend):
+            return tilt_of(world.link_pose(world.ee_link, bent(bend)).orientation, up)
+        most = max(((j, d) for j in (3, 4, 5) for d in (-0.8, 0.8)), key=tilt)
+        assert tilt(most) > 0.5
+        tipped = bent(most)
 
     def tip(value):
-        middle = len(value["positions"]) // 2
-        value["positions"][middle][5] += 0.8
+        value["positions"][middle] = tipped
     return corrupt(run, number, tip), number, seg.holding
 
 
 def test_a_carried_object_tilted_beyond_its_bound_is_named_with_its_tilt(run, scene):
-    plan, number, carried = tipped_carry(run)
+    plan, number, carried = tipped_carry(run, scene)
     report = validate_geometry(with_bound(scene, carried, 15), plan)
     tilted = failures_of(report, "upright")
     assert [f.step for f in tilted] == [number], report.render()
@@ -353,7 +370,7 @@ def test_a_carried_object_tilted_beyond_its_bound_is_named_with_its_tilt(run, sc
 
 
 def test_without_the_bound_the_tilt_is_no_failure_but_is_reported(run, scene):
-    plan, number, carried = tipped_carry(run)
+    plan, number, carried = tipped_carry(run, scene)
     report = validate_geometry(with_bound(scene, carried, None), plan)
     assert not failures_of(report, "upright"), report.render()
     worst = report.paths.max_tilt
