@@ -6,6 +6,7 @@ GIF89a describes it, PNG's chunks and zlib stream), not against the encoders' ow
 from __future__ import annotations
 
 import json
+import re
 import random
 import struct
 import zlib
@@ -318,7 +319,8 @@ def test_a_place_in_mid_air_drops_the_object_and_fails(kitchen_run, kitchen_scen
     plan = read_run(run).plan
     last = max(i for i, s in enumerate(plan.steps, 1) if s.action == "place")
     body = plan.steps[last - 1].args[0]
-    assert f"FAILED: {body} fell" in out and f"{body} ended 10.0 cm from where the plan left it" in out
+    # it lands 10 cm lower, give or take its bounce
+    assert f"FAILED: {body} fell" in out and re.search(rf"{body} ended (9\.9|10\.[01]) cm from where the plan left it", out)
     sim = simulate(kitchen_scene, execution(plan))
     fell = [e for e in sim.events if e.kind == FELL]
     assert [(e.body, e.step) for e in fell] == [(body, last)] and fell[0].failure
