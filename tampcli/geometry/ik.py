@@ -8,7 +8,9 @@ limits, checked by forward kinematics (the tool within `POSITION_TOLERANCE` and
 The seeds after the given ones are drawn around a configuration to stay near (the given seed,
 else the start), each wider than the one before, rather than anywhere within the limits: the
 solver lands near its seed, and answers in one arm posture make motions between them short
-where a random seed's elbow-flipped answer sends the hand around the arm.
+where a random seed's elbow-flipped answer sends the hand around the arm. A caller asking for
+another answer than the start's gets seeds from anywhere (answers near the start would be
+near-copies of the first, failing as it did), the nearer of two first.
 """
 from __future__ import annotations
 
@@ -91,6 +93,8 @@ class InverseKinematics:
         if include_start:
             yield w.start_conf
         spread, near = self.settings.spread, tuple(first) if first is not None else w.start_conf
+        if first is None and not include_start:
+            spread = None         # the caller wants another answer than the start's: look anywhere
         k = 0
         while True:
             k += 1

@@ -120,16 +120,18 @@ def test_ik_seeded_from_the_current_configuration_moves_the_hand_less(world):
 
 
 def test_ik_answers_without_a_seed_stay_near_the_start(world):
-    """Seeds drawn about the start, the nearest of two answers first: the answers lie nearer the
-    start in joint space, and the hand reaches them on a shorter path, than from uniform seeds."""
+    """Seeds drawn about the start, the nearer of two answers first: the first answers lie no
+    farther from the start in joint space than the start seed's own, nearer in sum."""
     from tampcli.geometry import paths
     from tampcli.geometry.ik import IkSettings
     targets = grasp_targets(world, "cup", 4) + grasp_targets(world, "box", 4)
-    results = {}
-    for label, settings in (("near", IkSettings()), ("uniform", IkSettings(spread=None, candidates=1))):
-        ik, rng = InverseKinematics(world, settings), random.Random(3)
-        answers = [q for t in targets for q, _ in zip(ik.solutions(t, rng, include_start=False), range(2))]
-        results[label] = (sum(paths.distance(q, world.start_conf) for q in answers) / len(answers),
-                          sum(hand_path(world, world.start_conf, q) for q in answers) / len(answers))
-    assert results["near"][0] < results["uniform"][0], results
-    assert results["near"][1] < results["uniform"][1], results
+    near = InverseKinematics(world)
+    start_only = InverseKinematics(world, IkSettings(spread=None, candidates=1))
+    pairs = []
+    for t in targets:
+        a, b = near.solve(t, random.Random(3)), start_only.solve(t, random.Random(3))
+        if a is not None and b is not None:
+            pairs.append((paths.distance(a, world.start_conf), paths.distance(b, world.start_conf)))
+    assert len(pairs) >= 6
+    assert all(a <= b + 1e-9 for a, b in pairs), pairs
+    assert sum(a for a, _ in pairs) < sum(b for _, b in pairs), pairs
