@@ -248,6 +248,8 @@ class MotionPlanner:
             return None
         last = self.queries[-1] if self.queries else None
         info = {"planner": last.planner if last else "given"}
+        if last is not None and self._optimiser is not None and last.planner not in (self._optimiser, "direct"):
+            info["instead_of"] = self._optimiser      # it failed under a keep_upright bound (_plan)
         if last is not None and last.optimisation is not None:
             info.update((k, v) for k, v in last.optimisation.items() if k != "status")
         info["timing"] = trajectory.motion["timing"]
