@@ -28,13 +28,14 @@ from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 
-from . import paths
+from . import paths, upright
 from .approach import Approach, plan_approach
-from .execution import motion_value
+from .execution import is_robot_plan, motion_value
 from .checks import bounding_box, boxes_apart, trajectory_pose_free
 from .grasps import APPROACH_DISTANCE, Grasp, sample_grasps
 from .ik import IkSettings, InverseKinematics
 from .motion import MotionPlanner, MotionSettings, check_planner
+from .path_stats import plan_lengths
 from .placements import MAX_FAILURES, is_on, sample_placements, surface_at
 from .poses import Pose
 from .scene import Scene
@@ -180,6 +181,8 @@ class GeometricStreams:
                 # after the first call, random seeds only: the start configuration gives the first answer again
                 approach = plan_approach(w, self._ik, obj, pose, grasp, rng, self.settings.motion.resolution,
                                          include_start=not found and failures == 0)
+            if approach is not None and not self._upright(approach):
+                approach = None
             key = None if approach is None else tuple(round(v, 3) for v in approach.approach_conf)
             if approach is None or key in found:      # the solver found nothing new: a failure too
                 failures += 1
@@ -188,6 +191,13 @@ class GeometricStreams:
                 failures = 0
                 found.add(key)
                 yield approach.approach_conf, approach
+
+    def _upright(self, approach: Approach) -> bool:
+        """Whether the approach's carrying ways keep the object within its keep_upright bound,
+        walked as `tamp validate` walks them."""
+        res = self.settings.motion.resolution
+        return all(upright.first_tilt(self.world, t, res) is None
+                   for holding in (False, True) for t in approach.executed(holding) if t.attachment is not None)
 
     def _motion(self, q1: Conf, q2: Conf, poses: dict, attachment=None) -> Iterator[Trajectory | None]:
         """The planner's path, timed, and kept only if `tamp validate`'s walk of the timed motion
@@ -266,13 +276,17 @@ class GeometricStreams:
         """A motion's cost: its joint-space length (optimistically the straight line)."""
         return paths.distance(q1, q2)
 
-    def statistics(self) -> dict:
+    def statistics(self, plan=None) -> dict:
         """What the geometry did in this run: motion queries (and how long the median took),
-        configurations checked for collision."""
+        configurations checked for collision; with the plan found, its motions' joint-space and
+        hand path lengths and largest carried tilt (path_stats.py)."""
         if self._world is None:
             return {}
         queries = self._planner.queries
         times = sorted(q.seconds for q in queries)
+        lengths = {}
+        if plan is not None and is_robot_plan(plan):
+            lengths = plan_lengths(self._world, plan, self.settings.motion.resolution).statistics()
         return {
             "motion_queries": len(queries),
             "motion_queries_solved": sum(1 for q in queries if q.solved),
@@ -282,6 +296,7 @@ class GeometricStreams:
                                                               if self.settings.motion.smooth else ""),
             "motion_queries_optimised": sum(1 for q in queries if q.optimisation is not None),
             "collision_checks": self._world.checker.checks,
+            **lengths,
         }
 
     @staticmethod

@@ -85,3 +85,53 @@ def test_unreachable_pose_gives_none(world):
     from tampcli.geometry.poses import Pose
     ik = InverseKinematics(world)
     assert ik.solve(Pose.translation(3.0, 0.0, 1.0), random.Random(0)) is None
+
+
+def hand_path(world, a, b) -> float:
+    """How far the tool travels along the straight joint-space motion a -> b (m)."""
+    from tampcli.geometry import paths
+    return paths.path_length([world.tool_pose(q).position for q in paths.segment(a, b)])
+
+
+def grasp_targets(world, name, count):
+    rng = random.Random(5)
+    body, pose = world.scene.body(name), world.pose(name)
+    return [g.tool_pose(pose) for g, _ in zip(sample_grasps(name, body.shape, world.scene.robot.gripper, rng),
+                                               range(count))]
+
+
+def test_ik_seeded_from_the_current_configuration_moves_the_hand_less(world):
+    """From where the arm holds the box, the cup's grasps: the answers seeded from there are
+    reached with a shorter hand path than answers from random seeds."""
+    from tampcli.geometry.ik import IkSettings
+    anywhere = InverseKinematics(world, IkSettings(spread=None, candidates=1))
+    current = InverseKinematics(world).solve(grasp_targets(world, "box", 1)[0], random.Random(0))
+    seeded, random_seeded = [], []        # the hand's way beyond the straight distance (m)
+    start = world.tool_pose(current).position
+    for k, target in enumerate(grasp_targets(world, "cup", 4)):
+        near = InverseKinematics(world).solve(target, random.Random(k), seed=current)
+        far = next(anywhere.solutions(target, random.Random(k), include_start=False), None)
+        straight = math.dist(start, target.position)
+        if near is not None and far is not None:
+            seeded.append(hand_path(world, current, near) - straight)
+            random_seeded.append(hand_path(world, current, far) - straight)
+    assert len(seeded) >= 3
+    assert sum(seeded) < 0.5 * sum(random_seeded), (seeded, random_seeded)
+
+
+def test_ik_answers_without_a_seed_stay_near_the_start(world):
+    """Seeds drawn about the start, the nearer of two answers first: the first answers lie no
+    farther from the start in joint space than the start seed's own, nearer in sum."""
+    from tampcli.geometry import paths
+    from tampcli.geometry.ik import IkSettings
+    targets = grasp_targets(world, "cup", 4) + grasp_targets(world, "box", 4)
+    near = InverseKinematics(world)
+    start_only = InverseKinematics(world, IkSettings(spread=None, candidates=1))
+    pairs = []
+    for t in targets:
+        a, b = near.solve(t, random.Random(3)), start_only.solve(t, random.Random(3))
+        if a is not None and b is not None:
+            pairs.append((paths.distance(a, world.start_conf), paths.distance(b, world.start_conf)))
+    assert len(pairs) >= 6
+    assert all(a <= b + 1e-9 for a, b in pairs), pairs
+    assert sum(a for a, _ in pairs) < sum(b for _, b in pairs), pairs

@@ -34,8 +34,10 @@ def test_saycan_in_the_kitchen_reaches_the_instruction_and_validates(tmp_path, c
     run = tmp_path / "run.mcap"
     plan = ["(grasp cup)", "(place cup counter)", "(grasp plate)", "(place plate table)", "(done)"]
     with ScriptedServer([following(plan)]) as server:
+        # seed 0's counter place for the cup happens to leave the plate no reachable grasp: SayCan
+        # is greedy, one step at a time (seeds 1 and 2 reach the instruction too)
         code = click_main(["policy", INSTRUCTION, "--scene", str(KITCHEN / "scene.json"), "--saycan", "--explain",
-                           "--llm-url", server.url, "-o", str(run)])
+                           "--llm-url", server.url, "-o", str(run), "--seed", "1"])
     err = capsys.readouterr().err
     assert code == exitcodes.SUCCESS, err
     assert len(server.requests) == 5

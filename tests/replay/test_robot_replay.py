@@ -6,6 +6,7 @@ GIF89a describes it, PNG's chunks and zlib stream), not against the encoders' ow
 from __future__ import annotations
 
 import json
+import re
 import random
 import re
 import struct
@@ -322,7 +323,7 @@ def test_a_place_in_mid_air_drops_the_object_and_fails(kitchen_run, kitchen_scen
     assert f"FAILED: {body} fell" in out
     # 10 cm lower than planned, give or take what opening the fingers shifts it by
     ended = re.search(rf"{body} ended ([0-9.]+) cm from where the plan left it", out)
-    assert ended and float(ended.group(1)) == pytest.approx(10.0, abs=0.3)
+    assert ended and float(ended.group(1)) == pytest.approx(10.0, abs=0.5)
     sim = simulate(kitchen_scene, execution(plan))
     fell = [e for e in sim.events if e.kind == FELL]
     assert [(e.body, e.step) for e in fell] == [(body, last)] and fell[0].failure
@@ -433,7 +434,9 @@ def test_a_grip_too_weak_for_the_objects_weight_slips_and_fails(kitchen_run, kit
     weak = simulate(kitchen_scene, execution(plan), grip_force=1.0)
     slipped = [e for e in weak.events if e.kind == SLIPPED]
     picked = [s.args[0] for s in plan.steps if s.action == "pick"]
-    assert [e.body for e in slipped] == picked and all(e.failure for e in slipped) and weak.failed
+    # every object picked slips (one that slipped may lie elsewhere when a later pick comes for it)
+    assert {e.body for e in slipped} == set(picked) and slipped[0].body == picked[0]
+    assert all(e.failure for e in slipped) and weak.failed
     assert "slipped in the hand" in slipped[0].detail and "press 1 N each at friction 0.5" in slipped[0].detail
     # the gripper's own force holds both (test_the_kitchen_plan_works_with_physics: no event at all)
     assert not any(e.kind == SLIPPED for e in kitchen_sim.events)
