@@ -1,6 +1,7 @@
 """Acting under uncertainty (issue 23): `tamp execute`'s strategies against the noise models.
 
     python benchmarks/bench_execute.py [--trials N] [--examples a,b] [--levels all|target|S:P,...] [--time-limit S]
+                                       [--grid SIGMAS:SLIPS] [--strategies a,b]
                                        [--out results.jsonl] [--table results.jsonl]
 
 For each robot example (kitchen, blocked, clean-and-cook), each noise level (pose sigma 0, 5 mm,
@@ -9,13 +10,18 @@ and each strategy, N trials (seeds 0..N-1, the same seeds for every strategy) ar
 this process as `tamp execute` runs them. The yaw sigma is 5 rad per metre of pose sigma (1 cm:
 0.05 rad). One JSON line per cell goes to --out: successes, replans per trial, seconds per trial,
 and why the failed trials failed. `--table FILE` prints the markdown table of docs/performance.md
-from such a file (mean and median seconds per trial; added: the mean over open loop's). Then the target of the issue: with replanning, at least 95 % success at 1 cm and
-slip 0.1 on every example, where open loop is lower. Exit status 1 when the target is missed.
+from such a file (mean and median seconds per trial; added: the mean over open loop's).
+`--grid 0.005,0.01,0.02:0,0.1` runs every pose sigma with every slip (the target level first)
+and prints, besides, one row per example and level with a column per strategy: successes and
+their 95 % Wilson interval. Then the target of the issue: with replanning, at least 95 %
+success at 1 cm and slip 0.1 on every example, where open loop is lower. Exit status 1 when the
+target is missed.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import statistics
 import sys
 from collections import Counter
@@ -34,6 +40,7 @@ LEVELS = ((0.0, 0.0), (0.005, 0.0), (0.01, 0.0), (0.02, 0.0), (0.0, 0.1), (0.0, 
 TARGET_LEVEL = (0.01, 0.1)
 TARGET_SUCCESS = 0.95
 YAW_PER_METRE = 5.0
+WILSON_Z = 1.96             # the normal quantile of a 95 % interval
 TIME_LIMIT = 10.0           # s per planner call (blocked plans in about 7 s on a quiet machine: give it more)
 
 
@@ -68,6 +75,43 @@ def table(lines: list[dict]) -> str:
     return "\n".join(rows)
 
 
+def wilson(successes: int, trials: int, z: float = WILSON_Z) -> tuple[float, float]:
+    """The Wilson score interval of a success rate (it stays inside [0, 1] at 0/n and n/n)."""
+    rate = successes / trials
+    centre = (rate + z * z / (2 * trials)) / (1 + z * z / trials)
+    half = z * math.sqrt(rate * (1 - rate) / trials + z * z / (4 * trials * trials)) / (1 + z * z / trials)
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def grid_table(lines: list[dict]) -> str:
+    """One row per example and level, one column per strategy: successes and their 95 % interval."""
+    strategies = [s for s in STRATEGIES if any(r["strategy"] == s for r in lines)]
+    rows = ["| example | pose sigma | slip | " + " | ".join(strategies) + " |",
+            "|---|---:|---:|" + "---:|" * len(strategies)]
+    levels = list(dict.fromkeys((r["example"], r["sigma"], r["slip"]) for r in lines))
+    for example, sigma, slip in sorted(levels, key=lambda k: (EXAMPLES.index(k[0]) if k[0] in EXAMPLES else 99,
+                                                                k[2], k[1])):
+        cells = []
+        for strategy in strategies:
+            at = [r for r in lines if (r["example"], r["sigma"], r["slip"], r["strategy"]) ==
+                  (example, sigma, slip, strategy)]
+            if not at:
+                cells.append("")
+                continue
+            k, n = sum(r["successes"] for r in at), sum(r["trials"] for r in at)
+            lo, hi = wilson(k, n)
+            cells.append(f"{k}/{n} ({lo:.0%}-{hi:.0%})")
+        rows.append(f"| {example} | {sigma * 1000:g} mm | {slip:g} | " + " | ".join(cells) + " |")
+    return "\n".join(rows)
+
+
+def grid_levels(text: str) -> tuple[tuple[float, float], ...]:
+    """`SIGMAS:SLIPS` (each comma-separated): every pair, the target level first."""
+    sigmas, slips = text.split(":")
+    pairs = [(float(a), float(b)) for b in slips.split(",") for a in sigmas.split(",")]
+    return tuple(sorted(pairs, key=lambda pair: pair != TARGET_LEVEL))
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", type=int, default=100)
@@ -75,20 +119,26 @@ def main() -> int:
     parser.add_argument("--time-limit", type=float, default=TIME_LIMIT, help="seconds per planner call")
     parser.add_argument("--levels", default="all",
                         help="all; target (1 cm with slip 0.1 only); or SIGMA:SLIP pairs, comma-separated")
+    parser.add_argument("--grid", default=None, metavar="SIGMAS:SLIPS",
+                        help="every pose sigma with every slip, e.g. 0.005,0.01,0.02:0,0.1 (instead of --levels)")
+    parser.add_argument("--strategies", default=",".join(STRATEGIES), help="the strategies to run, comma-separated")
     parser.add_argument("--out", default=None, help="append one JSON line per cell to this file")
     parser.add_argument("--table", default=None, help="print the table of a results file and check the target")
     args = parser.parse_args()
+    unknown = set(args.strategies.split(",")) - set(STRATEGIES)
+    if unknown:
+        parser.error(f"unknown strategies {', '.join(sorted(unknown))}: choose from {', '.join(STRATEGIES)}")
     if args.table:
         lines = [json.loads(line) for line in Path(args.table).read_text().splitlines() if line.strip()]
     else:
         lines = []
-        levels = {"all": LEVELS, "target": (TARGET_LEVEL,)}.get(args.levels) or tuple(
-            tuple(float(x) for x in pair.split(":")) for pair in args.levels.split(","))
+        levels = grid_levels(args.grid) if args.grid else {"all": LEVELS, "target": (TARGET_LEVEL,)}.get(
+            args.levels) or tuple(tuple(float(x) for x in pair.split(":")) for pair in args.levels.split(","))
         for example in args.examples.split(","):
             folder = ROOT / "examples" / example
             task = load_task(folder / "domain.pddl", folder / "problem.pddl")
             for sigma, slip in levels:
-                for strategy in STRATEGIES:
+                for strategy in args.strategies.split(","):
                     row = {"example": example, **cell(task, strategy, sigma, slip, args.trials, args.time_limit)}
                     lines.append(row)
                     print(json.dumps(row), flush=True)
@@ -96,6 +146,8 @@ def main() -> int:
                         with open(args.out, "a") as f:
                             f.write(json.dumps(row) + "\n")
     print(table(lines))
+    print()
+    print(grid_table(lines))
     missed = []
     for example in sorted({r["example"] for r in lines}):
         at = {r["strategy"]: r for r in lines if r["example"] == example and (r["sigma"], r["slip"]) == TARGET_LEVEL}
