@@ -65,6 +65,8 @@ class Sigma(click.ParamType):
 @click.argument("problem", type=click.Path(exists=True, dir_okay=False), required=False)
 @click.option("--pose-noise", type=Sigma(), default="0", help="Sigma of the observed poses: metres (x, y)[,radians (yaw)].")
 @click.option("--grasp-noise", type=Sigma(), default="0", help="Sigma of where the object sits in the hand: metres[,radians].")
+@click.option("--look-noise", type=Sigma(), default=None, help="Sigma of a closer look (resense, or the domain's "
+              "look action): metres[,radians] (default a fifth of --pose-noise).")
 @click.option("--slip", type=click.FloatRange(0, 1), default=0.0, metavar="P", help="Probability that a grasp fails.")
 @click.option("--disturb", is_flag=True, help="Someone moves an object once per trial, at a random step.")
 @click.option("--strategy", type=click.Choice(list(STRATEGIES)), default=DEFAULT_STRATEGY, help="When to replan.")
@@ -82,7 +84,7 @@ class Sigma(click.ParamType):
 @click.option("--streams", default=None, type=click.Path(exists=True, dir_okay=False), metavar="FILE.py",
               help="With a run file: the stream code to replan with (a run file never decides what code runs).")
 @click.option("--motion-planner", default=None, metavar="NAME", help="The motion streams' planner (as `tamp plan`).")
-def command(domain, problem, pose_noise, grasp_noise, slip, disturb, strategy, max_replans, seed, trials, as_json,
+def command(domain, problem, pose_noise, grasp_noise, look_noise, slip, disturb, strategy, max_replans, seed, trials, as_json,
             run_file, algorithm, planner, time_limit, max_samples, streams, motion_planner) -> int:
     import json
 
@@ -113,7 +115,8 @@ def command(domain, problem, pose_noise, grasp_noise, slip, disturb, strategy, m
         raise UsageError(f"{domain}: tamp execute runs robot problems, whose stream module has GEOMETRY "
                          "(tampcli.geometry.streams.GeometricStreams); this one has none")
     configure_geometry(task, {"motion_planner": motion_planner}, seed)
-    noise = NoiseModel(pose_noise[0], pose_noise[1], grasp_noise[0], grasp_noise[1], slip, disturb)
+    noise = NoiseModel(pose_noise[0], pose_noise[1], grasp_noise[0], grasp_noise[1], slip, disturb,
+                       *(look_noise or (None, None)))
     options = {k: v for k, v in dict(algorithm=algorithm, planner=planner, time_limit=time_limit,
                                      max_samples=max_samples).items() if v is not None}
     inputs = {}

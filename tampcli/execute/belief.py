@@ -178,7 +178,6 @@ def task_from_belief(base, belief: Belief, knowledge: Knowledge, scene):
         values[gname] = grasp
         believed.add(gname)
         init += [("grasp", obj, gname), ("at-grasp", obj, gname)]
-    init += sorted(belief.symbolic)
     known = set(initial_values) | believed
     reused = knowledge.certified_facts(base.streams, known)
     for fact in reused:
@@ -192,6 +191,9 @@ def task_from_belief(base, belief: Belief, knowledge: Knowledge, scene):
     for n, v in initial_values.items():
         if n in objects and n not in values and not n.startswith(START_POSE):
             values[n] = v
+    # a fact naming a value the task no longer has (a look at a pose since retired, or left) is gone with it
+    constants = {c.name for c in base.domain.constants}
+    init += [f for f in sorted(belief.symbolic) if all(a in objects or a in constants for a in f[1:])]
     seen, atoms = set(), []
     for fact in init:
         if fact not in seen:

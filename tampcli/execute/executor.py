@@ -2,11 +2,12 @@
 
 One trial: a fresh physics world (the replay engine's `Session`) holds the truth; the robot sees
 it through the noise models (noise.py) and plans on what it sees with the same planner and
-options as `tamp plan`. Each step's motions run in physics; then the monitor (monitor.py)
-compares what should hold with what the simulator shows, and the strategy (strategies.py)
-decides whether to replan from the state as seen (belief.py), up to `max_replans` times. A
-trial succeeds when the goal holds in the simulator at the end and every object stands upright
-on a surface.
+options as `tamp plan`, with geometric streams of the trial's own (`planning_world`: the stream
+module's GEOMETRY is never changed). Each step's motions run in physics (a look the domain
+declares, looks.py, sees instead); then the monitor (monitor.py) compares what should hold
+with what the simulator shows, and the strategy (strategies.py) decides whether to replan from
+the state as seen (belief.py), up to `max_replans` times. A trial succeeds when the goal holds
+in the simulator at the end and every object stands upright on a surface.
 """
 from __future__ import annotations
 
@@ -18,6 +19,7 @@ from dataclasses import dataclass, field, replace
 from ..plan import Plan
 from . import monitor
 from .belief import GEOMETRIC, START_POSE, Belief, Knowledge, after, supports, task_from_belief
+from .looks import LOOK_ACTION, look_action, renamed
 from .noise import NoiseModel, disturbed_pose, grasp_offset, observe, slips
 from .strategies import DEFAULT_STRATEGY, STRATEGIES
 
@@ -103,26 +105,35 @@ class Executor:
         self.geometry = task.code.module.GEOMETRY
         self.scene = self.geometry.scene
         self.strategy = STRATEGIES[options.strategy]
+        self.look = look_action(task.domain)            # the domain's own look, if it declares one
 
     def trial(self, seed: int) -> Trial:
         from ..replay.simulation import Session
 
         started = time.perf_counter()
         result = Trial(seed, self.strategy.name)
+        task, geometry = self.planning_world(seed)
         session = Session(self.scene)
-        self.geometry.scene = self._planning_scene()
-        self.geometry.configure(seed=seed)
         try:
-            _TrialRun(self, session, random.Random(seed), seed, result).run()
+            _TrialRun(self, task, geometry, session, random.Random(seed), seed, result).run()
             session.run([], settle=END_SETTLE)
             result.success, result.outcome = self._verdict(session, result)
             result.frames, result.segments, result.events = session.frames, session.segments, session.events()
         finally:
             session.close()
-            self.geometry.scene = self.scene
-            self.geometry.close()
+            geometry.close()
         result.seconds = time.perf_counter() - started
         return result
+
+    def planning_world(self, seed: int):
+        """(task, geometric streams) for one trial's planner: streams of their own, seeded by the
+        trial, on the planning scene, with the task's code bound to them; the stream module's
+        GEOMETRY is left as it is. Code that is not GEOMETRY's own method (a wrapper, a function
+        of the module) runs as it is."""
+        from ..geometry.streams import GeometricStreams
+
+        geometry = GeometricStreams(self._planning_scene(), replace(self.geometry.settings, seed=seed))
+        return replace(self.task, code=rebound(self.task.code, self.geometry, geometry)), geometry
 
     def _planning_scene(self):
         """The scene the planner samples placements in: the surfaces shrunk by the noise's margin."""
@@ -157,6 +168,15 @@ class Executor:
         return True, "the goal holds in the simulator"
 
 
+def rebound(code, shared, own):
+    """`code` (a task's CodeBindings) with every method of `shared` replaced by the same method of `own`."""
+    def table(bindings: dict) -> dict:
+        return {name: replace(c, target=getattr(own, c.target.__name__))
+                if getattr(c.target, "__self__", None) is shared else c for name, c in bindings.items()}
+    return replace(code, streams=table(code.streams), functions=table(code.functions),
+                   predicates=table(code.predicates))
+
+
 def goal_holds(task) -> bool:
     """Whether the goal of `task` holds in its initial state."""
     from ..streams.engine import Run, StreamOptions
@@ -169,8 +189,9 @@ def goal_holds(task) -> bool:
 class _TrialRun:
     """The state of one trial while it runs."""
 
-    def __init__(self, executor: Executor, session, rng: random.Random, seed: int, result: Trial):
+    def __init__(self, executor: Executor, task, geometry, session, rng: random.Random, seed: int, result: Trial):
         self.ex, self.session, self.rng, self.seed, self.result = executor, session, rng, seed, result
+        self.task, self.geometry = task, geometry       # the trial's own (Executor.planning_world)
         self.noise = executor.options.noise
         self.knowledge = Knowledge()
         self.values: dict = {}
@@ -192,7 +213,7 @@ class _TrialRun:
         free = [n for n in world.movable if n != self.session.holding]
         for _ in range(SIGHTING_TRIES):
             seen = {n: observe(world.pose(n), self.noise, self.rng) for n in free}
-            if all(self.ex.geometry.test_cfree_pose_pose(a, seen[a], b, seen[b])
+            if all(self.geometry.test_cfree_pose_pose(a, seen[a], b, seen[b])
                    for i, a in enumerate(free) for b in free[i + 1:]):
                 break
         return seen
@@ -204,7 +225,7 @@ class _TrialRun:
     # ------------------------------------------------------------------ the loop
     def run(self) -> None:
         ex, result = self.ex, self.result
-        base = ex.task
+        base = self.task
         world = self.session.world
         seen = self._seen()
         symbolic = frozenset((a.predicate, *a.args) for a in base.problem.init
@@ -268,7 +289,7 @@ class _TrialRun:
             if disturb_at == index:
                 self._disturb(index)
             if ex.strategy.look and step.action == "pick":
-                looked = self._look(step.args[0], belief, index)
+                looked = self._look(step.args[0], belief, index - 1)
                 if looked is not None:
                     return looked
             mine = [replace(s, step=index) for s in segments if s.step == k]
@@ -278,7 +299,14 @@ class _TrialRun:
             session.run(mine, settle=STEP_SETTLE)
             result.steps[-1].end = session.clock
             result.executed.append(step)
-            belief = after(belief, ex.task.domain, step.action, step.args, self.values.__getitem__)
+            belief = after(belief, self.task.domain, step.action, step.args, self.values.__getitem__)
+            if ex.look is not None and step.action == LOOK_ACTION:
+                looked = self._look(step.args[0], belief, index)
+                if looked is not None:
+                    belief, divergences = looked
+                    if ex.strategy.replans(divergences):
+                        return belief, divergences
+                    result.divergences += divergences
             seen = self._seen()
             self._observation(f"after step {index}", seen, belief)
             picking = any(s.grasped is not None for s in mine)
@@ -295,25 +323,28 @@ class _TrialRun:
 
     def _task_seen(self, belief: Belief, seen: dict):
         now = Belief({n: (f"now-{n}", p) for n, p in seen.items()}, belief.held, belief.conf, belief.symbolic)
-        return task_from_belief(self.ex.task, now, Knowledge(), self.ex.scene)[0]
+        return task_from_belief(self.task, now, Knowledge(), self.ex.scene)[0]
 
-    def _look(self, obj: str, belief: Belief, index: int):
-        """The resense strategy's look before a pick: a belief that the closer look contradicts is replaced."""
+    def _look(self, obj: str, belief: Belief, step: int):
+        """A closer look at `obj` after `step` executed steps (the resense strategy's before a pick,
+        or the domain's look): a belief that it contradicts is replaced; (belief, [divergence]) or None."""
         world = self.session.world
         if obj not in belief.poses or obj == self.session.holding:
             return None
         looked = observe(world.pose(obj), self.noise.looking(), self.rng)
         name, believed = belief.poses[obj]
         d = math.dist(looked.position[:2], believed.position[:2])
-        self.result.observations.append({"event": "look", "time": self.session.clock, "object": obj,
-                                         "pose": looked, "offset": d, "symbolic": belief.symbolic,
+        self.result.observations.append({"event": "look", "time": self.session.clock, "object": obj, "after_step": step,
+                                         "pose": looked, "believed": believed, "offset": d, "symbolic": belief.symbolic,
                                          "held": belief.held})
         if d <= monitor.LOOK_TOLERANCE:
             return None
         self.knowledge.retire(name)
         new = belief.copy()
-        new.poses[obj] = (self._fresh(obj), looked)
-        return new, [monitor.Divergence(index - 1, self.session.clock, monitor.LOOKED, obj,
+        fresh = self._fresh(obj)
+        new.poses[obj] = (fresh, looked)
+        new.symbolic = renamed(belief.symbolic, name, fresh)     # what a look found holds of what it sees
+        return new, [monitor.Divergence(step, self.session.clock, monitor.LOOKED, obj,
                                         f"a closer look sees {obj} {d * 100:.1f} cm from where it was believed")]
 
     def _disturb(self, index: int) -> None:
@@ -365,11 +396,11 @@ class _TrialRun:
 
         ex, result = self.ex, self.result
         retired = sorted(self.knowledge.retired)
-        task, reused = task_from_belief(ex.task, belief, self.knowledge, ex.scene)
+        task, reused = task_from_belief(self.task, belief, self.knowledge, ex.scene)
         self.values = {n: v.value for n, v in task.values.by_name.items()}
         if recorded is not None:
             result.plans.append(recorded)
-            self.knowledge.learn(recorded, self.ex.geometry.from_json)
+            self.knowledge.learn(recorded, self.geometry.from_json)
             self.values.update(self.knowledge.values)
             return recorded
         options = dict(ex.options.planner)
@@ -383,7 +414,7 @@ class _TrialRun:
         if plan is None:
             return None
         result.plans.append(plan)
-        self.knowledge.learn(plan, self.ex.geometry.from_json)
+        self.knowledge.learn(plan, self.geometry.from_json)
         self.values.update(self.knowledge.values)
         return plan
 

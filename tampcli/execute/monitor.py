@@ -18,7 +18,7 @@ from .noise import NoiseModel
 
 POSE_TOLERANCE = 0.01            # m: the least distance that counts as moved
 ANGLE_TOLERANCE = 0.2            # rad: the least turn about the vertical that counts as moved
-LOOK_TOLERANCE = 0.005           # m: a look this far from the belief replaces it (the resense strategy)
+LOOK_TOLERANCE = 0.005           # m: a closer look this far from the belief replaces it
 GATE_SIGMAS = 3.0
 
 MISSED, DROPPED, UNEXPECTED, FELL, TIPPED, MOVED, LOOKED, GOAL = (

@@ -6,6 +6,8 @@
 * grasp noise: as the hand closes, the object settles in it shifted (x, y) and turned (yaw).
 * slip: a grasp fails with probability P (the hand closes and lifts without the object).
 * disturbance: once, at a random step, someone else moves a free object across its surface.
+* look noise: a closer look (the resense strategy's, or a look the domain declares, looks.py)
+  sees with sigma look_sigma and look_angle_sigma; by default LOOK_FACTOR of the pose noise.
 
 Each trial draws from one `random.Random`, so a seed fixes everything that happens in it.
 """
@@ -20,7 +22,7 @@ from ..geometry.poses import Pose, quat_from_axis_angle, quat_multiply
 DISTURB_DISTANCE = (0.05, 0.12)     # m: how far a disturbed object is pushed
 DISTURB_TRIES = 30                  # pushes tried before the disturbance gives up (no free spot)
 DISTURB_CLEARANCE = 0.01            # m between a pushed object and the others
-LOOK_FACTOR = 0.2                   # a look (the resense strategy) sees with this fraction of the pose noise
+LOOK_FACTOR = 0.2                   # a look sees with this fraction of the pose noise, unless told its own
 
 
 @dataclass(frozen=True)
@@ -31,14 +33,19 @@ class NoiseModel:
     grasp_angle_sigma: float = 0.0  # rad, how it turns there
     slip: float = 0.0               # probability that a grasp fails
     disturb: bool = False           # someone moves an object once per trial
+    look_sigma: float | None = None         # m, of a closer look (None: LOOK_FACTOR of pose_sigma)
+    look_angle_sigma: float | None = None   # rad, of a closer look (None: LOOK_FACTOR of angle_sigma)
 
     def to_json(self) -> dict:
+        look = self.looking()
         return {"pose_sigma": self.pose_sigma, "angle_sigma": self.angle_sigma, "grasp_sigma": self.grasp_sigma,
-                "grasp_angle_sigma": self.grasp_angle_sigma, "slip": self.slip, "disturb": self.disturb}
+                "grasp_angle_sigma": self.grasp_angle_sigma, "slip": self.slip, "disturb": self.disturb,
+                "look_sigma": look.pose_sigma, "look_angle_sigma": look.angle_sigma}
 
     def looking(self) -> NoiseModel:
-        """The noise of a closer look (the resense strategy's)."""
-        return NoiseModel(self.pose_sigma * LOOK_FACTOR, self.angle_sigma * LOOK_FACTOR)
+        """The noise of a closer look."""
+        return NoiseModel(self.pose_sigma * LOOK_FACTOR if self.look_sigma is None else self.look_sigma,
+                          self.angle_sigma * LOOK_FACTOR if self.look_angle_sigma is None else self.look_angle_sigma)
 
 
 def turned(pose: Pose, dx: float, dy: float, yaw: float) -> Pose:

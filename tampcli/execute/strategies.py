@@ -5,8 +5,11 @@
   goal false at the end of the plan).
 * replan-on-divergence: also when the world differs from the belief before anything failed
   (an object seen away from where it should be).
-* resense: as replan-on-divergence, and before every pick a closer look at the object (with a
-  fraction of the pose noise, noise.LOOK_FACTOR) replaces the belief when it differs.
+* resense: as replan-on-divergence, and before every pick a closer look at the object (with the
+  look noise, by default a fraction of the pose noise) replaces the belief when it differs.
+
+A domain may declare its own look (looks.py): the planner then plans the looks, and each
+strategy acts on what they see as on any divergence.
 """
 from __future__ import annotations
 

@@ -144,12 +144,87 @@ def test_what_the_robot_sees_never_puts_two_objects_into_each_other():
     blocked = KITCHEN.parent / "blocked"
     task = load_task(blocked / "domain.pddl", blocked / "problem.pddl")
     executor = Executor(task, ExecuteOptions(noise=NoiseModel(pose_sigma=0.01)))
+    trial_task, geometry = executor.planning_world(0)
     session = Session(executor.scene)
     try:
-        run = _TrialRun(executor, session, random.Random(0), 0, Trial(0, "open-loop"))
+        run = _TrialRun(executor, trial_task, geometry, session, random.Random(0), 0, Trial(0, "open-loop"))
         sightings = [run._seen() for _ in range(30)]
     finally:
         session.close()
+        geometry.close()
     check = executor.geometry.test_cfree_pose_pose
     assert all(check("target", s["target"], "obstacle", s["obstacle"]) for s in sightings)
     assert len({s["target"] for s in sightings}) == 30          # still noisy
+
+
+# ---------------------------------------------------------------------------- no first plan
+
+@pytest.fixture
+def planner_fails(monkeypatch):
+    """The planner finds no plan for its first `calls[0]` calls (all of them by default)."""
+    import tampcli.streams
+    from types import SimpleNamespace
+
+    real, calls = tampcli.streams.solve_task, [10 ** 6, 0]
+
+    def solve_task(task, **options):
+        calls[1] += 1
+        if calls[1] <= calls[0]:
+            return SimpleNamespace(plan=None, status="unsolvable")
+        return real(task, **options)
+    monkeypatch.setattr(tampcli.streams, "solve_task", solve_task)
+    return calls
+
+
+def test_open_loop_without_a_first_plan_fails_the_trial_without_replanning(task, planner_fails):
+    trial = Executor(task, ExecuteOptions("open-loop", planner=PLANNER)).trial(0)
+    assert not trial.success and "no first plan" in trial.outcome
+    assert planner_fails[1] == 1 and not trial.replans and not trial.executed
+
+
+def test_without_a_first_plan_a_replanning_strategy_looks_again_up_to_its_replans(task, planner_fails):
+    trial = Executor(task, ExecuteOptions("replan-on-divergence", max_replans=2, planner=PLANNER)).trial(0)
+    assert not trial.success and "no first plan" in trial.outcome
+    assert planner_fails[1] == 3 and not trial.executed
+    assert [r.status for r in trial.replans] == ["unsolvable", "unsolvable"]
+    assert all("no first plan: looking again" in r.reason for r in trial.replans)
+
+
+def test_a_first_plan_found_on_looking_again_is_executed(task, planner_fails):
+    planner_fails[0] = 1
+    trial = Executor(task, ExecuteOptions("replan-on-divergence", planner=PLANNER)).trial(0)
+    assert [r.status for r in trial.replans] == ["solved"]
+    assert trial.success, trial.outcome
+
+
+def test_no_first_plan_exits_1_and_the_json_says_why(planner_fails, capsys):
+    from tampcli.commands.group import click_main
+
+    code = click_main(["execute", str(KITCHEN / "domain.pddl"), str(KITCHEN / "problem.pddl"), "--max-replans", "1",
+                       "--trials", "2", "--json"])
+    doc = json.loads(capsys.readouterr().out)
+    assert code == 1
+    assert doc["trials"] == 2 and doc["successes"] == 0 and doc["replans"] == [1, 1] and len(doc["seconds"]) == 2
+    assert all("no first plan" in r["outcome"] and r["steps"] == 0 and not r["success"] for r in doc["results"])
+
+
+# ---------------------------------------------------------------------------- the trial's own world
+
+def test_a_trial_plans_in_a_world_of_its_own_and_leaves_the_stream_module_as_it_was(task, monkeypatch):
+    import tampcli.streams
+
+    shared = task.code.module.GEOMETRY
+    scene, settings = shared.scene, shared.settings
+    real, seen = tampcli.streams.solve_task, []
+
+    def solve_task(planned, **options):
+        own = planned.code.streams["sample-pose"].target.__self__
+        seen.append((shared.scene, own.scene, own.settings.seed))
+        return real(planned, **options)
+    monkeypatch.setattr(tampcli.streams, "solve_task", solve_task)
+    trial = Executor(task, ExecuteOptions(noise=NoiseModel(pose_sigma=0.01), planner=PLANNER)).trial(7)
+    assert seen and trial.plans
+    for shared_scene, own_scene, seed in seen:
+        assert shared_scene is scene and seed == 7
+        assert all(o.size[0] < s.size[0] for o, s in zip(own_scene.surfaces, scene.surfaces))   # the margin
+    assert shared.scene is scene and shared.settings == settings
