@@ -116,6 +116,7 @@ def test_a_recorded_plan_is_executed_first_and_replanning_needs_the_named_stream
     (["--pose-noise", "0.01,0.1,3"], "one or two non-negative numbers"),
     (["--grasp-noise", "wide"], "give metres"),
     (["--slip", "1.5"], "1.5"),
+    (["--look-noise", "close"], "give metres"),
 ])
 def test_bad_noise_flags_are_a_usage_error(args, words, capsys):
     from tampcli.commands.group import click_main

@@ -62,3 +62,11 @@ def test_a_disturbance_pushes_an_object_across_its_surface_clear_of_the_others()
         assert DISTURB_DISTANCE[0] - 1e-9 <= moved <= DISTURB_DISTANCE[1] + 1e-9
         assert is_on(scene.body("cup"), pose, table)
         assert math.dist(pose.position[:2], poses["plate"].position[:2]) > 0.05
+
+
+def test_a_closer_look_sees_with_its_own_sigma_or_a_fifth_of_the_pose_noise():
+    default = NoiseModel(pose_sigma=0.01, angle_sigma=0.05).looking()
+    assert (default.pose_sigma, default.angle_sigma) == pytest.approx((0.002, 0.01))
+    told = NoiseModel(pose_sigma=0.01, angle_sigma=0.05, look_sigma=0.001, look_angle_sigma=0.0).looking()
+    assert (told.pose_sigma, told.angle_sigma) == (0.001, 0.0)
+    assert NoiseModel(pose_sigma=0.01, look_sigma=0.001).to_json()["look_sigma"] == 0.001
