@@ -4,7 +4,8 @@
                                        [--grid SIGMAS:SLIPS] [--strategies a,b]
                                        [--out results.jsonl] [--table results.jsonl]
 
-For each robot example (kitchen, blocked, clean-and-cook), each noise level (pose sigma 0, 5 mm,
+For each robot example (kitchen, blocked, clean-and-cook; --examples may name any folder of
+examples/, such as kitchen-look), each noise level (pose sigma 0, 5 mm,
 1 cm, 2 cm at no slip; slip 0.1 and 0.3 at no pose noise; and the target, 1 cm with slip 0.1)
 and each strategy, N trials (seeds 0..N-1, the same seeds for every strategy) are executed in
 this process as `tamp execute` runs them. The yaw sigma is 5 rad per metre of pose sigma (1 cm:
@@ -68,10 +69,11 @@ def table(lines: list[dict]) -> str:
             if r["strategy"] == "open-loop"}
     for r in lines:
         mean = statistics.mean(r["seconds"])
-        added = mean - base.get((r["example"], r["sigma"], r["slip"]), mean)
+        open_loop = base.get((r["example"], r["sigma"], r["slip"]))
+        added = "" if open_loop is None else f"{mean - open_loop:+.2f}"
         rows.append(f"| {r['example']} | {r['sigma'] * 1000:g} mm | {r['slip']:g} | {r['strategy']} | "
                     f"{r['successes']}/{r['trials']} | {statistics.mean(r['replans']):.2f} | {mean:.2f} "
-                    f"({statistics.median(r['seconds']):.2f}) | {added:+.2f} |")
+                    f"({statistics.median(r['seconds']):.2f}) | {added} |")
     return "\n".join(rows)
 
 
