@@ -59,7 +59,7 @@ def test_the_plan_looks_before_each_pick(task):
 
     plan = solve_task(task, seed=0, **PLANNER).plan
     assert plan is not None
-    assert [s.action for s in plan.steps].count("look") == 2
+    assert {s.args[0] for s in plan.steps if s.action == "look"} == {"cup", "plate"}
     assert _looks_before_picks(plan.steps)
 
 
