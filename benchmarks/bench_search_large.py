@@ -3,6 +3,7 @@
     python benchmarks/bench_search_large.py                        # every problem below, 60 s each
     python benchmarks/bench_search_large.py --suite lama-first --time-limit 30
     python benchmarks/bench_search_large.py --holdout ~/downward-benchmarks
+    python benchmarks/bench_search_large.py --suite lama-first --family data-network-sat18-strips --orders 3
 
 For each problem and search, one row per planner: expansions, evaluations, search time, time per
 expansion, whole-process wall time and peak memory (the process tree's largest resident set), then
@@ -16,10 +17,16 @@ issue 27 where a copy of aibasel/downward-benchmarks is found (--holdout, or $TA
 ../shared/benchmarks/holdout): promela (optical-telegraphs, philosophers: derived predicates),
 woodworking (IPC 2008, action costs), data-network (IPC 2018). Results also go to
 bench-results/search-large.tsv. Fast Downward is a benchmark-only peer (`make peers`).
+
+--family NAME runs the first five problems of one hold-out folder instead. --orders N (lama-first
+only) runs each problem again with the successors shuffled by seeds 1..N on both sides (tamp
+--seed, FD randomize_successors) and prints the geometric mean of the expansions over the N + 1
+orders: on plateau-bound domains one order's count is mostly tie luck (docs/performance.md).
 """
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import resource
 import statistics
@@ -34,6 +41,13 @@ SUITES = {
     "astar-lmcut": (["-p", "astar", "-H", "lmcut"], ["--search", "astar(lmcut())"]),
     "eager-gbfs-ff": (["-p", "gbfs", "-H", "hff"], ["--search", "eager_greedy([ff()])"]),
 }
+
+# lama-first as FD's alias spells it, successors shuffled with a seed
+SHUFFLED_LAMA = ("let(hlm,eval_modify_costs(landmark_sum(lm_factory=lm_reasonable_orders_hps(lm_rhw()),pref=false),"
+                 "cost_type=one),let(hff,eval_modify_costs(ff(),cost_type=one),lazy_greedy([hff,hlm],"
+                 "preferred=[hff,hlm],cost_type=one,reopen_closed=false,randomize_successors=true,"
+                 "random_seed={seed})))")
+FAMILY_SIZE = 5
 
 # (folder in downward-benchmarks, problem file): the problems issue 27 names
 HOLDOUT = [
@@ -65,6 +79,30 @@ def large_problems(holdout: Path | None):
         for name, problem in HOLDOUT:
             if (holdout / name / problem).exists():
                 yield f"{name}/{problem[:3]}", holdout / name / "domain.pddl", holdout / name / problem
+
+
+def family_problems(holdout: Path, name: str):
+    folder = holdout / name
+    for problem in sorted(folder.glob("p[0-9]*.pddl"))[:FAMILY_SIZE]:
+        yield f"{name}/{problem.stem}", folder / "domain.pddl", problem
+
+
+def shuffled_expansions(domain, problem, orders: int, limit: float):
+    """(tamp's, FD's) expansions of lama-first with the successors shuffled by seeds 1..orders
+    (None where a run did not solve)."""
+    mine, theirs = [], []
+    for seed in range(1, orders + 1):
+        run = run_tamp(["-p", "lama-first", "--seed", str(seed)], domain, problem, limit)
+        mine.append(run.expanded if run.solved else None)
+        run = run_downward(["--search", SHUFFLED_LAMA.format(seed=seed)], domain, problem, limit)
+        theirs.append(run.expanded if run.solved else None)
+    return mine, theirs
+
+
+def geometric_mean(values) -> float | None:
+    if not values or any(not v for v in values):
+        return None
+    return math.exp(sum(math.log(v) for v in values) / len(values))
 
 
 def per_expansion_ms(run) -> float | None:
@@ -100,6 +138,9 @@ def main(argv=None) -> None:
     parser.add_argument("--holdout", help="a copy of aibasel/downward-benchmarks (default: $TAMP_HOLDOUT)")
     parser.add_argument("--only", help="comma-separated labels (domain/pNN) to run")
     parser.add_argument("--time-limit", type=float, default=60.0)
+    parser.add_argument("--family", help=f"a hold-out folder: run its first {FAMILY_SIZE} problems instead")
+    parser.add_argument("--orders", type=int, default=0,
+                        help="lama-first: also this many shuffled successor orders a problem (geometric mean)")
     args = parser.parse_args(argv)
     os.environ.setdefault("PYTHONHASHSEED", "0")
     if downward_script() is None:
@@ -110,7 +151,10 @@ def main(argv=None) -> None:
         print("no hold-out problems (git clone https://github.com/aibasel/downward-benchmarks and pass "
               "--holdout): shared problems only")
     only = set(args.only.split(",")) if args.only else None
-    chosen = [p for p in large_problems(holdout) if only is None or p[0] in only]
+    if args.family and holdout is None:
+        parser.error("--family needs the hold-out problems (--holdout)")
+    problems = family_problems(holdout, args.family) if args.family else large_problems(holdout)
+    chosen = [p for p in problems if only is None or p[0] in only]
     RESULTS.mkdir(exist_ok=True)
     tsv = open(RESULTS / "search-large.tsv", "w")
     tsv.write("suite\tproblem\tplanner\tsolved\tseconds\tcpu_seconds\tcost\texpanded\tevaluated\tsearch_seconds\t"
@@ -122,7 +166,7 @@ def main(argv=None) -> None:
         print(f"\n== {name}: tamp {' '.join(tamp_args)} vs fd {' '.join(fd_args)}  (limit {args.time_limit:g} s, "
               f"load {os.getloadavg()[0]:.1f})")
         print(header)
-        walls = []
+        walls, means = [], []
         for label, domain, problem in chosen:
             mine, mine_cpu = cpu_run(run_tamp, tamp_args, domain, problem, args.time_limit)
             theirs, theirs_cpu = cpu_run(run_downward, fd_args, domain, problem, args.time_limit)
@@ -143,6 +187,17 @@ def main(argv=None) -> None:
                       f"{mine.seconds / theirs.seconds:.2f} {cell(ratio(mine_cpu, theirs_cpu), '.2f')}", flush=True)
             else:
                 print(flush=True)
+            if args.orders and name == "lama-first":
+                orders_mine, orders_theirs = shuffled_expansions(domain, problem, args.orders, args.time_limit)
+                mine_mean = geometric_mean([mine.expanded if mine.solved else None, *orders_mine])
+                theirs_mean = geometric_mean([theirs.expanded if theirs.solved else None, *orders_theirs])
+                means.append((mine_mean, theirs_mean))
+                print(f"  {'':32s} shuffled expansions tamp {orders_mine}, FD {orders_theirs}; geometric mean "
+                      f"over {args.orders + 1} orders: tamp {cell(mine_mean, ',.0f')}, FD {cell(theirs_mean, ',.0f')}, "
+                      f"ratio {cell(ratio(mine_mean, theirs_mean), '.2f')}", flush=True)
+        if means and all(m and t for m, t in means):
+            print(f"-- {name}: expansions over every order, tamp/FD geometric mean of the problems: "
+                  f"{geometric_mean([m / t for m, t in means]):.2f}")
         if walls:
             over = [(m, t) for m, t, _, _ in walls if t >= 2.0]
             print(f"-- {name}: wall time tamp/FD on {len(walls)} both solved: median "
