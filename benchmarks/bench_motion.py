@@ -77,13 +77,13 @@ def example_queries(example: str, seeds: int, time_limit: float) -> list[Query]:
         planner = geometry.planner
         plan = planner.plan
 
-        def recording(q1, q2, plan=plan, world=geometry.world):
+        def recording(q1, q2, resolution=None, *, plan=plan, world=geometry.world):
             free = world.checker.compile()
             with world.saved():
                 needs_planning = free(q1) and free(q2) and not paths.segment_free(free, q1, q2)
             if needs_planning:
                 out.append(Query(example, text, world.snapshot(), tuple(q1), tuple(q2)))
-            return plan(q1, q2)
+            return plan(q1, q2, resolution)
 
         planner.plan = recording          # this benchmark's own tap on the streams' queries
         try:
@@ -149,16 +149,16 @@ def measure(world, query: Query, time_limit: float, seed: int) -> dict[str, dict
     out = {}
     world.restore(query.snapshot)
     rrt = MotionPlanner(world, MotionSettings(planner="rrtconnect", time_limit=time_limit), seed=seed)
-    begin = time.perf_counter()
+    begin = time.process_time()
     sampled = rrt.plan(query.start, query.goal)
-    rrt_seconds = time.perf_counter() - begin
+    rrt_seconds = time.process_time() - begin
     out["rrtconnect"] = {"solved": sampled is not None, "seconds": rrt_seconds, "path": sampled}
     for name in OPTIMISERS:
         world.restore(query.snapshot)
         planner = MotionPlanner(world, MotionSettings(planner=name, time_limit=time_limit), seed=seed)
-        begin = time.perf_counter()
+        begin = time.process_time()
         path = planner.plan(query.start, query.goal)
-        out[name] = {"solved": path is not None, "seconds": time.perf_counter() - begin, "path": path}
+        out[name] = {"solved": path is not None, "seconds": time.process_time() - begin, "path": path}
         world.restore(query.snapshot)
         smoothed, seconds, changed = sampled, rrt_seconds, False
         if sampled is not None:
@@ -168,7 +168,7 @@ def measure(world, query: Query, time_limit: float, seed: int) -> dict[str, dict
                 optimiser = make_optimiser(name, seed)
                 optimiser.setup(model, model.resample(sampled))
                 result = optimiser.solve(time_limit)
-                seconds += result.seconds
+                seconds += result.cpu_seconds
                 if result.solved:
                     smoothed, changed = result.path, True
         out[f"rrtconnect+{name}"] = {"solved": sampled is not None, "seconds": seconds, "path": smoothed,

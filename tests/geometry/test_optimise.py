@@ -48,20 +48,24 @@ def _solve(name, model, initial=None, settings=None):
     return optimiser, optimiser.solve(10.0)
 
 
+@pytest.mark.parametrize("distance", ["spheres", "exact"])
 @pytest.mark.parametrize("name", sorted(DESCRIPTIONS))
-def test_a_trajectory_through_a_box_comes_out_free_with_the_margin(box_world, name):
+def test_a_trajectory_through_a_box_comes_out_free_with_the_margin(box_world, name, distance):
     with box_world.saved():
         model = _model(box_world, LEFT, RIGHT)
         free = box_world.checker.compile()
         assert not paths.segment_free(free, LEFT, RIGHT)
         assert model.min_clearance([LEFT]) >= model.margin and model.min_clearance([RIGHT]) >= model.margin
-        _, result = _solve(name, model)
+        cls = optimiser_class(name)
+        _, result = _solve(name, model, settings=cls.Settings(distance=distance))
         assert result.solved, result.status
         assert result.path[0] == LEFT and result.path[-1] == RIGHT
         assert paths.first_collision(free, result.path) is None
         assert result.min_clearance >= model.margin
         assert model.min_clearance(result.path) == pytest.approx(result.min_clearance)
-        assert result.costs["obstacle"] == 0.0 and result.iterations > 0
+        assert result.iterations > 0
+        if distance == "exact":        # the spheres stand out of the links: their cost may stay above 0
+            assert result.costs["obstacle"] == 0.0
 
 
 def test_chomp_cost_falls_monotonically_on_a_convex_case(make_world):

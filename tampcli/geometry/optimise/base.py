@@ -5,7 +5,8 @@
 `solve(time_limit)` runs until the method converges, its iteration budget is spent or the time
 is up, and returns a `Result`: solved when the final path is free at the checker's resolution.
 If that check finds the arm against itself, the method runs on (twice at most) from where it
-stopped with that link pair measured.
+stopped with that link pair measured. Every method's `distance` setting says how its obstacle
+costs are measured (costs.CostModel.use_distance): on spheres fitted to the arm or exactly.
 Nothing is printed or written: a failure is a `Result` that says so.
 """
 from __future__ import annotations
@@ -17,7 +18,7 @@ from dataclasses import fields
 
 import numpy as np
 
-from .costs import CostModel, Result
+from .costs import DISTANCES, CostModel, Result
 
 
 class Optimiser:
@@ -31,14 +32,18 @@ class Optimiser:
         self.history: list[float] = []        # the total cost after each iteration
 
     ranges: dict = {}          # parameter -> (low, high) or (low, high, low_open): each method's
+    choices = {"distance": DISTANCES}    # a word parameter -> its values
 
     @classmethod
     def parameters(cls) -> dict:
-        """Parameter name -> its declaration (type, range, default), for `tamp planners` and the
-        planner expressions (parameters.py)."""
+        """Parameter name -> its declaration (type, range or choices, default), for `tamp planners`
+        and the planner expressions (parameters.py)."""
         from .parameters import Parameter
         out = {}
         for f in fields(cls.Settings):
+            if isinstance(f.default, str):
+                out[f.name] = Parameter(f.name, str, f.default, choices=cls.choices[f.name])
+                continue
             low, high, *rest = cls.ranges.get(f.name, (-math.inf, math.inf))
             out[f.name] = Parameter(f.name, type(f.default), f.default, low, high, bool(rest and rest[0]))
         return out
@@ -48,6 +53,7 @@ class Optimiser:
         self.initial = model.line() if initial is None else model.clip(np.array(initial, float))
         self.history = []
         self._measured = set(model.self_pairs)
+        model.use_distance(getattr(self.settings, "distance", "exact"))
 
     def clear(self):
         self.model, self.initial, self.history = None, None, []
@@ -55,7 +61,7 @@ class Optimiser:
     def solve(self, time_limit: float) -> Result:
         if self.model is None:
             raise RuntimeError(f"{self.name}: solve() before setup()")
-        begin = time.perf_counter()
+        begin, cpu = time.perf_counter(), time.process_time()
         deadline = begin + time_limit
         x, iterations, status = self._run(deadline)
         solved = x is not None and self.model.collision_free(x)
@@ -70,7 +76,7 @@ class Optimiser:
         if not solved:
             status = f"still in collision after {iterations} iterations" + (f" ({status})" if status else "")
         return self.model.result(self.name, x, solved, status or "converged", iterations,
-                                 time.perf_counter() - begin)
+                                 time.perf_counter() - begin, time.process_time() - cpu)
 
     def total(self, x: np.ndarray) -> float:
         """The objective every method reports (the model's terms summed)."""

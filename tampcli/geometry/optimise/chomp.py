@@ -28,6 +28,7 @@ class ChompSettings:
     max_step: float = 0.1          # rad: no joint of any waypoint moves more in one step
     tolerance: float = 1e-4        # relative fall of the objective that counts as converged
     refresh: int = 1               # steps between full distance queries (in between, the near pairs)
+    distance: str = "spheres"      # obstacle distances: spheres (spheres.py) or exact (pybullet)
 
 
 class CHOMP(Optimiser):

@@ -65,6 +65,7 @@ class Result:
     costs: dict[str, float] = field(default_factory=dict)   # the final cost terms
     min_clearance: float | None = None      # m, over the path at the resolution, capped at the look-ahead
     seconds: float = 0.0
+    cpu_seconds: float = 0.0                # this process's CPU time over the same span
 
     def to_json(self) -> dict:
         return {"optimiser": self.optimiser, "iterations": self.iterations,
@@ -74,6 +75,7 @@ class Result:
 
 HELD = -2           # the pair's first member when it is the held object
 SELF = -100         # a self-collision pair's second member: SELF - the other link
+DISTANCES = ("spheres", "exact")
 
 
 class CostModel:
@@ -192,6 +194,18 @@ class CostModel:
         self.self_pairs: set[tuple[int, int]] = set()
         self.queries = 0
         self._near: dict = {}          # slot -> the (link, body) pairs its last full query found near
+        self.distance = "exact"
+        self._spheres = None
+
+    def use_distance(self, kind: str):
+        """Measure the optimisers' obstacle costs exactly (pybullet's closest points) or on the
+        spheres fitted to the arm (spheres.py), built now from the world as it is."""
+        if kind not in DISTANCES:
+            raise ValueError(f"distance {kind!r}: one of {', '.join(DISTANCES)}")
+        self.distance = kind
+        if kind == "spheres" and self._spheres is None:
+            from .spheres import SphereModel
+            self._spheres = SphereModel(self.world, self._obstacles, self._held, self._offset)
 
     def _set(self, q: Sequence[float]):
         p, rid, cid = self._p, self._rid, self._cid
@@ -283,13 +297,30 @@ class CostModel:
             return (eps - d) ** 2 / (2 * eps), -(eps - d) / eps
         return 0.0, 0.0
 
+    def hinges(self, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """`hinge` of every distance in an array: values and slopes."""
+        eps = self.margin
+        inside = np.maximum(eps - d, 0.0)
+        return (np.where(d < 0.0, eps / 2 - d, inside * inside / (2 * eps)),
+                np.where(d < 0.0, -1.0, -inside / eps))
+
     def obstacle_per_waypoint(self, x: np.ndarray, refresh: bool = True) -> np.ndarray:
-        """Each waypoint's (unweighted) obstacle cost, without gradients (STOMP)."""
+        """Each waypoint's (unweighted) obstacle cost, without gradients (STOMP): x (..., N, d)
+        gives (..., N)."""
+        if self.distance == "spheres":
+            return self.hinges(self._spheres.distances(x, self.self_pairs))[0].sum(axis=-1)
+        if x.ndim > 2:
+            return np.array([self.obstacle_per_waypoint(one, refresh) for one in x])
         return np.array([sum(self.hinge(c.distance)[0] for c in self.contacts(q, False, self.margin, i, refresh))
                          for i, q in enumerate(x)])
 
     def obstacle(self, x: np.ndarray, refresh: bool = True) -> tuple[float, np.ndarray]:
         """The weighted obstacle cost of the waypoints and its gradient (CHOMP)."""
+        if self.distance == "spheres":
+            d, g = self._spheres.distances(x, self.self_pairs, True, self.margin)
+            values, slopes = self.hinges(d)
+            return (self.weights.obstacle * float(values.sum()),
+                    self.weights.obstacle * np.einsum("np,npd->nd", slopes, g))
         total, grad = 0.0, np.zeros_like(x)
         for i, q in enumerate(x):
             for c in self.contacts(q, True, self.margin, i, refresh):
@@ -303,6 +334,8 @@ class CostModel:
         for the nearest point of each pair on each segment full(x)[i] -> full(x)[i + 1], sampled
         at most `step` apart (u = where along it). Both segment ends carry the term, (1 - u) and u."""
         q = self.full(x)
+        if self.distance == "spheres":
+            return self._sphere_hinge_terms(q, step)
         terms = []
         for i in range(len(q) - 1):
             a, b = q[i], q[i + 1]
@@ -316,6 +349,29 @@ class CostModel:
                     if c.pair not in worst or c.distance < worst[c.pair][1]:
                         worst[c.pair] = (u, c.distance, c)
             terms.extend((i, u, d, c) for u, d, c in worst.values())
+        return terms
+
+    def _sphere_hinge_terms(self, q: np.ndarray, step: float) -> list[tuple[int, float, float, Contact]]:
+        """hinge_terms on the spheres: every segment's samples measured in one call."""
+        segment, along, configurations = [], [], []
+        for i in range(len(q) - 1):
+            a, b = q[i], q[i + 1]
+            samples = max(1, math.ceil(np.linalg.norm(b - a) / step))
+            for k in range(1 if i == 0 else 0, samples):
+                segment.append(i), along.append(k / samples), configurations.append(a + (b - a) * (k / samples))
+        reach = self.margin + self.lookahead
+        d, g = self._spheres.distances(np.array(configurations), self.self_pairs, True, reach)
+        keys = self._spheres.pairs(self.self_pairs)
+        segment = np.array(segment)
+        terms = []
+        for i in range(len(q) - 1):
+            rows = np.nonzero(segment == i)[0]
+            if len(rows) == 0:
+                continue
+            worst = rows[np.argmin(d[rows], axis=0)]
+            for col in np.nonzero(d[worst, np.arange(d.shape[1])] < reach)[0]:
+                r = worst[col]
+                terms.append((i, along[r], float(d[r, col]), Contact(float(d[r, col]), g[r, col], keys[col])))
         return terms
 
     # ----------------------------------------------------------------------- the whole
@@ -350,11 +406,12 @@ class CostModel:
         return out
 
     def result(self, optimiser: str, x: np.ndarray | None, solved: bool, status: str, iterations: int,
-               seconds: float) -> Result:
+               seconds: float, cpu_seconds: float = 0.0) -> Result:
         if x is None:
-            return Result(optimiser, False, status, None, iterations, seconds=seconds)
+            return Result(optimiser, False, status, None, iterations, seconds=seconds, cpu_seconds=cpu_seconds)
         path = self.as_path(x)
-        return Result(optimiser, solved, status, path, iterations, self.terms(x), self.min_clearance(path), seconds)
+        return Result(optimiser, solved, status, path, iterations, self.terms(x), self.min_clearance(path), seconds,
+                      cpu_seconds)
 
 
 def summed_squared_acceleration(path: Sequence[Sequence[float]], samples: int = 64) -> float:

@@ -1,7 +1,7 @@
 """Motion planner expressions: `trajopt(iterations=50, margin=0.02)` for --motion-planner and --smooth.
 
 A planner declares its parameters as OMPL declares them on a planner object: a name, a type, a
-range and a default (`Parameter`). The optimisers' come from their Settings dataclasses and the
+range (or, for a word, its choices) and a default (`Parameter`). The optimisers' come from their Settings dataclasses and the
 ranges they declare beside them; every planner also takes the query's own: `time` (TIME), and an
 optimiser `margin` and `waypoints` (OPTIMISER_MOTION). `parse_expression` reads `name` or
 `name(key=value, ...)`; an unknown key, a value of the wrong type or out of its range is a
@@ -25,8 +25,13 @@ class Parameter:
     high: float = math.inf
     low_open: bool = False
     description: str = ""
+    choices: tuple[str, ...] = ()  # a str parameter's values
 
     def parse(self, written: str, context: str):
+        if self.choices:
+            if written not in self.choices:
+                raise UsageError(f"{context}: '{self.name}' is one of {', '.join(self.choices)}, not {written!r}")
+            return written
         try:
             value = self.kind(written)
         except ValueError:
@@ -39,11 +44,14 @@ class Parameter:
         return value
 
     def range_text(self) -> str:
+        if self.choices:
+            return "{" + "|".join(self.choices) + "}"
         low = "(" if self.low_open else "["
         return f"{low}{_number(self.low)}, {_number(self.high)}]"
 
     def describe(self) -> str:
-        return f"{self.name}={_number(self.default)} {self.kind.__name__} {self.range_text()}"
+        default = self.default if self.choices else _number(self.default)
+        return f"{self.name}={default} {self.kind.__name__} {self.range_text()}"
 
 
 def _number(v) -> str:

@@ -31,6 +31,7 @@ class StompSettings:
     control: float = 0.1           # the fraction of the way to the smoothness optimum per update
     clearance_budget: float = 0.05  # how much more obstacle cost a free best may take for smoothness
     seed: int = 0
+    distance: str = "spheres"      # obstacle distances: spheres (spheres.py) or exact (pybullet)
 
 
 class STOMP(Optimiser):
@@ -59,7 +60,7 @@ class STOMP(Optimiser):
             sigma = scale * s.decay ** iteration
             noise = [chol @ rng.standard_normal(theta.shape) * sigma for _ in range(s.rollouts)]
             # smoothing a free path, the rollouts ask only the pairs near theta (costs.py)
-            costs = np.array([self._per_waypoint(m.clip(theta + e), not started_free) for e in noise])   # (K, N)
+            costs = self._per_waypoint(m.clip(theta + np.array(noise)), not started_free)   # (K, N)
             low, high = costs.min(axis=0), costs.max(axis=0)
             weights = np.exp(-s.sensitivity * (costs - low) / np.maximum(high - low, 1e-12))
             weights /= weights.sum(axis=0)
@@ -91,8 +92,10 @@ class STOMP(Optimiser):
         terms = self.model.terms(x)
         return sum(terms.values()), terms["obstacle"]
 
-    def _per_waypoint(self, x: np.ndarray, refresh: bool) -> np.ndarray:
+    def _per_waypoint(self, rollouts: np.ndarray, refresh: bool) -> np.ndarray:
+        """Each rollout's (K, N, d) cost per waypoint (K, N)."""
         m = self.model
-        over = np.maximum(x - m.upper, 0.0) + np.maximum(m.lower - x, 0.0)
-        return (m.weights.obstacle * m.obstacle_per_waypoint(x, refresh) + m.smoothness_per_waypoint(x)
-                + m.weights.limits * np.sum(over * over, axis=1))
+        over = np.maximum(rollouts - m.upper, 0.0) + np.maximum(m.lower - rollouts, 0.0)
+        return (m.weights.obstacle * m.obstacle_per_waypoint(rollouts, refresh)
+                + np.array([m.smoothness_per_waypoint(x) for x in rollouts])
+                + m.weights.limits * np.sum(over * over, axis=-1))

@@ -48,6 +48,7 @@ class TrajOptSettings:
     # m beyond the margin that the hinge aims at: the linearised distance falls a little short of
     # the true one on curved links, and this keeps the result outside the margin
     overshoot: float = 0.003
+    distance: str = "spheres"      # obstacle distances: spheres (spheres.py) or exact (pybullet)
 
 
 OSQP_SETTINGS = dict(eps_abs=1e-3, eps_rel=1e-3, polishing=False)
