@@ -308,7 +308,7 @@ class CostModel:
         """Each waypoint's (unweighted) obstacle cost, without gradients (STOMP): x (..., N, d)
         gives (..., N)."""
         if self.distance == "spheres":
-            return self.hinges(self._spheres.distances(x, self.self_pairs))[0].sum(axis=-1)
+            return self.hinges(self._spheres.distances(x, self.self_pairs, reach=self.margin))[0].sum(axis=-1)
         if x.ndim > 2:
             return np.array([self.obstacle_per_waypoint(one, refresh) for one in x])
         return np.array([sum(self.hinge(c.distance)[0] for c in self.contacts(q, False, self.margin, i, refresh))

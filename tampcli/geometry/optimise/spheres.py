@@ -197,6 +197,7 @@ class SphereModel:
         self.centres, self.radii = np.array(centres), np.array(radii)
         self.sphere_link = np.array(frame)
         self._obstacles(world, obstacles)
+        self._bounds()
 
     # ----------------------------------------------------------------------- kinematics
 
@@ -299,22 +300,18 @@ class SphereModel:
         self._cylinder, self._owner = np.array(cylinder, bool), np.array(owner, int)
         self._first = np.searchsorted(self._owner, np.arange(len(self.bodies)))   # each obstacle's first primitive
 
-    def _primitive_distances(self, points: np.ndarray, normals: bool = False):
-        """Signed distances of points (..., 3) to every primitive (..., K), with `normals` also the
-        direction of growing distance (..., K, 3) in the world frame. Component by component: numpy
+    def _primitive_distances(self, points, rot, centre, half, cylinder, normals: bool = False):
+        """Signed distances of points (..., 3) to primitives given by arrays that broadcast with
+        them (rot (..., 3, 3), centre and half (..., 3), cylinder (...)), and with `normals` the
+        direction of growing distance (..., 3) in the world frame. Component by component: numpy
         reduces a last axis of 3 far slower than it adds three arrays."""
-        x, y, z = (points[..., i, None] for i in range(3))
-        offset = np.einsum("kj,kji->ki", self._centre, self._rot)
-        local = [x * self._rot[:, 0, i] + y * self._rot[:, 1, i] + z * self._rot[:, 2, i] - offset[:, i]
-                 for i in range(3)]
+        gap = [points[..., j] - centre[..., j] for j in range(3)]
+        local = [gap[0] * rot[..., 0, i] + gap[1] * rot[..., 1, i] + gap[2] * rot[..., 2, i] for i in range(3)]
         rho = np.sqrt(local[0] ** 2 + local[1] ** 2)
-        cylinder = self._cylinder
         # a cylinder is a 2-d box in (distance from its axis, height)
-        flat = [np.where(cylinder, rho, local[0]), np.where(cylinder, local[2], local[1]), local[2]] \
-            if cylinder.any() else local
-        q = [np.abs(flat[i]) - self._half[:, i] for i in range(3)]
-        if cylinder.any():
-            q[2] = np.where(cylinder, -np.inf, q[2])
+        flat = [np.where(cylinder, rho, local[0]), np.where(cylinder, local[2], local[1]), local[2]]
+        q = [np.abs(flat[i]) - half[..., i] for i in range(3)]
+        q[2] = np.where(cylinder, -np.inf, q[2])
         parts = [np.maximum(v, 0.0) for v in q]
         outside = np.sqrt(parts[0] ** 2 + parts[1] ** 2 + parts[2] ** 2)
         distance = outside + np.minimum(np.maximum(np.maximum(q[0], q[1]), q[2]), 0.0)
@@ -325,11 +322,11 @@ class SphereModel:
         is_out = outside > 0
         scale = 1.0 / np.maximum(outside, 1e-12)
         g = [np.where(is_out, parts[i] * scale, largest == i) * sign[i] for i in range(3)]
-        if cylinder.any():
-            radial = [local[i] / np.maximum(rho, 1e-12) for i in range(2)]
-            g = [np.where(cylinder, radial[0] * g[0], g[0]), np.where(cylinder, radial[1] * g[0], g[1]),
-                 np.where(cylinder, g[1], g[2])]
-        return distance, np.einsum("...kj,kij->...ki", np.stack(g, axis=-1), self._rot)
+        radial = [local[i] / np.maximum(rho, 1e-12) for i in range(2)]
+        g = [np.where(cylinder, radial[0] * g[0], g[0]), np.where(cylinder, radial[1] * g[0], g[1]),
+             np.where(cylinder, g[1], g[2])]
+        return np.stack([g[0] * rot[..., j, 0] + g[1] * rot[..., j, 1] + g[2] * rot[..., j, 2] for j in range(3)],
+                        axis=-1)
 
     # ----------------------------------------------------------------------- pairs
 
@@ -349,24 +346,54 @@ class SphereModel:
     def _self_pairs(self, self_pairs):
         return [(a, b) for a, b in sorted(self_pairs) if a in self._link_spheres and b in self._link_spheres]
 
+    def _bounds(self):
+        """Each member's bounding sphere (centre in its frame, radius) and its spheres padded to one
+        length, for the broad phase of `distances`."""
+        width = max(b - a for _, a, b in self.members)
+        self._member_spheres = np.array([[min(a + i, b - 1) for i in range(width)] for _, a, b in self.members])
+        self._member_frame = self.sphere_link[self._member_spheres[:, 0]]
+        centres, radii = [], []
+        for _, a, b in self.members:
+            c = (self.centres[a:b].min(axis=0) + self.centres[a:b].max(axis=0)) / 2
+            centres.append(c)
+            radii.append(float(np.max(np.linalg.norm(self.centres[a:b] - c, axis=1) + self.radii[a:b])))
+        self._member_centre, self._member_radius = np.array(centres), np.array(radii)
+
     def distances(self, q: np.ndarray, self_pairs=(), gradients: bool = False, reach: float = math.inf):
-        """Signed distances of every pair (`pairs`) at configurations q (..., d): (..., P), and with
-        `gradients` d distance / d q (..., P, d), zero where the distance is `reach` or more."""
+        """Signed distances of every pair (`pairs`) at configurations q (..., d): (..., P), inf
+        where it is `reach` or more; with `gradients` also d distance / d q (..., P, d) where not.
+
+        Broad phase: a member's bounding sphere against each primitive; only the (configuration,
+        member, primitive) triples that may come within reach are measured sphere by sphere."""
         q = np.asarray(q, float)
         lead = q.shape[:-1]
         flat = q.reshape(-1, self.dof)
-        rows_all = np.arange(len(flat))
+        count = len(flat)
+        rows_all = np.arange(count)
         rot, pos = self.frames(flat)
         centres = pos[:, self.sphere_link] + np.einsum("bsij,sj->bsi", rot[:, self.sphere_link], self.centres)
         member, obstacle = self._pair_index()
-        columns = []
-        if len(self.bodies):
-            per_primitive = self._primitive_distances(centres) - self.radii[None, :, None]          # (B, S, K)
-            per_obstacle = np.minimum.reduceat(per_primitive, self._first, axis=2)                 # (B, S, O)
-            starts = np.array([a for _, a, _ in self.members])
-            bounds = np.r_[starts, self.members[-1][2]] if self.members[-1][2] < len(self.radii) else starts
-            per_member = np.minimum.reduceat(per_obstacle, bounds, axis=1)[:, :len(starts)]       # (B, M, O)
-            columns.append(per_member[:, member, obstacle])
+        per_member = np.full((count, len(self.members), len(self.bodies)), np.inf)
+        chosen = None
+        if len(self.bodies) and len(self.members):
+            frame = self._member_frame
+            hub = pos[:, frame] + np.einsum("bmij,mj->bmi", rot[:, frame], self._member_centre)     # (B, M, 3)
+            apart = self._primitive_distances(hub[:, :, None], self._rot, self._centre, self._half, self._cylinder)
+            b, m, k = np.nonzero(apart - self._member_radius[None, :, None] < reach)                  # (B, M, K)
+            o = self._owner[k]
+            allowed = np.zeros((len(self.members), len(self.bodies)), bool)
+            allowed[member, obstacle] = True
+            keep = allowed[m, o]
+            b, m, k, o = b[keep], m[keep], k[keep], o[keep]
+            spheres = self._member_spheres[m]                                                       # (E, W)
+            d = self._primitive_distances(centres[b[:, None], spheres], self._rot[k][:, None], self._centre[k][:, None],
+                                          self._half[k][:, None], self._cylinder[k][:, None]) - self.radii[spheres]
+            nearest = np.argmin(d, axis=1) if len(b) else np.zeros(0, int)
+            d = d[np.arange(len(b)), nearest]
+            d = np.where(d < reach, d, np.inf)
+            np.minimum.at(per_member, (b, m, o), d)
+            chosen = (b, m, o, k, spheres[np.arange(len(b)), nearest], d)
+        columns = [per_member[:, member, obstacle]]
         pairs = self._self_pairs(self_pairs)
         chosen_self = []
         for a_link, b_link in pairs:
@@ -374,31 +401,32 @@ class SphereModel:
             gap = centres[:, a0:a1, None] - centres[:, None, b0:b1]                                # (B, Sa, Sb, 3)
             length = np.linalg.norm(gap, axis=-1)
             d = length - self.radii[a0:a1, None] - self.radii[None, b0:b1]
-            i, j = np.unravel_index(np.argmin(d.reshape(len(flat), -1), axis=1), d.shape[1:])
-            columns.append(d[rows_all, i, j][:, None])
+            i, j = np.unravel_index(np.argmin(d.reshape(count, -1), axis=1), d.shape[1:])
+            best = d[rows_all, i, j]
+            columns.append(np.where(best < reach, best, np.inf)[:, None])
             direction = gap[rows_all, i, j] / np.maximum(length[rows_all, i, j], 1e-12)[:, None]
             chosen_self.append((a0 + i, direction, b0 + j))
-        out = np.concatenate(columns, axis=1) if columns else np.zeros((len(flat), 0))
+        out = np.concatenate(columns, axis=1)
         if not gradients:
             return out.reshape(*lead, -1)
-        grad = np.zeros((len(flat), out.shape[1], self.dof))
-        n_obstacle = len(member)
-        rows, cols = np.nonzero(out[:, :n_obstacle] < reach)
-        if len(rows):
-            # the pair's nearest sphere and, of its obstacle's primitives, the nearest one
-            m, o = member[cols], obstacle[cols]
-            candidates = np.where(np.arange(len(self.radii))[None] < np.array([b for _, _, b in self.members])[m, None],
-                                  np.arange(len(self.radii))[None], -1)
-            candidates = np.where(candidates >= starts[m, None], candidates, -1)
-            d_sphere = np.where(candidates >= 0, per_obstacle[rows[:, None], np.maximum(candidates, 0), o[:, None]], np.inf)
-            sphere = candidates[np.arange(len(rows)), np.argmin(d_sphere, axis=1)]
-            d_prim, normal = self._primitive_distances(centres[rows, sphere], normals=True)         # (E, K), (E, K, 3)
-            d_prim = np.where(self._owner[None] == o[:, None], d_prim, np.inf)
-            nearest = np.argmin(d_prim, axis=1)
-            direction = normal[np.arange(len(rows)), nearest]
-            grad[rows, cols] = self._through_jacobian(rot, pos, centres, rows, sphere, direction)
-        for k, (s1, direction, s2) in enumerate(chosen_self):
-            col = n_obstacle + k
+        grad = np.zeros((count, out.shape[1], self.dof))
+        if chosen is not None:
+            b, m, o, k, sphere, d = chosen
+            finite = np.isfinite(d)
+            b, m, o, k, sphere, d = b[finite], m[finite], o[finite], k[finite], sphere[finite], d[finite]
+            # per pair the entry of the least distance: written in falling order, the last one stays
+            order = np.argsort(-d, kind="stable")
+            column_of = np.full((len(self.members), len(self.bodies)), -1)
+            column_of[member, obstacle] = np.arange(len(member))
+            winner = np.full((count, len(member)), -1)
+            winner[b[order], column_of[m[order], o[order]]] = order
+            rows, cols = np.nonzero(winner >= 0)
+            e = winner[rows, cols]
+            direction = self._primitive_distances(centres[rows, sphere[e]], self._rot[k[e]], self._centre[k[e]],
+                                                  self._half[k[e]], self._cylinder[k[e]], normals=True)
+            grad[rows, cols] = self._through_jacobian(rot, pos, centres, rows, sphere[e], direction)
+        for n, (s1, direction, s2) in enumerate(chosen_self):
+            col = len(member) + n
             active = np.nonzero(out[:, col] < reach)[0]
             if len(active):
                 grad[active, col] = (self._through_jacobian(rot, pos, centres, active, s1[active], direction[active])
