@@ -159,8 +159,9 @@ def test_an_unknown_smoother_is_a_usage_error():
     (("--motion-planner", "rrtconnect(iterations=3)"), "'rrtconnect' takes no 'iterations'"),
     (("--motion-planner", "trajopt(iterations)"), "arguments are key=value"),
     (("--motion-planner", "nosuch(time=1)"), "no motion planner 'nosuch'"),
+    (("--smooth", "stomp(distance=near)"), "'distance' is one of spheres, exact, not 'near'"),
 ], ids=["smooth-unknown", "smooth-an-optimiser", "unknown-key", "int-typed", "float-typed", "range-open",
-        "range-closed", "ompl-key", "no-value", "unknown-planner"])
+        "range-closed", "ompl-key", "no-value", "unknown-planner", "choice"])
 def test_motion_options_that_cannot_work_are_usage_errors(capsys, options, words):
     from tampcli.cli import main
     with pytest.raises(SystemExit) as exit_info:
