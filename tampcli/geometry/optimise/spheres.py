@@ -336,12 +336,8 @@ class SphereModel:
             [(a, SELF - b) for a, b in self._self_pairs(self_pairs)]
 
     def _pair_index(self):
-        member, obstacle = [], []
-        for m, (link, _, _) in enumerate(self.members):
-            for o in range(len(self.bodies)):
-                if link == HELD or link not in self._skip[o]:
-                    member.append(m), obstacle.append(o)
-        return np.array(member, int), np.array(obstacle, int)
+        """The measured (member, obstacle) pairs as two index arrays (a member's skipped bodies left out)."""
+        return self._pair_member, self._pair_obstacle
 
     def _self_pairs(self, self_pairs):
         return [(a, b) for a, b in sorted(self_pairs) if a in self._link_spheres and b in self._link_spheres]
@@ -358,6 +354,9 @@ class SphereModel:
             centres.append(c)
             radii.append(float(np.max(np.linalg.norm(self.centres[a:b] - c, axis=1) + self.radii[a:b])))
         self._member_centre, self._member_radius = np.array(centres), np.array(radii)
+        self._allowed = np.array([[link == HELD or link not in skip for skip in self._skip] for link, _, _ in self.members],
+                                 bool).reshape(len(self.members), len(self.bodies))
+        self._pair_member, self._pair_obstacle = np.nonzero(self._allowed)
 
     def distances(self, q: np.ndarray, self_pairs=(), gradients: bool = False, reach: float = math.inf):
         """Signed distances of every pair (`pairs`) at configurations q (..., d): (..., P), inf
@@ -381,9 +380,7 @@ class SphereModel:
             apart = self._primitive_distances(hub[:, :, None], self._rot, self._centre, self._half, self._cylinder)
             b, m, k = np.nonzero(apart - self._member_radius[None, :, None] < reach)                  # (B, M, K)
             o = self._owner[k]
-            allowed = np.zeros((len(self.members), len(self.bodies)), bool)
-            allowed[member, obstacle] = True
-            keep = allowed[m, o]
+            keep = self._allowed[m, o]
             b, m, k, o = b[keep], m[keep], k[keep], o[keep]
             spheres = self._member_spheres[m]                                                       # (E, W)
             d = self._primitive_distances(centres[b[:, None], spheres], self._rot[k][:, None], self._centre[k][:, None],
