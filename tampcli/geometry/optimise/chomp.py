@@ -31,6 +31,9 @@ class ChompSettings:
     distance: str = "spheres"      # obstacle distances: spheres (spheres.py) or exact (pybullet)
 
 
+STALL_CHECKS = 25                  # iterations between the checker's verdicts at stalls (spheres)
+
+
 class CHOMP(Optimiser):
     name = "chomp"
     Settings = ChompSettings
@@ -41,16 +44,26 @@ class CHOMP(Optimiser):
         m, s = self.model, self.settings
         x = self.initial.copy()
         previous = None
+        asked = 0                          # the iteration the checker was last asked at a stall
         for iteration in range(1, s.iterations + 1):
             refreshed = (iteration - 1) % s.refresh == 0
             obstacle, obstacle_gradient = m.obstacle(x, refreshed)
             limits, limits_gradient = m.limits(x)
             total = m.smoothness(x) + obstacle + limits
-            if previous is not None and obstacle == 0.0 and previous - total <= s.tolerance * max(total, 1e-9):
+            stalled = previous is not None and previous - total <= s.tolerance * max(total, 1e-9)
+            if stalled and obstacle == 0.0:
                 if not refreshed:          # converged on the near pairs: ask every obstacle before stopping
                     obstacle, obstacle_gradient = m.obstacle(x, True)
                     total = m.smoothness(x) + obstacle + limits
                 if obstacle == 0.0:
+                    self.history.append(total)
+                    return x, iteration - 1, "converged"
+            elif stalled and m.distance == "spheres" and iteration >= asked + STALL_CHECKS:
+                # the spheres stand out of the links, so near the fixed ends their cost may never
+                # reach 0: at a stall pybullet says whether the waypoints keep the margin and the
+                # checker whether the path is free
+                asked = iteration
+                if m.margin_clear(x) and m.collision_free(x):
                     self.history.append(total)
                     return x, iteration - 1, "converged"
             self.history.append(total)

@@ -363,15 +363,15 @@ class CostModel:
         d, g = self._spheres.distances(np.array(configurations), self.self_pairs, True, reach)
         keys = self._spheres.pairs(self.self_pairs)
         segment = np.array(segment)
-        terms = []
-        for i in range(len(q) - 1):
-            rows = np.nonzero(segment == i)[0]
-            if len(rows) == 0:
-                continue
-            worst = rows[np.argmin(d[rows], axis=0)]
-            for col in np.nonzero(d[worst, np.arange(d.shape[1])] < reach)[0]:
-                r = worst[col]
-                terms.append((i, along[r], float(d[r, col]), Contact(float(d[r, col]), g[r, col], keys[col])))
+        # per segment and pair the sample of the least distance (the samples run segment by segment)
+        first = np.searchsorted(segment, np.unique(segment))
+        least = np.minimum.reduceat(d, first, axis=0)                                  # (segments, P)
+        hit = (d == least[np.searchsorted(first, np.arange(len(d)), side="right") - 1]) & (d < reach)
+        terms, seen = [], set()
+        for r, col in zip(*np.nonzero(hit)):
+            if (segment[r], col) not in seen:       # ties: the first sample along the segment
+                seen.add((segment[r], col))
+                terms.append((int(segment[r]), along[r], float(d[r, col]), Contact(float(d[r, col]), g[r, col], keys[col])))
         return terms
 
     # ----------------------------------------------------------------------- the whole
@@ -393,6 +393,11 @@ class CostModel:
             if c[8] < -self.world.checker.tolerance:
                 self.self_pairs.add((c[3], c[4]))
         return False
+
+    def margin_clear(self, x: np.ndarray) -> bool:
+        """pybullet finds no pair within the margin at any waypoint (what the exact obstacle term
+        being 0 says), whichever distance the optimiser measures."""
+        return not any(self.contacts(q, False, self.margin) for q in x)
 
     def min_clearance(self, path: Sequence[Sequence[float]]) -> float:
         """The smallest signed distance to an obstacle along the path at the resolution, capped at

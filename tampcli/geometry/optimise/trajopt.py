@@ -117,20 +117,20 @@ class TrajOpt(Optimiser):
         m = self.model
         n, d = m.n, m.dof
         size = n * d
-        rows, cols, vals, lower = [], [], [], []
-        for k, (i, u, dist, contact) in enumerate(terms):
-            # the segment full[i] -> full[i+1]: full index i is waypoint i - 1 (0 and n + 1 are the ends)
-            for index, share in ((i - 1, 1.0 - u), (i, u)):
-                if 0 <= index < n and share > 0:
-                    for j in range(d):
-                        rows.append(k)
-                        cols.append(index * d + j)
-                        vals.append(share * contact.gradient[j])
-            rows.append(k)
-            cols.append(size + k)
-            vals.append(1.0)
-            lower.append(m.margin + self.settings.overshoot - dist)
         count = len(terms)
+        segment = np.array([t[0] for t in terms], int)
+        along = np.array([t[1] for t in terms], float)
+        lower = m.margin + self.settings.overshoot - np.array([t[2] for t in terms], float)
+        gradient_rows = np.array([t[3].gradient for t in terms], float).reshape(count, d)
+        rows, cols, vals = [np.arange(count)], [size + np.arange(count)], [np.ones(count)]
+        # the segment full[i] -> full[i+1]: full index i is waypoint i - 1 (0 and n + 1 are the ends)
+        for index, share in ((segment - 1, 1.0 - along), (segment, along)):
+            used = (index >= 0) & (index < n) & (share > 0)
+            k = np.nonzero(used)[0]
+            rows.append(np.repeat(k, d))
+            cols.append((index[k, None] * d + np.arange(d)).reshape(-1))
+            vals.append((share[k, None] * gradient_rows[k]).reshape(-1))
+        rows, cols, vals = np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
         hinge = sparse.csc_matrix((vals, (rows, cols)), shape=(count, size + count))
         box = sparse.identity(size + count, format="csc")
         constraints = sparse.vstack([hinge, box], format="csc")
