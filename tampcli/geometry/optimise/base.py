@@ -6,7 +6,8 @@
 is up, and returns a `Result`: solved when the final path is free at the checker's resolution.
 If that check finds the arm against itself, the method runs on (twice at most) from where it
 stopped with that link pair measured. Every method's `distance` setting says how its obstacle
-costs are measured (costs.CostModel.use_distance): on spheres fitted to the arm or exactly.
+costs are measured (costs.CostModel.use_distance): on spheres fitted to the arm or exactly; a run
+on the spheres that ends in collision runs on once on the exact distances.
 Nothing is printed or written: a failure is a `Result` that says so.
 """
 from __future__ import annotations
@@ -69,6 +70,14 @@ class Optimiser:
             if solved or x is None or not self.model.self_pairs - self._measured or time.perf_counter() > deadline:
                 break
             self._measured = set(self.model.self_pairs)
+            self.initial = x
+            x, more, status = self._run(deadline)
+            iterations += more
+            solved = self.model.collision_free(x)
+        if not solved and x is not None and self.model.distance == "spheres" and time.perf_counter() < deadline:
+            # the spheres' costs ended in a collision they do not see as pybullet does: run on
+            # from there on pybullet's distances
+            self.model.use_distance("exact")
             self.initial = x
             x, more, status = self._run(deadline)
             iterations += more
