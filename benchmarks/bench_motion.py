@@ -13,7 +13,8 @@ Queries:
 Methods, on every query: RRTConnect with shortcutting (the default planner); CHOMP, STOMP and
 TrajOpt from the straight segment; the three as smoothers of that same RRTConnect path (their
 time is RRTConnect's plus theirs; a smoother that cannot free its result keeps the sampled path,
-which still counts as solved but not smoothed).
+which still counts as solved but not smoothed). Times are this process's CPU time (the machine's
+cores are shared), the optimisers' without the reported figures they compute after solving.
 
 Figures per method and query set: success rate, planning time (median, p95), joint-space path
 length, summed squared acceleration (the path resampled to 64 points equally spaced in
@@ -166,7 +167,9 @@ def measure(world, query: Query, time_limit: float, seed: int) -> dict[str, dict
                 free = world.checker.compile()
                 model = CostModel(world, free, query.start, query.goal)
                 optimiser = make_optimiser(name, seed)
-                optimiser.setup(model, model.resample(sampled))
+                begin = time.process_time()
+                optimiser.setup(model, model.resample(sampled))       # the sphere model is built here
+                seconds += time.process_time() - begin
                 result = optimiser.solve(time_limit)
                 seconds += result.cpu_seconds
                 if result.solved:
