@@ -60,7 +60,8 @@ def test_an_expression_sets_the_optimisers_own_and_the_querys_parameters(box_wor
     narrow = MotionPlanner(box_world, MotionSettings(planner="trajopt(margin=0.01)"))
     assert narrow.plan(LEFT, RIGHT) is not None
     assert wide.queries[-1].optimisation["min_clearance"] > narrow.queries[-1].optimisation["min_clearance"] + 0.01
-    one = MotionPlanner(box_world, MotionSettings(planner="chomp(iterations=1)"))
+    # on exact distances: a run on the spheres that ends in collision runs on once (base.py)
+    one = MotionPlanner(box_world, MotionSettings(planner="chomp(iterations=1, distance=exact)"))
     one.plan(LEFT, RIGHT)
     assert one.queries[-1].optimisation["iterations"] <= 1
 
