@@ -23,6 +23,11 @@ equal steps, so the finite differences are velocities and accelerations of that 
   pair was near: STOMP's rollouts ask so about the pairs near the mean trajectory, CHOMP between
   its `refresh` steps; the final check at the resolution has the last word on collisions.
 
+* Spheres (`use_distance("spheres")`, the optimisers' default `distance`): the obstacle terms
+  above measured on spheres fitted to the arm (spheres.py), every waypoint (rollout, segment
+  sample) in one numpy call; `contacts`, the reported clearance and the final check stay
+  pybullet's.
+
 The links of the first moving part (Panda's link 1) only turn about the mount's axis, so their
 distance to the fixed bodies is left out: it cannot change, and the mount touches the table.
 """

@@ -2,10 +2,12 @@
 configurations at once, in numpy, for the optimisers' costs (costs.py, `distance=spheres`).
 
 * Fit, once per world and link: the link's collision vertices (pybullet's getMeshData, or the
-  corners of its primitive shape) in the link frame, cut into slabs along their principal axis,
-  each slab covered by the sphere about its bounding box (reaching into the neighbouring slabs,
-  so the surface between two slabs stays covered). The held object is fitted the same way from
-  its scene shape and rides on the end-effector link.
+  corners of its primitive shape) and points of its surface between them (pybullet's nearest
+  points to a probe just outside), in the link frame, in k-means clusters, each covered by the
+  sphere about its bounding box; without the surface points the spheres leave gaps between far
+  vertices. The held object is fitted the same way from its scene shape and rides on the
+  end-effector link. The links that never move (the base) are fitted in the world's frame, for
+  self-collision pairs only.
 * Forward kinematics: each link's frame is its parent's times a constant and its joint's motion;
   the constants are read off pybullet's link frames at the configuration the model is built in
   (so the joints that do not plan, the fingers, stay as they are then).
