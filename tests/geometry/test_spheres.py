@@ -127,3 +127,20 @@ def test_a_smoother_on_shrunken_spheres_still_returns_only_free_paths(sphere_wor
         assert result.solved == (result.path is not None and paths.first_collision(free, result.path) is None)
         if result.solved:
             assert paths.first_collision(free, result.path) is None
+
+
+def test_the_kinematics_follow_a_prismatic_planning_joint(make_world):
+    fingers = {"version": 1, "robot": {"urdf": "franka_panda/panda.urdf",
+                                       "joints": [f"panda_joint{i}" for i in range(1, 8)] + ["panda_finger_joint1"],
+                                       "gripper": {"joints": ["panda_finger_joint2"], "open": [0.04]}}}
+    w = make_world(json.dumps(fingers))
+    with w.saved():
+        model = CostModel(w, w.checker.compile(), w.start_conf, w.start_conf)
+        model.use_distance("spheres")
+        spheres = model._spheres
+        q = _random(w, 6, seed=5)
+        _, origins = spheres.frames(q)
+        finger = w.joint_indices[-1]
+        for row, conf in enumerate(q):
+            w.set_conf(conf)
+            assert origins[row, spheres._order.index(finger)] == pytest.approx(w.link_pose(finger).position, abs=1e-6)

@@ -238,6 +238,12 @@ class SphereModel:
             if k >= 0:
                 self._above[i, k] = True
         self._prismatic = np.array([self._chain[self._joint_link[k]][5] for k in range(self.dof)], bool)
+        self._turns = {}                  # per revolute link: C K and C K^2 (K its unit axis' cross matrix)
+        for i, (_, c_rot, _, k, axis, prismatic) in enumerate(self._chain):
+            if k >= 0 and not prismatic:
+                a = axis / np.linalg.norm(axis)
+                cross = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+                self._turns[i] = (c_rot @ cross, c_rot @ cross @ cross)
         axes = np.array([self._chain[i][4] for i in self._joint_link], float).reshape(-1, 3)
         self._axes = axes / np.linalg.norm(axes, axis=1, keepdims=True)     # each in its joint's link frame
 
@@ -259,16 +265,21 @@ class SphereModel:
         b, n = len(q), len(self._order)
         rot, pos = np.empty((b, n + 1, 3, 3)), np.empty((b, n + 1, 3))
         rot[:, n], pos[:, n] = np.eye(3), 0.0       # the world's frame, for the links that never move
+        sin, cos = np.sin(q)[:, :, None, None], 1.0 - np.cos(q)[:, :, None, None]
         for i, (parent, c_rot, c_pos, k, axis, prismatic) in enumerate(self._chain):
+            local = c_rot                            # the constant times the joint's motion, (B, 3, 3) or (3, 3)
+            offset = c_pos
+            if k >= 0 and prismatic:
+                offset = c_pos + (c_rot @ (axis / np.linalg.norm(axis)))[None] * q[:, k, None]
+            elif k >= 0:                             # Rodrigues: C (I + sin K + (1 - cos) K^2)
+                ck, ck2 = self._turns[i]
+                local = c_rot + sin[:, k] * ck + cos[:, k] * ck2
             if parent >= 0:
-                r, t = rot[:, parent] @ c_rot, pos[:, parent] + rot[:, parent] @ c_pos
+                rot[:, i] = rot[:, parent] @ local
+                pos[:, i] = pos[:, parent] + np.einsum("bij,bj->bi" if offset.ndim == 2 else "bij,j->bi",
+                                                       rot[:, parent], offset)
             else:
-                r, t = np.broadcast_to(c_rot, (b, 3, 3)), np.broadcast_to(c_pos, (b, 3))
-            if k >= 0:
-                m_rot, m_pos = self._motion(axis[None], q[:, k], prismatic)
-                t = t + np.einsum("bij,bj->bi", r, m_pos)
-                r = r @ m_rot
-            rot[:, i], pos[:, i] = r, t
+                rot[:, i], pos[:, i] = local, offset
         return rot, pos
 
     # ----------------------------------------------------------------------- obstacles
