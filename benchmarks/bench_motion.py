@@ -13,7 +13,8 @@ Queries:
 Methods, on every query: RRTConnect with shortcutting (the default planner); CHOMP, STOMP and
 TrajOpt from the straight segment; the three as smoothers of that same RRTConnect path (their
 time is RRTConnect's plus theirs; a smoother that cannot free its result keeps the sampled path,
-which still counts as solved but not smoothed).
+which still counts as solved but not smoothed). Times are this process's CPU time (the machine's
+cores are shared), the optimisers' without the reported figures they compute after solving.
 
 Figures per method and query set: success rate, planning time (median, p95), joint-space path
 length, summed squared acceleration (the path resampled to 64 points equally spaced in
@@ -77,13 +78,13 @@ def example_queries(example: str, seeds: int, time_limit: float) -> list[Query]:
         planner = geometry.planner
         plan = planner.plan
 
-        def recording(q1, q2, plan=plan, world=geometry.world):
+        def recording(q1, q2, resolution=None, *, plan=plan, world=geometry.world):
             free = world.checker.compile()
             with world.saved():
                 needs_planning = free(q1) and free(q2) and not paths.segment_free(free, q1, q2)
             if needs_planning:
                 out.append(Query(example, text, world.snapshot(), tuple(q1), tuple(q2)))
-            return plan(q1, q2)
+            return plan(q1, q2, resolution)
 
         planner.plan = recording          # this benchmark's own tap on the streams' queries
         try:
@@ -149,16 +150,16 @@ def measure(world, query: Query, time_limit: float, seed: int) -> dict[str, dict
     out = {}
     world.restore(query.snapshot)
     rrt = MotionPlanner(world, MotionSettings(planner="rrtconnect", time_limit=time_limit), seed=seed)
-    begin = time.perf_counter()
+    begin = time.process_time()
     sampled = rrt.plan(query.start, query.goal)
-    rrt_seconds = time.perf_counter() - begin
+    rrt_seconds = time.process_time() - begin
     out["rrtconnect"] = {"solved": sampled is not None, "seconds": rrt_seconds, "path": sampled}
     for name in OPTIMISERS:
         world.restore(query.snapshot)
         planner = MotionPlanner(world, MotionSettings(planner=name, time_limit=time_limit), seed=seed)
-        begin = time.perf_counter()
+        begin = time.process_time()
         path = planner.plan(query.start, query.goal)
-        out[name] = {"solved": path is not None, "seconds": time.perf_counter() - begin, "path": path}
+        out[name] = {"solved": path is not None, "seconds": time.process_time() - begin, "path": path}
         world.restore(query.snapshot)
         smoothed, seconds, changed = sampled, rrt_seconds, False
         if sampled is not None:
@@ -166,9 +167,11 @@ def measure(world, query: Query, time_limit: float, seed: int) -> dict[str, dict
                 free = world.checker.compile()
                 model = CostModel(world, free, query.start, query.goal)
                 optimiser = make_optimiser(name, seed)
-                optimiser.setup(model, model.resample(sampled))
+                begin = time.process_time()
+                optimiser.setup(model, model.resample(sampled))       # the sphere model is built here
+                seconds += time.process_time() - begin
                 result = optimiser.solve(time_limit)
-                seconds += result.seconds
+                seconds += result.cpu_seconds
                 if result.solved:
                     smoothed, changed = result.path, True
         out[f"rrtconnect+{name}"] = {"solved": sampled is not None, "seconds": seconds, "path": smoothed,
