@@ -24,6 +24,8 @@ within the time limit; `--two-obstacles` also plans the two-obstacle scene, with
 from __future__ import annotations
 
 import argparse
+import contextlib
+import signal
 import statistics
 import sys
 import tempfile
@@ -43,8 +45,11 @@ MOTION_QUERY_MEDIAN = 0.020   # seconds
 TWO_OBSTACLES_LIMIT = 30.0    # seconds
 
 
-def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=None, planner: str | None = None) -> dict:
-    """`folders(seed)`, when given, is the folder to plan for each seed (a generated scene)."""
+def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=None, planner: str | None = None,
+        each: bool = False, cpu_limit: float | None = None) -> dict:
+    """`folders(seed)`, when given, is the folder to plan for each seed (a generated scene);
+    `each` prints every run's figures as it ends; `cpu_limit` ends a run after that much process
+    time instead of `time_limit` of wall time (what a machine shared with other jobs distorts least)."""
     times, cpu, samples, query_times, checks = [], [], [], [], []
     solved = valid = straight = 0
     failures = []
@@ -55,8 +60,10 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=Non
         configure_geometry(task, {}, seed)          # a fresh world, seeded: what `tamp plan --seed` does
         geometry = task.code.module.GEOMETRY
         try:
-            solution = streams.solve_task(task, algorithm=algorithm, seed=seed, time_limit=time_limit,
-                                          **({"planner": planner} if planner else {}))
+            with _process_time_limit(cpu_limit):
+                solution = streams.solve_task(task, algorithm=algorithm, seed=seed,
+                                              time_limit=None if cpu_limit else time_limit,
+                                              **({"planner": planner} if planner else {}))
             times.append(time.perf_counter() - start)
             cpu.append(time.process_time() - start_cpu)
             samples.append(solution.statistics["samples"])
@@ -66,6 +73,9 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=Non
             checks.append(geometry.world.checker.checks)
         finally:
             geometry.close()
+        if each:
+            print(f"    {example} seed {seed}: {solution.status}, {times[-1]:.2f} s wall, {cpu[-1]:.2f} s process, "
+                  f"{samples[-1]} stream calls", flush=True)
         if solution.plan is None:
             failures.append(f"seed {seed}: {solution.status}")
             continue
@@ -84,18 +94,40 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=Non
             "checks": statistics.median(checks), "failures": failures}
 
 
+@contextlib.contextmanager
+def _process_time_limit(seconds: float | None):
+    """OutOfTime after `seconds` of this process's CPU time (ITIMER_PROF), which solve_task
+    catches as it catches its own wall-clock alarm."""
+    if not seconds:
+        yield
+        return
+    from tampcli.search.limits import OutOfTime
+
+    def on_limit(signum, frame):
+        raise OutOfTime()
+
+    old = signal.signal(signal.SIGPROF, on_limit)
+    signal.setitimer(signal.ITIMER_PROF, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_PROF, 0)
+        signal.signal(signal.SIGPROF, old)
+
+
 def percentile(values, q: float) -> float:
     ordered = sorted(values)
     return ordered[min(len(ordered) - 1, round(q * (len(ordered) - 1)))]
 
 
 def family(sizes, regions: int, seeds: int, time_limit: float, algorithm: str, two_obstacles: bool,
-           plot: str | None, planner: str | None) -> int:
+           plot: str | None, planner: str | None, each: bool = False, cpu_limit: float | None = None) -> int:
     sys.path.insert(0, str(ROOT / "examples" / "rearrange"))
     import generate
 
     print(f"rearrangement family, {regions} regions, {seeds} seeds per n, algorithm {algorithm}, "
-          f"planner {planner or 'the default'}, time limit {time_limit:g} s")
+          f"planner {planner or 'the default'}, "
+          + (f"process time limit {cpu_limit:g} s" if cpu_limit else f"time limit {time_limit:g} s"))
     print(f"{'scene':<16}{'solved':>8}{'valid':>7}{'rejected':>10}{'median s':>10}{'p95 s':>8}{'p95/med':>9}"
           f"{'worst s':>9}{'cpu med':>9}{'cpu p95':>9}{'calls':>8}")
     with tempfile.TemporaryDirectory() as tmp:
@@ -108,7 +140,8 @@ def family(sizes, regions: int, seeds: int, time_limit: float, algorithm: str, t
         def run_case(case):
             name, folders = case
             limit = min(time_limit, TWO_OBSTACLES_LIMIT) if name == "two-obstacles" else time_limit
-            return run(name, seeds, limit, algorithm, folders, planner)
+            cpu = cpu_limit and (min(cpu_limit, TWO_OBSTACLES_LIMIT) if name == "two-obstacles" else cpu_limit)
+            return run(name, seeds, limit, algorithm, folders, planner, each, cpu)
 
         results, ok = _table(cases, run_case, lambda r: (
             f"{r['example']:<16}{r['solved']:>5}/{r['runs']:<2}{r['valid']:>7}{r['solved'] - r['valid']:>10}"
@@ -169,6 +202,9 @@ def main(argv=None) -> int:
     parser.add_argument("--two-obstacles", action="store_true", help="with --family: the two-obstacle scene too")
     parser.add_argument("--plot", metavar="FILE.png", help="with --family: time per n, if matplotlib is there")
     parser.add_argument("--planner", help="the inner symbolic planner (default: the stream algorithms' own)")
+    parser.add_argument("--cpu-limit", type=float, metavar="S",
+                        help="end each run after S s of process time instead of --time-limit's wall time")
+    parser.add_argument("--each", action="store_true", help="print every run's status, times and stream calls")
     args = parser.parse_args(argv)
     try:
         import ompl  # noqa: F401
@@ -180,13 +216,14 @@ def main(argv=None) -> int:
         low, _, high = args.family.partition("-")
         sizes = range(int(low), int(high or low) + 1)
         return family(sizes, args.regions, args.seeds, args.time_limit, args.algorithm, args.two_obstacles,
-                      args.plot, args.planner)
+                      args.plot, args.planner, args.each, args.cpu_limit)
     names = [n for n in args.examples.split(",") if (ROOT / "examples" / n / "scene.json").is_file()]
     print(f"robot examples, {args.seeds} seeds each, algorithm {args.algorithm}, time limit {args.time_limit:g} s")
     header = (f"{'example':<16}{'solved':>8}{'valid':>7}{'median s':>10}{'worst s':>9}{'samples':>9}"
               f"{'queries':>9}{'OMPL':>6}{'query ms':>10}{'checks':>9}")
     print(header)
-    results, ok = _table(names, lambda name: run(name, args.seeds, args.time_limit, args.algorithm), lambda r: (
+    results, ok = _table(names, lambda name: run(name, args.seeds, args.time_limit, args.algorithm,
+                                                 each=args.each), lambda r: (
         f"{r['example']:<16}{r['solved']:>5}/{r['runs']:<2}{r['valid']:>7}{r['median']:>10.2f}{r['worst']:>9.2f}"
         f"{r['samples']:>9.0f}{r['queries']:>9}{r['queries'] - r['straight']:>6}"
         f"{1000 * r['query_median']:>10.1f}{r['checks']:>9.0f}"))

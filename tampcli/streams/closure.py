@@ -119,6 +119,7 @@ class IncrementalClosure:
         self.cut = False
         self.real_seen: dict[str, int] = {}          # real facts merged so far, per predicate
         self.consumers: dict[str, list[tuple[object, int]]] = {}    # predicate -> (stream or rule, atom index)
+        self.names = {s.name: (s.input_names, s.output_names) for s in streams}
         for consumer in [*streams, *ev.task.streams.rules]:
             for i, atom in enumerate(consumer.domain):
                 self.consumers.setdefault(atom.predicate, []).append((consumer, i))
@@ -150,14 +151,15 @@ class IncrementalClosure:
 
     def _instance(self, ev: Evaluations, s: StreamDef, b: dict, limit: float) -> list[Fact]:
         """The certifier of stream s under binding b (if new and within the limit); the new facts."""
-        inputs = tuple(ev.values[b[v]] for v in s.input_names)
+        input_names, output_names = self.names[s.name]
+        inputs = tuple(ev.values[b[v]] for v in input_names)
         key = instance_key(s.name, inputs)
         if key in self.seen:
             return []
         self.seen.add(key)
         new: list[Fact] = []
         real = None
-        if all(not v.optimistic for v in inputs) and not s.fluents:
+        if not s.fluents and not any(v.optimistic for v in inputs):
             real = ev.instance(s, inputs)
             if s.is_test and not real.exhausted and ev.task.code.streams[s.name].eager:
                 for outputs in ev.call(real):          # decided now: a real fact or none
@@ -171,9 +173,9 @@ class IncrementalClosure:
             self.cut = True
             return new
         outputs = tuple(ev.values.optimistic((key, i), var, Origin(s.name, key[1], i), complexity)
-                        for i, var in enumerate(s.output_names))
+                        for i, var in enumerate(output_names))
         binding = dict(b)
-        binding.update(zip(s.output_names, (o.name for o in outputs)))
+        binding.update(zip(output_names, (o.name for o in outputs)))
         certified = tuple(fact_of(a, binding) for a in s.certified)
         self.certifiers.append((Certifier(s, inputs, outputs, tuple(fact_of(a, b) for a in s.domain), real,
                                           complexity), certified))

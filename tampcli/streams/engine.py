@@ -21,7 +21,7 @@ from .instances import Evaluations, StreamInstance
 from .preimage import Trace, trace_plan
 from .result import OUT_OF_TIME, SAMPLE_LIMIT, SOLVED, STALLED, SkeletonRecord, StreamSolution
 from .skeleton import Entry, Skeleton, order_fluent_entries, stream_plan
-from .symbolic import PlannerConfig, object_types, plan as symbolic_plan
+from .symbolic import PlannerConfig, ProblemBuilder, object_types, plan as symbolic_plan
 from .values import Value, to_json
 
 MAX_RECORDS = 50        # skeletons kept for the explanation
@@ -36,6 +36,7 @@ STALL_LIMIT = 50        # planner calls in a row without a sample before a run g
 # 2/5 instead of 5/5 rearrangements of 7 boxes: docs/performance.md.)
 SEARCH_BUDGET_FACTOR = 10
 SEARCH_BUDGET_FLOOR = 2000
+FAILED_SEARCHES_KEPT = 8    # optimistic problems whose search failed, remembered so as not to search them again
 
 
 @dataclass(frozen=True)
@@ -69,7 +70,11 @@ class Run:
         self.skeleton_count = 0
         self.records: list[SkeletonRecord] = []
         self.last_closure: Optimistic | None = None
+        # (samples, blocked fluent calls, closure facts) -> the budget its search failed with (None:
+        # none): re-enabling instances that no longer take part leaves the closure as it was
+        self.failed_searches: dict[tuple, int | None] = {}
         self.universe = IncrementalClosure()     # the closure, kept up to date between iterations
+        self.problems = ProblemBuilder(self.ev)   # the symbolic problem's parts, kept likewise
         self.initial_basic = frozenset(f for f in task.init if f[0] in task.fluent_predicates)
         self._costs = {a.name: cost_expression(a.effect) for a in task.domain.actions}
         self._numeric = {(n.fluent.name, *n.fluent.args): n.value for n in task.problem.numeric_init}
@@ -159,12 +164,18 @@ class Run:
             domain, renamed = blocked_domain(domain, self.task.streams, self.ev.fluent_failures)
             goal = rename_atoms(goal, renamed)
         budget = max(SEARCH_BUDGET_FLOOR, SEARCH_BUDGET_FACTOR * self.most_expansions) if budgeted or closure.cut else None
-        result = symbolic_plan(self.ev, closure, self.options.planner, domain, goal, budget)
+        problem = (self.ev.samples, len(self.ev.fluent_failures), frozenset(closure.facts.facts))
+        if self._failed_before(problem, budget):
+            return None, closure
+        result = symbolic_plan(self.ev, closure, self.options.planner, domain, goal, budget, self.problems)
         self.planner_calls += 1
         self.stalls = 0 if self.ev.samples > self._samples_seen else self.stalls + 1
         self._samples_seen = self.ev.samples
         self.ground_time += result.ground_time
         if result.steps is None:
+            self.failed_searches[problem] = budget
+            while len(self.failed_searches) > FAILED_SEARCHES_KEPT:
+                del self.failed_searches[next(iter(self.failed_searches))]
             return None, closure
         self.most_expansions = max(self.most_expansions, result.expanded)
         trace = trace_plan(self.optimistic_evaluator(closure), self.task.domain, result.steps, self.initial_basic,
@@ -180,6 +191,14 @@ class Run:
         self.records.append(SkeletonRecord(skeleton.number, skeleton.describe()))
         del self.records[:-MAX_RECORDS]
         return skeleton, closure
+
+    def _failed_before(self, problem: tuple, budget: int | None) -> bool:
+        """Whether the search of this very problem failed already with at least this budget
+        (the search is deterministic: it would fail again)."""
+        if problem not in self.failed_searches:
+            return False
+        failed = self.failed_searches[problem]
+        return failed is None or (budget is not None and budget <= failed)
 
     def record(self, skeleton: Skeleton, outcome: str) -> None:
         for r in reversed(self.records):

@@ -8,13 +8,15 @@ heuristics work on integers; plans report the real, unscaled costs.
 """
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass, replace
 
-from ..lang.model import Atom, FunctionTerm, NumericInit, Problem, TypedName
+from ..lang.model import Atom, FunctionTerm, NumericInit, Problem, TypedName, is_variable
 from ..search.result import Status
 from .closure import Optimistic
-from .facts import join
+from .evaluate import cost_expression
+from .facts import FactIndex, join
 from .instances import Evaluations
 
 COST_SCALE = 1000
@@ -43,36 +45,127 @@ class SymbolicResult:
 
 
 def build_problem(ev: Evaluations, closure: Optimistic, domain=None, goal=None) -> Problem:
-    task = ev.task
-    domain = domain or task.domain
-    constants = {c.name for c in domain.constants}
-    names: dict[str, None] = {}
-    for name, obj in ev.values.by_name.items():
-        if not obj.optimistic:
-            names.setdefault(name)
-    init = []
-    for fact in sorted(closure.facts.facts):     # sorted: the same facts give the same task
-        init.append(Atom(fact[0], fact[1:]))
-        for arg in fact[1:]:
-            names.setdefault(arg)
-    objects = tuple(TypedName(n, object_types(ev, n)) for n in names if n not in constants)
-    numeric = [NumericInit(n.fluent, _scaled(n.value), n.loc) for n in task.problem.numeric_init]
-    given = {(n.fluent.name, n.fluent.args) for n in task.problem.numeric_init}
-    for f in task.streams.functions:
-        code = task.code.functions[f.name]
-        for b in list(join(f.domain, closure.facts)):
-            args = tuple(b[p] for p in f.input_names)
-            if (f.name, args) in given:
-                continue
-            objects_ = tuple(ev.values[a] for a in args)
-            if any(v.optimistic for v in objects_):
-                value = code.optimistic_cost
+    return ProblemBuilder(ev).build(closure, domain, goal)
+
+
+class ProblemBuilder:
+    """Each iteration's problem from its closure, keeping what does not change between
+    iterations: one Atom per fact, one cost value per function term. A cost is computed only
+    for the terms an action can read (`cost_arguments`), not for every binding of the
+    function's :domain: with n objects, every configuration pair."""
+
+    def __init__(self, ev: Evaluations):
+        self.ev = ev
+        self.atoms: dict[tuple, Atom] = {}
+        self.costs: dict[tuple, NumericInit] = {}
+
+    def build(self, closure: Optimistic, domain=None, goal=None) -> Problem:
+        ev, atoms = self.ev, self.atoms
+        task = ev.task
+        domain = domain or task.domain
+        constants = {c.name for c in domain.constants}
+        names: dict[str, None] = {}
+        for name, obj in ev.values.by_name.items():
+            if not obj.optimistic:
+                names.setdefault(name)
+        init = []
+        for fact in sorted(closure.facts.facts):     # sorted: the same facts give the same task
+            atom = atoms.get(fact)
+            if atom is None:
+                atom = atoms[fact] = Atom(fact[0], fact[1:])
+            init.append(atom)
+            for arg in fact[1:]:
+                names.setdefault(arg)
+        objects = tuple(TypedName(n, object_types(ev, n)) for n in names if n not in constants)
+        numeric = [NumericInit(n.fluent, _scaled(n.value), n.loc) for n in task.problem.numeric_init]
+        given = {(n.fluent.name, n.fluent.args) for n in task.problem.numeric_init}
+        for f in task.streams.functions:
+            for args in sorted(cost_arguments(f, domain, closure.facts, task.stream_predicates)):
+                key = (f.name, args)
+                if key not in given:
+                    numeric.append(self._cost(f, args))
+        problem = task.problem
+        return replace(problem, objects=objects, init=tuple(init), numeric_init=tuple(numeric),
+                       goal=problem.goal if goal is None else goal)
+
+    def _cost(self, f, args: tuple[str, ...]) -> NumericInit:
+        key = (f.name, args)
+        cost = self.costs.get(key)
+        if cost is None:
+            values = tuple(self.ev.values[a] for a in args)
+            if any(v.optimistic for v in values):
+                value = self.ev.task.code.functions[f.name].optimistic_cost
             else:
-                value = ev.function_value(f.name, objects_)
-            numeric.append(NumericInit(FunctionTerm(f.name, args), _scaled(value)))
-    problem = task.problem
-    return replace(problem, objects=objects, init=tuple(init), numeric_init=tuple(numeric),
-                   goal=problem.goal if goal is None else goal)
+                value = self.ev.function_value(f.name, values)
+            cost = self.costs[key] = NumericInit(FunctionTerm(f.name, args), _scaled(value))
+        return cost
+
+
+def cost_arguments(f, domain, facts: FactIndex, static: frozenset) -> set[tuple[str, ...]]:
+    """The arguments of function f that the problem needs a value for: those of the actions'
+    cost terms `(increase (total-cost) (f ...))` under the bindings their static preconditions
+    (facts streams certify, which no action changes) allow, where f's :domain holds. The
+    grounder drops an action whose cost has no value, and those static facts are all it needs
+    true to exist, so no reachable action loses its cost. When f is read anywhere else (a
+    precondition, a conditional effect, an axiom), or a term is not pinned by static
+    preconditions, every binding of its :domain."""
+    out: set[tuple[str, ...]] = set()
+    for action in domain.actions:
+        cost = cost_expression(action.effect)
+        terms = [t for t in _function_terms(cost) if t.name == f.name]
+        if len(terms) != sum(1 for t in _function_terms(action) if t.name == f.name):
+            return _domain_arguments(f, facts)
+        for term in terms:
+            found = _term_arguments(term, action.precondition, facts, static)
+            if found is None:
+                return _domain_arguments(f, facts)
+            out.update(found)
+    if any(t.name == f.name for ax in domain.axioms for t in _function_terms(ax)):
+        return _domain_arguments(f, facts)
+    slot = {p: i for i, p in enumerate(f.input_names)}
+    checks = [(a.predicate, tuple(slot.get(x, x) for x in a.args)) for a in f.domain]
+    return {args for args in out
+            if all((p, *(args[x] if isinstance(x, int) else x for x in where)) in facts.facts
+                   for p, where in checks)}
+
+
+def _term_arguments(term: FunctionTerm, precondition, facts: FactIndex, static: frozenset):
+    """The argument tuples of `term` where the precondition's static atoms that name its
+    variables hold; None when they leave a variable of the term free."""
+    from ..lang.nnf import Lit, NAnd, nnf
+
+    formula = nnf(precondition)
+    parts = formula.parts if isinstance(formula, NAnd) else (formula,)
+    variables = {a for a in term.args if is_variable(a)}
+    atoms = [p.atom for p in parts if isinstance(p, Lit) and p.positive and p.predicate in static
+             and variables & set(p.atom.args)]
+    if not variables <= {a for atom in atoms for a in atom.args}:
+        return None
+    if len(atoms) == 1 and len(set(atoms[0].args)) == len(atoms[0].args) and all(map(is_variable, atoms[0].args)):
+        # one atom of distinct variables (a move's motion fact naming both configurations):
+        # every fact of its predicate is a binding, read without a join
+        args = atoms[0].args
+        positions = [args.index(a) + 1 if is_variable(a) else None for a in term.args]
+        return {tuple(fact[i] if i is not None else a for i, a in zip(positions, term.args))
+                for fact in facts.of(atoms[0].predicate) if len(fact) == len(args) + 1}
+    return {tuple(b.get(a, a) for a in term.args) for b in join(atoms, facts)}
+
+
+def _domain_arguments(f, facts: FactIndex) -> set[tuple[str, ...]]:
+    return {tuple(b[p] for p in f.input_names) for b in join(f.domain, facts)}
+
+
+def _function_terms(node):
+    """Every FunctionTerm in a formula, an effect or an expression (any nesting)."""
+    if isinstance(node, FunctionTerm):
+        yield node
+    elif isinstance(node, (tuple, list)):
+        for item in node:
+            yield from _function_terms(item)
+    elif dataclasses.is_dataclass(node) and not isinstance(node, type):
+        for fld in dataclasses.fields(node):
+            if fld.name != "loc":
+                yield from _function_terms(getattr(node, fld.name))
 
 
 def _scaled(value) -> int:
@@ -93,13 +186,14 @@ def object_types(ev: Evaluations, name: str) -> tuple[str, ...]:
 
 
 def plan(ev: Evaluations, closure: Optimistic, config: PlannerConfig, domain=None, goal=None,
-         max_expansions: int | None = None) -> SymbolicResult:
+         max_expansions: int | None = None, builder: ProblemBuilder | None = None) -> SymbolicResult:
     """Ground the task the facts of `closure` describe and search it with the configured planner
-    (a greedy search gives up after `max_expansions`, when given)."""
+    (a greedy search gives up after `max_expansions`, when given); `builder`, the run's, keeps
+    what earlier iterations built."""
     from ..ground import ground
     from ..search.run import solve
 
-    problem = build_problem(ev, closure, domain, goal)
+    problem = (builder or ProblemBuilder(ev)).build(closure, domain, goal)
     start = time.perf_counter()
     grounded = ground(domain or ev.task.domain, problem)
     ground_time = time.perf_counter() - start

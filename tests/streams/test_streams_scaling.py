@@ -97,3 +97,54 @@ def test_a_budgeted_search_gives_up_and_an_unbudgeted_one_does_not():
     assert solve(task, "lazy-gbfs", ("hff",), max_expansions=1).status == Status.INCOMPLETE
     assert solve(task, "gbfs", ("hff",), max_expansions=1).status == Status.INCOMPLETE
     assert solve(task, "lazy-gbfs", ("hff",)).status == Status.SOLVED
+
+
+def _ground_actions(domain, problem):
+    from tampcli.ground import ground
+
+    return sorted((a.name, a.args, a.cost) for a in ground(domain, problem).actions)
+
+
+def test_costs_only_for_the_terms_actions_read_ground_the_same_task():
+    from dataclasses import replace
+
+    from tampcli.streams.symbolic import ProblemBuilder, _domain_arguments
+
+    run = _run("continuous-blocks")
+    closure = optimistic_closure(run.ev, 2, lambda inst: True)     # at 2, few configurations have a motion
+    builder = ProblemBuilder(run.ev)
+    problem = builder.build(closure)
+    distance = next(f for f in run.task.streams.functions if f.name == "distance")
+    every = {("distance", args) for args in _domain_arguments(distance, closure.facts)}
+    kept = {(n.fluent.name, n.fluent.args) for n in problem.numeric_init if n.fluent.name == "distance"}
+    assert kept < every                  # only the configuration pairs a motion joins
+    full = replace(problem, numeric_init=problem.numeric_init + tuple(
+        builder._cost(distance, args) for name, args in sorted(every - kept)))
+    assert _ground_actions(run.task.domain, problem) == _ground_actions(run.task.domain, full)
+    assert builder.build(closure) == problem          # built again from what it kept: the same
+
+
+def test_a_problem_whose_search_failed_is_not_searched_again_with_no_more_budget(monkeypatch):
+    from tampcli.streams import engine
+
+    run = _run("continuous-blocks")
+    searched = []
+    real_plan = engine.symbolic_plan
+
+    def no_plan(*args, **kwargs):
+        searched.append(args[5])                 # the budget
+        result = real_plan(*args, **kwargs)
+        result.steps = None
+        return result
+
+    monkeypatch.setattr(engine, "symbolic_plan", no_plan)
+    usable = lambda inst: True       # noqa: E731
+    assert run.find_skeleton(3, usable, budgeted=True)[0] is None
+    assert run.find_skeleton(3, usable, budgeted=True)[0] is None       # the same problem: not searched
+    assert len(searched) == 1
+    run.most_expansions = 1000                                           # a larger budget: searched
+    assert run.find_skeleton(3, usable, budgeted=True)[0] is None
+    assert searched[1] > searched[0]
+    run.ev.call(next(i for i in run.ev.instances.values() if not i.exhausted))
+    assert run.find_skeleton(3, usable)[0] is None                        # a sample since: searched
+    assert len(searched) == 3
