@@ -51,10 +51,25 @@ def explain(run, status: str, unsolvable_optimistically: bool) -> list[str]:
             what = "passed" if s.is_test else "produced a value"
             calls = f"{stats.calls} call" + ("" if stats.calls == 1 else "s")
             out.append(f"stream '{s.name}' never {what} in {calls} ({listed}{more})")
+        elif not s.is_test:
+            out.extend(_inputs_never_served(s.name, instances))
     out.extend(_facts_never_certified(run))
     if not out:
         out.append("every stream produced values, but no combination of them made a plan")
     return out
+
+
+def _inputs_never_served(name: str, instances) -> list[str]:
+    """A stream that made values for some inputs and never for others (an object whose every IK
+    solution collides, say): the inputs it failed on most, in one sentence."""
+    failed = sorted((i for i in instances if i.calls and not i.outputs), key=lambda i: (-i.calls, i.label()))
+    if not failed:
+        return []
+    served = sum(1 for i in instances if i.outputs)
+    listed = ", ".join(f"{i.label()} {i.calls} call{'' if i.calls == 1 else 's'}" for i in failed[:MAX_LISTED])
+    more = f" and {len(failed) - MAX_LISTED} more" if len(failed) > MAX_LISTED else ""
+    return [f"stream '{name}' produced values for {served} of the {served + len(failed)} inputs it was "
+            f"called on, never for {listed}{more}"]
 
 
 def _facts_never_certified(run) -> list[str]:

@@ -228,3 +228,17 @@ def test_an_eager_test_is_called_as_soon_as_its_inputs_are_real(tmp_path):
     assert eager.solved and validate_plan(task, eager.plan).valid
     # every pair of real configurations is tested when it appears, so fewer skeletons are needed
     assert eager.statistics["skeletons"] < lazy.statistics["skeletons"]
+
+
+def test_inputs_a_stream_never_served_are_named_when_the_run_ends(tmp_path):
+    blocked = tmp_path / "blocked.py"
+    blocked.write_text(f"exec(open({str(EXAMPLES / 'continuous-blocks' / 'streams.py')!r}).read())\n"
+                       "_reach = inverse_kinematics\n"
+                       "def inverse_kinematics(block, pose, grasp):\n"
+                       "    return None if pose == VALUES['pa'] else _reach(block, pose, grasp)\n")
+    _, solution = solve_example("continuous-blocks", streams_code=str(blocked), algorithm="focused",
+                                max_samples=40)
+    assert solution.plan is None
+    text = "\n".join(solution.explanation)
+    assert "stream 'inverse-kinematics' produced values for " in text
+    assert "never for inverse-kinematics(a, pa, g" in text
