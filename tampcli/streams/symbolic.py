@@ -9,6 +9,7 @@ heuristics work on integers; plans report the real, unscaled costs.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import time
 from dataclasses import dataclass, replace
 
@@ -50,24 +51,29 @@ def build_problem(ev: Evaluations, closure: Optimistic, domain=None, goal=None) 
 
 class ProblemBuilder:
     """Each iteration's problem from its closure, keeping what does not change between
-    iterations: one Atom per fact, one cost value per function term. A cost is computed only
-    for the terms an action can read (`cost_arguments`), not for every binding of the
-    function's :domain: with n objects, every configuration pair."""
+    iterations: the real objects, one Atom per fact, one typed object per name, one cost value
+    per function term. A cost is computed only for the terms an action can read
+    (`cost_arguments`), not for every binding of the function's :domain: with n objects, every
+    configuration pair."""
 
     def __init__(self, ev: Evaluations):
         self.ev = ev
         self.atoms: dict[tuple, Atom] = {}
+        self.objects: dict[str, TypedName] = {}
         self.costs: dict[tuple, NumericInit] = {}
+        self.real: list[str] = []          # the names of real values, in the order they were made
+        self.values_seen = 0               # of ev.values.by_name, placeholders included
 
     def build(self, closure: Optimistic, domain=None, goal=None) -> Problem:
         ev, atoms = self.ev, self.atoms
         task = ev.task
         domain = domain or task.domain
         constants = {c.name for c in domain.constants}
-        names: dict[str, None] = {}
-        for name, obj in ev.values.by_name.items():
-            if not obj.optimistic:
-                names.setdefault(name)
+        by_name = ev.values.by_name
+        self.real.extend(name for name, obj in itertools.islice(by_name.items(), self.values_seen, None)
+                         if not obj.optimistic)
+        self.values_seen = len(by_name)
+        names = dict.fromkeys(self.real)
         init = []
         for fact in sorted(closure.facts.facts):     # sorted: the same facts give the same task
             atom = atoms.get(fact)
@@ -76,7 +82,7 @@ class ProblemBuilder:
             init.append(atom)
             for arg in fact[1:]:
                 names.setdefault(arg)
-        objects = tuple(TypedName(n, object_types(ev, n)) for n in names if n not in constants)
+        objects = tuple(self._object(n) for n in names if n not in constants)
         numeric = [NumericInit(n.fluent, _scaled(n.value), n.loc) for n in task.problem.numeric_init]
         given = {(n.fluent.name, n.fluent.args) for n in task.problem.numeric_init}
         for f in task.streams.functions:
@@ -87,6 +93,12 @@ class ProblemBuilder:
         problem = task.problem
         return replace(problem, objects=objects, init=tuple(init), numeric_init=tuple(numeric),
                        goal=problem.goal if goal is None else goal)
+
+    def _object(self, name: str) -> TypedName:
+        obj = self.objects.get(name)
+        if obj is None:
+            obj = self.objects[name] = TypedName(name, object_types(self.ev, name))
+        return obj
 
     def _cost(self, f, args: tuple[str, ...]) -> NumericInit:
         key = (f.name, args)
