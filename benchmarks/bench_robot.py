@@ -2,6 +2,7 @@
 
     python benchmarks/bench_robot.py [--seeds N] [--time-limit S] [--algorithm NAME] [--examples a,b]
     python benchmarks/bench_robot.py --family 1-8 [--regions K] [--two-obstacles] [--plot FILE.png]
+                                     [--cpu-limit S] [--each]
 
 For each robot example (kitchen, blocked, clean-and-cook: those present), every seed is planned
 in this process as `tamp plan` would (the stream module's world rebuilt and reseeded per run),
@@ -20,6 +21,9 @@ p95 (and p95 / median) and worst wall time, median and p95 process time (what a 
 distorts least), median stream calls; the targets of issue 26 (every run solved
 within the time limit; `--two-obstacles` also plans the two-obstacle scene, within 30 s). With
 `--plot`, and matplotlib importable (not a dependency), the time per n is drawn to a PNG.
+`--cpu-limit S` ends each run after S s of process time instead of `--time-limit`'s wall time
+(on a machine shared with other jobs a wall-clock limit cuts runs after a few seconds of
+computing); `--each` prints every run's status, wall and process time and stream calls.
 """
 from __future__ import annotations
 
