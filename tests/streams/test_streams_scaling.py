@@ -148,3 +148,17 @@ def test_a_problem_whose_search_failed_is_not_searched_again_with_no_more_budget
     run.ev.call(next(i for i in run.ev.instances.values() if not i.exhausted))
     assert run.find_skeleton(3, usable)[0] is None                        # a sample since: searched
     assert len(searched) == 3
+
+
+def test_costs_stay_narrowed_when_failed_fluent_calls_rename_the_motion_facts():
+    from tampcli.streams.fluents import blocked_domain
+    from tampcli.streams.symbolic import ProblemBuilder
+
+    run = _run("continuous-blocks")
+    closure = optimistic_closure(run.ev, 2, lambda inst: True)
+    # as for a fluent motion stream's failed call (the robot domains'): the move reads (motion~ok ...)
+    failures = [("plan-motion", ("q0", "q0"), frozenset())]
+    domain, renamed = blocked_domain(run.task.domain, run.task.streams, failures)
+    assert "motion" in renamed
+    builder = ProblemBuilder(run.ev)
+    assert builder.build(closure, domain).numeric_init == builder.build(closure).numeric_init
