@@ -50,14 +50,14 @@ TWO_OBSTACLES_LIMIT = 30.0    # seconds
 
 
 def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=None, planner: str | None = None,
-        each: bool = False, cpu_limit: float | None = None) -> dict:
+        each: bool = False, cpu_limit: float | None = None, first_seed: int = 0) -> dict:
     """`folders(seed)`, when given, is the folder to plan for each seed (a generated scene);
     `each` prints every run's figures as it ends; `cpu_limit` ends a run after that much process
     time instead of `time_limit` of wall time (what a machine shared with other jobs distorts least)."""
     times, cpu, samples, query_times, checks = [], [], [], [], []
     solved = valid = straight = 0
     failures = []
-    for seed in range(seeds):
+    for seed in range(first_seed, first_seed + seeds):
         folder = folders(seed) if folders is not None else ROOT / "examples" / example
         start, start_cpu = time.perf_counter(), time.process_time()
         task = streams.load_task(folder / "domain.pddl", folder / "problem.pddl")
@@ -125,7 +125,8 @@ def percentile(values, q: float) -> float:
 
 
 def family(sizes, regions: int, seeds: int, time_limit: float, algorithm: str, two_obstacles: bool,
-           plot: str | None, planner: str | None, each: bool = False, cpu_limit: float | None = None) -> int:
+           plot: str | None, planner: str | None, each: bool = False, cpu_limit: float | None = None,
+           first_seed: int = 0) -> int:
     sys.path.insert(0, str(ROOT / "examples" / "rearrange"))
     import generate
 
@@ -145,7 +146,7 @@ def family(sizes, regions: int, seeds: int, time_limit: float, algorithm: str, t
             name, folders = case
             limit = min(time_limit, TWO_OBSTACLES_LIMIT) if name == "two-obstacles" else time_limit
             cpu = cpu_limit and (min(cpu_limit, TWO_OBSTACLES_LIMIT) if name == "two-obstacles" else cpu_limit)
-            return run(name, seeds, limit, algorithm, folders, planner, each, cpu)
+            return run(name, seeds, limit, algorithm, folders, planner, each, cpu, first_seed)
 
         results, ok = _table(cases, run_case, lambda r: (
             f"{r['example']:<16}{r['solved']:>5}/{r['runs']:<2}{r['valid']:>7}{r['solved'] - r['valid']:>10}"
@@ -206,6 +207,7 @@ def main(argv=None) -> int:
     parser.add_argument("--two-obstacles", action="store_true", help="with --family: the two-obstacle scene too")
     parser.add_argument("--plot", metavar="FILE.png", help="with --family: time per n, if matplotlib is there")
     parser.add_argument("--planner", help="the inner symbolic planner (default: the stream algorithms' own)")
+    parser.add_argument("--first-seed", type=int, default=0, help="with --family: seeds FIRST .. FIRST + SEEDS - 1")
     parser.add_argument("--cpu-limit", type=float, metavar="S",
                         help="end each run after S s of process time instead of --time-limit's wall time")
     parser.add_argument("--each", action="store_true", help="print every run's status, times and stream calls")
@@ -220,7 +222,7 @@ def main(argv=None) -> int:
         low, _, high = args.family.partition("-")
         sizes = range(int(low), int(high or low) + 1)
         return family(sizes, args.regions, args.seeds, args.time_limit, args.algorithm, args.two_obstacles,
-                      args.plot, args.planner, args.each, args.cpu_limit)
+                      args.plot, args.planner, args.each, args.cpu_limit, args.first_seed)
     names = [n for n in args.examples.split(",") if (ROOT / "examples" / n / "scene.json").is_file()]
     print(f"robot examples, {args.seeds} seeds each, algorithm {args.algorithm}, time limit {args.time_limit:g} s")
     header = (f"{'example':<16}{'solved':>8}{'valid':>7}{'median s':>10}{'worst s':>9}{'samples':>9}"

@@ -18,7 +18,8 @@ def explain(run, status: str, unsolvable_optimistically: bool) -> list[str]:
     ev, task = run.ev, run.task
     out = []
     if status == OUT_OF_TIME:
-        out.append(f"the time limit ({run.options.time_limit:g} s) ended the run after {ev.samples} samples "
+        limit = "" if run.options.time_limit is None else f" ({run.options.time_limit:g} s)"    # None: the caller's
+        out.append(f"the time limit{limit} ended the run after {ev.samples} samples "
                    f"and {run.skeleton_count} skeletons")
     elif status == STALLED:
         out.append(f"the planner proposed {run.stalls} skeletons in a row that no stream call could advance "

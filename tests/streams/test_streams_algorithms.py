@@ -242,3 +242,13 @@ def test_inputs_a_stream_never_served_are_named_when_the_run_ends(tmp_path):
     text = "\n".join(solution.explanation)
     assert "stream 'inverse-kinematics' produced values for " in text
     assert "never for inverse-kinematics(a, pa, g" in text
+
+
+def test_a_time_limit_the_caller_applied_is_explained():
+    from tampcli.streams.engine import Run, StreamOptions
+    from tampcli.streams.explain import explain
+    from tampcli.streams.result import OUT_OF_TIME
+
+    domain, problem = EXAMPLES / "point-robot" / "domain.pddl", EXAMPLES / "point-robot" / "problem.pddl"
+    run = Run(streams.load_task(domain, problem), StreamOptions(algorithm="focused", time_limit=None))
+    assert explain(run, OUT_OF_TIME, False)[0].startswith("the time limit ended the run after 0 samples")
