@@ -2,7 +2,7 @@
 
     python benchmarks/bench_robot.py [--seeds N] [--time-limit S] [--algorithm NAME] [--examples a,b]
     python benchmarks/bench_robot.py --family 1-8 [--regions K] [--two-obstacles] [--plot FILE.png]
-                                     [--cpu-limit S] [--each]
+                                     [--cpu-limit S] [--each] [--first-seed S]
 
 For each robot example (kitchen, blocked, clean-and-cook: those present), every seed is planned
 in this process as `tamp plan` would (the stream module's world rebuilt and reseeded per run),
@@ -23,7 +23,8 @@ within the time limit; `--two-obstacles` also plans the two-obstacle scene, with
 `--plot`, and matplotlib importable (not a dependency), the time per n is drawn to a PNG.
 `--cpu-limit S` ends each run after S s of process time instead of `--time-limit`'s wall time
 (on a machine shared with other jobs a wall-clock limit cuts runs after a few seconds of
-computing); `--each` prints every run's status, wall and process time and stream calls.
+computing); `--each` prints every run's status, wall and process time and stream calls;
+`--first-seed S` plans seeds S .. S + SEEDS - 1 (to finish a measurement that was cut).
 """
 from __future__ import annotations
 
