@@ -2,6 +2,7 @@
 
     python benchmarks/bench_robot.py [--seeds N] [--time-limit S] [--algorithm NAME] [--examples a,b]
     python benchmarks/bench_robot.py --family 1-8 [--regions K] [--two-obstacles] [--plot FILE.png]
+                                     [--cpu-limit S] [--each] [--first-seed S]
 
 For each robot example (kitchen, blocked, clean-and-cook: those present), every seed is planned
 in this process as `tamp plan` would (the stream module's world rebuilt and reseeded per run),
@@ -23,11 +24,17 @@ p95 (and p95 / median) and worst wall time, median and p95 process time (what a 
 distorts least), median stream calls; the targets of issue 26 (every run solved
 within the time limit; `--two-obstacles` also plans the two-obstacle scene, within 30 s). With
 `--plot`, and matplotlib importable (not a dependency), the time per n is drawn to a PNG.
+`--cpu-limit S` ends each run after S s of process time instead of `--time-limit`'s wall time
+(on a machine shared with other jobs a wall-clock limit cuts runs after a few seconds of
+computing); `--each` prints every run's status, wall and process time and stream calls;
+`--first-seed S` plans seeds S .. S + SEEDS - 1 (to finish a measurement that was cut).
 """
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
+import signal
 import statistics
 import sys
 import tempfile
@@ -47,21 +54,26 @@ MOTION_QUERY_MEDIAN = 0.020   # seconds
 TWO_OBSTACLES_LIMIT = 30.0    # seconds
 
 
-def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=None, planner: str | None = None) -> dict:
-    """`folders(seed)`, when given, is the folder to plan for each seed (a generated scene)."""
+def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=None, planner: str | None = None,
+        each: bool = False, cpu_limit: float | None = None, first_seed: int = 0) -> dict:
+    """`folders(seed)`, when given, is the folder to plan for each seed (a generated scene);
+    `each` prints every run's figures as it ends; `cpu_limit` ends a run after that much process
+    time instead of `time_limit` of wall time (what a machine shared with other jobs distorts least)."""
     times, cpu, samples, query_times, checks = [], [], [], [], []
     tilts, ratios, worst_ratios = [], [], []
     solved = valid = straight = 0
     failures = []
-    for seed in range(seeds):
+    for seed in range(first_seed, first_seed + seeds):
         folder = folders(seed) if folders is not None else ROOT / "examples" / example
         start, start_cpu = time.perf_counter(), time.process_time()
         task = streams.load_task(folder / "domain.pddl", folder / "problem.pddl")
         configure_geometry(task, {}, seed)          # a fresh world, seeded: what `tamp plan --seed` does
         geometry = task.code.module.GEOMETRY
         try:
-            solution = streams.solve_task(task, algorithm=algorithm, seed=seed, time_limit=time_limit,
-                                          **({"planner": planner} if planner else {}))
+            with _process_time_limit(cpu_limit):
+                solution = streams.solve_task(task, algorithm=algorithm, seed=seed,
+                                              time_limit=None if cpu_limit else time_limit,
+                                              **({"planner": planner} if planner else {}))
             times.append(time.perf_counter() - start)
             cpu.append(time.process_time() - start_cpu)
             samples.append(solution.statistics["samples"])
@@ -71,6 +83,9 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=Non
             checks.append(geometry.world.checker.checks)
         finally:
             geometry.close()
+        if each:
+            print(f"    {example} seed {seed}: {solution.status}, {times[-1]:.2f} s wall, {cpu[-1]:.2f} s process, "
+                  f"{samples[-1]} stream calls", flush=True)
         if solution.plan is None:
             failures.append(f"seed {seed}: {solution.status}")
             continue
@@ -97,18 +112,41 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=Non
             "worst_ratio": max(worst_ratios, default=0.0)}
 
 
+@contextlib.contextmanager
+def _process_time_limit(seconds: float | None):
+    """OutOfTime after `seconds` of this process's CPU time (ITIMER_PROF), which solve_task
+    catches as it catches its own wall-clock alarm."""
+    if not seconds:
+        yield
+        return
+    from tampcli.search.limits import OutOfTime
+
+    def on_limit(signum, frame):
+        raise OutOfTime()
+
+    old = signal.signal(signal.SIGPROF, on_limit)
+    signal.setitimer(signal.ITIMER_PROF, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_PROF, 0)
+        signal.signal(signal.SIGPROF, old)
+
+
 def percentile(values, q: float) -> float:
     ordered = sorted(values)
     return ordered[min(len(ordered) - 1, round(q * (len(ordered) - 1)))]
 
 
 def family(sizes, regions: int, seeds: int, time_limit: float, algorithm: str, two_obstacles: bool,
-           plot: str | None, planner: str | None) -> int:
+           plot: str | None, planner: str | None, each: bool = False, cpu_limit: float | None = None,
+           first_seed: int = 0) -> int:
     sys.path.insert(0, str(ROOT / "examples" / "rearrange"))
     import generate
 
     print(f"rearrangement family, {regions} regions, {seeds} seeds per n, algorithm {algorithm}, "
-          f"planner {planner or 'the default'}, time limit {time_limit:g} s")
+          f"planner {planner or 'the default'}, "
+          + (f"process time limit {cpu_limit:g} s" if cpu_limit else f"time limit {time_limit:g} s"))
     print(f"{'scene':<16}{'solved':>8}{'valid':>7}{'rejected':>10}{'median s':>10}{'p95 s':>8}{'p95/med':>9}"
           f"{'worst s':>9}{'cpu med':>9}{'cpu p95':>9}{'calls':>8}")
     with tempfile.TemporaryDirectory() as tmp:
@@ -121,7 +159,8 @@ def family(sizes, regions: int, seeds: int, time_limit: float, algorithm: str, t
         def run_case(case):
             name, folders = case
             limit = min(time_limit, TWO_OBSTACLES_LIMIT) if name == "two-obstacles" else time_limit
-            return run(name, seeds, limit, algorithm, folders, planner)
+            cpu = cpu_limit and (min(cpu_limit, TWO_OBSTACLES_LIMIT) if name == "two-obstacles" else cpu_limit)
+            return run(name, seeds, limit, algorithm, folders, planner, each, cpu, first_seed)
 
         results, ok = _table(cases, run_case, lambda r: (
             f"{r['example']:<16}{r['solved']:>5}/{r['runs']:<2}{r['valid']:>7}{r['solved'] - r['valid']:>10}"
@@ -182,6 +221,10 @@ def main(argv=None) -> int:
     parser.add_argument("--two-obstacles", action="store_true", help="with --family: the two-obstacle scene too")
     parser.add_argument("--plot", metavar="FILE.png", help="with --family: time per n, if matplotlib is there")
     parser.add_argument("--planner", help="the inner symbolic planner (default: the stream algorithms' own)")
+    parser.add_argument("--first-seed", type=int, default=0, help="with --family: seeds FIRST .. FIRST + SEEDS - 1")
+    parser.add_argument("--cpu-limit", type=float, metavar="S",
+                        help="end each run after S s of process time instead of --time-limit's wall time")
+    parser.add_argument("--each", action="store_true", help="print every run's status, times and stream calls")
     args = parser.parse_args(argv)
     try:
         import ompl  # noqa: F401
@@ -193,13 +236,14 @@ def main(argv=None) -> int:
         low, _, high = args.family.partition("-")
         sizes = range(int(low), int(high or low) + 1)
         return family(sizes, args.regions, args.seeds, args.time_limit, args.algorithm, args.two_obstacles,
-                      args.plot, args.planner)
+                      args.plot, args.planner, args.each, args.cpu_limit, args.first_seed)
     names = [n for n in args.examples.split(",") if (ROOT / "examples" / n / "scene.json").is_file()]
     print(f"robot examples, {args.seeds} seeds each, algorithm {args.algorithm}, time limit {args.time_limit:g} s")
     header = (f"{'example':<16}{'solved':>8}{'valid':>7}{'median s':>10}{'worst s':>9}{'samples':>9}"
               f"{'queries':>9}{'OMPL':>6}{'query ms':>10}{'checks':>9}{'max tilt':>10}{'hand ratio':>12}")
     print(header)
-    results, ok = _table(names, lambda name: run(name, args.seeds, args.time_limit, args.algorithm), lambda r: (
+    results, ok = _table(names, lambda name: run(name, args.seeds, args.time_limit, args.algorithm,
+                                                 each=args.each), lambda r: (
         f"{r['example']:<16}{r['solved']:>5}/{r['runs']:<2}{r['valid']:>7}{r['median']:>10.2f}{r['worst']:>9.2f}"
         f"{r['samples']:>9.0f}{r['queries']:>9}{r['queries'] - r['straight']:>6}"
         f"{1000 * r['query_median']:>10.1f}{r['checks']:>9.0f}{r['max_tilt']:>9.1f}d"
