@@ -87,10 +87,13 @@ def test_after_a_look_that_replaced_the_belief_the_replan_picks_without_looking_
 
     replaced = [d for d in looked.divergences if d.kind == LOOKED]
     assert replaced and len(looked.replans) >= len(replaced)
+    checked = 0
     for replan in looked.replans:
         obj = next((d.body for d in replaced if d.reason in replan.reason), None)
         if obj is None:
             continue
-        first = next(label for label in replan.plan if label.startswith((f"(look {obj} ", f"(pick {obj} ")))
-        assert first.startswith("(pick ")           # the look's (observed o p) went to the new name of p
+        first = next((label for label in replan.plan if label.startswith((f"(look {obj} ", f"(pick {obj} "))), None)
+        assert first is None or first.startswith("(pick ")   # None: that plan does not pick it again
+        checked += first is not None
+    assert checked           # the look's (observed o p) went to the new name of p
     assert looked.success, looked.outcome

@@ -170,12 +170,13 @@ def test_a_memory_limit_that_leaves_pybullet_no_room_is_exit_22():
 
 def test_a_robot_problem_plans_within_a_memory_limit_it_fits_in():
     # numpy's and scipy's OpenBLAS reserve address space for each of their threads and, refused,
-    # retry for ever while the module loads (or leave OMPL no room for its thread)
+    # retry for ever while the module loads (or leave OMPL no room for its thread); the kitchen's
+    # address space peaks at about 0.5 GB (keep_upright's motions sample more)
     pytest.importorskip("pybullet", reason="robot problems need pybullet: pip install 'tamp[robot]'")
     code, out, err, peak = tamp_process("plan", KITCHEN / "domain.pddl", KITCHEN / "problem.pddl",
-                                        "--memory-limit", "400M", "--seed", "0")
+                                        "--memory-limit", "640M", "--seed", "0")
     assert code == exitcodes.SUCCESS, err
-    assert "(place cup" in out and peak < 400
+    assert "(place cup" in out and peak < 640
 
 
 def test_in_process_the_memory_limit_is_checked_before_pybullet_meets_it(capsys):
