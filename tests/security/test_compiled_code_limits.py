@@ -75,14 +75,12 @@ def test_the_time_limit_ends_a_call_into_compiled_code_that_runs_for_hours(tmp_p
 
 
 def test_the_time_limit_ends_loading_a_large_mesh(statue_kitchen):
-    # without the supervisor the run ends only once pybullet has loaded the whole mesh (some 14 s):
-    # the supervisor's own words say it ended the load (the limit leaves a loaded machine time to
-    # reach the load before it; one that fell during the imports would be heard by Python)
-    code, out, err, _ = tamp_process("plan", *statue_kitchen, "--time-limit", "5")
+    # the limit holds whenever it falls: during the imports (a loaded machine), inside the load
+    # (the supervisor ends it; test_the_time_limit_ends_a_call_into_compiled_code_that_runs_for_hours
+    # shows that path alone) or just after it
+    code, out, err, _ = tamp_process("plan", *statue_kitchen, "--time-limit", "2")
     assert code == exitcodes.OUT_OF_TIME, err
-    assert err.splitlines()[-1] == ("no plan: time limit reached; ended 1 s past it, inside one call into compiled "
-                                    "code (pybullet, OMPL, ...) that Python cannot interrupt"), err
-    assert "Traceback" not in err
+    assert err.splitlines()[-1].startswith("no plan: time limit reached") and "Traceback" not in err
 
 
 def test_the_supervisor_lets_an_anytime_search_end_with_its_plan(tmp_path):
