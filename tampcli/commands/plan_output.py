@@ -172,7 +172,7 @@ class PlanOutput:
 
             echo(json.dumps(_finite(self.document(result)), indent=2))
         elif result.statistics and not self.quiet:
-            print_rows(result.statistics, err=self.form != "table")
+            print_rows(result.statistics + [_process_row()], err=self.form != "table")
         for text, err in result.notes:
             echo(text, err=err or self.form != "table")
 
@@ -240,6 +240,16 @@ class PlanOutput:
                 if len(text) > VALUE_WIDTH:
                     text = text[:VALUE_WIDTH - 3] + "..."
                 echo(f"{'':>{width}}      {name} = {text}  ({entry['stream']} {' '.join(entry['inputs'])})")
+
+
+def _process_row() -> tuple[str, str]:
+    """The whole command's wall time so far: what the planner's own times leave out (start-up,
+    loading, writing the outputs)."""
+    import time
+
+    from .. import STARTED_NS
+
+    return "process", f"{(time.time_ns() - STARTED_NS) / 1e9:.3f} s since tamp started (start-up and outputs included)"
 
 
 def _finite(value):

@@ -1,5 +1,6 @@
 """`tamp plan` and `tamp planners` end to end: exit codes, stdout, the plan file."""
 import json
+import re
 from pathlib import Path
 
 import pytest
@@ -51,6 +52,10 @@ def test_piped_stdout_is_the_plan_file_and_the_statistics_go_to_stderr(capsys, t
     assert code == exitcodes.SUCCESS
     assert out == plan_file.read_text()
     assert "plan length" in err and "expanded" in err and "plan length" not in out
+    # the whole command's time too, which holds the planner's own times
+    process = float(re.search(r"^process +([0-9.]+) s since tamp started", err, re.MULTILINE).group(1))
+    search = float(re.search(r"^search time +([0-9.]+) s", err, re.MULTILINE).group(1))
+    assert process >= search
     piped = tmp_path / "plan.txt"
     piped.write_text(out)
     code, report, _ = tamp(capsys, "validate", *GRIPPER, str(piped))
