@@ -355,7 +355,10 @@ def _cut_corners(free, path: list[Conf], res: float, rng: random.Random, tries: 
         b = tuple(x + (y - x) * v for x, y in zip(path[j], path[j + 1]))
         around = paths.path_length([a, *path[i + 1:j + 1], b])
         # a cut passes closer to the obstacles than the planner's segments (it is chosen for being
-        # short): it is checked twice as finely, so the timed motion's samples do not graze them
-        if math.dist(a, b) < around - 1e-6 and paths.segment_free(free, a, b, res / 2):
+        # short): it is checked twice as finely, so the timed motion's samples do not graze them;
+        # and the new piece as the path is walked at the resolution (the parts of the two segments
+        # it leaves from and joins are sampled anew, at other points than before)
+        if (math.dist(a, b) < around - 1e-6 and paths.segment_free(free, a, b, res / 2)
+                and paths.first_collision(free, [path[i], a, b, path[j + 1]], res) is None):
             path = [*path[:i + 1], a, b, *path[j + 1:]]
     return path

@@ -106,3 +106,22 @@ def test_corner_cuts_shorten_the_sampled_path_and_keep_it_free(wall_world):
             assert all(paths.first_collision(free, p) is None for p in found)
         lengths[cuts] = sum(paths.path_length(p) for p in found)
     assert lengths[40] < 0.8 * lengths[0], lengths
+
+
+def test_a_corner_cut_leaves_a_path_free_as_it_is_walked_at_the_resolution():
+    """The parts of the two segments a cut leaves from and joins are sampled at other points than
+    the segments were: a speck the old samples stepped over must not be hit by the new ones."""
+    import random
+
+    from tampcli.geometry import paths
+    from tampcli.geometry.motion import _cut_corners
+
+    def free(q):      # a speck on the first segment, between the samples it was checked at
+        return not (abs(q[1]) < 0.02 and abs(q[0] - 0.625) < 0.07)
+
+    path = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+    res = 0.3
+    assert paths.first_collision(free, path, res) is None
+    for seed in range(200):
+        cut = _cut_corners(free, list(path), res, random.Random(seed), 1)
+        assert paths.first_collision(free, cut, res) is None, (seed, cut)
