@@ -164,11 +164,14 @@ class Evaluator:
                 for pred in stratum:
                     for params, body in self.axioms[pred]:
                         variables, core = _lift_exists(params, body)
-                        for b in self._candidates(core, {}, variables, st, view, positive=True):
-                            if self.holds(core, b, st):
-                                fact = (pred, *[b[p.name] for p in params])
-                                if derived.add(fact):
-                                    changed = True
+                        # a body `(or A B)` is the rules A and B: each joins on its own atoms,
+                        # where the whole disjunction has none to join on
+                        for part in _top(core, NOr):
+                            for b in self._candidates(part, {}, variables, st, view, positive=True):
+                                if self.holds(part, b, st):
+                                    fact = (pred, *[b[p.name] for p in params])
+                                    if derived.add(fact):
+                                        changed = True
         return derived
 
     def derived_holds(self, fact: Fact, st: State) -> bool:
