@@ -16,7 +16,7 @@ import random
 from collections.abc import Iterator
 from dataclasses import dataclass
 
-from .poses import Pose, quat_from_rpy, quat_multiply
+from .poses import Pose, quat_from_rpy, quat_multiply, quat_rotate
 from .robots import GripperSpec
 from .scene import Box, Cylinder, Shape
 
@@ -46,6 +46,17 @@ class Grasp:
     def from_json(data: dict) -> Grasp:
         return Grasp(data["object"], data["kind"], Pose.from_json(data["tool_in_object"]),
                      Pose.from_json(data["approach_in_object"]), data["width"])
+
+
+def closing_width(shape: Shape, tool_in_object: Pose) -> float | None:
+    """The object's extent between the fingers of a hand at `tool_in_object` (they close along
+    the tool's y): a box's or a cylinder's along that axis; None for a URDF's shape."""
+    ax, ay, az = (abs(c) for c in quat_rotate(tool_in_object.orientation, (0.0, 1.0, 0.0)))
+    if isinstance(shape, Box):
+        return ax * shape.size[0] + ay * shape.size[1] + az * shape.size[2]
+    if isinstance(shape, Cylinder):
+        return 2 * math.hypot(ax, ay) * shape.radius + az * shape.height
+    return None
 
 
 def _grasp(obj: str, kind: str, rotation, point, width: float, approach: float) -> Grasp:

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field, replace
 
 from ..geometry.approach import GRIP_SECONDS
 from ..geometry.execution import Segment
+from ..geometry.grasps import closing_width
 from ..geometry.poses import Pose, quat_rotate
 from ..geometry.scene import Scene
 from ..record.robot import Frame
@@ -347,9 +348,8 @@ class _Run:
     def closed_fingers(self, name: str, object_in_link: Pose) -> list[float]:
         """Finger positions whose pads just touch the object: its width along the closing axis."""
         body = self.world.scene.body(name)
-        tool_in_object = (object_in_link.inverse() * self.world.tool)
-        axis = quat_rotate(tool_in_object.orientation, (0.0, 1.0, 0.0))   # the fingers close along y
-        return list(self.world.scene.robot.gripper.closed(2 * _half_extent(body.shape, axis)))
+        width = closing_width(body.shape, object_in_link.inverse() * self.world.tool)
+        return list(self.world.scene.robot.gripper.closed(width or 0.0))
 
     def run(self):
         segments, rate = self.segments, self.rate
@@ -409,18 +409,6 @@ class _Run:
 
     def tracking_error(self) -> float:
         return 0.0
-
-
-def _half_extent(shape, axis) -> float:
-    """Half the extent of a box or cylinder along a unit axis of its own frame."""
-    from ..geometry.scene import Box, Cylinder
-
-    ax, ay, az = (abs(c) for c in axis)
-    if isinstance(shape, Box):
-        return (ax * shape.size[0] + ay * shape.size[1] + az * shape.size[2]) / 2
-    if isinstance(shape, Cylinder):
-        return math.hypot(ax, ay) * shape.radius + az * shape.height / 2
-    return 0.0
 
 
 class _Physics(_Run):

@@ -11,8 +11,8 @@ put them at each moment, checking
   them (the held object never collides with the hand holding it);
 * the joint limits, and the velocity and acceleration limits (`check_limits`);
 * that each motion starts where the one before ended (the first at the scene's start);
-* that the hand closes on an object where the object is, carries it in the grasp it closed
-  with, and lets go of it at the pose the plan says, resting on a surface (one on another object
+* that the hand closes on an object where the object is, its fingers (if it has any) to the
+  object's width between them, carries it in the grasp it closed with, and lets go of it at the pose the plan says, resting on a surface (one on another object
   where that object stands then); and that it takes away no object another one stands on.
 * that a carried object with a `keep_upright` bound stays within it (geometry/upright.py).
 
@@ -34,6 +34,7 @@ from pathlib import Path
 from ..geometry import paths
 from ..geometry.checks import Walked, first_collision
 from ..geometry.execution import Segment, execution, is_robot_plan
+from ..geometry.grasps import closing_width
 from ..geometry.path_stats import PlanLengths, measure
 from ..geometry.placements import is_on, surfaces_at
 from ..geometry.poses import Pose
@@ -48,6 +49,7 @@ JOINT_TOLERANCE = 1e-6      # rad (or m): two motions meet when no joint differs
 # tool inherits the angle as a few tenths of a millimetre more: these leave room for both.
 POSITION_TOLERANCE = 2e-3   # m
 ANGLE_TOLERANCE = 2e-2      # rad
+FINGER_TOLERANCE = 5e-4     # m: a finger value this far from the object's width would press in or leave a gap
 
 KINDS = {
     "collision": "the robot or what it holds collides",
@@ -57,6 +59,7 @@ KINDS = {
     "continuity": "a motion does not start where the one before it ends",
     "joints": "a motion moves other joints than the robot's planning joints",
     "grasp": "the hand does not hold the object where the plan says",
+    "fingers": "the fingers do not close to the object's width",
     "place": "the object is not released where the plan places it",
     "support": "an object rests on no surface",
     "upright": "a carried object tilts beyond its keep_upright bound",
@@ -235,7 +238,7 @@ class _Walk:
         self.poses = {n: p for n, p in poses.items() if n != holding}
 
     def fail(self, seg: Segment, kind: str, detail: str, time: float | None = None, **extra):
-        if self.executed and kind in ("grasp", "place", "support"):
+        if self.executed and kind in ("grasp", "fingers", "place", "support"):
             return
         self.failures.append(GeometryFailure(kind, detail, seg.step, seg.action,
                                              seg.start_time if time is None else time, **extra))
@@ -294,9 +297,25 @@ class _Walk:
         if off:
             self.fail(seg, "grasp", f"the hand closes {off} away from {name}: under the grasp it would "
                                     "hang elsewhere than it stands")
+        self._fingers(seg, seg.attachment)
         self.held = seg.attachment
         del self.poses[name]
         self._left_standing(seg, name, here)
+
+    def _fingers(self, seg: Segment, attachment):
+        """The fingers close to the object's width between them in the attachment's grasp (a
+        suction tool has none, a URDF's object no width to check): the plan's finger values are
+        not taken on trust."""
+        w = self.world
+        gripper = w.scene.robot.gripper
+        width = closing_width(w.scene.body(attachment.body).shape, attachment.object_in_link.inverse() * w.tool)
+        if not gripper.joints or width is None:
+            return
+        expected = gripper.closed(width)
+        recorded = tuple(attachment.fingers) or tuple(gripper.open)     # none recorded: left open
+        if len(recorded) != len(expected) or any(abs(a - b) > FINGER_TOLERANCE for a, b in zip(recorded, expected)):
+            self.fail(seg, "fingers", f"the fingers close on {attachment.body} at {_values(recorded)} m; its width of "
+                                      f"{width * 1000:.1f} mm between them gives {_values(expected)} m")
 
     def _open(self, seg: Segment):
         """The hand opens at the start of a place's retreat: the object stays where it hangs."""
@@ -404,6 +423,10 @@ def _offset(a: Pose, b: Pose) -> str | None:
     if d <= POSITION_TOLERANCE and angle <= ANGLE_TOLERANCE:
         return None
     return f"{d * 1000:.1f} mm and {math.degrees(angle):.1f} deg"
+
+
+def _values(values: Sequence[float]) -> str:
+    return "(" + ", ".join(f"{v:.4f}" for v in values) + ")"
 
 
 def _where(pose: Pose) -> str:

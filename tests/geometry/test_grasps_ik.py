@@ -4,7 +4,7 @@ import random
 
 import pytest
 
-from tampcli.geometry.grasps import box_grasps, cylinder_grasp, sample_grasps
+from tampcli.geometry.grasps import box_grasps, closing_width, cylinder_grasp, sample_grasps
 from tampcli.geometry.ik import InverseKinematics
 from tampcli.geometry.poses import quat_rotate
 from tampcli.geometry.robots import PANDA, GripperSpec
@@ -26,6 +26,16 @@ def test_flat_objects_are_grasped_from_the_top_only():
     no_clearance = GripperSpec(PANDA.gripper.joints, PANDA.gripper.open, PANDA.gripper.max_opening,
                                PANDA.gripper.depth, 0.0)
     assert cylinder_grasp("c", coin, no_clearance, "side", 0.0) is not None
+
+
+def test_the_width_between_the_fingers_is_read_back_from_the_grasp_pose():
+    # what validate and replay close the fingers to, knowing only where the tool is on the object
+    box, can = Box((0.05, 0.06, 0.1)), Cylinder(0.03, 0.12)
+    grasps = [(box, g) for g in box_grasps("b", box, PANDA.gripper)]
+    grasps += [(can, cylinder_grasp("c", can, PANDA.gripper, kind, a)) for kind in ("top", "side") for a in (0.0, 1.0)]
+    assert {g.width for _, g in grasps} == {0.05, 0.06}
+    for shape, g in grasps:
+        assert closing_width(shape, g.tool_in_object) == pytest.approx(g.width, abs=1e-9)
 
 
 def test_box_grasps_fit_the_gripper():

@@ -240,6 +240,21 @@ def test_a_pick_away_from_the_object(run, scene):
     assert [f.step for f in failures_of(report, "grasp")] == [number], report.render()
 
 
+def test_fingers_left_open_on_a_grasp_are_rejected_at_that_step(run, scene):
+    number = step_index(run, "pick")
+
+    def open_fingers(value):
+        assert value["attachment"]["fingers"] != [0.04, 0.04]    # the kitchen's Panda closes them
+        value["attachment"]["fingers"] = [0.04, 0.04]
+    report = validate_geometry(scene, corrupt(run, number, open_fingers))
+    wrong = failures_of(report, "fingers")
+    assert [f.step for f in wrong] == [number], report.render()
+    held = run.plan.steps[number - 1].args[0]
+    assert re.search(rf"the fingers close on {held} at \(0\.0400, 0\.0400\) m; its width of \d+\.\d mm "
+                     r"between them gives \(0\.0\d{3}, 0\.0\d{3}\) m", wrong[0].detail), wrong[0].detail
+    assert report.failures == tuple(wrong)      # open fingers touch nothing: only the check sees them
+
+
 def test_an_invalid_robot_run_fails_tamp_validate(run, tmp_path):
     number = step_index(run, "move-holding")
 
