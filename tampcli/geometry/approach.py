@@ -79,12 +79,8 @@ def plan_approach(world: World, ik: InverseKinematics, obj: str, pose: Pose, gra
     object at `pose`; it is left as it was."""
     attachment = world.attachment_for(obj, grasp.tool_in_object, grasp.width)
     with world.placed(poses={obj: pose}):
-        touching = world.checker.compile(touching=obj)
-        for grasp_conf in ik.solutions(grasp.tool_pose(pose), rng, collision_free=False, limit=seeds,
-                                       include_start=include_start):
-            with world.saved():
-                if not touching(grasp_conf):
-                    continue
+        for grasp_conf in ik.solutions(grasp.tool_pose(pose), rng, limit=seeds, include_start=include_start,
+                                       touching=obj):
             approach_conf = ik.solve(grasp.approach_pose(pose), rng, seed=grasp_conf, limit=2)
             if approach_conf is None or paths.distance(grasp_conf, approach_conf) > MAX_JOINT_JUMP:
                 continue

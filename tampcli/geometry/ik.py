@@ -105,14 +105,15 @@ class InverseKinematics:
 
     def solutions(self, tool_pose: Pose, rng: random.Random, seed: Sequence[float] | None = None,
                   collision_free: bool = True, limit: int | None = None,
-                  include_start: bool = True) -> Iterator[Conf]:
+                  include_start: bool = True, touching: str | None = None) -> Iterator[Conf]:
         """Verified configurations placing the tool at `tool_pose`, one per successful seed;
         without a given seed, in batches of `candidates`, each nearest to the start first.
 
         The world's objects and held object are as the caller set them; the arm is put back after
         each solution. `limit` caps the seeds tried (default: the settings' `seeds`). The start
         configuration is the first seed unless `include_start` is false (a caller asking for
-        another solution: from the start it would find the same one again).
+        another solution: from the start it would find the same one again). `touching` is the
+        object the tool closes on there: the collision check lets the hand touch it.
         """
         w = self.world
         link_target = tool_pose * self._link_of_tool
@@ -126,7 +127,7 @@ class InverseKinematics:
             with w.saved():
                 q = self._attempt(link_target, start)
                 if q is not None and collision_free:
-                    free = free or w.checker.compile()
+                    free = free or w.checker.compile(touching=touching)
                     q = q if free(q) else None
             if q is not None:
                 found.append(q)
@@ -137,9 +138,9 @@ class InverseKinematics:
         yield from sorted(found, key=lambda c: math.dist(c, near))
 
     def solve(self, tool_pose: Pose, rng: random.Random, seed: Sequence[float] | None = None,
-              collision_free: bool = True, limit: int | None = None) -> Conf | None:
+              collision_free: bool = True, limit: int | None = None, touching: str | None = None) -> Conf | None:
         """The first verified configuration, or None after every seed failed."""
-        return next(self.solutions(tool_pose, rng, seed, collision_free, limit), None)
+        return next(self.solutions(tool_pose, rng, seed, collision_free, limit, touching=touching), None)
 
 
 def _near(rng: random.Random, value: float, spread: float, lower: float, upper: float) -> float:

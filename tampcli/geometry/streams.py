@@ -269,8 +269,9 @@ class GeometricStreams:
         return is_on(self.scene.body(obj), pose, self._fixed_place(place))
 
     def test_reachable(self, obj: str, pose: Pose, grasp: Grasp, rng=None) -> bool:
+        """An IK solution for the grasp, the hand touching nothing but obj (as inverse-kinematics')."""
         with self.world.placed(poses={obj: pose}, park_others=True):
-            return self._ik.solve(grasp.tool_pose(pose), self._rng_of(rng)) is not None
+            return self._ik.solve(grasp.tool_pose(pose), self._rng_of(rng), touching=obj) is not None
 
     def distance(self, q1: Conf, q2: Conf) -> float:
         """A motion's cost: its joint-space length (optimistically the straight line)."""

@@ -153,6 +153,29 @@ def test_supported_and_reachable(geo):
     assert geo.distance((0, 0), (3, 4)) == 5
 
 
+def test_reachable_lets_the_iiwa_suction_tool_touch_what_it_grasps(tmp_path):
+    # the kitchen with the iiwa and its default suction tool, whose flange reaches past the face
+    kitchen = (Path(__file__).resolve().parents[2] / "examples" / "kitchen" / "scene.json").read_text()
+    assert '"franka_panda/panda.urdf"' in kitchen
+    (tmp_path / "scene.json").write_text(kitchen.replace('"franka_panda/panda.urdf"', '"kuka_iiwa/model.urdf"'))
+    geo = GeometricStreams.from_file(tmp_path / "scene.json")
+    try:
+        pose = geo.values()["p0-plate"]
+        found = ((g, a) for g in geo.sample_grasp("plate", rng=random.Random(0))
+                 for a in islice(geo.inverse_kinematics("plate", pose, g, rng=random.Random(0)), 3) if a)
+        grasp, (_, approach) = next(found)
+        w = geo.world
+        with w.placed(poses={"plate": pose}, park_others=True):
+            # at the grasp the IK stream found, the tool overlaps the plate beyond the tolerance
+            assert [c.b for c in w.checker.contacts(approach.grasp_conf)] == ["plate"]
+        assert geo.test_reachable("plate", pose, grasp, rng=random.Random(0))
+        # the exemption is the grasped object's only: the same grasp sunk 5 cm into the counter is not
+        sunk = Pose.translation(0.0, 0.0, -0.05) * pose
+        assert not geo.test_reachable("plate", sunk, grasp, rng=random.Random(0))
+    finally:
+        geo.close()
+
+
 @pytest.mark.parametrize("spelling", ["AtPose", "at-pose", "at_pose"])
 def test_motion_streams_read_the_obstacles_whatever_the_at_pose_spelling(geo, spelling):
     # The kitchen's domain writes at-pose; an obstacle the stream did not see once let a motion
