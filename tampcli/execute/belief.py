@@ -140,12 +140,22 @@ def after(belief: Belief, domain, action: str, args, value_of) -> Belief:
     return new
 
 
-def supports(scene, name: str, pose: Pose) -> list[str]:
-    """The surfaces and regions an object at `pose` rests on."""
-    from ..geometry.placements import is_on
+def supports(scene, name: str, pose: Pose, poses) -> list[str]:
+    """The surfaces and regions an object at `pose` rests on, with the free objects at `poses`
+    (object -> Pose): a surface on a movable object is where that object is then."""
+    from ..geometry.placements import is_on, surfaces_at
 
     body = scene.body(name)
-    return [s.name for s in scene.surfaces + scene.regions if is_on(body, pose, s)]
+    return [s.name for s in surfaces_at(scene, poses) if s.body != name and is_on(body, pose, s)]
+
+
+def supported(scene, obj: str, pname: str, place: str, belief: Belief) -> tuple:
+    """`(supported o p r)`; on a surface of a movable object b, `(supported-on o p r pb)` with b's
+    pose pb in the belief (the form examples/stacking's problem and sample-pose-on give)."""
+    support = scene.place(place).body
+    if scene.body(support).movable:
+        return ("supported-on", obj, pname, place, belief.poses[support][0])
+    return ("supported", obj, pname, place)
 
 
 def task_from_belief(base, belief: Belief, knowledge: Knowledge, scene):
@@ -167,10 +177,11 @@ def task_from_belief(base, belief: Belief, knowledge: Knowledge, scene):
     name, conf = belief.conf
     values[name] = conf
     init += [("conf", name), ("at-conf", name), ("can-move",)]
+    seen = {obj: pose for obj, (_, pose) in belief.poses.items()}
     for obj, (pname, pose) in sorted(belief.poses.items()):
         values[pname] = pose
         init += [("pose", obj, pname), ("at-pose", obj, pname)]
-        init += [("supported", obj, pname, place) for place in supports(scene, obj, pose)]
+        init += [supported(scene, obj, pname, place, belief) for place in supports(scene, obj, pose, seen)]
     if belief.held is None:
         init.append(("hand-empty",))
     else:

@@ -150,13 +150,11 @@ class Executor:
 
     def _verdict(self, session, result: Trial) -> tuple[bool, str]:
         world = session.world
-        for name in world.movable:
-            if name == session.holding:
-                continue
-            pose = world.pose(name)
+        free = {n: world.pose(n) for n in world.movable if n != session.holding}
+        for name, pose in free.items():
             if monitor.tilt(pose) > monitor.TIP_ANGLE:
                 return False, f"{name} tipped over"
-            if not supports(self.scene, name, pose):
+            if not supports(self.scene, name, pose, free):
                 return False, f"{name} is on no surface"
         last = result.belief
         truth = Belief({n: (f"true-{n}", world.pose(n)) for n in world.movable if n != session.holding},

@@ -78,16 +78,19 @@ def slips(noise: NoiseModel, rng: random.Random) -> bool:
 
 def disturbed_pose(scene, name: str, poses: dict[str, Pose], rng: random.Random) -> Pose | None:
     """Where someone else pushes `name` (at poses[name]): across the surface it stands on, clear of
-    the other objects and still on it; None when no push found room."""
-    from ..geometry.placements import is_on
+    the other objects and still on it (a surface on another object: where that object stands in
+    `poses`); None when no push found room."""
+    from ..geometry.placements import is_on, surfaces_at
 
     body = scene.body(name)
     here = poses[name]
-    surfaces = [s for s in scene.surfaces + scene.regions if is_on(body, here, s)]
+    surfaces = [s for s in surfaces_at(scene, poses) if s.body != name and is_on(body, here, s)]
     if not surfaces:
         return None
     # the least centre distance to each other object, computed once for all the pushes tried
-    room = {o: _radius(scene, name) + _radius(scene, o) + DISTURB_CLEARANCE for o in poses if o != name}
+    # (not to the one under it: the push is across its top)
+    room = {o: _radius(scene, name) + _radius(scene, o) + DISTURB_CLEARANCE for o in poses
+            if o not in (name, surfaces[0].body)}
     for _ in range(DISTURB_TRIES):
         angle = rng.uniform(-math.pi, math.pi)
         distance = rng.uniform(*DISTURB_DISTANCE)

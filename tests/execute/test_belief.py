@@ -63,3 +63,30 @@ def test_forgetting_keeps_only_the_task_s_names(streams):
     knowledge.keep_only({"cup", "counter", "p2", "g1"})
     facts = set(knowledge.certified_facts(streams, {"cup", "counter"}))
     assert facts == {("grasp", "cup", "g1"), ("pose", "cup", "p2"), ("supported", "cup", "p2", "counter")}
+
+
+def test_a_block_stacked_on_a_moved_block_is_on_its_top_where_that_block_is_now():
+    """examples/stacking's tower built 15 cm from b1's start: each block rests on the top of the
+    one under it as that one stands in the belief, so the goal holds."""
+    pytest.importorskip("pybullet", reason="the stacking scene's streams need pybullet: pip install 'tamp[robot]'")
+    from tampcli.execute.belief import Belief, task_from_belief
+    from tampcli.execute.executor import goal_holds
+    from tampcli.geometry.placements import stable_pose, surface_at
+    from tampcli.geometry.poses import Pose
+    from tampcli.streams import load_task
+
+    stacking = Path(__file__).resolve().parents[2] / "examples" / "stacking"
+    base = load_task(stacking / "domain.pddl", stacking / "problem.pddl")
+    scene = base.code.module.GEOMETRY.scene
+    start = scene.body("b1").pose
+    b1 = Pose((start.position[0] + 0.1, start.position[1] - 0.12, start.position[2]), start.orientation)
+    b2 = stable_pose(scene.body("b2"), surface_at(scene, scene.place("b1-top"), b1), 0.0, 0.0, 0.0)
+    b3 = stable_pose(scene.body("b3"), surface_at(scene, scene.place("b2-top"), b2), 0.0, 0.0, 0.0)
+    belief = Belief({"b1": ("seen-b1", b1), "b2": ("seen-b2", b2), "b3": ("seen-b3", b3)}, None,
+                    ("q0", tuple(base.values.by_name["q0"].value)))
+    task, _ = task_from_belief(base, belief, Knowledge(), scene)
+    init = {(a.predicate, *a.args) for a in task.problem.init}
+    assert ("supported-on", "b2", "seen-b2", "b1-top", "seen-b1") in init
+    assert ("supported-on", "b3", "seen-b3", "b2-top", "seen-b2") in init
+    assert ("supported", "b1", "seen-b1", "table") in init
+    assert goal_holds(task)

@@ -70,3 +70,33 @@ def test_a_closer_look_sees_with_its_own_sigma_or_a_fifth_of_the_pose_noise():
     told = NoiseModel(pose_sigma=0.01, angle_sigma=0.05, look_sigma=0.001, look_angle_sigma=0.0).looking()
     assert (told.pose_sigma, told.angle_sigma) == (0.001, 0.0)
     assert NoiseModel(pose_sigma=0.01, look_sigma=0.001).to_json()["look_sigma"] == 0.001
+
+
+STACKING = Path(__file__).resolve().parents[2] / "examples" / "stacking"
+
+
+def _stacking_with_b1_moved():
+    """examples/stacking's scene with b1-top as wide as a tray (room to push b3 across it), b1
+    moved 20 cm from its start and b3 on its top there."""
+    from dataclasses import replace
+
+    from tampcli.geometry.placements import stable_pose, surface_at
+
+    scene = load_scene(STACKING / "scene.json")
+    scene = replace(scene, surfaces=tuple(replace(s, size=(0.4, 0.4)) if s.name == "b1-top" else s
+                                          for s in scene.surfaces))
+    poses = {b.name: b.pose for b in scene.movable}
+    poses["b1"] = Pose(((0.55, -0.05, poses["b1"].position[2])), poses["b1"].orientation)
+    top = surface_at(scene, scene.place("b1-top"), poses["b1"])
+    poses["b3"] = stable_pose(scene.body("b3"), top, 0.0, 0.0, 0.0)
+    return scene, poses, top
+
+
+def test_a_disturbance_pushes_an_object_across_the_top_of_a_moved_block_where_the_block_is_now():
+    scene, poses, top = _stacking_with_b1_moved()
+    pushed = [disturbed_pose(scene, "b3", poses, random.Random(seed)) for seed in range(10)]
+    assert all(p is not None and is_on(scene.body("b3"), p, top) for p in pushed)
+    moved = [math.dist(p.position[:2], poses["b3"].position[:2]) for p in pushed]
+    assert min(moved) >= DISTURB_DISTANCE[0] - 1e-9
+    # b1 is under b3, not in its way: a push shorter than their radii plus the clearance is fine
+    assert min(moved) < 0.08
