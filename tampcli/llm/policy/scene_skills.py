@@ -101,9 +101,7 @@ class SceneSkills:
         place = self._surface(surface)
         if self.held is not None and self.held[0] == obj:
             return False
-        from ...geometry.placements import is_on
-
-        return is_on(self.scene.body(obj), self.values[self.poses[obj]], place)
+        return self._rests_on(obj, self.poses[obj], place)
 
     def skill_holding(self):
         return None if self.held is None else self.held[0]
@@ -151,13 +149,10 @@ class SceneSkills:
         if self.held is None or self.held[0] != obj:
             what = "nothing" if self.held is None else self.held[0]
             raise SkillFailure(f"the hand holds {what}: grasp({obj!r}) first")
-        if ("stackable", obj, surface) not in self.task.init.facts:     # sample-pose's domain
-            raise SkillFailure(f"the problem does not let {obj} be set down on {surface} "
-                               f"(no (stackable {obj} {surface}) in its :init)")
-        samples = self.geometry.sample_pose(obj, surface, self.rng)
+        stream, inputs, samples = self._placements(obj, surface, place)
         self.tried = _Tries()
         for made in itertools.islice(samples, POSES_TRIED):
-            pose = self._made("sample-pose", (obj, surface), (made,), "p")[0]
+            pose = self._made(stream, inputs, (made,), "p")[0]
             if not self._pose_free(obj, pose):
                 self.tried.occupied += 1
                 continue
@@ -165,9 +160,7 @@ class SceneSkills:
                 self.tried.touched_all = False
                 if self._try_move(reach.conf):
                     self._hand_step("place", reach)
-                    from ...geometry.placements import is_on
-
-                    if not is_on(self.scene.body(obj), self.values[pose], place):   # the sampler's promise, checked
+                    if not self._rests_on(obj, pose, place):   # the sampler's promise, checked
                         raise SkillFailure(f"{obj} is not on {surface} after the place")
                     self.placed[obj] = surface
                     return
@@ -205,6 +198,33 @@ class SceneSkills:
         if name not in self.skill_surfaces():
             raise SkillFailure(f"the scene has no surface {name!r} (surfaces: {', '.join(self.skill_surfaces())})")
         return self.scene.place(name)
+
+    def _placements(self, obj: str, surface: str, place):
+        """The stream, its inputs and its samples of poses of `obj` on `surface`: sample-pose, or
+        on a surface of a movable object sample-pose-on, given where that object stands now."""
+        support = place.body
+        if not self.scene.body(support).movable:
+            if ("stackable", obj, surface) not in self.task.init.facts:     # sample-pose's domain
+                raise SkillFailure(f"the problem does not let {obj} be set down on {surface} "
+                                   f"(no (stackable {obj} {surface}) in its :init)")
+            return "sample-pose", (obj, surface), self.geometry.sample_pose(obj, surface, self.rng)
+        if not {("stackable-on", obj, surface), ("top", surface, support)} <= self.task.init.facts:
+            raise SkillFailure(f"the problem does not let {obj} be set down on {surface} (no (stackable-on "
+                               f"{obj} {surface}) and (top {surface} {support}) in its :init)")
+        if support not in self.poses:
+            raise SkillFailure(f"{surface} is on {support}, which is in the hand")
+        here = self.poses[support]
+        return ("sample-pose-on", (obj, surface, support, here),
+                self.geometry.sample_pose_on(obj, surface, support, self.values[here], self.rng))
+
+    def _rests_on(self, obj: str, pose: str, place) -> bool:
+        """Whether `obj` at `pose` rests on `place` where it lies now (one on a movable object
+        moves with it, and is nowhere while that object is in the hand)."""
+        from ...geometry.placements import is_on, surfaces_at
+
+        now = {o: self.values[p] for o, p in self.poses.items()}
+        return any(s.name == place.name and is_on(self.scene.body(obj), self.values[pose], s)
+                   for s in surfaces_at(self.scene, now))
 
     def _fresh(self, prefix: str) -> str:
         counter = self.counters.setdefault(prefix, itertools.count(1))
