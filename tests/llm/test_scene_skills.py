@@ -50,3 +50,21 @@ def test_place_on_the_top_of_a_moved_block_sets_the_block_down_where_that_block_
     on_b1 = surface_at(scene, scene.place("b1-top"), moved.values["moved-b1"])
     assert is_on(scene.body("b2"), moved.values[pose], on_b1)
     assert math.dist(moved.values[pose].position[:2], on_b1.pose.position[:2]) < 0.01
+
+
+def test_a_tower_the_skills_build_is_a_plan_of_the_stacking_domain_that_validates():
+    """Place on the table names its surface (the domain's place has ?r), place on a block's top
+    is a stack with the block's pose at that moment: tamp validate accepts the plan."""
+    from tampcli.llm.policy.loop import validated
+    from tampcli.llm.policy.scene_skills import SceneSkills
+    from tampcli.streams import load_task
+
+    task = load_task(STACKING / "domain.pddl", STACKING / "problem.pddl")
+    skills = SceneSkills(task)
+    for obj, surface in (("b3", "table"), ("b2", "b1-top"), ("b3", "b2-top")):
+        skills.call("grasp", (obj,))
+        skills.call("place", (obj, surface))
+    steps = [s for s in skills.plan().steps if s.action in ("place", "stack")]
+    assert [s.action for s in steps] == ["place", "stack", "stack"]
+    assert steps[2].args[5:] == ("b2-top", "b2", skills.poses["b2"])
+    assert validated(task, skills.plan())[3] is None

@@ -159,7 +159,7 @@ class SceneSkills:
             for reach in self._reaches(obj, pose, self.held[1]):
                 self.tried.touched_all = False
                 if self._try_move(reach.conf):
-                    self._hand_step("place", reach)
+                    self._set_down(reach, stream, inputs)
                     if not self._rests_on(obj, pose, place):   # the sampler's promise, checked
                         raise SkillFailure(f"{obj} is not on {surface} after the place")
                     self.placed[obj] = surface
@@ -294,8 +294,18 @@ class SceneSkills:
                     f"{' and '.join(sorted(tried.touched))}")
         return f"{what}: no collision-free motion reaches the {tried.reachable} approaches found"
 
-    def _hand_step(self, action: str, reach: _Reach) -> None:
-        self._step(action, (reach.obj, reach.pose, reach.grasp, reach.conf, reach.approach), 1)
+    def _set_down(self, reach: _Reach, stream: str, inputs: tuple[str, ...]) -> None:
+        """The step that sets the held object down: on a block's top examples/stacking's
+        `stack ?o ?p ?g ?q ?t ?r ?b ?pb`, else `place`, with its surface `?r` where the domain's
+        place names one (the stacking domain's; the kitchen's does not)."""
+        if stream == "sample-pose-on":
+            self._hand_step("stack", reach, inputs[1:])
+            return
+        place = next(a for a in self.task.domain.actions if a.name == "place")
+        self._hand_step("place", reach, inputs[1:len(place.params) - 4])
+
+    def _hand_step(self, action: str, reach: _Reach, more: tuple[str, ...] = ()) -> None:
+        self._step(action, (reach.obj, reach.pose, reach.grasp, reach.conf, reach.approach, *more), 1)
         if action == "pick":
             del self.poses[reach.obj]
             self.held = (reach.obj, reach.grasp)
