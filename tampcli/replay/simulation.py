@@ -31,7 +31,9 @@ SETTLE = 1.0                # seconds simulated after the last motion, for objec
 MAX_STEP_SECONDS = 60.0     # simulated seconds a plan step's motions may last: a run file's times decide no more
 
 FALL_DROP = 0.02            # m: a free object whose centre sinks this much below where it was left fell
-END_OFFSET = 0.01           # m: an object resting this far from its planned pose is displaced
+# m: an object resting this far from its planned pose is displaced; held by friction it may shift
+# in the hand by up to SLIP_DISTANCE without slipping, and the fingers opening push it a little more
+END_OFFSET = 0.015
 TIP_ANGLE = math.radians(15)  # an object whose up axis turns this far tipped over
 GRASP_SLACK = 0.02          # m: how far from the planned grasp the object may be when the hand closes
 DEFAULT_FORCE = 100.0       # N or N m, for a joint whose URDF gives no effort limit
