@@ -137,13 +137,17 @@ class Executor:
 
     def _planning_scene(self):
         """The scene the planner samples placements in: the surfaces shrunk by the noise's margin."""
+        from ..geometry.placements import footprint
+
         noise = self.options.noise
         margin = PLACEMENT_SIGMAS * math.hypot(noise.pose_sigma, noise.grasp_sigma)
         if not margin:
             return self.scene
+        widest = max((2 * max(footprint(b, 0.0)) for b in self.scene.bodies if b.movable), default=0.0)
 
-        def shrunk(surface):    # by at most a quarter of its width a side: a small stove keeps room
-            inset = min(margin, min(surface.size) / 4)
+        def shrunk(surface):    # by at most a quarter of its width a side (a small stove keeps room),
+            # and never below the widest movable object (a block's top keeps room for the block on it)
+            inset = min(margin, min(surface.size) / 4, max(0.0, (min(surface.size) - widest) / 2))
             return replace(surface, size=tuple(extent - 2 * inset for extent in surface.size))
         return replace(self.scene, surfaces=tuple(map(shrunk, self.scene.surfaces)),
                        regions=tuple(map(shrunk, self.scene.regions)))

@@ -231,3 +231,18 @@ def test_a_trial_plans_in_a_world_of_its_own_and_leaves_the_stream_module_as_it_
         assert shared_scene is scene and seed == 7
         assert all(o.size[0] < s.size[0] for o, s in zip(own_scene.surfaces, scene.surfaces))   # the margin
     assert shared.scene is scene and shared.settings == settings
+
+
+def test_the_planning_scene_leaves_a_block_top_room_for_the_block_on_it():
+    """Surfaces shrink by the noise's margin, but never below the widest movable object: with 5 mm
+    of pose noise, stacking's 6 cm tops would shrink to 4 cm, narrower than its 5 cm blocks."""
+    from tampcli.streams import load_task
+
+    stacking = KITCHEN.parent / "stacking"
+    task = load_task(stacking / "domain.pddl", stacking / "problem.pddl")
+    executor = Executor(task, ExecuteOptions(noise=NoiseModel(pose_sigma=0.005)))
+    planning = {s.name: s for s in executor._planning_scene().surfaces}
+    widest = max(max(b.shape.size[:2]) for b in executor.scene.bodies if b.movable)
+    assert min(planning["b1-top"].size) >= widest
+    table = next(s for s in executor.scene.surfaces if s.name not in ("b1-top", "b2-top", "b3-top"))
+    assert min(planning[table.name].size) < min(table.size)       # a wide surface still shrinks
