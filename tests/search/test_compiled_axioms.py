@@ -19,15 +19,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parent / "heuristics"))
 from test_hff_reference import ground_data  # noqa: E402
 from test_successors import _layered_axioms  # noqa: E402
 
-pytestmark = pytest.mark.skipif(
+pytestmark = [pytest.mark.skipif(
     successors.AxiomClosure is None,
     reason="tamp was installed without its compiled axiom closure (no C compiler at install time); "
-           "the Python closure serves, which test_successors.py checks")
-
-
-@pytest.fixture(autouse=True)
-def compiled_allowed(monkeypatch):
-    monkeypatch.delenv("TAMP_PURE_PYTHON", raising=False)
+           "the Python closure serves, which test_successors.py checks"),
+              pytest.mark.usefixtures("compiled_allowed")]
 
 
 def _both(task, monkeypatch):

@@ -17,15 +17,11 @@ from tampcli.search.successors import SuccessorGenerator
 sys.path.insert(0, str(Path(__file__).resolve().parent / "heuristics"))
 from test_hff_reference import DOMAINS, ground_data, sampled_states  # noqa: E402
 
-pytestmark = pytest.mark.skipif(
+pytestmark = [pytest.mark.skipif(
     successors.Filed is None,
     reason="tamp was installed without its compiled successor test (no C compiler at install time); "
-           "the Python code serves, which test_successors.py checks")
-
-
-@pytest.fixture(autouse=True)
-def compiled_allowed(monkeypatch):
-    monkeypatch.delenv("TAMP_PURE_PYTHON", raising=False)
+           "the Python code serves, which test_successors.py checks"),
+              pytest.mark.usefixtures("compiled_allowed")]
 
 
 def _agree(task, states, monkeypatch):

@@ -15,15 +15,11 @@ from tampcli.search.heuristics.hmax import HMax
 from tampcli.search.heuristics.lmcut import LMCut
 from tampcli.search.heuristics.relaxed import RelaxedTask
 
-pytestmark = pytest.mark.skipif(
+pytestmark = [pytest.mark.skipif(
     kernel.Exploration is None or kernel.LMCut is None,
     reason="tamp was installed without its compiled heuristics (no C compiler at install time); "
-           "the heuristics run their Python code, which the other tests check")
-
-
-@pytest.fixture(autouse=True)
-def compiled_allowed(monkeypatch):
-    monkeypatch.delenv("TAMP_PURE_PYTHON", raising=False)
+           "the heuristics run their Python code, which the other tests check"),
+              pytest.mark.usefixtures("compiled_allowed")]
 
 
 def _python_heuristic(cls, task, cost_type, monkeypatch):
