@@ -12,8 +12,8 @@ added behind the target), for the --transfer seeds.
 
 heuristic: per shared classical domain (../shared/benchmarks/classical), trains on its first
 --train problems and tests on the --test problems after them, with greedy best-first search
-(eager, preferred operators) under h_FF and under the learned correction: expansions, search time
-and plan length.
+(eager, preferred operators) under h_FF and under each --methods model: expansions, and per method
+the geometric mean of learned / h_FF.
 
 Every run is a `tamp` process (a fresh pybullet world each); the working files go to --work.
 """
@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import statistics
 import subprocess
 import sys
@@ -120,41 +121,60 @@ def search_stats(domain: Path, problem: Path, heuristic: str, time_limit: float)
             "time": wall if search_time is None else search_time, "code": code}
 
 
+def geometric_mean(ratios: list[float]) -> float | None:
+    return math.exp(statistics.fmean(math.log(r) for r in ratios)) if ratios else None
+
+
 def heuristic(args) -> int:
+    """Per domain and test problem: h_FF's expansions and each --methods model's (trained by `tamp learn
+    --heuristic --method M`); then per method the geometric mean of learned / h_FF and the count of
+    problems with fewer and more expansions."""
     work = Path(args.work)
     work.mkdir(parents=True, exist_ok=True)
-    print(f"{'domain':16} {'problem':8} {'h_FF exp':>9} {'learned exp':>12} {'h_FF s':>7} {'learned s':>10} "
-          f"{'h_FF len':>9} {'learned len':>12}")
-    summary = []
+    methods = args.methods.split(",")
+    print(f"{'domain':16} {'problem':8} {'h_FF':>8} " + " ".join(f"{m:>10}" for m in methods) + "   (expansions)")
+    ratios = {m: [] for m in methods}
+    tally = {}
     for name in args.domains.split(","):
         folder = SHARED / name
         problems = sorted(p for p in folder.glob("p*.pddl"))
         train, test = problems[:args.train], problems[args.train:args.train + args.test]
-        model = work / f"{name}-heuristic.json"
-        code, out, _ = tamp("learn", "--heuristic", folder, *train, "-o", model, "--time-limit", args.train_time)
-        if code != 0:
-            print(f"{name:16} training failed: {out.strip().splitlines()[-1]}")
-            continue
-        better = worse = 0
+        models = {}
+        for method in methods:
+            model = work / f"{name}-{method}.json"
+            code, out, _ = tamp("learn", "--heuristic", folder, *train, "-o", model, "--time-limit", args.train_time,
+                                "--method", method)
+            if code != 0:
+                print(f"{name:16} {method}: training failed: {out.strip().splitlines()[-1]}")
+                continue
+            models[method] = model
+            chosen = json.loads(model.read_text()).get("selection", {})
+            if chosen:
+                print(f"{name:16} {method} chose {chosen['method']} {chosen.get('expanded', '')}")
         for problem in test:
             hff = search_stats(folder / "domain.pddl", problem, "hff", args.time_limit)
-            learned = search_stats(folder / "domain.pddl", problem, f"learned(model={model})", args.time_limit)
-            if learned["solved"] and (not hff["solved"] or (learned["expansions"] or 0) < (hff["expansions"] or 0)):
-                better += 1
-            elif hff["solved"] and (not learned["solved"] or (learned["expansions"] or 0) > (hff["expansions"] or 0)):
-                worse += 1
-
-            def show(r, key, width, fmt):
-                return f"{'-' if not r['solved'] or r[key] is None else format(r[key], fmt):>{width}}"
-
-            print(f"{name:16} {problem.stem:8} {show(hff, 'expansions', 9, '.0f')} "
-                  f"{show(learned, 'expansions', 12, '.0f')} {show(hff, 'time', 7, '.2f')} "
-                  f"{show(learned, 'time', 10, '.2f')} {show(hff, 'length', 9, '.0f')} "
-                  f"{show(learned, 'length', 12, '.0f')}", flush=True)
-        summary.append((name, better, worse, len(test)))
-    print("\nfewer / more expansions with the learned heuristic, per domain:")
-    for name, better, worse, n in summary:
-        print(f"  {name:16} fewer {better}, more {worse}, of {n}")
+            cells = []
+            for method in methods:
+                if method not in models:
+                    cells.append("-")
+                    continue
+                learned = search_stats(folder / "domain.pddl", problem, f"learned(model={models[method]})",
+                                       args.time_limit)
+                cells.append(f"{learned['expansions']:.0f}" if learned["solved"] else "-")
+                few, many = tally.setdefault((name, method), [0, 0])
+                if hff["solved"] and learned["solved"]:
+                    ratio = max(learned["expansions"], 1) / max(hff["expansions"], 1)
+                    ratios[method].append(ratio)
+                    tally[name, method] = [few + (ratio < 1), many + (ratio > 1)]
+                elif learned["solved"] != hff["solved"]:
+                    tally[name, method] = [few + learned["solved"], many + hff["solved"]]
+            shown = f"{hff['expansions']:.0f}" if hff["solved"] else "-"
+            print(f"{name:16} {problem.stem:8} {shown:>8} " + " ".join(f"{c:>10}" for c in cells), flush=True)
+    print("\nlearned / h_FF expansions (geometric mean over problems both solve); fewer / more, per domain:")
+    for method in methods:
+        mean = geometric_mean(ratios[method])
+        per_domain = ", ".join(f"{d} {f}/{m}" for (d, me), (f, m) in tally.items() if me == method)
+        print(f"  {method:10} {'-' if mean is None else format(mean, '.2f')}   {per_domain}")
     return 0
 
 
@@ -171,6 +191,8 @@ def main(argv=None) -> int:
     parser.add_argument("--time-limit", type=float, default=60.0)
     parser.add_argument("--train-time", type=float, default=20.0)
     parser.add_argument("--json", default=None, help="also write the samplers' table as JSON")
+    parser.add_argument("--methods", default="regression,rank,select",
+                        help="heuristic: the `tamp learn --method`s to compare with h_FF")
     args = parser.parse_args(argv)
     if args.part == "samplers":
         args.train, args.test = args.train or "0-49", args.test or "100-119"

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import click
 
+from ..learn.training import HEURISTIC_METHODS
 from .limit_options import Seconds
 from .output_path import OutputPath, refuse_overwriting
 
@@ -25,7 +26,10 @@ from .output_path import OutputPath, refuse_overwriting
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of training (equal seeds, equal files).")
 @click.option("--time-limit", type=Seconds(), default=30.0, show_default=True, metavar="SECONDS",
               help="--heuristic: the search time allowed for each training problem.")
-def command(inputs, domain_dir, output, seed, time_limit) -> int:
+@click.option("--method", type=click.Choice(HEURISTIC_METHODS), default="select", show_default=True,
+              help="--heuristic: fit the cost left (regression), the order of successors (rank), or choose "
+                   "between them and h_FF by greedy search on the training problem of the longest plan (select).")
+def command(inputs, domain_dir, output, seed, time_limit, method) -> int:
     """Fit a learned sampler (from run files) or a learned heuristic (--heuristic DOMAIN_DIR)."""
     from ..atomic import write_text_atomically
     from ..console import echo
@@ -35,10 +39,8 @@ def command(inputs, domain_dir, output, seed, time_limit) -> int:
 
     refuse_overwriting({"-o": output}, list(inputs))
     if domain_dir is not None:
-        model = train_heuristic(domain_dir, inputs, seed, time_limit)
-        summary = (f"heuristic model: {len(model['features'])} features from {model.get('examples', 0)} states "
-                   f"of {len(model['trained_on']['problems'])} solved problems; mean |h* - h_FF| "
-                   f"{model.get('residual_before', 0):g} -> {model.get('residual_after', 0):g}")
+        model = train_heuristic(domain_dir, inputs, seed, time_limit, method)
+        summary = heuristic_summary(model)
     else:
         if not inputs:
             raise UsageError("tamp learn: give run files (RUN.mcap ...) or --heuristic DOMAIN_DIR")
@@ -49,3 +51,20 @@ def command(inputs, domain_dir, output, seed, time_limit) -> int:
     write_text_atomically(output, model_text(model))
     echo(f"{summary}; written to {output}")
     return 0
+
+
+def heuristic_summary(model: dict) -> str:
+    solved = len(model["trained_on"]["problems"])
+    chosen = model.get("selection", {})
+    why = ""
+    if "expanded" in chosen:
+        counts = ", ".join(f"{m} {'-' if n is None else n}" for m, n in chosen["expanded"].items())
+        why = f" (chosen by expansions on {chosen['validated_on']}: {counts})"
+    if model["method"] == "hff":
+        return f"heuristic model: h_FF itself{why}, {solved} solved problems"
+    if model["method"] == "rank":
+        fit = f"{model['pairs_ranked_right']:.0%} of the training pairs ranked right"
+    else:
+        fit = f"mean |h* - h_FF| {model.get('residual_before', 0):g} -> {model.get('residual_after', 0):g}"
+    return (f"heuristic model ({model['method']}{why}): {len(model['features'])} features from "
+            f"{solved} solved problems; {fit}")

@@ -1,11 +1,13 @@
 """The learned heuristic: h_FF plus a linear correction over cheap features of the state.
 
-    h(s) = max(0, round(h_FF(s) + w . x(s) + b))      DEAD_END where h_FF says so
+    h(s) = max(0, round(r * (h_FF(s) + w . x(s) + b)))      DEAD_END where h_FF says so
 
 The features x(s) are named by the domain's predicates, so a model trained on small problems
 applies to the large ones of the same domain: h_FF, the goals left, and per predicate P the
 facts of P true in s and the goals of P not yet true. The weights fit, by ridge regression, the
-cost left along plans of solved training problems minus h_FF at each of their states. Every
+cost left along plans of solved training problems minus h_FF at each of their states
+(`method` "regression"), or the order of each plan state's successors (ranking.py, "rank"); r,
+the model's `resolution`, keeps a ranking's fractions from rounding into ties. Every
 state is still reached by the task's own actions: the heuristic only orders the search, so a plan
 found with it is as valid as any, and no state h_FF keeps is pruned (it declares no new dead
 ends). It is not admissible; a search with it is no longer optimal.
@@ -21,6 +23,8 @@ from .model_file import Checker, header, read_model
 
 RIDGE = 1.0                 # the regression's penalty on the weights (not on the intercept)
 MAX_FEATURES = 10_000
+MAX_RESOLUTION = 1000
+METHODS = ("hff", "regression", "rank")
 
 
 def feature_function(task):
@@ -87,11 +91,8 @@ def fit(examples_by_problem: list[tuple[list[str], list[list[float]], list[float
                 full[column[n]] = v
             rows.append(full)
             targets.append(target)
-    model = header("heuristic", seed, trained_on or {})
-    model["domain"] = domain
     if not rows:
-        model.update(features=[], weights=[], intercept=0.0, scale=[])
-        return model
+        return model_of("regression", [], [], 0.0, seed, trained_on, domain)
     x, y = np.array(rows), np.array(targets)
     mean, scale = x.mean(axis=0), x.std(axis=0)
     scale[scale == 0] = 1.0
@@ -101,9 +102,18 @@ def fit(examples_by_problem: list[tuple[list[str], list[list[float]], list[float
     # back to the raw features: w . (x - mean) / scale + y_mean = (w / scale) . x + b
     raw = weights / scale
     intercept = float(y_mean - raw @ mean)
-    model.update(features=names, weights=[round(float(w), 8) for w in raw], intercept=round(intercept, 8),
-                 examples=len(rows), residual_before=round(float(np.abs(y).mean()), 4),
+    model = model_of("regression", names, [float(w) for w in raw], intercept, seed, trained_on, domain)
+    model.update(examples=len(rows), residual_before=round(float(np.abs(y).mean()), 4),
                  residual_after=round(float(np.abs(y - (x @ raw + intercept)).mean()), 4))
+    return model
+
+
+def model_of(method: str, names, weights, intercept: float, seed: int, trained_on: dict | None, domain: str,
+             resolution: float = 1.0) -> dict:
+    """A heuristic model file's fields; method "hff" is h_FF itself (no weights)."""
+    model = header("heuristic", seed, trained_on or {})
+    model.update(domain=domain, method=method, features=list(names), weights=[round(w, 8) for w in weights],
+                 intercept=round(intercept, 8), resolution=resolution)
     return model
 
 
@@ -116,6 +126,11 @@ def load(path: str | Path) -> dict:
         check.fail("features", f"{len(names)} features; at most {MAX_FEATURES}")
     check.vector(check.field(model, "weights", ""), len(names), "weights")
     check.number(check.field(model, "intercept", ""), "intercept")
+    if "method" in model and check.string(model["method"], "method") not in METHODS:
+        check.fail("method", f"{model['method']!r}; expected one of {', '.join(METHODS)}")
+    if "resolution" in model:          # version-1 files written before rankings have none: 1
+        if check.positive(model["resolution"], "resolution") > MAX_RESOLUTION:
+            check.fail("resolution", f"{model['resolution']}; at most {MAX_RESOLUTION}")
     return model
 
 
@@ -135,13 +150,14 @@ class LearnedHeuristic(Heuristic):
         weight_of = dict(zip(learned["features"], learned["weights"]))
         weights = [weight_of.get(n, 0.0) for n in names]       # a predicate the model never saw counts 0
         intercept = learned["intercept"]
+        resolution = learned.get("resolution", 1.0)
         hff = HFF(task, cost_type)
 
         def corrected(state, h):
             if h == DEAD_END:
                 return h
             value = h + intercept + math.fsum(w * v for w, v in zip(weights, features(state, h)) if w)
-            return max(0, round(value))
+            return max(0, round(resolution * value))
 
         def evaluate(state):
             return corrected(state, hff.evaluate(state))
