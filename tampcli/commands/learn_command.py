@@ -26,9 +26,10 @@ from .output_path import OutputPath, refuse_overwriting
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of training (equal seeds, equal files).")
 @click.option("--time-limit", type=Seconds(), default=30.0, show_default=True, metavar="SECONDS",
               help="--heuristic: the search time allowed for each training problem.")
-@click.option("--method", type=click.Choice(HEURISTIC_METHODS), default="select", show_default=True,
-              help="--heuristic: fit the cost left (regression), the order of successors (rank), or choose "
-                   "between them and h_FF by greedy search on the training problem of the longest plan (select).")
+@click.option("--method", type=click.Choice(HEURISTIC_METHODS), default="rank", show_default=True,
+              help="--heuristic: fit the order of each plan state's successors (rank), the cost left "
+                   "(regression), or choose between them and h_FF by greedy search on the training problem "
+                   "of the longest plan (select); hff writes h_FF itself.")
 def command(inputs, domain_dir, output, seed, time_limit, method) -> int:
     """Fit a learned sampler (from run files) or a learned heuristic (--heuristic DOMAIN_DIR)."""
     from ..atomic import write_text_atomically

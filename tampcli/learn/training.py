@@ -8,7 +8,7 @@ from pathlib import Path
 from ..lang.errors import UnsupportedError, UsageError
 
 TRAINING_PLANNERS = ("astar", "lmcut"), ("lazy-gbfs", "hff")   # optimal plans first, any plan else
-HEURISTIC_METHODS = ("select", "regression", "rank", "hff")
+HEURISTIC_METHODS = ("rank", "regression", "select", "hff")
 
 
 def require_numpy() -> None:
@@ -44,7 +44,7 @@ def domain_problems(domain_dir: str, problems=()) -> tuple[Path, list[Path]]:
 
 
 def train_heuristic(domain_dir: str, problems=(), seed: int = 0, time_limit: float = 30.0,
-                    method: str = "select") -> dict:
+                    method: str = "rank") -> dict:
     """Solve each problem (A* with LM-cut, or greedy h_FF where A* runs out of time), take the states
     along its plan and fit the correction by `method` (heuristic.py, ranking.py). "select" fits each
     method on all but the solved problem with the longest plan, runs greedy search with each (and

@@ -63,8 +63,10 @@ def test_plans_found_with_any_weights_are_valid(tmp_path):
 
 
 def test_training_fits_the_cost_left_better_than_h_ff_and_is_deterministic():
-    first = train_heuristic(str(DATA / "gripper"), [DATA / "gripper" / "p01.pddl"], seed=0, time_limit=30)
-    again = train_heuristic(str(DATA / "gripper"), [DATA / "gripper" / "p01.pddl"], seed=0, time_limit=30)
+    first = train_heuristic(str(DATA / "gripper"), [DATA / "gripper" / "p01.pddl"], seed=0, time_limit=30,
+                            method="regression")
+    again = train_heuristic(str(DATA / "gripper"), [DATA / "gripper" / "p01.pddl"], seed=0, time_limit=30,
+                            method="regression")
     assert model_text(first) == model_text(again)
     assert first["residual_after"] < first["residual_before"]
     assert first["trained_on"]["problems"] == ["p01.pddl"]

@@ -78,7 +78,8 @@ def test_rank_training_is_deterministic_and_its_model_plans(tmp_path):
 
 
 def test_selection_keeps_the_method_that_expanded_fewest_on_the_held_out_problem():
-    model = train_heuristic(str(GRIPPER), [GRIPPER / "p01.pddl", GRIPPER / "p02.pddl"], seed=0, time_limit=30)
+    model = train_heuristic(str(GRIPPER), [GRIPPER / "p01.pddl", GRIPPER / "p02.pddl"], seed=0, time_limit=30,
+                            method="select")
     chosen = model["selection"]
     assert chosen["validated_on"] == "p02.pddl"          # the longer plan
     expanded = {m: n for m, n in chosen["expanded"].items() if n is not None}
@@ -126,10 +127,10 @@ def test_a_bad_method_or_resolution_is_a_located_input_error(tmp_path, field, va
 def test_learn_command_says_what_it_chose(capsys, tmp_path):
     out_file = tmp_path / "h.json"
     code, out, err = tamp(capsys, "learn", "--heuristic", str(GRIPPER), str(GRIPPER / "p01.pddl"),
-                          str(GRIPPER / "p02.pddl"), "-o", str(out_file))
+                          str(GRIPPER / "p02.pddl"), "-o", str(out_file), "--method", "select")
     assert code == 0
     said = out + err
     model = json.loads(out_file.read_text())
-    assert f"chosen by expansions on p02.pddl" in said and model["method"] in said
+    assert "chosen by expansions on p02.pddl" in said and model["method"] in said
     code, _, err = tamp(capsys, "learn", "--heuristic", str(GRIPPER), "-o", str(tmp_path / "x.json"), "--method", "svm")
     assert code == exitcodes.USAGE_ERROR
