@@ -21,7 +21,7 @@ length, summed squared acceleration (the path resampled to 64 points equally spa
 joint-space length and run in unit time: costs.summed_squared_acceleration), the least
 clearance, the share of queries keeping 1 cm of clearance (or the ends' own clearance where an
 end is closer, since the ends are given), and the time-parameterised duration (the timing the
-streams use: the shorter valid of trapezoid and toppra) with each timing's median. Then the
+streams use: the shorter valid of trapezoid and TOPP-RA) with each timing's median. Then the
 ratios to RRTConnect and issue 22's targets. Results also go to bench-results/motion.tsv.
 """
 from __future__ import annotations
@@ -205,7 +205,7 @@ def add_figures(world, query: Query, out: dict[str, dict]) -> None:
             row["trapezoid"] = timed(world, path).duration
             optimal = time_optimal(path, world.joint_names, [j.max_velocity for j in world.joints],
                                    [j.max_acceleration for j in world.joints]) if len(path) > 2 else None
-            row["toppra"] = optimal.duration if optimal is not None else row["trapezoid"]
+            row["topp-ra"] = optimal.duration if optimal is not None else row["trapezoid"]
 
 
 # --------------------------------------------------------------------------- Drake, a peer
@@ -268,8 +268,8 @@ def summarise(rows: list[dict]) -> dict:
             "length": med("length"), "ssa": med("ssa"), "clearance": med("clearance"),
             "clearance_min": min((r["clearance"] for r in solved), default=float("nan")),
             "clear_ok": sum(r["clear_ok"] for r in solved) / len(solved) if solved else float("nan"),
-            "duration": med("duration"), "trapezoid": med("trapezoid"), "toppra": med("toppra"),
-            "toppra_kept": sum(r["timing"] == "toppra" for r in solved) / len(solved) if solved else float("nan"),
+            "duration": med("duration"), "trapezoid": med("trapezoid"), "topp-ra": med("topp-ra"),
+            "topp_kept": sum(r["timing"] == "topp-ra" for r in solved) / len(solved) if solved else float("nan"),
             "smoothed": (sum(r.get("smoothed", False) for r in solved) / len(solved)) if solved else float("nan")}
 
 
@@ -322,14 +322,14 @@ def main(argv=None) -> int:
             rows = [r for (f, m), rs in results.items() if m == method and (f == group or (group == "examples" and f != "shelf")) for r in rs]
             table.append((group, method, summarise(rows)))
     header = ("set", "method", "queries", "success", "time med s", "time p95 s", "length rad", "sum acc^2",
-              "clearance med m", "clearance min m", ">=1cm", "duration s", "trapezoid s", "toppra s", "toppra kept")
+              "clearance med m", "clearance min m", ">=1cm", "duration s", "trapezoid s", "topp-ra s", "topp-ra kept")
     print("\t".join(header))
     lines = []
     for group, method, s in table:
         cells = (group, method, s["queries"], f"{s['success']:.0%}", f"{s['time_median']:.3f}", f"{s['time_p95']:.3f}",
                  f"{s['length']:.2f}", f"{s['ssa']:.1f}", f"{s['clearance']:.3f}", f"{s['clearance_min']:.3f}",
-                 f"{s['clear_ok']:.0%}", f"{s['duration']:.2f}", f"{s['trapezoid']:.2f}", f"{s['toppra']:.2f}",
-                 f"{s['toppra_kept']:.0%}")
+                 f"{s['clear_ok']:.0%}", f"{s['duration']:.2f}", f"{s['trapezoid']:.2f}", f"{s['topp-ra']:.2f}",
+                 f"{s['topp_kept']:.0%}")
         lines.append("\t".join(str(c) for c in cells))
         print(lines[-1])
     print("\nratios to rrtconnect (per set): sum acc^2 rrt / method, time method / rrt, duration method / rrt")

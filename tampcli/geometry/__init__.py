@@ -15,7 +15,8 @@ It knows nothing of the symbolic planners; tampcli.streams calls its streams lik
     motion       OMPL motion planning, every geometric planner of the bindings by name, and the optimisers
     optimise     trajectory optimisation: CHOMP, STOMP, TrajOpt over one cost model (docs/motion.md)
     approach     the pre-grasp <-> grasp motion of a pick or a place
-    trajectory   time parameterisation under velocity and acceleration limits (trapezoid, toppra)
+    trajectory   time parameterisation under velocity and acceleration limits (trapezoid, time-optimal)
+    topp         TOPP-RA: the time-optimal timing along a spline through the waypoints
     checks       trajectory collision checks (for streams and tamp validate), reachability
     streams      the PDDLStream streams over a scene (sample-pose, inverse-kinematics, ...)
 

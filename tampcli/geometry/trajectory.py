@@ -9,8 +9,8 @@ joint j moves at most max_velocity[j] and accelerates at most max_acceleration[j
 Samples are `sample_period` apart within a segment, so a consumer that interpolates linearly
 between samples (validate, replay, Foxglove) stays on the path and within the limits.
 
-`time_optimal` is the other timing: toppra (the `optimise` extra) runs a cubic spline through
-the waypoints as fast as the limits allow, without stopping at each. On the dense, smooth paths
+`time_optimal` is the other timing: TOPP-RA (topp.py) runs a cubic spline through the waypoints
+as fast as the limits allow, without stopping at each. On the dense, smooth paths
 the optimisers make that is far shorter; on a sampling planner's few sharp corners the spline
 swings wide of the checked segments. `best_timing` makes both and keeps the shorter one that
 keeps the limits and whose samples are collision-free (docs/motion.md has the measurements).
@@ -160,53 +160,49 @@ def timed(world, path: Sequence[Sequence[float]], attachment: Attachment | None 
 
 def time_optimal(path: Sequence[Sequence[float]], joint_names: Sequence[str], max_velocity: Sequence[float],
                  max_acceleration: Sequence[float], sample_period: float = SAMPLE_PERIOD,
-                 attachment: Attachment | None = None, scale: float = 0.95) -> Trajectory | None:
-    """toppra's time-optimal timing of a clamped cubic spline through the waypoints (parameterised
-    by joint-space length), within `scale` of the limits; None without toppra or if it finds none."""
+                 attachment: Attachment | None = None, scale: float = 0.95,
+                 shorter_than: float = math.inf) -> Trajectory | None:
+    """The time-optimal timing (topp.py, TOPP-RA) of a clamped cubic spline through the waypoints
+    (knots at their joint-space length), within `scale` of the limits; None without numpy, if there
+    is none, or if it takes `shorter_than` seconds or more (a spline that all but stops at a sharp
+    turn would be sampled for nothing)."""
     try:
-        import numpy as np
-        import toppra
+        from . import topp
     except ImportError:
         return None
-    import logging
-    logging.getLogger("toppra").setLevel(logging.ERROR)      # it logs every solve at INFO
     points = [tuple(float(v) for v in path[0])]
     points += [tuple(float(v) for v in q) for q in path[1:] if math.dist(q, points[-1]) > 1e-9]
     if len(points) < 2:
         return None
-    lengths = np.r_[0.0, np.cumsum([math.dist(a, b) for a, b in pairwise(points)])]
-    spline = toppra.SplineInterpolator(lengths / lengths[-1], np.array(points), bc_type="clamped")
-    v, a = scale * np.asarray(max_velocity, float), scale * np.asarray(max_acceleration, float)
-    constraints = [toppra.constraint.JointVelocityConstraint(np.column_stack([-v, v])),
-                   toppra.constraint.JointAccelerationConstraint(np.column_stack([-a, a]))]
-    grid = np.linspace(0.0, 1.0, max(100, 4 * len(points)))
-    solved = toppra.algorithm.TOPPRA(constraints, spline, gridpoints=grid,
-                                     parametrizer="ParametrizeConstAccel").compute_trajectory(0.0, 0.0)
+    velocity, acceleration = [scale * v for v in max_velocity], [scale * a for a in max_acceleration]
+    solved = topp.parameterize(points, velocity, acceleration, grid_points=max(100, 4 * len(points)))
     if solved is None:
         return None
-    total = float(solved.duration)
+    spline, grid, speed, total = solved
+    if total >= shorter_than:
+        return None
     steps = max(2, math.ceil(total / sample_period))
     times = [total * k / steps for k in range(steps + 1)]
-    rows = [tuple(float(x) for x in row) for row in solved(np.array(times))]
+    rows = [tuple(float(x) for x in row) for row in topp.sample(spline, grid, speed, times)]
     rows[0], rows[-1] = points[0], points[-1]
     return Trajectory(tuple(joint_names), tuple(rows), tuple(times), attachment)
 
 
 def best_timing(world, free, path: Sequence[Sequence[float]], attachment: Attachment | None = None,
                 resolution: float = paths.DEFAULT_RESOLUTION, walk_kept: bool = False) -> Trajectory | None:
-    """The trapezoid's or toppra's timing, whichever is shorter and valid (see the module);
+    """The trapezoid's or the time-optimal timing, whichever is shorter and valid (see the module);
     `motion["timing"]` says which. `free`: the world's compiled check, as the path was planned.
-    With `walk_kept`, the trapezoid's samples are walked too, as toppra's always are (the walk of
+    With `walk_kept`, the trapezoid's samples are walked too, as the time-optimal ones always are (the walk of
     `checks.first_collision`, `tamp validate`'s): None when the kept timing's samples collide."""
     trapezoid = timed(world, path, attachment)
     chosen, how = trapezoid, "trapezoid"
     if len(path) > 2:
         v, a = [j.max_velocity for j in world.joints], [j.max_acceleration for j in world.joints]
-        optimal = time_optimal(path, world.joint_names, v, a, attachment=attachment)
-        if (optimal is not None and optimal.duration < trapezoid.duration and check_limits(optimal, v, a) is None
+        optimal = time_optimal(path, world.joint_names, v, a, attachment=attachment, shorter_than=trapezoid.duration)
+        if (optimal is not None and check_limits(optimal, v, a) is None
                 and all(world.within_limits(q) for q in optimal.positions)
                 and paths.first_collision(free, optimal.positions, resolution) is None):
-            chosen, how = optimal, "toppra"
+            chosen, how = optimal, "topp-ra"
     if walk_kept and how == "trapezoid" and paths.first_collision(free, trapezoid.positions, resolution) is not None:
         return None
     return replace(chosen, motion={"timing": how})

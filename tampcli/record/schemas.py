@@ -246,7 +246,8 @@ TRAJECTORY = {
                   "description": "the optimiser's final cost terms (smoothness, obstacle, limits)"},
         "min_clearance": {"type": ["number", "null"], "description": "m: the least distance to an obstacle along it, "
                                                                    "capped at the optimiser's look-ahead"},
-        "timing": {"type": "string", "enum": ["trapezoid", "toppra"], "description": "the time parameterisation"},
+        "timing": {"type": "string", "enum": ["trapezoid", "topp-ra", "toppra"],
+                   "description": "the time parameterisation (toppra: older files, the same TOPP-RA by the toppra library)"},
     },
     "required": ["step", "action", "kind", "joint_names", "positions", "times", "holding"],
 }

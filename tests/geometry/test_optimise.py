@@ -1,5 +1,5 @@
 """The trajectory optimisers (tampcli/geometry/optimise): through a box, CHOMP's descent, STOMP's
-seed, failures reported, toppra's timing, and the kitchen example planned with each."""
+seed, failures reported, the time-optimal timing, and the kitchen example planned with each."""
 import json
 from pathlib import Path
 
@@ -170,8 +170,7 @@ def test_motion_options_that_cannot_work_are_usage_errors(capsys, options, words
     assert words in err and "Traceback" not in err
 
 
-def test_toppra_times_an_optimised_path_faster_within_the_limits(box_world):
-    pytest.importorskip("toppra", reason="the time-optimal timing is the optimise extra's (toppra)")
+def test_the_time_optimal_timing_of_an_optimised_path_is_faster_within_the_limits(box_world):
     from tampcli.geometry.trajectory import best_timing, check_limits, timed
     with box_world.saved():
         model = _model(box_world, LEFT, RIGHT)
@@ -180,7 +179,7 @@ def test_toppra_times_an_optimised_path_faster_within_the_limits(box_world):
         chosen = best_timing(box_world, free, result.path)
         straight = best_timing(box_world, free, [LEFT, (0.5, 0.3, 0.0, -1.9, 0.0, 2.2, 0.5)])
     trapezoid = timed(box_world, result.path)
-    assert chosen.motion == {"timing": "toppra"} and chosen.duration < trapezoid.duration / 2
+    assert chosen.motion == {"timing": "topp-ra"} and chosen.duration < trapezoid.duration / 2
     v, a = [j.max_velocity for j in box_world.joints], [j.max_acceleration for j in box_world.joints]
     assert check_limits(chosen, v, a) is None
     assert chosen.start == LEFT and chosen.end == RIGHT
