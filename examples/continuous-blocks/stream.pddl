@@ -28,6 +28,11 @@
     :domain (and (pose ?b1 ?p1) (pose ?b2 ?p2))
     :certified (cfree ?b1 ?p1 ?b2 ?p2))
 
+  (:stream test-region
+    :inputs (?b ?p ?r)
+    :domain (and (pose ?b ?p) (placeable ?b ?r))
+    :certified (inside ?b ?p ?r))
+
   (:stream test-traj-free
     :inputs (?t)
     :domain (traj ?t)

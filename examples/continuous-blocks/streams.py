@@ -53,6 +53,16 @@ def test_cfree(block1, pose1, block2, pose2):
     return block1 == block2 or abs(pose1[0] - pose2[0]) >= 2 * BLOCK_HALF_WIDTH
 
 
+def test_region(block, pose, region):
+    return region[0] <= pose[0] - BLOCK_HALF_WIDTH and pose[0] + BLOCK_HALF_WIDTH <= region[1]
+
+
+# decided as soon as a pose is real, the start poses too; never assumed for a pose not sampled
+# yet, whose region is the one its sampler certifies
+test_region.eager = True
+test_region.optimistic = False
+
+
 def test_traj_free(traj, fluents=()):
     """The square the gripper sweeps along each segment overlaps no block's square.
 

@@ -1,6 +1,7 @@
 """The rearrangement family: n boxes among k regions of a table, with fixed posts in the way.
 
     python examples/rearrange/generate.py N K SEED OUT          # n boxes, k regions, seeded
+    python examples/rearrange/generate.py --stay M N K SEED OUT # the first m boxes' goal: where they stand
     python examples/rearrange/generate.py --two-obstacles OUT   # the target between two obstacles
 
 writes OUT/scene.json and OUT/problem.pddl, with the robot domain of examples/kitchen and the
@@ -9,7 +10,9 @@ needs no other option. A Panda on a pedestal faces a table whose back half is cu
 regions side by side; each box starts in one region and must end in another (the seed picks
 which, and where in its region each box starts); k - 1 fixed posts stand at the front edge
 between the regions. Every box may be put in every region: which placements matter is the
-planner's to find. The same (n, k, seed) writes the same files.
+planner's to find. The same (n, k, seed) writes the same files. The problem does not say which
+region a box starts in: the stream file's `supported` predicate decides it from the scene, so
+with `--stay M` the first m boxes' goals (the region each stands in) hold from the start.
 
 `--two-obstacles` is the blocked example made harder: the target box stands on the table with
 an obstacle 8 mm from each of its broad faces, so no finger fits in on either side and both
@@ -69,10 +72,13 @@ def _start_spot(rng: random.Random, rect, taken: list[tuple[float, float]]) -> t
     return None
 
 
-def rearrange(n: int, k: int, seed: int) -> tuple[dict, str]:
-    """(scene, problem text) of n boxes among k regions, deterministic for (n, k, seed)."""
+def rearrange(n: int, k: int, seed: int, stay: int = 0) -> tuple[dict, str]:
+    """(scene, problem text) of n boxes among k regions, deterministic for (n, k, seed); the
+    first `stay` boxes must end in the region they start in (the scene is the same whatever `stay`)."""
     if n < 1 or k < 2:
         raise ValueError("the family needs at least one box and two regions")
+    if not 0 <= stay <= n:
+        raise ValueError(f"--stay {stay}: between 0 and the number of boxes ({n})")
     rng = random.Random(f"rearrange-{n}-{k}-{seed}")
     rects = _region_rects(k)
     regions = [f"r{i + 1}" for i in range(k)]
@@ -93,7 +99,7 @@ def rearrange(n: int, k: int, seed: int) -> tuple[dict, str]:
         movable.append({"name": name, "box": list(BOX), "mass": 0.1, "color": COLORS[b % len(COLORS)],
                         "pose": {"xyz": [round(spot[0], 4), round(spot[1], 4), TABLE_TOP + BOX[2] / 2],
                                  "rpy_deg": [0, 0, round(yaw, 1)]}})
-        goals.append((name, regions[start], regions[goal]))
+        goals.append((name, regions[start], regions[start if b < stay else goal]))
     posts = [{"name": f"post{i + 1}", "cylinder": {"radius": POST_RADIUS, "height": POST_HEIGHT},
               "pose": [TABLE_X - TABLE_DEPTH / 2 + 0.06, (rects[i][1] + rects[i + 1][1]) / 2,
                        TABLE_TOP + POST_HEIGHT / 2], "color": [0.4, 0.4, 0.4]}
@@ -108,9 +114,9 @@ def rearrange(n: int, k: int, seed: int) -> tuple[dict, str]:
                      "size": [round(sx, 4), round(sy, 4)]} for r, (cx, cy, sx, sy) in zip(regions, rects)],
     }
     init = ["(conf q0) (at-conf q0) (hand-empty) (can-move)"]
-    for name, start, _ in goals:
+    for name, _, _ in goals:
         init.append(f"(graspable {name}) " + " ".join(f"(stackable {name} {r})" for r in regions))
-        init.append(f"(pose {name} p0-{name}) (at-pose {name} p0-{name}) (supported {name} p0-{name} {start})")
+        init.append(f"(pose {name} p0-{name}) (at-pose {name} p0-{name})")
     objects = [g[0] for g in goals] + regions + ["q0"] + [f"p0-{g[0]}" for g in goals]
     goal = " ".join(f"(on {name} {region})" for name, _, region in goals)
     return scene, _problem(scene["name"], objects, init, goal)
@@ -171,13 +177,15 @@ def write(folder: str | Path, scene: dict, problem: str) -> Path:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--two-obstacles", action="store_true", help="the target between two obstacles")
+    parser.add_argument("--stay", type=int, default=0, metavar="M",
+                        help="the first M boxes must end in the region they start in")
     parser.add_argument("numbers", nargs="*", type=int, help="N K SEED")
     parser.add_argument("out")
     args = parser.parse_args(argv)
     if args.two_obstacles:
         scene, problem = two_obstacles()
     elif len(args.numbers) == 3:
-        scene, problem = rearrange(*args.numbers)
+        scene, problem = rearrange(*args.numbers, stay=args.stay)
     else:
         parser.error("give N K SEED, or --two-obstacles")
     print(write(args.out, scene, problem))

@@ -46,5 +46,10 @@
     :domain (and (traj ?t) (pose ?o2 ?p2))
     :certified (cfree-traj-pose ?t ?o2 ?p2))
 
+  (:stream test-supported
+    :inputs (?o ?p ?r)
+    :domain (and (pose ?o ?p) (stackable ?o ?r))
+    :certified (supported ?o ?p ?r))
+
   (:function (distance ?q1 ?q2) (and (conf ?q1) (conf ?q2)))
 )

@@ -4,7 +4,9 @@ The stream names are those of PDDLStream's pybullet examples (`sample-pose`, `sa
 `inverse-kinematics`, `plan-free-motion`, `plan-holding-motion`, `test-cfree-pose-pose`,
 `test-cfree-approach-pose`, `test-cfree-traj-pose`), plus `sample-pose-on` (on another object's
 surface, where that object stands), `test-supported`, `test-reachable` and the cost function
-`distance`. An example's `streams.py` next to its domain needs only
+`distance`. `test-supported` is the region test: decided as soon as a pose is real (the start
+poses too) and never assumed for a pose not sampled yet, so a goal `(on o r)` that holds where o
+stands needs no step (docs/streams.md). An example's `streams.py` next to its domain needs only
 
     from tampcli.geometry.streams import GeometricStreams
     GEOMETRY = GeometricStreams.next_to(__file__)      # reads scene.json beside it
@@ -318,13 +320,22 @@ class GeometricStreams:
             "test-cfree-pose-pose": self.test_cfree_pose_pose,
             "test-cfree-approach-pose": self.test_cfree_approach_pose,
             "test-cfree-traj-pose": self.test_cfree_traj_pose,
-            "test-supported": self.test_supported,
+            "test-supported": _region_test(self.test_supported),
             "test-reachable": self.test_reachable,
             "distance": self.distance,
         }
         for name in eager:
-            code[name] = _eager(code[name])
+            if not getattr(code[name], "eager", False):     # test-supported is already
+                code[name] = _eager(code[name])
         return code
+
+
+def _region_test(test):
+    """A test on a pose and a place's footprint: cheap, so eager; and never optimistic, because
+    a pose not sampled yet is in the place its sampler certifies, not in another."""
+    region_test = _eager(test)
+    region_test.optimistic = False
+    return region_test
 
 
 def _eager(test):

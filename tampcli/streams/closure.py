@@ -167,6 +167,8 @@ class IncrementalClosure:
             if real.exhausted:
                 return new
             complexity = real.complexity
+        elif s.is_test and not ev.task.code.streams[s.name].optimistic_test:
+            return new                   # decided for real values only: no placeholder fact
         else:
             complexity = 1 + max((v.level for v in inputs), default=0)
         if complexity > limit:           # real instances only get more complex: out at this limit

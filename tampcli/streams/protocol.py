@@ -11,7 +11,8 @@ A stream with outputs is one of
 A test (a stream without outputs), an external predicate: a function returning a truth value.
 A cost function: a function returning a number; its `optimistic` attribute, when set, is the
 cost planning assumes while an input is not made yet (default 1). A test marked `eager = True`
-is called as soon as its inputs are real values, not only when a skeleton needs it.
+is called as soon as its inputs are real values, not only when a skeleton needs it; one marked
+`optimistic = False` is never assumed to hold while an input is not made yet.
 
 Code receives the Python values of its inputs, in the order of `:inputs`. It also receives,
 as keywords and only when its signature asks for them: `fluents` (for a stream with
@@ -80,6 +81,13 @@ class Code:
         """A test to call as soon as its inputs are real (attribute `eager = True`): cheaper than
         the planner calls that finding its failures one skeleton at a time would take."""
         return bool(getattr(self.target, "eager", False))
+
+    @property
+    def optimistic_test(self) -> bool:
+        """Whether planning may assume the test holds for a value not made yet (the default).
+        `optimistic = False`: a region test, whose fact for a sampled pose its sampler certifies
+        already; assumed for a pose sampled elsewhere it would make skeletons that always fail."""
+        return getattr(self.target, "optimistic", True) is not False
 
 
 def _show(inputs: tuple) -> str:

@@ -36,3 +36,27 @@ def test_a_plain_plan_of_a_generated_scene_validates(tmp_path, n, seed):
     code, out = invoke_tamp("validate", run)
     assert code == exitcodes.SUCCESS, out
     assert "geometry:" in out and ": ok" in out
+
+
+def test_a_box_that_starts_in_its_goal_region_is_left_where_it_stands(tmp_path):
+    # the problem does not say where a box stands: the region test (test-supported) finds that
+    # b1's goal holds from the start
+    scene, problem = generate.rearrange(3, 3, 1, stay=1)
+    assert scene == generate.rearrange(3, 3, 1)[0] and "(supported" not in problem
+    folder = generate.write(tmp_path / "scene", scene, problem)
+    run = tmp_path / "run.mcap"
+    code, out = invoke_tamp("plan", folder / "domain.pddl", folder / "problem.pddl", "-o", run, "--seed", 1,
+                            "--time-limit", TIME_LIMIT, "-q")
+    assert code == exitcodes.SUCCESS, out
+    steps = [line for line in out.splitlines() if line.startswith("(")]
+    assert steps and not any(" b1 " in line for line in steps)
+    code, out = invoke_tamp("validate", run)
+    assert code == exitcodes.SUCCESS, out
+
+
+def test_when_every_box_starts_in_its_goal_region_the_plan_is_empty(tmp_path):
+    folder = generate.write(tmp_path / "scene", *generate.rearrange(3, 3, 0, stay=3))
+    code, out = invoke_tamp("plan", folder / "domain.pddl", folder / "problem.pddl", "--time-limit", TIME_LIMIT,
+                            "--json")
+    assert code == exitcodes.SUCCESS, out
+    assert '"length": 0' in out

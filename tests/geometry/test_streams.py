@@ -153,6 +153,18 @@ def test_supported_and_reachable(geo):
     assert geo.distance((0, 0), (3, 4)) == 5
 
 
+def test_the_region_test_is_decided_for_real_poses_only(geo):
+    # eager: decided when a pose is made (the start poses too); not optimistic: never assumed for
+    # a pose not sampled yet, which lies in the place its own sampler certifies
+    code = Code.of("test-supported", geo.streams()["test-supported"], "test-supported")
+    assert code.eager and not code.optimistic_test
+    assert Code.of("test-cfree-pose-pose", geo.streams()["test-cfree-pose-pose"], "t").optimistic_test
+    v = geo.values()
+    pose = next(geo.sample_pose("box", "corner", rng=random.Random(0)))
+    assert truth(code, ("box", pose, "corner"), None, None) and truth(code, ("box", pose, "table"), None, None)
+    assert not truth(code, ("box", v["p0-box"], "corner"), None, None)
+
+
 def test_reachable_lets_the_iiwa_suction_tool_touch_what_it_grasps(tmp_path):
     # the kitchen with the iiwa and its default suction tool, whose flange reaches past the face
     kitchen = (Path(__file__).resolve().parents[2] / "examples" / "kitchen" / "scene.json").read_text()

@@ -150,7 +150,7 @@ def test_an_impossible_region_is_explained(tmp_path):
     text = "\n".join(solution.explanation)
     assert "stream 'sample-placement' never produced a value in 1 call (sample-placement(a, red))" in text
     assert "the goal fact (in a red) is unreachable even relaxed" in text
-    assert "certified facts the domain needs that no real values ever got: (inside ...)" in text
+    assert "certified facts the domain needs that no real values ever got: (kin ...)" in text
 
 
 @pytest.mark.parametrize("algorithm", ALGORITHMS)
