@@ -76,6 +76,10 @@ def _complete_names(*kinds):
 @click.option("--max-samples", type=click.IntRange(min=1), default=None, metavar="N",
               help="Stop after N stream calls.")
 @click.option("--explain", is_flag=True, default=False, help="Print the skeletons tried and per-stream statistics.")
+@click.option("--anytime", is_flag=True, default=False,
+              help="Plan with streams: after the first plan, search on for cheaper ones (each search bounded by "
+                   "the best cost so far) until --time-limit or --max-samples; each better plan is reported "
+                   "when found and kept in --plan-file.")
 @click.option("--motion-planner", default=None, metavar="NAME[(KEY=VALUE,...)]",
               help="Robot problems: the motion streams' planner, one of OMPL's geometric planners (default "
                    "rrtconnect; rrt, rrtstar, prm, bitstar, kpiece1 ...) or a trajectory optimiser from the "
@@ -96,7 +100,7 @@ def _complete_names(*kinds):
 @llm_options
 def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_limit, memory_limit, seed,
             quiet, as_json, plan_file, run_file, trace, strict, keep_irrelevant, algorithm, streams, stream_file, tau,
-            max_samples, explain, motion_planner, smooth, motion_time, gui, sampler_model, llm) -> int:
+            max_samples, explain, anytime, motion_planner, smooth, motion_time, gui, sampler_model, llm) -> int:
     """Find a plan for PROBLEM of DOMAIN.
 
     On a terminal: the numbered plan and a statistics table. On a pipe or a file (or with -q):
@@ -115,6 +119,7 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
       tamp plan examples/kitchen/domain.pddl examples/kitchen/problem.pddl -o run.mcap
       tamp plan examples/kitchen/domain.pddl examples/kitchen/problem.pddl --motion-planner prm
       tamp plan examples/kitchen/domain.pddl examples/kitchen/problem.pddl --smooth trajopt
+      tamp plan examples/kitchen/domain.pddl examples/kitchen/problem.pddl --anytime --time-limit 30
       tamp plan examples/blocked/domain.pddl examples/blocked/problem.pddl --sampler model.json
       tamp plan domain.pddl p05.pddl -p gbfs -H 'learned(model=h.json)'
     """
@@ -138,6 +143,12 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
 
     hddl = is_hddl(domain) or is_hddl(problem)
     with_streams = not hddl and wants_streams(domain, algorithm, streams, stream_file)
+    if anytime and not with_streams:
+        raise UsageError("--anytime: only for planning with streams; classical search has anytime planners "
+                         "of its own (-p lama)")
+    if anytime and time_limit is None and max_samples is None:
+        raise UsageError("--anytime needs --time-limit (or --max-samples): it searches for cheaper plans "
+                         "until one of them ends the run")
     if hddl:
         from .htn_plan import plan_htn
 
@@ -152,6 +163,8 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
         result = plan_htn(domain, problem, output, planner="auto" if planner == DEFAULT_PLANNER else planner,
                           time_limit=time_limit, memory_bytes=memory_bytes, strict=strict, trace=trace)
     elif with_streams and planner == "saycan":
+        if anytime:
+            raise UsageError("--anytime: not with -p saycan, which asks a language model for one plan")
         from .saycan_plan import plan_saycan_in_scene      # a robot problem: SayCan over the scene's skills
 
         result = plan_saycan_in_scene(domain, problem, output, llm, seed, explain)
@@ -162,7 +175,7 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
             domain, problem, output, algorithm=algorithm, streams=streams, stream_file=stream_file,
             planner=None if planner == DEFAULT_PLANNER else planner, heuristics=heuristics, seed=seed,
             time_limit=time_limit, memory_limit=memory_bytes, max_samples=max_samples, tau=tau, explain=explain,
-            strict=strict, search_options=search_options,
+            strict=strict, search_options=search_options, anytime=anytime,
             geometry=dict(motion_planner=motion_planner, smooth=smooth, motion_time=motion_time, gui=gui),
             sampler_model=sampler_model)
     else:

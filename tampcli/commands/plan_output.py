@@ -141,6 +141,13 @@ class PlanOutput:
         except OutputError:
             self._best_failed = True
 
+    def improved(self, plan: Plan, text: str) -> None:
+        """A plan better than the ones before, found while an anytime run goes on: `text` on stderr
+        (not with -q or --json), the plan into the plan file (`keep_best`)."""
+        if not self.quiet and self.form != "json":
+            echo(text, err=True)
+        self.keep_best(plan)
+
     def write(self, result: PlanResult) -> int:
         """Every output of `result`; its exit code. Ctrl-C or SIGTERM meanwhile waits until they
         are all written, and the exit code stays the result's (0 with a plan)."""

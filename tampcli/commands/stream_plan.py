@@ -15,11 +15,13 @@ def plan_with_streams(domain: str, problem: str | None, output: PlanOutput, *, a
                       heuristics=(), seed: int | None = None, time_limit: float | None = None,
                       max_samples: int | None = None, tau: float = 1.0, explain: bool = False, strict: bool = False,
                       search_options: dict | None = None, memory_limit: int | None = None,
-                      geometry: dict | None = None, sampler_model: str | None = None) -> PlanResult:
+                      geometry: dict | None = None, sampler_model: str | None = None,
+                      anytime: bool = False) -> PlanResult:
     """The time and memory limits hold for the whole run (call this outside
     `tampcli.search.limits`: it sets them itself). `geometry`: the robot options (`motion_planner`,
     `smooth`, `motion_time`, `gui`), for a stream module with GEOMETRY; `sampler_model`: a learned
-    sampler model file (tampcli.learn), drawn from first."""
+    sampler model file (tampcli.learn), drawn from first; `anytime`: search on for cheaper plans
+    (tampcli/streams/anytime.py), each reported as found (`PlanOutput.improved`)."""
     import time
 
     from .. import exitcodes
@@ -49,7 +51,8 @@ def plan_with_streams(domain: str, problem: str | None, output: PlanOutput, *, a
     solution = solve_task(task, algorithm=algorithm or DEFAULT_ALGORITHM, planner=planner,
                           heuristics=tuple(heuristics) if heuristics else None, seed=seed or 0,
                           time_limit=left, max_samples=max_samples, tau=tau, search_options=search_options,
-                          memory_limit=memory_limit, sampler_source=sampler_source)
+                          memory_limit=memory_limit, sampler_source=sampler_source, anytime=anytime,
+                          on_plan=lambda plan, better: output.improved(plan, improvement_text(better)))
     geometry_statistics = getattr(task_geometry(task), "statistics", None)
     if callable(geometry_statistics):
         solution.statistics.update(geometry_statistics(solution.plan))
@@ -158,7 +161,17 @@ def _statistics(solution) -> list[tuple[str, str]]:
     if solution.plan is not None:
         rows.append(("plan length", str(len(solution.plan))))
         rows.append(("plan cost", f"{solution.plan.cost:g}"))
+    if "anytime" in s:
+        costs = " -> ".join(f"{i['cost']:g}" for i in s["anytime"])
+        rows.append(("anytime", f"{len(s['anytime'])} plan{'s' * (len(s['anytime']) != 1)}, cost {costs}; "
+                                f"ended: {s['anytime_end']}"))
     return rows
+
+
+def improvement_text(better) -> str:
+    """One line per plan of an anytime run, as it is found (tampcli.streams.anytime.Improvement)."""
+    return (f"anytime: plan of cost {better.cost:g} ({better.steps} steps) after {better.seconds:.2f} s, "
+            f"{better.samples} stream calls")
 
 
 def input_files(task) -> dict:

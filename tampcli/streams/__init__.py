@@ -90,11 +90,13 @@ def solve_task(task, *, algorithm: str = DEFAULT_ALGORITHM, planner: str | None 
                heuristics: tuple[str, ...] | None = None, seed: int = 0, time_limit: float | None = None,
                max_samples: int | None = None, tau: float = 1.0, initial_limit: int | None = None,
                search_options: dict | None = None, memory_limit: int | None = None,
-               sampler_source=None) -> StreamSolution:
+               sampler_source=None, anytime: bool = False, on_plan=None) -> StreamSolution:
     """Plan for a loaded StreamTask (see `load_task`); `time_limit` (seconds) and `memory_limit`
     (bytes) hold for the whole run, which applies them itself (do not nest it in another
     `tampcli.search.limits`: one alarm would cancel the other). `planner` None: `default_planner`
-    (lazy-gbfs when `heuristics` are named). `sampler_source`: see Evaluations.sampler_source."""
+    (lazy-gbfs when `heuristics` are named). `sampler_source`: see Evaluations.sampler_source.
+    `anytime`: after the first plan, search on for cheaper ones until a limit or until there is
+    none (anytime.py); `on_plan(plan, improvement)` hears of each."""
     from ..search.registry import registry
     from ..search.limits import OutOfTime, limits
     from .algorithms import algorithm as find_algorithm
@@ -115,6 +117,10 @@ def solve_task(task, *, algorithm: str = DEFAULT_ALGORITHM, planner: str | None 
     run = Run(task, options)
     try:
         with limits(time_limit, memory_limit):
+            if anytime:
+                from .anytime import anytime as improve
+
+                return improve(run, chosen.load(), on_plan)
             return chosen.load()(run)
     except OutOfTime:
         return run.failure(OUT_OF_TIME)

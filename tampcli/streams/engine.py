@@ -70,6 +70,7 @@ class Run:
         self.skeleton_count = 0
         self.records: list[SkeletonRecord] = []
         self.last_closure: Optimistic | None = None
+        self.cost_bound: float | None = None     # anytime.py: a plan must cost less than this
         # (samples, blocked fluent calls, closure facts) -> the budget its search failed with (None:
         # none): re-enabling instances that no longer take part leaves the closure as it was
         self.failed_searches: dict[tuple, int | None] = {}
@@ -244,26 +245,37 @@ class Run:
         real = substitute(steps, mapping)
         if real is None:
             return None, None
-        return real, trace_plan(self.real_evaluator(), self.task.domain, real, self.initial_basic,
-                                self.task.problem.goal)
+        trace = trace_plan(self.real_evaluator(), self.task.domain, real, self.initial_basic, self.task.problem.goal)
+        if trace.valid and self.cost_bound is not None:
+            cost = sum(self.step_costs(real))
+            if cost >= self.cost_bound:
+                trace.failure = f"costs {cost:g}, not less than the best plan's {self.cost_bound:g}"
+        return real, trace
+
+    def step_costs(self, real_steps, value_of=None) -> list[float]:
+        """Each step's cost, with the function values `value_of(name, args)` gives (default: the
+        stream code's, as the plan reports them)."""
+        uses_costs = any(e is not None for e in self._costs.values())
+        actions = {a.name: a for a in self.task.domain.actions}
+        out = []
+        for name, args in real_steps:
+            b = dict(zip((p.name for p in actions[name].params), args))
+            expr = self._costs.get(name)
+            cost = (evaluate_cost(expr, b, value_of or self.function_value) if expr is not None
+                    else (0 if uses_costs else 1))
+            out.append(int(cost) if isinstance(cost, float) and cost.is_integer() else cost)
+        return out
 
     def solution(self, real_steps) -> StreamSolution:
         ev = self.ev
         uses_costs = any(e is not None for e in self._costs.values())
-        actions = {a.name: a for a in self.task.domain.actions}
-        steps = []
-        for name, args in real_steps:
-            action = actions[name]
-            b = dict(zip((p.name for p in action.params), args))
-            expr = self._costs.get(name)
-            cost = evaluate_cost(expr, b, self._function_value) if expr is not None else (0 if uses_costs else 1)
-            if isinstance(cost, float) and cost.is_integer():
-                cost = int(cost)
-            steps.append(PlanStep(name, tuple(args), cost, _step_values(ev, args)))
+        steps = [PlanStep(name, tuple(args), cost, _step_values(ev, args))
+                 for (name, args), cost in zip(real_steps, self.step_costs(real_steps))]
         plan = Plan(tuple(steps), unit_cost=not uses_costs, planner=self.describe(), statistics=self.statistics())
         return StreamSolution(SOLVED, plan, plan.statistics, [], list(self.records), self.stream_statistics())
 
-    def _function_value(self, name: str, args: tuple[str, ...]) -> float:
+    def function_value(self, name: str, args: tuple[str, ...]) -> float:
+        """A cost function's value for real objects (the stream code's), or the problem's number."""
         if name in self.task.code.functions:
             return self.ev.function_value(name, tuple(self.ev.values[a] for a in args))
         return self._numeric.get((name, *args), 0)
