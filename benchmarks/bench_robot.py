@@ -2,7 +2,8 @@
 
     python benchmarks/bench_robot.py [--seeds N] [--time-limit S] [--algorithm NAME] [--examples a,b]
     python benchmarks/bench_robot.py --family 1-8 [--regions K] [--two-obstacles] [--plot FILE.png]
-                                     [--cpu-limit S] [--each] [--first-seed S]
+                                     [--cpu-limit S] [--each] [--first-seed S] [--stay M]
+    python benchmarks/bench_robot.py ... --anytime                # each run searches on until its limit
 
 For each robot example (kitchen, blocked, clean-and-cook: those present), every seed is planned
 in this process as `tamp plan` would (the stream module's world rebuilt and reseeded per run),
@@ -27,7 +28,12 @@ within the time limit; `--two-obstacles` also plans the two-obstacle scene, with
 `--cpu-limit S` ends each run after S s of process time instead of `--time-limit`'s wall time
 (on a machine shared with other jobs a wall-clock limit cuts runs after a few seconds of
 computing); `--each` prints every run's status, wall and process time and stream calls;
-`--first-seed S` plans seeds S .. S + SEEDS - 1 (to finish a measurement that was cut).
+`--first-seed S` plans seeds S .. S + SEEDS - 1 (to finish a measurement that was cut); `--stay M`:
+the first M boxes of each scene must end in the region they start in.
+
+Both tables end with the plans' median steps and cost; with `--anytime` (tampcli/streams/anytime.py:
+after the first plan, cheaper ones until the time limit, so every run takes the whole limit) the
+cost column is the median first plan's cost -> the median final one's.
 """
 from __future__ import annotations
 
@@ -55,12 +61,13 @@ TWO_OBSTACLES_LIMIT = 30.0    # seconds
 
 
 def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=None, planner: str | None = None,
-        each: bool = False, cpu_limit: float | None = None, first_seed: int = 0) -> dict:
+        each: bool = False, cpu_limit: float | None = None, first_seed: int = 0, anytime: bool = False) -> dict:
     """`folders(seed)`, when given, is the folder to plan for each seed (a generated scene);
     `each` prints every run's figures as it ends; `cpu_limit` ends a run after that much process
     time instead of `time_limit` of wall time (what a machine shared with other jobs distorts least)."""
     times, cpu, samples, query_times, checks = [], [], [], [], []
     tilts, ratios, worst_ratios = [], [], []
+    steps, costs, first_costs = [], [], []
     solved = valid = straight = 0
     failures = []
     for seed in range(first_seed, first_seed + seeds):
@@ -72,7 +79,7 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=Non
         try:
             with _process_time_limit(cpu_limit):
                 solution = streams.solve_task(task, algorithm=algorithm, seed=seed,
-                                              time_limit=None if cpu_limit else time_limit,
+                                              time_limit=None if cpu_limit else time_limit, anytime=anytime,
                                               **({"planner": planner} if planner else {}))
             times.append(time.perf_counter() - start)
             cpu.append(time.process_time() - start_cpu)
@@ -90,6 +97,9 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=Non
             failures.append(f"seed {seed}: {solution.status}")
             continue
         solved += 1
+        steps.append(len(solution.plan))
+        costs.append(solution.plan.cost)
+        first_costs.append(solution.statistics["anytime"][0]["cost"] if anytime else solution.plan.cost)
         report = validate_geometry(geometry.scene, solution.plan)
         lengths = report.paths
         if lengths.max_tilt is not None:
@@ -109,7 +119,17 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=Non
             "query_median": statistics.median(query_times) if query_times else 0.0,
             "checks": statistics.median(checks), "failures": failures,
             "max_tilt": max(tilts, default=0.0), "hand_ratio": statistics.median(ratios) if ratios else 0.0,
-            "worst_ratio": max(worst_ratios, default=0.0)}
+            "worst_ratio": max(worst_ratios, default=0.0),
+            "steps": statistics.median(steps) if steps else 0, "cost": _cost_text(first_costs, costs)}
+
+
+def _cost_text(first_costs, costs) -> str:
+    """The median plan cost; after an anytime run, the median first plan's -> the median final one's."""
+    if not costs:
+        return "-"
+    final = f"{statistics.median(costs):.2f}"
+    first = f"{statistics.median(first_costs):.2f}"
+    return final if first_costs == costs else f"{first}->{final}"
 
 
 @contextlib.contextmanager
@@ -140,7 +160,7 @@ def percentile(values, q: float) -> float:
 
 def family(sizes, regions: int, seeds: int, time_limit: float, algorithm: str, two_obstacles: bool,
            plot: str | None, planner: str | None, each: bool = False, cpu_limit: float | None = None,
-           first_seed: int = 0) -> int:
+           first_seed: int = 0, stay: int = 0, anytime: bool = False) -> int:
     sys.path.insert(0, str(ROOT / "examples" / "rearrange"))
     import generate
 
@@ -148,9 +168,10 @@ def family(sizes, regions: int, seeds: int, time_limit: float, algorithm: str, t
           f"planner {planner or 'the default'}, "
           + (f"process time limit {cpu_limit:g} s" if cpu_limit else f"time limit {time_limit:g} s"))
     print(f"{'scene':<16}{'solved':>8}{'valid':>7}{'rejected':>10}{'median s':>10}{'p95 s':>8}{'p95/med':>9}"
-          f"{'worst s':>9}{'cpu med':>9}{'cpu p95':>9}{'calls':>8}")
+          f"{'worst s':>9}{'cpu med':>9}{'cpu p95':>9}{'calls':>8}{'steps':>7}  cost")
     with tempfile.TemporaryDirectory() as tmp:
-        cases = [(f"n={n}", lambda s, n=n: generate.write(f"{tmp}/n{n}-s{s}", *generate.rearrange(n, regions, s)))
+        cases = [(f"n={n}", lambda s, n=n: generate.write(f"{tmp}/n{n}-s{s}",
+                                                          *generate.rearrange(n, regions, s, **_stay(stay, n))))
                  for n in sizes]
         if two_obstacles:
             folder = generate.write(f"{tmp}/two-obstacles", *generate.two_obstacles())
@@ -160,16 +181,21 @@ def family(sizes, regions: int, seeds: int, time_limit: float, algorithm: str, t
             name, folders = case
             limit = min(time_limit, TWO_OBSTACLES_LIMIT) if name == "two-obstacles" else time_limit
             cpu = cpu_limit and (min(cpu_limit, TWO_OBSTACLES_LIMIT) if name == "two-obstacles" else cpu_limit)
-            return run(name, seeds, limit, algorithm, folders, planner, each, cpu, first_seed)
+            return run(name, seeds, limit, algorithm, folders, planner, each, cpu, first_seed, anytime)
 
         results, ok = _table(cases, run_case, lambda r: (
             f"{r['example']:<16}{r['solved']:>5}/{r['runs']:<2}{r['valid']:>7}{r['solved'] - r['valid']:>10}"
             f"{r['median']:>10.2f}{r['p95']:>8.2f}{r['p95'] / r['median']:>9.1f}{r['worst']:>9.2f}"
-            f"{r['cpu_median']:>9.2f}{r['cpu_p95']:>9.2f}{r['samples']:>8.0f}"))
+            f"{r['cpu_median']:>9.2f}{r['cpu_p95']:>9.2f}{r['samples']:>8.0f}{r['steps']:>7.0f}  {r['cost']}"))
     print(f"target: every run solved and valid within its limit: {'met' if ok else 'MISSED'}")
     if plot:
         _plot(results, time_limit, plot)
     return 0 if ok else 1
+
+
+def _stay(stay: int, n: int) -> dict:
+    """generate.rearrange's `stay` keyword (at most n), only when asked for."""
+    return {"stay": min(stay, n)} if stay else {}
 
 
 def _table(cases, run_case, line):
@@ -225,6 +251,10 @@ def main(argv=None) -> int:
     parser.add_argument("--cpu-limit", type=float, metavar="S",
                         help="end each run after S s of process time instead of --time-limit's wall time")
     parser.add_argument("--each", action="store_true", help="print every run's status, times and stream calls")
+    parser.add_argument("--stay", type=int, default=0, metavar="M",
+                        help="with --family: the first M boxes must end in the region they start in")
+    parser.add_argument("--anytime", action="store_true",
+                        help="search on for cheaper plans until the time limit (tamp plan --anytime)")
     args = parser.parse_args(argv)
     try:
         import ompl  # noqa: F401
@@ -236,18 +266,23 @@ def main(argv=None) -> int:
         low, _, high = args.family.partition("-")
         sizes = range(int(low), int(high or low) + 1)
         return family(sizes, args.regions, args.seeds, args.time_limit, args.algorithm, args.two_obstacles,
-                      args.plot, args.planner, args.each, args.cpu_limit, args.first_seed)
+                      args.plot, args.planner, args.each, args.cpu_limit, args.first_seed, args.stay,
+                      args.anytime)
     names = [n for n in args.examples.split(",") if (ROOT / "examples" / n / "scene.json").is_file()]
-    print(f"robot examples, {args.seeds} seeds each, algorithm {args.algorithm}, time limit {args.time_limit:g} s")
+    print(f"robot examples, {args.seeds} seeds each, algorithm {args.algorithm}, "
+          + (f"process time limit {args.cpu_limit:g} s" if args.cpu_limit else f"time limit {args.time_limit:g} s")
+          + (", anytime" if args.anytime else ""))
     header = (f"{'example':<16}{'solved':>8}{'valid':>7}{'median s':>10}{'worst s':>9}{'samples':>9}"
-              f"{'queries':>9}{'OMPL':>6}{'query ms':>10}{'checks':>9}{'max tilt':>10}{'hand ratio':>12}")
+              f"{'queries':>9}{'OMPL':>6}{'query ms':>10}{'checks':>9}{'max tilt':>10}{'hand ratio':>12}"
+              f"{'steps':>7}  cost")
     print(header)
     results, ok = _table(names, lambda name: run(name, args.seeds, args.time_limit, args.algorithm,
-                                                 each=args.each), lambda r: (
+                                                 each=args.each, cpu_limit=args.cpu_limit, anytime=args.anytime),
+                         lambda r: (
         f"{r['example']:<16}{r['solved']:>5}/{r['runs']:<2}{r['valid']:>7}{r['median']:>10.2f}{r['worst']:>9.2f}"
         f"{r['samples']:>9.0f}{r['queries']:>9}{r['queries'] - r['straight']:>6}"
         f"{1000 * r['query_median']:>10.1f}{r['checks']:>9.0f}{r['max_tilt']:>9.1f}d"
-        f"{r['hand_ratio']:>6.2f} ({r['worst_ratio']:.1f})"))
+        f"{r['hand_ratio']:>6.2f} ({r['worst_ratio']:.1f}){r['steps']:>7.0f}  {r['cost']}"))
     kitchen = next((r for r in results if r["example"] == "kitchen"), None)
     if kitchen is not None:
         met = kitchen["median"] < KITCHEN_MEDIAN
