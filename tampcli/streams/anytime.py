@@ -73,3 +73,6 @@ def bound(run: Run, plan) -> None:
     options = dict(planner.options, bound=math.ceil(searched))
     run.options = replace(run.options, planner=replace(planner, options=tuple(sorted(options.items()))))
     run.cost_bound = plan.cost
+    # a search given up after a budget may succeed within it once the bound prunes; one that
+    # exhausted its space fails again under a lower bound
+    run.failed_searches = {problem: budget for problem, budget in run.failed_searches.items() if budget is None}
