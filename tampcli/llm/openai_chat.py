@@ -20,9 +20,14 @@ BACKOFF_SECONDS = 0.5           # the first retry's wait, doubled for each furth
 RETRIED_STATUS = (429, 502, 503, 504)
 # llama.cpp's grammar for a json_schema lets a line break and up to 20 blanks stand between any two
 # tokens, and a small model indents deeply: on its server (and only there: the form is its own, and
-# OpenAI's API refuses it) newlines are banned, so an answer spends its tokens on the plan
+# OpenAI's API refuses it) the tokens that are nothing but such a break are banned, so an answer
+# spends its tokens on the plan. A tokenizer may have one token for a break and its indent
+# (SmolLM2 has one for each width): the server's /tokenize says which of these texts are one token
+# of its model; a text of several is not banned, as its blanks alone may be a policy's indent.
 LLAMA_CPP_OWNER = "llamacpp"
-NO_NEWLINES = {"\n": -100, "\n\n": -100}    # a tokenizer may have a token for two (Gemma does)
+LINE_BREAKS = tuple(dict.fromkeys(breaks + blank * width for breaks in ("\n", "\n\n") for blank in (" ", "\t")
+                                  for width in range(21)))
+NO_NEWLINES = {"\n": -100, "\n\n": -100}    # where /tokenize does not answer: the texts, which it tokenizes
 
 
 def default_url() -> str | None:
@@ -47,6 +52,7 @@ class OpenAIChat:
         self._client = None
         self._listed: list | None = None       # the endpoint's /models, once asked
         self._llama_cpp: bool | None = None   # the endpoint is llama.cpp's server (None: not asked yet)
+        self._line_breaks: dict | None = None     # its logit_bias against line breaks, once asked
         if offline and self.cache is None:
             raise ModelUnavailable("--llm-offline answers from the cache only: give --llm-cache DIR")
         if not offline and not url:
@@ -91,7 +97,7 @@ class OpenAIChat:
             start = time.monotonic()
             try:
                 model = self.model or self._served_model()
-                compact = {"logit_bias": NO_NEWLINES} if schema is not None and self._is_llama_cpp() else {}
+                compact = {"logit_bias": self._line_break_bias()} if schema is not None and self._is_llama_cpp() else {}
                 response = self._client.chat.completions.create(model=model, **arguments, **compact)
             except openai.APITimeoutError:
                 reason = f"timed out after {self.timeout:g} s"
@@ -128,6 +134,24 @@ class OpenAIChat:
                 served = []
             self._llama_cpp = any(getattr(m, "owned_by", "") == LLAMA_CPP_OWNER for m in served)
         return self._llama_cpp
+
+    def _line_break_bias(self) -> dict:
+        """logit_bias banning every token of the served model that is a line break and blanks."""
+        if self._line_breaks is None:
+            try:
+                ids = {text: self._client.post(self._root() + "/tokenize", cast_to=object,
+                                               body={"content": text}).get("tokens", [])
+                       for text in LINE_BREAKS}
+            except (_import_openai().APIError, AttributeError):    # an older server, or a proxy in front
+                self._line_breaks = NO_NEWLINES
+            else:
+                self._line_breaks = {str(t[0]): -100 for t in ids.values() if len(t) == 1} or NO_NEWLINES
+        return self._line_breaks
+
+    def _root(self) -> str:
+        """The server's own address: /tokenize is beside /v1, not under it."""
+        url = self.url.rstrip("/")
+        return url[:-len("/v1")] if url.endswith("/v1") else url
 
     def _models(self) -> list:
         if self._listed is None:

@@ -67,11 +67,13 @@ class SayCanOutcome:
 
 
 def scores_schema(labels: list[str]) -> dict:
+    """At most one score per candidate: a small model repeats a candidate until its token limit,
+    and the cap makes the grammar close the list."""
     item = {"type": "object", "properties": {"action": {"type": "string", "enum": labels},
                                              "score": {"type": "number"}},
             "required": ["action", "score"], "additionalProperties": False}
-    return {"type": "object", "properties": {"scores": {"type": "array", "items": item}}, "required": ["scores"],
-            "additionalProperties": False}
+    scores = {"type": "array", "items": item, "maxItems": len(labels)}
+    return {"type": "object", "properties": {"scores": scores}, "required": ["scores"], "additionalProperties": False}
 
 
 def step_request(intro: str, task, state: int, taken: list[str], labels: list[str]) -> str:

@@ -3,7 +3,7 @@
 For the loop logic the real model cannot exercise on demand: each answer is the mistake a model
 makes (a wrong step, an unknown object, bad arity, code that imports os) or a right one, so a test
 can check that tamp catches it, says so in words and repairs or refuses. The wire format is
-llama.cpp's server's (POST /v1/chat/completions, GET /v1/models); real servers are tested too
+llama.cpp's server's (POST /v1/chat/completions, GET /v1/models, POST /tokenize); real servers are tested too
 (tests/llm/test_llama_server.py)."""
 from __future__ import annotations
 
@@ -20,10 +20,12 @@ class ScriptedServer:
     order (the last repeats); `requests` holds every request body received."""
 
     def __init__(self, answers: Iterable[Answer], model: str = "scripted", delay: float = 0.0,
-                 status: int = 200, owned_by: str = "scripted"):
+                 status: int = 200, owned_by: str = "scripted", tokenizer: Callable[[str], list[int]] | None = None):
         self.answers = list(answers)
         self.model = model
         self.owned_by = owned_by      # what /models says of the model: llama.cpp's server says "llamacpp"
+        self.tokenizer = tokenizer    # answers llama.cpp's POST /tokenize (None: 404, as other servers)
+        self.tokenized: list[str] = []
         self.delay = delay
         self.status = status
         self.requests: list[dict] = []
@@ -66,6 +68,13 @@ class ScriptedServer:
             def do_POST(self):
                 length = int(self.headers.get("Content-Length") or 0)
                 body = json.loads(self.rfile.read(length) or b"{}")
+                if self.path.rstrip("/").endswith("/tokenize"):
+                    if server.tokenizer is None:
+                        self._reply(404, {"error": {"message": "not found"}})
+                    else:
+                        server.tokenized.append(body["content"])
+                        self._reply(200, {"tokens": server.tokenizer(body["content"])})
+                    return
                 server.requests.append(body)
                 if server.delay:
                     threading.Event().wait(server.delay)

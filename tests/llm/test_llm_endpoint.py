@@ -11,6 +11,7 @@ from scripted_server import ScriptedServer
 from test_llm_plan import GRIPPER, RIGHT, printed_plan, proposal
 
 from tampcli import exitcodes
+from tampcli.llm.openai_chat import LINE_BREAKS
 
 
 def free_port() -> int:
@@ -104,10 +105,27 @@ def test_sampling_settings_are_sent(capsys):
 
 
 def test_on_llama_cpps_server_a_json_answer_may_not_break_lines(capsys):
-    # its schema grammar allows a newline and 20 blanks between tokens, which a small model fills
-    with ScriptedServer([proposal(RIGHT)], owned_by="llamacpp") as server:
+    # its schema grammar allows a newline and 20 blanks between tokens, which a small model fills;
+    # SmolLM2's tokenizer has one token for each: every text that is one token is banned
+    one_token_each = {text: number for number, text in enumerate(LINE_BREAKS, 1000)}
+    with ScriptedServer([proposal(RIGHT[:-1]), proposal(RIGHT)], owned_by="llamacpp", tokenizer=lambda text: [one_token_each[text]]) as server:
         code, _, _ = tamp(capsys, "plan", *GRIPPER, "-p", "llm", "--llm-url", server.url)
     assert code == exitcodes.SUCCESS
+    assert len(server.requests) == 2
+    assert all(r["logit_bias"] == {str(n): -100 for n in one_token_each.values()} for r in server.requests)
+    assert sorted(server.tokenized) == sorted(LINE_BREAKS), "asked once, not once a request"
+
+
+def test_a_line_break_of_several_tokens_is_not_banned(capsys):
+    # "\n" then four blanks in two tokens: the blanks alone may be a policy's indent
+    with ScriptedServer([proposal(RIGHT)], owned_by="llamacpp", tokenizer=lambda text: [ord(c) for c in text]) as server:
+        tamp(capsys, "plan", *GRIPPER, "-p", "llm", "--llm-url", server.url)
+    assert server.requests[0]["logit_bias"] == {str(ord("\n")): -100}
+
+
+def test_a_llama_cpp_server_without_tokenize_gets_the_texts(capsys):
+    with ScriptedServer([proposal(RIGHT)], owned_by="llamacpp") as server:
+        tamp(capsys, "plan", *GRIPPER, "-p", "llm", "--llm-url", server.url)
     assert server.requests[0]["logit_bias"] == {"\n": -100, "\n\n": -100}
 
 
