@@ -44,6 +44,16 @@ def atoms(formula_text: str) -> set[str]:
     return {" ".join(a.split()) for a in re.findall(r"\([a-z][^()]*\)", formula_text.lower()) if not a.startswith("(and")}
 
 
+def written_literals(answer: str) -> list[str]:
+    """The complete literals of a goal answer, even one cut off by the token limit, each once."""
+    found = re.findall(r'"predicate":\s*"([^"]+)",\s*"args":\s*\{([^}]*)\},\s*"negated":\s*(true|false)', answer)
+    literals = []
+    for name, args, negated in found:
+        atom = "(" + " ".join([name, *re.findall(r':\s*"([^"]*)"', args)]) + ")"
+        literals.append(f"(not {atom})" if negated == "true" else atom)
+    return list(dict.fromkeys(literals))
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--max-tokens", type=int, default=160)
@@ -86,7 +96,10 @@ def main() -> int:
                 verdict = (f"accepted in round {len(chat.exchanges)}: {goal}, "
                            + ("the problem's goal" if atoms(goal) == right else f"WRONG (the problem's: {' '.join(sorted(right))})"))
             except (GoalRejected, GoalUnreachable) as exc:
-                verdict = f"refused ({type(exc).__name__}): {str(exc).splitlines()[-1][:160]}"
+                verdict = f"refused ({type(exc).__name__}): {str(exc).splitlines()[-1][:120]}"
+                written = written_literals(chat.exchanges[-1].answer)
+                verdict += (f"; the literals it wrote before the limit: {' '.join(written)} ("
+                            + ("the problem's goal" if set(written) == right else "not the problem's goal") + ")")
             print(f"{name}: goal {verdict} [{time.monotonic() - begun:.0f} s]")
 
             chat = OpenAIChat(server.url, timeout=300, max_tokens=args.max_tokens)
@@ -94,12 +107,15 @@ def main() -> int:
             outcome = plan_with_model(domain, problem, task, chat, rounds=args.rounds, fallback="lama-first")
             plan = outcome.result.plan
             valid = plan is not None and validate_plan(domain, problem, grounded_plan(task, plan)).valid
-            alone = solve(task, "lama-first").plan
+            searched = solve(task, "lama-first")
+            alone = searched.plan
             proposed = [len(e.answer) for e in outcome.exchanges]
             print(f"{name}: plan {'valid as proposed in round ' + str(outcome.rounds) if outcome.accepted else 'no valid proposal in ' + str(outcome.rounds) + ' rounds'}; "
                   f"returned {'valid' if valid else 'INVALID'} ({outcome.finished_by}), {len(plan or [])} steps "
-                  f"(lama-first alone {len(alone)}), {outcome.result.statistics.expanded} expanded; "
-                  f"answers of {proposed} characters [{time.monotonic() - begun:.0f} s]")
+                  f"(lama-first alone {len(alone)}), {outcome.result.statistics.expanded} expanded "
+                  f"(lama-first alone {searched.statistics.expanded}); answers of {proposed} characters "
+                  f"[{time.monotonic() - begun:.0f} s]")
+            print(f"    round 1 proposed: {outcome.exchanges[0].answer[:240]}")
             for text in outcome.feedback:
                 print("    fed back: " + text.replace("\n", " | ")[:300])
 

@@ -35,7 +35,7 @@ ROOT = Path(__file__).resolve().parents[2]
 SYMBOLIC = (str(ROOT / "examples" / "kitchen-symbolic" / "domain.pddl"),
             str(ROOT / "examples" / "kitchen-symbolic" / "problem.pddl"))
 INSTRUCTION = "put the cup on the counter and the plate on the table"    # examples/llm-kitchen's
-SHORT = "96"           # tokens an answer: a goal of two literals or a plan of a few steps fits
+SHORT = "64"           # tokens an answer: a goal of two literals or a plan of a few steps fits
 
 
 def complete_json(answer: str):
@@ -110,8 +110,8 @@ def test_saycan_takes_the_argmax_of_its_scores_and_the_plan_is_valid(instruct_se
             given = {}
         for candidate in choice.candidates:       # the model's own score, 0 for one it left out
             assert candidate.usefulness == given.get(candidate.label, 0.0)
-        best = max(c.score for c in choice.candidates)
-        assert next(c for c in choice.candidates if c.label == choice.chosen).score == best
+        best = max(c.score for c in choice.candidates)       # ties (a small model scores all 1): the first listed
+        assert choice.chosen == next(c.label for c in choice.candidates if c.score == best)
     plan = outcome.result.plan
     assert plan is not None and validate_plan(domain, problem, grounded_plan(task, plan)).valid
     if outcome.reached:             # the model's steps are the plan
