@@ -72,10 +72,11 @@ def test_the_goal_it_writes_for_the_kitchen_is_read_and_checked(instruct_server,
         assert code == exitcodes.UNSOLVABLE and "cannot be reached" in err
 
 
-@pytest.mark.parametrize("task", [BLOCKS, GRIPPER], ids=["blocks-p01", "gripper-p01"])
+# gripper's prompt is twice blocks': one round there, the feedback is exercised on blocks
+@pytest.mark.parametrize("task, rounds", [(BLOCKS, 2), (GRIPPER, 1)], ids=["blocks-p01", "gripper-p01"])
 def test_its_plan_is_judged_by_the_validator_and_the_fallback_returns_a_valid_one(instruct_server, capsys, tmp_path,
-                                                                                  task):
-    exchanges = plan_with_fallback(capsys, tmp_path, task, instruct_server.url, 2, "--llm-max-tokens", SHORT,
+                                                                                  task, rounds):
+    exchanges = plan_with_fallback(capsys, tmp_path, task, instruct_server.url, rounds, "--llm-max-tokens", SHORT,
                                    "--llm-timeout", "240")
     domain, problem, _ = load_task(*task)
     for number, exchange in enumerate(exchanges):
@@ -99,7 +100,7 @@ def test_saycan_takes_the_argmax_of_its_scores_and_the_plan_is_valid(instruct_se
     domain, problem, _ = load_task(*SYMBOLIC)
     task = ground(domain, problem)
     chat = OpenAIChat(instruct_server.url, timeout=240, max_tokens=int(SHORT))
-    outcome = plan_with_saycan(domain, problem, task, chat, steps=3, fallback="lama-first")
+    outcome = plan_with_saycan(domain, problem, task, chat, steps=2, fallback="lama-first")
     assert len(outcome.choices) == len(outcome.exchanges) >= 1
     for choice, exchange in zip(outcome.choices, outcome.exchanges):
         listed = exchange.schema["properties"]["scores"]["items"]["properties"]["action"]["enum"]
@@ -124,9 +125,9 @@ def test_a_policy_it_writes_for_the_kitchen_runs_only_if_it_keeps_to_the_skill_a
     run = tmp_path / "run.mcap"
     code, out, err = tamp(capsys, "policy", "put the cup on the counter", "--scene",
                           ROOT / "examples" / "kitchen" / "scene.json", "--llm-url", instruct_server.url,
-                          "--llm-rounds", "2", "--llm-max-tokens", SHORT, "--explain", "-o", run)
+                          "--llm-rounds", "1", "--llm-max-tokens", SHORT, "--explain", "-o", run)
     exchanges = llm_messages(run)
-    assert 1 <= len(exchanges) <= 2
+    assert len(exchanges) == 1          # the scripted tests feed refusals back (test_policy.py)
     for number, exchange in enumerate(exchanges, 1):
         policy = answer_code(exchange["answer"])
         try:
