@@ -93,8 +93,8 @@ def main() -> int:
             begun = time.monotonic()
             try:
                 goal, _ = write_goal(domain, problem, instruction, chat, rounds=args.rounds)
-                verdict = (f"accepted in round {len(chat.exchanges)}: {goal}, "
-                           + ("the problem's goal" if atoms(goal) == right else f"WRONG (the problem's: {' '.join(sorted(right))})"))
+                verdict = (f"accepted in round {len(chat.exchanges)}: {goal}, " + (
+                    "the problem's goal" if atoms(goal) == right else f"WRONG (the problem's: {' '.join(sorted(right))})"))
             except (GoalRejected, GoalUnreachable) as exc:
                 verdict = f"refused ({type(exc).__name__}): {str(exc).splitlines()[-1][:120]}"
                 written = written_literals(chat.exchanges[-1].answer)
@@ -110,7 +110,9 @@ def main() -> int:
             searched = solve(task, "lama-first")
             alone = searched.plan
             proposed = [len(e.answer) for e in outcome.exchanges]
-            print(f"{name}: plan {'valid as proposed in round ' + str(outcome.rounds) if outcome.accepted else 'no valid proposal in ' + str(outcome.rounds) + ' rounds'}; "
+            judged = (f"valid as proposed in round {outcome.rounds}" if outcome.accepted
+                      else f"no valid proposal in {outcome.rounds} rounds")
+            print(f"{name}: plan {judged}; "
                   f"returned {'valid' if valid else 'INVALID'} ({outcome.finished_by}), {len(plan or [])} steps "
                   f"(lama-first alone {len(alone)}), {outcome.result.statistics.expanded} expanded "
                   f"(lama-first alone {searched.statistics.expanded}); answers of {proposed} characters "

@@ -108,7 +108,8 @@ def test_on_llama_cpps_server_a_json_answer_may_not_break_lines(capsys):
     # its schema grammar allows a newline and 20 blanks between tokens, which a small model fills;
     # SmolLM2's tokenizer has one token for each: every text that is one token is banned
     one_token_each = {text: number for number, text in enumerate(LINE_BREAKS, 1000)}
-    with ScriptedServer([proposal(RIGHT[:-1]), proposal(RIGHT)], owned_by="llamacpp", tokenizer=lambda text: [one_token_each[text]]) as server:
+    with ScriptedServer([proposal(RIGHT[:-1]), proposal(RIGHT)], owned_by="llamacpp",
+                        tokenizer=lambda text: [one_token_each[text]]) as server:
         code, _, _ = tamp(capsys, "plan", *GRIPPER, "-p", "llm", "--llm-url", server.url)
     assert code == exitcodes.SUCCESS
     assert len(server.requests) == 2
