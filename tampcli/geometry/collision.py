@@ -57,11 +57,12 @@ class CollisionChecker:
         p, cid, rid = self.p, world.client, world.robot_id
         for link in links:
             p.setCollisionFilterGroupMask(rid, link, ROBOT, ROBOT | OBSTACLE | HELD, physicsClientId=cid)
+        robots = {arm.robot_id for arm in world.arms.values()}    # the others collide with this one as robots
         for bid in world.body_ids.values():
-            if bid != rid:
+            if bid not in robots:
                 self._set_group(bid, OBSTACLE, ROBOT | HELD)
-        self._base_links = [link for link in links if world.rigid_part[link] == -1]
-        self.disabled_self_pairs = self._disable_self_pairs() if world.scene.robot.self_collision else frozenset()
+        self.base_links = [link for link in links if world.rigid_part[link] == -1]
+        self.disabled_self_pairs = self._disable_self_pairs() if world.robot.self_collision else frozenset()
         self._ignore_mount()
 
     # ----------------------------------------------------------------------- set-up
@@ -98,7 +99,7 @@ class CollisionChecker:
         """The robot's base part never moves, so its contacts with fixed bodies (the table it is
         bolted to) say nothing about a motion: they are switched off."""
         w, p, cid, rid = self.world, self.p, self.world.client, self.world.robot_id
-        base = self._base_links
+        base = self.base_links
         for body in w.scene.fixed:
             bid = w.body_ids[body.name]
             for other in range(-1, p.getNumJoints(bid, physicsClientId=cid)):
@@ -172,7 +173,8 @@ class CollisionChecker:
     def _name(self, body: int, link: int) -> str:
         w = self.world
         name = w.names.get(body, str(body))
-        return f"{name}/{w.link_names[link]}" if body == w.robot_id else name
+        arm = w.arms.get(name)
+        return f"{name}/{arm.link_names[link]}" if arm is not None and arm.robot_id == body else name
 
     def _loose(self) -> frozenset[int]:
         """The standing movable objects: the arm may not overlap them at all (see `compile`)."""
@@ -206,14 +208,15 @@ class CollisionChecker:
     def overlap(self, a: str, b: str) -> float:
         """How deep two bodies overlap now (m; 0 when apart or only touching).
 
-        The robot counts by its base part only, the one that never moves: an object placement
-        must not go through the arm's mount, wherever the arm happens to be."""
+        A robot counts by its base part only, the one that never moves: an object placement
+        must not go through an arm's mount, wherever the arm happens to be."""
         w, p = self.world, self.p
         ia, ib = w.body_ids[a], w.body_ids[b]
-        if w.robot_id in (ia, ib):
-            other = ib if ia == w.robot_id else ia
-            points = [c for link in self._base_links for c in
-                      p.getClosestPoints(other, w.robot_id, 0.0, linkIndexB=link, physicsClientId=w.client)]
+        robot = w.arms.get(a if a in w.arms else b)
+        if robot is not None:
+            other = ib if a in w.arms else ia
+            points = [c for link in robot.checker.base_links for c in
+                      p.getClosestPoints(other, robot.robot_id, 0.0, linkIndexB=link, physicsClientId=w.client)]
         else:
             points = p.getClosestPoints(ia, ib, 0.0, physicsClientId=w.client)
         return max((-c[8] for c in points), default=0.0)

@@ -74,6 +74,8 @@ PRESETS = {
     "franka_panda/panda.urdf": PANDA,
     "kuka_iiwa/model.urdf": KUKA_IIWA,
 }
+# a scene's robot may name its preset by model instead of by URDF file
+MODELS = {"panda": "franka_panda/panda.urdf", "kuka_iiwa": "kuka_iiwa/model.urdf"}
 
 
 def pybullet_data_path() -> Path | None:

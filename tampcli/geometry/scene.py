@@ -99,13 +99,24 @@ class RobotSpec:
 @dataclass(frozen=True, slots=True)
 class Scene:
     name: str
-    robot: RobotSpec
+    robots: tuple[RobotSpec, ...]              # one or more, each with its own name; the first is `robot`
     fixed: tuple[Body, ...] = ()
     movable: tuple[Body, ...] = ()
     surfaces: tuple[Surface, ...] = ()
     regions: tuple[Surface, ...] = ()
     path: str | None = field(default=None, compare=False)
     source: str | None = field(default=None, compare=False, repr=False)   # the file's text, for error lines
+
+    @property
+    def robot(self) -> RobotSpec:
+        """The first robot: the only one of a one-robot scene."""
+        return self.robots[0]
+
+    def robot_named(self, name: str) -> RobotSpec:
+        for r in self.robots:
+            if r.name == name:
+                return r
+        raise KeyError(name)
 
     @property
     def bodies(self) -> tuple[Body, ...]:
@@ -126,7 +137,7 @@ class Scene:
 
     def names(self) -> dict[str, str]:
         """Every name the problem file may use -> what it is (robot, fixed, movable, surface, region)."""
-        out = {self.robot.name: "robot"}
+        out = {r.name: "robot" for r in self.robots}
         out.update((b.name, "fixed") for b in self.fixed)
         out.update((b.name, "movable") for b in self.movable)
         out.update((s.name, "surface") for s in self.surfaces)

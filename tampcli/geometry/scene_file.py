@@ -15,7 +15,7 @@ from ..lang.errors import Reporter, SourceError, UsageError
 from ..lang.model import Loc
 from .jsonpos import KIND_WORDS, Fields, Node, checked_number, checked_numbers, parse_json
 from .poses import Pose, quat_from_rpy, quat_rotate
-from .robots import GripperSpec, preset_for, pybullet_data_path, resolve_urdf
+from .robots import MODELS, GripperSpec, preset_for, pybullet_data_path, resolve_urdf
 from .scene import Body, Box, Cylinder, RobotSpec, Scene, Surface, UrdfShape
 
 FORMAT_VERSION = 1
@@ -205,7 +205,7 @@ def _items(rep: Reporter, top: Fields, key: str) -> list[Node]:
     return out
 
 
-ROBOT_FIELDS = ("name", "urdf", "base", "start", "joints", "end_effector", "tool", "gripper",
+ROBOT_FIELDS = ("name", "urdf", "model", "base", "start", "joints", "end_effector", "tool", "gripper",
                 "max_velocity", "max_acceleration", "self_collision")
 GRIPPER_FIELDS = ("joints", "open", "max_opening", "depth", "side_clearance")
 
@@ -221,35 +221,61 @@ def _strings(rep: Reporter, node: Node, what: str, locs: dict, key: str) -> tupl
     return tuple(out)
 
 
-def _limits(rep: Reporter, f: Fields, key: str):
+def _robot_urdf(rep: Reporter, f: Fields, what: str, files: UrdfFiles) -> Path | None:
+    """The robot's URDF, by file (`urdf`) or by the name of a preset (`model`)."""
+    if "urdf" in f and "model" in f:
+        rep.error(f.key_loc("model"), f"{what} gives both 'urdf' and 'model'", expected="one of them")
+        return None
+    if "model" in f:
+        model = f.string("model")
+        if model is None:
+            return None
+        if model.lower() not in MODELS:
+            rep.error(f.loc("model"), f"{what} has the unknown model {model!r}",
+                      expected=" or ".join(repr(m) for m in MODELS))
+            return None
+        path = files.find(MODELS[model.lower()])
+        if path is None:
+            return _find_urdf(rep, f, MODELS[model.lower()], what, files)   # says pybullet_data is missing
+        return path
+    urdf_name = f.string("urdf", required=True)
+    return _find_urdf(rep, f, urdf_name, what, files) if urdf_name else None
+
+
+def _limits(rep: Reporter, f: Fields, key: str, what: str):
     value = f.get(key, ("number", "array"), "a number (every joint) or an array (one per joint)")
     if value is None:
         return None
     if value.kind == "number":
-        return checked_number(rep, value, f"field {key!r} of the robot", positive=True)
-    return checked_numbers(rep, value, f"field {key!r} of the robot", positive=True)
+        return checked_number(rep, value, f"field {key!r} of {what}", positive=True)
+    return checked_numbers(rep, value, f"field {key!r} of {what}", positive=True)
 
 
-def _robot(rep: Reporter, node: Node, names: _Names, files: UrdfFiles) -> RobotSpec | None:
-    f = Fields(node, "the robot", rep, ROBOT_FIELDS)
+def _robot(rep: Reporter, node: Node, names: _Names, files: UrdfFiles, what: str = "the robot",
+           named: bool = False) -> RobotSpec | None:
+    """One robot entry: `"robot"`'s (its name defaults to "robot") or one of `"robots"` (`named`:
+    each must have its own)."""
+    f = Fields(node, what, rep, ROBOT_FIELDS)
     locs = {k: f.loc(k) for k in node.value}
-    name = names.take(node.value.get("name"), "the robot", "robot") if "name" in f else names.take(
-        Node("string", "robot", node.loc), "the robot", "robot")
-    urdf_name = f.string("urdf", required=True)
-    urdf = _find_urdf(rep, f, urdf_name, "the robot", files) if urdf_name else None
+    if named:
+        name = names.take(f.get("name", ("string",), "a name", required=True), what, "robot")
+    else:
+        name = names.take(node.value.get("name"), what, "robot") if "name" in f else names.take(
+            Node("string", "robot", node.loc), what, "robot")
+    urdf = _robot_urdf(rep, f, what, files)
     preset = preset_for(urdf) if urdf else None
 
     joints = None
     joints_node = f.get("joints", ("array",), "an array of joint names")
     if joints_node is not None:
-        joints = _strings(rep, joints_node, "field 'joints' of the robot", locs, "joints")
+        joints = _strings(rep, joints_node, f"field 'joints' of {what}", locs, "joints")
     elif preset:
         joints = preset.arm_joints
 
     start, start_named = None, ()
     start_node = f.get("start", ("array", "object"), "an array of joint values or an object joint -> value")
     if start_node is not None and start_node.kind == "array":
-        start = checked_numbers(rep, start_node, "field 'start' of the robot")
+        start = checked_numbers(rep, start_node, f"field 'start' of {what}")
         for i, item in enumerate(start_node.value):
             locs[f"start[{i}]"] = item.loc
     elif start_node is not None:
@@ -267,7 +293,7 @@ def _robot(rep: Reporter, node: Node, names: _Names, files: UrdfFiles) -> RobotS
     if gripper_node is not None and gripper_node.kind == "null":
         gripper = GripperSpec()
     elif gripper_node is not None:
-        g = Fields(gripper_node, "the gripper", rep, GRIPPER_FIELDS)
+        g = Fields(gripper_node, f"the gripper of {what}" if named else "the gripper", rep, GRIPPER_FIELDS)
         gj = g.get("joints", ("array",), "an array of joint names")
         g_joints = _strings(rep, gj, "field 'joints' of the gripper", locs, "gripper.joints") if gj else None
         g_open = g.numbers("open")
@@ -283,12 +309,12 @@ def _robot(rep: Reporter, node: Node, names: _Names, files: UrdfFiles) -> RobotS
             rep.error(g.loc("open"), f"the gripper has {len(gripper.joints)} joints but "
                                      f"{len(gripper.open)} 'open' values")
 
-    tool = _pose(rep, node.value.get("tool"), "field 'tool' of the robot") if "tool" in f else (
+    tool = _pose(rep, node.value.get("tool"), f"field 'tool' of {what}") if "tool" in f else (
         preset.tool if preset else Pose())
     return RobotSpec(
         name=name or "robot",
         urdf=str(urdf) if urdf else "",
-        base=_pose(rep, node.value.get("base"), "field 'base' of the robot"),
+        base=_pose(rep, node.value.get("base"), f"field 'base' of {what}"),
         joints=joints,
         end_effector=f.string("end_effector", preset.end_effector if preset else None),
         tool=tool,
@@ -296,8 +322,8 @@ def _robot(rep: Reporter, node: Node, names: _Names, files: UrdfFiles) -> RobotS
         start=start,
         start_named=start_named,
         home=preset.home if preset else None,
-        max_velocity=_limits(rep, f, "max_velocity"),
-        max_acceleration=_limits(rep, f, "max_acceleration"),
+        max_velocity=_limits(rep, f, "max_velocity", what),
+        max_acceleration=_limits(rep, f, "max_acceleration", what),
         known_velocity=tuple(zip(preset.arm_joints, preset.max_velocity or ())) if preset else (),
         known_acceleration=tuple(zip(preset.arm_joints, preset.max_acceleration)) if preset else (),
         self_collision=f.boolean("self_collision", True),
@@ -402,7 +428,25 @@ def _region(rep, node: Node, index: int, names: _Names, surfaces: dict[str, Surf
     return Surface(name, surface.body, pose, size, surface.name, loc=node.loc)
 
 
-TOP_FIELDS = ("version", "name", "robot", "fixed", "movable", "surfaces", "regions")
+TOP_FIELDS = ("version", "name", "robot", "robots", "fixed", "movable", "surfaces", "regions")
+
+
+def _robots(rep: Reporter, top: Fields, names: _Names, files: UrdfFiles) -> tuple[RobotSpec, ...]:
+    """`"robot": {...}` (one robot) or `"robots": [{...}, ...]` (each named), not both."""
+    if "robot" in top and "robots" in top:
+        rep.error(top.key_loc("robots"), "the scene gives both 'robot' and 'robots'",
+                  expected="'robot' for one robot, or 'robots' for several")
+        return ()
+    if "robots" not in top:
+        node = top.get("robot", ("object",), "an object", required=True)
+        robot = _robot(rep, node, names, files) if node else None
+        return (robot,) if robot else ()
+    items = _items(rep, top, "robots")
+    if not items and top.get("robots", ("array",), "an array of objects") is not None:
+        rep.error(top.loc("robots"), "'robots' is empty", expected="at least one robot")
+    robots = [_robot(rep, n, names, files, _label(n, "robot", f"robots[{i}]"), named=True)
+              for i, n in enumerate(items)]
+    return tuple(r for r in robots if r)
 
 
 def parse_scene(text: str, file: str = "<string>", scene_dir: Path | None = None, attached: bool = False) -> Scene:
@@ -420,8 +464,7 @@ def parse_scene(text: str, file: str = "<string>", scene_dir: Path | None = None
         rep.error(top.loc("version"), f"scene format version {version:g} is not supported",
                   expected=f"version {FORMAT_VERSION}")
     names = _Names(rep)
-    robot_node = top.get("robot", ("object",), "an object", required=True)
-    robot = _robot(rep, robot_node, names, files) if robot_node else None
+    robots = _robots(rep, top, names, files)
     fixed = [_body(rep, n, i, names, files, False) for i, n in enumerate(_items(rep, top, "fixed"))]
     movable = [_body(rep, n, i, names, files, True) for i, n in enumerate(_items(rep, top, "movable"))]
     bodies = {b.name: b for b in fixed + movable if b}
@@ -431,7 +474,7 @@ def parse_scene(text: str, file: str = "<string>", scene_dir: Path | None = None
     rep.raise_if_errors()
     return Scene(
         name=top.string("name", Path(file).stem if file != "<string>" else "scene"),
-        robot=robot,
+        robots=robots,
         fixed=tuple(b for b in fixed if b),
         movable=tuple(b for b in movable if b),
         surfaces=tuple(s for s in surfaces if s),

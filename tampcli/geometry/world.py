@@ -6,6 +6,7 @@ one query to the next. Collision queries live in collision.py, which the world s
 """
 from __future__ import annotations
 
+import copy
 import math
 import os
 import sys
@@ -16,7 +17,7 @@ from dataclasses import dataclass
 
 from ..lang.errors import UnsupportedError
 from .poses import Pose
-from .scene import Body, Box, Cylinder, Scene
+from .scene import Body, Box, Cylinder, RobotSpec, Scene
 from .scene_file import scene_error
 
 Conf = tuple[float, ...]
@@ -90,9 +91,15 @@ class Snapshot:
     conf: Conf
     poses: tuple[tuple[str, Pose], ...]
     attachment: Attachment | None
+    others: tuple[tuple[str, Conf], ...] = ()     # the other robots' configurations
 
 
 class World:
+    """The world as one arm sees it: its state space (`joints`, `conf`, `set_conf`) and its
+    validity check (`checker`), the other robots obstacles where they stand. A scene with several
+    robots builds one World per robot over the one physics client, each in `arms` by robot name;
+    the World returned is the first robot's (`arm(name)` gives the others)."""
+
     def __init__(self, scene: Scene, gui: bool = False):
         self.p = p = import_pybullet()
         self.scene = scene
@@ -102,17 +109,31 @@ class World:
             p.configureDebugVisualizer(p.COV_ENABLE_GUI, 0, physicsClientId=self.client)
         p.setGravity(0, 0, -9.81, physicsClientId=self.client)
         self.body_ids: dict[str, int] = {}
-        self.robot_id = self._load_robot()
-        self.body_ids[scene.robot.name] = self.robot_id
+        robot_ids = [self._load_robot(spec) for spec in scene.robots]
+        self.body_ids.update((spec.name, rid) for spec, rid in zip(scene.robots, robot_ids))
         for body in scene.bodies:
             self.body_ids[body.name] = self._load_body(body)
         self.names = {bid: name for name, bid in self.body_ids.items()}
         self.movable = tuple(b.name for b in scene.movable)
+        self.arms: dict[str, World] = {}      # shared by every arm's World
+        for k, (spec, rid) in enumerate(zip(scene.robots, robot_ids)):
+            arm = self if k == 0 else copy.copy(self)
+            arm._as_arm(spec, rid)
+            self.arms[spec.name] = arm
+        from .collision import (
+            CollisionChecker,  # it needs the world's bodies, so it comes after them
+        )
+        for arm in self.arms.values():
+            arm.checker = CollisionChecker(arm)
+
+    def _as_arm(self, spec: RobotSpec, robot_id: int):
+        """This World's own robot, `spec`, loaded as `robot_id`, at its start configuration."""
+        self.robot, self.robot_id = spec, robot_id
         self.link_names = self._link_names()
         self.joints = self._planning_joints()
         self.joint_indices = tuple(j.index for j in self.joints)
         self.ee_link = self._end_effector()
-        self.tool = scene.robot.tool
+        self.tool = spec.tool
         self.gripper_joints = self._gripper_joints()
         self.start_conf = self._start_conf()
         self.attachment: Attachment | None = None
@@ -122,17 +143,25 @@ class World:
         hand = {self.rigid_part[self.ee_link]} | {self.rigid_part[j] for j in self.gripper_joints}
         self.hand_links = frozenset(link for link, root in self.rigid_part.items() if root in hand)
         self.set_conf(self.start_conf)
-        self.set_fingers(scene.robot.gripper.open)
-        from .collision import (
-            CollisionChecker,  # it needs the world's bodies, so it comes after them
-        )
-        self.checker = CollisionChecker(self)
+        self.set_fingers(spec.gripper.open)
         self.sweeps: dict = {}        # checks.Sweep's of the motions cfree tests asked about, by motion
+
+    def arm(self, name: str) -> World:
+        """The World of the robot `name` (this one's, or another's over the same client)."""
+        try:
+            return self.arms[name]
+        except KeyError:
+            raise KeyError(f"the scene has no robot {name!r} (its robots: {', '.join(self.arms)})") from None
+
+    @property
+    def others(self) -> tuple[World, ...]:
+        """The other robots' Worlds: obstacles to this one, where they stand."""
+        return tuple(a for a in self.arms.values() if a is not self)
 
     # ----------------------------------------------------------------------- building
 
-    def _load_robot(self) -> int:
-        p, spec = self.p, self.scene.robot
+    def _load_robot(self, spec: RobotSpec) -> int:
+        p = self.p
         flags = p.URDF_USE_SELF_COLLISION | p.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT if spec.self_collision else 0
         try:
             return p.loadURDF(spec.urdf, spec.base.position, spec.base.orientation, useFixedBase=True,
@@ -176,12 +205,12 @@ class World:
         by_name = {self.joint_info_raw(j)[1].decode(): j for j in self.link_names if j >= 0}
         if name not in by_name:
             movable = [n for n, j in by_name.items() if self.joint_info_raw(j)[2] != self.p.JOINT_FIXED]
-            raise scene_error(self.scene, self.scene.robot.loc_of(key), f"the robot has no joint {name!r}",
+            raise scene_error(self.scene, self.robot.loc_of(key), f"{self._who} has no joint {name!r}",
                               hint=f"its moving joints: {', '.join(movable)}")
         return by_name[name]
 
     def _planning_joints(self) -> tuple[JointInfo, ...]:
-        p, spec = self.p, self.scene.robot
+        p, spec = self.p, self.robot
         fingers = set(spec.gripper.joints)
         if spec.joints is not None:
             indices = [self._joint_index(n, f"joints[{i}]") for i, n in enumerate(spec.joints)]
@@ -211,22 +240,27 @@ class World:
             joints.append(JointInfo(name, index, kinds[info[2]], lower, upper, v, a))
         return tuple(joints)
 
+    @property
+    def _who(self) -> str:
+        """How messages name this World's robot."""
+        return "the robot" if len(self.scene.robots) == 1 else f"robot {self.robot.name!r}"
+
     def _end_effector(self) -> int:
-        spec = self.scene.robot
+        spec = self.robot
         if spec.end_effector is None:
             return max(self.link_names)
         for index, name in self.link_names.items():
             if name == spec.end_effector:
                 return index
-        raise scene_error(self.scene, spec.loc_of("end_effector"), f"the robot has no link {spec.end_effector!r}",
+        raise scene_error(self.scene, spec.loc_of("end_effector"), f"{self._who} has no link {spec.end_effector!r}",
                           hint=f"its links: {', '.join(self.link_names.values())}")
 
     def _gripper_joints(self) -> tuple[int, ...]:
         return tuple(self._joint_index(n, f"gripper.joints[{i}]")
-                     for i, n in enumerate(self.scene.robot.gripper.joints))
+                     for i, n in enumerate(self.robot.gripper.joints))
 
     def _start_conf(self) -> Conf:
-        spec = self.scene.robot
+        spec = self.robot
         n = len(self.joints)
         if spec.start is not None:
             if len(spec.start) != n:
@@ -324,7 +358,7 @@ class World:
     def attachment_for(self, body: str, tool_in_object: Pose, width: float | None = None) -> Attachment:
         """The attachment of a grasp given as the tool's pose in the object's frame, the fingers
         closed to `width` (the object's extent between them; None: left open)."""
-        gripper = self.scene.robot.gripper
+        gripper = self.robot.gripper
         fingers = gripper.closed(width) if width is not None and gripper.joints else ()
         return Attachment(body, self.link_names[self.ee_link], self.tool * tool_in_object.inverse(), fingers)
 
@@ -346,7 +380,7 @@ class World:
         if self.attachment is not None:
             self.checker.release(self.body_ids[self.attachment.body])
             if self.attachment.fingers:
-                self.set_fingers(self.scene.robot.gripper.open)
+                self.set_fingers(self.robot.gripper.open)
             self.attachment = None
 
     def _carry(self):
@@ -356,7 +390,8 @@ class World:
     # ----------------------------------------------------------------------- save and restore
 
     def snapshot(self) -> Snapshot:
-        return Snapshot(self.conf(), tuple((n, self.pose(n)) for n in self.movable), self.attachment)
+        others = tuple((a.robot.name, a.conf()) for a in self.others) if len(self.arms) > 1 else ()
+        return Snapshot(self.conf(), tuple((n, self.pose(n)) for n in self.movable), self.attachment, others)
 
     def restore(self, snap: Snapshot):
         if snap.attachment != self.attachment:   # re-filtering collisions costs: only when it changed
@@ -365,6 +400,8 @@ class World:
             self.set_pose(name, pose)
         if snap.attachment is not None and self.attachment is None:
             self._hold(snap.attachment)
+        for name, conf in snap.others:
+            self.arms[name].set_conf(conf)
         self.set_conf(snap.conf)
 
     @contextmanager
@@ -378,8 +415,10 @@ class World:
 
     @contextmanager
     def placed(self, poses: dict[str, Pose] | None = None, attachment: Attachment | None = None,
-               conf: Sequence[float] | None = None, park_others: bool = False) -> Iterator[World]:
-        """The world with these objects at these poses (and this object held), restored afterwards.
+               conf: Sequence[float] | None = None, park_others: bool = False,
+               arms: dict[str, Sequence[float]] | None = None) -> Iterator[World]:
+        """The world with these objects at these poses (and this object held), restored afterwards;
+        `arms`: other robots at these configurations (what they hold moves with them).
 
         With `park_others`, every movable object neither listed nor held is moved far away, out of
         every query: a stream that is told where the obstacles are ignores the rest."""
@@ -388,9 +427,12 @@ class World:
             self.detach()
             for name, pose in poses.items():
                 self.set_pose(name, pose)
+            for name, q in (arms or {}).items():
+                self.arm(name).set_conf(q)
             if park_others:
-                held = attachment.body if attachment else None
-                for k, name in enumerate(n for n in self.movable if n not in poses and n != held):
+                held = {attachment.body} if attachment else set()
+                held |= {a.attachment.body for a in self.others if a.attachment is not None}
+                for k, name in enumerate(n for n in self.movable if n not in poses and n not in held):
                     self.set_pose(name, Pose.translation(PARKING + 10.0 * k, PARKING, -PARKING))
             if conf is not None:
                 self.set_conf(conf)
