@@ -39,6 +39,10 @@ class Approach:
     path: Trajectory              # pre-grasp configuration -> grasp configuration, no attachment
 
     @property
+    def robot(self) -> str | None:
+        return self.path.robot
+
+    @property
     def approach_conf(self) -> Conf:
         return self.path.start
 
@@ -51,8 +55,8 @@ class Approach:
         forward, back = self.path, self.path.reversed()
         if self.attachment.fingers:
             back = _waiting(back, GRIP_SECONDS)
-        carried = Trajectory(forward.joint_names, forward.positions, forward.times, self.attachment)
-        carried_back = Trajectory(back.joint_names, back.positions, back.times, self.attachment)
+        carried = Trajectory(forward.joint_names, forward.positions, forward.times, self.attachment, robot=forward.robot)
+        carried_back = Trajectory(back.joint_names, back.positions, back.times, self.attachment, robot=back.robot)
         return (carried, back) if holding else (forward, carried_back)
 
     @property
@@ -96,4 +100,4 @@ def _waiting(trajectory: Trajectory, seconds: float) -> Trajectory:
     """The trajectory after `seconds` standing still at its start."""
     times = (0.0, *(t - trajectory.times[0] + seconds for t in trajectory.times))
     return Trajectory(trajectory.joint_names, (trajectory.positions[0], *trajectory.positions), times,
-                      trajectory.attachment, trajectory.motion)
+                      trajectory.attachment, trajectory.motion, trajectory.robot)

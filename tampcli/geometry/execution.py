@@ -43,6 +43,11 @@ class Segment:
     def attachment(self) -> Attachment | None:
         return self.trajectory.attachment
 
+    @property
+    def robot(self) -> str | None:
+        """The robot that moves (a scene of several robots); None: the scene's only one."""
+        return self.trajectory.robot
+
 
 def motion_value(data) -> Trajectory | Approach | None:
     """The motion a step value stands for, if it is one (its JSON form, or the object itself)."""
@@ -75,19 +80,23 @@ class ExecutionError(ValueError):
 
 
 def execution(plan: Plan, held: str | None = None) -> list[Segment]:
-    """The plan's motions in order, on one clock. Steps without motions (a symbolic `cook`) add none.
-    `held`: what the hand holds as the plan starts (a plan made mid-way, tampcli/execute)."""
+    """The plan's motions in order, on one clock, one robot moving at a time. Steps without motions
+    (a symbolic `cook`) add none. `held`: what the hand holds as the plan starts (a plan made
+    mid-way, tampcli/execute). Each robot's hand is followed on its own (a motion's `robot`)."""
     segments: list[Segment] = []
     clock = 0.0
+    hands: dict[str | None, str | None] = {None: held}
     for index, step in enumerate(plan.steps, 1):
         for motion in _step_motions(step):
+            held = hands.get(motion.robot)
             if isinstance(motion, Trajectory):
                 segments.append(Segment(index, step.label, MOVE, motion, clock, held))
                 clock += motion.duration
                 continue
             placing = held == motion.object
             if held is not None and not placing:
-                raise ExecutionError(f"step {index} {step.label}: the hand holds {held}, "
+                hand = "the hand" if motion.robot is None else f"the hand of {motion.robot}"
+                raise ExecutionError(f"step {index} {step.label}: {hand} holds {held}, "
                                      f"so it cannot pick {motion.object}")
             down, up = motion.executed(holding=placing)
             touching = motion.touching
@@ -96,13 +105,13 @@ def execution(plan: Plan, held: str | None = None) -> list[Segment]:
                 clock += down.duration
                 segments.append(Segment(index, step.label, PLACE, up, clock, None,
                                         released=(motion.object, motion.pose), touching=touching))
-                held = None
+                hands[motion.robot] = None
             else:
                 segments.append(Segment(index, step.label, PICK, down, clock, None, touching=touching))
                 clock += down.duration
                 segments.append(Segment(index, step.label, PICK, up, clock, motion.object,
                                         grasped=(motion.object, motion.pose), touching=touching))
-                held = motion.object
+                hands[motion.robot] = motion.object
             clock += up.duration
     return segments
 

@@ -118,5 +118,5 @@ def plan_lengths(world, plan, resolution: float = paths.DEFAULT_RESOLUTION) -> P
     from .execution import execution
 
     with world.saved():
-        return PlanLengths(tuple(measure(world, seg.trajectory, seg.step, seg.kind, resolution)
+        return PlanLengths(tuple(measure(world.arm_for(seg.trajectory), seg.trajectory, seg.step, seg.kind, resolution)
                                  for seg in execution(plan)))

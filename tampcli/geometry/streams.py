@@ -31,7 +31,7 @@ from pathlib import Path
 from . import paths, upright
 from .approach import Approach, plan_approach
 from .execution import is_robot_plan, motion_value
-from .checks import bounding_box, boxes_apart, trajectory_pose_free
+from .checks import bounding_box, boxes_apart, first_collision, trajectory_pose_free
 from .grasps import APPROACH_DISTANCE, Grasp, sample_grasps
 from .ik import IkSettings, InverseKinematics
 from .motion import MotionPlanner, MotionSettings, check_planner
@@ -98,11 +98,28 @@ class GeometricStreams:
     def _built(self) -> GeometricStreams:
         """The world, its IK and its motion planner, made on first use (reading a scene needs no pybullet)."""
         if self._world is None:
-            self._world = World(self.scene, gui=self.settings.gui)
-            self._ik = InverseKinematics(self._world, self.settings.ik)
-            self._planner = MotionPlanner(self._world, self.settings.motion, seed=self.settings.seed)
-            self._rng = random.Random(self.settings.seed)
+            self._bind(World(self.scene, gui=self.settings.gui))
         return self
+
+    def _bind(self, world: World, arms: dict | None = None) -> None:
+        """These streams on `world`'s arm; with several robots, one GeometricStreams per arm in
+        `_arms` (its own IK and planner, the world shared)."""
+        self._world = world
+        self._ik = InverseKinematics(world, self.settings.ik)
+        self._planner = MotionPlanner(world, self.settings.motion, seed=self.settings.seed)
+        self._rng = random.Random(self.settings.seed)
+        self._arms = {} if arms is None else arms
+        self._arms[world.robot.name] = self
+        if arms is None:
+            for other in world.others:
+                GeometricStreams(self.scene, self.settings)._bind(other, self._arms)
+
+    def arm(self, name: str) -> GeometricStreams:
+        """The streams of the robot `name`: its IK, its motions (a scene of several robots)."""
+        arms = self._built()._arms
+        if name not in arms:
+            raise ValueError(f"{name!r} is not a robot of the scene (its robots: {', '.join(arms)})")
+        return arms[name]
 
     @property
     def planner(self) -> MotionPlanner:
@@ -117,8 +134,12 @@ class GeometricStreams:
         return rng if rng is not None else self._built()._rng
 
     def values(self, problem=None) -> dict:
-        """The problem objects' values: `q0` the start configuration, `p0-<o>` each object's pose."""
-        out = {START_CONF: self.world.start_conf}
+        """The problem objects' values: `q0` the start configuration (with several robots,
+        `q0-<robot>` each one's), `p0-<o>` each object's pose."""
+        if len(self.scene.robots) == 1:
+            out = {START_CONF: self.world.start_conf}
+        else:
+            out = {f"{START_CONF}-{name}": arm.start_conf for name, arm in self.world.arms.items()}
         out.update((START_POSE.format(b.name), b.pose) for b in self.scene.movable)
         return out
 
@@ -150,7 +171,7 @@ class GeometricStreams:
     def _placements(self, obj: str, surface, rng, square: bool = False) -> Iterator[Pose]:
         # No world context is held across a yield (other calls run in between): the obstacles are
         # named instead, and each sample is checked and undone on its own.
-        fixed = [b.name for b in self.scene.fixed] + [self.scene.robot.name]     # the robot: its base
+        fixed = [b.name for b in self.scene.fixed] + [r.name for r in self.scene.robots]     # a robot: its base
         return sample_placements(self.world, obj, surface, self._rng_of(rng), fixed,
                                  self.settings.placement_failures, square)
 
@@ -199,7 +220,8 @@ class GeometricStreams:
         return all(upright.first_tilt(self.world, t, res) is None
                    for holding in (False, True) for t in approach.executed(holding) if t.attachment is not None)
 
-    def _motion(self, q1: Conf, q2: Conf, poses: dict, attachment=None) -> Iterator[Trajectory | None]:
+    def _motion(self, q1: Conf, q2: Conf, poses: dict, attachment=None,
+                arms: dict[str, Conf] | None = None) -> Iterator[Trajectory | None]:
         """The planner's path, timed, and kept only if `tamp validate`'s walk of the timed motion
         (checks.first_collision's, done by `best_timing`) passes: the timing's samples are not the
         path's checked configurations. After such a graze the path is planned again at half the
@@ -207,7 +229,7 @@ class GeometricStreams:
         w = self.world
         path_resolution = self.settings.motion.resolution
         for _ in range(self.settings.motion_attempts):
-            with w.placed(poses=poses, attachment=attachment, park_others=True):
+            with w.placed(poses=poses, attachment=attachment, park_others=True, arms=arms):
                 path = self._planner.plan(q1, q2, path_resolution)
                 trajectory = None if path is None else self._planner.timed(path, attachment, walk_kept=True)
                 if path is not None and trajectory is None:
@@ -225,6 +247,54 @@ class GeometricStreams:
         """plan-holding-motion: q1 to q2 carrying obj in grasp."""
         attachment = self.world.attachment_for(obj, grasp.tool_in_object, grasp.width)
         return self._motion(tuple(q1), tuple(q2), self._poses(fluents, held=obj), attachment)
+
+    # ----------------------------------------------------------------------- several robots: the arm first
+
+    def _confs(self, fluents: Iterable[tuple] | None, arm: str) -> dict[str, Conf]:
+        """Where the fluents (AtConf robot q facts) have the robots other than `arm`."""
+        out = {}
+        for fact in fluents or ():
+            if (len(fact) == 3 and str(fact[0]).lower().replace("-", "").replace("_", "") == "atconf"
+                    and str(fact[1]).lower() != arm and str(fact[1]).lower() in self.world.arms):
+                out[str(fact[1]).lower()] = tuple(fact[2])
+        return out
+
+    def arm_inverse_kinematics(self, arm: str, obj: str, pose: Pose, grasp: Grasp, rng=None):
+        """inverse-kinematics (arm o p g): the robot `arm`'s, the other robots where they start
+        (test-cfree-traj-conf checks its approach against where they are)."""
+        return self.arm(arm).inverse_kinematics(obj, pose, grasp, rng)
+
+    def arm_free_motion(self, arm: str, q1: Conf, q2: Conf, fluents=()) -> Iterator[Trajectory | None]:
+        """plan-free-motion (arm q1 q2): around the objects and the other robots where the
+        fluents (at-pose, at-conf) put them."""
+        return self.arm(arm)._motion(tuple(q1), tuple(q2), self._poses(fluents), arms=self._confs(fluents, arm))
+
+    def arm_holding_motion(self, arm: str, q1: Conf, q2: Conf, obj: str, grasp: Grasp,
+                           fluents=()) -> Iterator[Trajectory | None]:
+        """plan-holding-motion (arm q1 q2 o g)."""
+        streams = self.arm(arm)
+        attachment = streams.world.attachment_for(obj, grasp.tool_in_object, grasp.width)
+        return streams._motion(tuple(q1), tuple(q2), self._poses(fluents, held=obj), attachment,
+                               arms=self._confs(fluents, arm))
+
+    def arm_reachable(self, arm: str, obj: str, pose: Pose, grasp: Grasp, rng=None) -> bool:
+        """test-reachable (arm o p g)."""
+        return self.arm(arm).test_reachable(obj, pose, grasp, rng)
+
+    def arm_distance(self, arm: str, q1: Conf, q2: Conf) -> float:
+        """distance (arm q1 q2): a motion's cost, as `distance`'s."""
+        return self.distance(q1, q2)
+
+    def test_cfree_traj_conf(self, motion: Trajectory | Approach, other: str, conf: Conf) -> bool:
+        """The robot a motion moves (and what it carries, both ways of an approach) never touches
+        the robot `other` at `conf`; a robot is no obstacle to itself (its own links are the
+        motion checks' business)."""
+        if motion.robot is None or motion.robot == other:
+            return True
+        w, res = self.world.arm(motion.robot), self.settings.motion.resolution
+        ways = motion.executed(holding=False) if isinstance(motion, Approach) else (motion,)
+        with w.placed(park_others=True, arms={other: tuple(conf)}):
+            return all(first_collision(w, t, res, against=other) is None for t in ways)
 
     # ----------------------------------------------------------------------- tests
 
@@ -258,7 +328,7 @@ class GeometricStreams:
 
     def test_cfree_traj_pose(self, motion: Trajectory | Approach, o2: str, p2: Pose) -> bool:
         """The arm, and what it carries, along a motion (both ways of an approach) never touches o2 at p2."""
-        w, res = self.world, self.settings.motion.resolution
+        w, res = self.world.arm_for(motion), self.settings.motion.resolution
         if isinstance(motion, Approach):
             if motion.object == o2:
                 return True
@@ -296,7 +366,7 @@ class GeometricStreams:
             "motion_planner": self.settings.motion.planner + (f"+{self.settings.motion.smooth}"
                                                               if self.settings.motion.smooth else ""),
             "motion_queries_optimised": sum(1 for q in queries if q.optimisation is not None),
-            "collision_checks": self._world.checker.checks,
+            "collision_checks": sum(a._world.checker.checks for a in self._arms.values()),
             **lengths,
         }
 
@@ -322,6 +392,15 @@ class GeometricStreams:
             "test-reachable": self.test_reachable,
             "distance": self.distance,
         }
+        if len(self.scene.robots) > 1:      # each stream that moves an arm takes the robot first
+            code.update({
+                "inverse-kinematics": self.arm_inverse_kinematics,
+                "plan-free-motion": self.arm_free_motion,
+                "plan-holding-motion": self.arm_holding_motion,
+                "test-reachable": self.arm_reachable,
+                "test-cfree-traj-conf": self.test_cfree_traj_conf,
+                "distance": self.arm_distance,
+            })
         for name in eager:
             code[name] = _eager(code[name])
         return code

@@ -37,6 +37,7 @@ class Trajectory:
     attachment: Attachment | None = None       # the object carried along, if any
     # how it was made: planner, optimiser, iterations, costs, min_clearance, timing (for run files)
     motion: dict | None = field(default=None, compare=False)
+    robot: str | None = None                   # the robot that moves, in a scene of several; None: the only one
 
     def __post_init__(self):
         if len(self.positions) != len(self.times):
@@ -74,7 +75,7 @@ class Trajectory:
     def reversed(self) -> Trajectory:
         end = self.times[-1]
         return Trajectory(self.joint_names, self.positions[::-1], tuple(end - t for t in self.times[::-1]),
-                          self.attachment, self.motion)
+                          self.attachment, self.motion, self.robot)
 
     def to_json(self) -> dict:
         out = {"joint_names": list(self.joint_names), "positions": [list(row) for row in self.positions],
@@ -83,6 +84,8 @@ class Trajectory:
             out["attachment"] = self.attachment.to_json()
         if self.motion is not None:
             out["motion"] = self.motion
+        if self.robot is not None:
+            out["robot"] = self.robot
         return out
 
     @staticmethod
@@ -94,10 +97,13 @@ class Trajectory:
         rows = data["positions"]
         if not isinstance(rows, list) or not all(isinstance(row, list) and len(row) == len(names) for row in rows):
             raise ValueError(f"'positions' is not a list of rows of {len(names)} numbers")
+        robot = data.get("robot")
+        if robot is not None and not isinstance(robot, str):
+            raise ValueError("'robot' is not a robot's name")
         return Trajectory(tuple(names), tuple(tuple(_finite(v, "positions") for v in row) for row in rows),
                           tuple(_finite(t, "times") for t in data["times"]),
                           Attachment.from_json(attachment) if attachment else None,
-                          data["motion"] if isinstance(data.get("motion"), dict) else None)
+                          data["motion"] if isinstance(data.get("motion"), dict) else None, robot)
 
 
 def _finite(value, field: str) -> float:
@@ -153,9 +159,16 @@ def time_parameterize(path: Sequence[Sequence[float]], joint_names: Sequence[str
 
 
 def timed(world, path: Sequence[Sequence[float]], attachment: Attachment | None = None) -> Trajectory:
-    """`time_parameterize` with the world's planning joints and their limits."""
-    return time_parameterize(path, world.joint_names, [j.max_velocity for j in world.joints],
-                             [j.max_acceleration for j in world.joints], attachment=attachment)
+    """`time_parameterize` with the world's planning joints and their limits (and its robot's
+    name, in a scene of several)."""
+    return replace(time_parameterize(path, world.joint_names, [j.max_velocity for j in world.joints],
+                                     [j.max_acceleration for j in world.joints], attachment=attachment),
+                   robot=robot_of(world))
+
+
+def robot_of(world) -> str | None:
+    """What a trajectory of this world's arm records as its `robot`: None when it is the only one."""
+    return world.robot.name if len(world.arms) > 1 else None
 
 
 def time_optimal(path: Sequence[Sequence[float]], joint_names: Sequence[str], max_velocity: Sequence[float],
@@ -203,6 +216,7 @@ def best_timing(world, free, path: Sequence[Sequence[float]], attachment: Attach
     if len(path) > 2:
         v, a = [j.max_velocity for j in world.joints], [j.max_acceleration for j in world.joints]
         optimal = time_optimal(path, world.joint_names, v, a, attachment=attachment)
+        optimal = None if optimal is None else replace(optimal, robot=trapezoid.robot)
         if (optimal is not None and optimal.duration < trapezoid.duration and check_limits(optimal, v, a) is None
                 and all(world.within_limits(q) for q in optimal.positions)
                 and paths.first_collision(free, optimal.positions, resolution) is None):

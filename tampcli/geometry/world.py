@@ -153,6 +153,10 @@ class World:
         except KeyError:
             raise KeyError(f"the scene has no robot {name!r} (its robots: {', '.join(self.arms)})") from None
 
+    def arm_for(self, trajectory) -> World:
+        """The World of the robot a trajectory moves (its `robot`; none named: this one)."""
+        return self if trajectory.robot is None else self.arm(trajectory.robot)
+
     @property
     def others(self) -> tuple[World, ...]:
         """The other robots' Worlds: obstacles to this one, where they stand."""
