@@ -34,6 +34,13 @@ def robot_record(plan, geometry, contents: RunContents) -> None:
         "name": scene.robot.name, "urdf": scene.robot.urdf, "joints": list(world.joint_names),
         "end_effector": world.link_names[world.ee_link], "period": PERIOD, "frames": len(frames),
         "duration": segments[-1].end_time if segments else 0.0}
+    if len(scene.robots) > 1:           # each one's joints and hand as the channels name them
+        from ..record.robot import joint_prefix
+
+        contents.metadata["robot"]["robots"] = [
+            {"name": arm.robot.name, "urdf": arm.robot.urdf,
+             "joints": [joint_prefix(arm) + n for n in arm.joint_names],
+             "end_effector": joint_prefix(arm) + arm.link_names[arm.ee_link]} for arm in world.arms.values()]
 
 
 def scene_input(scene):

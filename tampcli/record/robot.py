@@ -38,7 +38,18 @@ class Frame:
     joints: dict[str, float]         # joint name -> position (the planning joints, and the fingers)
     poses: dict[str, Pose]           # every movable object -> its world pose
     step: int | None                 # the plan step moving at this moment
-    holding: str | None              # the object in the hand
+    holding: str | None              # the object in the hand (several robots: in the first that holds one)
+    # several robots: robot -> the object in its hand; the joints' names are then "<robot>/<joint>"
+    hands: dict[str, str | None] | None = None
+
+    def held_by(self, robot: str) -> str | None:
+        return self.holding if self.hands is None else self.hands.get(robot)
+
+
+def joint_prefix(arm) -> str:
+    """What goes before an arm's joint and link names in frames and run files: its robot's name
+    and a slash in a scene of several robots, nothing in a scene of one."""
+    return f"{arm.robot.name}/" if len(arm.arms) > 1 else ""
 
 
 # ----------------------------------------------------------------------------- kinematic playback
@@ -52,25 +63,31 @@ def frames_from_segments(world, segments: Sequence, period: float = PERIOD) -> l
         raise ValueError(f"the frame period must be positive, not {period}")
     frames: list[Frame] = []
     with world.saved():
-        world.detach()
+        for arm in world.arms.values():
+            arm.detach()
         for body in world.scene.movable:
             world.set_pose(body.name, body.pose)
         for segment in segments:
             trajectory = segment.trajectory
-            before = world.fingers()
-            _enter(world, segment)
-            after = world.fingers()
+            arm = world.arm_for(trajectory)
+            before = arm.fingers()
+            _enter(arm, segment)
+            after = arm.fingers()
             for t in _sample_times(trajectory.duration, period):
-                world.set_conf(_planning_conf(world, trajectory.joint_names, trajectory.at(trajectory.times[0] + t)))
+                arm.set_conf(_planning_conf(arm, trajectory.joint_names, trajectory.at(trajectory.times[0] + t)))
                 if before != after:     # the fingers close or open while the arm waits (approach.py)
                     u = min(1.0, t / GRIP_SECONDS)
-                    world.set_fingers([a + (b - a) * u for a, b in zip(before, after)])
+                    arm.set_fingers([a + (b - a) * u for a, b in zip(before, after)])
                 frame = _frame(world, segment.start_time + t, segment.step)
                 if frames and frame.time - frames[-1].time <= _SAME_TIME:
                     frames[-1] = frame
                 else:
                     frames.append(frame)
-            world.set_fingers(after)
+            arm.set_fingers(after)
+        for arm in world.others:
+            arm.detach()
+            arm.set_conf(arm.start_conf)
+            arm.set_fingers(arm.robot.gripper.open)
     return frames
 
 
@@ -119,17 +136,23 @@ def _planning_conf(world, names: Sequence[str], row: Sequence[float]) -> tuple[f
 
 
 def _frame(world, time: float, step: int | None) -> Frame:
-    joints = dict(zip(world.joint_names, world.conf()))
-    joints.update(_finger_state(world))
-    held = world.attachment.body if world.attachment is not None else None
-    return Frame(time, joints, {name: world.pose(name) for name in world.movable}, step, held)
+    """Every robot's joints (by `joint_prefix`ed name) and hand, every object's pose, as they are now."""
+    joints, hands = {}, {}
+    for arm in world.arms.values():
+        prefix = joint_prefix(arm)
+        joints.update((prefix + n, v) for n, v in zip(arm.joint_names, arm.conf()))
+        joints.update((prefix + n, v) for n, v in _finger_state(arm).items())
+        hands[arm.robot.name] = arm.attachment.body if arm.attachment is not None else None
+    held = next((h for h in hands.values() if h is not None), None)
+    return Frame(time, joints, {name: world.pose(name) for name in world.movable}, step, held,
+                 hands if len(hands) > 1 else None)
 
 
 def _finger_state(world) -> dict[str, float]:
     """The finger joints' positions: the world's save and restore covers only the planning joints."""
     p = world.p
     return {name: p.getJointState(world.robot_id, index, physicsClientId=world.client)[0]
-            for name, index in zip(world.scene.robot.gripper.joints, world.gripper_joints)}
+            for name, index in zip(world.robot.gripper.joints, world.gripper_joints)}
 
 
 def _restore_fingers(world, fingers: dict[str, float]) -> None:
@@ -176,49 +199,65 @@ def robot_channels(scene, world, frames: Sequence[Frame], *, segments: Sequence 
 
 def _per_frame(world, frames: Sequence[Frame], name: str):
     """/tf, /joint_states and /attachments: the world posed at each frame in turn, then put back."""
-    p, rid, cid = world.p, world.robot_id, world.client
-    indices = _joint_indices(world)
-    links = sorted(i for i in world.link_names if i >= 0)
-    ee_name = world.link_names[world.ee_link]
+    arms = list(world.arms.values())
     tf, joint_states, grasps = [], [], []
     previous: Frame | None = None
-    previous_hand: Pose | None = None
-    fingers = _finger_state(world)
+    previous_hands: dict[str, Pose] = {}
+    fingers = {arm.robot.name: _finger_state(arm) for arm in arms}
+    indices = {arm.robot.name: {joint_prefix(arm) + n: j for n, j in _joint_indices(arm).items()} for arm in arms}
+    every = {joint: (arm, j) for arm in arms for joint, j in indices[arm.robot.name].items()}
     with world.saved():
         try:
-            base = _base_link_pose(world)
+            bases = {arm.robot.name: _base_link_pose(arm) for arm in arms}
             for frame in frames:
                 for joint, value in frame.joints.items():
-                    if joint not in indices:
+                    if joint not in every:
                         raise ValueError(f"frame at {frame.time:g} s sets joint {joint!r}, which the robot "
                                          "does not have")
-                    p.resetJointState(rid, indices[joint], value, physicsClientId=cid)
-                states = p.getLinkStates(rid, links, computeForwardKinematics=1, physicsClientId=cid)
-                link_poses = {world.link_names[-1]: base}
-                link_poses.update((world.link_names[i], Pose.of(st[4], st[5])) for i, st in zip(links, states))
+                    arm, index = every[joint]
+                    arm.p.resetJointState(arm.robot_id, index, value, physicsClientId=arm.client)
                 ns = _ns(frame.time)
                 stamp = _stamp(ns)
-                transforms = [_transform(stamp, name + link, pose) for link, pose in link_poses.items()]
+                transforms, hands = [], {}
+                for arm in arms:
+                    prefix, robot = joint_prefix(arm), arm.robot.name
+                    link_poses = _link_poses(arm, bases[robot])
+                    transforms += [_transform(stamp, name + prefix + link, pose) for link, pose in link_poses.items()]
+                    ee_name = arm.link_names[arm.ee_link]
+                    hands[robot] = hand = link_poses[ee_name]
+                    grasps += _hand_events(previous, previous_hands.get(robot), frame, hand, prefix + ee_name, ns,
+                                           robot)
                 transforms += [_transform(stamp, name + obj, pose) for obj, pose in sorted(frame.poses.items())]
                 tf.append((ns, {"transforms": transforms}))
                 names = list(frame.joints)
-                joint_states.append((ns, {"timestamp": stamp, "name": names,
-                                          "position": [frame.joints[n] for n in names],
-                                          "step": frame.step, "holding": frame.holding}))
-                hand = link_poses[ee_name]
-                grasps += _hand_events(previous, previous_hand, frame, hand, ee_name, ns)
-                previous, previous_hand = frame, hand
+                message = {"timestamp": stamp, "name": names, "position": [frame.joints[n] for n in names],
+                           "step": frame.step, "holding": frame.holding}
+                if frame.hands is not None:
+                    message["hands"] = dict(frame.hands)
+                joint_states.append((ns, message))
+                previous, previous_hands = frame, hands
         finally:
-            _restore_fingers(world, fingers)
+            for arm in arms:
+                _restore_fingers(arm, fingers[arm.robot.name])
     return tf, joint_states, grasps
 
 
+def _link_poses(arm, base: Pose) -> dict[str, Pose]:
+    """Every link of the arm's robot where it is now, by link name."""
+    links = sorted(i for i in arm.link_names if i >= 0)
+    states = arm.p.getLinkStates(arm.robot_id, links, computeForwardKinematics=1, physicsClientId=arm.client)
+    out = {arm.link_names[-1]: base}
+    out.update((arm.link_names[i], Pose.of(st[4], st[5])) for i, st in zip(links, states))
+    return out
+
+
 def _hand_events(previous: Frame | None, before_hand: Pose | None, frame: Frame, hand: Pose, link: str,
-                 ns: int) -> list[tuple[int, dict]]:
-    """A release and/or a grasp where the hand's load changes. The grasp is read off the frames
-    (the object's pose relative to the hand), so simulated frames give it as planned ones do."""
-    before = previous.holding if previous is not None else None
-    if before == frame.holding:
+                 ns: int, robot: str) -> list[tuple[int, dict]]:
+    """A release and/or a grasp where the hand of `robot` changes its load. The grasp is read off
+    the frames (the object's pose relative to the hand), so simulated frames give it as planned ones do."""
+    before = previous.held_by(robot) if previous is not None else None
+    holding = frame.held_by(robot)
+    if before == holding:
         return []
     out = []
     stamp = _stamp(ns)
@@ -228,9 +267,9 @@ def _hand_events(previous: Frame | None, before_hand: Pose | None, frame: Frame,
         out.append((ns, {"timestamp": stamp, "event": "release", "object": before, "link": link,
                          "grasp": _pose_json(grasp), "pose": _pose_json(frame.poses.get(before, previous.poses[before])),
                          "step": frame.step}))
-    if frame.holding is not None:
-        pose = frame.poses[frame.holding]
-        out.append((ns, {"timestamp": stamp, "event": "grasp", "object": frame.holding, "link": link,
+    if holding is not None:
+        pose = frame.poses[holding]
+        out.append((ns, {"timestamp": stamp, "event": "grasp", "object": holding, "link": link,
                          "grasp": _pose_json(hand.inverse() * pose), "pose": _pose_json(pose), "step": frame.step}))
     return out
 
@@ -297,6 +336,7 @@ def _trajectory_message(segment) -> dict:
             "joint_names": list(trajectory.joint_names), "positions": [list(row) for row in trajectory.positions],
             "times": [offset + t for t in trajectory.times], "holding": segment.holding,
             "attachment": attachment.to_json() if attachment is not None else None,
+            **({"robot": trajectory.robot} if trajectory.robot is not None else {}),
             **_motion_fields(trajectory.motion)}
 
 
@@ -331,11 +371,12 @@ def _scene_update(scene, world, name: str) -> dict:
         else:       # in the frame /tf moves: pybullet's base frame, as world.pose reports it
             shapes = _link_shapes(world, world.body_ids[body.name], -1, color, inertial=False)
         entities.append(_entity(stamp, name + body.name, body.name, True, "movable", *shapes))
-    colors = _link_colors(world)
-    for index, link in sorted(world.link_names.items()):
-        shapes = _link_shapes(world, world.robot_id, index, colors.get(index, _ROBOT_COLOR))
-        if any(shapes):
-            entities.append(_entity(stamp, name + link, f"{scene.robot.name}/{link}", True, "robot", *shapes))
+    for arm in world.arms.values():
+        colors, prefix = _link_colors(arm), joint_prefix(arm)
+        for index, link in sorted(arm.link_names.items()):
+            shapes = _link_shapes(arm, arm.robot_id, index, colors.get(index, _ROBOT_COLOR))
+            if any(shapes):
+                entities.append(_entity(stamp, name + prefix + link, f"{arm.robot.name}/{link}", True, "robot", *shapes))
     return {"deletions": [], "entities": entities}
 
 

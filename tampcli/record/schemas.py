@@ -215,7 +215,11 @@ JOINT_STATES = {
         "name": {**_STRINGS, "description": "joint names, URDF spelling"},
         "position": {**_NUMBERS, "description": "one per name: radians (revolute) or metres (prismatic)"},
         "step": {"type": ["integer", "null"], "description": "the plan step whose motion this is"},
-        "holding": {"type": ["string", "null"], "description": "the object in the hand"},
+        "holding": {"type": ["string", "null"], "description": "the object in the hand (several robots: "
+                                                               "in the first robot's that holds one)"},
+        "hands": {"type": "object", "additionalProperties": {"type": ["string", "null"]},
+                  "description": "a scene of several robots: robot -> the object in its hand; each name is "
+                                 "then '<robot>/<joint>'"},
     },
     "required": ["timestamp", "name", "position"],
 }
@@ -236,6 +240,7 @@ TRAJECTORY = {
         "positions": {"type": "array", "items": _NUMBERS, "description": "one row per sample"},
         "times": {**_NUMBERS, "description": "seconds from the plan's start, one per row"},
         "holding": {"type": ["string", "null"], "description": "the object in the hand during the motion"},
+        "robot": {"type": "string", "description": "a scene of several robots: the robot that moves"},
         "attachment": {"type": ["object", "null"], "description": "how the held object hangs from the hand",
                        "properties": {"object": {"type": "string"}, "link": {"type": "string"},
                                       "pose": _TAMP_POSE}},

@@ -213,20 +213,40 @@ def _first_start(segments: Sequence[Segment], step: int) -> float:
 
 
 class _Walk:
-    """The timeline's state (where the objects are, what the hand holds) and the failures so far.
+    """The timeline's state (where the objects are, what each hand holds, where each robot is) and
+    the failures so far. Each segment is checked in the World of the robot it moves (`arm`), the
+    other robots standing where their last motion left them, holding what they hold.
     `executed`: an executed trajectory, whose grasps and releases are not checked (validate_executed)."""
 
     def __init__(self, world, resolution: float, executed: bool = False):
         self.world, self.resolution, self.executed = world, resolution, executed
+        self.arm = world                  # the World of the robot the current segment moves
         self.poses: dict[str, Pose] = {b.name: b.pose for b in world.scene.movable}
-        self.held = None                  # the Attachment the hand closed with
-        self.previous: Segment | None = None
+        self.hands: dict[str, object] = {}      # robot -> the Attachment its hand closed with
+        self.last: dict[str, Segment] = {}      # robot -> its last segment
         self.failures: list[GeometryFailure] = []
         self.walked = Walked()              # what the collision check walked, up to each first collision
-        self.max_velocity = [j.max_velocity for j in world.joints]
-        self.max_acceleration = [j.max_acceleration for j in world.joints]
-        self.robot_prefix = world.scene.robot.name + "/"
         self.lengths = []                 # path_stats.MotionLengths of each segment
+
+    @property
+    def held(self):
+        return self.hands.get(self.arm.robot.name)
+
+    @held.setter
+    def held(self, attachment) -> None:
+        self.hands[self.arm.robot.name] = attachment
+
+    @property
+    def previous(self) -> Segment | None:
+        return self.last.get(self.arm.robot.name)
+
+    @previous.setter
+    def previous(self, seg: Segment) -> None:
+        self.last[self.arm.robot.name] = seg
+
+    @property
+    def robot_prefix(self) -> str:
+        return self.arm.robot.name + "/"
 
     def checked(self, segments: int) -> Checked:
         return Checked(segments, self.walked.samples, self.walked.interpolated)
@@ -245,9 +265,14 @@ class _Walk:
 
     def segment(self, seg: Segment):
         traj = seg.trajectory
-        if tuple(traj.joint_names) != self.world.joint_names:
+        try:
+            self.arm = self.world.arm_for(traj)
+        except KeyError as exc:
+            self.fail(seg, "joints", f"the motion moves {traj.robot!r}: {exc.args[0]}")
+            return
+        if tuple(traj.joint_names) != self.arm.joint_names:
             self.fail(seg, "joints", f"the motion moves {', '.join(traj.joint_names)}; the robot's planning "
-                                     f"joints are {', '.join(self.world.joint_names)}")
+                                     f"joints are {', '.join(self.arm.joint_names)}")
             self.previous = seg
             return
         self._continuity(seg)
@@ -263,7 +288,7 @@ class _Walk:
 
     def _continuity(self, seg: Segment):
         if self.previous is None:
-            expected, after = self.world.start_conf, "the scene's start configuration"
+            expected, after = self.arm.start_conf, "the scene's start configuration"
         else:
             expected, after = self.previous.trajectory.end, (f"where step {self.previous.step} "
                                                              f"{self.previous.action} ends")
@@ -271,13 +296,13 @@ class _Walk:
         gaps = [abs(a - b) for a, b in zip(start, expected)]
         worst = max(range(len(gaps)), key=gaps.__getitem__, default=None)
         if worst is not None and gaps[worst] > JOINT_TOLERANCE:
-            name = self.world.joint_names[worst]
+            name = self.arm.joint_names[worst]
             self.fail(seg, "continuity", f"the {seg.kind} starts {paths.distance(start, expected):.4f} rad from "
                                          f"{after} ({name} differs by {gaps[worst]:.4f})")
 
     def _hand(self, conf: Sequence[float], attachment) -> Pose:
         """Where an object hangs under `attachment` with the arm at conf."""
-        w = self.world
+        w = self.arm
         return w.link_pose(w.ee_link, conf) * attachment.object_in_link
 
     def _close(self, seg: Segment):
@@ -306,8 +331,8 @@ class _Walk:
         """The fingers close to the object's width between them in the attachment's grasp (a
         suction tool has none, a URDF's object no width to check): the plan's finger values are
         not taken on trust."""
-        w = self.world
-        gripper = w.scene.robot.gripper
+        w = self.arm
+        gripper = w.robot.gripper
         width = closing_width(w.scene.body(attachment.body).shape, attachment.object_in_link.inverse() * w.tool)
         if not gripper.joints or width is None:
             return
@@ -364,15 +389,17 @@ class _Walk:
     def _upright(self, seg: Segment):
         """The held object within its keep_upright bound, at the samples the collision walk takes."""
         carried = replace(seg.trajectory, attachment=self.held)
-        self.lengths.append(measure(self.world, carried, seg.step, seg.kind, self.resolution))
-        found = first_tilt(self.world, carried, self.resolution)
+        self.lengths.append(measure(self.arm, carried, seg.step, seg.kind, self.resolution))
+        found = first_tilt(self.arm, carried, self.resolution)
         if found is not None:     # at the first sample beyond the bound, saying how far it goes
             self.fail(seg, "upright", f"{self.held.body} tilts up to {math.degrees(self.lengths[-1].tilt):.1f} deg "
                                       f"from upright, beyond its keep_upright bound of {math.degrees(found.bound):g} deg",
                       seg.start_time + found.time - seg.trajectory.times[0])
 
     def _limits(self, seg: Segment):
-        traj, w = seg.trajectory, self.world
+        traj, w = seg.trajectory, self.arm
+        max_velocity = [j.max_velocity for j in w.joints]
+        max_acceleration = [j.max_acceleration for j in w.joints]
         for t, row in zip(traj.times, traj.positions):
             if not w.within_limits(row):
                 j, value = next((j, v) for j, v in zip(w.joints, row) if not j.lower - 1e-9 <= v <= j.upper + 1e-9)
@@ -382,10 +409,10 @@ class _Walk:
         # On the plan's clock, so that the limit check's own message tells the time from the plan's start.
         shifted = Trajectory(traj.joint_names, traj.positions,
                              tuple(seg.start_time + t - traj.times[0] for t in traj.times))
-        broken = check_limits(shifted, self.max_velocity)
+        broken = check_limits(shifted, max_velocity)
         kind = "velocity"
         if broken is None:
-            broken, kind = check_limits(shifted, self.max_velocity, self.max_acceleration), "acceleration"
+            broken, kind = check_limits(shifted, max_velocity, max_acceleration), "acceleration"
         if broken is not None:
             found = _TIME.search(broken)
             # The failure states the time itself, so the message need not say it twice.
@@ -393,8 +420,16 @@ class _Walk:
 
     def _collisions(self, seg: Segment):
         """The planner's own swept-motion check (geometry/checks.py), the objects where the plan
-        has put them and the hand holding what it closed on."""
-        w, traj = self.world, seg.trajectory
+        has put them, the hand holding what it closed on and the other robots where they stand."""
+        w, traj = self.arm, seg.trajectory
+        for other in w.others:
+            last = self.last.get(other.robot.name)
+            other.set_conf(other.start_conf if last is None else last.trajectory.end)
+            held = self.hands.get(other.robot.name)
+            if held is None:
+                other.detach()
+            elif other.attachment != held:
+                other.attach(held)
         with w.placed(poses=self.poses):
             found = first_collision(w, replace(traj, attachment=self.held), self.resolution, walked=self.walked,
                                     grasp=seg.touching)
