@@ -197,7 +197,7 @@ class _Contacts:
     def _close(self, key):
         link, bid = key
         start, step, depth, last = self.open.pop(key)
-        name = f"{self.world.scene.robot.name}/{self.world.link_names[link]}"
+        name = f"{self.world.robot.name}/{self.world.link_names[link]}"
         fixed = self.fixed[bid]
         self.events.append(Event(start, step, CONTACT, name,
                                  f"{name} touched {fixed} for {max(last - start, 0.0) * 1000:.0f} ms, "
@@ -289,22 +289,30 @@ def simulate(scene: Scene, segments: Sequence[Segment], *, rate: int = RATE, fra
     segments = tuple(segments)
     world = World(scene, gui=gui)
     try:
-        if physics:
-            sim = _Physics(world, segments, rate, frame_period, settle, gui, grip_force)
-        else:
-            sim = _Kinematic(world, segments, rate, frame_period, settle, gui)
+        def run_of(arm, mine):
+            if physics:
+                return _Physics(arm, mine, rate, frame_period, settle, gui, grip_force)
+            return _Kinematic(arm, mine, rate, frame_period, settle, gui)
+        if len(world.arms) == 1:
+            sim = run_of(world, segments)
+        else:       # one run per robot, its own motions; one clock and one physics step for all
+            sim = _Team({name: run_of(arm, tuple(s for s in segments if world.arm_for(s.trajectory) is arm))
+                         for name, arm in world.arms.items()}, world, segments)
         frames, events, error = sim.run()
         finals = {n: world.pose(n) for n in world.movable}
     finally:
         world.close()
-    held_at_end = segments[-1].holding if segments else None
+    last = {}
+    for seg in segments:
+        last[seg.robot] = seg
+    held_at_end = {seg.holding for seg in last.values()} - {None}
     planned = planned_poses(scene, segments)
     end = (segments[-1].end_time if segments else 0.0) + settle
     objects = []
     for name in world.movable:
         result = ObjectResult(name, planned[name], finals[name])
         objects.append(result)
-        if result.planned is None or name == held_at_end:
+        if result.planned is None or name in held_at_end:
             continue
         if result.offset > END_OFFSET:
             events.append(Event(end, None, DISPLACED, name,
@@ -329,7 +337,7 @@ class _Run:
                        and world.joint_info_raw(j)[2] != p.JOINT_FIXED]
         self.joint_name = {j: world.joint_info_raw(j)[1].decode() for j in self.moving}
         self.fingers = list(world.gripper_joints)
-        self.open = list(world.scene.robot.gripper.open)
+        self.open = list(world.robot.gripper.open)
         self.position = {name: k for k, name in enumerate(world.joint_names)}
         self.finger_target = list(self.open)
         self.contacts = _Contacts(world)
@@ -340,18 +348,20 @@ class _Run:
         # grasp noise); False: the grasp fails
         self.on_grasp = lambda name: True
 
+    def joint_state(self) -> dict[str, float]:
+        """Every moving joint of the robot by name, as it is now."""
+        states = self.p.getJointStates(self.rid, self.moving, physicsClientId=self.cid)
+        return {self.joint_name[j]: s[0] for j, s in zip(self.moving, states)}
+
     def frame(self, t: float, step: int | None) -> Frame:
-        p, cid, rid = self.p, self.cid, self.rid
-        states = p.getJointStates(rid, self.moving, physicsClientId=cid)
-        joints = {self.joint_name[j]: s[0] for j, s in zip(self.moving, states)}
         poses = {n: self.world.pose(n) for n in self.world.movable}
-        return Frame(t, joints, poses, step, self.holding)
+        return Frame(t, self.joint_state(), poses, step, self.holding)
 
     def closed_fingers(self, name: str, object_in_link: Pose) -> list[float]:
         """Finger positions whose pads just touch the object: its width along the closing axis."""
         body = self.world.scene.body(name)
         width = closing_width(body.shape, object_in_link.inverse() * self.world.tool)
-        return list(self.world.scene.robot.gripper.closed(width or 0.0))
+        return list(self.world.robot.gripper.closed(width or 0.0))
 
     def run(self):
         segments, rate = self.segments, self.rate
@@ -409,6 +419,12 @@ class _Run:
             out[self.position[name]] = value
         return tuple(out)
 
+    def advance(self, n, t, target, velocity, step):
+        """One step of the clock: the robot commanded, the world stepped, what happened noted."""
+        self.command(n, t, target, velocity)
+        self.tick(n)
+        self.after(n, t, target, step)
+
     def tracking_error(self) -> float:
         return 0.0
 
@@ -423,14 +439,15 @@ class _Physics(_Run):
                                     physicsClientId=cid)
         # The planner's collision groups keep resting objects from colliding with what they rest
         # on (it never asks); with gravity on they must, or everything sinks through the table.
+        robots = {arm.robot_id for arm in world.arms.values()}
         for bid in world.body_ids.values():
-            if bid == rid:
+            if bid in robots:
                 continue
             for link in range(-1, p.getNumJoints(bid, physicsClientId=cid)):
                 p.setCollisionFilterGroupMask(bid, link, OBSTACLE, ROBOT | OBSTACLE | HELD, physicsClientId=cid)
         self.arm = list(world.joint_indices)
         self.forces = [self._force(j) for j in self.arm]
-        force = grip_force if grip_force is not None else world.scene.robot.gripper.force
+        force = grip_force if grip_force is not None else world.robot.gripper.force
         self.finger_forces = [force or self._force(j) for j in self.fingers]
         self.finger_speeds = [world.joint_info_raw(j)[11] or DEFAULT_FINGER_SPEED for j in self.fingers]
         for link in self.fingers:
@@ -539,7 +556,7 @@ class _Physics(_Run):
         own = self.p.getDynamicsInfo(self.world.body_ids[name], -1, physicsClientId=self.cid)[1]
         return round(PAD_FRICTION * own, 3)
 
-    def advance(self, n, t, target, velocity, step):
+    def command(self, n, t, target, velocity):
         p, cid, rid = self.p, self.cid, self.rid
         p.setJointMotorControlArray(rid, self.arm, p.POSITION_CONTROL, targetPositions=list(target),
                                     targetVelocities=velocity, forces=self.forces, physicsClientId=cid)
@@ -553,7 +570,12 @@ class _Physics(_Run):
         if self.others:
             p.setJointMotorControlArray(rid, self.others, p.POSITION_CONTROL, targetPositions=self.others_at,
                                         physicsClientId=cid)
-        p.stepSimulation(physicsClientId=cid)
+
+    def tick(self, n):
+        self.p.stepSimulation(physicsClientId=self.cid)
+
+    def after(self, n, t, target, step):
+        p, cid, rid = self.p, self.cid, self.rid
         if self.grip is not None:
             self._check_slip(t, step)
         actual = self.world.conf()
@@ -591,16 +613,101 @@ class _Kinematic(_Run):
             self.holding = None
             self.finger_target = list(self.open)
 
-    def advance(self, n, t, target, velocity, step):
-        p, cid, rid = self.p, self.cid, self.rid
-        every = max(1, round(self.frame_period * self.rate))
-        if n % every:           # nothing moves but the arm: checking at the frame rate is enough
+    def _frame_step(self, n) -> bool:
+        """Nothing moves but the arms: setting and checking them at the frame rate is enough."""
+        return n % max(1, round(self.frame_period * self.rate)) == 0
+
+    def command(self, n, t, target, velocity):
+        if not self._frame_step(n):
             return
         for joint, value in zip(self.fingers, self.finger_target):
-            p.resetJointState(rid, joint, value, physicsClientId=cid)
+            self.p.resetJointState(self.rid, joint, value, physicsClientId=self.cid)
         self.world.set_conf(target)
-        p.performCollisionDetection(physicsClientId=cid)
-        self.contacts.check(t, step, lambda bid: p.getContactPoints(rid, bid, physicsClientId=cid), self.tolerance)
+
+    def tick(self, n):
+        if self._frame_step(n):
+            self.p.performCollisionDetection(physicsClientId=self.cid)
+
+    def after(self, n, t, target, step):
+        p, cid, rid = self.p, self.cid, self.rid
+        if self._frame_step(n):
+            self.contacts.check(t, step, lambda bid: p.getContactPoints(rid, bid, physicsClientId=cid), self.tolerance)
+
+
+class _Team:
+    """Several robots' runs (each a _Physics or _Kinematic on its robot's World, with that robot's
+    motions) on one clock: each tick every robot is commanded (the one whose motion is under way
+    along it, the others held where their last motion ended), the world is stepped once, and each
+    notes what happened. The objects' tracker is shared; each robot has its contacts."""
+
+    def __init__(self, runs: dict[str, _Run], world, segments):
+        self.runs, self.world, self.segments = runs, world, segments
+        first = next(iter(runs.values()))
+        self.rate, self.frame_period, self.settle, self.gui = first.rate, first.frame_period, first.settle, first.gui
+        self.tracker = _Tracker(world)
+        for r in runs.values():
+            r.tracker = self.tracker
+
+    def run(self):
+        end = (self.segments[-1].end_time if self.segments else 0.0) + self.settle
+        frames = self.span(0, math.ceil(end * self.rate - 1e-9))
+        events = self.tracker.finish() + [e for r in self.runs.values() for e in r.contacts.finish()]
+        return frames, events, max(r.tracking_error() for r in self.runs.values())
+
+    def span(self, first: int, last: int) -> list[Frame]:
+        segments, rate = self.segments, self.rate
+        every = max(1, round(self.frame_period * rate))
+        runs = self.runs
+        current: dict[str, Segment] = {}               # each robot's latest motion begun
+        previous = {name: r.world.conf() for name, r in runs.items()}
+        frames, k, entered = [], 0, -1
+        for n in range(first, last + 1):
+            t = n / rate
+            step = None
+            if segments:
+                k = _segment_at(segments, k, t)
+                while entered < k:
+                    entered += 1
+                    seg = segments[entered]
+                    name = self.world.arm_for(seg.trajectory).robot.name
+                    runs[name].enter(seg, t)
+                    current[name] = seg
+                step = segments[k].step if t <= segments[k].end_time + 1e-9 else None
+            targets = {}
+            for name, r in runs.items():
+                seg = current.get(name)
+                if seg is None:
+                    targets[name] = (r.rest_conf, [0.0] * len(r.world.joints))
+                    continue
+                local = seg.trajectory.times[0] + t - seg.start_time
+                target = r.conf(seg, seg.trajectory.at(local), previous[name])
+                ahead = r.conf(seg, seg.trajectory.at(local + 1.0 / rate), previous[name])
+                targets[name] = (target, [(b - a) * rate for a, b in zip(target, ahead)])
+            for name, r in runs.items():
+                r.command(n, t, *targets[name])
+            next(iter(runs.values())).tick(n)
+            for name, r in runs.items():
+                r.after(n, t, targets[name][0], step)
+                previous[name] = targets[name][0]
+            if n % every == 0:
+                frame = self.frame(t, step)
+                frames.append(frame)
+                self.tracker.check(t, step, frame.poses)
+            if self.gui:
+                time.sleep(max(0.0, 1.0 / rate))
+        return frames
+
+    def frame(self, t: float, step: int | None) -> Frame:
+        from ..record.robot import joint_prefix
+
+        joints, hands = {}, {}
+        for name, r in self.runs.items():
+            prefix = joint_prefix(r.world)
+            joints.update((prefix + j, v) for j, v in r.joint_state().items())
+            hands[name] = r.holding
+        poses = {n: self.world.pose(n) for n in self.world.movable}
+        held = next((h for h in hands.values() if h is not None), None)
+        return Frame(t, joints, poses, step, held, hands)
 
 
 class Session:
