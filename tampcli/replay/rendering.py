@@ -36,7 +36,7 @@ def fit_camera(world, width: int = WIDTH, height: int = HEIGHT, yaw: float = 70.
 
     p, cid = world.p, world.client
     floor = min([p.getAABB(world.body_ids[n], -1, physicsClientId=cid)[0][2] for n in world.movable]
-                + [world.scene.robot.base.position[2]]) - 0.1
+                + [r.base.position[2] for r in world.scene.robots]) - 0.1
     lo, hi = [math.inf] * 3, [-math.inf] * 3
     for bid in world.body_ids.values():
         for link in range(-1, p.getNumJoints(bid, physicsClientId=cid)):
@@ -90,10 +90,12 @@ def render_frames(scene: Scene, frames: Sequence[Frame], *, fps: float = FPS, wi
 
     if not frames:
         return []
+    from ..record.robot import joint_prefix
+
     with World(scene) as world:
-        p, cid, rid = world.p, world.client, world.robot_id
-        index = {p.getJointInfo(rid, j, physicsClientId=cid)[1].decode(): j
-                 for j in range(p.getNumJoints(rid, physicsClientId=cid))}
+        p, cid = world.p, world.client
+        index = {joint_prefix(arm) + p.getJointInfo(arm.robot_id, j, physicsClientId=cid)[1].decode(): (arm.robot_id, j)
+                 for arm in world.arms.values() for j in range(p.getNumJoints(arm.robot_id, physicsClientId=cid))}
         camera = fit_camera(world, width, height)
         images = []
         next_time = frames[0].time
@@ -103,7 +105,7 @@ def render_frames(scene: Scene, frames: Sequence[Frame], *, fps: float = FPS, wi
             next_time += 1.0 / fps
             for name, value in frame.joints.items():
                 if name in index:
-                    p.resetJointState(rid, index[name], value, physicsClientId=cid)
+                    p.resetJointState(*index[name], value, physicsClientId=cid)
             for name, pose in frame.poses.items():
                 world.set_pose(name, pose)
             _, _, rgba, _, _ = p.getCameraImage(width, height, camera.view, camera.projection,
