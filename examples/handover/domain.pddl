@@ -37,7 +37,12 @@
 
   (:action move-free
     :parameters (?a ?q1 ?t ?q2)
-    :precondition (and (free-motion ?a ?q1 ?t ?q2) (at-conf ?a ?q1) (hand-empty ?a) (can-move ?a) (not (other-away ?a)))
+    :precondition (and
+      (free-motion ?a ?q1 ?t ?q2)
+      (at-conf ?a ?q1)
+      (hand-empty ?a)
+      (can-move ?a)
+      (not (other-away ?a)))
     :effect (and
       (at-conf ?a ?q2)
       (not (at-conf ?a ?q1))
