@@ -6,7 +6,6 @@
     (arm ?a)
     (graspable ?o)
     (stackable ?o ?r)
-    (reaches ?a ?r)
     (pose ?o ?p)
     (grasp ?o ?g)
     (conf ?a ?q)
@@ -64,11 +63,9 @@
       (increase (total-cost) (distance ?a ?q1 ?q2))))
 
   (:action pick
-    :parameters (?a ?o ?p ?g ?q ?t ?r)
+    :parameters (?a ?o ?p ?g ?q ?t)
     :precondition (and
       (kin ?a ?o ?p ?g ?q ?t)
-      (supported ?o ?p ?r)
-      (reaches ?a ?r)
       (at-pose ?o ?p)
       (hand-empty ?a)
       (at-conf ?a ?q)
@@ -87,7 +84,6 @@
     :precondition (and
       (kin ?a ?o ?p ?g ?q ?t)
       (supported ?o ?p ?r)
-      (reaches ?a ?r)
       (at-grasp ?a ?o ?g)
       (at-conf ?a ?q)
       (not (unsafe-pose ?o ?p))
