@@ -17,6 +17,14 @@ configuration as `q0` and each movable object's scene pose as `p0-<object>`. Str
 `Pose`, `Grasp`, configurations (tuples of joint values, in `world.joint_names` order),
 `Trajectory` (a motion) and `Approach` (the pick/place motion, see approach.py).
 
+A scene of several robots (docs/scene-format.md) has one World, IK and planner per robot, and the
+streams that move an arm take the robot first: `inverse-kinematics ?a ?o ?p ?g`,
+`plan-free-motion ?a ?q1 ?q2` and `plan-holding-motion ?a ?q1 ?q2 ?o ?g` (planned around the other
+robots where `at-conf` fluents put them), `test-reachable ?a ?o ?p ?g`, `distance ?a ?q1 ?q2`;
+`test-cfree-traj-conf ?t ?b ?q` tests a motion against the robot ?b at ?q. `values()` gives each
+robot's start as `q0-<robot>`. What another robot holds is not seen by a motion stream (its
+`at-grasp` is not among the fluents): a domain keeps the other arms empty-handed where one moves.
+
 Every stream call builds its situation in the one world (objects where the fluents say, the
 rest parked away) and puts the world back when it returns, so calls do not leak into each other.
 """
@@ -145,12 +153,7 @@ class GeometricStreams:
 
     def _poses(self, fluents: Iterable[tuple] | None, held: str | None = None) -> dict[str, Pose]:
         """Where the fluents (AtPose o p facts, also spelled at-pose or at_pose) put the movable objects."""
-        out = {}
-        for fact in fluents or ():
-            if (len(fact) == 3 and str(fact[0]).lower().replace("-", "").replace("_", "") == "atpose"
-                    and fact[1] != held and isinstance(fact[2], Pose)):
-                out[str(fact[1]).lower()] = fact[2]
-        return out
+        return {str(f[1]).lower(): f[2] for f in _facts(fluents, "atpose") if f[1] != held and isinstance(f[2], Pose)}
 
     # ----------------------------------------------------------------------- samplers
 
@@ -252,12 +255,8 @@ class GeometricStreams:
 
     def _confs(self, fluents: Iterable[tuple] | None, arm: str) -> dict[str, Conf]:
         """Where the fluents (AtConf robot q facts) have the robots other than `arm`."""
-        out = {}
-        for fact in fluents or ():
-            if (len(fact) == 3 and str(fact[0]).lower().replace("-", "").replace("_", "") == "atconf"
-                    and str(fact[1]).lower() != arm and str(fact[1]).lower() in self.world.arms):
-                out[str(fact[1]).lower()] = tuple(fact[2])
-        return out
+        robots = set(self.world.arms) - {arm}
+        return {str(f[1]).lower(): tuple(f[2]) for f in _facts(fluents, "atconf") if str(f[1]).lower() in robots}
 
     def arm_inverse_kinematics(self, arm: str, obj: str, pose: Pose, grasp: Grasp, rng=None):
         """inverse-kinematics (arm o p g): the robot `arm`'s, the other robots where they start
@@ -404,6 +403,12 @@ class GeometricStreams:
         for name in eager:
             code[name] = _eager(code[name])
         return code
+
+
+def _facts(fluents: Iterable[tuple] | None, predicate: str) -> list[tuple]:
+    """The fluents (predicate, object, value) of a predicate spelled in any case, with or without
+    '-' or '_' (at-pose, AtPose, at_pose)."""
+    return [f for f in fluents or () if len(f) == 3 and str(f[0]).lower().replace("-", "").replace("_", "") == predicate]
 
 
 def _eager(test):
