@@ -119,7 +119,5 @@
 
   (:derived (away ?a) (exists (?q) (and (conf ?a ?q) (at-conf ?a ?q) (not (home ?a ?q)))))
 
-  (:derived (away ?a) (exists (?o ?g) (at-grasp ?a ?o ?g)))
-
   (:derived (other-away ?a) (exists (?b) (and (arm ?a) (arm ?b) (not (= ?a ?b)) (away ?b))))
 )

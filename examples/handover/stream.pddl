@@ -20,14 +20,14 @@
   (:stream plan-free-motion
     :inputs (?a ?q1 ?q2)
     :domain (and (conf ?a ?q1) (conf ?a ?q2))
-    :fluents (at-pose at-conf)
+    :fluents (at-pose at-conf at-grasp)
     :outputs (?t)
     :certified (free-motion ?a ?q1 ?t ?q2))
 
   (:stream plan-holding-motion
     :inputs (?a ?q1 ?q2 ?o ?g)
     :domain (and (conf ?a ?q1) (conf ?a ?q2) (grasp ?o ?g))
-    :fluents (at-pose at-conf)
+    :fluents (at-pose at-conf at-grasp)
     :outputs (?t)
     :certified (holding-motion ?a ?q1 ?t ?q2 ?o ?g))
 

@@ -20,10 +20,9 @@ configuration as `q0` and each movable object's scene pose as `p0-<object>`. Str
 A scene of several robots (docs/scene-format.md) has one World, IK and planner per robot, and the
 streams that move an arm take the robot first: `inverse-kinematics ?a ?o ?p ?g`,
 `plan-free-motion ?a ?q1 ?q2` and `plan-holding-motion ?a ?q1 ?q2 ?o ?g` (planned around the other
-robots where `at-conf` fluents put them), `test-reachable ?a ?o ?p ?g`, `distance ?a ?q1 ?q2`;
-`test-cfree-traj-conf ?t ?b ?q` tests a motion against the robot ?b at ?q. `values()` gives each
-robot's start as `q0-<robot>`. What another robot holds is not seen by a motion stream (its
-`at-grasp` is not among the fluents): a domain keeps the other arms empty-handed where one moves.
+robots where `at-conf ?b ?q` fluents put them, holding what `at-grasp ?b ?o ?g` fluents say),
+`test-reachable ?a ?o ?p ?g`, `distance ?a ?q1 ?q2`; `test-cfree-traj-conf ?t ?b ?q` tests a
+motion against the robot ?b at ?q. `values()` gives each robot's start as `q0-<robot>`.
 
 Every stream call builds its situation in the one world (objects where the fluents say, the
 rest parked away) and puts the world back when it returns, so calls do not leak into each other.
@@ -223,8 +222,8 @@ class GeometricStreams:
         return all(upright.first_tilt(self.world, t, res) is None
                    for holding in (False, True) for t in approach.executed(holding) if t.attachment is not None)
 
-    def _motion(self, q1: Conf, q2: Conf, poses: dict, attachment=None,
-                arms: dict[str, Conf] | None = None) -> Iterator[Trajectory | None]:
+    def _motion(self, q1: Conf, q2: Conf, poses: dict, attachment=None, arms: dict[str, Conf] | None = None,
+                holding: dict | None = None) -> Iterator[Trajectory | None]:
         """The planner's path, timed, and kept only if `tamp validate`'s walk of the timed motion
         (checks.first_collision's, done by `best_timing`) passes: the timing's samples are not the
         path's checked configurations. After such a graze the path is planned again at half the
@@ -232,7 +231,7 @@ class GeometricStreams:
         w = self.world
         path_resolution = self.settings.motion.resolution
         for _ in range(self.settings.motion_attempts):
-            with w.placed(poses=poses, attachment=attachment, park_others=True, arms=arms):
+            with w.placed(poses=poses, attachment=attachment, park_others=True, arms=arms, holding=holding):
                 path = self._planner.plan(q1, q2, path_resolution)
                 trajectory = None if path is None else self._planner.timed(path, attachment, walk_kept=True)
                 if path is not None and trajectory is None:
@@ -258,15 +257,25 @@ class GeometricStreams:
         robots = set(self.world.arms) - {arm}
         return {str(f[1]).lower(): tuple(f[2]) for f in _facts(fluents, "atconf") if str(f[1]).lower() in robots}
 
+    def _held(self, fluents: Iterable[tuple] | None, arm: str) -> dict:
+        """What the fluents (AtGrasp robot o g facts) have the robots other than `arm` hold."""
+        out = {}
+        for f in _facts(fluents, "atgrasp", 4):
+            name = str(f[1]).lower()
+            if name != arm and name in self.world.arms and isinstance(f[3], Grasp):
+                out[name] = self.world.arm(name).attachment_for(str(f[2]).lower(), f[3].tool_in_object, f[3].width)
+        return out
+
     def arm_inverse_kinematics(self, arm: str, obj: str, pose: Pose, grasp: Grasp, rng=None):
         """inverse-kinematics (arm o p g): the robot `arm`'s, the other robots where they start
         (test-cfree-traj-conf checks its approach against where they are)."""
         return self.arm(arm).inverse_kinematics(obj, pose, grasp, rng)
 
     def arm_free_motion(self, arm: str, q1: Conf, q2: Conf, fluents=()) -> Iterator[Trajectory | None]:
-        """plan-free-motion (arm q1 q2): around the objects and the other robots where the
-        fluents (at-pose, at-conf) put them."""
-        return self.arm(arm)._motion(tuple(q1), tuple(q2), self._poses(fluents), arms=self._confs(fluents, arm))
+        """plan-free-motion (arm q1 q2): around the objects and the other robots (and what they
+        hold) where the fluents (at-pose, at-conf, at-grasp) put them."""
+        return self.arm(arm)._motion(tuple(q1), tuple(q2), self._poses(fluents), arms=self._confs(fluents, arm),
+                                     holding=self._held(fluents, arm))
 
     def arm_holding_motion(self, arm: str, q1: Conf, q2: Conf, obj: str, grasp: Grasp,
                            fluents=()) -> Iterator[Trajectory | None]:
@@ -274,7 +283,7 @@ class GeometricStreams:
         streams = self.arm(arm)
         attachment = streams.world.attachment_for(obj, grasp.tool_in_object, grasp.width)
         return streams._motion(tuple(q1), tuple(q2), self._poses(fluents, held=obj), attachment,
-                               arms=self._confs(fluents, arm))
+                               arms=self._confs(fluents, arm), holding=self._held(fluents, arm))
 
     def arm_reachable(self, arm: str, obj: str, pose: Pose, grasp: Grasp, rng=None) -> bool:
         """test-reachable (arm o p g)."""
@@ -405,10 +414,11 @@ class GeometricStreams:
         return code
 
 
-def _facts(fluents: Iterable[tuple] | None, predicate: str) -> list[tuple]:
-    """The fluents (predicate, object, value) of a predicate spelled in any case, with or without
+def _facts(fluents: Iterable[tuple] | None, predicate: str, length: int = 3) -> list[tuple]:
+    """The fluents (predicate, argument, ...) of a predicate spelled in any case, with or without
     '-' or '_' (at-pose, AtPose, at_pose)."""
-    return [f for f in fluents or () if len(f) == 3 and str(f[0]).lower().replace("-", "").replace("_", "") == predicate]
+    return [f for f in fluents or ()
+            if len(f) == length and str(f[0]).lower().replace("-", "").replace("_", "") == predicate]
 
 
 def _eager(test):

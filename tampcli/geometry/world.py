@@ -91,7 +91,8 @@ class Snapshot:
     conf: Conf
     poses: tuple[tuple[str, Pose], ...]
     attachment: Attachment | None
-    others: tuple[tuple[str, Conf], ...] = ()     # the other robots' configurations
+    # the other robots': (name, configuration, what the hand holds)
+    others: tuple[tuple[str, Conf, Attachment | None], ...] = ()
 
 
 class World:
@@ -394,7 +395,7 @@ class World:
     # ----------------------------------------------------------------------- save and restore
 
     def snapshot(self) -> Snapshot:
-        others = tuple((a.robot.name, a.conf()) for a in self.others) if len(self.arms) > 1 else ()
+        others = tuple((a.robot.name, a.conf(), a.attachment) for a in self.others) if len(self.arms) > 1 else ()
         return Snapshot(self.conf(), tuple((n, self.pose(n)) for n in self.movable), self.attachment, others)
 
     def restore(self, snap: Snapshot):
@@ -404,8 +405,13 @@ class World:
             self.set_pose(name, pose)
         if snap.attachment is not None and self.attachment is None:
             self._hold(snap.attachment)
-        for name, conf in snap.others:
-            self.arms[name].set_conf(conf)
+        for name, conf, attachment in snap.others:
+            arm = self.arms[name]
+            if arm.attachment != attachment:
+                arm.detach()
+                if attachment is not None:
+                    arm._hold(attachment)
+            arm.set_conf(conf)
         self.set_conf(snap.conf)
 
     @contextmanager
@@ -420,9 +426,11 @@ class World:
     @contextmanager
     def placed(self, poses: dict[str, Pose] | None = None, attachment: Attachment | None = None,
                conf: Sequence[float] | None = None, park_others: bool = False,
-               arms: dict[str, Sequence[float]] | None = None) -> Iterator[World]:
+               arms: dict[str, Sequence[float]] | None = None,
+               holding: dict[str, Attachment] | None = None) -> Iterator[World]:
         """The world with these objects at these poses (and this object held), restored afterwards;
-        `arms`: other robots at these configurations (what they hold moves with them).
+        `arms`: other robots at these configurations, `holding`: other robots holding these
+        (what a robot holds moves with it).
 
         With `park_others`, every movable object neither listed nor held is moved far away, out of
         every query: a stream that is told where the obstacles are ignores the rest."""
@@ -431,6 +439,8 @@ class World:
             self.detach()
             for name, pose in poses.items():
                 self.set_pose(name, pose)
+            for name, held in (holding or {}).items():
+                self.arm(name).attach(held)
             for name, q in (arms or {}).items():
                 self.arm(name).set_conf(q)
             if park_others:

@@ -152,3 +152,38 @@ def test_the_streams_take_the_arm_first_and_plan_around_the_other_robot():
         assert not any(blocked)
     finally:
         g.close()
+
+
+def test_another_robots_load_moves_with_it_and_is_put_back(arms):
+    from tampcli.geometry.grasps import box_grasps
+
+    left, right = arms.arm("left"), arms.arm("right")
+    start = arms.pose("box")
+    grasp = next(g for g in box_grasps("box", arms.scene.body("box").shape, right.robot.gripper) if g.kind == "top")
+    held = right.attachment_for("box", grasp.tool_in_object, grasp.width)
+    q = reaching(right, 0.7)
+    with left.placed(arms={"right": q}, holding={"right": held}, park_others=True):
+        assert right.attachment == held                   # held, so not parked with the free objects
+        hangs = right.link_pose(right.ee_link) * held.object_in_link
+        assert arms.pose("box").distance(hangs)[0] < 1e-6
+        # the left hand where the right one holds the box: it meets the box too, an obstacle there
+        contacts = left.checker.contacts(reaching(left, 0.7, z=0.95 - 0.03))
+        assert any("box" in (c.a, c.b) for c in contacts), contacts
+    assert right.attachment is None and right.conf() == pytest.approx(right.start_conf)
+    assert arms.pose("box").distance(start)[0] < 1e-9
+
+
+def test_the_motion_streams_read_the_other_robots_from_the_fluents():
+    from tampcli.geometry.grasps import Grasp
+    from tampcli.geometry.streams import GeometricStreams
+
+    g = GeometricStreams.from_file(HANDOVER)
+    try:
+        grasp = next(iter(g.sample_grasp("box")))
+        fluents = [("at-conf", "left", (0.0,) * 7), ("AtConf", "right", (0.1,) * 7),
+                   ("at-grasp", "right", "box", grasp), ("at-pose", "box", None)]
+        assert g._confs(fluents, "left") == {"right": (0.1,) * 7}
+        assert set(g._held(fluents, "left")) == {"right"} and g._held(fluents, "right") == {}
+        assert g._held(fluents, "left")["right"].body == "box" and isinstance(grasp, Grasp)
+    finally:
+        g.close()
