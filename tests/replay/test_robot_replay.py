@@ -6,10 +6,11 @@ GIF89a describes it, PNG's chunks and zlib stream), not against the encoders' ow
 from __future__ import annotations
 
 import json
-import re
 import random
 import re
 import struct
+import subprocess
+import sys
 import zlib
 from dataclasses import replace
 from pathlib import Path
@@ -19,7 +20,6 @@ import pytest
 pytest.importorskip("pybullet", reason="robot replays need pybullet: pip install 'tamp[robot]'")
 np = pytest.importorskip("numpy", reason="rendering needs numpy: pip install 'tamp[robot]'")
 
-from click.testing import CliRunner
 from cli_support import tamp
 
 from tampcli import exitcodes
@@ -211,12 +211,14 @@ def test_png_writer_and_frame_folders(tmp_path):
 
 @pytest.fixture(scope="module")
 def kitchen_run(tmp_path_factory) -> Path:
-    from tampcli.cli import cli
-
+    # in a process of its own: OMPL's seed takes effect once a process, so a plan made after other
+    # plans in this one would have other motions than `tamp plan --seed 0` gives (and one of those
+    # lets the cup slip 1 cm under friction)
     path = tmp_path_factory.mktemp("kitchen") / "run.mcap"
-    result = CliRunner().invoke(cli, ["plan", str(KITCHEN / "domain.pddl"), str(KITCHEN / "problem.pddl"),
-                                      "--algorithm", "focused", "-q", "-o", str(path)], catch_exceptions=False)
-    assert result.exit_code == 0, result.output
+    done = subprocess.run([sys.executable, "-m", "tampcli", "plan", str(KITCHEN / "domain.pddl"),
+                           str(KITCHEN / "problem.pddl"), "--algorithm", "focused", "--seed", "0", "-q", "-o", str(path)],
+                          capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
     return path
 
 
