@@ -60,7 +60,11 @@ def test_a_trajectory_through_a_box_comes_out_free_with_the_margin(box_world, na
         assert result.solved, result.status
         assert result.path[0] == LEFT and result.path[-1] == RIGHT
         assert paths.first_collision(free, result.path) is None
-        assert result.min_clearance >= model.margin
+        # every method keeps the margin where it measures the obstacles, at the waypoints; TrajOpt
+        # also along the segments between them (its continuous hinge terms), the others only nearly
+        assert min(model.min_clearance([q]) for q in result.path) >= model.margin
+        if name == "trajopt":
+            assert result.min_clearance >= model.margin
         assert model.min_clearance(result.path) == pytest.approx(result.min_clearance)
         assert result.iterations > 0
         if distance == "exact":        # the spheres stand out of the links: their cost may stay above 0

@@ -153,13 +153,15 @@ class CostModel:
         return self.A @ x + self.b
 
     def smoothness_per_waypoint(self, x: np.ndarray) -> np.ndarray:
-        """Each waypoint's squared acceleration and its outgoing squared velocity (STOMP's state cost)."""
-        q = self.full(x)
+        """Each waypoint's squared acceleration and its outgoing squared velocity (STOMP's state
+        cost): x (..., N, d) gives (..., N)."""
+        ends = np.broadcast_to(self._ends.reshape(2, *[1] * (x.ndim - 1), self.dof), (2, *x.shape[:-2], 1, self.dof))
+        q = np.concatenate([ends[0], x, ends[1]], axis=-2)
         steps = self.n + 1
-        acc = (q[:-2] - 2 * q[1:-1] + q[2:]) * steps ** 2
-        vel = (q[2:] - q[1:-1]) * steps
+        acc = (q[..., :-2, :] - 2 * q[..., 1:-1, :] + q[..., 2:, :]) * steps ** 2
+        vel = (q[..., 2:, :] - q[..., 1:-1, :]) * steps
         w = self.weights
-        return (w.acceleration * np.sum(acc * acc, axis=1) + w.velocity * np.sum(vel * vel, axis=1)) / steps
+        return (w.acceleration * np.sum(acc * acc, axis=-1) + w.velocity * np.sum(vel * vel, axis=-1)) / steps
 
     # ----------------------------------------------------------------------- joint limits
 
@@ -201,6 +203,7 @@ class CostModel:
         self._near: dict = {}          # slot -> the (link, body) pairs its last full query found near
         self.distance = "exact"
         self._spheres = None
+        self._verdict = None           # (the last path checked, as bytes; the checker's verdict)
 
     def use_distance(self, kind: str):
         """Measure the optimisers' obstacle costs exactly (pybullet's closest points) or on the
@@ -387,7 +390,16 @@ class CostModel:
         return {"smoothness": self.smoothness(x), "obstacle": obstacle, "limits": self.limits(x)[0]}
 
     def collision_free(self, x: np.ndarray) -> bool:
-        """The checker's verdict on the whole path; a self-collision it finds is measured from now on."""
+        """The checker's verdict on the whole path; a self-collision it finds is measured from now on.
+        The last verdict is kept: an optimiser's own final check and solve()'s ask of the same path."""
+        key = x.tobytes()
+        if self._verdict is not None and self._verdict[0] == key:
+            return self._verdict[1]
+        free = self._collision_free(x)
+        self._verdict = (key, free)
+        return free
+
+    def _collision_free(self, x: np.ndarray) -> bool:
         q = paths.first_collision(self.free, self.as_path(x), self.resolution)
         if q is None:
             return True

@@ -7,7 +7,11 @@ iteration. Every rollout is scored per waypoint (its obstacle cost, its local sq
 and acceleration, its joint-limit excursion); at each waypoint the rollouts are weighted by
 exp(-h * normalised cost) and their noise averaged with those weights. The update is that
 average smoothed by M (A^-1 with each column scaled to peak at 1/N). The best trajectory seen
-is kept. The noise comes from a numpy generator seeded with `seed`: one seed, one result.
+is kept, and an update that does not replace it is dropped: the next rollouts start from the
+best again (elitism), so a bad draw costs one iteration instead of leading the search away
+from the best, which is what left most smoothed paths within 1 cm of an obstacle
+(docs/performance.md). The noise comes from a numpy generator seeded with `seed`: one seed,
+one result.
 """
 from __future__ import annotations
 
@@ -23,11 +27,11 @@ from .base import Optimiser
 @dataclass(frozen=True, slots=True)
 class StompSettings:
     iterations: int = 80           # updates at most
-    rollouts: int = 12             # noisy trajectories per update
-    noise: float = 0.25            # rad: the largest standard deviation of a waypoint's noise
+    rollouts: int = 8              # noisy trajectories per update
+    noise: float = 0.35            # rad: the largest standard deviation of a waypoint's noise
     decay: float = 0.96            # the noise shrinks by this factor per iteration
     sensitivity: float = 10.0      # h: how sharply low-cost rollouts win
-    patience: int = 10             # iterations without a better free trajectory before it stops
+    patience: int = 5              # iterations without a better free trajectory before it stops
     control: float = 0.1           # the fraction of the way to the smoothness optimum per update
     clearance_budget: float = 0.05  # how much more obstacle cost a free best may take for smoothness
     seed: int = 0
@@ -58,13 +62,13 @@ class STOMP(Optimiser):
             if time.perf_counter() > deadline:
                 return best, iteration - 1, "time limit"
             sigma = scale * s.decay ** iteration
-            noise = [chol @ rng.standard_normal(theta.shape) * sigma for _ in range(s.rollouts)]
+            noise = chol @ rng.standard_normal((s.rollouts, *theta.shape)) * sigma             # (K, N, d)
             # smoothing a free path, the rollouts ask only the pairs near theta (costs.py)
-            costs = self._per_waypoint(m.clip(theta + np.array(noise)), not started_free)   # (K, N)
+            costs = self._per_waypoint(m.clip(theta + noise), not started_free)   # (K, N)
             low, high = costs.min(axis=0), costs.max(axis=0)
             weights = np.exp(-s.sensitivity * (costs - low) / np.maximum(high - low, 1e-12))
             weights /= weights.sum(axis=0)
-            delta = np.einsum("kn,knd->nd", weights, np.array(noise))
+            delta = np.einsum("kn,knd->nd", weights, noise)
             if started_free:
                 # the control cost is a known quadratic: its share of the update is taken exactly,
                 # a `control` fraction of the way to its minimum, rather than estimated from the
@@ -83,6 +87,7 @@ class STOMP(Optimiser):
                     best, best_cost, best_free, best_obstacle, stale = theta, cost, free, obstacle, 0
                     continue
             stale += 1
+            theta = best               # the update did not improve: the next rollouts start from the best
             if best_free and stale >= s.patience:
                 return best, iteration, "converged"
         return best, s.iterations, "iteration budget spent"
@@ -97,5 +102,5 @@ class STOMP(Optimiser):
         m = self.model
         over = np.maximum(rollouts - m.upper, 0.0) + np.maximum(m.lower - rollouts, 0.0)
         return (m.weights.obstacle * m.obstacle_per_waypoint(rollouts, refresh)
-                + np.array([m.smoothness_per_waypoint(x) for x in rollouts])
+                + m.smoothness_per_waypoint(rollouts)
                 + m.weights.limits * np.sum(over * over, axis=-1))
