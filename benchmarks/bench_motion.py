@@ -12,8 +12,8 @@ Queries:
 
 Methods, on every query: RRTConnect with shortcutting (the default planner); CHOMP, STOMP and
 TrajOpt from the straight segment; the three as smoothers of that same RRTConnect path (their
-time is RRTConnect's plus theirs; a smoother that cannot free its result keeps the sampled path,
-which still counts as solved but not smoothed). Times are this process's CPU time (the machine's
+time is RRTConnect's plus theirs, and the ratios also give theirs alone, "own time"; a smoother
+that cannot free its result keeps the sampled path, which still counts as solved but not smoothed). Times are this process's CPU time (the machine's
 cores are shared), the optimisers' without the reported figures they compute after solving.
 
 Figures per method and query set: success rate, planning time (median, p95), joint-space path
@@ -175,7 +175,7 @@ def measure(world, query: Query, time_limit: float, seed: int) -> dict[str, dict
                 if result.solved:
                     smoothed, changed = result.path, True
         out[f"rrtconnect+{name}"] = {"solved": sampled is not None, "seconds": seconds, "path": smoothed,
-                                     "smoothed": changed}
+                                     "smoothed": changed, "own": seconds - rrt_seconds}
     add_figures(world, query, out)
     return out
 
@@ -270,7 +270,8 @@ def summarise(rows: list[dict]) -> dict:
             "clear_ok": sum(r["clear_ok"] for r in solved) / len(solved) if solved else float("nan"),
             "duration": med("duration"), "trapezoid": med("trapezoid"), "toppra": med("toppra"),
             "toppra_kept": sum(r["timing"] == "toppra" for r in solved) / len(solved) if solved else float("nan"),
-            "smoothed": (sum(r.get("smoothed", False) for r in solved) / len(solved)) if solved else float("nan")}
+            "smoothed": (sum(r.get("smoothed", False) for r in solved) / len(solved)) if solved else float("nan"),
+            "own": statistics.median(r["own"] for r in rows) if rows and "own" in rows[0] else float("nan")}
 
 
 def main(argv=None) -> int:
@@ -341,7 +342,7 @@ def main(argv=None) -> int:
             s = by[(group, method)]
             print(f"  {group:9s} {method:20s} acc {base['ssa'] / s['ssa'] if s['ssa'] else float('inf'):7.1f}x  "
                   f"time {s['time_median'] / base['time_median']:6.2f}x  duration {s['duration'] / base['duration']:5.2f}x"
-                  f"  smoothed {s['smoothed']:.0%}" if "+" in method else
+                  f"  smoothed {s['smoothed']:.0%}  own time med {s['own']:.3f} s" if "+" in method else
                   f"  {group:9s} {method:20s} acc {base['ssa'] / s['ssa'] if s['ssa'] else float('inf'):7.1f}x  "
                   f"time {s['time_median'] / base['time_median']:6.2f}x  duration {s['duration'] / base['duration']:5.2f}x")
     print("\ntargets (issue 22):")
