@@ -135,7 +135,7 @@ class MotionSettings:
     resolution: float = paths.DEFAULT_RESOLUTION   # rad between checked configurations
     time_limit: float = 2.0                         # seconds per query
     simplify: bool = True                           # shortcut the solution (paths.shortcut, _cut_corners)
-    corner_cuts: int = 40                           # random shortcuts tried inside the segments
+    corner_cuts: int = 15                           # random shortcuts tried inside the segments
     optimize: bool = False                          # let optimizing planners use the whole time limit
     smooth: str | None = None                       # an optimiser (optimise/) refining the planner's path
     waypoints: int = 32                             # an optimised trajectory's free configurations
