@@ -10,8 +10,12 @@ step. So each such subtask `(t ?a ?f)`, with `?f` its own parameters, becomes a 
     (@choose:METHOD:ID ?a)  with one method  (@choose:METHOD:ID ?a ?f) -> (t ?a ?f)
 
 and the method loses `?f`: the product of the choices becomes their sum, each made when the
-planner reaches that subtask. Plans do not change: the decomposition tree splices the choice
-tasks out (tampcli/htn/decomposition.py), so it names only the domain's own methods.
+planner reaches that subtask. A parameter the method's precondition names only in static
+literals (no action changes their predicate, so they are as true later as now) over that
+subtask's arguments still counts as the subtask's own: those literals go with it into the choice
+method's precondition (childsnack's `(no_gluten_bread ?b)` for `(make_sandwich_no_gluten ?s ?b ?c)`).
+Plans do not change: the decomposition tree splices the choice tasks out
+(tampcli/htn/decomposition.py), so it names only the domain's own methods.
 """
 from __future__ import annotations
 
@@ -26,7 +30,8 @@ from ..lang.hddl_model import (
     TaskDef,
     TaskNetwork,
 )
-from ..lang.model import Loc, TypedName, is_variable
+from ..lang.model import TRUE, And, Atom, Loc, Not, TypedName, is_variable
+from ..lang.stream_checks import changed_predicates
 
 CHOICE = "@choose:"   # prefix of the choice tasks and their methods
 
@@ -51,49 +56,92 @@ def _variables(x, out: set[str]) -> set[str]:
     return out
 
 
-def _split_network(owner: str, params: tuple[TypedName, ...], fixed: set[str], net: TaskNetwork):
-    """(kept parameters, new network, [(TaskDef, Method)] of the choice tasks) for one network;
-    `fixed` are the variables used outside the network's subtasks (task arguments, precondition)."""
+def _conjuncts(f) -> list:
+    if isinstance(f, And):
+        return [c for part in f.parts for c in _conjuncts(part)]
+    return [f]
+
+
+def _static_literal(f, changed: frozenset[str]) -> bool:
+    atom = f.formula if isinstance(f, Not) else f
+    return isinstance(atom, Atom) and atom.predicate not in changed
+
+
+def _split_network(owner: str, params: tuple[TypedName, ...], fixed: set[str], net: TaskNetwork, movable=()):
+    """(kept parameters, new network, [(TaskDef, Method)] of the choice tasks, precondition
+    conjuncts moved into them) for one network; `fixed` are the variables used outside the
+    network's subtasks (task arguments, precondition), `movable` the static precondition literals
+    whose variables are not counted in `fixed`."""
     used_outside = set(fixed)
     _variables(net.constraints, used_outside)
     used_outside.update(tc.variable for tc in net.type_constraints)
     occurrences: dict[str, int] = {}
+    home: dict[str, set[str]] = {}          # own candidate -> the variables of its subtask
     for s in net.subtasks:
-        for v in {a for a in s.args if is_variable(a)}:
+        args = {a for a in s.args if is_variable(a)}
+        for v in args:
             occurrences[v] = occurrences.get(v, 0) + 1
+            home[v] = args
     typed = {p.name: p for p in params}
     own = {v for v, n in occurrences.items() if n == 1 and v not in used_outside and v in typed}
+    for s in net.subtasks:                  # a subtask with a variable that is no parameter stays
+        if any(is_variable(a) and a not in typed for a in s.args):
+            own -= set(s.args)
+    literal_vars = [_variables(c, set()) for c in movable]
+    changed = True
+    while changed:                          # a literal reaching beyond its subtask pins its variables
+        changed = False
+        for vs in literal_vars:
+            mine = vs & own
+            if mine and not all(vs <= home[v] for v in mine):
+                own -= mine
+                changed = True
+    kept_literals = [c for c, vs in zip(movable, literal_vars) if not vs & own]
     if not own:
-        return params, net, []
+        return params, net, [], ()
     subtasks, choices, moved = [], [], set()
     for s in net.subtasks:
         mine = [a for a in dict.fromkeys(s.args) if a in own]
-        if not mine or any(is_variable(a) and a not in typed for a in s.args):
+        if not mine:
             subtasks.append(s)
             continue
         name = f"{CHOICE}{owner}:{s.id}"
         kept = [a for a in dict.fromkeys(s.args) if is_variable(a) and a not in own]
         task = TaskDef(name, tuple(typed[a] for a in kept))
+        literals = [c for c, vs in zip(movable, literal_vars) if vs & set(mine)]
         method = Method(name, tuple(typed[a] for a in kept + mine), name, tuple(kept),
+                        precondition=literals[0] if len(literals) == 1 else And(tuple(literals)),
                         network=TaskNetwork((Subtask("s", s.task, s.args, named=False),), ordered=True))
         choices.append((task, method))
         subtasks.append(Subtask(s.id, name, tuple(kept), s.named, s.loc))
         moved.update(mine)
-    return tuple(p for p in params if p.name not in moved), replace(net, subtasks=tuple(subtasks)), choices
+    return (tuple(p for p in params if p.name not in moved), replace(net, subtasks=tuple(subtasks)), choices,
+            tuple(kept_literals))
 
 
 def split_choices(domain: HtnDomain, problem: HtnProblem) -> tuple[HtnDomain, HtnProblem]:
     """The domain and problem with each subtask's own parameters moved into a choice task."""
     tasks, methods = list(domain.tasks), []
+    changed = changed_predicates(domain) | {a.predicate for a in domain.axioms}
     for m in domain.methods:
-        fixed = _variables(m.precondition, {a for a in m.task_args if is_variable(a)})
-        params, net, choices = _split_network(m.name, m.params, fixed, m.network)
-        methods.append(replace(m, params=params, network=net) if choices else m)
+        fixed = {a for a in m.task_args if is_variable(a)}
+        movable, rest = [], []
+        for c in _conjuncts(m.precondition):
+            (movable if _static_literal(c, changed) else rest).append(c)
+        _variables(rest, fixed)
+        params, net, choices, kept_literals = _split_network(m.name, m.params, fixed, m.network, movable)
+        if choices:
+            staying = {id(c) for c in (*rest, *kept_literals)}
+            conjuncts = [c for c in _conjuncts(m.precondition) if id(c) in staying]
+            precondition = conjuncts[0] if len(conjuncts) == 1 else And(tuple(conjuncts)) if conjuncts else TRUE
+            methods.append(replace(m, params=params, network=net, precondition=precondition))
+        else:
+            methods.append(m)
         for task, method in choices:
             tasks.append(task)
             methods.append(method)
     if problem.htn is not None:
-        params, net, choices = _split_network("@root", problem.htn_params, set(), problem.htn)
+        params, net, choices, _ = _split_network("@root", problem.htn_params, set(), problem.htn)
         if choices:
             problem = replace(problem, htn=net, htn_params=params)
             for task, method in choices:

@@ -80,3 +80,31 @@ def test_plans_are_valid_with_and_without_choice_tasks(files):
     for split in (True, False):
         outcome = plan_task(ground_htn(domain, problem, split=split), "auto", 30)
         assert verify_htn_plan(domain, problem, read_plan(write_plan(outcome.decomposition), "p")).valid
+
+
+def _with_precondition(precondition: str):
+    method = "(:method m :parameters (?x - item ?c - colour ?m - machine) :task (finish ?x)"
+    return parse(DOMAIN.replace(method, f"{method} :precondition {precondition}"), "d.hddl"), parse(PROBLEM, "p.hddl")
+
+
+def test_static_literals_go_with_their_parameter_into_the_choice():
+    domain, problem = _with_precondition("(and (likes ?c) (free ?m))")   # no action changes likes or free
+    split_domain, _ = split_choices(domain, problem)
+    m = next(x for x in split_domain.methods if x.name == "m")
+    assert [p.name for p in m.params] == ["?x"] and m.precondition.parts == ()
+    chosen = {x.name: str(x.precondition) for x in split_domain.methods if x.name.startswith("@choose:m:")}
+    assert "likes" in repr(chosen["@choose:m:@1"]) and "free" in repr(chosen["@choose:m:@2"])
+    htn = ground_htn(domain, problem)
+    count = lambda name: sum(htn.methods[k].name == name for ks in htn.methods_of for k in ks)  # noqa: E731
+    # one method per item; the choices only over the liked colours and the free machines
+    assert count("m") == 2 and count("@choose:m:@1") == 2 * 2 and count("@choose:m:@2") == 2 * 2
+    outcome = plan_task(htn, "auto", 30)
+    assert verify_htn_plan(domain, problem, read_plan(write_plan(outcome.decomposition), "p")).valid
+
+
+def test_a_literal_an_action_changes_keeps_its_parameter_with_the_method():
+    domain, problem = _with_precondition("(and (likes ?c) (not (painted ?x ?c)))")   # paint adds painted
+    split_domain, _ = split_choices(domain, problem)
+    m = next(x for x in split_domain.methods if x.name == "m")
+    assert [p.name for p in m.params] == ["?x", "?c"]
+    assert "likes" in repr(m.precondition) and "painted" in repr(m.precondition)
