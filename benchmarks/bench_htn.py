@@ -8,29 +8,46 @@ the total-order and partial-order (*-po) tracks against the targets (all of the 
 (`pip install up-aries`; benchmark-only) is run on the same problems with the same limit, and
 the ratio of times on the problems both solve is printed.
 
+With --race, the total-order problems are raced against Lilotane (a SAT-based total-order HTN
+planner, IPC 2020 runner-up; github.com/domschrei/lilotane, built by hand beside the project, see
+docs/performance.md) instead: both run as commands (`tamp plan`, `lilotane`) under the same limit,
+wall clock, and both plans are judged by the IPC 2020 verifier (pandaPIparser -v). Skipped with a
+message when either binary is absent. --folder takes another tree of HTN domains (the IPC 2020
+domains repository's total-order/ folder, for example).
+
     python benchmarks/bench_htn.py [--limit 60] [--planner auto] [--domains transport pcp-po]
                                    [--peer] [--peer-problems 2] [--check-only] [--no-split]
+    python benchmarks/bench_htn.py --race [--limit 30] [--lilotane PATH] [--verifier PATH] [--folder DIR]
 """
 from __future__ import annotations
 
 import argparse
 import math
 import multiprocessing as mp
+import os
+import resource
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "benchmarks"))
+from check_htn_verifier import verify  # noqa: E402
+
 SHARED = ROOT.parent / "shared" / "benchmarks" / "htn"
+LILOTANE = Path(os.environ.get("TAMP_LILOTANE", "/work/peers/lilotane/build/lilotane"))
+VERIFIER = Path(os.environ.get("TAMP_HTN_VERIFIER", "/work/peers/pandaPIparser/pandaPIparser"))
 TARGET_TO, TARGET_PO = 1.0, 0.8
 GRACE_S = 15.0   # beyond the limit before a child process is killed (parse and ground are inside the limit)
 
 
-def problems(domains=None):
+def problems(domains=None, folder=SHARED):
     """(domain folder, domain file, problem file) for every problem, smallest first."""
-    for ddir in sorted(p for p in SHARED.iterdir() if p.is_dir()):
+    for ddir in sorted(p for p in folder.iterdir() if p.is_dir()):
         if domains and ddir.name not in domains:
             continue
         for prob in sorted(ddir.glob("*.hddl")):
@@ -99,6 +116,90 @@ def run_child(target, args, limit, **kwargs) -> dict:
     if out.empty():
         return {"status": f"crashed (exit {proc.exitcode})", "time": time.perf_counter() - start}
     return out.get()
+
+
+def _children_cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def _timed_command(command, limit, plan_file: Path, extract=None) -> dict:
+    """Run one planner command with a wall-clock limit; the plan goes to plan_file. "cpu" is the
+    command's user + system time (what counts on a shared machine)."""
+    start, cpu = time.perf_counter(), _children_cpu()
+    try:
+        run = subprocess.run(command, capture_output=True, text=True, timeout=limit)
+    except subprocess.TimeoutExpired:
+        return {"status": "timeout", "time": time.perf_counter() - start, "cpu": _children_cpu() - cpu}
+    result = {"time": time.perf_counter() - start, "cpu": _children_cpu() - cpu}
+    if extract is not None:
+        extract(run.stdout, plan_file)
+    if not plan_file.exists() or not plan_file.read_text().strip():
+        return {**result, "status": f"no plan (exit {run.returncode})"}
+    return {**result, "status": "solved"}
+
+
+def _lilotane_plan(stdout: str, plan_file: Path) -> None:
+    """Lilotane prints its plan between the lines '==>' and '<=='."""
+    lines = stdout.splitlines()
+    if "==>" in lines and "<==" in lines:
+        plan_file.write_text("\n".join(lines[lines.index("==>"):lines.index("<==") + 1]) + "\n")
+
+
+def race_lilotane(selected, limit, planner, lilotane: Path, verifier: Path) -> None:
+    """tamp plan against Lilotane on the total-order problems, same limit, both plans verified."""
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, dom, prob in selected:
+            if is_po(name):
+                continue
+            row = {"domain": name, "problem": prob.stem}
+            commands = {
+                "tamp": ([sys.executable, "-m", "tampcli", "plan", str(dom), str(prob), "-q", "--planner", planner,
+                          "--time-limit", str(limit)], None),
+                "lilotane": ([str(lilotane), str(dom), str(prob), "-v=0", "-co=0"], _lilotane_plan),
+            }
+            for who, (command, extract) in commands.items():
+                plan_file = Path(tmp) / f"{who}.plan"
+                plan_file.unlink(missing_ok=True)
+                if who == "tamp":
+                    command = [*command, "--plan-file", str(plan_file)]
+                result = _timed_command(command, limit + (GRACE_S if who == "tamp" else 0), plan_file, extract)
+                if result["status"] == "solved" and result["time"] > limit:
+                    result["status"] = "timeout"
+                if result["status"] == "solved":
+                    result["valid"], result["why"] = verify(str(verifier), dom, prob, plan_file)
+                    if not result["valid"]:
+                        result["status"] = "rejected"
+                row[who] = result
+            print(f"{name}/{prob.stem}: " + "  ".join(
+                f"{who} {row[who]['status']} {row[who]['time']:.2f}s (cpu {row[who]['cpu']:.2f}s)"
+                for who in ("tamp", "lilotane")), flush=True)
+            rows.append(row)
+    summarise_race(rows, limit)
+
+
+def summarise_race(rows, limit) -> None:
+    print(f"\n{'domain':24} {'tamp':>7} {'lilotane':>9} {'both':>5} {'tamp cpu s':>11} {'lilo cpu s':>11} "
+          f"{'ratio':>6} {'wall':>6}")
+    by_domain: dict[str, list] = {}
+    for r in rows:
+        by_domain.setdefault(r["domain"], []).append(r)
+    for domain, items in [*by_domain.items(), ("all", rows)]:
+        both = [r for r in items if r["tamp"]["status"] == r["lilotane"]["status"] == "solved"]
+        solved = {who: sum(1 for r in items if r[who]["status"] == "solved") for who in ("tamp", "lilotane")}
+        ratio = {key: [r["tamp"][key] / max(r["lilotane"][key], 1e-2) for r in both] for key in ("cpu", "time")}
+        med = {who: statistics.median(r[who]["cpu"] for r in both) if both else None for who in ("tamp", "lilotane")}
+        print(f"{domain:24} {solved['tamp']:>3}/{len(items):<3} {solved['lilotane']:>5}/{len(items):<3} {len(both):>5} "
+              f"{_fmt(med['tamp']):>11} {_fmt(med['lilotane']):>11} " + " ".join(
+                  f"{(f'{statistics.median(ratio[key]):.1f}x' if both else '-'):>6}" for key in ("cpu", "time")))
+    rejected = [(r["domain"], r["problem"], who, r[who]["why"]) for r in rows for who in ("tamp", "lilotane")
+                if r[who]["status"] == "rejected"]
+    print(f"limit {limit:g} s (wall clock, whole command); ratio: median of tamp / lilotane over the problems both "
+          f"solve, of CPU time (user + system, floor 0.01 s) and of wall time; plans rejected by the IPC verifier: "
+          f"{len(rejected)}")
+    for domain, problem, who, why in rejected:
+        print(f"  REJECTED ({who}) {domain}/{problem}: {why[:160]}")
 
 
 # --------------------------------------------------------------------------- phases
@@ -186,11 +287,23 @@ def main(argv=None) -> int:
     ap.add_argument("--check-only", action="store_true", help="only parse and check every file")
     ap.add_argument("--no-split", action="store_true",
                     help="ground without choice tasks (tampcli/htn/split.py), to measure what they bring")
+    ap.add_argument("--race", action="store_true",
+                    help="race tamp plan against Lilotane on the total-order problems, plans verified by pandaPIparser")
+    ap.add_argument("--lilotane", type=Path, default=LILOTANE, help="the Lilotane binary (env TAMP_LILOTANE)")
+    ap.add_argument("--verifier", type=Path, default=VERIFIER, help="the pandaPIparser binary (env TAMP_HTN_VERIFIER)")
+    ap.add_argument("--folder", type=Path, default=SHARED, help="a folder of HTN domain folders")
     args = ap.parse_args(argv)
-    if not SHARED.is_dir():
-        print(f"no benchmarks at {SHARED}")
+    if not args.folder.is_dir():
+        print(f"no benchmarks at {args.folder}")
         return 1
-    selected = list(problems(args.domains))
+    selected = list(problems(args.domains, args.folder))
+    if args.race:
+        missing = [str(p) for p in (args.lilotane, args.verifier) if not p.is_file()]
+        if missing:
+            print(f"no race against Lilotane: {', '.join(missing)} not found (build them as docs/performance.md says)")
+            return 0
+        race_lilotane(selected, args.limit, args.planner, args.lilotane, args.verifier)
+        return 0
     failures = check_all(selected)
     if args.check_only:
         return 1 if failures else 0
