@@ -292,11 +292,20 @@ def main(argv=None) -> int:
     ap.add_argument("--lilotane", type=Path, default=LILOTANE, help="the Lilotane binary (env TAMP_LILOTANE)")
     ap.add_argument("--verifier", type=Path, default=VERIFIER, help="the pandaPIparser binary (env TAMP_HTN_VERIFIER)")
     ap.add_argument("--folder", type=Path, default=SHARED, help="a folder of HTN domain folders")
+    ap.add_argument("--first", type=int, default=0, metavar="N", help="the first N problems of each domain (0: all)")
     args = ap.parse_args(argv)
     if not args.folder.is_dir():
         print(f"no benchmarks at {args.folder}")
         return 1
     selected = list(problems(args.domains, args.folder))
+    if args.first:
+        counts: dict[str, int] = {}
+        kept = []
+        for item in selected:
+            counts[item[0]] = counts.get(item[0], 0) + 1
+            if counts[item[0]] <= args.first:
+                kept.append(item)
+        selected = kept
     if args.race:
         missing = [str(p) for p in (args.lilotane, args.verifier) if not p.is_file()]
         if missing:
