@@ -8,16 +8,18 @@ the total-order and partial-order (*-po) tracks against the targets (all of the 
 (`pip install up-aries`; benchmark-only) is run on the same problems with the same limit, and
 the ratio of times on the problems both solve is printed.
 
-With --race, the total-order problems are raced against Lilotane (a SAT-based total-order HTN
-planner, IPC 2020 runner-up; github.com/domschrei/lilotane, built by hand beside the project, see
-docs/performance.md) instead: both run as commands (`tamp plan`, `lilotane`) under the same limit,
-wall clock, and both plans are judged by the IPC 2020 verifier (pandaPIparser -v). Skipped with a
-message when either binary is absent. --folder takes another tree of HTN domains (the IPC 2020
-domains repository's total-order/ folder, for example).
+With --race, the total-order problems are raced against Lilotane instead (a lifted SAT-based
+total-order HTN planner, IPC 2020 runner-up; github.com/domschrei/lilotane, built by hand beside
+the project following its README; figures in docs/performance.md): both run as commands
+(`tamp plan`, `lilotane`) under the same wall-clock limit, and both plans are judged by the IPC
+2020 verifier (pandaPIparser -v). Skipped with a message when either binary is absent. --folder
+takes another tree of HTN domains (the IPC 2020 domains repository's total-order/ folder, say),
+--first N the first N problems of each domain.
 
     python benchmarks/bench_htn.py [--limit 60] [--planner auto] [--domains transport pcp-po]
                                    [--peer] [--peer-problems 2] [--check-only] [--no-split]
     python benchmarks/bench_htn.py --race [--limit 30] [--lilotane PATH] [--verifier PATH] [--folder DIR]
+                                   [--first N]
 """
 from __future__ import annotations
 
@@ -180,7 +182,7 @@ def race_lilotane(selected, limit, planner, lilotane: Path, verifier: Path) -> N
 
 
 def summarise_race(rows, limit) -> None:
-    print(f"\n{'domain':24} {'tamp':>7} {'lilotane':>9} {'both':>5} {'tamp cpu s':>11} {'lilo cpu s':>11} "
+    print(f"\n{'domain':28} {'tamp':>7} {'lilotane':>9} {'both':>5} {'tamp cpu s':>11} {'lilo cpu s':>11} "
           f"{'ratio':>6} {'wall':>6}")
     by_domain: dict[str, list] = {}
     for r in rows:
@@ -190,9 +192,9 @@ def summarise_race(rows, limit) -> None:
         solved = {who: sum(1 for r in items if r[who]["status"] == "solved") for who in ("tamp", "lilotane")}
         ratio = {key: [r["tamp"][key] / max(r["lilotane"][key], 1e-2) for r in both] for key in ("cpu", "time")}
         med = {who: statistics.median(r[who]["cpu"] for r in both) if both else None for who in ("tamp", "lilotane")}
-        print(f"{domain:24} {solved['tamp']:>3}/{len(items):<3} {solved['lilotane']:>5}/{len(items):<3} {len(both):>5} "
+        print(f"{domain:28} {solved['tamp']:>3}/{len(items):<3} {solved['lilotane']:>5}/{len(items):<3} {len(both):>5} "
               f"{_fmt(med['tamp']):>11} {_fmt(med['lilotane']):>11} " + " ".join(
-                  f"{(f'{statistics.median(ratio[key]):.1f}x' if both else '-'):>6}" for key in ("cpu", "time")))
+                  f"{(f'{statistics.median(ratio[key]):.2g}x' if both else '-'):>6}" for key in ("cpu", "time")))
     rejected = [(r["domain"], r["problem"], who, r[who]["why"]) for r in rows for who in ("tamp", "lilotane")
                 if r[who]["status"] == "rejected"]
     print(f"limit {limit:g} s (wall clock, whole command); ratio: median of tamp / lilotane over the problems both "
@@ -309,7 +311,8 @@ def main(argv=None) -> int:
     if args.race:
         missing = [str(p) for p in (args.lilotane, args.verifier) if not p.is_file()]
         if missing:
-            print(f"no race against Lilotane: {', '.join(missing)} not found (build them as docs/performance.md says)")
+            print(f"no race against Lilotane: {', '.join(missing)} not found (Lilotane: github.com/domschrei/lilotane, "
+                  f"built by hand following its README; the verifier: see benchmarks/check_htn_verifier.py)")
             return 0
         race_lilotane(selected, args.limit, args.planner, args.lilotane, args.verifier)
         return 0
