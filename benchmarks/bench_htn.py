@@ -70,7 +70,7 @@ def is_po(domain: str) -> bool:
 
 def _solve_tamp(dom, prob, planner, limit, out, split=True):
     from tampcli.htn import load_htn, plan
-    from tampcli.htn.ipc_format import read_plan
+    from tampcli.htn.ipc_format import read_plan, write_plan
     from tampcli.validate.htn import verify_htn_plan
 
     start = time.perf_counter()
@@ -79,7 +79,7 @@ def _solve_tamp(dom, prob, planner, limit, out, split=True):
     valid = None
     if outcome.plan is not None:
         domain, problem, _ = load_htn(dom, prob)
-        report = verify_htn_plan(domain, problem, read_plan(outcome.decomposition.to_ipc(), "plan"))
+        report = verify_htn_plan(domain, problem, read_plan(write_plan(outcome.decomposition), "plan"))
         valid = report.valid
     out.put({"status": outcome.status.value, "time": elapsed, "length": len(outcome.plan) if outcome.plan is not None else None,
              "valid": valid, "planner": outcome.planner})
