@@ -18,9 +18,11 @@ from dataclasses import dataclass, field, replace
 
 from ..plan import Plan
 from . import monitor
+from ..geometry.poses import Pose
 from .belief import GEOMETRIC, START_POSE, Belief, Knowledge, after, supports, task_from_belief
+from .fusion import Track
 from .looks import LOOK_ACTION, look_action, renamed
-from .noise import NoiseModel, disturbed_pose, grasp_offset, observe, slips
+from .noise import NoiseModel, disturbed_pose, grasp_offset, observe, slips, turned
 from .strategies import DEFAULT_STRATEGY, STRATEGIES
 
 # Under noise an object lands up to a few sigmas from where it was put: the planner places
@@ -31,6 +33,10 @@ SIGHTING_TRIES = 20         # draws of the pose noise before a sighting with obj
 STEP_SETTLE = 0.25          # s the world is left to settle after a step, before the robot looks
 END_SETTLE = 1.0            # s after the last step, before the verdict
 DEFAULT_MAX_REPLANS = 5
+CENTRE_TOLERANCE = 0.001    # m: a grasp planned this close to the object's estimate goes as planned
+# A place is moved this many sigmas (of the others' estimates) clear of the other objects: the
+# plan placed it clear of where they were seen, a sighting that may be a centimetre off.
+CLEARANCE_SIGMAS = 2.0
 
 
 @dataclass(frozen=True)
@@ -198,6 +204,9 @@ class _TrialRun:
         self.knowledge = Knowledge()
         self.values: dict = {}
         self.sightings = 0           # numbers the names of poses seen anew
+        self.sighted: dict[str, float] = {}     # pose name -> the sigma it was seen with
+        self.tracks: dict[str, Track] = {}      # object -> its sightings under its belief's name
+        self.ik = None                          # for centring grasps, on the trial's planning world
         session.sim.on_grasp = self._grasp
 
     # ------------------------------------------------------------------ the world through the noise
@@ -220,9 +229,12 @@ class _TrialRun:
                 break
         return seen
 
-    def _fresh(self, obj: str) -> str:
+    def _fresh(self, obj: str, sigma: float) -> str:
+        """A new name for a pose of `obj` seen with standard deviation `sigma`."""
         self.sightings += 1
-        return f"seen{self.sightings}-{obj}"
+        name = f"seen{self.sightings}-{obj}"
+        self.sighted[name] = sigma
+        return name
 
     # ------------------------------------------------------------------ the loop
     def run(self) -> None:
@@ -232,6 +244,7 @@ class _TrialRun:
         seen = self._seen()
         symbolic = frozenset((a.predicate, *a.args) for a in base.problem.init
                              if a.predicate in base.fluent_predicates and a.predicate not in GEOMETRIC)
+        self.sighted.update({START_POSE + n: self.noise.pose_sigma for n in world.movable})
         belief = Belief({n: (START_POSE + n, seen[n]) for n in world.movable}, None,
                         ("q0", tuple(world.start_conf)), symbolic)
         self._observation("initial", seen, belief)
@@ -290,11 +303,19 @@ class _TrialRun:
             index = len(result.executed) + 1
             if disturb_at == index:
                 self._disturb(index)
-            if ex.strategy.look and step.action == "pick":
-                looked = self._look(step.args[0], belief, index - 1)
-                if looked is not None:
-                    return looked
             mine = [replace(s, step=index) for s in segments if s.step == k]
+            if step.action == "pick" and ex.strategy.centre:
+                centred = self._centred(step, belief, index)
+                if isinstance(centred, tuple) and isinstance(centred[1], list):   # a look no grasp follows
+                    return centred
+                if centred is not None:
+                    step, belief = centred
+                    mine = [replace(s, step=index) for s in execution(Plan((step,)))]
+            elif step.action == "place" and ex.strategy.centre:
+                cleared = self._cleared(step, belief, index)
+                if cleared is not None:
+                    step, belief = cleared
+                    mine = [replace(s, step=index) for s in execution(Plan((step,)), session.holding)]
             start = session.clock
             poses = {n: world.pose(n) for n in world.movable if n != session.holding}
             result.steps.append(ExecutedStep(index, piece, step.label, start, start, poses, session.holding))
@@ -311,6 +332,7 @@ class _TrialRun:
                     result.divergences += divergences
             seen = self._seen()
             self._observation(f"after step {index}", seen, belief)
+            self._remember(belief, seen, self.noise.pose_sigma)
             picking = any(s.grasped is not None for s in mine)
             divergences = monitor.check(belief, world, session.holding, seen, self.noise, index, session.clock,
                                         picking)
@@ -327,27 +349,174 @@ class _TrialRun:
         now = Belief({n: (f"now-{n}", p) for n, p in seen.items()}, belief.held, belief.conf, belief.symbolic)
         return task_from_belief(self.task, now, Knowledge(), self.ex.scene)[0]
 
-    def _look(self, obj: str, belief: Belief, step: int):
-        """A closer look at `obj` after `step` executed steps (the resense strategy's before a pick,
-        or the domain's look): a belief that it contradicts is replaced; (belief, [divergence]) or None."""
-        world = self.session.world
+    def _closer_look(self, obj: str, belief: Belief, step: int) -> Pose:
+        """What a closer look (with the look noise) at `obj` sees after `step` executed steps."""
+        looked = observe(self.session.world.pose(obj), self.noise.looking(), self.rng)
+        _, believed = belief.poses[obj]
+        self.result.observations.append({"event": "look", "time": self.session.clock, "object": obj, "after_step": step,
+                                         "pose": looked, "believed": believed,
+                                         "offset": math.dist(looked.position[:2], believed.position[:2]),
+                                         "symbolic": belief.symbolic, "held": belief.held})
+        self._remember(belief, {obj: looked}, self.noise.looking().pose_sigma)
+        return looked
+
+    def _look(self, obj: str, belief: Belief, step: int, looked: Pose | None = None):
+        """A closer look at `obj` after `step` executed steps (the domain's look, or `looked`, the
+        resense strategy's that no centred grasp follows): a belief that it contradicts is
+        replaced; (belief, [divergence]) or None."""
         if obj not in belief.poses or obj == self.session.holding:
             return None
-        looked = observe(world.pose(obj), self.noise.looking(), self.rng)
+        if looked is None:
+            looked = self._closer_look(obj, belief, step)
         name, believed = belief.poses[obj]
         d = math.dist(looked.position[:2], believed.position[:2])
-        self.result.observations.append({"event": "look", "time": self.session.clock, "object": obj, "after_step": step,
-                                         "pose": looked, "believed": believed, "offset": d, "symbolic": belief.symbolic,
-                                         "held": belief.held})
         if d <= monitor.LOOK_TOLERANCE:
             return None
         self.knowledge.retire(name)
         new = belief.copy()
-        fresh = self._fresh(obj)
+        fresh = self._fresh(obj, self.noise.looking().pose_sigma)
         new.poses[obj] = (fresh, looked)
         new.symbolic = renamed(belief.symbolic, name, fresh)     # what a look found holds of what it sees
         return new, [monitor.Divergence(step, self.session.clock, monitor.LOOKED, obj,
                                         f"a closer look sees {obj} {d * 100:.1f} cm from where it was believed")]
+
+    # ------------------------------------------------------------------ centring the grasp
+    def _remember(self, belief: Belief, seen: dict, sigma: float) -> None:
+        """Add sightings (of standard deviation `sigma`) to the tracks of the objects they see
+        where the belief has them (within the monitor's gate: else the object moved)."""
+        for obj, pose in seen.items():
+            if obj not in belief.poses:
+                continue
+            name, believed = belief.poses[obj]
+            track = self.tracks.get(obj)
+            if track is None or track.name != name:
+                track = self.tracks[obj] = Track(name)
+                if name in self.sighted:        # the belief's pose is a sighting itself
+                    track.add(believed, self.sighted[name])
+            if not monitor.apart(self.ex.scene, obj, pose, believed, self.noise)[2]:
+                track.add(pose, sigma)
+
+    def _centred(self, step, belief: Belief, index: int):
+        """The pick `step` with its grasp centred on where the object is best seen: the mean of
+        its sightings (fusion.py), after a closer look for the resense strategy. (step, belief)
+        with the object's pose under a new name and the approach moved there; None to run the
+        step as planned; (belief, [divergence]) for a look that no centred grasp can follow."""
+        obj = step.args[0]
+        if obj not in belief.poses or obj == self.session.holding:
+            return None
+        looked = self._closer_look(obj, belief, index - 1) if self.ex.strategy.look else None
+        name, _ = belief.poses[obj]
+        estimate, sigma, sightings = self._estimate(obj, belief)
+        approach_name, planned = self._approach_of(step)
+        moved = None
+        if planned is not None and sightings:
+            if monitor.round_body(self.ex.scene, obj):      # a cylinder's turn is not seen: keep the grasp's heading
+                estimate = Pose.of(estimate.position, planned.pose.orientation)
+            if math.dist(estimate.position[:2], planned.pose.position[:2]) <= CENTRE_TOLERANCE:
+                return None
+            moved = self._recentred(planned, estimate, {n: p for n, (_, p) in belief.poses.items() if n != obj})
+        if moved is None:
+            return self._look(obj, belief, index - 1, looked) if looked is not None else None
+        pose_name = self._fresh(obj, sigma)
+        self.result.observations.append({"event": "observation", "when": f"centring the grasp of {obj}",
+                                         "time": self.session.clock, "object": obj, "before_step": index,
+                                         "pose": estimate, "planned": planned.pose, "sightings": sightings,
+                                         "sigma": sigma, "symbolic": belief.symbolic, "held": belief.held})
+        new = belief.copy()
+        new.poses[obj] = (pose_name, estimate)
+        new.symbolic = renamed(belief.symbolic, name, pose_name)
+        return self._moved_step(step, name, pose_name, approach_name, moved), new
+
+    def _cleared(self, step, belief: Belief, index: int):
+        """The place `step` moved clear of the other objects by CLEARANCE_SIGMAS of their
+        estimates' uncertainty (the plan placed it clear of where they were first seen, which
+        may be a centimetre off); None to run it as planned."""
+        approach_name, planned = self._approach_of(step)
+        if planned is None:
+            return None
+        obj, target = planned.object, planned.pose
+        others = {n: self._estimate(n, belief)[:2] for n in belief.poses if n != obj}
+        push = [0.0, 0.0]
+        for other, (pose, sigma) in others.items():
+            need = CLEARANCE_SIGMAS * sigma
+            gap = self._gap(obj, target, other, pose, need)
+            if gap >= need:
+                continue
+            dx, dy = (a - b for a, b in zip(target.position[:2], pose.position[:2]))
+            norm = math.hypot(dx, dy) or 1.0
+            push[0] += (need - gap + CENTRE_TOLERANCE) * dx / norm
+            push[1] += (need - gap + CENTRE_TOLERANCE) * dy / norm
+        if push == [0.0, 0.0]:
+            return None
+        there = turned(target, push[0], push[1], 0.0)
+        poses = {n: pose for n, (pose, _) in others.items()}
+        if sorted(supports(self.ex.scene, obj, there, poses)) != sorted(supports(self.ex.scene, obj, target, poses)):
+            return None
+        if any(self._gap(obj, there, n, pose, CLEARANCE_SIGMAS * sigma) < CLEARANCE_SIGMAS * sigma
+               for n, (pose, sigma) in others.items()):
+            return None
+        moved = self._recentred(planned, there, poses)
+        pose_name = next((a for a in step.args if isinstance(self.values.get(a), Pose)
+                          and math.dist(self.values[a].position, target.position) < 1e-9), None)
+        if moved is None or pose_name is None:
+            return None
+        self.sightings += 1
+        cleared = f"cleared{self.sightings}-{obj}"
+        self.result.observations.append({"event": "observation", "when": f"clearing the place of {obj}",
+                                         "time": self.session.clock, "object": obj, "before_step": index,
+                                         "pose": there, "planned": target, "symbolic": belief.symbolic,
+                                         "held": belief.held})
+        return self._moved_step(step, pose_name, cleared, approach_name, moved), belief
+
+    def _estimate(self, obj: str, belief: Belief) -> tuple[Pose, float, int]:
+        """(pose, sigma, sightings) of where `obj` is best seen: its track's, or the belief's
+        pose (at the pose noise) when it has none."""
+        name, believed = belief.poses[obj]
+        track = self.tracks.get(obj)
+        if track is None or track.name != name or not track.sightings:
+            return believed, self.sighted.get(name, self.noise.pose_sigma), 0
+        return track.estimate(), track.sigma, len(track.sightings)
+
+    def _approach_of(self, step):
+        """(name, Approach) of a pick's or place's approach argument, or (None, None)."""
+        from ..geometry.approach import Approach
+        from ..geometry.execution import motion_value
+
+        for a in step.args:
+            motion = motion_value(self.values.get(a))
+            if isinstance(motion, Approach):
+                return a, motion
+        return None, None
+
+    def _recentred(self, planned, pose: Pose, others: dict):
+        """`planned`'s approach moved to its object at `pose`, with the other objects at `others`."""
+        from ..geometry.approach import recentred
+        from ..geometry.ik import InverseKinematics
+
+        world = self.geometry.world
+        if self.ik is None:
+            self.ik = InverseKinematics(world, self.geometry.settings.ik)
+        with world.placed(poses=others):
+            return recentred(world, self.ik, planned, pose, self.rng, self.geometry.settings.motion.resolution)
+
+    def _gap(self, a: str, pa: Pose, b: str, pb: Pose, within: float) -> float:
+        """The distance between objects a at pa and b at pb, up to `within` (more: `within`)."""
+        world = self.geometry.world
+        with world.placed(poses={a: pa, b: pb}):
+            points = world.p.getClosestPoints(world.body_ids[a], world.body_ids[b], within,
+                                              physicsClientId=world.client)
+        return min((point[8] for point in points), default=within)
+
+    def _moved_step(self, step, pose_name: str, new_pose: str, approach_name: str, moved):
+        """`step` with its pose and approach replaced by `moved`'s, under new names."""
+        approach_new = f"{new_pose.split('-')[0]}-{approach_name}"
+        self.knowledge.retire(pose_name)
+        args = tuple({pose_name: new_pose, approach_name: approach_new}.get(a, a) for a in step.args)
+        values = dict(step.values or {})
+        values[new_pose] = {"value": moved.pose.to_json()}
+        values[approach_new] = {"value": moved.to_json()}
+        self.values[new_pose], self.values[approach_new] = moved.pose, moved
+        return replace(step, args=args, values=values)
 
     def _disturb(self, index: int) -> None:
         session = self.session
@@ -385,7 +554,7 @@ class _TrialRun:
                     continue
             if old is not None:
                 self.knowledge.retire(old[0])
-            new.poses[name] = (self._fresh(name), seen[name])
+            new.poses[name] = (self._fresh(name, self.noise.pose_sigma), seen[name])
         for name in list(new.poses):
             if name not in seen:
                 new.poses.pop(name)

@@ -92,6 +92,31 @@ def plan_approach(world: World, ik: InverseKinematics, obj: str, pose: Pose, gra
     return None
 
 
+def recentred(world: World, ik: InverseKinematics, approach: Approach, pose: Pose, rng: random.Random,
+              resolution: float = paths.DEFAULT_RESOLUTION, seeds: int = 4) -> Approach | None:
+    """The same grasp of the object seen anew at `pose` (a little off where `approach` was
+    planned), from the same pre-grasp configuration: over the object first, then down the grasp's
+    own approach line, so that the fingers straddle the object where it is. Walked back, it ends
+    where the planned one did, and the plan's next motion starts there. None when the arm cannot
+    (no IK near the planned one, or a collision). The world is as the caller arranged it; the
+    object is put at `pose` for the check and left as it was."""
+    obj, grasp = approach.object, approach.grasp
+    with world.placed(poses={obj: pose}):
+        above = ik.solve(grasp.approach_pose(pose), rng, seed=approach.approach_conf, limit=2)
+        if above is None or paths.distance(above, approach.approach_conf) > MAX_JOINT_JUMP:
+            return None
+        for grasp_conf in ik.solutions(grasp.tool_pose(pose), rng, seed=approach.grasp_conf, limit=seeds,
+                                       touching=obj):
+            if paths.distance(grasp_conf, above) > MAX_JOINT_JUMP:
+                continue
+            moved = Approach(obj, pose, grasp, approach.attachment,
+                             timed(world, [approach.approach_conf, above, grasp_conf]))
+            if all(first_collision(world, t, resolution, grasp=moved.touching) is None
+                   for holding in (False, True) for t in moved.executed(holding)):
+                return moved
+    return None
+
+
 def _waiting(trajectory: Trajectory, seconds: float) -> Trajectory:
     """The trajectory after `seconds` standing still at its start."""
     times = (0.0, *(t - trajectory.times[0] + seconds for t in trajectory.times))
