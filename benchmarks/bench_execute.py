@@ -1,7 +1,7 @@
 """Acting under uncertainty (issue 23): `tamp execute`'s strategies against the noise models.
 
     python benchmarks/bench_execute.py [--trials N] [--examples a,b] [--levels all|target|S:P,...] [--time-limit S]
-                                       [--grid SIGMAS:SLIPS] [--strategies a,b]
+                                       [--grid SIGMAS:SLIPS] [--strategies a,b] [--first-seed K]
                                        [--out results.jsonl] [--table results.jsonl]
 
 For each robot example (kitchen, blocked, clean-and-cook; --examples may name any folder of
@@ -45,11 +45,11 @@ WILSON_Z = 1.96             # the normal quantile of a 95 % interval
 TIME_LIMIT = 10.0           # s per planner call (blocked plans in about 7 s on a quiet machine: give it more)
 
 
-def cell(task, strategy: str, sigma: float, slip: float, trials: int, time_limit: float) -> dict:
+def cell(task, strategy: str, sigma: float, slip: float, trials: int, time_limit: float, first_seed: int = 0) -> dict:
     noise = NoiseModel(sigma, sigma * YAW_PER_METRE, 0.0, 0.0, slip, False)
     executor = Executor(task, ExecuteOptions(strategy, noise=noise, planner={"time_limit": time_limit}))
-    results = [executor.trial(seed) for seed in range(trials)]
-    return {"strategy": strategy, "sigma": sigma, "slip": slip, "trials": trials,
+    results = [executor.trial(seed) for seed in range(first_seed, first_seed + trials)]
+    return {"strategy": strategy, "sigma": sigma, "slip": slip, "trials": trials, "first_seed": first_seed,
             "successes": sum(t.success for t in results), "replans": [len(t.replans) for t in results],
             "seconds": [round(t.seconds, 3) for t in results],
             "failures": dict(Counter(_why(t.outcome) for t in results if not t.success))}
@@ -60,6 +60,25 @@ def _why(outcome: str) -> str:
     import re
 
     return re.sub(r"[0-9.]+ (cm|deg)", "", outcome).split(";")[0].strip()
+
+
+def merged(lines: list[dict]) -> list[dict]:
+    """One line per cell (example, level, strategy): the trials of runs on other seeds summed."""
+    cells: dict[tuple, dict] = {}
+    for r in lines:
+        key = (r["example"], r["sigma"], r["slip"], r["strategy"])
+        if key not in cells:
+            cells[key] = {**r, "replans": list(r["replans"]), "seconds": list(r["seconds"]),
+                          "failures": dict(r["failures"])}
+            continue
+        cell = cells[key]
+        cell["trials"] += r["trials"]
+        cell["successes"] += r["successes"]
+        cell["replans"] += r["replans"]
+        cell["seconds"] += r["seconds"]
+        for why, n in r["failures"].items():
+            cell["failures"][why] = cell["failures"].get(why, 0) + n
+    return list(cells.values())
 
 
 def table(lines: list[dict]) -> str:
@@ -117,6 +136,8 @@ def grid_levels(text: str) -> tuple[tuple[float, float], ...]:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", type=int, default=100)
+    parser.add_argument("--first-seed", type=int, default=0,
+                        help="seeds first..first+N-1 (a later run adds trials to a cell: --table sums them)")
     parser.add_argument("--examples", default=",".join(EXAMPLES))
     parser.add_argument("--time-limit", type=float, default=TIME_LIMIT, help="seconds per planner call")
     parser.add_argument("--levels", default="all",
@@ -141,12 +162,14 @@ def main() -> int:
             task = load_task(folder / "domain.pddl", folder / "problem.pddl")
             for sigma, slip in levels:
                 for strategy in args.strategies.split(","):
-                    row = {"example": example, **cell(task, strategy, sigma, slip, args.trials, args.time_limit)}
+                    row = {"example": example, **cell(task, strategy, sigma, slip, args.trials, args.time_limit,
+                                                      args.first_seed)}
                     lines.append(row)
                     print(json.dumps(row), flush=True)
                     if args.out:
                         with open(args.out, "a") as f:
                             f.write(json.dumps(row) + "\n")
+    lines = merged(lines)
     print(table(lines))
     print()
     print(grid_table(lines))

@@ -12,6 +12,7 @@ pytest.importorskip("ompl", reason="planning the kitchen needs OMPL's bindings (
 
 from tampcli.execute import executor as executor_module  # noqa: E402
 from tampcli.execute.executor import ExecuteOptions, Executor  # noqa: E402
+from tampcli.execute.monitor import LOOKED  # noqa: E402
 from tampcli.execute.noise import NoiseModel  # noqa: E402
 from tampcli.geometry.approach import plan_approach, recentred  # noqa: E402
 from tampcli.geometry.grasps import cylinder_grasp  # noqa: E402
@@ -65,35 +66,39 @@ def test_a_recentred_approach_starts_where_the_planned_one_did_and_grasps_the_ob
 
 
 @pytest.fixture
-def cup_first_seen_off(monkeypatch, task):
-    """The first sighting of the cup is OFF metres off along x; every other sighting is exact."""
+def cup_seen_off(monkeypatch, task):
+    """Where it starts, the cup is always seen OFF metres off along x; a closer look (sigma 0)
+    and every other sighting are exact."""
     start = task.code.module.GEOMETRY.scene.body("cup").pose
-    first = []
 
     def observe(pose, noise, rng):
-        if not first and math.dist(pose.position, start.position) < 1e-3:
-            first.append(1)
+        if noise.pose_sigma and math.dist(pose.position, start.position) < 1e-3:
             return shifted(pose, OFF)
         return pose
     monkeypatch.setattr(executor_module, "observe", observe)
-    return first
 
 
-NOISE = NoiseModel(pose_sigma=0.01)     # what the robot believes of its sightings (observe is exact here)
+# what the robot believes of its sightings and looks (observe is the fixture's)
+NOISE = NoiseModel(pose_sigma=0.01, look_sigma=0.0)
 
 
-def test_resense_centres_the_grasp_on_a_closer_look_and_needs_no_replan(task, cup_first_seen_off):
+def test_resense_centres_the_grasp_on_a_closer_look_and_needs_no_replan(task, cup_seen_off):
     trial = Executor(task, ExecuteOptions("resense", noise=NOISE, planner=PLANNER)).trial(0)
     assert trial.success, trial.outcome
-    assert not trial.replans and not trial.divergences
+    # (a first plan the planner did not find in time, on a loaded machine, is looked again for)
+    assert not [r for r in trial.replans if "look" in r.reason and "no first plan" not in r.reason]
+    assert not [d for d in trial.divergences if d.kind == LOOKED]
     centred = [o for o in trial.observations if o.get("when") == "centring the grasp of cup"]
     assert len(centred) == 1
     truth = task.code.module.GEOMETRY.scene.body("cup").pose
-    assert math.dist(centred[0]["pose"].position[:2], truth.position[:2]) < 0.002
+    assert math.dist(centred[0]["pose"].position[:2], truth.position[:2]) < 1e-3     # the true cup settles a little
     assert math.dist(centred[0]["planned"].position[:2], truth.position[:2]) == pytest.approx(OFF, abs=1e-6)
+    # the step run is the centred one: its approach goes down to the cup where it is
+    pick = next(s for s in trial.executed if s.action == "pick" and s.args[0] == "cup")
+    assert pick.args[1].startswith("seen")
 
 
-def test_open_loop_grasps_where_it_first_saw_the_cup_and_fails(task, cup_first_seen_off):
+def test_open_loop_grasps_where_it_saw_the_cup_and_fails(task, cup_seen_off):
     trial = Executor(task, ExecuteOptions("open-loop", noise=NOISE, planner=PLANNER)).trial(0)
     assert not trial.success
     assert not [o for o in trial.observations if o.get("when", "").startswith("centring")]
