@@ -10,8 +10,10 @@ examples/, such as kitchen-look), each noise level (pose sigma 0, 5 mm,
 and each strategy, N trials (seeds 0..N-1, the same seeds for every strategy) are executed in
 this process as `tamp execute` runs them. The yaw sigma is 5 rad per metre of pose sigma (1 cm:
 0.05 rad). One JSON line per cell goes to --out: successes, replans per trial, seconds per trial,
-and why the failed trials failed. `--table FILE` prints the markdown table of docs/performance.md
-from such a file (mean and median seconds per trial; added: the mean over open loop's).
+and why the failed trials failed. `--first-seed K` runs seeds K..K+N-1 instead, to add trials
+to a cell later: the tables sum the lines of one cell. `--table FILE` prints the markdown table
+of docs/performance.md from such a file (mean and median seconds per trial; added: the mean
+over open loop's).
 `--grid 0.005,0.01,0.02:0,0.1` runs every pose sigma with every slip (the target level first)
 and prints, besides, one row per example and level with a column per strategy: successes and
 their 95 % Wilson interval. Then the target of the issue: with replanning, at least 95 %

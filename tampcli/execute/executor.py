@@ -451,7 +451,8 @@ class _TrialRun:
         there = turned(target, push[0], push[1], 0.0)
         poses = {n: pose for n, (pose, _) in others.items()}
         # on the planning scene's surfaces (shrunk by the placement margin): pushed to a border, it would overhang
-        if sorted(supports(self.geometry.scene, obj, there, poses)) != sorted(supports(self.ex.scene, obj, target, poses)):
+        if sorted(supports(self.geometry.scene, obj, there, poses)) != sorted(supports(self.ex.scene, obj, target,
+                                                                                     poses)):
             return None
         if any(self._gap(obj, there, n, pose, CLEARANCE_SIGMAS * sigma) < CLEARANCE_SIGMAS * sigma
                for n, (pose, sigma) in others.items()):
