@@ -10,7 +10,7 @@ examples/, such as kitchen-look), each noise level (pose sigma 0, 5 mm,
 and each strategy, N trials (seeds 0..N-1, the same seeds for every strategy) are executed in
 this process as `tamp execute` runs them. The yaw sigma is 5 rad per metre of pose sigma (1 cm:
 0.05 rad). One JSON line per cell goes to --out: successes, replans per trial, seconds per trial,
-and why the failed trials failed. `--first-seed K` runs seeds K..K+N-1 instead, to add trials
+and why the failed trials failed (counted, and per seed). `--first-seed K` runs seeds K..K+N-1 instead, to add trials
 to a cell later: the tables sum the lines of one cell. `--table FILE` prints the markdown table
 of docs/performance.md from such a file (mean and median seconds per trial; added: the mean
 over open loop's).
@@ -54,7 +54,8 @@ def cell(task, strategy: str, sigma: float, slip: float, trials: int, time_limit
     return {"strategy": strategy, "sigma": sigma, "slip": slip, "trials": trials, "first_seed": first_seed,
             "successes": sum(t.success for t in results), "replans": [len(t.replans) for t in results],
             "seconds": [round(t.seconds, 3) for t in results],
-            "failures": dict(Counter(_why(t.outcome) for t in results if not t.success))}
+            "failures": dict(Counter(_why(t.outcome) for t in results if not t.success)),
+            "failed": {t.seed: t.outcome for t in results if not t.success}}
 
 
 def _why(outcome: str) -> str:
@@ -80,6 +81,7 @@ def merged(lines: list[dict]) -> list[dict]:
         cell["seconds"] += r["seconds"]
         for why, n in r["failures"].items():
             cell["failures"][why] = cell["failures"].get(why, 0) + n
+        cell["failed"] = {**cell.get("failed", {}), **r.get("failed", {})}
     return list(cells.values())
 
 
