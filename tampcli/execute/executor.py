@@ -143,10 +143,13 @@ class Executor:
 
     def _planning_scene(self):
         """The scene the planner samples placements in: the surfaces shrunk by the noise's margin."""
+        noise = self.options.noise
+        return self.shrunk_scene(PLACEMENT_SIGMAS * math.hypot(noise.pose_sigma, noise.grasp_sigma))
+
+    def shrunk_scene(self, margin: float):
+        """The scene with its surfaces shrunk by `margin` a side (see `_planning_scene`)."""
         from ..geometry.placements import footprint
 
-        noise = self.options.noise
-        margin = PLACEMENT_SIGMAS * math.hypot(noise.pose_sigma, noise.grasp_sigma)
         if not margin:
             return self.scene
         widest = max((2 * max(footprint(b, 0.0)) for b in self.scene.bodies if b.movable), default=0.0)
@@ -207,6 +210,7 @@ class _TrialRun:
         self.sighted: dict[str, float] = {}     # pose name -> the sigma it was seen with
         self.tracks: dict[str, Track] = {}      # object -> its sightings under its belief's name
         self.ik = None                          # for centring grasps, on the trial's planning world
+        self.held_sigma = self.noise.pose_sigma     # m: how far off the held object may sit in the hand
         session.sim.on_grasp = self._grasp
 
     # ------------------------------------------------------------------ the world through the noise
@@ -407,6 +411,7 @@ class _TrialRun:
         looked = self._closer_look(obj, belief, index - 1) if self.ex.strategy.look else None
         name, _ = belief.poses[obj]
         estimate, sigma, sightings = self._estimate(obj, belief)
+        self.held_sigma = sigma         # where the object will sit in the hand, for its place (_cleared)
         approach_name, planned = self._approach_of(step)
         moved = None
         if planned is not None and sightings:
@@ -450,9 +455,9 @@ class _TrialRun:
             return None
         there = turned(target, push[0], push[1], 0.0)
         poses = {n: pose for n, (pose, _) in others.items()}
-        # on the planning scene's surfaces (shrunk by the placement margin): pushed to a border, it would overhang
-        if sorted(supports(self.geometry.scene, obj, there, poses)) != sorted(supports(self.ex.scene, obj, target,
-                                                                                     poses)):
+        # pushed to a border, it would overhang: it stays CLEARANCE_SIGMAS of where it sits in the hand inside
+        inside = self.ex.shrunk_scene(CLEARANCE_SIGMAS * math.hypot(self.held_sigma, self.noise.grasp_sigma))
+        if sorted(supports(inside, obj, there, poses)) != sorted(supports(self.ex.scene, obj, target, poses)):
             return None
         if any(self._gap(obj, there, n, pose, CLEARANCE_SIGMAS * sigma) < CLEARANCE_SIGMAS * sigma
                for n, (pose, sigma) in others.items()):

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 from ..geometry.poses import Pose, quat_rotate
 from ..replay.simulation import FALL_DROP, TIP_ANGLE    # the replay's own: a fall, a tip
+from .fusion import yaw
 from .noise import NoiseModel
 
 POSE_TOLERANCE = 0.01            # m: the least distance that counts as moved
@@ -60,9 +61,6 @@ def apart(scene, name: str, seen: Pose, believed: Pose, noise: NoiseModel) -> tu
 
 def yaw_between(a: Pose, b: Pose) -> float:
     """The turn about the vertical between two upright poses."""
-    def yaw(p: Pose) -> float:
-        x, y, _ = quat_rotate(p.orientation, (1.0, 0.0, 0.0))
-        return math.atan2(y, x)
     d = yaw(a) - yaw(b)
     return abs((d + math.pi) % (2 * math.pi) - math.pi)
 

@@ -98,7 +98,13 @@ def test_resense_centres_the_grasp_on_a_closer_look_and_needs_no_replan(task, cu
     assert pick.args[1].startswith("seen")
 
 
-def test_open_loop_grasps_where_it_saw_the_cup_and_fails(task, cup_seen_off):
+def test_open_loop_grasps_where_it_saw_the_cup(task, cup_seen_off):
+    from tampcli.geometry.approach import Approach
+    from tampcli.geometry.execution import motion_value
+
     trial = Executor(task, ExecuteOptions("open-loop", noise=NOISE, planner=PLANNER)).trial(0)
-    assert not trial.success
     assert not [o for o in trial.observations if o.get("when", "").startswith("centring")]
+    truth = task.code.module.GEOMETRY.scene.body("cup").pose
+    pick = next(s for s in trial.executed if s.action == "pick" and s.args[0] == "cup")
+    approach = next(m for m in (motion_value(e["value"]) for e in pick.values.values()) if isinstance(m, Approach))
+    assert math.dist(approach.pose.position[:2], truth.position[:2]) == pytest.approx(OFF, abs=1e-6)
