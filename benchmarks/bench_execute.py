@@ -1,7 +1,7 @@
 """Acting under uncertainty (issue 23): `tamp execute`'s strategies against the noise models.
 
     python benchmarks/bench_execute.py [--trials N] [--examples a,b] [--levels all|target|S:P,...] [--time-limit S]
-                                       [--grid SIGMAS:SLIPS] [--strategies a,b]
+                                       [--grid SIGMAS:SLIPS] [--strategies a,b] [--first-seed K]
                                        [--out results.jsonl] [--table results.jsonl]
 
 For each robot example (kitchen, blocked, clean-and-cook; --examples may name any folder of
@@ -10,8 +10,10 @@ examples/, such as kitchen-look), each noise level (pose sigma 0, 5 mm,
 and each strategy, N trials (seeds 0..N-1, the same seeds for every strategy) are executed in
 this process as `tamp execute` runs them. The yaw sigma is 5 rad per metre of pose sigma (1 cm:
 0.05 rad). One JSON line per cell goes to --out: successes, replans per trial, seconds per trial,
-and why the failed trials failed. `--table FILE` prints the markdown table of docs/performance.md
-from such a file (mean and median seconds per trial; added: the mean over open loop's).
+and why the failed trials failed (counted, and per seed). `--first-seed K` runs seeds K..K+N-1 instead, to add trials
+to a cell later: the tables sum the lines of one cell. `--table FILE` prints the markdown table
+of docs/performance.md from such a file (mean and median seconds per trial; added: the mean
+over open loop's).
 `--grid 0.005,0.01,0.02:0,0.1` runs every pose sigma with every slip (the target level first)
 and prints, besides, one row per example and level with a column per strategy: successes and
 their 95 % Wilson interval. Then the target of the issue: with replanning, at least 95 %
@@ -45,14 +47,15 @@ WILSON_Z = 1.96             # the normal quantile of a 95 % interval
 TIME_LIMIT = 10.0           # s per planner call (blocked plans in about 7 s on a quiet machine: give it more)
 
 
-def cell(task, strategy: str, sigma: float, slip: float, trials: int, time_limit: float) -> dict:
+def cell(task, strategy: str, sigma: float, slip: float, trials: int, time_limit: float, first_seed: int = 0) -> dict:
     noise = NoiseModel(sigma, sigma * YAW_PER_METRE, 0.0, 0.0, slip, False)
     executor = Executor(task, ExecuteOptions(strategy, noise=noise, planner={"time_limit": time_limit}))
-    results = [executor.trial(seed) for seed in range(trials)]
-    return {"strategy": strategy, "sigma": sigma, "slip": slip, "trials": trials,
+    results = [executor.trial(seed) for seed in range(first_seed, first_seed + trials)]
+    return {"strategy": strategy, "sigma": sigma, "slip": slip, "trials": trials, "first_seed": first_seed,
             "successes": sum(t.success for t in results), "replans": [len(t.replans) for t in results],
             "seconds": [round(t.seconds, 3) for t in results],
-            "failures": dict(Counter(_why(t.outcome) for t in results if not t.success))}
+            "failures": dict(Counter(_why(t.outcome) for t in results if not t.success)),
+            "failed": {t.seed: t.outcome for t in results if not t.success}}
 
 
 def _why(outcome: str) -> str:
@@ -60,6 +63,26 @@ def _why(outcome: str) -> str:
     import re
 
     return re.sub(r"[0-9.]+ (cm|deg)", "", outcome).split(";")[0].strip()
+
+
+def merged(lines: list[dict]) -> list[dict]:
+    """One line per cell (example, level, strategy): the trials of runs on other seeds summed."""
+    cells: dict[tuple, dict] = {}
+    for r in lines:
+        key = (r["example"], r["sigma"], r["slip"], r["strategy"])
+        if key not in cells:
+            cells[key] = {**r, "replans": list(r["replans"]), "seconds": list(r["seconds"]),
+                          "failures": dict(r["failures"])}
+            continue
+        cell = cells[key]
+        cell["trials"] += r["trials"]
+        cell["successes"] += r["successes"]
+        cell["replans"] += r["replans"]
+        cell["seconds"] += r["seconds"]
+        for why, n in r["failures"].items():
+            cell["failures"][why] = cell["failures"].get(why, 0) + n
+        cell["failed"] = {**cell.get("failed", {}), **r.get("failed", {})}
+    return list(cells.values())
 
 
 def table(lines: list[dict]) -> str:
@@ -117,6 +140,8 @@ def grid_levels(text: str) -> tuple[tuple[float, float], ...]:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", type=int, default=100)
+    parser.add_argument("--first-seed", type=int, default=0,
+                        help="seeds first..first+N-1 (a later run adds trials to a cell: --table sums them)")
     parser.add_argument("--examples", default=",".join(EXAMPLES))
     parser.add_argument("--time-limit", type=float, default=TIME_LIMIT, help="seconds per planner call")
     parser.add_argument("--levels", default="all",
@@ -141,12 +166,14 @@ def main() -> int:
             task = load_task(folder / "domain.pddl", folder / "problem.pddl")
             for sigma, slip in levels:
                 for strategy in args.strategies.split(","):
-                    row = {"example": example, **cell(task, strategy, sigma, slip, args.trials, args.time_limit)}
+                    row = {"example": example, **cell(task, strategy, sigma, slip, args.trials, args.time_limit,
+                                                      args.first_seed)}
                     lines.append(row)
                     print(json.dumps(row), flush=True)
                     if args.out:
                         with open(args.out, "a") as f:
                             f.write(json.dumps(row) + "\n")
+    lines = merged(lines)
     print(table(lines))
     print()
     print(grid_table(lines))
