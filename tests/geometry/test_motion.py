@@ -82,7 +82,9 @@ def test_every_exposed_planner_solves_a_query(make_world):
     names = motion_planners()
     assert {"rrtconnect", "rrt", "rrtstar", "prm", "prmstar", "bitstar"} <= set(names)
     for name in (n for n in names if n not in OPTIMISERS):
-        mp = MotionPlanner(w, MotionSettings(planner=name, time_limit=2.0))
+        # each stops at its first solution; the limit only bounds a loaded machine (FMT*'s batch of
+        # samples took over 2 s of wall time at load 15)
+        mp = MotionPlanner(w, MotionSettings(planner=name, time_limit=20.0))
         path = mp.plan((0.0, 1.5), (2.5, 1.5))       # joint 2 must raise the arm to pass between the walls
         assert path is not None, (name, mp.queries)
         assert mp.queries[-1].planner == name
