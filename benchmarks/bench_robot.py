@@ -20,8 +20,8 @@ Exit status 1 when a target is missed or a run fails.
 `--family A-B` runs examples/rearrange/generate.py's scenes instead: for each n in A..B, seed s
 plans the scene of (n, K regions, s) with seed s (a new scene per seed). Per n: solved, valid,
 rejected (returned plans the geometric validator rejects: the soundness target is 0), median,
-p95 (and p95 / median) and worst wall time, median and p95 process time (what a loaded machine
-distorts least), median stream calls; the targets of issue 26 (every run solved
+p95 (and p95 / median) and worst wall time, median, p95 (and p95 / median) and worst process
+time (what a loaded machine distorts least), median stream calls; the targets of issue 26 (every run solved
 within the time limit; `--two-obstacles` also plans the two-obstacle scene, within 30 s). With
 `--plot`, and matplotlib importable (not a dependency), the time per n is drawn to a PNG.
 `--cpu-limit S` ends each run after S s of process time instead of `--time-limit`'s wall time
@@ -103,7 +103,7 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=Non
             failures.append(f"seed {seed}: geometrically invalid: {report.failures[0].message}")
     return {"example": example, "runs": seeds, "solved": solved, "valid": valid, "times": times,
             "median": statistics.median(times), "p95": percentile(times, 0.95), "worst": max(times),
-            "cpu_median": statistics.median(cpu), "cpu_p95": percentile(cpu, 0.95),
+            "cpu_median": statistics.median(cpu), "cpu_p95": percentile(cpu, 0.95), "cpu_worst": max(cpu),
             "samples": statistics.median(samples),
             "queries": len(query_times), "straight": straight,
             "query_median": statistics.median(query_times) if query_times else 0.0,
@@ -148,7 +148,7 @@ def family(sizes, regions: int, seeds: int, time_limit: float, algorithm: str, t
           f"planner {planner or 'the default'}, "
           + (f"process time limit {cpu_limit:g} s" if cpu_limit else f"time limit {time_limit:g} s"))
     print(f"{'scene':<16}{'solved':>8}{'valid':>7}{'rejected':>10}{'median s':>10}{'p95 s':>8}{'p95/med':>9}"
-          f"{'worst s':>9}{'cpu med':>9}{'cpu p95':>9}{'calls':>8}")
+          f"{'worst s':>9}{'cpu med':>9}{'cpu p95':>9}{'p95/med':>9}{'cpu max':>9}{'calls':>8}")
     with tempfile.TemporaryDirectory() as tmp:
         cases = [(f"n={n}", lambda s, n=n: generate.write(f"{tmp}/n{n}-s{s}", *generate.rearrange(n, regions, s)))
                  for n in sizes]
@@ -165,7 +165,8 @@ def family(sizes, regions: int, seeds: int, time_limit: float, algorithm: str, t
         results, ok = _table(cases, run_case, lambda r: (
             f"{r['example']:<16}{r['solved']:>5}/{r['runs']:<2}{r['valid']:>7}{r['solved'] - r['valid']:>10}"
             f"{r['median']:>10.2f}{r['p95']:>8.2f}{r['p95'] / r['median']:>9.1f}{r['worst']:>9.2f}"
-            f"{r['cpu_median']:>9.2f}{r['cpu_p95']:>9.2f}{r['samples']:>8.0f}"))
+            f"{r['cpu_median']:>9.2f}{r['cpu_p95']:>9.2f}{r['cpu_p95'] / r['cpu_median']:>9.1f}{r['cpu_worst']:>9.2f}"
+            f"{r['samples']:>8.0f}"))
     print(f"target: every run solved and valid within its limit: {'met' if ok else 'MISSED'}")
     if plot:
         _plot(results, time_limit, plot)
