@@ -16,7 +16,7 @@ from ..plan import Plan, PlanStep
 from .closure import IncrementalClosure, Optimistic, optimistic_closure
 from .evaluate import Evaluator, State, World, cost_expression, evaluate_cost
 from .facts import Fact, FactIndex
-from .fluents import blocked_domain, projection, rename_atoms
+from .fluents import blocked_domain, guard_atoms, projection
 from .instances import Evaluations, StreamInstance
 from .preimage import Trace, trace_plan
 from .result import OUT_OF_TIME, SAMPLE_LIMIT, SOLVED, STALLED, SkeletonRecord, StreamSolution
@@ -161,8 +161,8 @@ class Run:
         self.last_closure = closure
         domain, goal = self.task.domain, self.task.problem.goal
         if self.ev.fluent_failures:
-            domain, renamed = blocked_domain(domain, self.task.streams, self.ev.fluent_failures)
-            goal = rename_atoms(goal, renamed)
+            domain, guarded = blocked_domain(domain, self.task.streams, self.ev.fluent_failures)
+            goal = guard_atoms(goal, guarded)
         budget = max(SEARCH_BUDGET_FLOOR, SEARCH_BUDGET_FACTOR * self.most_expansions) if budgeted or closure.cut else None
         problem = (self.ev.samples, len(self.ev.fluent_failures), frozenset(closure.facts.facts))
         if self._failed_before(problem, budget):

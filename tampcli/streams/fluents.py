@@ -5,15 +5,17 @@ there. Its certified facts hold in the states that have those facts - the run re
 them per state (`Evaluations.fluent_certified`) and the evaluator asks there.
 
 While planning, a fluent stream's facts are optimistic everywhere, except where a call has
-failed already: for every such failure the domain is rewritten so that the certified
-predicate P is read as `P~ok`, with
+failed already: for every such failure the domain is rewritten so that every atom (P ?x..)
+of the certified predicate P is read as (and (P ?x..) (not (P~blocked ?x..))), with
 
-    (:derived (P~ok ?x..) (and (P ?x..) (not (P~blocked ?x..))))
     (:derived (P~blocked ?x..) (or (and (P ?x..) (= ?x_i input_i).. FACTS-OF-THE-FAILED-STATE..) ...))
 
 so the planner avoids using the fact in a state that has every fluent fact the failed call
 saw (a superset: more obstacles do not make a failed motion possible). That is what stops
-a planner that ignores the state from proposing the same plan again.
+a planner that ignores the state from proposing the same plan again. The guard is written
+into the conditions rather than as a derived `P~ok`: a derived predicate would be one more
+ground axiom and atom per fact of P (every configuration pair of a motion stream), where
+`P~blocked` is grounded only for the facts of the failed calls' inputs.
 """
 from __future__ import annotations
 
@@ -26,7 +28,6 @@ from ..lang.model import (
 from ..lang.stream_model import StreamDef, StreamFile
 from .facts import Fact
 
-OK_SUFFIX = "~ok"
 BLOCKED_SUFFIX = "~blocked"
 
 
@@ -43,7 +44,8 @@ def fluent_arguments(facts: frozenset[Fact], values) -> list[tuple]:
 
 def blocked_domain(domain: Domain, streams: StreamFile, failures) -> tuple[Domain, dict[str, str]]:
     """The domain in which facts of fluent streams are unusable in the states where they failed,
-    and the predicates it reads under new names (for the goal: `rename_atoms(goal, renamed)`)."""
+    and the predicates it guards, each with its `~blocked` predicate (for the goal:
+    `guard_atoms(goal, guarded)`)."""
     by_stream = {s.name: s for s in streams.streams}
     rules: dict[str, list] = {}          # certified predicate -> disjuncts of P~blocked
     arity: dict[str, int] = {}
@@ -61,46 +63,45 @@ def blocked_domain(domain: Domain, streams: StreamFile, failures) -> tuple[Domai
             rules.setdefault(atom.predicate, []).append(And(tuple(conditions)))
     if not rules:
         return domain, {}
-    renamed = {p: p + OK_SUFFIX for p in rules}
+    guarded = {p: p + BLOCKED_SUFFIX for p in rules}
     predicates = list(domain.predicates)
-    axioms = [DerivedPredicate(a.predicate, a.params, rename_atoms(a.body, renamed), a.loc) for a in domain.axioms]
+    axioms = [DerivedPredicate(a.predicate, a.params, guard_atoms(a.body, guarded), a.loc) for a in domain.axioms]
     for pred, disjuncts in sorted(rules.items()):
         params = tuple(TypedName(f"?a{i}") for i in range(arity[pred]))
-        args = tuple(p.name for p in params)
-        predicates.append(PredicateDef(pred + OK_SUFFIX, params))
-        predicates.append(PredicateDef(pred + BLOCKED_SUFFIX, params))
-        axioms.append(DerivedPredicate(pred + BLOCKED_SUFFIX, params, Or(tuple(disjuncts))))
-        axioms.append(DerivedPredicate(pred + OK_SUFFIX, params, And((
-            Atom(pred, args), Not(Atom(pred + BLOCKED_SUFFIX, args))))))
-    actions = tuple(replace(a, precondition=rename_atoms(a.precondition, renamed),
-                            effect=_rename_effect(a.effect, renamed)) for a in domain.actions)
-    return replace(domain, predicates=tuple(predicates), actions=actions, axioms=tuple(axioms)), renamed
+        predicates.append(PredicateDef(guarded[pred], params))
+        axioms.append(DerivedPredicate(guarded[pred], params, Or(tuple(disjuncts))))
+    actions = tuple(replace(a, precondition=guard_atoms(a.precondition, guarded),
+                            effect=_guard_effect(a.effect, guarded)) for a in domain.actions)
+    return replace(domain, predicates=tuple(predicates), actions=actions, axioms=tuple(axioms)), guarded
 
 
-def rename_atoms(f, renamed: dict[str, str]):
-    """The formula with the atoms of the predicates in `renamed` renamed."""
+def guard_atoms(f, guarded: dict[str, str]):
+    """The formula with each atom (P ..) of a predicate in `guarded` read as
+    (and (P ..) (not (P~blocked ..)))."""
     if isinstance(f, Atom):
-        return Atom(renamed[f.predicate], f.args, f.loc) if f.predicate in renamed else f
+        if f.predicate not in guarded:
+            return f
+        return And((f, Not(Atom(guarded[f.predicate], f.args, f.loc), f.loc)), f.loc)
     if isinstance(f, Not):
-        return Not(rename_atoms(f.formula, renamed), f.loc)
+        return Not(guard_atoms(f.formula, guarded), f.loc)
     if isinstance(f, And):
-        return And(tuple(rename_atoms(p, renamed) for p in f.parts), f.loc)
+        return And(tuple(guard_atoms(p, guarded) for p in f.parts), f.loc)
     if isinstance(f, Or):
-        return Or(tuple(rename_atoms(p, renamed) for p in f.parts), f.loc)
+        return Or(tuple(guard_atoms(p, guarded) for p in f.parts), f.loc)
     if isinstance(f, Imply):
-        return Imply(rename_atoms(f.condition, renamed), rename_atoms(f.consequence, renamed), f.loc)
+        return Imply(guard_atoms(f.condition, guarded), guard_atoms(f.consequence, guarded), f.loc)
     if isinstance(f, Exists):
-        return Exists(f.params, rename_atoms(f.body, renamed), f.loc)
+        return Exists(f.params, guard_atoms(f.body, guarded), f.loc)
     if isinstance(f, Forall):
-        return Forall(f.params, rename_atoms(f.body, renamed), f.loc)
+        return Forall(f.params, guard_atoms(f.body, guarded), f.loc)
     return f
 
 
-def _rename_effect(e, renamed):
+def _guard_effect(e, guarded):
     if isinstance(e, AndEffect):
-        return AndEffect(tuple(_rename_effect(p, renamed) for p in e.parts), e.loc)
+        return AndEffect(tuple(_guard_effect(p, guarded) for p in e.parts), e.loc)
     if isinstance(e, ForallEffect):
-        return ForallEffect(e.params, _rename_effect(e.body, renamed), e.loc)
+        return ForallEffect(e.params, _guard_effect(e.body, guarded), e.loc)
     if isinstance(e, WhenEffect):
-        return WhenEffect(rename_atoms(e.condition, renamed), _rename_effect(e.body, renamed), e.loc)
+        return WhenEffect(guard_atoms(e.condition, guarded), _guard_effect(e.body, guarded), e.loc)
     return e

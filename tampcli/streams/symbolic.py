@@ -86,8 +86,8 @@ class ProblemBuilder:
         numeric = [NumericInit(n.fluent, _scaled(n.value), n.loc) for n in task.problem.numeric_init]
         given = {(n.fluent.name, n.fluent.args) for n in task.problem.numeric_init}
         for f in task.streams.functions:
-            # the task's own domain: a domain blocking failed fluent calls reads a motion fact
-            # through a derived `~ok` predicate, which holds only where the fact does
+            # the task's own domain: a domain blocking failed fluent calls only adds guards
+            # (`fluents.blocked_domain`) to the same cost terms
             for args in sorted(cost_arguments(f, task.domain, closure.facts, task.stream_predicates)):
                 key = (f.name, args)
                 if key not in given:

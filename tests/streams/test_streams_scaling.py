@@ -156,7 +156,7 @@ def test_costs_stay_narrowed_when_failed_fluent_calls_rename_the_motion_facts():
 
     run = _run("continuous-blocks")
     closure = optimistic_closure(run.ev, 2, lambda inst: True)
-    # as for a fluent motion stream's failed call (the robot domains'): the move reads (motion~ok ...)
+    # as for a fluent motion stream's failed call (the robot domains'): the move's motion fact is guarded
     failures = [("plan-motion", ("q0", "q0"), frozenset())]
     domain, renamed = blocked_domain(run.task.domain, run.task.streams, failures)
     assert "motion" in renamed
@@ -168,22 +168,21 @@ def test_a_failed_motion_call_takes_out_its_own_moves_and_grounds_no_axiom_per_o
     from tampcli.ground import ground
     from tampcli.ground.normalize import normalize
     from tampcli.ground.reachability import explore
-    from tampcli.streams.fluents import BLOCKED_SUFFIX, blocked_domain
+    from tampcli.streams.fluents import blocked_domain
     from tampcli.streams.symbolic import ProblemBuilder
 
     run = _run("continuous-blocks")
     closure = optimistic_closure(run.ev, 4, lambda inst: True)
     _, q1, _, q2 = next(f for f in closure.facts.of("motion") if f[1] == "q0" != f[3])
-    domain, _ = blocked_domain(run.task.domain, run.task.streams, [("plan-motion", (q1, q2), frozenset())])
-    blocked_predicate = "motion" + BLOCKED_SUFFIX
+    domain, guarded = blocked_domain(run.task.domain, run.task.streams, [("plan-motion", (q1, q2), frozenset())])
     builder = ProblemBuilder(run.ev)
     problem = builder.build(closure, domain)
     moves = {(a.name, a.args) for a in ground(run.task.domain, builder.build(closure), keep_irrelevant=True).actions}
     blocked = {(a.name, a.args) for a in ground(domain, problem, keep_irrelevant=True).actions}
     assert blocked == {m for m in moves if not (m[0] == "move" and (m[1][0], m[1][2]) == (q1, q2))}
     assert len(blocked) < len(moves)
-    # the block is grounded for the failed call's own motion facts, not for every object as the
+    # the guard is grounded for the failed call's own motion facts, not for every object as the
     # trajectory they leave free
     model = explore(normalize(domain, problem))
-    assert 0 < len(model[blocked_predicate]) == sum(1 for f in closure.facts.of("motion") if (f[1], f[3]) == (q1, q2))
-    assert len(problem.objects) > 10 * len(model[blocked_predicate])
+    assert 0 < len(model[guarded["motion"]]) == sum(1 for f in closure.facts.of("motion") if (f[1], f[3]) == (q1, q2))
+    assert len(problem.objects) > 10 * len(model[guarded["motion"]])
