@@ -123,7 +123,7 @@ FIXED = {"table", "counter", "pedestal"}
 
 def colliding_waypoint(scene, run):
     """(step, sample index, configuration, body): a move-free's sample with the arm bent down into
-    a fixed body, found with the world (the plan differs from run to run, so every move-free and
+    a fixed body and nothing else, found with the world (the plan differs from run to run, so every move-free and
     every inner sample is tried: an arm leaning back bends into nothing)."""
     moves = [i for i, s in enumerate(run.plan.steps, 1) if s.action == "move-free"]
     with World(scene) as world:
@@ -136,10 +136,15 @@ def colliding_waypoint(scene, run):
                     bent = list(q)
                     bent[1] = min(world.upper[1], q[1] + 0.02 * k)       # shoulder forward
                     bent[3] = max(world.lower[3], q[3] - 0.02 * k)       # elbow down
-                    for c in world.checker.contacts(bent):
-                        fixed = {c.a, c.b} & FIXED
-                        if fixed:
-                            return number, sample, bent, fixed.pop()
+                    contacts = world.checker.contacts(bent)
+                    if not contacts:
+                        continue
+                    # the first contact of the bend: a fixed body, or this sample is no good (the
+                    # hand meets the arm's own base first when the arm folds back on itself)
+                    fixed = [({c.a, c.b} & FIXED).pop() for c in contacts if {c.a, c.b} & FIXED]
+                    if len(fixed) == len(contacts):
+                        return number, sample, bent, fixed[0]
+                    break
     raise AssertionError("no bend of the arm reaches a fixed body")
 
 
