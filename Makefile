@@ -38,8 +38,9 @@ install: $(STAMP) $(VENV)/.llama-server $(VENV)/.instruct-model
 
 # The kitchen end to end: a Panda plans the seed's pick-and-place (streams in pybullet, motions
 # from OMPL), records the run, checks it symbolically and geometrically, re-simulates it with
-# physics and renders it (runs/kitchen.gif), then executes it under noise, replanning from what the
-# robot sees (runs/kitchen-execute.mcap). Open runs/kitchen.mcap in Foxglove to watch it.
+# physics and renders it (runs/kitchen.gif), then executes it under noise, looking again before
+# each pick and replanning from what the robot sees (resense, the strategy that measured best:
+# docs/execute.md; runs/kitchen-execute.mcap). Open runs/kitchen.mcap in Foxglove to watch it.
 DEMO := examples/kitchen
 demo: $(STAMP)
 	@mkdir -p runs
@@ -48,7 +49,7 @@ demo: $(STAMP)
 	$(BIN)/tamp validate runs/kitchen.mcap
 	$(BIN)/tamp replay runs/kitchen.mcap -o runs/kitchen-replay.mcap --render runs/kitchen.gif
 	$(BIN)/tamp execute $(DEMO)/domain.pddl $(DEMO)/problem.pddl --pose-noise 0.01,0.05 --slip 0.1 --disturb \
-		--seed 0 -o runs/kitchen-execute.mcap
+		--strategy resense --seed 0 -o runs/kitchen-execute.mcap
 
 # every test, spread over the machine's cores (pytest-xdist, a dev dependency)
 test: $(STAMP) $(VENV)/.llama-server $(VENV)/.instruct-model
