@@ -325,6 +325,17 @@ def simulate(scene: Scene, segments: Sequence[Segment], *, rate: int = RATE, fra
                       time.perf_counter() - started, error, {s.step: s.action for s in segments})
 
 
+def _tick_done(run, frames: list, n: int, t: float, step: int | None, every: int, rate: int) -> None:
+    """The end of a tick of a run (_Run or _Team): every `every`th tick's frame kept and its objects
+    checked; with a GUI, paced to real time."""
+    if n % every == 0:
+        frame = run.frame(t, step)
+        frames.append(frame)
+        run.tracker.check(t, step, frame.poses)
+    if run.gui:
+        time.sleep(max(0.0, 1.0 / rate))
+
+
 class _Run:
     """What the physics run and the kinematic playback share: the clock, frames, finger targets."""
 
@@ -397,12 +408,7 @@ class _Run:
                 target, velocity = self.rest_conf, [0.0] * len(self.world.joints)
             previous = target
             self.advance(n, t, target, velocity, step)
-            if n % every == 0:
-                frame = self.frame(t, step)
-                frames.append(frame)
-                self.tracker.check(t, step, frame.poses)
-            if self.gui:
-                time.sleep(max(0.0, 1.0 / rate))
+            _tick_done(self, frames, n, t, step, every, rate)
         return frames
 
     def conf(self, seg: Segment, row, previous) -> tuple[float, ...]:
@@ -689,12 +695,7 @@ class _Team:
             for name, r in runs.items():
                 r.after(n, t, targets[name][0], step)
                 previous[name] = targets[name][0]
-            if n % every == 0:
-                frame = self.frame(t, step)
-                frames.append(frame)
-                self.tracker.check(t, step, frame.poses)
-            if self.gui:
-                time.sleep(max(0.0, 1.0 / rate))
+            _tick_done(self, frames, n, t, step, every, rate)
         return frames
 
     def frame(self, t: float, step: int | None) -> Frame:

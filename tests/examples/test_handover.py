@@ -14,20 +14,14 @@ import pytest
 pytest.importorskip("pybullet", reason="robot examples need the robot extra: pip install 'tamp[robot]'")
 pytest.importorskip("ompl", reason="robot examples need the robot extra: pip install 'tamp[robot]'")
 
-from click.testing import CliRunner
+from cli_support import invoke_tamp as tamp
 
 from tampcli import exitcodes
-from tampcli.cli import cli
 from tampcli.record import read_run
 from tampcli.record.robot import scene_of_run
 from tampcli.validate.geometry import validate_geometry
 
 HANDOVER = Path(__file__).resolve().parents[2] / "examples" / "handover"
-
-
-def tamp(*args) -> tuple[int, str]:
-    result = CliRunner().invoke(cli, [str(a) for a in args], catch_exceptions=False, standalone_mode=False)
-    return result.return_value, result.output
 
 
 @pytest.fixture(scope="module")

@@ -12,10 +12,9 @@ import pytest
 pytest.importorskip("pybullet", reason="robot examples need the robot extra: pip install 'tamp[robot]'")
 pytest.importorskip("ompl", reason="robot examples need the robot extra: pip install 'tamp[robot]'")
 
-from click.testing import CliRunner
+from cli_support import invoke_tamp as tamp
 
 from tampcli import exitcodes
-from tampcli.cli import cli
 from tampcli.geometry.execution import execution
 from tampcli.geometry.placements import half_height, surface_at
 from tampcli.record import read_run
@@ -23,11 +22,6 @@ from tampcli.record.robot import scene_of_run
 from tampcli.replay.simulation import simulate
 
 STACKING = Path(__file__).resolve().parents[2] / "examples" / "stacking"
-
-
-def tamp(*args) -> tuple[int, str]:
-    result = CliRunner().invoke(cli, [str(a) for a in args], catch_exceptions=False, standalone_mode=False)
-    return result.return_value, result.output
 
 
 @pytest.mark.parametrize("seed", [0, 1])
