@@ -163,17 +163,8 @@ static PyMethodDef AxiomClosure_methods[] = {
     {NULL, NULL, 0, NULL},
 };
 
-static PyTypeObject AxiomClosureType = {
-    PyVarObject_HEAD_INIT(NULL, 0)
-    .tp_name = "tampcli.search._axioms.AxiomClosure",
-    .tp_basicsize = sizeof(AxiomClosure),
-    .tp_dealloc = (destructor)AxiomClosure_dealloc,
-    .tp_flags = Py_TPFLAGS_DEFAULT,
-    .tp_doc = "the derived facts of states of one task, layer by layer",
-    .tp_methods = AxiomClosure_methods,
-    .tp_init = (initproc)AxiomClosure_init,
-    .tp_new = PyType_GenericNew,
-};
+static PyTypeObject AxiomClosureType = KERNEL_TYPE(AxiomClosure, "tampcli.search._axioms.AxiomClosure",
+    "the derived facts of states of one task, layer by layer");
 
 static struct PyModuleDef module = {
     PyModuleDef_HEAD_INIT, "_axioms", "The compiled axiom closure (see tampcli/search/successors.py).", -1, NULL,

@@ -132,17 +132,8 @@ static PyMethodDef Filed_methods[] = {
     {NULL, NULL, 0, NULL},
 };
 
-static PyTypeObject FiledType = {
-    PyVarObject_HEAD_INIT(NULL, 0)
-    .tp_name = "tampcli.search._filed.Filed",
-    .tp_basicsize = sizeof(Filed),
-    .tp_dealloc = (destructor)Filed_dealloc,
-    .tp_flags = Py_TPFLAGS_DEFAULT,
-    .tp_doc = "entries filed under a positive fact, matched against states",
-    .tp_methods = Filed_methods,
-    .tp_init = (initproc)Filed_init,
-    .tp_new = PyType_GenericNew,
-};
+static PyTypeObject FiledType = KERNEL_TYPE(Filed, "tampcli.search._filed.Filed",
+    "entries filed under a positive fact, matched against states");
 
 static struct PyModuleDef module = {
     PyModuleDef_HEAD_INIT, "_filed", "The compiled applicability test (see tampcli/search/successors.py).", -1, NULL,

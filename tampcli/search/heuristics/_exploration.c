@@ -497,17 +497,8 @@ static PyMethodDef Exploration_methods[] = {
     {NULL, NULL, 0, NULL},
 };
 
-static PyTypeObject ExplorationType = {
-    PyVarObject_HEAD_INIT(NULL, 0)
-    .tp_name = "tampcli.search.heuristics._exploration.Exploration",
-    .tp_basicsize = sizeof(Exploration),
-    .tp_dealloc = (destructor)Exploration_dealloc,
-    .tp_flags = Py_TPFLAGS_DEFAULT,
-    .tp_doc = "h_add's relaxed exploration and h_FF's relaxed plan over one relaxed task",
-    .tp_methods = Exploration_methods,
-    .tp_init = (initproc)Exploration_init,
-    .tp_new = PyType_GenericNew,
-};
+static PyTypeObject ExplorationType = KERNEL_TYPE(Exploration, "tampcli.search.heuristics._exploration.Exploration",
+    "h_add's relaxed exploration and h_FF's relaxed plan over one relaxed task");
 
 static struct PyModuleDef module = {
     PyModuleDef_HEAD_INIT, "_exploration",

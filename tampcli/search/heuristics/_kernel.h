@@ -136,6 +136,20 @@ check_range(const i64 *v, Py_ssize_t n, i64 low, i64 limit, const char *name)
     return 0;
 }
 
+/* The type of a kernel object NAME (a struct NAME with NAME_init, NAME_dealloc and NAME_methods):
+   every extension's one type has these slots and no others. */
+#define KERNEL_TYPE(NAME, QUALIFIED_NAME, DOC) {            \
+    PyVarObject_HEAD_INIT(NULL, 0)                          \
+    .tp_name = QUALIFIED_NAME,                              \
+    .tp_basicsize = sizeof(NAME),                           \
+    .tp_dealloc = (destructor)NAME##_dealloc,               \
+    .tp_flags = Py_TPFLAGS_DEFAULT,                         \
+    .tp_doc = DOC,                                          \
+    .tp_methods = NAME##_methods,                           \
+    .tp_init = (initproc)NAME##_init,                       \
+    .tp_new = PyType_GenericNew,                            \
+}
+
 /* The module of one type: what each extension's PyInit_ returns. */
 static PyObject *
 module_with_type(PyModuleDef *def, PyTypeObject *type, const char *name)

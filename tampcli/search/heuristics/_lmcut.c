@@ -581,17 +581,8 @@ static PyMethodDef LMCut_methods[] = {
     {NULL, NULL, 0, NULL},
 };
 
-static PyTypeObject LMCutType = {
-    PyVarObject_HEAD_INIT(NULL, 0)
-    .tp_name = "tampcli.search.heuristics._lmcut.LMCut",
-    .tp_basicsize = sizeof(LMCut),
-    .tp_dealloc = (destructor)LMCut_dealloc,
-    .tp_flags = Py_TPFLAGS_DEFAULT,
-    .tp_doc = "LM-cut over one task's relaxed operators (see tampcli/search/heuristics/lmcut.py)",
-    .tp_methods = LMCut_methods,
-    .tp_init = (initproc)LMCut_init,
-    .tp_new = PyType_GenericNew,
-};
+static PyTypeObject LMCutType = KERNEL_TYPE(LMCut, "tampcli.search.heuristics._lmcut.LMCut",
+    "LM-cut over one task's relaxed operators (see tampcli/search/heuristics/lmcut.py)");
 
 static struct PyModuleDef module = {
     PyModuleDef_HEAD_INIT, "_lmcut", "LM-cut compiled (see tampcli/search/heuristics/kernel.py).", -1,
