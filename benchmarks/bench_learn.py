@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import statistics
 import subprocess
 import sys
@@ -121,10 +120,6 @@ def search_stats(domain: Path, problem: Path, heuristic: str, time_limit: float)
             "time": wall if search_time is None else search_time, "code": code}
 
 
-def geometric_mean(ratios: list[float]) -> float | None:
-    return math.exp(statistics.fmean(math.log(r) for r in ratios)) if ratios else None
-
-
 def heuristic(args) -> int:
     """Per domain and test problem: h_FF's expansions and each --methods model's (trained by `tamp learn
     --heuristic --method M`); then per method the geometric mean of learned / h_FF and the count of
@@ -172,7 +167,7 @@ def heuristic(args) -> int:
             print(f"{name:16} {problem.stem:8} {shown:>8} " + " ".join(f"{c:>10}" for c in cells), flush=True)
     print("\nlearned / h_FF expansions (geometric mean over problems both solve); fewer / more, per domain:")
     for method in methods:
-        mean = geometric_mean(ratios[method])
+        mean = statistics.geometric_mean(ratios[method]) if ratios[method] else None
         per_domain = ", ".join(f"{d} {f}/{m}" for (d, me), (f, m) in tally.items() if me == method)
         print(f"  {method:10} {'-' if mean is None else format(mean, '.2f')}   {per_domain}")
     return 0
