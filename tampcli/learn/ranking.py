@@ -16,6 +16,7 @@ from __future__ import annotations
 import random
 
 from ..search.heuristics import DEAD_END
+from ..search.successors import SuccessorGenerator
 from ..search.heuristics.hff import HFF
 from .heuristic import feature_function, plan_states
 
@@ -30,6 +31,7 @@ def rank_pairs(task, plan: list[int], seed: int = 0) -> tuple[list[str], list[li
     state before, each against the plan's next state."""
     names, features = feature_function(task)
     hff = HFF(task)
+    successors = SuccessorGenerator(task)
     rng = random.Random(seed)
     cache: dict[int, list[float] | None] = {}
 
@@ -45,7 +47,7 @@ def rank_pairs(task, plan: list[int], seed: int = 0) -> tuple[list[str], list[li
         better = x(after)
         if better is None:
             continue
-        siblings = {task.successor(before, a) for a in task.actions if a.applicable(before)} - {after, before}
+        siblings = {successors.successor(before, a) for a in successors.applicable(before)} - {after, before}
         siblings = sorted(siblings)
         if len(siblings) > MAX_SIBLINGS:
             siblings = rng.sample(siblings, MAX_SIBLINGS)
