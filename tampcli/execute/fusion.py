@@ -10,13 +10,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from ..geometry.poses import Pose, quat_rotate
+from ..geometry.poses import Pose, quat_yaw
 from .noise import turned
 
 
 def yaw(pose: Pose) -> float:
-    x, y, _ = quat_rotate(pose.orientation, (1.0, 0.0, 0.0))
-    return math.atan2(y, x)
+    return quat_yaw(pose.orientation)
 
 
 @dataclass

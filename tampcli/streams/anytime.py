@@ -19,7 +19,7 @@ from dataclasses import dataclass, replace
 from ..search.limits import OutOfTime
 from .engine import Run
 from .result import INTERRUPTED, OUT_OF_MEMORY, OUT_OF_TIME, UNSOLVABLE, StreamSolution
-from .symbolic import _scaled
+from .symbolic import scaled_cost
 
 
 @dataclass(frozen=True)
@@ -68,7 +68,7 @@ def bound(run: Run, plan) -> None:
     are symbolic.py's (function values and the problem's numbers scaled, constants as written),
     and once its values are real."""
     steps = [(s.action, tuple(s.args)) for s in plan.steps]
-    searched = sum(run.step_costs(steps, lambda name, args: _scaled(run.function_value(name, args))))
+    searched = sum(run.step_costs(steps, lambda name, args: scaled_cost(run.function_value(name, args))))
     planner = run.options.planner
     options = dict(planner.options, bound=math.ceil(searched))
     run.options = replace(run.options, planner=replace(planner, options=tuple(sorted(options.items()))))

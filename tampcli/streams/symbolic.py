@@ -83,7 +83,7 @@ class ProblemBuilder:
             for arg in fact[1:]:
                 names.setdefault(arg)
         objects = tuple(self._object(n) for n in names if n not in constants)
-        numeric = [NumericInit(n.fluent, _scaled(n.value), n.loc) for n in task.problem.numeric_init]
+        numeric = [NumericInit(n.fluent, scaled_cost(n.value), n.loc) for n in task.problem.numeric_init]
         given = {(n.fluent.name, n.fluent.args) for n in task.problem.numeric_init}
         for f in task.streams.functions:
             # the task's own domain: a domain blocking failed fluent calls only adds guards
@@ -111,7 +111,7 @@ class ProblemBuilder:
                 value = self.ev.task.code.functions[f.name].optimistic_cost
             else:
                 value = self.ev.function_value(f.name, values)
-            cost = self.costs[key] = NumericInit(FunctionTerm(f.name, args), _scaled(value))
+            cost = self.costs[key] = NumericInit(FunctionTerm(f.name, args), scaled_cost(value))
         return cost
 
 
@@ -182,7 +182,8 @@ def _function_terms(node):
                 yield from _function_terms(getattr(node, fld.name))
 
 
-def _scaled(value) -> int:
+def scaled_cost(value) -> int:
+    """A function value or a problem number as the symbolic search counts it (integers, x COST_SCALE)."""
     return int(round(float(value) * COST_SCALE))
 
 
