@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 import planning_tasks as pt
+from compiled_marks import compiled_only
 from tampcli.search import successors
 from tampcli.search.successors import AxiomEvaluator
 
@@ -19,11 +20,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent / "heuristics"))
 from test_hff_reference import ground_data  # noqa: E402
 from test_successors import _layered_axioms  # noqa: E402
 
-pytestmark = [pytest.mark.skipif(
-    successors.AxiomClosure is None,
-    reason="tamp was installed without its compiled axiom closure (no C compiler at install time); "
-           "the Python closure serves, which test_successors.py checks"),
-              pytest.mark.usefixtures("compiled_allowed")]
+pytestmark = compiled_only(successors.AxiomClosure is None, "axiom closure",
+                           "the Python closure serves, which test_successors.py checks")
 
 
 def _both(task, monkeypatch):

@@ -11,17 +11,15 @@ from pathlib import Path
 import pytest
 
 import planning_tasks as pt
+from compiled_marks import compiled_only
 from tampcli.search import successors
 from tampcli.search.successors import SuccessorGenerator
 
 sys.path.insert(0, str(Path(__file__).resolve().parent / "heuristics"))
 from test_hff_reference import DOMAINS, ground_data, sampled_states  # noqa: E402
 
-pytestmark = [pytest.mark.skipif(
-    successors.Filed is None,
-    reason="tamp was installed without its compiled successor test (no C compiler at install time); "
-           "the Python code serves, which test_successors.py checks"),
-              pytest.mark.usefixtures("compiled_allowed")]
+pytestmark = compiled_only(successors.Filed is None, "successor test",
+                           "the Python code serves, which test_successors.py checks")
 
 
 def _agree(task, states, monkeypatch):

@@ -6,6 +6,7 @@ conditions, axioms and free operators among them), under two cost types."""
 from __future__ import annotations
 
 import pytest
+from compiled_marks import compiled_only
 from test_hff_reference import DOMAINS, ground_data, sampled_states
 
 from tampcli.search.heuristics import kernel
@@ -15,11 +16,8 @@ from tampcli.search.heuristics.hmax import HMax
 from tampcli.search.heuristics.lmcut import LMCut
 from tampcli.search.heuristics.relaxed import RelaxedTask
 
-pytestmark = [pytest.mark.skipif(
-    kernel.Exploration is None or kernel.LMCut is None,
-    reason="tamp was installed without its compiled heuristics (no C compiler at install time); "
-           "the heuristics run their Python code, which the other tests check"),
-              pytest.mark.usefixtures("compiled_allowed")]
+pytestmark = compiled_only(kernel.Exploration is None or kernel.LMCut is None, "heuristics",
+                           "the heuristics run their Python code, which the other tests check")
 
 
 def _python_heuristic(cls, task, cost_type, monkeypatch):
