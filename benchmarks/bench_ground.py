@@ -28,6 +28,7 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import math
+import statistics
 import re
 import subprocess
 import sys
@@ -128,7 +129,7 @@ def fd_times(dom: Path, prob: Path, repeat: int) -> dict | None:
 
 def geomean(values):
     values = [v for v in values if v and v > 0]
-    return math.exp(sum(math.log(v) for v in values) / len(values)) if values else float("nan")
+    return statistics.geometric_mean(values) if values else float("nan")
 
 
 def main(argv=None) -> int:
