@@ -11,7 +11,9 @@ A child with every entry bound is checked against the real facts: a plan.
 
 * binding: expand the fresh nodes (not failed since they were made or refreshed), deepest
   first; when none is fresh, plan again with the instances called since the last plan
-  disabled (as the focused algorithm does). A skeleton found again refreshes its nodes.
+  disabled (as the focused algorithm does). A skeleton found again refreshes its nodes and
+  is sampled anew the focused way (one call per instance of its stream plan): the planner
+  found it for values not made yet, which its queued bindings cannot hand out.
 * adaptive: each step, every live node volunteers with probability exp(-failures / tau)
   (the run's seeded generator decides); one volunteer, chosen with that weight, is expanded;
   when none volunteers - every binding has failed often - or when the time spent sampling
@@ -24,6 +26,7 @@ import math
 from dataclasses import dataclass, field
 
 from .engine import Run
+from .focused import sample_skeleton
 from .result import UNSOLVABLE
 from .skeleton import Skeleton
 
@@ -167,8 +170,13 @@ def _plan_again(run: Run, queue: SkeletonQueue):
     if skeleton is not None:
         # The instances called stay without placeholders until a search fails, as in the focused
         # algorithm: otherwise the search keeps finding the skeleton whose bindings just failed.
-        known = skeleton.signature in queue.by_signature
-        return (KNOWN if known else FOUND), queue.add(skeleton)
+        if skeleton.signature in queue.by_signature:
+            # Found again: the planner still counts on its placeholders, values not made yet.
+            # Its queued bindings hand out the values made already; sample it anew, as the
+            # focused algorithm would, or the next search finds it again (and again).
+            queue.add(skeleton)
+            return KNOWN, sample_skeleton(run, skeleton, queue.called)
+        return FOUND, queue.add(skeleton)
     if queue.called:
         queue.called.clear()
         return REENABLED, None

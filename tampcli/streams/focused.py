@@ -36,34 +36,43 @@ def focused(run: Run):
             else:
                 return run.failure(UNSOLVABLE, unsolvable_optimistically=True)
             continue
-        mapping = {}
-        failed = None
-        keep_going = skeleton.actions > LARGE_TASK
-        for entry in skeleton.entries:
-            if failed and not keep_going:
-                break
-            if entry.certifier.stream is None:      # a rule: true once its domain facts are
-                continue
-            inst = run.instance_for(entry, mapping, skeleton.steps)
-            if inst is None:
-                failed = failed or f"{entry.label}: an input was not made"
-                continue
-            disabled.add(id(inst))
-            made = run.ev.call(inst) if not inst.exhausted else []
-            if not made and entry.certifier.real is None and inst.outputs:
-                made = [inst.outputs[-1]]            # placeholders' inputs became values already used
-            if not made:
-                failed = failed or f"{inst.label()} certified nothing"
-                continue
-            mapping = run.bind(entry, mapping, made[0])
-            if run.stop_reason():
-                failed = "stopped: " + run.stop_reason()
-                break
-        if failed:
-            run.record(skeleton, f"failed: {failed}")
+        solution = sample_skeleton(run, skeleton, disabled)
+        if solution is not None:
+            return solution
+
+
+def sample_skeleton(run: Run, skeleton, disabled: set[int]):
+    """Call the skeleton's stream plan in order, one sample per instance (disabling each), up to
+    the first call that certifies nothing; the solution if the values make the plan real."""
+    mapping = {}
+    failed = None
+    keep_going = skeleton.actions > LARGE_TASK
+    for entry in skeleton.entries:
+        if failed and not keep_going:
+            break
+        if entry.certifier.stream is None:      # a rule: true once its domain facts are
             continue
-        real, trace = run.verify(skeleton.steps, mapping)
-        if trace is not None and trace.valid:
-            run.record(skeleton, "solved")
-            return run.solution(real)
-        run.record(skeleton, "sampled, but the plan " + (trace.failure if trace else "kept a placeholder"))
+        inst = run.instance_for(entry, mapping, skeleton.steps)
+        if inst is None:
+            failed = failed or f"{entry.label}: an input was not made"
+            continue
+        disabled.add(id(inst))
+        made = run.ev.call(inst) if not inst.exhausted else []
+        if not made and entry.certifier.real is None and inst.outputs:
+            made = [inst.outputs[-1]]            # placeholders' inputs became values already used
+        if not made:
+            failed = failed or f"{inst.label()} certified nothing"
+            continue
+        mapping = run.bind(entry, mapping, made[0])
+        if run.stop_reason():
+            failed = "stopped: " + run.stop_reason()
+            break
+    if failed:
+        run.record(skeleton, f"failed: {failed}")
+        return None
+    real, trace = run.verify(skeleton.steps, mapping)
+    if trace is not None and trace.valid:
+        run.record(skeleton, "solved")
+        return run.solution(real)
+    run.record(skeleton, "sampled, but the plan " + (trace.failure if trace else "kept a placeholder"))
+

@@ -143,6 +143,16 @@ def test_blocked_plan_moves_the_obstacle_first_and_validates(tmp_path):
     assert_validates(run)
 
 
+def test_blocked_binding_turns_to_moving_the_obstacle(tmp_path):
+    """(c, binding) The binding algorithm gets there too: a skeleton it finds again is sampled
+    anew, so the next search, without those instances, has to turn to moving the obstacle (it
+    used to find the same skeleton again and again until the time limit)."""
+    run = tmp_path / "blocked-binding.mcap"
+    steps = plan_example(BLOCKED, run, "--algorithm", "binding", "--seed", "2", "--max-samples", "150")
+    assert index(steps, "pick", "obstacle") < index(steps, "pick", "target")
+    assert_validates(run)
+
+
 # --------------------------------------------------------------------------- clean and cook
 
 def test_clean_and_cook_plan_cleans_then_cooks_then_goes_home(tmp_path):
