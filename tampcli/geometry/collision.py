@@ -115,7 +115,10 @@ class CollisionChecker:
 
     def release(self, body: int):
         p, cid, rid = self.p, self.world.client, self.world.robot_id
-        self._set_group(body, OBSTACLE, ROBOT | HELD)
+        w = self.world
+        # in a handover both hands hold it a moment: held by the other, it is not an obstacle yet
+        if not any(a.attachment is not None and w.body_ids[a.attachment.body] == body for a in w.others):
+            self._set_group(body, OBSTACLE, ROBOT | HELD)
         for link in self.world.hand_links:
             p.setCollisionFilterPair(body, rid, -1, link, 1, physicsClientId=cid)
 
@@ -170,7 +173,8 @@ class CollisionChecker:
 
     # ----------------------------------------------------------------------- diagnosis
 
-    def _name(self, body: int, link: int) -> str:
+    def name_of(self, body: int, link: int) -> str:
+        """A body by name, a robot link as "<robot>/<link>"."""
         w = self.world
         name = w.names.get(body, str(body))
         arm = w.arms.get(name)
@@ -198,7 +202,7 @@ class CollisionChecker:
             found = {}
             for c in p.getContactPoints(physicsClientId=cid):
                 if _rejected(c, -self.tolerance, rid, loose) and not (grip and _gripping(c, rid, *grip)):
-                    key = (self._name(c[1], c[3]), self._name(c[2], c[4]))
+                    key = (self.name_of(c[1], c[3]), self.name_of(c[2], c[4]))
                     if key not in found or -c[8] > found[key].depth:
                         found[key] = Contact(key[0], key[1], -c[8], tuple(c[5]))
         return sorted(found.values(), key=lambda c: -c.depth)

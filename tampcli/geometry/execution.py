@@ -15,7 +15,9 @@ from dataclasses import dataclass
 
 from ..plan import Plan
 from .approach import Approach
+from .handover import HANDOVER, Handover
 from .poses import Pose
+from .team import TEAM_MOTION, TeamTrajectory
 from .trajectory import Trajectory
 from .world import Attachment
 
@@ -34,6 +36,12 @@ class Segment:
     released: tuple[str, Pose] | None = None  # PLACE: the object and the pose it is left at
     # PICK / PLACE: the object and the grasp configuration, where the hand may touch it
     touching: tuple[str, tuple[float, ...]] | None = None
+    # a team motion: the several robots' motion this segment is one robot's part of, all parts
+    # on the same clock (the segments of its parts follow one another in the timeline, same start)
+    team: TeamTrajectory | None = None
+    # a handover's grasp: the robot that holds the object as the hand closes on it; its release:
+    # the robot that holds it as the hand lets go (the object is never free)
+    handover: str | None = None
 
     @property
     def end_time(self) -> float:
@@ -49,14 +57,18 @@ class Segment:
         return self.trajectory.robot
 
 
-def motion_value(data) -> Trajectory | Approach | None:
+def motion_value(data) -> Trajectory | Approach | TeamTrajectory | Handover | None:
     """The motion a step value stands for, if it is one (its JSON form, or the object itself)."""
-    if isinstance(data, (Trajectory, Approach)):
+    if isinstance(data, (Trajectory, Approach, TeamTrajectory, Handover)):
         return data
     if isinstance(data, dict):
         try:
             if data.get("type") == "approach":
                 return Approach.from_json(data)
+            if data.get("type") == TEAM_MOTION:
+                return TeamTrajectory.from_json(data)
+            if data.get("type") == HANDOVER:
+                return Handover.from_json(data)
             if "joint_names" in data and "positions" in data and "times" in data:
                 return Trajectory.from_json(data)
         except (ValueError, TypeError, KeyError, AttributeError) as exc:
@@ -80,14 +92,22 @@ class ExecutionError(ValueError):
 
 
 def execution(plan: Plan, held: str | None = None) -> list[Segment]:
-    """The plan's motions in order, on one clock, one robot moving at a time. Steps without motions
-    (a symbolic `cook`) add none. `held`: what the hand holds as the plan starts (a plan made
+    """The plan's motions in order, on one clock, one robot moving at a time but in a team motion
+    (one segment per robot, the same start). Steps without motions (a symbolic `cook`) add none. `held`: what the hand holds as the plan starts (a plan made
     mid-way, tampcli/execute). Each robot's hand is followed on its own (a motion's `robot`)."""
     segments: list[Segment] = []
     clock = 0.0
     hands: dict[str | None, str | None] = {None: held}
     for index, step in enumerate(plan.steps, 1):
         for motion in _step_motions(step):
+            if isinstance(motion, TeamTrajectory):
+                segments += [Segment(index, step.label, MOVE, part, clock, hands.get(part.robot), team=motion)
+                             for part in motion.parts]
+                clock += motion.duration
+                continue
+            if isinstance(motion, Handover):
+                clock = _handover(segments, index, step.label, motion, clock, hands)
+                continue
             held = hands.get(motion.robot)
             if isinstance(motion, Trajectory):
                 segments.append(Segment(index, step.label, MOVE, motion, clock, held))
@@ -114,6 +134,24 @@ def execution(plan: Plan, held: str | None = None) -> list[Segment]:
                 hands[motion.robot] = motion.object
             clock += up.duration
     return segments
+
+
+def _handover(segments: list[Segment], index: int, label: str, handover: Handover, clock: float,
+              hands: dict) -> float:
+    """A handover's segments (handover.py) after `segments`; the clock after them."""
+    giver, taker = handover.robots
+    o, pose = handover.object, handover.pose
+    if hands.get(giver) != o or hands.get(taker) is not None:
+        raise ExecutionError(f"step {index} {label}: {giver} hands {o} over only while it holds it and the hand of "
+                             f"{taker} is empty")
+    for motion in handover.executed():
+        segments.append(Segment(index, label, HANDOVER, motion.trajectory, clock, motion.holding,
+                                grasped=(o, pose) if motion.grasped else None,
+                                released=(o, pose) if motion.released else None, touching=motion.touching,
+                                handover=giver if motion.grasped else taker if motion.released else None))
+        clock += motion.trajectory.duration
+    hands[giver], hands[taker] = None, o
+    return clock
 
 
 def is_robot_plan(plan: Plan) -> bool:

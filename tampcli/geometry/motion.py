@@ -66,6 +66,17 @@ def _ompl():
     return base, geometric, util
 
 
+def seed_ompl(seed: int) -> None:
+    """OMPL's random seed, and its log quiet; the seed only takes effect before its first sampler
+    exists, so the first planner made sets it."""
+    global _seeded
+    _, _, ou = _ompl()
+    ou.setLogLevel(ou.LOG_ERROR)
+    if not _seeded:
+        ou.RNG.setSeed(seed)
+        _seeded = True
+
+
 def motion_planners() -> dict[str, str]:
     """Every geometric planner of the installed bindings and the optimisers: name -> one-line description."""
     ob, og, _ = _ompl()
@@ -134,7 +145,7 @@ class MotionSettings:
     planner: str = DEFAULT_PLANNER
     resolution: float = paths.DEFAULT_RESOLUTION   # rad between checked configurations
     time_limit: float = 2.0                         # seconds per query
-    simplify: bool = True                           # shortcut the solution (paths.shortcut, _cut_corners)
+    simplify: bool = True                           # shortcut the solution (paths.shortcut, cut_corners)
     corner_cuts: int = 15                           # random shortcuts tried inside the segments
     optimize: bool = False                          # let optimizing planners use the whole time limit
     smooth: str | None = None                       # an optimiser (optimise/) refining the planner's path
@@ -183,13 +194,9 @@ class MotionPlanner:
         self._ompl_setup()
 
     def _ompl_setup(self):
-        global _seeded
         ob, og, ou = _ompl()
         self._ob, self._og = ob, og
-        ou.setLogLevel(ou.LOG_ERROR)
-        if not _seeded:     # OMPL's seed only takes effect before its first sampler exists
-            ou.RNG.setSeed(self.seed)
-            _seeded = True
+        seed_ompl(self.seed)
         # an optimiser's queries under a tilt bound fall back on the default sampling planner
         self._sampler = self.settings.planner.lower() if self._optimiser is None else DEFAULT_PLANNER
         self._cls = planner_class(self._sampler)
@@ -332,7 +339,7 @@ class MotionPlanner:
             return None, name, "path failed verification"
         if self.settings.simplify:
             path = paths.shortcut(free, path, res)
-            path = _cut_corners(free, path, res, random.Random(self.seed + len(self.queries)),
+            path = cut_corners(free, path, res, random.Random(self.seed + len(self.queries)),
                                 self.settings.corner_cuts)
         return tuple(path), name, "exact"
 
@@ -341,7 +348,7 @@ def _always_valid(state) -> bool:
     return True
 
 
-def _cut_corners(free, path: list[Conf], res: float, rng: random.Random, tries: int) -> list[Conf]:
+def cut_corners(free, path: list[Conf], res: float, rng: random.Random, tries: int) -> list[Conf]:
     """The path with random shortcuts between points inside its segments: the waypoint
     shortcut (paths.shortcut) keeps every corner of a sampling planner's zigzag, which the
     hand follows around the arm; a straight free segment from inside one segment to inside a

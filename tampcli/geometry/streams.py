@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 import random
+import time
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
@@ -42,11 +43,14 @@ from .approach import Approach, plan_approach
 from .execution import is_robot_plan, motion_value
 from .checks import bounding_box, boxes_apart, first_collision, trajectory_pose_free
 from .grasps import APPROACH_DISTANCE, Grasp, sample_grasps
+from .handover import Handover
 from .ik import IkSettings, InverseKinematics
-from .motion import MotionPlanner, MotionSettings, check_planner
+from .motion import MotionPlanner, MotionQuery, MotionSettings, check_planner
 from .path_stats import plan_lengths
 from .placements import MAX_FAILURES, is_on, sample_placements, surface_at
-from .poses import Pose
+from .poses import Pose, quat_from_rpy
+from .team import TeamChecker, TeamTrajectory, team_of
+from .team_motion import TeamMotionPlanner
 from .scene import Scene
 from .scene_file import load_scene
 from .trajectory import Trajectory
@@ -74,6 +78,7 @@ class GeometricStreams:
     scene: Scene
     settings: StreamSettings = StreamSettings()
     _world: World | None = field(default=None, repr=False)
+    _teams: dict = field(default_factory=dict, repr=False)     # (a, b) -> (a's World, TeamSpace, planner)
 
     @classmethod
     def next_to(cls, module_file: str | Path, settings: StreamSettings = StreamSettings()) -> GeometricStreams:
@@ -138,6 +143,7 @@ class GeometricStreams:
         if self._world is not None:
             self._world.close()
             self._world = None
+            self._teams.clear()
 
     def _rng_of(self, rng) -> random.Random:
         return rng if rng is not None else self._built()._rng
@@ -306,6 +312,116 @@ class GeometricStreams:
         with w.placed(park_others=True, arms={other: tuple(conf)}):
             return all(first_collision(w, t, res, against=other) is None for t in ways)
 
+    # ----------------------------------------------------------------------- several robots at once
+
+    def plan_team_motion(self, a: str, qa1: Conf, qa2: Conf, b: str, qb1: Conf, qb2: Conf,
+                         fluents=()) -> Iterator[TeamTrajectory | None]:
+        """plan-team-motion (a qa1 qa2 b qb1 qb2): the robots a and b moving at once, in their
+        product joint space (team_motion.py), each carrying what the fluents' at-grasp say, around
+        the objects and the other robots where at-pose and at-conf put them, the two checked
+        against each other at every configuration."""
+        if a == b:
+            return
+        loads = self._held(fluents, "")
+        held = {x.body for x in loads.values()}
+        poses = {n: p for n, p in self._poses(fluents).items() if n not in held}
+        others = {n: q for n, q in self._confs(fluents, a).items() if n != b}
+        w, space, planner = self._team(a, b)
+        start, goal = space.join([qa1, qb1]), space.join([qa2, qb2])
+        for _ in range(self.settings.motion_attempts):
+            begin = time.perf_counter()
+            with w.placed(poses=poses, attachment=loads.get(a), park_others=True, arms=others,
+                          holding={r: x for r, x in loads.items() if r != a}):
+                checker = TeamChecker(space)
+                free = checker.compile()
+                planner.setup(free, start, goal)
+                status = planner.solve(self.settings.motion.time_limit)
+                motion = None
+                if status == "exact":
+                    motion = space.timed(planner.path)
+                    # validate walks the timed samples, not the planned path's configurations
+                    if paths.first_collision(free, motion.combined().positions, self.settings.motion.resolution):
+                        motion, status = None, "timed samples collide"
+                planner.clear()
+            self._planner.queries.append(MotionQuery(planner.planner, time.perf_counter() - begin, checker.checks,
+                                                     motion is not None, status, 0 if motion is None else
+                                                     len(motion.parts[0].times)))
+            if motion is not None:
+                yield replace(motion, motion={**motion.motion, "planner": planner.planner})
+                return
+            yield None
+
+    def _team(self, a: str, b: str):
+        """(a's World, the team space of a and b, its planner), made on first use."""
+        teams = self._built()._teams
+        if (a, b) not in teams:
+            space = team_of(self.world, (a, b))
+            teams[(a, b)] = (self.world.arm(a), space,
+                             TeamMotionPlanner(space, self.settings.motion, self.settings.seed))
+        return teams[(a, b)]
+
+    def plan_handover(self, giver: str, taker: str, obj: str, grasp: Grasp, rng=None, *,
+                      around: Pose, spread: float = 0.05,
+                      taker_grasps=None) -> Iterator[tuple | None]:
+        """plan-handover (giver taker o g): (the taker's grasp, the giver's and the taker's
+        pre-grasp configurations, Handover) for the giver holding o in g: a pose of o near
+        `around` (within `spread` along each axis, turned about the vertical so that the giver's
+        grasp faces the giver), the giver's approach to holding it there and the taker's to
+        grasping it there in one of `taker_grasps(o)` (default: sample-grasp's), with the giver at
+        its grasp holding it; each of the handover's motions (handover.py) free with the other
+        robot where it is then. The other robots stand at their starts."""
+        if giver == taker:
+            return
+        rng = self._rng_of(rng)
+        giving, taking = self.arm(giver), self.arm(taker)
+        wg, wt = giving.world, taking.world
+        base = wg.robot.base.position
+        res = self.settings.motion.resolution
+        failures = 0
+        while failures < self.settings.ik_failures:
+            pose = _facing(around, spread, grasp, base, rng)
+            found = None
+            with wg.placed(park_others=True):
+                given = plan_approach(wg, giving._ik, obj, pose, grasp, rng, res)
+            if given is not None:
+                candidates = list((taker_grasps or self.sample_grasp)(obj))
+                rng.shuffle(candidates)
+                for other in candidates:
+                    found = self._taking(given, taking, obj, pose, other, rng)
+                    if found is not None:
+                        break
+            if found is None:
+                failures += 1
+                yield None
+                continue
+            failures = 0
+            handover = Handover(obj, pose, given, found)
+            yield found.grasp, given.approach_conf, found.approach_conf, handover
+
+    def _taking(self, given: Approach, taking: GeometricStreams, obj: str, pose: Pose, grasp: Grasp,
+                rng) -> Approach | None:
+        """The taker's approach to `grasp` of obj at `pose` held by the giver (`given`), or None;
+        every motion of the handover checked with the other robot where it is then."""
+        giver, wt, res = given.robot, taking.world, self.settings.motion.resolution
+        wg = self.world.arm(giver)
+        with wt.placed(park_others=True, arms={giver: given.grasp_conf}, holding={giver: given.attachment}):
+            took = plan_approach(wt, taking._ik, obj, pose, grasp, rng, res)
+        if took is None:
+            return None
+        motions = Handover(obj, pose, given, took).executed()
+        # where the other robot is during each motion: handover.py's order
+        other_at = [(took.approach_conf, None), (given.grasp_conf, given.attachment),
+                    (given.grasp_conf, given.attachment), (took.grasp_conf, took.attachment),
+                    (given.approach_conf, None)]
+        for motion, (conf, load) in zip(motions, other_at):
+            mover = motion.trajectory.robot
+            w, other = (wg, took.robot) if mover == giver else (wt, giver)
+            holding = {other: load} if load is not None else {}
+            with w.placed(park_others=True, arms={other: conf}, holding=holding):
+                if first_collision(w, motion.trajectory, res, grasp=motion.touching) is not None:
+                    return None
+        return took
+
     # ----------------------------------------------------------------------- tests
 
     def test_cfree_pose_pose(self, o1: str, p1: Pose, o2: str, p2: Pose) -> bool:
@@ -410,11 +526,23 @@ class GeometricStreams:
                 "test-reachable": self.arm_reachable,
                 "test-cfree-traj-conf": self.test_cfree_traj_conf,
                 "distance": self.arm_distance,
+                "plan-team-motion": self.plan_team_motion,
             })
         for name in eager:
             if not getattr(code[name], "eager", False):     # test-supported is already
                 code[name] = _eager(code[name])
         return code
+
+
+def _facing(around: Pose, spread: float, grasp: Grasp, base, rng: random.Random) -> Pose:
+    """A pose near `around`, turned about the vertical so that the grasp's point on the object
+    faces `base` (the giver's) from the object's centre, a little noise on both."""
+    xyz = tuple(c + rng.uniform(-spread, spread) for c in around.position)
+    point = grasp.tool_in_object.position
+    towards = math.atan2(base[1] - xyz[1], base[0] - xyz[0])
+    yaw = towards - math.atan2(point[1], point[0]) if math.hypot(point[0], point[1]) > 1e-6 else 0.0
+    turned = Pose((0.0, 0.0, 0.0), quat_from_rpy(0.0, 0.0, yaw + rng.uniform(-0.2, 0.2)))
+    return Pose(xyz, (turned * around).orientation)
 
 
 def _region_test(test):

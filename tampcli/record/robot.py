@@ -67,28 +67,45 @@ def frames_from_segments(world, segments: Sequence, period: float = PERIOD) -> l
             arm.detach()
         for body in world.scene.movable:
             world.set_pose(body.name, body.pose)
-        for segment in segments:
-            trajectory = segment.trajectory
-            arm = world.arm_for(trajectory)
-            before = arm.fingers()
-            _enter(arm, segment)
-            after = arm.fingers()
-            for t in _sample_times(trajectory.duration, period):
-                arm.set_conf(_planning_conf(arm, trajectory.joint_names, trajectory.at(trajectory.times[0] + t)))
-                if before != after:     # the fingers close or open while the arm waits (approach.py)
-                    u = min(1.0, t / GRIP_SECONDS)
-                    arm.set_fingers([a + (b - a) * u for a, b in zip(before, after)])
-                frame = _frame(world, segment.start_time + t, segment.step)
+        for together in _at_once(segments):
+            first = together[0]
+            moving = []                 # (arm, segment, fingers before, fingers after)
+            for segment in together:
+                arm = world.arm_for(segment.trajectory)
+                before = arm.fingers()
+                _enter(arm, segment)
+                moving.append((arm, segment, before, arm.fingers()))
+            for t in _sample_times(first.trajectory.duration, period):
+                for arm, segment, before, after in moving:
+                    trajectory = segment.trajectory
+                    arm.set_conf(_planning_conf(arm, trajectory.joint_names, trajectory.at(trajectory.times[0] + t)))
+                    if before != after:     # the fingers close or open while the arm waits (approach.py)
+                        u = min(1.0, t / GRIP_SECONDS)
+                        arm.set_fingers([a + (b - a) * u for a, b in zip(before, after)])
+                frame = _frame(world, first.start_time + t, first.step)
                 if frames and frame.time - frames[-1].time <= _SAME_TIME:
                     frames[-1] = frame
                 else:
                     frames.append(frame)
-            arm.set_fingers(after)
+            for arm, _, _, after in moving:
+                arm.set_fingers(after)
         for arm in world.others:
             arm.detach()
             arm.set_conf(arm.start_conf)
             arm.set_fingers(arm.robot.gripper.open)
     return frames
+
+
+def _at_once(segments: Sequence) -> list[list]:
+    """The segments in groups that move at once: a team motion's parts together, any other alone."""
+    groups: list[list] = []
+    for segment in segments:
+        team = getattr(segment, "team", None)
+        if team is not None and groups and groups[-1][0].team is team:
+            groups[-1].append(segment)
+        else:
+            groups.append([segment])
+    return groups
 
 
 def _sample_times(duration: float, period: float) -> list[float]:
@@ -102,7 +119,8 @@ def _enter(world, segment) -> None:
     if segment.released is not None:
         name, pose = segment.released
         world.detach()
-        world.set_pose(name, pose)
+        if getattr(segment, "handover", None) is None:    # handed over: it stays in the other hand
+            world.set_pose(name, pose)
     if segment.grasped is not None:
         name, pose = segment.grasped
         world.detach()
@@ -192,7 +210,8 @@ def robot_channels(scene, world, frames: Sequence[Frame], *, segments: Sequence 
     ]
     if segments is not None:
         channels.append(Channel(topic + s.TRAJECTORY_TOPIC, s.TRAJECTORY,
-                                [(_ns(seg.start_time), _trajectory_message(seg)) for seg in segments]))
+                                [(_ns(group[0].start_time), _trajectory_message(group))
+                                 for group in _at_once(segments)]))
     channels.append(Channel(topic + s.ATTACHMENTS_TOPIC, s.ATTACHMENT, grasps))
     return channels
 
@@ -328,16 +347,26 @@ def _transform(stamp: dict, child: str, pose: Pose) -> dict:
             "translation": _vector(pose.position), "rotation": _quaternion(pose.orientation)}
 
 
-def _trajectory_message(segment) -> dict:
-    trajectory = segment.trajectory
+def _trajectory_message(group: Sequence) -> dict:
+    """One motion's message: a segment's, or a team motion's with every robot's joints
+    (`<robot>/<joint>` columns), `robots` and each one's `hands`."""
+    segment = group[0]
+    trajectory = segment.trajectory if len(group) == 1 else segment.team.combined()
     offset = segment.start_time - (trajectory.times[0] if trajectory.times else 0.0)
     attachment = segment.attachment
-    return {"step": segment.step, "action": segment.action, "kind": segment.kind,
-            "joint_names": list(trajectory.joint_names), "positions": [list(row) for row in trajectory.positions],
-            "times": [offset + t for t in trajectory.times], "holding": segment.holding,
-            "attachment": attachment.to_json() if attachment is not None else None,
-            **({"robot": trajectory.robot} if trajectory.robot is not None else {}),
-            **_motion_fields(trajectory.motion)}
+    out = {"step": segment.step, "action": segment.action, "kind": segment.kind,
+           "joint_names": list(trajectory.joint_names), "positions": [list(row) for row in trajectory.positions],
+           "times": [offset + t for t in trajectory.times], "holding": segment.holding,
+           "attachment": attachment.to_json() if attachment is not None else None}
+    if len(group) > 1:
+        out["holding"] = next((g.holding for g in group if g.holding is not None), None)
+        out["attachment"] = next((g.attachment.to_json() for g in group if g.attachment is not None), None)
+        out["robots"] = [g.robot for g in group]
+        out["hands"] = {g.robot: g.holding for g in group}
+        return {**out, **_motion_fields(segment.team.motion)}
+    if trajectory.robot is not None:
+        out["robot"] = trajectory.robot
+    return {**out, **_motion_fields(trajectory.motion)}
 
 
 def _motion_fields(motion: dict | None) -> dict:

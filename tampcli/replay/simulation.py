@@ -160,7 +160,7 @@ def planned_poses(scene: Scene, segments: Sequence[Segment]) -> dict[str, Pose |
     for seg in segments:
         if seg.grasped is not None:
             out[seg.grasped[0]] = None
-        if seg.released is not None:
+        if seg.released is not None and seg.handover is None:
             out[seg.released[0]] = seg.released[1]
     return out
 
@@ -511,7 +511,8 @@ class _Physics(_Run):
                 self.constraint = None
             self.finger_target = list(self.open)
             self.holding, self.grip = None, None
-            self.tracker.free(name)
+            if seg.handover is None:          # handed over, the other hand holds it
+                self.tracker.free(name)
 
     def _squeeze(self):
         """Closed on the object, the fingers push with the gripper's force, as one motor drives both
@@ -615,7 +616,8 @@ class _Kinematic(_Run):
             self.tracker.hold(self.holding)
         if seg.released is not None and self.holding is not None:
             w.detach()
-            self.tracker.free(self.holding)
+            if seg.handover is None:
+                self.tracker.free(self.holding)
             self.holding = None
             self.finger_target = list(self.open)
 
@@ -642,8 +644,8 @@ class _Kinematic(_Run):
 
 class _Team:
     """Several robots' runs (each a _Physics or _Kinematic on its robot's World, with that robot's
-    motions) on one clock: each tick every robot is commanded (the one whose motion is under way
-    along it, the others held where their last motion ended), the world is stepped once, and each
+    motions) on one clock: each tick every robot is commanded (those whose motion is under way
+    along it, several at once in a team motion, the others held where their last motion ended), the world is stepped once, and each
     notes what happened. The objects' tracker is shared; each robot has its contacts."""
 
     def __init__(self, runs: dict[str, _Run], world, segments):
@@ -672,7 +674,8 @@ class _Team:
             step = None
             if segments:
                 k = _segment_at(segments, k, t)
-                while entered < k:
+                # every segment begun by now: a team motion's parts begin together
+                while entered < k or (entered + 1 < len(segments) and segments[entered + 1].start_time <= t + 1e-12):
                     entered += 1
                     seg = segments[entered]
                     name = self.world.arm_for(seg.trajectory).robot.name

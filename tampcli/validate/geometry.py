@@ -11,6 +11,9 @@ put them at each moment, checking
   them (the held object never collides with the hand holding it);
 * the joint limits, and the velocity and acceleration limits (`check_limits`);
 * that each motion starts where the one before ended (the first at the scene's start);
+* a team motion (several robots at once, geometry/team.py) in the robots' joint space, every
+  robot where it is at each checked instant; a handover (geometry/handover.py): the hand closes on
+  the object where the other hand holds it, and the other lets go only once it does;
 * that the hand closes on an object where the object is, its fingers (if it has any) to the
   object's width between them, carries it in the grasp it closed with, and lets go of it at the pose the plan says, resting on a surface (one on another object
   where that object stands then); and that it takes away no object another one stands on.
@@ -37,6 +40,7 @@ from ..geometry.execution import Segment, execution, is_robot_plan
 from ..geometry.grasps import closing_width
 from ..geometry.path_stats import PlanLengths, measure
 from ..geometry.placements import is_on, surfaces_at
+from ..geometry.team import first_team_collision, with_loads
 from ..geometry.poses import Pose
 from ..geometry.trajectory import Trajectory, check_limits
 from ..geometry.upright import first_tilt
@@ -308,9 +312,10 @@ class _Walk:
     def _close(self, seg: Segment):
         """The hand closes at the start of a pick's retreat: on the object, where it stands."""
         name, pose = seg.grasped
-        here = self.poses.get(name)
+        here = self.poses.get(name) if seg.handover is None else self._in_hand_of(seg.handover, name)
         if here is None:
-            self.fail(seg, "grasp", f"the hand closes on {name}, which is not a free-standing movable object")
+            what = "not a free-standing movable object" if seg.handover is None else f"not in the hand of {seg.handover}"
+            self.fail(seg, "grasp", f"the hand closes on {name}, which is {what}")
             return
         off = _offset(pose, here)
         if off:
@@ -324,8 +329,19 @@ class _Walk:
                                     "hang elsewhere than it stands")
         self._fingers(seg, seg.attachment)
         self.held = seg.attachment
-        del self.poses[name]
-        self._left_standing(seg, name, here)
+        if seg.handover is None:
+            del self.poses[name]
+            self._left_standing(seg, name, here)
+
+    def _in_hand_of(self, robot: str, name: str) -> Pose | None:
+        """Where `name` hangs in the hand of `robot`, where its last motion left it; None when that
+        hand does not hold it."""
+        held, last = self.hands.get(robot), self.last.get(robot)
+        if held is None or held.body != name:
+            return None
+        arm = self.world.arm(robot)
+        conf = arm.start_conf if last is None else last.trajectory.end
+        return arm.link_pose(arm.ee_link, conf) * held.object_in_link
 
     def _fingers(self, seg: Segment, attachment):
         """The fingers close to the object's width between them in the attachment's grasp (a
@@ -352,6 +368,11 @@ class _Walk:
         if off:
             self.fail(seg, "place", f"the plan places {name} {off} from where the hand holds it")
         self.held = None
+        if seg.handover is not None:          # handed over: the other hand has it
+            if self._in_hand_of(seg.handover, name) is None:
+                self.fail(seg, "place", f"the hand lets go of {name} in the air, which the hand of {seg.handover} "
+                                        "does not hold")
+            return
         self.poses[name] = pose
         if not self._supports(name, pose):
             self.fail(seg, "support", f"{name} is placed at {_where(pose)}, on no surface or region of the scene"
@@ -420,9 +441,17 @@ class _Walk:
 
     def _collisions(self, seg: Segment):
         """The planner's own swept-motion check (geometry/checks.py), the objects where the plan
-        has put them, the hand holding what it closed on and the other robots where they stand."""
+        has put them, the hand holding what it closed on and the other robots where they stand.
+        A team motion is walked once, at its first part, in the team's joint space: every robot of
+        it where it is at each checked instant (geometry/team.py)."""
         w, traj = self.arm, seg.trajectory
+        team = seg.team
+        if team is not None and traj is not team.parts[0]:
+            return                        # walked with the team's first part
+        moving = set(team.robots) if team is not None else {w.robot.name}
         for other in w.others:
+            if other.robot.name in moving:
+                continue
             last = self.last.get(other.robot.name)
             other.set_conf(other.start_conf if last is None else last.trajectory.end)
             held = self.hands.get(other.robot.name)
@@ -431,19 +460,22 @@ class _Walk:
             elif other.attachment != held:
                 other.attach(held)
         with w.placed(poses=self.poses):
-            found = first_collision(w, replace(traj, attachment=self.held), self.resolution, walked=self.walked,
-                                    grasp=seg.touching)
+            if team is not None:
+                found = first_team_collision(w, with_loads(team, self.hands), self.resolution, self.walked)
+            else:
+                found = first_collision(w, replace(traj, attachment=self.held), self.resolution, walked=self.walked,
+                                        grasp=seg.touching)
         if found is not None:
-            self._collision(seg, seg.start_time + found.time - traj.times[0], found.contacts)
+            self._collision(seg, seg.start_time + found.time - traj.times[0], found.contacts, team is not None)
 
-    def _collision(self, seg: Segment, time: float, contacts):
+    def _collision(self, seg: Segment, time: float, contacts, team: bool = False):
         if not contacts:
             self.fail(seg, "collision", "the configuration is in collision", time)
             return
         c = contacts[0]
         if c.b.startswith(self.robot_prefix) and not c.a.startswith(self.robot_prefix):
             c = replace(c, a=c.b, b=c.a)          # the robot first: "panda_hand touches table"
-        a, b = self._body(c.a), self._body(c.b)
+        a, b = (c.a, c.b) if team else (self._body(c.a), self._body(c.b))    # a team: every robot named
         more = f"; {len(contacts) - 1} more contact{'s' * (len(contacts) != 2)}" if len(contacts) > 1 else ""
         self.fail(seg, "collision", f"{a} touches {b} (penetration {c.depth * 1000:.1f} mm{more})", time,
                   bodies=(a, b), depth=c.depth)

@@ -116,7 +116,7 @@ def test_a_corner_cut_leaves_a_path_free_as_it_is_walked_at_the_resolution():
     import random
 
     from tampcli.geometry import paths
-    from tampcli.geometry.motion import _cut_corners
+    from tampcli.geometry.motion import cut_corners
 
     def free(q):      # a speck on the first segment, between the samples it was checked at
         return not (abs(q[1]) < 0.02 and abs(q[0] - 0.625) < 0.07)
@@ -125,5 +125,5 @@ def test_a_corner_cut_leaves_a_path_free_as_it_is_walked_at_the_resolution():
     res = 0.3
     assert paths.first_collision(free, path, res) is None
     for seed in range(200):
-        cut = _cut_corners(free, list(path), res, random.Random(seed), 1)
+        cut = cut_corners(free, list(path), res, random.Random(seed), 1)
         assert paths.first_collision(free, cut, res) is None, (seed, cut)
