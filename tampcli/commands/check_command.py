@@ -146,8 +146,9 @@ def _stream_rows(s: dict):
 
 
 def _scene_rows(s: dict):
-    return [("robot", 1, s["robot"])] + [(key, len(s[key]), _names(s[key]))
-                                         for key in ("fixed", "movable", "surfaces", "regions")]
+    robots = s.get("robots", [s["robot"]])
+    return [("robots" if len(robots) > 1 else "robot", len(robots), " ".join(robots))] + [
+        (key, len(s[key]), _names(s[key])) for key in ("fixed", "movable", "surfaces", "regions")]
 
 
 def print_summary(domain: dict | None, problem: dict | None, warnings, streams: dict | None = None,

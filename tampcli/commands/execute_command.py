@@ -114,6 +114,10 @@ def command(domain, problem, pose_noise, grasp_noise, look_noise, slip, disturb,
     if geometry is None or not hasattr(geometry, "scene"):
         raise UsageError(f"{domain}: tamp execute runs robot problems, whose stream module has GEOMETRY "
                          "(tampcli.geometry.streams.GeometricStreams); this one has none")
+    if len(geometry.scene.robots) > 1:    # its session, monitor and replanning follow one hand
+        raise UsageError(f"{domain}: tamp execute runs plans of one robot; this scene has "
+                         f"{len(geometry.scene.robots)} ({', '.join(r.name for r in geometry.scene.robots)}): "
+                         "check their plans with tamp validate and tamp replay")
     configure_geometry(task, {"motion_planner": motion_planner}, seed)
     noise = NoiseModel(pose_noise[0], pose_noise[1], grasp_noise[0], grasp_noise[1], slip, disturb,
                        *(look_noise or (None, None)))

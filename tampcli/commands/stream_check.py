@@ -56,6 +56,7 @@ def scene_summary(scene, path: str) -> dict:
         "file": path,
         "name": scene.name,
         "robot": f"{scene.robot.name} ({Path(scene.robot.urdf).name})",
+        **({"robots": [f"{r.name} ({Path(r.urdf).name})" for r in scene.robots]} if len(scene.robots) > 1 else {}),
         "fixed": [b.name for b in scene.fixed],
         "movable": [b.name for b in scene.movable],
         "surfaces": [s.name for s in scene.surfaces],

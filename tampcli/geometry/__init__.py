@@ -18,6 +18,9 @@ It knows nothing of the symbolic planners; tampcli.streams calls its streams lik
     trajectory   time parameterisation under velocity and acceleration limits (trapezoid, time-optimal)
     topp         TOPP-RA: the time-optimal timing along a spline through the waypoints
     checks       trajectory collision checks (for streams and tamp validate), reachability
+    team         several arms at once: their product joint space, its validity check, their motion
+    team_motion  the planner of several arms at once (OMPL in the product space)
+    handover     a direct handover: one hand takes an object from the other
     streams      the PDDLStream streams over a scene (sample-pose, inverse-kinematics, ...)
 
 pybullet and OMPL are imported only when a world or a planner is made, so reading and
