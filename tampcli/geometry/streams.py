@@ -301,10 +301,12 @@ class GeometricStreams:
         """distance (arm q1 q2): a motion's cost, as `distance`'s."""
         return self.distance(q1, q2)
 
-    def test_cfree_traj_conf(self, motion: Trajectory | Approach, other: str, conf: Conf) -> bool:
-        """The robot a motion moves (and what it carries, both ways of an approach) never touches
-        the robot `other` at `conf`; a robot is no obstacle to itself (its own links are the
-        motion checks' business)."""
+    def test_cfree_traj_conf(self, motion: Trajectory | Approach | TeamTrajectory, other: str, conf: Conf) -> bool:
+        """The robot a motion moves (and what it carries, both ways of an approach; each robot of
+        a team motion) never touches the robot `other` at `conf`; a robot is no obstacle to itself
+        (its own links are the motion checks' business)."""
+        if isinstance(motion, TeamTrajectory):     # its own robots were checked against each other as planned
+            return other in motion.robots or all(self.test_cfree_traj_conf(part, other, conf) for part in motion.parts)
         if motion.robot is None or motion.robot == other:
             return True
         w, res = self.world.arm(motion.robot), self.settings.motion.resolution
@@ -452,8 +454,11 @@ class GeometricStreams:
                     return False
         return True
 
-    def test_cfree_traj_pose(self, motion: Trajectory | Approach, o2: str, p2: Pose) -> bool:
-        """The arm, and what it carries, along a motion (both ways of an approach) never touches o2 at p2."""
+    def test_cfree_traj_pose(self, motion: Trajectory | Approach | TeamTrajectory, o2: str, p2: Pose) -> bool:
+        """The arm, and what it carries, along a motion (both ways of an approach; each arm of a
+        team motion) never touches o2 at p2."""
+        if isinstance(motion, TeamTrajectory):
+            return all(self.test_cfree_traj_pose(part, o2, p2) for part in motion.parts)
         w, res = self.world.arm_for(motion), self.settings.motion.resolution
         if isinstance(motion, Approach):
             if motion.object == o2:

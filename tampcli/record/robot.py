@@ -100,7 +100,7 @@ def _at_once(segments: Sequence) -> list[list]:
     """The segments in groups that move at once: a team motion's parts together, any other alone."""
     groups: list[list] = []
     for segment in segments:
-        team = getattr(segment, "team", None)
+        team = segment.team
         if team is not None and groups and groups[-1][0].team is team:
             groups[-1].append(segment)
         else:
@@ -119,7 +119,7 @@ def _enter(world, segment) -> None:
     if segment.released is not None:
         name, pose = segment.released
         world.detach()
-        if getattr(segment, "handover", None) is None:    # handed over: it stays in the other hand
+        if segment.handover is None:      # handed over: it stays in the other hand
             world.set_pose(name, pose)
     if segment.grasped is not None:
         name, pose = segment.grasped

@@ -142,3 +142,20 @@ def test_validate_checks_each_part_of_a_team_motion_starts_where_its_robot_stand
     report = validate_geometry(SCENE, _plan(jump))
     assert [f.kind for f in report.failures if f.kind == "continuity"] == ["continuity"], report.render()
     assert paths.distance(jump.parts[1].start, right.start_conf) > 0.1
+
+
+def test_the_cfree_tests_take_a_team_motion_arm_by_arm(crossing):
+    from tampcli.geometry.streams import GeometricStreams
+
+    w, ends = crossing
+    g = GeometricStreams(SCENE)
+    try:
+        space = TeamSpace([g.world.arm("left"), g.world.arm("right")])
+        motion = space.timed([space.join([ends["left"][0], ends["right"][0]]),
+                              space.join([ends["left"][1], ends["right"][1]])])
+        assert g.test_cfree_traj_conf(motion, "right", ends["right"][0])      # its own robot: checked as planned
+        # the table (the scene has no movable object) where it stands, and lifted into the hands' way
+        assert g.test_cfree_traj_pose(motion, "table", Pose((0.6, 0.0, 0.35)))
+        assert not g.test_cfree_traj_pose(motion, "table", Pose((0.6, 0.0, 0.65)))
+    finally:
+        g.close()
