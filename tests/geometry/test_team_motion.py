@@ -22,10 +22,11 @@ from tampcli.geometry.world import World
 from tampcli.plan import Plan, PlanStep
 from tampcli.validate.geometry import validate_geometry
 
-SCENE = parse_scene(json.dumps({
+SCENE_JSON = {
     "robots": [{"name": "left", "model": "panda", "base": [0, 0, 0.7]},
                {"name": "right", "model": "panda", "base": {"xyz": [1.2, 0, 0.7], "rpy_deg": [0, 0, 180]}}],
-    "fixed": [{"name": "table", "box": [0.8, 0.6, 0.7], "pose": [0.6, 0, 0.35]}]}), "scene.json")
+    "fixed": [{"name": "table", "box": [0.8, 0.6, 0.7], "pose": [0.6, 0, 0.35]}]}
+SCENE = parse_scene(json.dumps(SCENE_JSON), "scene.json")
 
 
 def reach(arm, x: float, y: float, z: float = 1.0) -> tuple:
@@ -159,3 +160,21 @@ def test_the_cfree_tests_take_a_team_motion_arm_by_arm(crossing):
         assert not g.test_cfree_traj_pose(motion, "table", Pose((0.6, 0.0, 0.65)))
     finally:
         g.close()
+
+
+def test_an_object_both_hands_hold_stays_held_when_one_lets_go():
+    """A handover's moment: both hands on the box, the taker's then the giver's; the giver letting
+    go leaves it in the other hand, still colliding with the table as a held object does."""
+    scene = parse_scene(json.dumps({**SCENE_JSON,
+                                    "movable": [{"name": "box", "box": [0.05, 0.05, 0.05], "pose": [0.6, 0.2, 0.725]}]}),
+                        "scene.json")
+    with World(scene) as w:
+        left, right = w.arm("left"), w.arm("right")
+        into_table = reach(left, 0.6, 0.0, z=0.78)          # the hand 8 cm over the table
+        below = Pose((0.0, 0.0, -0.1))                      # the box hangs 10 cm below the tool: in the table
+        assert left.checker.conf_free(into_table)
+        left.attach(left.attachment_for("box", below))
+        assert not left.checker.conf_free(into_table)
+        right.attach(right.attachment_for("box", below))
+        right.detach()
+        assert left.attachment is not None and not left.checker.conf_free(into_table)
