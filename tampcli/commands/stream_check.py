@@ -83,8 +83,9 @@ def check_stream_file_alone(path: str, reporter: Reporter) -> dict:
     return streams_summary(streams, path)
 
 
-def check_scene(path: str, reporter: Reporter) -> dict | None:
-    """The scene read as the robot streams read it (URDFs resolved; no physics started)."""
+def check_scene(path: str, reporter: Reporter, problem=None) -> dict | None:
+    """The scene read as the robot streams read it (URDFs resolved; no physics started); with a
+    problem, its robots' starts as the streams name them (`check_robot_starts`)."""
     from ..geometry.scene_file import load_scene
 
     try:
@@ -95,7 +96,24 @@ def check_scene(path: str, reporter: Reporter) -> dict | None:
     except TampError as exc:   # unreadable, or a URDF that needs the robot extra
         reporter.diagnostics.append(Diagnostic(None, f"{path}: {exc}"))
         return None
+    if problem is not None:
+        check_robot_starts(scene, problem, reporter)
     return scene_summary(scene, path)
+
+
+def check_robot_starts(scene, problem, reporter: Reporter) -> None:
+    """A scene of several robots starts each at `q0-<robot>` (geometry/streams.py `values`): a
+    problem that names `q0`, the start of a one-robot scene, would get no value for it."""
+    from ..geometry.streams import START_CONF
+
+    if len(scene.robots) < 2:
+        return
+    for obj in problem.objects:
+        if obj.name.lower() == START_CONF:
+            starts = ", ".join(f"{START_CONF}-{r.name}" for r in scene.robots)
+            reporter.error(obj.loc or problem.loc, f"the scene has {len(scene.robots)} robots: their start "
+                                                   f"configurations are {starts}, not {START_CONF}",
+                           hint=f"name each robot's start {START_CONF}-<robot>")
 
 
 # --------------------------------------------------------------------------- a folder
@@ -147,7 +165,7 @@ def check_with_companions(domain, problem, domain_path: str, reporter: Reporter)
     check_stream_task(domain, streams, problem, reporter)
     found.code_note = check_code_names(streams, found.code, reporter)
     if found.scene is not None:
-        found.scene_summary = check_scene(str(found.scene), reporter)
+        found.scene_summary = check_scene(str(found.scene), reporter, problem)
     return found
 
 

@@ -109,9 +109,6 @@ class TeamSpace:
     def within_limits(self, q: Sequence[float], tolerance: float = 1e-9) -> bool:
         return all(lo - tolerance <= v <= hi + tolerance for lo, v, hi in zip(self.lower, q, self.upper))
 
-    def conf(self) -> Conf:
-        return self.join([a.conf() for a in self.arms])
-
     def set_conf(self, q: Sequence[float]) -> None:
         for arm, part in zip(self.arms, self.split(q)):
             arm.set_conf(part)
@@ -191,7 +188,7 @@ def first_team_collision(world: World, motion: TeamTrajectory, resolution: float
     are; the world is left as it was."""
     space = team_of(world, motion.robots)
     with world.saved():
-        for arm, part in zip(space.arms, motion.parts):
+        for arm in space.arms:
             arm.detach()
         for arm, part in zip(space.arms, motion.parts):
             if part.attachment is not None:

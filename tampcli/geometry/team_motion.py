@@ -19,7 +19,16 @@ import random
 from collections.abc import Callable, Sequence
 
 from . import paths
-from .motion import DEFAULT_PLANNER, OPTIMISERS, MotionSettings, _ompl, cut_corners, planner_class, seed_ompl
+from . import motion
+from .motion import (
+    DEFAULT_PLANNER,
+    OPTIMISERS,
+    MotionSettings,
+    cut_corners,
+    parse_motion_planner,
+    planner_class,
+    seed_ompl,
+)
 from .team import TeamSpace
 from .world import Conf
 
@@ -31,9 +40,9 @@ class TeamMotionPlanner:
         self.planner = "direct"             # what found the last path
         self.queries = 0
         self._free = self._start = self._goal = None
-        ob, og, _ = _ompl()
+        ob, og, _ = motion._ompl()      # through the module: a test may stand in for the bindings
         seed_ompl(seed)
-        name = settings.planner.split("(")[0].strip().lower()
+        name, _ = parse_motion_planner(settings.planner)
         self._planner_name = DEFAULT_PLANNER if name in OPTIMISERS else name
         n = space.dimension
         vector = ob.RealVectorStateSpace(n)

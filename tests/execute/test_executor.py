@@ -136,6 +136,16 @@ def test_a_problem_without_geometry_is_refused():
         click_main(["execute", str(blocks / "domain.pddl"), str(blocks / "problem.pddl")])
 
 
+def test_a_scene_of_several_robots_is_refused_not_run_with_the_first():
+    from tampcli.commands.group import click_main
+    from tampcli.lang.errors import UsageError
+
+    pytest.importorskip("pybullet", reason="the scene's robots come with the robot extra")
+    handover = Path(__file__).resolve().parents[2] / "examples" / "handover-direct"
+    with pytest.raises(UsageError, match=r"runs plans of one robot; this scene has 2 \(left, right\)"):
+        click_main(["execute", str(handover / "domain.pddl"), str(handover / "problem.pddl")])
+
+
 def test_what_the_robot_sees_never_puts_two_objects_into_each_other():
     """examples/blocked's boxes stand 8 mm apart: 1 cm of pose noise would often overlap them."""
     import random

@@ -163,3 +163,15 @@ def test_what_only_the_domain_can_tell_is_checked_beside_it_not_alone(blocks, ca
     code, _, err = check(capsys, *task(blocks))
     assert code == exitcodes.INPUT_ERROR and "'at-pose' is certified here, but actions change it" in err
     assert check(capsys, blocks / "stream.pddl")[0] == exitcodes.SUCCESS
+
+
+def test_a_scene_of_several_robots_lists_them_all_and_wants_each_ones_start(tmp_path, capsys):
+    pytest.importorskip("pybullet_data", reason="the scene's URDF comes with the robot extra (pybullet_data)")
+    folder = EXAMPLES / "handover-direct"
+    code, out, _ = check(capsys, *task(folder))
+    assert code == exitcodes.SUCCESS and "left (panda.urdf) right (panda.urdf)" in out, out
+    copy = tmp_path / "handover-direct"
+    shutil.copytree(folder, copy)
+    edit(copy / "problem.pddl", "goal q0-left q0-right", "goal q0 q0-left q0-right")
+    code, _, err = check(capsys, *task(copy))
+    assert code == exitcodes.INPUT_ERROR and "their start configurations are q0-left, q0-right, not q0" in err, err
