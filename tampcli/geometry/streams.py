@@ -25,6 +25,9 @@ streams that move an arm take the robot first: `inverse-kinematics ?a ?o ?p ?g`,
 robots where `at-conf ?b ?q` fluents put them, holding what `at-grasp ?b ?o ?g` fluents say),
 `test-reachable ?a ?o ?p ?g`, `distance ?a ?q1 ?q2`; `test-cfree-traj-conf ?t ?b ?q` tests a
 motion against the robot ?b at ?q. `values()` gives each robot's start as `q0-<robot>`.
+`plan-team-motion ?a ?qa1 ?qa2 ?b ?qb1 ?qb2` moves two robots at once (team.py, team_motion.py);
+`plan_handover` makes a direct handover from one hand to the other (handover.py), for an
+example's stream module to bind with its handover place (examples/handover-direct).
 
 Every stream call builds its situation in the one world (objects where the fluents say, the
 rest parked away) and puts the world back when it returns, so calls do not leak into each other.
