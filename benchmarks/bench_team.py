@@ -6,7 +6,8 @@ Crossing queries (seed k): two Pandas 1.2 m apart over a table, the left hand sw
 middle (y from +w to -w at x 0.6, w drawn from 0.25..0.35) while the right hand comes in along
 y = 0 (x 0.85 -> e, e from 0.56..0.62). Per query: whether the two straight motions, each free
 alone with the other arm at its start, collide made at once (`first_team_collision`); the team
-planner's CPU time, its planner, waypoints and joint-space length; and the cost of one
+planner's CPU time, its planner, waypoints and joint-space length; the motion's duration timed by
+the trapezoid and by `TeamSpace.timed` given the check (TOPP-RA when shorter and free); and the cost of one
 configuration check of the team space against one of an arm alone (the other standing).
 
 With --example, examples/handover-direct is planned, validated and replayed with physics for each
@@ -54,8 +55,9 @@ def crossing(seeds: int, time_limit: float) -> None:
                                             collision_free=False)
 
     planner = TeamMotionPlanner(space, seed=0)
-    print("| seed | straight at once | team planner | CPU s | waypoints | joint length (rad) | team check µs | one-arm check µs |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| seed | straight at once | team planner | CPU s | waypoints | joint length (rad) | trapezoid s | timed s | "
+          "team check µs | one-arm check µs |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for seed in range(seeds):
         rng = random.Random(seed)
         width, end = rng.uniform(0.25, 0.35), rng.uniform(0.56, 0.62)
@@ -70,6 +72,10 @@ def crossing(seeds: int, time_limit: float) -> None:
             status = planner.solve(time_limit)
             spent = time.process_time() - began
             path = planner.path
+            durations = "| |"
+            if path is not None:
+                trapezoid, best = space.timed(path), space.timed(path, free)
+                durations = f"{trapezoid.duration:.2f} | {best.duration:.2f} ({best.motion['timing']}) |"
             samples = [tuple(rng.uniform(lo, hi) for lo, hi in zip(space.lower, space.upper)) for _ in range(300)]
             began = time.process_time()
             for q in samples:
@@ -82,7 +88,7 @@ def crossing(seeds: int, time_limit: float) -> None:
             arm_us = (time.process_time() - began) / len(samples) * 1e6
         ok = status == "exact" and first_team_collision(w, space.timed(path)) is None
         print(f"| {seed} | {'collide' if straight else 'free'} | {planner.planner if ok else status} | {spent:.3f} | "
-              f"{len(path) if path else '-'} | {paths.path_length(path) if path else float('nan'):.2f} | "
+              f"{len(path) if path else '-'} | {paths.path_length(path) if path else float('nan'):.2f} | {durations} "
               f"{team_us:.0f} | {arm_us:.0f} |")
         planner.clear()
     w.close()

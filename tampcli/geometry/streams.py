@@ -343,7 +343,7 @@ class GeometricStreams:
                 status = planner.solve(self.settings.motion.time_limit)
                 motion = None
                 if status == "exact":
-                    motion = space.timed(planner.path)
+                    motion = space.timed(planner.path, free, self.settings.motion.resolution)
                     # validate walks the timed samples, not the planned path's configurations
                     if paths.first_collision(free, motion.combined().positions, self.settings.motion.resolution):
                         motion, status = None, "timed samples collide"

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field, replace
 from . import paths
 from .checks import Collision, Walked, timed_samples
 from .collision import Contact, _rejected
-from .trajectory import Trajectory, time_parameterize
+from .trajectory import Trajectory, check_limits, time_optimal, time_parameterize
 from .world import Conf, World
 
 TEAM_MOTION = "team-motion"
@@ -113,17 +113,28 @@ class TeamSpace:
         for arm, part in zip(self.arms, self.split(q)):
             arm.set_conf(part)
 
-    def timed(self, path: Sequence[Sequence[float]]) -> TeamTrajectory:
-        """The path, timed as one arm's is (trajectory.time_parameterize: every joint of every arm
-        starts and stops together, each within its limits), as each arm's part."""
-        whole = time_parameterize(path, [f"j{k}" for k in range(self.dimension)], self.max_velocity,
-                                  self.max_acceleration)
+    def timed(self, path: Sequence[Sequence[float]], free: Callable[[Sequence[float]], bool] | None = None,
+              resolution: float = paths.DEFAULT_RESOLUTION) -> TeamTrajectory:
+        """The path, timed as one arm's is (trajectory.py: every joint of every arm within its
+        limits), as each arm's part: the trapezoid (every joint starts and stops together at each
+        waypoint), or, given the team's check `free`, TOPP-RA's spline when it is shorter, within
+        the limits and its samples free at `resolution` (as `best_timing`)."""
+        names = [f"j{k}" for k in range(self.dimension)]
+        whole = time_parameterize(path, names, self.max_velocity, self.max_acceleration)
+        timing = "trapezoid"
+        if free is not None and len(path) > 2:
+            optimal = time_optimal(path, names, self.max_velocity, self.max_acceleration,
+                                   shorter_than=whole.duration)
+            if (optimal is not None and check_limits(optimal, self.max_velocity, self.max_acceleration) is None
+                    and all(self.within_limits(q) for q in optimal.positions)
+                    and paths.first_collision(free, optimal.positions, resolution) is None):
+                whole, timing = optimal, "topp-ra"
         parts = []
         for k, arm in enumerate(self.arms):
             lo = sum(self.sizes[:k])
             rows = tuple(row[lo:lo + self.sizes[k]] for row in whole.positions)
             parts.append(Trajectory(arm.joint_names, rows, whole.times, arm.attachment, robot=arm.robot.name))
-        return TeamTrajectory(tuple(parts), {"timing": "trapezoid"})
+        return TeamTrajectory(tuple(parts), {"timing": timing})
 
 
 class TeamChecker:

@@ -71,12 +71,16 @@ def test_the_team_planner_plans_both_arms_at_once_around_each_other(crossing):
     start, goal = space.join([ends["left"][0], ends["right"][0]]), space.join([ends["left"][1], ends["right"][1]])
     planner = TeamMotionPlanner(space, seed=0)
     with w.saved():
-        planner.setup(TeamChecker(space).compile(), start, goal)
+        free = TeamChecker(space).compile()
+        planner.setup(free, start, goal)
         status = planner.solve(10.0)
-    assert status == "exact" and planner.planner == "rrtconnect" and len(planner.path) > 2    # not straight
-    motion = space.timed(planner.path)
-    assert motion.robots == ("left", "right") and motion.parts[0].start == ends["left"][0]
-    assert first_team_collision(w, motion) is None
+        assert status == "exact" and planner.planner == "rrtconnect" and len(planner.path) > 2    # not straight
+        trapezoid, fastest = space.timed(planner.path), space.timed(planner.path, free)
+    for motion in (trapezoid, fastest):
+        assert motion.robots == ("left", "right") and motion.parts[0].start == ends["left"][0]
+        assert motion.parts[0].end == ends["left"][1] and motion.parts[1].end == ends["right"][1]
+        assert first_team_collision(w, motion) is None
+    assert fastest.duration <= trapezoid.duration and trapezoid.motion["timing"] == "trapezoid"
     planner.clear()
     assert planner.path is None
 
