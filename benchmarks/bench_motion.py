@@ -210,8 +210,8 @@ def add_figures(world, query: Query, out: dict[str, dict]) -> None:
 
 # --------------------------------------------------------------------------- Drake, a peer
 
-def drake_query(world, query: Query) -> dict:
-    """What peer_drake.py needs of a query: the robot, every obstacle where it stands, what is held."""
+def peer_query(world, query: Query) -> dict:
+    """What a peer (peer_drake.py, peer_vamp.py) needs of a query: the robot, every obstacle where it stands, what is held."""
     from tampcli.geometry.scene import Box, Cylinder
     from tampcli.geometry.world import PARKING
 
@@ -239,17 +239,20 @@ def drake_query(world, query: Query) -> dict:
            "fixed_joints": dict(zip(robot.gripper.joints, robot.gripper.open)),
            "start": list(query.start), "goal": list(query.goal), "held": None}
     if held is not None:
-        out["held"] = {**shape(world.scene.body(held.body)), "link": held.link, "pose": held.object_in_link.to_json()}
+        out["held"] = {**shape(world.scene.body(held.body)), "link": held.link, "pose": held.object_in_link.to_json(),
+                       "start_pose": (world.link_pose(world.ee_link, query.start) * held.object_in_link).to_json()}
     return out
 
 
-def run_drake(python: str, worlds: dict, queries: list[Query]) -> list[dict]:
+def run_peer(script: str, python: str, worlds: dict, queries: list[Query]) -> list[dict]:
+    """A peer's answers to the queries: `python benchmarks/SCRIPT QUERIES.json RESULTS.json`, in a
+    Python of its own (peer_drake.py, peer_vamp.py)."""
     import subprocess
     import tempfile
     with tempfile.TemporaryDirectory() as folder:
         asked, answered = Path(folder) / "queries.json", Path(folder) / "results.json"
-        asked.write_text(json.dumps([drake_query(worlds[q.scene_text], q) for q in queries]))
-        subprocess.run([python, str(ROOT / "benchmarks" / "peer_drake.py"), str(asked), str(answered)], check=True)
+        asked.write_text(json.dumps([peer_query(worlds[q.scene_text], q) for q in queries]))
+        subprocess.run([python, str(ROOT / "benchmarks" / script), str(asked), str(answered)], check=True)
         return json.loads(answered.read_text())
 
 
@@ -283,6 +286,9 @@ def main(argv=None) -> int:
     parser.add_argument("--drake-python", default=None, metavar="PYTHON",
                         help="a Python with `drake` installed: run Drake's KinematicTrajectoryOptimization "
                              "(peer_drake.py) on the same queries")
+    parser.add_argument("--vamp-python", default=None, metavar="PYTHON",
+                        help="a Python with `vamp` (vamp-planner) installed: run VAMP's RRTConnect "
+                             "(peer_vamp.py) on the same queries")
     args = parser.parse_args(argv)
 
     queries: list[Query] = []
@@ -303,19 +309,21 @@ def main(argv=None) -> int:
                 world = worlds[query.scene_text] = World(parse_scene(query.scene_text, "scene.json"))
             for method, row in measure(world, query, args.time_limit, seed=k).items():
                 results.setdefault((query.family, method), []).append(row)
-        if args.drake_python:
-            for query, answer in zip(queries, run_drake(args.drake_python, worlds, queries)):
+        for peer, script, python in (("drake", "peer_drake.py", args.drake_python),
+                                     ("vamp", "peer_vamp.py", args.vamp_python)):
+            if not python:
+                continue
+            for query, answer in zip(queries, run_peer(script, python, worlds, queries)):
                 row = {"solved": answer["solved"], "seconds": answer["seconds"],
                        "path": [tuple(q) for q in answer["path"]] if answer["path"] else None, "check": True}
-                add_figures(worlds[query.scene_text], query, {"drake": row})
-                results.setdefault((query.family, "drake"), []).append(row)
+                add_figures(worlds[query.scene_text], query, {peer: row})
+                results.setdefault((query.family, peer), []).append(row)
     finally:
         for world in worlds.values():
             world.close()
 
     methods = ["rrtconnect", *OPTIMISERS, *(f"rrtconnect+{n}" for n in OPTIMISERS)]
-    if args.drake_python:
-        methods.append("drake")
+    methods += [peer for peer, python in (("drake", args.drake_python), ("vamp", args.vamp_python)) if python]
     groups = [*(("examples" if f != "shelf" else f) for f in families)]
     table = []
     for group in dict.fromkeys(groups):

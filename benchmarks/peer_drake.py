@@ -13,12 +13,12 @@ bench_motion.py checks it with tamp's own collision checker.
 """
 from __future__ import annotations
 
-import json
 import logging
 import sys
 import time
 
 import numpy as np
+from peer_io import answer_queries
 from pydrake.all import (
     AddMultibodyPlantSceneGraph,
     Box,
@@ -134,15 +134,7 @@ def solve(query: dict) -> dict:
 
 def main() -> int:
     logging.getLogger("drake").setLevel(logging.ERROR)      # the URDF's unsupported tags, once per query
-    queries = json.loads(open(sys.argv[1]).read())
-    out = []
-    for query in queries:
-        try:
-            out.append(solve(query))
-        except Exception as exc:        # a peer's failure on one query is that query's result
-            out.append({"solved": False, "seconds": 0.0, "path": None, "error": f"{type(exc).__name__}: {exc}"})
-    open(sys.argv[2], "w").write(json.dumps(out))
-    return 0
+    return answer_queries(solve)
 
 
 if __name__ == "__main__":
