@@ -107,6 +107,29 @@ def test_sphere_gradients_are_the_distances_slopes(sphere_world):
     assert checked > 100
 
 
+def test_a_batch_of_rollouts_is_measured_as_each_configuration_and_the_broad_phase_drops_nothing_within_reach(
+        sphere_world):
+    """STOMP's (rollouts, waypoints) batch gives each configuration's own distances, and a finite
+    reach (the broad phase's bounding boxes, here of a rotated box and a cylinder too) loses no
+    pair within it."""
+    w = sphere_world
+    spheres = _model(w, True)._spheres
+    links = sorted(spheres._link_spheres)
+    self_pairs = {(links[2], links[5]), (links[4], links[7])}
+    q = _random(w, 24, seed=7).reshape(3, 8, -1)
+    everything, slopes = spheres.distances(q, self_pairs, gradients=True)
+    assert everything.shape == (3, 8, len(spheres.pairs(self_pairs)))
+    one_by_one = np.array([[spheres.distances(conf, self_pairs) for conf in row] for row in q])
+    assert np.allclose(one_by_one, everything, rtol=0, atol=1e-12)
+    for reach in (0.02, 0.1):
+        near, near_slopes = spheres.distances(q, self_pairs, gradients=True, reach=reach)
+        within = everything < reach
+        assert within.sum() > 20
+        assert np.allclose(near[within], everything[within], rtol=0, atol=1e-12)
+        assert np.all(np.isinf(near[~within]))
+        assert np.allclose(near_slopes[within], slopes[within], rtol=0, atol=1e-9)
+
+
 @pytest.mark.parametrize("name", ["chomp", "stomp", "trajopt"])
 def test_a_smoother_on_shrunken_spheres_still_returns_only_free_paths(sphere_world, name):
     """Spheres far too small steer the optimiser into the box; the exact check still has the

@@ -238,12 +238,16 @@ class SphereModel:
             if k >= 0:
                 self._above[i, k] = True
         self._prismatic = np.array([self._chain[self._joint_link[k]][5] for k in range(self.dof)], bool)
-        self._turns = {}                  # per revolute link: C K and C K^2 (K its unit axis' cross matrix)
-        for i, (_, c_rot, _, k, axis, prismatic) in enumerate(self._chain):
-            if k >= 0 and not prismatic:
+        # per link, what its frame takes from its parent's rotation R in one product R [C | C K | C K^2 | t]
+        # (K its unit axis' cross matrix; a prismatic joint's column C a in place of C K, no C K^2)
+        self._products = []
+        for _, c_rot, c_pos, k, axis, prismatic in self._chain:
+            columns = [c_rot]
+            if k >= 0:
                 a = axis / np.linalg.norm(axis)
                 cross = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
-                self._turns[i] = (c_rot @ cross, c_rot @ cross @ cross)
+                columns += [(c_rot @ a)[:, None]] if prismatic else [c_rot @ cross, c_rot @ cross @ cross]
+            self._products.append(np.hstack([*columns, c_pos[:, None]]))
         axes = np.array([self._chain[i][4] for i in self._joint_link], float).reshape(-1, 3)
         self._axes = axes / np.linalg.norm(axes, axis=1, keepdims=True)     # each in its joint's link frame
 
@@ -263,24 +267,24 @@ class SphereModel:
         (B, L + 1, 3, 3), origins (B, L + 1, 3)."""
         q = np.asarray(q, float).reshape(-1, self.dof)
         b, n = len(q), len(self._order)
-        rot, pos = np.empty((b, n + 1, 3, 3)), np.empty((b, n + 1, 3))
-        rot[:, n], pos[:, n] = np.eye(3), 0.0       # the world's frame, for the links that never move
+        # link-major, so that each link's rotations are one (3B, 3) matrix for its children's product
+        rot, pos = np.empty((n + 1, b, 3, 3)), np.empty((n + 1, b, 3))
+        rot[n], pos[n] = np.eye(3), 0.0             # the world's frame, for the links that never move
         sin, cos = np.sin(q)[:, :, None, None], 1.0 - np.cos(q)[:, :, None, None]
-        for i, (parent, c_rot, c_pos, k, axis, prismatic) in enumerate(self._chain):
-            local = c_rot                            # the constant times the joint's motion, (B, 3, 3) or (3, 3)
-            offset = c_pos
-            if k >= 0 and prismatic:
-                offset = c_pos + (c_rot @ (axis / np.linalg.norm(axis)))[None] * q[:, k, None]
-            elif k >= 0:                             # Rodrigues: C (I + sin K + (1 - cos) K^2)
-                ck, ck2 = self._turns[i]
-                local = c_rot + sin[:, k] * ck + cos[:, k] * ck2
-            if parent >= 0:
-                rot[:, i] = rot[:, parent] @ local
-                pos[:, i] = pos[:, parent] + np.einsum("bij,bj->bi" if offset.ndim == 2 else "bij,j->bi",
-                                                       rot[:, parent], offset)
-            else:
-                rot[:, i], pos[:, i] = local, offset
-        return rot, pos
+        for i, (parent, _, _, k, _, prismatic) in enumerate(self._chain):
+            # the parent's rotation times the constant, the joint's motion terms and the offset;
+            # a parent that never moves: the constant is in the world's frame
+            p = (rot[parent].reshape(-1, 3) @ self._products[i]).reshape(b, 3, -1) if parent >= 0 else \
+                np.broadcast_to(self._products[i], (b, 3, self._products[i].shape[1]))
+            origin = p[:, :, -1] + (pos[parent] if parent >= 0 else 0.0)
+            if k < 0:
+                rot[i] = p[:, :, :3]
+            elif prismatic:
+                rot[i], origin = p[:, :, :3], origin + p[:, :, 3] * q[:, k, None]
+            else:                                    # Rodrigues: R C (I + sin K + (1 - cos) K^2)
+                rot[i] = p[:, :, :3] + sin[:, k] * p[:, :, 3:6] + cos[:, k] * p[:, :, 6:9]
+            pos[i] = origin
+        return rot.transpose(1, 0, 2, 3), pos.transpose(1, 0, 2)
 
     # ----------------------------------------------------------------------- obstacles
 
@@ -312,6 +316,11 @@ class SphereModel:
         self._centre, self._half = np.array(centres).reshape(-1, 3), np.array(halves).reshape(-1, 3)
         self._cylinder, self._owner = np.array(cylinder, bool), np.array(owner, int)
         self._first = np.searchsorted(self._owner, np.arange(len(self.bodies)))   # each obstacle's first primitive
+        # each primitive's axis-aligned bounding box (centre, half extents), for the broad phase
+        axis = self._rot[:, :, 2]                # a cylinder's axis in the world
+        around = self._half[:, :1] * np.sqrt(np.maximum(1.0 - axis * axis, 0.0))
+        self._box_half = np.where(self._cylinder[:, None], np.abs(axis) * self._half[:, 1:2] + around,
+                                  np.einsum("kij,kj->ki", np.abs(self._rot), self._half))
 
     def _primitive_distances(self, points, rot, centre, half, cylinder, normals: bool = False):
         """Signed distances of points (..., 3) to primitives given by arrays that broadcast with
@@ -370,34 +379,38 @@ class SphereModel:
         self._allowed = np.array([[link == HELD or link not in skip for skip in self._skip] for link, _, _ in self.members],
                                  bool).reshape(len(self.members), len(self.bodies))
         self._pair_member, self._pair_obstacle = np.nonzero(self._allowed)
+        self._allowed_primitive = self._allowed[:, self._owner]                     # (M, K)
 
     def distances(self, q: np.ndarray, self_pairs=(), gradients: bool = False, reach: float = math.inf):
         """Signed distances of every pair (`pairs`) at configurations q (..., d): (..., P), inf
         where it is `reach` or more; with `gradients` also d distance / d q (..., P, d) where not.
+        All configurations (a STOMP iteration's rollouts times waypoints) are measured together.
 
-        Broad phase: a member's bounding sphere against each primitive; only the (configuration,
-        member, primitive) triples that may come within reach are measured sphere by sphere."""
+        Broad phase: a member's bounding sphere against each primitive's axis-aligned bounding
+        box; only the (configuration, member, primitive) triples that may come within reach are
+        measured sphere by sphere, and only their spheres are placed in the world."""
         q = np.asarray(q, float)
         lead = q.shape[:-1]
         flat = q.reshape(-1, self.dof)
         count = len(flat)
         rows_all = np.arange(count)
         rot, pos = self.frames(flat)
-        centres = pos[:, self.sphere_link] + np.einsum("bsij,sj->bsi", rot[:, self.sphere_link], self.centres)
         member, obstacle = self._pair_index()
         per_member = np.full((count, len(self.members), len(self.bodies)), np.inf)
         chosen = None
         if len(self.bodies) and len(self.members):
             frame = self._member_frame
             hub = pos[:, frame] + np.einsum("bmij,mj->bmi", rot[:, frame], self._member_centre)     # (B, M, 3)
-            apart = self._primitive_distances(hub[:, :, None], self._rot, self._centre, self._half, self._cylinder)
-            b, m, k = np.nonzero(apart - self._member_radius[None, :, None] < reach)                  # (B, M, K)
+            apart = 0.0
+            for j in range(3):                       # the squared distance to each box, (B, M, K)
+                gap = np.maximum(np.abs(hub[:, :, j, None] - self._centre[:, j]) - self._box_half[:, j], 0.0)
+                apart = apart + gap * gap
+            b, m, k = np.nonzero((apart < (self._member_radius[:, None] + reach) ** 2) & self._allowed_primitive)
             o = self._owner[k]
-            keep = self._allowed[m, o]
-            b, m, k, o = b[keep], m[keep], k[keep], o[keep]
             spheres = self._member_spheres[m]                                                       # (E, W)
-            d = self._primitive_distances(centres[b[:, None], spheres], self._rot[k][:, None], self._centre[k][:, None],
-                                          self._half[k][:, None], self._cylinder[k][:, None]) - self.radii[spheres]
+            d = self._primitive_distances(self._placed(rot, pos, b[:, None], spheres), self._rot[k][:, None],
+                                          self._centre[k][:, None], self._half[k][:, None],
+                                          self._cylinder[k][:, None]) - self.radii[spheres]
             nearest = np.argmin(d, axis=1) if len(b) else np.zeros(0, int)
             d = d[np.arange(len(b)), nearest]
             d = np.where(d < reach, d, np.inf)
@@ -408,7 +421,8 @@ class SphereModel:
         chosen_self = []
         for a_link, b_link in pairs:
             (a0, a1), (b0, b1) = self._link_spheres[a_link], self._link_spheres[b_link]
-            gap = centres[:, a0:a1, None] - centres[:, None, b0:b1]                                # (B, Sa, Sb, 3)
+            gap = (self._placed(rot, pos, rows_all[:, None, None], np.arange(a0, a1)[:, None])
+                   - self._placed(rot, pos, rows_all[:, None, None], np.arange(b0, b1)[None]))        # (B, Sa, Sb, 3)
             length = np.linalg.norm(gap, axis=-1)
             d = length - self.radii[a0:a1, None] - self.radii[None, b0:b1]
             i, j = np.unravel_index(np.argmin(d.reshape(count, -1), axis=1), d.shape[1:])
@@ -432,20 +446,25 @@ class SphereModel:
             winner[b[order], column_of[m[order], o[order]]] = order
             rows, cols = np.nonzero(winner >= 0)
             e = winner[rows, cols]
-            direction = self._primitive_distances(centres[rows, sphere[e]], self._rot[k[e]], self._centre[k[e]],
+            direction = self._primitive_distances(self._placed(rot, pos, rows, sphere[e]), self._rot[k[e]], self._centre[k[e]],
                                                   self._half[k[e]], self._cylinder[k[e]], normals=True)
-            grad[rows, cols] = self._through_jacobian(rot, pos, centres, rows, sphere[e], direction)
+            grad[rows, cols] = self._through_jacobian(rot, pos, rows, sphere[e], direction)
         for n, (s1, direction, s2) in enumerate(chosen_self):
             col = len(member) + n
             active = np.nonzero(out[:, col] < reach)[0]
             if len(active):
-                grad[active, col] = (self._through_jacobian(rot, pos, centres, active, s1[active], direction[active])
-                                     + self._through_jacobian(rot, pos, centres, active, s2[active], -direction[active]))
+                grad[active, col] = (self._through_jacobian(rot, pos, active, s1[active], direction[active])
+                                     + self._through_jacobian(rot, pos, active, s2[active], -direction[active]))
         return out.reshape(*lead, -1), grad.reshape(*lead, out.shape[1], self.dof)
 
-    def _through_jacobian(self, rot, pos, centres, rows, spheres, direction) -> np.ndarray:
+    def _placed(self, rot, pos, rows, spheres) -> np.ndarray:
+        """The centres (..., 3) of spheres at configurations `rows` (index arrays that broadcast)."""
+        frame = self.sphere_link[spheres]
+        return pos[rows, frame] + np.einsum("...ij,...j->...i", rot[rows, frame], self.centres[spheres])
+
+    def _through_jacobian(self, rot, pos, rows, spheres, direction) -> np.ndarray:
         """direction . d point / d q for the sphere's point nearest the obstacle (E, d)."""
-        point = centres[rows, spheres] - self.radii[spheres, None] * direction          # (E, 3)
+        point = self._placed(rot, pos, rows, spheres) - self.radii[spheres, None] * direction          # (E, 3)
         z = np.einsum("ekij,kj->eki", rot[rows][:, self._joint_link], self._axes)       # (E, d, 3)
         o = pos[rows][:, self._joint_link]                                               # (E, d, 3)
         moving = np.where(self._prismatic[None, :, None], z, np.cross(z, point[:, None] - o))

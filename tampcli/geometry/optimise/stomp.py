@@ -54,13 +54,15 @@ class STOMP(Optimiser):
         smoother = covariance / (np.max(covariance, axis=0, keepdims=True) * m.n)
         theta = self.initial.copy()
         cost, obstacle = self._scored(theta)
-        best, best_cost, best_free, best_obstacle = theta, cost, m.collision_free(theta), obstacle
-        started_free = best_free
+        best, best_cost, best_obstacle = theta, cost, obstacle
+        free = best if m.collision_free(theta) else None   # the newest best the checker has passed
+        unchecked = []                 # the bests since `free`, oldest first
+        started_free = free is not None
         self.history.append(best_cost)
         stale = 0
         for iteration in range(1, s.iterations + 1):
             if time.perf_counter() > deadline:
-                return best, iteration - 1, "time limit"
+                return self._newest_free(best, free, unchecked), iteration - 1, "time limit"
             sigma = scale * s.decay ** iteration
             noise = chol @ rng.standard_normal((s.rollouts, *theta.shape)) * sigma             # (K, N, d)
             # smoothing a free path, the rollouts ask only the pairs near theta (costs.py)
@@ -79,18 +81,37 @@ class STOMP(Optimiser):
             theta = m.clip(theta + delta_theta)
             cost, obstacle = self._scored(theta)
             self.history.append(cost)
-            # smoothing a free path, the best is replaced only by a free one hardly nearer the
-            # obstacles: the control step must not buy smoothness with clearance
+            # smoothing a free path, the best is replaced only by one hardly nearer the obstacles:
+            # the control step must not buy smoothness with clearance
             if cost < best_cost and (not started_free or obstacle <= best_obstacle + s.clearance_budget):
-                free = m.collision_free(theta)
-                if free or not best_free:
-                    best, best_cost, best_free, best_obstacle, stale = theta, cost, free, obstacle, 0
-                    continue
+                # until a best is free the checker judges each; after that the cost model steers
+                # and the checker is asked at the end (most often the newest best passes it)
+                if free is not None:
+                    unchecked.append(theta)
+                elif m.collision_free(theta):
+                    free = theta
+                best, best_cost, best_obstacle, stale = theta, cost, obstacle, 0
+                continue
             stale += 1
             theta = best               # the update did not improve: the next rollouts start from the best
-            if best_free and stale >= s.patience:
-                return best, iteration, "converged"
-        return best, s.iterations, "iteration budget spent"
+            if free is not None and stale >= s.patience:
+                return self._newest_free(best, free, unchecked), iteration, "converged"
+        return self._newest_free(best, free, unchecked), s.iterations, "iteration budget spent"
+
+    def _newest_free(self, best, free, unchecked):
+        """The newest best the checker passes: the newest unchecked one, else by bisection between
+        `free` and it (each best descends from those before it, so past one that collides the later
+        ones mostly do too); when none was free, the last best (solve() reports it in collision)."""
+        if free is None:
+            return best
+        passed, failed = -1, len(unchecked)      # unchecked[passed] is free (-1: `free`), unchecked[failed] not
+        while failed - passed > 1:
+            middle = failed - 1 if failed == len(unchecked) else (passed + failed) // 2
+            if self.model.collision_free(unchecked[middle]):
+                passed = middle
+            else:
+                failed = middle
+        return unchecked[passed] if passed >= 0 else free
 
     def _scored(self, x: np.ndarray) -> tuple[float, float]:
         """The total cost and its obstacle term (every obstacle asked: the rollouts' near pairs)."""
