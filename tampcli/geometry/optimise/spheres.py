@@ -238,8 +238,9 @@ class SphereModel:
             if k >= 0:
                 self._above[i, k] = True
         self._prismatic = np.array([self._chain[self._joint_link[k]][5] for k in range(self.dof)], bool)
-        # per link, what its frame takes from its parent's rotation R in one product R [C | C K | C K^2 | t]
-        # (K its unit axis' cross matrix; a prismatic joint's column C a in place of C K, no C K^2)
+        # per link, what its frame takes from its parent's rotation R in one product
+        # [C | C K | C K^2 | t]' R' (K its unit axis' cross matrix; a prismatic joint's column C a
+        # in place of C K, no C K^2; a parent that never moves: the world's frame, R = I)
         self._products = []
         for _, c_rot, c_pos, k, axis, prismatic in self._chain:
             columns = [c_rot]
@@ -247,7 +248,7 @@ class SphereModel:
                 a = axis / np.linalg.norm(axis)
                 cross = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
                 columns += [(c_rot @ a)[:, None]] if prismatic else [c_rot @ cross, c_rot @ cross @ cross]
-            self._products.append(np.hstack([*columns, c_pos[:, None]]))
+            self._products.append(np.ascontiguousarray(np.hstack([*columns, c_pos[:, None]]).T))
         axes = np.array([self._chain[i][4] for i in self._joint_link], float).reshape(-1, 3)
         self._axes = axes / np.linalg.norm(axes, axis=1, keepdims=True)     # each in its joint's link frame
 
@@ -267,24 +268,22 @@ class SphereModel:
         (B, L + 1, 3, 3), origins (B, L + 1, 3)."""
         q = np.asarray(q, float).reshape(-1, self.dof)
         b, n = len(q), len(self._order)
-        # link-major, so that each link's rotations are one (3B, 3) matrix for its children's product
-        rot, pos = np.empty((n + 1, b, 3, 3)), np.empty((n + 1, b, 3))
-        rot[n], pos[n] = np.eye(3), 0.0             # the world's frame, for the links that never move
-        sin, cos = np.sin(q)[:, :, None, None], 1.0 - np.cos(q)[:, :, None, None]
+        # worked column-major, a link's R[b, r, c] at rot[link, c, 3 b + r]: each product with the
+        # parent's rotation is one matrix product, and each sum runs over 3B contiguous numbers
+        rot, pos = np.empty((n + 1, 3, 3 * b)), np.empty((n + 1, 3 * b))
+        rot[n], pos[n] = np.tile(np.eye(3), (1, b)), 0.0      # the world's frame, for the links that never move
+        sin, cos = np.repeat(np.sin(q).T, 3, axis=1), np.repeat(1.0 - np.cos(q).T, 3, axis=1)   # (d, 3B)
         for i, (parent, _, _, k, _, prismatic) in enumerate(self._chain):
-            # the parent's rotation times the constant, the joint's motion terms and the offset;
-            # a parent that never moves: the constant is in the world's frame
-            p = (rot[parent].reshape(-1, 3) @ self._products[i]).reshape(b, 3, -1) if parent >= 0 else \
-                np.broadcast_to(self._products[i], (b, 3, self._products[i].shape[1]))
-            origin = p[:, :, -1] + (pos[parent] if parent >= 0 else 0.0)
+            p = self._products[i] @ rot[parent]           # parent -1: the world's frame, the last
+            pos[i] = p[-1] + pos[parent]
             if k < 0:
-                rot[i] = p[:, :, :3]
+                rot[i] = p[:3]
             elif prismatic:
-                rot[i], origin = p[:, :, :3], origin + p[:, :, 3] * q[:, k, None]
+                rot[i] = p[:3]
+                pos[i] += p[3] * np.repeat(q[:, k], 3)
             else:                                    # Rodrigues: R C (I + sin K + (1 - cos) K^2)
-                rot[i] = p[:, :, :3] + sin[:, k] * p[:, :, 3:6] + cos[:, k] * p[:, :, 6:9]
-            pos[i] = origin
-        return rot.transpose(1, 0, 2, 3), pos.transpose(1, 0, 2)
+                rot[i] = p[:3] + sin[k] * p[3:6] + cos[k] * p[6:9]
+        return rot.reshape(n + 1, 3, b, 3).transpose(2, 0, 3, 1), pos.reshape(n + 1, b, 3).transpose(1, 0, 2)
 
     # ----------------------------------------------------------------------- obstacles
 
@@ -401,11 +400,15 @@ class SphereModel:
         if len(self.bodies) and len(self.members):
             frame = self._member_frame
             hub = pos[:, frame] + np.einsum("bmij,mj->bmi", rot[:, frame], self._member_centre)     # (B, M, 3)
+            hub = np.ascontiguousarray(hub.reshape(-1, 3).T)                                       # (3, B M)
             apart = 0.0
-            for j in range(3):                       # the squared distance to each box, (B, M, K)
-                gap = np.maximum(np.abs(hub[:, :, j, None] - self._centre[:, j]) - self._box_half[:, j], 0.0)
+            for j in range(3):                       # the squared distance to each box, (K, B M)
+                gap = np.maximum(np.abs(hub[j] - self._centre[:, j, None]) - self._box_half[:, j, None], 0.0)
                 apart = apart + gap * gap
-            b, m, k = np.nonzero((apart < (self._member_radius[:, None] + reach) ** 2) & self._allowed_primitive)
+            k, b = np.nonzero(apart < np.tile((self._member_radius + reach) ** 2, count))
+            b, m = np.divmod(b, len(self.members))
+            keep = self._allowed_primitive[m, k]
+            b, m, k = b[keep], m[keep], k[keep]
             o = self._owner[k]
             spheres = self._member_spheres[m]                                                       # (E, W)
             d = self._primitive_distances(self._placed(rot, pos, b[:, None], spheres), self._rot[k][:, None],
