@@ -110,6 +110,29 @@ def test_stomp_is_reproducible_for_a_seed_and_not_across_seeds(box_world):
     assert runs[2].path != runs[0].path
 
 
+@pytest.mark.parametrize("first_colliding, expected", [(None, 9), (4, 3), (0, -1)],
+                         ids=["newest-free", "bisected", "none-free"])
+def test_stomp_asks_the_checker_for_the_newest_free_best_by_bisection(first_colliding, expected):
+    """STOMP's bests since the last checked free one: the newest if the checker passes it, else
+    the one before the first that collides, found in a few checks; the checked one if none passes."""
+    from tampcli.geometry.optimise.stomp import STOMP
+
+    class Checker:
+        asked = []
+
+        def collision_free(self, x):
+            self.asked.append(int(x[0]))
+            return first_colliding is None or x[0] < first_colliding
+
+    stomp = STOMP()
+    stomp.model = Checker()
+    free = (np.array([-1.0]), 10.0, 0.0)
+    unchecked = [(np.array([float(i)]), 9.0 - i, 0.0) for i in range(10)]
+    found = stomp._newest_free(unchecked[-1], free, unchecked)
+    assert found is (free if expected < 0 else unchecked[expected])
+    assert Checker.asked[0] == 9 and len(Checker.asked) <= 5
+
+
 def test_stomp_smoothing_a_free_path_takes_the_control_step(make_world):
     """A free, bent path: the rollouts alone barely straighten it (no cost differences to follow);
     the exact control step does, and with `control=0` it is gone."""

@@ -4,14 +4,19 @@ Each iteration draws `rollouts` noisy copies of the trajectory, the noise sample
 N(0, A^-1) (smooth: A is the smoothness metric, so the samples bend the whole trajectory rather
 than jitter single waypoints), scaled to `noise` rad at most and shrinking by `decay` per
 iteration. Every rollout is scored per waypoint (its obstacle cost, its local squared velocity
-and acceleration, its joint-limit excursion); at each waypoint the rollouts are weighted by
-exp(-h * normalised cost) and their noise averaged with those weights. The update is that
-average smoothed by M (A^-1 with each column scaled to peak at 1/N). The best trajectory seen
-is kept, and an update that does not replace it is dropped: the next rollouts start from the
-best again (elitism), so a bad draw costs one iteration instead of leading the search away
-from the best, which is what left most smoothed paths within 1 cm of an obstacle
-(docs/performance.md). The noise comes from a numpy generator seeded with `seed`: one seed,
-one result.
+and acceleration, its joint-limit excursion), all rollouts in one batched distance computation
+(costs.py); at each waypoint the rollouts are weighted by exp(-h * normalised cost) and their
+noise averaged with those weights. The update is that average smoothed by M (A^-1 with each
+column scaled to peak at 1/N). The best trajectory seen is kept, and an update that does not
+replace it is dropped: the next rollouts start from the best again (elitism), so a bad draw
+costs one iteration instead of leading the search away from the best (docs/performance.md).
+
+The exact collision check judges each better update only until one is free; after that the
+cost model steers, and when the search stops the checker is asked for the newest best (by
+bisection back to the last free one if that collides). If the newest collided, the search goes
+on from the free one with every better update checked (the check has meanwhile added the
+self-collision pairs it found to the costs). The noise comes from a numpy generator seeded with
+`seed`: one seed, one result.
 """
 from __future__ import annotations
 
@@ -31,7 +36,7 @@ class StompSettings:
     noise: float = 0.35            # rad: the largest standard deviation of a waypoint's noise
     decay: float = 0.96            # the noise shrinks by this factor per iteration
     sensitivity: float = 10.0      # h: how sharply low-cost rollouts win
-    patience: int = 5              # iterations without a better free trajectory before it stops
+    patience: int = 5              # iterations without a better trajectory before it stops (3x before the first)
     control: float = 0.1           # the fraction of the way to the smoothness optimum per update
     clearance_budget: float = 0.05  # how much more obstacle cost a free best may take for smoothness
     seed: int = 0
@@ -54,15 +59,15 @@ class STOMP(Optimiser):
         smoother = covariance / (np.max(covariance, axis=0, keepdims=True) * m.n)
         theta = self.initial.copy()
         cost, obstacle = self._scored(theta)
-        best, best_cost, best_obstacle = theta, cost, obstacle
+        best = (theta, cost, obstacle)     # a trajectory, its cost, its obstacle term
         free = best if m.collision_free(theta) else None   # the newest best the checker has passed
-        unchecked = []                 # the bests since `free`, oldest first
-        started_free = free is not None
-        self.history.append(best_cost)
+        unchecked = []                     # the bests since `free`, oldest first
+        started_free, careful, start = free is not None, False, best
+        self.history.append(cost)
         stale = 0
         for iteration in range(1, s.iterations + 1):
             if time.perf_counter() > deadline:
-                return self._newest_free(best, free, unchecked), iteration - 1, "time limit"
+                return self._newest_free(best, free, unchecked)[0], iteration - 1, "time limit"
             sigma = scale * s.decay ** iteration
             noise = chol @ rng.standard_normal((s.rollouts, *theta.shape)) * sigma             # (K, N, d)
             # smoothing a free path, the rollouts ask only the pairs near theta (costs.py)
@@ -83,20 +88,32 @@ class STOMP(Optimiser):
             self.history.append(cost)
             # smoothing a free path, the best is replaced only by one hardly nearer the obstacles:
             # the control step must not buy smoothness with clearance
-            if cost < best_cost and (not started_free or obstacle <= best_obstacle + s.clearance_budget):
-                # until a best is free the checker judges each; after that the cost model steers
-                # and the checker is asked at the end (most often the newest best passes it)
-                if free is not None:
-                    unchecked.append(theta)
-                elif m.collision_free(theta):
-                    free = theta
-                best, best_cost, best_obstacle, stale = theta, cost, obstacle, 0
+            candidate = (theta, cost, obstacle)
+            better = cost < best[1] and (not started_free or obstacle <= best[2] + s.clearance_budget)
+            if better and free is not None and not careful:
+                # once a best is free the cost model steers and the checker is asked when the
+                # search stops (most often the newest best passes it)
+                unchecked.append(candidate)
+            elif better:               # the checker judges it: a colliding one replaces only a colliding best
+                if m.collision_free(theta):
+                    free = candidate
+                better = free is None or free is candidate
+            if better:
+                best, stale = candidate, 0
                 continue
             stale += 1
-            theta = best               # the update did not improve: the next rollouts start from the best
-            if free is not None and stale >= s.patience:
-                return self._newest_free(best, free, unchecked), iteration, "converged"
-        return self._newest_free(best, free, unchecked), s.iterations, "iteration budget spent"
+            theta = best[0]            # the update did not improve: the next rollouts start from the best
+            # while nothing has beaten the start (the early noise is the largest) it waits longer
+            if free is not None and stale >= s.patience * (3 if best is start else 1):
+                newest = self._newest_free(best, free, unchecked)
+                if careful or newest is best:
+                    return newest[0], iteration, "converged"
+                # the newest best collides where the costs saw none (often a self-collision pair,
+                # which the check has now added to them): go on from the newest free best, the
+                # checker judging every better update
+                best = free = newest
+                theta, unchecked, careful, stale = newest[0], [], True, 0
+        return self._newest_free(best, free, unchecked)[0], s.iterations, "iteration budget spent"
 
     def _newest_free(self, best, free, unchecked):
         """The newest best the checker passes: the newest unchecked one, else by bisection between
@@ -107,7 +124,7 @@ class STOMP(Optimiser):
         passed, failed = -1, len(unchecked)      # unchecked[passed] is free (-1: `free`), unchecked[failed] not
         while failed - passed > 1:
             middle = failed - 1 if failed == len(unchecked) else (passed + failed) // 2
-            if self.model.collision_free(unchecked[middle]):
+            if self.model.collision_free(unchecked[middle][0]):
                 passed = middle
             else:
                 failed = middle
