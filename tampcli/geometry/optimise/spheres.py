@@ -378,6 +378,8 @@ class SphereModel:
         self._allowed = np.array([[link == HELD or link not in skip for skip in self._skip] for link, _, _ in self.members],
                                  bool).reshape(len(self.members), len(self.bodies))
         self._pair_member, self._pair_obstacle = np.nonzero(self._allowed)
+        self._column_of = np.full(self._allowed.shape, -1)             # (member, obstacle) -> its pair's column
+        self._column_of[self._pair_member, self._pair_obstacle] = np.arange(len(self._pair_member))
         self._allowed_primitive = self._allowed[:, self._owner]                     # (M, K)
 
     def distances(self, q: np.ndarray, self_pairs=(), gradients: bool = False, reach: float = math.inf):
@@ -395,7 +397,7 @@ class SphereModel:
         rows_all = np.arange(count)
         rot, pos = self.frames(flat)
         member, obstacle = self._pair_index()
-        per_member = np.full((count, len(self.members), len(self.bodies)), np.inf)
+        pair_distances = np.full((count, len(member)), np.inf)
         chosen = None
         if len(self.bodies) and len(self.members):
             frame = self._member_frame
@@ -417,9 +419,9 @@ class SphereModel:
             nearest = np.argmin(d, axis=1) if len(b) else np.zeros(0, int)
             d = d[np.arange(len(b)), nearest]
             d = np.where(d < reach, d, np.inf)
-            np.minimum.at(per_member, (b, m, o), d)
+            np.minimum.at(pair_distances, (b, self._column_of[m, o]), d)
             chosen = (b, m, o, k, spheres[np.arange(len(b)), nearest], d)
-        columns = [per_member[:, member, obstacle]]
+        columns = [pair_distances]
         pairs = self._self_pairs(self_pairs)
         chosen_self = []
         for a_link, b_link in pairs:
@@ -443,8 +445,7 @@ class SphereModel:
             b, m, o, k, sphere, d = b[finite], m[finite], o[finite], k[finite], sphere[finite], d[finite]
             # per pair the entry of the least distance: written in falling order, the last one stays
             order = np.argsort(-d, kind="stable")
-            column_of = np.full((len(self.members), len(self.bodies)), -1)
-            column_of[member, obstacle] = np.arange(len(member))
+            column_of = self._column_of
             winner = np.full((count, len(member)), -1)
             winner[b[order], column_of[m[order], o[order]]] = order
             rows, cols = np.nonzero(winner >= 0)
