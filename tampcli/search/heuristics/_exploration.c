@@ -18,6 +18,10 @@
 /* the facts pushed at one cost, first in first out: a list of nodes */
 typedef struct { i64 fact, next; } Node;
 typedef struct { i64 cost, head, tail; int queued; } Bucket;
+/* an operator's h_add value so far, its preconditions not yet reached and where its effects start
+ * in effs (they end where the next operator's start), side by side: the exploration's one random
+ * access per precondition reads and writes the first two, and firing then finds the third */
+typedef struct { i64 value; int32_t unsatisfied, first_effect; } Count;
 
 typedef struct {
     PyObject_HEAD
@@ -30,7 +34,10 @@ typedef struct {
     i64 *plan_mark;               /* action + 1 -> the walk that counted it */
     i64 walk;
     /* per evaluation */
-    i64 *cost, *supporter, *level, *unsatisfied, *value;
+    i64 *cost, *supporter, *level;
+    Count *count, *count_start;   /* per operator, and one more for the effects' end; count_start:
+                                   * its cost and all its preconditions */
+    i64 *fired;                   /* the operators one fact completes (room for every operator) */
     /* the queue: nodes, buckets, a heap of the non-empty buckets by cost, and a hash table from
      * cost to bucket whose slots count as empty unless stamped in this exploration */
     Node *nodes;
@@ -55,11 +62,13 @@ Exploration_dealloc(Exploration *self)
     i64 *arrays[] = {
         self->fact_op_off, self->fact_ops, self->pre_count, self->op_cost, self->eff_off, self->effs,
         self->op_action, self->pre_off, self->pres, self->goal, self->plan_mark, self->cost,
-        self->supporter, self->level, self->unsatisfied, self->value, self->stack, self->order,
+        self->supporter, self->level, self->fired, self->stack, self->order,
         self->slot_bucket, self->slot_stamp,
     };
     for (size_t i = 0; i < sizeof(arrays) / sizeof(arrays[0]); i++)
         PyMem_Free(arrays[i]);
+    PyMem_Free(self->count);
+    PyMem_Free(self->count_start);
     PyMem_Free(self->is_goal);
     PyMem_Free(self->nodes);
     PyMem_Free(self->buckets);
@@ -106,13 +115,22 @@ Exploration_init(Exploration *self, PyObject *args, PyObject *kwargs)
     Py_ssize_t n = n_facts > 0 ? n_facts : 1;
     if (!(self->is_goal = alloc_array(n, 1)) || !(self->cost = alloc_array(n, sizeof(i64))) ||
         !(self->supporter = alloc_array(n, sizeof(i64))) || !(self->level = alloc_array(n, sizeof(i64))) ||
-        !(self->unsatisfied = alloc_array(n_ops, sizeof(i64))) ||
-        !(self->value = alloc_array(n_ops, sizeof(i64))) ||
+        !(self->count = alloc_array(n_ops + 1, sizeof(Count))) ||
+        !(self->count_start = alloc_array(n_ops + 1, sizeof(Count))) ||
+        !(self->fired = alloc_array(n_ops, sizeof(i64))) ||
         !(self->plan_mark = alloc_array(self->n_actions + 1, sizeof(i64))) ||
         !(self->bits = alloc_array(state_bytes, 1)))
         return -1;
     for (Py_ssize_t i = 0; i < self->n_goals; i++)
         self->is_goal[self->goal[i]] = 1;
+    for (Py_ssize_t op = 0; op <= n_ops; op++) {
+        if (self->eff_off[op] > INT32_MAX || (op < n_ops && self->pre_count[op] > INT32_MAX)) {
+            PyErr_SetString(PyExc_ValueError, "more effects or preconditions than 32-bit counts hold");
+            return -1;
+        }
+        self->count_start[op] = (Count){op < n_ops ? self->op_cost[op] : 0,
+                                        op < n_ops ? (int32_t)self->pre_count[op] : 0, (int32_t)self->eff_off[op]};
+    }
     self->node_capacity = 2 * n + 16;
     self->bucket_capacity = self->order_capacity = 64;
     self->slot_mask = 127;                      /* twice the buckets, a power of two, minus one */
@@ -288,15 +306,15 @@ static int
 explore(Exploration *self)
 {
     i64 *cost = self->cost, *supporter = self->supporter, *level = self->level;
-    i64 *unsatisfied = self->unsatisfied, *value = self->value;
-    const i64 *op_cost = self->op_cost, *effs = self->effs, *eff_off = self->eff_off;
+    Count *count = self->count;
+    i64 *fired = self->fired;
+    const i64 *op_cost = self->op_cost, *effs = self->effs;
     for (Py_ssize_t f = 0; f < self->n_facts; f++) {
         cost[f] = INFINITE_COST;
         level[f] = INFINITE_COST;
         supporter[f] = -1;
     }
-    memcpy(unsatisfied, self->pre_count, (size_t)self->n_ops * sizeof(i64));
-    memcpy(value, op_cost, (size_t)self->n_ops * sizeof(i64));
+    memcpy(count, self->count_start, (size_t)(self->n_ops + 1) * sizeof(Count));
     queue_reset(self);
     cost[self->true_fact] = 0;
     if (queue_push(self, 0, self->true_fact) < 0)
@@ -321,18 +339,23 @@ explore(Exploration *self)
             continue;                           /* settled before, at a lower cost */
         if (self->is_goal[f] && !--remaining)
             return 1;
+        /* count the fact's operators down, then fire those it completed, in the same order: the
+         * count-down does not branch on whether an operator fires (a branch that goes either way
+         * mispredicts), and firing touches only the facts' arrays, not the counts */
+        Py_ssize_t n_fired = 0;
         for (i64 k = self->fact_op_off[f], end = self->fact_op_off[f + 1]; k < end; k++) {
             i64 op = self->fact_ops[k];
+            Count *counted = &count[op];
             /* a sum past INFINITE_COST reaches nothing, in Python as here: held there, so that
              * many dear preconditions cannot overflow */
-            i64 v = value[op] + c;
-            if (v > INFINITE_COST)
-                v = INFINITE_COST + 1;
-            value[op] = v;
-            if (--unsatisfied[op])
-                continue;
-            i64 w = op_cost[op];
-            for (i64 x = eff_off[op], x_end = eff_off[op + 1]; x < x_end; x++) {
+            i64 v = counted->value + c;
+            counted->value = v > INFINITE_COST ? INFINITE_COST + 1 : v;
+            fired[n_fired] = op;
+            n_fired += --counted->unsatisfied == 0;
+        }
+        for (Py_ssize_t i = 0; i < n_fired; i++) {
+            i64 op = fired[i], v = count[op].value;
+            for (i64 x = count[op].first_effect, x_end = count[op + 1].first_effect; x < x_end; x++) {
                 i64 e = effs[x];
                 if (v < cost[e]) {
                     cost[e] = v;
@@ -341,7 +364,7 @@ explore(Exploration *self)
                     if (queue_push(self, v, e) < 0)
                         return -1;
                 }
-                else if (v == cost[e] && w && c == level[e] && op < supporter[e])
+                else if (v == cost[e] && c == level[e] && op < supporter[e] && op_cost[op])
                     supporter[e] = op;
             }
         }

@@ -14,6 +14,9 @@ from .landmarks import LandmarkGraph
 from .relaxed import relaxed_task, state_facts
 
 
+BYTE_TABLE_LANDMARKS = 2048         # larger graphs read states by nibbles (see below)
+
+
 class LandmarkCount(Heuristic):
     path_dependent = True
 
@@ -37,18 +40,31 @@ class LandmarkCount(Heuristic):
         for i, m in enumerate(masks):
             for f in state_facts(m):
                 touching[f] = touching.get(f, 0) | 1 << i
-        landmark_facts = 0
-        for m in masks:
-            landmark_facts |= m
+        # and by each value of each chunk of a relaxed state's bytes that has landmark facts, so a
+        # state is read a chunk at a time, not a fact at a time: whole bytes, or nibbles where
+        # byte tables of a large graph would take much memory (one big int an entry)
+        chunk = 8 if len(masks) <= BYTE_TABLE_LANDMARKS else 4
+        width, low = (rt.n_facts + 7) // 8, (1 << chunk) - 1
+        tables = []                     # (byte, shift within it, landmark ids by the chunk's value)
+        for start in sorted({f - f % chunk for f in touching}):
+            row = [0] * (1 << chunk)
+            for b in range(1, 1 << chunk):
+                fact = start + (b & -b).bit_length() - 1
+                row[b] = row[b & (b - 1)] | touching[fact] if fact in touching else row[b & (b - 1)]
+            tables.append((start >> 3, start & 7, row))
         accepted_by_state: dict[int, int] = {}
         self.accepted = accepted_by_state
+        last = [None, 0]                # the state notified last and the landmarks holding in it
 
         def holding(state):
+            if state == last[0]:
+                return last[1]
+            relaxed = state | (negative & ~state) << offset if negative else state
+            data = relaxed.to_bytes(width, "little")
             ids = 0
-            if negative:
-                state |= (negative & ~state) << offset
-            for f in state_facts(state & landmark_facts):
-                ids |= touching[f]
+            for byte, shift, row in tables:
+                ids |= row[data[byte] >> shift & low]
+            last[0], last[1] = state, ids
             return ids
 
         def progress(accepted, state):
@@ -89,6 +105,7 @@ class LandmarkCount(Heuristic):
                 return (missing & counted).bit_count() + (again & counted).bit_count()
             return sum(costs[i] for i in state_facts((missing | again) & counted))
 
+        self.holding = holding          # the ids of the landmarks one of whose facts holds in a state
         self.notify_initial = notify_initial
         self.notify_transition = notify_transition
         self.evaluate = evaluate

@@ -156,6 +156,35 @@ def test_landmark_count_falls_to_zero_along_a_plan(task):
     assert heuristic.evaluate(state) == 0
 
 
+@pytest.mark.parametrize("reading", ["bytes", "nibbles"])
+def test_landmark_count_reads_which_landmarks_hold(monkeypatch, reading):
+    """The state is read through tables by chunk (nibbles for large graphs), the last one kept:
+    the landmarks found must be those one of whose facts holds, "not x" facts included."""
+    import random
+
+    from tampcli.search.heuristics import lmcount
+    from tampcli.search.heuristics.relaxed import relaxed_task
+
+    if reading == "nibbles":
+        monkeypatch.setattr(lmcount, "BYTE_TABLE_LANDMARKS", 0)
+    rng = random.Random(0)
+    tasks = [pt.gripper(4), pt.blocks(5), pt.lights(), pt.briefcase(),
+             *(pt.random_task(seed, n_facts=30, n_actions=60, negative=True) for seed in range(10))]
+    for task in tasks:
+        heuristic = LandmarkCount(task, "one")
+        rt = relaxed_task(task, "one")
+        for _ in range(50):
+            state = rng.getrandbits(len(task.facts))
+            relaxed = rt.relaxed_state(state)
+            expected = sum(1 << i for i, mask in enumerate(heuristic.graph.masks) if mask & relaxed)
+            assert heuristic.holding(state) == expected, task.name
+            assert heuristic.holding(state) == expected, task.name
+    # facts past the first byte, disjunctive landmarks and "not x" ones were read
+    assert any(max(m.bit_length() for m in LandmarkCount(t, "one").graph.masks) > 16 for t in tasks)
+    assert any(LandmarkCount(t, "one").graph.disjunctive for t in tasks)
+    assert any(relaxed_task(t, "one").neg_mask for t in tasks)
+
+
 def test_lmcut_on_larger_random_tasks_terminates_and_stays_between_hmax_and_h_star():
     """Many cuts per state, free actions and supporter changes back and forth: an operator must
     never be cut twice (its cost would go negative and the loop would never end)."""
