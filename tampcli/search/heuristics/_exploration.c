@@ -8,7 +8,9 @@
  * reached first, so the facts of one cost leave the queue in the order they were reached, as they
  * leave hadd.py's heap of (cost, order of the push). Here that is one first-in first-out list of
  * facts per cost reached and a heap of those costs (an exploration reaches few distinct costs), so a
- * push is a hash lookup and an append, and a pop takes the front of the cheapest list.
+ * push is a hash lookup and an append, and a pop takes the front of the cheapest list. The
+ * operators' counts are kept in 32 bits where no value can pass them (half the memory the
+ * exploration walks at random), in 64 where one might (see explore).
  *
  * Nothing is allocated per evaluation but the preferred operators handed back, and the queue or
  * the walk's stack where they must grow.
@@ -18,10 +20,11 @@
 /* the facts pushed at one cost, first in first out: a list of nodes */
 typedef struct { i64 fact, next; } Node;
 typedef struct { i64 cost, head, tail; int queued; } Bucket;
-/* an operator's h_add value so far, its preconditions not yet reached and where its effects start
- * in effs (they end where the next operator's start), side by side: the exploration's one random
- * access per precondition reads and writes the first two, and firing then finds the third */
-typedef struct { i64 value; int32_t unsatisfied, first_effect; } Count;
+/* an operator's h_add value so far and its preconditions not yet reached, side by side: the
+ * exploration's one random access per precondition reads and writes both. In 32 bits each where
+ * no value can pass 32 bits (every fact explored at a cost of at most narrow_limit), else in 64. */
+typedef struct { uint32_t value, unsatisfied; } Count;
+typedef struct { i64 value, unsatisfied; } WideCount;
 
 typedef struct {
     PyObject_HEAD
@@ -35,8 +38,9 @@ typedef struct {
     i64 walk;
     /* per evaluation */
     i64 *cost, *supporter, *level;
-    Count *count, *count_start;   /* per operator, and one more for the effects' end; count_start:
-                                   * its cost and all its preconditions */
+    Count *count, *count_start;   /* per operator; count_start: its cost and all its preconditions */
+    WideCount *wide_count, *wide_count_start;
+    i64 narrow_limit;             /* the dearest fact the 32-bit counts may explore (-1: none) */
     i64 *fired;                   /* the operators one fact completes (room for every operator) */
     /* the queue: nodes, buckets, a heap of the non-empty buckets by cost, and a hash table from
      * cost to bucket whose slots count as empty unless stamped in this exploration */
@@ -69,6 +73,8 @@ Exploration_dealloc(Exploration *self)
         PyMem_Free(arrays[i]);
     PyMem_Free(self->count);
     PyMem_Free(self->count_start);
+    PyMem_Free(self->wide_count);
+    PyMem_Free(self->wide_count_start);
     PyMem_Free(self->is_goal);
     PyMem_Free(self->nodes);
     PyMem_Free(self->buckets);
@@ -115,22 +121,31 @@ Exploration_init(Exploration *self, PyObject *args, PyObject *kwargs)
     Py_ssize_t n = n_facts > 0 ? n_facts : 1;
     if (!(self->is_goal = alloc_array(n, 1)) || !(self->cost = alloc_array(n, sizeof(i64))) ||
         !(self->supporter = alloc_array(n, sizeof(i64))) || !(self->level = alloc_array(n, sizeof(i64))) ||
-        !(self->count = alloc_array(n_ops + 1, sizeof(Count))) ||
-        !(self->count_start = alloc_array(n_ops + 1, sizeof(Count))) ||
+        !(self->count = alloc_array(n_ops, sizeof(Count))) ||
+        !(self->count_start = alloc_array(n_ops, sizeof(Count))) ||
+        !(self->wide_count = alloc_array(n_ops, sizeof(WideCount))) ||
+        !(self->wide_count_start = alloc_array(n_ops, sizeof(WideCount))) ||
         !(self->fired = alloc_array(n_ops, sizeof(i64))) ||
         !(self->plan_mark = alloc_array(self->n_actions + 1, sizeof(i64))) ||
         !(self->bits = alloc_array(state_bytes, 1)))
         return -1;
     for (Py_ssize_t i = 0; i < self->n_goals; i++)
         self->is_goal[self->goal[i]] = 1;
-    for (Py_ssize_t op = 0; op <= n_ops; op++) {
-        if (self->eff_off[op] > INT32_MAX || (op < n_ops && self->pre_count[op] > INT32_MAX)) {
-            PyErr_SetString(PyExc_ValueError, "more effects or preconditions than 32-bit counts hold");
-            return -1;
+    /* an operator's value is its cost plus at most its preconditions' count times the dearest
+     * fact explored; the goal operator's (no effects) may wrap, it reaches nothing */
+    i64 dearest = 0, most_preconditions = 1;
+    for (Py_ssize_t op = 0; op < n_ops; op++) {
+        i64 c = self->op_cost[op];
+        self->wide_count_start[op] = (WideCount){c, self->pre_count[op]};
+        self->count_start[op] = (Count){(uint32_t)c, (uint32_t)self->pre_count[op]};
+        if (self->eff_off[op + 1] > self->eff_off[op]) {
+            dearest = c > dearest ? c : dearest;
+            most_preconditions = self->pre_count[op] > most_preconditions ? self->pre_count[op] : most_preconditions;
         }
-        self->count_start[op] = (Count){op < n_ops ? self->op_cost[op] : 0,
-                                        op < n_ops ? (int32_t)self->pre_count[op] : 0, (int32_t)self->eff_off[op]};
+        if (self->pre_count[op] > UINT32_MAX)
+            dearest = UINT32_MAX + (i64)1;
     }
+    self->narrow_limit = dearest > UINT32_MAX ? -1 : (UINT32_MAX - dearest) / most_preconditions;
     self->node_capacity = 2 * n + 16;
     self->bucket_capacity = self->order_capacity = 64;
     self->slot_mask = 127;                      /* twice the buckets, a power of two, minus one */
@@ -300,21 +315,28 @@ read_state(Exploration *self, PyObject *state)
     return read_bits(state, self->bits, self->state_bytes, self->true_fact);
 }
 
-/* hadd.py's explore from the state in self->bits: 1 when every goal was reached, 0 when not,
- * -1 on an error (out of memory). */
-static int
-explore(Exploration *self)
+/* hadd.py's explore from the state in self->bits, with 32-bit counts (narrow) or 64-bit ones: 1 when
+ * every goal was reached, 0 when not, 2 when a narrow exploration reached a fact dearer than
+ * narrow_limit (its counts might pass 32 bits), -1 on an error (out of memory). Inlined once each
+ * way, so neither tests which it is in its loops. */
+static inline __attribute__((always_inline)) int
+explore_counting(Exploration *self, const int narrow)
 {
     i64 *cost = self->cost, *supporter = self->supporter, *level = self->level;
     Count *count = self->count;
+    WideCount *wide_count = self->wide_count;
     i64 *fired = self->fired;
-    const i64 *op_cost = self->op_cost, *effs = self->effs;
+    const i64 *op_cost = self->op_cost, *effs = self->effs, *eff_off = self->eff_off;
+    const i64 limit = narrow ? self->narrow_limit : INFINITE_COST;
     for (Py_ssize_t f = 0; f < self->n_facts; f++) {
         cost[f] = INFINITE_COST;
         level[f] = INFINITE_COST;
         supporter[f] = -1;
     }
-    memcpy(count, self->count_start, (size_t)(self->n_ops + 1) * sizeof(Count));
+    if (narrow)
+        memcpy(count, self->count_start, (size_t)self->n_ops * sizeof(Count));
+    else
+        memcpy(wide_count, self->wide_count_start, (size_t)self->n_ops * sizeof(WideCount));
     queue_reset(self);
     cost[self->true_fact] = 0;
     if (queue_push(self, 0, self->true_fact) < 0)
@@ -337,6 +359,8 @@ explore(Exploration *self)
         i64 f = queue_pop(self, &c);
         if (cost[f] < c)
             continue;                           /* settled before, at a lower cost */
+        if (narrow && c > limit)
+            return 2;
         if (self->is_goal[f] && !--remaining)
             return 1;
         /* count the fact's operators down, then fire those it completed, in the same order: the
@@ -345,17 +369,25 @@ explore(Exploration *self)
         Py_ssize_t n_fired = 0;
         for (i64 k = self->fact_op_off[f], end = self->fact_op_off[f + 1]; k < end; k++) {
             i64 op = self->fact_ops[k];
-            Count *counted = &count[op];
-            /* a sum past INFINITE_COST reaches nothing, in Python as here: held there, so that
-             * many dear preconditions cannot overflow */
-            i64 v = counted->value + c;
-            counted->value = v > INFINITE_COST ? INFINITE_COST + 1 : v;
-            fired[n_fired] = op;
-            n_fired += --counted->unsatisfied == 0;
+            if (narrow) {
+                Count *counted = &count[op];
+                counted->value += (uint32_t)c;
+                fired[n_fired] = op;
+                n_fired += --counted->unsatisfied == 0;
+            }
+            else {
+                /* a sum past INFINITE_COST reaches nothing, in Python as here: held there, so that
+                 * many dear preconditions cannot overflow */
+                WideCount *counted = &wide_count[op];
+                i64 v = counted->value + c;
+                counted->value = v > INFINITE_COST ? INFINITE_COST + 1 : v;
+                fired[n_fired] = op;
+                n_fired += --counted->unsatisfied == 0;
+            }
         }
         for (Py_ssize_t i = 0; i < n_fired; i++) {
-            i64 op = fired[i], v = count[op].value;
-            for (i64 x = count[op].first_effect, x_end = count[op + 1].first_effect; x < x_end; x++) {
+            i64 op = fired[i], v = narrow ? (i64)count[op].value : wide_count[op].value;
+            for (i64 x = eff_off[op], x_end = eff_off[op + 1]; x < x_end; x++) {
                 i64 e = effs[x];
                 if (v < cost[e]) {
                     cost[e] = v;
@@ -370,6 +402,14 @@ explore(Exploration *self)
         }
     }
     return remaining ? 0 : 1;
+}
+
+/* The exploration with 32-bit counts, again with 64-bit ones where those might not hold. */
+static int
+explore(Exploration *self)
+{
+    int reached = self->narrow_limit >= 0 ? explore_counting(self, 1) : 2;
+    return reached == 2 ? explore_counting(self, 0) : reached;
 }
 
 static int

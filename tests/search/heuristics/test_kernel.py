@@ -146,3 +146,26 @@ def test_an_object_never_given_its_tables_refuses_to_work(kind, call):
     cls = kernel.Exploration if kind == "exploration" else kernel.LMCut
     with pytest.raises(RuntimeError, match="without its tables"):
         call(cls.__new__(cls))              # (it read through null arrays before)
+
+
+@pytest.mark.parametrize("scale", [1 << 29, 1 << 31, 1 << 36])
+@pytest.mark.parametrize("seed", range(0, 40, 2))
+def test_dear_actions_are_explored_in_64_bits(seed, scale, monkeypatch):
+    """The exploration counts in 32 bits where no value can pass them and again in 64 where one
+    might: costs of 2^29 pass 32 bits within a few layers (the count-down starts narrow and gives
+    up), 2^31 and 2^36 from the start; the costs, supporters and h values stay the Python code's."""
+    from dataclasses import replace
+
+    import planning_tasks as pt
+
+    task = pt.random_task(seed, n_facts=9, n_actions=18, costs=True, negative=seed % 3 == 0)
+    task = replace(task, actions=tuple(replace(a, cost=a.cost * scale + seed) for a in task.actions))
+    rt = RelaxedTask(task)
+    compiled = kernel.compiled_exploration(rt)
+    for state in pt.reachable_states(task):
+        relaxed = rt.relaxed_state(state)
+        assert compiled.explore(relaxed) == explore(rt, relaxed), f"state {state:#x}"
+        preferred, reference = [], []
+        assert compiled.hff_preferred(relaxed, preferred) == relaxed_plan(rt, relaxed, reference)
+        assert preferred == reference
+    _agree_on_every_reachable_state(task, monkeypatch)
