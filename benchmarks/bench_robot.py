@@ -5,35 +5,35 @@
                                      [--cpu-limit S] [--each] [--first-seed S] [--stay M]
     python benchmarks/bench_robot.py ... --anytime                # each run searches on until its limit
 
-For each robot example (kitchen, blocked, clean-and-cook: those present), every seed is planned
-in this process as `tamp plan` would (the stream module's world rebuilt and reseeded per run),
-and the plan is checked by the geometric validator. Prints per example: runs solved and valid,
-median and worst wall time (loading the task and its world included), median samples drawn,
-the motion-planning queries (how many, how many needed OMPL rather than the straight segment,
-the median query time over all of them), the collision checks made, the largest carried tilt
-(degrees from upright, over every seed's plan) and the hand path ratio (the plan's hand path
-over its motions' straight distances: the median over seeds, and in brackets the worst single
-motion of any seed). Then the targets of
+For each robot example (kitchen, blocked, clean-and-cook, stacking: those present), every seed is
+planned in this process as `tamp plan` would (the stream module's world rebuilt and reseeded per
+run), and the plan is checked by the geometric validator. Each row of either table (an example, or
+a member of the rearrangement family) gives: runs solved, valid and rejected (returned plans the
+geometric validator rejects: the soundness target is 0), median, p95 (and p95 / median) and worst
+wall time (loading the task and its world included), the same in process time (what a loaded
+machine distorts least), median stream calls, the plans' median steps and cost, the largest
+carried tilt (degrees from upright, over every seed's plan), the hand path ratio (the plan's hand
+path over its motions' straight distances: the median over seeds, and in brackets the worst single
+motion of any seed) and the median joint-space path length of the plans (rad). The examples' table
+adds the motion-planning queries (how many, how many needed OMPL rather than the straight segment,
+the median query time over all of them) and the median collision checks, then the targets of
 issue 7: kitchen median under 5 s, median motion query under 20 ms. (bench_geometry.py measures
 collision checks per second and the validity check against bare pybullet.)
 Exit status 1 when a target is missed or a run fails.
 
 `--family A-B` runs examples/rearrange/generate.py's scenes instead: for each n in A..B, seed s
-plans the scene of (n, K regions, s) with seed s (a new scene per seed). Per n: solved, valid,
-rejected (returned plans the geometric validator rejects: the soundness target is 0), median,
-p95 (and p95 / median) and worst wall time, median, p95 (and p95 / median) and worst process
-time (what a loaded machine distorts least), median stream calls; the targets of issue 26 (every run solved
-within the time limit; `--two-obstacles` also plans the two-obstacle scene, within 30 s). With
-`--plot`, and matplotlib importable (not a dependency), the time per n is drawn to a PNG.
-`--cpu-limit S` ends each run after S s of process time instead of `--time-limit`'s wall time
-(on a machine shared with other jobs a wall-clock limit cuts runs after a few seconds of
-computing); `--each` prints every run's status, wall and process time and stream calls;
-`--first-seed S` plans seeds S .. S + SEEDS - 1 (to finish a measurement that was cut); `--stay M`:
-the first M boxes of each scene must end in the region they start in.
+plans the scene of (n, K regions, s) with seed s (a new scene per seed), then the targets of issue
+26 (every run solved within the time limit; `--two-obstacles` also plans the two-obstacle scene,
+within 30 s). With `--plot`, and matplotlib importable (not a dependency), the time per n is drawn
+to a PNG. `--cpu-limit S` ends each run after S s of process time instead of `--time-limit`'s wall
+time (on a machine shared with other jobs a wall-clock limit cuts runs after a few seconds of
+computing); `--each` prints every run's status, wall and process time, stream calls and hand path
+ratio; `--first-seed S` plans seeds S .. S + SEEDS - 1 (both tables: to finish a
+measurement that was cut); `--stay M`: the first M boxes of each scene must end in the region they start in.
 
-Both tables end with the plans' median steps and cost; with `--anytime` (tampcli/streams/anytime.py:
-after the first plan, cheaper ones until the time limit, so every run takes the whole limit) the
-cost column is the median first plan's cost -> the median final one's.
+With `--anytime` (tampcli/streams/anytime.py: after the first plan, cheaper ones until the time
+limit, so every run takes the whole limit) the cost column is the median first plan's cost -> the
+median final one's.
 """
 from __future__ import annotations
 
@@ -66,7 +66,7 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=Non
     `each` prints every run's figures as it ends; `cpu_limit` ends a run after that much process
     time instead of `time_limit` of wall time (what a machine shared with other jobs distorts least)."""
     times, cpu, samples, query_times, checks = [], [], [], [], []
-    tilts, ratios, worst_ratios = [], [], []
+    tilts, ratios, worst_ratios, joints = [], [], [], []
     steps, costs, first_costs = [], [], []
     solved = valid = straight = 0
     failures = []
@@ -90,18 +90,20 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=Non
             checks.append(geometry.world.checker.checks)
         finally:
             geometry.close()
+        report = None if solution.plan is None else validate_geometry(geometry.scene, solution.plan)
         if each:
+            ratio = "" if report is None or report.paths.ratio is None else f", hand ratio {report.paths.ratio:.2f}"
             print(f"    {example} seed {seed}: {solution.status}, {times[-1]:.2f} s wall, {cpu[-1]:.2f} s process, "
-                  f"{samples[-1]} stream calls", flush=True)
-        if solution.plan is None:
+                  f"{samples[-1]} stream calls{ratio}", flush=True)
+        if report is None:
             failures.append(f"seed {seed}: {solution.status}")
             continue
         solved += 1
         steps.append(len(solution.plan))
         costs.append(solution.plan.cost)
         first_costs.append(solution.statistics["anytime"][0]["cost"] if anytime else solution.plan.cost)
-        report = validate_geometry(geometry.scene, solution.plan)
         lengths = report.paths
+        joints.append(lengths.joint)
         if lengths.max_tilt is not None:
             tilts.append(math.degrees(lengths.max_tilt.tilt))
         if lengths.ratio is not None:
@@ -120,6 +122,7 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=Non
             "checks": statistics.median(checks), "failures": failures,
             "max_tilt": max(tilts, default=0.0), "hand_ratio": statistics.median(ratios) if ratios else 0.0,
             "worst_ratio": max(worst_ratios, default=0.0),
+            "joint": statistics.median(joints) if joints else 0.0,
             "steps": statistics.median(steps) if steps else 0, "cost": _cost_text(first_costs, costs)}
 
 
@@ -167,8 +170,7 @@ def family(sizes, regions: int, seeds: int, time_limit: float, algorithm: str, t
     print(f"rearrangement family, {regions} regions, {seeds} seeds per n, algorithm {algorithm}, "
           f"planner {planner or 'the default'}, "
           + (f"process time limit {cpu_limit:g} s" if cpu_limit else f"time limit {time_limit:g} s"))
-    print(f"{'scene':<16}{'solved':>8}{'valid':>7}{'rejected':>10}{'median s':>10}{'p95 s':>8}{'p95/med':>9}"
-          f"{'worst s':>9}{'cpu med':>9}{'cpu p95':>9}{'p95/med':>9}{'cpu max':>9}{'calls':>8}{'steps':>7}  cost")
+    print(f"{'scene':<16}{RUNS_HEADER}{QUALITY_HEADER}")
     with tempfile.TemporaryDirectory() as tmp:
         cases = [(f"n={n}", lambda s, n=n: generate.write(f"{tmp}/n{n}-s{s}",
                                                           *generate.rearrange(n, regions, s, **_stay(stay, n))))
@@ -183,15 +185,30 @@ def family(sizes, regions: int, seeds: int, time_limit: float, algorithm: str, t
             cpu = cpu_limit and (min(cpu_limit, TWO_OBSTACLES_LIMIT) if name == "two-obstacles" else cpu_limit)
             return run(name, seeds, limit, algorithm, folders, planner, each, cpu, first_seed, anytime)
 
-        results, ok = _table(cases, run_case, lambda r: (
-            f"{r['example']:<16}{r['solved']:>5}/{r['runs']:<2}{r['valid']:>7}{r['solved'] - r['valid']:>10}"
-            f"{r['median']:>10.2f}{r['p95']:>8.2f}{r['p95'] / r['median']:>9.1f}{r['worst']:>9.2f}"
-            f"{r['cpu_median']:>9.2f}{r['cpu_p95']:>9.2f}{r['cpu_p95'] / r['cpu_median']:>9.1f}{r['cpu_worst']:>9.2f}"
-            f"{r['samples']:>8.0f}{r['steps']:>7.0f}  {r['cost']}"))
+        results, ok = _table(cases, run_case, lambda r: f"{r['example']:<16}{_runs(r)}{_quality(r)}")
     print(f"target: every run solved and valid within its limit: {'met' if ok else 'MISSED'}")
     if plot:
         _plot(results, time_limit, plot)
     return 0 if ok else 1
+
+
+RUNS_HEADER = (f"{'solved':>8}{'valid':>7}{'rejected':>10}{'median s':>10}{'p95 s':>8}{'p95/med':>9}{'worst s':>9}"
+               f"{'cpu med':>9}{'cpu p95':>9}{'p95/med':>9}{'cpu max':>9}{'calls':>8}{'steps':>7}")
+QUALITY_HEADER = f"{'max tilt':>10}{'hand ratio':>13}{'joint rad':>11}  cost"
+
+
+def _runs(r: dict) -> str:
+    """A row's runs: solved, valid, rejected, wall and process times, stream calls, plan steps."""
+    return (f"{r['solved']:>5}/{r['runs']:<2}{r['valid']:>7}{r['solved'] - r['valid']:>10}"
+            f"{r['median']:>10.2f}{r['p95']:>8.2f}{r['p95'] / r['median']:>9.1f}{r['worst']:>9.2f}"
+            f"{r['cpu_median']:>9.2f}{r['cpu_p95']:>9.2f}{r['cpu_p95'] / r['cpu_median']:>9.1f}{r['cpu_worst']:>9.2f}"
+            f"{r['samples']:>8.0f}{r['steps']:>7.0f}")
+
+
+def _quality(r: dict) -> str:
+    """A row's plans: max carried tilt, hand path ratio (worst motion), joint path length, cost."""
+    return (f"{r['max_tilt']:>9.1f}d{r['hand_ratio']:>7.2f} ({r['worst_ratio']:4.1f}){r['joint']:>11.2f}"
+            f"  {r['cost']}")
 
 
 def _stay(stay: int, n: int) -> dict:
@@ -248,7 +265,7 @@ def main(argv=None) -> int:
     parser.add_argument("--two-obstacles", action="store_true", help="with --family: the two-obstacle scene too")
     parser.add_argument("--plot", metavar="FILE.png", help="with --family: time per n, if matplotlib is there")
     parser.add_argument("--planner", help="the inner symbolic planner (default: the stream algorithms' own)")
-    parser.add_argument("--first-seed", type=int, default=0, help="with --family: seeds FIRST .. FIRST + SEEDS - 1")
+    parser.add_argument("--first-seed", type=int, default=0, help="plan seeds FIRST .. FIRST + SEEDS - 1")
     parser.add_argument("--cpu-limit", type=float, metavar="S",
                         help="end each run after S s of process time instead of --time-limit's wall time")
     parser.add_argument("--each", action="store_true", help="print every run's status, times and stream calls")
@@ -273,17 +290,13 @@ def main(argv=None) -> int:
     print(f"robot examples, {args.seeds} seeds each, algorithm {args.algorithm}, "
           + (f"process time limit {args.cpu_limit:g} s" if args.cpu_limit else f"time limit {args.time_limit:g} s")
           + (", anytime" if args.anytime else ""))
-    header = (f"{'example':<16}{'solved':>8}{'valid':>7}{'median s':>10}{'worst s':>9}{'samples':>9}"
-              f"{'queries':>9}{'OMPL':>6}{'query ms':>10}{'checks':>9}{'max tilt':>10}{'hand ratio':>12}"
-              f"{'steps':>7}  cost")
-    print(header)
+    print(f"{'example':<16}{RUNS_HEADER}{'queries':>9}{'OMPL':>6}{'query ms':>10}{'checks':>9}{QUALITY_HEADER}")
     results, ok = _table(names, lambda name: run(name, args.seeds, args.time_limit, args.algorithm,
-                                                 each=args.each, cpu_limit=args.cpu_limit, anytime=args.anytime),
+                                                 planner=args.planner, each=args.each, cpu_limit=args.cpu_limit,
+                                                 first_seed=args.first_seed, anytime=args.anytime),
                          lambda r: (
-        f"{r['example']:<16}{r['solved']:>5}/{r['runs']:<2}{r['valid']:>7}{r['median']:>10.2f}{r['worst']:>9.2f}"
-        f"{r['samples']:>9.0f}{r['queries']:>9}{r['queries'] - r['straight']:>6}"
-        f"{1000 * r['query_median']:>10.1f}{r['checks']:>9.0f}{r['max_tilt']:>9.1f}d"
-        f"{r['hand_ratio']:>6.2f} ({r['worst_ratio']:.1f}){r['steps']:>7.0f}  {r['cost']}"))
+        f"{r['example']:<16}{_runs(r)}{r['queries']:>9}{r['queries'] - r['straight']:>6}"
+        f"{1000 * r['query_median']:>10.1f}{r['checks']:>9.0f}{_quality(r)}"))
     kitchen = next((r for r in results if r["example"] == "kitchen"), None)
     if kitchen is not None:
         met = kitchen["median"] < KITCHEN_MEDIAN
