@@ -24,7 +24,9 @@ class GripperSpec:
     # each finger joint's value when its pad is at the closing axis' centre (m): a finger at
     # width / 2 + pad_offset touches an object `width` wide
     pad_offset: float = 0.0
-    force: float = 0.0                    # N each finger presses with when closed; 0: the URDF's effort limit
+    # N each finger presses with when closed (a suction tool: the most its hold bears); 0: the
+    # finger joints' URDF effort limit (the suction's replay.simulation.CONSTRAINT_FORCE)
+    force: float = 0.0
 
     def closed(self, width: float) -> tuple[float, ...]:
         """The finger values whose pads close on an object `width` wide (never wider than open)."""

@@ -8,7 +8,7 @@ from __future__ import annotations
 import os
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from ..lang.errors import Reporter, SourceError, UsageError
@@ -207,7 +207,7 @@ def _items(rep: Reporter, top: Fields, key: str) -> list[Node]:
 
 ROBOT_FIELDS = ("name", "urdf", "model", "base", "start", "joints", "end_effector", "tool", "gripper",
                 "max_velocity", "max_acceleration", "self_collision")
-GRIPPER_FIELDS = ("joints", "open", "max_opening", "depth", "side_clearance")
+GRIPPER_FIELDS = ("joints", "open", "max_opening", "depth", "side_clearance", "pad_offset", "force")
 
 
 def _strings(rep: Reporter, node: Node, what: str, locs: dict, key: str) -> tuple[str, ...] | None:
@@ -219,6 +219,18 @@ def _strings(rep: Reporter, node: Node, what: str, locs: dict, key: str) -> tupl
         locs[f"{key}[{i}]"] = item.loc
         out.append(item.value)
     return tuple(out)
+
+
+def _check_pad_offset(rep: Reporter, g: Fields, gripper: GripperSpec) -> None:
+    """A pad offset says where the fingers close: there must be fingers, and it must leave them
+    room to close (an offset at or past the open value would keep them open on any object)."""
+    if not gripper.joints:
+        rep.error(g.loc("pad_offset"), f"{g.what} has no finger joints, so no pads to offset",
+                  expected="'joints' given, or no 'pad_offset'")
+    elif gripper.pad_offset >= min(gripper.open):
+        rep.error(g.loc("pad_offset"), f"field 'pad_offset' of {g.what} is {gripper.pad_offset:g} m, "
+                                       f"not less than the fingers' open value {min(gripper.open):g}: "
+                                       "the fingers would never close on anything")
 
 
 def _robot_urdf(rep: Reporter, f: Fields, what: str, files: UrdfFiles) -> Path | None:
@@ -299,15 +311,21 @@ def _robot(rep: Reporter, node: Node, names: _Names, files: UrdfFiles, what: str
         g_open = g.numbers("open")
         for k in g.node.value:
             locs[f"gripper.{k}"] = g.loc(k)
-        gripper = GripperSpec(
+        # the fields not given keep the preset's (its pad offset and force too)
+        gripper = replace(
+            gripper,
             joints=g_joints if g_joints is not None else gripper.joints,
             open=g_open if g_open is not None else (gripper.open if g_joints is None else (0.0,) * len(g_joints)),
             max_opening=g.number("max_opening", gripper.max_opening, positive=True),
             depth=g.number("depth", gripper.depth, minimum=0.0),
-            side_clearance=g.number("side_clearance", gripper.side_clearance, minimum=0.0))
+            side_clearance=g.number("side_clearance", gripper.side_clearance, minimum=0.0),
+            pad_offset=g.number("pad_offset", gripper.pad_offset),
+            force=g.number("force", gripper.force, positive=True))
         if len(gripper.open) != len(gripper.joints):
             rep.error(g.loc("open"), f"the gripper has {len(gripper.joints)} joints but "
                                      f"{len(gripper.open)} 'open' values")
+        elif "pad_offset" in g and gripper.pad_offset is not None:
+            _check_pad_offset(rep, g, gripper)
 
     tool = _pose(rep, node.value.get("tool"), f"field 'tool' of {what}") if "tool" in f else (
         preset.tool if preset else Pose())

@@ -5,9 +5,10 @@ placed object is put down where a stable placement was sampled. `simulate` runs 
 timeline (`geometry.execution`) in a fresh pybullet world with gravity on: the arm tracks each
 trajectory with its joints' position motors (at their real force limits), and a released object
 is left to gravity. A hand with fingers holds by friction: the fingers close on the object with
-the gripper's force (robots.py: the Panda's datasheet 70 N) against pads of `PAD_FRICTION`, so a
-grasp off the object's centre, or too weak for its weight, lets it slip. A suction tool holds by
-a fixed constraint between the tool and the object. What goes wrong is reported as `Event`s: an
+the gripper's force (the scene's `force`, by default robots.py's: the Panda's datasheet 70 N)
+against pads of `PAD_FRICTION`, so a grasp off the object's centre, or too weak for its weight,
+lets it slip. A suction tool holds by a fixed constraint between the tool and the object, as
+strong as the gripper's force (`CONSTRAINT_FORCE` when it gives none). What goes wrong is reported as `Event`s: an
 object that falls, tips over, slips in the hand or comes to rest away from where the plan put
 it, a grasp that closes on nothing, the arm touching a fixed body. (rendering.py draws the frames.)
 """
@@ -37,7 +38,7 @@ END_OFFSET = 0.015
 TIP_ANGLE = math.radians(15)  # an object whose up axis turns this far tipped over
 GRASP_SLACK = 0.02          # m: how far from the planned grasp the object may be when the hand closes
 DEFAULT_FORCE = 100.0       # N or N m, for a joint whose URDF gives no effort limit
-CONSTRAINT_FORCE = 1000.0   # N: a suction cup's hold, far more than any object's weight
+CONSTRAINT_FORCE = 1000.0   # N: a suction cup's hold when its gripper gives no force, far more than any object's weight
 # Friction coefficient of the finger pads. Bullet multiplies the two bodies' coefficients, and the
 # objects keep pybullet's default 0.5: pad on object is 0.5, about hard plastic on wood or cardboard.
 PAD_FRICTION = 1.0
@@ -282,7 +283,7 @@ def simulate(scene: Scene, segments: Sequence[Segment], *, rate: int = RATE, fra
              grip_force: float | None = None) -> Simulation:
     """Run the plan's timeline in a fresh world (see the module); with `physics` off, the arm is
     set to each configuration and the held object carried along, nothing falls. `grip_force`
-    (N per finger) replaces the gripper's own."""
+    (N per finger, or a suction tool's hold) replaces the gripper's own (the scene's `force`)."""
     from ..geometry.world import World
 
     started = time.perf_counter()
@@ -455,6 +456,7 @@ class _Physics(_Run):
         self.forces = [self._force(j) for j in self.arm]
         force = grip_force if grip_force is not None else world.robot.gripper.force
         self.finger_forces = [force or self._force(j) for j in self.fingers]
+        self.suction_force = force or CONSTRAINT_FORCE
         self.finger_speeds = [world.joint_info_raw(j)[11] or DEFAULT_FINGER_SPEED for j in self.fingers]
         for link in self.fingers:
             p.changeDynamics(rid, link, lateralFriction=PAD_FRICTION, physicsClientId=cid)
@@ -535,7 +537,7 @@ class _Physics(_Run):
         constraint = p.createConstraint(self.rid, w.ee_link, w.body_ids[name], -1, p.JOINT_FIXED, (0, 0, 0),
                                         in_com.position, (0, 0, 0), in_com.orientation, (0, 0, 0, 1),
                                         physicsClientId=cid)
-        p.changeConstraint(constraint, maxForce=CONSTRAINT_FORCE, physicsClientId=cid)
+        p.changeConstraint(constraint, maxForce=self.suction_force, physicsClientId=cid)
         return constraint
 
     def _check_slip(self, t: float, step: int | None):

@@ -73,6 +73,19 @@ def test_a_surface_may_not_take_a_movable_objects_name():
     assert len(found) == 1 and "already used" in found[0].message
 
 
+def test_the_grasp_force_and_pad_offset_are_the_presets_unless_the_scene_gives_them():
+    panda = parse_scene(panda_table(), "scene.json").robot.gripper
+    assert (panda.force, panda.pad_offset) == (70.0, 0.0011)
+    # another gripper field given: the preset's force and pad offset stay
+    deeper = parse_scene(panda_table(gripper={"depth": 0.03}), "scene.json").robot.gripper
+    assert (deeper.depth, deeper.force, deeper.pad_offset) == (0.03, 70.0, 0.0011)
+    own = parse_scene(panda_table(gripper={"force": 20, "pad_offset": 0.002}), "scene.json").robot.gripper
+    assert (own.force, own.pad_offset) == (20.0, 0.002)
+    assert own.closed(0.05) == pytest.approx((0.027, 0.027))
+    suction = parse_scene('{"robot": {"model": "kuka_iiwa", "gripper": {"force": 50}}}').robot.gripper
+    assert suction.joints == () and suction.force == 50.0
+
+
 def test_kuka_out_of_the_box():
     s = parse_scene('{"robot": {"urdf": "kuka_iiwa/model.urdf"}}')
     assert s.robot.end_effector == "lbr_iiwa_link_7" and s.robot.gripper.joints == ()
@@ -93,6 +106,11 @@ def test_kuka_out_of_the_box():
      '"quat"', "gives both 'rpy' and 'quat'"),
     (lambda s: s["movable"][1].update(color=[1, 0]), "[1, 0]", "3 or 4 numbers"),
     (lambda s: s.update(version=2), "2", "version 2 is not supported"),
+    (lambda s: s["robot"].update(gripper={"force": -5}), "-5", "'force' of the gripper must be positive"),
+    (lambda s: s["robot"].update(gripper={"force": "strong"}), '"strong"', "'force' of the gripper must be a number"),
+    (lambda s: s["robot"].update(gripper={"pad_offset": 0.04}), "0.04", "never close on anything"),
+    (lambda s: s["robot"].update(gripper={"joints": [], "open": [], "pad_offset": 0.001}), "0.001",
+     "no finger joints, so no pads"),
 ])
 def test_each_mistake_is_located(change, needle, words):
     scene = json.loads(json.dumps(PANDA_TABLE))

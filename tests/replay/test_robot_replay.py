@@ -444,6 +444,24 @@ def test_a_grip_too_weak_for_the_objects_weight_slips_and_fails(kitchen_run, kit
     assert not any(e.kind == SLIPPED for e in kitchen_sim.events)
 
 
+def _with_gripper(folder: Path, tmp_path: Path, **gripper):
+    """The scene in `folder` with these gripper fields added to its robot, loaded from a copy."""
+    from tampcli.geometry.scene_file import load_scene
+
+    scene = json.loads(re.sub(r"^\s*//.*$", "", (folder / "scene.json").read_text(), flags=re.M))
+    scene["robot"]["gripper"] = gripper
+    (tmp_path / "scene.json").write_text(json.dumps(scene))
+    return load_scene(tmp_path / "scene.json")
+
+
+def test_the_scenes_grasp_force_is_what_the_fingers_hold_with(kitchen_run, tmp_path):
+    plan = read_run(kitchen_run).plan
+    weak = simulate(_with_gripper(KITCHEN, tmp_path, force=1.0), execution(plan))
+    slipped = [e for e in weak.events if e.kind == SLIPPED]
+    assert slipped and weak.failed and "press 1 N each" in slipped[0].detail
+    # the preset's 70 N holds both (test_the_kitchen_plan_works_with_physics: no event at all)
+
+
 def test_the_kitchen_with_the_iiwa_and_its_suction_tool_plans_validates_and_replays(tmp_path, capsys):
     import shutil
 
@@ -460,3 +478,7 @@ def test_the_kitchen_with_the_iiwa_and_its_suction_tool_plans_validates_and_repl
     assert code == exitcodes.SUCCESS and "geometry:" in out and ": ok" in out, out + err
     code, out, err = tamp(capsys, "replay", run)
     assert code == exitcodes.SUCCESS and "the plan works physically" in out, out + err
+    # a suction hold weaker than the objects' weight (the scene's `force`) lets them go
+    (tmp_path / "weak").mkdir()
+    weak = simulate(_with_gripper(folder, tmp_path / "weak", force=0.5), execution(read_run(run).plan))
+    assert weak.failed and {e.kind for e in weak.events} & {FELL, DISPLACED}, weak.events
