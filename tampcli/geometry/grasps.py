@@ -7,13 +7,14 @@ approach axis, and for side grasps also raised, so that the same line, walked ba
 object in hand, lifts it off its support (the retreat).
 
 Boxes have finitely many grasps (one per face and finger direction that fits); cylinders a
-continuum, sampled by angle.
+continuum, sampled by angle. A caller may rank them (`sample_grasps`' `rank`, lowest first): the
+streams put first the grasps the arm takes with its hand turned least from its start posture.
 """
 from __future__ import annotations
 
 import math
 import random
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
 from .poses import Pose, quat_from_rpy, quat_multiply, quat_rotate
@@ -21,6 +22,7 @@ from .robots import GripperSpec
 from .scene import Box, Cylinder, Shape
 
 APPROACH_DISTANCE = 0.08     # metres between the pre-grasp and the grasp
+CYLINDER_BATCH = 4           # a cylinder's random grasps are ranked this many at a time
 KINDS = ("top", "side")
 
 
@@ -126,16 +128,19 @@ def cylinder_grasp(obj: str, cylinder: Cylinder, gripper: GripperSpec, kind: str
 
 
 def sample_grasps(obj: str, shape: Shape, gripper: GripperSpec, rng: random.Random, kinds=KINDS,
-                  approach: float = APPROACH_DISTANCE) -> Iterator[Grasp]:
-    """Grasps of an object: a box's in random order (then it is exhausted), a cylinder's forever."""
+                  approach: float = APPROACH_DISTANCE, rank: Callable[[Grasp], float] | None = None) -> Iterator[Grasp]:
+    """Grasps of an object: a box's in random order (then it is exhausted), a cylinder's forever.
+    With `rank`, a box's in its order (ties in random order), a cylinder's random ones in batches
+    of `CYLINDER_BATCH`, each in its order."""
     if isinstance(shape, Box):
         grasps = box_grasps(obj, shape, gripper, kinds, approach)
         rng.shuffle(grasps)
-        yield from grasps
+        yield from sorted(grasps, key=rank) if rank else grasps
         return
     if not isinstance(shape, Cylinder):
         return
     usable = [k for k in kinds if cylinder_grasp(obj, shape, gripper, k, 0.0, approach) is not None]
     while usable:
-        kind = usable[rng.randrange(len(usable))]
-        yield cylinder_grasp(obj, shape, gripper, kind, rng.uniform(-math.pi, math.pi), approach)
+        batch = [cylinder_grasp(obj, shape, gripper, usable[rng.randrange(len(usable))],
+                                rng.uniform(-math.pi, math.pi), approach) for _ in range(CYLINDER_BATCH if rank else 1)]
+        yield from sorted(batch, key=rank) if rank else batch

@@ -90,7 +90,7 @@ class InverseKinematics:
         w = self.world
         if first is not None:
             yield tuple(first)
-        if include_start:
+        if include_start and (first is None or tuple(first) != w.start_conf):
             yield w.start_conf
         spread, near = self.settings.spread, tuple(first) if first is not None else w.start_conf
         if first is None and not include_start:
@@ -105,9 +105,11 @@ class InverseKinematics:
 
     def solutions(self, tool_pose: Pose, rng: random.Random, seed: Sequence[float] | None = None,
                   collision_free: bool = True, limit: int | None = None,
-                  include_start: bool = True, touching: str | None = None) -> Iterator[Conf]:
+                  include_start: bool = True, touching: str | None = None,
+                  near: Sequence[float] | None = None) -> Iterator[Conf]:
         """Verified configurations placing the tool at `tool_pose`, one per successful seed;
-        without a given seed, in batches of `candidates`, each nearest to the start first.
+        without a given seed, in batches of `candidates`, each nearest to `near` first (default:
+        the start).
 
         The world's objects and held object are as the caller set them; the arm is put back after
         each solution. `limit` caps the seeds tried (default: the settings' `seeds`). The start
@@ -118,7 +120,7 @@ class InverseKinematics:
         w = self.world
         link_target = tool_pose * self._link_of_tool
         tries = limit if limit is not None else self.settings.seeds
-        near = tuple(seed) if seed is not None else w.start_conf
+        near = tuple(near) if near is not None else tuple(seed) if seed is not None else w.start_conf
         # from a given seed the first answer is near it already; otherwise the nearest of a few
         batch = 1 if seed is not None else self.settings.candidates
         free: Callable | None = None

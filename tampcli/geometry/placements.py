@@ -4,12 +4,19 @@ An object keeps its upright orientation (its z axis along the surface's normal) 
 random yaw (on another object's top, a quarter turn of it: blocks stack square); its footprint
 at that yaw must lie inside the rectangle, and it must not overlap the fixed bodies or the other
 movable objects where they stand now. A surface on a movable object moves with it (`surface_at`).
+
+Given the robot's base, a box or a cylinder turns with the arm instead (`turned_yaw`): its yaw
+is the start pose's plus the turn of the bearing from the base, plus a random offset within a
+half turn for a box (a box turned half a turn stands as it did, so these are all its footprints)
+and none for a cylinder (every yaw of it stands alike). Carried in one grasp, the hand then turns
+about its own axis by at most a quarter turn from the pick to the place; at a random yaw it may
+have to turn by up to a half, past the last joint's limits, into another posture of the arm.
 """
 from __future__ import annotations
 
 import math
 import random
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import replace
 
 from .poses import Pose, quat_from_rpy, quat_rotate, quat_yaw
@@ -68,14 +75,28 @@ def is_on(body: Body, pose: Pose, surface: Surface, tolerance: float = 0.005) ->
     return abs(lx) + fx <= surface.size[0] / 2 + 1e-9 and abs(ly) + fy <= surface.size[1] / 2 + 1e-9
 
 
+def bearing(origin: Sequence[float], point: Sequence[float]) -> float:
+    """The horizontal direction from origin to point (rad, about the world's z)."""
+    return math.atan2(point[1] - origin[1], point[0] - origin[0])
+
+
+def turned_yaw(body: Body, base: Sequence[float], surface: Surface, x: float, y: float) -> float:
+    """The yaw, in the surface's frame, of `body` at (x, y) on it turned with the arm from its
+    start pose: the start's yaw plus the turn of the bearing from the robot's base."""
+    start = body.pose
+    turn = bearing(base, surface.pose.apply((x, y, 0.0))) - bearing(base, start.position)
+    return quat_yaw(start.orientation) + turn - quat_yaw(surface.pose.orientation)
+
+
 def sample_placements(world, name: str, surface: Surface, rng: random.Random,
                       obstacles: Iterable[str] | None = None, max_failures: int = MAX_FAILURES,
-                      square: bool = False) -> Iterator[Pose]:
+                      square: bool = False, base: Sequence[float] | None = None) -> Iterator[Pose]:
     """Collision-free stable poses of `name` on `surface`, until `max_failures` misses in a row.
 
     `obstacles` defaults to the robot's base, every fixed body and every other movable object
     (where they are now). `square`: the yaw is a quarter turn of the surface's frame, so a block
-    as wide as the block under it still fits (centred).
+    as wide as the block under it still fits (centred). `base`: the robot base's position, for a
+    box or a cylinder to turn with the arm (`turned_yaw`, the module's).
     """
     body = world.scene.body(name)
     if obstacles is None:
@@ -83,15 +104,28 @@ def sample_placements(world, name: str, surface: Surface, rng: random.Random,
     obstacles = list(obstacles)
     checker = world.checker
     failures = 0
+    turns = base is not None and not square and isinstance(body.shape, (Box, Cylinder))
     while failures < max_failures:
-        yaw = rng.randrange(4) * math.pi / 2 if square else rng.uniform(-math.pi, math.pi)
+        offset = rng.uniform(-math.pi / 2, math.pi / 2) if turns and isinstance(body.shape, Box) else 0.0
+        if square:
+            yaw = rng.randrange(4) * math.pi / 2
+        elif turns:           # turned as at the surface's centre, to find room for the footprint
+            yaw = turned_yaw(body, base, surface, 0.0, 0.0) + offset
+        else:
+            yaw = rng.uniform(-math.pi, math.pi)
         fx, fy = footprint(body, yaw)
         room_x, room_y = surface.size[0] / 2 - fx, surface.size[1] / 2 - fy
         if room_x < -1e-9 or room_y < -1e-9:      # a footprint exactly as wide (rounded) still fits
             failures += 1
             continue
         room_x, room_y = max(room_x, 0.0), max(room_y, 0.0)
-        pose = stable_pose(body, surface, rng.uniform(-room_x, room_x), rng.uniform(-room_y, room_y), yaw)
+        x, y = rng.uniform(-room_x, room_x), rng.uniform(-room_y, room_y)
+        if turns:             # then as where it stands, if its footprint still fits there
+            exact = turned_yaw(body, base, surface, x, y) + offset
+            ex, ey = footprint(body, exact)
+            if abs(x) + ex <= surface.size[0] / 2 + 1e-9 and abs(y) + ey <= surface.size[1] / 2 + 1e-9:
+                yaw = exact
+        pose = stable_pose(body, surface, x, y, yaw)
         if checker.pose_free(name, pose, obstacles):
             failures = 0
             yield pose

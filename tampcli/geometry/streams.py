@@ -45,8 +45,8 @@ from .grasps import APPROACH_DISTANCE, Grasp, sample_grasps
 from .ik import IkSettings, InverseKinematics
 from .motion import MotionPlanner, MotionSettings, check_planner
 from .path_stats import plan_lengths
-from .placements import MAX_FAILURES, is_on, sample_placements, surface_at
-from .poses import Pose
+from .placements import MAX_FAILURES, bearing, is_on, sample_placements, surface_at
+from .poses import Pose, quat_angle, quat_from_rpy, quat_multiply, quat_rotate
 from .scene import Scene
 from .scene_file import load_scene
 from .trajectory import Trajectory
@@ -55,6 +55,9 @@ from .world import Conf, World
 SCENE_FILE_NAMES = ("scene.json",)
 START_CONF = "q0"
 START_POSE = "p0-{}"
+# m per rad: a tool pose's turn against its move when the nearest answered one is looked for (a
+# turn of the hand is mostly the last joint's, a move of it the whole arm's)
+ROTATION_WEIGHT = 0.05
 
 
 @dataclass(frozen=True)
@@ -117,6 +120,8 @@ class GeometricStreams:
         self._ik = InverseKinematics(world, self.settings.ik)
         self._planner = MotionPlanner(world, self.settings.motion, seed=self.settings.seed)
         self._rng = random.Random(self.settings.seed)
+        # object -> (grasp, tool pose, grasp configuration) of each first answer of inverse-kinematics
+        self._answered: dict[str, list[tuple[Grasp, Pose, Conf]]] = {}
         self._arms = {} if arms is None else arms
         self._arms[world.robot.name] = self
         if arms is None:
@@ -176,8 +181,11 @@ class GeometricStreams:
         # No world context is held across a yield (other calls run in between): the obstacles are
         # named instead, and each sample is checked and undone on its own.
         fixed = [b.name for b in self.scene.fixed] + [r.name for r in self.scene.robots]     # a robot: its base
+        # turned with the arm of the robot whose base is nearest the place
+        centre = surface.pose.position
+        base = min((r.base.position for r in self.scene.robots), key=lambda b: math.dist(b[:2], centre[:2]))
         return sample_placements(self.world, obj, surface, self._rng_of(rng), fixed,
-                                 self.settings.placement_failures, square)
+                                 self.settings.placement_failures, square, base)
 
     def sample_pose_on(self, obj: str, place: str, support: str, support_pose: Pose, rng=None) -> Iterator[Pose]:
         """sample-pose-on: stable poses of obj on a surface or region of the movable object
@@ -192,20 +200,52 @@ class GeometricStreams:
         """sample-grasp: top and side grasps that fit the gripper."""
         body = self.scene.body(obj)
         yield from sample_grasps(obj, body.shape, self.scene.robot.gripper, self._rng_of(rng),
-                                 approach=self.settings.approach_distance)
+                                 approach=self.settings.approach_distance, rank=self._hand_turn(body))
+
+    def _hand_turn(self, body):
+        """How far the hand turns to take the object at its start pose in a grasp (rad), from
+        its start orientation carried round with the arm to face the object: a top grasp's
+        whole turn; a side grasp's quarter turn up (the Panda's and the iiwa's hands start
+        pointing down) and the turn of its approach from straight away from the base. The
+        grasps the arm takes in its start posture come first, rather than those that turn the
+        last joint past its limits and the arm into another posture (or a side grasp reaching
+        round the object towards the base)."""
+        w = self.world
+        home, base = w.tool_pose(w.start_conf), w.robot.base.position
+        facing = bearing(base, body.pose.position)
+        top = quat_multiply(quat_from_rpy(0.0, 0.0, facing - bearing(base, home.position)), home.orientation)
+        outward = (math.cos(facing), math.sin(facing), 0.0)
+
+        def turn(grasp: Grasp) -> float:
+            tool = grasp.tool_pose(body.pose).orientation
+            if grasp.kind == "top":
+                return quat_angle(tool, top)
+            approach = quat_rotate(tool, (0.0, 0.0, 1.0))
+            return math.pi / 2 + math.acos(max(-1.0, min(1.0, sum(a * b for a, b in zip(approach, outward)))))
+        return turn
 
     def inverse_kinematics(self, obj: str, pose: Pose, grasp: Grasp, rng=None) -> Iterator[tuple[Conf, Approach] | None]:
         """inverse-kinematics: (pre-grasp configuration, approach) for the object at pose in the grasp.
 
-        Against the fixed bodies only: the other objects are the cfree tests' business."""
+        Against the fixed bodies only: the other objects are the cfree tests' business.
+        The plan carries the object from one pose of the grasp to another (or changes the grasp
+        where it stands), so the configuration to stay near is the answer given for the same
+        object in the same grasp (else in any grasp) at the nearest tool pose (`_reference`):
+        seeded from it, the answer keeps its posture of the arm; seeded from the start alone,
+        two answers a few centimetres apart may land in opposite postures (joints 1 and 3 turned
+        2-3 rad opposite ways) and the hand travels far between them."""
         w, rng = self.world, self._rng_of(rng)
         failures = 0
         found: set[tuple] = set()
+        target = grasp.tool_pose(pose)
+        reference = self._reference(obj, grasp, target)
         while failures < self.settings.ik_failures:
+            first = not found and failures == 0
             with w.placed(park_others=True):
-                # after the first call, random seeds only: the start configuration gives the first answer again
+                # after the first call, random seeds only (ranked by the reference): the reference
+                # and the start would give the first answer again
                 approach = plan_approach(w, self._ik, obj, pose, grasp, rng, self.settings.motion.resolution,
-                                         include_start=not found and failures == 0)
+                                         include_start=first, seed=reference if first else None, near=reference)
             if approach is not None and not self._upright(approach):
                 approach = None
             key = None if approach is None else tuple(round(v, 3) for v in approach.approach_conf)
@@ -215,7 +255,22 @@ class GeometricStreams:
             else:
                 failures = 0
                 found.add(key)
+                if first:
+                    self._answered.setdefault(obj, []).append((grasp, target, approach.grasp_conf))
                 yield approach.approach_conf, approach
+
+    def _reference(self, obj: str, grasp: Grasp, target: Pose) -> Conf | None:
+        """The grasp configuration answered for obj at the tool pose nearest `target`, in the same
+        grasp if there is one, else in any; None before obj's first answer."""
+        answered = self._answered.get(obj, [])
+        same = [a for a in answered if a[0] == grasp] or answered
+        if not same:
+            return None
+
+        def apart(answer) -> float:
+            dpos, dang = answer[1].distance(target)
+            return dpos + ROTATION_WEIGHT * dang
+        return min(same, key=apart)[2]
 
     def _upright(self, approach: Approach) -> bool:
         """Whether the approach's carrying ways keep the object within its keep_upright bound,

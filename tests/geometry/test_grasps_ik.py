@@ -145,3 +145,17 @@ def test_ik_answers_without_a_seed_stay_near_the_start(world):
     assert len(pairs) >= 6
     assert all(a <= b + 1e-9 for a, b in pairs), pairs
     assert sum(a for a, _ in pairs) < sum(b for _, b in pairs), pairs
+
+
+def test_ranked_grasps_come_in_the_rankings_order():
+    box, can = Box((0.05, 0.06, 0.1)), Cylinder(0.03, 0.12)
+
+    def yaw_of(g):
+        return abs(math.remainder(math.atan2(*axis(g.tool_in_object, (0, 1, 0))[:2]), math.pi))
+
+    ranked = list(sample_grasps("b", box, PANDA.gripper, random.Random(1), rank=yaw_of))
+    assert sorted(ranked, key=yaw_of) == ranked and len(ranked) == len(box_grasps("b", box, PANDA.gripper))
+    cylinder = sample_grasps("c", can, PANDA.gripper, random.Random(1), rank=yaw_of)
+    batches = [[next(cylinder) for _ in range(4)] for _ in range(3)]
+    assert all(sorted(b, key=yaw_of) == b for b in batches)
+    assert list(sample_grasps("b", box, PANDA.gripper, random.Random(1))) != ranked    # unranked: shuffled

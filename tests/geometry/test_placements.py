@@ -1,4 +1,5 @@
 """Placements: upright, on the surface or in the region, clear of the fixed bodies."""
+import math
 import random
 
 import pytest
@@ -116,3 +117,29 @@ def test_a_block_as_wide_as_the_top_stands_centred_on_it(stacking_world):
     assert all(p.position[:2] == pytest.approx(top.pose.position[:2]) for p in poses)
     # at a random yaw a 5 cm square almost never fits on a 5 cm square
     assert list(sample_placements(stacking_world, "slab", top, random.Random(0), max_failures=5)) == []
+
+
+def test_given_the_base_a_box_turns_with_the_arm_within_a_quarter_turn_and_a_cylinder_exactly(world):
+    """The yaw a placement adds to the start pose's, past the turn of the bearing from the base:
+    within a quarter turn either way for a box (a half turn stands alike), none for a cylinder."""
+    from tampcli.geometry.placements import bearing
+    from tampcli.geometry.poses import quat_yaw
+
+    base = world.scene.robot.base.position
+    table = world.scene.place("table")
+
+    def turns(obj, **kw):
+        start = world.scene.body(obj).pose
+        out = []
+        for pose, _ in zip(sample_placements(world, obj, table, random.Random(6), **kw), range(40)):
+            extra = quat_yaw(pose.orientation) - quat_yaw(start.orientation) - (
+                bearing(base, pose.position) - bearing(base, start.position))
+            out.append(math.remainder(extra, 2 * math.pi))
+        return out
+
+    box = turns("box", base=base)
+    assert len(box) == 40 and all(abs(t) <= math.pi / 2 + 1e-9 for t in box)
+    assert max(box) - min(box) > 2.0           # still spread over the box's footprints
+    assert all(abs(t) < 1e-9 for t in turns("cup", base=base))
+    # without the base: any yaw, a box's beyond a quarter turn too
+    assert any(abs(t) > math.pi / 2 for t in turns("box"))

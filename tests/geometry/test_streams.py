@@ -1,5 +1,6 @@
 """The geometric streams, called through tampcli.streams' protocol as the planner calls them."""
 import json
+import math
 import os
 import random
 import subprocess
@@ -375,3 +376,46 @@ def test_sample_pose_on_follows_the_support_where_the_state_has_it():
             g.test_supported("cube", pose, "box-top")
     finally:
         g.close()
+
+
+def test_the_first_grasps_are_those_the_arm_takes_with_its_hand_turned_least(geo):
+    """A top grasp of the box and its twin half a turn about the hand's axis hold it alike; the
+    streams give first the one the hand reaches turned least from its start posture."""
+    turn = geo._hand_turn(geo.scene.body("box"))
+    for seed in range(4):
+        grasps = list(geo.sample_grasp("box", random.Random(seed)))
+        assert [turn(g) for g in grasps] == sorted(turn(g) for g in grasps)
+        assert turn(grasps[0]) < 0.8
+
+
+def test_an_objects_next_answer_is_seeded_from_its_answer_in_the_same_grasp():
+    """IK for the box moved 4 cm, in the grasp it was answered for: seeded from that answer, in
+    whichever posture of the arm it was (here one far from the start's), not from the start."""
+    from tampcli.geometry import paths
+
+    g = GeometricStreams(parse_scene(panda_table(), "scene.json"))
+    try:
+        box = g.scene.body("box").pose
+        grasp = next(g.sample_grasp("box", random.Random(0)))
+        target = grasp.tool_pose(box)
+        first = next(a for a in g.inverse_kinematics("box", box, grasp, random.Random(0)) if a)[1].grasp_conf
+        with g.world.placed(poses={"box": box}, park_others=True):
+            other = next(q for q in g._ik.solutions(target, random.Random(2), include_start=False, limit=60,
+                                                    touching="box") if paths.distance(q, first) > 1.5)
+        g._answered["box"] = [(grasp, target, other)]      # as if that posture had been answered
+        moved = Pose.translation(0.0, 0.04, 0.0) * box
+        answer = next(a for a in g.inverse_kinematics("box", moved, grasp, random.Random(0)) if a)[1].grasp_conf
+        assert paths.distance(answer, other) < 0.5 < paths.distance(answer, first)
+    finally:
+        g.close()
+
+
+def test_sampled_poses_turn_with_the_arm(geo):
+    from tampcli.geometry.placements import bearing
+    from tampcli.geometry.poses import quat_yaw
+
+    base, start = geo.scene.robot.base.position, geo.scene.body("cup").pose
+    for pose in islice(geo.sample_pose("cup", "table", random.Random(3)), 10):
+        turn = bearing(base, pose.position) - bearing(base, start.position)
+        assert math.remainder(quat_yaw(pose.orientation) - quat_yaw(start.orientation) - turn, 2 * math.pi) \
+            == pytest.approx(0.0, abs=1e-9)

@@ -60,18 +60,28 @@ def first(stream):
 
 def carry_ends(geo):
     """(grasp, pick configuration, place configuration) taking the cup from the table to the
-    counter in a top grasp: its straight joint-space line tilts the cup about 25 degrees."""
+    counter in a top grasp, whose straight joint-space line tilts the cup past the bound (the
+    streams' answers keep one posture of the arm, and most of their lines tilt it less)."""
+    from itertools import islice
+
+    from tampcli.geometry.trajectory import timed
+
     rng = random.Random(1)
-    cup = geo.values()["p0-cup"]
-    for grasp in geo.sample_grasp("cup", rng=rng):
+    w, cup = geo.world, geo.values()["p0-cup"]
+    for grasp in islice(geo.sample_grasp("cup", rng=rng), 8):
+        if grasp.kind != "top":
+            continue
         pick = first(geo.inverse_kinematics("cup", cup, grasp, rng=rng))
         if pick is None:
             continue
-        for pose in geo.sample_pose("cup", "counter", rng=rng):
-            place = first(geo.inverse_kinematics("cup", pose, grasp, rng=rng))
-            if place is not None:
-                return grasp, pick[0], place[0]
-    raise AssertionError("no pick and place of the cup")
+        attachment = w.attachment_for("cup", grasp.tool_in_object, grasp.width)
+        for pose in islice(geo.sample_pose("cup", "counter", rng=rng), 10):
+            for place in islice((a for a in geo.inverse_kinematics("cup", pose, grasp, rng=rng) if a), 3):
+                line = timed(w, [pick[0], place[0]])
+                line = type(line)(line.joint_names, line.positions, line.times, attachment)
+                if worst_tilt(geo, line) > BOUND + 5:
+                    return grasp, pick[0], place[0]
+    raise AssertionError("no pick and place of the cup whose straight line tilts it")
 
 
 def worst_tilt(geo, trajectory) -> float:
