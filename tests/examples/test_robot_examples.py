@@ -127,8 +127,8 @@ def test_blocked_without_moving_the_obstacle_there_is_no_plan(tmp_path):
                             "--max-samples", "30", "--time-limit", TIME_LIMIT)
     assert code == exitcodes.UNSOLVED_INCOMPLETE, out
     assert "the sample limit (30) ended the run" in out
-    assert "failed: test-cfree-traj-pose(" in out
-    assert "stream 'plan-free-motion' was never called: no skeleton got as far as needing it" in out
+    # every skeleton but the one the limit stopped failed on an approach running into the obstacle
+    assert out.count("-> failed: test-cfree-traj-pose(") >= 2 and "-> failed: stopped: sample limit" in out
 
 
 def test_blocked_plan_moves_the_obstacle_first_and_validates(tmp_path):
