@@ -77,15 +77,15 @@ class Approach:
 
 def plan_approach(world: World, ik: InverseKinematics, obj: str, pose: Pose, grasp: Grasp, rng: random.Random,
                   resolution: float = paths.DEFAULT_RESOLUTION, seeds: int | None = None,
-                  include_start: bool = True, seed: Conf | None = None, near: Conf | None = None) -> Approach | None:
+                  include_start: bool = True, prefer: Conf | None = None) -> Approach | None:
     """IK for the grasp, IK for the pre-grasp seeded from it, and a free straight motion between,
-    both empty-handed and carrying the object. `seed` and `near` are the grasp IK's (the first
-    seed; the configuration its answers are ranked by). The world is as the caller arranged it,
+    both empty-handed and carrying the object. `prefer`: the grasp IK's configuration to stay
+    near (ik.py). The world is as the caller arranged it,
     with the object at `pose`; it is left as it was."""
     attachment = world.attachment_for(obj, grasp.tool_in_object, grasp.width)
     with world.placed(poses={obj: pose}):
-        for grasp_conf in ik.solutions(grasp.tool_pose(pose), rng, seed=seed, limit=seeds,
-                                       include_start=include_start, touching=obj, near=near):
+        for grasp_conf in ik.solutions(grasp.tool_pose(pose), rng, limit=seeds, include_start=include_start,
+                                       touching=obj, prefer=prefer):
             approach_conf = ik.solve(grasp.approach_pose(pose), rng, seed=grasp_conf, limit=2)
             if approach_conf is None or paths.distance(grasp_conf, approach_conf) > MAX_JOINT_JUMP:
                 continue

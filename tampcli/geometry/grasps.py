@@ -22,7 +22,7 @@ from .robots import GripperSpec
 from .scene import Box, Cylinder, Shape
 
 APPROACH_DISTANCE = 0.08     # metres between the pre-grasp and the grasp
-CYLINDER_BATCH = 4           # a cylinder's random grasps are ranked this many at a time
+CYLINDER_BATCH = 8           # a cylinder's random grasps are ranked this many at a time
 KINDS = ("top", "side")
 
 

@@ -86,11 +86,13 @@ class InverseKinematics:
         return None
 
     def seeds(self, rng: random.Random, first: Sequence[float] | None = None,
-              include_start: bool = True) -> Iterator[Conf]:
+              include_start: bool = True, prefer: Sequence[float] | None = None) -> Iterator[Conf]:
         w = self.world
+        if prefer is not None:
+            yield tuple(prefer)
         if first is not None:
             yield tuple(first)
-        if include_start and (first is None or tuple(first) != w.start_conf):
+        if include_start:
             yield w.start_conf
         spread, near = self.settings.spread, tuple(first) if first is not None else w.start_conf
         if first is None and not include_start:
@@ -106,10 +108,12 @@ class InverseKinematics:
     def solutions(self, tool_pose: Pose, rng: random.Random, seed: Sequence[float] | None = None,
                   collision_free: bool = True, limit: int | None = None,
                   include_start: bool = True, touching: str | None = None,
-                  near: Sequence[float] | None = None) -> Iterator[Conf]:
+                  prefer: Sequence[float] | None = None) -> Iterator[Conf]:
         """Verified configurations placing the tool at `tool_pose`, one per successful seed;
-        without a given seed, in batches of `candidates`, each nearest to `near` first (default:
-        the start).
+        without a given seed, in batches of `candidates`, each nearest to the start first.
+        `prefer`, a configuration to stay near: tried as the first seed, and the batches nearest
+        to it first (the other seeds are drawn as without it: about a far configuration they
+        would find less).
 
         The world's objects and held object are as the caller set them; the arm is put back after
         each solution. `limit` caps the seeds tried (default: the settings' `seeds`). The start
@@ -120,12 +124,12 @@ class InverseKinematics:
         w = self.world
         link_target = tool_pose * self._link_of_tool
         tries = limit if limit is not None else self.settings.seeds
-        near = tuple(near) if near is not None else tuple(seed) if seed is not None else w.start_conf
+        near = tuple(prefer) if prefer is not None else tuple(seed) if seed is not None else w.start_conf
         # from a given seed the first answer is near it already; otherwise the nearest of a few
         batch = 1 if seed is not None else self.settings.candidates
         free: Callable | None = None
         found: list[Conf] = []
-        for _, start in zip(range(tries), self.seeds(rng, seed, include_start)):
+        for _, start in zip(range(tries), self.seeds(rng, seed, include_start, prefer)):
             with w.saved():
                 q = self._attempt(link_target, start)
                 if q is not None and collision_free:

@@ -242,10 +242,10 @@ class GeometricStreams:
         while failures < self.settings.ik_failures:
             first = not found and failures == 0
             with w.placed(park_others=True):
-                # after the first call, random seeds only (ranked by the reference): the reference
-                # and the start would give the first answer again
+                # after the first call, random seeds only: the reference and the start would give
+                # the first answer again
                 approach = plan_approach(w, self._ik, obj, pose, grasp, rng, self.settings.motion.resolution,
-                                         include_start=first, seed=reference if first else None, near=reference)
+                                         include_start=first, prefer=reference if first else None)
             if approach is not None and not self._upright(approach):
                 approach = None
             key = None if approach is None else tuple(round(v, 3) for v in approach.approach_conf)

@@ -4,7 +4,7 @@ import random
 
 import pytest
 
-from tampcli.geometry.grasps import box_grasps, closing_width, cylinder_grasp, sample_grasps
+from tampcli.geometry.grasps import CYLINDER_BATCH, box_grasps, closing_width, cylinder_grasp, sample_grasps
 from tampcli.geometry.ik import InverseKinematics
 from tampcli.geometry.poses import quat_rotate
 from tampcli.geometry.robots import PANDA, GripperSpec
@@ -156,6 +156,6 @@ def test_ranked_grasps_come_in_the_rankings_order():
     ranked = list(sample_grasps("b", box, PANDA.gripper, random.Random(1), rank=yaw_of))
     assert sorted(ranked, key=yaw_of) == ranked and len(ranked) == len(box_grasps("b", box, PANDA.gripper))
     cylinder = sample_grasps("c", can, PANDA.gripper, random.Random(1), rank=yaw_of)
-    batches = [[next(cylinder) for _ in range(4)] for _ in range(3)]
+    batches = [[next(cylinder) for _ in range(CYLINDER_BATCH)] for _ in range(3)]
     assert all(sorted(b, key=yaw_of) == b for b in batches)
     assert list(sample_grasps("b", box, PANDA.gripper, random.Random(1))) != ranked    # unranked: shuffled

@@ -203,10 +203,10 @@ def test_the_smoothness_figure_is_zero_on_a_line_and_grows_with_a_corner():
 def test_the_kitchen_plans_with_each_and_the_run_validates(tmp_path, options):
     pytest.importorskip("ompl", reason="the kitchen's motion streams need OMPL (the robot extra)")
     run = tmp_path / "run.mcap"
-    # seed 7: a seed whose plan has a free motion the straight line cannot make (most seeds' IK
+    # seed 16: a seed whose plan has a free motion the straight line cannot make (most seeds' IK
     # answers in one posture of the arm are joined by straight lines only)
     code, out = invoke_tamp("plan", KITCHEN / "domain.pddl", KITCHEN / "problem.pddl", "-q", "-o", run,
-                            "--time-limit", "120", "--seed", "7", *options)
+                            "--time-limit", "120", "--seed", "16", *options)
     assert code == exitcodes.SUCCESS, out
     code, out = invoke_tamp("validate", run)
     assert code == exitcodes.SUCCESS and "geometry:" in out, out
