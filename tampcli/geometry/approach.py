@@ -80,8 +80,8 @@ def plan_approach(world: World, ik: InverseKinematics, obj: str, pose: Pose, gra
                   include_start: bool = True, prefer: Conf | None = None) -> Approach | None:
     """IK for the grasp, IK for the pre-grasp seeded from it, and a free straight motion between,
     both empty-handed and carrying the object. `prefer`: the grasp IK's configuration to stay
-    near (ik.py). The world is as the caller arranged it,
-    with the object at `pose`; it is left as it was."""
+    near (ik.py). The world is as the caller arranged it, with the object at `pose`; it is left
+    as it was."""
     attachment = world.attachment_for(obj, grasp.tool_in_object, grasp.width)
     with world.placed(poses={obj: pose}):
         for grasp_conf in ik.solutions(grasp.tool_pose(pose), rng, limit=seeds, include_start=include_start,
