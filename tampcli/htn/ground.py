@@ -47,7 +47,7 @@ def _as_action(name: str, params, precondition, network: TaskNetwork) -> m.Actio
     return m.Action(name, params, parts[0] if len(parts) == 1 else m.And(parts))
 
 
-def _split(literals):
+def split_literals(literals):
     """Positive body atoms and equality constraints for a Datalog rule (negative literals relaxed away)."""
     body, constraints = [], []
     for lit in literals:
@@ -59,8 +59,9 @@ def _split(literals):
 
 
 class _Grounder:
-    def __init__(self, domain: HtnDomain, problem: HtnProblem):
+    def __init__(self, domain: HtnDomain, problem: HtnProblem, top_down: bool = True):
         self.domain = domain
+        self.top_down = top_down
         self.problem = problem
         network = problem.htn if problem.htn is not None else TaskNetwork()
         # normalised name -> (task, task args, network, declared parameter names)
@@ -87,7 +88,7 @@ class _Grounder:
         """The program; with `keep_actions` (action indices), only those actions and no methods."""
         rules = []
         for i, a in enumerate(self.norm.actions):
-            body, constraints = _split(a.precondition)
+            body, constraints = split_literals(a.precondition)
             if a.name in self.networks:
                 if keep_actions is not None:
                     continue
@@ -103,13 +104,23 @@ class _Grounder:
             head = f"{ACTION}{i}"
             rules.append(Rule(head, a.params, tuple(body), tuple(constraints)))
             rules.append(Rule(PRIM + a.name, a.args, ((head, a.params),)))
-            for e in a.effects:
-                if not e.literal.negated:
-                    cbody, cconstraints = _split(e.condition)
-                    rules.append(Rule(e.literal.predicate, e.literal.args, ((head, a.params), *cbody),
-                                      tuple(cconstraints)))
+            rules += self.effect_rules(head, a)
+        return rules + self.axiom_rules()
+
+    @staticmethod
+    def effect_rules(head: str, a: ActionSchema) -> list[Rule]:
+        """fact <- action `head`: the delete-relaxed effects of one action variant."""
+        rules = []
+        for e in a.effects:
+            if not e.literal.negated:
+                cbody, cconstraints = split_literals(e.condition)
+                rules.append(Rule(e.literal.predicate, e.literal.args, ((head, a.params), *cbody), tuple(cconstraints)))
+        return rules
+
+    def axiom_rules(self) -> list[Rule]:
+        rules = []
         for k, ax in enumerate(self.norm.axioms):
-            body, constraints = _split(ax.body)
+            body, constraints = split_literals(ax.body)
             head = f"{AXIOM}{k}"
             rules.append(Rule(head, ax.params, tuple(body), tuple(constraints)))
             rules.append(Rule(ax.predicate, ax.args, ((head, ax.params),)))
@@ -190,12 +201,18 @@ class _Grounder:
     def run(self) -> HtnTask:
         t0 = time.perf_counter()
         norm = self.norm
-        model = least_model(self.rules(), norm.static_facts, norm.init)
+        if self.top_down:
+            from .topdown import seeds, top_down_rules
+
+            model = least_model(top_down_rules(self), norm.static_facts, {**norm.init, **seeds()})
+        else:
+            model = least_model(self.rules(), norm.static_facts, norm.init)
         t1 = time.perf_counter()
         tasks, methods = self.decomposition_graph(model)
-        # the actions some reachable method uses: reach facts once more with them alone
-        used = {i for i, _ in tasks["prim"]}
-        model = least_model(self.rules(keep_actions=used), norm.static_facts, norm.init)
+        if not self.top_down:  # top down, the facts are already those the demanded actions reach
+            # the actions some reachable method uses: reach facts once more with them alone
+            used = {i for i, _ in tasks["prim"]}
+            model = least_model(self.rules(keep_actions=used), norm.static_facts, norm.init)
         facts = self.number_facts(model)
         htn = self.build(model, facts, tasks, methods)
         htn.statistics.update(ground_s=time.perf_counter() - t0, datalog_s=t1 - t0)
@@ -393,12 +410,14 @@ def _strata(axioms, derived) -> dict[str, int]:
     return layer
 
 
-def ground_htn(domain: HtnDomain, problem: HtnProblem, split: bool = True) -> HtnTask:
+def ground_htn(domain: HtnDomain, problem: HtnProblem, split: bool = True, top_down: bool = True) -> HtnTask:
     """The grounded task; `split` first moves each subtask's own parameters into a choice task
-    (tampcli/htn/split.py), which keeps the product of independent choices out of the grounding."""
+    (tampcli/htn/split.py), which keeps the product of independent choices out of the grounding;
+    `top_down` grounds only what the initial network demands (tampcli/htn/topdown.py) instead of
+    everything derivable bottom up."""
     if split:
         from .split import split_choices
 
         domain, problem = split_choices(domain, problem)
-    return _Grounder(domain, problem).run()
+    return _Grounder(domain, problem, top_down).run()
 
