@@ -26,48 +26,108 @@ would be candidates in every combination of their parameters, see `_lent_precond
 """
 from __future__ import annotations
 
+from typing import NamedTuple
+
 from ..ground.datalog import Rule
+from ..ground.normalize import TYPE_PREFIX
 from .ground import ACTION, METHOD_ATOM, PRIM, TASK, split_literals
 from .task import ROOT_TASK
 
 DEMAND = "@demand:"            # Datalog predicate: a compound task is demanded
 DEMAND_PRIM = "@demand-prim:"  # Datalog predicate: a primitive task is demanded
 CANDIDATE = "@candidate:"      # Datalog predicate: a method instance for a demanded task
+ANY = "*"                      # a demanded argument the demanding method leaves open (no object's name)
 
 
 def top_down_rules(grounder) -> list[Rule]:
     """The program over `grounder`'s normalised actions and methods (a ground._Grounder)."""
-    rules = []
     variants: dict[str, list] = {}
     for a in grounder.norm.actions:
         variants.setdefault(a.name, []).append(a)
+    schemas: dict[tuple, list] = {}     # demand predicate -> [(index, _Schema)] of what carries it out
     for i, a in enumerate(grounder.norm.actions):
         body, constraints = split_literals(a.precondition)
-        if a.name in grounder.networks:
-            task, task_args, net, _ = grounder.networks[a.name]
-            sigma = grounder.sigma(a)
-            first = _first_subtask(net)
-            if first is not None:
-                s = net.subtasks[first]
-                lent = _lent_precondition(variants.get(s.task, ()), [sigma.get(x, x) for x in s.args])
-                body += lent[0]
-                constraints += lent[1]
-            candidate = (f"{CANDIDATE}{i}", a.params)
-            rules.append(Rule(candidate[0], a.params, (_demand(grounder, task, task_args, sigma), *body),
-                              tuple(constraints)))
-            done = []
-            for s in net.subtasks:
-                rules.append(Rule(*_demand(grounder, s.task, s.args, sigma), (candidate,)))
-                done.append(grounder.subtask_atom(s.task, [sigma.get(x, x) for x in s.args]))
-            head = f"{METHOD_ATOM}{i}"
-            rules.append(Rule(head, a.params, (candidate, *done)))
-            rules.append(Rule(TASK + task, tuple([sigma.get(x, x) for x in task_args]), ((head, a.params),)))
+        if a.name not in grounder.networks:
+            schemas.setdefault(DEMAND_PRIM + a.name, []).append((i, _Schema(a.args, body, constraints, ())))
             continue
-        head = f"{ACTION}{i}"
-        rules.append(Rule(head, a.params, ((DEMAND_PRIM + a.name, a.args), *body), tuple(constraints)))
-        rules.append(Rule(PRIM + a.name, a.args, ((head, a.params),)))
-        rules += grounder.effect_rules(head, a)
+        task, task_args, net, _ = grounder.networks[a.name]
+        sigma = grounder.sigma(a)
+        first = _first_subtask(net)
+        subtasks = []
+        for k, s in enumerate(net.subtasks):
+            args = tuple([sigma.get(x, x) for x in s.args])
+            lent = _lent_precondition(variants.get(s.task, ()), args, k,
+                                      None if k == first else grounder.norm.is_static)
+            body += lent[0]
+            constraints += lent[1]
+            subtasks.append((s.task, args))
+        template = tuple([sigma.get(x, x) for x in task_args])
+        schemas.setdefault(DEMAND + task, []).append((i, _Schema(template, body, constraints, tuple(subtasks))))
+    rules: list[Rule] = []
+    seen = {(DEMAND + ROOT_TASK, frozenset())}
+    todo = list(seen)
+    reached = set()
+    while todo:
+        demand, open_positions = todo.pop()
+        for i, schema in schemas.get(demand, ()):
+            a = grounder.norm.actions[i]
+            if i not in reached:
+                reached.add(i)
+                rules += _projection_rules(grounder, i, a, schema)
+            for sub in _instance_rules(grounder, i, a, schema, demand, open_positions, rules):
+                if sub not in seen:
+                    seen.add(sub)
+                    todo.append(sub)
     return rules + grounder.axiom_rules()
+
+
+class _Schema(NamedTuple):
+    template: tuple[str, ...]                  # the task's (or action's) arguments
+    body: list                                 # positive precondition atoms, the lent ones included
+    constraints: list
+    subtasks: tuple[tuple[str, tuple[str, ...]], ...]   # () for an action
+
+
+def _variables(terms) -> set[str]:
+    return {t for t in terms if t.startswith("?")}
+
+
+def _instance_rules(grounder, i, a, schema: _Schema, demand: str, open_positions: frozenset, rules: list):
+    """The rules of method (or action) `i` for a demand whose `open_positions` are ANY; yields the
+    (demand predicate, open positions) of its subtasks."""
+    demand_atom = (demand, tuple([ANY if k in open_positions else t for k, t in enumerate(schema.template)]))
+    if not schema.subtasks and demand.startswith(DEMAND_PRIM):
+        rules.append(Rule(f"{ACTION}{i}", a.params, (demand_atom, *schema.body), tuple(schema.constraints)))
+        return
+    bound = _variables(t for k, t in enumerate(schema.template) if k not in open_positions)
+    for pred, args in schema.body:
+        if not pred.startswith(TYPE_PREFIX):  # a type binds nothing worth asking for
+            bound |= _variables(args)
+    body = [atom for atom in schema.body if _variables(atom[1]) <= bound]
+    rest = [atom for atom in schema.body if not _variables(atom[1]) <= bound]
+    constraints = [c for c in schema.constraints if _variables(c[:2]) <= bound]
+    later = [c for c in schema.constraints if not _variables(c[:2]) <= bound]
+    candidate = (f"{CANDIDATE}{i}:{','.join(map(str, sorted(open_positions)))}",
+                 tuple(p for p in a.params if p in bound))
+    rules.append(Rule(candidate[0], candidate[1], (demand_atom, *body), tuple(constraints)))
+    done = []
+    for task, args in schema.subtasks:
+        prefix = DEMAND_PRIM if task in grounder.primitive_names else DEMAND
+        wild = frozenset(k for k, t in enumerate(args) if t.startswith("?") and t not in bound)
+        rules.append(Rule(prefix + task, tuple([ANY if k in wild else t for k, t in enumerate(args)]), (candidate,)))
+        done.append(grounder.subtask_atom(task, args))
+        yield prefix + task, wild
+    rules.append(Rule(f"{METHOD_ATOM}{i}", a.params, (candidate, *done, *rest), tuple(later)))
+
+
+def _projection_rules(grounder, i, a, schema: _Schema) -> list[Rule]:
+    """What a derived method or action instance means, whatever demanded it: its task can be done
+    (and an action's effects are reachable)."""
+    if schema.subtasks or a.name in grounder.networks:
+        task = grounder.networks[a.name][0]
+        return [Rule(TASK + task, schema.template, ((f"{METHOD_ATOM}{i}", a.params),))]
+    head = f"{ACTION}{i}"
+    return [Rule(PRIM + a.name, a.args, ((head, a.params),)), *grounder.effect_rules(head, a)]
 
 
 def _first_subtask(net) -> int | None:
@@ -78,15 +138,16 @@ def _first_subtask(net) -> int | None:
     return sources[0] if len(sources) == 1 else None
 
 
-def _lent_precondition(variants, args):
-    """(body atoms, constraints): the positive precondition of a method's first subtask, if it is
-    primitive, over the subtask's arguments. Whenever the method is used that action is, in the
-    state where the method's precondition holds (no descendant of the method acts before it), so
-    its precondition must be reachable from what the rest reaches; asked for here, it binds the
-    method's parameters before the method is a candidate (Monroe's methods keep their
-    preconditions in such a first action). A later subtask lends nothing: what it needs may be
-    what the method's own earlier subtasks make true. Nor does an action with disjunctive
-    variants, or whose arguments do not match plainly."""
+def _lent_precondition(variants, args, position: int, keep=None):
+    """(body atoms, constraints): the positive precondition of a method's primitive subtask over
+    the subtask's arguments, its atoms those `keep` accepts (None: all). Whenever the method is
+    used that action is, so its precondition must be reachable too; asked for here, it binds the
+    method's parameters before the method is a candidate. Of a later subtask only the static
+    atoms can be asked for: the others may be what the method's own earlier subtasks make true.
+    The first subtask (the one every other is ordered after) acts in the state where the method's
+    precondition holds, before any descendant of the method, so all of its precondition can
+    (Monroe's methods keep their preconditions in such a first action). An action with
+    disjunctive variants, or whose arguments do not match plainly, lends nothing."""
     if len(variants) != 1:
         return [], []
     a = variants[0]
@@ -98,15 +159,12 @@ def _lent_precondition(variants, args):
         elif rename.setdefault(term, arg) != arg:
             return [], []
     for p in a.params:
-        rename.setdefault(p, f"{p}@first")  # the action's own variables, apart from the method's
+        rename.setdefault(p, f"{p}@{position}")  # the action's own variables, apart from the method's
     body, constraints = split_literals(a.precondition)
+    if keep is not None:
+        body = [atom for atom in body if keep(atom[0])]
     return ([(pred, tuple([rename.get(t, t) for t in terms])) for pred, terms in body],
             [(rename.get(x, x), rename.get(y, y), equal) for x, y, equal in constraints])
-
-
-def _demand(grounder, task: str, args, sigma: dict) -> tuple[str, tuple[str, ...]]:
-    prefix = DEMAND_PRIM if task in grounder.primitive_names else DEMAND
-    return (prefix + task, tuple([sigma.get(x, x) for x in args]))
 
 
 def seeds() -> dict[str, list[tuple]]:
