@@ -79,6 +79,8 @@ class _Grounder:
         self.primitive_names = {a.name for a in domain.actions}
         self.norm = normalize(replace(domain, actions=domain.actions + tuple(pseudo)), problem)
         self.static_sets = {p: set(rows) for p, rows in self.norm.static_facts.items()}
+        self._templates: dict[int, tuple] = {}
+        self._conjunctions: dict[int, tuple] = {}
 
     # ------------------------------------------------------------------ the Datalog program
     def subtask_atom(self, task: str, args) -> tuple[str, tuple[str, ...]]:
@@ -132,28 +134,55 @@ class _Grounder:
         declared = self.networks[a.name][3]
         return {v: t for v, t in zip(declared, a.args) if v != t}
 
-    def subtask_key(self, a: ActionSchema, sigma: dict, binding: dict, task: str, args) -> tuple:
-        """(task name, ground arguments) of a subtask (or of the method's task) under a binding."""
-        out = []
-        for x in args:
-            x = sigma.get(x, x)
-            out.append(binding.get(x, x))
-        return (task, tuple(out))
+    def templates(self, i: int) -> tuple[tuple, tuple]:
+        """(task, args) of method variant `i`'s task and of its subtasks, written over its Datalog
+        variables (what normalisation substituted for the declared parameters applied)."""
+        cached = self._templates.get(i)
+        if cached is None:
+            a = self.norm.actions[i]
+            task, task_args, net, _ = self.networks[a.name]
+            sigma = self.sigma(a)
+            cached = ((task, tuple([sigma.get(x, x) for x in task_args])),
+                      tuple((s.task, tuple([sigma.get(x, x) for x in s.args])) for s in net.subtasks))
+            self._templates[i] = cached
+        return cached
+
+    @staticmethod
+    def ground_key(template: tuple, binding: dict) -> tuple:
+        """(task name, ground arguments) of a task template under a binding."""
+        return (template[0], tuple([binding.get(x, x) for x in template[1]]))
 
     # ------------------------------------------------------------------ instantiation
+    def conjunction(self, lits) -> tuple:
+        """`lits` as what `literals` checks: (predicate, args, negated, the static rows or None),
+        equalities left out (the Datalog constraints enforced them) and so are positive static
+        literals (the Datalog body did)."""
+        cached = self._conjunctions.get(id(lits))
+        if cached is None or cached[0] is not lits:
+            out = []
+            for lit in lits:
+                if lit.predicate == EQUALITY:
+                    continue
+                if self.norm.is_static(lit.predicate):
+                    if lit.negated:
+                        out.append((lit.predicate, lit.args, True, self.static_sets.get(lit.predicate, ())))
+                    continue
+                out.append((lit.predicate, lit.args, lit.negated, None))
+            cached = self._conjunctions[id(lits)] = (lits, tuple(out))
+        return cached[1]
+
     def literals(self, lits, binding: dict, facts: dict):
         """(pre, pre_neg) fact ids of a ground conjunction, or None if it can never hold."""
         pos, neg = [], []
-        for lit in lits:
-            if lit.predicate == EQUALITY:
-                continue  # enforced by the Datalog constraints
-            args = tuple([binding.get(x, x) for x in lit.args])
-            if self.norm.is_static(lit.predicate):
-                if lit.negated and args in self.static_sets.get(lit.predicate, ()):
+        get = binding.get
+        for predicate, terms, negated, static in self.conjunction(lits):
+            args = tuple([get(x, x) for x in terms])
+            if static is not None:
+                if args in static:
                     return None
                 continue
-            fact = facts.get((lit.predicate, args))
-            if lit.negated:
+            fact = facts.get((predicate, args))
+            if negated:
                 if fact is not None:
                     neg.append(fact)
             elif fact is None:
@@ -227,12 +256,10 @@ class _Grounder:
         for i, a in enumerate(self.norm.actions):
             if a.name not in self.networks:
                 continue
-            task, task_args, _, _ = self.networks[a.name]
-            sigma = self.sigma(a)
+            task = self.templates(i)[0]
             for row in model.get(f"{METHOD_ATOM}{i}", ()):
                 binding = dict(zip(a.params, row))
-                key = self.subtask_key(a, sigma, binding, task, task_args)
-                by_task.setdefault(key, []).append((i, binding))
+                by_task.setdefault(self.ground_key(task, binding), []).append((i, binding))
         # methods in domain order, each method's bindings in the order the objects are declared
         rank = {o: r for r, o in enumerate(self.norm.objects)}
         for rows in by_task.values():
@@ -253,11 +280,9 @@ class _Grounder:
             key = todo.pop()
             for i, binding in by_task.get(key, ()):
                 methods.append((i, binding, key))
-                a = self.norm.actions[i]
-                net, sigma = self.networks[a.name][2], self.sigma(a)
-                for s in net.subtasks:
-                    sub = self.subtask_key(a, sigma, binding, s.task, s.args)
-                    if s.task in self.primitive_names:
+                for template in self.templates(i)[1]:
+                    sub = self.ground_key(template, binding)
+                    if template[0] in self.primitive_names:
                         prims.setdefault(sub, prim_rows.get(sub, []))
                     elif sub not in seen:
                         seen.add(sub)
@@ -298,18 +323,21 @@ class _Grounder:
             compound_index[key] = n_prim + len(compound)
             compound.append(key)
         ground_methods: list[GroundMethod] = []
+        orderings: dict[int, tuple] = {}
         for i, binding, key in methods:
             a = norm.actions[i]
             pre = self.literals(a.precondition, binding, facts)
             if pre is None:
                 continue
-            net, sigma = self.networks[a.name][2], self.sigma(a)
-            ids = {s.id: k for k, s in enumerate(net.subtasks)}
+            ordering = orderings.get(i)
+            if ordering is None:
+                net = self.networks[a.name][2]
+                ids = {s.id: k for k, s in enumerate(net.subtasks)}
+                ordering = orderings[i] = tuple((ids[x], ids[y]) for x, y in net.ordering if x in ids and y in ids)
             subtasks = []
-            for s in net.subtasks:
-                sub = self.subtask_key(a, sigma, binding, s.task, s.args)
-                subtasks.append(prim_index[sub] if s.task in self.primitive_names else compound_index[sub])
-            ordering = tuple((ids[x], ids[y]) for x, y in net.ordering if x in ids and y in ids)
+            for template in self.templates(i)[1]:
+                sub = self.ground_key(template, binding)
+                subtasks.append(prim_index[sub] if template[0] in self.primitive_names else compound_index[sub])
             args = tuple([binding.get(x, x) for x in a.args])
             ground_methods.append(GroundMethod(self.method_names[a.name], args, compound_index[key],
                                                tuple(subtasks), ordering, pre[0], pre[1]))

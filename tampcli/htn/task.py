@@ -14,6 +14,7 @@ so states are int bitsets and progression is the classical one. On top of it:
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 from ..ground.task import Task, mask_of
@@ -21,6 +22,13 @@ from ..lang.hddl_model import linearise
 
 ROOT_TASK = "@root"
 ROOT_METHOD = "@root"
+
+
+@functools.lru_cache(maxsize=4096)
+def _linearised(n: int, ordering: tuple) -> tuple[tuple[int, ...], bool]:
+    """linearise, once per shape: the ground instances of a method share their ordering."""
+    linear, unique = linearise(n, ordering)
+    return tuple(linear), unique
 
 
 @dataclass(frozen=True, slots=True)
@@ -39,7 +47,7 @@ class GroundMethod:
     pre_neg_mask: int = field(init=False, compare=False, repr=False)
 
     def __post_init__(self):
-        linear, unique = linearise(len(self.subtasks), self.ordering)
+        linear, unique = _linearised(len(self.subtasks), self.ordering)
         object.__setattr__(self, "linear", tuple(linear))
         object.__setattr__(self, "total_order", unique)
         object.__setattr__(self, "pre_mask", mask_of(self.pre))

@@ -63,22 +63,49 @@ def top_down_rules(grounder) -> list[Rule]:
             subtasks.append((s.task, args))
         template = tuple([sigma.get(x, x) for x in task_args])
         schemas.setdefault(DEMAND + task, []).append((i, _Schema(template, body, constraints, tuple(subtasks))))
+    open_of = _open_positions(grounder, schemas)
     rules: list[Rule] = []
-    seen = {(DEMAND + ROOT_TASK, frozenset())}
-    todo = list(seen)
-    reached = set()
-    while todo:
-        demand, open_positions = todo.pop()
+    for demand, open_positions in open_of.items():
         for i, schema in schemas.get(demand, ()):
             a = grounder.norm.actions[i]
-            if i not in reached:
-                reached.add(i)
-                rules += _projection_rules(grounder, i, a, schema)
-            for sub in _instance_rules(grounder, i, a, schema, demand, open_positions, rules):
-                if sub not in seen:
-                    seen.add(sub)
-                    todo.append(sub)
+            rules += _projection_rules(grounder, i, a, schema)
+            rules += _instance_rules(grounder, i, a, schema, demand, open_of)
     return rules + grounder.axiom_rules()
+
+
+def _open_positions(grounder, schemas: dict) -> dict[str, frozenset]:
+    """Demand predicate -> the argument positions some demanding method leaves open (its variable
+    there bound by nothing but a type), for every predicate the root demands, transitively.
+    One set per predicate (the union), so that each method is a candidate once."""
+    open_of = {DEMAND + ROOT_TASK: frozenset()}
+    changed = True
+    while changed:
+        changed = False
+        for demand, open_positions in list(open_of.items()):
+            for _, schema in schemas.get(demand, ()):
+                bound = _bound(schema, open_positions)
+                for task, args in schema.subtasks:
+                    sub = _demand_predicate(grounder, task)
+                    wild = open_of.get(sub, frozenset()) | {k for k, t in enumerate(args)
+                                                            if t.startswith("?") and t not in bound}
+                    if open_of.get(sub) != wild:
+                        open_of[sub] = frozenset(wild)
+                        changed = True
+    return open_of
+
+
+def _demand_predicate(grounder, task: str) -> str:
+    return (DEMAND_PRIM if task in grounder.primitive_names else DEMAND) + task
+
+
+def _bound(schema, open_positions) -> set[str]:
+    """The variables a candidate binds: the task's arguments but the open ones, and those of the
+    precondition's atoms but types (a type binds nothing worth asking for)."""
+    bound = _variables(t for k, t in enumerate(schema.template) if k not in open_positions)
+    for pred, args in schema.body:
+        if not pred.startswith(TYPE_PREFIX):
+            bound |= _variables(args)
+    return bound
 
 
 class _Schema(NamedTuple):
@@ -92,32 +119,27 @@ def _variables(terms) -> set[str]:
     return {t for t in terms if t.startswith("?")}
 
 
-def _instance_rules(grounder, i, a, schema: _Schema, demand: str, open_positions: frozenset, rules: list):
-    """The rules of method (or action) `i` for a demand whose `open_positions` are ANY; yields the
-    (demand predicate, open positions) of its subtasks."""
+def _instance_rules(grounder, i, a, schema: _Schema, demand: str, open_of: dict) -> list[Rule]:
+    """The rules of method (or action) `i` for its demand, whose open positions are ANY."""
+    open_positions = open_of[demand]
     demand_atom = (demand, tuple([ANY if k in open_positions else t for k, t in enumerate(schema.template)]))
     if not schema.subtasks and demand.startswith(DEMAND_PRIM):
-        rules.append(Rule(f"{ACTION}{i}", a.params, (demand_atom, *schema.body), tuple(schema.constraints)))
-        return
-    bound = _variables(t for k, t in enumerate(schema.template) if k not in open_positions)
-    for pred, args in schema.body:
-        if not pred.startswith(TYPE_PREFIX):  # a type binds nothing worth asking for
-            bound |= _variables(args)
+        return [Rule(f"{ACTION}{i}", a.params, (demand_atom, *schema.body), tuple(schema.constraints))]
+    bound = _bound(schema, open_positions)
     body = [atom for atom in schema.body if _variables(atom[1]) <= bound]
     rest = [atom for atom in schema.body if not _variables(atom[1]) <= bound]
     constraints = [c for c in schema.constraints if _variables(c[:2]) <= bound]
     later = [c for c in schema.constraints if not _variables(c[:2]) <= bound]
-    candidate = (f"{CANDIDATE}{i}:{','.join(map(str, sorted(open_positions)))}",
-                 tuple(p for p in a.params if p in bound))
-    rules.append(Rule(candidate[0], candidate[1], (demand_atom, *body), tuple(constraints)))
+    candidate = (f"{CANDIDATE}{i}", tuple(p for p in a.params if p in bound))
+    rules = [Rule(candidate[0], candidate[1], (demand_atom, *body), tuple(constraints))]
     done = []
     for task, args in schema.subtasks:
-        prefix = DEMAND_PRIM if task in grounder.primitive_names else DEMAND
-        wild = frozenset(k for k, t in enumerate(args) if t.startswith("?") and t not in bound)
-        rules.append(Rule(prefix + task, tuple([ANY if k in wild else t for k, t in enumerate(args)]), (candidate,)))
+        sub = _demand_predicate(grounder, task)
+        wild = open_of[sub]
+        rules.append(Rule(sub, tuple([ANY if k in wild else t for k, t in enumerate(args)]), (candidate,)))
         done.append(grounder.subtask_atom(task, args))
-        yield prefix + task, wild
     rules.append(Rule(f"{METHOD_ATOM}{i}", a.params, (candidate, *done, *rest), tuple(later)))
+    return rules
 
 
 def _projection_rules(grounder, i, a, schema: _Schema) -> list[Rule]:
