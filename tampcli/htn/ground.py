@@ -20,6 +20,7 @@ numbered into an `HtnTask`.
 from __future__ import annotations
 
 import itertools
+import operator
 import time
 from dataclasses import replace
 
@@ -147,10 +148,6 @@ class _Grounder:
             self._templates[i] = cached
         return cached
 
-    @staticmethod
-    def ground_key(template: tuple, binding: dict) -> tuple:
-        """(task name, ground arguments) of a task template under a binding."""
-        return (template[0], tuple([binding.get(x, x) for x in template[1]]))
 
     # ------------------------------------------------------------------ instantiation
     def conjunction(self, lits) -> tuple:
@@ -240,7 +237,7 @@ class _Grounder:
         tasks, methods = self.decomposition_graph(model)
         if not self.top_down:  # top down, the facts are already those the demanded actions reach
             # the actions some reachable method uses: reach facts once more with them alone
-            used = {i for i, _ in tasks["prim"]}
+            used = {i for rows in tasks["prim"].values() for i, _ in rows}
             model = least_model(self.rules(keep_actions=used), norm.static_facts, norm.init)
         facts = self.number_facts(model)
         htn = self.build(model, facts, tasks, methods)
@@ -250,45 +247,47 @@ class _Grounder:
     def decomposition_graph(self, model):
         """Top-down reachability from the root over the bottom-up derivable methods.
 
-        Returns the reachable tasks, {"prim": [(action variant, binding)], ...}, and the ground
-        methods as (normalised action index, binding)."""
+        Returns the reachable tasks, {"prim": {primitive task: [(action variant, binding)]},
+        "compound": {compound task}}, and the ground methods as (normalised action index,
+        binding, task, subtasks)."""
         by_task: dict[tuple, list] = {}
         for i, a in enumerate(self.norm.actions):
             if a.name not in self.networks:
                 continue
-            task = self.templates(i)[0]
+            task, subtasks = self.templates(i)
+            task_key = _keyer(task, a.params)
+            sub_keys = [_keyer(t, a.params) for t in subtasks]
             for row in model.get(f"{METHOD_ATOM}{i}", ()):
-                binding = dict(zip(a.params, row))
-                by_task.setdefault(self.ground_key(task, binding), []).append((i, binding))
+                by_task.setdefault(task_key(row), []).append((i, row, tuple([k(row) for k in sub_keys])))
         # methods in domain order, each method's bindings in the order the objects are declared
         rank = {o: r for r, o in enumerate(self.norm.objects)}
         for rows in by_task.values():
-            rows.sort(key=lambda row: (row[0], [rank.get(v, -1) for v in row[1].values()]))
+            rows.sort(key=lambda row: (row[0], [rank.get(v, -1) for v in row[1]]))
         prim_rows: dict[tuple, list] = {}
         for i, a in enumerate(self.norm.actions):
             if a.name in self.networks:
                 continue
+            key_of = _keyer((a.name, a.args), a.params)
             for row in model.get(f"{ACTION}{i}", ()):
-                binding = dict(zip(a.params, row))
-                key = (a.name, tuple([binding.get(x, x) for x in a.args]))
-                prim_rows.setdefault(key, []).append((i, binding))
+                prim_rows.setdefault(key_of(row), []).append((i, row))
         root = (ROOT_TASK, ())
         seen = {root}
         todo = [root]
         methods, prims = [], {}
+        primitive_names = self.primitive_names
         while todo:
             key = todo.pop()
-            for i, binding in by_task.get(key, ()):
-                methods.append((i, binding, key))
-                for template in self.templates(i)[1]:
-                    sub = self.ground_key(template, binding)
-                    if template[0] in self.primitive_names:
-                        prims.setdefault(sub, prim_rows.get(sub, []))
+            for i, row, subs in by_task.get(key, ()):
+                methods.append((i, dict(zip(self.norm.actions[i].params, row)), key, subs))
+                for sub in subs:
+                    if sub[0] in primitive_names:
+                        if sub not in prims:
+                            prims[sub] = [(k, dict(zip(self.norm.actions[k].params, r)))
+                                          for k, r in prim_rows.get(sub, ())]
                     elif sub not in seen:
                         seen.add(sub)
                         todo.append(sub)
-        prim_list = [row for rows in prims.values() for row in rows]
-        return {"prim": prim_list, "prim_keys": list(prims), "compound": seen}, methods
+        return {"prim": prims, "compound": seen}, methods
 
     def number_facts(self, model) -> dict:
         facts: dict[tuple, int] = {}
@@ -302,13 +301,9 @@ class _Grounder:
         # primitive tasks and their actions
         actions: list[GroundAction] = []
         primitive, primitive_actions, prim_index = [], [], {}
-        rows_by_key: dict[tuple, list] = {}
-        for i, binding in tasks["prim"]:
-            a = norm.actions[i]
-            rows_by_key.setdefault((a.name, tuple([binding.get(x, x) for x in a.args])), []).append((i, binding))
-        for key in tasks["prim_keys"]:
+        for key, rows in tasks["prim"].items():
             variants = []
-            for i, binding in rows_by_key.get(key, ()):
+            for i, binding in rows:
                 ground = self.ground_action(norm.actions[i], binding, facts)
                 if ground is not None:
                     variants.append(len(actions))
@@ -324,7 +319,7 @@ class _Grounder:
             compound.append(key)
         ground_methods: list[GroundMethod] = []
         orderings: dict[int, tuple] = {}
-        for i, binding, key in methods:
+        for i, binding, key, subs in methods:
             a = norm.actions[i]
             pre = self.literals(a.precondition, binding, facts)
             if pre is None:
@@ -334,10 +329,7 @@ class _Grounder:
                 net = self.networks[a.name][2]
                 ids = {s.id: k for k, s in enumerate(net.subtasks)}
                 ordering = orderings[i] = tuple((ids[x], ids[y]) for x, y in net.ordering if x in ids and y in ids)
-            subtasks = []
-            for template in self.templates(i)[1]:
-                sub = self.ground_key(template, binding)
-                subtasks.append(prim_index[sub] if template[0] in self.primitive_names else compound_index[sub])
+            subtasks = [prim_index[sub] if sub[0] in self.primitive_names else compound_index[sub] for sub in subs]
             args = tuple([binding.get(x, x) for x in a.args])
             ground_methods.append(GroundMethod(self.method_names[a.name], args, compound_index[key],
                                                tuple(subtasks), ordering, pre[0], pre[1]))
@@ -379,6 +371,23 @@ class _Grounder:
             names[f] = key
         task = Task(norm.name, tuple(names), init, goal[0], goal[1], tuple(actions), tuple(axioms), derived, False)
         return replace(task, init=task.close(init))
+
+
+def _keyer(template: tuple, params: tuple):
+    """row -> (task name, ground arguments) of a task template over a Datalog rule's variables
+    `params`, a row holding their values (the template's constants appended to pick them too)."""
+    name, args = template
+    index = {p: k for k, p in enumerate(params)}
+    constants = tuple(t for t in args if t not in index)
+    extra = {c: len(params) + k for k, c in enumerate(dict.fromkeys(constants))}
+    positions = [index[t] if t in index else extra[t] for t in args]
+    if not positions:
+        return lambda row: (name, ())
+    pick = operator.itemgetter(*positions)
+    tail = tuple(dict.fromkeys(constants))
+    if len(positions) == 1:
+        return lambda row: (name, (pick(row + tail),))
+    return lambda row: (name, pick(row + tail))
 
 
 def _usable_methods(primitive_actions, n_compound: int, methods: list[GroundMethod], root: int):
