@@ -17,7 +17,7 @@ takes another tree of HTN domains (the IPC 2020 domains repository's total-order
 --first N the first N problems of each domain.
 
     python benchmarks/bench_htn.py [--limit 60] [--planner auto] [--domains transport pcp-po]
-                                   [--peer] [--peer-problems 2] [--check-only] [--no-split]
+                                   [--peer] [--peer-problems 2] [--check-only] [--no-split] [--bottom-up]
     python benchmarks/bench_htn.py --race [--limit 30] [--lilotane PATH] [--verifier PATH] [--folder DIR]
                                    [--first N]
 """
@@ -68,13 +68,13 @@ def is_po(domain: str) -> bool:
 # --------------------------------------------------------------------------- children
 
 
-def _solve_tamp(dom, prob, planner, limit, out, split=True):
+def _solve_tamp(dom, prob, planner, limit, out, split=True, top_down=True):
     from tampcli.htn import load_htn, plan
     from tampcli.htn.ipc_format import read_plan, write_plan
     from tampcli.validate.htn import verify_htn_plan
 
     start = time.perf_counter()
-    outcome = plan(dom, prob, planner=planner, time_limit=limit, split=split)
+    outcome = plan(dom, prob, planner=planner, time_limit=limit, split=split, top_down=top_down)
     elapsed = time.perf_counter() - start
     valid = None
     if outcome.plan is not None:
@@ -82,7 +82,8 @@ def _solve_tamp(dom, prob, planner, limit, out, split=True):
         report = verify_htn_plan(domain, problem, read_plan(write_plan(outcome.decomposition), "plan"))
         valid = report.valid
     out.put({"status": outcome.status.value, "time": elapsed, "length": len(outcome.plan) if outcome.plan is not None else None,
-             "valid": valid, "planner": outcome.planner})
+             "valid": valid, "planner": outcome.planner, "ground_s": outcome.statistics.get("ground_s"),
+             "methods": outcome.statistics.get("methods"), "actions": outcome.statistics.get("actions")})
 
 
 def _solve_aries(dom, prob, limit, out):
@@ -289,6 +290,8 @@ def main(argv=None) -> int:
     ap.add_argument("--check-only", action="store_true", help="only parse and check every file")
     ap.add_argument("--no-split", action="store_true",
                     help="ground without choice tasks (tampcli/htn/split.py), to measure what they bring")
+    ap.add_argument("--bottom-up", action="store_true",
+                    help="ground bottom up instead of from the initial network (tampcli/htn/topdown.py), to compare")
     ap.add_argument("--race", action="store_true",
                     help="race tamp plan against Lilotane on the total-order problems, plans verified by pandaPIparser")
     ap.add_argument("--lilotane", type=Path, default=LILOTANE, help="the Lilotane binary (env TAMP_LILOTANE)")
@@ -331,14 +334,15 @@ def main(argv=None) -> int:
     for name, dom, prob in selected:
         row = {"domain": name, "problem": prob.stem}
         row["tamp"] = run_child(_solve_tamp, (dom, prob, args.planner, args.limit), args.limit,
-                                split=not args.no_split)
+                                split=not args.no_split, top_down=not args.bottom_up)
         k = seen_per_domain[name] = seen_per_domain.get(name, 0) + 1
         if peer and (args.peer_problems == 0 or k <= args.peer_problems):
             row["peer"] = run_child(_solve_aries, (dom, prob, args.limit), args.limit)
         t = row["tamp"]
         extra = f"  aries {row['peer']['status']} {row['peer']['time']:.2f}s" if "peer" in row else ""
+        grounding = f" ground={t['ground_s']:.2f}s methods={t['methods']} actions={t['actions']}" if t.get("ground_s") else ""
         print(f"{name}/{prob.stem}: {t['status']} {t['time']:.2f}s {t.get('planner', '')} "
-              f"len={t.get('length')} valid={t.get('valid')}{extra}", flush=True)
+              f"len={t.get('length')} valid={t.get('valid')}{grounding}{extra}", flush=True)
         rows.append(row)
     summarise(rows, peer)
     return 1 if failures else 0

@@ -138,7 +138,8 @@ def plan_task(htn: HtnTask, planner: str = AUTO, time_limit: float | None = None
 def plan(domain_path: str | Path, problem_path: str | Path, planner: str = AUTO, time_limit: float | None = None,
          **options) -> HtnOutcome:
     """Parse, check, ground and solve an HDDL problem; `split=False` grounds without choice tasks
-    (tampcli/htn/split.py), the other options go to the planner."""
+    (tampcli/htn/split.py), `top_down=False` grounds bottom up (tampcli/htn/topdown.py), the other
+    options go to the planner."""
     from .load import load_htn
 
     start = time.perf_counter()
@@ -150,7 +151,7 @@ def plan(domain_path: str | Path, problem_path: str | Path, planner: str = AUTO,
 
 
 def plan_loaded(domain, problem, planner: str = AUTO, time_limit: float | None = None, *,
-                started: float | None = None, split: bool = True, **options) -> HtnOutcome:
+                started: float | None = None, split: bool = True, top_down: bool = True, **options) -> HtnOutcome:
     """Ground and solve a domain and problem that `load_htn` parsed and checked. The time limit
     counts from `started` (a time.perf_counter() reading; default now), so that a caller who
     parsed first can keep the limit for the whole command."""
@@ -158,6 +159,6 @@ def plan_loaded(domain, problem, planner: str = AUTO, time_limit: float | None =
 
     start = time.perf_counter() if started is None else started
     deadline = None if time_limit is None else start + time_limit
-    htn = ground_htn(domain, problem, split=split)
+    htn = ground_htn(domain, problem, split=split, top_down=top_down)
     remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
     return plan_task(htn, planner, remaining, **options)
