@@ -3,7 +3,9 @@
 Methods are normalised as if they were actions without effects (their precondition and
 :constraints as the precondition), so `tampcli.ground.normalize` does all the work on
 formulas: `forall`, negation, equality, types, disjunction. Then one Datalog program (run by
-`tampcli.ground.datalog.least_model`) computes, bottom up:
+`tampcli.ground.datalog.least_model`) computes what can be ground. By default it is the
+top-down program of topdown.py: only what the initial network demands, the facts those
+demanded actions reach, the fixpoint of both. With `top_down=False`, it is this one, bottom up:
 
     fact        <- action                           (delete-relaxed effects)
     action      <- its precondition's positive literals
@@ -14,8 +16,8 @@ formulas: `forall`, negation, equality, types, disjunction. Then one Datalog pro
 so a method survives only if every subtask can be fully decomposed into reachable actions.
 Then, top down from the initial network, only the tasks and methods reachable in the task
 decomposition graph are kept, and the facts are reduced to those that the remaining actions
-can reach (one more relaxed fixpoint, now only over the kept actions). What is left is
-numbered into an `HtnTask`.
+can reach (one more relaxed fixpoint, now only over the kept actions; top down, the facts
+are those already). What is left is numbered into an `HtnTask`.
 """
 from __future__ import annotations
 
@@ -29,14 +31,11 @@ from ..ground.normalize import EQUALITY, ActionSchema, normalize
 from ..ground.task import ConditionalEffect, GroundAction, GroundAxiom, Task
 from ..lang import model as m
 from ..lang.hddl_model import HtnDomain, HtnProblem, TaskNetwork
+from .rules import ACTION, AXIOM, METHOD_ATOM, PRIM, TASK, axiom_rules, effect_rules, split_literals
 from .task import ROOT_METHOD, ROOT_TASK, GroundMethod, HtnTask
+from .topdown import seeds, top_down_rules
 
 METHOD = "@method:"     # name of the action a method is normalised as
-ACTION = "@action:"     # Datalog predicate: one ground instance of an action variant
-PRIM = "@prim:"         # Datalog predicate: a primitive task is reachable
-TASK = "@task:"         # Datalog predicate: a compound task can be decomposed
-METHOD_ATOM = "@meth:"  # Datalog predicate: one ground instance of a method variant
-AXIOM = "@axiom:"       # Datalog predicate: one ground instance of an axiom rule
 FALSE_FACT = ("@false", ())
 
 
@@ -46,17 +45,6 @@ def _as_action(name: str, params, precondition, network: TaskNetwork) -> m.Actio
     params = tuple(m.TypedName(p.name, narrowed.get(p.name, p.types), p.loc) for p in params)
     parts = tuple(f for f in (precondition, network.constraints) if f != m.TRUE)
     return m.Action(name, params, parts[0] if len(parts) == 1 else m.And(parts))
-
-
-def split_literals(literals):
-    """Positive body atoms and equality constraints for a Datalog rule (negative literals relaxed away)."""
-    body, constraints = [], []
-    for lit in literals:
-        if lit.predicate == EQUALITY:
-            constraints.append((lit.args[0], lit.args[1], not lit.negated))
-        elif not lit.negated:
-            body.append((lit.predicate, lit.args))
-    return body, constraints
 
 
 class _Grounder:
@@ -107,27 +95,8 @@ class _Grounder:
             head = f"{ACTION}{i}"
             rules.append(Rule(head, a.params, tuple(body), tuple(constraints)))
             rules.append(Rule(PRIM + a.name, a.args, ((head, a.params),)))
-            rules += self.effect_rules(head, a)
-        return rules + self.axiom_rules()
-
-    @staticmethod
-    def effect_rules(head: str, a: ActionSchema) -> list[Rule]:
-        """fact <- action `head`: the delete-relaxed effects of one action variant."""
-        rules = []
-        for e in a.effects:
-            if not e.literal.negated:
-                cbody, cconstraints = split_literals(e.condition)
-                rules.append(Rule(e.literal.predicate, e.literal.args, ((head, a.params), *cbody), tuple(cconstraints)))
-        return rules
-
-    def axiom_rules(self) -> list[Rule]:
-        rules = []
-        for k, ax in enumerate(self.norm.axioms):
-            body, constraints = split_literals(ax.body)
-            head = f"{AXIOM}{k}"
-            rules.append(Rule(head, ax.params, tuple(body), tuple(constraints)))
-            rules.append(Rule(ax.predicate, ax.args, ((head, ax.params),)))
-        return rules
+            rules += effect_rules(head, a)
+        return rules + axiom_rules(self.norm.axioms)
 
     def sigma(self, a: ActionSchema) -> dict[str, str]:
         """What normalisation substituted for a method's declared parameters (an equality made one a
@@ -228,8 +197,6 @@ class _Grounder:
         t0 = time.perf_counter()
         norm = self.norm
         if self.top_down:
-            from .topdown import seeds, top_down_rules
-
             model = least_model(top_down_rules(self), norm.static_facts, {**norm.init, **seeds()})
         else:
             model = least_model(self.rules(), norm.static_facts, norm.init)

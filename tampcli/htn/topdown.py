@@ -30,7 +30,7 @@ from typing import NamedTuple
 
 from ..ground.datalog import Rule
 from ..ground.normalize import TYPE_PREFIX
-from .ground import ACTION, METHOD_ATOM, PRIM, TASK, split_literals
+from .rules import ACTION, METHOD_ATOM, PRIM, TASK, axiom_rules, effect_rules, split_literals
 from .task import ROOT_TASK
 
 DEMAND = "@demand:"            # Datalog predicate: a compound task is demanded
@@ -40,7 +40,8 @@ ANY = "*"                      # a demanded argument the demanding method leaves
 
 
 def top_down_rules(grounder) -> list[Rule]:
-    """The program over `grounder`'s normalised actions and methods (a ground._Grounder)."""
+    """The program over `grounder`'s normalised actions and methods (a ground._Grounder: its
+    `norm`, `networks`, `sigma`, `primitive_names` and `subtask_atom`)."""
     variants: dict[str, list] = {}
     for a in grounder.norm.actions:
         variants.setdefault(a.name, []).append(a)
@@ -70,7 +71,7 @@ def top_down_rules(grounder) -> list[Rule]:
             a = grounder.norm.actions[i]
             rules += _projection_rules(grounder, i, a, schema)
             rules += _instance_rules(grounder, i, a, schema, demand, open_of)
-    return rules + grounder.axiom_rules()
+    return rules + axiom_rules(grounder.norm.axioms)
 
 
 def _open_positions(grounder, schemas: dict) -> dict[str, frozenset]:
@@ -149,7 +150,7 @@ def _projection_rules(grounder, i, a, schema: _Schema) -> list[Rule]:
         task = grounder.networks[a.name][0]
         return [Rule(TASK + task, schema.template, ((f"{METHOD_ATOM}{i}", a.params),))]
     head = f"{ACTION}{i}"
-    return [Rule(PRIM + a.name, a.args, ((head, a.params),)), *grounder.effect_rules(head, a)]
+    return [Rule(PRIM + a.name, a.args, ((head, a.params),)), *effect_rules(head, a)]
 
 
 def _first_subtask(net) -> int | None:
