@@ -62,6 +62,7 @@ def top_down_rules(grounder) -> list[Rule]:
             body += lent[0]
             constraints += lent[1]
             subtasks.append((s.task, args))
+        body = list(dict.fromkeys(body))  # a lent type atom is often the method's own
         template = tuple([sigma.get(x, x) for x in task_args])
         schemas.setdefault(DEMAND + task, []).append((i, _Schema(template, body, constraints, tuple(subtasks))))
     open_of = _open_positions(grounder, schemas)
@@ -79,19 +80,18 @@ def _open_positions(grounder, schemas: dict) -> dict[str, frozenset]:
     there bound by nothing but a type), for every predicate the root demands, transitively.
     One set per predicate (the union), so that each method is a candidate once."""
     open_of = {DEMAND + ROOT_TASK: frozenset()}
-    changed = True
-    while changed:
-        changed = False
-        for demand, open_positions in list(open_of.items()):
-            for _, schema in schemas.get(demand, ()):
-                bound = _bound(schema, open_positions)
-                for task, args in schema.subtasks:
-                    sub = _demand_predicate(grounder, task)
-                    wild = open_of.get(sub, frozenset()) | {k for k, t in enumerate(args)
-                                                            if t.startswith("?") and t not in bound}
-                    if open_of.get(sub) != wild:
-                        open_of[sub] = frozenset(wild)
-                        changed = True
+    todo = [DEMAND + ROOT_TASK]
+    while todo:
+        demand = todo.pop()
+        for _, schema in schemas.get(demand, ()):
+            bound = _bound(schema, open_of[demand])
+            for task, args in schema.subtasks:
+                sub = _demand_predicate(grounder, task)
+                wild = open_of.get(sub, frozenset()).union(
+                    k for k, t in enumerate(args) if t.startswith("?") and t not in bound)
+                if open_of.get(sub) != wild:
+                    open_of[sub] = wild
+                    todo.append(sub)
     return open_of
 
 
