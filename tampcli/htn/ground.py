@@ -218,18 +218,15 @@ class _Grounder:
         "compound": {compound task}}, and the ground methods as (normalised action index,
         binding, task, subtasks)."""
         by_task: dict[tuple, list] = {}
+        sub_keys = {}
         for i, a in enumerate(self.norm.actions):
             if a.name not in self.networks:
                 continue
             task, subtasks = self.templates(i)
             task_key = _keyer(task, a.params)
-            sub_keys = [_keyer(t, a.params) for t in subtasks]
+            sub_keys[i] = [_keyer(t, a.params) for t in subtasks]
             for row in model.get(f"{METHOD_ATOM}{i}", ()):
-                by_task.setdefault(task_key(row), []).append((i, row, tuple([k(row) for k in sub_keys])))
-        # methods in domain order, each method's bindings in the order the objects are declared
-        rank = {o: r for r, o in enumerate(self.norm.objects)}
-        for rows in by_task.values():
-            rows.sort(key=lambda row: (row[0], [rank.get(v, -1) for v in row[1]]))
+                by_task.setdefault(task_key(row), []).append((i, row))
         prim_rows: dict[tuple, list] = {}
         for i, a in enumerate(self.norm.actions):
             if a.name in self.networks:
@@ -237,6 +234,7 @@ class _Grounder:
             key_of = _keyer((a.name, a.args), a.params)
             for row in model.get(f"{ACTION}{i}", ()):
                 prim_rows.setdefault(key_of(row), []).append((i, row))
+        rank = {o: r for r, o in enumerate(self.norm.objects)}
         root = (ROOT_TASK, ())
         seen = {root}
         todo = [root]
@@ -244,7 +242,11 @@ class _Grounder:
         primitive_names = self.primitive_names
         while todo:
             key = todo.pop()
-            for i, row, subs in by_task.get(key, ()):
+            rows = by_task.get(key, [])
+            # methods in domain order, each method's bindings in the order the objects are declared
+            rows.sort(key=lambda row: (row[0], [rank.get(v, -1) for v in row[1]]))
+            for i, row in rows:
+                subs = tuple([k(row) for k in sub_keys[i]])  # only for the methods reached
                 methods.append((i, dict(zip(self.norm.actions[i].params, row)), key, subs))
                 for sub in subs:
                     if sub[0] in primitive_names:
