@@ -3,7 +3,9 @@
 Methods are normalised as if they were actions without effects (their precondition and
 :constraints as the precondition), so `tampcli.ground.normalize` does all the work on
 formulas: `forall`, negation, equality, types, disjunction. Then one Datalog program (run by
-`tampcli.ground.datalog.least_model`) computes, bottom up:
+`tampcli.ground.datalog.least_model`) computes what can be ground. By default it is the
+top-down program of topdown.py: only what the initial network demands, the facts those
+demanded actions reach, the fixpoint of both. With `top_down=False`, it is this one, bottom up:
 
     fact        <- action                           (delete-relaxed effects)
     action      <- its precondition's positive literals
@@ -14,12 +16,13 @@ formulas: `forall`, negation, equality, types, disjunction. Then one Datalog pro
 so a method survives only if every subtask can be fully decomposed into reachable actions.
 Then, top down from the initial network, only the tasks and methods reachable in the task
 decomposition graph are kept, and the facts are reduced to those that the remaining actions
-can reach (one more relaxed fixpoint, now only over the kept actions). What is left is
-numbered into an `HtnTask`.
+can reach (one more relaxed fixpoint, now only over the kept actions; top down, the facts
+are those already). What is left is numbered into an `HtnTask`.
 """
 from __future__ import annotations
 
 import itertools
+import operator
 import time
 from dataclasses import replace
 
@@ -28,14 +31,11 @@ from ..ground.normalize import EQUALITY, ActionSchema, normalize
 from ..ground.task import ConditionalEffect, GroundAction, GroundAxiom, Task
 from ..lang import model as m
 from ..lang.hddl_model import HtnDomain, HtnProblem, TaskNetwork
+from .rules import ACTION, AXIOM, METHOD_ATOM, PRIM, TASK, axiom_rules, effect_rules, split_literals
 from .task import ROOT_METHOD, ROOT_TASK, GroundMethod, HtnTask
+from .topdown import seeds, top_down_rules
 
 METHOD = "@method:"     # name of the action a method is normalised as
-ACTION = "@action:"     # Datalog predicate: one ground instance of an action variant
-PRIM = "@prim:"         # Datalog predicate: a primitive task is reachable
-TASK = "@task:"         # Datalog predicate: a compound task can be decomposed
-METHOD_ATOM = "@meth:"  # Datalog predicate: one ground instance of a method variant
-AXIOM = "@axiom:"       # Datalog predicate: one ground instance of an axiom rule
 FALSE_FACT = ("@false", ())
 
 
@@ -47,20 +47,10 @@ def _as_action(name: str, params, precondition, network: TaskNetwork) -> m.Actio
     return m.Action(name, params, parts[0] if len(parts) == 1 else m.And(parts))
 
 
-def _split(literals):
-    """Positive body atoms and equality constraints for a Datalog rule (negative literals relaxed away)."""
-    body, constraints = [], []
-    for lit in literals:
-        if lit.predicate == EQUALITY:
-            constraints.append((lit.args[0], lit.args[1], not lit.negated))
-        elif not lit.negated:
-            body.append((lit.predicate, lit.args))
-    return body, constraints
-
-
 class _Grounder:
-    def __init__(self, domain: HtnDomain, problem: HtnProblem):
+    def __init__(self, domain: HtnDomain, problem: HtnProblem, top_down: bool = True):
         self.domain = domain
+        self.top_down = top_down
         self.problem = problem
         network = problem.htn if problem.htn is not None else TaskNetwork()
         # normalised name -> (task, task args, network, declared parameter names)
@@ -78,6 +68,8 @@ class _Grounder:
         self.primitive_names = {a.name for a in domain.actions}
         self.norm = normalize(replace(domain, actions=domain.actions + tuple(pseudo)), problem)
         self.static_sets = {p: set(rows) for p, rows in self.norm.static_facts.items()}
+        self._templates: dict[int, tuple] = {}
+        self._conjunctions: dict[int, tuple] = {}
 
     # ------------------------------------------------------------------ the Datalog program
     def subtask_atom(self, task: str, args) -> tuple[str, tuple[str, ...]]:
@@ -87,7 +79,7 @@ class _Grounder:
         """The program; with `keep_actions` (action indices), only those actions and no methods."""
         rules = []
         for i, a in enumerate(self.norm.actions):
-            body, constraints = _split(a.precondition)
+            body, constraints = split_literals(a.precondition)
             if a.name in self.networks:
                 if keep_actions is not None:
                     continue
@@ -103,17 +95,8 @@ class _Grounder:
             head = f"{ACTION}{i}"
             rules.append(Rule(head, a.params, tuple(body), tuple(constraints)))
             rules.append(Rule(PRIM + a.name, a.args, ((head, a.params),)))
-            for e in a.effects:
-                if not e.literal.negated:
-                    cbody, cconstraints = _split(e.condition)
-                    rules.append(Rule(e.literal.predicate, e.literal.args, ((head, a.params), *cbody),
-                                      tuple(cconstraints)))
-        for k, ax in enumerate(self.norm.axioms):
-            body, constraints = _split(ax.body)
-            head = f"{AXIOM}{k}"
-            rules.append(Rule(head, ax.params, tuple(body), tuple(constraints)))
-            rules.append(Rule(ax.predicate, ax.args, ((head, ax.params),)))
-        return rules
+            rules += effect_rules(head, a)
+        return rules + axiom_rules(self.norm.axioms)
 
     def sigma(self, a: ActionSchema) -> dict[str, str]:
         """What normalisation substituted for a method's declared parameters (an equality made one a
@@ -121,28 +104,51 @@ class _Grounder:
         declared = self.networks[a.name][3]
         return {v: t for v, t in zip(declared, a.args) if v != t}
 
-    def subtask_key(self, a: ActionSchema, sigma: dict, binding: dict, task: str, args) -> tuple:
-        """(task name, ground arguments) of a subtask (or of the method's task) under a binding."""
-        out = []
-        for x in args:
-            x = sigma.get(x, x)
-            out.append(binding.get(x, x))
-        return (task, tuple(out))
+    def templates(self, i: int) -> tuple[tuple, tuple]:
+        """(task, args) of method variant `i`'s task and of its subtasks, written over its Datalog
+        variables (what normalisation substituted for the declared parameters applied)."""
+        cached = self._templates.get(i)
+        if cached is None:
+            a = self.norm.actions[i]
+            task, task_args, net, _ = self.networks[a.name]
+            sigma = self.sigma(a)
+            cached = ((task, tuple([sigma.get(x, x) for x in task_args])),
+                      tuple((s.task, tuple([sigma.get(x, x) for x in s.args])) for s in net.subtasks))
+            self._templates[i] = cached
+        return cached
+
 
     # ------------------------------------------------------------------ instantiation
+    def conjunction(self, lits) -> tuple:
+        """`lits` as what `literals` checks: (predicate, args, negated, the static rows or None),
+        equalities left out (the Datalog constraints enforced them) and so are positive static
+        literals (the Datalog body did)."""
+        cached = self._conjunctions.get(id(lits))
+        if cached is None or cached[0] is not lits:
+            out = []
+            for lit in lits:
+                if lit.predicate == EQUALITY:
+                    continue
+                if self.norm.is_static(lit.predicate):
+                    if lit.negated:
+                        out.append((lit.predicate, lit.args, True, self.static_sets.get(lit.predicate, ())))
+                    continue
+                out.append((lit.predicate, lit.args, lit.negated, None))
+            cached = self._conjunctions[id(lits)] = (lits, tuple(out))
+        return cached[1]
+
     def literals(self, lits, binding: dict, facts: dict):
         """(pre, pre_neg) fact ids of a ground conjunction, or None if it can never hold."""
         pos, neg = [], []
-        for lit in lits:
-            if lit.predicate == EQUALITY:
-                continue  # enforced by the Datalog constraints
-            args = tuple([binding.get(x, x) for x in lit.args])
-            if self.norm.is_static(lit.predicate):
-                if lit.negated and args in self.static_sets.get(lit.predicate, ()):
+        get = binding.get
+        for predicate, terms, negated, static in self.conjunction(lits):
+            args = tuple([get(x, x) for x in terms])
+            if static is not None:
+                if args in static:
                     return None
                 continue
-            fact = facts.get((lit.predicate, args))
-            if lit.negated:
+            fact = facts.get((predicate, args))
+            if negated:
                 if fact is not None:
                     neg.append(fact)
             elif fact is None:
@@ -190,12 +196,16 @@ class _Grounder:
     def run(self) -> HtnTask:
         t0 = time.perf_counter()
         norm = self.norm
-        model = least_model(self.rules(), norm.static_facts, norm.init)
+        if self.top_down:
+            model = least_model(top_down_rules(self), norm.static_facts, {**norm.init, **seeds()})
+        else:
+            model = least_model(self.rules(), norm.static_facts, norm.init)
         t1 = time.perf_counter()
         tasks, methods = self.decomposition_graph(model)
-        # the actions some reachable method uses: reach facts once more with them alone
-        used = {i for i, _ in tasks["prim"]}
-        model = least_model(self.rules(keep_actions=used), norm.static_facts, norm.init)
+        if not self.top_down:  # top down, the facts are already those the demanded actions reach
+            # the actions some reachable method uses: reach facts once more with them alone
+            used = {i for rows in tasks["prim"].values() for i, _ in rows}
+            model = least_model(self.rules(keep_actions=used), norm.static_facts, norm.init)
         facts = self.number_facts(model)
         htn = self.build(model, facts, tasks, methods)
         htn.statistics.update(ground_s=time.perf_counter() - t0, datalog_s=t1 - t0)
@@ -204,49 +214,49 @@ class _Grounder:
     def decomposition_graph(self, model):
         """Top-down reachability from the root over the bottom-up derivable methods.
 
-        Returns the reachable tasks, {"prim": [(action variant, binding)], ...}, and the ground
-        methods as (normalised action index, binding)."""
+        Returns the reachable tasks, {"prim": {primitive task: [(action variant, binding)]},
+        "compound": {compound task}}, and the ground methods as (normalised action index,
+        binding, task, subtasks)."""
         by_task: dict[tuple, list] = {}
+        sub_keys = {}
         for i, a in enumerate(self.norm.actions):
             if a.name not in self.networks:
                 continue
-            task, task_args, _, _ = self.networks[a.name]
-            sigma = self.sigma(a)
+            task, subtasks = self.templates(i)
+            task_key = _keyer(task, a.params)
+            sub_keys[i] = [_keyer(t, a.params) for t in subtasks]
             for row in model.get(f"{METHOD_ATOM}{i}", ()):
-                binding = dict(zip(a.params, row))
-                key = self.subtask_key(a, sigma, binding, task, task_args)
-                by_task.setdefault(key, []).append((i, binding))
-        # methods in domain order, each method's bindings in the order the objects are declared
-        rank = {o: r for r, o in enumerate(self.norm.objects)}
-        for rows in by_task.values():
-            rows.sort(key=lambda row: (row[0], [rank.get(v, -1) for v in row[1].values()]))
+                by_task.setdefault(task_key(row), []).append((i, row))
         prim_rows: dict[tuple, list] = {}
         for i, a in enumerate(self.norm.actions):
             if a.name in self.networks:
                 continue
+            key_of = _keyer((a.name, a.args), a.params)
             for row in model.get(f"{ACTION}{i}", ()):
-                binding = dict(zip(a.params, row))
-                key = (a.name, tuple([binding.get(x, x) for x in a.args]))
-                prim_rows.setdefault(key, []).append((i, binding))
+                prim_rows.setdefault(key_of(row), []).append((i, row))
+        rank = {o: r for r, o in enumerate(self.norm.objects)}
         root = (ROOT_TASK, ())
         seen = {root}
         todo = [root]
         methods, prims = [], {}
+        primitive_names = self.primitive_names
         while todo:
             key = todo.pop()
-            for i, binding in by_task.get(key, ()):
-                methods.append((i, binding, key))
-                a = self.norm.actions[i]
-                net, sigma = self.networks[a.name][2], self.sigma(a)
-                for s in net.subtasks:
-                    sub = self.subtask_key(a, sigma, binding, s.task, s.args)
-                    if s.task in self.primitive_names:
-                        prims.setdefault(sub, prim_rows.get(sub, []))
+            rows = by_task.get(key, [])
+            # methods in domain order, each method's bindings in the order the objects are declared
+            rows.sort(key=lambda row: (row[0], [rank.get(v, -1) for v in row[1]]))
+            for i, row in rows:
+                subs = tuple([k(row) for k in sub_keys[i]])  # only for the methods reached
+                methods.append((i, dict(zip(self.norm.actions[i].params, row)), key, subs))
+                for sub in subs:
+                    if sub[0] in primitive_names:
+                        if sub not in prims:
+                            prims[sub] = [(k, dict(zip(self.norm.actions[k].params, r)))
+                                          for k, r in prim_rows.get(sub, ())]
                     elif sub not in seen:
                         seen.add(sub)
                         todo.append(sub)
-        prim_list = [row for rows in prims.values() for row in rows]
-        return {"prim": prim_list, "prim_keys": list(prims), "compound": seen}, methods
+        return {"prim": prims, "compound": seen}, methods
 
     def number_facts(self, model) -> dict:
         facts: dict[tuple, int] = {}
@@ -260,13 +270,9 @@ class _Grounder:
         # primitive tasks and their actions
         actions: list[GroundAction] = []
         primitive, primitive_actions, prim_index = [], [], {}
-        rows_by_key: dict[tuple, list] = {}
-        for i, binding in tasks["prim"]:
-            a = norm.actions[i]
-            rows_by_key.setdefault((a.name, tuple([binding.get(x, x) for x in a.args])), []).append((i, binding))
-        for key in tasks["prim_keys"]:
+        for key, rows in tasks["prim"].items():
             variants = []
-            for i, binding in rows_by_key.get(key, ()):
+            for i, binding in rows:
                 ground = self.ground_action(norm.actions[i], binding, facts)
                 if ground is not None:
                     variants.append(len(actions))
@@ -281,18 +287,18 @@ class _Grounder:
             compound_index[key] = n_prim + len(compound)
             compound.append(key)
         ground_methods: list[GroundMethod] = []
-        for i, binding, key in methods:
+        orderings: dict[int, tuple] = {}
+        for i, binding, key, subs in methods:
             a = norm.actions[i]
             pre = self.literals(a.precondition, binding, facts)
             if pre is None:
                 continue
-            net, sigma = self.networks[a.name][2], self.sigma(a)
-            ids = {s.id: k for k, s in enumerate(net.subtasks)}
-            subtasks = []
-            for s in net.subtasks:
-                sub = self.subtask_key(a, sigma, binding, s.task, s.args)
-                subtasks.append(prim_index[sub] if s.task in self.primitive_names else compound_index[sub])
-            ordering = tuple((ids[x], ids[y]) for x, y in net.ordering if x in ids and y in ids)
+            ordering = orderings.get(i)
+            if ordering is None:
+                net = self.networks[a.name][2]
+                ids = {s.id: k for k, s in enumerate(net.subtasks)}
+                ordering = orderings[i] = tuple((ids[x], ids[y]) for x, y in net.ordering if x in ids and y in ids)
+            subtasks = [prim_index[sub] if sub[0] in self.primitive_names else compound_index[sub] for sub in subs]
             args = tuple([binding.get(x, x) for x in a.args])
             ground_methods.append(GroundMethod(self.method_names[a.name], args, compound_index[key],
                                                tuple(subtasks), ordering, pre[0], pre[1]))
@@ -334,6 +340,23 @@ class _Grounder:
             names[f] = key
         task = Task(norm.name, tuple(names), init, goal[0], goal[1], tuple(actions), tuple(axioms), derived, False)
         return replace(task, init=task.close(init))
+
+
+def _keyer(template: tuple, params: tuple):
+    """row -> (task name, ground arguments) of a task template over a Datalog rule's variables
+    `params`, a row holding their values (the template's constants appended to pick them too)."""
+    name, args = template
+    index = {p: k for k, p in enumerate(params)}
+    constants = tuple(t for t in args if t not in index)
+    extra = {c: len(params) + k for k, c in enumerate(dict.fromkeys(constants))}
+    positions = [index[t] if t in index else extra[t] for t in args]
+    if not positions:
+        return lambda row: (name, ())
+    pick = operator.itemgetter(*positions)
+    tail = tuple(dict.fromkeys(constants))
+    if len(positions) == 1:
+        return lambda row: (name, (pick(row + tail),))
+    return lambda row: (name, pick(row + tail))
 
 
 def _usable_methods(primitive_actions, n_compound: int, methods: list[GroundMethod], root: int):
@@ -393,12 +416,14 @@ def _strata(axioms, derived) -> dict[str, int]:
     return layer
 
 
-def ground_htn(domain: HtnDomain, problem: HtnProblem, split: bool = True) -> HtnTask:
+def ground_htn(domain: HtnDomain, problem: HtnProblem, split: bool = True, top_down: bool = True) -> HtnTask:
     """The grounded task; `split` first moves each subtask's own parameters into a choice task
-    (tampcli/htn/split.py), which keeps the product of independent choices out of the grounding."""
+    (tampcli/htn/split.py), which keeps the product of independent choices out of the grounding;
+    `top_down` grounds only what the initial network demands (tampcli/htn/topdown.py) instead of
+    everything derivable bottom up."""
     if split:
         from .split import split_choices
 
         domain, problem = split_choices(domain, problem)
-    return _Grounder(domain, problem).run()
+    return _Grounder(domain, problem, top_down).run()
 
