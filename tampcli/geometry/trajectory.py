@@ -152,8 +152,11 @@ def time_parameterize(path: Sequence[Sequence[float]], joint_names: Sequence[str
         t0 = times[-1]
         for k in range(1, steps + 1):
             t = total * k / steps
-            s = 1.0 if k == steps else _progress(t, total, ramp, speed)
-            positions.append(tuple(x + d * s for x, d in zip(a, deltas)))
+            if k == steps:                                # the waypoint itself: x + (y - x) may round off y
+                positions.append(tuple(float(v) for v in b))
+            else:
+                s = _progress(t, total, ramp, speed)
+                positions.append(tuple(x + d * s for x, d in zip(a, deltas)))
             times.append(t0 + t)
     return Trajectory(tuple(joint_names), tuple(positions), tuple(times), attachment)
 

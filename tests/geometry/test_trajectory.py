@@ -65,3 +65,12 @@ def test_bad_shapes_are_refused():
         Trajectory(NAMES, ((0, 0, 0),), (0.0, 1.0))
     with pytest.raises(ValueError):
         Trajectory(NAMES, ((0, 0, 0), (1, 1, 1)), (1.0, 0.0))
+
+
+def test_each_waypoint_is_a_sample_exactly():
+    # joints of mixed magnitudes: a + (b - a) is then often not b in floating point, and the next
+    # motion, which starts at b, would not start where this one ends
+    rng = random.Random(3)
+    path = [tuple(rng.uniform(-2.9, 2.9) * rng.choice((1, 0.1, 0.01)) for _ in NAMES) for _ in range(20)]
+    traj = time_parameterize(path, NAMES, VMAX, AMAX)
+    assert all(waypoint in traj.positions for waypoint in path) and traj.end == path[-1]
