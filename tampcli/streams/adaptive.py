@@ -173,7 +173,7 @@ def _plan_again(run: Run, queue: SkeletonQueue):
         queue.called.clear()
         return REENABLED, None
     if closure.cut:
-        run.limit += 1
+        run.widen()
         return RAISED, None
     if queue.live:
         queue.refresh()

@@ -204,3 +204,24 @@ def test_a_later_call_makes_values_as_deep_as_the_first_and_the_closure_uses_the
     posed = {c.inputs[1].name for c in closure.certifier.values()
              if c.stream is not None and c.stream.name == "inverse-kinematics"}
     assert {v.name for v in made} <= posed
+
+
+def test_a_failed_search_is_made_again_harder_before_the_limit_goes_up(monkeypatch):
+    from tampcli.streams import engine
+    from tampcli.streams.symbolic import SymbolicResult
+
+    run = _run("continuous-blocks")
+    run.limit = 2
+    budgets = []
+
+    def failing_search(ev, closure, config, domain, goal, budget, builder):
+        budgets.append((run.limit, budget))
+        return SymbolicResult(None, "incomplete", 0.0, 0.0)
+
+    monkeypatch.setattr(engine, "symbolic_plan", failing_search)
+    for _ in range(3):
+        skeleton, closure = run.find_skeleton(run.limit, lambda inst: True)
+        assert skeleton is None and closure.cut
+        run.widen()
+    floor, harder = engine.SEARCH_BUDGET_FLOOR, engine.SEARCH_BUDGET_FLOOR * engine.HARDER_SEARCH
+    assert budgets == [(2, floor), (2, harder), (3, floor)] and run.limit == 3
