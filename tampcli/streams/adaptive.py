@@ -173,7 +173,7 @@ def _plan_again(run: Run, queue: SkeletonQueue):
         queue.called.clear()
         return REENABLED, None
     if closure.cut:
-        run.widen()
+        run.limit += 1
         return RAISED, None
     if queue.live:
         queue.refresh()

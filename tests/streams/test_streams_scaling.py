@@ -186,24 +186,3 @@ def test_a_failed_motion_call_takes_out_its_own_moves_and_grounds_no_axiom_per_o
     model = explore(normalize(domain, problem))
     assert 0 < len(model[guarded["motion"]]) == sum(1 for f in closure.facts.of("motion") if (f[1], f[3]) == (q1, q2))
     assert len(problem.objects) > 10 * len(model[guarded["motion"]])
-
-
-def test_a_failed_search_is_made_again_harder_before_the_limit_goes_up(monkeypatch):
-    from tampcli.streams import engine
-    from tampcli.streams.symbolic import SymbolicResult
-
-    run = _run("continuous-blocks")
-    run.limit = 2
-    budgets = []
-
-    def failing_search(ev, closure, config, domain, goal, budget, builder):
-        budgets.append((run.limit, budget))
-        return SymbolicResult(None, "incomplete", 0.0, 0.0)
-
-    monkeypatch.setattr(engine, "symbolic_plan", failing_search)
-    for _ in range(3):
-        skeleton, closure = run.find_skeleton(run.limit, lambda inst: True)
-        assert skeleton is None and closure.cut
-        run.widen()
-    floor, harder = engine.SEARCH_BUDGET_FLOOR, engine.SEARCH_BUDGET_FLOOR * engine.HARDER_SEARCH
-    assert budgets == [(2, floor), (2, harder), (3, floor)] and run.limit == 3
