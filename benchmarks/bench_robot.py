@@ -77,7 +77,7 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=Non
         configure_geometry(task, {}, seed)          # a fresh world, seeded: what `tamp plan --seed` does
         geometry = task.code.module.GEOMETRY
         try:
-            with _process_time_limit(cpu_limit):
+            with process_time_limit(cpu_limit):
                 solution = streams.solve_task(task, algorithm=algorithm, seed=seed,
                                               time_limit=None if cpu_limit else time_limit, anytime=anytime,
                                               **({"planner": planner} if planner else {}))
@@ -133,7 +133,7 @@ def _cost_text(first_costs, costs) -> str:
 
 
 @contextlib.contextmanager
-def _process_time_limit(seconds: float | None):
+def process_time_limit(seconds: float | None):
     """OutOfTime after `seconds` of this process's CPU time (ITIMER_PROF), which solve_task
     catches as it catches its own wall-clock alarm."""
     if not seconds:

@@ -9,7 +9,10 @@ stream calls, searches, skeletons, and the process time of each phase: the optim
 building the symbolic problem, grounding (its Datalog model, instantiation, the final build step,
 relevance), search, stream calls, the states of plans (`Run.basic_state`), checking plans, and
 garbage collection (a `gc.callbacks` timer; it runs inside the other phases, so it is counted in
-them too). The phases are timed by wrapping the functions in this process only.
+them too). The phases are timed by wrapping the functions in this process only. `--verbose`
+prints every search (closure facts, budget, ground actions, expansions); `--probe N` searches a
+failed budgeted problem again with N expansions (not counted) to say whether a plan was there;
+`--explain` prints each run's skeletons and stream statistics.
 """
 from __future__ import annotations
 
@@ -35,7 +38,7 @@ from tampcli.search import run as search_run  # noqa: E402
 from tampcli.streams import engine, instances, symbolic  # noqa: E402
 
 sys.path.insert(0, str(ROOT / "benchmarks"))
-from bench_robot import _process_time_limit  # noqa: E402
+from bench_robot import process_time_limit  # noqa: E402
 
 PHASES = ("closure", "problem", "datalog", "instantiate", "build", "relevance", "search", "streams",
           "basic_state", "verify", "gc")
@@ -117,7 +120,7 @@ def one(n: int, seed: int, folder: str, cpu_limit: float | None) -> dict:
     configure_geometry(task, {}, seed)
     geometry = task.code.module.GEOMETRY
     try:
-        with _process_time_limit(cpu_limit):
+        with process_time_limit(cpu_limit):
             solution = streams.solve_task(task, algorithm="focused", seed=seed, time_limit=None)
     finally:
         geometry.close()
