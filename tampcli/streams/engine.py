@@ -36,6 +36,10 @@ STALL_LIMIT = 50        # planner calls in a row without a sample before a run g
 # 2/5 instead of 5/5 rearrangements of 7 boxes: docs/performance.md.)
 SEARCH_BUDGET_FACTOR = 10
 SEARCH_BUDGET_FLOOR = 2000
+# Before the limit goes up (which lets every instance one level deeper in, for the rest of the
+# run), the closure that failed is searched once more with this many times the budget: a plan
+# there may only have been past the budget.
+HARDER_SEARCH = 4
 FAILED_SEARCHES_KEPT = 8    # optimistic problems whose search failed, remembered so as not to search them again
 
 
@@ -67,6 +71,7 @@ class Run:
         self.search_time = 0.0
         self.most_expansions = 0         # of a search that found a plan
         self.limit = 0
+        self.search_harder = False       # the next search gets HARDER_SEARCH times the budget
         self.skeleton_count = 0
         self.records: list[SkeletonRecord] = []
         self.last_closure: Optimistic | None = None
@@ -108,6 +113,16 @@ class Run:
             return best
 
         return max((longest(s.name, frozenset()) for s in streams), default=1)
+
+    def widen(self) -> None:
+        """After a search failed with nothing disabled and the limit left instances out: search
+        the same closure again with HARDER_SEARCH times the budget, and when that fails too, raise
+        the limit."""
+        if self.search_harder:
+            self.search_harder = False
+            self.limit += 1
+        else:
+            self.search_harder = True
 
     # ------------------------------------------------------------------ worlds
     def _world(self, static: FactIndex, names, real: bool) -> World:
@@ -165,6 +180,8 @@ class Run:
             domain, guarded = blocked_domain(domain, self.task.streams, self.ev.fluent_failures)
             goal = guard_atoms(goal, guarded)
         budget = max(SEARCH_BUDGET_FLOOR, SEARCH_BUDGET_FACTOR * self.most_expansions) if budgeted or closure.cut else None
+        if budget is not None and self.search_harder:
+            budget *= HARDER_SEARCH
         problem = (self.ev.samples, len(self.ev.fluent_failures), frozenset(closure.facts.facts))
         if self._failed_before(problem, budget):
             return None, closure
@@ -178,7 +195,9 @@ class Run:
             while len(self.failed_searches) > FAILED_SEARCHES_KEPT:
                 del self.failed_searches[next(iter(self.failed_searches))]
             return None, closure
-        self.most_expansions = max(self.most_expansions, result.expanded)
+        if not self.search_harder:          # a harder search's plan would raise every later budget
+            self.most_expansions = max(self.most_expansions, result.expanded)
+        self.search_harder = False
         trace = trace_plan(self.optimistic_evaluator(closure), self.task.domain, result.steps, self.initial_basic,
                            self.task.problem.goal)
         if not trace.valid:

@@ -8,8 +8,9 @@ are still called: their values are what the next plan can use, and a sample cost
 than planning again in such a task (on small ones the samples would mostly go unused). Every
 instance called is disabled (it makes no placeholders) until planning fails, so the next
 plan either uses the real values just made or turns to other instances: that is the "block
-and retry". When planning fails with nothing disabled, the complexity limit goes up; when it
-fails with nothing left out by the limit either, no plan exists whatever the streams produce.
+and retry". When planning fails with nothing disabled, the same closure is searched once more
+with a larger budget, then the complexity limit goes up (`Run.widen`); when it fails with
+nothing left out by the limit either, no plan exists whatever the streams produce.
 """
 from __future__ import annotations
 
@@ -32,7 +33,7 @@ def focused(run: Run):
             if disabled:
                 disabled.clear()
             elif closure.cut:
-                run.limit += 1
+                run.widen()
             else:
                 return run.failure(UNSOLVABLE, unsolvable_optimistically=True)
             continue

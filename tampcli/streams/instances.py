@@ -57,7 +57,8 @@ class StreamInstance:
 
     @property
     def complexity(self) -> int:
-        """Its level plus the calls made already: what the algorithms' limits bound."""
+        """Its level plus the calls made already: what the algorithms' limits bound. The values
+        a call makes are of the instance's level, whichever call made them."""
         return self.level + self.calls
 
     def binding(self) -> dict[str, str]:
@@ -147,7 +148,10 @@ class Evaluations:
             elapsed = time.perf_counter() - start
             stats.time += elapsed
             self.sample_time += elapsed
-        level = inst.complexity
+        # the calls made already bound asking this instance again, not what its values feed: a
+        # 5th pose of a box is no deeper than its 1st, and counting the calls in would put every
+        # instance on a later value past the limit, which is then raised for every chain at once
+        level = inst.level
         inst.calls += 1
         stats.calls += 1
         self.samples += 1

@@ -31,7 +31,8 @@ class Value:
     name: str
     value: Any = None
     origin: Origin | None = None      # None: an object of the problem
-    level: int = 0                    # how many stream calls deep its making was (0: the problem's)
+    level: int = 0                    # how many stream calls deep its making was (0: the problem's);
+                                      # the calls of the instance that made it are not counted
 
     @property
     def optimistic(self) -> bool:

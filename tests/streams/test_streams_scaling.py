@@ -186,3 +186,42 @@ def test_a_failed_motion_call_takes_out_its_own_moves_and_grounds_no_axiom_per_o
     model = explore(normalize(domain, problem))
     assert 0 < len(model[guarded["motion"]]) == sum(1 for f in closure.facts.of("motion") if (f[1], f[3]) == (q1, q2))
     assert len(problem.objects) > 10 * len(model[guarded["motion"]])
+
+
+def test_a_later_call_makes_values_as_deep_as_the_first_and_the_closure_uses_them_at_the_same_limit():
+    from tampcli.streams.closure import real_instances
+
+    run = _run("continuous-blocks")
+    inst = next(i for i in real_instances(run.ev) if i.stream.name == "sample-placement")
+    made = []
+    while len(made) < 3 and not inst.exhausted:
+        made.extend(outputs[0] for outputs in run.ev.call(inst))
+    assert len(made) == 3 and inst.calls >= 3
+    assert {v.level for v in made} == {inst.level}
+    # an inverse-kinematics instance on the 3rd pose is no more complex than one on the 1st: at the
+    # limit the 1st needs, the closure offers a configuration for each
+    closure = optimistic_closure(run.ev, inst.level + 1, lambda i: True)
+    posed = {c.inputs[1].name for c in closure.certifier.values()
+             if c.stream is not None and c.stream.name == "inverse-kinematics"}
+    assert {v.name for v in made} <= posed
+
+
+def test_a_failed_search_is_made_again_harder_before_the_limit_goes_up(monkeypatch):
+    from tampcli.streams import engine
+    from tampcli.streams.symbolic import SymbolicResult
+
+    run = _run("continuous-blocks")
+    run.limit = 2
+    budgets = []
+
+    def failing_search(ev, closure, config, domain, goal, budget, builder):
+        budgets.append((run.limit, budget))
+        return SymbolicResult(None, "incomplete", 0.0, 0.0)
+
+    monkeypatch.setattr(engine, "symbolic_plan", failing_search)
+    for _ in range(3):
+        skeleton, closure = run.find_skeleton(run.limit, lambda inst: True)
+        assert skeleton is None and closure.cut
+        run.widen()
+    floor, harder = engine.SEARCH_BUDGET_FLOOR, engine.SEARCH_BUDGET_FLOOR * engine.HARDER_SEARCH
+    assert budgets == [(2, floor), (2, harder), (3, floor)] and run.limit == 3
