@@ -79,7 +79,7 @@ class Sigma(click.ParamType):
                    "every observation, divergence and replan on /execution.")
 @click.option("--algorithm", type=click.Choice(sorted(ALGORITHMS)), default=None, help="The stream algorithm (default focused).")
 @click.option("-p", "--planner", default=None, metavar="NAME", help="The symbolic planner under the streams (as `tamp plan`).")
-@click.option("--time-limit", type=Seconds(), default=60.0, metavar="SECONDS", help="Wall-clock limit of each planner call.")
+@click.option("--time-limit", type=Seconds(), default=60.0, metavar="SECONDS", help="CPU-time limit of each planner call (this process's CPU seconds, so a busy machine plans as far).")
 @click.option("--max-samples", type=click.IntRange(min=1), default=None, metavar="N", help="Stream calls per planner call at most.")
 @click.option("--streams", default=None, type=click.Path(exists=True, dir_okay=False), metavar="FILE.py",
               help="With a run file: the stream code to replan with (a run file never decides what code runs).")

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field, replace
 from ..plan import Plan
 from . import monitor
 from ..geometry.poses import Pose
+from .budget import cpu_limit
 from .belief import GEOMETRIC, START_POSE, Belief, Knowledge, after, supports, task_from_belief
 from .fusion import Track
 from .looks import LOOK_ACTION, look_action, renamed
@@ -53,15 +54,17 @@ class Replan:
     step: int                   # executed steps before it
     time: float                 # on the execution's clock
     reason: str
-    seconds: float              # planning time
+    seconds: float              # planning time on the wall clock
     status: str                 # the planner's (solved, unsolvable, ...)
     plan: list[str]             # its steps' labels
     reused: list[tuple]         # certified facts taken over from earlier plans
     retired: list[str]          # names no longer used: what they stood for moved
+    cpu_seconds: float = 0.0    # the planning's CPU time, which its limit counts (budget.py)
 
     def to_json(self) -> dict:
         return {"step": self.step, "time": self.time, "reason": self.reason, "seconds": self.seconds,
-                "status": self.status, "plan": self.plan, "reused_facts": len(self.reused), "retired": self.retired}
+                "cpu_seconds": self.cpu_seconds, "status": self.status, "plan": self.plan,
+                "reused_facts": len(self.reused), "retired": self.retired}
 
 
 @dataclass
@@ -570,7 +573,9 @@ class _TrialRun:
 
     def _plan(self, belief: Belief, reason: str, piece: int, recorded: Plan | None = None) -> Plan | None:
         """A plan from `belief` (or `recorded`, a plan made before, for it)."""
+        from ..search.limits import OutOfTime
         from ..streams import solve_task
+        from ..streams.result import OUT_OF_TIME
 
         ex, result = self.ex, self.result
         retired = sorted(self.knowledge.retired)
@@ -582,13 +587,21 @@ class _TrialRun:
             self.values.update(self.knowledge.values)
             return recorded
         options = dict(ex.options.planner)
-        started = time.perf_counter()
-        solution = solve_task(task, seed=self.seed + piece, **options)
-        seconds = time.perf_counter() - started
-        plan = solution.plan
+        limit = options.pop("time_limit", None)
+        started, cpu_started = time.perf_counter(), time.process_time()
+        solution = None
+        try:
+            with cpu_limit(limit) as enforced:      # CPU seconds (budget.py); else the wall clock's
+                solution = solve_task(task, seed=self.seed + piece, time_limit=None if enforced else limit,
+                                      **options)
+        except OutOfTime:       # the timer fired as solve_task returned, before its answer was kept
+            pass
+        seconds, cpu = time.perf_counter() - started, time.process_time() - cpu_started
+        plan = solution.plan if solution is not None else None
+        status = solution.status if solution is not None else OUT_OF_TIME
         if piece:
-            result.replans.append(Replan(len(result.executed), self.session.clock, reason, seconds, solution.status,
-                                         [s.label for s in plan.steps] if plan else [], reused, retired))
+            result.replans.append(Replan(len(result.executed), self.session.clock, reason, seconds, status,
+                                         [s.label for s in plan.steps] if plan else [], reused, retired, cpu))
         if plan is None:
             return None
         result.plans.append(plan)
