@@ -74,14 +74,14 @@ def _top(obj: str, height: float, yaw: float, width: float, gripper: GripperSpec
     return _grasp(obj, "top", rotation, (0.0, 0.0, height / 2 - depth), width, approach)
 
 
-def _side(obj: str, reach: float, heading: float, flip: bool, width: float, gripper: GripperSpec,
+def _side(obj: str, reach: float, heading: float, flip: bool, width: float, depth: float,
           approach: float) -> Grasp:
     """Tool pointing horizontally along `heading` into the object, fingers closing horizontally.
 
-    `reach` is the distance from the object's axis to the face the tool comes through; `flip`
-    turns the hand half a turn about its approach axis (a different arm posture).
+    `reach` is the distance from the object's axis to the face the tool comes through, `depth`
+    how far past that face the tool point goes; `flip` turns the hand half a turn about its
+    approach axis (a different arm posture).
     """
-    depth = min(gripper.depth, reach)
     # Pitching by +90 degrees sends tool z to +x (fingers stay horizontal), the yaw turns it to
     # the heading; the flip is a half turn about the tool's own z, so it comes first.
     rotation = quat_multiply(quat_multiply(quat_from_rpy(0.0, 0.0, heading), quat_from_rpy(0.0, math.pi / 2, 0.0)),
@@ -107,7 +107,8 @@ def box_grasps(obj: str, box: Box, gripper: GripperSpec, kinds=KINDS,
             heading = k * math.pi / 2
             reach, width = (sx / 2, sy) if k % 2 == 0 else (sy / 2, sx)
             if width <= gripper.max_opening:
-                out.extend(_side(obj, reach, heading, flip, width, gripper, approach) for flip in (False, True))
+                out.extend(_side(obj, reach, heading, flip, width, min(gripper.depth, reach), approach)
+                           for flip in (False, True))
     return out
 
 
@@ -122,7 +123,11 @@ def cylinder_grasp(obj: str, cylinder: Cylinder, gripper: GripperSpec, kind: str
         return None
     if cylinder.height / 2 < gripper.side_clearance:
         return None
-    return _side(obj, cylinder.radius, angle, False, width, gripper, approach)
+    # Across the axis, whatever the gripper's depth: a flat pad meets a cylinder on the one line
+    # through its axis, where it is as wide as the fingers close (closing_width). Stopping short,
+    # the pads' front edges press on a chord, a wedge that pushes the cylinder out of the hand
+    # and lets it turn about the line between the fingers.
+    return _side(obj, cylinder.radius, angle, False, width, cylinder.radius, approach)
 
 
 def sample_grasps(obj: str, shape: Shape, gripper: GripperSpec, rng: random.Random, kinds=KINDS,

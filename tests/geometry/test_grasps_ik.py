@@ -62,6 +62,19 @@ def test_grasp_geometry():
     assert side.approach_in_object.position[2] == pytest.approx(0.08)                     # and raised
 
 
+def test_a_cylinder_is_grasped_from_the_side_across_its_axis():
+    # a flat pad meets a cylinder on the line through its axis: stopping short, the fingers close
+    # on a chord, and the cylinder turns in the hand about the line between them
+    cup = Cylinder(0.03, 0.1)
+    for heading in (0.0, 1.0, -2.5):
+        side = cylinder_grasp("c", cup, PANDA.gripper, "side", heading)
+        assert side.tool_in_object.position == pytest.approx((0, 0, 0), abs=1e-12)
+        assert closing_width(cup, side.tool_in_object) == pytest.approx(0.06)
+    # a box's face is flat: its side grasps go the gripper's depth past it
+    box = box_grasps("b", Box((0.05, 0.05, 0.1)), PANDA.gripper, kinds=("side",))[0]
+    assert math.hypot(*box.tool_in_object.position[:2]) == pytest.approx(0.025 - PANDA.gripper.depth)
+
+
 def test_suction_and_cylinders():
     suction = GripperSpec()
     assert cylinder_grasp("c", Cylinder(0.03, 0.1), suction, "side", 0.0) is None
