@@ -272,6 +272,10 @@ class _TrialRun:
             if not ex.strategy.replans(divergences):    # the plan has ended: what failed stays failed
                 result.outcome = "; ".join(d.reason for d in divergences if d.failure)
                 return
+            lost = self._lost(divergences)
+            if lost is not None:        # no plan can help: the verdict wants every object on a surface
+                result.outcome = f"{lost} fell off every surface"
+                return
             if replans >= ex.options.max_replans:
                 result.outcome = f"out of replans ({ex.options.max_replans})"
                 return
@@ -283,6 +287,13 @@ class _TrialRun:
             result.belief = belief
             if plan is None:
                 return
+
+    def _lost(self, divergences) -> str | None:
+        """An object that fell below every surface (heights are seen exactly), or None."""
+        world = self.session.world
+        lowest = min(s.pose.position[2] for s in self.ex.scene.surfaces)
+        return next((d.body for d in divergences if d.kind == monitor.FELL
+                     and world.pose(d.body).position[2] < lowest - monitor.FALL_DROP), None)
 
     def _looking_again(self, belief: Belief, plan: Plan | None, replans: int, outcome: str):
         """What was seen may be what no plan fits: while there is no plan, look again and plan, each

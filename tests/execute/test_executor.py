@@ -246,3 +246,15 @@ def test_the_planning_scene_leaves_a_block_top_room_for_the_block_on_it():
     assert min(planning["b1-top"].size) >= widest
     table = next(s for s in executor.scene.surfaces if s.name not in ("b1-top", "b2-top", "b3-top"))
     assert min(planning[table.name].size) < min(table.size)       # a wide surface still shrinks
+
+
+def test_an_object_fallen_below_every_surface_ends_the_trial_without_replanning(task, monkeypatch):
+    from tampcli.geometry.poses import Pose
+
+    # someone knocks the cup off the table: no plan can put it back on a surface
+    monkeypatch.setattr(executor_module, "disturbed_pose",
+                        lambda scene, name, poses, rng: Pose((0.45, -0.25, 0.2), (0.0, 0.0, 0.0, 1.0)))
+    trial = Executor(task, ExecuteOptions("replan-on-divergence", noise=NoiseModel(disturb=True),
+                                          planner=PLANNER)).trial(2)
+    assert any(d.kind == "fell" and d.body == "cup" for d in trial.divergences)
+    assert not trial.success and not trial.replans
