@@ -9,11 +9,13 @@ examples/, such as kitchen-look), each noise level (pose sigma 0, 5 mm,
 1 cm, 2 cm at no slip; slip 0.1 and 0.3 at no pose noise; and the target, 1 cm with slip 0.1)
 and each strategy, N trials (seeds 0..N-1, the same seeds for every strategy) are executed in
 this process as `tamp execute` runs them. The yaw sigma is 5 rad per metre of pose sigma (1 cm:
-0.05 rad). One JSON line per cell goes to --out: successes, replans per trial, seconds per trial,
-and why the failed trials failed (counted, and per seed). `--first-seed K` runs seeds K..K+N-1 instead, to add trials
-to a cell later: the tables sum the lines of one cell. `--table FILE` prints the markdown table
-of docs/performance.md from such a file (mean and median seconds per trial; added: the mean
-over open loop's).
+0.05 rad). One JSON line per cell goes to --out: successes, replans per trial, wall and CPU
+seconds per trial, and why the failed trials failed (counted, and per seed). `--first-seed K` runs
+seeds K..K+N-1 instead, to add trials to a cell later: the tables sum the lines of one cell.
+`--table FILE` prints the markdown table of docs/performance.md from such a file (successes with
+their 95 % Wilson interval; mean and median seconds per trial, mean CPU seconds; added: the mean
+over open loop's). The planner's limit is CPU seconds (tampcli/execute/budget.py), so a loaded
+machine slows a cell down without failing its trials for want of a plan.
 `--grid 0.005,0.01,0.02:0,0.1` runs every pose sigma with every slip (the target level first)
 and prints, besides, one row per example and level with a column per strategy: successes and
 their 95 % Wilson interval. Then the target of the issue: with replanning, at least 95 %
@@ -44,7 +46,7 @@ TARGET_LEVEL = (0.01, 0.1)
 TARGET_SUCCESS = 0.95
 YAW_PER_METRE = 5.0
 WILSON_Z = 1.96             # the normal quantile of a 95 % interval
-TIME_LIMIT = 10.0           # s per planner call (blocked plans in about 7 s on a quiet machine: give it more)
+TIME_LIMIT = 10.0           # CPU s per planner call (the executor's limit is on the process's CPU clock)
 
 
 def cell(task, strategy: str, sigma: float, slip: float, trials: int, time_limit: float, first_seed: int = 0) -> dict:
@@ -53,7 +55,7 @@ def cell(task, strategy: str, sigma: float, slip: float, trials: int, time_limit
     results = [executor.trial(seed) for seed in range(first_seed, first_seed + trials)]
     return {"strategy": strategy, "sigma": sigma, "slip": slip, "trials": trials, "first_seed": first_seed,
             "successes": sum(t.success for t in results), "replans": [len(t.replans) for t in results],
-            "seconds": [round(t.seconds, 3) for t in results],
+            "seconds": [round(t.seconds, 3) for t in results], "cpu": [round(t.cpu_seconds, 3) for t in results],
             "failures": dict(Counter(_why(t.outcome) for t in results if not t.success)),
             "failed": {t.seed: t.outcome for t in results if not t.success}}
 
@@ -72,13 +74,14 @@ def merged(lines: list[dict]) -> list[dict]:
         key = (r["example"], r["sigma"], r["slip"], r["strategy"])
         if key not in cells:
             cells[key] = {**r, "replans": list(r["replans"]), "seconds": list(r["seconds"]),
-                          "failures": dict(r["failures"])}
+                          "cpu": list(r.get("cpu", [])), "failures": dict(r["failures"])}
             continue
         cell = cells[key]
         cell["trials"] += r["trials"]
         cell["successes"] += r["successes"]
         cell["replans"] += r["replans"]
         cell["seconds"] += r["seconds"]
+        cell["cpu"] += r.get("cpu", [])
         for why, n in r["failures"].items():
             cell["failures"][why] = cell["failures"].get(why, 0) + n
         cell["failed"] = {**cell.get("failed", {}), **r.get("failed", {})}
@@ -86,17 +89,25 @@ def merged(lines: list[dict]) -> list[dict]:
 
 
 def table(lines: list[dict]) -> str:
-    rows = ["| example | pose sigma | slip | strategy | success | replans / trial | s / trial (median) | added s |",
-            "|---|---:|---:|---|---:|---:|---:|---:|"]
-    base = {(r["example"], r["sigma"], r["slip"]): statistics.mean(r["seconds"]) for r in lines
-            if r["strategy"] == "open-loop"}
-    for r in lines:
-        mean = statistics.mean(r["seconds"])
+    """Successes with their Wilson interval, replans, and time per trial: wall seconds (what a
+    loaded machine inflates) and CPU seconds, each with what it adds to open loop's mean."""
+    rows = ["| example | pose sigma | slip | strategy | success (95 % interval) | replans / trial | "
+            "s / trial (median) | added s | CPU s / trial | added CPU s |",
+            "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|"]
+    base = {(r["example"], r["sigma"], r["slip"]): r for r in lines if r["strategy"] == "open-loop"}
+
+    def added(r, key):
         open_loop = base.get((r["example"], r["sigma"], r["slip"]))
-        added = "" if open_loop is None else f"{mean - open_loop:+.2f}"
+        if open_loop is None or not r.get(key) or not open_loop.get(key):
+            return ""
+        return f"{statistics.mean(r[key]) - statistics.mean(open_loop[key]):+.2f}"
+    for r in lines:
+        lo, hi = wilson(r["successes"], r["trials"])
+        cpu = f"{statistics.mean(r['cpu']):.2f}" if r.get("cpu") else ""
         rows.append(f"| {r['example']} | {r['sigma'] * 1000:g} mm | {r['slip']:g} | {r['strategy']} | "
-                    f"{r['successes']}/{r['trials']} | {statistics.mean(r['replans']):.2f} | {mean:.2f} "
-                    f"({statistics.median(r['seconds']):.2f}) | {added} |")
+                    f"{r['successes']}/{r['trials']} ({lo:.0%}-{hi:.0%}) | {statistics.mean(r['replans']):.2f} | "
+                    f"{statistics.mean(r['seconds']):.2f} ({statistics.median(r['seconds']):.2f}) | "
+                    f"{added(r, 'seconds')} | {cpu} | {added(r, 'cpu')} |")
     return "\n".join(rows)
 
 
@@ -143,7 +154,7 @@ def main() -> int:
     parser.add_argument("--first-seed", type=int, default=0,
                         help="seeds first..first+N-1 (a later run adds trials to a cell: --table sums them)")
     parser.add_argument("--examples", default=",".join(EXAMPLES))
-    parser.add_argument("--time-limit", type=float, default=TIME_LIMIT, help="seconds per planner call")
+    parser.add_argument("--time-limit", type=float, default=TIME_LIMIT, help="CPU seconds per planner call")
     parser.add_argument("--levels", default="all",
                         help="all; target (1 cm with slip 0.1 only); or SIGMA:SLIP pairs, comma-separated")
     parser.add_argument("--grid", default=None, metavar="SIGMAS:SLIPS",

@@ -89,6 +89,7 @@ class Trial:
     success: bool = False
     outcome: str = ""
     seconds: float = 0.0
+    cpu_seconds: float = 0.0    # this process's, for the whole trial: what a loaded machine does not inflate
     plans: list[Plan] = field(default_factory=list)
     replans: list[Replan] = field(default_factory=list)
     divergences: list = field(default_factory=list)
@@ -102,7 +103,7 @@ class Trial:
 
     def to_json(self) -> dict:
         return {"seed": self.seed, "strategy": self.strategy, "success": self.success, "outcome": self.outcome,
-                "seconds": self.seconds, "steps": len(self.executed), "replans": len(self.replans),
+                "seconds": self.seconds, "cpu_seconds": self.cpu_seconds, "steps": len(self.executed), "replans": len(self.replans),
                 "divergences": [d.to_json() for d in self.divergences]}
 
 
@@ -119,7 +120,7 @@ class Executor:
     def trial(self, seed: int) -> Trial:
         from ..replay.simulation import Session
 
-        started = time.perf_counter()
+        started, cpu_started = time.perf_counter(), time.process_time()
         result = Trial(seed, self.strategy.name)
         task, geometry = self.planning_world(seed)
         session = Session(self.scene)
@@ -131,7 +132,7 @@ class Executor:
         finally:
             session.close()
             geometry.close()
-        result.seconds = time.perf_counter() - started
+        result.seconds, result.cpu_seconds = time.perf_counter() - started, time.process_time() - cpu_started
         return result
 
     def planning_world(self, seed: int):
