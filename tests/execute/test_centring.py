@@ -88,8 +88,10 @@ def test_resense_centres_the_grasp_on_a_closer_look_and_needs_no_replan(task, cu
     # (a first plan the planner did not find in time, on a loaded machine, is looked again for)
     assert not [r for r in trial.replans if "look" in r.reason and "no first plan" not in r.reason]
     assert not [d for d in trial.divergences if d.kind == LOOKED]
+    # the first pick is the one at the cup seen off (a plan may pick it again later, to regrasp it)
     centred = [o for o in trial.observations if o.get("when") == "centring the grasp of cup"]
-    assert len(centred) == 1
+    assert centred and centred[0]["before_step"] == next(
+        k for k, s in enumerate(trial.executed, 1) if s.action == "pick" and s.args[0] == "cup")
     truth = task.code.module.GEOMETRY.scene.body("cup").pose
     assert math.dist(centred[0]["pose"].position[:2], truth.position[:2]) < 1e-3     # the true cup settles a little
     assert math.dist(centred[0]["planned"].position[:2], truth.position[:2]) == pytest.approx(OFF, abs=1e-6)
