@@ -193,7 +193,7 @@ def main() -> int:
         at = {r["strategy"]: r for r in lines if r["example"] == example and (r["sigma"], r["slip"]) == TARGET_LEVEL}
         if "open-loop" not in at or len(at) < 2:
             continue
-        best = max((r for s, r in at.items() if s != "open-loop"), key=lambda r: r["successes"])
+        best = max((r for s, r in at.items() if s != "open-loop"), key=lambda r: r["successes"] / r["trials"])
         rate = best["successes"] / best["trials"]
         open_rate = at["open-loop"]["successes"] / at["open-loop"]["trials"]
         print(f"{example}: best replanning {best['strategy']} {rate:.0%}, open loop {open_rate:.0%} at 1 cm, slip 0.1")
