@@ -19,6 +19,7 @@ from dataclasses import dataclass, field, replace
 from ..plan import Plan
 from . import monitor
 from ..geometry.poses import Pose
+from .budget import cpu_limit
 from .belief import GEOMETRIC, START_POSE, Belief, Knowledge, after, supports, task_from_belief
 from .fusion import Track
 from .looks import LOOK_ACTION, look_action, renamed
@@ -53,15 +54,17 @@ class Replan:
     step: int                   # executed steps before it
     time: float                 # on the execution's clock
     reason: str
-    seconds: float              # planning time
+    seconds: float              # planning time on the wall clock
     status: str                 # the planner's (solved, unsolvable, ...)
     plan: list[str]             # its steps' labels
     reused: list[tuple]         # certified facts taken over from earlier plans
     retired: list[str]          # names no longer used: what they stood for moved
+    cpu_seconds: float = 0.0    # the planning's CPU time, which its limit counts (budget.py)
 
     def to_json(self) -> dict:
         return {"step": self.step, "time": self.time, "reason": self.reason, "seconds": self.seconds,
-                "status": self.status, "plan": self.plan, "reused_facts": len(self.reused), "retired": self.retired}
+                "cpu_seconds": self.cpu_seconds, "status": self.status, "plan": self.plan,
+                "reused_facts": len(self.reused), "retired": self.retired}
 
 
 @dataclass
@@ -86,6 +89,7 @@ class Trial:
     success: bool = False
     outcome: str = ""
     seconds: float = 0.0
+    cpu_seconds: float = 0.0    # this process's, for the whole trial: what a loaded machine does not inflate
     plans: list[Plan] = field(default_factory=list)
     replans: list[Replan] = field(default_factory=list)
     divergences: list = field(default_factory=list)
@@ -99,7 +103,7 @@ class Trial:
 
     def to_json(self) -> dict:
         return {"seed": self.seed, "strategy": self.strategy, "success": self.success, "outcome": self.outcome,
-                "seconds": self.seconds, "steps": len(self.executed), "replans": len(self.replans),
+                "seconds": self.seconds, "cpu_seconds": self.cpu_seconds, "steps": len(self.executed), "replans": len(self.replans),
                 "divergences": [d.to_json() for d in self.divergences]}
 
 
@@ -116,7 +120,7 @@ class Executor:
     def trial(self, seed: int) -> Trial:
         from ..replay.simulation import Session
 
-        started = time.perf_counter()
+        started, cpu_started = time.perf_counter(), time.process_time()
         result = Trial(seed, self.strategy.name)
         task, geometry = self.planning_world(seed)
         session = Session(self.scene)
@@ -128,7 +132,7 @@ class Executor:
         finally:
             session.close()
             geometry.close()
-        result.seconds = time.perf_counter() - started
+        result.seconds, result.cpu_seconds = time.perf_counter() - started, time.process_time() - cpu_started
         return result
 
     def planning_world(self, seed: int):
@@ -269,6 +273,10 @@ class _TrialRun:
             if not ex.strategy.replans(divergences):    # the plan has ended: what failed stays failed
                 result.outcome = "; ".join(d.reason for d in divergences if d.failure)
                 return
+            lost = self._lost(divergences)
+            if lost is not None:        # no plan can help: the verdict wants every object on a surface
+                result.outcome = f"{lost} fell off every surface"
+                return
             if replans >= ex.options.max_replans:
                 result.outcome = f"out of replans ({ex.options.max_replans})"
                 return
@@ -280,6 +288,13 @@ class _TrialRun:
             result.belief = belief
             if plan is None:
                 return
+
+    def _lost(self, divergences) -> str | None:
+        """An object that fell below every surface (heights are seen exactly), or None."""
+        world = self.session.world
+        lowest = min(s.pose.position[2] for s in self.ex.scene.surfaces)
+        return next((d.body for d in divergences if d.kind == monitor.FELL
+                     and world.pose(d.body).position[2] < lowest - monitor.FALL_DROP), None)
 
     def _looking_again(self, belief: Belief, plan: Plan | None, replans: int, outcome: str):
         """What was seen may be what no plan fits: while there is no plan, look again and plan, each
@@ -570,7 +585,9 @@ class _TrialRun:
 
     def _plan(self, belief: Belief, reason: str, piece: int, recorded: Plan | None = None) -> Plan | None:
         """A plan from `belief` (or `recorded`, a plan made before, for it)."""
+        from ..search.limits import OutOfTime
         from ..streams import solve_task
+        from ..streams.result import OUT_OF_TIME
 
         ex, result = self.ex, self.result
         retired = sorted(self.knowledge.retired)
@@ -582,13 +599,21 @@ class _TrialRun:
             self.values.update(self.knowledge.values)
             return recorded
         options = dict(ex.options.planner)
-        started = time.perf_counter()
-        solution = solve_task(task, seed=self.seed + piece, **options)
-        seconds = time.perf_counter() - started
-        plan = solution.plan
+        limit = options.pop("time_limit", None)
+        started, cpu_started = time.perf_counter(), time.process_time()
+        solution = None
+        try:
+            with cpu_limit(limit) as enforced:      # CPU seconds (budget.py); else the wall clock's
+                solution = solve_task(task, seed=self.seed + piece, time_limit=None if enforced else limit,
+                                      **options)
+        except OutOfTime:       # the timer fired as solve_task returned, before its answer was kept
+            pass
+        seconds, cpu = time.perf_counter() - started, time.process_time() - cpu_started
+        plan = solution.plan if solution is not None else None
+        status = solution.status if solution is not None else OUT_OF_TIME
         if piece:
-            result.replans.append(Replan(len(result.executed), self.session.clock, reason, seconds, solution.status,
-                                         [s.label for s in plan.steps] if plan else [], reused, retired))
+            result.replans.append(Replan(len(result.executed), self.session.clock, reason, seconds, status,
+                                         [s.label for s in plan.steps] if plan else [], reused, retired, cpu))
         if plan is None:
             return None
         result.plans.append(plan)
