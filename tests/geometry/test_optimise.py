@@ -1,6 +1,7 @@
 """The trajectory optimisers (tampcli/geometry/optimise): through a box, CHOMP's descent, STOMP's
 seed, failures reported, the time-optimal timing, and the kitchen example planned with each."""
 import json
+import math
 from pathlib import Path
 
 import pytest
@@ -243,3 +244,46 @@ def test_the_kitchen_plans_with_each_and_the_run_validates(tmp_path, options):
     assert asked, [m["planner"] for m in moves]
     assert all(m["optimiser"] == options[-1] and m["iterations"] > 0 and m["min_clearance"] >= 0
                and set(m["costs"]) == {"smoothness", "obstacle", "limits"} for m in optimised)
+
+
+@pytest.mark.parametrize("name", sorted(DESCRIPTIONS))
+def test_a_path_from_an_end_near_a_box_keeps_that_ends_clearance_and_the_floor_in_the_middle(box_world, name):
+    """The start 4 mm from the box (the box slid towards the hand): the smoothed path never goes
+    nearer than the start stands, and keeps the floor (1 cm) away from the ends."""
+    from tampcli.geometry.poses import Pose
+    original = box_world.pose("box")
+    with box_world.saved():
+        low, high = 0.0, 0.3                  # the box's shift along y: the start's clearance falls with it
+        for _ in range(30):
+            middle = (low + high) / 2
+            box_world.set_pose("box", Pose((0.55, middle, 0.45), original.orientation))
+            low, high = (middle, high) if _model(box_world, LEFT, RIGHT).min_clearance([LEFT]) > 0.004 else (low, middle)
+        box_world.set_pose("box", Pose((0.55, low, 0.45), original.orientation))
+        model = _model(box_world, LEFT, RIGHT)
+        start_clearance = model.min_clearance([LEFT])
+        assert 0.0035 < start_clearance < 0.0045
+        _, result = _solve(name, model)
+        assert result.solved, result.status
+        assert result.min_clearance >= start_clearance - 2e-4
+        _assert_floor_kept(model, result.path, start_clearance)
+        # the result bent back towards the straight line (through the box) until it passes 4 mm
+        # from the box: the repair takes it back out to the floor
+        optimiser = optimiser_class(name)()
+        optimiser.setup(model, None)
+        x = np.array(result.path[1:-1])
+        low, high = 0.0, 1.0
+        for _ in range(20):
+            a = (low + high) / 2
+            dipped = x + a * (model.line() - x)
+            low, high = (a, high) if model.min_clearance(model.as_path(dipped)) > 0.004 else (low, a)
+        dipped = x + low * (model.line() - x)
+        assert model.min_clearance(model.as_path(dipped)) < model.floor - 0.004
+        _assert_floor_kept(model, model.as_path(optimiser._repair(dipped, math.inf)), start_clearance)
+        box_world.set_pose("box", original)
+
+
+def _assert_floor_kept(model, path, start_clearance):
+    assert model.min_clearance(path) >= start_clearance - 2e-4
+    dense = list(paths.interpolate(path, model.resolution))
+    middle = dense[len(dense) // 4: 3 * len(dense) // 4]
+    assert min(model.min_clearance([q]) for q in middle) >= model.floor - 1e-4

@@ -22,6 +22,12 @@ import numpy as np
 from .costs import DISTANCES, CostModel, Result
 
 
+REPAIR_STEPS = 8               # pushes out to the floor at most
+REPAIR_SAMPLING = 0.02         # rad between the samples along a segment the floor is checked at
+REPAIR_OVERSHOOT = 0.002       # m past the floor each push aims at: the linearised distance falls short
+REPAIR_MAX_STEP = 0.1          # rad: no joint of any waypoint moves more in one push
+
+
 class Optimiser:
     name = ""
     Settings = None            # each method's dataclass of parameters
@@ -82,7 +88,9 @@ class Optimiser:
             x, more, status = self._run(deadline)
             iterations += more
             solved = self.model.collision_free(x)
-        if not solved:
+        if solved:
+            x = self._repair(x, deadline)
+        else:
             status = f"still in collision after {iterations} iterations" + (f" ({status})" if status else "")
         return self.model.result(self.name, x, solved, status or "converged", iterations,
                                  time.perf_counter() - begin, time.process_time() - cpu)
@@ -90,6 +98,36 @@ class Optimiser:
     def total(self, x: np.ndarray) -> float:
         """The objective every method reports (the model's terms summed)."""
         return sum(self.model.terms(x).values())
+
+    def _repair(self, x: np.ndarray, deadline: float) -> np.ndarray:
+        """The free result pushed, where it falls below the model's floor (costs.floors), out to the
+        floor: each shortfall's Newton step along its contact normal, shared by its segment's ends and
+        spread over the neighbours by A^-1 (each column scaled to peak at 1), kept while the path
+        stays free. The methods measure their costs at the waypoints (CHOMP, STOMP) or on spheres
+        that stand out of the links, so a segment may cut nearer than any waypoint, most often
+        where the hand leaves a grasp or a placement."""
+        m = self.model
+        spread = m.A_inv / np.max(m.A_inv, axis=0, keepdims=True)
+        for _ in range(REPAIR_STEPS):
+            short = m.shortfalls(x, REPAIR_SAMPLING)
+            if not short or time.perf_counter() > deadline:
+                break
+            push = np.zeros_like(x)
+            for i, u, below, contact in short:
+                g = contact.gradient
+                shares = [(k, w) for k, w in ((i - 1, 1.0 - u), (i, u)) if 0 <= k < m.n and w > 0]
+                norm = sum(w * w for _, w in shares) * float(g @ g)
+                for k, w in shares:
+                    push[k] += w * (below + REPAIR_OVERSHOOT) * g / max(norm, 1e-12)
+            step = spread @ push
+            largest = float(np.max(np.abs(step)))
+            if largest > REPAIR_MAX_STEP:
+                step *= REPAIR_MAX_STEP / largest
+            candidate = m.clip(x + step)
+            if not m.collision_free(candidate):
+                break
+            x = candidate
+        return x
 
     def _run(self, deadline: float) -> tuple[np.ndarray | None, int, str]:
         raise NotImplementedError

@@ -81,6 +81,8 @@ class Result:
 HELD = -2           # the pair's first member when it is the held object
 SELF = -100         # a self-collision pair's second member: SELF - the other link
 DISTANCES = ("spheres", "exact")
+FLOOR_RAMP = 0.25       # the share of the path at each end over which the floor rises from the end's clearance
+CLEARANCE_SLACK = 1e-4  # m: an end's own clearance, as measured, less this is what its floor starts at
 
 
 class CostModel:
@@ -89,8 +91,10 @@ class CostModel:
 
     def __init__(self, world, free, start: Sequence[float], goal: Sequence[float], waypoints: int = 32,
                  margin: float = 0.03, lookahead: float = 0.05, weights: CostWeights = CostWeights(),
-                 resolution: float = paths.DEFAULT_RESOLUTION):
+                 resolution: float = paths.DEFAULT_RESOLUTION, floor: float = 0.01):
         self.world, self.free = world, free
+        self.floor = min(floor, margin)
+        self._end_clearance = None
         self.start, self.goal = np.asarray(start, float), np.asarray(goal, float)
         self.n, self.dof = waypoints, len(start)
         self.margin, self.lookahead, self.weights, self.resolution = margin, lookahead, weights, resolution
@@ -361,16 +365,10 @@ class CostModel:
 
     def _sphere_hinge_terms(self, q: np.ndarray, step: float) -> list[tuple[int, float, float, Contact]]:
         """hinge_terms on the spheres: every segment's samples measured in one call."""
-        segment, along, configurations = [], [], []
-        for i in range(len(q) - 1):
-            a, b = q[i], q[i + 1]
-            samples = max(1, math.ceil(np.linalg.norm(b - a) / step))
-            for k in range(1 if i == 0 else 0, samples):
-                segment.append(i), along.append(k / samples), configurations.append(a + (b - a) * (k / samples))
+        segment, along, configurations = segment_samples(q, step)
         reach = self.margin + self.lookahead
-        d, g = self._spheres.distances(np.array(configurations), self.self_pairs, True, reach)
+        d, g = self._spheres.distances(configurations, self.self_pairs, True, reach)
         keys = self._spheres.pairs(self.self_pairs)
-        segment = np.array(segment)
         # per segment and pair the sample of the least distance (the samples run segment by segment)
         first = np.searchsorted(segment, np.unique(segment))
         least = np.minimum.reduceat(d, first, axis=0)                                  # (segments, P)
@@ -379,8 +377,43 @@ class CostModel:
         for r, col in zip(*np.nonzero(hit)):
             if (segment[r], col) not in seen:       # ties: the first sample along the segment
                 seen.add((segment[r], col))
-                terms.append((int(segment[r]), along[r], float(d[r, col]), Contact(float(d[r, col]), g[r, col], keys[col])))
+                terms.append((int(segment[r]), float(along[r]), float(d[r, col]), Contact(float(d[r, col]), g[r, col], keys[col])))
         return terms
+
+    # ----------------------------------------------------------------------- the floor
+
+    def floors(self, t: np.ndarray) -> np.ndarray:
+        """The clearance the path must keep at t in [0, 1] along it: `floor`, but near an end whose
+        own clearance is less (a grasp, a placement) that clearance, rising to `floor` over the
+        first (last) FLOOR_RAMP of the path: the path need not go where its end cannot, and may
+        not dip below where its end stands."""
+        if self._end_clearance is None:
+            self._end_clearance = (self.min_clearance([self.start]), self.min_clearance([self.goal]))
+        c0, c1 = (min(c, self.floor) - CLEARANCE_SLACK for c in self._end_clearance)
+        t = np.asarray(t, float)
+        rise = np.clip(t / FLOOR_RAMP, 0.0, 1.0), np.clip((1.0 - t) / FLOOR_RAMP, 0.0, 1.0)
+        return np.minimum(c0 + (self.floor - c0) * rise[0], c1 + (self.floor - c1) * rise[1])
+
+    def shortfalls(self, x: np.ndarray, step: float) -> list[tuple[int, float, float, Contact]]:
+        """The obstacle contacts below the floor along the path, sampled at most `step` apart:
+        (segment i, u, how far below, contact), the nearest of each pair per segment as in
+        hinge_terms, pybullet's distances. The spheres screen the samples first: they stand out of
+        the links, so where they keep the floor pybullet does too."""
+        q = self.full(x)
+        segment, along, configurations = segment_samples(q, step)
+        floors = self.floors((segment + along) / (len(q) - 1))
+        if self._spheres is not None:
+            near = self._spheres.distances(configurations, (), False, self.floor).min(axis=-1, initial=np.inf) < floors
+        else:
+            near = np.ones(len(segment), bool)
+        worst: dict[tuple[int, tuple[int, int]], tuple[float, float, Contact]] = {}
+        for r in np.nonzero(near)[0]:
+            for c in self.contacts(configurations[r], True, self.floor):
+                below = floors[r] - c.distance
+                key = (int(segment[r]), c.pair)
+                if c.pair[1] > SELF and below > 0 and (key not in worst or below > worst[key][1]):
+                    worst[key] = (float(along[r]), below, c)
+        return [(i, u, below, c) for (i, _), (u, below, c) in worst.items()]
 
     # ----------------------------------------------------------------------- the whole
 
@@ -434,6 +467,18 @@ class CostModel:
         path = self.as_path(x)
         return Result(optimiser, solved, status, path, iterations, self.terms(x), self.min_clearance(path), seconds,
                       cpu_seconds)
+
+
+def segment_samples(q: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Points along each segment q[i] -> q[i + 1] at most `step` apart, the fixed start left out:
+    their segment i, where along it (u in [0, 1)) and the configurations."""
+    segment, along, configurations = [], [], []
+    for i in range(len(q) - 1):
+        a, b = q[i], q[i + 1]
+        samples = max(1, math.ceil(np.linalg.norm(b - a) / step))
+        for k in range(1 if i == 0 else 0, samples):
+            segment.append(i), along.append(k / samples), configurations.append(a + (b - a) * (k / samples))
+    return np.array(segment), np.array(along), np.array(configurations)
 
 
 def summed_squared_acceleration(path: Sequence[Sequence[float]], samples: int = 64) -> float:
