@@ -11,6 +11,7 @@ pytest.importorskip("pybullet", reason="robot worlds need pybullet (the robot ex
 from tampcli.geometry import paths
 from tampcli.geometry.optimise import optimiser_class
 from tampcli.geometry.optimise.costs import CostModel
+from tampcli.geometry.optimise.spheres import UNCOVERED
 from tampcli.geometry.poses import Pose
 
 # a box, a cylinder and a rotated box around a Panda, the hand holding a small box
@@ -20,8 +21,7 @@ SCENE = {"version": 1, "name": "spheres", "robot": {"urdf": "franka_panda/panda.
                    {"name": "wall", "box": [0.05, 0.6, 0.6],
                     "pose": {"xyz": [-0.4, -0.3, 0.5], "rpy": [0.3, 0.0, 0.7]}}],
          "movable": [{"name": "brick", "box": [0.04, 0.04, 0.08], "mass": 0.1, "pose": [0.3, -0.4, 0.34]}]}
-# how far the spheres may stand out of a link (conservative side) or leave it uncovered
-OUTSIDE, UNCOVERED = 0.06, 0.005
+OUTSIDE = 0.06          # how far the spheres may stand out of a link (conservative side); UNCOVERED the other way
 
 
 @pytest.fixture(scope="module")

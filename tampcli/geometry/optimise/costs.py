@@ -41,6 +41,7 @@ import numpy as np
 
 from .. import paths
 from ..world import PARKING
+from .spheres import UNCOVERED
 
 
 @dataclass(frozen=True, slots=True)
@@ -398,12 +399,15 @@ class CostModel:
         """The obstacle contacts below the floor along the path, sampled at most `step` apart:
         (segment i, u, how far below, contact), the nearest of each pair per segment as in
         hinge_terms, pybullet's distances. The spheres screen the samples first: they stand out of
-        the links, so where they keep the floor pybullet does too."""
+        the links but for gaps of UNCOVERED at most, so where they keep the floor plus that,
+        pybullet keeps the floor."""
         q = self.full(x)
         segment, along, configurations = segment_samples(q, step)
         floors = self.floors((segment + along) / (len(q) - 1))
         if self._spheres is not None:
-            near = self._spheres.distances(configurations, (), False, self.floor).min(axis=-1, initial=np.inf) < floors
+            screen = floors + UNCOVERED
+            near = self._spheres.distances(configurations, (), False, self.floor + UNCOVERED).min(
+                axis=-1, initial=np.inf) < screen
         else:
             near = np.ones(len(segment), bool)
         worst: dict[tuple[int, tuple[int, int]], tuple[float, float, Contact]] = {}

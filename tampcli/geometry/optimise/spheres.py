@@ -33,6 +33,7 @@ SELF = -100
 _FITS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()   # world -> {link: (centres, radii)}
 SPHERES_PER_LINK = 6
 KMEANS_ROUNDS = 10
+UNCOVERED = 0.005            # m: how far a link's surface may stand out of its spheres (test_spheres.py holds them to it)
 PROBES = 200                 # surface points per link asked of pybullet beside its vertices
 
 
