@@ -16,7 +16,7 @@ from cli_support import invoke_tamp
 from tampcli import exitcodes
 from tampcli.geometry import paths
 from tampcli.geometry.optimise import DESCRIPTIONS, optimiser_class
-from tampcli.geometry.optimise.costs import CostModel, summed_squared_acceleration
+from tampcli.geometry.optimise.costs import CostModel, segment_samples, summed_squared_acceleration
 from tampcli.geometry.optimise.stomp import StompSettings
 from tampcli.record import read_run
 
@@ -249,7 +249,7 @@ def test_the_kitchen_plans_with_each_and_the_run_validates(tmp_path, options):
 @pytest.mark.parametrize("name", sorted(DESCRIPTIONS))
 def test_a_path_from_an_end_near_a_box_keeps_that_ends_clearance_and_the_floor_in_the_middle(box_world, name):
     """The start 4 mm from the box (the box slid towards the hand): the smoothed path never goes
-    nearer than the start stands, and keeps the floor (1 cm) away from the ends."""
+    nearer than the start stands, and keeps the floor (1 cm) away from the ends (costs.floors)."""
     from tampcli.geometry.poses import Pose
     original = box_world.pose("box")
     with box_world.saved():
@@ -283,7 +283,10 @@ def test_a_path_from_an_end_near_a_box_keeps_that_ends_clearance_and_the_floor_i
 
 
 def _assert_floor_kept(model, path, start_clearance):
+    """Never nearer than the start stands, and the floor (1 cm) reached in the middle."""
     assert model.min_clearance(path) >= start_clearance - 2e-4
-    dense = list(paths.interpolate(path, model.resolution))
-    middle = dense[len(dense) // 4: 3 * len(dense) // 4]
-    assert min(model.min_clearance([q]) for q in middle) >= model.floor - 1e-4
+    segment, along, configurations = segment_samples(np.array(path), 0.02)
+    t = (segment + along) / (len(path) - 1)
+    clearance = np.array([model.min_clearance([q]) for q in configurations])
+    assert np.all(clearance >= model.floors(t) - 1e-4)
+    assert np.min(clearance[np.abs(t - 0.5) < 0.05]) >= model.floor - 1e-4

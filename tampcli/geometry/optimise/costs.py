@@ -82,7 +82,7 @@ class Result:
 HELD = -2           # the pair's first member when it is the held object
 SELF = -100         # a self-collision pair's second member: SELF - the other link
 DISTANCES = ("spheres", "exact")
-FLOOR_RAMP = 0.25       # the share of the path at each end over which the floor rises from the end's clearance
+FLOOR_RAMP = 0.5        # the share of the path at each end over which the floor rises from the end's clearance
 CLEARANCE_SLACK = 1e-4  # m: an end's own clearance, as measured, less this is what its floor starts at
 
 
