@@ -26,6 +26,7 @@ REPAIR_STEPS = 8               # pushes out to the floor at most
 REPAIR_SAMPLING = 0.02         # rad between the samples along a segment the floor is checked at
 REPAIR_OVERSHOOT = 0.002       # m past the floor each push aims at: the linearised distance falls short
 REPAIR_MAX_STEP = 0.1          # rad: no joint of any waypoint moves more in one push
+REPAIR_HALVINGS = 3            # a push that collides is halved so often before the repair stops
 
 
 class Optimiser:
@@ -102,10 +103,10 @@ class Optimiser:
     def _repair(self, x: np.ndarray, deadline: float) -> np.ndarray:
         """The free result pushed, where it falls below the model's floor (costs.floors), out to the
         floor: each shortfall's Newton step along its contact normal, shared by its segment's ends and
-        spread over the neighbours by A^-1 (each column scaled to peak at 1), kept while the path
-        stays free. The methods measure their costs at the waypoints (CHOMP, STOMP) or on spheres
-        that stand out of the links, so a segment may cut nearer than any waypoint, most often
-        where the hand leaves a grasp or a placement."""
+        spread over the neighbours by A^-1 (each column scaled to peak at 1), halved while the
+        path it gives collides. The methods measure their costs at the waypoints (CHOMP, STOMP)
+        or on spheres that stand out of the links, so a segment may cut nearer than any
+        waypoint, most often where the hand leaves a grasp or a placement."""
         m = self.model
         spread = m.A_inv / np.max(m.A_inv, axis=0, keepdims=True)
         for _ in range(REPAIR_STEPS):
@@ -123,8 +124,12 @@ class Optimiser:
             largest = float(np.max(np.abs(step)))
             if largest > REPAIR_MAX_STEP:
                 step *= REPAIR_MAX_STEP / largest
-            candidate = m.clip(x + step)
-            if not m.collision_free(candidate):
+            for _ in range(REPAIR_HALVINGS + 1):     # a push into another obstacle: half of it
+                candidate = m.clip(x + step)
+                if m.collision_free(candidate):
+                    break
+                step = step / 2
+            else:
                 break
             x = candidate
         return x
