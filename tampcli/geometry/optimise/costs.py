@@ -28,6 +28,10 @@ equal steps, so the finite differences are velocities and accelerations of that 
   sample) in one numpy call; `contacts`, the reported clearance and the final check stay
   pybullet's.
 
+* Floor (`floors`, `shortfalls`): the clearance a result must keep, `floor` (1 cm) or near an
+  end that stands nearer, that end's clearance rising to it; the optimisers' costs aim at the
+  margin, base.Optimiser pushes a free result out to the floor where it falls short.
+
 The links of the first moving part (Panda's link 1) only turn about the mount's axis, so their
 distance to the fixed bodies is left out: it cannot change, and the mount touches the table.
 """
