@@ -60,3 +60,27 @@ def test_when_every_box_starts_in_its_goal_region_the_plan_is_empty(tmp_path):
                             "--json")
     assert code == exitcodes.SUCCESS, out
     assert '"length": 0' in out
+
+
+def test_a_place_approach_is_checked_the_way_it_runs():
+    # The approach of a place found in (n = 4, seed 14): carried down, b3 grazes b2 half way (4.6
+    # mm), while the same path walked upwards, as a pick's way out, samples other configurations
+    # and misses it. One approach serves a pick and a place, so the test must walk both ways.
+    import json
+
+    from tampcli.geometry.checks import first_collision
+    from tampcli.geometry.scene_file import parse_scene
+    from tampcli.geometry.streams import GeometricStreams
+
+    scene, _ = generate.rearrange(4, 3, 14)
+    geo = GeometricStreams(parse_scene(json.dumps(scene), "scene.json"))
+    try:
+        data = json.loads((Path(__file__).parent / "data" / "place-approach-n4-s14.json").read_text())
+        approach, w = geo.from_json(data["approach"]), geo.world
+        pose = w.pose(data["obstacle"])
+        carried_down, _ = approach.executed(holding=True)
+        with w.placed(poses={data["obstacle"]: pose}, park_others=True):
+            assert first_collision(w, carried_down, 0.02, grasp=approach.touching) is not None
+        assert not geo.test_cfree_traj_pose(approach, data["obstacle"], pose)
+    finally:
+        geo.close()
