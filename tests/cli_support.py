@@ -25,3 +25,12 @@ def invoke_tamp(*args) -> tuple[int, str]:
 
     result = CliRunner().invoke(cli, [str(a) for a in args], catch_exceptions=False, standalone_mode=False)
     return result.return_value, result.output
+
+
+def plan_run(folder, run, *options) -> None:
+    """`tamp plan` of the example in `folder` (its domain.pddl and problem.pddl) to the run file
+    `run`, asserted to succeed; `options` go to `tamp plan` (a seed, a time limit)."""
+    from tampcli import exitcodes
+
+    code, out = invoke_tamp("plan", folder / "domain.pddl", folder / "problem.pddl", "-q", "-o", run, *options)
+    assert code == exitcodes.SUCCESS, out

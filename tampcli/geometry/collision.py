@@ -146,6 +146,7 @@ class CollisionChecker:
         offset = w.attachment.object_in_link if w.attachment is not None else None
         off_pos, off_orn = (offset.position, offset.orientation) if offset else (None, None)
         ee, link_state, compose, place = w.ee_link, p.getLinkState, p.multiplyTransforms, p.resetBasePositionAndOrientation
+        closest = p.getClosestPoints
         # The arm may not overlap a standing object at all: an object pushed by a graze of less
         # than the tolerance moves in the physics replay (the tolerance is for resting contacts).
         loose, rejected = self._loose(), _rejected
@@ -160,8 +161,13 @@ class CollisionChecker:
                 pos, orn = compose(s[4], s[5], off_pos, off_orn)
                 place(held, pos, orn, physicsClientId=cid)
             detect(physicsClientId=cid)
+            # pybullet keeps contact manifolds from one detection to the next: a point carried
+            # over from the configuration checked before can report a stale depth, so a walk would
+            # depend on its direction. A fresh closest-points query of that pair decides.
             for c in contacts(physicsClientId=cid, **only):
-                if rejected(c, limit, rid, loose) and not (grip and _gripping(c, rid, *grip)):
+                if rejected(c, limit, rid, loose) and not (grip and _gripping(c, rid, *grip)) \
+                        and any(rejected(f, limit, rid, loose) for f in
+                                closest(c[1], c[2], 0.0, c[3], c[4], physicsClientId=cid)):
                     return False
             return True
         return conf_free

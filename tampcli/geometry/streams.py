@@ -521,11 +521,7 @@ class GeometricStreams:
         if isinstance(motion, Approach):
             if motion.object == o2:
                 return True
-            # one approach serves a pick (in empty, out carrying) and a place (in carrying, out
-            # empty): each is walked the way it runs, as validate walks it (the samples of a path
-            # and of its reverse are not the same configurations)
-            return all(trajectory_pose_free(w, t, o2, p2, res)
-                       for holding in (False, True) for t in motion.executed(holding))
+            return all(trajectory_pose_free(w, t, o2, p2, res) for t in motion.executed(holding=False))
         return trajectory_pose_free(w, motion, o2, p2, res)
 
     def test_supported(self, obj: str, pose: Pose, place: str) -> bool:

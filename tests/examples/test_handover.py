@@ -14,7 +14,7 @@ import pytest
 pytest.importorskip("pybullet", reason="robot examples need the robot extra: pip install 'tamp[robot]'")
 pytest.importorskip("ompl", reason="robot examples need the robot extra: pip install 'tamp[robot]'")
 
-from cli_support import invoke_tamp as tamp
+from cli_support import invoke_tamp as tamp, plan_run
 
 from tampcli import exitcodes
 from tampcli.record import read_run
@@ -27,9 +27,7 @@ HANDOVER = Path(__file__).resolve().parents[2] / "examples" / "handover"
 @pytest.fixture(scope="module")
 def handover_run(tmp_path_factory):
     run_path = tmp_path_factory.mktemp("handover") / "run.mcap"
-    code, out = tamp("plan", HANDOVER / "domain.pddl", HANDOVER / "problem.pddl", "-q", "--seed", 0,
-                     "--time-limit", "60", "-o", run_path)
-    assert code == exitcodes.SUCCESS, out
+    plan_run(HANDOVER, run_path, "--seed", 0, "--time-limit", "60")
     return run_path
 
 

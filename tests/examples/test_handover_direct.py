@@ -15,7 +15,7 @@ import pytest
 pytest.importorskip("pybullet", reason="robot examples need the robot extra: pip install 'tamp[robot]'")
 pytest.importorskip("ompl", reason="robot examples need the robot extra: pip install 'tamp[robot]'")
 
-from cli_support import invoke_tamp as tamp
+from cli_support import invoke_tamp as tamp, plan_run
 
 from tampcli import exitcodes
 from tampcli.geometry import paths
@@ -33,9 +33,7 @@ EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "handover-direct"
 @pytest.fixture(scope="module")
 def run_path(tmp_path_factory):
     path = tmp_path_factory.mktemp("handover-direct") / "run.mcap"
-    code, out = tamp("plan", EXAMPLE / "domain.pddl", EXAMPLE / "problem.pddl", "-q", "--seed", 0,
-                     "--time-limit", "120", "-o", path)
-    assert code == exitcodes.SUCCESS, out
+    plan_run(EXAMPLE, path, "--seed", 0, "--time-limit", "120")
     return path
 
 

@@ -62,13 +62,15 @@ def test_when_every_box_starts_in_its_goal_region_the_plan_is_empty(tmp_path):
     assert '"length": 0' in out
 
 
-def test_a_place_approach_is_checked_the_way_it_runs():
-    # The approach of a place found in (n = 4, seed 14): carried down, b3 grazes b2 half way (4.6
-    # mm), while the same path walked upwards, as a pick's way out, samples other configurations
-    # and misses it. One approach serves a pick and a place, so the test must walk both ways.
+def test_a_walk_checks_each_configuration_alike_whichever_way_it_runs():
+    # The approach of a place found in (n = 4, seed 14): b3 carried down passes 0.1 mm from b2
+    # (within the 1 mm tolerance). pybullet carries contact points over from one detection to the
+    # next, and walked downwards a stale point read as 4.6 mm deep: validate rejected the plan
+    # that planning, walking the same path upwards, had accepted. The verdicts must not depend on
+    # what was checked before.
     import json
 
-    from tampcli.geometry.checks import first_collision
+    from tampcli.geometry.checks import first_collision, timed_samples
     from tampcli.geometry.scene_file import parse_scene
     from tampcli.geometry.streams import GeometricStreams
 
@@ -76,11 +78,21 @@ def test_a_place_approach_is_checked_the_way_it_runs():
     geo = GeometricStreams(parse_scene(json.dumps(scene), "scene.json"))
     try:
         data = json.loads((Path(__file__).parent / "data" / "place-approach-n4-s14.json").read_text())
-        approach, w = geo.from_json(data["approach"]), geo.world
-        pose = w.pose(data["obstacle"])
+        approach, w, obstacle = geo.from_json(data["approach"]), geo.world, data["obstacle"]
+        pose = w.pose(obstacle)
         carried_down, _ = approach.executed(holding=True)
-        with w.placed(poses={data["obstacle"]: pose}, park_others=True):
-            assert first_collision(w, carried_down, 0.02, grasp=approach.touching) is not None
-        assert not geo.test_cfree_traj_pose(approach, data["obstacle"], pose)
+        confs = [q for _, q in timed_samples(carried_down, 0.02)]
+        with w.placed(poses={obstacle: pose}, attachment=carried_down.attachment, park_others=True):
+            free = w.checker.compile(against=obstacle)
+            downwards = [free(q) for q in confs]
+            upwards = [free(q) for q in reversed(confs)][::-1]
+            alone = []
+            for q in confs:
+                free(confs[0])
+                alone.append(free(q))
+        assert downwards == upwards == alone == [True] * len(confs)
+        with w.placed(poses={obstacle: pose}, park_others=True):
+            assert first_collision(w, carried_down, 0.02, grasp=approach.touching) is None
+        assert geo.test_cfree_traj_pose(approach, obstacle, pose)
     finally:
         geo.close()
