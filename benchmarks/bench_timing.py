@@ -11,15 +11,18 @@ dependency, the peer; tamp's own timing needs numpy only.
 from __future__ import annotations
 
 import argparse
-import logging
 import statistics
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
 from tampcli.geometry import topp
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "geometry"))
+from toppra_reference import toppra_trajectory  # noqa: E402
 
 VELOCITY = np.array([2.175] * 4 + [2.61] * 3) * 0.95
 ACCELERATION = np.array([15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0]) * 0.95
@@ -27,13 +30,7 @@ SIZES = (3, 5, 10, 20, 30, 60)
 
 
 def with_toppra(points, grid):
-    import toppra
-    lengths = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))]
-    spline = toppra.SplineInterpolator(lengths / lengths[-1], points, bc_type="clamped")
-    constraints = [toppra.constraint.JointVelocityConstraint(np.column_stack([-VELOCITY, VELOCITY])),
-                   toppra.constraint.JointAccelerationConstraint(np.column_stack([-ACCELERATION, ACCELERATION]))]
-    solved = toppra.algorithm.TOPPRA(constraints, spline, gridpoints=np.linspace(0, 1, grid),
-                                     parametrizer="ParametrizeConstAccel").compute_trajectory(0.0, 0.0)
+    solved = toppra_trajectory(points, VELOCITY, ACCELERATION, grid)
     return None if solved is None else solved.duration
 
 
@@ -60,7 +57,6 @@ def main(argv=None) -> int:
     parser.add_argument("--paths", type=int, default=40)
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)
-    logging.getLogger("toppra").setLevel(logging.ERROR)
     rng = np.random.default_rng(args.seed)
     ours, theirs, worst = {}, {}, 0.0
     with_toppra(np.cumsum(rng.normal(0, 0.3, (4, 7)), axis=0), 100)           # its import and first call

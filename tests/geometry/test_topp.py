@@ -71,19 +71,14 @@ def test_a_stage_limited_only_at_its_start_would_brake_to_rest_mid_path():
 
 @pytest.mark.parametrize("seed, waypoints", [(0, 3), (1, 5), (2, 10), (3, 30), (4, 60)])
 def test_it_agrees_with_the_toppra_library(seed, waypoints):
-    toppra = pytest.importorskip("toppra", reason="the reference implementation (a dev dependency)")
-    import logging
-    logging.getLogger("toppra").setLevel(logging.ERROR)
+    pytest.importorskip("toppra", reason="the reference implementation (a dev dependency)")
+    from toppra_reference import toppra_trajectory
+
     points = random_path(seed, waypoints)
     v, a = 0.95 * np.array(VELOCITY), 0.95 * np.array(ACCELERATION)
     grid = max(100, 4 * waypoints)
     spline, s, x, duration = topp.parameterize(points, v, a, grid)
-    lengths = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))]
-    reference_spline = toppra.SplineInterpolator(lengths / lengths[-1], points, bc_type="clamped")
-    constraints = [toppra.constraint.JointVelocityConstraint(np.column_stack([-v, v])),
-                   toppra.constraint.JointAccelerationConstraint(np.column_stack([-a, a]))]
-    reference = toppra.algorithm.TOPPRA(constraints, reference_spline, gridpoints=np.linspace(0, 1, grid),
-                                        parametrizer="ParametrizeConstAccel").compute_trajectory(0.0, 0.0)
+    reference = toppra_trajectory(points, v, a, grid)
     assert math.isclose(duration, reference.duration, rel_tol=1e-3)
     times = np.linspace(0.0, min(duration, reference.duration), 100)
     assert np.abs(topp.sample(spline, s, x, times) - reference(times)).max() < 1e-3
