@@ -58,6 +58,7 @@ EXAMPLES = ("kitchen", "blocked", "clean-and-cook", "stacking")
 KITCHEN_MEDIAN = 5.0          # seconds
 MOTION_QUERY_MEDIAN = 0.020   # seconds
 TWO_OBSTACLES_LIMIT = 30.0    # seconds
+STREAM_SETTINGS: dict = {}    # StreamSettings fields every run's streams get (--placement-candidates)
 
 
 def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=None, planner: str | None = None,
@@ -76,6 +77,8 @@ def run(example: str, seeds: int, time_limit: float, algorithm: str, folders=Non
         task = streams.load_task(folder / "domain.pddl", folder / "problem.pddl")
         configure_geometry(task, {}, seed)          # a fresh world, seeded: what `tamp plan --seed` does
         geometry = task.code.module.GEOMETRY
+        if STREAM_SETTINGS:
+            geometry.configure(**STREAM_SETTINGS)
         try:
             with process_time_limit(cpu_limit):
                 solution = streams.solve_task(task, algorithm=algorithm, seed=seed,
@@ -271,9 +274,13 @@ def main(argv=None) -> int:
     parser.add_argument("--each", action="store_true", help="print every run's status, times and stream calls")
     parser.add_argument("--stay", type=int, default=0, metavar="M",
                         help="with --family: the first M boxes must end in the region they start in")
+    parser.add_argument("--placement-candidates", type=int, metavar="K",
+                        help="sample-pose's best of K (StreamSettings.placement_candidates; 1: independent samples)")
     parser.add_argument("--anytime", action="store_true",
                         help="search on for cheaper plans until the time limit (tamp plan --anytime)")
     args = parser.parse_args(argv)
+    if args.placement_candidates is not None:
+        STREAM_SETTINGS["placement_candidates"] = args.placement_candidates
     try:
         import ompl  # noqa: F401
         import pybullet  # noqa: F401

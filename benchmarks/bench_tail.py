@@ -112,13 +112,15 @@ def install() -> None:
     gc.callbacks.append(_gc_timer)
 
 
-def one(n: int, seed: int, folder: str, cpu_limit: float | None) -> dict:
+def one(n: int, seed: int, folder: str, cpu_limit: float | None, settings: dict | None = None) -> dict:
     TIMES.clear()
     generate.write(folder, *generate.rearrange(n, 3, seed))
     start = time.process_time()
     task = streams.load_task(Path(folder) / "domain.pddl", Path(folder) / "problem.pddl")
     configure_geometry(task, {}, seed)
     geometry = task.code.module.GEOMETRY
+    if settings:
+        geometry.configure(**settings)
     try:
         with process_time_limit(cpu_limit):
             solution = streams.solve_task(task, algorithm="focused", seed=seed, time_limit=None)
@@ -143,6 +145,10 @@ def main(argv=None) -> int:
                         help="after a budgeted search fails, search again with this budget and say what it found")
     parser.add_argument("--verbose", action="store_true", help="print every search")
     parser.add_argument("--explain", action="store_true", help="print each run's skeletons and stream calls")
+    parser.add_argument("--placement-candidates", type=int, metavar="K",
+                        help="sample-pose's best of K (StreamSettings.placement_candidates; 1: independent samples)")
+    parser.add_argument("--placement-room", type=float, metavar="M",
+                        help="the room (m) that ends sample-pose's search for a better candidate (StreamSettings.placement_room)")
     args = parser.parse_args(argv)
     pairs = list(zip(args.pairs[::2], args.pairs[1::2]))
     if args.sizes:
@@ -150,13 +156,15 @@ def main(argv=None) -> int:
         pairs += [(n, s) for n in map(int, args.sizes.split(",")) for s in range(int(a), int(b or a) + 1)]
     VERBOSE[0] = args.verbose
     PROBE[0] = args.probe
+    settings = {k: v for k, v in (("placement_candidates", args.placement_candidates),
+                                  ("placement_room", args.placement_room)) if v is not None}
     install()
     print(f"{'n':>2} {'seed':>4} {'status':<12}{'cpu s':>7}{'calls':>7}{'srch':>5}{'skel':>5}{'fail':>5}{'lim':>4}"
           + "".join(f"{p[:8]:>9}" for p in PHASES), flush=True)
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for n, seed in pairs:
-            r = one(n, seed, f"{tmp}/n{n}-s{seed}", args.cpu_limit)
+            r = one(n, seed, f"{tmp}/n{n}-s{seed}", args.cpu_limit, settings)
             rows.append(r)
             print(f"{n:>2} {seed:>4} {r['status']:<12}{r['cpu']:>7.2f}{r['calls']:>7}{r['searches']:>5}"
                   f"{r['skeletons']:>5}{r['failed_skeletons']:>5}{r['limit']!s:>4}"

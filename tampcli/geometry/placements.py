@@ -11,12 +11,20 @@ half turn for a box (a box turned half a turn stands as it did, so these are all
 and none for a cylinder (every yaw of it stands alike). Carried in one grasp, the hand then turns
 about its own axis by at most a quarter turn from the pick to the place; at a random yaw it may
 have to turn by up to a half, past the last joint's limits, into another posture of the arm.
+
+`spread_out` picks each placement among a few candidates: the first with room enough around it,
+else the one farthest from where the other objects stand or may be put (best-candidate
+sampling). Placements of several objects sampled independently land next to each other as often
+as chance says, and a hand placing one then collides with its neighbour: in a rearrangement,
+most failed skeletons were such pairs. Where there is room, the first sample is taken, so that
+placements are not all pushed out to the edges, where the arm reaches less.
 """
 from __future__ import annotations
 
 import math
 import random
-from collections.abc import Iterable, Iterator, Mapping, Sequence
+from itertools import islice
+from collections.abc import Iterable, Iterator, Mapping, MutableSequence, Sequence
 from dataclasses import replace
 
 from .poses import Pose, quat_from_rpy, quat_rotate, quat_yaw
@@ -131,3 +139,24 @@ def sample_placements(world, name: str, surface: Surface, rng: random.Random,
             yield pose
         else:
             failures += 1
+
+
+def spread_out(name: str, poses: Iterator[Pose], taken: MutableSequence[tuple[str, Sequence[float]]],
+               candidates: int, enough: float = math.inf) -> Iterator[Pose]:
+    """`poses` of `name`, each the first of up to `candidates` whose centre is at least `enough`
+    (m) from every other object's in `taken` ((object, position) pairs: where they stand, and
+    placements handed out before), else the farthest of them; each pose yielded joins `taken`.
+    With 1 candidate, `poses` as they come."""
+    while True:
+        best, best_room = None, -1.0
+        for pose in islice(poses, candidates):
+            room = min((math.dist(pose.position, position) for obj, position in taken if obj != name),
+                       default=math.inf)
+            if room > best_room:
+                best, best_room = pose, room
+            if room >= enough:
+                break
+        if best is None:
+            return
+        taken.append((name, best.position))
+        yield best

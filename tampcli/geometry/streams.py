@@ -50,7 +50,7 @@ from .handover import Handover
 from .ik import IkSettings, InverseKinematics
 from .motion import MotionPlanner, MotionQuery, MotionSettings, check_planner
 from .path_stats import plan_lengths
-from .placements import MAX_FAILURES, bearing, is_on, sample_placements, surface_at
+from .placements import MAX_FAILURES, bearing, is_on, sample_placements, spread_out, surface_at
 from .poses import Pose, quat_angle, quat_from_rpy, quat_multiply, quat_rotate
 from .team import TeamChecker, TeamTrajectory, team_of
 from .team_motion import TeamMotionPlanner
@@ -73,6 +73,10 @@ class StreamSettings:
     ik: IkSettings = field(default_factory=IkSettings)
     approach_distance: float = APPROACH_DISTANCE
     placement_failures: int = MAX_FAILURES      # rejected samples in a row before sample-pose gives up
+    placement_candidates: int = 16              # sample-pose's candidates a placement is the best of (spread_out)
+    # m between two objects' centres at which a placement has room enough: the Panda hand's open
+    # fingers (8 cm apart, 1 cm thick) about one 4-5 cm object clear another beside it
+    placement_room: float = 0.09
     ik_failures: int = 3                        # failed calls in a row before inverse-kinematics gives up
     motion_attempts: int = 2                    # planner runs before a motion stream gives up
     seed: int = 0
@@ -130,6 +134,8 @@ class GeometricStreams:
         self._rng = random.Random(self.settings.seed)
         # object -> (grasp, tool pose, grasp configuration) of each first answer of inverse-kinematics
         self._answered: dict[str, list[tuple[Grasp, Pose, Conf]]] = {}
+        # (object, position) of every start pose and every placement sample-pose handed out
+        self._taken: list[tuple[str, tuple]] = [(b.name, b.pose.position) for b in self.scene.movable]
         self._arms = {} if arms is None else arms
         self._arms[world.robot.name] = self
         if arms is None:
@@ -174,8 +180,10 @@ class GeometricStreams:
 
     def sample_pose(self, obj: str, place: str, rng=None) -> Iterator[Pose]:
         """sample-pose: stable poses of obj on a surface or region, clear of the fixed bodies and
-        the robot's base."""
-        return self._placements(obj, self._fixed_place(place), rng)
+        the robot's base, each spread out from the other objects' poses (`spread_out`)."""
+        poses = self._placements(obj, self._fixed_place(place), rng)
+        return spread_out(obj, poses, self._built()._taken, self.settings.placement_candidates,
+                          self.settings.placement_room)
 
     def _fixed_place(self, place: str):
         """A surface or region that stays where the scene has it: one on a movable object moves

@@ -4,7 +4,7 @@ import random
 
 import pytest
 
-from tampcli.geometry.placements import footprint, is_on, sample_placements
+from tampcli.geometry.placements import footprint, is_on, sample_placements, spread_out
 from tampcli.geometry.poses import Pose
 
 
@@ -143,3 +143,47 @@ def test_given_the_base_a_box_turns_with_the_arm_within_a_quarter_turn_and_a_cyl
     assert all(abs(t) < 1e-9 for t in turns("cup", base=base))
     # without the base: any yaw, a box's beyond a quarter turn too
     assert any(abs(t) > math.pi / 2 for t in turns("box"))
+
+
+def test_spread_out_keeps_the_farthest_candidate_and_remembers_it():
+    poses = iter([Pose.translation(x, 0.0, 0.0) for x in (0.1, 0.9, 0.5, 0.2, 0.3, 0.6)])
+    taken = [("a", (0.0, 0.0, 0.0)), ("b", (1.0, 0.0, 0.0)), ("c", (0.45, 0.0, 0.0))]
+    out = spread_out("c", poses, taken, candidates=3)
+    # c's own start is not in the way: of 0.1, 0.9, 0.5 the farthest from a and b is 0.5
+    assert next(out).position[0] == pytest.approx(0.5)
+    assert taken[-1] == ("c", (0.5, 0.0, 0.0))
+    # c's earlier placement is not in the way either: of 0.2, 0.3, 0.6 the farthest from a and b
+    assert next(out).position[0] == pytest.approx(0.6)
+    assert list(out) == []
+
+
+def test_spread_out_takes_the_first_candidate_with_room_enough():
+    xs = (0.1, 0.4, 0.5, 0.2)
+    taken = [("a", (0.0, 0.0, 0.0)), ("b", (1.0, 0.0, 0.0))]
+    out = spread_out("c", iter([Pose.translation(x, 0.0, 0.0) for x in xs]), taken, 3, enough=0.3)
+    # 0.4 has 0.4 m of room, enough: the better 0.5 after it is not drawn, and is the next one;
+    # 0.2, short of room, is the best of what is left
+    assert [p.position[0] for p in out] == pytest.approx([0.4, 0.5, 0.2])
+
+
+def test_spread_out_of_one_candidate_is_the_samples_as_they_come():
+    xs = (0.1, 0.9, 0.5)
+    out = spread_out("c", iter([Pose.translation(x, 0.0, 0.0) for x in xs]), [("a", (0.0, 0.0, 0.0))], 1)
+    assert [p.position[0] for p in out] == pytest.approx(list(xs))
+
+
+def test_sample_pose_spreads_placements_of_several_objects(world):
+    """Placements sampled for different objects in one place keep apart: the nearest two of eight
+    stand farther apart than independent samples' nearest two."""
+    from tampcli.geometry.streams import GeometricStreams, StreamSettings
+
+    def nearest_pair(candidates: int) -> float:
+        streams = GeometricStreams(world.scene, StreamSettings(placement_candidates=candidates))
+        try:
+            poses = [next(streams.sample_pose(obj, "table", random.Random(i))) for i in range(4)
+                     for obj in ("box", "cup")]
+        finally:
+            streams.close()
+        return min(math.dist(p.position, q.position) for i, p in enumerate(poses) for q in poses[i + 1:])
+
+    assert nearest_pair(8) > 1.5 * nearest_pair(1)
