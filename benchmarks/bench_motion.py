@@ -1,6 +1,7 @@
 """Motion planners against trajectory optimisers on the robot examples' queries and a cluttered shelf.
 
     python benchmarks/bench_motion.py [--seeds N] [--shelf-seeds N] [--time-limit S]
+                                      [--optimisers chomp,stomp,trajopt] [--ompl-seed N]
 
 Queries:
 * examples: each robot example (kitchen, blocked, clean-and-cook) is planned for every seed with
@@ -23,6 +24,10 @@ clearance, the share of queries keeping 1 cm of clearance (or the ends' own clea
 end is closer, since the ends are given), and the time-parameterised duration (the timing the
 streams use: the shorter valid of trapezoid and TOPP-RA) with each timing's median. Then the
 ratios to RRTConnect and issue 22's targets. Results also go to bench-results/motion.tsv.
+
+OMPL's random seed is set once a process, by its first planner, so every RRTConnect path (the
+smoothers' starts) depends on the queries planned before it; `--ompl-seed` sets it first, which
+draws other paths (and other example queries) for the same sets: the smoothing ratios' spread.
 """
 from __future__ import annotations
 
@@ -42,7 +47,7 @@ from tampcli import streams  # noqa: E402
 from tampcli.commands.stream_plan import configure_geometry  # noqa: E402
 from tampcli.geometry import paths  # noqa: E402
 from tampcli.geometry.ik import InverseKinematics  # noqa: E402
-from tampcli.geometry.motion import MotionPlanner, MotionSettings  # noqa: E402
+from tampcli.geometry.motion import MotionPlanner, MotionSettings, seed_ompl  # noqa: E402
 from tampcli.geometry.optimise import DESCRIPTIONS, make_optimiser  # noqa: E402
 from tampcli.geometry.optimise.costs import CostModel, summed_squared_acceleration  # noqa: E402
 from tampcli.geometry.poses import Pose  # noqa: E402
@@ -145,7 +150,7 @@ def shelf_queries(seed: int, per_seed: int = 6) -> list[Query]:
 
 # --------------------------------------------------------------------------- the methods
 
-def measure(world, query: Query, time_limit: float, seed: int) -> dict[str, dict]:
+def measure(world, query: Query, time_limit: float, seed: int, optimisers=OPTIMISERS) -> dict[str, dict]:
     """Every method on one query: name -> {solved, seconds, path}."""
     out = {}
     world.restore(query.snapshot)
@@ -154,7 +159,7 @@ def measure(world, query: Query, time_limit: float, seed: int) -> dict[str, dict
     sampled = rrt.plan(query.start, query.goal)
     rrt_seconds = time.process_time() - begin
     out["rrtconnect"] = {"solved": sampled is not None, "seconds": rrt_seconds, "path": sampled}
-    for name in OPTIMISERS:
+    for name in optimisers:
         world.restore(query.snapshot)
         planner = MotionPlanner(world, MotionSettings(planner=name, time_limit=time_limit), seed=seed)
         begin = time.process_time()
@@ -289,7 +294,16 @@ def main(argv=None) -> int:
     parser.add_argument("--vamp-python", default=None, metavar="PYTHON",
                         help="a Python with `vamp` (vamp-planner) installed: run VAMP's RRTConnect "
                              "(peer_vamp.py) on the same queries")
+    parser.add_argument("--optimisers", default=",".join(OPTIMISERS),
+                        help="the optimisers to run (comma-separated; RRTConnect always runs)")
+    parser.add_argument("--ompl-seed", type=int, default=0,
+                        help="OMPL's random seed, set before any planner (0: what the first example's sets)")
     args = parser.parse_args(argv)
+    optimisers = tuple(n for n in OPTIMISERS if n in args.optimisers.split(","))
+    unknown = set(args.optimisers.split(",")) - set(OPTIMISERS)
+    if unknown:
+        parser.error(f"--optimisers: no {', '.join(sorted(unknown))}; one of {', '.join(OPTIMISERS)}")
+    seed_ompl(args.ompl_seed)
 
     queries: list[Query] = []
     for example in args.examples.split(","):
@@ -307,7 +321,7 @@ def main(argv=None) -> int:
             world = worlds.get(query.scene_text)
             if world is None:
                 world = worlds[query.scene_text] = World(parse_scene(query.scene_text, "scene.json"))
-            for method, row in measure(world, query, args.time_limit, seed=k).items():
+            for method, row in measure(world, query, args.time_limit, k, optimisers).items():
                 results.setdefault((query.family, method), []).append(row)
         for peer, script, python in (("drake", "peer_drake.py", args.drake_python),
                                      ("vamp", "peer_vamp.py", args.vamp_python)):
@@ -322,7 +336,7 @@ def main(argv=None) -> int:
         for world in worlds.values():
             world.close()
 
-    methods = ["rrtconnect", *OPTIMISERS, *(f"rrtconnect+{n}" for n in OPTIMISERS)]
+    methods = ["rrtconnect", *optimisers, *(f"rrtconnect+{n}" for n in optimisers)]
     methods += [peer for peer, python in (("drake", args.drake_python), ("vamp", args.vamp_python)) if python]
     groups = [*(("examples" if f != "shelf" else f) for f in families)]
     table = []
@@ -356,7 +370,7 @@ def main(argv=None) -> int:
     print("\ntargets (issue 22):")
     for group in dict.fromkeys(groups):
         base = by[(group, "rrtconnect")]
-        for name in OPTIMISERS:
+        for name in optimisers:
             s = by[(group, f"rrtconnect+{name}")]
             ok = (base["ssa"] / s["ssa"] >= 5 if s["ssa"] else True) and s["clear_ok"] >= 0.95 \
                 and s["time_median"] <= 2 * base["time_median"]
@@ -364,7 +378,7 @@ def main(argv=None) -> int:
             print(f"  {group}: smoother {name}: acc {base['ssa'] / s['ssa'] if s['ssa'] else float('inf'):.1f}x (>= 5x), "
                   f">= 1 cm on {s['clear_ok']:.0%} (>= 95%), time {s['time_median'] / base['time_median']:.2f}x (<= 2x): "
                   f"{'met' if ok else 'MISSED'}")
-        if group == "examples":
+        if group == "examples" and "trajopt" in optimisers:
             s = by[(group, "trajopt")]
             met &= s["success"] >= 0.9
             print(f"  examples: trajopt from the straight segment solves {s['success']:.0%} (>= 90%): "

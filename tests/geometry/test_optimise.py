@@ -149,6 +149,25 @@ def test_stomp_smoothing_a_free_path_takes_the_control_step(make_world):
     assert stepped.costs["smoothness"] < 0.5 * model.smoothness(bent)
 
 
+def test_stomp_backtracks_the_control_step_where_the_full_one_meets_the_obstacle(box_world, monkeypatch):
+    """A free path bent over the box: `control` (0.8) of the way to the straight line, which goes
+    through the box, is refused every time, so with that step alone (no halvings) the path stays
+    as bent; the halved steps are taken, and the result keeps the floor."""
+    from tampcli.geometry.optimise import stomp
+    via = (0.2, -0.3, -0.5, -1.2, 0.1, 2.6, 0.5)
+    with box_world.saved():
+        model = _model(box_world, LEFT, RIGHT)
+        free = box_world.checker.compile()
+        assert paths.segment_free(free, LEFT, via) and paths.segment_free(free, via, RIGHT)
+        bent = model.resample([LEFT, via, RIGHT])
+        _, backtracked = _solve("stomp", model, bent)
+        monkeypatch.setattr(stomp, "CONTROL_HALVINGS", 0)
+        _, full_only = _solve("stomp", model, bent)
+    assert backtracked.solved and backtracked.min_clearance >= model.floor
+    assert full_only.costs["smoothness"] > 0.95 * model.smoothness(bent)
+    assert backtracked.costs["smoothness"] < 0.85 * model.smoothness(bent)
+
+
 @pytest.mark.parametrize("name", sorted(DESCRIPTIONS))
 def test_a_query_left_in_collision_is_reported_not_returned(make_world, name):
     """One joint between two walls: turning either way the hand meets one, so no optimiser frees it."""

@@ -11,6 +11,13 @@ column scaled to peak at 1/N). The best trajectory seen is kept, and an update t
 replace it is dropped: the next rollouts start from the best again (elitism), so a bad draw
 costs one iteration instead of leading the search away from the best (docs/performance.md).
 
+Smoothing a free path, the rollouts' cost differences are small and barely straighten it; the
+control cost (the smoothness, a known quadratic) then adds its own exact step along A^-1 times
+its gradient, towards its minimum, the straight line: `control` of the way, or half of it, a
+quarter, an eighth, the largest that still gives a better trajectory (backtracking, all four
+scored in one distance computation). A fixed fraction either stalled against the obstacles the
+straight line crosses or barely smoothed (docs/performance.md, "Session 15").
+
 The exact collision check judges each better update only until one is free; after that the
 cost model steers, and when the search stops the checker is asked for the newest best (by
 bisection back to the last free one if that collides). If the newest collided, the search goes
@@ -28,6 +35,8 @@ import numpy as np
 
 from .base import Optimiser
 
+CONTROL_HALVINGS = 3               # the control step tries `control`, and half of it so often
+
 
 @dataclass(frozen=True, slots=True)
 class StompSettings:
@@ -37,7 +46,7 @@ class StompSettings:
     decay: float = 0.96            # the noise shrinks by this factor per iteration
     sensitivity: float = 10.0      # h: how sharply low-cost rollouts win
     patience: int = 5              # iterations without a better trajectory before it stops (3x before the first)
-    control: float = 0.1           # the fraction of the way to the smoothness optimum per update
+    control: float = 0.8           # the largest fraction of the way to the smoothness optimum an update takes
     clearance_budget: float = 0.05  # how much more obstacle cost a free best may take for smoothness
     seed: int = 0
     distance: str = "spheres"      # obstacle distances: spheres (spheres.py) or exact (pybullet)
@@ -58,13 +67,19 @@ class STOMP(Optimiser):
         scale = s.noise / np.sqrt(np.max(np.diag(covariance)))
         smoother = covariance / (np.max(covariance, axis=0, keepdims=True) * m.n)
         theta = self.initial.copy()
-        cost, obstacle = self._scored(theta)
+        cost, obstacle = (float(v[0]) for v in self._scored(theta[None]))
         best = (theta, cost, obstacle)     # a trajectory, its cost, its obstacle term
         free = best if m.collision_free(theta) else None   # the newest best the checker has passed
         unchecked = []                     # the bests since `free`, oldest first
         started_free, careful, start = free is not None, False, best
         self.history.append(cost)
         stale = 0
+
+        def improves(cost, obstacle):
+            # smoothing a free path, the best is replaced only by one hardly nearer the obstacles:
+            # the control step must not buy smoothness with clearance
+            return cost < best[1] and (not started_free or obstacle <= best[2] + s.clearance_budget)
+
         for iteration in range(1, s.iterations + 1):
             if time.perf_counter() > deadline:
                 return self._newest_free(best, free, unchecked)[0], iteration - 1, "time limit"
@@ -78,18 +93,21 @@ class STOMP(Optimiser):
             delta = np.einsum("kn,knd->nd", weights, noise)
             if started_free:
                 # the control cost is a known quadratic: its share of the update is taken exactly,
-                # a `control` fraction of the way to its minimum, rather than estimated from the
-                # rollouts; from a colliding start the rollouts alone free it
-                delta_theta = smoother @ delta - s.control * (m.A_inv @ m.smoothness_gradient(theta))
+                # along A^-1 times its gradient (towards its minimum), rather than estimated from
+                # the rollouts, and as far as it still gives a better trajectory (backtracking from
+                # `control` of the way); from a colliding start the rollouts alone free it
+                pull = m.A_inv @ m.smoothness_gradient(theta)
+                fractions = s.control * 0.5 ** np.arange(CONTROL_HALVINGS + 1)
+                tried = m.clip(theta + smoother @ delta - fractions[:, None, None] * pull)
+                totals, obstacles = self._scored(tried)
+                pick = next((i for i in range(len(tried)) if improves(totals[i], obstacles[i])), len(tried) - 1)
+                theta, cost, obstacle = tried[pick], float(totals[pick]), float(obstacles[pick])
             else:
-                delta_theta = smoother @ delta
-            theta = m.clip(theta + delta_theta)
-            cost, obstacle = self._scored(theta)
+                theta = m.clip(theta + smoother @ delta)
+                cost, obstacle = (float(v[0]) for v in self._scored(theta[None]))
             self.history.append(cost)
-            # smoothing a free path, the best is replaced only by one hardly nearer the obstacles:
-            # the control step must not buy smoothness with clearance
             candidate = (theta, cost, obstacle)
-            better = cost < best[1] and (not started_free or obstacle <= best[2] + s.clearance_budget)
+            better = improves(cost, obstacle)
             if better and free is not None and not careful:
                 # once a best is free the cost model steers and the checker is asked when the
                 # search stops (most often the newest best passes it)
@@ -130,10 +148,13 @@ class STOMP(Optimiser):
                 failed = middle
         return unchecked[passed] if passed >= 0 else free
 
-    def _scored(self, x: np.ndarray) -> tuple[float, float]:
-        """The total cost and its obstacle term (every obstacle asked: the rollouts' near pairs)."""
-        terms = self.model.terms(x)
-        return sum(terms.values()), terms["obstacle"]
+    def _scored(self, xs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Each trajectory's (F, N, d) total cost and obstacle term (F,), as the model's terms sum
+        them, the distances measured together (every obstacle asked: the rollouts' near pairs)."""
+        m = self.model
+        obstacle = m.weights.obstacle * np.sum(m.obstacle_per_waypoint(xs), axis=-1)
+        smoothness = np.array([m.smoothness(x) for x in xs])
+        return smoothness + obstacle + np.array([m.limits(x)[0] for x in xs]), obstacle
 
     def _per_waypoint(self, rollouts: np.ndarray, refresh: bool) -> np.ndarray:
         """Each rollout's (K, N, d) cost per waypoint (K, N)."""
