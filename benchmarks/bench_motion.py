@@ -1,7 +1,7 @@
 """Motion planners against trajectory optimisers on the robot examples' queries and a cluttered shelf.
 
     python benchmarks/bench_motion.py [--seeds N] [--shelf-seeds N] [--time-limit S]
-                                      [--optimisers chomp,stomp,trajopt] [--ompl-seed N]
+                                      [--optimisers chomp,stomp,trajopt] [--shuffle SEED]
 
 Queries:
 * examples: each robot example (kitchen, blocked, clean-and-cook) is planned for every seed with
@@ -25,9 +25,9 @@ end is closer, since the ends are given), and the time-parameterised duration (t
 streams use: the shorter valid of trapezoid and TOPP-RA) with each timing's median. Then the
 ratios to RRTConnect and issue 22's targets. Results also go to bench-results/motion.tsv.
 
-OMPL's random seed is set once a process, by its first planner, so every RRTConnect path (the
-smoothers' starts) depends on the queries planned before it; `--ompl-seed` sets it first, which
-draws other paths (and other example queries) for the same sets: the smoothing ratios' spread.
+OMPL's random generator runs on from one query to the next within a process, so every
+RRTConnect path (the smoothers' start) depends on the queries planned before it; `--shuffle SEED`
+measures the same queries in another order, which draws other paths: the smoothing ratios' spread.
 """
 from __future__ import annotations
 
@@ -47,7 +47,7 @@ from tampcli import streams  # noqa: E402
 from tampcli.commands.stream_plan import configure_geometry  # noqa: E402
 from tampcli.geometry import paths  # noqa: E402
 from tampcli.geometry.ik import InverseKinematics  # noqa: E402
-from tampcli.geometry.motion import MotionPlanner, MotionSettings, seed_ompl  # noqa: E402
+from tampcli.geometry.motion import MotionPlanner, MotionSettings  # noqa: E402
 from tampcli.geometry.optimise import DESCRIPTIONS, make_optimiser  # noqa: E402
 from tampcli.geometry.optimise.costs import CostModel, summed_squared_acceleration  # noqa: E402
 from tampcli.geometry.poses import Pose  # noqa: E402
@@ -296,14 +296,13 @@ def main(argv=None) -> int:
                              "(peer_vamp.py) on the same queries")
     parser.add_argument("--optimisers", default=",".join(OPTIMISERS),
                         help="the optimisers to run (comma-separated; RRTConnect always runs)")
-    parser.add_argument("--ompl-seed", type=int, default=0,
-                        help="OMPL's random seed, set before any planner (0: what the first example's sets)")
+    parser.add_argument("--shuffle", type=int, default=0, metavar="SEED",
+                        help="measure the queries in an order shuffled by SEED (0: as listed)")
     args = parser.parse_args(argv)
     optimisers = tuple(n for n in OPTIMISERS if n in args.optimisers.split(","))
     unknown = set(args.optimisers.split(",")) - set(OPTIMISERS)
     if unknown:
         parser.error(f"--optimisers: no {', '.join(sorted(unknown))}; one of {', '.join(OPTIMISERS)}")
-    seed_ompl(args.ompl_seed)
 
     queries: list[Query] = []
     for example in args.examples.split(","):
@@ -311,6 +310,8 @@ def main(argv=None) -> int:
             queries += example_queries(example, args.seeds, 60.0)
     for seed in range(args.shelf_seeds):
         queries += shelf_queries(seed)
+    if args.shuffle:
+        random.Random(args.shuffle).shuffle(queries)
     families = sorted({q.family for q in queries})
     print(f"{len(queries)} queries: " + ", ".join(f"{f} {sum(q.family == f for q in queries)}" for f in families))
 
