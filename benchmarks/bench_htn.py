@@ -16,14 +16,23 @@ the project following its README; figures in docs/performance.md): both run as c
 takes another tree of HTN domains (the IPC 2020 domains repository's total-order/ folder, say),
 --first N the first N problems of each domain.
 
+With --phases, each total-order problem is planned in a fresh interpreter split into the phases of
+a `tamp plan` run, in process CPU time: interpreter start (up to the first line of the child),
+imports (every module a `tamp plan` of that problem imports, found by running one first), parse
+and check, grounding, search, output (the plan text in the files' spelling); "rest" is the whole
+`tamp plan` command's CPU (run as the race runs it) less the sum, i.e. reading the command line,
+the supervising fork and the interpreter's exit. Prints the median of each phase.
+
     python benchmarks/bench_htn.py [--limit 60] [--planner auto] [--domains transport pcp-po]
                                    [--peer] [--peer-problems 2] [--check-only] [--no-split] [--bottom-up]
     python benchmarks/bench_htn.py --race [--limit 30] [--lilotane PATH] [--verifier PATH] [--folder DIR]
                                    [--first N]
+    python benchmarks/bench_htn.py --phases [--limit 30] [--folder DIR] [--first N] [--domains ...]
 """
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import multiprocessing as mp
 import os
@@ -205,6 +214,82 @@ def summarise_race(rows, limit) -> None:
         print(f"  REJECTED ({who}) {domain}/{problem}: {why[:160]}")
 
 
+# --------------------------------------------------------------------------- phases of tamp plan
+
+# The child of --phases: argv is limit, domain, problem, then the modules to import first
+PHASES_CHILD = """
+import time
+interpreter = time.process_time()
+import importlib, json, sys
+limit, dom, prob, modules = float(sys.argv[1]), sys.argv[2], sys.argv[3], sys.argv[4:]
+for name in modules:
+    importlib.import_module(name)
+t = [interpreter, time.process_time()]
+from tampcli.htn.load import load_htn
+from tampcli.htn.ground import ground_htn
+from tampcli.htn.planners import plan_task
+from tampcli.htn.ipc_format import write_plan
+from tampcli.lang import read_sources
+from tampcli.lang.spelling import original_spellings
+domain, problem, _ = load_htn(dom, prob)
+t.append(time.process_time())
+htn = ground_htn(domain, problem)
+t.append(time.process_time())
+outcome = plan_task(htn, "auto", limit)
+t.append(time.process_time())
+if outcome.decomposition is not None:
+    write_plan(outcome.decomposition, original_spellings(*read_sources(dom, prob).values()))
+t.append(time.process_time())
+print(json.dumps({"status": outcome.status.value, "cpu": [b - a for a, b in zip([0.0, *t], t)]}))
+"""
+# The probe: a `tamp plan` in-process that prints the modules it imported
+PROBE_CHILD = """
+import json, sys
+from tampcli.cli import main
+try:
+    main(sys.argv[1:])
+finally:
+    print(json.dumps(sorted(sys.modules)), file=sys.__stderr__)
+"""
+PHASES = ("interpreter", "imports", "parse", "ground", "search", "output")
+
+
+def phases(selected, limit) -> None:
+    """Per problem, the CPU of each phase of `tamp plan` (PHASES_CHILD), and their medians."""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])}
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, dom, prob in selected:
+            if is_po(name):
+                continue
+            plan_file = Path(tmp) / "tamp.plan"
+            command = ["plan", str(dom), str(prob), "-q", "--time-limit", str(limit), "--plan-file", str(plan_file)]
+            probe = subprocess.run([sys.executable, "-c", PROBE_CHILD, *command], capture_output=True, text=True,
+                                   env=env, cwd=tmp, timeout=limit + GRACE_S)
+            modules = [m for m in json.loads(probe.stderr.strip().splitlines()[-1]) if m not in sys.builtin_module_names]
+            plan_file.unlink(missing_ok=True)
+            whole = _timed_command([sys.executable, "-m", "tampcli", *command], limit + GRACE_S, plan_file)
+            start = _children_cpu()
+            child = subprocess.run([sys.executable, "-c", PHASES_CHILD, str(limit), str(dom), str(prob), *modules],
+                                   capture_output=True, text=True, env=env, cwd=tmp, timeout=limit + GRACE_S)
+            child_cpu = _children_cpu() - start
+            out = json.loads(child.stdout.strip().splitlines()[-1])
+            cpu = dict(zip(PHASES, out["cpu"]))
+            cpu["rest"] = whole["cpu"] - sum(cpu.values())
+            cpu["exit"] = child_cpu - sum(out["cpu"])
+            cpu["whole"] = whole["cpu"]
+            rows.append({"domain": name, "problem": prob.stem, "status": out["status"], **cpu})
+            print(f"{name}/{prob.stem}: {out['status']} " + " ".join(f"{k} {cpu[k]:.3f}" for k in cpu), flush=True)
+    solved = [r for r in rows if r["status"] == "solved"]
+    print(f"\nmedian CPU s over the {len(solved)} of {len(rows)} problems solved (exit: the phases child's own, "
+          f"after its output):")
+    for key in (*PHASES, "rest", "exit", "whole"):
+        print(f"  {key:12} {statistics.median(r[key] for r in solved):.4f}")
+    planner = [r["parse"] + r["ground"] + r["search"] + r["output"] for r in solved]
+    print(f"  {'parse..output':12} {statistics.median(planner):.4f}")
+    print(f"  {'whole - interpreter':12} {statistics.median(r['whole'] - r['interpreter'] for r in solved):.4f}")
+
+
 # --------------------------------------------------------------------------- phases
 
 
@@ -294,6 +379,8 @@ def main(argv=None) -> int:
                     help="ground bottom up instead of from the initial network (tampcli/htn/topdown.py), to compare")
     ap.add_argument("--race", action="store_true",
                     help="race tamp plan against Lilotane on the total-order problems, plans verified by pandaPIparser")
+    ap.add_argument("--phases", action="store_true",
+                    help="split tamp plan's CPU time on the total-order problems into its phases (interpreter, imports, ...)")
     ap.add_argument("--lilotane", type=Path, default=LILOTANE, help="the Lilotane binary (env TAMP_LILOTANE)")
     ap.add_argument("--verifier", type=Path, default=VERIFIER, help="the pandaPIparser binary (env TAMP_HTN_VERIFIER)")
     ap.add_argument("--folder", type=Path, default=SHARED, help="a folder of HTN domain folders")
@@ -311,6 +398,9 @@ def main(argv=None) -> int:
             if counts[item[0]] <= args.first:
                 kept.append(item)
         selected = kept
+    if args.phases:
+        phases(selected, args.limit)
+        return 0
     if args.race:
         missing = [str(p) for p in (args.lilotane, args.verifier) if not p.is_file()]
         if missing:

@@ -1,4 +1,4 @@
-"""What a classical `tamp plan` leaves unimported, and the plain statistics table it prints
+"""What a classical or HTN `tamp plan` leaves unimported, and the plain statistics table it prints
 instead of importing rich (see tampcli/console.py)."""
 import io
 import json
@@ -12,6 +12,7 @@ from rich.table import Table
 from tampcli.console import plain_rows
 
 GRIPPER = Path(__file__).parent / "data" / "gripper"
+HTN_TRANSPORT = Path(__file__).parent / "data" / "htn" / "transport"
 
 # module prefixes a classical plan has no use for: the stream machinery, HDDL, the robot
 # stack, run files, rich (only for a terminal), lark (the LALR driver runs automata built ahead
@@ -22,6 +23,15 @@ NOT_FOR_CLASSICAL = ("rich", "lark", "tampcli.lang.lalr.generate", "tampcli.lang
                      "tampcli.streams.stream_code", "tampcli.lang.stream_model", "tampcli.lang.hddl_model",
                      "tampcli.htn", "tampcli.geometry", "tampcli.record", "tampcli.replay", "tampcli.validate",
                      "pybullet", "ompl", "mcap", "numpy", "fractions", "decimal", "_decimal")
+# and an HTN plan: the classical grounder's phases after normalize (HTN grounding has its own),
+# the search registry and the classical searches, the stream model, pathlib (with urllib.parse
+# and ipaddress), random (htn-dfs-random only), rich, lark, the robot stack and run files
+NOT_FOR_HTN = ("tampcli.ground.build", "tampcli.ground.instantiate", "tampcli.ground.reachability",
+               "tampcli.ground.relevance", "tampcli.ground.stratify", "tampcli.search.registry",
+               "tampcli.search.context", "tampcli.search.run", "tampcli.search.successors", "tampcli.lang.stream_model",
+               "tampcli.commands.classical_plan", "tampcli.commands.stream_plan", "tampcli.streams.loading",
+               "pathlib", "random", "rich", "lark", "tampcli.lang.syntax_errors", "tampcli.geometry", "tampcli.record",
+               "tampcli.validate", "pybullet", "numpy", "mcap")
 
 
 def test_plain_rows_match_what_rich_prints_off_a_terminal():
@@ -41,18 +51,34 @@ def test_plain_rows_match_what_rich_prints_off_a_terminal():
 
 def test_classical_plan_imports_only_what_it_uses():
     domain, problem = _tiny_task()
-    script = (
-        "import json, sys\n"
-        f"sys.argv = ['tamp', 'plan', {str(domain)!r}, {str(problem)!r}]\n"
-        "from tampcli.entry import main\n"
-        "try:\n    main()\nexcept SystemExit as exc:\n    code = exc.code\n"
-        "print(json.dumps([code, sorted(sys.modules)]))\n")
-    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
-    code, modules = json.loads(done.stdout.splitlines()[-1])
-    assert code == 0, done.stderr
-    assert "plan cost" in done.stderr and done.stdout.splitlines()[-2].startswith("; cost = ")
+    code, out, err, modules = _plan_imports(domain, problem)
+    assert code == 0, err
+    assert "plan cost" in err and out.splitlines()[-2].startswith("; cost = ")
     loaded = [m for m in modules if any(m == p or m.startswith(p + ".") for p in NOT_FOR_CLASSICAL)]
     assert loaded == []
+
+
+def test_htn_plan_imports_only_what_it_uses():
+    code, out, err, modules = _plan_imports(HTN_TRANSPORT / "domain.hddl", HTN_TRANSPORT / "p01.hddl", "-q")
+    assert code == 0, err
+    assert out.startswith("==>")
+    loaded = [m for m in modules if any(m == p or m.startswith(p + ".") for p in NOT_FOR_HTN)]
+    assert loaded == []
+
+
+def _plan_imports(domain, problem, *options) -> tuple[int, str, str, list[str]]:
+    """`tamp plan` in a fresh interpreter: exit code, stdout, stderr, and the modules it imported
+    beyond those of the interpreter's start (an editable install imports pathlib there)."""
+    script = (
+        "import json, sys\n"
+        "started = set(sys.modules)\n"
+        f"sys.argv = ['tamp', 'plan', {str(domain)!r}, {str(problem)!r}, *{list(options)!r}]\n"
+        "from tampcli.entry import main\n"
+        "try:\n    main()\nexcept SystemExit as exc:\n    code = exc.code\n"
+        "print(json.dumps([code, sorted(set(sys.modules) - started)]))\n")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
+    code, modules = json.loads(done.stdout.splitlines()[-1])
+    return code, done.stdout, done.stderr, modules
 
 
 def _tiny_task():

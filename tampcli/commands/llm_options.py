@@ -100,9 +100,7 @@ def llm_options(command):
     @functools.wraps(command)
     def run(*args, llm_url, llm_model, llm_rounds, llm_cache, llm_offline, llm_timeout, llm_max_tokens, goal,
             **kwargs):
-        from ..search.registry import registry
-
-        register_llm_planner(registry())
+        # (plan_command registers the llm planner in the search registry, for the families that have one)
         session = LLMSession(llm_url, llm_model, llm_rounds, llm_cache, llm_offline, llm_timeout, goal,
                              llm_max_tokens)
         planner = kwargs.get("planner", "")

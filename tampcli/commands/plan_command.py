@@ -142,6 +142,11 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     output = PlanOutput(plan_file, run_file, quiet, as_json)
 
     hddl = is_hddl(domain) or is_hddl(problem)
+    if not hddl:    # `-p llm(...)` reads as any search expression; the HTN planners have no registry
+        from ..search.registry import registry
+        from .llm_options import register_llm_planner
+
+        register_llm_planner(registry())
     with_streams = not hddl and wants_streams(domain, algorithm, streams, stream_file)
     if anytime and not with_streams:
         raise UsageError("--anytime: only for planning with streams; classical search has anytime planners "

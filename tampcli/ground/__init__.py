@@ -31,13 +31,7 @@ import time
 from dataclasses import dataclass, field
 
 from ..lang import model as m
-from .build import build_task
-from .instantiate import instantiate
-from .normalize import normalize
-from .reachability import explore
-from .relevance import prune_irrelevant
-from .stratify import layers
-from .task import Task, made
+from .task import Task
 
 __all__ = ["ground", "GroundingStats", "Task"]
 
@@ -69,6 +63,16 @@ def ground(domain: m.Domain, problem: m.Problem, stats: GroundingStats | None = 
            keep_irrelevant: bool = False) -> Task:
     """Ground `problem` of `domain` by relaxed reachability (see the module docstring); unless
     `keep_irrelevant`, without the facts and actions that cannot matter for its goal."""
+    # the phases are imported here: HTN grounding (tampcli/htn) imports this package for
+    # normalize, datalog and task alone, and every `tamp plan` of an HDDL file would pay for the rest
+    from .build import build_task
+    from .instantiate import instantiate
+    from .normalize import normalize
+    from .reachability import explore
+    from .relevance import prune_irrelevant
+    from .stratify import layers
+    from .task import made
+
     if stats is None:
         stats = GroundingStats()
     clock = time.perf_counter

@@ -14,7 +14,6 @@ have done directly; this cuts left recursion and recursion that cycles through s
 """
 from __future__ import annotations
 
-import random
 import time
 
 from .decomposition import APPLY, DECOMPOSE
@@ -25,7 +24,10 @@ METHOD_ORDERS = ("domain", "reverse", "fewest-subtasks", "random")
 
 def ordered_methods(htn: HtnTask, order: str, seed: int = 0) -> list[tuple[int, ...]]:
     """The methods of each compound task (index task - P), in the order they are tried."""
-    rng = random.Random(seed)
+    if order == "random":
+        import random   # (only here: the default orders would pay for its import in every `tamp plan`)
+
+        rng = random.Random(seed)
     out = []
     for ks in htn.methods_of:
         ks = list(ks)

@@ -1,13 +1,16 @@
 """HDDL files -> checked HTN model; and telling an HDDL task from a PDDL one."""
 from __future__ import annotations
 
-from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..lang import check, read_sources
 from ..lang.detect import is_hddl  # noqa: F401  (re-exported: tampcli.htn.is_hddl)
 from ..lang.errors import Diagnostic, SourceError
 from ..lang.hddl_model import HtnDomain, HtnProblem
 from ..lang.parser import parse_file
+
+if TYPE_CHECKING:   # pathlib (and the urllib.parse, ipaddress it imports) would cost every `tamp plan`
+    from pathlib import Path
 
 
 def _parse_as(path, kind, expected: str, other: str):

@@ -15,14 +15,16 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field, fields
-from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..lang.errors import UnsupportedError, UsageError
 from ..plan import Plan, PlanStep
 from ..search.result import Status
 from .decomposition import Decomposition, from_trace
 from .task import HtnTask
+
+if TYPE_CHECKING:   # annotations only: pathlib costs every `tamp plan` its import
+    from pathlib import Path
 
 
 @dataclass(frozen=True)

@@ -13,13 +13,17 @@ constants need no declaration (the stream code maps them to values).
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from .checks import _did_you_mean, _Locator
 from .errors import Reporter
 from .model import (
     And, AndEffect, Arithmetic, Atom, Comparison, Domain, Exists, Forall, ForallEffect, FunctionTerm, Imply,
     Not, NumericEffect, Or, Problem, WhenEffect, is_variable,
 )
-from .stream_model import StreamFile
+
+if TYPE_CHECKING:   # annotations only: HTN grounding imports this module for changed_predicates
+    from .stream_model import StreamFile
 
 
 def changed_predicates(domain: Domain) -> frozenset[str]:
