@@ -222,9 +222,10 @@ import time
 interpreter = time.process_time()
 import importlib, json, sys
 limit, dom, prob, modules = float(sys.argv[1]), sys.argv[2], sys.argv[3], sys.argv[4:]
+own = time.process_time() - interpreter     # this child's own imports: in no phase
 for name in modules:
     importlib.import_module(name)
-t = [interpreter, time.process_time()]
+t = [interpreter, time.process_time() - own]
 from tampcli.htn.load import load_htn
 from tampcli.htn.ground import ground_htn
 from tampcli.htn.planners import plan_task
@@ -240,7 +241,9 @@ t.append(time.process_time())
 if outcome.decomposition is not None:
     write_plan(outcome.decomposition, original_spellings(*read_sources(dom, prob).values()))
 t.append(time.process_time())
-print(json.dumps({"status": outcome.status.value, "cpu": [b - a for a, b in zip([0.0, *t], t)]}))
+t[2:] = [x - own for x in t[2:]]
+print(json.dumps({"status": outcome.status.value, "cpu": [b - a for a, b in zip([0.0, *t], t)],
+                  "own": own}))
 """
 # The probe: a `tamp plan` in-process that prints the modules it imported
 PROBE_CHILD = """
@@ -276,7 +279,7 @@ def phases(selected, limit) -> None:
             out = json.loads(child.stdout.strip().splitlines()[-1])
             cpu = dict(zip(PHASES, out["cpu"]))
             cpu["rest"] = whole["cpu"] - sum(cpu.values())
-            cpu["exit"] = child_cpu - sum(out["cpu"])
+            cpu["exit"] = child_cpu - sum(out["cpu"]) - out["own"]
             cpu["whole"] = whole["cpu"]
             rows.append({"domain": name, "problem": prob.stem, "status": out["status"], **cpu})
             print(f"{name}/{prob.stem}: {out['status']} " + " ".join(f"{k} {cpu[k]:.3f}" for k in cpu), flush=True)
