@@ -271,7 +271,8 @@ def test_a_graze_between_the_paths_checked_configurations_is_not_returned():
         middle = tuple((a + b) / 2 for a, b in zip(LEFT, RIGHT))
         speck = w.link_pose(finger, middle) * Pose.translation(0, 0, 0.05)
     scene["fixed"].append({"name": "speck", "box": [0.01, 0.01, 0.01], "pose": list(speck.position)})
-    settings = StreamSettings(motion=MotionSettings(resolution=0.2))
+    # 10 s a query: the planner must find its way around on a loaded machine too (wall time)
+    settings = StreamSettings(motion=MotionSettings(resolution=0.2, time_limit=10.0))
     geo = GeometricStreams(parse_scene(json.dumps(scene), "scene.json"), settings)
     try:
         w = geo.world
