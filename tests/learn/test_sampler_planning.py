@@ -47,7 +47,8 @@ def misleading_model(path: Path) -> Path:
 
 def test_a_model_that_never_saw_the_problem_still_plans_and_the_run_says_which_sampler_made_what(tmp_path):
     run = tmp_path / "run.mcap"
-    plan(BLOCKED, run, "--seed", "0", "--sampler", misleading_model(tmp_path / "model.json"))
+    # seed 1: a seed whose learned draws do not all serve, so the streams' own samplers are asked too
+    plan(BLOCKED, run, "--seed", "1", "--sampler", misleading_model(tmp_path / "model.json"))
     code, out = invoke_tamp("validate", run)
     assert code == exitcodes.SUCCESS, out
     samples, summary = read_samples([run])
