@@ -471,9 +471,13 @@ def test_the_kitchen_with_the_iiwa_and_its_suction_tool_plans_validates_and_repl
     assert '"franka_panda/panda.urdf"' in scene
     (folder / "scene.json").write_text(scene.replace('"franka_panda/panda.urdf"', '"kuka_iiwa/model.urdf"'))
     run = tmp_path / "run.mcap"
-    code, out, err = tamp(capsys, "plan", folder / "domain.pddl", folder / "problem.pddl", "--seed", "0",
-                             "--time-limit", "60", "-q", "-o", run)
-    assert code == exitcodes.SUCCESS, out + err
+    # planned in a process of its own: OMPL takes its seed once a process, so in this one the
+    # plan would depend on the motions the tests before planned (one such plan carries the plate
+    # into the cup in physics: docs/performance.md, session 15)
+    planned = subprocess.run([sys.executable, "-m", "tampcli", "plan", str(folder / "domain.pddl"),
+                              str(folder / "problem.pddl"), "--seed", "0", "--time-limit", "60", "-q", "-o", str(run)],
+                             capture_output=True, text=True)
+    assert planned.returncode == exitcodes.SUCCESS, planned.stdout + planned.stderr
     code, out, err = tamp(capsys, "validate", run)
     assert code == exitcodes.SUCCESS and "geometry:" in out and ": ok" in out, out + err
     code, out, err = tamp(capsys, "replay", run)
