@@ -22,6 +22,7 @@ from .robots import GripperSpec
 from .scene import Box, Cylinder, Shape
 
 APPROACH_DISTANCE = 0.08     # metres between the pre-grasp and the grasp
+HAND_CLEARANCE = 0.005       # m the hand's front stays from the face a deep grasp goes through
 CYLINDER_BATCH = 8           # a cylinder's random grasps are ranked this many at a time
 KINDS = ("top", "side")
 
@@ -69,9 +70,18 @@ def _grasp(obj: str, kind: str, rotation, point, width: float, approach: float) 
     return Grasp(obj, kind, tool, back, width)
 
 
+def deepest(gripper: GripperSpec) -> float:
+    """How far past an object's face the tool point may go: as far as the hand's front allows
+    (its `palm`, less HAND_CLEARANCE), at least the gripper's depth."""
+    return max(gripper.depth, gripper.palm - HAND_CLEARANCE)
+
+
 def _top(obj: str, height: float, yaw: float, width: float, gripper: GripperSpec, approach: float) -> Grasp:
-    """Tool pointing down (-z of the object), fingers closing along the object's horizontal `yaw`."""
-    depth = min(gripper.depth, height / 2)
+    """Tool pointing down (-z of the object), fingers closing along the object's horizontal `yaw`.
+
+    As deep as the hand allows, down to the object's middle: the pads close around its upper
+    half as near its centre of mass as they reach, so a tall object hangs less far below them."""
+    depth = min(deepest(gripper), height / 2)
     rotation = quat_multiply(quat_from_rpy(0.0, 0.0, yaw), quat_from_rpy(math.pi, 0.0, 0.0))
     return _grasp(obj, "top", rotation, (0.0, 0.0, height / 2 - depth), width, approach)
 
@@ -109,7 +119,10 @@ def box_grasps(obj: str, box: Box, gripper: GripperSpec, kinds=KINDS,
             heading = k * math.pi / 2
             reach, width = (sx / 2, sy) if k % 2 == 0 else (sy / 2, sx)
             if width <= gripper.max_opening:
-                out.extend(_side(obj, reach, heading, flip, width, min(gripper.depth, reach), approach)
+                # as deep as the hand allows, up to the middle: pads that stop the gripper's depth
+                # past a deep box's face close near its edge and beside its centre of mass, and a
+                # box seen a centimetre short of where it stands is squeezed out past that edge
+                out.extend(_side(obj, reach, heading, flip, width, min(deepest(gripper), reach), approach)
                            for flip in (False, True))
     return out
 

@@ -27,6 +27,9 @@ class GripperSpec:
     # N each finger presses with when closed (a suction tool: the most its hold bears); 0: the
     # finger joints' URDF effort limit (the suction's replay.simulation.CONSTRAINT_FORCE)
     force: float = 0.0
+    # m from the tool point back to the hand's front (the palm between the fingers): a grasp may
+    # go this far past an object's face, less a clearance (grasps.py); 0: the gripper's depth only
+    palm: float = 0.0
 
     def closed(self, width: float) -> tuple[float, ...]:
         """The finger values whose pads close on an object `width` wide (never wider than open)."""
@@ -46,14 +49,15 @@ class RobotPreset:
 
 # Franka's datasheet limits; the URDF's velocity limits are the datasheet's too. The tool frame is
 # pybullet_data's panda_grasptarget, between the fingertips, z out of the hand, fingers along y.
-# A finger at q leaves its pad q - 1.1 mm from the centre (measured on the collision meshes); the
-# force is the datasheet's continuous grasping force (the URDF's effort limit says 20 N).
+# A finger at q leaves its pad q - 1.1 mm from the centre, and the hand's front is 3.9 cm behind the
+# tool point (both measured on the collision meshes); the force is the datasheet's continuous
+# grasping force (the URDF's effort limit says 20 N).
 PANDA = RobotPreset(
     arm_joints=tuple(f"panda_joint{i}" for i in range(1, 8)),
     end_effector="panda_grasptarget",
     tool=Pose(),
     gripper=GripperSpec(("panda_finger_joint1", "panda_finger_joint2"), (0.04, 0.04), 0.07, 0.02, 0.03,
-                        pad_offset=0.0011, force=70.0),
+                        pad_offset=0.0011, force=70.0, palm=0.039),
     home=(0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785),
     max_velocity=None,
     max_acceleration=(15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0),
