@@ -342,6 +342,8 @@ class _TrialRun:
             result.steps[-1].end = session.clock
             result.executed.append(step)
             belief = after(belief, self.task.domain, step.action, step.args, self.values.__getitem__)
+            if step.action == "place" and ex.strategy.centre:
+                self._placed(step.args[0], belief)
             if ex.look is not None and step.action == LOOK_ACTION:
                 looked = self._look(step.args[0], belief, index)
                 if looked is not None:
@@ -435,7 +437,8 @@ class _TrialRun:
             if math.dist(estimate.position[:2], planned.pose.position[:2]) <= CENTRE_TOLERANCE:
                 return None
             moved = self._recentred(planned, estimate, {n: p for n, (_, p) in belief.poses.items() if n != obj})
-        if moved is None:
+        if moved is None:       # the grasp goes where the plan saw the object
+            self.held_sigma = self.sighted.get(name, self.noise.pose_sigma)
             return self._look(obj, belief, index - 1, looked) if looked is not None else None
         pose_name = self._fresh(obj, sigma)
         self.result.observations.append({"event": "observation", "when": f"centring the grasp of {obj}",
@@ -446,6 +449,13 @@ class _TrialRun:
         new.poses[obj] = (pose_name, estimate)
         new.symbolic = renamed(belief.symbolic, name, pose_name)
         return self._moved_step(step, name, pose_name, approach_name, moved), new
+
+    def _placed(self, obj: str, belief: Belief) -> None:
+        """A placed object stands where the hand put it, off by as much as it sat off in the hand:
+        the place is a sighting of that sigma, the first of the object's track under its name.
+        Without it, a re-pick soon after a place is centred on the mean of one or two sightings."""
+        if obj in belief.poses:
+            self.sighted[belief.poses[obj][0]] = math.hypot(self.held_sigma, self.noise.grasp_sigma)
 
     def _cleared(self, step, belief: Belief, index: int):
         """The place `step` moved clear of the other objects by CLEARANCE_SIGMAS of their

@@ -110,3 +110,21 @@ def test_open_loop_grasps_where_it_saw_the_cup(task, cup_seen_off):
     pick = next(s for s in trial.executed if s.action == "pick" and s.args[0] == "cup")
     approach = next(m for m in (motion_value(e["value"]) for e in pick.values.values()) if isinstance(m, Approach))
     assert math.dist(approach.pose.position[:2], truth.position[:2]) == pytest.approx(OFF, abs=1e-6)
+
+
+def test_a_re_pick_after_a_place_counts_where_the_hand_put_the_object_as_a_sighting():
+    # clean-and-cook puts the celery in the sink and picks it again: where the hand put it is
+    # known as well as the celery sat in the hand, so the re-pick's estimate is better than the
+    # sightings since the place alone make it (sigma / sqrt(n) for n sightings of sigma)
+    from tampcli.streams import load_task
+
+    folder = KITCHEN.parent / "clean-and-cook"
+    task = load_task(folder / "domain.pddl", folder / "problem.pddl")
+    noise = NoiseModel(pose_sigma=0.01)
+    trial = Executor(task, ExecuteOptions("replan-on-divergence", noise=noise, planner=PLANNER)).trial(0)
+    placed = [k for k, s in enumerate(trial.executed, 1) if s.action == "place" and s.args[0] == "celery"]
+    again = [o for o in trial.observations if o.get("when") == "centring the grasp of celery"
+             and placed and o["before_step"] > placed[0]]
+    assert again, "no re-pick of the celery after its first place was centred"
+    first = again[0]
+    assert first["sigma"] < noise.pose_sigma / math.sqrt(first["sightings"]) - 1e-6
