@@ -31,7 +31,7 @@ sys.path.insert(0, str(ROOT / "examples" / "rearrange"))
 
 import generate  # noqa: E402
 
-from tampcli import ground as ground_package  # noqa: E402
+from tampcli.ground import build, instantiate, reachability, relevance, task as ground_task  # noqa: E402
 from tampcli import streams  # noqa: E402
 from tampcli.commands.stream_plan import configure_geometry  # noqa: E402
 from tampcli.search import run as search_run  # noqa: E402
@@ -100,11 +100,12 @@ def install() -> None:
     engine.symbolic_plan = _logged_plan(engine.symbolic_plan)
     _timed(engine, "optimistic_closure", "closure")
     _timed(symbolic.ProblemBuilder, "build", "problem")
-    _timed(ground_package, "explore", "datalog")
-    _timed(ground_package, "instantiate", "instantiate")
-    _timed(ground_package, "build_task", "build")
-    _timed(ground_package, "made", "build")
-    _timed(ground_package, "prune_irrelevant", "relevance")
+    # `ground` imports its phases when called: wrapped in their own modules
+    _timed(reachability, "explore", "datalog")
+    _timed(instantiate, "instantiate", "instantiate")
+    _timed(build, "build_task", "build")
+    _timed(ground_task, "made", "build")
+    _timed(relevance, "prune_irrelevant", "relevance")
     _timed(search_run, "solve", "search")
     _timed(instances.Evaluations, "call", "streams")
     _timed(engine.Run, "basic_state", "basic_state")

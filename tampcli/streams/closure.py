@@ -17,7 +17,7 @@ from typing import Callable
 
 from ..lang.stream_model import StreamDef
 from .facts import Fact, FactIndex, fact_of, join, join_using
-from .instances import Evaluations, StreamInstance, instance_key
+from .instances import Evaluations, StreamInstance
 from .values import Origin, Value
 
 
@@ -51,7 +51,7 @@ def real_instances(ev: Evaluations, streams=None) -> list[StreamInstance]:
     return out
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class Certifier:
     """An instance of the optimistic closure: a stream (or rule) applied to objects, real or not."""
     stream: StreamDef | None                     # None: a rule
@@ -60,6 +60,7 @@ class Certifier:
     domain_facts: tuple[Fact, ...]               # what it needs true first
     real: StreamInstance | None = None           # the instance itself, when every input is real
     complexity: int = 0
+    certified: tuple[Fact, ...] = ()             # what it certifies
 
     @property
     def label(self) -> str:
@@ -114,7 +115,10 @@ class IncrementalClosure:
     def _start(self, ev: Evaluations, key: tuple, streams: list[StreamDef]) -> None:
         self.key = key
         self.facts = FactIndex()
-        self.certifiers: list[tuple[Certifier, tuple[Fact, ...]]] = []   # with the facts each certifies
+        self.certifiers: list[Certifier] = []
+        # (stream, input names) of the instances made, ("rule", id, facts) of the rules applied:
+        # tuples of strings alone, which the cyclic collector stops tracking (the closure's
+        # instances have no fluent facts, so no frozenset is needed as in `instance_key`)
         self.seen: set[tuple] = set()
         self.cut = False
         self.real_seen: dict[str, int] = {}          # real facts merged so far, per predicate
@@ -152,11 +156,11 @@ class IncrementalClosure:
     def _instance(self, ev: Evaluations, s: StreamDef, b: dict, limit: float) -> list[Fact]:
         """The certifier of stream s under binding b (if new and within the limit); the new facts."""
         input_names, output_names = self.names[s.name]
-        inputs = tuple(ev.values[b[v]] for v in input_names)
-        key = instance_key(s.name, inputs)
+        key = (s.name, tuple([b[v] for v in input_names]))    # names: most bindings are seen already
         if key in self.seen:
             return []
         self.seen.add(key)
+        inputs = tuple([ev.values[name] for name in key[1]])
         new: list[Fact] = []
         real = None
         if not s.fluents and not any(v.optimistic for v in inputs):
@@ -179,8 +183,8 @@ class IncrementalClosure:
         binding = dict(b)
         binding.update(zip(output_names, (o.name for o in outputs)))
         certified = tuple(fact_of(a, binding) for a in s.certified)
-        self.certifiers.append((Certifier(s, inputs, outputs, tuple(fact_of(a, b) for a in s.domain), real,
-                                          complexity), certified))
+        self.certifiers.append(Certifier(s, inputs, outputs, tuple(fact_of(a, b) for a in s.domain), real,
+                                         complexity, certified))
         new.extend(f for f in certified if self.facts.add(f))
         return new
 
@@ -191,15 +195,15 @@ class IncrementalClosure:
             return []           # real facts: apply_rules has their consequences already
         self.seen.add(key)
         certified = tuple(fact_of(a, b) for a in rule.certified)
-        certifier = Certifier(None, tuple(ev.values[b[v]] for v in rule.input_names), (), domain_facts)
-        self.certifiers.append((certifier, certified))
+        self.certifiers.append(Certifier(None, tuple(ev.values[b[v]] for v in rule.input_names), (), domain_facts,
+                                         certified=certified))
         return [f for f in certified if self.facts.add(f)]
 
     def _select(self, ev: Evaluations, limit: float, usable) -> Optimistic:
         """This iteration's closure: the certifiers taking part, in the order they were made."""
         out = Optimistic(ev.facts.copy(), cut=self.cut)
         facts = out.facts
-        for certifier, certified in self.certifiers:
+        for certifier in self.certifiers:
             real = certifier.real
             if real is not None:
                 if real.exhausted or not usable(real):
@@ -209,7 +213,7 @@ class IncrementalClosure:
                     continue
             if not all(f in facts for f in certifier.domain_facts):
                 continue
-            for fact in certified:
+            for fact in certifier.certified:
                 if facts.add(fact):
                     out.certifier[fact] = certifier
             out.objects.update((o.name, o) for o in certifier.outputs)

@@ -84,6 +84,7 @@ class Run:
         self.initial_basic = frozenset(f for f in task.init if f[0] in task.fluent_predicates)
         self._costs = {a.name: cost_expression(a.effect) for a in task.domain.actions}
         self._numeric = {(n.fluent.name, *n.fluent.args): n.value for n in task.problem.numeric_init}
+        self._types: dict[str, tuple[str, ...]] = {}     # object_types by name (a name's never change)
 
     # ------------------------------------------------------------------ budget
     def stop_reason(self) -> str | None:
@@ -127,8 +128,12 @@ class Run:
     # ------------------------------------------------------------------ worlds
     def _world(self, static: FactIndex, names, real: bool) -> World:
         domain = self.task.domain
+        types = self._types
+        for n in names:
+            if n not in types:
+                types[n] = object_types(self.ev, n)
         world = World(
-            objects={n: object_types(self.ev, n) for n in names},
+            objects={n: types[n] for n in names},
             static=static,
             stream_predicates=self.task.stream_predicates,
             fluent_predicates=self.task.fluent_predicates,
@@ -158,7 +163,7 @@ class Run:
         return Evaluator(self.task.domain, self._world(closure.facts, names, real=False))
 
     def real_evaluator(self) -> Evaluator:
-        names = [n for n, v in self.ev.values.by_name.items() if not v.optimistic]
+        names = self.ev.values.real_names()
         return Evaluator(self.task.domain, self._world(self.ev.facts, names, real=True))
 
     # ------------------------------------------------------------------ skeletons
@@ -317,7 +322,7 @@ class Run:
             "skeletons": self.skeleton_count,
             "planner_calls": self.planner_calls,
             "complexity_limit": self.limit if math.isfinite(self.limit) else "none",
-            "objects": sum(1 for v in self.ev.values.by_name.values() if not v.optimistic),
+            "objects": len(self.ev.values.real_names()),
             "certified_facts": len(self.ev.facts) - len(self.task.init),
             "time": time.perf_counter() - self.started,
             "search_time": self.search_time,

@@ -9,7 +9,6 @@ heuristics work on integers; plans report the real, unscaled costs.
 from __future__ import annotations
 
 import dataclasses
-import itertools
 import time
 from dataclasses import dataclass, replace
 
@@ -51,7 +50,7 @@ def build_problem(ev: Evaluations, closure: Optimistic, domain=None, goal=None) 
 
 class ProblemBuilder:
     """Each iteration's problem from its closure, keeping what does not change between
-    iterations: the real objects, one Atom per fact, one typed object per name, one cost value
+    iterations: one Atom per fact, one typed object per name, one cost value
     per function term. A cost is computed only for the terms an action can read
     (`cost_arguments`), not for every binding of the function's :domain: with n objects, every
     configuration pair."""
@@ -61,19 +60,13 @@ class ProblemBuilder:
         self.atoms: dict[tuple, Atom] = {}
         self.objects: dict[str, TypedName] = {}
         self.costs: dict[tuple, NumericInit] = {}
-        self.real: list[str] = []          # the names of real values, in the order they were made
-        self.values_seen = 0               # of ev.values.by_name, placeholders included
 
     def build(self, closure: Optimistic, domain=None, goal=None) -> Problem:
         ev, atoms = self.ev, self.atoms
         task = ev.task
         domain = domain or task.domain
         constants = {c.name for c in domain.constants}
-        by_name = ev.values.by_name
-        self.real.extend(name for name, obj in itertools.islice(by_name.items(), self.values_seen, None)
-                         if not obj.optimistic)
-        self.values_seen = len(by_name)
-        names = dict.fromkeys(self.real)
+        names = dict.fromkeys(ev.values.real_names())
         init = []
         for fact in sorted(closure.facts.facts):     # sorted: the same facts give the same task
             atom = atoms.get(fact)

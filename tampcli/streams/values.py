@@ -10,6 +10,8 @@ that yields a value another call made already gets the same object back.
 from __future__ import annotations
 
 import dataclasses
+import functools
+import itertools
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -42,6 +44,7 @@ class Value:
         return self.name
 
 
+@functools.lru_cache(maxsize=None)     # a handful of variables, named for every placeholder
 def _prefix(variable: str) -> str:
     base = variable.lstrip("?").rstrip("0123456789") or "v"
     return "".join(c if c.isalnum() or c in "-_" else "-" for c in base.lower()) or "v"
@@ -63,6 +66,8 @@ class ValueTable:
     _by_value: dict[Any, Value] = field(default_factory=dict)
     _counters: dict[str, int] = field(default_factory=dict)
     _optimistic: dict[tuple, Value] = field(default_factory=dict)
+    _real: list[str] = field(default_factory=list)     # real_names so far
+    _scanned: int = 0                                  # of by_name, for _real
 
     def copy(self) -> ValueTable:
         """A table to extend in one run, leaving this one (the task's) as it is."""
@@ -118,6 +123,16 @@ class ValueTable:
             if name not in self.by_name:
                 self._counters[prefix] = n
                 return name
+
+    def real_names(self) -> list[str]:
+        """The names of the values that are not placeholders, in the order they were made. Kept
+        as the table grows (names are only added): a run has many more placeholders than real
+        values, and asks for the real ones at every plan state and check."""
+        for name in itertools.islice(self.by_name, self._scanned, None):
+            if not name.startswith(OPTIMISTIC_PREFIX):
+                self._real.append(name)
+        self._scanned = len(self.by_name)
+        return self._real
 
     def __getitem__(self, name: str) -> Value:
         return self.by_name[name]
