@@ -202,7 +202,7 @@ class IncrementalClosure:
     def _select(self, ev: Evaluations, limit: float, usable) -> Optimistic:
         """This iteration's closure: the certifiers taking part, in the order they were made."""
         out = Optimistic(ev.facts.copy(), cut=self.cut)
-        facts = out.facts
+        facts, known = out.facts, out.facts.facts
         for certifier in self.certifiers:
             real = certifier.real
             if real is not None:
@@ -211,10 +211,11 @@ class IncrementalClosure:
                 if real.complexity > limit:
                     out.cut = True
                     continue
-            if not all(f in facts for f in certifier.domain_facts):
+            if not known.issuperset(certifier.domain_facts):
                 continue
             for fact in certifier.certified:
                 if facts.add(fact):
                     out.certifier[fact] = certifier
-            out.objects.update((o.name, o) for o in certifier.outputs)
+            for o in certifier.outputs:
+                out.objects[o.name] = o
         return out

@@ -9,6 +9,7 @@ heuristics work on integers; plans report the real, unscaled costs.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import time
 from dataclasses import dataclass, replace
 
@@ -66,15 +67,16 @@ class ProblemBuilder:
         task = ev.task
         domain = domain or task.domain
         constants = {c.name for c in domain.constants}
-        names = dict.fromkeys(ev.values.real_names())
+        facts = sorted(closure.facts.facts)      # sorted: the same facts give the same task
         init = []
-        for fact in sorted(closure.facts.facts):     # sorted: the same facts give the same task
+        for fact in facts:
             atom = atoms.get(fact)
             if atom is None:
                 atom = atoms[fact] = Atom(fact[0], fact[1:])
             init.append(atom)
-            for arg in fact[1:]:
-                names.setdefault(arg)
+        # the real values, then the placeholders in the order the facts name them
+        names = dict.fromkeys(ev.values.real_names())
+        names.update(dict.fromkeys(itertools.chain.from_iterable(atom.args for atom in init)))
         objects = tuple(self._object(n) for n in names if n not in constants)
         numeric = [NumericInit(n.fluent, scaled_cost(n.value), n.loc) for n in task.problem.numeric_init]
         given = {(n.fluent.name, n.fluent.args) for n in task.problem.numeric_init}
