@@ -77,7 +77,6 @@ class Certifier:
 class Optimistic:
     facts: FactIndex                                   # real and optimistic facts
     certifier: dict[Fact, Certifier] = field(default_factory=dict)   # optimistic facts only
-    objects: dict[str, Value] = field(default_factory=dict)        # the placeholders, by name
     cut: bool = False                                  # the limit left some instance out
 
     def is_optimistic(self, fact: Fact) -> bool:
@@ -216,6 +215,4 @@ class IncrementalClosure:
             for fact in certifier.certified:
                 if facts.add(fact):
                     out.certifier[fact] = certifier
-            for o in certifier.outputs:
-                out.objects[o.name] = o
         return out

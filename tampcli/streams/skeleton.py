@@ -89,6 +89,8 @@ def _ordered(certifiers: list[Certifier], closure: Optimistic) -> list[Certifier
     for c in certifiers:
         parents = {id(p) for p in (closure.certifier.get(f) for f in c.domain_facts) if p is not None}
         deps[id(c)] = parents & ids
+    # each key once: a stream plan of a few dozen entries would build every label once per pick
+    rank = {id(c): (c.fluent, not _is_test(c), c.complexity, c.label) for c in certifiers}
     out: list[Certifier] = []
     done: set[int] = set()
     remaining = list(certifiers)
@@ -96,7 +98,7 @@ def _ordered(certifiers: list[Certifier], closure: Optimistic) -> list[Certifier
         ready = [c for c in remaining if deps[id(c)] <= done]
         if not ready:          # a cycle cannot happen (outputs are new objects); keep going anyway
             ready = remaining
-        best = min(ready, key=lambda c: (c.fluent, not _is_test(c), c.complexity, c.label))
+        best = min(ready, key=lambda c: rank[id(c)])
         out.append(best)
         done.add(id(best))
         remaining.remove(best)
