@@ -179,8 +179,8 @@ class _Generator:
             cost = self.cost(2, names, action.cost) if action.cost is not None else "0"
         else:
             cost = "1"
-        adds, deletes = self.plain_effects(names, action)
         others = [(j, e) for j, e in enumerate(action.effects) if e.params or e.condition]
+        adds, deletes = self.plain_effects(names, action, mutable=bool(others))
         if others:
             src.add(2, f"ad = {adds}; dl = {deletes}; ce = []")
             adds, deletes, conditional = "ad", "dl", "ce"
@@ -201,10 +201,12 @@ class _Generator:
         pre = tuple_expr(positive) if positive else "()"
         src.add(2, f"out((i, {args}, {pre}, {negative or '()'}, {adds}, {deletes}, {conditional}, {cost}))")
 
-    def plain_effects(self, names: dict, action: ActionSchema) -> tuple[str, str]:
-        """List displays of the ids that the effects without condition or parameters add and delete
-        (one expression each, where a statement per effect would compile slower). The order of
-        the ids does not matter: build.py sorts them."""
+    def plain_effects(self, names: dict, action: ActionSchema, mutable: bool) -> tuple[str, str]:
+        """Displays of the ids that the effects without condition or parameters add and delete
+        (one expression each, where a statement per effect would compile slower): lists when
+        the other effects append to them (`mutable`), else tuples, which, holding ints only,
+        the cyclic collector stops tracking (a task has thousands of actions, each kept until
+        the task is built). The order of the ids does not matter: build.py sorts them."""
         required = {(lit.predicate, lit.args) for lit in action.precondition if not lit.negated}
         adds, deletes, maybe = [], [], []
         for effect in action.effects:
@@ -218,9 +220,11 @@ class _Generator:
                 deletes.append(f"{slot}[{self.key(names, lit)}]")   # the precondition has it: reachable
             else:
                 maybe.append(f"{slot}.get({self.key(names, lit)})")
+        display = (lambda items: f"[{', '.join(items)}]") if mutable else tuple_expr
         if maybe:
-            return f"[{', '.join(adds)}]", f"known({', '.join(deletes + maybe)})"
-        return f"[{', '.join(adds)}]", f"[{', '.join(deletes)}]"
+            known = f"known({', '.join(deletes + maybe)})"
+            return display(adds), f"[*{known}]" if mutable else known
+        return display(adds), display(deletes)
 
     def axiom(self, k: int, axiom: AxiomSchema):
         self.start(f"X{k}")
@@ -236,9 +240,9 @@ class _Generator:
                    f"{negative or '()'}, i))")
 
 
-def _known(*facts) -> list[int]:
+def _known(*facts) -> tuple[int, ...]:
     """The ids among `facts`, without the Nones of atoms that are not reachable."""
-    return [f for f in facts if f is not None]
+    return tuple([f for f in facts if f is not None])
 
 
 def instantiate(task: NormalTask, model: dict[str, dict[tuple, None]]) -> RawTask:
