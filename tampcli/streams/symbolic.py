@@ -78,7 +78,7 @@ class ProblemBuilder:
         names = dict.fromkeys(ev.values.real_names())
         names.update(dict.fromkeys(itertools.chain.from_iterable(atom.args for atom in init)))
         known = self.objects
-        objects = tuple([known.get(n) or self._new_object(n) for n in names if n not in constants])
+        objects = tuple([known.get(n) or self._object(n) for n in names if n not in constants])
         numeric = [NumericInit(n.fluent, scaled_cost(n.value), n.loc) for n in task.problem.numeric_init]
         given = {(n.fluent.name, n.fluent.args) for n in task.problem.numeric_init}
         for f in task.streams.functions:
@@ -87,22 +87,27 @@ class ProblemBuilder:
             for args in sorted(cost_arguments(f, task.domain, closure.facts, task.stream_predicates)):
                 key = (f.name, args)
                 if key not in given:
-                    numeric.append(self.costs.get(key) or self._new_cost(f, args))
+                    numeric.append(self.costs.get(key) or self._cost(f, args))
         problem = task.problem
         return replace(problem, objects=objects, init=tuple(init), numeric_init=tuple(numeric),
                        goal=problem.goal if goal is None else goal)
 
-    def _new_object(self, name: str) -> TypedName:
-        obj = self.objects[name] = TypedName(name, object_types(self.ev, name))
+    def _object(self, name: str) -> TypedName:
+        obj = self.objects.get(name)
+        if obj is None:
+            obj = self.objects[name] = TypedName(name, object_types(self.ev, name))
         return obj
 
-    def _new_cost(self, f, args: tuple[str, ...]) -> NumericInit:
-        values = tuple(self.ev.values[a] for a in args)
-        if any(v.optimistic for v in values):
-            value = self.ev.task.code.functions[f.name].optimistic_cost
-        else:
-            value = self.ev.function_value(f.name, values)
-        cost = self.costs[(f.name, args)] = NumericInit(FunctionTerm(f.name, args), scaled_cost(value))
+    def _cost(self, f, args: tuple[str, ...]) -> NumericInit:
+        key = (f.name, args)
+        cost = self.costs.get(key)
+        if cost is None:
+            values = tuple(self.ev.values[a] for a in args)
+            if any(v.optimistic for v in values):
+                value = self.ev.task.code.functions[f.name].optimistic_cost
+            else:
+                value = self.ev.function_value(f.name, values)
+            cost = self.costs[key] = NumericInit(FunctionTerm(f.name, args), scaled_cost(value))
         return cost
 
 

@@ -168,6 +168,20 @@ def test_values_get_stable_names_and_are_made_once():
     assert table.optimistic(("k", 0), "?p", origin, 1) is placeholder
 
 
+def test_real_names_follow_the_table_as_it_grows_and_leave_placeholders_out():
+    table = ValueTable()
+    table.add_initial("b1")
+    origin = Origin("sample-pose", ("b1",))
+    table.optimistic(("k", 0), "?p", origin, 1)
+    assert table.real_names() == ["b1"]
+    made = table.made((1.0, 0.0), "?p", origin, 1)
+    table.optimistic(("k", 1), "?p", origin, 1)
+    copy = table.copy()
+    table.made((2.0, 0.0), "?p", origin, 1)
+    assert made.name == "p1" and table.real_names() == ["b1", "p1", "p2"]    # asked again: the new value is in
+    assert copy.real_names() == ["b1", "p1"]                  # a copy keeps its own list
+
+
 def test_values_have_a_json_form():
     @dataclasses.dataclass
     class Pose:
