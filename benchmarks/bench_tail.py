@@ -31,7 +31,7 @@ sys.path.insert(0, str(ROOT / "examples" / "rearrange"))
 
 import generate  # noqa: E402
 
-from tampcli.ground import build, instantiate, reachability, relevance, task as ground_task  # noqa: E402
+from tampcli.ground import build as ground_build, instantiate, reachability, relevance, task as ground_task  # noqa: E402
 from tampcli import streams  # noqa: E402
 from tampcli.commands.stream_plan import configure_geometry  # noqa: E402
 from tampcli.search import run as search_run  # noqa: E402
@@ -103,7 +103,7 @@ def install() -> None:
     # `ground` imports its phases when called: wrapped in their own modules
     _timed(reachability, "explore", "datalog")
     _timed(instantiate, "instantiate", "instantiate")
-    _timed(build, "build_task", "build")
+    _timed(ground_build, "build_task", "build")
     _timed(ground_task, "made", "build")
     _timed(relevance, "prune_irrelevant", "relevance")
     _timed(search_run, "solve", "search")
