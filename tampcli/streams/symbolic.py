@@ -51,7 +51,7 @@ def build_problem(ev: Evaluations, closure: Optimistic, domain=None, goal=None) 
 
 class ProblemBuilder:
     """Each iteration's problem from its closure, keeping what does not change between
-    iterations: the real objects, one Atom per fact, one typed object per name, one cost value
+    iterations: one Atom per fact, one typed object per name, one cost value
     per function term. A cost is computed only for the terms an action can read
     (`cost_arguments`), not for every binding of the function's :domain: with n objects, every
     configuration pair."""
@@ -61,28 +61,24 @@ class ProblemBuilder:
         self.atoms: dict[tuple, Atom] = {}
         self.objects: dict[str, TypedName] = {}
         self.costs: dict[tuple, NumericInit] = {}
-        self.real: list[str] = []          # the names of real values, in the order they were made
-        self.values_seen = 0               # of ev.values.by_name, placeholders included
 
     def build(self, closure: Optimistic, domain=None, goal=None) -> Problem:
         ev, atoms = self.ev, self.atoms
         task = ev.task
         domain = domain or task.domain
         constants = {c.name for c in domain.constants}
-        by_name = ev.values.by_name
-        self.real.extend(name for name, obj in itertools.islice(by_name.items(), self.values_seen, None)
-                         if not obj.optimistic)
-        self.values_seen = len(by_name)
-        names = dict.fromkeys(self.real)
+        facts = sorted(closure.facts.facts)      # sorted: the same facts give the same task
         init = []
-        for fact in sorted(closure.facts.facts):     # sorted: the same facts give the same task
+        for fact in facts:
             atom = atoms.get(fact)
             if atom is None:
                 atom = atoms[fact] = Atom(fact[0], fact[1:])
             init.append(atom)
-            for arg in fact[1:]:
-                names.setdefault(arg)
-        objects = tuple(self._object(n) for n in names if n not in constants)
+        # the real values, then the placeholders in the order the facts name them
+        names = dict.fromkeys(ev.values.real_names())
+        names.update(dict.fromkeys(itertools.chain.from_iterable(atom.args for atom in init)))
+        known = self.objects
+        objects = tuple([known.get(n) or self._object(n) for n in names if n not in constants])
         numeric = [NumericInit(n.fluent, scaled_cost(n.value), n.loc) for n in task.problem.numeric_init]
         given = {(n.fluent.name, n.fluent.args) for n in task.problem.numeric_init}
         for f in task.streams.functions:
@@ -91,7 +87,7 @@ class ProblemBuilder:
             for args in sorted(cost_arguments(f, task.domain, closure.facts, task.stream_predicates)):
                 key = (f.name, args)
                 if key not in given:
-                    numeric.append(self._cost(f, args))
+                    numeric.append(self.costs.get(key) or self._cost(f, args))
         problem = task.problem
         return replace(problem, objects=objects, init=tuple(init), numeric_init=tuple(numeric),
                        goal=problem.goal if goal is None else goal)
