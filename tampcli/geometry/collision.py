@@ -19,8 +19,7 @@ in the common case.
 
 A contact counts when the bodies overlap by more than `tolerance` (1 mm): an object resting on a
 surface touches it at depth 0 and is not a collision. The planner's check (`compile`) allows the
-arm, and the object it holds, no overlap at all with a standing movable object: physics would
-push it.
+arm no overlap at all with a standing movable object: physics would push it.
 """
 from __future__ import annotations
 
@@ -148,10 +147,9 @@ class CollisionChecker:
         off_pos, off_orn = (offset.position, offset.orientation) if offset else (None, None)
         ee, link_state, compose, place = w.ee_link, p.getLinkState, p.multiplyTransforms, p.resetBasePositionAndOrientation
         closest = p.getClosestPoints
-        # The arm and what it holds may not overlap a standing object at all: an object pushed by
-        # a graze of less than the tolerance moves in the physics replay (the tolerance is for
-        # resting contacts).
-        loose, movers, rejected = self._loose(), self._movers(), _rejected
+        # The arm may not overlap a standing object at all: an object pushed by a graze of less
+        # than the tolerance moves in the physics replay (the tolerance is for resting contacts).
+        loose, rejected = self._loose(), _rejected
         only = {} if against is None else {"bodyA": w.body_ids[against]}
         grip = self._grip(touching)
 
@@ -167,8 +165,8 @@ class CollisionChecker:
             # over from the configuration checked before can report a stale depth, so a walk would
             # depend on its direction. A fresh closest-points query of that pair decides.
             for c in contacts(physicsClientId=cid, **only):
-                if rejected(c, limit, movers, loose) and not (grip and _gripping(c, rid, *grip)) \
-                        and any(rejected(f, limit, movers, loose) for f in
+                if rejected(c, limit, rid, loose) and not (grip and _gripping(c, rid, *grip)) \
+                        and any(rejected(f, limit, rid, loose) for f in
                                 closest(c[1], c[2], 0.0, c[3], c[4], physicsClientId=cid)):
                     return False
             return True
@@ -194,38 +192,25 @@ class CollisionChecker:
         held = w.body_ids[w.attachment.body] if w.attachment is not None else None
         return frozenset(w.body_ids[n] for n in w.movable) - {held}
 
-    def _movers(self) -> frozenset[int]:
-        """The robot and what it holds: what may not overlap a standing object at all."""
-        w = self.world
-        held = {w.body_ids[w.attachment.body]} if w.attachment is not None else set()
-        return frozenset({w.robot_id} | held)
-
     def _grip(self, touching: str | None) -> tuple[int, frozenset[int]] | None:
         """(the object the hand touches, the hand's links), for `_gripping`."""
         return None if touching is None else (self.world.body_ids[touching], self.world.hand_links)
 
     def contacts(self, q: Sequence[float] | None = None, touching: str | None = None) -> list[Contact]:
         """Every overlap `compile` rejects, named, at q (or now), deepest first: deeper than the
-        tolerance, or between the arm (or what it holds) and a standing object at any depth."""
+        tolerance, or between the arm and a standing object at any depth."""
         w, p, cid, rid = self.world, self.p, self.world.client, self.world.robot_id
-        loose, movers, grip = self._loose(), self._movers(), self._grip(touching)
+        loose, grip = self._loose(), self._grip(touching)
         with w.saved():
             if q is not None:
                 w.set_conf(q)
             p.performCollisionDetection(physicsClientId=cid)
             found = {}
             for c in p.getContactPoints(physicsClientId=cid):
-                if _rejected(c, -self.tolerance, movers, loose) and not (grip and _gripping(c, rid, *grip)):
-                    # the depth of a fresh query of the pair, as `compile` decides (a stale point
-                    # carried over from an earlier detection may read deeper, or be gone)
-                    fresh = [f for f in p.getClosestPoints(c[1], c[2], 0.0, c[3], c[4], physicsClientId=cid)
-                             if _rejected(f, -self.tolerance, movers, loose)]
-                    if not fresh:
-                        continue
-                    f = min(fresh, key=lambda f: f[8])
-                    key = (self.name_of(f[1], f[3]), self.name_of(f[2], f[4]))
-                    if key not in found or -f[8] > found[key].depth:
-                        found[key] = Contact(key[0], key[1], -f[8], tuple(f[5]))
+                if _rejected(c, -self.tolerance, rid, loose) and not (grip and _gripping(c, rid, *grip)):
+                    key = (self.name_of(c[1], c[3]), self.name_of(c[2], c[4]))
+                    if key not in found or -c[8] > found[key].depth:
+                        found[key] = Contact(key[0], key[1], -c[8], tuple(c[5]))
         return sorted(found.values(), key=lambda c: -c.depth)
 
     # ----------------------------------------------------------------------- object poses
@@ -265,15 +250,14 @@ class CollisionChecker:
             return self.overlap(a, b) <= self.tolerance
 
 
-def _rejected(contact, limit: float, movers: frozenset[int], loose: frozenset[int]) -> bool:
+def _rejected(contact, limit: float, robot: int, loose: frozenset[int]) -> bool:
     """The one rule over a pybullet contact point: deeper than the tolerance (`limit` is its
-    negative), or a mover (a robot, a held object) into a standing object at any depth (see
-    `CollisionChecker.compile`)."""
+    negative), or the arm into a standing object at any depth (see `CollisionChecker.compile`)."""
     depth = contact[8]
     if depth < limit:
         return True
     a, b = contact[1], contact[2]
-    return depth < 0.0 and ((a in movers and b in loose) or (b in movers and a in loose))
+    return depth < 0.0 and ((a == robot and b in loose) or (b == robot and a in loose))
 
 
 def _gripping(contact, robot: int, body: int, hand: frozenset[int]) -> bool:

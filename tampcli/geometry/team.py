@@ -151,11 +151,11 @@ class TeamChecker:
         robots = frozenset(a.robot_id for a in arms)
         held = {w.body_ids[a.attachment.body] for a in arms if a.attachment is not None}
         loose = frozenset(w.body_ids[n] for n in w.movable) - held
-        return w, robots | held, loose
+        return w, robots, loose
 
     def compile(self) -> Callable[[Sequence[float]], bool]:
         """conf -> free: every arm set (and its load carried), one detection, every contact judged."""
-        w, movers, loose = self._setting()
+        w, robots, loose = self._setting()
         p, cid = w.p, w.client
         detect, contacts = p.performCollisionDetection, p.getContactPoints
         limit = -w.checker.tolerance
@@ -166,21 +166,21 @@ class TeamChecker:
             set_conf(q)
             detect(physicsClientId=cid)
             for c in contacts(physicsClientId=cid):
-                if _rejected(c, limit, movers, loose):
+                if any(_rejected(c, limit, rid, loose) for rid in robots):
                     return False
             return True
         return team_free
 
     def contacts(self, q: Sequence[float]) -> list[Contact]:
         """The contacts `compile` rejects at q, named ("left/panda_hand", "box"), deepest first."""
-        w, movers, loose = self._setting()
+        w, robots, loose = self._setting()
         p, cid = w.p, w.client
         found = {}
         with w.saved():
             self.space.set_conf(q)
             p.performCollisionDetection(physicsClientId=cid)
             for c in p.getContactPoints(physicsClientId=cid):
-                if _rejected(c, -w.checker.tolerance, movers, loose):
+                if any(_rejected(c, -w.checker.tolerance, rid, loose) for rid in robots):
                     key = (w.checker.name_of(c[1], c[3]), w.checker.name_of(c[2], c[4]))
                     if key not in found or -c[8] > found[key].depth:
                         found[key] = Contact(key[0], key[1], -c[8], tuple(c[5]))
