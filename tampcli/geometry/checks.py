@@ -86,8 +86,9 @@ def _same(q: Sequence[float], conf: Sequence[float] | None) -> bool:
 
 
 def trajectory_pose_free(world: World, trajectory: Trajectory, name: str, pose: Pose,
-                         resolution: float = paths.DEFAULT_RESOLUTION) -> bool:
-    """cfree trajectory/pose: the arm (and what it carries) never overlaps `name` at `pose`.
+                         resolution: float = paths.DEFAULT_RESOLUTION, clearance: float = 0.0) -> bool:
+    """cfree trajectory/pose: the arm (and what it carries) never overlaps `name` at `pose`;
+    what it carries keeps `clearance` from it (the motion planner's margin, `compile`'s).
 
     `first_collision`'s walk against `name`, at the walked configurations where some link's (or
     the carried object's) bounding box comes near the object's: at the others pybullet finds
@@ -99,7 +100,7 @@ def trajectory_pose_free(world: World, trajectory: Trajectory, name: str, pose: 
     if not near:
         return True
     with world.placed(poses={name: pose}, attachment=trajectory.attachment, park_others=True):
-        free = world.checker.compile(against=name)
+        free = world.checker.compile(against=name, clearance=clearance)
         return all(free(sweep.confs[i]) for i in near)
 
 

@@ -124,7 +124,8 @@ class CollisionChecker:
 
     # ----------------------------------------------------------------------- the hot check
 
-    def compile(self, against: str | None = None, touching: str | None = None) -> Callable[[Sequence[float]], bool]:
+    def compile(self, against: str | None = None, touching: str | None = None,
+                clearance: float = 0.0) -> Callable[[Sequence[float]], bool]:
         """A validity check for the world as it is now (what is held, where things are).
 
         It sets the arm to q (moving the held object along), asks pybullet for contacts, and is
@@ -136,6 +137,10 @@ class CollisionChecker:
         trajectory/pose test, by the same contacts and the same rule as the whole check, so
         that a motion free of each object in turn is free of them all in `tamp validate`.
         With `touching`, the hand may touch that object (the grasp configuration, see the module).
+        With `clearance` (m), a held object keeps at least that far from every standing object
+        (from `against` only, when given): the motion planner's margin, which validation does not
+        ask for (physics lags the planned motion, and a carried object grazing past a standing
+        one knocks it over).
         """
         w, p = self.world, self.p
         cid, rid, joints = w.client, w.robot_id, list(w.joint_indices)
@@ -152,6 +157,9 @@ class CollisionChecker:
         loose, rejected = self._loose(), _rejected
         only = {} if against is None else {"bodyA": w.body_ids[against]}
         grip = self._grip(touching)
+        kept_from = ()
+        if clearance > 0.0 and held is not None:
+            kept_from = tuple(loose) if against is None else tuple({w.body_ids[against]} & loose)
 
         def conf_free(q) -> bool:
             counter.checks += 1
@@ -168,6 +176,9 @@ class CollisionChecker:
                 if rejected(c, limit, rid, loose) and not (grip and _gripping(c, rid, *grip)) \
                         and any(rejected(f, limit, rid, loose) for f in
                                 closest(c[1], c[2], 0.0, c[3], c[4], physicsClientId=cid)):
+                    return False
+            for body in kept_from:
+                if closest(held, body, clearance, physicsClientId=cid):
                     return False
             return True
         return conf_free

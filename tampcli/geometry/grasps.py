@@ -79,9 +79,10 @@ def deepest(gripper: GripperSpec) -> float:
 def _top(obj: str, height: float, yaw: float, width: float, gripper: GripperSpec, approach: float) -> Grasp:
     """Tool pointing down (-z of the object), fingers closing along the object's horizontal `yaw`.
 
-    As deep as the hand allows, down to the object's middle: the pads close around its upper
-    half as near its centre of mass as they reach, so a tall object hangs less far below them."""
-    depth = min(deepest(gripper), height / 2)
+    The gripper's depth past the top face, at most to the object's middle: deeper top grasps held
+    no better in physics, and stacked blocks held at their middle turned in the hand when put
+    down (docs/performance.md, session 15)."""
+    depth = min(gripper.depth, height / 2)
     rotation = quat_multiply(quat_from_rpy(0.0, 0.0, yaw), quat_from_rpy(math.pi, 0.0, 0.0))
     return _grasp(obj, "top", rotation, (0.0, 0.0, height / 2 - depth), width, approach)
 

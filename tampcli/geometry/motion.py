@@ -151,6 +151,10 @@ class MotionSettings:
     smooth: str | None = None                       # an optimiser (optimise/) refining the planner's path
     waypoints: int = 32                             # an optimised trajectory's free configurations
     margin: float = 0.03                            # m: the clearance the optimisers aim for
+    # m a carried object keeps from standing ones (collision.compile's clearance): the physics
+    # replay's arm lags the plan by up to a few mm, and a graze within validation's 1 mm knocks
+    # a standing cup over
+    held_clearance: float = 0.005
 
 
 @dataclass(frozen=True, slots=True)
@@ -235,7 +239,7 @@ class MotionPlanner:
         w = self.world
         begin, checks0 = time.perf_counter(), w.checker.checks
         with w.saved():
-            free = upright.constrained(w, w.checker.compile())
+            free = upright.constrained(w, w.checker.compile(clearance=self.settings.held_clearance))
             result = self._plan(free, tuple(start), tuple(goal), resolution or self.settings.resolution)
         path, planner, status, optimisation = result
         self.queries.append(MotionQuery(planner, time.perf_counter() - begin, w.checker.checks - checks0,
@@ -249,7 +253,7 @@ class MotionPlanner:
         from .trajectory import best_timing
         w = self.world
         with w.saved():
-            free = upright.constrained(w, w.checker.compile())
+            free = upright.constrained(w, w.checker.compile(clearance=self.settings.held_clearance))
             trajectory = best_timing(w, free, path, attachment, self.settings.resolution, walk_kept)
         if trajectory is None:
             return None

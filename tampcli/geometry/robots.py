@@ -27,8 +27,8 @@ class GripperSpec:
     # N each finger presses with when closed (a suction tool: the most its hold bears); 0: the
     # finger joints' URDF effort limit (the suction's replay.simulation.CONSTRAINT_FORCE)
     force: float = 0.0
-    # m from the tool point back to the hand's front (the palm between the fingers): a grasp may
-    # go this far past an object's face, less a clearance (grasps.py); 0: the gripper's depth only
+    # m from the tool point back to the hand's front (the palm between the fingers): a box's side
+    # grasp may go this far past its face, less a clearance (grasps.py); 0: the gripper's depth only
     palm: float = 0.0
 
     def closed(self, width: float) -> tuple[float, ...]:

@@ -530,7 +530,8 @@ class GeometricStreams:
             if motion.object == o2:
                 return True
             return all(trajectory_pose_free(w, t, o2, p2, res) for t in motion.executed(holding=False))
-        return trajectory_pose_free(w, motion, o2, p2, res)
+        # a motion keeps the planner's margin from o2, as if planned with o2 there
+        return trajectory_pose_free(w, motion, o2, p2, res, self.settings.motion.held_clearance)
 
     def test_supported(self, obj: str, pose: Pose, place: str) -> bool:
         return is_on(self.scene.body(obj), pose, self._fixed_place(place))

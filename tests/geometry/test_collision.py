@@ -81,3 +81,26 @@ def test_the_arm_may_not_graze_a_standing_object_though_objects_may_rest_on_the_
         assert contacts and {"box"} & {contacts[0].a, contacts[0].b}
         assert contacts[0].depth < world.checker.tolerance
     assert world.checker.conf_free(q)
+
+
+def test_a_held_object_keeps_the_motion_clearance_from_a_standing_one(world):
+    """A held box passing 0.3 mm from the standing cup: no overlap, so validation's check passes
+    it, but physics would knock the cup over; the planner's check (a clearance) refuses it."""
+    grasp = Pose((0, 0, 0.03), (1, 0, 0, 0))
+    attachment = world.attachment_for("box", grasp)
+    p, q = world.p, world.start_conf
+    with world.placed(attachment=attachment):
+        world.checker.conf_free(q)
+        box_pose = world.tool_pose(q) * grasp.inverse()
+        world.set_pose("cup", Pose.translation(box_pose.position[0] + 0.5, box_pose.position[1], box_pose.position[2]))
+        world.set_conf(q)
+        box, cup = world.body_ids["box"], world.body_ids["cup"]
+        gap = min(c[8] for c in p.getClosestPoints(box, cup, 1.0, physicsClientId=world.client))
+        # the cup moved towards the box until 0.3 mm is left between them
+        world.set_pose("cup", Pose.translation(box_pose.position[0] + 0.5 - gap + 0.0003, box_pose.position[1],
+                                               box_pose.position[2]))
+        assert world.checker.compile()(q)
+        assert world.checker.compile(against="cup")(q)
+        assert not world.checker.compile(clearance=0.005)(q)
+        assert not world.checker.compile(against="cup", clearance=0.005)(q)
+        assert world.checker.compile(against="table", clearance=0.005)(q)     # only standing objects

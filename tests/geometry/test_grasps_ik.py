@@ -52,11 +52,10 @@ def test_box_grasps_fit_the_gripper():
 def test_grasp_geometry():
     top = box_grasps("b", Box((0.05, 0.05, 0.1)), PANDA.gripper, kinds=("top",))[0]
     assert axis(top.tool_in_object, (0, 0, 1)) == pytest.approx((0, 0, -1), abs=1e-12)     # pointing down
-    # as deep as the hand allows: its front 5 mm above the top
-    assert top.tool_in_object.position == pytest.approx((0, 0, 0.05 - (PANDA.gripper.palm - 0.005)))
+    assert top.tool_in_object.position == pytest.approx((0, 0, 0.05 - 0.02))                # 2 cm deep
     # The pre-grasp is straight back along the approach axis.
     back = top.approach_in_object.position
-    assert back == pytest.approx((0, 0, 0.016 + 0.08))
+    assert back == pytest.approx((0, 0, 0.03 + 0.08))
     side = cylinder_grasp("c", Cylinder(0.03, 0.1), PANDA.gripper, "side", math.pi / 2)
     assert axis(side.tool_in_object, (0, 0, 1)) == pytest.approx((0, 1, 0), abs=1e-12)      # towards +y
     assert abs(axis(side.tool_in_object, (0, 1, 0))[2]) < 1e-12                            # fingers level
@@ -78,20 +77,14 @@ def test_a_cylinder_is_grasped_from_the_side_across_its_axis():
     assert math.hypot(*deep.tool_in_object.position[:2]) == pytest.approx(0.04 - (PANDA.gripper.palm - 0.005))
 
 
-def test_top_grasps_go_as_deep_as_the_hand_allows_down_to_the_middle():
-    # the hand's front stays 5 mm above the top of a tall object; a low one is held at its middle
-    palm = PANDA.gripper.palm
+def test_top_grasps_go_the_grippers_depth_at_most_to_the_middle():
+    # deeper top grasps held no better in physics, and stacked blocks held at their middle turned
+    # in the hand when put down: a top grasp goes the gripper's depth (side grasps go deeper)
     for height in (0.1, 0.14):
         top = cylinder_grasp("c", Cylinder(0.03, height), PANDA.gripper, "top", 0.0)
-        assert height / 2 - top.tool_in_object.position[2] == pytest.approx(palm - 0.005)
-    low = box_grasps("b", Box((0.05, 0.05, 0.05)), PANDA.gripper, kinds=("top",))[0]
+        assert height / 2 - top.tool_in_object.position[2] == pytest.approx(PANDA.gripper.depth)
+    low = box_grasps("b", Box((0.05, 0.05, 0.03)), PANDA.gripper, kinds=("top",))[0]
     assert low.tool_in_object.position[2] == pytest.approx(0.0)
-    plate = box_grasps("p", Box((0.06, 0.16, 0.02)), PANDA.gripper, kinds=("top",))[0]
-    assert plate.tool_in_object.position[2] == pytest.approx(0.0)
-    # a gripper without a palm depth keeps its own depth (a suction face stays on the top)
-    shallow = GripperSpec(PANDA.gripper.joints, PANDA.gripper.open, PANDA.gripper.max_opening, 0.02, 0.03)
-    top = cylinder_grasp("c", Cylinder(0.03, 0.1), shallow, "top", 0.0)
-    assert top.tool_in_object.position[2] == pytest.approx(0.03)
     suction = box_grasps("b", Box((0.05, 0.05, 0.1)), GripperSpec(), kinds=("top",))[0]
     assert suction.tool_in_object.position[2] == pytest.approx(0.05)
 

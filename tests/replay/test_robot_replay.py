@@ -486,3 +486,15 @@ def test_the_kitchen_with_the_iiwa_and_its_suction_tool_plans_validates_and_repl
     (tmp_path / "weak").mkdir()
     weak = simulate(_with_gripper(folder, tmp_path / "weak", force=0.5), execution(read_run(run).plan))
     assert weak.failed and {e.kind for e in weak.events} & {FELL, DISPLACED}, weak.events
+
+
+def test_a_carried_plate_keeps_clear_of_the_standing_cup_so_the_kitchen_replays(tmp_path, capsys):
+    # seed 16, planned alone: without the motion planner's clearance for held objects the plate
+    # was carried 0.2 mm into the cup (within validation's tolerance) and physics knocked it over
+    run = tmp_path / "run.mcap"
+    planned = subprocess.run([sys.executable, "-m", "tampcli", "plan", str(KITCHEN / "domain.pddl"),
+                              str(KITCHEN / "problem.pddl"), "--seed", "16", "-q", "-o", str(run)],
+                             capture_output=True, text=True)
+    assert planned.returncode == exitcodes.SUCCESS, planned.stdout + planned.stderr
+    code, out, err = tamp(capsys, "replay", run)
+    assert code == exitcodes.SUCCESS and "the plan works physically" in out, out + err
