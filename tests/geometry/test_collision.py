@@ -90,7 +90,6 @@ def test_a_held_object_keeps_the_motion_clearance_from_a_standing_one(world):
     attachment = world.attachment_for("box", grasp)
     p, q = world.p, world.start_conf
     with world.placed(attachment=attachment):
-        world.checker.conf_free(q)
         box_pose = world.tool_pose(q) * grasp.inverse()
         world.set_pose("cup", Pose.translation(box_pose.position[0] + 0.5, box_pose.position[1], box_pose.position[2]))
         world.set_conf(q)
