@@ -271,8 +271,10 @@ def test_a_graze_between_the_paths_checked_configurations_is_not_returned():
         middle = tuple((a + b) / 2 for a, b in zip(LEFT, RIGHT))
         speck = w.link_pose(finger, middle) * Pose.translation(0, 0, 0.05)
     scene["fixed"].append({"name": "speck", "box": [0.01, 0.01, 0.01], "pose": list(speck.position)})
-    # 10 s a query: the planner must find its way around on a loaded machine too (wall time)
-    settings = StreamSettings(motion=MotionSettings(resolution=0.2, time_limit=10.0))
+    # 10 s a query: the planner must find its way around on a loaded machine too (wall time); four
+    # attempts, as OMPL's seed is set once a process and the tests before this one move it: some
+    # of its paths graze the speck at 0.2 and 0.1 rad too
+    settings = StreamSettings(motion=MotionSettings(resolution=0.2, time_limit=10.0), motion_attempts=4)
     geo = GeometricStreams(parse_scene(json.dumps(scene), "scene.json"), settings)
     try:
         w = geo.world
