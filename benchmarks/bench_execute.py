@@ -10,7 +10,8 @@ examples/, such as kitchen-look), each noise level (pose sigma 0, 5 mm,
 and each strategy, N trials (seeds 0..N-1, the same seeds for every strategy) are executed in
 this process as `tamp execute` runs them. The yaw sigma is 5 rad per metre of pose sigma (1 cm:
 0.05 rad). One JSON line per cell goes to --out: successes, replans per trial, wall and CPU
-seconds per trial, and why the failed trials failed (counted, and per seed). `--first-seed K` runs
+seconds per trial, the guarded approaches stopped by a touch per trial, and why the failed
+trials failed (counted, and per seed). `--first-seed K` runs
 seeds K..K+N-1 instead, to add trials to a cell later: the tables sum the lines of one cell.
 `--table FILE` prints the markdown table of docs/performance.md from such a file (successes with
 their 95 % Wilson interval; mean and median seconds per trial, mean CPU seconds; added: the mean
@@ -36,6 +37,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from tampcli.execute.executor import ExecuteOptions, Executor  # noqa: E402
+from tampcli.execute.monitor import TOUCHED  # noqa: E402
 from tampcli.execute.noise import NoiseModel  # noqa: E402
 from tampcli.execute.strategies import STRATEGIES  # noqa: E402
 from tampcli.streams import load_task  # noqa: E402
@@ -56,6 +58,7 @@ def cell(task, strategy: str, sigma: float, slip: float, trials: int, time_limit
     return {"strategy": strategy, "sigma": sigma, "slip": slip, "trials": trials, "first_seed": first_seed,
             "successes": sum(t.success for t in results), "replans": [len(t.replans) for t in results],
             "seconds": [round(t.seconds, 3) for t in results], "cpu": [round(t.cpu_seconds, 3) for t in results],
+            "touches": [sum(d.kind == TOUCHED for d in t.divergences) for t in results],
             "failures": dict(Counter(_why(t.outcome) for t in results if not t.success)),
             "failed": {t.seed: t.outcome for t in results if not t.success}}
 

@@ -11,6 +11,7 @@ in the simulator at the end and every object stands upright on a surface.
 """
 from __future__ import annotations
 
+import itertools
 import math
 import random
 import time
@@ -38,6 +39,10 @@ CENTRE_TOLERANCE = 0.001    # m: a grasp planned this close to the object's esti
 # A place is moved this many sigmas (of the others' estimates) clear of the other objects: the
 # plan placed it clear of where they were seen, a sighting that may be a centimetre off.
 CLEARANCE_SIGMAS = 2.0
+# N: a contact this strong between the robot and an object while the hand goes down to a grasp,
+# its fingers open, stops the hand (a guarded approach: a Panda senses a few newtons at its joints)
+GUARD_FORCE = 5.0
+GRASP_TRIES = 8             # grasps of a tipped-over object tried for an IK answer before it counts as ungraspable
 
 
 @dataclass(frozen=True)
@@ -215,6 +220,7 @@ class _TrialRun:
         self.tracks: dict[str, Track] = {}      # object -> its sightings under its belief's name
         self.ik = None                          # for centring grasps, on the trial's planning world
         self.held_sigma = self.noise.pose_sigma     # m: how far off the held object may sit in the hand
+        self.touch = None       # (object, robot link, N, time, segment): what the guard felt (_guard)
         session.sim.on_grasp = self._grasp
 
     # ------------------------------------------------------------------ the world through the noise
@@ -277,6 +283,10 @@ class _TrialRun:
             if lost is not None:        # no plan can help: the verdict wants every object on a surface
                 result.outcome = f"{lost} fell off every surface"
                 return
+            lying = self._ungraspable()
+            if lying is not None:       # nor here: the verdict wants every object upright
+                result.outcome = f"{lying} tipped over, and no grasp takes it where it lies"
+                return
             if replans >= ex.options.max_replans:
                 result.outcome = f"out of replans ({ex.options.max_replans})"
                 return
@@ -295,6 +305,21 @@ class _TrialRun:
         lowest = min(s.pose.position[2] for s in self.ex.scene.surfaces)
         return next((d.body for d in divergences if d.kind == monitor.FELL
                      and world.pose(d.body).position[2] < lowest - monitor.FALL_DROP), None)
+
+    def _ungraspable(self) -> str | None:
+        """A free object tipped over (tilt is seen exactly) that the arm reaches in none of
+        GRASP_TRIES grasps where it lies (the grasp stream's, against the fixed bodies): no
+        plan can stand it up again. None when there is none."""
+        world = self.session.world
+        rng = random.Random(self.seed)      # the trial's own stream of draws is left as it was
+        for name in sorted(world.movable):
+            pose = world.pose(name)
+            if name == self.session.holding or monitor.tilt(pose) <= monitor.TIP_ANGLE:
+                continue
+            grasps = itertools.islice(self.geometry.sample_grasp(name, rng), GRASP_TRIES)
+            if not any(next(self.geometry.inverse_kinematics(name, pose, g, rng), None) is not None for g in grasps):
+                return name
+        return None
 
     def _looking_again(self, belief: Belief, plan: Plan | None, replans: int, outcome: str):
         """What was seen may be what no plan fits: while there is no plan, look again and plan, each
@@ -338,7 +363,9 @@ class _TrialRun:
             start = session.clock
             poses = {n: world.pose(n) for n in world.movable if n != session.holding}
             result.steps.append(ExecutedStep(index, piece, step.label, start, start, poses, session.holding))
-            session.run(mine, settle=STEP_SETTLE)
+            if session.run(mine, settle=STEP_SETTLE, until=self._guard if ex.strategy.guard else None) is not None:
+                result.steps.pop()      # the step was not executed: the hand backs off (_backed_off)
+                return self._backed_off(belief, index)
             result.steps[-1].end = session.clock
             result.executed.append(step)
             belief = after(belief, self.task.domain, step.action, step.args, self.values.__getitem__)
@@ -365,6 +392,61 @@ class _TrialRun:
             return belief, []
         return belief, [monitor.Divergence(len(result.executed), session.clock, monitor.GOAL, None,
                                            "the plan has ended, and the goal is not seen to hold")]
+
+    # ------------------------------------------------------------------ the guarded approach
+    def _guard(self, segment, t: float) -> bool:
+        """Whether the hand, on its way down to a grasp with the fingers open (a pick's first
+        half), touches a free object with more than GUARD_FORCE: the touch is kept for
+        `_backed_off`."""
+        from ..geometry.execution import PICK
+
+        if segment is None or segment.kind != PICK or segment.grasped is not None:
+            return False
+        session = self.session
+        for name in session.world.movable:
+            if name == session.holding:
+                continue
+            link, force = max(session.touching(name), key=lambda c: c[1], default=(None, 0.0))
+            if force > GUARD_FORCE:
+                self.touch = (name, link, force, t, segment)
+                return True
+        return False
+
+    def _backed_off(self, belief: Belief, index: int):
+        """After the guard stopped the hand (self.touch): it backs up the way it came down, to
+        where the approach began (where the plan's last motion left it), and looks closer at what
+        it touched: the touch says the object is not where it was believed. (belief with the
+        look's pose under a new name, [the touch, and whatever else is seen to differ])."""
+        from ..geometry.execution import MOVE, Segment
+        from ..geometry.trajectory import timed
+
+        session, result = self.session, self.result
+        world = session.world
+        name, link, force, t, segment = self.touch
+        went = session.segments[-1].trajectory      # the approach as far as it went (Session.run's cut)
+        here = world.conf()
+        above = math.dist(world.tool_pose(here).position, world.tool_pose(segment.trajectory.end).position)
+        back = timed(world, [here, *went.positions[-2::-1]])
+        session.run([Segment(index, segment.action, MOVE, back, 0.0, None)], settle=STEP_SETTLE)
+        new = belief
+        words = ""
+        if name in belief.poses:
+            looked = self._closer_look(name, belief, index - 1)
+            old, believed = belief.poses[name]
+            self.knowledge.retire(old)
+            new = belief.copy()
+            fresh = self._fresh(name, self.noise.looking().pose_sigma)
+            new.poses[name] = (fresh, looked)
+            new.symbolic = renamed(belief.symbolic, old, fresh)
+            words = f"; a closer look sees it {math.dist(looked.position[:2], believed.position[:2]) * 100:.1f} cm " \
+                    "from where it was believed"
+        touched = monitor.Divergence(index - 1, t, monitor.TOUCHED, name,
+                                     f"the hand ({link}) touched {name} with {force:.0f} N {above * 100:.1f} cm above "
+                                     f"the grasp, before the fingers closed: it backed off{words}")
+        seen = self._seen()
+        self._observation(f"after backing off from {name}", seen, new)
+        return new, [touched, *monitor.check(new, world, session.holding, seen, self.noise, index - 1,
+                                              session.clock, False)]
 
     def _task_seen(self, belief: Belief, seen: dict):
         now = Belief({n: (f"now-{n}", p) for n, p in seen.items()}, belief.held, belief.conf, belief.symbolic)
@@ -572,7 +654,8 @@ class _TrialRun:
         `everything`: every object gets what is seen now."""
         session = self.session
         world = session.world
-        suspects = {d.body for d in divergences if d.body is not None and d.kind != monitor.LOOKED}
+        # what a closer look has just seen stays as seen (a look, or the look after a touch)
+        suspects = {d.body for d in divergences if d.body is not None and d.kind not in (monitor.LOOKED, monitor.TOUCHED)}
         if everything or any(d.kind == monitor.GOAL for d in divergences):    # which object is off is not known
             suspects |= set(world.movable)
         new = belief.copy()

@@ -22,9 +22,10 @@ ANGLE_TOLERANCE = 0.2            # rad: the least turn about the vertical that c
 LOOK_TOLERANCE = 0.005           # m: a closer look this far from the belief replaces it
 GATE_SIGMAS = 3.0
 
-MISSED, DROPPED, UNEXPECTED, FELL, TIPPED, MOVED, LOOKED, GOAL = (
-    "missed", "dropped", "unexpected", "fell", "tipped", "moved", "looked", "goal")
-FAILURES = frozenset({MISSED, DROPPED, UNEXPECTED, FELL, TIPPED, GOAL})
+MISSED, DROPPED, UNEXPECTED, FELL, TIPPED, MOVED, LOOKED, TOUCHED, GOAL = (
+    "missed", "dropped", "unexpected", "fell", "tipped", "moved", "looked", "touched", "goal")
+# TOUCHED: the hand touched an object on its way down to a grasp, and backed off (executor.py)
+FAILURES = frozenset({MISSED, DROPPED, UNEXPECTED, FELL, TIPPED, TOUCHED, GOAL})
 
 
 @dataclass(frozen=True)

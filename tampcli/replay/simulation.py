@@ -355,6 +355,7 @@ class _Run:
         self.contacts = _Contacts(world)
         self.tracker = _Tracker(world)
         self.holding: str | None = None
+        self.stopped: int | None = None         # the physics step a guarded run stopped at (span's `until`)
         self.rest_conf = world.start_conf       # where the arm is held when no motion is under way
         # called as the hand closes on an object: it may move the object in the hand (tampcli/execute's
         # grasp noise); False: the grasp fails
@@ -382,8 +383,10 @@ class _Run:
         events = self.tracker.finish() + self.contacts.finish()
         return frames, events, self.tracking_error()
 
-    def span(self, first: int, last: int) -> list[Frame]:
-        """Physics steps first..last (on the clock of self.segments) and the frames recorded on them."""
+    def span(self, first: int, last: int, until=None) -> list[Frame]:
+        """Physics steps first..last (on the clock of self.segments) and the frames recorded on them.
+        `until(segment, t)`, asked after each step: True stops the run there (`self.stopped` says
+        at which step; None when it ran to `last`)."""
         segments, rate = self.segments, self.rate
         every = max(1, round(self.frame_period * rate))
         frames = []
@@ -410,6 +413,10 @@ class _Run:
             previous = target
             self.advance(n, t, target, velocity, step)
             _tick_done(self, frames, n, t, step, every, rate)
+            if until is not None and until(seg, t):
+                self.stopped = n
+                return frames
+        self.stopped = None
         return frames
 
     def conf(self, seg: Segment, row, previous) -> tuple[float, ...]:
@@ -716,6 +723,18 @@ class _Team:
         return Frame(t, joints, poses, step, held, hands)
 
 
+def cut(segment: Segment, t: float) -> Segment:
+    """`segment` as played until time t (on its clock): a motion stopped there."""
+    if t >= segment.end_time:
+        return segment
+    trajectory = segment.trajectory
+    local = trajectory.times[0] + t - segment.start_time
+    keep = [k for k, s in enumerate(trajectory.times) if s < local]
+    return replace(segment, trajectory=replace(
+        trajectory, positions=(*(trajectory.positions[k] for k in keep), trajectory.at(local)),
+        times=(*(trajectory.times[k] for k in keep), local)))
+
+
 class Session:
     """One physics world kept from call to call, for executing a plan step by step
     (tampcli/execute): `run` plays a step's motions from wherever the last ones left the arm and
@@ -738,8 +757,11 @@ class Session:
     def holding(self) -> str | None:
         return self.sim.holding
 
-    def run(self, segments: Sequence[Segment], settle: float = 0.0) -> None:
-        """Play `segments` (on their own clock) from now, then hold still for `settle` seconds."""
+    def run(self, segments: Sequence[Segment], settle: float = 0.0, until=None) -> float | None:
+        """Play `segments` (on their own clock) from now, then hold still for `settle` seconds.
+        `until(segment, t)` (a guarded motion: the segment under way, the session's clock), asked
+        after every physics step: True stops the arm where it stands, and the rest of the motion
+        is dropped (the segment under way is cut there); the clock then, else None."""
         rate = self.sim.rate
         segments = list(segments)
         if segments:
@@ -748,12 +770,24 @@ class Session:
         self.sim.segments = tuple(segments)
         end = (segments[-1].end_time if segments else self.clock) + settle
         last = max(self.next_step, math.ceil(end * rate - 1e-9))
-        self.frames += self.sim.span(self.next_step, last)
-        self.next_step = last + 1
-        if segments:
+        self.frames += self.sim.span(self.next_step, last, until)
+        stopped = self.sim.stopped
+        self.next_step = (last if stopped is None else stopped) + 1
+        if stopped is not None:
+            t = stopped / rate
+            segments = [cut(seg, t) for seg in segments if seg.start_time < t]
+            self.sim.rest_conf = self.world.conf()
+        elif segments:
             final = segments[-1]
             self.sim.rest_conf = self.sim.conf(final, final.trajectory.end, self.sim.rest_conf)
         self.segments += segments
+        return None if stopped is None else stopped / rate
+
+    def touching(self, name: str) -> list[tuple[str, float]]:
+        """(robot link, normal force in N) of each contact point between the robot and body `name` now."""
+        sim, world = self.sim, self.world
+        return [(world.link_names[c[3]], c[9])
+                for c in sim.p.getContactPoints(sim.rid, world.body_ids[name], physicsClientId=sim.cid)]
 
     def move(self, name: str, pose: Pose) -> None:
         """Someone else puts a free object at `pose` (it comes to rest there, it did not fall)."""

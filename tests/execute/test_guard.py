@@ -1,0 +1,70 @@
+"""The guarded approach (a touch on the way down to a grasp stops the hand, backs it off and is
+looked at), and a tipped-over object that no grasp takes ending the trial at once."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("pybullet", reason="executing a robot plan needs pybullet: pip install 'tamp[robot]'")
+pytest.importorskip("ompl", reason="planning the kitchen needs OMPL's bindings (the robot extra)")
+
+from tampcli.execute import executor as executor_module  # noqa: E402
+from tampcli.execute.executor import ExecuteOptions, Executor  # noqa: E402
+from tampcli.execute.monitor import TOUCHED  # noqa: E402
+from tampcli.execute.noise import NoiseModel  # noqa: E402
+from tampcli.geometry.poses import Pose  # noqa: E402
+
+KITCHEN = Path(__file__).resolve().parents[2] / "examples" / "kitchen"
+PLANNER = {"time_limit": 60}
+TARGET = NoiseModel(pose_sigma=0.01, angle_sigma=0.05, slip=0.1)    # the issue's target level
+
+
+@pytest.fixture(scope="module")
+def task():
+    from tampcli.streams import load_task
+
+    return load_task(KITCHEN / "domain.pddl", KITCHEN / "problem.pddl")
+
+
+@pytest.fixture(scope="module")
+def seed_3(task):
+    """Seed 3 at the target level: the cup is seen 1.2 cm off at its first pick (centred on two
+    sightings), and a finger comes down on its rim."""
+    return Executor(task, ExecuteOptions("replan-on-divergence", noise=TARGET, planner=PLANNER)).trial(3)
+
+
+def test_a_touch_on_the_way_down_stops_the_hand_before_it_tips_the_cup(seed_3):
+    touches = [d for d in seed_3.divergences if d.kind == TOUCHED]
+    assert touches and touches[0].body == "cup" and "backed off" in touches[0].reason
+    assert not [e for e in seed_3.events if e.kind in ("tipped", "fell", "missed")], seed_3.events
+    assert seed_3.success, seed_3.outcome
+
+
+def test_after_a_touch_the_replan_picks_where_a_closer_look_saw_the_object(seed_3):
+    assert "touched cup" in seed_3.replans[0].reason
+    looks = [o for o in seed_3.observations if o["event"] == "look" and o["object"] == "cup"]
+    assert looks and looks[0]["time"] > next(d.time for d in seed_3.divergences if d.kind == TOUCHED)
+    # the stopped pick is no executed step; the hand went back up to where its approach began
+    picks = [s for s in seed_3.executed if s.action == "pick" and s.args[0] == "cup"]
+    assert len(picks) == 1
+    back = seed_3.segments[[k for k, s in enumerate(seed_3.segments) if s.step == 2][-1]]
+    assert back.kind == "move" and back.holding is None
+
+
+def test_open_loop_has_no_guard(task):
+    trial = Executor(task, ExecuteOptions("open-loop", noise=TARGET, planner=PLANNER)).trial(3)
+    assert not [d for d in trial.divergences if d.kind == TOUCHED]
+
+
+def test_a_tipped_over_object_that_no_grasp_takes_ends_the_trial_without_replanning(task, monkeypatch):
+    def lay_the_cup_down(run, index):       # someone lays the cup on its side where it stands
+        x, y, z = run.session.world.pose("cup").position
+        run.session.move("cup", Pose((x, y, z - 0.02), (math.sin(math.pi / 4), 0.0, 0.0, math.cos(math.pi / 4))))
+    monkeypatch.setattr(executor_module._TrialRun, "_disturb", lay_the_cup_down)
+    trial = Executor(task, ExecuteOptions("replan-on-divergence", noise=NoiseModel(disturb=True),
+                                          planner={"time_limit": 5})).trial(0)
+    assert any(d.kind in ("tipped", "fell") and d.body == "cup" for d in trial.divergences)
+    assert not trial.success and "cup tipped over" in trial.outcome
+    assert not trial.replans
