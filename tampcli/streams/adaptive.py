@@ -17,8 +17,9 @@ A child with every entry bound is checked against the real facts: a plan.
 * adaptive: each step, every live node volunteers with probability exp(-failures / tau)
   (the run's seeded generator decides); one volunteer, chosen with that weight, is expanded;
   when none volunteers - every binding has failed often - or when the time spent sampling
-  has outgrown the time spent planning (the closure and the search), it plans again. Small
-  tau gives up on failing bindings fast; large tau insists on them.
+  (the stream calls, and bringing the closure up to date with their values) has outgrown the
+  time spent planning (grounding and search), it plans again. Small tau gives up on failing
+  bindings fast; large tau insists on them.
 """
 from __future__ import annotations
 
@@ -163,8 +164,10 @@ FOUND, KNOWN, REENABLED, RAISED, STUCK, HOPELESS = "found", "known", "re-enabled
 def _plan_again(run: Run, queue: SkeletonQueue):
     """Search for a skeleton and queue it, or make the next search different; (how, solution).
 
-    KNOWN: the skeleton was queued already; STUCK: no skeleton, and only new samples for the
-    queued ones can change that; HOPELESS: no skeleton, no binding queued, nothing left to change."""
+    KNOWN: the skeleton was queued already; RAISED: the same closure is searched harder, or the
+    limit went up (`Run.widen`, as in the focused algorithm); STUCK: no skeleton, and only new
+    samples for the queued ones can change that; HOPELESS: no skeleton, no binding queued,
+    nothing left to change."""
     skeleton, closure = run.find_skeleton(run.limit, lambda inst: id(inst) not in queue.called,
                                           budgeted=bool(queue.called))
     if skeleton is not None:
@@ -181,12 +184,20 @@ def _plan_again(run: Run, queue: SkeletonQueue):
         queue.called.clear()
         return REENABLED, None
     if closure.cut:
-        run.limit += 1
+        run.widen()
         return RAISED, None
     if queue.live:
         queue.refresh()
         return STUCK, None
     return HOPELESS, None
+
+
+def _sampling_outgrew_planning(run: Run) -> bool:
+    """Whether sampling has taken longer than planning. Sampling's side is the stream calls and
+    the closure, whose growth the new values cause: it grows with their products (every pair of
+    configurations is a motion instance), so counted on planning's side its growth would buy
+    more sampling, which would grow it more (handover-direct: docs/performance.md)."""
+    return run.ev.sample_time + run.closure_time > run.search_time - run.closure_time
 
 
 def binding(run: Run):
@@ -229,7 +240,7 @@ def adaptive(run: Run):
             search = False
             volunteers = volunteers or live
         else:
-            search = not volunteers or run.ev.sample_time > run.search_time
+            search = not volunteers or _sampling_outgrew_planning(run)
         if search:
             status, solution = _plan_again(run, queue)
             if solution is not None:

@@ -69,6 +69,7 @@ class Run:
         self._samples_seen = 0
         self.ground_time = 0.0
         self.search_time = 0.0
+        self.closure_time = 0.0          # the part of search_time spent bringing the closure up to date
         self.most_expansions = 0         # of a search that found a plan
         self.limit = 0
         self.search_harder = False       # the next search gets HARDER_SEARCH times the budget
@@ -174,11 +175,14 @@ class Run:
         try:
             return self._find_skeleton(limit, usable, optimistic_streams, budgeted)
         finally:
-            # all of it is the search's side of the adaptive balance, the closure included
+            # the closure, grounding and search; closure_time is the closure's part (adaptive.py
+            # counts it on the sampling side of its balance)
             self.search_time += time.perf_counter() - started
 
     def _find_skeleton(self, limit: float, usable, optimistic_streams, budgeted: bool):
+        started = time.perf_counter()
         closure = optimistic_closure(self.ev, limit, usable, optimistic_streams, self.universe)
+        self.closure_time += time.perf_counter() - started
         self.last_closure = closure
         domain, goal = self.task.domain, self.task.problem.goal
         if self.ev.fluent_failures:
