@@ -8,6 +8,8 @@ are called afterwards, in the states the plan reaches (as the focused algorithm 
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 from .closure import real_instances
 from .engine import Run
 from .result import EXHAUSTED
@@ -44,20 +46,50 @@ def incremental(run: Run):
 def _finish(run: Run, skeleton):
     """Call the fluent streams the plan needs, in its states; the solution if all succeed."""
     mapping = {}
+    fluent = []
     for entry in skeleton.entries:
         if entry.certifier.stream is None:
             continue
-        inst = run.instance_for(entry, mapping, skeleton.steps)
-        made = run.ev.call(inst) if inst is not None else []
-        if not made and inst is not None and inst.outputs:
-            made = [inst.outputs[-1]]
-        if not made:
+        fluent.append(entry)
+        made = _call(run, entry, mapping, skeleton.steps)
+        if made is None:
             run.record(skeleton, f"failed: {entry.label} certified nothing")
             return None
-        mapping = run.bind(entry, mapping, made[0])
+        mapping = run.bind(entry, mapping, made)
     real, trace = run.verify(skeleton.steps, mapping)
+    # A fluent stream's placeholder is sampled in the first state that needs it; a plan over
+    # real objects often uses it again later, in another state (the same carry of the cup, with
+    # the plate moved since): there it is sampled again, for that step alone.
+    again: set[tuple[int, int]] = set()
+    while real is not None and not trace.valid and trace.failed_step is not None:
+        k = trace.failed_step
+        entry = next((e for e in fluent if e.state != k and (id(e), k) not in again
+                      and {o.name for o in e.certifier.outputs} & set(skeleton.steps[k][1])), None)
+        if entry is None:
+            break
+        again.add((id(entry), k))
+        made = _call(run, replace(entry, state=k), mapping, real)
+        if made is None:
+            run.record(skeleton, f"failed: {entry.certifier.label} in state {k} certified nothing")
+            return None
+        local = run.bind(entry, {}, made)
+        name, args = skeleton.steps[k]
+        real[k] = (name, tuple(local[a].name if a in local else r for a, r in zip(args, real[k][1])))
+        real, trace = run.verify(real, {})
     if trace is not None and trace.valid:
         run.record(skeleton, "solved")
         return run.solution(real)
     run.record(skeleton, "the plan " + (trace.failure if trace else "kept a placeholder"))
     return None
+
+
+def _call(run: Run, entry, mapping: dict, steps):
+    """The outputs of the entry's instance in its state (the last ones made when it has no new
+    ones), or None."""
+    inst = run.instance_for(entry, mapping, steps)
+    if inst is None:
+        return None
+    made = run.ev.call(inst)
+    if made:
+        return made[0]
+    return inst.outputs[-1] if inst.outputs else None
