@@ -1,0 +1,58 @@
+"""Regressions of the stream algorithms on robot examples, one fixed seed each.
+
+* adaptive on examples/handover-direct: its balance between sampling and planning, on a task
+  whose closure grows with the product of the values sampled (every pair of arm
+  configurations is a motion instance). When the closure's growth counted as planning time,
+  each search entitled the next round to as much sampling as it had taken, which grew the
+  closure further: seed 0 sampled past 150 values in three searches and ran out of time.
+  Counted as sampling's (the values cause it), the run plans again after a few samples.
+* incremental on examples/kitchen seed 15: the first plan over real values carries the cup
+  from q46 to q34 twice, with the plate moved in between, so the motion sampled for the first
+  carry does not hold in the second state. That step's motion is sampled again in its own
+  state (here the motion planner finds the same path, now certified in both states); before,
+  the plan failed its check and the complexity level went up (2.5x the stream calls).
+"""
+from __future__ import annotations
+
+import contextlib
+
+import pytest
+
+pytest.importorskip("pybullet", reason="robot examples need the robot extra: pip install 'tamp[robot]'")
+pytest.importorskip("ompl", reason="robot examples need the robot extra: pip install 'tamp[robot]'")
+
+from streams_helpers import example_files
+from tampcli import streams
+from tampcli.commands.stream_plan import configure_geometry
+from tampcli.validate.geometry import validate_geometry
+
+
+@contextlib.contextmanager
+def robot_task(name: str, seed: int):
+    """(task, its geometric streams), seeded as `tamp plan --seed` seeds them; closed afterwards."""
+    task = streams.load_task(*example_files(name))
+    configure_geometry(task, {}, seed)
+    geometry = task.code.module.GEOMETRY
+    try:
+        yield task, geometry
+    finally:
+        geometry.close()
+
+
+def test_adaptive_solves_handover_direct_without_sampling_ahead_of_its_searches():
+    with robot_task("handover-direct", 0) as (task, geometry):
+        # the cap on samples, not the clock, is what the old balance ran into
+        solution = streams.solve_task(task, algorithm="adaptive", seed=0, max_samples=80, time_limit=120)
+        assert solution.solved, solution.status
+        assert validate_geometry(geometry.scene, solution.plan).valid
+
+
+def test_incremental_samples_a_reused_motion_again_in_its_second_state():
+    with robot_task("kitchen", 15) as (task, geometry):
+        solution = streams.solve_task(task, algorithm="incremental", seed=15, time_limit=120)
+        assert solution.solved, solution.status
+        assert solution.statistics["complexity_limit"] == 3          # the first skeleton's level
+        assert [r.outcome for r in solution.skeletons] == ["solved"]
+        carries = [s.args[:3] for s in solution.plan.steps if s.action == "move-holding"]
+        assert len(set(carries)) < len(carries), carries        # the same carry twice: the case at hand
+        assert validate_geometry(geometry.scene, solution.plan).valid
