@@ -1,13 +1,14 @@
 """Robot TAMP benchmark: the pybullet examples over 20 seeds each, and the rearrangement family.
 
-    python benchmarks/bench_robot.py [--seeds N] [--time-limit S] [--algorithm NAME] [--examples a,b]
+    python benchmarks/bench_robot.py [--seeds N] [--time-limit S] [--algorithm NAME] [--examples a,b | all]
     python benchmarks/bench_robot.py --family 1-8 [--regions K] [--two-obstacles] [--plot FILE.png]
                                      [--cpu-limit S] [--each] [--first-seed S] [--stay M]
     python benchmarks/bench_robot.py ... --anytime                # each run searches on until its limit
 
-For each robot example (kitchen, blocked, clean-and-cook, stacking: those present), every seed is
-planned in this process as `tamp plan` would (the stream module's world rebuilt and reseeded per
-run), and the plan is checked by the geometric validator. Each row of either table (an example, or
+For each robot example (kitchen, blocked, clean-and-cook, stacking: those present; `--examples
+all`: every folder of examples/ with a scene.json, the handovers and kitchen-look too), every
+seed is planned in this process as `tamp plan` would (the stream module's world rebuilt and
+reseeded per run), and the plan is checked by the geometric validator. Each row of either table (an example, or
 a member of the rearrangement family) gives: runs solved, valid and rejected (returned plans the
 geometric validator rejects: the soundness target is 0), median, p95 (and p95 / median) and worst
 wall time (loading the task and its world included), the same in process time (what a loaded
@@ -262,7 +263,8 @@ def main(argv=None) -> int:
     parser.add_argument("--seeds", type=int, default=20)
     parser.add_argument("--time-limit", type=float, default=60.0)
     parser.add_argument("--algorithm", default="adaptive")
-    parser.add_argument("--examples", default=",".join(EXAMPLES))
+    parser.add_argument("--examples", default=",".join(EXAMPLES),
+                        help="comma-separated, or `all`: every example folder with a scene.json")
     parser.add_argument("--family", metavar="A-B", help="the rearrangement family for n = A..B instead")
     parser.add_argument("--regions", type=int, default=3, help="the family's k (regions)")
     parser.add_argument("--two-obstacles", action="store_true", help="with --family: the two-obstacle scene too")
@@ -293,7 +295,8 @@ def main(argv=None) -> int:
         return family(sizes, args.regions, args.seeds, args.time_limit, args.algorithm, args.two_obstacles,
                       args.plot, args.planner, args.each, args.cpu_limit, args.first_seed, args.stay,
                       args.anytime)
-    names = [n for n in args.examples.split(",") if (ROOT / "examples" / n / "scene.json").is_file()]
+    names = (sorted(p.parent.name for p in (ROOT / "examples").glob("*/scene.json")) if args.examples == "all"
+             else [n for n in args.examples.split(",") if (ROOT / "examples" / n / "scene.json").is_file()])
     print(f"robot examples, {args.seeds} seeds each, algorithm {args.algorithm}, "
           + (f"process time limit {args.cpu_limit:g} s" if args.cpu_limit else f"time limit {args.time_limit:g} s")
           + (", anytime" if args.anytime else ""))
