@@ -39,7 +39,7 @@ METHOD = "@method:"     # name of the action a method is normalised as
 FALSE_FACT = ("@false", ())
 
 
-def _as_action(name: str, params, precondition, network: TaskNetwork) -> m.Action:
+def method_as_action(name: str, params, precondition, network: TaskNetwork) -> m.Action:
     """A method (or the initial network) as an action without effects."""
     narrowed = {tc.variable: (tc.type,) for tc in network.type_constraints}
     params = tuple(m.TypedName(p.name, narrowed.get(p.name, p.types), p.loc) for p in params)
@@ -59,10 +59,10 @@ class _Grounder:
         for i, method in enumerate(domain.methods):
             name = f"{METHOD}{i}"
             self.networks[name] = (method.task, method.task_args, method.network, tuple(p.name for p in method.params))
-            pseudo.append(_as_action(name, method.params, method.precondition, method.network))
+            pseudo.append(method_as_action(name, method.params, method.precondition, method.network))
         root = f"{METHOD}root"
         self.networks[root] = (ROOT_TASK, (), network, tuple(p.name for p in problem.htn_params))
-        pseudo.append(_as_action(root, problem.htn_params, m.TRUE, network))
+        pseudo.append(method_as_action(root, problem.htn_params, m.TRUE, network))
         self.method_names = {f"{METHOD}{i}": meth.name for i, meth in enumerate(domain.methods)}
         self.method_names[root] = ROOT_METHOD
         self.primitive_names = {a.name for a in domain.actions}

@@ -13,6 +13,7 @@ htn-gbfs for the rest. Without a time limit, every planner but the last gets SLI
 """
 from __future__ import annotations
 
+import importlib
 import time
 from dataclasses import dataclass, field, fields
 from typing import TYPE_CHECKING, Any
@@ -37,6 +38,7 @@ class HtnPlannerInfo:
     options: dict[str, Any] = field(default_factory=dict)   # fixed options of this configuration
     features: tuple[str, ...] = ("method preconditions", "negative preconditions", "forall", "constants",
                                  "goal", "conditional effects")
+    lifted: bool = False                      # plans on the parsed domain: `target` takes (domain, problem, time_limit)
 
 
 PLANNERS: tuple[HtnPlannerInfo, ...] = (
@@ -51,6 +53,9 @@ PLANNERS: tuple[HtnPlannerInfo, ...] = (
     HtnPlannerInfo("htn-dfs-linear", "htn-dfs on partial-order domains, each method's subtasks in one order its "
                    "ordering allows: fast, finds no plan that needs interleaving", "tampcli.htn.dfs:solve", True,
                    options={"linearize": True}),
+    HtnPlannerInfo("htn-lifted", "htn-dfs without grounding: binds each method's and action's parameters by "
+                   "matching its precondition in the current state (no recursive derived predicates)",
+                   "tampcli.htn.lifted:solve", False, lifted=True),
     HtnPlannerInfo("htn-gbfs", "partial-order progression search (interleaves subtasks of different methods), "
                    "greedy best-first on the relaxed-composition h_FF heuristic; running out of networks proves "
                    "that no plan exists (exit 11)", "tampcli.htn.progression:solve",
@@ -59,6 +64,8 @@ PLANNERS: tuple[HtnPlannerInfo, ...] = (
                    "tampcli.htn.progression:solve", True, options={"weight": 2.0}),
 )
 AUTO = "auto"
+LIFTED = "htn-lifted"
+LIFTED_SHARE, LIFTED_FIRST_S = 0.1, 1.0   # "auto" tries htn-lifted first for this share of the time, at most this
 SLICE_DEFAULT_S = 20.0      # time of each planner but the last in "auto" without a time limit
 PORTFOLIOS = {              # (planner, share of the time left when it starts; None: all of it)
     True: (("htn-dfs", 1 / 3), ("htn-dfs-reverse", 1 / 2), ("htn-dfs-random", None)),
@@ -96,19 +103,22 @@ def choose(htn: HtnTask, planner: str) -> list[tuple[HtnPlannerInfo, float | Non
     if planner == AUTO:
         return [(planner_info(name), share) for name, share in PORTFOLIOS[htn.total_order]]
     info = planner_info(planner)
+    if info.lifted:
+        raise UsageError(f"planner '{info.name}' plans on the parsed files, not on a grounded task: use plan() "
+                         "or plan_loaded()")
     if not info.partial_order and not htn.total_order:
         raise UnsupportedError(f"planner '{info.name}' needs totally ordered methods, and this domain has "
                                "partially ordered ones; use htn-gbfs")
     return [(info, None)]
 
 
-def plan_task(htn: HtnTask, planner: str = AUTO, time_limit: float | None = None, **options) -> HtnOutcome:
-    """Run a planner on a grounded HTN task."""
-    import importlib
+def plan_task(htn: HtnTask, planner: str = AUTO, time_limit: float | None = None, *, statistics: dict | None = None,
+              **options) -> HtnOutcome:
+    """Run a planner on a grounded HTN task; `statistics` are figures of what ran before it."""
     import inspect
 
     schedule = choose(htn, planner)
-    stats = dict(htn.statistics)
+    stats = {**(statistics or {}), **htn.statistics}
     if not htn.methods_for(htn.root):
         # grounding proved that the initial network cannot be decomposed into reachable actions
         return HtnOutcome(Status.UNSOLVABLE, None, None, schedule[-1][0].name, stats)
@@ -130,11 +140,34 @@ def plan_task(htn: HtnTask, planner: str = AUTO, time_limit: float | None = None
         if status == "timeout" and deadline is not None and time.perf_counter() < deadline:
             status = "exhausted"  # an earlier planner's share ran out, the last one gave up
         return HtnOutcome(_STATUS[status], None, None, info.name, stats)
-    decomposition = from_trace(htn, trace, root_uid)
+    return _solved(from_trace(htn, trace, root_uid), info.name, stats)
+
+
+def _solved(decomposition: Decomposition, planner: str, stats: dict) -> HtnOutcome:
     steps = tuple(PlanStep(s.action, s.args) for s in decomposition.steps)
     extra = {"decomposition": decomposition} if _PLAN_HAS_DECOMPOSITION else {}
-    result = Plan(steps, unit_cost=True, planner=info.name, statistics=stats, **extra)
-    return HtnOutcome(Status.SOLVED, result, decomposition, info.name, stats)
+    result = Plan(steps, unit_cost=True, planner=planner, statistics=stats, **extra)
+    return HtnOutcome(Status.SOLVED, result, decomposition, planner, stats)
+
+
+def plan_lifted(domain, problem, planner: str = LIFTED, time_limit: float | None = None,
+                fallback: bool = False) -> HtnOutcome | None:
+    """Run a lifted planner on the parsed domain and problem; with `fallback`, None (instead of an
+    error or a failure) where it does not support the domain or finds no plan in the time."""
+    info = planner_info(planner)
+    module, _, function = info.target.partition(":")
+    solve = getattr(importlib.import_module(module), function)
+    start = time.perf_counter()
+    try:
+        status, decomposition, stats = solve(domain, problem, time_limit)
+    except UnsupportedError:
+        if fallback:
+            return None
+        raise
+    stats["search_s"] = time.perf_counter() - start
+    if status == "solved":
+        return _solved(decomposition, info.name, stats)
+    return None if fallback else HtnOutcome(_STATUS[status], None, None, info.name, stats)
 
 
 def plan(domain_path: str | Path, problem_path: str | Path, planner: str = AUTO, time_limit: float | None = None,
@@ -161,6 +194,16 @@ def plan_loaded(domain, problem, planner: str = AUTO, time_limit: float | None =
 
     start = time.perf_counter() if started is None else started
     deadline = None if time_limit is None else start + time_limit
+    tried = {}
+    if planner == AUTO or planner_info(planner).lifted:
+        left = None if deadline is None else max(0.0, deadline - time.perf_counter())
+        if planner != AUTO:
+            return plan_lifted(domain, problem, planner, left)
+        budget = LIFTED_FIRST_S if left is None else min(LIFTED_FIRST_S, left * LIFTED_SHARE)
+        outcome = plan_lifted(domain, problem, LIFTED, budget, fallback=True)
+        if outcome is not None:
+            return outcome
+        tried = {"lifted_s": time.perf_counter() - start}
     htn = ground_htn(domain, problem, split=split, top_down=top_down)
     remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
-    return plan_task(htn, planner, remaining, **options)
+    return plan_task(htn, planner, remaining, statistics=tried, **options)
