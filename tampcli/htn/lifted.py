@@ -38,8 +38,10 @@ from .decomposition import APPLY, DECOMPOSE, Decomposed, Decomposition, Step
 from .ground import METHOD, method_as_action
 from .task import ROOT_TASK
 
-# step kinds of a compiled conjunction
-CHECK, NEG_CHECK, EQ, NEQ, ENUM_STATIC, ENUM_FLUENT, DERIVED, NEG_DERIVED = range(8)
+CHOOSE = "@choose:"     # a choice task: binds a subtask's own parameters where the subtask starts
+
+# step kinds of a compiled conjunction: tests of a literal whose terms are bound, then enumerations
+FLUENT, NOT_FLUENT, STATIC, NOT_STATIC, EQ, NEQ, DERIVED, NOT_DERIVED, ENUM_STATIC, ENUM_FLUENT, ENUM_DERIVED = range(11)
 
 
 def _is_var(term: str) -> bool:
@@ -100,87 +102,95 @@ class _Matcher:
                 index.setdefault(tuple([args[i] for i in positions]), []).append(row)
         return index
 
-    def compile(self, literals: tuple, bound: frozenset) -> tuple:
+    def compile(self, literals: tuple, bound) -> tuple:
         """The literals as steps, in an order where each binds what the later ones test: checks as
         soon as their terms are bound, then literals that share a bound term, type literals last."""
-        key = (literals, bound)
+        key = (literals, frozenset(bound))
         steps = self.compiled.get(key)
         if steps is not None:
             return steps
         bound, todo, steps = set(bound), list(literals), []
+
+        def cost(lit):
+            free = {t for t in lit.args if _is_var(t) and t not in bound}
+            if not free:
+                return 0
+            if lit.negated or lit.predicate == EQUALITY:
+                return None                       # tested only once its terms are bound
+            kind = 3 if lit.predicate in self.axioms else 1 if self.norm.is_static(lit.predicate) else 2
+            anchored = len(free) < len({t for t in lit.args if _is_var(t)}) or not all(map(_is_var, lit.args))
+            return (0 if anchored else 4) + kind + (10 if lit.predicate.startswith(TYPE_PREFIX) else 0)
         while todo:
-            def cost(lit):
-                free = {t for t in lit.args if _is_var(t) and t not in bound}
-                if not free:
-                    return 0
-                if lit.negated or lit.predicate == EQUALITY:
-                    return None                       # tested only once its terms are bound
-                kind = 1 if self.norm.is_static(lit.predicate) and lit.predicate not in self.axioms else 2
-                if lit.predicate in self.axioms:
-                    kind = 3
-                anchored = len(free) < len({t for t in lit.args if _is_var(t)}) or any(not _is_var(t) for t in lit.args)
-                typed = lit.predicate.startswith(TYPE_PREFIX)
-                return (0 if anchored else 4) + kind + (10 if typed else 0)
             costs = [(c, k) for k, lit in enumerate(todo) if (c := cost(lit)) is not None]
             if not costs:
                 raise UnsupportedError(f"a condition tests {todo[0]} with a variable nothing binds")
             lit = todo.pop(min(costs)[1])
-            positions = tuple(i for i, t in enumerate(lit.args) if not _is_var(t) or t in bound)
-            steps.append((self._kind(lit, len(positions) == len(lit.args)), lit.predicate, lit.args, positions))
+            steps.append(self._step(lit, bound))
             bound.update(t for t in lit.args if _is_var(t))
         steps = self.compiled[key] = tuple(steps)
         return steps
 
-    def _kind(self, lit, ground: bool) -> int:
-        if lit.predicate == EQUALITY:
-            return NEQ if lit.negated else EQ
-        if lit.predicate in self.axioms:
-            return NEG_DERIVED if lit.negated else DERIVED
-        if ground:
-            return NEG_CHECK if lit.negated else CHECK
-        return ENUM_STATIC if self.norm.is_static(lit.predicate) else ENUM_FLUENT
+    def _step(self, lit, bound: set) -> tuple:
+        """(kind, predicate, terms, bound positions, the table it reads, the positions it binds)."""
+        p, terms = lit.predicate, lit.args
+        positions = tuple(i for i, t in enumerate(terms) if not _is_var(t) or t in bound)
+        free = tuple((i, t) for i, t in enumerate(terms) if i not in positions)
+        static = self.norm.is_static(p) and p not in self.axioms
+        if p == EQUALITY:
+            kind, table = NEQ if lit.negated else EQ, None
+        elif free:
+            kind = ENUM_DERIVED if p in self.axioms else ENUM_STATIC if static else ENUM_FLUENT
+            table = (None if p in self.axioms else self._index(self.static_index, self.norm.static_facts.get(p, ()),
+                                                               p, positions) if static
+                     else self._index(self.fluent_index, self.of_predicate.get(p, ()), p, positions))
+        elif p in self.axioms:
+            kind, table = NOT_DERIVED if lit.negated else DERIVED, None
+        elif static:
+            kind, table = NOT_STATIC if lit.negated else STATIC, self.static.get(p, frozenset())
+        else:
+            kind, table = NOT_FLUENT if lit.negated else FLUENT, None
+        return kind, p, terms, positions, table, free
 
     def solutions(self, steps: tuple, binding: dict, state: int, k: int = 0):
         """Every extension of `binding` under which steps[k:] hold in `state`."""
-        if k == len(steps):
+        get, ids, n = binding.get, self.ids, len(steps)
+        while k < n:                       # the checks in a row, without recursion
+            kind, predicate, terms, positions, table, free = steps[k]
+            if kind >= ENUM_STATIC:
+                break
+            args = tuple([get(t, t) for t in terms])
+            if kind <= NOT_FLUENT:
+                b = ids.get((predicate, args))
+                if (b is not None and state >> b & 1) != (kind == FLUENT):
+                    return
+            elif kind <= NOT_STATIC:
+                if (args in table) != (kind == STATIC):
+                    return
+            elif kind <= NEQ:
+                if (args[0] == args[1]) != (kind == EQ):
+                    return
+            elif (next(self.derive(predicate, args, tuple(range(len(args))), state), None) is None) == (kind == DERIVED):
+                return
+            k += 1
+        if k == n:
             yield binding
             return
-        kind, predicate, terms, positions = steps[k]
-        get = binding.get
-        if kind <= NEQ:
-            args = tuple([get(t, t) for t in terms])
-            if kind == EQ or kind == NEQ:
-                holds = (args[0] == args[1]) == (kind == EQ)
-            elif self.norm.is_static(predicate):
-                holds = (args in self.static.get(predicate, ())) == (kind == CHECK)
-            else:
-                b = self.ids.get((predicate, args))
-                holds = (b is not None and state >> b & 1) == (kind == CHECK)
-            if holds:
-                yield from self.solutions(steps, binding, state, k + 1)
-            return
         values = tuple([get(terms[i], terms[i]) for i in positions])
-        if kind == NEG_DERIVED:
-            if next(self.derive(predicate, terms, values, positions, state), None) is None:
-                yield from self.solutions(steps, binding, state, k + 1)
-            return
-        if kind == DERIVED:
-            rows = self.derive(predicate, terms, values, positions, state)
+        if kind == ENUM_DERIVED:
+            rows = self.derive(predicate, values, positions, state)
         elif kind == ENUM_STATIC:
-            rows = self._index(self.static_index, self.norm.static_facts.get(predicate, ()), predicate,
-                               positions).get(values, ())
-        else:
-            rows = [args for args, b in self._index(self.fluent_index, self.of_predicate.get(predicate, ()),
-                                                    predicate, positions).get(values, ()) if state >> b & 1]
+            rows = table.get(values, ())
+        else:   # (an atom numbered while this waits is not in `state`: the list may grow meanwhile)
+            rows = (args for args, b in table.get(values, ()) if state >> b & 1)
         for args in rows:
             extended = dict(binding)
-            for t, v in zip(terms, args):
-                if _is_var(t) and extended.setdefault(t, v) != v:
+            for i, t in free:
+                if extended.setdefault(t, args[i]) != args[i]:
                     break
             else:
                 yield from self.solutions(steps, extended, state, k + 1)
 
-    def derive(self, predicate, terms, values, positions, state):
+    def derive(self, predicate, values, positions, state):
         """Argument tuples of the derived atoms that hold, given the values at `positions`."""
         given = dict(zip(positions, values))
         for ax in self.axioms[predicate]:
@@ -189,8 +199,7 @@ class _Matcher:
                 if i in given and (binding.setdefault(t, given[i]) if _is_var(t) else t) != given[i]:
                     break
             else:
-                steps = self.compile(ax.body, frozenset(binding))
-                for b in self.solutions(steps, binding, state):
+                for b in self.solutions(self.compile(ax.body, binding), binding, state):
                     yield tuple([b.get(t, t) for t in ax.args])
 
 
@@ -219,9 +228,15 @@ class _Schemas:
         sources = {f"{METHOD}{i}": m for i, m in enumerate(domain.methods)}
         self.actions: dict[str, list] = {}
         self.methods: dict[str, list] = {}
+        self.choices: dict[str, tuple] = {}     # choice task -> (subtask, its terms, the compiled conditions)
         for a in self.norm.actions:
             if a.name not in sources and a.name != f"{METHOD}root":
                 self.actions.setdefault(a.name, []).append(a)
+        compile = self.matcher.compile
+        self.compiled = {name: [(a, compile(a.precondition, filter(_is_var, a.args)),
+                                 tuple(compile(e.condition, a.params) if e.params or e.condition else None
+                                       for e in a.effects)) for a in variants]
+                         for name, variants in self.actions.items()}
         for a in self.norm.actions:
             if a.name == f"{METHOD}root":
                 self.methods.setdefault(ROOT_TASK, []).append(
@@ -251,8 +266,47 @@ class _Schemas:
                     firsts = []
                     break
                 static.extend(lent)
-        conjunctions = tuple(dict.fromkeys(a.precondition + first + tuple(static) for first in firsts))
-        return name, tuple(sigma.get(x, x) for x in task_args), subtasks, listed, conjunctions
+        head = tuple(sigma.get(x, x) for x in task_args)
+        general, subtasks = self._defer(a.precondition + tuple(static), head, subtasks, set(filter(_is_var, a.args)))
+        conjunctions = tuple(dict.fromkeys(general + first for first in firsts))
+        conjunctions = tuple(self.matcher.compile(c, filter(_is_var, head)) for c in conjunctions)
+        return name, head, subtasks, listed, conjunctions
+
+    def _defer(self, literals: tuple, head: tuple, subtasks: tuple, declared: set) -> tuple[tuple, tuple]:
+        """A parameter that only one later subtask names, and the method's conditions only in
+        static literals, is chosen when that subtask is reached (split.py's rewrite, lifted): the
+        subtask becomes a choice task over the method's other terms, whose one step binds the
+        parameter by those literals (and, for an action, its precondition in that state).
+        Backtracking over it then stays local instead of redoing every earlier subtask.
+        Returns the method's literals left and its subtasks with the choice tasks in their place."""
+        occurs: dict[str, set] = {}
+        for k, (_, args) in enumerate(subtasks):
+            for x in filter(_is_var, args):
+                occurs.setdefault(x, set()).add(k)
+        deferred: dict[int, set] = {}
+        for x, ks in occurs.items():
+            (k,) = ks if len(ks) == 1 else (0,)
+            mentions = [lit for lit in literals if x in lit.args]
+            if k and x not in head and all(lit.predicate != EQUALITY and self.norm.is_static(lit.predicate)
+                                           and lit.predicate not in self.matcher.axioms for lit in mentions):
+                deferred.setdefault(k, set()).add(x)
+        if not deferred:
+            return literals, subtasks
+        out = list(subtasks)
+        for k, xs in deferred.items():
+            moved = tuple(lit for lit in literals if xs & set(lit.args))
+            sub, args = subtasks[k]
+            variants = self.actions.get(sub, ())
+            lent = _lend(variants[0], args, variants[0].precondition, k) if len(variants) == 1 else None
+            needed = tuple(dict.fromkeys(x for lit in moved + (lent or ()) for x in (*lit.args, *args)
+                                         if _is_var(x) and x not in xs and "@" not in x))
+            if not set(needed) <= declared - xs:
+                continue                   # (an existential variable of the method's, say)
+            literals = tuple(lit for lit in literals if not xs & set(lit.args))
+            name = f"{CHOOSE}{len(self.choices)}"
+            self.choices[name] = (sub, args, needed, self.matcher.compile(moved + (lent or ()), needed))
+            out[k] = (name, needed)
+        return literals, tuple(out)
 
 
 def _lend(action, args: tuple, literals: tuple, k: int) -> tuple | None:
@@ -280,7 +334,7 @@ def solve(domain, problem, time_limit: float | None = None):
     """(status, decomposition, statistics); status is 'solved', 'exhausted' or 'timeout'."""
     deadline = None if time_limit is None else time.monotonic() + time_limit
     schemas = _Schemas(domain, problem)
-    matcher, methods, actions = schemas.matcher, schemas.methods, schemas.actions
+    matcher, methods, actions, choices = schemas.matcher, schemas.methods, schemas.compiled, schemas.choices
     norm = schemas.norm
     state = 0
     for predicate, rows in norm.init.items():
@@ -292,18 +346,18 @@ def solve(domain, problem, time_limit: float | None = None):
     def successors(task, state):
         """(action name, args, next state) for each action variant that applies."""
         name, args = task
-        for a in actions.get(name, ()):
+        for a, pre, conditions in actions.get(name, ()):
             binding = _unify(a.args, args)
             if binding is None:
                 continue
-            found = next(matcher.solutions(matcher.compile(a.precondition, frozenset(binding)), binding, state), None)
+            found = next(matcher.solutions(pre, binding, state), None)
             if found is None:
                 continue
             key = (id(a), args)
             masks = effects_of.get(key)
             if masks is None:
-                masks = _effects(matcher, a, found, state)
-                if all(not e.params and not e.condition for e in a.effects):
+                masks = _effects(matcher, a, conditions, found, state)
+                if not any(conditions):
                     effects_of[key] = masks      # the same in every state
             add, delete = masks
             yield name, args, (state & ~delete) | add
@@ -318,7 +372,7 @@ def solve(domain, problem, time_limit: float | None = None):
                 continue
             seen = set()
             for conjunction in conjunctions:
-                for b in matcher.solutions(matcher.compile(conjunction, frozenset(binding)), binding, state):
+                for b in matcher.solutions(conjunction, binding, state):
                     ground = tuple([(s, tuple([b.get(x, x) for x in xs])) for s, xs in subtasks])
                     if ground not in seen:
                         seen.add(ground)
@@ -333,6 +387,18 @@ def solve(domain, problem, time_limit: float | None = None):
     def children(state, seq, trace):
         task, uid, rest, _, ancestors = seq
         rest_hash = 0 if rest is None else rest[3]
+        if task[0] in choices:
+            sub, terms, needed, steps = choices[task[0]]
+            seen = set()
+            for b in matcher.solutions(steps, dict(zip(needed, task[1])), state):
+                chosen = (sub, tuple([b.get(x, x) for x in terms]))
+                network = (chosen, uid, rest, hash((chosen, rest_hash)), ancestors)
+                if chosen not in seen and (state, network[3]) not in visited:
+                    seen.add(chosen)
+                    visited.add((state, network[3]))
+                    counts["generated"] += 1
+                    yield state, network, trace
+            return
         if task[0] in actions:
             for name, args, after in successors(task, state):
                 if (after, rest_hash) not in visited:
@@ -373,15 +439,12 @@ def solve(domain, problem, time_limit: float | None = None):
     return "exhausted", None, {**counts, "atoms": len(matcher.ids)}
 
 
-def _effects(matcher: _Matcher, a, binding: dict, state: int) -> tuple[int, int]:
-    """(add mask, delete mask) of the action under `binding` in `state` (forall and when effects
-    matched in it)."""
+def _effects(matcher: _Matcher, a, conditions: tuple, binding: dict, state: int) -> tuple[int, int]:
+    """(add mask, delete mask) of the action under `binding` in `state`; `conditions` are the
+    compiled conditions of its forall and when effects (None for a plain one)."""
     add = delete = 0
-    for e in a.effects:
-        if e.params or e.condition:
-            bindings = matcher.solutions(matcher.compile(e.condition, frozenset(binding)), binding, state)
-        else:
-            bindings = (binding,)
+    for e, condition in zip(a.effects, conditions):
+        bindings = (binding,) if condition is None else matcher.solutions(condition, binding, state)
         for b in bindings:
             bit = 1 << matcher.bit(e.literal.predicate, tuple([b.get(x, x) for x in e.literal.args]))
             if e.literal.negated:

@@ -217,7 +217,7 @@ def test_plan_and_validate_commands(tmp_path, capsys):
     plan_file = tmp_path / "plan.txt"
     code, out, err = tamp(capsys, "plan", *TRANSPORT, "--plan-file", plan_file)
     assert code == 0 and plan_file.read_text() == GOOD
-    assert out == GOOD and "htn-dfs" in err and "plan length" in err      # a pipe: the plan file's text
+    assert out == GOOD and "planner      htn-" in err and "plan length" in err      # a pipe: the plan file's text
     (tmp_path / "piped.txt").write_text(out)
     code, out, err = tamp(capsys, "validate", *TRANSPORT, tmp_path / "piped.txt")
     assert code == 0 and "valid HTN plan" in out
