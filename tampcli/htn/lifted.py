@@ -105,11 +105,11 @@ class _Matcher:
     def compile(self, literals: tuple, bound) -> tuple:
         """The literals as steps, in an order where each binds what the later ones test: checks as
         soon as their terms are bound, then literals that share a bound term, type literals last."""
-        key = (literals, frozenset(bound))
-        steps = self.compiled.get(key)
+        bound = frozenset(bound)
+        steps = self.compiled.get((literals, bound))
         if steps is not None:
             return steps
-        bound, todo, steps = set(bound), list(literals), []
+        key, bound, todo, steps = (literals, bound), set(bound), list(dict.fromkeys(literals)), []
 
         def cost(lit):
             free = {t for t in lit.args if _is_var(t) and t not in bound}

@@ -5,7 +5,11 @@
     outcome.decomposition     # tampcli.htn.decomposition.Decomposition: the tree
     outcome.exit_code         # as tampcli/exitcodes.py says
 
-"auto" is a portfolio. When every usable method is totally ordered: htn-dfs for a third of the
+"auto" is a portfolio. First htn-lifted, on the parsed files, for a tenth of the time and at most
+LIFTED_FIRST_S: where depth first finds a plan at all it mostly does so at once, and then the
+grounding is saved (the whole cost on Monroe or Minecraft); where it does not (Entertainment,
+whose top-down grounding prunes the method instances that lead nowhere), the grounded planners
+follow. When every usable method is totally ordered: htn-dfs for a third of the
 time, htn-dfs-reverse for half of what is left, htn-dfs-random for the rest (depth-first search
 has heavy tails: a bad early method choice costs the whole time, another order avoids it).
 Otherwise htn-dfs-linear for a quarter of the time (fast where no interleaving is needed) and
@@ -65,7 +69,7 @@ PLANNERS: tuple[HtnPlannerInfo, ...] = (
 )
 AUTO = "auto"
 LIFTED = "htn-lifted"
-LIFTED_SHARE, LIFTED_FIRST_S = 0.1, 1.0   # "auto" tries htn-lifted first for this share of the time, at most this
+LIFTED_SHARE, LIFTED_FIRST_S = 0.1, 0.5   # "auto" tries htn-lifted first for this share of the time, at most this
 SLICE_DEFAULT_S = 20.0      # time of each planner but the last in "auto" without a time limit
 PORTFOLIOS = {              # (planner, share of the time left when it starts; None: all of it)
     True: (("htn-dfs", 1 / 3), ("htn-dfs-reverse", 1 / 2), ("htn-dfs-random", None)),

@@ -1,0 +1,138 @@
+"""htn-lifted: plans without grounding, binding parameters by matching in the state; and auto trying it first."""
+import pytest
+from htn_helpers import DATA, feature, parse
+
+from tampcli.htn import load_htn, plan
+from tampcli.htn.ipc_format import read_plan, write_plan
+from tampcli.htn.lifted import _Schemas
+from tampcli.htn.planners import plan_loaded
+from tampcli.lang.errors import UnsupportedError
+from tampcli.search.result import Status
+from tampcli.validate.htn import verify_htn_plan
+
+TRANSPORT = (DATA / "transport" / "domain.hddl", DATA / "transport" / "p01.hddl")
+TRANSPORT_PO = (DATA / "transport-po" / "domain.hddl", DATA / "transport-po" / "p01.hddl")
+FEATURES = ["forall", "sortof", "synonymes", "constants", "abort-iteration", "empty-methods-empty-plan"]
+
+# The coffee example with its methods totally ordered. The first shop is sold out (buy fails
+# after go-to: the shop must be chosen again) and only the second cup meets the goal (the
+# whole network is done before the goal rejects the first cup). The cup is named by one later
+# subtask only: it is chosen where that subtask starts (a choice task), and chosen again.
+COFFEE = """(define (domain coffee)
+  (:requirements :typing :hierarchy :method-preconditions :negative-preconditions)
+  (:types drink shop cup)
+  (:constants coffee tea - drink)
+  (:predicates (have-beans) (ground-beans) (hot-water) (brewed ?d - drink) (in-cup ?d - drink ?c - cup)
+               (clean ?c - cup) (have-money) (sold-out ?s - shop) (at-home) (at ?s - shop))
+  (:task prepare-drink :parameters (?d - drink))
+  (:task get-beans :parameters ())
+  (:task serve :parameters (?d - drink))
+  (:method make-coffee :parameters () :task (prepare-drink coffee)
+    :ordered-subtasks (and (get-beans) (grind) (boil) (brew coffee) (serve coffee)))
+  (:method beans-in-cupboard :parameters () :task (get-beans) :precondition (have-beans) :ordered-subtasks ())
+  (:method buy-beans :parameters (?s - shop) :task (get-beans) :precondition (and (not (have-beans)) (have-money))
+    :ordered-subtasks (and (go-to ?s) (buy ?s) (go-home ?s)))
+  (:method pour-into :parameters (?d - drink ?c - cup) :task (serve ?d)
+    :ordered-subtasks (and (boil) (pour ?d ?c)))
+  (:action go-to :parameters (?s - shop) :precondition (at-home) :effect (and (not (at-home)) (at ?s)))
+  (:action buy :parameters (?s - shop) :precondition (and (at ?s) (not (sold-out ?s)) (have-money))
+    :effect (and (have-beans) (not (have-money)) (sold-out ?s)))
+  (:action go-home :parameters (?s - shop) :precondition (at ?s) :effect (and (not (at ?s)) (at-home)))
+  (:action grind :parameters () :precondition (and (have-beans) (at-home))
+    :effect (and (ground-beans) (not (have-beans))))
+  (:action boil :parameters () :precondition (at-home) :effect (hot-water))
+  (:action brew :parameters (?d - drink) :precondition (and (ground-beans) (hot-water)) :effect (brewed ?d))
+  (:action pour :parameters (?d - drink ?c - cup) :precondition (and (brewed ?d) (clean ?c))
+    :effect (and (in-cup ?d ?c) (not (clean ?c)))))"""
+MORNING = """(define (problem morning) (:domain coffee)
+  (:objects corner-shop market - shop chipped-mug blue-mug - cup)
+  (:htn :subtasks (prepare-drink coffee))
+  (:init (at-home) (have-money) (sold-out corner-shop) (clean chipped-mug) (clean blue-mug))
+  (:goal (in-cup coffee blue-mug)))"""
+
+
+def assert_valid(domain, problem, outcome):
+    assert outcome.status is Status.SOLVED, outcome.status
+    report = verify_htn_plan(domain, problem, read_plan(write_plan(outcome.decomposition), "plan"))
+    assert report.valid, report.render()
+    assert [s.action for s in outcome.plan.steps] == [s.action for s in outcome.decomposition.steps]
+    return outcome
+
+
+@pytest.mark.parametrize("files", [TRANSPORT, *(feature(name) for name in FEATURES)], ids=lambda f: f[1].stem)
+def test_lifted_plans_are_valid_where_htn_dfs_finds_one(files):
+    domain, problem, _ = load_htn(*files)
+    grounded = plan_loaded(domain, problem, planner="htn-dfs", time_limit=10)
+    lifted = plan_loaded(domain, problem, planner="htn-lifted", time_limit=10)
+    assert lifted.status is grounded.status is Status.SOLVED
+    assert_valid(domain, problem, lifted)
+    assert lifted.planner == "htn-lifted" and "ground_s" not in lifted.statistics
+
+
+def test_transport_plan_is_htn_dfs_plan():
+    # the same methods in the same order, bindings found in the same order: the same plan
+    assert write_plan(plan(*TRANSPORT, planner="htn-lifted").decomposition) == \
+        write_plan(plan(*TRANSPORT, planner="htn-dfs").decomposition)
+
+
+def test_bindings_are_backtracked_over():
+    domain, problem = parse(COFFEE), parse(MORNING)
+    outcome = assert_valid(domain, problem, plan_loaded(domain, problem, planner="htn-lifted"))
+    labels = [s.label for s in outcome.plan.steps]
+    assert labels[:3] == ["(go-to market)", "(buy market)", "(go-home market)"]
+    assert labels[-1] == "(pour coffee blue-mug)"
+    assert ("pour", ("?d", "?c")) in [c[:2] for c in _Schemas(domain, problem).choices.values()]
+    assert "@choose" not in write_plan(outcome.decomposition)
+    nodes = len(outcome.decomposition.steps) + len(outcome.decomposition.nodes) + 1
+    assert outcome.statistics["expanded"] > nodes      # the corner shop and the chipped mug were tried
+
+
+def test_no_plan_is_no_plan():
+    domain = parse(COFFEE)
+    broke = parse(MORNING.replace("(have-money) ", ""))
+    assert plan_loaded(domain, broke, planner="htn-lifted").status is Status.INCOMPLETE
+    assert plan_loaded(domain, broke, planner="htn-dfs").status is plan_loaded(domain, broke).status
+
+
+EFFECTS = """(define (domain lights) (:requirements :typing :hierarchy :universal-preconditions
+    :conditional-effects :negative-preconditions :equality :existential-preconditions)
+  (:types room lamp)
+  (:predicates (in ?l - lamp ?r - room) (on ?l - lamp) (dark ?r - room) (wired ?a - lamp ?b - lamp))
+  (:task light :parameters (?r - room))
+  (:method all-on :parameters (?r - room ?l - lamp) :task (light ?r)
+    :precondition (and (in ?l ?r) (exists (?m - lamp) (and (wired ?l ?m) (not (= ?l ?m)))))
+    :ordered-subtasks (and (switch ?l) (check ?r)))
+  (:action switch :parameters (?l - lamp) :precondition (not (on ?l))
+    :effect (and (on ?l) (forall (?m - lamp) (when (wired ?l ?m) (on ?m)))))
+  (:action check :parameters (?r - room) :precondition (forall (?l - lamp) (imply (in ?l ?r) (on ?l)))
+    :effect (not (dark ?r))))"""
+ROOMS = """(define (problem p) (:domain lights) (:objects hall - room a b c - lamp)
+  (:htn :ordered-subtasks (light hall))
+  (:init (in a hall) (in b hall) (in c hall) (dark hall) (wired a a) (wired b c) (wired b a))
+  (:goal (not (dark hall))))"""
+
+
+def test_forall_exists_and_conditional_effects():
+    domain, problem = parse(EFFECTS), parse(ROOMS)
+    outcome = assert_valid(domain, problem, plan_loaded(domain, problem, planner="htn-lifted"))
+    # a is wired only to itself (the method's inequality), c to nothing; b switches a and c on too
+    assert [s.label for s in outcome.plan.steps] == ["(switch b)", "(check hall)"]
+
+
+def test_partial_order_is_refused_and_auto_grounds_it():
+    with pytest.raises(UnsupportedError, match="totally ordered"):
+        plan(*TRANSPORT_PO, planner="htn-lifted")
+    outcome = plan(*TRANSPORT_PO, planner="auto", time_limit=30)
+    assert outcome.status is Status.SOLVED and outcome.planner != "htn-lifted"
+
+
+def test_auto_tries_lifted_first_and_grounds_when_it_fails():
+    assert plan(*TRANSPORT, planner="auto").planner == "htn-lifted"
+    # nothing adds (p): htn-lifted gives up without a proof, grounding then proves it
+    domain = parse("""(define (domain d) (:requirements :hierarchy) (:predicates (p) (q)) (:task t)
+      (:method m :parameters () :task (t) :ordered-subtasks (and (a)))
+      (:action a :parameters () :precondition (p) :effect (q)))""")
+    hopeless = parse("(define (problem x) (:domain d) (:htn :tasks (t)) (:init))")
+    assert plan_loaded(domain, hopeless, planner="htn-lifted").status is Status.INCOMPLETE
+    outcome = plan_loaded(domain, hopeless, planner="auto", time_limit=10)
+    assert outcome.status is Status.UNSOLVABLE and "lifted_s" in outcome.statistics
