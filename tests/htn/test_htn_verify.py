@@ -226,7 +226,7 @@ def test_plan_and_validate_commands(tmp_path, capsys):
     code, out, err = tamp(capsys, "plan", *TRANSPORT, "--json")
     doc = json.loads(out)
     assert code == doc["exit_code"] == 0 and doc["plan_text"] == GOOD and doc["planner"].startswith("htn-")
-    assert doc["length"] == len(doc["plan"]) and doc["statistics"]["methods"] > 0
+    assert doc["length"] == len(doc["plan"]) and doc["statistics"]["expanded"] > 0
     plan_file.write_text(GOOD.replace("m_load_ordering_0 1", "m_laod_ordering_0 1"))
     code, out, err = tamp(capsys, "validate", *TRANSPORT, plan_file)
     assert code == 1 and "INVALID: line 13" in out
