@@ -44,6 +44,10 @@ CHOOSE = "@choose:"     # a choice task: binds a subtask's own parameters where 
 FLUENT, NOT_FLUENT, STATIC, NOT_STATIC, EQ, NEQ, DERIVED, NOT_DERIVED, ENUM_STATIC, ENUM_FLUENT, ENUM_DERIVED = range(11)
 
 
+class _OutOfTime(Exception):
+    pass
+
+
 def _is_var(term: str) -> bool:
     return term[:1] == "?"
 
@@ -64,6 +68,7 @@ class _Matcher:
             self.axioms.setdefault(ax.predicate, []).append(ax)
         self._reject_recursive_axioms()
         self.compiled: dict[tuple, tuple] = {}
+        self.work, self.deadline = 0, None
 
     def _reject_recursive_axioms(self):
         uses = {p: {lit.predicate for ax in rules for lit in ax.body if lit.predicate in self.axioms}
@@ -183,6 +188,9 @@ class _Matcher:
         else:   # (an atom numbered while this waits is not in `state`: the list may grow meanwhile)
             rows = (args for args, b in table.get(values, ()) if state >> b & 1)
         for args in rows:
+            self.work += 1
+            if not self.work & 4095 and self.deadline is not None and time.monotonic() > self.deadline:
+                raise _OutOfTime   # one match can be long (a product of parameters, none of them good)
             extended = dict(binding)
             for i, t in free:
                 if extended.setdefault(t, args[i]) != args[i]:
@@ -334,6 +342,15 @@ def solve(domain, problem, time_limit: float | None = None):
     """(status, decomposition, statistics); status is 'solved', 'exhausted' or 'timeout'."""
     deadline = None if time_limit is None else time.monotonic() + time_limit
     schemas = _Schemas(domain, problem)
+    schemas.matcher.deadline = deadline
+    try:
+        return _search(schemas)
+    except _OutOfTime:
+        return "timeout", None, {"atoms": len(schemas.matcher.ids)}
+
+
+def _search(schemas: _Schemas):
+    deadline = schemas.matcher.deadline
     matcher, methods, actions, choices = schemas.matcher, schemas.methods, schemas.compiled, schemas.choices
     norm = schemas.norm
     state = 0
