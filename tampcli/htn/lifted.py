@@ -338,10 +338,16 @@ def _lend(action, args: tuple, literals: tuple, k: int) -> tuple | None:
     return tuple(out)
 
 
-def solve(domain, problem, time_limit: float | None = None):
-    """(status, decomposition, statistics); status is 'solved', 'exhausted' or 'timeout'."""
+def solve(domain, problem, time_limit: float | None = None, method_order: str = "domain"):
+    """(status, decomposition, statistics); status is 'solved', 'exhausted' or 'timeout'. The methods
+    of a task are tried in the domain's order, or with `method_order="reverse"` last first."""
+    if method_order not in ("domain", "reverse"):
+        raise ValueError(f"unknown method order '{method_order}' (domain or reverse)")
     deadline = None if time_limit is None else time.monotonic() + time_limit
     schemas = _Schemas(domain, problem)
+    if method_order == "reverse":
+        for methods in schemas.methods.values():
+            methods.reverse()
     schemas.matcher.deadline = deadline
     try:
         return _search(schemas)

@@ -5,15 +5,15 @@
     outcome.decomposition     # tampcli.htn.decomposition.Decomposition: the tree
     outcome.exit_code         # as tampcli/exitcodes.py says
 
-"auto" is a portfolio. First htn-lifted, on the parsed files, for a tenth of the time and at most
-LIFTED_FIRST_S: where depth first finds a plan at all it mostly does so at once, and then the
-grounding is saved (the whole cost on Monroe or Minecraft); where it does not (Entertainment,
-whose top-down grounding prunes the method instances that lead nowhere), the grounded planners
-follow. When every usable method is totally ordered: htn-dfs for a third of the
-time, htn-dfs-reverse for half of what is left, htn-dfs-random for the rest (depth-first search
-has heavy tails: a bad early method choice costs the whole time, another order avoids it).
-Otherwise htn-dfs-linear for a quarter of the time (fast where no interleaving is needed) and
-htn-gbfs for the rest. Without a time limit, every planner but the last gets SLICE_DEFAULT_S.
+"auto" is a portfolio. First htn-lifted and htn-lifted-reverse, on the parsed files, each for a
+tenth of the time left and at most LIFTED_FIRST_S: where depth first finds a plan at all it
+mostly does so at once (in one method order or the other), and then the grounding is saved (the
+whole cost on Monroe or Minecraft); where it does not (Entertainment, whose top-down grounding
+prunes the method instances that lead nowhere), the problem is grounded. Then, when every usable
+method is totally ordered: htn-dfs for a third of the time, htn-dfs-reverse for half of what is
+left, htn-dfs-random for the rest (depth-first search has heavy tails: a bad early method choice
+costs the whole time, another order avoids it). Otherwise htn-dfs-linear for a quarter of the
+time (fast where no interleaving is needed) and htn-gbfs for the rest. Without a time limit, every planner but the last gets SLICE_DEFAULT_S.
 """
 from __future__ import annotations
 
@@ -60,6 +60,8 @@ PLANNERS: tuple[HtnPlannerInfo, ...] = (
     HtnPlannerInfo("htn-lifted", "htn-dfs without grounding: binds each method's and action's parameters by "
                    "matching its precondition in the current state (no recursive derived predicates)",
                    "tampcli.htn.lifted:solve", False, lifted=True),
+    HtnPlannerInfo("htn-lifted-reverse", "htn-lifted trying the methods in reverse order", "tampcli.htn.lifted:solve",
+                   False, options={"method_order": "reverse"}, lifted=True),
     HtnPlannerInfo("htn-gbfs", "partial-order progression search (interleaves subtasks of different methods), "
                    "greedy best-first on the relaxed-composition h_FF heuristic; running out of networks proves "
                    "that no plan exists (exit 11)", "tampcli.htn.progression:solve",
@@ -69,7 +71,8 @@ PLANNERS: tuple[HtnPlannerInfo, ...] = (
 )
 AUTO = "auto"
 LIFTED = "htn-lifted"
-LIFTED_SHARE, LIFTED_FIRST_S = 0.1, 0.5   # "auto" tries htn-lifted first for this share of the time, at most this
+LIFTED_PORTFOLIO = (LIFTED, "htn-lifted-reverse")   # what "auto" tries before grounding, in turn,
+LIFTED_SHARE, LIFTED_FIRST_S = 0.1, 0.5             # each for this share of the time left, at most this
 SLICE_DEFAULT_S = 20.0      # time of each planner but the last in "auto" without a time limit
 PORTFOLIOS = {              # (planner, share of the time left when it starts; None: all of it)
     True: (("htn-dfs", 1 / 3), ("htn-dfs-reverse", 1 / 2), ("htn-dfs-random", None)),
@@ -163,7 +166,7 @@ def plan_lifted(domain, problem, planner: str = LIFTED, time_limit: float | None
     solve = getattr(importlib.import_module(module), function)
     start = time.perf_counter()
     try:
-        status, decomposition, stats = solve(domain, problem, time_limit)
+        status, decomposition, stats = solve(domain, problem, time_limit, **info.options)
     except UnsupportedError:
         if fallback:
             return None
@@ -203,11 +206,14 @@ def plan_loaded(domain, problem, planner: str = AUTO, time_limit: float | None =
         left = None if deadline is None else max(0.0, deadline - time.perf_counter())
         if planner != AUTO:
             return plan_lifted(domain, problem, planner, left)
-        budget = LIFTED_FIRST_S if left is None else min(LIFTED_FIRST_S, left * LIFTED_SHARE)
-        outcome = plan_lifted(domain, problem, LIFTED, budget, fallback=True)
-        if outcome is not None:
-            return outcome
-        tried = {"lifted_s": time.perf_counter() - start}
+        lifted_start = time.perf_counter()
+        for name in LIFTED_PORTFOLIO:
+            left = None if deadline is None else max(0.0, deadline - time.perf_counter())
+            budget = LIFTED_FIRST_S if left is None else min(LIFTED_FIRST_S, left * LIFTED_SHARE)
+            outcome = plan_lifted(domain, problem, name, budget, fallback=True)
+            if outcome is not None:
+                return outcome
+        tried = {"lifted_s": time.perf_counter() - lifted_start}
     htn = ground_htn(domain, problem, split=split, top_down=top_down)
     remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
     return plan_task(htn, planner, remaining, statistics=tried, **options)

@@ -59,20 +59,27 @@ def assert_valid(domain, problem, outcome):
     return outcome
 
 
+@pytest.mark.parametrize("planner", ["htn-lifted", "htn-lifted-reverse"])
 @pytest.mark.parametrize("files", [TRANSPORT, *(feature(name) for name in FEATURES)], ids=lambda f: f[1].stem)
-def test_lifted_plans_are_valid_where_htn_dfs_finds_one(files):
+def test_lifted_plans_are_valid_where_htn_dfs_finds_one(files, planner):
     domain, problem, _ = load_htn(*files)
     grounded = plan_loaded(domain, problem, planner="htn-dfs", time_limit=10)
-    lifted = plan_loaded(domain, problem, planner="htn-lifted", time_limit=10)
+    lifted = plan_loaded(domain, problem, planner=planner, time_limit=10)
     assert lifted.status is grounded.status is Status.SOLVED
     assert_valid(domain, problem, lifted)
-    assert lifted.planner == "htn-lifted" and "ground_s" not in lifted.statistics
+    assert lifted.planner == planner and "ground_s" not in lifted.statistics
 
 
-def test_transport_plan_is_htn_dfs_plan():
-    # the same methods in the same order, bindings found in the same order: the same plan
-    assert write_plan(plan(*TRANSPORT, planner="htn-lifted").decomposition) == \
-        write_plan(plan(*TRANSPORT, planner="htn-dfs").decomposition)
+def test_reverse_order_tries_the_last_method_first():
+    domain = parse("""(define (domain d) (:requirements :hierarchy) (:predicates (p)) (:task t)
+      (:method first :parameters () :task (t) :ordered-subtasks (and (a)))
+      (:method last :parameters () :task (t) :ordered-subtasks (and (b)))
+      (:action a :parameters () :precondition (p) :effect (p))
+      (:action b :parameters () :precondition (p) :effect (p)))""")
+    problem = parse("(define (problem x) (:domain d) (:htn :tasks (t)) (:init (p)))")
+    for planner, action in (("htn-lifted", "a"), ("htn-lifted-reverse", "b")):
+        outcome = assert_valid(domain, problem, plan_loaded(domain, problem, planner=planner))
+        assert [s.action for s in outcome.plan.steps] == [action]
 
 
 def test_bindings_are_backtracked_over():
