@@ -13,7 +13,9 @@ and binds what it needs in the state where it is needed.
   the state instead of by their types: the precondition of the first subtask when it is
   primitive (it runs in this state: Monroe keeps its method preconditions there), and the
   static literals of every other primitive subtask (they hold in every state). Bindings are
-  tried in the order of the objects' declaration, as htn-dfs tries its ground methods.
+  tried in the order the matching finds them, lazily (depth first mostly needs the first).
+* A parameter that only one later subtask names is chosen where that subtask starts (a choice
+  task, split.py's rewrite done lifted), so that backtracking over it stays local.
 * A primitive task is applied if its action's precondition holds (the action's extra
   existential variables bound by matching); forall and when effects are matched in the
   state before the action.

@@ -6,14 +6,16 @@
     outcome.exit_code         # as tampcli/exitcodes.py says
 
 "auto" is a portfolio. First htn-lifted and htn-lifted-reverse, on the parsed files, each for a
-tenth of the time left and at most LIFTED_FIRST_S: where depth first finds a plan at all it
-mostly does so at once (in one method order or the other), and then the grounding is saved (the
-whole cost on Monroe or Minecraft); where it does not (Entertainment, whose top-down grounding
-prunes the method instances that lead nowhere), the problem is grounded. Then, when every usable
-method is totally ordered: htn-dfs for a third of the time, htn-dfs-reverse for half of what is
-left, htn-dfs-random for the rest (depth-first search has heavy tails: a bad early method choice
-costs the whole time, another order avoids it). Otherwise htn-dfs-linear for a quarter of the
-time (fast where no interleaving is needed) and htn-gbfs for the rest. Without a time limit, every planner but the last gets SLICE_DEFAULT_S.
+tenth of the time left and at most what LIFTED_PORTFOLIO says (0.5 and 1 s): where depth first
+finds a plan at all it mostly does so at once (in one method order or the other), and then the
+grounding is saved (the whole cost on Monroe or Minecraft); where it does not (Entertainment,
+whose top-down grounding prunes the method instances that lead nowhere), the problem is
+grounded. Then, when every usable method is totally ordered: htn-dfs for a third of the time,
+htn-dfs-reverse for half of what is left, htn-dfs-random for the rest (depth-first search has
+heavy tails: a bad early method choice costs the whole time, another order avoids it).
+Otherwise htn-dfs-linear for a quarter of the time (fast where no interleaving is needed) and
+htn-gbfs for the rest. Without a time limit, every grounded planner but the last gets
+SLICE_DEFAULT_S.
 """
 from __future__ import annotations
 
@@ -71,8 +73,10 @@ PLANNERS: tuple[HtnPlannerInfo, ...] = (
 )
 AUTO = "auto"
 LIFTED = "htn-lifted"
-LIFTED_PORTFOLIO = (LIFTED, "htn-lifted-reverse")   # what "auto" tries before grounding, in turn,
-LIFTED_SHARE, LIFTED_FIRST_S = 0.1, 0.5             # each for this share of the time left, at most this
+# what "auto" tries before grounding, in turn, each for LIFTED_SHARE of the time left and at most
+# the seconds given (without a time limit, those)
+LIFTED_PORTFOLIO = ((LIFTED, 0.5), ("htn-lifted-reverse", 1.0))
+LIFTED_SHARE = 0.1
 SLICE_DEFAULT_S = 20.0      # time of each planner but the last in "auto" without a time limit
 PORTFOLIOS = {              # (planner, share of the time left when it starts; None: all of it)
     True: (("htn-dfs", 1 / 3), ("htn-dfs-reverse", 1 / 2), ("htn-dfs-random", None)),
@@ -207,9 +211,9 @@ def plan_loaded(domain, problem, planner: str = AUTO, time_limit: float | None =
         if planner != AUTO:
             return plan_lifted(domain, problem, planner, left)
         lifted_start = time.perf_counter()
-        for name in LIFTED_PORTFOLIO:
+        for name, most in LIFTED_PORTFOLIO:
             left = None if deadline is None else max(0.0, deadline - time.perf_counter())
-            budget = LIFTED_FIRST_S if left is None else min(LIFTED_FIRST_S, left * LIFTED_SHARE)
+            budget = most if left is None else min(most, left * LIFTED_SHARE)
             outcome = plan_lifted(domain, problem, name, budget, fallback=True)
             if outcome is not None:
                 return outcome
