@@ -5,14 +5,21 @@
     outcome.decomposition     # tampcli.htn.decomposition.Decomposition: the tree
     outcome.exit_code         # as tampcli/exitcodes.py says
 
-"auto" is a portfolio. When every usable method is totally ordered: htn-dfs for a third of the
-time, htn-dfs-reverse for half of what is left, htn-dfs-random for the rest (depth-first search
-has heavy tails: a bad early method choice costs the whole time, another order avoids it).
+"auto" is a portfolio. First htn-lifted and htn-lifted-reverse, on the parsed files, each for a
+tenth of the time left and at most what LIFTED_PORTFOLIO says (0.5 and 1 s): where depth first
+finds a plan at all it mostly does so at once (in one method order or the other), and then the
+grounding is saved (the whole cost on Monroe or Minecraft); where it does not (Entertainment,
+whose top-down grounding prunes the method instances that lead nowhere), the problem is
+grounded. Then, when every usable method is totally ordered: htn-dfs for a third of the time,
+htn-dfs-reverse for half of what is left, htn-dfs-random for the rest (depth-first search has
+heavy tails: a bad early method choice costs the whole time, another order avoids it).
 Otherwise htn-dfs-linear for a quarter of the time (fast where no interleaving is needed) and
-htn-gbfs for the rest. Without a time limit, every planner but the last gets SLICE_DEFAULT_S.
+htn-gbfs for the rest. Without a time limit, every grounded planner but the last gets
+SLICE_DEFAULT_S.
 """
 from __future__ import annotations
 
+import importlib
 import time
 from dataclasses import dataclass, field, fields
 from typing import TYPE_CHECKING, Any
@@ -37,6 +44,7 @@ class HtnPlannerInfo:
     options: dict[str, Any] = field(default_factory=dict)   # fixed options of this configuration
     features: tuple[str, ...] = ("method preconditions", "negative preconditions", "forall", "constants",
                                  "goal", "conditional effects")
+    lifted: bool = False                      # plans on the parsed domain: `target` takes (domain, problem, time_limit)
 
 
 PLANNERS: tuple[HtnPlannerInfo, ...] = (
@@ -51,6 +59,11 @@ PLANNERS: tuple[HtnPlannerInfo, ...] = (
     HtnPlannerInfo("htn-dfs-linear", "htn-dfs on partial-order domains, each method's subtasks in one order its "
                    "ordering allows: fast, finds no plan that needs interleaving", "tampcli.htn.dfs:solve", True,
                    options={"linearize": True}),
+    HtnPlannerInfo("htn-lifted", "htn-dfs without grounding: binds each method's and action's parameters by "
+                   "matching its precondition in the current state (no recursive derived predicates)",
+                   "tampcli.htn.lifted:solve", False, lifted=True),
+    HtnPlannerInfo("htn-lifted-reverse", "htn-lifted trying the methods in reverse order", "tampcli.htn.lifted:solve",
+                   False, options={"method_order": "reverse"}, lifted=True),
     HtnPlannerInfo("htn-gbfs", "partial-order progression search (interleaves subtasks of different methods), "
                    "greedy best-first on the relaxed-composition h_FF heuristic; running out of networks proves "
                    "that no plan exists (exit 11)", "tampcli.htn.progression:solve",
@@ -59,6 +72,11 @@ PLANNERS: tuple[HtnPlannerInfo, ...] = (
                    "tampcli.htn.progression:solve", True, options={"weight": 2.0}),
 )
 AUTO = "auto"
+LIFTED = "htn-lifted"
+# what "auto" tries before grounding, in turn, each for LIFTED_SHARE of the time left and at most
+# the seconds given (without a time limit, those)
+LIFTED_PORTFOLIO = ((LIFTED, 0.5), ("htn-lifted-reverse", 1.0))
+LIFTED_SHARE = 0.1
 SLICE_DEFAULT_S = 20.0      # time of each planner but the last in "auto" without a time limit
 PORTFOLIOS = {              # (planner, share of the time left when it starts; None: all of it)
     True: (("htn-dfs", 1 / 3), ("htn-dfs-reverse", 1 / 2), ("htn-dfs-random", None)),
@@ -96,19 +114,22 @@ def choose(htn: HtnTask, planner: str) -> list[tuple[HtnPlannerInfo, float | Non
     if planner == AUTO:
         return [(planner_info(name), share) for name, share in PORTFOLIOS[htn.total_order]]
     info = planner_info(planner)
+    if info.lifted:
+        raise UsageError(f"planner '{info.name}' plans on the parsed files, not on a grounded task: use plan() "
+                         "or plan_loaded()")
     if not info.partial_order and not htn.total_order:
         raise UnsupportedError(f"planner '{info.name}' needs totally ordered methods, and this domain has "
                                "partially ordered ones; use htn-gbfs")
     return [(info, None)]
 
 
-def plan_task(htn: HtnTask, planner: str = AUTO, time_limit: float | None = None, **options) -> HtnOutcome:
-    """Run a planner on a grounded HTN task."""
-    import importlib
+def plan_task(htn: HtnTask, planner: str = AUTO, time_limit: float | None = None, *, statistics: dict | None = None,
+              **options) -> HtnOutcome:
+    """Run a planner on a grounded HTN task; `statistics` are figures of what ran before it."""
     import inspect
 
     schedule = choose(htn, planner)
-    stats = dict(htn.statistics)
+    stats = {**(statistics or {}), **htn.statistics}
     if not htn.methods_for(htn.root):
         # grounding proved that the initial network cannot be decomposed into reachable actions
         return HtnOutcome(Status.UNSOLVABLE, None, None, schedule[-1][0].name, stats)
@@ -130,11 +151,34 @@ def plan_task(htn: HtnTask, planner: str = AUTO, time_limit: float | None = None
         if status == "timeout" and deadline is not None and time.perf_counter() < deadline:
             status = "exhausted"  # an earlier planner's share ran out, the last one gave up
         return HtnOutcome(_STATUS[status], None, None, info.name, stats)
-    decomposition = from_trace(htn, trace, root_uid)
+    return _solved(from_trace(htn, trace, root_uid), info.name, stats)
+
+
+def _solved(decomposition: Decomposition, planner: str, stats: dict) -> HtnOutcome:
     steps = tuple(PlanStep(s.action, s.args) for s in decomposition.steps)
     extra = {"decomposition": decomposition} if _PLAN_HAS_DECOMPOSITION else {}
-    result = Plan(steps, unit_cost=True, planner=info.name, statistics=stats, **extra)
-    return HtnOutcome(Status.SOLVED, result, decomposition, info.name, stats)
+    result = Plan(steps, unit_cost=True, planner=planner, statistics=stats, **extra)
+    return HtnOutcome(Status.SOLVED, result, decomposition, planner, stats)
+
+
+def plan_lifted(domain, problem, planner: str = LIFTED, time_limit: float | None = None,
+                fallback: bool = False) -> HtnOutcome | None:
+    """Run a lifted planner on the parsed domain and problem; with `fallback`, None (instead of an
+    error or a failure) where it does not support the domain or finds no plan in the time."""
+    info = planner_info(planner)
+    module, _, function = info.target.partition(":")
+    solve = getattr(importlib.import_module(module), function)
+    start = time.perf_counter()
+    try:
+        status, decomposition, stats = solve(domain, problem, time_limit, **info.options)
+    except UnsupportedError:
+        if fallback:
+            return None
+        raise
+    stats["search_s"] = time.perf_counter() - start
+    if status == "solved":
+        return _solved(decomposition, info.name, stats)
+    return None if fallback else HtnOutcome(_STATUS[status], None, None, info.name, stats)
 
 
 def plan(domain_path: str | Path, problem_path: str | Path, planner: str = AUTO, time_limit: float | None = None,
@@ -161,6 +205,19 @@ def plan_loaded(domain, problem, planner: str = AUTO, time_limit: float | None =
 
     start = time.perf_counter() if started is None else started
     deadline = None if time_limit is None else start + time_limit
+    tried = {}
+    if planner == AUTO or planner_info(planner).lifted:
+        left = None if deadline is None else max(0.0, deadline - time.perf_counter())
+        if planner != AUTO:
+            return plan_lifted(domain, problem, planner, left)
+        lifted_start = time.perf_counter()
+        for name, most in LIFTED_PORTFOLIO:
+            left = None if deadline is None else max(0.0, deadline - time.perf_counter())
+            budget = most if left is None else min(most, left * LIFTED_SHARE)
+            outcome = plan_lifted(domain, problem, name, budget, fallback=True)
+            if outcome is not None:
+                return outcome
+        tried = {"lifted_s": time.perf_counter() - lifted_start}
     htn = ground_htn(domain, problem, split=split, top_down=top_down)
     remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
-    return plan_task(htn, planner, remaining, **options)
+    return plan_task(htn, planner, remaining, statistics=tried, **options)
