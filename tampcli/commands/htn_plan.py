@@ -58,12 +58,18 @@ def _plan(domain, problem, output, planner, time_limit, strict, trace) -> PlanRe
         ("planner", outcome.planner),
         ("status", outcome.status.value),
         ("parse time", f"{s.get('parse_s', 0):.3f} s"),
-        ("ground time", f"{s.get('ground_s', 0):.3f} s"),
-        ("search time", f"{s.get('search_s', 0):.3f} s"),
-        ("tasks", f"{s.get('primitive_tasks', 0)} primitive, {s.get('compound_tasks', 0)} compound"),
-        ("methods", str(s.get("methods", 0))),
-        ("expanded", f"{s.get('expanded', 0):,}"),
     ]
+    if "lifted_s" in s:         # auto's lifted planners tried first, without a plan
+        rows.append(("lifted time", f"{s['lifted_s']:.3f} s"))
+    if "methods" in s or "atoms" not in s:     # the task was ground (a lifted plan grounds nothing)
+        rows += [("ground time", f"{s.get('ground_s', 0):.3f} s"),
+                 ("search time", f"{s.get('search_s', 0):.3f} s"),
+                 ("tasks", f"{s.get('primitive_tasks', 0)} primitive, {s.get('compound_tasks', 0)} compound"),
+                 ("methods", str(s.get("methods", 0)))]
+    else:
+        rows += [("search time", f"{s.get('search_s', 0):.3f} s"),
+                 ("atoms", f"{s['atoms']:,} met in the search (none ground ahead)")]
+    rows.append(("expanded", f"{s.get('expanded', 0):,}"))
     notes = []
     if outcome.plan is None:
         searched = outcome.status.value == "unsolvable" and "expanded" in s

@@ -143,3 +143,19 @@ def test_auto_tries_lifted_first_and_grounds_when_it_fails():
     assert plan_loaded(domain, hopeless, planner="htn-lifted").status is Status.INCOMPLETE
     outcome = plan_loaded(domain, hopeless, planner="auto", time_limit=10)
     assert outcome.status is Status.UNSOLVABLE and "lifted_s" in outcome.statistics
+
+
+def test_the_statistics_say_what_a_lifted_plan_ground(capsys):
+    """A lifted plan grounds nothing: `tamp plan`'s table counts the atoms its search met, not 0
+    tasks and 0 methods; a grounded planner's table keeps its tasks and methods."""
+    from cli_support import tamp
+
+    from tampcli import exitcodes
+
+    files = [str(f) for f in TRANSPORT]
+    code, out, err = tamp(capsys, "plan", *files, "-p", "htn-lifted")
+    assert code == exitcodes.SUCCESS, out + err
+    assert "met in the search" in out + err and "methods" not in out + err and "ground time" not in out + err
+    code, out, err = tamp(capsys, "plan", *files, "-p", "htn-dfs")
+    assert code == exitcodes.SUCCESS, out + err
+    assert "methods" in out + err and "met in the search" not in out + err
