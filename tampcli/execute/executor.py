@@ -39,9 +39,14 @@ CENTRE_TOLERANCE = 0.001    # m: a grasp planned this close to the object's esti
 # A place is moved this many sigmas (of the others' estimates) clear of the other objects: the
 # plan placed it clear of where they were seen, a sighting that may be a centimetre off.
 CLEARANCE_SIGMAS = 2.0
+ACROSS_PADS = (0.0, 0.0, math.sqrt(0.5), math.sqrt(0.5))     # a quarter turn about the tool's z: its y to x
 # N: a contact this strong between the robot and an object while the hand goes down to a grasp,
 # its fingers open, stops the hand (a guarded approach: a Panda senses a few newtons at its joints)
 GUARD_FORCE = 5.0
+# m: the Panda's finger pads' width across the closing axis (measured on its collision meshes). A
+# box held off its middle along the pads by more than half what its face is wider is held at a
+# vertical edge under one pad, and the squeeze throws it out of the hand (the grasp check)
+PAD_WIDTH = 0.0175
 GRASP_TRIES = 8             # grasps of a tipped-over object tried for an IK answer before it counts as ungraspable
 
 
@@ -221,6 +226,8 @@ class _TrialRun:
         self.ik = None                          # for centring grasps, on the trial's planning world
         self.held_sigma = self.noise.pose_sigma     # m: how far off the held object may sit in the hand
         self.touch = None       # (object, robot link, N, time, segment): what the guard felt (_guard)
+        self.bad_grasp = None   # (object, m off the pads' middle, m allowed, time): what the grasp check saw
+        self.checked = None     # the start of the last grasp the check looked at (once a grasp)
         session.sim.on_grasp = self._grasp
 
     # ------------------------------------------------------------------ the world through the noise
@@ -363,6 +370,7 @@ class _TrialRun:
             start = session.clock
             poses = {n: world.pose(n) for n in world.movable if n != session.holding}
             result.steps.append(ExecutedStep(index, piece, step.label, start, start, poses, session.holding))
+            self.touch = self.bad_grasp = None
             if session.run(mine, settle=STEP_SETTLE, until=self._guard if ex.strategy.guard else None) is not None:
                 result.steps.pop()      # the step was not executed: the hand backs off (_backed_off)
                 return self._backed_off(belief, index)
@@ -396,12 +404,14 @@ class _TrialRun:
     # ------------------------------------------------------------------ the guarded approach
     def _guard(self, segment, t: float) -> bool:
         """Whether the hand, on its way down to a grasp with the fingers open (a pick's first
-        half), touches a free object with more than GUARD_FORCE: the touch is kept for
-        `_backed_off`."""
+        half), touches a free object with more than GUARD_FORCE, or, closed on it, fails the
+        grasp check (`_grasp_is_bad`): what it sensed is kept for `_backed_off`."""
         from ..geometry.execution import PICK
 
-        if segment is None or segment.kind != PICK or segment.grasped is not None:
+        if segment is None or segment.kind != PICK:
             return False
+        if segment.grasped is not None:
+            return self._grasp_is_bad(segment, t)
         session = self.session
         for name in session.world.movable:
             if name == session.holding:
@@ -412,22 +422,71 @@ class _TrialRun:
                 return True
         return False
 
+    def _grasp_is_bad(self, segment, t: float) -> bool:
+        """The grasp check: once the fingers have closed on a box (just before they squeeze, a
+        pick's second half), a wrist camera sees it in the hand (with the look noise): a box
+        whose face, across the closing axis, leaves a pad overhanging its edge by more than one
+        look sigma is not squeezed (the squeeze would throw it out): True, kept for `_backed_off`."""
+        from ..geometry.approach import GRIP_SECONDS
+        from ..geometry.grasps import closing_width
+        from ..geometry.scene import Box
+
+        session = self.session
+        name = segment.grasped[0]
+        squeeze = segment.start_time + GRIP_SECONDS / 2     # replay.simulation's squeeze_from
+        if session.holding != name or self.checked == segment.start_time or t < squeeze - 1.5 / session.sim.rate:
+            return False
+        self.checked = segment.start_time
+        shape = self.ex.scene.body(name).shape
+        if not isinstance(shape, Box):
+            return False
+        world, look = session.world, self.noise.looking()
+        seen = observe(world.pose(name), look, self.rng)
+        in_tool = world.tool_pose().inverse() * seen
+        across = abs(in_tool.position[0])           # the fingers close along the tool's y
+        face = closing_width(shape, in_tool.inverse() * Pose.of((0.0, 0.0, 0.0), ACROSS_PADS))
+        allowed = (face - PAD_WIDTH) / 2 - look.pose_sigma
+        self.result.observations.append({"event": "observation", "when": f"checking the grasp of {name}", "time": t,
+                                         "object": name, "pose": seen, "in_hand": in_tool, "across": across,
+                                         "allowed": allowed, "symbolic": frozenset(), "held": None})
+        if across <= allowed:
+            return False
+        self.bad_grasp = (name, across, allowed, t)
+        return True
+
     def _backed_off(self, belief: Belief, index: int):
-        """After the guard stopped the hand (self.touch): it backs up the way it came down, to
-        where the approach began (where the plan's last motion left it), and looks closer at what
-        it touched: the touch says the object is not where it was believed. (belief with the
-        look's pose under a new name, [the touch, and whatever else is seen to differ])."""
+        """After the guard stopped the hand (self.touch, or self.bad_grasp: then the fingers open
+        first): it backs up the way it came down, to where the approach began (where the plan's
+        last motion left it), and looks closer at the object: the touch or the grasp says it is
+        not where it was believed. (belief with the look's pose under a new name, [the touch or
+        the bad grasp, and whatever else is seen to differ])."""
+        from ..geometry.approach import GRIP_SECONDS
         from ..geometry.execution import MOVE, Segment
-        from ..geometry.trajectory import timed
+        from ..geometry.trajectory import Trajectory, timed
 
         session, result = self.session, self.result
         world = session.world
-        name, link, force, t, segment = self.touch
-        went = session.segments[-1].trajectory      # the approach as far as it went (Session.run's cut)
         here = world.conf()
-        above = math.dist(world.tool_pose(here).position, world.tool_pose(segment.trajectory.end).position)
-        back = timed(world, [here, *went.positions[-2::-1]])
-        session.run([Segment(index, segment.action, MOVE, back, 0.0, None)], settle=STEP_SETTLE)
+        if self.bad_grasp is not None:
+            name, across, allowed, t = self.bad_grasp
+            down, stood = session.segments[-2:]     # the approach down, and the wait at the grasp as cut
+            back = timed(world, [here, *down.trajectory.positions[-2::-1]])
+            opening = Trajectory(back.joint_names, (here, here), (0.0, GRIP_SECONDS / 2))
+            session.run([Segment(index, stood.action, MOVE, opening, 0.0, None, released=(name, world.pose(name))),
+                         Segment(index, stood.action, MOVE, back, GRIP_SECONDS / 2, None)], settle=STEP_SETTLE)
+            kind = monitor.BAD_GRASP
+            what = (f"the fingers closed on {name} {across * 100:.1f} cm off the pads' middle (more than "
+                    f"{allowed * 100:.1f} cm: a pad overhangs its face), before they squeezed: the hand opened "
+                    "and backed off")
+        else:
+            name, link, force, t, segment = self.touch
+            went = session.segments[-1].trajectory      # the approach as far as it went (Session.run's cut)
+            above = math.dist(world.tool_pose(here).position, world.tool_pose(segment.trajectory.end).position)
+            back = timed(world, [here, *went.positions[-2::-1]])
+            session.run([Segment(index, segment.action, MOVE, back, 0.0, None)], settle=STEP_SETTLE)
+            kind = monitor.TOUCHED
+            what = (f"the hand ({link}) touched {name} with {force:.0f} N {above * 100:.1f} cm above "
+                    "the grasp, before the fingers closed: it backed off")
         new = belief
         words = ""
         if name in belief.poses:
@@ -440,9 +499,7 @@ class _TrialRun:
             new.symbolic = renamed(belief.symbolic, old, fresh)
             words = f"; a closer look sees it {math.dist(looked.position[:2], believed.position[:2]) * 100:.1f} cm " \
                     "from where it was believed"
-        touched = monitor.Divergence(index - 1, t, monitor.TOUCHED, name,
-                                     f"the hand ({link}) touched {name} with {force:.0f} N {above * 100:.1f} cm above "
-                                     f"the grasp, before the fingers closed: it backed off{words}")
+        touched = monitor.Divergence(index - 1, t, kind, name, what + words)
         seen = self._seen()
         self._observation(f"after backing off from {name}", seen, new)
         return new, [touched, *monitor.check(new, world, session.holding, seen, self.noise, index - 1,
@@ -655,7 +712,8 @@ class _TrialRun:
         session = self.session
         world = session.world
         # what a closer look has just seen stays as seen (a look, or the look after a touch)
-        suspects = {d.body for d in divergences if d.body is not None and d.kind not in (monitor.LOOKED, monitor.TOUCHED)}
+        suspects = {d.body for d in divergences
+                    if d.body is not None and d.kind not in (monitor.LOOKED, monitor.TOUCHED, monitor.BAD_GRASP)}
         if everything or any(d.kind == monitor.GOAL for d in divergences):    # which object is off is not known
             suspects |= set(world.movable)
         new = belief.copy()

@@ -22,10 +22,12 @@ ANGLE_TOLERANCE = 0.2            # rad: the least turn about the vertical that c
 LOOK_TOLERANCE = 0.005           # m: a closer look this far from the belief replaces it
 GATE_SIGMAS = 3.0
 
-MISSED, DROPPED, UNEXPECTED, FELL, TIPPED, MOVED, LOOKED, TOUCHED, GOAL = (
-    "missed", "dropped", "unexpected", "fell", "tipped", "moved", "looked", "touched", "goal")
+MISSED, DROPPED, UNEXPECTED, FELL, TIPPED, MOVED, LOOKED, TOUCHED, BAD_GRASP, GOAL = (
+    "missed", "dropped", "unexpected", "fell", "tipped", "moved", "looked", "touched", "bad-grasp", "goal")
 # TOUCHED: the hand touched an object on its way down to a grasp, and backed off (executor.py)
-FAILURES = frozenset({MISSED, DROPPED, UNEXPECTED, FELL, TIPPED, TOUCHED, GOAL})
+# BAD_GRASP: the fingers closed where a pad overhangs the object's face; the hand opened before
+# squeezing, and backed off (executor.py)
+FAILURES = frozenset({MISSED, DROPPED, UNEXPECTED, FELL, TIPPED, TOUCHED, BAD_GRASP, GOAL})
 
 
 @dataclass(frozen=True)
