@@ -12,7 +12,8 @@ Every strategy but open loop centres each grasp on where the object is best seen
 goes down (executor.py): the mean of its sightings so far (fusion.py), and the closer look's for
 resense. Only a look that no centred grasp can follow replaces the belief and replans. Every
 strategy but open loop also guards the hand's way down to a grasp: a touch before the fingers
-close stops it, backs it off, and is a failure of the pick (`touched`).
+close stops it, backs it off, and is a failure of the pick (`touched`); so is a box the fingers
+closed on with a pad over its edge, seen in the hand before they squeeze (`bad-grasp`).
 
 A domain may declare its own look (looks.py): the planner then plans the looks, and each
 strategy acts on what they see as on any divergence.
