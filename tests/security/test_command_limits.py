@@ -226,7 +226,8 @@ def _exploding_htn(folder: Path, objects: int = 40) -> tuple[Path, Path]:
 
 def test_the_time_limit_ends_htn_grounding(tmp_path):
     domain, problem = _exploding_htn(tmp_path)
-    code, out, err, peak = tamp_process("plan", domain, problem, "--time-limit", "2", timeout=30)
+    # a grounded planner: auto's lifted planners solve it without grounding
+    code, out, err, peak = tamp_process("plan", domain, problem, "-p", "htn-dfs", "--time-limit", "2", timeout=30)
     assert code == exitcodes.OUT_OF_TIME, err
     assert "no plan: time limit reached" in out + err
     assert peak < 1000
@@ -341,7 +342,7 @@ def test_sigterm_ends_a_planner_holding_much_memory_at_once(tmp_path):
     # HTN grounding that holds 1.5 GB in small objects, which take seconds to free one by one
     # (docs/performance.md): the process ends without freeing them
     domain, problem = _exploding_htn(tmp_path)
-    proc = start(None, "plan", domain, problem)
+    proc = start(None, "plan", domain, problem, "-p", "htn-dfs")     # grounded (htn-lifted grounds nothing)
     try:
         ended, err = _signalled_at(proc, 1500)
     finally:
