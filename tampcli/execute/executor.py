@@ -43,10 +43,6 @@ ACROSS_PADS = (0.0, 0.0, math.sqrt(0.5), math.sqrt(0.5))     # a quarter turn ab
 # N: a contact this strong between the robot and an object while the hand goes down to a grasp,
 # its fingers open, stops the hand (a guarded approach: a Panda senses a few newtons at its joints)
 GUARD_FORCE = 5.0
-# m: the Panda's finger pads' width across the closing axis (measured on its collision meshes). A
-# box held off its middle along the pads by more than half what its face is wider is held at a
-# vertical edge under one pad, and the squeeze throws it out of the hand (the grasp check)
-PAD_WIDTH = 0.0175
 GRASP_TRIES = 8             # grasps of a tipped-over object tried for an IK answer before it counts as ungraspable
 
 
@@ -438,14 +434,15 @@ class _TrialRun:
             return False
         self.checked = segment.start_time
         shape = self.ex.scene.body(name).shape
-        if not isinstance(shape, Box):
+        gripper = session.world.robot.gripper
+        if not isinstance(shape, Box) or gripper is None or not gripper.pad_width:
             return False
         world, look = session.world, self.noise.looking()
         seen = observe(world.pose(name), look, self.rng)
         in_tool = world.tool_pose().inverse() * seen
         across = abs(in_tool.position[0])           # the fingers close along the tool's y
         face = closing_width(shape, in_tool.inverse() * Pose.of((0.0, 0.0, 0.0), ACROSS_PADS))
-        allowed = (face - PAD_WIDTH) / 2 - look.pose_sigma
+        allowed = (face - gripper.pad_width) / 2 - look.pose_sigma
         self.result.observations.append({"event": "observation", "when": f"checking the grasp of {name}", "time": t,
                                          "object": name, "pose": seen, "in_hand": in_tool, "across": across,
                                          "allowed": allowed, "symbolic": frozenset(), "held": None})

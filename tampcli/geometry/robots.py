@@ -30,6 +30,10 @@ class GripperSpec:
     # m from the tool point back to the hand's front (the palm between the fingers): a box's side
     # grasp may go this far past its face, less a clearance (grasps.py); 0: the gripper's depth only
     palm: float = 0.0
+    # m: the finger pads' width across the closing axis. A box held off its middle along the pads
+    # by more than half what its face is wider has a vertical edge under one pad, and the squeeze
+    # throws it out of the hand (tamp execute's grasp check); 0: not known, no check
+    pad_width: float = 0.0
 
     def closed(self, width: float) -> tuple[float, ...]:
         """The finger values whose pads close on an object `width` wide (never wider than open)."""
@@ -50,14 +54,14 @@ class RobotPreset:
 # Franka's datasheet limits; the URDF's velocity limits are the datasheet's too. The tool frame is
 # pybullet_data's panda_grasptarget, between the fingertips, z out of the hand, fingers along y.
 # A finger at q leaves its pad q - 1.1 mm from the centre, and the hand's front is 3.9 cm behind the
-# tool point (both measured on the collision meshes); the force is the datasheet's continuous
+# tool point, its pads 1.75 cm wide (all measured on the collision meshes); the force is the datasheet's continuous
 # grasping force (the URDF's effort limit says 20 N).
 PANDA = RobotPreset(
     arm_joints=tuple(f"panda_joint{i}" for i in range(1, 8)),
     end_effector="panda_grasptarget",
     tool=Pose(),
     gripper=GripperSpec(("panda_finger_joint1", "panda_finger_joint2"), (0.04, 0.04), 0.07, 0.02, 0.03,
-                        pad_offset=0.0011, force=70.0, palm=0.039),
+                        pad_offset=0.0011, force=70.0, palm=0.039, pad_width=0.0175),
     home=(0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785),
     max_velocity=None,
     max_acceleration=(15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0),

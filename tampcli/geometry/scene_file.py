@@ -207,7 +207,7 @@ def _items(rep: Reporter, top: Fields, key: str) -> list[Node]:
 
 ROBOT_FIELDS = ("name", "urdf", "model", "base", "start", "joints", "end_effector", "tool", "gripper",
                 "max_velocity", "max_acceleration", "self_collision")
-GRIPPER_FIELDS = ("joints", "open", "max_opening", "depth", "side_clearance", "pad_offset", "force", "palm")
+GRIPPER_FIELDS = ("joints", "open", "max_opening", "depth", "side_clearance", "pad_offset", "force", "palm", "pad_width")
 
 
 def _strings(rep: Reporter, node: Node, what: str, locs: dict, key: str) -> tuple[str, ...] | None:
@@ -321,7 +321,8 @@ def _robot(rep: Reporter, node: Node, names: _Names, files: UrdfFiles, what: str
             side_clearance=g.number("side_clearance", gripper.side_clearance, minimum=0.0),
             pad_offset=g.number("pad_offset", gripper.pad_offset),
             force=g.number("force", gripper.force, positive=True),
-            palm=g.number("palm", gripper.palm, minimum=0.0))
+            palm=g.number("palm", gripper.palm, minimum=0.0),
+            pad_width=g.number("pad_width", gripper.pad_width, minimum=0.0))
         if len(gripper.open) != len(gripper.joints):
             rep.error(g.loc("open"), f"the gripper has {len(gripper.joints)} joints but "
                                      f"{len(gripper.open)} 'open' values")

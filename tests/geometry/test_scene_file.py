@@ -80,6 +80,9 @@ def test_the_grasp_force_and_pad_offset_are_the_presets_unless_the_scene_gives_t
     deeper = parse_scene(panda_table(gripper={"depth": 0.03}), "scene.json").robot.gripper
     assert (deeper.depth, deeper.force, deeper.pad_offset, deeper.palm) == (0.03, 70.0, 0.0011, 0.039)
     assert parse_scene(panda_table(gripper={"palm": 0}), "scene.json").robot.gripper.palm == 0.0
+    assert (panda.pad_width, deeper.pad_width) == (0.0175, 0.0175)
+    assert parse_scene(panda_table(gripper={"pad_width": 0.02}), "scene.json").robot.gripper.pad_width == 0.02
+    assert errors(panda_table(gripper={"pad_width": -0.01}))
     own = parse_scene(panda_table(gripper={"force": 20, "pad_offset": 0.002}), "scene.json").robot.gripper
     assert (own.force, own.pad_offset) == (20.0, 0.002)
     assert own.closed(0.05) == pytest.approx((0.027, 0.027))
