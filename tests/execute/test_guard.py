@@ -3,7 +3,6 @@ looked at), and a tipped-over object that no grasp takes ending the trial at onc
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import pytest
 
@@ -14,25 +13,21 @@ from tampcli.execute import executor as executor_module  # noqa: E402
 from tampcli.execute.executor import ExecuteOptions, Executor  # noqa: E402
 from tampcli.execute.monitor import TOUCHED  # noqa: E402
 from tampcli.execute.noise import NoiseModel  # noqa: E402
+from target_level import PLANNER, example_task, target_trial  # noqa: E402
 from tampcli.geometry.poses import Pose  # noqa: E402
 
-KITCHEN = Path(__file__).resolve().parents[2] / "examples" / "kitchen"
-PLANNER = {"time_limit": 60}
-TARGET = NoiseModel(pose_sigma=0.01, angle_sigma=0.05, slip=0.1)    # the issue's target level
 
 
 @pytest.fixture(scope="module")
 def task():
-    from tampcli.streams import load_task
-
-    return load_task(KITCHEN / "domain.pddl", KITCHEN / "problem.pddl")
+    return example_task("kitchen")
 
 
 @pytest.fixture(scope="module")
 def seed_3(task):
     """Seed 3 at the target level: the cup is seen 1.2 cm off at its first pick (centred on two
     sightings), and a finger comes down on its rim."""
-    return Executor(task, ExecuteOptions("replan-on-divergence", noise=TARGET, planner=PLANNER)).trial(3)
+    return target_trial(task, 3)
 
 
 def test_a_touch_on_the_way_down_stops_the_hand_before_it_tips_the_cup(seed_3):
@@ -54,7 +49,7 @@ def test_after_a_touch_the_replan_picks_where_a_closer_look_saw_the_object(seed_
 
 
 def test_open_loop_has_no_guard(task):
-    trial = Executor(task, ExecuteOptions("open-loop", noise=TARGET, planner=PLANNER)).trial(3)
+    trial = target_trial(task, 3, "open-loop")
     assert not [d for d in trial.divergences if d.kind == TOUCHED]
 
 
