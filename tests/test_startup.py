@@ -1,11 +1,13 @@
 """What a classical or HTN `tamp plan` leaves unimported, and the plain statistics table it prints
 instead of importing rich (see tampcli/console.py)."""
+import gc
 import io
 import json
 import subprocess
 import sys
 from pathlib import Path
 
+import pytest
 from rich.console import Console
 from rich.table import Table
 
@@ -23,11 +25,13 @@ NOT_FOR_CLASSICAL = ("rich", "lark", "tampcli.lang.lalr.generate", "tampcli.lang
                      "tampcli.streams.stream_code", "tampcli.lang.stream_model", "tampcli.lang.hddl_model",
                      "tampcli.htn", "tampcli.geometry", "tampcli.record", "tampcli.replay", "tampcli.validate",
                      "pybullet", "ompl", "mcap", "numpy", "fractions", "decimal", "_decimal")
-# and an HTN plan: the classical grounder's phases after normalize (HTN grounding has its own),
-# the search registry and the classical searches, the stream model, pathlib (with urllib.parse
-# and ipaddress), random (htn-dfs-random only), rich, lark, the robot stack and run files
+# and an HTN plan that htn-lifted solves: the classical grounder's phases after normalize (HTN
+# grounding has its own), the choice tasks of a grounded task (htn/split.py) with the stream checks
+# it uses, the search registry and the classical searches, the stream model, pathlib (with
+# urllib.parse and ipaddress), random (htn-dfs-random only), rich, lark, the robot stack and run files
 NOT_FOR_HTN = ("tampcli.ground.build", "tampcli.ground.instantiate", "tampcli.ground.reachability",
-               "tampcli.ground.relevance", "tampcli.ground.stratify", "tampcli.search.registry",
+               "tampcli.ground.relevance", "tampcli.ground.stratify", "tampcli.htn.split", "tampcli.lang.stream_checks",
+               "tampcli.search.registry",
                "tampcli.search.context", "tampcli.search.run", "tampcli.search.successors", "tampcli.lang.stream_model",
                "tampcli.commands.classical_plan", "tampcli.commands.stream_plan", "tampcli.streams.loading",
                "pathlib", "random", "rich", "lark", "tampcli.lang.syntax_errors", "tampcli.geometry", "tampcli.record",
@@ -64,6 +68,46 @@ def test_htn_plan_imports_only_what_it_uses():
     assert out.startswith("==>")
     loaded = [m for m in modules if any(m == p or m.startswith(p + ".") for p in NOT_FOR_HTN)]
     assert loaded == []
+
+
+def test_only_a_plan_that_may_call_long_into_compiled_code_is_supervised():
+    # the supervisor's fork (error_handling.supervise) for a classical plan, whose searches call
+    # compiled kernels; an HTN plan is Python, which the alarm interrupts, and runs in one process
+    htn = _plan_process(HTN_TRANSPORT / "domain.hddl", HTN_TRANSPORT / "p01.hddl", "-q", "--time-limit", "60")
+    assert htn == {"code": 0, "forks": 0, "frozen": True}
+    classical = _plan_process(*_tiny_task(), "-q", "--time-limit", "60")
+    assert classical == {"code": 0, "forks": 1, "frozen": True}     # the command's process: the child
+    memory = _plan_process(HTN_TRANSPORT / "domain.hddl", HTN_TRANSPORT / "p01.hddl", "-q", "--memory-limit", "2G")
+    assert memory["forks"] == 1     # a memory limit holds for the process as a whole
+
+
+def test_a_command_run_in_process_leaves_the_garbage_collector_as_it_was():
+    # the process's own command line ends with its objects frozen (no last collection at the
+    # exit); run in-process (tests, an embedding), a command must not freeze its caller's objects
+    from tampcli.cli import main
+
+    frozen = gc.get_freeze_count()
+    with pytest.raises(SystemExit) as info:
+        main(["plan", str(GRIPPER / "domain.pddl"), str(GRIPPER / "p01.pddl"), "-q"])
+    assert info.value.code == 0
+    assert gc.get_freeze_count() == frozen
+
+
+def _plan_process(domain, problem, *options) -> dict:
+    """`tamp plan` as the process's own command line: its exit code, the forks it made, and whether
+    it ended with its objects frozen."""
+    script = (
+        "import gc, json, os, sys\n"
+        "forks = []\n"
+        "real_fork = os.fork\n"
+        "def fork():\n    forks.append(1)\n    return real_fork()\n"
+        "os.fork = fork\n"
+        f"sys.argv = ['tamp', 'plan', {str(domain)!r}, {str(problem)!r}, *{list(options)!r}]\n"
+        "from tampcli.entry import main\n"
+        "try:\n    main()\nexcept SystemExit as exc:\n    code = exc.code\n"
+        "print(json.dumps({'code': code, 'forks': len(forks), 'frozen': gc.get_freeze_count() > 0}))\n")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
+    return json.loads(done.stdout.splitlines()[-1])
 
 
 def _plan_imports(domain, problem, *options) -> tuple[int, str, str, list[str]]:

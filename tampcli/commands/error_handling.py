@@ -86,6 +86,14 @@ def run_to_exit(command, argv: list[str], own_process: bool = False) -> None:
         sys.stdout.flush()
         sys.stderr.flush()
         os._exit(code)
+    if own_process:
+        # The command is over and its files are written and closed (tampcli/atomic.py; stdout and
+        # stderr are flushed by the interpreter's end, which still runs atexit and frees modules).
+        # The last garbage collection of that end would walk every object the process made only
+        # to give back memory the exit gives back anyway: frozen, they are left out of it.
+        import gc
+
+        gc.freeze()
     sys.exit(code)
 
 

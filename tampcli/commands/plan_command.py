@@ -132,7 +132,11 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     memory_bytes = parse_memory(memory_limit) if memory_limit is not None else None
     refuse_overwriting({"--plan-file": plan_file, "-o": run_file},
                        plan_input_files(domain, problem, streams, stream_file))
-    supervise(time_limit, memory_bytes)
+    hddl = is_hddl(domain) or is_hddl(problem)
+    # An HTN plan runs Python only (parsing, grounding, the planners; htn-gbfs's heuristic is one
+    # short call into C per network), which the alarm interrupts: a time limit alone needs no
+    # supervising process there, whose fork every plan would pay (docs/performance.md)
+    supervise(None if hddl else time_limit, memory_bytes)
 
     extra_options: dict = {}        # search options only an expression can set (cost_type, boost, ...)
     if "(" in planner:              # an expression: astar(lmcut())
@@ -141,7 +145,6 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
     search_options = dict(lazy=lazy or None, weight=weight, preferred=preferred, **extra_options)
     output = PlanOutput(plan_file, run_file, quiet, as_json)
 
-    hddl = is_hddl(domain) or is_hddl(problem)
     if not hddl:    # `-p llm(...)` reads as any search expression; the HTN planners have no registry
         from ..search.registry import registry
         from .llm_options import register_llm_planner

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .split import is_choice
 from .task import HtnTask
 
 
@@ -48,6 +47,8 @@ APPLY = 1
 
 
 def from_trace(htn: HtnTask, trace, root_uid: int) -> Decomposition:
+    from .split import is_choice    # a grounded task's: the lifted planners build their tree themselves
+
     events = []
     while trace is not None:
         events.append(trace[0])
