@@ -19,9 +19,11 @@ takes another tree of HTN domains (the IPC 2020 domains repository's total-order
 With --phases, each total-order problem is planned in a fresh interpreter split into the phases of
 a `tamp plan` run, in process CPU time: interpreter start (up to the first line of the child),
 imports (every module a `tamp plan` of that problem imports, found by running one first), parse
-and check, grounding, search, output (the plan text in the files' spelling); "rest" is the whole
-`tamp plan` command's CPU (run as the race runs it) less the sum, i.e. reading the command line,
-the supervising fork and the interpreter's exit. Prints the median of each phase.
+and check, planning (as `auto` plans: the lifted planners, then grounding and the grounded planners
+if they find no plan), output (the plan text in the files' spelling); "rest" is the whole `tamp
+plan` command's CPU (run as the race runs it) less the sum, i.e. reading the command line and the
+interpreter's exit (an HTN plan under a time limit alone has no supervising fork). Prints the
+median of each phase.
 
     python benchmarks/bench_htn.py [--limit 60] [--planner auto] [--domains transport pcp-po]
                                    [--peer] [--peer-problems 2] [--check-only] [--no-split] [--bottom-up]
@@ -222,23 +224,20 @@ def summarise_race(rows, limit) -> None:
 PHASES_CHILD = """
 import time
 interpreter = time.process_time()
-import importlib, json, sys
+import gc, importlib, json, sys
 limit, dom, prob, modules = float(sys.argv[1]), sys.argv[2], sys.argv[3], sys.argv[4:]
 own = time.process_time() - interpreter     # this child's own imports: in no phase
 for name in modules:
     importlib.import_module(name)
 t = [interpreter, time.process_time() - own]
 from tampcli.htn.load import load_htn
-from tampcli.htn.ground import ground_htn
-from tampcli.htn.planners import plan_task
+from tampcli.htn.planners import plan_loaded
 from tampcli.htn.ipc_format import write_plan
 from tampcli.lang import read_sources
 from tampcli.lang.spelling import original_spellings
 domain, problem, _ = load_htn(dom, prob)
 t.append(time.process_time())
-htn = ground_htn(domain, problem)
-t.append(time.process_time())
-outcome = plan_task(htn, "auto", limit)
+outcome = plan_loaded(domain, problem, "auto", limit)
 t.append(time.process_time())
 if outcome.decomposition is not None:
     write_plan(outcome.decomposition, original_spellings(*read_sources(dom, prob).values()))
@@ -246,6 +245,7 @@ t.append(time.process_time())
 t[2:] = [x - own for x in t[2:]]
 print(json.dumps({"status": outcome.status.value, "cpu": [b - a for a, b in zip([0.0, *t], t)],
                   "own": own}))
+gc.freeze()     # the exit as `tamp plan` ends (tampcli/commands/error_handling.py run_to_exit)
 """
 # The probe: a `tamp plan` in-process that prints the modules it imported
 PROBE_CHILD = """
@@ -256,7 +256,7 @@ try:
 finally:
     print(json.dumps(sorted(sys.modules)), file=sys.__stderr__)
 """
-PHASES = ("interpreter", "imports", "parse", "ground", "search", "output")
+PHASES = ("interpreter", "imports", "parse", "plan", "output")
 
 
 def phases(selected, limit) -> None:
@@ -290,7 +290,7 @@ def phases(selected, limit) -> None:
           f"after its output):")
     for key in (*PHASES, "rest", "exit", "whole"):
         print(f"  {key:12} {statistics.median(r[key] for r in solved):.4f}")
-    planner = [r["parse"] + r["ground"] + r["search"] + r["output"] for r in solved]
+    planner = [r["parse"] + r["plan"] + r["output"] for r in solved]
     print(f"  {'parse..output':12} {statistics.median(planner):.4f}")
     print(f"  {'whole - interpreter':12} {statistics.median(r['whole'] - r['interpreter'] for r in solved):.4f}")
 
