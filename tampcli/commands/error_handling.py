@@ -86,11 +86,13 @@ def run_to_exit(command, argv: list[str], own_process: bool = False) -> None:
         sys.stdout.flush()
         sys.stderr.flush()
         os._exit(code)
-    if own_process:
+    if own_process and "ompl" not in sys.modules:
         # The command is over and its files are written and closed (tampcli/atomic.py; stdout and
         # stderr are flushed by the interpreter's end, which still runs atexit and frees modules).
         # The last garbage collection of that end would walk every object the process made only
-        # to give back memory the exit gives back anyway: frozen, they are left out of it.
+        # to give back memory the exit gives back anyway: frozen, they are left out of it. Not
+        # after OMPL: its bindings (nanobind) print every object of theirs still alive at the
+        # exit as a leak, and some are held in cycles only that collection frees.
         import gc
 
         gc.freeze()
