@@ -4,7 +4,7 @@ from htn_helpers import DATA, feature, parse
 
 from tampcli.htn import load_htn, plan
 from tampcli.htn.ipc_format import read_plan, write_plan
-from tampcli.htn.lifted import _Schemas
+from tampcli.htn.lifted_methods import MethodSchemas
 from tampcli.htn.planners import plan_loaded
 from tampcli.lang.errors import UnsupportedError
 from tampcli.search.result import Status
@@ -88,7 +88,7 @@ def test_bindings_are_backtracked_over():
     labels = [s.label for s in outcome.plan.steps]
     assert labels[:3] == ["(go-to market)", "(buy market)", "(go-home market)"]
     assert labels[-1] == "(pour coffee blue-mug)"
-    assert ("pour", ("?d", "?c")) in [c[:2] for c in _Schemas(domain, problem).choices.values()]
+    assert ("pour", ("?d", "?c")) in [c[:2] for c in MethodSchemas(domain, problem).choices.values()]
     assert "@choose" not in write_plan(outcome.decomposition)
     nodes = len(outcome.decomposition.steps) + len(outcome.decomposition.nodes) + 1
     assert outcome.statistics["expanded"] > nodes      # the corner shop and the chipped mug were tried

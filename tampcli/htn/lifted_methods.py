@@ -1,0 +1,170 @@
+"""The domain's actions and methods in normal form, as the lifted HTN planner decomposes with them.
+
+Each method becomes (name, head terms, subtasks in execution order, where each subtask is
+listed, the compiled conjunctions that bind its parameters): its precondition, the precondition
+of its first subtask when that is an action (it runs in the state where the method is chosen),
+and the static literals of its other primitive subtasks (they hold in every state). A parameter
+that only one later subtask names is chosen where that subtask starts (`CHOOSE` tasks,
+split.py's rewrite done lifted).
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import NamedTuple
+
+from ..ground.normalize import EQUALITY, Literal, normalize
+from ..lang.errors import UnsupportedError
+from ..lang.hddl_model import TaskNetwork
+from ..lang.model import TRUE
+from .ground import METHOD, method_as_action
+from .state_match import Matcher, is_var
+from .task import ROOT_TASK
+
+CHOOSE = "@choose:"     # a choice task: binds a subtask's own parameters where the subtask starts
+
+
+class LiftedMethod(NamedTuple):
+    name: str
+    head: tuple                 # the task's terms
+    subtasks: tuple             # (task, terms) in execution order, choice tasks in place
+    listed: tuple               # the execution index of each subtask as the method lists them
+    conjunctions: tuple         # compiled: what binds the parameters (one per first action variant)
+    tests: tuple                # the precondition's static literals
+    literals: tuple             # the conjunctions as literals
+    compound: tuple = ()        # the positions of the subtasks that are compound tasks
+
+
+def unify(terms: tuple, values: tuple) -> dict | None:
+    """The binding that makes the schema terms equal the ground values, or None."""
+    binding = {}
+    for t, v in zip(terms, values):
+        if (binding.setdefault(t, v) if is_var(t) else t) != v:
+            return None
+    return binding
+
+
+class MethodSchemas:
+    """The domain's actions and methods in normal form, with what decomposing needs of each method."""
+
+    def __init__(self, domain, problem):
+        network = problem.htn if problem.htn is not None else TaskNetwork()
+        if not network.total_order or not all(m.network.total_order for m in domain.methods):
+            raise UnsupportedError("the lifted planner needs totally ordered methods, and this domain has "
+                                   "partially ordered ones; use htn-gbfs")
+        pseudo = [method_as_action(f"{METHOD}{i}", m.params, m.precondition, m.network)
+                  for i, m in enumerate(domain.methods)]
+        pseudo.append(method_as_action(f"{METHOD}root", problem.htn_params, TRUE, network))
+        self.norm = normalize(replace(domain, actions=domain.actions + tuple(pseudo)), problem)
+        self.matcher = Matcher(self.norm)
+        sources = {f"{METHOD}{i}": m for i, m in enumerate(domain.methods)}
+        self.actions: dict[str, list] = {}
+        self.methods: dict[str, list] = {}
+        self.choices: dict[str, tuple] = {}     # choice task -> (subtask, its terms, the compiled conditions)
+        for a in self.norm.actions:
+            if a.name not in sources and a.name != f"{METHOD}root":
+                self.actions.setdefault(a.name, []).append(a)
+        compile = self.matcher.compile
+        self.compiled = {name: [(a, compile(a.precondition, filter(is_var, a.args)),
+                                 tuple(compile(e.condition, a.params) if e.params or e.condition else None
+                                       for e in a.effects)) for a in variants]
+                         for name, variants in self.actions.items()}
+        for a in self.norm.actions:
+            if a.name == f"{METHOD}root":
+                self.methods.setdefault(ROOT_TASK, []).append(
+                    self._method(a, ROOT_TASK, ROOT_TASK, (), network, tuple(p.name for p in problem.htn_params)))
+            elif a.name in sources:
+                m = sources[a.name]
+                self.methods.setdefault(m.task, []).append(
+                    self._method(a, m.name, m.task, m.task_args, m.network, tuple(p.name for p in m.params)))
+        for methods in self.methods.values():
+            methods[:] = [m._replace(compound=tuple(k for k, (sub, _) in enumerate(m.subtasks) if sub in self.methods))
+                          for m in methods]
+
+    def _method(self, a, name: str, task: str, task_args: tuple, network: TaskNetwork, declared: tuple):
+        sigma = dict(zip(declared, a.args))         # what normalisation substituted (an equality)
+        order = network.linear_order()
+        by_id = {s.id: s for s in network.subtasks}
+        subtasks = tuple((by_id[i].task, tuple(sigma.get(x, x) for x in by_id[i].args)) for i in order)
+        listed = tuple(order.index(s.id) for s in network.subtasks)
+        firsts, static = [()], []
+        for k, (sub, args) in enumerate(subtasks):
+            variants = self.actions.get(sub, ())
+            if k == 0 and variants:
+                firsts = [c for v in variants if (c := lend(v, args, v.precondition, k)) is not None]
+            elif len(variants) == 1:
+                lent = lend(variants[0], args, tuple(lit for lit in variants[0].precondition
+                                                      if self.norm.is_static(lit.predicate)), k)
+                if lent is None:
+                    firsts = []
+                    break
+                static.extend(lent)
+        head = tuple(sigma.get(x, x) for x in task_args)
+        general, subtasks = self._defer(a.precondition + tuple(static), head, subtasks, set(filter(is_var, a.args)))
+        literals = tuple(dict.fromkeys(general + first for first in firsts))
+        tests = tuple(lit for lit in a.precondition if lit.predicate == EQUALITY or self.is_static(lit.predicate))
+        return LiftedMethod(name, head, subtasks, listed, self.compile_for(head, literals), tests, literals)
+
+    def compile_for(self, head: tuple, literals: tuple) -> tuple:
+        """Each conjunction compiled with the head's variables bound."""
+        return tuple(self.matcher.compile(c, filter(is_var, head)) for c in literals)
+
+    def is_static(self, predicate: str) -> bool:
+        """Whether every state has the same atoms of the predicate (and it is not derived)."""
+        return self.norm.is_static(predicate) and predicate not in self.matcher.axioms
+
+    def _defer(self, literals: tuple, head: tuple, subtasks: tuple, declared: set) -> tuple[tuple, tuple]:
+        """A parameter that only one later subtask names, and the method's conditions only in
+        static literals, is chosen when that subtask is reached (split.py's rewrite, lifted): the
+        subtask becomes a choice task over the method's other terms, whose one step binds the
+        parameter by those literals (and, for an action, its precondition in that state).
+        Backtracking over it then stays local instead of redoing every earlier subtask.
+        Returns the method's literals left and its subtasks with the choice tasks in their place."""
+        occurs: dict[str, set] = {}
+        for k, (_, args) in enumerate(subtasks):
+            for x in filter(is_var, args):
+                occurs.setdefault(x, set()).add(k)
+        deferred: dict[int, set] = {}
+        for x, ks in occurs.items():
+            (k,) = ks if len(ks) == 1 else (0,)
+            mentions = [lit for lit in literals if x in lit.args]
+            if k and x not in head and all(lit.predicate != EQUALITY and self.norm.is_static(lit.predicate)
+                                           and lit.predicate not in self.matcher.axioms for lit in mentions):
+                deferred.setdefault(k, set()).add(x)
+        if not deferred:
+            return literals, subtasks
+        out = list(subtasks)
+        for k, xs in deferred.items():
+            moved = tuple(lit for lit in literals if xs & set(lit.args))
+            sub, args = subtasks[k]
+            variants = self.actions.get(sub, ())
+            lent = lend(variants[0], args, variants[0].precondition, k) if len(variants) == 1 else None
+            needed = tuple(dict.fromkeys(x for lit in moved + (lent or ()) for x in (*lit.args, *args)
+                                         if is_var(x) and x not in xs and "@" not in x))
+            if not set(needed) <= declared - xs:
+                continue                   # (an existential variable of the method's, say)
+            literals = tuple(lit for lit in literals if not xs & set(lit.args))
+            name = f"{CHOOSE}{len(self.choices)}"
+            self.choices[name] = (sub, args, needed, self.matcher.compile(moved + (lent or ()), needed))
+            out[k] = (name, needed)
+        return literals, tuple(out)
+
+
+def lend(action, args: tuple, literals: tuple, k: int) -> tuple | None:
+    """`literals` of `action` as the method's subtask k `(action args)` needs them: written over the
+    method's terms, the action's other variables renamed apart; None if the terms cannot match."""
+    sigma, equal = {}, []
+    for t, v in zip(action.args, args):
+        if not is_var(t):
+            if is_var(v):
+                equal.append((v, t))
+            elif t != v:
+                return None
+        elif t in sigma:
+            equal.append((sigma[t], v))
+        else:
+            sigma[t] = v
+    out = [Literal(EQUALITY, pair) for pair in equal]
+    for lit in literals:
+        out.append(Literal(lit.predicate, tuple(sigma.get(x, f"{x}@{k}" if is_var(x) else x) for x in lit.args),
+                           lit.negated))
+    return tuple(out)
