@@ -81,7 +81,7 @@ def _search(schemas: MethodSchemas):
             binding = bind(a.args, args)
             if binding is None:
                 continue
-            found = next(matcher.solutions(pre, binding, state), None)
+            found = matcher.first(pre, binding, state)
             if found is None:
                 continue
             key = (id(a), args)
@@ -178,7 +178,7 @@ def _search(schemas: MethodSchemas):
             return "timeout", None, {**counts, "atoms": len(matcher.ids)}
         state, seq, trace = node
         if seq is None:
-            if next(matcher.solutions(goal, {}, state), None) is not None:
+            if matcher.first(goal, {}, state) is not None:
                 return "solved", _decomposition(trace), {**counts, "atoms": len(matcher.ids)}
         elif seq[0][0] in actions or (seq[0], state) not in seq[4]:
             stack.append(children(state, seq, trace))

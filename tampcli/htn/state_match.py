@@ -131,30 +131,47 @@ class Matcher:
             kind, table = NOT_FLUENT if lit.negated else FLUENT, None
         return kind, p, terms, positions, table, free
 
-    def solutions(self, steps: tuple, binding: dict, state: int, k: int = 0):
-        """Every extension of `binding` under which steps[k:] hold in `state`."""
+    def checked(self, steps: tuple, binding: dict, state: int, k: int = 0) -> int:
+        """The index of the first enumeration from steps[k] on (len(steps): none) after the
+        checks before it, which hold in `state` under `binding`; -1 where one fails."""
         get, ids, n = binding.get, self.ids, len(steps)
-        while k < n:                       # the checks in a row, without recursion
+        while k < n:
             kind, predicate, terms, positions, table, free = steps[k]
             if kind >= ENUM_STATIC:
-                break
+                return k
             args = tuple([get(t, t) for t in terms])
             if kind <= NOT_FLUENT:
                 b = ids.get((predicate, args))
                 if (b is not None and state >> b & 1) != (kind == FLUENT):
-                    return
+                    return -1
             elif kind <= NOT_STATIC:
                 if (args in table) != (kind == STATIC):
-                    return
+                    return -1
             elif kind <= NEQ:
                 if (args[0] == args[1]) != (kind == EQ):
-                    return
+                    return -1
             elif (next(self.derive(predicate, args, tuple(range(len(args))), state), None) is None) == (kind == DERIVED):
-                return
+                return -1
             k += 1
-        if k == n:
+        return n
+
+    def first(self, steps: tuple, binding: dict, state: int) -> dict | None:
+        """The first extension of `binding` under which the steps hold, or None."""
+        k = self.checked(steps, binding, state)
+        if k == len(steps):
+            return binding
+        return None if k < 0 else next(self.solutions(steps, binding, state, k), None)
+
+    def solutions(self, steps: tuple, binding: dict, state: int, k: int = 0):
+        """Every extension of `binding` under which steps[k:] hold in `state`."""
+        k = self.checked(steps, binding, state, k)
+        if k < 0:
+            return
+        if k == len(steps):
             yield binding
             return
+        get = binding.get
+        kind, predicate, terms, positions, table, free = steps[k]
         values = tuple([get(terms[i], terms[i]) for i in positions])
         if kind == ENUM_DERIVED:
             rows = self.derive(predicate, values, positions, state)

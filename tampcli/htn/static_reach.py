@@ -63,7 +63,7 @@ class StaticReach:
             known = False
             for head, steps in self.conditions.get(task[0], ()):
                 binding = unify(head, task[1])
-                if binding is not None and next(self.schemas.matcher.solutions(steps, binding, 0), None) is not None:
+                if binding is not None and self.schemas.matcher.first(steps, binding, 0) is not None:
                     known = True
                     break
             self.known[task] = known
