@@ -39,14 +39,13 @@ class StaticReach:
                         self.adders.setdefault(e.literal.predicate, []).append((a, e))
         self.context: dict[str, frozenset] = {}
         self.context = self._contexts()
-        self.conditions: dict[str, list] = {}     # task -> [(head, compiled conjunction)] per method
+        self.conditions: dict[str, list] = {}     # task -> [(head, conjunction)] per method, compiled when used
         for task, methods in schemas.methods.items():
             for k, method in enumerate(methods):
                 literals, head = self._necessary(method, 0), method.head
                 if literals is None:
                     continue
-                self.conditions.setdefault(task, []).append(
-                    (head, schemas.matcher.compile(_testable(literals, head), filter(is_var, head))))
+                self.conditions.setdefault(task, []).append((head, _testable(literals, head)))
                 # what binds the method's own parameters binds them by these too (no new variables)
                 own = set(filter(is_var, (*head, *(t for lit in method.literals for x in lit for t in x.args))))
                 extra = tuple(lit for lit in literals if set(filter(is_var, lit.args)) <= own)
@@ -61,9 +60,11 @@ class StaticReach:
         known = self.known.get(task)
         if known is None:
             known = False
-            for head, steps in self.conditions.get(task[0], ()):
+            matcher = self.schemas.matcher
+            for head, literals in self.conditions.get(task[0], ()):
                 binding = unify(head, task[1])
-                if binding is not None and self.schemas.matcher.first(steps, binding, 0) is not None:
+                if binding is not None and matcher.first(matcher.compile(literals, filter(is_var, head)),
+                                                         binding, 0) is not None:
                     known = True
                     break
             self.known[task] = known
@@ -74,7 +75,7 @@ class StaticReach:
         i-th) that every method instance it is a subtask of needs, the greatest fixpoint down
         from the initial network (a name no method instance can hold has none)."""
         s = self.schemas
-        occurrences = []       # (parent task, parent's head, the method's static literals, subtask, its terms)
+        occurrences = []       # (parent task, its head, the method's static literals over the subtask, subtask, terms)
         for task, methods in s.methods.items():
             for method in methods:
                 own = self._necessary(method, DEPTH)
@@ -83,18 +84,18 @@ class StaticReach:
                 for sub, terms in method.subtasks:
                     if sub in s.choices:
                         sub, terms = s.choices[sub][:2]
-                    occurrences.append((task, method.head, own, sub, terms))
+                    fixed = frozenset(filter(None, (_project(lit, terms) for lit in own)))
+                    occurrences.append((task, method.head, fixed, sub, terms))
         context: dict[str, frozenset | None] = {name: None for *_, name, _ in occurrences}
         context[ROOT_TASK] = frozenset()
         changed = True
         while changed:
             changed = False
             found: dict[str, frozenset | None] = {}
-            for task, head, own, sub, terms in occurrences:
+            for task, head, fixed, sub, terms in occurrences:
                 if context.get(task) is None:
                     continue
-                literals = own + [_placed(lit, head) for lit in context[task]]
-                projected = frozenset(filter(None, (_project(lit, terms) for lit in literals)))
+                projected = fixed.union(filter(None, (_project(_placed(lit, head), terms) for lit in context[task])))
                 found[sub] = projected if found.get(sub) is None else found[sub] & projected
             for name, literals in found.items():
                 if name != ROOT_TASK and context.get(name) != literals:
