@@ -18,6 +18,8 @@ from __future__ import annotations
 
 from .state_match import is_var
 
+ACTIVE_MOST = 200       # the deepest chain of tasks followed by their arguments
+
 
 def _fits(terms: tuple, pattern: tuple) -> dict | None:
     """The binding of `terms` (schema variables or constants) to the known values of `pattern`
@@ -97,8 +99,8 @@ class GoalReach:
         mask = self.cache.get(key)
         if mask is not None:
             return mask
-        if key in self.active:
-            return self.of_name.get(name, 0)
+        if key in self.active or len(self.active) > ACTIVE_MOST:
+            return self.of_name.get(name, 0)    # a loop, or too deep for Python's stack: by name
         self.active.add(key)
         s, mask = self.schemas, 0
         if name in s.choices:
