@@ -25,11 +25,11 @@ NOT_FOR_CLASSICAL = ("rich", "lark", "tampcli.lang.lalr.generate", "tampcli.lang
                      "tampcli.streams.stream_code", "tampcli.lang.stream_model", "tampcli.lang.hddl_model",
                      "tampcli.htn", "tampcli.geometry", "tampcli.record", "tampcli.replay", "tampcli.validate",
                      "pybullet", "ompl", "mcap", "numpy", "fractions", "decimal", "_decimal")
-# and an HTN plan that htn-lifted solves: the classical grounder's phases after normalize (HTN
-# grounding has its own), the choice tasks of a grounded task (htn/split.py) with the stream checks
+# and an HTN plan that htn-lifted solves: the HTN grounder with its Datalog (the lifted planner
+# needs neither), the classical grounder's phases after normalize, the choice tasks of a grounded task (htn/split.py) with the stream checks
 # it uses, the search registry and the classical searches, the stream model, pathlib (with
 # urllib.parse and ipaddress), random (htn-dfs-random only), rich, lark, the robot stack and run files
-NOT_FOR_HTN = ("tampcli.ground.build", "tampcli.ground.instantiate", "tampcli.ground.reachability",
+NOT_FOR_HTN = ("tampcli.htn.ground", "tampcli.htn.topdown", "tampcli.ground.datalog", "tampcli.ground.build", "tampcli.ground.instantiate", "tampcli.ground.reachability",
                "tampcli.ground.relevance", "tampcli.ground.stratify", "tampcli.htn.split", "tampcli.lang.stream_checks",
                "tampcli.search.registry",
                "tampcli.search.context", "tampcli.search.run", "tampcli.search.successors", "tampcli.lang.stream_model",

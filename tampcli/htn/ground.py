@@ -31,20 +31,12 @@ from ..ground.normalize import EQUALITY, ActionSchema, normalize
 from ..ground.task import ConditionalEffect, GroundAction, GroundAxiom, Task
 from ..lang import model as m
 from ..lang.hddl_model import HtnDomain, HtnProblem, TaskNetwork
+from .method_action import METHOD, method_as_action
 from .rules import ACTION, AXIOM, METHOD_ATOM, PRIM, TASK, axiom_rules, effect_rules, split_literals
 from .task import ROOT_METHOD, ROOT_TASK, GroundMethod, HtnTask
 from .topdown import seeds, top_down_rules
 
-METHOD = "@method:"     # name of the action a method is normalised as
 FALSE_FACT = ("@false", ())
-
-
-def method_as_action(name: str, params, precondition, network: TaskNetwork) -> m.Action:
-    """A method (or the initial network) as an action without effects."""
-    narrowed = {tc.variable: (tc.type,) for tc in network.type_constraints}
-    params = tuple(m.TypedName(p.name, narrowed.get(p.name, p.types), p.loc) for p in params)
-    parts = tuple(f for f in (precondition, network.constraints) if f != m.TRUE)
-    return m.Action(name, params, parts[0] if len(parts) == 1 else m.And(parts))
 
 
 class _Grounder:

@@ -16,7 +16,7 @@ from ..ground.normalize import EQUALITY, Literal, normalize
 from ..lang.errors import UnsupportedError
 from ..lang.hddl_model import TaskNetwork
 from ..lang.model import TRUE
-from .ground import METHOD, method_as_action
+from .method_action import METHOD, method_as_action
 from .state_match import Matcher, is_var
 from .task import ROOT_TASK
 

@@ -201,8 +201,6 @@ def plan_loaded(domain, problem, planner: str = AUTO, time_limit: float | None =
     """Ground and solve a domain and problem that `load_htn` parsed and checked. The time limit
     counts from `started` (a time.perf_counter() reading; default now), so that a caller who
     parsed first can keep the limit for the whole command."""
-    from .ground import ground_htn
-
     start = time.perf_counter() if started is None else started
     deadline = None if time_limit is None else start + time_limit
     tried = {}
@@ -218,6 +216,8 @@ def plan_loaded(domain, problem, planner: str = AUTO, time_limit: float | None =
             if outcome is not None:
                 return outcome
         tried = {"lifted_s": time.perf_counter() - lifted_start}
+    from .ground import ground_htn      # only where no lifted planner found a plan
+
     htn = ground_htn(domain, problem, split=split, top_down=top_down)
     remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
     return plan_task(htn, planner, remaining, statistics=tried, **options)
