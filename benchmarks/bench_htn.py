@@ -350,7 +350,9 @@ def summarise(rows, peer):
         solved = sum(1 for r in items if r["tamp"]["status"] == "solved")
         share = solved / len(items)
         mark = "meets" if share >= target else "BELOW"
-        print(f"{track}: {solved}/{len(items)} solved ({100 * share:.0f}%; target {100 * target:.0f}%: {mark})")
+        proved = sum(1 for r in items if r["tamp"]["status"] == "unsolvable")
+        proofs = f", {proved} proved to have no plan (exit 11)" if proved else ""
+        print(f"{track}: {solved}/{len(items)} solved ({100 * share:.0f}%; target {100 * target:.0f}%: {mark}){proofs}")
     invalid = [r for r in rows if r["tamp"]["status"] == "solved" and not r["tamp"].get("valid")]
     print(f"plans verified: {sum(1 for r in rows if r['tamp'].get('valid'))}, invalid: {len(invalid)}")
     for r in invalid:

@@ -34,14 +34,18 @@ from .dfs import successor_function
 from .heuristics import HEURISTICS, RelaxedComposition, tdg_costs
 from .task import HtnTask
 
+PRUNINGS = ("sink-regression", "none")   # what a decomposition's networks are checked with (regression.py)
 
 
-def solve(htn: HtnTask, time_limit: float | None = None, weight: float | None = None, heuristic: str = "rc-ff"):
+def solve(htn: HtnTask, time_limit: float | None = None, weight: float | None = None, heuristic: str = "rc-ff",
+          pruning: str = "sink-regression"):
     """(status, trace, root uid, statistics); status is 'solved', 'unsolvable' (the search space is
     exhausted) or 'timeout'. `weight` None is greedy best-first on h; a number w makes it weighted
-    A* on g + w*h (g = actions so far). `heuristic` is one of HEURISTICS."""
+    A* on g + w*h (g = actions so far). `heuristic` is one of HEURISTICS, `pruning` one of PRUNINGS."""
     if heuristic not in HEURISTICS:
         raise ValueError(f"unknown HTN heuristic '{heuristic}' (one of {', '.join(HEURISTICS)})")
+    if pruning not in PRUNINGS:
+        raise ValueError(f"unknown HTN pruning '{pruning}' (one of {', '.join(PRUNINGS)})")
     deadline = None if time_limit is None else time.monotonic() + time_limit
     P = htn.n_primitive
     cl = htn.classical
@@ -59,6 +63,13 @@ def solve(htn: HtnTask, time_limit: float | None = None, weight: float | None = 
     goal, goal_neg = cl.goal_mask, cl.goal_neg_mask
     has_goal = bool(goal or goal_neg)
     empty = frozenset()
+    tails = None
+    if pruning == "sink-regression":
+        from .regression import SinkRegression
+
+        regression = SinkRegression(htn)
+        tails = regression.consistent if regression.usable else None
+    pruned = 0
 
     if heuristic == "tdg":
         def estimate(state, net, h):
@@ -86,7 +97,7 @@ def solve(htn: HtnTask, time_limit: float | None = None, weight: float | None = 
     def search(exact: bool):
         """(status, trace, expanded, generated): a best-first search; `exact` merges a node only
         with an isomorphic one."""
-        nonlocal next_uid
+        nonlocal next_uid, pruned
         expanded = generated = 0
         heap = [(f0, 0, cl.init, start, None, 0, h0)]
         visited = {(cl.init, _canonical(start)): [start]}     # key -> the networks searched with it
@@ -144,6 +155,9 @@ def solve(htn: HtnTask, time_limit: float | None = None, weight: float | None = 
                     new = tuple((e[0], e[1], (e[2] - {uid}) | after) if uid in e[2] else e for e in new)
                     if not checked and not _others_free(new):
                         continue  # only failing checks can go next, and nothing could make them true
+                    if tails is not None and not tails(state, new):
+                        pruned += 1
+                        continue
                     event = (DECOMPOSE, uid, k, tuple(uids))
                     children.append((state, new, (event, trace), g, h - task_cost[task] + method_cost[k]))
             for child in children:
@@ -171,10 +185,12 @@ def solve(htn: HtnTask, time_limit: float | None = None, weight: float | None = 
         return ("unsolvable" if exact or not merged else "exhausted"), None, expanded, generated
 
     status, trace, expanded, generated = search(exact=False)
+    fast = expanded
     if status == "exhausted":          # the fast search may have merged a network it should not have
         status, trace, more, more_generated = search(exact=True)
         expanded, generated = expanded + more, generated + more_generated
-    return status, trace, root_uid, {"expanded": expanded, "generated": generated}
+    return status, trace, root_uid, {"expanded": expanded, "generated": generated, "pruned": pruned,
+                                     "expanded_fast": fast}
 
 
 def _others_free(net) -> bool:
