@@ -13,8 +13,9 @@ whose top-down grounding prunes the method instances that lead nowhere), the pro
 grounded. Then, when every usable method is totally ordered: htn-dfs for a third of the time,
 htn-dfs-reverse for half of what is left, htn-dfs-random for the rest (depth-first search has
 heavy tails: a bad early method choice costs the whole time, another order avoids it).
-Otherwise htn-dfs-linear for a quarter of the time (fast where no interleaving is needed) and
-htn-gbfs for the rest. Without a time limit, every grounded planner but the last gets
+Otherwise htn-dfs-linear for a quarter of the time (fast where no interleaving is needed),
+htn-gbfs-tdg for half of what is left (where the relaxed composition is large, as on Monroe,
+one h_FF costs milliseconds) and htn-gbfs for the rest. Without a time limit, every grounded planner but the last gets
 SLICE_DEFAULT_S.
 """
 from __future__ import annotations
@@ -68,6 +69,9 @@ PLANNERS: tuple[HtnPlannerInfo, ...] = (
                    "greedy best-first on the relaxed-composition h_FF heuristic; running out of networks proves "
                    "that no plan exists (exit 11)", "tampcli.htn.progression:solve",
                    True),
+    HtnPlannerInfo("htn-gbfs-tdg", "htn-gbfs on the TDG estimate alone: blind to the state, O(1) a network, for "
+                   "tasks whose relaxed composition is dear to evaluate", "tampcli.htn.progression:solve", True,
+                   options={"heuristic": "tdg"}),
     HtnPlannerInfo("htn-wastar", "htn-gbfs as weighted A* (g + 2h): shorter plans, slower",
                    "tampcli.htn.progression:solve", True, options={"weight": 2.0}),
 )
@@ -80,7 +84,7 @@ LIFTED_SHARE = 0.1
 SLICE_DEFAULT_S = 20.0      # time of each planner but the last in "auto" without a time limit
 PORTFOLIOS = {              # (planner, share of the time left when it starts; None: all of it)
     True: (("htn-dfs", 1 / 3), ("htn-dfs-reverse", 1 / 2), ("htn-dfs-random", None)),
-    False: (("htn-dfs-linear", 1 / 4), ("htn-gbfs", None)),
+    False: (("htn-dfs-linear", 1 / 4), ("htn-gbfs-tdg", 1 / 2), ("htn-gbfs", None)),
 }
 
 
