@@ -61,7 +61,9 @@ class SinkRegression:
             return False
         mutex = self.mutex
         if mutex is None:
-            mutex = self.mutex = mutexes(self.classical) or [0] * len(self.classical.facts)
+            mutex = self.mutex = mutexes(self.classical) or ()
+        if not mutex:
+            return True
         rest = pos
         while rest:
             low = rest & -rest
@@ -72,6 +74,9 @@ class SinkRegression:
 
     def consistent(self, state: int, net) -> bool:
         P = self.P
+        followed = set().union(*(e[2] for e in net))
+        if any(task >= P and uid not in followed for uid, task, _ in net):
+            return True       # the common case, settled before building the walk's tables
         tasks, preds, followers = {}, {}, {}
         for uid, task, before in net:
             tasks[uid] = task
@@ -80,8 +85,6 @@ class SinkRegression:
             for p in before:
                 followers[p] = followers.get(p, 0) + 1
         last = [uid for uid, n in followers.items() if not n]
-        if any(tasks[u] >= P for u in last):
-            return True
         budget = [self.budget]
         actions = self.actions or self._regressions()
         checks = self.checks

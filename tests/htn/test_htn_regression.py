@@ -4,6 +4,8 @@ them: two recursive tasks choose tiles in turn and then spell the tiles' strings
 letter each in turn; a letter of the second string must match the letter the first just wrote."""
 from __future__ import annotations
 
+import pytest
+
 from tampcli.htn.ground import ground_htn
 from tampcli.htn.ipc_format import read_plan, write_plan
 from tampcli.htn.load import load_htn
@@ -62,19 +64,21 @@ def _write(tmp_path, tiles):
     return tmp_path / "d.hddl", tmp_path / "p.hddl"
 
 
-def test_a_pcp_without_a_match_is_proved_unsolvable(tmp_path):
+@pytest.mark.parametrize("planner", ["htn-gbfs", "htn-gbfs-tdg"])
+def test_a_pcp_without_a_match_is_proved_unsolvable(tmp_path, planner):
     domain, problem = _write(tmp_path, NO_MATCH)
-    outcome = plan(domain, problem, planner="htn-gbfs", time_limit=30)
+    outcome = plan(domain, problem, planner=planner, time_limit=30)
     assert outcome.status is Status.UNSOLVABLE
     assert outcome.statistics["pruned"] > 0
     # without the pruning the networks grow without end: the search cannot run out of them
-    outcome = plan(domain, problem, planner="htn-gbfs", time_limit=1, pruning="none")
+    outcome = plan(domain, problem, planner=planner, time_limit=1, pruning="none")
     assert outcome.status is Status.OUT_OF_TIME
 
 
-def test_a_pcp_with_a_match_is_solved_and_the_plan_verified(tmp_path):
+@pytest.mark.parametrize("planner", ["htn-gbfs", "htn-gbfs-tdg", "auto"])
+def test_a_pcp_with_a_match_is_solved_and_the_plan_verified(tmp_path, planner):
     domain_path, problem_path = _write(tmp_path, MATCH)
-    outcome = plan(domain_path, problem_path, planner="htn-gbfs", time_limit=30)
+    outcome = plan(domain_path, problem_path, planner=planner, time_limit=30)
     assert outcome.status is Status.SOLVED
     names = [s.action for s in outcome.plan.steps]
     assert names.count("tile1-g1") == names.count("tile2-g1") >= 1
