@@ -1,7 +1,8 @@
 """Heuristics for HTN progression search.
 
 * `tdg`: the fewest actions each task of the network decomposes into, read off the task
-  decomposition graph once (Bercher et al. 2017); blind to the state, O(1) per node.
+  decomposition graph once (Bercher et al. 2017), plus the facts the rest of the plan must add
+  (`NeededFacts`): blind to the state but for those, O(1) per node.
 * `rc-ff` / `rc-add`: the relaxed composition heuristic (Höller et al., ICAPS 2018): the HTN
   problem as a classical one in which a fact `reached(t)` stands for "task t can be done":
   every action also adds `reached` of its primitive task, every method is an action of cost 0
@@ -18,6 +19,68 @@ from .task import HtnTask
 
 HEURISTICS = ("rc-ff", "rc-add", "tdg")
 _INFINITY = float("inf")
+
+
+class NeededFacts:
+    """`needed(state)`: facts that some later action must add: the goal facts the state lacks and,
+    backwards, what the one action that adds such a fact needs and the state lacks (with two
+    achievers, or a conditional one, the chain stops). `producible[task]`: every fact some
+    decomposition of the task may add. A network none of whose tasks can add a needed fact is a
+    dead end: the cheap half of the relaxed composition's test, for the TDG estimate."""
+
+    def __init__(self, htn: HtnTask):
+        cl = htn.classical
+        P = htn.n_primitive
+        adds = []
+        for a in cl.actions:
+            m = a.add_mask
+            for ce in a.conditional:
+                m |= ce.add_mask
+            adds.append(m)
+        producible = [0] * (P + len(htn.compound))
+        for t, variants in enumerate(htn.primitive_actions):
+            for i in variants:
+                producible[t] |= adds[i]
+        usable = [htn.methods[k] for ks in htn.methods_of for k in ks]
+        changed = True
+        while changed:   # decomposition graph fixpoint, as tdg_costs
+            changed = False
+            for m in usable:
+                new = producible[m.task]
+                for sub in m.subtasks:
+                    new |= producible[sub]
+                if new != producible[m.task]:
+                    producible[m.task] = new
+                    changed = True
+        self.producible = producible
+        achievers: dict[int, list] = {}
+        for i, a in enumerate(cl.actions):
+            rest = adds[i]
+            while rest:
+                low = rest & -rest
+                achievers.setdefault(low, []).append(a)
+                rest ^= low
+        # fact bit -> the precondition of its one unconditional achiever (0: none, or not one)
+        self.before = {f: (acts[0].pre_mask if len(acts) == 1 and acts[0].add_mask & f else 0)
+                       for f, acts in achievers.items()}
+        self.goal = cl.goal_mask
+        self.cache: dict[int, int] = {}
+
+    def needed(self, state: int) -> int:
+        found = self.cache.get(state)
+        if found is not None:
+            return found
+        needed = todo = self.goal & ~state
+        before = self.before
+        while todo:
+            low = todo & -todo
+            todo ^= low
+            new = before.get(low, 0) & ~state & ~needed
+            needed |= new
+            todo |= new
+        if len(self.cache) < 100_000:
+            self.cache[state] = needed
+        return needed
 
 
 def tdg_costs(htn: HtnTask) -> tuple[list[float], list[float]]:

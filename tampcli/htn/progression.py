@@ -31,7 +31,7 @@ import time
 from ..search.heuristics import DEAD_END
 from .decomposition import APPLY, DECOMPOSE
 from .dfs import successor_function
-from .heuristics import HEURISTICS, RelaxedComposition, tdg_costs
+from .heuristics import HEURISTICS, NeededFacts, RelaxedComposition, tdg_costs
 from .task import HtnTask
 
 PRUNINGS = ("sink-regression", "none")   # what a decomposition's networks are checked with (regression.py)
@@ -71,9 +71,23 @@ def solve(htn: HtnTask, time_limit: float | None = None, weight: float | None = 
         tails = regression.consistent if regression.usable else None
     pruned = 0
 
-    if heuristic == "tdg":
+    if heuristic == "tdg" and (cl.axioms or not has_goal):
         def estimate(state, net, h):
             return h + ((goal & ~state).bit_count() + (goal_neg & state).bit_count() if has_goal else 0)
+    elif heuristic == "tdg":
+        facts = NeededFacts(htn)
+        needed, producible = facts.needed, facts.producible
+
+        def estimate(state, net, h):
+            lacking = needed(state)
+            for e in net:
+                if e[1] >= 0:
+                    lacking &= ~producible[e[1]]
+                    if not lacking:
+                        break
+            if lacking:
+                return DEAD_END
+            return h + needed(state).bit_count() + (goal_neg & state).bit_count()
     else:
         rc = RelaxedComposition(htn, heuristic).evaluate
 

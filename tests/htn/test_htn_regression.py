@@ -7,6 +7,7 @@ from __future__ import annotations
 import pytest
 
 from tampcli.htn.ground import ground_htn
+from tampcli.htn.heuristics import NeededFacts
 from tampcli.htn.ipc_format import read_plan, write_plan
 from tampcli.htn.load import load_htn
 from tampcli.htn.mutexes import mutexes
@@ -120,3 +121,53 @@ def test_h2_keeps_what_an_action_leaves_and_drops_what_it_deletes(tmp_path):
     assert not mutex[fact["p"]] >> fact["q"] & 1       # make-q leaves p beside the q it adds
     assert not mutex[fact["q"]] >> fact["r"] & 1
     assert mutex[fact["p"]] >> fact["r"] & 1           # r comes with p deleted, and p cannot come again
+
+
+# the observed actions must come in order (the Monroe plan-recognition encoding): seen-2 is the
+# only action that adds step-2 and needs step-1, which only seen-1 adds
+OBSERVED = """(define (domain observed)
+  (:requirements :hierarchy)
+  (:predicates (step-1) (step-2) (other))
+  (:task top :parameters ())
+  (:task grow :parameters ())
+  (:method m-observed :parameters () :task (top) :ordered-subtasks (and (seen-1) (seen-2)))
+  (:method m-grow :parameters () :task (top) :ordered-subtasks (and (grow)))
+  (:method m-grow-more :parameters () :task (grow) :ordered-subtasks (and (busy) (grow) (grow)))
+  (:method m-grow-stop :parameters () :task (grow) :ordered-subtasks (and (busy)))
+  (:action seen-1 :parameters () :precondition () :effect (step-1))
+  (:action seen-2 :parameters () :precondition (step-1) :effect (step-2))
+  (:action busy :parameters () :precondition () :effect (other)))
+"""
+
+
+def _observed(tmp_path, goal):
+    (tmp_path / "d.hddl").write_text(OBSERVED)
+    (tmp_path / "p.hddl").write_text(f"(define (problem o) (:domain observed) (:htn :parameters () "
+                                     f":subtasks (top)) (:init) (:goal {goal}))")
+    return tmp_path / "d.hddl", tmp_path / "p.hddl"
+
+
+def test_needed_facts_follow_the_one_achiever_back(tmp_path):
+    domain, problem, _ = load_htn(*_observed(tmp_path, "(step-2)"))
+    htn = ground_htn(domain, problem)
+    fact = {name: 1 << i for i, (name, _) in enumerate(htn.classical.facts)}
+    facts = NeededFacts(htn)
+    assert facts.needed(0) == fact["step-1"] | fact["step-2"]
+    assert facts.needed(fact["step-1"]) == fact["step-2"]
+    grow = next(t for t in range(htn.n_primitive, htn.n_primitive + len(htn.compound))
+                if htn.task_name(t)[0] == "grow")
+    assert not facts.producible[grow] & (fact["step-1"] | fact["step-2"])
+    assert facts.producible[htn.root] & fact["step-2"]
+
+
+def test_a_network_that_cannot_add_a_needed_fact_is_a_dead_end(tmp_path):
+    # m-observed cannot add (other), m-grow cannot add (step-2) and grows without end: only the
+    # needed facts end the TDG search
+    outcome = plan(*_observed(tmp_path, "(and (step-2) (other))"), planner="htn-gbfs-tdg", time_limit=30)
+    assert outcome.status is Status.UNSOLVABLE
+
+
+def test_the_tdg_search_finds_the_observed_actions(tmp_path):
+    outcome = plan(*_observed(tmp_path, "(step-2)"), planner="htn-gbfs-tdg", time_limit=30)
+    assert outcome.status is Status.SOLVED
+    assert [s.action for s in outcome.plan.steps] == ["seen-1", "seen-2"]
