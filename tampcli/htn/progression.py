@@ -20,7 +20,8 @@ networks with the same tasks can be wired differently, so when a search that dro
 their key alone runs out of nodes, it is run again dropping a node only when its network is
 isomorphic to one searched with the same key (slower, so not the first time). Nothing else is
 pruned but what cannot lead to a plan (dead ends of the heuristic, checks that nothing can make
-true): a search that runs out of nodes that way has proved that there is no plan.
+true, networks whose primitive end no plan can have: regression.py): a search that runs out of
+nodes that way has proved that there is no plan.
 """
 from __future__ import annotations
 
