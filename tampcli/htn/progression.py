@@ -20,7 +20,8 @@ networks with the same tasks can be wired differently, so when a search that dro
 their key alone runs out of nodes, it is run again dropping a node only when its network is
 isomorphic to one searched with the same key (slower, so not the first time). Nothing else is
 pruned but what cannot lead to a plan (dead ends of the heuristic, checks that nothing can make
-true): a search that runs out of nodes that way has proved that there is no plan.
+true, networks whose primitive end no plan can have: regression.py): a search that runs out of
+nodes that way has proved that there is no plan.
 """
 from __future__ import annotations
 
@@ -31,17 +32,21 @@ import time
 from ..search.heuristics import DEAD_END
 from .decomposition import APPLY, DECOMPOSE
 from .dfs import successor_function
-from .heuristics import HEURISTICS, RelaxedComposition, tdg_costs
+from .heuristics import HEURISTICS, NeededFacts, RelaxedComposition, tdg_costs
 from .task import HtnTask
 
+PRUNINGS = ("sink-regression", "none")   # what a decomposition's networks are checked with (regression.py)
 
 
-def solve(htn: HtnTask, time_limit: float | None = None, weight: float | None = None, heuristic: str = "rc-ff"):
+def solve(htn: HtnTask, time_limit: float | None = None, weight: float | None = None, heuristic: str = "rc-ff",
+          pruning: str = "sink-regression"):
     """(status, trace, root uid, statistics); status is 'solved', 'unsolvable' (the search space is
     exhausted) or 'timeout'. `weight` None is greedy best-first on h; a number w makes it weighted
-    A* on g + w*h (g = actions so far). `heuristic` is one of HEURISTICS."""
+    A* on g + w*h (g = actions so far). `heuristic` is one of HEURISTICS, `pruning` one of PRUNINGS."""
     if heuristic not in HEURISTICS:
         raise ValueError(f"unknown HTN heuristic '{heuristic}' (one of {', '.join(HEURISTICS)})")
+    if pruning not in PRUNINGS:
+        raise ValueError(f"unknown HTN pruning '{pruning}' (one of {', '.join(PRUNINGS)})")
     deadline = None if time_limit is None else time.monotonic() + time_limit
     P = htn.n_primitive
     cl = htn.classical
@@ -59,10 +64,31 @@ def solve(htn: HtnTask, time_limit: float | None = None, weight: float | None = 
     goal, goal_neg = cl.goal_mask, cl.goal_neg_mask
     has_goal = bool(goal or goal_neg)
     empty = frozenset()
+    tails = None
+    if pruning == "sink-regression":
+        from .regression import SinkRegression
 
-    if heuristic == "tdg":
+        regression = SinkRegression(htn)
+        tails = regression.consistent if regression.usable else None
+    pruned = 0
+
+    if heuristic == "tdg" and (cl.axioms or not has_goal):
         def estimate(state, net, h):
             return h + ((goal & ~state).bit_count() + (goal_neg & state).bit_count() if has_goal else 0)
+    elif heuristic == "tdg":
+        facts = NeededFacts(htn)
+        needed, producible = facts.needed, facts.producible
+
+        def estimate(state, net, h):
+            lacking = needed(state)
+            for e in net:
+                if e[1] >= 0:
+                    lacking &= ~producible[e[1]]
+                    if not lacking:
+                        break
+            if lacking:
+                return DEAD_END
+            return h + needed(state).bit_count() + (goal_neg & state).bit_count()
     else:
         rc = RelaxedComposition(htn, heuristic).evaluate
 
@@ -86,7 +112,7 @@ def solve(htn: HtnTask, time_limit: float | None = None, weight: float | None = 
     def search(exact: bool):
         """(status, trace, expanded, generated): a best-first search; `exact` merges a node only
         with an isomorphic one."""
-        nonlocal next_uid
+        nonlocal next_uid, pruned
         expanded = generated = 0
         heap = [(f0, 0, cl.init, start, None, 0, h0)]
         visited = {(cl.init, _canonical(start)): [start]}     # key -> the networks searched with it
@@ -144,6 +170,9 @@ def solve(htn: HtnTask, time_limit: float | None = None, weight: float | None = 
                     new = tuple((e[0], e[1], (e[2] - {uid}) | after) if uid in e[2] else e for e in new)
                     if not checked and not _others_free(new):
                         continue  # only failing checks can go next, and nothing could make them true
+                    if tails is not None and not tails(state, new):
+                        pruned += 1
+                        continue
                     event = (DECOMPOSE, uid, k, tuple(uids))
                     children.append((state, new, (event, trace), g, h - task_cost[task] + method_cost[k]))
             for child in children:
@@ -171,10 +200,12 @@ def solve(htn: HtnTask, time_limit: float | None = None, weight: float | None = 
         return ("unsolvable" if exact or not merged else "exhausted"), None, expanded, generated
 
     status, trace, expanded, generated = search(exact=False)
+    fast = expanded
     if status == "exhausted":          # the fast search may have merged a network it should not have
         status, trace, more, more_generated = search(exact=True)
         expanded, generated = expanded + more, generated + more_generated
-    return status, trace, root_uid, {"expanded": expanded, "generated": generated}
+    return status, trace, root_uid, {"expanded": expanded, "generated": generated, "pruned": pruned,
+                                     "expanded_fast": fast}
 
 
 def _others_free(net) -> bool:
