@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 import random
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 from ..lang.errors import TampError
 from ..plan import Plan, PlanStep
@@ -20,7 +20,7 @@ from .fluents import blocked_domain, guard_atoms, projection
 from .instances import Evaluations, StreamInstance
 from .preimage import Trace, trace_plan
 from .result import OUT_OF_TIME, SAMPLE_LIMIT, SOLVED, STALLED, SkeletonRecord, StreamSolution
-from .skeleton import Entry, Skeleton, order_fluent_entries, stream_plan
+from .skeleton import Entry, Skeleton, bound, stream_plan
 from .symbolic import PlannerConfig, ProblemBuilder, object_types, plan as symbolic_plan
 from .values import Value, to_json
 
@@ -213,7 +213,6 @@ class Run:
             raise TampError(f"internal error: the planner's plan does not replay on the lifted domain "
                             f"({trace.failure}); please report this with the input files")
         entries, needed = stream_plan(trace, closure)
-        entries = order_fluent_entries(_split_fluent_tests(entries, trace, closure))
         self.skeleton_count += 1
         skeleton = Skeleton(self.skeleton_count, tuple(result.steps), tuple(entries), tuple(needed),
                             result.actions)
@@ -239,7 +238,7 @@ class Run:
     def instance_for(self, entry: Entry, mapping: dict[str, Value], steps) -> StreamInstance | None:
         """The real instance an entry stands for under `mapping`; None if an input is not made yet."""
         c = entry.certifier
-        inputs = tuple(mapping.get(v.name, v) for v in c.inputs)
+        inputs = tuple(bound(mapping, v.name, entry.state, v) for v in c.inputs)
         if any(v.optimistic for v in inputs):
             return None
         facts = frozenset()
@@ -251,7 +250,7 @@ class Run:
 
     def basic_state(self, steps, mapping: dict[str, Value], k: int):
         """The basic facts before step k of the plan under `mapping` (placeholders may remain in them)."""
-        real = [(name, tuple(mapping[a].name if a in mapping else a for a in args)) for name, args in steps[:k]]
+        real = substitute(steps[:k], mapping, keep_placeholders=True)
         evaluator = self.real_evaluator()
         state = evaluator.state(self.initial_basic)
         actions = {a.name: a for a in self.task.domain.actions}
@@ -263,13 +262,20 @@ class Run:
         return state.basic
 
     @staticmethod
-    def bind(entry: Entry, mapping: dict[str, Value], outputs: tuple[Value, ...]) -> dict[str, Value]:
+    def bind(entry: Entry, mapping: dict, outputs: tuple[Value, ...]) -> dict:
+        """`mapping` with the entry's outputs bound; a fluent entry's for its state (`bound`), and
+        for the steps that use them where no state needs them, the first state's."""
         out = dict(mapping)
-        out.update(zip((o.name for o in entry.certifier.outputs), outputs))
+        for o, value in zip(entry.certifier.outputs, outputs):
+            if entry.certifier.fluent and entry.state is not None:
+                out[(o.name, entry.state)] = value
+                out.setdefault(o.name, value)
+            else:
+                out[o.name] = value
         return out
 
     # ------------------------------------------------------------------ checking and the result
-    def verify(self, steps, mapping: dict[str, Value]) -> tuple[list | None, Trace | None]:
+    def verify(self, steps, mapping: dict) -> tuple[list | None, Trace | None]:
         real = substitute(steps, mapping)
         if real is None:
             return None, None
@@ -339,11 +345,13 @@ class Run:
                 for name, s in self.ev.stats.items()}
 
 
-def substitute(steps, mapping: dict[str, Value]):
+def substitute(steps, mapping: dict, keep_placeholders: bool = False):
+    """The steps with each placeholder replaced by its value in the state the step is taken in
+    (`bound`); None if one is left (unless `keep_placeholders`)."""
     out = []
-    for name, args in steps:
-        real = tuple(mapping[a].name if a in mapping else a for a in args)
-        if any(a.startswith("#") for a in real):
+    for k, (name, args) in enumerate(steps):
+        real = tuple(value.name if (value := bound(mapping, a, k)) is not None else a for a in args)
+        if not keep_placeholders and any(a.startswith("#") for a in real):
             return None
         out.append((name, real))
     return out
@@ -369,19 +377,3 @@ def _step_values(ev: Evaluations, args) -> dict | None:
 
 def _origin_json(origin) -> dict:
     return {"stream": origin.stream, "inputs": list(origin.inputs), "output": origin.output, "call": origin.call}
-
-
-def _split_fluent_tests(entries: list[Entry], trace: Trace, closure: Optimistic) -> list[Entry]:
-    """A fluent test needed in several states is called in each of them: one entry per state."""
-    states: dict[int, set[int]] = {}
-    for fact, k in trace.needed():
-        c = closure.certifier.get(fact)
-        if c is not None and c.fluent and c.stream.is_test:
-            states.setdefault(id(c), set()).add(k)
-    out = []
-    for e in entries:
-        if id(e.certifier) in states:
-            out.extend(replace(e, state=k) for k in sorted(states[id(e.certifier)]))
-        else:
-            out.append(e)
-    return out

@@ -66,6 +66,7 @@ def attempt(run: Run, skeleton, disabled: set[int]):
     failed = None
     failed_instances = []
     keep_going = skeleton.actions > LARGE_TASK
+    bound_to: dict[int, tuple] = {}              # instance id -> the outputs bound to it here
     for entry in skeleton.entries:
         if failed and not keep_going:
             break
@@ -75,6 +76,9 @@ def attempt(run: Run, skeleton, disabled: set[int]):
         if inst is None:
             failed = failed or f"{entry.label}: an input was not made"
             continue
+        if id(inst) in bound_to:                 # a fluent stream needed in two states it sees alike
+            mapping = run.bind(entry, mapping, bound_to[id(inst)])
+            continue
         disabled.add(id(inst))
         made = run.ev.call(inst) if not inst.exhausted else []
         if not made and entry.certifier.real is None and inst.outputs:
@@ -83,6 +87,7 @@ def attempt(run: Run, skeleton, disabled: set[int]):
             failed = failed or f"{inst.label()} certified nothing"
             failed_instances.append(inst)
             continue
+        bound_to[id(inst)] = made[0]
         mapping = run.bind(entry, mapping, made[0])
         if run.stop_reason():
             failed = "stopped: " + run.stop_reason()

@@ -8,8 +8,6 @@ are called afterwards, in the states the plan reaches (as the focused algorithm 
 """
 from __future__ import annotations
 
-from dataclasses import replace
-
 from .closure import real_instances
 from .engine import Run
 from .result import EXHAUSTED
@@ -46,36 +44,21 @@ def incremental(run: Run):
 def _finish(run: Run, skeleton):
     """Call the fluent streams the plan needs, in its states; the solution if all succeed."""
     mapping = {}
-    fluent = []
+    bound_to: dict[int, tuple] = {}              # instance id -> the outputs bound to it here
     for entry in skeleton.entries:
         if entry.certifier.stream is None:
             continue
-        fluent.append(entry)
-        made = _call(run, entry, mapping, skeleton.steps)
+        inst = run.instance_for(entry, mapping, skeleton.steps)
+        if inst is None:
+            made = None
+        else:
+            made = bound_to[id(inst)] if id(inst) in bound_to else _call(run, inst)
         if made is None:
             run.record(skeleton, f"failed: {entry.label} certified nothing")
             return None
+        bound_to[id(inst)] = made
         mapping = run.bind(entry, mapping, made)
     real, trace = run.verify(skeleton.steps, mapping)
-    # A fluent stream's placeholder is sampled in the first state that needs it; a plan over
-    # real objects often uses it again later, in another state (the same carry of the cup, with
-    # the plate moved since): there it is sampled again, for that step alone.
-    again: set[tuple[int, int]] = set()
-    while real is not None and not trace.valid and trace.failed_step is not None:
-        k = trace.failed_step
-        entry = next((e for e in fluent if e.state != k and (id(e), k) not in again
-                      and {o.name for o in e.certifier.outputs} & set(skeleton.steps[k][1])), None)
-        if entry is None:
-            break
-        again.add((id(entry), k))
-        made = _call(run, replace(entry, state=k), mapping, real)
-        if made is None:
-            run.record(skeleton, f"failed: {entry.certifier.label} in state {k} certified nothing")
-            return None
-        local = run.bind(entry, {}, made)
-        name, args = skeleton.steps[k]
-        real[k] = (name, tuple(local[a].name if a in local else r for a, r in zip(args, real[k][1])))
-        real, trace = run.verify(real, {})
     if trace is not None and trace.valid:
         run.record(skeleton, "solved")
         return run.solution(real)
@@ -83,12 +66,8 @@ def _finish(run: Run, skeleton):
     return None
 
 
-def _call(run: Run, entry, mapping: dict, steps):
-    """The outputs of the entry's instance in its state (the last ones made when it has no new
-    ones), or None."""
-    inst = run.instance_for(entry, mapping, steps)
-    if inst is None:
-        return None
+def _call(run: Run, inst):
+    """The outputs of a call of the instance (the last ones made when it makes no new ones), or None."""
     made = run.ev.call(inst)
     if made:
         return made[0]

@@ -102,6 +102,9 @@ class Evaluations:
         self.fluent_failures: list[tuple[str, tuple[str, ...], frozenset]] = []
         # every call that produced an object (a value made again, or a problem object, has several)
         self.origins: dict[str, list[Origin]] = {}
+        # calls per (stream, input names), whatever the state: an Origin's call number, which then
+        # tells apart the calls of a fluent stream's instances in different states
+        self.calls_on: dict[tuple[str, tuple[str, ...]], int] = {}
 
     # ------------------------------------------------------------------ instances
     def instance(self, stream: StreamDef, inputs: tuple[Value, ...], fluent_facts: frozenset = frozenset()):
@@ -155,10 +158,12 @@ class Evaluations:
         inst.calls += 1
         stats.calls += 1
         self.samples += 1
+        input_names = tuple(v.name for v in inst.inputs)
+        on = (inst.stream.name, input_names)
+        call = self.calls_on[on] = self.calls_on.get(on, 0) + 1
         new = []
         for outputs in made:
-            input_names = tuple(v.name for v in inst.inputs)
-            origins = [Origin(inst.stream.name, input_names, i, inst.calls) for i in range(len(outputs))]
+            origins = [Origin(inst.stream.name, input_names, i, call) for i in range(len(outputs))]
             objects = tuple(self.values.made(value, var, origin, level)
                             for var, value, origin in zip(inst.stream.output_names, outputs, origins))
             for obj, origin in zip(objects, origins):

@@ -4,7 +4,10 @@ The stream plan is every closure instance (`Certifier`) behind an optimistic fac
 relies on, and, recursively, behind the optimistic facts those instances need first. It is
 ordered so that an instance comes after the ones making its inputs, and, among those ready,
 tests first (a failing test costs one call and ends the attempt before more sampling) and
-then the cheapest. A fluent stream's instance is tied to the state it is needed in.
+then the cheapest. A fluent stream's instance is tied to the state it is needed in: one
+needed in several states (the same carry twice, with another object moved in between) is one
+entry per state, and its outputs are bound per state (`bound`), so that each step gets the
+value made for the state it is taken in.
 """
 from __future__ import annotations
 
@@ -49,7 +52,7 @@ class Skeleton:
 def stream_plan(trace: Trace, closure: Optimistic) -> tuple[list[Entry], list[Fact]]:
     """The ordered stream plan behind the optimistic facts that `trace` relies on, and those facts."""
     needed: list[Fact] = []
-    fluent_states: dict[int, int] = {}            # certifier id -> first state it is needed in
+    fluent_states: dict[int, set[int]] = {}       # certifier id -> the states it is needed in
     wanted: list[Certifier] = []
     seen: dict[int, Certifier] = {}
     for fact, state in trace.needed():
@@ -58,7 +61,7 @@ def stream_plan(trace: Trace, closure: Optimistic) -> tuple[list[Entry], list[Fa
             continue
         needed.append(fact)
         if certifier.fluent:
-            fluent_states[id(certifier)] = min(state, fluent_states.get(id(certifier), state))
+            fluent_states.setdefault(id(certifier), set()).add(state)
         wanted.append(certifier)
     todo = list(wanted)
     while todo:
@@ -70,8 +73,17 @@ def stream_plan(trace: Trace, closure: Optimistic) -> tuple[list[Entry], list[Fa
             parent = closure.certifier.get(f)
             if parent is not None and id(parent) not in seen:
                 todo.append(parent)
-    entries = [Entry(c, fluent_states.get(id(c))) for c in _ordered(list(seen.values()), closure)]
+    entries = [Entry(c, k) for c in _ordered(list(seen.values()), closure)
+               for k in (sorted(fluent_states.get(id(c), ())) or (None,))]
     return order_fluent_entries(entries), needed
+
+
+def bound(mapping: dict, name: str, state: int | None, default=None):
+    """What `name` stands for in `state` under a stream plan's bindings: the value made for that
+    state (a fluent stream's output, key (name, state)), else the one value bound to it."""
+    if state is not None and (name, state) in mapping:
+        return mapping[(name, state)]
+    return mapping.get(name, default)
 
 
 def order_fluent_entries(entries: list[Entry]) -> list[Entry]:

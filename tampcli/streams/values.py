@@ -25,7 +25,7 @@ class Origin:
     stream: str
     inputs: tuple[str, ...]
     output: int = 0
-    call: int = 0             # 1 for the instance's first call (0: a placeholder's)
+    call: int = 0             # 1 for the first call of the stream on these inputs, in any state (0: a placeholder's)
 
 
 @dataclass(frozen=True, slots=True, eq=False)

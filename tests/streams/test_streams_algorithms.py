@@ -169,6 +169,27 @@ def test_fluent_streams_are_called_in_the_state_the_plan_reaches(algorithm):
     assert validation.valid, validation.render()
 
 
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+def test_a_motion_the_plan_needs_in_two_states_is_made_in_each(algorithm):
+    # two-trips: the trip la -> lb is made twice, with a box left at la the first time and one
+    # placed at lb the second; the planner assumes one motion placeholder for both
+    import tampcli.streams.stream_code as bindings
+
+    module = bindings.load_module(str(DATA / "two-trips" / "streams.py"))
+    module.CALLS.clear()
+    task, solution = solve_example("two-trips", streams_code=module, algorithm=algorithm, seed=0,
+                                   time_limit=30, max_samples=30)
+    assert solution.solved, solution.report()
+    trips = [s for s in solution.plan.steps if s.action == "move" and s.args[0] == "la"]
+    assert len(trips) == 2 and trips[0].args[1] != trips[1].args[1]
+    seen = [tuple(map(tuple, t.values[t.args[1]]["value"][3])) for t in trips]
+    assert seen == [(("x", "la"),), (("y", "lb"),)] or seen == [(("y", "la"),), (("x", "lb"),)]
+    # each made by a call in its own state (adaptive, which weighs the clock, may make more)
+    assert {("la", "lb", s) for s in seen} <= set(module.CALLS)
+    validation = validate_plan(task, solution.plan)
+    assert validation.valid, validation.render()
+
+
 def test_a_problem_function_builds_the_problem(tmp_path):
     code = tmp_path / "streams.py"
     code.write_text(f"exec(open({str(EXAMPLES / 'point-robot' / 'streams.py')!r}).read())\n"

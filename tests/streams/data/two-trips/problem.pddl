@@ -1,0 +1,5 @@
+(define (problem two-trips-1)
+  (:domain two-trips)
+  (:objects la lb x y)
+  (:init (conf la) (conf lb) (box x) (box y) (at-robot la) (hand-free) (box-at x la) (box-at y la))
+  (:goal (and (box-at x lb) (box-at y lb))))
