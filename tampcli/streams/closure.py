@@ -18,6 +18,7 @@ from typing import Callable
 from ..lang.stream_model import StreamDef
 from .facts import Fact, FactIndex, fact_of, join, join_using
 from .instances import Evaluations, StreamInstance
+from .joins import joined_streams
 from .values import Origin, Value
 
 
@@ -110,6 +111,7 @@ class IncrementalClosure:
 
     def __init__(self):
         self.key: tuple | None = None
+        self.joined: dict[str, StreamDef] | None = None     # the streams with joins.py's :domain facts
 
     def _start(self, ev: Evaluations, key: tuple, streams: list[StreamDef]) -> None:
         self.key = key
@@ -129,7 +131,9 @@ class IncrementalClosure:
 
     def closure(self, ev: Evaluations, limit: float, usable, optimistic_streams) -> Optimistic:
         apply_rules(ev)
-        streams = [s for s in ev.task.streams.streams if optimistic_streams(s)]
+        if self.joined is None:
+            self.joined = {s.name: s for s in joined_streams(ev.task, list(ev.task.streams.streams))}
+        streams = [self.joined[s.name] for s in ev.task.streams.streams if optimistic_streams(s)]
         key = (limit, tuple(s.name for s in streams))
         if key != self.key:
             self._start(ev, key, streams)

@@ -22,13 +22,15 @@ def fact_text(fact: Fact) -> str:
 
 
 class FactIndex:
-    """A set of facts with the facts of each predicate at hand."""
+    """A set of facts with the facts of each predicate at hand, and, once a join asks, those
+    with a given argument at a given position."""
 
-    __slots__ = ("facts", "by_predicate")
+    __slots__ = ("facts", "by_predicate", "by_argument")
 
     def __init__(self, facts: Iterable[Fact] = ()):
         self.facts: set[Fact] = set()
         self.by_predicate: dict[str, list[Fact]] = {}
+        self.by_argument: dict[tuple[str, int], dict[str, list[Fact]]] = {}
         for f in facts:
             self.add(f)
 
@@ -37,7 +39,30 @@ class FactIndex:
             return False
         self.facts.add(fact)
         self.by_predicate.setdefault(fact[0], []).append(fact)
+        if self.by_argument:
+            for i in range(1, len(fact)):
+                index = self.by_argument.get((fact[0], i))
+                if index is not None:
+                    index.setdefault(fact[i], []).append(fact)
         return True
+
+    def matching(self, predicate: str, args) -> list[Fact]:
+        """The facts of `predicate` that agree with the one argument of `args` (a non-variable)
+        that fewest facts have; every fact of it when none is bound."""
+        best = self.by_predicate.get(predicate, [])
+        for i, a in enumerate(args, 1):
+            if is_variable(a) or len(best) <= 1:
+                continue
+            index = self.by_argument.get((predicate, i))
+            if index is None:
+                index = self.by_argument[predicate, i] = {}
+                for f in self.by_predicate[predicate]:
+                    if len(f) > i:
+                        index.setdefault(f[i], []).append(f)
+            found = index.get(a, ())
+            if len(found) < len(best):
+                best = found
+        return best
 
     def copy(self) -> FactIndex:
         out = FactIndex()
@@ -105,7 +130,8 @@ def _join(todo, equalities, index, binding, contains):
         if contains((atom.predicate, *args)):
             yield from _join(rest, equalities, index, binding, contains)
         return
-    for fact in index.of(atom.predicate):
+    facts = index.matching(atom.predicate, args) if isinstance(index, FactIndex) else index.of(atom.predicate)
+    for fact in facts:
         if len(fact) != len(args) + 1:
             continue
         added = []

@@ -47,12 +47,13 @@ def test_adaptive_solves_handover_direct_without_sampling_ahead_of_its_searches(
         assert validate_geometry(geometry.scene, solution.plan).valid
 
 
-def test_incremental_samples_a_reused_motion_again_in_its_second_state():
+def test_incremental_solves_kitchen_seed_15_with_its_first_skeleton():
+    # its first plan used to carry the cup from q46 to q34 twice, the plate moved in between, and
+    # fail its check (the motion was made for the first state only); test_streams_algorithms's
+    # two-trips test is the case itself, a motion needed in two states
     with robot_task("kitchen", 15) as (task, geometry):
         solution = streams.solve_task(task, algorithm="incremental", seed=15, time_limit=120)
         assert solution.solved, solution.status
         assert solution.statistics["complexity_limit"] == 3          # the first skeleton's level
         assert [r.outcome for r in solution.skeletons] == ["solved"]
-        carries = [s.args[:3] for s in solution.plan.steps if s.action == "move-holding"]
-        assert len(set(carries)) < len(carries), carries        # the same carry twice: the case at hand
         assert validate_geometry(geometry.scene, solution.plan).valid
