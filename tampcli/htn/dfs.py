@@ -11,6 +11,10 @@ the state and a hash of the sequence, kept in each cell of the sequence's linked
 that extending it costs O(1)). And a compound task is not decomposed inside itself in the
 state where its ancestor was decomposed: whatever the inner one could do, the outer one could
 have done directly; this cuts left recursion and recursion that cycles through states.
+
+With a goal (htn-dfs-linear), each cell also holds what the tasks from it to the end can add
+(heuristics.NeededFacts, OR-ed in as the cell is made, so O(1) too): a sequence that cannot
+add a fact the rest of the plan must add is a dead end, however deep its recursion goes.
 """
 from __future__ import annotations
 
@@ -55,12 +59,16 @@ def successor_function(htn: HtnTask):
 
 
 def solve(htn: HtnTask, time_limit: float | None = None, method_order: str = "domain", seed: int = 0,
-          linearize: bool = False):
+          linearize: bool = False, needed_facts: bool | None = None):
     """(status, trace, root uid, statistics); status is 'solved', 'exhausted' or 'timeout'.
 
     With `linearize`, a partially ordered method's subtasks are done in one order compatible with
     its ordering (the order in which the method lists them, where it may): plans stay valid, but
-    plans that need the subtasks of different methods interleaved are not found."""
+    plans that need the subtasks of different methods interleaved are not found.
+
+    With `needed_facts` (default: with `linearize`, on a task with a goal and no axioms), a sequence
+    none of whose tasks can add a fact that a later action must add (heuristics.NeededFacts) is
+    cut: sound, so the plan found is the one found without, after fewer nodes."""
     if not htn.total_order and not linearize:
         raise ValueError("the total-order planner needs every method to order its subtasks totally")
     deadline = None if time_limit is None else time.monotonic() + time_limit
@@ -74,27 +82,42 @@ def solve(htn: HtnTask, time_limit: float | None = None, method_order: str = "do
                            tuple(methods[k].subtasks[j] for j in reversed(methods[k].linear)), k) for k in ks))
     progress = successor_function(htn)
     goal, goal_neg = cl.goal_mask, cl.goal_neg_mask
+    if needed_facts is None:
+        needed_facts = linearize and bool(goal) and not cl.axioms
+    if needed_facts:
+        from .heuristics import NeededFacts
 
-    # A sequence is None or a cell (task, uid, rest, hash of the sequence, ancestors): `ancestors`
-    # are the (compound task, state) pairs above this one in the decomposition tree.
+        facts = NeededFacts(htn)
+        needed, producible = facts.needed, facts.producible
+    else:
+        producible = [0] * (P + len(htn.compound))
+
+        def needed(state):
+            return 0
+
+    # A sequence is None or a cell (task, uid, rest, hash of the sequence, ancestors, what its tasks
+    # can add): `ancestors` are the (compound task, state) pairs above this one in the decomposition tree.
     root_uid = 0
     next_uid = 1
     empty = frozenset()
-    stack = [(cl.init, (htn.root, root_uid, None, hash((htn.root, 0)), empty), None)]
+    root = (htn.root, root_uid, None, hash((htn.root, 0)), empty, producible[htn.root])
+    if needed(cl.init) & ~root[5]:
+        return "exhausted", None, root_uid, {"expanded": 0, "generated": 0, "cut": 1}
+    stack = [(cl.init, root, None)]
     visited = set()
-    expanded = generated = 0
+    expanded = generated = cut = 0
     pop, push = stack.pop, stack.append
     while stack:
         state, seq, trace = pop()
         expanded += 1
         if not expanded & 1023 and deadline is not None and time.monotonic() > deadline:
-            return "timeout", None, root_uid, {"expanded": expanded, "generated": generated}
+            return "timeout", None, root_uid, {"expanded": expanded, "generated": generated, "cut": cut}
         if seq is None:
             if state & goal == goal and not state & goal_neg:
-                return "solved", trace, root_uid, {"expanded": expanded, "generated": generated}
+                return "solved", trace, root_uid, {"expanded": expanded, "generated": generated, "cut": cut}
             continue
-        task, uid, rest, _, ancestors = seq
-        rest_hash = 0 if rest is None else rest[3]
+        task, uid, rest, _, ancestors, _ = seq
+        rest_hash, rest_can = (0, 0) if rest is None else (rest[3], rest[5])
         children = []
         if task < P:
             for pre, neg, i in prim[task]:
@@ -103,30 +126,38 @@ def solve(htn: HtnTask, time_limit: float | None = None, method_order: str = "do
                     key = (nxt, rest_hash)
                     if key not in visited:
                         visited.add(key)
+                        if needed(nxt) & ~rest_can:
+                            cut += 1
+                            continue
                         children.append((nxt, rest, ((APPLY, uid, i), trace)))
         else:
             here = (task, state)
             if here in ancestors:
                 continue  # the task again, inside itself, in the same state: a loop
             inner = ancestors | {here}
+            lacking = needed(state)
             for pre, neg, subtasks, k in comp[task - P]:
                 if state & pre == pre and not state & neg:
                     new_seq, uids = rest, []
                     for sub in subtasks:
                         uids.append(next_uid)
-                        new_seq = (sub, next_uid, new_seq, hash((sub, 0 if new_seq is None else new_seq[3])), inner)
+                        new_seq = (sub, next_uid, new_seq, hash((sub, 0 if new_seq is None else new_seq[3])), inner,
+                                   producible[sub] | (0 if new_seq is None else new_seq[5]))
                         next_uid += 1
                     key = (state, 0 if new_seq is None else new_seq[3])
                     if key in visited:
                         continue
                     visited.add(key)
+                    if lacking & ~(0 if new_seq is None else new_seq[5]):
+                        cut += 1
+                        continue
                     uids.reverse()
                     event = (DECOMPOSE, uid, k, _in_method_order(methods[k], uids))
                     children.append((state, new_seq, (event, trace)))
         generated += len(children)
         for child in reversed(children):  # the first method ends on top: it is tried first
             push(child)
-    return "exhausted", None, root_uid, {"expanded": expanded, "generated": generated}
+    return "exhausted", None, root_uid, {"expanded": expanded, "generated": generated, "cut": cut}
 
 
 def _in_method_order(method, uids_in_linear_order: list[int]) -> tuple[int, ...]:

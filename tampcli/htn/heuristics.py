@@ -14,7 +14,9 @@
 """
 from __future__ import annotations
 
-from ..ground.task import GroundAction, Task
+from typing import NamedTuple
+
+from ..ground.task import Task
 from .task import HtnTask
 
 HEURISTICS = ("rc-ff", "rc-add", "tdg")
@@ -26,7 +28,8 @@ class NeededFacts:
     backwards, what the one action that adds such a fact needs and the state lacks (with two
     achievers, or a conditional one, the chain stops). `producible[task]`: every fact some
     decomposition of the task may add. A network none of whose tasks can add a needed fact is a
-    dead end: the cheap half of the relaxed composition's test, for the TDG estimate."""
+    dead end: the cheap half of the relaxed composition's test, for the TDG estimate and for
+    htn-dfs-linear (dfs.py)."""
 
     def __init__(self, htn: HtnTask):
         cl = htn.classical
@@ -104,6 +107,20 @@ def tdg_costs(htn: HtnTask) -> tuple[list[float], list[float]]:
     return task_cost, method_cost
 
 
+class _RelaxedAction(NamedTuple):
+    """What the delete relaxation (search/heuristics/relaxed.py) reads of an action. A GroundAction
+    would also compute its bitsets, which nothing reads here and which are long ints (the facts
+    number the tasks too): on a large hierarchy, most of the setup."""
+    name: str
+    args: tuple
+    pre: tuple
+    pre_neg: tuple
+    add: tuple
+    delete: tuple
+    conditional: tuple
+    cost: int
+
+
 class RelaxedComposition:
     """`evaluate(state, network_mask)`: the network mask has bit `task` set for each task in it."""
 
@@ -120,12 +137,12 @@ class RelaxedComposition:
         for p, variants in enumerate(htn.primitive_actions):
             for i in variants:
                 a = cl.actions[i]
-                actions.append(GroundAction(a.name, a.args, a.pre, (), a.add + (n + p,), (), a.conditional, 1))
+                actions.append(_RelaxedAction(a.name, a.args, a.pre, (), a.add + (n + p,), (), a.conditional, 1))
         for ks in htn.methods_of:
             for k in ks:
                 m = htn.methods[k]
                 pre = m.pre + tuple(sorted({n + s for s in m.subtasks}))
-                actions.append(GroundAction("@method", (m.name,), pre, (), (n + m.task,), (), (), 0))
+                actions.append(_RelaxedAction("@method", (m.name,), pre, (), (n + m.task,), (), (), 0))
         goal = tuple(cl.goal) + tuple(range(n, n + n_tasks))
         relaxed = Task(cl.name, facts, 0, goal, (), tuple(actions), cl.axioms, cl.derived, True)
         heuristic = (HFF if kind == "rc-ff" else HAdd)(relaxed, cost_type="normal")

@@ -13,10 +13,12 @@ whose top-down grounding prunes the method instances that lead nowhere), the pro
 grounded. Then, when every usable method is totally ordered: htn-dfs for a third of the time,
 htn-dfs-reverse for half of what is left, htn-dfs-random for the rest (depth-first search has
 heavy tails: a bad early method choice costs the whole time, another order avoids it).
-Otherwise htn-dfs-linear for a quarter of the time (fast where no interleaving is needed),
-htn-gbfs-tdg for half of what is left (where the relaxed composition is large, as on Monroe,
-one h_FF costs milliseconds) and htn-gbfs for the rest. Without a time limit, every grounded planner but the last gets
-SLICE_DEFAULT_S.
+Otherwise htn-dfs-linear for an eighth of the time (it cuts the sequences that cannot add a fact
+the goal needs, and then mostly finds a plan in a fraction of a second or not at all: Monroe's
+plan-recognition problems, Woodworking, Barman), htn-gbfs-tdg for half of what is left (where
+the relaxed composition is large, as on Monroe, one h_FF costs milliseconds) and htn-gbfs for
+the rest. Without a time limit, the slices are shares of what is left of HORIZON_S (htn-dfs
+gets 20 s, htn-dfs-linear 7.5 s), and the last planner runs until it ends.
 """
 from __future__ import annotations
 
@@ -81,10 +83,10 @@ LIFTED = "htn-lifted"
 # the seconds given (without a time limit, those)
 LIFTED_PORTFOLIO = ((LIFTED, 0.5), ("htn-lifted-reverse", 1.0))
 LIFTED_SHARE = 0.1
-SLICE_DEFAULT_S = 20.0      # time of each planner but the last in "auto" without a time limit
+HORIZON_S = 60.0            # without a time limit, what the slices of "auto" are shares of
 PORTFOLIOS = {              # (planner, share of the time left when it starts; None: all of it)
     True: (("htn-dfs", 1 / 3), ("htn-dfs-reverse", 1 / 2), ("htn-dfs-random", None)),
-    False: (("htn-dfs-linear", 1 / 4), ("htn-gbfs-tdg", 1 / 2), ("htn-gbfs", None)),
+    False: (("htn-dfs-linear", 1 / 8), ("htn-gbfs-tdg", 1 / 2), ("htn-gbfs", None)),
 }
 
 
@@ -139,9 +141,10 @@ def plan_task(htn: HtnTask, planner: str = AUTO, time_limit: float | None = None
         return HtnOutcome(Status.UNSOLVABLE, None, None, schedule[-1][0].name, stats)
     start = time.perf_counter()
     deadline = None if time_limit is None else start + time_limit
+    horizon = start + HORIZON_S if deadline is None else deadline
     for info, share in schedule:
         left = None if deadline is None else max(0.0, deadline - time.perf_counter())
-        budget = left if share is None else (SLICE_DEFAULT_S if left is None else left * share)
+        budget = left if share is None else max(0.0, horizon - time.perf_counter()) * share
         module, _, function = info.target.partition(":")
         solve = getattr(importlib.import_module(module), function)
         accepted = inspect.signature(solve).parameters

@@ -1,0 +1,100 @@
+"""auto's partial-order portfolio (tampcli/htn/planners.py) and what makes its first planner
+quick: htn-dfs-linear cuts a sequence none of whose tasks can add a fact the goal needs
+(heuristics.NeededFacts), as in Monroe's plan-recognition encoding, where the goal is the last
+observation's fact."""
+from __future__ import annotations
+
+import pytest
+
+from tampcli.htn import dfs, planners, progression
+from tampcli.htn.ground import ground_htn
+from tampcli.htn.load import load_htn
+from tampcli.htn.planners import plan
+from tampcli.search.result import Status
+
+# seen-2 is the only action that adds step-2 and needs step-1, which only seen-1 adds; the method
+# that grows busy work comes first, its subtasks unordered (so the domain is partially ordered)
+OBSERVED = """(define (domain observed)
+  (:requirements :hierarchy)
+  (:predicates (step-1) (step-2) (busy-1) (busy-2) (busy-3))
+  (:task top :parameters ())
+  (:task grow :parameters ())
+  (:method m-grow :parameters () :task (top) :ordered-subtasks (and (grow)))
+  (:method m-observed :parameters () :task (top) :ordered-subtasks (and (seen-1) (seen-2)))
+  (:method m-grow-more :parameters () :task (grow) :subtasks (and (busy-a) (grow) (busy-b)))
+  (:method m-grow-stop :parameters () :task (grow) :subtasks (and (busy-c)))
+  (:action seen-1 :parameters () :precondition () :effect (step-1))
+  (:action seen-2 :parameters () :precondition (step-1) :effect (step-2))
+  (:action busy-a :parameters () :precondition () :effect (and (busy-1) (not (busy-2))))
+  (:action busy-b :parameters () :precondition () :effect (and (busy-2) (not (busy-3))))
+  (:action busy-c :parameters () :precondition () :effect (and (busy-3) (not (busy-1)))))
+"""
+
+
+def _observed(tmp_path):
+    (tmp_path / "d.hddl").write_text(OBSERVED)
+    (tmp_path / "p.hddl").write_text("(define (problem o) (:domain observed) (:htn :parameters () "
+                                     ":subtasks (top)) (:init) (:goal (step-2)))")
+    return tmp_path / "d.hddl", tmp_path / "p.hddl"
+
+
+def _grounded(tmp_path):
+    htn = ground_htn(*load_htn(*_observed(tmp_path))[:2])
+    assert not htn.total_order
+    return htn
+
+
+def _actions(htn, trace):
+    names = []
+    while trace is not None:
+        event, trace = trace
+        if event[0] == dfs.APPLY:
+            names.append(htn.classical.actions[event[2]].name)
+    return names[::-1]
+
+
+def test_linear_dfs_cuts_sequences_that_cannot_add_the_goal(tmp_path):
+    htn = _grounded(tmp_path)
+    status, trace, _, cut_stats = dfs.solve(htn, 30, linearize=True)
+    status_all, trace_all, _, all_stats = dfs.solve(htn, 30, linearize=True, needed_facts=False)
+    assert status == status_all == "solved"
+    assert cut_stats["cut"] > 0 and all_stats["cut"] == 0
+    assert cut_stats["expanded"] < all_stats["expanded"]
+    # sound: depth first over what is left finds the very plan it finds without the cut
+    assert _actions(htn, trace) == _actions(htn, trace_all) == ["seen-1", "seen-2"]
+
+
+def test_linear_dfs_gives_up_at_once_where_the_root_cannot_add_the_goal(tmp_path):
+    d, p = _observed(tmp_path)
+    p.write_text(p.read_text().replace("(:goal (step-2))", "(:goal (and (step-2) (busy-9)))"))
+    d.write_text(d.read_text().replace("(busy-3))\n", "(busy-3) (busy-9))\n", 1))   # no action adds busy-9
+    htn = ground_htn(*load_htn(d, p)[:2])
+    status, _, _, stats = dfs.solve(htn, 30, linearize=True)
+    assert (status, stats["expanded"]) == ("exhausted", 0)
+
+
+def test_auto_finds_the_observed_plan_with_linear_dfs(tmp_path):
+    outcome = plan(*_observed(tmp_path), time_limit=30)
+    assert outcome.status is Status.SOLVED
+    assert outcome.planner == "htn-dfs-linear"
+    assert [s.action for s in outcome.plan.steps] == ["seen-1", "seen-2"]
+    assert outcome.statistics["cut"] > 0
+
+
+@pytest.mark.parametrize("time_limit, budgets", [
+    (80.0, [10.0, 40.0, 80.0]),       # an eighth, half of what is left (none was used), the rest
+    (None, [7.5, 30.0, None]),        # shares of what is left of HORIZON_S; the last is not bounded
+])
+def test_partial_order_slices(tmp_path, monkeypatch, time_limit, budgets):
+    htn = _grounded(tmp_path)
+    given = []
+
+    def out_of_time(htn, time_limit=None, **options):
+        given.append(time_limit)
+        return "timeout", None, 0, {}
+
+    monkeypatch.setattr(dfs, "solve", out_of_time)
+    monkeypatch.setattr(progression, "solve", out_of_time)
+    outcome = planners.plan_task(htn, "auto", time_limit)
+    assert outcome.planner == "htn-gbfs" and outcome.plan is None
+    assert [b if b is None else pytest.approx(b, abs=0.05) for b in given] == budgets
