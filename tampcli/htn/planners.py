@@ -8,9 +8,8 @@
 "auto" is a portfolio. First htn-lifted and htn-lifted-reverse, on the parsed files, each for a
 tenth of the time left and at most what LIFTED_PORTFOLIO says (0.5 and 1 s): where depth first
 finds a plan at all it mostly does so at once (in one method order or the other), and then the
-grounding is saved (the whole cost on Monroe or Minecraft); where it does not (Entertainment,
-whose top-down grounding prunes the method instances that lead nowhere), the problem is
-grounded. Then, when every usable method is totally ordered: htn-dfs for a third of the time,
+grounding is saved (the whole cost on Monroe or Minecraft); where it does not (a long depth-first
+search, as on blocksworld-gtohp p08, or a partially ordered method), the problem is grounded. Then, when every usable method is totally ordered: htn-dfs for a third of the time,
 htn-dfs-reverse for half of what is left, htn-dfs-random for the rest (depth-first search has
 heavy tails: a bad early method choice costs the whole time, another order avoids it).
 Otherwise htn-dfs-linear for an eighth of the time (it cuts the sequences that cannot add a fact
