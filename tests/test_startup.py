@@ -26,12 +26,14 @@ NOT_FOR_CLASSICAL = ("rich", "lark", "tampcli.lang.lalr.generate", "tampcli.lang
                      "tampcli.htn", "tampcli.geometry", "tampcli.record", "tampcli.replay", "tampcli.validate",
                      "pybullet", "ompl", "mcap", "numpy", "fractions", "decimal", "_decimal")
 # and an HTN plan that htn-lifted solves: the HTN grounder with its Datalog (the lifted planner
-# needs neither), the classical grounder's phases after normalize, the choice tasks of a grounded task (htn/split.py) with the stream checks
+# needs neither), the classical grounder's phases after normalize, the grounded HTN task and the
+# classical ground task it holds (htn/task.py, ground/task.py: six dataclasses the lifted planner
+# has no use for), the choice tasks of a grounded task (htn/split.py) with the stream checks
 # it uses, the search registry and the classical searches, the stream model, pathlib (with
 # urllib.parse and ipaddress), random (htn-dfs-random only), rich, lark, the robot stack and run files
 NOT_FOR_HTN = ("tampcli.htn.ground", "tampcli.htn.topdown", "tampcli.ground.datalog", "tampcli.ground.build", "tampcli.ground.instantiate", "tampcli.ground.reachability",
                "tampcli.ground.relevance", "tampcli.ground.stratify", "tampcli.htn.split", "tampcli.lang.stream_checks",
-               "tampcli.search.registry",
+               "tampcli.htn.task", "tampcli.ground.task", "tampcli.search.registry",
                "tampcli.search.context", "tampcli.search.run", "tampcli.search.successors", "tampcli.lang.stream_model",
                "tampcli.commands.classical_plan", "tampcli.commands.stream_plan", "tampcli.streams.loading",
                "pathlib", "random", "rich", "lark", "tampcli.lang.syntax_errors", "tampcli.geometry", "tampcli.record",

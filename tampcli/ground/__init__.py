@@ -29,11 +29,14 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from ..lang import model as m
-from .task import Task
 
-__all__ = ["ground", "GroundingStats", "Task"]
+if TYPE_CHECKING:   # the lifted HTN planner imports this package for normalize, not the ground task
+    from .task import Task
+
+__all__ = ["ground", "GroundingStats"]
 
 PHASES = ("normalize", "reachability", "instantiate", "axioms", "build", "relevance")
 

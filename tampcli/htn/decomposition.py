@@ -11,8 +11,10 @@ into the tree.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
-from .task import HtnTask
+if TYPE_CHECKING:   # the grounded task's: the lifted planners do not import it
+    from .task import HtnTask
 
 
 @dataclass(frozen=True, slots=True)

@@ -42,6 +42,8 @@ class GoalReach:
         fluent = {p for p in norm.fluents if p not in matcher.axioms}
         self.goal = tuple((lit.predicate, lit.args) for lit in norm.goal
                           if not lit.negated and lit.predicate in fluent)
+        if not self.goal:
+            return      # nothing to prune: the planner asks no more of it
         variants = [(name, a) for name, schemas_of in schemas.actions.items() for a in schemas_of]
         relevant, grown = {p for p, _ in self.goal}, True
         while grown:            # the predicates whose atoms some achiever needs, down from the goal

@@ -30,7 +30,7 @@ from .goal_reach import GoalReach
 from .lifted_methods import MethodSchemas, unify
 from .static_reach import StaticReach
 from .state_match import Matcher, OutOfTime
-from .task import ROOT_TASK
+from .method_action import ROOT_TASK
 
 
 def solve(domain, problem, time_limit: float | None = None, method_order: str = "domain"):
@@ -52,7 +52,7 @@ def solve(domain, problem, time_limit: float | None = None, method_order: str = 
 
 def _search(schemas: MethodSchemas):
     deadline = schemas.matcher.deadline
-    matcher, methods, actions, choices = schemas.matcher, schemas.methods, schemas.compiled, schemas.choices
+    matcher, methods, actions, choices = schemas.matcher, schemas.methods, schemas.actions, schemas.choices
     norm = schemas.norm
     state = 0
     for predicate, rows in norm.init.items():
@@ -60,7 +60,17 @@ def _search(schemas: MethodSchemas):
             state |= 1 << matcher.bit(predicate, args)
     goal = matcher.compile(norm.goal, frozenset())
     reach = GoalReach(schemas)
-    feasible = StaticReach(schemas).feasible
+    static = StaticReach(schemas)
+    feasible = static.feasible
+    # a task's methods (strengthened by static_reach.py) and an action's variants are compiled
+    # when the search first meets the task
+    methods_of: dict[str, list] = {}
+    variants_of: dict[str, list] = {}
+
+    def compiled_methods(name):
+        found = methods_of[name] = [m._replace(conjunctions=schemas.compile_for(m.head, m.literals))
+                                    for m in static.methods(name)]
+        return found
     achievers = reach.task_mask if reach.goal else None
     possible = reach.possible
     unified: dict[tuple, dict | None] = {}     # (terms, values) -> unify's binding (never changed)
@@ -77,7 +87,10 @@ def _search(schemas: MethodSchemas):
     def successors(task, state):
         """(action name, args, next state) for each action variant that applies."""
         name, args = task
-        for a, pre, conditions in actions.get(name, ()):
+        variants = variants_of.get(name)
+        if variants is None:
+            variants = variants_of[name] = schemas.compile_actions(name)
+        for a, pre, conditions in variants:
             binding = bind(a.args, args)
             if binding is None:
                 continue
@@ -97,7 +110,10 @@ def _search(schemas: MethodSchemas):
         """(method name, subtasks in execution order, listed positions) for each method instance whose
         conditions hold, as the matcher finds them (lazily: depth first mostly needs the first)."""
         name, args = task
-        for method, head, subtasks, listed, conjunctions, _, _, compound in methods.get(name, ()):
+        compiled = methods_of.get(name)
+        if compiled is None:
+            compiled = compiled_methods(name)
+        for method, head, subtasks, listed, conjunctions, _, _, compound in compiled:
             binding = bind(head, args)
             if binding is None:
                 continue

@@ -1,11 +1,13 @@
 """The domain's actions and methods in normal form, as the lifted HTN planner decomposes with them.
 
 Each method becomes (name, head terms, subtasks in execution order, where each subtask is
-listed, the compiled conjunctions that bind its parameters): its precondition, the precondition
-of its first subtask when that is an action (it runs in the state where the method is chosen),
-and the static literals of its other primitive subtasks (they hold in every state). A parameter
-that only one later subtask names is chosen where that subtask starts (`CHOOSE` tasks,
-split.py's rewrite done lifted).
+listed, the conjunctions that bind its parameters): its precondition, the precondition of its
+first subtask when that is an action (it runs in the state where the method is chosen), and the
+static literals of its other primitive subtasks (they hold in every state). A parameter that
+only one later subtask names is chosen where that subtask starts (`CHOOSE` tasks, split.py's
+rewrite done lifted). A method's conjunctions and an action's precondition are compiled for the
+matcher when the planner first meets the task (`compile_for`, `compile_actions`): a small
+problem uses few of the domain's tasks.
 """
 from __future__ import annotations
 
@@ -16,9 +18,8 @@ from ..ground.normalize import EQUALITY, Literal, normalize
 from ..lang.errors import UnsupportedError
 from ..lang.hddl_model import TaskNetwork
 from ..lang.model import TRUE
-from .method_action import METHOD, method_as_action
+from .method_action import METHOD, ROOT_TASK, method_as_action
 from .state_match import Matcher, is_var
-from .task import ROOT_TASK
 
 CHOOSE = "@choose:"     # a choice task: binds a subtask's own parameters where the subtask starts
 
@@ -28,7 +29,8 @@ class LiftedMethod(NamedTuple):
     head: tuple                 # the task's terms
     subtasks: tuple             # (task, terms) in execution order, choice tasks in place
     listed: tuple               # the execution index of each subtask as the method lists them
-    conjunctions: tuple         # compiled: what binds the parameters (one per first action variant)
+    conjunctions: tuple | None  # compiled: what binds the parameters (one per first action variant);
+                                # None until the planner first decomposes the task
     tests: tuple                # the precondition's static literals
     literals: tuple             # the conjunctions as literals
     compound: tuple = ()        # the positions of the subtasks that are compound tasks
@@ -63,11 +65,6 @@ class MethodSchemas:
         for a in self.norm.actions:
             if a.name not in sources and a.name != f"{METHOD}root":
                 self.actions.setdefault(a.name, []).append(a)
-        compile = self.matcher.compile
-        self.compiled = {name: [(a, compile(a.precondition, filter(is_var, a.args)),
-                                 tuple(compile(e.condition, a.params) if e.params or e.condition else None
-                                       for e in a.effects)) for a in variants]
-                         for name, variants in self.actions.items()}
         for a in self.norm.actions:
             if a.name == f"{METHOD}root":
                 self.methods.setdefault(ROOT_TASK, []).append(
@@ -102,7 +99,15 @@ class MethodSchemas:
         general, subtasks = self._defer(a.precondition + tuple(static), head, subtasks, set(filter(is_var, a.args)))
         literals = tuple(dict.fromkeys(general + first for first in firsts))
         tests = tuple(lit for lit in a.precondition if lit.predicate == EQUALITY or self.is_static(lit.predicate))
-        return LiftedMethod(name, head, subtasks, listed, self.compile_for(head, literals), tests, literals)
+        return LiftedMethod(name, head, subtasks, listed, None, tests, literals)
+
+    def compile_actions(self, name: str) -> list:
+        """(variant, compiled precondition, compiled conditions of its forall and when effects: None
+        for a plain one) for each variant of the action."""
+        compile = self.matcher.compile
+        return [(a, compile(a.precondition, filter(is_var, a.args)),
+                 tuple(compile(e.condition, a.params) if e.params or e.condition else None for e in a.effects))
+                for a in self.actions.get(name, ())]
 
     def compile_for(self, head: tuple, literals: tuple) -> tuple:
         """Each conjunction compiled with the head's variables bound."""

@@ -9,6 +9,8 @@ from ..lang import model as m
 from ..lang.hddl_model import TaskNetwork
 
 METHOD = "@method:"     # name of the action a method is normalised as
+ROOT_TASK = "@root"     # the initial network's task and method (the grounded task's names too)
+ROOT_METHOD = "@root"
 
 
 def method_as_action(name: str, params, precondition, network: TaskNetwork) -> m.Action:

@@ -29,10 +29,10 @@ from ..lang.errors import UnsupportedError, UsageError
 from ..plan import Plan, PlanStep
 from ..search.result import Status
 from .decomposition import Decomposition, from_trace
-from .task import HtnTask
-
-if TYPE_CHECKING:   # annotations only: pathlib costs every `tamp plan` its import
+if TYPE_CHECKING:   # annotations only: pathlib, and the grounded task on a lifted plan's path
     from pathlib import Path
+
+    from .task import HtnTask
 
 
 @dataclass(frozen=True)

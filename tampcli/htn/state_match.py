@@ -89,24 +89,37 @@ class Matcher:
         steps = self.compiled.get((literals, bound))
         if steps is not None:
             return steps
-        key, bound, todo, steps = (literals, bound), set(bound), list(dict.fromkeys(literals)), []
+        key, bound, steps = (literals, bound), set(bound), []
+        # per literal: its variables, whether it only tests, whether a constant anchors it, its kind
+        todo = []
+        for lit in dict.fromkeys(literals):
+            variables = {t for t in lit.args if is_var(t)}
+            p = lit.predicate
+            kind = 3 if p in self.axioms else 1 if self.norm.is_static(p) else 2
+            todo.append((lit, variables, lit.negated or p == EQUALITY, not all(map(is_var, lit.args)),
+                         kind + (10 if p.startswith(TYPE_PREFIX) else 0)))
 
-        def cost(lit):
-            free = {t for t in lit.args if is_var(t) and t not in bound}
+        def cost(entry):
+            _, variables, tests, has_constant, kind = entry
+            free = variables - bound
             if not free:
                 return 0
-            if lit.negated or lit.predicate == EQUALITY:
+            if tests:
                 return None                       # tested only once its terms are bound
-            kind = 3 if lit.predicate in self.axioms else 1 if self.norm.is_static(lit.predicate) else 2
-            anchored = len(free) < len({t for t in lit.args if is_var(t)}) or not all(map(is_var, lit.args))
-            return (0 if anchored else 4) + kind + (10 if lit.predicate.startswith(TYPE_PREFIX) else 0)
+            return (0 if has_constant or len(free) < len(variables) else 4) + kind
+        costs = [cost(entry) for entry in todo]
         while todo:
-            costs = [(c, k) for k, lit in enumerate(todo) if (c := cost(lit)) is not None]
-            if not costs:
-                raise UnsupportedError(f"a condition tests {todo[0]} with a variable nothing binds")
-            lit = todo.pop(min(costs)[1])
+            ready = [(c, k) for k, c in enumerate(costs) if c is not None]
+            if not ready:
+                raise UnsupportedError(f"a condition tests {todo[0][0]} with a variable nothing binds")
+            k = min(ready)[1]
+            lit, variables, *_ = todo.pop(k)
+            del costs[k]
             steps.append(self._step(lit, bound))
-            bound.update(t for t in lit.args if is_var(t))
+            new = variables - bound
+            if new:     # only a literal that shares a variable just bound costs otherwise now
+                bound |= new
+                costs = [cost(entry) if new & entry[1] else c for entry, c in zip(todo, costs)]
         steps = self.compiled[key] = tuple(steps)
         return steps
 

@@ -6,9 +6,10 @@ literals (they hold in every state or never), and a fluent literal that no initi
 only one effect adds needs that effect's action, and so its static literals too. Each method
 gets that conjunction once (`_necessary`): its precondition's static literals, those of each
 primitive subtask, and through a compound subtask with a single method that method's, down a few
-levels, every other variable renamed apart. A ground task none of whose methods' conjunctions
-has a solution with its arguments can never be decomposed into applicable actions, and a
-network that holds it is not searched (`feasible`, memoised per ground task).
+levels, every other variable renamed apart (`methods`, once per task, when the planner first
+meets it). A ground task none of whose methods' conjunctions has a solution with its arguments
+can never be decomposed into applicable actions, and a network that holds it is not searched
+(`feasible`, memoised per ground task).
 
 This is what Entertainment needs: `(v_connect ?e1 ?e3)` is `(v_connect ?e1 ?e2)` then
 `(direct_v_connect ?e2 ?e3)` for any equipment ?e2, and depth first builds every chain of
@@ -22,7 +23,7 @@ import itertools
 from ..ground.normalize import EQUALITY, Literal
 from .lifted_methods import unify
 from .state_match import is_var
-from .task import ROOT_TASK
+from .method_action import ROOT_TASK
 
 DEPTH = 4       # how far single methods and single achievers are followed down
 
@@ -38,22 +39,31 @@ class StaticReach:
                     if not e.literal.negated:
                         self.adders.setdefault(e.literal.predicate, []).append((a, e))
         self.context: dict[str, frozenset] = {}
+        self.needs: dict[tuple, list | None] = {}    # what _action_needs and a single method's _necessary found
         self.context = self._contexts()
-        self.conditions: dict[str, list] = {}     # task -> [(head, conjunction)] per method, compiled when used
-        for task, methods in schemas.methods.items():
-            for k, method in enumerate(methods):
-                literals, head = self._necessary(method, 0), method.head
-                if literals is None:
-                    continue
-                self.conditions.setdefault(task, []).append((head, _testable(literals, head)))
-                # what binds the method's own parameters binds them by these too (no new variables)
-                own = set(filter(is_var, (*head, *(t for lit in method.literals for x in lit for t in x.args))))
-                extra = tuple(lit for lit in literals if set(filter(is_var, lit.args)) <= own)
-                if extra:
-                    strengthened = tuple(tuple(dict.fromkeys(c + extra)) for c in method.literals)
-                    methods[k] = method._replace(conjunctions=schemas.compile_for(head, strengthened),
-                                                 literals=strengthened)
+        self.needs.clear()      # found without the contexts
+        self.conditions: dict[str, list] = {}     # task -> [(head, compiled conjunction)] per method, when first asked
         self.known: dict[tuple, bool] = {}
+
+    def methods(self, task: str) -> list:
+        """The task's methods, each one's literals strengthened by what its static conditions bind of
+        its own parameters (no new variables), and the task's conditions noted for `feasible`:
+        once per task, when the planner first meets it."""
+        methods = self.schemas.methods.get(task, [])
+        if task in self.conditions:
+            return methods
+        conditions = self.conditions[task] = []
+        for k, method in enumerate(methods):
+            literals, head = self._necessary(method, 0), method.head
+            if literals is None:
+                continue
+            matcher = self.schemas.matcher
+            conditions.append((head, matcher.compile(_testable(literals, head), filter(is_var, head))))
+            own = set(filter(is_var, (*head, *(t for lit in method.literals for x in lit for t in x.args))))
+            extra = tuple(lit for lit in literals if set(filter(is_var, lit.args)) <= own)
+            if extra:
+                methods[k] = method._replace(literals=tuple(tuple(dict.fromkeys(c + extra)) for c in method.literals))
+        return methods
 
     def feasible(self, task: tuple) -> bool:
         """Whether some method of the ground compound task has its static conditions met."""
@@ -61,10 +71,11 @@ class StaticReach:
         if known is None:
             known = False
             matcher = self.schemas.matcher
-            for head, literals in self.conditions.get(task[0], ()):
+            if task[0] not in self.conditions:
+                self.methods(task[0])
+            for head, steps in self.conditions[task[0]]:
                 binding = unify(head, task[1])
-                if binding is not None and matcher.first(matcher.compile(literals, filter(is_var, head)),
-                                                         binding, 0) is not None:
+                if binding is not None and matcher.first(steps, binding, 0) is not None:
                     known = True
                     break
             self.known[task] = known
@@ -84,18 +95,19 @@ class StaticReach:
                 for sub, terms in method.subtasks:
                     if sub in s.choices:
                         sub, terms = s.choices[sub][:2]
-                    fixed = frozenset(filter(None, (_project(lit, terms) for lit in own)))
-                    occurrences.append((task, method.head, fixed, sub, terms))
+                    position = _positions(terms)
+                    fixed = frozenset(filter(None, (_project(lit, position) for lit in own)))
+                    occurrences.append((task, method.head, fixed, sub, position))
         context: dict[str, frozenset | None] = {name: None for *_, name, _ in occurrences}
         context[ROOT_TASK] = frozenset()
         changed = True
         while changed:
             changed = False
             found: dict[str, frozenset | None] = {}
-            for task, head, fixed, sub, terms in occurrences:
+            for task, head, fixed, sub, position in occurrences:
                 if context.get(task) is None:
                     continue
-                projected = fixed.union(filter(None, (_project(_placed(lit, head), terms) for lit in context[task])))
+                projected = fixed.union(filter(None, (_project(_placed(lit, head), position) for lit in context[task])))
                 found[sub] = projected if found.get(sub) is None else found[sub] & projected
             for name, literals in found.items():
                 if name != ROOT_TASK and context.get(name) != literals:
@@ -121,7 +133,10 @@ class StaticReach:
                     out += lent
             elif len(s.methods.get(sub, ())) == 1 and depth < DEPTH:
                 inner = s.methods[sub][0]
-                needs = self._necessary(inner, depth + 1)
+                key = (sub, depth + 1)
+                if key not in self.needs:
+                    self.needs[key] = self._necessary(inner, depth + 1)
+                needs = self.needs[key]
                 lent = None if needs is None else self._rename(inner[1], terms, needs)
                 if lent is None:
                     return None
@@ -131,6 +146,12 @@ class StaticReach:
     def _action_needs(self, a, depth: int) -> list:
         """The action's static literals, and what the single adder of each fluent literal of its
         precondition that no initial atom has needs (over the action's variables)."""
+        key = (id(a), depth)
+        if key not in self.needs:
+            self.needs[key] = self._found_action_needs(a, depth)
+        return self.needs[key]
+
+    def _found_action_needs(self, a, depth: int) -> list:
         s = self.schemas
         out = [lit for lit in a.precondition if lit.predicate == EQUALITY or s.is_static(lit.predicate)]
         out += [_placed(lit, a.args) for lit in self.context.get(a.name, ())]
@@ -171,13 +192,20 @@ class StaticReach:
         return out
 
 
-def _project(lit: Literal, terms: tuple) -> Literal | None:
-    """The literal over the positions of `terms` (`#i`), or None where it names another variable."""
+def _positions(terms: tuple) -> dict:
+    """Each variable of `terms` and its first position (`#i`)."""
     position = {}
     for i, t in enumerate(terms):
         if is_var(t):
             position.setdefault(t, f"#{i}")
-    if not all(t in position for t in lit.args if is_var(t)) or not any(map(is_var, lit.args)):
+    return position
+
+
+def _project(lit: Literal, position: dict) -> Literal | None:
+    """The literal over the positions of a subtask's terms (`_positions`), or None where it names
+    another variable or none."""
+    variables = [t for t in lit.args if is_var(t)]
+    if not variables or not all(t in position for t in variables):
         return None
     return Literal(lit.predicate, tuple(position.get(t, t) for t in lit.args), lit.negated)
 

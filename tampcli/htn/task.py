@@ -19,9 +19,7 @@ from dataclasses import dataclass, field
 
 from ..ground.task import Task, mask_of
 from ..lang.hddl_model import linearise
-
-ROOT_TASK = "@root"
-ROOT_METHOD = "@root"
+from .method_action import ROOT_METHOD, ROOT_TASK  # noqa: F401  (re-exported)
 
 
 @functools.lru_cache(maxsize=4096)
