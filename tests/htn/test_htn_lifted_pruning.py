@@ -118,3 +118,15 @@ def test_a_compound_task_needs_the_static_conditions_of_what_it_can_hold():
     assert reach.feasible(("link", ("n2", "n3"))) and reach.feasible(("connect", ("n1", "n8")))
     assert not reach.feasible(("link", ("n3", "n2")))        # neither a wire nor a way to link them
     assert not reach.feasible(("link", ("n5", "n6")))
+
+
+def test_a_task_is_prepared_when_the_planner_first_meets_it():
+    from tampcli.htn.static_reach import StaticReach
+
+    reach = StaticReach(MethodSchemas(parse(WIRING), parse(LINE)))
+    assert reach.conditions == {}
+    assert not reach.feasible(("link", ("n3", "n2")))
+    assert set(reach.conditions) == {"link"}        # only the task asked about, both its methods
+    assert len(reach.conditions["link"]) == 2
+    reach.methods("connect")
+    assert set(reach.conditions) == {"link", "connect"}
