@@ -12,6 +12,7 @@ target, for every grasp the streams can make, runs the hand into the obstacle.
 from __future__ import annotations
 
 import random
+import re
 from pathlib import Path
 
 import pytest
@@ -127,8 +128,12 @@ def test_blocked_without_moving_the_obstacle_there_is_no_plan(tmp_path):
                             "--max-samples", "30", "--time-limit", TIME_LIMIT)
     assert code == exitcodes.UNSOLVED_INCOMPLETE, out
     assert "the sample limit (30) ended the run" in out
-    # every skeleton but the one the limit stopped failed on an approach running into the obstacle
-    assert out.count("-> failed: test-cfree-traj-pose(") >= 2 and "-> failed: stopped: sample limit" in out
+    # the skeletons shown failed on an approach running into the obstacle, or on a grasp no arm
+    # configuration reaches; none got as far as a motion
+    failures = re.findall(r"-> failed: (\S+?)\(", out)
+    assert "test-cfree-traj-pose" in failures and set(failures) <= {"test-cfree-traj-pose", "inverse-kinematics"}
+    assert "failed: test-cfree-traj-pose(" in out and ", obstacle, p0-obstacle)" in out
+    assert "stream 'plan-free-motion' was never called" in out
 
 
 def test_blocked_plan_moves_the_obstacle_first_and_validates(tmp_path):

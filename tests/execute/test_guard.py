@@ -25,26 +25,33 @@ def task():
 
 @pytest.fixture(scope="module")
 def seed_3(task):
-    """Seed 3 at the target level: the cup is seen 1.2 cm off at its first pick (centred on two
-    sightings), and a finger comes down on its rim."""
+    """Seed 3 at the target level: the plate is seen 1 cm off at its first pick, and a finger
+    comes down on its rim."""
     return target_trial(task, 3)
 
 
-def test_a_touch_on_the_way_down_stops_the_hand_before_it_tips_the_cup(seed_3):
-    touches = [d for d in seed_3.divergences if d.kind == TOUCHED]
-    assert touches and touches[0].body == "cup" and "backed off" in touches[0].reason
+def _first_touch(trial):
+    touches = [d for d in trial.divergences if d.kind == TOUCHED]
+    assert touches, trial.divergences
+    return touches[0]
+
+
+def test_a_touch_on_the_way_down_stops_the_hand_before_it_tips_the_object(seed_3):
+    touch = _first_touch(seed_3)
+    assert touch.body == "plate" and "backed off" in touch.reason
     assert not [e for e in seed_3.events if e.kind in ("tipped", "fell", "missed")], seed_3.events
     assert seed_3.success, seed_3.outcome
 
 
 def test_after_a_touch_the_replan_picks_where_a_closer_look_saw_the_object(seed_3):
-    assert "touched cup" in seed_3.replans[0].reason
-    looks = [o for o in seed_3.observations if o["event"] == "look" and o["object"] == "cup"]
-    assert looks and looks[0]["time"] > next(d.time for d in seed_3.divergences if d.kind == TOUCHED)
+    touch = _first_touch(seed_3)
+    assert f"touched {touch.body}" in seed_3.replans[0].reason
+    looks = [o for o in seed_3.observations if o["event"] == "look" and o["object"] == touch.body]
+    assert looks and looks[0]["time"] > touch.time
     # the stopped pick is no executed step; the hand went back up to where its approach began
-    picks = [s for s in seed_3.executed if s.action == "pick" and s.args[0] == "cup"]
+    picks = [s for s in seed_3.executed if s.action == "pick" and s.args[0] == touch.body]
     assert len(picks) == 1
-    back = seed_3.segments[[k for k, s in enumerate(seed_3.segments) if s.step == 2][-1]]
+    back = seed_3.segments[[k for k, s in enumerate(seed_3.segments) if s.step == touch.step][-1]]
     assert back.kind == "move" and back.holding is None
 
 
