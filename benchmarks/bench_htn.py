@@ -14,7 +14,10 @@ the project following its README; figures in docs/performance.md): both run as c
 (`tamp plan`, `lilotane`) under the same wall-clock limit, and both plans are judged by the IPC
 2020 verifier (pandaPIparser -v). Skipped with a message when either binary is absent. --folder
 takes another tree of HTN domains (the IPC 2020 domains repository's total-order/ folder, say),
---first N the first N problems of each domain.
+--first N the first N problems of each domain. With --own-time the race also takes each planner's
+own time, without its process's start and exit: tamp's parse, grounding and search timings (its
+--json document) against the time Lilotane's log gives for its solution (its verbosity 2 log's
+timestamps count from its start); both are wall clock inside the process.
 
 With --phases, each total-order problem is planned in a fresh interpreter split into the phases of
 a `tamp plan` run, in process CPU time: interpreter start (up to the first line of the child),
@@ -28,7 +31,7 @@ median of each phase.
     python benchmarks/bench_htn.py [--limit 60] [--planner auto] [--domains transport pcp-po]
                                    [--peer] [--peer-problems 2] [--check-only] [--no-split] [--bottom-up]
     python benchmarks/bench_htn.py --race [--limit 30] [--lilotane PATH] [--verifier PATH] [--folder DIR]
-                                   [--first N]
+                                   [--first N] [--own-time]
     python benchmarks/bench_htn.py --phases [--limit 30] [--folder DIR] [--first N] [--domains ...]
 """
 from __future__ import annotations
@@ -38,6 +41,7 @@ import json
 import math
 import multiprocessing as mp
 import os
+import re
 import resource
 import statistics
 import subprocess
@@ -57,6 +61,8 @@ SHARED = next((p / "shared" / "benchmarks" / "htn" for p in ROOT.parents if (p /
 LILOTANE = Path(os.environ.get("TAMP_LILOTANE", "/work/peers/lilotane/build/lilotane"))
 VERIFIER = Path(os.environ.get("TAMP_HTN_VERIFIER", "/work/peers/pandaPIparser/pandaPIparser"))
 TARGET_TO, TARGET_PO = 1.0, 0.8
+ANSI = re.compile(r"\x1b\[[0-9;]*m")
+STAMP = re.compile(r"\s*(\d+\.\d+) ")     # a Lilotane log line: "0.017 Found a solution at layer 3."
 GRACE_S = 15.0   # beyond the limit before a child process is killed (parse and ground are inside the limit)
 
 
@@ -149,21 +155,40 @@ def _timed_command(command, limit, plan_file: Path, extract=None) -> dict:
         return {"status": "timeout", "time": time.perf_counter() - start, "cpu": _children_cpu() - cpu}
     result = {"time": time.perf_counter() - start, "cpu": _children_cpu() - cpu}
     if extract is not None:
-        extract(run.stdout, plan_file)
+        own = extract(run.stdout, plan_file)
+        if own is not None:
+            result["own"] = own
     if not plan_file.exists() or not plan_file.read_text().strip():
         return {**result, "status": f"no plan (exit {run.returncode})"}
     return {**result, "status": "solved"}
 
 
-def _lilotane_plan(stdout: str, plan_file: Path) -> None:
-    """Lilotane prints its plan between the lines '==>' and '<=='."""
-    lines = stdout.splitlines()
-    if "==>" in lines and "<==" in lines:
-        plan_file.write_text("\n".join(lines[lines.index("==>"):lines.index("<==") + 1]) + "\n")
+def _lilotane_plan(stdout: str, plan_file: Path) -> float | None:
+    """Lilotane prints its plan between the lines '==>' and '<=='; at verbosity 2 each line of its
+    log starts with the seconds since it started: the last one before the plan is its own time."""
+    lines = [ANSI.sub("", line) for line in stdout.splitlines()]
+    if "==>" not in lines or "<==" not in lines:
+        return None
+    begin = lines.index("==>")
+    plan_file.write_text("\n".join(lines[begin:lines.index("<==") + 1]) + "\n")
+    stamps = [float(m.group(1)) for line in lines[:begin] if (m := STAMP.match(line))]
+    return stamps[-1] if stamps else None
 
 
-def race_lilotane(selected, limit, planner, lilotane: Path, verifier: Path) -> None:
-    """tamp plan against Lilotane on the total-order problems, same limit, both plans verified."""
+def _tamp_json_plan(stdout: str, plan_file: Path) -> float | None:
+    """tamp plan --json: the plan text into plan_file; its own time is parse + ground + search."""
+    try:
+        document = json.loads(stdout)
+    except ValueError:
+        return None
+    if document.get("plan_text"):
+        plan_file.write_text(document["plan_text"])
+    return sum(v for v in document.get("timings", {}).values() if v is not None) or None
+
+
+def race_lilotane(selected, limit, planner, lilotane: Path, verifier: Path, own_time: bool = False) -> None:
+    """tamp plan against Lilotane on the total-order problems, same limit, both plans verified;
+    with own_time, each planner's own time as well (tamp --json, Lilotane's log)."""
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for name, dom, prob in selected:
@@ -171,14 +196,16 @@ def race_lilotane(selected, limit, planner, lilotane: Path, verifier: Path) -> N
                 continue
             row = {"domain": name, "problem": prob.stem}
             commands = {
-                "tamp": ([sys.executable, "-m", "tampcli", "plan", str(dom), str(prob), "-q", "--planner", planner,
-                          "--time-limit", str(limit)], None),
-                "lilotane": ([str(lilotane), str(dom), str(prob), "-v=0", "-co=0"], _lilotane_plan),
+                "tamp": ([sys.executable, "-m", "tampcli", "plan", str(dom), str(prob), "--planner", planner,
+                          "--time-limit", str(limit), *(["--json"] if own_time else ["-q"])],
+                         _tamp_json_plan if own_time else None),
+                "lilotane": ([str(lilotane), str(dom), str(prob), f"-v={2 if own_time else 0}", "-co=0"],
+                             _lilotane_plan),
             }
             for who, (command, extract) in commands.items():
                 plan_file = Path(tmp) / f"{who}.plan"
                 plan_file.unlink(missing_ok=True)
-                if who == "tamp":
+                if who == "tamp" and not own_time:
                     command = [*command, "--plan-file", str(plan_file)]
                 result = _timed_command(command, limit + (GRACE_S if who == "tamp" else 0), plan_file, extract)
                 if result["status"] == "solved" and result["time"] > limit:
@@ -193,6 +220,28 @@ def race_lilotane(selected, limit, planner, lilotane: Path, verifier: Path) -> N
                 for who in ("tamp", "lilotane")), flush=True)
             rows.append(row)
     summarise_race(rows, limit)
+    if own_time:
+        summarise_own_time(rows)
+
+
+def summarise_own_time(rows) -> None:
+    """Median own times (no process start or exit) over the problems both solve, by domain."""
+    print(f"\n{'domain':28} {'both':>5} {'tamp own s':>11} {'lilo own s':>11} {'ratio':>6} {'tamp faster on':>15}")
+    by_domain: dict[str, list] = {}
+    for r in rows:
+        by_domain.setdefault(r["domain"], []).append(r)
+    for domain, items in [*by_domain.items(), ("all", rows)]:
+        both = [r for r in items if r["tamp"]["status"] == r["lilotane"]["status"] == "solved"
+                and "own" in r["tamp"] and "own" in r["lilotane"]]
+        if not both:
+            continue
+        ratios = [r["tamp"]["own"] / max(r["lilotane"]["own"], 1e-3) for r in both]
+        faster = sum(1 for r in both if r["tamp"]["own"] < r["lilotane"]["own"])
+        print(f"{domain:28} {len(both):>5} {statistics.median(r['tamp']['own'] for r in both):>11.3f} "
+              f"{statistics.median(r['lilotane']['own'] for r in both):>11.3f} "
+              f"{statistics.median(ratios):>5.2g}x {faster:>9}/{len(both)}")
+    print("own time: wall clock inside each process (tamp: parse + ground + search of its --json timings; "
+          "Lilotane: its log's last timestamp before the plan); ratio: median of tamp / lilotane (floor 1 ms)")
 
 
 def summarise_race(rows, limit) -> None:
@@ -391,6 +440,8 @@ def main(argv=None) -> int:
     ap.add_argument("--lilotane", type=Path, default=LILOTANE, help="the Lilotane binary (env TAMP_LILOTANE)")
     ap.add_argument("--verifier", type=Path, default=VERIFIER, help="the pandaPIparser binary (env TAMP_HTN_VERIFIER)")
     ap.add_argument("--folder", type=Path, default=SHARED, help="a folder of HTN domain folders")
+    ap.add_argument("--own-time", action="store_true",
+                    help="--race: also each planner's own time, without its process's start and exit")
     ap.add_argument("--first", type=int, default=0, metavar="N", help="the first N problems of each domain (0: all)")
     args = ap.parse_args(argv)
     if not args.folder.is_dir():
@@ -414,7 +465,7 @@ def main(argv=None) -> int:
             print(f"no race against Lilotane: {', '.join(missing)} not found (Lilotane: github.com/domschrei/lilotane, "
                   f"built by hand following its README; the verifier: see benchmarks/check_htn_verifier.py)")
             return 0
-        race_lilotane(selected, args.limit, args.planner, args.lilotane, args.verifier)
+        race_lilotane(selected, args.limit, args.planner, args.lilotane, args.verifier, args.own_time)
         return 0
     failures = check_all(selected)
     if args.check_only:
