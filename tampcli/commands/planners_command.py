@@ -104,11 +104,14 @@ def command(as_json: bool) -> int:
 
 def _other_planners() -> list[tuple[str, str, str, str]]:
     """(kind, name, description, properties) of the HTN planners and the PDDLStream algorithms."""
-    from ..htn.planners import AUTO, PLANNERS
+    from ..htn.planners import AUTO, LIFTED_PORTFOLIO, PLANNERS, PORTFOLIOS
     from ..streams.algorithms import ALGORITHMS
 
-    rows = [("htn", AUTO, "portfolio: the total-order planners for total-order networks, else htn-dfs-linear "
-                          "then htn-gbfs, each with a share of the time", "default")]
+    lifted, total, partial = (", ".join(name for name, _ in turns)
+                              for turns in (LIFTED_PORTFOLIO, PORTFOLIOS[True], PORTFOLIOS[False]))
+    portfolio = (f"portfolio: {lifted} on total-order domains, then grounded: {total} (total order), "
+                 f"else {partial}; each with a share of the time")
+    rows = [("htn", AUTO, portfolio, "default")]
     for p in PLANNERS:
         properties = ", ".join(w for w, on in (("partial order", p.partial_order), ("complete", p.complete)) if on)
         rows.append(("htn", p.name, p.description, properties or "total order"))
