@@ -7,6 +7,7 @@ file is the best of --repeat runs; the totals are per family. The one-time cost 
 parser (importing it and loading or compiling its tables) is measured in fresh processes.
 
     python benchmarks/bench_parse.py [--repeat 3]
+    python benchmarks/bench_parse.py --cold      # where a fresh process's HDDL parse and check goes
 """
 from __future__ import annotations
 
@@ -118,12 +119,50 @@ def check_wall(swap: str, repeat: int) -> float:
     return min(runs)
 
 
+# one HTN problem's load in a fresh process (as `tamp plan` has it: the model already imported),
+# in pieces: the lazy imports, the lexer's regex compiles, the domain's parse, the problem's, the checks
+COLD = """import re, sys, time
+import tampcli.htn.load as load
+import tampcli.lang.lalr.driver as driver
+clock = time.perf_counter
+compiling = [0.0]
+def timed_compile(*args, compile=re.compile):
+    start = clock(); pattern = compile(*args); compiling[0] += clock() - start; return pattern
+driver.re = type(re)("re"); driver.re.compile = timed_compile
+t0 = clock(); import tampcli.lang.lalr.hddl_automaton, tampcli.lang.hddl_build, tampcli.lang.hddl_checks
+t1 = clock(); domain = load.parse_htn_domain(sys.argv[1])
+t2 = clock(); problem = load.parse_htn_problem(sys.argv[2])
+t3 = clock(); load.check(domain, problem, strict=False, sources=load.read_sources(sys.argv[1], sys.argv[2]))
+t4 = clock(); print(t4 - t0, t1 - t0, compiling[0], t2 - t1 - compiling[0], t3 - t2, t4 - t3)
+"""
+COLD_PIECES = ("all", "imports", "regex compiles", "domain parse", "problem parse", "checks")
+
+
+def cold_htn() -> None:
+    """Median over the shared HTN problems of each piece of a fresh process's load (seconds)."""
+    rows = []
+    for domain in sorted((SHARED / "htn").glob("*/domain.hddl")):
+        for problem in sorted(domain.parent.glob("p*.hddl")):
+            out = subprocess.run([sys.executable, "-c", COLD, str(domain), str(problem)], cwd=ROOT,
+                                 capture_output=True, text=True)
+            if out.returncode == 0:
+                rows.append([float(x) for x in out.stdout.split()])
+    print(f"{len(rows)} HTN problems, each in a fresh process; median ms:")
+    for i, piece in enumerate(COLD_PIECES):
+        values = sorted(row[i] for row in rows)
+        print(f"  {piece:15} {values[len(values) // 2] * 1000:6.2f}")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--cold", action="store_true", help="only the HTN problems' load in fresh processes, in pieces")
     args = ap.parse_args(argv)
     if not SHARED.exists():
         print(f"no benchmarks at {SHARED}: nothing to measure")
+        return 0
+    if args.cold:
+        cold_htn()
         return 0
     from tampcli.lang.parser import _lower
 
