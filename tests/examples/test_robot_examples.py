@@ -132,7 +132,7 @@ def test_blocked_without_moving_the_obstacle_there_is_no_plan(tmp_path):
     # configuration reaches; none got as far as a motion
     failures = re.findall(r"-> failed: (\S+?)\(", out)
     assert "test-cfree-traj-pose" in failures and set(failures) <= {"test-cfree-traj-pose", "inverse-kinematics"}
-    assert "failed: test-cfree-traj-pose(" in out and ", obstacle, p0-obstacle)" in out
+    assert ", obstacle, p0-obstacle) certified nothing" in out
     assert "stream 'plan-free-motion' was never called" in out
 
 
