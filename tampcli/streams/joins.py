@@ -21,9 +21,8 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from itertools import combinations
 
-from ..lang.model import (
-    Action, And, AndEffect, Atom, DerivedPredicate, Exists, Forall, ForallEffect, Imply, Not, Or, WhenEffect,
-)
+from ..lang.model import Action, And, AndEffect, Atom, DerivedPredicate, ForallEffect, Not, WhenEffect
+from ..lang.nnf import literal_predicates, nnf
 from ..lang.stream_model import StreamDef
 
 ANY = "_"                   # a variable of a neighbour's fact that nothing else binds
@@ -149,11 +148,12 @@ class _Analysis:
             s: dict = {}
             if not self._compatible(earlier, first, later, second, s):
                 continue
+            classes = {_find(s, k): v for k, v in names.items()}
             facts = set()
             for tag, step in ((first, earlier), (second, later)):
                 for a in step.positive:
                     if self.static_ok(a.predicate):
-                        fact = _canonical(a, tag, s, names)
+                        fact = _canonical(a, tag, s, classes)
                         if fact is not None:
                             facts.add(fact)
             common = facts if common is None else common & facts
@@ -231,21 +231,9 @@ def _effects(e, adds, deletes, conditional, plain: bool) -> None:
             deletes.append(atom)
 
 
-def _atoms(f):
-    if isinstance(f, Atom):
-        yield f
-    elif isinstance(f, Not):
-        yield from _atoms(f.formula)
-    elif isinstance(f, (And, Or)):
-        for part in f.parts:
-            yield from _atoms(part)
-    elif isinstance(f, Imply):
-        yield from _atoms(f.condition)
-        yield from _atoms(f.consequence)
-    elif isinstance(f, (Exists, Forall)):
-        yield from _atoms(f.body)
-    elif isinstance(f, WhenEffect):
-        yield from _atoms(f.condition)
+def _predicates(f) -> set[str]:
+    """The predicates of a formula's literals."""
+    return {p for p, _ in literal_predicates(nnf(f))}
 
 
 def _depends(goal, axioms: tuple[DerivedPredicate, ...]) -> frozenset[str]:
@@ -253,33 +241,35 @@ def _depends(goal, axioms: tuple[DerivedPredicate, ...]) -> frozenset[str]:
     bodies = {}
     for a in axioms:
         bodies.setdefault(a.predicate, []).append(a.body)
-    out, todo = set(), [a.predicate for a in _atoms(goal)]
+    out, todo = set(), list(_predicates(goal))
     while todo:
         p = todo.pop()
         if p not in out:
             out.add(p)
-            todo.extend(a.predicate for body in bodies.get(p, ()) for a in _atoms(body))
+            todo.extend(q for body in bodies.get(p, ()) for q in _predicates(body))
     return frozenset(out)
 
 
 def _uses_elsewhere(domain, goal) -> set[str]:
     """Predicates used other than as a top-level positive precondition of an action."""
-    out = {a.predicate for a in _atoms(goal)}
-    out |= {a.predicate for ax in domain.axioms for a in _atoms(ax.body)}
+    out = _predicates(goal)
+    for ax in domain.axioms:
+        out |= _predicates(ax.body)
     for action in domain.actions:
         for lit in _conjuncts(action.precondition):
             if not isinstance(lit, Atom):
-                out |= {a.predicate for a in _atoms(lit)}
-        out |= {a.predicate for a in _effect_conditions(action.effect)}
+                out |= _predicates(lit)
+        out |= set(_effect_conditions(action.effect))
     return out
 
 
 def _effect_conditions(e):
+    """The predicates of the conditions of `e`'s conditional effects."""
     if isinstance(e, AndEffect):
         for part in e.parts:
             yield from _effect_conditions(part)
     elif isinstance(e, WhenEffect):
-        yield from _atoms(e.condition)
+        yield from _predicates(e.condition)
         yield from _effect_conditions(e.body)
     elif isinstance(e, ForallEffect):
         yield from _effect_conditions(e.body)
@@ -312,13 +302,13 @@ def _ground(atom: Atom, tag: str, s: dict) -> tuple:
     return (atom.predicate, *(_find(s, _term(tag, a)) for a in atom.args))
 
 
-def _canonical(atom: Atom, tag: str, s: dict, names: dict) -> tuple | None:
-    """The fact over the stream's variables (ANY for the others); None if it binds none of them."""
-    classes = {_find(s, k): v for k, v in names.items()}
+def _canonical(atom: Atom, tag: str, s: dict, classes: dict) -> tuple | None:
+    """The fact over the stream's variables (`classes`: the unified term each stands for; ANY for
+    the others); None if it binds none of them."""
     args = []
     for a in atom.args:
         t = _find(s, _term(tag, a))
         args.append(classes.get(t, ANY if isinstance(t, tuple) else t))
-    if not any(a in names.values() for a in args):
+    if not any(a in classes.values() for a in args):
         return None
     return (atom.predicate, tuple(args))
