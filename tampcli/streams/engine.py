@@ -267,7 +267,7 @@ class Run:
         for the steps that use them where no state needs them, the first state's."""
         out = dict(mapping)
         for o, value in zip(entry.certifier.outputs, outputs):
-            if entry.certifier.fluent and entry.state is not None:
+            if entry.state is not None:                  # only a fluent entry has a state
                 out[(o.name, entry.state)] = value
                 out.setdefault(o.name, value)
             else:
