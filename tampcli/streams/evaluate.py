@@ -126,6 +126,10 @@ class _View:
             return [f for f in w.fluent_candidates(predicate) if w.fluent_fact(f, self.state)]
         return w.static.of(predicate)
 
+    def matching(self, predicate: str, args) -> list[Fact]:
+        """`join`'s lookup: every fact of `predicate`, not narrowed by `args` as FactIndex's is."""
+        return self.of(predicate)
+
 
 # --------------------------------------------------------------------------- the evaluator
 

@@ -89,7 +89,8 @@ def _bound_count(atom: Atom, binding: dict) -> int:
 
 def join(atoms: tuple[Atom, ...] | list[Atom], index: FactIndex, binding: dict[str, str] | None = None,
          contains=None) -> Iterator[dict[str, str]]:
-    """Every extension of `binding` under which all `atoms` are facts of `index`.
+    """Every extension of `binding` under which all `atoms` are facts of `index` (a FactIndex, or
+    the evaluator's view of a state: anything with FactIndex's `matching`).
 
     `contains(fact)`, when given, decides ground atoms instead of the index (the evaluator
     passes its own, which also knows derived facts)."""
@@ -130,8 +131,7 @@ def _join(todo, equalities, index, binding, contains):
         if contains((atom.predicate, *args)):
             yield from _join(rest, equalities, index, binding, contains)
         return
-    facts = index.matching(atom.predicate, args) if isinstance(index, FactIndex) else index.of(atom.predicate)
-    for fact in facts:
+    for fact in index.matching(atom.predicate, args):
         if len(fact) != len(args) + 1:
             continue
         added = []
