@@ -88,8 +88,7 @@ class _Analysis:
         self.fluent = set(task.fluent_predicates) - self.derived
         fluent_made = {a.predicate for s in task.streams.streams if s.fluents for a in s.certified}
         code_decided = {p.name for p in task.streams.predicates}
-        self.static_ok = lambda p: (p not in self.fluent and p not in self.derived and p not in fluent_made
-                                    and p not in code_decided and p != "=")
+        self.not_static = self.fluent | self.derived | fluent_made | code_decided | {"="}
         self.init = [f for f in task.init if f[0] in self.fluent]
         self.groups = exclusive_groups(self.steps, self.init, self.fluent)
         self.goal_depends = _depends(task.problem.goal, domain.axioms)
@@ -152,7 +151,7 @@ class _Analysis:
             facts = set()
             for tag, step in ((first, earlier), (second, later)):
                 for a in step.positive:
-                    if self.static_ok(a.predicate):
+                    if a.predicate not in self.not_static:
                         fact = _canonical(a, tag, s, classes)
                         if fact is not None:
                             facts.add(fact)
