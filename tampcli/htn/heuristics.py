@@ -16,7 +16,8 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from ..ground.task import Task
+from ..ground.task import Task, facts_of
+from .mutexes import may_add
 from .task import HtnTask
 
 HEURISTICS = ("rc-ff", "rc-add", "tdg")
@@ -34,12 +35,7 @@ class NeededFacts:
     def __init__(self, htn: HtnTask):
         cl = htn.classical
         P = htn.n_primitive
-        adds = []
-        for a in cl.actions:
-            m = a.add_mask
-            for ce in a.conditional:
-                m |= ce.add_mask
-            adds.append(m)
+        adds = [may_add(a) for a in cl.actions]
         producible = [0] * (P + len(htn.compound))
         for t, variants in enumerate(htn.primitive_actions):
             for i in variants:
@@ -57,12 +53,9 @@ class NeededFacts:
                     changed = True
         self.producible = producible
         achievers: dict[int, list] = {}
-        for i, a in enumerate(cl.actions):
-            rest = adds[i]
-            while rest:
-                low = rest & -rest
-                achievers.setdefault(low, []).append(a)
-                rest ^= low
+        for a, add in zip(cl.actions, adds):
+            for f in facts_of(add):
+                achievers.setdefault(1 << f, []).append(a)
         # fact bit -> the precondition of its one unconditional achiever (0: none, or not one)
         self.before = {f: (acts[0].pre_mask if len(acts) == 1 and acts[0].add_mask & f else 0)
                        for f, acts in achievers.items()}

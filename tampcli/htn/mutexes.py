@@ -16,6 +16,14 @@ from __future__ import annotations
 from ..ground.task import Task, facts_of
 
 
+def may_add(action) -> int:
+    """The facts an action adds, conditionally or not: what it may add."""
+    add = action.add_mask
+    for ce in action.conditional:
+        add |= ce.add_mask
+    return add
+
+
 def mutexes(task: Task, max_work: int = 300_000) -> list[int] | None:
     """Per fact, the bitset of the facts it is mutex with (an unreachable fact is mutex with all)."""
     if task.axioms or len(task.actions) * 8 > max_work:   # a fixpoint takes some rounds: do not start one
@@ -24,9 +32,7 @@ def mutexes(task: Task, max_work: int = 300_000) -> list[int] | None:
     everything = (1 << n) - 1
     actions = []
     for a in task.actions:
-        add = a.add_mask
-        for ce in a.conditional:
-            add |= ce.add_mask
+        add = may_add(a)
         actions.append((a.pre_mask, facts_of(a.pre_mask), add, facts_of(add), a.delete_mask & ~add))
     reach = task.init
     pair = [0] * n

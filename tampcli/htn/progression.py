@@ -80,7 +80,7 @@ def solve(htn: HtnTask, time_limit: float | None = None, weight: float | None = 
         needed, producible = facts.needed, facts.producible
 
         def estimate(state, net, h):
-            lacking = needed(state)
+            must = lacking = needed(state)
             for e in net:
                 if e[1] >= 0:
                     lacking &= ~producible[e[1]]
@@ -88,7 +88,7 @@ def solve(htn: HtnTask, time_limit: float | None = None, weight: float | None = 
                         break
             if lacking:
                 return DEAD_END
-            return h + needed(state).bit_count() + (goal_neg & state).bit_count()
+            return h + must.bit_count() + (goal_neg & state).bit_count()
     else:
         rc = RelaxedComposition(htn, heuristic).evaluate
 
