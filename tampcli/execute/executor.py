@@ -409,10 +409,12 @@ class _TrialRun:
         if segment.grasped is not None:
             return self._grasp_is_bad(segment, t)
         session = self.session
+        touches = session.touching()
+        body_ids = session.world.body_ids
         for name in session.world.movable:
             if name == session.holding:
                 continue
-            link, force = max(session.touching(name), key=lambda c: c[1], default=(None, 0.0))
+            link, force = touches.get(body_ids[name], (None, 0.0))
             if force > GUARD_FORCE:
                 self.touch = (name, link, force, t, segment)
                 return True

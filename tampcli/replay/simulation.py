@@ -783,11 +783,16 @@ class Session:
         self.segments += segments
         return None if stopped is None else stopped / rate
 
-    def touching(self, name: str) -> list[tuple[str, float]]:
-        """(robot link, normal force in N) of each contact point between the robot and body `name` now."""
+    def touching(self) -> dict[int, tuple[str, float]]:
+        """Per body id the robot touches now, its strongest contact point: (robot link, normal force
+        in N). One query for every body: the guard asks after every physics step."""
         sim, world = self.sim, self.world
-        return [(world.link_names[c[3]], c[9])
-                for c in sim.p.getContactPoints(sim.rid, world.body_ids[name], physicsClientId=sim.cid)]
+        strongest: dict[int, tuple[str, float]] = {}
+        for c in sim.p.getContactPoints(sim.rid, physicsClientId=sim.cid):
+            body, link = (c[2], c[3]) if c[1] == sim.rid else (c[1], c[4])    # the robot as either side
+            if body not in strongest or c[9] > strongest[body][1]:
+                strongest[body] = (world.link_names[link], c[9])
+        return strongest
 
     def move(self, name: str, pose: Pose) -> None:
         """Someone else puts a free object at `pose` (it comes to rest there, it did not fall)."""
