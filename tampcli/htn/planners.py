@@ -144,8 +144,7 @@ def plan_task(htn: HtnTask, planner: str = AUTO, time_limit: float | None = None
     for info, share in schedule:
         left = None if deadline is None else max(0.0, deadline - time.perf_counter())
         budget = left if share is None else max(0.0, horizon - time.perf_counter()) * share
-        module, _, function = info.target.partition(":")
-        solve = getattr(importlib.import_module(module), function)
+        solve = _solver(info)
         accepted = inspect.signature(solve).parameters
         given = {k: v for k, v in options.items() if k in accepted or len(schedule) == 1}  # a portfolio drops
         status, trace, root_uid, search_stats = solve(htn, budget, **{**info.options, **given})  # what one lacks
@@ -160,6 +159,12 @@ def plan_task(htn: HtnTask, planner: str = AUTO, time_limit: float | None = None
     return _solved(from_trace(htn, trace, root_uid), info.name, stats)
 
 
+def _solver(info: HtnPlannerInfo):
+    """The function `info.target` names ("module:function"), imported when first run."""
+    module, _, function = info.target.partition(":")
+    return getattr(importlib.import_module(module), function)
+
+
 def _solved(decomposition: Decomposition, planner: str, stats: dict) -> HtnOutcome:
     steps = tuple(PlanStep(s.action, s.args) for s in decomposition.steps)
     extra = {"decomposition": decomposition} if _PLAN_HAS_DECOMPOSITION else {}
@@ -172,8 +177,7 @@ def plan_lifted(domain, problem, planner: str = LIFTED, time_limit: float | None
     """Run a lifted planner on the parsed domain and problem; with `fallback`, None (instead of an
     error or a failure) where it does not support the domain or finds no plan in the time."""
     info = planner_info(planner)
-    module, _, function = info.target.partition(":")
-    solve = getattr(importlib.import_module(module), function)
+    solve = _solver(info)
     start = time.perf_counter()
     try:
         status, decomposition, stats = solve(domain, problem, time_limit, **info.options)
