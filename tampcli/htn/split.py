@@ -30,7 +30,7 @@ from ..lang.hddl_model import (
     TaskDef,
     TaskNetwork,
 )
-from ..lang.model import TRUE, And, Atom, Loc, Not, TypedName, is_variable
+from ..lang.model import TRUE, And, Atom, Loc, Not, TypedName, conjuncts, is_variable
 from ..lang.stream_checks import changed_predicates
 
 CHOICE = "@choose:"   # prefix of the choice tasks and their methods
@@ -55,11 +55,6 @@ def _variables(x, out: set[str]) -> set[str]:
             _variables(getattr(x, f.name), out)
     return out
 
-
-def _conjuncts(f) -> list:
-    if isinstance(f, And):
-        return [c for part in f.parts for c in _conjuncts(part)]
-    return [f]
 
 
 def _static_literal(f, changed: frozenset[str]) -> bool:
@@ -126,14 +121,14 @@ def split_choices(domain: HtnDomain, problem: HtnProblem) -> tuple[HtnDomain, Ht
     for m in domain.methods:
         fixed = {a for a in m.task_args if is_variable(a)}
         movable, rest = [], []
-        for c in _conjuncts(m.precondition):
+        for c in conjuncts(m.precondition):
             (movable if _static_literal(c, changed) else rest).append(c)
         _variables(rest, fixed)
         params, net, choices, kept_literals = _split_network(m.name, m.params, fixed, m.network, movable)
         if choices:
             staying = {id(c) for c in (*rest, *kept_literals)}
-            conjuncts = [c for c in _conjuncts(m.precondition) if id(c) in staying]
-            precondition = conjuncts[0] if len(conjuncts) == 1 else And(tuple(conjuncts)) if conjuncts else TRUE
+            parts = [c for c in conjuncts(m.precondition) if id(c) in staying]
+            precondition = parts[0] if len(parts) == 1 else And(tuple(parts)) if parts else TRUE
             methods.append(replace(m, params=params, network=net, precondition=precondition))
         else:
             methods.append(m)

@@ -132,6 +132,13 @@ class And:
     loc: Loc | None = loc_field()
 
 
+def conjuncts(f) -> list:
+    """The parts of nested `and`s, flattened, in order; any other formula is its own one part."""
+    if isinstance(f, And):
+        return [c for part in f.parts for c in conjuncts(part)]
+    return [f]
+
+
 @dataclass(frozen=True, slots=True)
 class Or:
     """`(or f ...)`; with no parts, false."""

@@ -21,7 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from itertools import combinations
 
-from ..lang.model import Action, And, AndEffect, Atom, DerivedPredicate, ForallEffect, Not, WhenEffect
+from ..lang.model import Action, AndEffect, Atom, DerivedPredicate, ForallEffect, Not, WhenEffect, conjuncts
 from ..lang.nnf import literal_predicates, nnf
 from ..lang.stream_model import StreamDef
 
@@ -193,7 +193,7 @@ class _Analysis:
 
 def _step(action: Action) -> _Step:
     positive, negative = [], []
-    for lit in _conjuncts(action.precondition):
+    for lit in conjuncts(action.precondition):
         if isinstance(lit, Atom):
             positive.append(lit)
         elif isinstance(lit, Not) and isinstance(lit.formula, Atom):
@@ -201,14 +201,6 @@ def _step(action: Action) -> _Step:
     adds, deletes, conditional = [], [], set()
     _effects(action.effect, adds, deletes, conditional, True)
     return _Step(action, tuple(positive), tuple(negative), tuple(adds), tuple(deletes), frozenset(conditional))
-
-
-def _conjuncts(f):
-    if isinstance(f, And):
-        for part in f.parts:
-            yield from _conjuncts(part)
-    else:
-        yield f
 
 
 def _effects(e, adds, deletes, conditional, plain: bool) -> None:
@@ -255,7 +247,7 @@ def _uses_elsewhere(domain, goal) -> set[str]:
     for ax in domain.axioms:
         out |= _predicates(ax.body)
     for action in domain.actions:
-        for lit in _conjuncts(action.precondition):
+        for lit in conjuncts(action.precondition):
             if not isinstance(lit, Atom):
                 out |= _predicates(lit)
         out |= set(_effect_conditions(action.effect))
