@@ -16,7 +16,7 @@ fix, so every other top-level task is a dead end); a domain without a goal pays 
 """
 from __future__ import annotations
 
-from .state_match import is_var
+from ..lang.model import is_variable
 
 ACTIVE_MOST = 200       # the deepest chain of tasks followed by their arguments
 
@@ -28,7 +28,7 @@ def _fits(terms: tuple, pattern: tuple) -> dict | None:
     for t, v in zip(terms, pattern):
         if v is None:
             continue
-        if (binding.setdefault(t, v) if is_var(t) else t) != v:
+        if (binding.setdefault(t, v) if is_variable(t) else t) != v:
             return None
     return binding
 
@@ -108,7 +108,7 @@ class GoalReach:
         if name in s.choices:
             sub, terms, needed, _ = s.choices[name]
             binding = dict(zip(needed, pattern))
-            mask = self.task_mask(sub, tuple(binding.get(t) if is_var(t) else t for t in terms))
+            mask = self.task_mask(sub, tuple(binding.get(t) if is_variable(t) else t for t in terms))
         elif name in s.actions:
             for k, (achiever, a, _, _) in enumerate(self.achievers):
                 if achiever == name and (b := _fits(a.args, pattern)) is not None and self._holds(a.precondition, b):
@@ -120,7 +120,7 @@ class GoalReach:
                 if binding is None or not self._holds(tests, binding):
                     continue
                 for sub, terms in subtasks:
-                    mask |= self.task_mask(sub, tuple(binding.get(t) if is_var(t) else t for t in terms))
+                    mask |= self.task_mask(sub, tuple(binding.get(t) if is_variable(t) else t for t in terms))
         self.active.discard(key)
         self.cache[key] = mask
         return mask
@@ -129,7 +129,7 @@ class GoalReach:
         """False where a static literal (or an equality) whose terms the binding fixes is false."""
         static, is_static = self.schemas.matcher.static, self.schemas.is_static
         for lit in literals:
-            args = tuple(binding.get(t) if is_var(t) else t for t in lit.args)
+            args = tuple(binding.get(t) if is_variable(t) else t for t in lit.args)
             if None in args:
                 continue
             if lit.predicate == "=":

@@ -17,9 +17,9 @@ from typing import NamedTuple
 from ..ground.normalize import EQUALITY, Literal, normalize
 from ..lang.errors import UnsupportedError
 from ..lang.hddl_model import TaskNetwork
-from ..lang.model import TRUE
+from ..lang.model import TRUE, is_variable
 from .method_action import METHOD, ROOT_TASK, method_as_action
-from .state_match import Matcher, is_var
+from .state_match import Matcher
 
 CHOOSE = "@choose:"     # a choice task: binds a subtask's own parameters where the subtask starts
 
@@ -40,7 +40,7 @@ def unify(terms: tuple, values: tuple) -> dict | None:
     """The binding that makes the schema terms equal the ground values, or None."""
     binding = {}
     for t, v in zip(terms, values):
-        if (binding.setdefault(t, v) if is_var(t) else t) != v:
+        if (binding.setdefault(t, v) if is_variable(t) else t) != v:
             return None
     return binding
 
@@ -96,7 +96,7 @@ class MethodSchemas:
                     break
                 static.extend(lent)
         head = tuple(sigma.get(x, x) for x in task_args)
-        general, subtasks = self._defer(a.precondition + tuple(static), head, subtasks, set(filter(is_var, a.args)))
+        general, subtasks = self._defer(a.precondition + tuple(static), head, subtasks, set(filter(is_variable, a.args)))
         literals = tuple(dict.fromkeys(general + first for first in firsts))
         tests = tuple(lit for lit in a.precondition if lit.predicate == EQUALITY or self.is_static(lit.predicate))
         return LiftedMethod(name, head, subtasks, listed, None, tests, literals)
@@ -105,13 +105,13 @@ class MethodSchemas:
         """(variant, compiled precondition, compiled conditions of its forall and when effects: None
         for a plain one) for each variant of the action."""
         compile = self.matcher.compile
-        return [(a, compile(a.precondition, filter(is_var, a.args)),
+        return [(a, compile(a.precondition, filter(is_variable, a.args)),
                  tuple(compile(e.condition, a.params) if e.params or e.condition else None for e in a.effects))
                 for a in self.actions.get(name, ())]
 
     def compile_for(self, head: tuple, literals: tuple) -> tuple:
         """Each conjunction compiled with the head's variables bound."""
-        return tuple(self.matcher.compile(c, filter(is_var, head)) for c in literals)
+        return tuple(self.matcher.compile(c, filter(is_variable, head)) for c in literals)
 
     def is_static(self, predicate: str) -> bool:
         """Whether every state has the same atoms of the predicate (and it is not derived)."""
@@ -126,7 +126,7 @@ class MethodSchemas:
         Returns the method's literals left and its subtasks with the choice tasks in their place."""
         occurs: dict[str, set] = {}
         for k, (_, args) in enumerate(subtasks):
-            for x in filter(is_var, args):
+            for x in filter(is_variable, args):
                 occurs.setdefault(x, set()).add(k)
         deferred: dict[int, set] = {}
         for x, ks in occurs.items():
@@ -144,7 +144,7 @@ class MethodSchemas:
             variants = self.actions.get(sub, ())
             lent = lend(variants[0], args, variants[0].precondition, k) if len(variants) == 1 else None
             needed = tuple(dict.fromkeys(x for lit in moved + (lent or ()) for x in (*lit.args, *args)
-                                         if is_var(x) and x not in xs and "@" not in x))
+                                         if is_variable(x) and x not in xs and "@" not in x))
             if not set(needed) <= declared - xs:
                 continue                   # (an existential variable of the method's, say)
             literals = tuple(lit for lit in literals if not xs & set(lit.args))
@@ -159,8 +159,8 @@ def lend(action, args: tuple, literals: tuple, k: int) -> tuple | None:
     method's terms, the action's other variables renamed apart; None if the terms cannot match."""
     sigma, equal = {}, []
     for t, v in zip(action.args, args):
-        if not is_var(t):
-            if is_var(v):
+        if not is_variable(t):
+            if is_variable(v):
                 equal.append((v, t))
             elif t != v:
                 return None
@@ -170,6 +170,6 @@ def lend(action, args: tuple, literals: tuple, k: int) -> tuple | None:
             sigma[t] = v
     out = [Literal(EQUALITY, pair) for pair in equal]
     for lit in literals:
-        out.append(Literal(lit.predicate, tuple(sigma.get(x, f"{x}@{k}" if is_var(x) else x) for x in lit.args),
+        out.append(Literal(lit.predicate, tuple(sigma.get(x, f"{x}@{k}" if is_variable(x) else x) for x in lit.args),
                            lit.negated))
     return tuple(out)

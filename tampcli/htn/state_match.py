@@ -13,16 +13,13 @@ import time
 
 from ..ground.normalize import EQUALITY, TYPE_PREFIX
 from ..lang.errors import UnsupportedError
+from ..lang.model import is_variable
 
 # step kinds of a compiled conjunction: tests of a literal whose terms are bound, then enumerations
 FLUENT, NOT_FLUENT, STATIC, NOT_STATIC, EQ, NEQ, DERIVED, NOT_DERIVED, ENUM_STATIC, ENUM_FLUENT, ENUM_DERIVED = range(11)
 
 class OutOfTime(Exception):
     """The deadline passed inside a match."""
-
-
-def is_var(term: str) -> bool:
-    return term[:1] == "?"
 
 
 class Matcher:
@@ -93,10 +90,10 @@ class Matcher:
         # per literal: its variables, whether it only tests, whether a constant anchors it, its kind
         todo = []
         for lit in dict.fromkeys(literals):
-            variables = {t for t in lit.args if is_var(t)}
+            variables = {t for t in lit.args if is_variable(t)}
             p = lit.predicate
             kind = 3 if p in self.axioms else 1 if self.norm.is_static(p) else 2
-            todo.append((lit, variables, lit.negated or p == EQUALITY, not all(map(is_var, lit.args)),
+            todo.append((lit, variables, lit.negated or p == EQUALITY, not all(map(is_variable, lit.args)),
                          kind + (10 if p.startswith(TYPE_PREFIX) else 0)))
 
         def cost(entry):
@@ -126,7 +123,7 @@ class Matcher:
     def _step(self, lit, bound: set) -> tuple:
         """(kind, predicate, terms, bound positions, the table it reads, the positions it binds)."""
         p, terms = lit.predicate, lit.args
-        positions = tuple(i for i, t in enumerate(terms) if not is_var(t) or t in bound)
+        positions = tuple(i for i, t in enumerate(terms) if not is_variable(t) or t in bound)
         free = tuple((i, t) for i, t in enumerate(terms) if i not in positions)
         static = self.norm.is_static(p) and p not in self.axioms
         if p == EQUALITY:
@@ -209,7 +206,7 @@ class Matcher:
         for ax in self.axioms[predicate]:
             binding = {}
             for i, t in enumerate(ax.args):
-                if i in given and (binding.setdefault(t, given[i]) if is_var(t) else t) != given[i]:
+                if i in given and (binding.setdefault(t, given[i]) if is_variable(t) else t) != given[i]:
                     break
             else:
                 for b in self.solutions(self.compile(ax.body, binding), binding, state):

@@ -21,8 +21,8 @@ from __future__ import annotations
 import itertools
 
 from ..ground.normalize import EQUALITY, Literal
+from ..lang.model import is_variable
 from .lifted_methods import unify
-from .state_match import is_var
 from .method_action import ROOT_TASK
 
 DEPTH = 4       # how far single methods and single achievers are followed down
@@ -58,9 +58,9 @@ class StaticReach:
             if literals is None:
                 continue
             matcher = self.schemas.matcher
-            conditions.append((head, matcher.compile(_testable(literals, head), filter(is_var, head))))
-            own = set(filter(is_var, (*head, *(t for lit in method.literals for x in lit for t in x.args))))
-            extra = tuple(lit for lit in literals if set(filter(is_var, lit.args)) <= own)
+            conditions.append((head, matcher.compile(_testable(literals, head), filter(is_variable, head))))
+            own = set(filter(is_variable, (*head, *(t for lit in method.literals for x in lit for t in x.args))))
+            extra = tuple(lit for lit in literals if set(filter(is_variable, lit.args)) <= own)
             if extra:
                 methods[k] = method._replace(literals=tuple(tuple(dict.fromkeys(c + extra)) for c in method.literals))
         return methods
@@ -175,8 +175,8 @@ class StaticReach:
         None where two constants differ."""
         sigma, out = {}, []
         for t, v in zip(schema_terms, terms):
-            if not is_var(t):
-                if is_var(v):
+            if not is_variable(t):
+                if is_variable(v):
                     out.append(Literal(EQUALITY, (v, t)))
                 elif t != v:
                     return None
@@ -187,7 +187,7 @@ class StaticReach:
                 sigma[t] = v
         n = next(self.fresh)
         for lit in literals:
-            out.append(Literal(lit.predicate, tuple(sigma.setdefault(x, f"{x}@s{n}") if is_var(x) else x
+            out.append(Literal(lit.predicate, tuple(sigma.setdefault(x, f"{x}@s{n}") if is_variable(x) else x
                                                     for x in lit.args), lit.negated))
         return out
 
@@ -196,7 +196,7 @@ def _positions(terms: tuple) -> dict:
     """Each variable of `terms` and its first position (`#i`)."""
     position = {}
     for i, t in enumerate(terms):
-        if is_var(t):
+        if is_variable(t):
             position.setdefault(t, f"#{i}")
     return position
 
@@ -204,7 +204,7 @@ def _positions(terms: tuple) -> dict:
 def _project(lit: Literal, position: dict) -> Literal | None:
     """The literal over the positions of a subtask's terms (`_positions`), or None where it names
     another variable or none."""
-    variables = [t for t in lit.args if is_var(t)]
+    variables = [t for t in lit.args if is_variable(t)]
     if not variables or not all(t in position for t in variables):
         return None
     return Literal(lit.predicate, tuple(position.get(t, t) for t in lit.args), lit.negated)
@@ -218,9 +218,9 @@ def _placed(lit: Literal, terms: tuple) -> Literal:
 def _testable(literals: list, head: tuple) -> tuple:
     """The literals without the negated ones and equalities whose variables no positive literal binds."""
     literals = list(dict.fromkeys(literals))
-    bound = set(filter(is_var, head))
+    bound = set(filter(is_variable, head))
     for lit in literals:
         if not lit.negated and lit.predicate != EQUALITY:
-            bound.update(filter(is_var, lit.args))
+            bound.update(filter(is_variable, lit.args))
     return tuple(lit for lit in literals if (not lit.negated and lit.predicate != EQUALITY)
-                 or set(filter(is_var, lit.args)) <= bound)
+                 or set(filter(is_variable, lit.args)) <= bound)
