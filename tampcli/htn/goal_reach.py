@@ -16,7 +16,9 @@ fix, so every other top-level task is a dead end); a domain without a goal pays 
 """
 from __future__ import annotations
 
+from ..ground.normalize import EQUALITY
 from ..lang.model import is_variable
+from .lifted_methods import unify
 
 ACTIVE_MOST = 200       # the deepest chain of tasks followed by their arguments
 
@@ -24,13 +26,8 @@ ACTIVE_MOST = 200       # the deepest chain of tasks followed by their arguments
 def _fits(terms: tuple, pattern: tuple) -> dict | None:
     """The binding of `terms` (schema variables or constants) to the known values of `pattern`
     (None: unknown), or None where a constant or a repeated variable disagrees."""
-    binding = {}
-    for t, v in zip(terms, pattern):
-        if v is None:
-            continue
-        if (binding.setdefault(t, v) if is_variable(t) else t) != v:
-            return None
-    return binding
+    known = [(t, v) for t, v in zip(terms, pattern) if v is not None]
+    return unify(tuple(t for t, _ in known), tuple(v for _, v in known))
 
 
 class GoalReach:
@@ -132,7 +129,7 @@ class GoalReach:
             args = tuple(binding.get(t) if is_variable(t) else t for t in lit.args)
             if None in args:
                 continue
-            if lit.predicate == "=":
+            if lit.predicate == EQUALITY:
                 if (args[0] == args[1]) == lit.negated:
                     return False
             elif is_static(lit.predicate) and (args in static.get(lit.predicate, ())) == lit.negated:

@@ -132,8 +132,8 @@ class MethodSchemas:
         for x, ks in occurs.items():
             (k,) = ks if len(ks) == 1 else (0,)
             mentions = [lit for lit in literals if x in lit.args]
-            if k and x not in head and all(lit.predicate != EQUALITY and self.norm.is_static(lit.predicate)
-                                           and lit.predicate not in self.matcher.axioms for lit in mentions):
+            if k and x not in head and all(lit.predicate != EQUALITY and self.is_static(lit.predicate)
+                                           for lit in mentions):
                 deferred.setdefault(k, set()).add(x)
         if not deferred:
             return literals, subtasks
