@@ -157,8 +157,15 @@ class MethodSchemas:
 def lend(action, args: tuple, literals: tuple, k: int) -> tuple | None:
     """`literals` of `action` as the method's subtask k `(action args)` needs them: written over the
     method's terms, the action's other variables renamed apart; None if the terms cannot match."""
+    return rename_apart(action.args, args, literals, f"@{k}")
+
+
+def rename_apart(schema_terms: tuple, terms: tuple, literals, suffix: str) -> tuple | None:
+    """`literals` over `schema_terms` written over `terms`, the other variables given `suffix`
+    (equalities first where a constant meets a variable or a variable repeats); None where two
+    constants differ."""
     sigma, equal = {}, []
-    for t, v in zip(action.args, args):
+    for t, v in zip(schema_terms, terms):
         if not is_variable(t):
             if is_variable(v):
                 equal.append((v, t))
@@ -170,6 +177,6 @@ def lend(action, args: tuple, literals: tuple, k: int) -> tuple | None:
             sigma[t] = v
     out = [Literal(EQUALITY, pair) for pair in equal]
     for lit in literals:
-        out.append(Literal(lit.predicate, tuple(sigma.get(x, f"{x}@{k}" if is_variable(x) else x) for x in lit.args),
-                           lit.negated))
+        out.append(Literal(lit.predicate, tuple(sigma.get(x, f"{x}{suffix}") if is_variable(x) else x
+                                                for x in lit.args), lit.negated))
     return tuple(out)

@@ -22,7 +22,7 @@ import itertools
 
 from ..ground.normalize import EQUALITY, Literal
 from ..lang.model import is_variable
-from .lifted_methods import unify
+from .lifted_methods import rename_apart, unify
 from .method_action import ROOT_TASK
 
 DEPTH = 4       # how far single methods and single achievers are followed down
@@ -170,26 +170,9 @@ class StaticReach:
                 out += lent
         return out
 
-    def _rename(self, schema_terms: tuple, terms: tuple, literals: list) -> list | None:
-        """`literals` over `schema_terms` written over `terms`, other variables renamed apart;
-        None where two constants differ."""
-        sigma, out = {}, []
-        for t, v in zip(schema_terms, terms):
-            if not is_variable(t):
-                if is_variable(v):
-                    out.append(Literal(EQUALITY, (v, t)))
-                elif t != v:
-                    return None
-            elif t in sigma:
-                if sigma[t] != v:
-                    out.append(Literal(EQUALITY, (sigma[t], v)))
-            else:
-                sigma[t] = v
-        n = next(self.fresh)
-        for lit in literals:
-            out.append(Literal(lit.predicate, tuple(sigma.setdefault(x, f"{x}@s{n}") if is_variable(x) else x
-                                                    for x in lit.args), lit.negated))
-        return out
+    def _rename(self, schema_terms: tuple, terms: tuple, literals: list) -> tuple | None:
+        """`literals` over `schema_terms` written over `terms`, other variables renamed apart."""
+        return rename_apart(schema_terms, terms, literals, f"@s{next(self.fresh)}")
 
 
 def _positions(terms: tuple) -> dict:
