@@ -32,6 +32,7 @@ class Matcher:
         self.static_index: dict[tuple, dict] = {}
         self.ids: dict[tuple, int] = {}                    # (predicate, args) -> bit
         self.fluent_index: dict[tuple, dict] = {}          # (predicate, positions) -> values -> [(args, bit)]
+        self.indexes_of: dict[str, list] = {}              # predicate -> its fluent indexes [(positions, index)]
         self.of_predicate: dict[str, list] = {}            # predicate -> [(args, bit)]
         self.mask_of: dict[str, int] = {}                  # predicate -> the bits of its atoms
         self.axioms: dict[str, list] = {}
@@ -65,15 +66,16 @@ class Matcher:
             b = self.ids[key] = len(self.ids)
             self.of_predicate.setdefault(predicate, []).append((args, b))
             self.mask_of[predicate] = self.mask_of.get(predicate, 0) | 1 << b
-            for (p, positions), index in self.fluent_index.items():
-                if p == predicate:
-                    index.setdefault(tuple([args[i] for i in positions]), []).append((args, b))
+            for positions, index in self.indexes_of.get(predicate, ()):
+                index.setdefault(tuple([args[i] for i in positions]), []).append((args, b))
         return b
 
     def _index(self, table: dict, rows, predicate: str, positions: tuple) -> dict:
         index = table.get((predicate, positions))
         if index is None:
             index = table[(predicate, positions)] = {}
+            if table is self.fluent_index:
+                self.indexes_of.setdefault(predicate, []).append((positions, index))
             for row in rows:
                 args = row[0] if table is self.fluent_index else row
                 index.setdefault(tuple([args[i] for i in positions]), []).append(row)
