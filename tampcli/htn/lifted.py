@@ -66,11 +66,6 @@ def _search(schemas: MethodSchemas):
     # when the search first meets the task
     methods_of: dict[str, list] = {}
     variants_of: dict[str, list] = {}
-
-    def compiled_methods(name):
-        found = methods_of[name] = [m._replace(conjunctions=schemas.compile_for(m.head, m.literals))
-                                    for m in static.methods(name)]
-        return found
     achievers = reach.task_mask if reach.goal else None
     possible = reach.possible
     unified: dict[tuple, dict | None] = {}     # (terms, values) -> unify's binding (never changed)
@@ -112,7 +107,8 @@ def _search(schemas: MethodSchemas):
         name, args = task
         compiled = methods_of.get(name)
         if compiled is None:
-            compiled = compiled_methods(name)
+            compiled = methods_of[name] = [m._replace(conjunctions=schemas.compile_for(m.head, m.literals))
+                                           for m in static.methods(name)]
         for method, head, subtasks, listed, conjunctions, _, _, compound in compiled:
             binding = bind(head, args)
             if binding is None:
