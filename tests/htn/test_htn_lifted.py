@@ -159,3 +159,26 @@ def test_the_statistics_say_what_a_lifted_plan_ground(capsys):
     code, out, err = tamp(capsys, "plan", *files, "-p", "htn-dfs")
     assert code == exitcodes.SUCCESS, out + err
     assert "methods" in out + err and "met in the search" not in out + err
+
+
+# Two methods that make the same network in the same state: the second is not searched again
+# (unlock, in no method, only makes (open) a fluent: static, it would make (top) infeasible).
+TWINS = """(define (domain twins)
+  (:requirements :hierarchy)
+  (:predicates (started) (open) (done))
+  (:task top :parameters ())
+  (:method by-hand :parameters () :task (top) :ordered-subtasks (and (start) (finish)))
+  (:method by-tool :parameters () :task (top) :ordered-subtasks (and (start) (finish)))
+  (:action start :parameters () :effect (started))
+  (:action finish :parameters () :precondition (open) :effect (done))
+  (:action unlock :parameters () :effect (open)))"""
+SHUT = """(define (problem shut) (:domain twins)
+  (:htn :ordered-subtasks (top))
+  (:init))"""
+
+
+def test_a_network_met_again_in_the_same_state_is_not_searched_again():
+    outcome = plan_loaded(parse(TWINS), parse(SHUT), planner="htn-lifted")
+    assert outcome.status is Status.INCOMPLETE
+    # the initial network, (top), (start) and (finish) once: by-tool's network is by-hand's
+    assert outcome.statistics["expanded"] == 4
