@@ -16,7 +16,9 @@ fix, so every other top-level task is a dead end); a domain without a goal pays 
 """
 from __future__ import annotations
 
-from .state_match import is_var
+from ..ground.normalize import EQUALITY
+from ..lang.model import is_variable
+from .lifted_methods import unify
 
 ACTIVE_MOST = 200       # the deepest chain of tasks followed by their arguments
 
@@ -24,13 +26,8 @@ ACTIVE_MOST = 200       # the deepest chain of tasks followed by their arguments
 def _fits(terms: tuple, pattern: tuple) -> dict | None:
     """The binding of `terms` (schema variables or constants) to the known values of `pattern`
     (None: unknown), or None where a constant or a repeated variable disagrees."""
-    binding = {}
-    for t, v in zip(terms, pattern):
-        if v is None:
-            continue
-        if (binding.setdefault(t, v) if is_var(t) else t) != v:
-            return None
-    return binding
+    known = [(t, v) for t, v in zip(terms, pattern) if v is not None]
+    return unify(tuple(t for t, _ in known), tuple(v for _, v in known))
 
 
 class GoalReach:
@@ -108,7 +105,7 @@ class GoalReach:
         if name in s.choices:
             sub, terms, needed, _ = s.choices[name]
             binding = dict(zip(needed, pattern))
-            mask = self.task_mask(sub, tuple(binding.get(t) if is_var(t) else t for t in terms))
+            mask = self.task_mask(sub, tuple(binding.get(t) if is_variable(t) else t for t in terms))
         elif name in s.actions:
             for k, (achiever, a, _, _) in enumerate(self.achievers):
                 if achiever == name and (b := _fits(a.args, pattern)) is not None and self._holds(a.precondition, b):
@@ -120,7 +117,7 @@ class GoalReach:
                 if binding is None or not self._holds(tests, binding):
                     continue
                 for sub, terms in subtasks:
-                    mask |= self.task_mask(sub, tuple(binding.get(t) if is_var(t) else t for t in terms))
+                    mask |= self.task_mask(sub, tuple(binding.get(t) if is_variable(t) else t for t in terms))
         self.active.discard(key)
         self.cache[key] = mask
         return mask
@@ -129,10 +126,10 @@ class GoalReach:
         """False where a static literal (or an equality) whose terms the binding fixes is false."""
         static, is_static = self.schemas.matcher.static, self.schemas.is_static
         for lit in literals:
-            args = tuple(binding.get(t) if is_var(t) else t for t in lit.args)
+            args = tuple(binding.get(t) if is_variable(t) else t for t in lit.args)
             if None in args:
                 continue
-            if lit.predicate == "=":
+            if lit.predicate == EQUALITY:
                 if (args[0] == args[1]) == lit.negated:
                     return False
             elif is_static(lit.predicate) and (args in static.get(lit.predicate, ())) == lit.negated:

@@ -13,16 +13,13 @@ import time
 
 from ..ground.normalize import EQUALITY, TYPE_PREFIX
 from ..lang.errors import UnsupportedError
+from ..lang.model import is_variable
 
 # step kinds of a compiled conjunction: tests of a literal whose terms are bound, then enumerations
 FLUENT, NOT_FLUENT, STATIC, NOT_STATIC, EQ, NEQ, DERIVED, NOT_DERIVED, ENUM_STATIC, ENUM_FLUENT, ENUM_DERIVED = range(11)
 
 class OutOfTime(Exception):
     """The deadline passed inside a match."""
-
-
-def is_var(term: str) -> bool:
-    return term[:1] == "?"
 
 
 class Matcher:
@@ -35,6 +32,7 @@ class Matcher:
         self.static_index: dict[tuple, dict] = {}
         self.ids: dict[tuple, int] = {}                    # (predicate, args) -> bit
         self.fluent_index: dict[tuple, dict] = {}          # (predicate, positions) -> values -> [(args, bit)]
+        self.indexes_of: dict[str, list] = {}              # predicate -> its fluent indexes [(positions, index)]
         self.of_predicate: dict[str, list] = {}            # predicate -> [(args, bit)]
         self.mask_of: dict[str, int] = {}                  # predicate -> the bits of its atoms
         self.axioms: dict[str, list] = {}
@@ -68,15 +66,16 @@ class Matcher:
             b = self.ids[key] = len(self.ids)
             self.of_predicate.setdefault(predicate, []).append((args, b))
             self.mask_of[predicate] = self.mask_of.get(predicate, 0) | 1 << b
-            for (p, positions), index in self.fluent_index.items():
-                if p == predicate:
-                    index.setdefault(tuple([args[i] for i in positions]), []).append((args, b))
+            for positions, index in self.indexes_of.get(predicate, ()):
+                index.setdefault(tuple([args[i] for i in positions]), []).append((args, b))
         return b
 
     def _index(self, table: dict, rows, predicate: str, positions: tuple) -> dict:
         index = table.get((predicate, positions))
         if index is None:
             index = table[(predicate, positions)] = {}
+            if table is self.fluent_index:
+                self.indexes_of.setdefault(predicate, []).append((positions, index))
             for row in rows:
                 args = row[0] if table is self.fluent_index else row
                 index.setdefault(tuple([args[i] for i in positions]), []).append(row)
@@ -93,10 +92,10 @@ class Matcher:
         # per literal: its variables, whether it only tests, whether a constant anchors it, its kind
         todo = []
         for lit in dict.fromkeys(literals):
-            variables = {t for t in lit.args if is_var(t)}
+            variables = {t for t in lit.args if is_variable(t)}
             p = lit.predicate
             kind = 3 if p in self.axioms else 1 if self.norm.is_static(p) else 2
-            todo.append((lit, variables, lit.negated or p == EQUALITY, not all(map(is_var, lit.args)),
+            todo.append((lit, variables, lit.negated or p == EQUALITY, not all(map(is_variable, lit.args)),
                          kind + (10 if p.startswith(TYPE_PREFIX) else 0)))
 
         def cost(entry):
@@ -126,7 +125,7 @@ class Matcher:
     def _step(self, lit, bound: set) -> tuple:
         """(kind, predicate, terms, bound positions, the table it reads, the positions it binds)."""
         p, terms = lit.predicate, lit.args
-        positions = tuple(i for i, t in enumerate(terms) if not is_var(t) or t in bound)
+        positions = tuple(i for i, t in enumerate(terms) if not is_variable(t) or t in bound)
         free = tuple((i, t) for i, t in enumerate(terms) if i not in positions)
         static = self.norm.is_static(p) and p not in self.axioms
         if p == EQUALITY:
@@ -209,7 +208,7 @@ class Matcher:
         for ax in self.axioms[predicate]:
             binding = {}
             for i, t in enumerate(ax.args):
-                if i in given and (binding.setdefault(t, given[i]) if is_var(t) else t) != given[i]:
+                if i in given and (binding.setdefault(t, given[i]) if is_variable(t) else t) != given[i]:
                     break
             else:
                 for b in self.solutions(self.compile(ax.body, binding), binding, state):
