@@ -4,7 +4,7 @@ Each method becomes (name, head terms, subtasks in execution order, where each s
 listed, the conjunctions that bind its parameters): its precondition, the precondition of its
 first subtask when that is an action (it runs in the state where the method is chosen), and the
 static literals of its other primitive subtasks (they hold in every state). A parameter that
-only one later subtask names is chosen where that subtask starts (`CHOOSE` tasks, split.py's
+only one later subtask names is chosen where that subtask starts (`CHOICE` tasks, split.py's
 rewrite done lifted). A method's conjunctions and an action's precondition are compiled for the
 matcher when the planner first meets the task (`compile_for`, `compile_actions`): a small
 problem uses few of the domain's tasks.
@@ -18,10 +18,9 @@ from ..ground.normalize import EQUALITY, Literal, normalize
 from ..lang.errors import UnsupportedError
 from ..lang.hddl_model import TaskNetwork
 from ..lang.model import TRUE, is_variable
-from .method_action import METHOD, ROOT_TASK, method_as_action
+from .method_action import CHOICE, METHOD, ROOT_TASK, method_as_action
 from .state_match import Matcher
 
-CHOOSE = "@choose:"     # a choice task: binds a subtask's own parameters where the subtask starts
 
 
 class LiftedMethod(NamedTuple):
@@ -148,7 +147,7 @@ class MethodSchemas:
             if not set(needed) <= declared - xs:
                 continue                   # (an existential variable of the method's, say)
             literals = tuple(lit for lit in literals if not xs & set(lit.args))
-            name = f"{CHOOSE}{len(self.choices)}"
+            name = f"{CHOICE}{len(self.choices)}"
             self.choices[name] = (sub, args, needed, self.matcher.compile(moved + (lent or ()), needed))
             out[k] = (name, needed)
         return literals, tuple(out)

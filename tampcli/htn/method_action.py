@@ -9,6 +9,7 @@ from ..lang import model as m
 from ..lang.hddl_model import TaskNetwork
 
 METHOD = "@method:"     # name of the action a method is normalised as
+CHOICE = "@choose:"     # prefix of a choice task (and its methods): binds a subtask's own parameters where it starts
 ROOT_TASK = "@root"     # the initial network's task and method (the grounded task's names too)
 ROOT_METHOD = "@root"
 

@@ -32,8 +32,7 @@ from ..lang.hddl_model import (
 )
 from ..lang.model import TRUE, And, Atom, Loc, Not, TypedName, conjuncts, is_variable
 from ..lang.stream_checks import changed_predicates
-
-CHOICE = "@choose:"   # prefix of the choice tasks and their methods
+from .method_action import CHOICE
 
 
 def is_choice(name: str) -> bool:
