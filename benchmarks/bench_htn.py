@@ -14,7 +14,8 @@ the project following its README; figures in docs/performance.md): both run as c
 (`tamp plan`, `lilotane`) under the same wall-clock limit, and both plans are judged by the IPC
 2020 verifier (pandaPIparser -v). Skipped with a message when either binary is absent. --folder
 takes another tree of HTN domains (the IPC 2020 domains repository's total-order/ folder, say),
---first N the first N problems of each domain. With --own-time the race also takes each planner's
+--first N the first N problems of each domain, --spread N N problems of each domain spaced evenly
+(the first, then every len/N-th: small and large problems alike). With --own-time the race also takes each planner's
 own time, without its process's start and exit: tamp's parse, grounding and search timings (its
 --json document) against the time Lilotane's log gives for its solution (its verbosity 2 log's
 timestamps count from its start); both are wall clock inside the process.
@@ -31,7 +32,7 @@ median of each phase.
     python benchmarks/bench_htn.py [--limit 60] [--planner auto] [--domains transport pcp-po]
                                    [--peer] [--peer-problems 2] [--check-only] [--no-split] [--bottom-up]
     python benchmarks/bench_htn.py --race [--limit 30] [--lilotane PATH] [--verifier PATH] [--folder DIR]
-                                   [--first N] [--own-time]
+                                   [--first N | --spread N] [--own-time]
     python benchmarks/bench_htn.py --phases [--limit 30] [--folder DIR] [--first N] [--domains ...]
 """
 from __future__ import annotations
@@ -78,6 +79,14 @@ def problems(domains=None, folder=SHARED):
                 if dom.exists():
                     yield ddir.name, dom, prob
                     break
+
+
+def spread(selected, n: int) -> list:
+    """n problems of each domain at positions 0, 1/n, 2/n, ... of its sorted list: small and large alike."""
+    by_domain: dict[str, list] = {}
+    for item in selected:
+        by_domain.setdefault(item[0], []).append(item)
+    return [items[k * len(items) // n] for items in by_domain.values() for k in range(min(n, len(items)))]
 
 
 def is_po(domain: str) -> bool:
@@ -443,6 +452,8 @@ def main(argv=None) -> int:
     ap.add_argument("--own-time", action="store_true",
                     help="--race: also each planner's own time, without its process's start and exit")
     ap.add_argument("--first", type=int, default=0, metavar="N", help="the first N problems of each domain (0: all)")
+    ap.add_argument("--spread", type=int, default=0, metavar="N",
+                    help="N problems of each domain spaced evenly through its sorted list, the first included (0: all)")
     args = ap.parse_args(argv)
     if not args.folder.is_dir():
         print(f"no benchmarks at {args.folder}")
@@ -456,6 +467,8 @@ def main(argv=None) -> int:
             if counts[item[0]] <= args.first:
                 kept.append(item)
         selected = kept
+    if args.spread:
+        selected = spread(selected, args.spread)
     if args.phases:
         phases(selected, args.limit)
         return 0
