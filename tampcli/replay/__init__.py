@@ -10,8 +10,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..record import LogLine, Run, StateRecord, write_run
+from ..streams.facts import fact_text
 from ..validate import Execution, ValidationReport, execute
-from ..validate.facts import fact_text
 from ..validate.report import number_text
 from ..validate.runs import task_of_run
 
@@ -71,7 +71,6 @@ def _replay_stream_run(run: Run) -> Replay:
     """A stream run, stepped as its validation applies it: with the objects the streams made and
     the facts they certified (no stream code runs: tampcli/streams/validation.py)."""
     from ..streams import validate_run
-    from ..streams.facts import fact_text as stream_fact_text
     from ..validate.stream_report import stream_report
 
     validation = validate_run(run)
@@ -82,11 +81,11 @@ def _replay_stream_run(run: Run) -> Replay:
         derived_before, derived_after = set(before.derived), set(after.derived)
         steps.append(ReplayStep(
             k, run.plan.steps[k - 1].label.lower(), run.plan.steps[k - 1].cost,
-            tuple(sorted(stream_fact_text(f) for f in after.basic - before.basic)),
-            tuple(sorted(stream_fact_text(f) for f in before.basic - after.basic)),
-            tuple(sorted(stream_fact_text(f) for f in derived_after - derived_before)),
-            tuple(sorted(stream_fact_text(f) for f in derived_before - derived_after)), ()))
-    records = tuple(StateRecord(tuple(sorted(stream_fact_text(f) for f in {*s.basic, *s.derived})), {})
+            tuple(sorted(fact_text(f) for f in after.basic - before.basic)),
+            tuple(sorted(fact_text(f) for f in before.basic - after.basic)),
+            tuple(sorted(fact_text(f) for f in derived_after - derived_before)),
+            tuple(sorted(fact_text(f) for f in derived_before - derived_after)), ()))
+    records = tuple(StateRecord(tuple(sorted(fact_text(f) for f in {*s.basic, *s.derived})), {})
                     for s in states)
     return Replay(run, tuple(steps), records, stream_report(validation, run.path, run.plan))
 

@@ -1,8 +1,9 @@
 """Ground facts as tuples `(predicate, arg, ...)`, indexed by predicate, and conjunctive queries on them.
 
-`join` finds every binding of the variables of a conjunction of atoms, most bound atom
-first; the stream instantiation (which inputs satisfy a stream's :domain) and the formula
-evaluator's quantifiers both use it.
+`FactIndex` is the one index of facts: the streams' and the plan validator's (validate/ reads
+its states' formulas through it). `join` finds every binding of the variables of a conjunction
+of atoms, most bound atom first; the stream instantiation (which inputs satisfy a stream's
+:domain) and the formula evaluator's quantifiers both use it.
 """
 from __future__ import annotations
 
@@ -22,41 +23,57 @@ def fact_text(fact: Fact) -> str:
 
 
 class FactIndex:
-    """A set of facts with the facts of each predicate at hand, and, once a join asks, those
-    with a given argument at a given position."""
+    """A set of facts with, once a lookup asks, the facts of each predicate at hand, and those
+    with a given argument at a given position. An index made empty and filled by `add` keeps
+    each predicate's facts in the order they came (the stream closure instantiates in it); one
+    made from a state's facts is indexed on its first lookup by pattern, since most states of a
+    plan being validated are only asked whether ground facts hold, and copying a set is far
+    cheaper than indexing it. The stream closure and the plan validator both use it."""
 
-    __slots__ = ("facts", "by_predicate", "by_argument")
+    __slots__ = ("facts", "_by_predicate", "by_argument")
 
     def __init__(self, facts: Iterable[Fact] = ()):
-        self.facts: set[Fact] = set()
-        self.by_predicate: dict[str, list[Fact]] = {}
+        self.facts: set[Fact] = set(facts)
+        self._by_predicate: dict[str, list[Fact]] | None = None if self.facts else {}
         self.by_argument: dict[tuple[str, int], dict[str, list[Fact]]] = {}
-        for f in facts:
-            self.add(f)
+
+    @property
+    def by_predicate(self) -> dict[str, list[Fact]]:
+        if self._by_predicate is None:
+            self._by_predicate = {}
+            for f in self.facts:
+                self._by_predicate.setdefault(f[0], []).append(f)
+        return self._by_predicate
 
     def add(self, fact: Fact) -> bool:
+        """Add a fact; False if it was there already."""
         if fact in self.facts:
             return False
         self.facts.add(fact)
-        self.by_predicate.setdefault(fact[0], []).append(fact)
-        if self.by_argument:
-            for i in range(1, len(fact)):
-                index = self.by_argument.get((fact[0], i))
-                if index is not None:
-                    index.setdefault(fact[i], []).append(fact)
+        if self._by_predicate is not None:
+            self._by_predicate.setdefault(fact[0], []).append(fact)
+            if self.by_argument:
+                for i in range(1, len(fact)):
+                    index = self.by_argument.get((fact[0], i))
+                    if index is not None:
+                        index.setdefault(fact[i], []).append(fact)
         return True
 
     def matching(self, predicate: str, args) -> list[Fact]:
         """The facts of `predicate` that agree with the one argument of `args` (a non-variable)
-        that fewest facts have; every fact of it when none is bound."""
-        best = self.by_predicate.get(predicate, [])
+        that fewest facts have; every fact of it when none is bound. The caller still unifies:
+        only one position narrows."""
+        by_predicate = self.by_predicate
+        best = by_predicate.get(predicate, [])
         for i, a in enumerate(args, 1):
-            if is_variable(a) or len(best) <= 1:
+            if len(best) <= 1:
+                break
+            if is_variable(a):
                 continue
             index = self.by_argument.get((predicate, i))
             if index is None:
                 index = self.by_argument[predicate, i] = {}
-                for f in self.by_predicate[predicate]:
+                for f in by_predicate[predicate]:
                     if len(f) > i:
                         index.setdefault(f[i], []).append(f)
             found = index.get(a, ())
@@ -65,9 +82,9 @@ class FactIndex:
         return best
 
     def copy(self) -> FactIndex:
-        out = FactIndex()
-        out.facts = set(self.facts)
-        out.by_predicate = {p: list(fs) for p, fs in self.by_predicate.items()}
+        out = FactIndex(self.facts)
+        if self._by_predicate is not None:
+            out._by_predicate = {p: list(fs) for p, fs in self._by_predicate.items()}
         return out
 
     def __contains__(self, fact: Fact) -> bool:

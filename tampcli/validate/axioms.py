@@ -21,7 +21,7 @@ from ..lang.model import (
     Not,
     Or,
 )
-from .facts import FactIndex
+from ..streams.facts import FactIndex
 from .formulas import Evaluator, Fluents, substitute
 
 

@@ -26,7 +26,7 @@ from ..lang.model import (
     Or,
     is_variable,
 )
-from .facts import FactIndex
+from ..streams.facts import FactIndex
 from .world import World
 
 Binding = dict[str, str]
@@ -221,10 +221,11 @@ class Evaluator:
                     yield {**b, var: obj}
             return
         terms = self._terms(f)
-        pattern = tuple(None if (var and t not in b) else b.get(t, t) for t, var in terms)
+        args = tuple(b.get(t, t) for t, _ in terms)      # the unbound variables stay variables
         unbound = [(i, t, free.get(t)) for i, (t, var) in enumerate(terms, 1) if var and t not in b]
+        fixed = [(i, a) for i, a in enumerate(args, 1) if not is_variable(a)]
         has_type = world.has_type
-        for fact in self._source(f, st).matching(f.predicate, pattern):
+        for fact in self._source(f, st).matching(f.predicate, args):
             if len(fact) != len(terms) + 1:
                 continue
             out = dict(b)
@@ -238,7 +239,7 @@ class Evaluator:
                 elif bound != obj:  # the same variable twice in the atom
                     break
             else:
-                if all(fact[i] == v for i, v in enumerate(pattern, 1) if v is not None):
+                if all(fact[i] == a for i, a in fixed):
                     yield out
 
     def _terms(self, f: Atom) -> tuple[tuple[str, bool], ...]:
@@ -248,8 +249,7 @@ class Evaluator:
         """About how many bindings joining `f` first would try (atoms only; others count as many)."""
         if not isinstance(f, Atom) or f.predicate == "=":
             return 1 << 30 if not isinstance(f, Atom) else 1 << 29
-        pattern = tuple(None if (var and t not in b) else b.get(t, t) for t, var in self._terms(f))
-        return len(self._source(f, st).matching(f.predicate, pattern))
+        return len(self._source(f, st).matching(f.predicate, tuple(b.get(t, t) for t, _ in self._terms(f))))
 
     def _conjunction(self, parts: list, st, fl, b: Binding, free) -> Iterator[Binding]:
         if not parts:

@@ -23,8 +23,8 @@ from ..lang.model import (
     WhenEffect,
 )
 from ..plan import PlanStep
+from ..streams.facts import Fact, FactIndex
 from .axioms import Axioms
-from .facts import Fact, FactIndex
 from .formulas import Binding, Evaluator, UndefinedValue, fluent_key, value
 from .world import World
 
