@@ -217,7 +217,8 @@ def test_plan_and_validate_commands(tmp_path, capsys):
     plan_file = tmp_path / "plan.txt"
     code, out, err = tamp(capsys, "plan", *TRANSPORT, "--plan-file", plan_file)
     assert code == 0 and plan_file.read_text() == GOOD
-    assert out == GOOD and "planner      htn-" in err and "plan length" in err      # a pipe: the plan file's text
+    # a pipe: the plan file's text; auto found it with htn-lifted, before any grounding
+    assert out == GOOD and "planner      htn-lifted\n" in err and "plan length  8\n" in err
     (tmp_path / "piped.txt").write_text(out)
     code, out, err = tamp(capsys, "validate", *TRANSPORT, tmp_path / "piped.txt")
     assert code == 0 and "valid HTN plan" in out
@@ -225,7 +226,7 @@ def test_plan_and_validate_commands(tmp_path, capsys):
     assert code == 0 and "valid HTN plan" in out
     code, out, err = tamp(capsys, "plan", *TRANSPORT, "--json")
     doc = json.loads(out)
-    assert code == doc["exit_code"] == 0 and doc["plan_text"] == GOOD and doc["planner"].startswith("htn-")
+    assert code == doc["exit_code"] == 0 and doc["plan_text"] == GOOD and doc["planner"] == "htn-lifted"
     assert doc["length"] == len(doc["plan"]) and doc["statistics"]["expanded"] > 0
     plan_file.write_text(GOOD.replace("m_load_ordering_0 1", "m_laod_ordering_0 1"))
     code, out, err = tamp(capsys, "validate", *TRANSPORT, plan_file)
