@@ -94,11 +94,24 @@ def test_bindings_are_backtracked_over():
     assert outcome.statistics["expanded"] > nodes      # the corner shop and the chipped mug were tried
 
 
-def test_no_plan_is_no_plan():
-    domain = parse(COFFEE)
-    broke = parse(MORNING.replace("(have-money) ", ""))
-    assert plan_loaded(domain, broke, planner="htn-lifted").status is Status.INCOMPLETE
-    assert plan_loaded(domain, broke, planner="htn-dfs").status is plan_loaded(domain, broke).status
+def test_no_plan_is_no_plan(tmp_path, capsys):
+    from cli_support import tamp
+
+    from tampcli import exitcodes
+
+    files = tmp_path / "domain.hddl", tmp_path / "broke.hddl"
+    files[0].write_text(COFFEE)
+    files[1].write_text(MORNING.replace("(have-money) ", ""))    # no money, no beans: get-beans has no method
+    code, out, err = tamp(capsys, "plan", *files, "-p", "htn-lifted")
+    # the lifted search runs out of networks, which proves nothing
+    assert (code, out) == (exitcodes.UNSOLVED_INCOMPLETE, "")
+    assert "status       incomplete\n" in err and err.endswith("no plan: the search gave up without a proof "
+                                                               "(the HTN planners are incomplete)\n")
+    for planner in ("htn-dfs", "auto"):            # auto: the lifted planners give up, grounding proves it
+        code, out, err = tamp(capsys, "plan", *files, "-p", planner)
+        assert (code, out) == (exitcodes.UNSOLVABLE, ""), planner
+        assert "status       unsolvable\n" in err
+        assert err.endswith("no plan: grounding proved that the initial task network cannot be decomposed\n")
 
 
 EFFECTS = """(define (domain lights) (:requirements :typing :hierarchy :universal-preconditions
