@@ -55,7 +55,7 @@ def assert_valid(domain, problem, outcome):
     assert outcome.status is Status.SOLVED, outcome.status
     report = verify_htn_plan(domain, problem, read_plan(write_plan(outcome.decomposition), "plan"))
     assert report.valid, report.render()
-    assert [s.action for s in outcome.plan.steps] == [s.action for s in outcome.decomposition.steps]
+    assert [(s.action, s.args) for s in outcome.plan.steps] == [(s.action, s.args) for s in outcome.decomposition.steps]
     return outcome
 
 

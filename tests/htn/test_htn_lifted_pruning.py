@@ -41,7 +41,11 @@ WATCHED = """(define (problem watched) (:domain observed)
 def test_tasks_that_cannot_reach_the_goal_are_not_searched(planner):
     domain, problem = parse(OBSERVED), parse(WATCHED)
     outcome = assert_valid(domain, problem, plan_loaded(domain, problem, planner=planner))
-    assert [s.action for s in outcome.plan.steps][-1] == "observe"
+    assert [s.label for s in outcome.plan.steps] == ["(step home)"] * 3 + ["(observe)"]
+    # observe is the plan's only because p3's tour holds it: (cgo home p3) by go-observed
+    held = {(n.task, n.args): (n.method, n.children) for n in outcome.decomposition.nodes}
+    assert held[("tour", ("p3",))][0] == "tour-it"
+    assert held[("cgo", ("home", "p3"))] == ("go-observed", (3,))
     # the root, tlt, the tour of p3, its three choices and wanders, the cgo and observe, the end:
     # a few networks more than the plan's, not the other places' tours
     assert outcome.statistics["expanded"] < 40
