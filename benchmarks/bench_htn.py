@@ -97,10 +97,12 @@ def is_po(domain: str) -> bool:
 
 
 def _solve_tamp(dom, prob, planner, limit, out, split=True, top_down=True):
+    from tampcli.commands.error_handling import RECURSION_LIMIT
     from tampcli.htn import load_htn, plan
     from tampcli.htn.ipc_format import read_plan, write_plan
     from tampcli.validate.htn import verify_htn_plan
 
+    sys.setrecursionlimit(RECURSION_LIMIT)   # as `tamp plan` does: a deep decomposition's plan text recurses
     start = time.perf_counter()
     outcome = plan(dom, prob, planner=planner, time_limit=limit, split=split, top_down=top_down)
     elapsed = time.perf_counter() - start
