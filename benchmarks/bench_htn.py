@@ -89,8 +89,10 @@ def spread(selected, n: int) -> list:
     return [items[k * len(items) // n] for items in by_domain.values() for k in range(min(n, len(items)))]
 
 
-def is_po(domain: str) -> bool:
-    return domain.endswith("-po")
+def is_po(domain: str, domain_file: Path | None = None) -> bool:
+    """A partial-order problem: ../shared names its domains *-po, the IPC 2020 repository keeps
+    them under partial-order/."""
+    return domain.endswith("-po") or (domain_file is not None and "partial-order" in domain_file.parts)
 
 
 # --------------------------------------------------------------------------- children
@@ -203,7 +205,7 @@ def race_lilotane(selected, limit, planner, lilotane: Path, verifier: Path, own_
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for name, dom, prob in selected:
-            if is_po(name):
+            if is_po(name, dom):
                 continue
             row = {"domain": name, "problem": prob.stem}
             commands = {
@@ -325,7 +327,7 @@ def phases(selected, limit) -> None:
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for name, dom, prob in selected:
-            if is_po(name):
+            if is_po(name, dom):
                 continue
             plan_file = Path(tmp) / "tamp.plan"
             command = ["plan", str(dom), str(prob), "-q", "--time-limit", str(limit), "--plan-file", str(plan_file)]
@@ -402,9 +404,8 @@ def summarise(rows, peer):
             psolved = [r for r in ran if r["peer"]["status"] == "solved"]
             line += f" {len(psolved):>3}/{len(ran):<3} {sum(r['peer']['time'] for r in ran):>8.1f}"
         print(line)
-    for track, target, test in (("total-order", TARGET_TO, lambda d: not is_po(d)),
-                                ("partial-order", TARGET_PO, is_po)):
-        items = [r for r in rows if test(r["domain"])]
+    for track, target, po in (("total-order", TARGET_TO, False), ("partial-order", TARGET_PO, True)):
+        items = [r for r in rows if r["po"] == po]
         if not items:
             continue
         solved = sum(1 for r in items if r["tamp"]["status"] == "solved")
@@ -495,7 +496,7 @@ def main(argv=None) -> int:
     rows = []
     seen_per_domain: dict[str, int] = {}
     for name, dom, prob in selected:
-        row = {"domain": name, "problem": prob.stem}
+        row = {"domain": name, "problem": prob.stem, "po": is_po(name, dom)}
         row["tamp"] = run_child(_solve_tamp, (dom, prob, args.planner, args.limit), args.limit,
                                 split=not args.no_split, top_down=not args.bottom_up)
         k = seen_per_domain[name] = seen_per_domain.get(name, 0) + 1
