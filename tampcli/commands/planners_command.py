@@ -107,7 +107,7 @@ def _other_planners() -> list[tuple[str, str, str, str]]:
     from ..htn.planners import AUTO, LIFTED_PORTFOLIO, PLANNERS, PORTFOLIOS
     from ..streams.algorithms import ALGORITHMS
 
-    lifted, total, partial = (", ".join(name for name, _ in turns)
+    lifted, total, partial = (", ".join(name for name, *_ in turns)
                               for turns in (LIFTED_PORTFOLIO, PORTFOLIOS[True], PORTFOLIOS[False]))
     portfolio = (f"portfolio: {lifted} on total-order domains, then grounded: {total} (total order), "
                  f"else {partial}; each with a share of the time")

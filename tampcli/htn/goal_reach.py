@@ -16,18 +16,12 @@ fix, so every other top-level task is a dead end); a domain without a goal pays 
 """
 from __future__ import annotations
 
-from ..ground.normalize import EQUALITY
+from ..ground.normalize import EQUALITY, Literal
 from ..lang.model import is_variable
-from .lifted_methods import unify
+from .state_match import ENUM_STATIC, STATIC
+from .value_sets import fits, meet, narrowed, unary_domains
 
 ACTIVE_MOST = 200       # the deepest chain of tasks followed by their arguments
-
-
-def _fits(terms: tuple, pattern: tuple) -> dict | None:
-    """The binding of `terms` (schema variables or constants) to the known values of `pattern`
-    (None: unknown), or None where a constant or a repeated variable disagrees."""
-    known = [(t, v) for t, v in zip(terms, pattern) if v is not None]
-    return unify(tuple(t for t, _ in known), tuple(v for _, v in known))
 
 
 class GoalReach:
@@ -70,6 +64,7 @@ class GoalReach:
         self.cache: dict[tuple, int] = {}
         self.active: set[tuple] = set()
         self.possible_cache: dict[tuple, bool] = {}
+        self.domains: dict[str, dict] = {}          # method or choice task -> its variables' value sets
         self.of_name = self._by_name()
 
     def _by_name(self) -> dict[str, int]:
@@ -92,9 +87,10 @@ class GoalReach:
                     changed = True
         return of_name
 
-    def task_mask(self, name: str, pattern: tuple) -> int:
-        """The achievers that the task `(name pattern)` can come to (pattern: values, None unknown)."""
-        key = (name, pattern)
+    def task_mask(self, name: str, pattern: tuple, levels: int | None = None) -> int:
+        """The achievers that the task `(name pattern)` can come to (pattern: value_sets.py's) with at
+        most `levels` compound tasks on each path down, itself included (None: any number)."""
+        key = (name, pattern, levels)
         mask = self.cache.get(key)
         if mask is not None:
             return mask
@@ -103,37 +99,61 @@ class GoalReach:
         self.active.add(key)
         s, mask = self.schemas, 0
         if name in s.choices:
-            sub, terms, needed, _ = s.choices[name]
+            sub, terms, needed, steps = s.choices[name]
             binding = dict(zip(needed, pattern))
-            mask = self.task_mask(sub, tuple(binding.get(t) if is_variable(t) else t for t in terms))
+            sub_pattern = narrowed(terms, binding, self._domains(name, _static_literals(steps)))
+            if sub_pattern is not None:
+                mask = self.task_mask(sub, sub_pattern, levels)
         elif name in s.actions:
             for k, (achiever, a, _, _) in enumerate(self.achievers):
-                if achiever == name and (b := _fits(a.args, pattern)) is not None and self._holds(a.precondition, b):
+                if achiever == name and (b := fits(a.args, pattern)) is not None and self._holds(a.precondition, b):
                     mask |= 1 << k
-        else:
+        elif levels is None or levels > 0:
+            below = None if levels is None else levels - 1
             for method in s.methods.get(name, ()):
                 head, subtasks, tests = method.head, method.subtasks, method.tests
-                binding = _fits(head, pattern)
+                binding = fits(head, pattern)
                 if binding is None or not self._holds(tests, binding):
                     continue
+                domains = self._domains(method.name, tests)
                 for sub, terms in subtasks:
-                    mask |= self.task_mask(sub, tuple(binding.get(t) if is_variable(t) else t for t in terms))
+                    sub_pattern = narrowed(terms, binding, domains)
+                    if sub_pattern is None:
+                        break           # a variable no value fits: the method is never used
+                    mask |= self.task_mask(sub, sub_pattern, below)
         self.active.discard(key)
         self.cache[key] = mask
         return mask
 
+    def _domains(self, owner: str, literals: tuple) -> dict:
+        """The values each variable of a method (or choice task) can take by its unary static literals."""
+        domains = self.domains.get(owner)
+        if domains is None:
+            domains = self.domains[owner] = unary_domains(literals, self.schemas.matcher.static,
+                                                          self.schemas.is_static)
+        return domains
+
     def _holds(self, literals: tuple, binding: dict) -> bool:
-        """False where a static literal (or an equality) whose terms the binding fixes is false."""
+        """False where a static literal (or an equality) whose terms the binding fixes (or confines
+        to sets of values, value_sets.py) is false."""
         static, is_static = self.schemas.matcher.static, self.schemas.is_static
         for lit in literals:
             args = tuple(binding.get(t) if is_variable(t) else t for t in lit.args)
             if None in args:
                 continue
+            sets = any(isinstance(v, frozenset) for v in args)
             if lit.predicate == EQUALITY:
-                if (args[0] == args[1]) == lit.negated:
+                if lit.negated and not sets and args[0] == args[1]:
                     return False
-            elif is_static(lit.predicate) and (args in static.get(lit.predicate, ())) == lit.negated:
-                return False
+                if not lit.negated and meet(*args) == ():
+                    return False
+            elif not sets:
+                if is_static(lit.predicate) and (args in static.get(lit.predicate, ())) == lit.negated:
+                    return False
+            elif len(args) == 1 and not lit.negated and is_static(lit.predicate):
+                facts = static.get(lit.predicate, ())
+                if not any((v,) in facts for v in args[0]):
+                    return False
         return True
 
     def possible(self, state: int, network_mask: int) -> bool:
@@ -162,3 +182,8 @@ class GoalReach:
                         grown = True
             known = self.possible_cache[key] = need & ~added == 0
         return known
+
+
+def _static_literals(steps: tuple) -> tuple:
+    """The positive static literals of a compiled conjunction (state_match.py's steps)."""
+    return tuple(Literal(predicate, terms) for kind, predicate, terms, *_ in steps if kind in (STATIC, ENUM_STATIC))

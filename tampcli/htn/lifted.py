@@ -32,10 +32,15 @@ from .static_reach import StaticReach
 from .state_match import Matcher, OutOfTime
 from .method_action import ROOT_TASK
 
+CUT = "cut"     # a bounded search's status where the bound cut a network
 
-def solve(domain, problem, time_limit: float | None = None, method_order: str = "domain"):
+
+def solve(domain, problem, time_limit: float | None = None, method_order: str = "domain", deepening: bool = False):
     """(status, decomposition, statistics); status is 'solved', 'exhausted' or 'timeout'. The methods
-    of a task are tried in the domain's order, or with `method_order="reverse"` last first."""
+    of a task are tried in the domain's order, or with `method_order="reverse"` last first. With
+    `deepening`, depth first is bounded by the depth of the decomposition tree (1, 2, ... compound
+    tasks on a path from the root), and the goal must be reachable within the bound (goal_reach.py's
+    levels): the shallowest decompositions come first, as Lilotane's layers do."""
     if method_order not in ("domain", "reverse"):
         raise ValueError(f"unknown method order '{method_order}' (domain or reverse)")
     deadline = None if time_limit is None else time.monotonic() + time_limit
@@ -44,13 +49,24 @@ def solve(domain, problem, time_limit: float | None = None, method_order: str = 
         for methods in schemas.methods.values():
             methods.reverse()
     schemas.matcher.deadline = deadline
+    reach, static = GoalReach(schemas), StaticReach(schemas)
     try:
-        return _search(schemas)
+        if not deepening:
+            return _search(schemas, reach, static)
+        totals = {}
+        for bound in itertools.count(1):
+            status, decomposition, stats = _search(schemas, reach, static, bound)
+            for k in ("expanded", "generated"):
+                totals[k] = totals.get(k, 0) + stats.get(k, 0)
+            if status != CUT:
+                return status, decomposition, {**stats, **totals, "depth_bound": bound}
     except OutOfTime:
         return "timeout", None, {"atoms": len(schemas.matcher.ids)}
 
 
-def _search(schemas: MethodSchemas):
+def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound: int | None = None):
+    """One depth-first search; with a depth `bound`, status CUT where the bound cut a network that
+    could otherwise have been searched."""
     deadline = schemas.matcher.deadline
     matcher, methods, actions, choices = schemas.matcher, schemas.methods, schemas.actions, schemas.choices
     norm = schemas.norm
@@ -59,8 +75,6 @@ def _search(schemas: MethodSchemas):
         for args in rows:
             state |= 1 << matcher.bit(predicate, args)
     goal = matcher.compile(norm.goal, frozenset())
-    reach = GoalReach(schemas)
-    static = StaticReach(schemas)
     feasible = static.feasible
     # a task's methods (strengthened by static_reach.py) and an action's variants are compiled
     # when the search first meets the task
@@ -131,6 +145,22 @@ def _search(schemas: MethodSchemas):
     visited = set()
     uids = itertools.count(1)
     counts = {"expanded": 0, "generated": 0}
+    cut = []        # set when the depth bound cut a network
+
+    def levels(ancestors) -> int | None:
+        """How many compound tasks the bound leaves on a path down from a task below `ancestors`."""
+        return None if bound is None else bound - len(ancestors)
+
+    def out_of_reach(state, network) -> bool:
+        """Whether the goal is out of the network's reach whatever the bound (it is within it)."""
+        mask, cell = 0, network
+        while cell is not None:
+            mask |= achievers(*cell[0])
+            cell = cell[2]
+        if possible(state, mask):
+            cut.append(True)
+            return False
+        return True
 
     def children(state, seq, trace):
         task, uid, rest, _, ancestors, _ = seq
@@ -143,18 +173,22 @@ def _search(schemas: MethodSchemas):
                 if chosen in seen or (sub in methods and not feasible(chosen)):
                     continue
                 seen.add(chosen)
-                key = (state, hash((chosen, rest_hash)))
+                key = (state, hash((chosen, len(ancestors) if bound else 0, rest_hash)))
                 if key not in visited:
                     visited.add(key)
                     counts["generated"] += 1
-                    mask = rest_mask | achievers(*chosen) if achievers else 0
+                    mask = rest_mask | achievers(*chosen, levels(ancestors)) if achievers else 0
                     if mask != seq[5] and not possible(state, mask):
+                        if bound is not None:
+                            out_of_reach(state, (chosen, uid, rest))
                         continue
                     yield state, (chosen, uid, rest, key[1], ancestors, mask), trace
             return
         if task[0] in actions:
             for name, args, after in successors(task, state):
                 if rest_mask != seq[5] and not possible(after, rest_mask):
+                    if bound is not None:
+                        out_of_reach(after, rest)
                     continue
                 if (after, rest_hash) not in visited:
                     visited.add((after, rest_hash))
@@ -162,17 +196,23 @@ def _search(schemas: MethodSchemas):
                     yield after, rest, ((APPLY, uid, name, args), trace)
             return
         inner = ancestors | {(task, state)}
+        if bound is not None and len(inner) > bound:
+            cut.append(True)
+            return
+        depth, below = (len(inner) if bound else 0), levels(inner)
         for method, subtasks, listed in decompositions(task, state):
             network, new, mask = rest, [], rest_mask
             for sub in reversed(subtasks):
                 new.append(next(uids))
                 if achievers:
-                    mask |= achievers(*sub)
-                network = (sub, new[-1], network, hash((sub, 0 if network is None else network[3])), inner, mask)
+                    mask |= achievers(*sub, below)
+                network = (sub, new[-1], network, hash((sub, depth, 0 if network is None else network[3])), inner, mask)
             key = (state, 0 if network is None else network[3])
             if key not in visited:
                 visited.add(key)
                 if mask != seq[5] and not possible(state, mask):
+                    if bound is not None:
+                        out_of_reach(state, network)
                     continue      # the goal is out of the network's reach
                 counts["generated"] += 1
                 new.reverse()
@@ -195,7 +235,7 @@ def _search(schemas: MethodSchemas):
         elif seq[0][0] in actions or (seq[0], state) not in seq[4]:
             stack.append(children(state, seq, trace))
         # else the task again, inside itself, in the same state: a loop
-    return "exhausted", None, {**counts, "atoms": len(matcher.ids)}
+    return CUT if cut else "exhausted", None, {**counts, "atoms": len(matcher.ids)}
 
 
 def _effects(matcher: Matcher, a, conditions: tuple, binding: dict, state: int) -> tuple[int, int]:

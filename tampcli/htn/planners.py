@@ -8,8 +8,11 @@
 "auto" is a portfolio. First htn-lifted and htn-lifted-reverse, on the parsed files, each for a
 tenth of the time left and at most what LIFTED_PORTFOLIO says (0.5 and 1 s): where depth first
 finds a plan at all it mostly does so at once (in one method order or the other), and then the
-grounding is saved (the whole cost on Monroe or Minecraft); where it does not (a long depth-first
-search, as on blocksworld-gtohp p08, or a partially ordered method), the problem is grounded. Then, when every usable method is totally ordered: htn-dfs for a third of the time,
+grounding is saved (the whole cost on Monroe or Minecraft). Then htn-lifted-deepening-reverse
+for a quarter of the time left and at most 8 s: where depth first goes deep into the wrong
+decompositions (Monroe's plan recognition: every top-level task with every argument) the
+shallow ones come first. Where none finds a plan (a long depth-first search, as on
+blocksworld-gtohp p08, or a partially ordered method), the problem is grounded. Then, when every usable method is totally ordered: htn-dfs for a third of the time,
 htn-dfs-reverse for half of what is left, htn-dfs-random for the rest (depth-first search has
 heavy tails: a bad early method choice costs the whole time, another order avoids it).
 Otherwise htn-dfs-linear for an eighth of the time (it cuts the sequences that cannot add a fact
@@ -66,6 +69,12 @@ PLANNERS: tuple[HtnPlannerInfo, ...] = (
                    "tampcli.htn.lifted:solve", False, lifted=True),
     HtnPlannerInfo("htn-lifted-reverse", "htn-lifted trying the methods in reverse order", "tampcli.htn.lifted:solve",
                    False, options={"method_order": "reverse"}, lifted=True),
+    HtnPlannerInfo("htn-lifted-deepening", "htn-lifted bounded by the decomposition's depth, the bound raised "
+                   "1, 2, ... (the shallowest decompositions first; the goal must be reachable within the bound)",
+                   "tampcli.htn.lifted:solve", False, options={"deepening": True}, lifted=True),
+    HtnPlannerInfo("htn-lifted-deepening-reverse", "htn-lifted-deepening trying the methods in reverse order",
+                   "tampcli.htn.lifted:solve", False, options={"deepening": True, "method_order": "reverse"},
+                   lifted=True),
     HtnPlannerInfo("htn-gbfs", "partial-order progression search (interleaves subtasks of different methods), "
                    "greedy best-first on the relaxed-composition h_FF heuristic; running out of networks proves "
                    "that no plan exists (exit 11)", "tampcli.htn.progression:solve",
@@ -78,10 +87,9 @@ PLANNERS: tuple[HtnPlannerInfo, ...] = (
 )
 AUTO = "auto"
 LIFTED = "htn-lifted"
-# what "auto" tries before grounding, in turn, each for LIFTED_SHARE of the time left and at most
-# the seconds given (without a time limit, those)
-LIFTED_PORTFOLIO = ((LIFTED, 0.5), ("htn-lifted-reverse", 1.0))
-LIFTED_SHARE = 0.1
+# what "auto" tries before grounding, in turn: (planner, at most seconds, share of the time left)
+# (without a time limit, the seconds)
+LIFTED_PORTFOLIO = ((LIFTED, 0.5, 0.1), ("htn-lifted-reverse", 1.0, 0.1), ("htn-lifted-deepening-reverse", 8.0, 0.25))
 HORIZON_S = 60.0            # without a time limit, what the slices of "auto" are shares of
 PORTFOLIOS = {              # (planner, share of the time left when it starts; None: all of it)
     True: (("htn-dfs", 1 / 3), ("htn-dfs-reverse", 1 / 2), ("htn-dfs-random", None)),
@@ -219,9 +227,9 @@ def plan_loaded(domain, problem, planner: str = AUTO, time_limit: float | None =
         if planner != AUTO:
             return plan_lifted(domain, problem, planner, left)
         lifted_start = time.perf_counter()
-        for name, most in LIFTED_PORTFOLIO:
+        for name, most, share in LIFTED_PORTFOLIO:
             left = None if deadline is None else max(0.0, deadline - time.perf_counter())
-            budget = most if left is None else min(most, left * LIFTED_SHARE)
+            budget = most if left is None else min(most, left * share)
             outcome = plan_lifted(domain, problem, name, budget, fallback=True)
             if outcome is not None:
                 return outcome
