@@ -13,6 +13,9 @@ deleted), is a dead end.
 This is what a plan-recognition compilation needs (Monroe Partially-Observable: the goal is the
 last observation's marker fact, added only by a method instance the observation's arguments
 fix, so every other top-level task is a dead end); a domain without a goal pays nothing.
+An unknown argument keeps the values the method's unary static literals (its types) allow
+(value_sets.py). With `levels`, only the achievers within that many compound tasks down count:
+htn-lifted-deepening's bound (a network pruned so is a cut, searched again with a larger bound).
 """
 from __future__ import annotations
 

@@ -19,6 +19,11 @@ and binds what it needs in the state where it is needed.
 Ground atoms are numbered as they are first seen, so a state is an int bitset and the loop
 pruning is htn-dfs's: each (state, remaining network) is expanded once, and a compound task
 is not decomposed inside itself in the state where its ancestor was.
+
+With `deepening` (htn-lifted-deepening), the search is run with a bound on the number of
+compound tasks on a path from the root, 1, 2, ..., until one finds a plan or cuts nothing (then
+the unbounded search would find none either). Each network carries how many levels its tasks
+have left, and goal_reach.py's achievers are the ones reachable within those levels.
 """
 from __future__ import annotations
 
@@ -151,16 +156,15 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
         """How many compound tasks the bound leaves on a path down from a task below `ancestors`."""
         return None if bound is None else bound - len(ancestors)
 
-    def out_of_reach(state, network) -> bool:
-        """Whether the goal is out of the network's reach whatever the bound (it is within it)."""
+    def note_cut(state, network):
+        """A network out of the goal's reach within the bound is a cut where it is within reach
+        without the bound (a bound no larger could find its plan)."""
         mask, cell = 0, network
         while cell is not None:
             mask |= achievers(*cell[0])
             cell = cell[2]
         if possible(state, mask):
             cut.append(True)
-            return False
-        return True
 
     def children(state, seq, trace):
         task, uid, rest, _, ancestors, _ = seq
@@ -180,7 +184,7 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                     mask = rest_mask | achievers(*chosen, levels(ancestors)) if achievers else 0
                     if mask != seq[5] and not possible(state, mask):
                         if bound is not None:
-                            out_of_reach(state, (chosen, uid, rest))
+                            note_cut(state, (chosen, uid, rest))
                         continue
                     yield state, (chosen, uid, rest, key[1], ancestors, mask), trace
             return
@@ -188,7 +192,7 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
             for name, args, after in successors(task, state):
                 if rest_mask != seq[5] and not possible(after, rest_mask):
                     if bound is not None:
-                        out_of_reach(after, rest)
+                        note_cut(after, rest)
                     continue
                 if (after, rest_hash) not in visited:
                     visited.add((after, rest_hash))
@@ -212,7 +216,7 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                 visited.add(key)
                 if mask != seq[5] and not possible(state, mask):
                     if bound is not None:
-                        out_of_reach(state, network)
+                        note_cut(state, network)
                     continue      # the goal is out of the network's reach
                 counts["generated"] += 1
                 new.reverse()
