@@ -32,6 +32,7 @@ import time
 
 from .decomposition import APPLY, DECOMPOSE, Decomposed, Decomposition, Step
 from .goal_reach import GoalReach
+from .least_levels import least_levels
 from .lifted_methods import MethodSchemas, unify
 from .static_reach import StaticReach
 from .state_match import Matcher, OutOfTime
@@ -151,6 +152,7 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
     uids = itertools.count(1)
     counts = {"expanded": 0, "generated": 0}
     cut = []        # set when the depth bound cut a network
+    least = least_levels(schemas) if bound is not None else {}
 
     def levels(ancestors) -> int | None:
         """How many compound tasks the bound leaves on a path down from a task below `ancestors`."""
@@ -206,6 +208,9 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
         depth, below = (len(inner) if bound else 0), levels(inner)
         for method, subtasks, listed in decompositions(task, state):
             network, new, mask = rest, [], rest_mask
+            if bound is not None and any(least.get(sub[0], 0) > below for sub in subtasks):
+                cut.append(True)        # a subtask that needs more levels than the bound leaves
+                continue
             for sub in reversed(subtasks):
                 new.append(next(uids))
                 if achievers:

@@ -84,8 +84,10 @@ def test_deepening_ends_where_no_bound_would_find_a_plan():
     domain = parse(ROUTES)
     problem = parse(HOME.replace("(watched) ", ""))     # observe can never run
     status, _, stats = solve(domain, problem, 10, deepening=True)
+    # once the bound is deep enough for the tasks' least levels (least_levels.py), nothing is cut
+    # but what the goal's reach cuts without a bound too: the deepening ends
     assert status == "exhausted"
-    assert stats["depth_bound"] == 1
+    assert stats["depth_bound"] <= 6
 
 
 @pytest.mark.parametrize("planner", ["htn-lifted-deepening", "htn-lifted-deepening-reverse"])
@@ -99,3 +101,20 @@ def test_deepening_plans_are_valid_on_the_miniature():
     domain, problem = parse(ROUTES), parse(HOME)
     outcome = assert_valid(domain, problem, plan_loaded(domain, problem, planner="htn-lifted-deepening"))
     assert outcome.statistics["depth_bound"] == 4
+
+
+def test_a_task_needs_the_levels_of_its_cheapest_method():
+    from tampcli.htn.least_levels import least_levels
+
+    least = least_levels(MethodSchemas(parse(ROUTES), parse(HOME)))
+    assert least["move"] == least["observe"] == 0
+    assert least["route"] == 1                   # route-direct, not route-via's nested route
+    assert least["visit"] == 2 and least["tlt"] == 3
+
+
+def test_a_method_whose_subtask_needs_more_levels_than_are_left_is_not_generated():
+    # at bound 4 the route is at the last level: route-via's inner route (1 level more) is cut
+    # when the method is tried, not made into a network that is then cut
+    status, _, stats = solve(parse(ROUTES), parse(HOME), 10, deepening=True)
+    assert status == "solved" and stats["depth_bound"] == 4
+    assert stats["generated"] == 7
