@@ -31,6 +31,7 @@ from typing import TYPE_CHECKING, Any
 
 from ..lang.errors import UnsupportedError, UsageError
 from ..plan import Plan, PlanStep
+from ..search.limits import OutOfTime, limits
 from ..search.result import Status
 from .decomposition import Decomposition, from_trace
 if TYPE_CHECKING:   # annotations only: pathlib, and the grounded task on a lifted plan's path
@@ -236,6 +237,15 @@ def plan_loaded(domain, problem, planner: str = AUTO, time_limit: float | None =
         tried = {"lifted_s": time.perf_counter() - lifted_start}
     from .ground import ground_htn      # only where no lifted planner found a plan
 
-    htn = ground_htn(domain, problem, split=split, top_down=top_down)
-    remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
-    return plan_task(htn, planner, remaining, statistics=tried, **options)
+    left = None if deadline is None else max(0.0, deadline - time.perf_counter())
+    alarm = None
+    try:
+        # grounding has no clock of its own: an alarm bounds it (nested in a caller's, the earlier holds)
+        with limits(left) as alarm:
+            htn = ground_htn(domain, problem, split=split, top_down=top_down)
+            remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
+            return plan_task(htn, planner, remaining, statistics=tried, **options)
+    except OutOfTime:
+        if alarm is None or not alarm.rang:
+            raise           # the caller's alarm: theirs to answer
+        return HtnOutcome(Status.OUT_OF_TIME, None, None, planner, dict(tried))

@@ -10,6 +10,7 @@ from __future__ import annotations
 import contextlib
 import re
 import signal
+import time
 
 
 class OutOfTime(BaseException):
@@ -32,21 +33,40 @@ def parse_memory(text: str) -> int:
     return int(number * 1024 ** " kmgt".index(unit))
 
 
+class Alarm:
+    """What `limits` yields: `rang` turns true when its own alarm went off (not an outer one)."""
+    __slots__ = ("rang",)
+
+    def __init__(self):
+        self.rang = False
+
+
 @contextlib.contextmanager
 def limits(time_limit: float | None = None, memory_limit: int | None = None):
+    """Raise OutOfTime after `time_limit` seconds and MemoryError beyond `memory_limit` bytes, inside
+    the block. Nested in another `limits`, the earlier deadline holds, and the outer alarm is set
+    again, for what is left of it, when the block ends."""
+    alarm = Alarm()
     old_handler = old_rlimit = None
+    armed = False
     resource = None
+    outer_left = started = 0.0
     if time_limit is not None:
         def on_alarm(signum, frame):
+            alarm.rang = True
             for listener in alarm_listeners:
                 listener()
             raise OutOfTime()
-        try:
-            old_handler = signal.signal(signal.SIGALRM, on_alarm)
-        except ValueError:          # not the main thread: no deadline
-            old_handler = None
-        else:
-            signal.setitimer(signal.ITIMER_REAL, max(time_limit, 0.001))
+        outer_left = signal.getitimer(signal.ITIMER_REAL)[0] if hasattr(signal, "getitimer") else 0.0
+        if not outer_left or time_limit < outer_left:
+            try:
+                old_handler = signal.signal(signal.SIGALRM, on_alarm)
+            except ValueError:          # not the main thread: no deadline
+                pass
+            else:
+                armed = True
+                started = time.monotonic()
+                signal.setitimer(signal.ITIMER_REAL, max(time_limit, 0.001))
     if memory_limit is not None:
         try:
             import resource
@@ -57,10 +77,12 @@ def limits(time_limit: float | None = None, memory_limit: int | None = None):
         except (ImportError, ValueError, OSError):
             old_rlimit = None
     try:
-        yield
+        yield alarm
     finally:
-        if old_handler is not None:
+        if armed:
             signal.setitimer(signal.ITIMER_REAL, 0)
             signal.signal(signal.SIGALRM, old_handler)
+            if outer_left:
+                signal.setitimer(signal.ITIMER_REAL, max(outer_left - (time.monotonic() - started), 0.001))
         if old_rlimit is not None:
             resource.setrlimit(resource.RLIMIT_AS, old_rlimit)

@@ -98,3 +98,35 @@ def test_partial_order_slices(tmp_path, monkeypatch, time_limit, budgets):
     outcome = planners.plan_task(htn, "auto", time_limit)
     assert outcome.planner == "htn-gbfs" and outcome.plan is None
     assert [b if b is None else pytest.approx(b, abs=0.05) for b in given] == budgets
+
+
+def _slow_grounding(monkeypatch, seconds: float):
+    """ground_htn that first sleeps `seconds` (a grounding as slow as a large problem's)."""
+    from tampcli.htn import ground
+
+    real = ground.ground_htn
+
+    def slow(*args, **kwargs):
+        import time
+        time.sleep(seconds)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(ground, "ground_htn", slow)
+
+
+def test_the_time_limit_bounds_grounding_in_the_library(tmp_path, monkeypatch):
+    # the grounding has no clock of its own: plan() sets an alarm for it when its caller set none
+    _slow_grounding(monkeypatch, 3.0)
+    outcome = plan(*_observed(tmp_path), planner="htn-gbfs", time_limit=0.3)
+    assert outcome.status is Status.OUT_OF_TIME and outcome.plan is None
+    _slow_grounding(monkeypatch, 0.0)
+    assert plan(*_observed(tmp_path), planner="htn-gbfs", time_limit=5).status is Status.SOLVED
+
+
+def test_a_callers_own_alarm_is_left_to_the_caller(tmp_path, monkeypatch):
+    from tampcli.search.limits import OutOfTime, limits
+
+    _slow_grounding(monkeypatch, 3.0)
+    with pytest.raises(OutOfTime):
+        with limits(0.3):
+            plan(*_observed(tmp_path), planner="htn-gbfs", time_limit=10)

@@ -34,6 +34,24 @@ def test_time_limit_of_one_call():
     assert result.status is Status.OUT_OF_TIME
 
 
+def test_nested_limits_keep_the_outer_deadline():
+    import time
+
+    from tampcli.search.limits import OutOfTime
+
+    with pytest.raises(OutOfTime):
+        with limits(time_limit=0.4) as outer:
+            with limits(time_limit=0.05) as inner:    # the earlier: its own alarm
+                with pytest.raises(OutOfTime):
+                    time.sleep(2)
+            assert inner.rang and not outer.rang
+            with limits(time_limit=30) as later:       # the outer one comes first: no alarm of its own
+                pass
+            assert not later.rang
+            time.sleep(2)                              # the outer alarm was set again for what was left
+    assert outer.rang
+
+
 def test_memory_sizes():
     assert parse_memory("4G") == 4 * 1024 ** 3
     assert parse_memory("500M") == parse_memory("500") == 500 * 1024 ** 2
