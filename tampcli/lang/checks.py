@@ -13,9 +13,7 @@ not at hand.
 """
 from __future__ import annotations
 
-import bisect
 import re
-from dataclasses import dataclass, field
 from functools import lru_cache
 
 from .errors import Reporter
@@ -102,7 +100,8 @@ def _type_text(types: tuple[str, ...]) -> str:
 
 # --------------------------------------------------------------------------- locations in the source text
 
-_SOURCE_TOKEN = re.compile(r";[^\n]*|[()]|[^\s();]+")
+# compiled when first needed (re keeps it): only a message about an argument or a type name looks
+_SOURCE_TOKEN = r";[^\n]*|[()]|[^\s();]+"
 
 
 class _Locator:
@@ -136,7 +135,9 @@ class _Locator:
 
     def _loc(self, file: str, offset: int) -> Loc:
         starts = self._text(file)[1]
-        line = bisect.bisect_right(starts, offset)
+        from bisect import bisect_right   # (a module of its own to load: only an error's location needs it)
+
+        line = bisect_right(starts, offset)
         return Loc(file, line, offset - starts[line - 1] + 1)
 
     def _tokens_at(self, loc: Loc | None, opening: bool = False):
@@ -149,7 +150,7 @@ class _Locator:
         text, offset = self._offset(loc)
         if text is None or offset >= len(text) or (opening and text[offset] != "("):
             return None
-        return ((m.group(), m.start()) for m in _SOURCE_TOKEN.finditer(text, offset) if m.group()[0] != ";")
+        return ((m.group(), m.start()) for m in re.compile(_SOURCE_TOKEN).finditer(text, offset) if m.group()[0] != ";")
 
     def element(self, loc: Loc | None, index: int) -> Loc | None:
         """Where the index-th element inside the expression opened at `loc` stands (0 = its head)."""
@@ -273,12 +274,18 @@ class _Types:
 # --------------------------------------------------------------------------- the checker
 
 
-@dataclass
 class _Scope:
-    """What a formula may refer to: variables bound so far, and where the formula stands."""
-    variables: dict[str, tuple[str, ...]]
-    context: tuple[str, ...]
-    binder: str                          # who binds variables here, for the unbound-variable message
+    """What a formula may refer to: variables bound so far, and where the formula stands.
+
+    (Plain classes, these two: making a dataclass costs every process that checks a file more
+    than the checks of a small task.)
+    """
+    __slots__ = ("variables", "context", "binder")
+
+    def __init__(self, variables: dict[str, tuple[str, ...]], context: tuple[str, ...], binder: str):
+        self.variables = variables
+        self.context = context
+        self.binder = binder                 # who binds variables here, for the unbound-variable message
 
     def bind(self, params: tuple[TypedName, ...]) -> _Scope:
         return _Scope({**self.variables, **{p.name: p.types for p in params}}, self.context, self.binder)
@@ -287,18 +294,17 @@ class _Scope:
         return _Scope(self.variables, self.context + context, self.binder)
 
 
-@dataclass
 class _Checker:
     """One run of the semantic checks over a domain (and problem), reporting to `reporter`."""
-    domain: Domain
-    reporter: Reporter
-    problem: Problem | None = None
-    requirements: frozenset[str] = frozenset()
-    names: dict[str, tuple[str, ...]] = field(default_factory=dict)   # constants (and objects)
-    extra_predicates: dict[str, int] = field(default_factory=dict)
 
-    def __post_init__(self):
-        d = self.domain
+    def __init__(self, domain: Domain, reporter: Reporter, problem: Problem | None = None,
+                 requirements: frozenset[str] = frozenset(), extra_predicates: dict[str, int] | None = None):
+        self.domain = d = domain
+        self.reporter = reporter
+        self.problem = problem
+        self.requirements = requirements
+        self.names: dict[str, tuple[str, ...]] = {}            # constants (and objects)
+        self.extra_predicates = extra_predicates if extra_predicates is not None else {}
         self.types = _Types(d)
         self.predicates = {}
         for p in d.predicates:
@@ -337,8 +343,9 @@ class _Checker:
 
     def need(self, alternatives: tuple[str, ...], feature: str, loc, context=()):
         """Warn (once per requirement and file) that a feature is used without its requirement."""
-        if any(r in self.requirements for r in alternatives):
-            return
+        for r in alternatives:
+            if r in self.requirements:
+                return
         first = alternatives[0]
         if first in self._warned_requirements:
             return
@@ -350,9 +357,9 @@ class _Checker:
     # ------------------------------------------------------------ declarations
     def check_requirements(self, requirements, section_loc, context):
         for r in requirements:
-            loc = self.locate.word(section_loc, r)
             if r in SUPPORTED_REQUIREMENTS:
                 continue
+            loc = self.locate.word(section_loc, r)     # (looked for in the text only for a warning)
             if r in UNSUPPORTED_REQUIREMENTS:
                 self.warn(loc, f"requirement '{r}' is not supported by tamp", context)
             elif r in HTN_REQUIREMENTS:  # HDDL files drop them before these checks: this one is read as PDDL
@@ -390,14 +397,14 @@ class _Checker:
     def check_unique(self, kind: str, named, name_loc, context, verb="declared"):
         """An error for each name defined again; `name_loc(item)` is where its name stands,
         `context` a tuple or a function of the item."""
-        first: dict[str, Loc | None] = {}
+        first = {}
         for item in named:
-            loc = name_loc(item)
-            if item.name in first:
+            if item.name in first:      # (the names are looked for in the text only then)
                 where = context(item) if callable(context) else context
-                self.error(loc, f"{kind} '{item.name}' is {verb} twice{_first_at(first[item.name])}", where)
+                self.error(name_loc(item), f"{kind} '{item.name}' is {verb} twice"
+                                           f"{_first_at(name_loc(first[item.name]))}", where)
             else:
-                first[item.name] = loc
+                first[item.name] = item
 
     def check_declarations(self):
         d = self.domain

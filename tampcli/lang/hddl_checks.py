@@ -52,14 +52,13 @@ class _HtnChecker:
         first = {}
         for t in self.domain.tasks:
             ctx = ctx0 + (f"in task '{t.name}'",)
-            name_loc = self.checker.locate.element(t.loc, 1)
             if t.name in first:
                 prev = first[t.name].loc
-                self.error(name_loc, f"task '{t.name}' is declared twice"
+                self.error(self.checker.locate.element(t.loc, 1), f"task '{t.name}' is declared twice"
                                      + (f" (first at line {prev.line})" if prev else ""), ctx)
             first.setdefault(t.name, t)
             if t.name in self.actions:
-                self.error(name_loc, f"'{t.name}' is declared both as a compound task and as an action", ctx,
+                self.error(self.checker.locate.element(t.loc, 1), f"'{t.name}' is declared both as a compound task and as an action", ctx,
                            hint="a task is primitive (an action) or compound (decomposed by methods), not both")
             self._params(t.params, ctx)
 
@@ -91,8 +90,8 @@ class _HtnChecker:
         scope = _Scope({p.name: p.types for p in m.params}, ctx, binder)
         task = self.tasks.get(m.task)
         task_ctx = ctx + ("in :task",)
-        name_loc = self.checker.locate.element(m.task_loc, 0)
         if task is None:
+            name_loc = self.checker.locate.element(m.task_loc, 0)   # (looked for in the text only for an error)
             if m.task in self.actions:
                 self.error(name_loc, f"method '{m.name}' decomposes '{m.task}', which is an action, not a "
                                      "compound task", task_ctx, hint=f"declare (:task {m.task} ...) and rename the action")
