@@ -456,12 +456,13 @@ class _Checker:
                 self.need((":numeric-fluents", ":action-costs"), "a numeric function", name_loc, fctx)
 
     # ------------------------------------------------------------ terms and atoms
-    def term_types(self, term: str, scope: _Scope, argument_loc) -> tuple[str, ...] | None:
-        """The types of a term, or None (after reporting) if it names nothing."""
+    def term_types(self, term: str, scope: _Scope, loc, index: int) -> tuple[str, ...] | None:
+        """The types of a term, or None (after reporting) if it names nothing; the term is the
+        index-th element of the expression opened at `loc` (looked for in the text for a message)."""
         if is_variable(term):
             types = scope.variables.get(term)
             if types is None:
-                self.error(argument_loc(), f"unbound variable '{term}': {scope.binder}", scope.context,
+                self.error(self.locate.element(loc, index), f"unbound variable '{term}': {scope.binder}", scope.context,
                            hint=_did_you_mean(term, scope.variables))
             return types
         types = self.names.get(term)
@@ -472,9 +473,9 @@ class _Checker:
                 what, where = "constant", "declare it in :constants"
             if _is_number(term):
                 message = f"a number, {term}, where an {what} name is expected"
-                self.error(argument_loc(), message, scope.context)
+                self.error(self.locate.element(loc, index), message, scope.context)
             else:
-                self.error(argument_loc(), f"undefined {what} '{term}'", scope.context,
+                self.error(self.locate.element(loc, index), f"undefined {what} '{term}'", scope.context,
                            hint=_did_you_mean(term, self.names) or where)
         return types
 
@@ -489,32 +490,31 @@ class _Checker:
             self.check_terms(args, loc, scope, offset)
             return
         for i, (term, param) in enumerate(zip(args, params)):
-            arg_loc = (lambda i=i: self.locate.element(loc, i + offset))
-            types = self.term_types(term, scope, arg_loc)
+            types = self.term_types(term, scope, loc, i + offset)
             if types is None:
                 continue
             expected = self.effective_types(param.types)
             if expected == (OBJECT,):
                 continue
             types = self.effective_types(types)
-            key = (is_variable(term), types, expected)
+            variable = is_variable(term)
+            key = (variable, types, expected)
             ok = self._match_cache.get(key)
             if ok is None:
                 # a variable may take any object of its type: it only has to be able to match;
                 # a constant or object has its type fixed: it has to be one
-                ok = (self.types.overlap(types, expected) if is_variable(term)
-                      else self.types.is_subtype(types, expected))
+                ok = self.types.overlap(types, expected) if variable else self.types.is_subtype(types, expected)
                 self._match_cache[key] = ok
             if not ok:
-                what = "variable" if is_variable(term) else ("object" if self.problem is not None else "constant")
-                self.error(arg_loc(), f"{what} '{term}' has type {_type_text(types)}, but argument {i + 1} of "
+                what = "variable" if variable else ("object" if self.problem is not None else "constant")
+                self.error(self.locate.element(loc, i + offset), f"{what} '{term}' has type {_type_text(types)}, but argument {i + 1} of "
                                       f"{kind} '{name}' has type {_type_text(param.types)}",
                            scope.context)
 
     def check_terms(self, args, loc, scope: _Scope, offset: int = 1):
         """That each term names something, when there is no signature to hold it against."""
         for i, term in enumerate(args):
-            self.term_types(term, scope, lambda i=i: self.locate.element(loc, i + offset))
+            self.term_types(term, scope, loc, i + offset)
 
     def check_atom(self, atom: Atom, scope: _Scope):
         if atom.predicate == "=":
