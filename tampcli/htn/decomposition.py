@@ -48,14 +48,46 @@ DECOMPOSE = 0
 APPLY = 1
 
 
-def from_trace(htn: HtnTask, trace, root_uid: int) -> Decomposition:
-    from .split import is_choice    # a grounded task's: the lifted planners build their tree themselves
-
+def events_of(trace) -> list:
+    """The events of a trace, first first."""
     events = []
     while trace is not None:
         events.append(trace[0])
         trace = trace[1]
     events.reverse()
+    return events
+
+
+def assemble(events, root_uid: int, step_of, node_of) -> Decomposition:
+    """The tree of a solution's events: `step_of(event)` gives an APPLY event's (action, args),
+    `node_of(event)` a DECOMPOSE event's (task, args, method, child uids). Steps are numbered in
+    plan order, then the compound tasks in the order they were decomposed."""
+    ids: dict[int, int] = {}
+    steps = []
+    for event in events:
+        if event[0] == APPLY:
+            ids[event[1]] = len(steps)
+            steps.append(Step(len(steps), *step_of(event)))
+    decomposed = [e for e in events if e[0] == DECOMPOSE]
+    for event in decomposed:
+        if event[1] != root_uid:
+            ids[event[1]] = len(ids)
+    nodes, root = [], ()
+    for event in decomposed:
+        task, args, method, children = node_of(event)
+        child_ids = tuple(ids[c] for c in children)
+        if event[1] == root_uid:
+            root = child_ids
+        else:
+            nodes.append(Decomposed(ids[event[1]], task, args, method, child_ids))
+    return Decomposition(tuple(steps), tuple(nodes), root)
+
+
+def from_trace(htn: HtnTask, trace, root_uid: int) -> Decomposition:
+    """The tree of a grounded planner's solution (events name actions and methods by index)."""
+    from .split import is_choice    # a grounded task's: the lifted planners build their tree themselves
+
+    events = events_of(trace)
     # a choice task (tampcli/htn/split.py) is not the domain's: its one subtask takes its place
     choice: dict[int, int] = {}
     for event in events:
@@ -67,33 +99,19 @@ def from_trace(htn: HtnTask, trace, root_uid: int) -> Decomposition:
             uid = choice[uid]
         return uid
 
-    events = [e for e in events if not (e[0] == DECOMPOSE and e[1] in choice)]
-    ids: dict[int, int] = {}
-    steps = []
     actions = htn.classical.actions
-    for event in events:
-        if event[0] == APPLY:
-            ids[event[1]] = len(steps)
-            a = actions[event[2]]
-            steps.append(Step(len(steps), a.name, a.args))
-    next_id = len(steps)
-    for event in events:
-        if event[0] == DECOMPOSE and event[1] != root_uid:
-            ids[event[1]] = next_id
-            next_id += 1
-    nodes, root = [], ()
-    for event in events:
-        if event[0] != DECOMPOSE:
-            continue
-        _, uid, k, children = event
-        child_ids = tuple(ids[real(c)] for c in children)
-        if uid == root_uid:
-            root = child_ids
-            continue
-        method = htn.methods[k]
+
+    def step_of(event):
+        a = actions[event[2]]
+        return a.name, a.args
+
+    def node_of(event):
+        method = htn.methods[event[2]]
         name, args = htn.task_name(method.task)
-        nodes.append(Decomposed(ids[uid], name, args, method.name, child_ids))
-    return Decomposition(tuple(steps), tuple(nodes), root)
+        return name, args, method.name, tuple(real(c) for c in event[3])
+
+    events = [e for e in events if not (e[0] == DECOMPOSE and e[1] in choice)]
+    return assemble(events, root_uid, step_of, node_of)
 
 
 def to_json(d: Decomposition) -> dict:

@@ -30,7 +30,7 @@ from __future__ import annotations
 import itertools
 import time
 
-from .decomposition import APPLY, DECOMPOSE, Decomposed, Decomposition, Step
+from .decomposition import APPLY, DECOMPOSE, Decomposition, assemble, events_of
 from .goal_reach import GoalReach
 from .least_levels import least_levels
 from .lifted_methods import MethodSchemas, unify
@@ -263,23 +263,5 @@ def _effects(matcher: Matcher, a, conditions: tuple, binding: dict, state: int) 
 
 
 def _decomposition(trace) -> Decomposition:
-    events = []
-    while trace is not None:
-        events.append(trace[0])
-        trace = trace[1]
-    events.reverse()
-    ids, steps = {}, []
-    for event in events:
-        if event[0] == APPLY:
-            ids[event[1]] = len(steps)
-            steps.append(Step(len(steps), event[2], event[3]))
-    for event in events:
-        if event[0] == DECOMPOSE and event[1] != 0:
-            ids[event[1]] = len(ids)
-    nodes, root = [], ()
-    for _, uid, method, (task, args), children in (e for e in events if e[0] == DECOMPOSE):
-        if uid == 0:
-            root = tuple(ids[c] for c in children)
-        else:
-            nodes.append(Decomposed(ids[uid], task, args, method, tuple(ids[c] for c in children)))
-    return Decomposition(tuple(steps), tuple(nodes), root)
+    """The tree of the solution (events carry the names and arguments themselves)."""
+    return assemble(events_of(trace), 0, lambda e: (e[2], e[3]), lambda e: (*e[3], e[2], e[4]))
