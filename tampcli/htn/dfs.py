@@ -21,6 +21,7 @@ from __future__ import annotations
 import time
 
 from .decomposition import APPLY, DECOMPOSE
+from .relevance import read_masks
 from .task import HtnTask
 
 METHOD_ORDERS = ("domain", "reverse", "fewest-subtasks", "random")
@@ -59,16 +60,18 @@ def successor_function(htn: HtnTask):
 
 
 def solve(htn: HtnTask, time_limit: float | None = None, method_order: str = "domain", seed: int = 0,
-          linearize: bool = False, needed_facts: bool | None = None):
+          linearize: bool = False, needed_facts: bool | None = None, relevant_only: bool = True):
     """(status, trace, root uid, statistics); status is 'solved', 'exhausted' or 'timeout'.
 
     With `linearize`, a partially ordered method's subtasks are done in one order compatible with
     its ordering (the order in which the method lists them, where it may): plans stay valid, but
     plans that need the subtasks of different methods interleaved are not found.
 
-    With `needed_facts` (default: with `linearize`, on a task with a goal and no axioms), a sequence
-    none of whose tasks can add a fact that a later action must add (heuristics.NeededFacts) is
-    cut: sound, so the plan found is the one found without, after fewer nodes."""
+    With `needed_facts` (default: on a task with a goal and no axioms), a sequence none of whose
+    tasks can add a fact that a later action must add (heuristics.NeededFacts) is cut: sound, so
+    the plan found is the one found without, after fewer nodes. With `relevant_only`, a node is a
+    duplicate of one seen before with the same sequence and the same facts the sequence can read
+    or the goal names (relevance.py): sound too."""
     if not htn.total_order and not linearize:
         raise ValueError("the total-order planner needs every method to order its subtasks totally")
     deadline = None if time_limit is None else time.monotonic() + time_limit
@@ -83,7 +86,7 @@ def solve(htn: HtnTask, time_limit: float | None = None, method_order: str = "do
     progress = successor_function(htn)
     goal, goal_neg = cl.goal_mask, cl.goal_neg_mask
     if needed_facts is None:
-        needed_facts = linearize and bool(goal) and not cl.axioms
+        needed_facts = bool(goal or goal_neg) and not cl.axioms
     if needed_facts:
         from .heuristics import NeededFacts
 
@@ -95,12 +98,19 @@ def solve(htn: HtnTask, time_limit: float | None = None, method_order: str = "do
         def needed(state):
             return 0
 
+    read = read_masks(htn) if relevant_only else None
+    if read is None:
+        read, kept = [0] * (P + len(htn.compound)), -1      # every fact is kept
+    else:
+        kept = goal | goal_neg
+
     # A sequence is None or a cell (task, uid, rest, hash of the sequence, ancestors, what its tasks
-    # can add): `ancestors` are the (compound task, state) pairs above this one in the decomposition tree.
+    # can add, what they can read): `ancestors` are the (compound task, state) pairs above this one in
+    # the decomposition tree.
     root_uid = 0
     next_uid = 1
     empty = frozenset()
-    root = (htn.root, root_uid, None, hash((htn.root, 0)), empty, producible[htn.root])
+    root = (htn.root, root_uid, None, hash((htn.root, 0)), empty, producible[htn.root], read[htn.root])
     if needed(cl.init) & ~root[5]:
         return "exhausted", None, root_uid, {"expanded": 0, "generated": 0, "cut": 1}
     stack = [(cl.init, root, None)]
@@ -116,14 +126,14 @@ def solve(htn: HtnTask, time_limit: float | None = None, method_order: str = "do
             if state & goal == goal and not state & goal_neg:
                 return "solved", trace, root_uid, {"expanded": expanded, "generated": generated, "cut": cut}
             continue
-        task, uid, rest, _, ancestors, _ = seq
-        rest_hash, rest_can = (0, 0) if rest is None else (rest[3], rest[5])
+        task, uid, rest, _, ancestors, _, _ = seq
+        rest_hash, rest_can, rest_reads = (0, 0, kept) if rest is None else (rest[3], rest[5], rest[6] | kept)
         children = []
         if task < P:
             for pre, neg, i in prim[task]:
                 if state & pre == pre and not state & neg:
                     nxt = progress(state, i)
-                    key = (nxt, rest_hash)
+                    key = (nxt & rest_reads, rest_hash)
                     if key not in visited:
                         visited.add(key)
                         if needed(nxt) & ~rest_can:
@@ -142,9 +152,10 @@ def solve(htn: HtnTask, time_limit: float | None = None, method_order: str = "do
                     for sub in subtasks:
                         uids.append(next_uid)
                         new_seq = (sub, next_uid, new_seq, hash((sub, 0 if new_seq is None else new_seq[3])), inner,
-                                   producible[sub] | (0 if new_seq is None else new_seq[5]))
+                                   producible[sub] | (0 if new_seq is None else new_seq[5]),
+                                   read[sub] | (0 if new_seq is None else new_seq[6]))
                         next_uid += 1
-                    key = (state, 0 if new_seq is None else new_seq[3])
+                    key = (state & (kept | (0 if new_seq is None else new_seq[6])), 0 if new_seq is None else new_seq[3])
                     if key in visited:
                         continue
                     visited.add(key)

@@ -18,6 +18,7 @@ from typing import NamedTuple
 
 from ..ground.task import Task, facts_of
 from .mutexes import may_add
+from .relevance import common_precondition, up_the_hierarchy
 from .task import HtnTask
 
 HEURISTICS = ("rc-ff", "rc-add", "tdg")
@@ -26,8 +27,9 @@ _INFINITY = float("inf")
 
 class NeededFacts:
     """`needed(state)`: facts that some later action must add: the goal facts the state lacks and,
-    backwards, what the one action that adds such a fact needs and the state lacks (with two
-    achievers, or a conditional one, the chain stops). `producible[task]`: every fact some
+    backwards, what every action that adds such a fact needs and the state lacks (relevance.py:
+    whichever achiever adds it, that fact must hold first; where one adds it only conditionally,
+    the chain stops). `producible[task]`: every fact some
     decomposition of the task may add. A network none of whose tasks can add a needed fact is a
     dead end: the cheap half of the relaxed composition's test, for the TDG estimate and for
     htn-dfs-linear (dfs.py)."""
@@ -40,25 +42,14 @@ class NeededFacts:
         for t, variants in enumerate(htn.primitive_actions):
             for i in variants:
                 producible[t] |= adds[i]
-        usable = [htn.methods[k] for ks in htn.methods_of for k in ks]
-        changed = True
-        while changed:   # decomposition graph fixpoint, as tdg_costs
-            changed = False
-            for m in usable:
-                new = producible[m.task]
-                for sub in m.subtasks:
-                    new |= producible[sub]
-                if new != producible[m.task]:
-                    producible[m.task] = new
-                    changed = True
+        producible = up_the_hierarchy(htn, producible)
         self.producible = producible
         achievers: dict[int, list] = {}
         for a, add in zip(cl.actions, adds):
             for f in facts_of(add):
                 achievers.setdefault(1 << f, []).append(a)
-        # fact bit -> the precondition of its one unconditional achiever (0: none, or not one)
-        self.before = {f: (acts[0].pre_mask if len(acts) == 1 and acts[0].add_mask & f else 0)
-                       for f, acts in achievers.items()}
+        # fact bit -> what every achiever's precondition has (0 where one adds it only conditionally)
+        self.before = {f: common_precondition(acts, f) for f, acts in achievers.items()}
         self.goal = cl.goal_mask
         self.cache: dict[int, int] = {}
 
