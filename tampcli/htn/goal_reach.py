@@ -101,32 +101,38 @@ class GoalReach:
             return self.of_name.get(name, 0)    # a loop, or too deep for Python's stack: by name
         self.active.add(key)
         s, mask = self.schemas, 0
-        if name in s.choices:
-            sub, terms, needed, steps = s.choices[name]
-            binding = dict(zip(needed, pattern))
-            sub_pattern = narrowed(terms, binding, self._domains(name, _static_literals(steps)))
-            if sub_pattern is not None:
-                mask = self.task_mask(sub, sub_pattern, levels)
-        elif name in s.actions:
+        if name in s.actions:
             for k, (achiever, a, _, _) in enumerate(self.achievers):
                 if achiever == name and (b := fits(a.args, pattern)) is not None and self._holds(a.precondition, b):
                     mask |= 1 << k
-        elif levels is None or levels > 0:
-            below = None if levels is None else levels - 1
-            for method in s.methods.get(name, ()):
-                head, subtasks, tests = method.head, method.subtasks, method.tests
-                binding = fits(head, pattern)
-                if binding is None or not self._holds(tests, binding):
-                    continue
-                domains = self._domains(method.name, tests)
-                for sub, terms in subtasks:
-                    sub_pattern = narrowed(terms, binding, domains)
-                    if sub_pattern is None:
-                        break           # a variable no value fits: the method is never used
-                    mask |= self.task_mask(sub, sub_pattern, below)
+        elif name in s.choices or levels is None or levels > 0:
+            below = levels if name in s.choices or levels is None else levels - 1
+            for sub, sub_pattern in self.below(name, pattern):
+                mask |= self.task_mask(sub, sub_pattern, below)
         self.active.discard(key)
         self.cache[key] = mask
         return mask
+
+    def below(self, name: str, pattern: tuple):
+        """(subtask, its pattern) for a choice task's subtask, or for each subtask of each method of
+        a compound task that the pattern fits (head, static conditions, value sets)."""
+        s = self.schemas
+        if name in s.choices:
+            sub, terms, needed, steps = s.choices[name]
+            sub_pattern = narrowed(terms, dict(zip(needed, pattern)), self._domains(name, _static_literals(steps)))
+            if sub_pattern is not None:
+                yield sub, sub_pattern
+            return
+        for method in s.methods.get(name, ()):
+            binding = fits(method.head, pattern)
+            if binding is None or not self._holds(method.tests, binding):
+                continue
+            domains = self._domains(method.name, method.tests)
+            for sub, terms in method.subtasks:
+                sub_pattern = narrowed(terms, binding, domains)
+                if sub_pattern is None:
+                    break           # a variable no value fits: the method is never used
+                yield sub, sub_pattern
 
     def _domains(self, owner: str, literals: tuple) -> dict:
         """The values each variable of a method (or choice task) can take by its unary static literals."""

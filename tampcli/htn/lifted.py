@@ -14,7 +14,8 @@ and binds what it needs in the state where it is needed.
   state before the action. Derived predicates are evaluated on demand (not recursive ones).
 * What grounding's reachability would have removed is pruned as networks are made: a method
   instance with a compound subtask whose static conditions cannot hold (static_reach.py), and
-  a network whose actions cannot add the goal facts the state lacks (goal_reach.py).
+  a network whose actions cannot add the goal facts the state lacks (goal_reach.py) or cannot
+  add back a goal atom that an action deleted (goal_atoms.py).
 
 Ground atoms are numbered as they are first seen, so a state is an int bitset and the loop
 pruning is htn-dfs's: each (state, remaining network) is expanded once, and a compound task
@@ -31,6 +32,7 @@ import itertools
 import time
 
 from .decomposition import APPLY, DECOMPOSE, Decomposed, Decomposition, Step
+from .goal_atoms import GoalAtoms
 from .goal_reach import GoalReach
 from .least_levels import least_levels
 from .lifted_methods import MethodSchemas, unify
@@ -87,6 +89,7 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
     methods_of: dict[str, list] = {}
     variants_of: dict[str, list] = {}
     achievers = reach.task_mask if reach.goal else None
+    guard = GoalAtoms(reach) if reach.goal else None     # a goal atom deleted must come back
     possible = reach.possible
     unified: dict[tuple, dict | None] = {}     # (terms, values) -> unify's binding (never changed)
 
@@ -195,6 +198,8 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                 if rest_mask != seq[5] and not possible(after, rest_mask):
                     if bound is not None:
                         note_cut(after, rest)
+                    continue
+                if guard and not guard.restorable(state & ~after & guard.goal_mask, rest):
                     continue
                 if (after, rest_hash) not in visited:
                     visited.add((after, rest_hash))
