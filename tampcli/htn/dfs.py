@@ -12,9 +12,11 @@ that extending it costs O(1)). And a compound task is not decomposed inside itse
 state where its ancestor was decomposed: whatever the inner one could do, the outer one could
 have done directly; this cuts left recursion and recursion that cycles through states.
 
-With a goal (htn-dfs-linear), each cell also holds what the tasks from it to the end can add
+With a goal, each cell also holds what the tasks from it to the end can add
 (heuristics.NeededFacts, OR-ed in as the cell is made, so O(1) too): a sequence that cannot
-add a fact the rest of the plan must add is a dead end, however deep its recursion goes.
+add a fact the rest of the plan must add is a dead end, however deep its recursion goes. And
+each cell holds what those tasks can read (relevance.py): the closed set keeps of a state only
+those facts and the goal's, the others cannot make a difference below.
 """
 from __future__ import annotations
 
@@ -155,7 +157,8 @@ def solve(htn: HtnTask, time_limit: float | None = None, method_order: str = "do
                                    producible[sub] | (0 if new_seq is None else new_seq[5]),
                                    read[sub] | (0 if new_seq is None else new_seq[6]))
                         next_uid += 1
-                    key = (state & (kept | (0 if new_seq is None else new_seq[6])), 0 if new_seq is None else new_seq[3])
+                    reads, seq_hash = (kept, 0) if new_seq is None else (kept | new_seq[6], new_seq[3])
+                    key = (state & reads, seq_hash)
                     if key in visited:
                         continue
                     visited.add(key)

@@ -8,9 +8,10 @@ network adds an `on` atom), too coarse where the goal is a configuration: Blocks
 where some action it may come to (its methods whose head and static conditions fit its known
 arguments, their subtasks with those arguments, down to the actions, as goal_reach.py follows
 them) has an add effect that unifies with the atom. This over-approximates what a
-decomposition can add (unknown arguments match anything, a task met again inside itself or
-too deep counts as able; one met again inside itself adds what its other ways add), so a network none of whose tasks can add a deleted goal atom has no
-plan below it: pruning it is sound.
+decomposition can add (an unknown argument matches any value its value set allows, a chain
+too deep for the stack adds every goal atom, a task met again inside itself adds what its
+other ways add: the least fixpoint), so a network none of whose tasks can add a deleted goal
+atom has no plan below it: pruning it is sound.
 """
 from __future__ import annotations
 

@@ -12,7 +12,7 @@ grounding is saved (the whole cost on Monroe or Minecraft). Then htn-lifted-deep
 for a quarter of the time left and at most 8 s: where depth first goes deep into the wrong
 decompositions (Monroe's plan recognition: every top-level task with every argument) the
 shallow ones come first. Where none finds a plan (a long depth-first search, as on
-blocksworld-gtohp p08, or a partially ordered method), the problem is grounded. Then, when every usable method is totally ordered: htn-dfs for a third of the time,
+Woodworking, or a partially ordered method), the problem is grounded. Then, when every usable method is totally ordered: htn-dfs for a third of the time,
 htn-dfs-reverse for half of what is left, htn-dfs-random for the rest (depth-first search has
 heavy tails: a bad early method choice costs the whole time, another order avoids it).
 Otherwise htn-dfs-linear for an eighth of the time (it cuts the sequences that cannot add a fact
