@@ -8,7 +8,10 @@
 "auto" is a portfolio. First htn-lifted and htn-lifted-reverse, on the parsed files, each for a
 tenth of the time left and at most what LIFTED_PORTFOLIO says (0.5 and 1 s): where depth first
 finds a plan at all it mostly does so at once (in one method order or the other), and then the
-grounding is saved (the whole cost on Monroe or Minecraft). Then htn-lifted-deepening-reverse
+grounding is saved (the whole cost on Monroe or Minecraft). Then grounding is tried for at most
+2 s (a tenth of the time left), and htn-dfs on the grounded task for as long: where grounding is
+cheap and the lifted search lacks the grounded one's pruning, as on Woodworking, that is the
+plan (GROUND_PROBE). Then htn-lifted-deepening-reverse
 for a quarter of the time left and at most 8 s: where depth first goes deep into the wrong
 decompositions (Monroe's plan recognition: every top-level task with every argument) the
 shallow ones come first. Where none finds a plan (a long depth-first search, as on
@@ -91,6 +94,9 @@ LIFTED = "htn-lifted"
 # what "auto" tries before grounding, in turn: (planner, at most seconds, share of the time left)
 # (without a time limit, the seconds)
 LIFTED_PORTFOLIO = ((LIFTED, 0.5, 0.1), ("htn-lifted-reverse", 1.0, 0.1), ("htn-lifted-deepening-reverse", 8.0, 0.25))
+# before LIFTED_PORTFOLIO's slice GROUND_PROBE_AT: grounding for at most GROUND_PROBE (seconds,
+# share of the time left), then htn-dfs for as long (Woodworking: 0.3 s of grounding, 0.05 of search)
+GROUND_PROBE_AT, GROUND_PROBE = 2, (2.0, 0.1)
 HORIZON_S = 60.0            # without a time limit, what the slices of "auto" are shares of
 PORTFOLIOS = {              # (planner, share of the time left when it starts; None: all of it)
     True: (("htn-dfs", 1 / 3), ("htn-dfs-reverse", 1 / 2), ("htn-dfs-random", None)),
@@ -222,30 +228,57 @@ def plan_loaded(domain, problem, planner: str = AUTO, time_limit: float | None =
     parsed first can keep the limit for the whole command."""
     start = time.perf_counter() if started is None else started
     deadline = None if time_limit is None else start + time_limit
-    tried = {}
+    tried, htn = {}, None
     if planner == AUTO or planner_info(planner).lifted:
         left = None if deadline is None else max(0.0, deadline - time.perf_counter())
         if planner != AUTO:
             return plan_lifted(domain, problem, planner, left)
         lifted_start = time.perf_counter()
-        for name, most, share in LIFTED_PORTFOLIO:
+        for k, (name, most, share) in enumerate(LIFTED_PORTFOLIO):
+            if k == GROUND_PROBE_AT:
+                tried = {"lifted_s": time.perf_counter() - lifted_start}
+                htn, outcome = _ground_probe(domain, problem, deadline, split, top_down, tried)
+                if outcome is not None:
+                    return outcome
             left = None if deadline is None else max(0.0, deadline - time.perf_counter())
             budget = most if left is None else min(most, left * share)
             outcome = plan_lifted(domain, problem, name, budget, fallback=True)
             if outcome is not None:
                 return outcome
         tried = {"lifted_s": time.perf_counter() - lifted_start}
+    if htn is None:
+        left = None if deadline is None else max(0.0, deadline - time.perf_counter())
+        htn = _ground(domain, problem, left, split, top_down)
+        if htn is None:
+            return HtnOutcome(Status.OUT_OF_TIME, None, None, planner, dict(tried))
+    remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
+    return plan_task(htn, planner, remaining, statistics=tried, **options)
+
+
+def _ground(domain, problem, budget: float | None, split: bool, top_down: bool) -> HtnTask | None:
+    """The grounded task, or None where `budget` seconds ran out first."""
     from .ground import ground_htn      # only where no lifted planner found a plan
 
-    left = None if deadline is None else max(0.0, deadline - time.perf_counter())
     alarm = None
     try:
         # grounding has no clock of its own: an alarm bounds it (nested in a caller's, the earlier holds)
-        with limits(left) as alarm:
-            htn = ground_htn(domain, problem, split=split, top_down=top_down)
-            remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
-            return plan_task(htn, planner, remaining, statistics=tried, **options)
+        with limits(budget) as alarm:
+            return ground_htn(domain, problem, split=split, top_down=top_down)
     except OutOfTime:
         if alarm is None or not alarm.rang:
             raise           # the caller's alarm: theirs to answer
-        return HtnOutcome(Status.OUT_OF_TIME, None, None, planner, dict(tried))
+        return None
+
+
+def _ground_probe(domain, problem, deadline: float | None, split: bool, top_down: bool, tried: dict):
+    """(the grounded task or None, an outcome or None): grounding for at most GROUND_PROBE, then
+    htn-dfs on a total-order task for as long; an outcome where that found a plan (or grounding
+    proved there is none)."""
+    most, share = GROUND_PROBE
+    left = None if deadline is None else max(0.0, deadline - time.perf_counter())
+    htn = _ground(domain, problem, most if left is None else min(most, left * share), split, top_down)
+    if htn is None or not htn.total_order:
+        return htn, None
+    left = None if deadline is None else max(0.0, deadline - time.perf_counter())
+    outcome = plan_task(htn, "htn-dfs", most if left is None else min(most, left * share), statistics=tried)
+    return htn, (outcome if outcome.status in (Status.SOLVED, Status.UNSOLVABLE) else None)

@@ -80,3 +80,18 @@ def test_a_colour_nothing_reads_makes_no_new_node(tmp_path):
     counts = [dfs.solve(htn, 30, needed_facts=False, relevant_only=relevant)[3]["expanded"]
               for relevant in (True, False)]
     assert counts[0] * 4 < counts[1]
+
+
+def test_auto_grounds_before_the_deepening_slice(tmp_path, monkeypatch):
+    # where the first two lifted slices find nothing, a grounding that ends in its probe's budget
+    # and htn-dfs on it come before htn-lifted-deepening-reverse's slice (planners.GROUND_PROBE)
+    from tampcli.htn import planners
+
+    _finish(tmp_path)
+    tried = []
+    monkeypatch.setattr(planners, "plan_lifted", lambda domain, problem, name, *a, **k: tried.append(name))
+    domain, problem, _ = load_htn(tmp_path / "d.hddl", tmp_path / "p.hddl")
+    outcome = planners.plan_loaded(domain, problem, time_limit=30)
+    assert outcome.status.name == "SOLVED" and outcome.planner == "htn-dfs"
+    assert tried == ["htn-lifted", "htn-lifted-reverse"]
+    assert len(outcome.plan.steps) == 2 * len(PARTS) + 1     # a paint and a finish each, one touch-up
