@@ -5,25 +5,29 @@
     outcome.decomposition     # tampcli.htn.decomposition.Decomposition: the tree
     outcome.exit_code         # as tampcli/exitcodes.py says
 
-"auto" is a portfolio. First htn-lifted and htn-lifted-reverse, on the parsed files, each for a
-tenth of the time left and at most what LIFTED_PORTFOLIO says (0.5 and 1 s): where depth first
-finds a plan at all it mostly does so at once (in one method order or the other), and then the
-grounding is saved (the whole cost on Monroe or Minecraft). Then grounding is tried for at most
-2 s (a tenth of the time left), and htn-dfs on the grounded task for as long: where grounding is
-cheap and the lifted search lacks the grounded one's pruning, as on Woodworking, that is the
-plan (GROUND_PROBE). Then htn-lifted-deepening-reverse
-for a quarter of the time left and at most 8 s: where depth first goes deep into the wrong
-decompositions (Monroe's plan recognition: every top-level task with every argument) the
-shallow ones come first. Where none finds a plan (a long depth-first search, as on
-Woodworking, or a partially ordered method), the problem is grounded. Then, when every usable method is totally ordered: htn-dfs for a third of the time,
-htn-dfs-reverse for half of what is left, htn-dfs-random for the rest (depth-first search has
-heavy tails: a bad early method choice costs the whole time, another order avoids it).
-Otherwise htn-dfs-linear for an eighth of the time (it cuts the sequences that cannot add a fact
-the goal needs, and then mostly finds a plan in a fraction of a second or not at all: Monroe's
-plan-recognition problems, Woodworking, Barman), htn-gbfs-tdg for half of what is left (where
-the relaxed composition is large, as on Monroe, one h_FF costs milliseconds) and htn-gbfs for
-the rest. Without a time limit, the slices are shares of what is left of HORIZON_S (htn-dfs
-gets 20 s, htn-dfs-linear 7.5 s), and the last planner runs until it ends.
+"auto" is a portfolio:
+1. htn-lifted and htn-lifted-reverse, on the parsed files, each for a tenth of the time left and
+   at most what LIFTED_PORTFOLIO says (0.5 and 1 s): where depth first finds a plan at all it
+   mostly does so at once (in one method order or the other), and the grounding is saved (the
+   whole cost on Monroe or Minecraft).
+2. Grounding for at most 2 s (a tenth of the time left), then htn-dfs on the grounded task for as
+   long (GROUND_PROBE): where grounding is cheap and the lifted search lacks the grounded one's
+   pruning, as on Woodworking, that is the plan.
+3. htn-lifted-deepening-reverse for a quarter of the time left and at most 8 s: where depth first
+   goes deep into the wrong decompositions (Monroe's plan recognition: every top-level task with
+   every argument), the shallow ones come first.
+4. Where none found a plan (a long depth-first search, or a partially ordered method), the
+   grounded task (grounded again if the probe ran out). When every usable method is totally
+   ordered: htn-dfs for a third of the time, htn-dfs-reverse for half of what is left,
+   htn-dfs-random for the rest (depth-first search has heavy tails: a bad early method choice
+   costs the whole time, another order avoids it). Otherwise htn-dfs-linear for an eighth of the
+   time (it cuts the sequences that cannot add a fact the goal needs, and then mostly finds a plan
+   in a fraction of a second or not at all: Monroe's plan-recognition problems, Woodworking,
+   Barman), htn-gbfs-tdg for half of what is left (where the relaxed composition is large, as on
+   Monroe, one h_FF costs milliseconds) and htn-gbfs for the rest.
+
+Without a time limit, the slices are shares of what is left of HORIZON_S (htn-dfs gets 20 s,
+htn-dfs-linear 7.5 s), and the last planner runs until it ends.
 """
 from __future__ import annotations
 
