@@ -185,12 +185,12 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                 key = (state, hash((chosen, len(ancestors) if bound else 0, rest_hash)))
                 if key not in visited:
                     visited.add(key)
-                    counts["generated"] += 1
                     mask = rest_mask | achievers(*chosen, levels(ancestors)) if achievers else 0
                     if mask != seq[5] and not possible(state, mask):
                         if bound is not None:
                             note_cut(state, (chosen, uid, rest))
                         continue
+                    counts["generated"] += 1
                     yield state, (chosen, uid, rest, key[1], ancestors, mask), trace
             return
         if task[0] in actions:
