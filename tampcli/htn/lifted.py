@@ -32,6 +32,7 @@ import time
 
 from .decomposition import APPLY, DECOMPOSE, Decomposed, Decomposition, Step
 from .goal_reach import GoalReach
+from .landmark_chain import LandmarkChain, best_first
 from .least_levels import least_levels
 from .lifted_methods import MethodSchemas, unify
 from .static_reach import StaticReach
@@ -41,12 +42,14 @@ from .method_action import ROOT_TASK
 CUT = "cut"     # a bounded search's status where the bound cut a network
 
 
-def solve(domain, problem, time_limit: float | None = None, method_order: str = "domain", deepening: bool = False):
+def solve(domain, problem, time_limit: float | None = None, method_order: str = "domain", deepening: bool = False,
+          landmarks: bool = False):
     """(status, decomposition, statistics); status is 'solved', 'exhausted' or 'timeout'. The methods
     of a task are tried in the domain's order, or with `method_order="reverse"` last first. With
     `deepening`, depth first is bounded by the depth of the decomposition tree (1, 2, ... compound
     tasks on a path from the root), and the goal must be reachable within the bound (goal_reach.py's
-    levels): the shallowest decompositions come first, as Lilotane's layers do."""
+    levels): the shallowest decompositions come first, as Lilotane's layers do. With `landmarks`, the
+    networks are expanded best first by the action landmarks left (landmark_chain.py)."""
     if method_order not in ("domain", "reverse"):
         raise ValueError(f"unknown method order '{method_order}' (domain or reverse)")
     deadline = None if time_limit is None else time.monotonic() + time_limit
@@ -58,7 +61,7 @@ def solve(domain, problem, time_limit: float | None = None, method_order: str = 
     reach, static = GoalReach(schemas), StaticReach(schemas)
     try:
         if not deepening:
-            return _search(schemas, reach, static)
+            return _search(schemas, reach, static, chain=LandmarkChain(reach) if landmarks else None)
         totals = {}
         for bound in itertools.count(1):
             status, decomposition, stats = _search(schemas, reach, static, bound)
@@ -70,9 +73,10 @@ def solve(domain, problem, time_limit: float | None = None, method_order: str = 
         return "timeout", None, {"atoms": len(schemas.matcher.ids)}
 
 
-def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound: int | None = None):
+def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound: int | None = None,
+            chain: LandmarkChain | None = None):
     """One depth-first search; with a depth `bound`, status CUT where the bound cut a network that
-    could otherwise have been searched."""
+    could otherwise have been searched; with a `chain`, best first by its landmarks instead."""
     deadline = schemas.matcher.deadline
     matcher, methods, actions, choices = schemas.matcher, schemas.methods, schemas.actions, schemas.choices
     norm = schemas.norm
@@ -228,7 +232,12 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                 yield state, network, ((DECOMPOSE, uid, method, task, tuple(new[k] for k in listed)), trace)
 
     root = (ROOT_TASK, ())
-    stack = [iter([(state, (root, 0, None, hash((root, 0)), frozenset(), achievers(*root) if achievers else 0), None)])]
+    start = (state, (root, 0, None, hash((root, 0)), frozenset(), achievers(*root) if achievers else 0), None)
+    if chain is not None:
+        status, trace = best_first(start, children, lambda s, seq: seq[0][0] in actions or (seq[0], s) not in seq[4],
+                                   lambda s: matcher.first(goal, {}, s) is not None, chain.remaining, counts, deadline)
+        return status, _decomposition(trace) if status == "solved" else None, {**counts, "atoms": len(matcher.ids)}
+    stack = [iter([start])]
     while stack:
         node = next(stack[-1], None)
         if node is None:

@@ -76,6 +76,12 @@ PLANNERS: tuple[HtnPlannerInfo, ...] = (
     HtnPlannerInfo("htn-lifted-deepening-reverse", "htn-lifted-deepening trying the methods in reverse order",
                    "tampcli.htn.lifted:solve", False, options={"deepening": True, "method_order": "reverse"},
                    lifted=True),
+    HtnPlannerInfo("htn-lifted-landmarks", "htn-lifted best first: the fewest action landmarks left (a plan "
+                   "recognition's observations still to make), then the fewest actions; depth first once the goal "
+                   "holds", "tampcli.htn.lifted:solve", False, options={"landmarks": True}, lifted=True),
+    HtnPlannerInfo("htn-lifted-landmarks-reverse", "htn-lifted-landmarks trying the methods in reverse order",
+                   "tampcli.htn.lifted:solve", False, options={"landmarks": True, "method_order": "reverse"},
+                   lifted=True),
     HtnPlannerInfo("htn-gbfs", "partial-order progression search (interleaves subtasks of different methods), "
                    "greedy best-first on the relaxed-composition h_FF heuristic; running out of networks proves "
                    "that no plan exists (exit 11)", "tampcli.htn.progression:solve",

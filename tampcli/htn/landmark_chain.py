@@ -1,0 +1,104 @@
+"""The action landmarks a state still needs before the goal, and a best-first order on them:
+htn-lifted-landmarks.
+
+A fluent predicate that a goal atom the state lacks needs, and that one action schema alone
+adds, can only come from that schema: the schema is a landmark, and the predicates of its
+precondition that the state lacks are needed in turn (backward, on predicates, as goal_reach.py
+relaxes). In a plan-recognition compilation the landmarks are the observations still to be
+made: Monroe Partially-Observable's goal `(l7)` is added by `p_6` alone, which needs `(l6)`,
+added by `p_5` alone, ... down to the one whose `(lk)` holds. `remaining(state)` counts them.
+
+htn-lifted's depth first commits to a top-level task and its arguments and then searches below
+it whatever it costs; every top-level task can reach every observation in goal_reach.py's
+patterns, so it spends its time on the wrong ones. `best_first` expands instead the network
+with the least WEIGHT * remaining + the effectful actions applied so far: a decomposition that
+makes the next observation with fewer unobserved actions before it comes first, whichever
+top-level task it is under. Once the goal holds (nothing remaining) what is left is to finish
+the network, and that goes depth first.
+
+Sound: the order is the only change. The networks, their successors and the closed set are
+htn-lifted's; nothing is cut that htn-lifted keeps, so a plan found is one htn-lifted could
+find, and the search ends without one only where htn-lifted's would.
+"""
+from __future__ import annotations
+
+import heapq
+import itertools
+import time
+
+WEIGHT = 2      # an observation made is worth two unobserved actions
+
+
+class LandmarkChain:
+    """`remaining(state)`: how many action landmarks the state still needs (goal_reach.py's predicates)."""
+
+    def __init__(self, reach):
+        self.reach = reach
+        self.cache: dict[tuple, int] = {}
+        adders: dict[int, list[int]] = {}
+        for k, (_, _, _, adds) in enumerate(getattr(reach, "achievers", ())):
+            for i in range(adds.bit_length()):
+                if adds >> i & 1:
+                    adders.setdefault(i, []).append(k)
+        self.sole = {i: ks[0] for i, ks in adders.items() if len(ks) == 1}   # predicate -> its only adder
+
+    def remaining(self, state: int) -> int:
+        reach = self.reach
+        if not reach.goal:
+            return 0
+        missing = reach.goal_mask & ~state
+        if not missing:
+            return 0
+        need = 0
+        for i, bits in reach.goal_predicates:
+            if missing & bits:
+                need |= 1 << i
+        mask_of, have = reach.schemas.matcher.mask_of, 0
+        for i, p in enumerate(reach.relevant):
+            if state & mask_of.get(p, 0):
+                have |= 1 << i
+        key = (need, have)
+        count = self.cache.get(key)
+        if count is None:
+            count = self.cache[key] = self._chain(need & ~have, have)
+        return count
+
+    def _chain(self, need: int, have: int) -> int:
+        """The landmarks backward from the predicates in `need`: each one's sole adder, and what it
+        needs that `have` lacks."""
+        landmarks, seen, todo = set(), 0, need
+        while todo:
+            i = todo.bit_length() - 1
+            todo &= ~(1 << i)
+            if seen >> i & 1:
+                continue
+            seen |= 1 << i
+            k = self.sole.get(i)
+            if k is not None and k not in landmarks:
+                landmarks.add(k)
+                todo |= self.reach.achievers[k][2] & ~have & ~seen
+        return len(landmarks)
+
+
+def best_first(start, children, expandable, goal_holds, remaining, counts: dict, deadline: float | None):
+    """(status, trace) of htn-lifted's search in the order above: `start` is the root node (state,
+    network, trace), `children` htn-lifted's successors of a node, `expandable(state, network)` its
+    loop check. Equal keys go last in first out, a node's children in the order they come."""
+    tick = itertools.count()
+    heap = [(0, 0, 0, *start)]
+    while heap:
+        _, _, done, state, network, trace = heapq.heappop(heap)
+        counts["expanded"] += 1
+        if not counts["expanded"] & 255 and deadline is not None and time.monotonic() > deadline:
+            return "timeout", None
+        if network is None:
+            if goal_holds(state):
+                return "solved", trace
+            continue
+        if not expandable(state, network):
+            continue
+        for after, rest, t in reversed(list(children(state, network, trace))):
+            applied = done + (after != state)
+            left = remaining(after) if after != state else remaining(state)
+            heapq.heappush(heap, (WEIGHT * left + applied if left else -1, -next(tick), applied, after, rest, t))
+    return "exhausted", None
