@@ -49,7 +49,8 @@ def solve(domain, problem, time_limit: float | None = None, method_order: str = 
     `deepening`, depth first is bounded by the depth of the decomposition tree (1, 2, ... compound
     tasks on a path from the root), and the goal must be reachable within the bound (goal_reach.py's
     levels): the shallowest decompositions come first, as Lilotane's layers do. With `landmarks`, the
-    networks are expanded best first by the action landmarks left (landmark_chain.py)."""
+    networks are expanded best first by the action landmarks left (landmark_chain.py); without any
+    landmark in the initial state, 'exhausted' at once."""
     if method_order not in ("domain", "reverse"):
         raise ValueError(f"unknown method order '{method_order}' (domain or reverse)")
     deadline = None if time_limit is None else time.monotonic() + time_limit
@@ -60,8 +61,11 @@ def solve(domain, problem, time_limit: float | None = None, method_order: str = 
     schemas.matcher.deadline = deadline
     reach, static = GoalReach(schemas), StaticReach(schemas)
     try:
+        chain = LandmarkChain(reach) if landmarks else None
+        if chain is not None and not chain.remaining(_initial_state(schemas)):
+            return "exhausted", None, {"atoms": len(schemas.matcher.ids)}     # no landmark to order by
         if not deepening:
-            return _search(schemas, reach, static, chain=LandmarkChain(reach) if landmarks else None)
+            return _search(schemas, reach, static, chain=chain)
         totals = {}
         for bound in itertools.count(1):
             status, decomposition, stats = _search(schemas, reach, static, bound)
@@ -80,10 +84,7 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
     deadline = schemas.matcher.deadline
     matcher, methods, actions, choices = schemas.matcher, schemas.methods, schemas.actions, schemas.choices
     norm = schemas.norm
-    state = 0
-    for predicate, rows in norm.init.items():
-        for args in rows:
-            state |= 1 << matcher.bit(predicate, args)
+    state = _initial_state(schemas)
     goal = matcher.compile(norm.goal, frozenset())
     feasible = static.feasible
     # a task's methods (strengthened by static_reach.py) and an action's variants are compiled
@@ -254,6 +255,14 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
             stack.append(children(state, seq, trace))
         # else the task again, inside itself, in the same state: a loop
     return CUT if cut else "exhausted", None, {**counts, "atoms": len(matcher.ids)}
+
+
+def _initial_state(schemas: MethodSchemas) -> int:
+    state = 0
+    for predicate, rows in schemas.norm.init.items():
+        for args in rows:
+            state |= 1 << schemas.matcher.bit(predicate, args)
+    return state
 
 
 def _effects(matcher: Matcher, a, conditions: tuple, binding: dict, state: int) -> tuple[int, int]:

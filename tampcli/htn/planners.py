@@ -5,7 +5,9 @@
     outcome.decomposition     # tampcli.htn.decomposition.Decomposition: the tree
     outcome.exit_code         # as tampcli/exitcodes.py says
 
-"auto" is a portfolio. First htn-lifted and htn-lifted-reverse, on the parsed files, each for a
+"auto" is a portfolio. First, where the goal needs action landmarks (a plan recognition's
+observations), htn-lifted-landmarks-reverse for a quarter of the time and at most 8 s. Then
+htn-lifted and htn-lifted-reverse, on the parsed files, each for a
 tenth of the time left and at most what LIFTED_PORTFOLIO says (0.5 and 1 s): where depth first
 finds a plan at all it mostly does so at once (in one method order or the other), and then the
 grounding is saved (the whole cost on Monroe or Minecraft). Then htn-lifted-deepening-reverse
@@ -96,7 +98,7 @@ AUTO = "auto"
 LIFTED = "htn-lifted"
 # what "auto" tries before grounding, in turn: (planner, at most seconds, share of the time left)
 # (without a time limit, the seconds)
-LIFTED_PORTFOLIO = ((LIFTED, 0.5, 0.1), ("htn-lifted-reverse", 1.0, 0.1), ("htn-lifted-deepening-reverse", 8.0, 0.25))
+LIFTED_PORTFOLIO = (("htn-lifted-landmarks-reverse", 8.0, 0.25), (LIFTED, 0.5, 0.1), ("htn-lifted-reverse", 1.0, 0.1), ("htn-lifted-deepening-reverse", 8.0, 0.25))
 HORIZON_S = 60.0            # without a time limit, what the slices of "auto" are shares of
 PORTFOLIOS = {              # (planner, share of the time left when it starts; None: all of it)
     True: (("htn-dfs", 1 / 3), ("htn-dfs-reverse", 1 / 2), ("htn-dfs-random", None)),
