@@ -34,6 +34,7 @@ import time
 from .decomposition import APPLY, DECOMPOSE, Decomposition, assemble, events_of
 from .goal_atoms import GoalAtoms
 from .goal_reach import GoalReach
+from .landmark_chain import LandmarkChain, best_first
 from .least_levels import least_levels
 from .lifted_methods import MethodSchemas, unify
 from .static_reach import StaticReach
@@ -43,12 +44,15 @@ from .method_action import ROOT_TASK
 CUT = "cut"     # a bounded search's status where the bound cut a network
 
 
-def solve(domain, problem, time_limit: float | None = None, method_order: str = "domain", deepening: bool = False):
+def solve(domain, problem, time_limit: float | None = None, method_order: str = "domain", deepening: bool = False,
+          landmarks: bool = False):
     """(status, decomposition, statistics); status is 'solved', 'exhausted' or 'timeout'. The methods
     of a task are tried in the domain's order, or with `method_order="reverse"` last first. With
     `deepening`, depth first is bounded by the depth of the decomposition tree (1, 2, ... compound
     tasks on a path from the root), and the goal must be reachable within the bound (goal_reach.py's
-    levels): the shallowest decompositions come first, as Lilotane's layers do."""
+    levels): the shallowest decompositions come first, as Lilotane's layers do. With `landmarks`, the
+    networks are expanded best first by the action landmarks left (landmark_chain.py); without any
+    landmark in the initial state, 'exhausted' at once."""
     if method_order not in ("domain", "reverse"):
         raise ValueError(f"unknown method order '{method_order}' (domain or reverse)")
     deadline = None if time_limit is None else time.monotonic() + time_limit
@@ -59,8 +63,11 @@ def solve(domain, problem, time_limit: float | None = None, method_order: str = 
     schemas.matcher.deadline = deadline
     reach, static = GoalReach(schemas), StaticReach(schemas)
     try:
+        chain = LandmarkChain(reach) if landmarks else None
+        if chain is not None and not chain.remaining(_initial_state(schemas)):
+            return "exhausted", None, {"atoms": len(schemas.matcher.ids)}     # no landmark to order by
         if not deepening:
-            return _search(schemas, reach, static)
+            return _search(schemas, reach, static, chain=chain)
         totals = {}
         for bound in itertools.count(1):
             status, decomposition, stats = _search(schemas, reach, static, bound)
@@ -72,16 +79,14 @@ def solve(domain, problem, time_limit: float | None = None, method_order: str = 
         return "timeout", None, {"atoms": len(schemas.matcher.ids)}
 
 
-def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound: int | None = None):
+def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound: int | None = None,
+            chain: LandmarkChain | None = None):
     """One depth-first search; with a depth `bound`, status CUT where the bound cut a network that
-    could otherwise have been searched."""
+    could otherwise have been searched; with a `chain`, best first by its landmarks instead."""
     deadline = schemas.matcher.deadline
     matcher, methods, actions, choices = schemas.matcher, schemas.methods, schemas.actions, schemas.choices
     norm = schemas.norm
-    state = 0
-    for predicate, rows in norm.init.items():
-        for args in rows:
-            state |= 1 << matcher.bit(predicate, args)
+    state = _initial_state(schemas)
     goal = matcher.compile(norm.goal, frozenset())
     feasible = static.feasible
     # a task's methods (strengthened by static_reach.py) and an action's variants are compiled
@@ -233,7 +238,12 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                 yield state, network, ((DECOMPOSE, uid, method, task, tuple(new[k] for k in listed)), trace)
 
     root = (ROOT_TASK, ())
-    stack = [iter([(state, (root, 0, None, hash((root, 0)), frozenset(), achievers(*root) if achievers else 0), None)])]
+    start = (state, (root, 0, None, hash((root, 0)), frozenset(), achievers(*root) if achievers else 0), None)
+    if chain is not None:
+        status, trace = best_first(start, children, lambda s, seq: seq[0][0] in actions or (seq[0], s) not in seq[4],
+                                   lambda s: matcher.first(goal, {}, s) is not None, chain.remaining, counts, deadline)
+        return status, _decomposition(trace) if status == "solved" else None, {**counts, "atoms": len(matcher.ids)}
+    stack = [iter([start])]
     while stack:
         node = next(stack[-1], None)
         if node is None:
@@ -250,6 +260,14 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
             stack.append(children(state, seq, trace))
         # else the task again, inside itself, in the same state: a loop
     return CUT if cut else "exhausted", None, {**counts, "atoms": len(matcher.ids)}
+
+
+def _initial_state(schemas: MethodSchemas) -> int:
+    state = 0
+    for predicate, rows in schemas.norm.init.items():
+        for args in rows:
+            state |= 1 << schemas.matcher.bit(predicate, args)
+    return state
 
 
 def _effects(matcher: Matcher, a, conditions: tuple, binding: dict, state: int) -> tuple[int, int]:

@@ -6,17 +6,20 @@
     outcome.exit_code         # as tampcli/exitcodes.py says
 
 "auto" is a portfolio:
-1. htn-lifted and htn-lifted-reverse, on the parsed files, each for a tenth of the time left and
+1. Where the goal needs action landmarks (a plan recognition's observations),
+   htn-lifted-landmarks-reverse for a quarter of the time and at most 8 s: best first on the
+   landmarks left, the observations made in turn.
+2. htn-lifted and htn-lifted-reverse, on the parsed files, each for a tenth of the time left and
    at most what LIFTED_PORTFOLIO says (0.5 and 1 s): where depth first finds a plan at all it
    mostly does so at once (in one method order or the other), and the grounding is saved (the
    whole cost on Monroe or Minecraft).
-2. Grounding for at most 2 s (a tenth of the time left), then htn-dfs on the grounded task for as
+3. Grounding for at most 2 s (a tenth of the time left), then htn-dfs on the grounded task for as
    long (GROUND_PROBE): where grounding is cheap and the lifted search lacks the grounded one's
    pruning, as on Woodworking, that is the plan.
-3. htn-lifted-deepening-reverse for a quarter of the time left and at most 8 s: where depth first
-   goes deep into the wrong decompositions (Monroe's plan recognition: every top-level task with
-   every argument), the shallow ones come first.
-4. Where none found a plan (a long depth-first search, or a partially ordered method), the
+4. htn-lifted-deepening-reverse for a quarter of the time left and at most 8 s: where depth first
+   goes deep into the wrong decompositions (every top-level task with every argument), the
+   shallow ones come first.
+5. Where none found a plan (a long depth-first search, or a partially ordered method), the
    grounded task (grounded again if the probe ran out). When every usable method is totally
    ordered: htn-dfs for a third of the time, htn-dfs-reverse for half of what is left,
    htn-dfs-random for the rest (depth-first search has heavy tails: a bad early method choice
@@ -83,6 +86,12 @@ PLANNERS: tuple[HtnPlannerInfo, ...] = (
     HtnPlannerInfo("htn-lifted-deepening-reverse", "htn-lifted-deepening trying the methods in reverse order",
                    "tampcli.htn.lifted:solve", False, options={"deepening": True, "method_order": "reverse"},
                    lifted=True),
+    HtnPlannerInfo("htn-lifted-landmarks", "htn-lifted best first: the fewest action landmarks left (a plan "
+                   "recognition's observations still to make), then the fewest actions; depth first once the goal "
+                   "holds", "tampcli.htn.lifted:solve", False, options={"landmarks": True}, lifted=True),
+    HtnPlannerInfo("htn-lifted-landmarks-reverse", "htn-lifted-landmarks trying the methods in reverse order",
+                   "tampcli.htn.lifted:solve", False, options={"landmarks": True, "method_order": "reverse"},
+                   lifted=True),
     HtnPlannerInfo("htn-gbfs", "partial-order progression search (interleaves subtasks of different methods), "
                    "greedy best-first on the relaxed-composition h_FF heuristic; running out of networks proves "
                    "that no plan exists (exit 11)", "tampcli.htn.progression:solve",
@@ -97,10 +106,11 @@ AUTO = "auto"
 LIFTED = "htn-lifted"
 # what "auto" tries before grounding, in turn: (planner, at most seconds, share of the time left)
 # (without a time limit, the seconds)
-LIFTED_PORTFOLIO = ((LIFTED, 0.5, 0.1), ("htn-lifted-reverse", 1.0, 0.1), ("htn-lifted-deepening-reverse", 8.0, 0.25))
+LIFTED_PORTFOLIO = (("htn-lifted-landmarks-reverse", 8.0, 0.25), (LIFTED, 0.5, 0.1), ("htn-lifted-reverse", 1.0, 0.1),
+                    ("htn-lifted-deepening-reverse", 8.0, 0.25))
 # before LIFTED_PORTFOLIO's slice GROUND_PROBE_AT: grounding for at most GROUND_PROBE (seconds,
 # share of the time left), then htn-dfs for as long (Woodworking: 0.3 s of grounding, 0.05 of search)
-GROUND_PROBE_AT, GROUND_PROBE = 2, (2.0, 0.1)
+GROUND_PROBE_AT, GROUND_PROBE = 3, (2.0, 0.1)
 HORIZON_S = 60.0            # without a time limit, what the slices of "auto" are shares of
 PORTFOLIOS = {              # (planner, share of the time left when it starts; None: all of it)
     True: (("htn-dfs", 1 / 3), ("htn-dfs-reverse", 1 / 2), ("htn-dfs-random", None)),
