@@ -83,7 +83,7 @@ def test_a_colour_nothing_reads_makes_no_new_node(tmp_path):
 
 
 def test_auto_grounds_before_the_deepening_slice(tmp_path, monkeypatch):
-    # where the first two lifted slices find nothing, a grounding that ends in its probe's budget
+    # where the first lifted slices find nothing, a grounding that ends in its probe's budget
     # and htn-dfs on it come before htn-lifted-deepening-reverse's slice (planners.GROUND_PROBE)
     from tampcli.htn import planners
 
@@ -93,5 +93,6 @@ def test_auto_grounds_before_the_deepening_slice(tmp_path, monkeypatch):
     domain, problem, _ = load_htn(tmp_path / "d.hddl", tmp_path / "p.hddl")
     outcome = planners.plan_loaded(domain, problem, time_limit=30)
     assert outcome.status.name == "SOLVED" and outcome.planner == "htn-dfs"
-    assert tried == ["htn-lifted", "htn-lifted-reverse"]
+    assert tried == [name for name, *_ in planners.LIFTED_PORTFOLIO[:planners.GROUND_PROBE_AT]]
+    assert "htn-lifted-deepening-reverse" not in tried
     assert len(outcome.plan.steps) == 2 * len(PARTS) + 1     # a paint and a finish each, one touch-up
