@@ -61,6 +61,8 @@ def _plan(domain, problem, output, planner, time_limit, strict, trace) -> PlanRe
     ]
     if "lifted_s" in s:         # auto's lifted planners tried first, without a plan
         rows.append(("lifted time", f"{s['lifted_s']:.3f} s"))
+    if "probe_s" in s:          # auto's short grounding and htn-dfs on it, without a plan
+        rows.append(("probe time", f"{s['probe_s']:.3f} s"))
     if "methods" in s or "atoms" not in s:     # the task was ground (a lifted plan grounds nothing)
         rows += [("ground time", f"{s.get('ground_s', 0):.3f} s"),
                  ("search time", f"{s.get('search_s', 0):.3f} s"),
@@ -91,6 +93,7 @@ def _plan(domain, problem, output, planner, time_limit, strict, trace) -> PlanRe
             states = trace_states(domain_model, problem_model, outcome.plan)
         return RunContents(settings, states, channels=(decomposition_channel(outcome.decomposition),))
 
-    timings = {"parse": s.get("parse_s", 0.0), "ground": s.get("ground_s", 0.0), "search": s.get("search_s", 0.0)}
+    timings = {"parse": s.get("parse_s", 0.0), "lifted": s.get("lifted_s", 0.0), "probe": s.get("probe_s", 0.0),
+               "ground": s.get("ground_s", 0.0), "search": s.get("search_s", 0.0)}
     return PlanResult(plan, outcome.exit_code, rows, notes, run, status=outcome.status.value, planner=outcome.planner,
                       counters={k: v for k, v in s.items() if not k.endswith("_s")}, timings=timings)

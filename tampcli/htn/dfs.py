@@ -15,7 +15,7 @@ have done directly; this cuts left recursion and recursion that cycles through s
 With a goal, each cell also holds what the tasks from it to the end can add
 (heuristics.NeededFacts, OR-ed in as the cell is made, so O(1) too): a sequence that cannot
 add a fact the rest of the plan must add is a dead end, however deep its recursion goes. And
-each cell holds what those tasks can read (relevance.py): the closed set keeps of a state only
+each cell holds what those tasks can read (read_facts.py): the closed set keeps of a state only
 those facts and the goal's, the others cannot make a difference below.
 """
 from __future__ import annotations
@@ -23,7 +23,7 @@ from __future__ import annotations
 import time
 
 from .decomposition import APPLY, DECOMPOSE
-from .relevance import read_masks
+from .read_facts import read_masks
 from .task import HtnTask
 
 METHOD_ORDERS = ("domain", "reverse", "fewest-subtasks", "random")
@@ -73,7 +73,7 @@ def solve(htn: HtnTask, time_limit: float | None = None, method_order: str = "do
     tasks can add a fact that a later action must add (heuristics.NeededFacts) is cut: sound, so
     the plan found is the one found without, after fewer nodes. With `relevant_only`, a node is a
     duplicate of one seen before with the same sequence and the same facts the sequence can read
-    or the goal names (relevance.py): sound too."""
+    or the goal names (read_facts.py): sound too."""
     if not htn.total_order and not linearize:
         raise ValueError("the total-order planner needs every method to order its subtasks totally")
     deadline = None if time_limit is None else time.monotonic() + time_limit

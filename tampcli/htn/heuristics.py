@@ -18,7 +18,7 @@ from typing import NamedTuple
 
 from ..ground.task import Task, facts_of
 from .mutexes import may_add
-from .relevance import common_precondition, up_the_hierarchy
+from .read_facts import common_precondition, up_the_hierarchy
 from .task import HtnTask
 
 HEURISTICS = ("rc-ff", "rc-add", "tdg")
@@ -27,7 +27,7 @@ _INFINITY = float("inf")
 
 class NeededFacts:
     """`needed(state)`: facts that some later action must add: the goal facts the state lacks and,
-    backwards, what every action that adds such a fact needs and the state lacks (relevance.py:
+    backwards, what every action that adds such a fact needs and the state lacks (read_facts.py:
     whichever achiever adds it, that fact must hold first; where one adds it only conditionally,
     the chain stops). `producible[task]`: every fact some
     decomposition of the task may add. A network none of whose tasks can add a needed fact is a

@@ -6,13 +6,14 @@
     outcome.exit_code         # as tampcli/exitcodes.py says
 
 "auto" is a portfolio:
-1. Where the goal needs action landmarks (a plan recognition's observations),
-   htn-lifted-landmarks-reverse for a quarter of the time and at most 8 s: best first on the
-   landmarks left, the observations made in turn.
-2. htn-lifted and htn-lifted-reverse, on the parsed files, each for a tenth of the time left and
+1. htn-lifted and htn-lifted-reverse, on the parsed files, each for a tenth of the time left and
    at most what LIFTED_PORTFOLIO says (0.5 and 1 s): where depth first finds a plan at all it
    mostly does so at once (in one method order or the other), and the grounding is saved (the
    whole cost on Monroe or Minecraft).
+2. Where the goal needs action landmarks (a plan recognition's observations),
+   htn-lifted-landmarks-reverse for a quarter of the time left and at most 8 s: best first on the
+   landmarks left, the observations made in turn. It comes after depth first, which, where it
+   finds a plan, mostly finds it far sooner than best first.
 3. Grounding for at most 2 s (a tenth of the time left), then htn-dfs on the grounded task for as
    long (GROUND_PROBE): where grounding is cheap and the lifted search lacks the grounded one's
    pruning, as on Woodworking, that is the plan.
@@ -106,7 +107,7 @@ AUTO = "auto"
 LIFTED = "htn-lifted"
 # what "auto" tries before grounding, in turn: (planner, at most seconds, share of the time left)
 # (without a time limit, the seconds)
-LIFTED_PORTFOLIO = (("htn-lifted-landmarks-reverse", 8.0, 0.25), (LIFTED, 0.5, 0.1), ("htn-lifted-reverse", 1.0, 0.1),
+LIFTED_PORTFOLIO = ((LIFTED, 0.5, 0.1), ("htn-lifted-reverse", 1.0, 0.1), ("htn-lifted-landmarks-reverse", 8.0, 0.25),
                     ("htn-lifted-deepening-reverse", 8.0, 0.25))
 # before LIFTED_PORTFOLIO's slice GROUND_PROBE_AT: grounding for at most GROUND_PROBE (seconds,
 # share of the time left), then htn-dfs for as long (Woodworking: 0.3 s of grounding, 0.05 of search)
@@ -247,20 +248,26 @@ def plan_loaded(domain, problem, planner: str = AUTO, time_limit: float | None =
         left = None if deadline is None else max(0.0, deadline - time.perf_counter())
         if planner != AUTO:
             return plan_lifted(domain, problem, planner, left)
-        lifted_start = time.perf_counter()
+        # lifted_s: the lifted slices that found no plan; probe_s: the grounding probe (less its
+        # grounding where the grounded planners below use it)
         for k, (name, most, share) in enumerate(LIFTED_PORTFOLIO):
             if k == GROUND_PROBE_AT:
-                tried = {"lifted_s": time.perf_counter() - lifted_start}
-                htn, outcome = _ground_probe(domain, problem, deadline, split, top_down, tried)
+                probe_start = time.perf_counter()
+                htn, outcome = _ground_probe(domain, problem, deadline, split, top_down, dict(tried))
                 if outcome is not None:
                     return outcome
-            left = None if deadline is None else max(0.0, deadline - time.perf_counter())
+                tried["probe_s"] = time.perf_counter() - probe_start
+            slice_start = time.perf_counter()
+            left = None if deadline is None else max(0.0, deadline - slice_start)
             budget = most if left is None else min(most, left * share)
             outcome = plan_lifted(domain, problem, name, budget, fallback=True)
             if outcome is not None:
+                outcome.statistics.update(tried)
                 return outcome
-        tried = {"lifted_s": time.perf_counter() - lifted_start}
-    if htn is None:
+            tried["lifted_s"] = tried.get("lifted_s", 0.0) + time.perf_counter() - slice_start
+    if htn is not None:
+        tried["probe_s"] -= htn.statistics["ground_s"]     # counted as the grounded task's ground_s
+    else:
         left = None if deadline is None else max(0.0, deadline - time.perf_counter())
         htn = _ground(domain, problem, left, split, top_down)
         if htn is None:

@@ -1,4 +1,4 @@
-"""htn-dfs on a goal it must not spoil (tampcli/htn/relevance.py, heuristics.NeededFacts): as in
+"""htn-dfs on a goal it must not spoil (tampcli/htn/read_facts.py, heuristics.NeededFacts): as in
 Woodworking, a part's first finish in domain order (glaze) leaves a goal fact (varnished) that
 only a later task could still add, and that task needs the part untreated: every achiever of
 (varnished ?p) needs (untreated ?p), which nothing later adds, so the glazed part is a dead end at
@@ -10,7 +10,7 @@ from tampcli.htn import dfs
 from tampcli.htn.ground import ground_htn
 from tampcli.htn.heuristics import NeededFacts
 from tampcli.htn.load import load_htn
-from tampcli.htn.relevance import read_masks
+from tampcli.htn.read_facts import read_masks
 
 FINISH = """(define (domain finish)
   (:requirements :hierarchy :typing)
