@@ -113,6 +113,7 @@ LIFTED_PORTFOLIO = ((LIFTED, 0.5, 0.1), ("htn-lifted-reverse", 1.0, 0.1), ("htn-
 # share of the time left), then htn-dfs for as long (Woodworking: 0.3 s of grounding, 0.05 of search)
 GROUND_PROBE_AT, GROUND_PROBE = 3, (2.0, 0.1)
 HORIZON_S = 60.0            # without a time limit, what the slices of "auto" are shares of
+SETUP_GRACE_S = 0.05        # beyond the deadline before the alarm: a search that stops itself reports its figures
 PORTFOLIOS = {              # (planner, share of the time left when it starts; None: all of it)
     True: (("htn-dfs", 1 / 3), ("htn-dfs-reverse", 1 / 2), ("htn-dfs-random", None)),
     False: (("htn-dfs-linear", 1 / 8), ("htn-gbfs-tdg", 1 / 2), ("htn-gbfs", None)),
@@ -273,7 +274,15 @@ def plan_loaded(domain, problem, planner: str = AUTO, time_limit: float | None =
         if htn is None:
             return HtnOutcome(Status.OUT_OF_TIME, None, None, planner, dict(tried))
     remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
-    return plan_task(htn, planner, remaining, statistics=tried, **options)
+    alarm = None
+    try:
+        # the planners' setup (a heuristic's tables on a large task) has no clock either
+        with limits(None if remaining is None else remaining + SETUP_GRACE_S) as alarm:
+            return plan_task(htn, planner, remaining, statistics=tried, **options)
+    except OutOfTime:
+        if alarm is None or not alarm.rang:
+            raise
+        return HtnOutcome(Status.OUT_OF_TIME, None, None, planner, {**tried, **htn.statistics})
 
 
 def _ground(domain, problem, budget: float | None, split: bool, top_down: bool) -> HtnTask | None:

@@ -130,3 +130,16 @@ def test_a_callers_own_alarm_is_left_to_the_caller(tmp_path, monkeypatch):
     with pytest.raises(OutOfTime):
         with limits(0.3):
             plan(*_observed(tmp_path), planner="htn-gbfs", time_limit=10)
+
+
+def test_the_time_limit_bounds_a_planners_setup(tmp_path, monkeypatch):
+    # a grounded planner whose setup outlasts the limit (the h^2 tables of a large task) is stopped
+    import time
+
+    def slow_setup(htn, time_limit, **options):
+        time.sleep(3.0)
+        return "exhausted", None, None, {}
+
+    monkeypatch.setattr(planners, "_solver", lambda info: slow_setup)
+    outcome = plan(*_observed(tmp_path), planner="htn-gbfs", time_limit=0.3)
+    assert outcome.status is Status.OUT_OF_TIME and outcome.plan is None
