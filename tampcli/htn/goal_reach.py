@@ -165,11 +165,12 @@ class GoalReach:
                     return False
         return True
 
-    def possible(self, state: int, network_mask: int) -> bool:
-        """Whether the achievers of `network_mask` can add, relaxed, every goal fact `state` lacks."""
+    def lacking(self, state: int) -> tuple[int, int] | None:
+        """(the predicates of the goal atoms `state` lacks, the relevant predicates it has some atom
+        of), as bits of `relevant`; None where it lacks no goal atom."""
         missing = self.goal_mask & ~state
         if not missing:
-            return True
+            return None
         need = 0
         for i, bits in self.goal_predicates:
             if missing & bits:
@@ -178,6 +179,14 @@ class GoalReach:
         for i, p in enumerate(self.relevant):
             if state & mask_of.get(p, 0):
                 have |= 1 << i
+        return need, have
+
+    def possible(self, state: int, network_mask: int) -> bool:
+        """Whether the achievers of `network_mask` can add, relaxed, every goal fact `state` lacks."""
+        lacking = self.lacking(state)
+        if lacking is None:
+            return True
+        need, have = lacking
         key = (need, have, network_mask)
         known = self.possible_cache.get(key)
         if known is None:

@@ -43,20 +43,10 @@ class LandmarkChain:
         self.sole = {i: ks[0] for i, ks in adders.items() if len(ks) == 1}   # predicate -> its only adder
 
     def remaining(self, state: int) -> int:
-        reach = self.reach
-        if not reach.goal:
+        lacking = self.reach.lacking(state) if self.reach.goal else None
+        if lacking is None:
             return 0
-        missing = reach.goal_mask & ~state
-        if not missing:
-            return 0
-        need = 0
-        for i, bits in reach.goal_predicates:
-            if missing & bits:
-                need |= 1 << i
-        mask_of, have = reach.schemas.matcher.mask_of, 0
-        for i, p in enumerate(reach.relevant):
-            if state & mask_of.get(p, 0):
-                have |= 1 << i
+        need, have = lacking
         key = (need, have)
         count = self.cache.get(key)
         if count is None:
@@ -97,8 +87,9 @@ def best_first(start, children, expandable, goal_holds, remaining, counts: dict,
             continue
         if not expandable(state, network):
             continue
+        here = remaining(state)
         for after, rest, t in reversed(list(children(state, network, trace))):
             applied = done + (after != state)
-            left = remaining(after) if after != state else remaining(state)
+            left = remaining(after) if after != state else here
             heapq.heappush(heap, (WEIGHT * left + applied if left else -1, -next(tick), applied, after, rest, t))
     return "exhausted", None

@@ -110,7 +110,7 @@ LIFTED = "htn-lifted"
 LIFTED_PORTFOLIO = ((LIFTED, 0.5, 0.1), ("htn-lifted-reverse", 1.0, 0.1), ("htn-lifted-landmarks-reverse", 8.0, 0.25),
                     ("htn-lifted-deepening-reverse", 8.0, 0.25))
 # before LIFTED_PORTFOLIO's slice GROUND_PROBE_AT: grounding for at most GROUND_PROBE (seconds,
-# share of the time left), then htn-dfs for as long (Woodworking: 0.3 s of grounding, 0.05 of search)
+# share of the time left), then htn-dfs for as long (where grounding is cheap, as on Woodworking)
 GROUND_PROBE_AT, GROUND_PROBE = 3, (2.0, 0.1)
 HORIZON_S = 60.0            # without a time limit, what the slices of "auto" are shares of
 SETUP_GRACE_S = 0.05        # beyond the deadline before the alarm: a search that stops itself reports its figures
@@ -274,30 +274,33 @@ def plan_loaded(domain, problem, planner: str = AUTO, time_limit: float | None =
         if htn is None:
             return HtnOutcome(Status.OUT_OF_TIME, None, None, planner, dict(tried))
     remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
-    alarm = None
-    try:
-        # the planners' setup (a heuristic's tables on a large task) has no clock either
-        with limits(None if remaining is None else remaining + SETUP_GRACE_S) as alarm:
-            return plan_task(htn, planner, remaining, statistics=tried, **options)
-    except OutOfTime:
-        if alarm is None or not alarm.rang:
-            raise
-        return HtnOutcome(Status.OUT_OF_TIME, None, None, planner, {**tried, **htn.statistics})
+    # the planners' setup (a heuristic's tables on a large task) has no clock either
+    outcome, late = _under_alarm(None if remaining is None else remaining + SETUP_GRACE_S,
+                                 lambda: plan_task(htn, planner, remaining, statistics=tried, **options))
+    return HtnOutcome(Status.OUT_OF_TIME, None, None, planner, {**tried, **htn.statistics}) if late else outcome
 
 
 def _ground(domain, problem, budget: float | None, split: bool, top_down: bool) -> HtnTask | None:
     """The grounded task, or None where `budget` seconds ran out first."""
     from .ground import ground_htn      # only where no lifted planner found a plan
 
+    # grounding has no clock of its own
+    htn, _ = _under_alarm(budget, lambda: ground_htn(domain, problem, split=split, top_down=top_down))
+    return htn
+
+
+def _under_alarm(seconds: float | None, work):
+    """(work(), False) under an alarm of `seconds` (tampcli.search.limits; None: no alarm), or
+    (None, True) where that alarm rang. Nested in a caller's alarm, the earlier holds, and the
+    caller's OutOfTime is theirs to answer."""
     alarm = None
     try:
-        # grounding has no clock of its own: an alarm bounds it (nested in a caller's, the earlier holds)
-        with limits(budget) as alarm:
-            return ground_htn(domain, problem, split=split, top_down=top_down)
+        with limits(seconds) as alarm:
+            return work(), False
     except OutOfTime:
         if alarm is None or not alarm.rang:
-            raise           # the caller's alarm: theirs to answer
-        return None
+            raise
+        return None, True
 
 
 def _ground_probe(domain, problem, deadline: float | None, split: bool, top_down: bool, tried: dict):
