@@ -104,6 +104,17 @@ def _type_text(types: tuple[str, ...]) -> str:
 _SOURCE_TOKEN = r";[^\n]*|[()]|[^\s();]+"
 
 
+def closure(start: str, step: dict[str, set[str]]) -> frozenset[str]:
+    """`start` and every name `step` leads to from it, step after step (a cycle does not loop)."""
+    seen, todo = {start}, [start]
+    while todo:
+        for nxt in step.get(todo.pop(), ()):
+            if nxt not in seen:
+                seen.add(nxt)
+                todo.append(nxt)
+    return frozenset(seen)
+
+
 class _Locator:
     """Finds the locations the model does not keep (arguments, type names) in the source text."""
 
@@ -236,20 +247,11 @@ class _Types:
     def declared(self, name: str) -> bool:
         return name in self.parents or name == NUMBER
 
-    def _closure(self, start: str, step: dict[str, set[str]]) -> frozenset[str]:
-        seen, todo = {start}, [start]
-        while todo:
-            for nxt in step.get(todo.pop(), ()):
-                if nxt not in seen:
-                    seen.add(nxt)
-                    todo.append(nxt)
-        return frozenset(seen)
-
     def _closure_up(self, name: str) -> frozenset[str]:
-        return self._closure(name, self.parents) | {OBJECT}
+        return closure(name, self.parents) | {OBJECT}
 
     def _closure_down(self, name: str) -> frozenset[str]:
-        return self._closure(name, self.children)
+        return closure(name, self.children)
 
     def is_subtype(self, types: tuple[str, ...], of: tuple[str, ...]) -> bool:
         """Every object of one of `types` is an object of one of `of`."""
@@ -261,11 +263,11 @@ class _Types:
 
     def cycles(self) -> list[list[str]]:
         """Groups of types declared, through their parents, as subtypes of one another."""
-        cyclic = [t for t, parents in self.parents.items() if any(t in self._closure(p, self.parents) for p in parents)]
+        cyclic = [t for t, parents in self.parents.items() if any(t in closure(p, self.parents) for p in parents)]
         groups, grouped = [], set()
         for t in cyclic:
             if t not in grouped:
-                group = [u for u in cyclic if u in self._closure(t, self.parents) and t in self._closure(u, self.parents)]
+                group = [u for u in cyclic if u in closure(t, self.parents) and t in closure(u, self.parents)]
                 grouped.update(group)
                 groups.append(group)
         return groups

@@ -11,7 +11,8 @@ a variable starts with '?', anything else is an object or constant name.
 from __future__ import annotations
 
 from collections import namedtuple
-from dataclasses import dataclass, field
+from collections.abc import Iterator
+from dataclasses import dataclass, field, fields, is_dataclass
 
 OBJECT = "object"
 NUMBER = "number"
@@ -103,6 +104,19 @@ class Arithmetic:
 
 
 NumExpr = Number | FunctionTerm | Arithmetic
+
+
+def function_terms(node) -> Iterator[FunctionTerm]:
+    """Every FunctionTerm in a formula, an effect or an expression (any nesting), in the order of the source."""
+    if isinstance(node, FunctionTerm):
+        yield node
+    elif isinstance(node, (tuple, list)):
+        for item in node:
+            yield from function_terms(item)
+    elif is_dataclass(node) and not isinstance(node, type):
+        for fld in fields(node):
+            if fld.name != "loc":
+                yield from function_terms(getattr(node, fld.name))
 
 
 # --------------------------------------------------------------------------- formulas

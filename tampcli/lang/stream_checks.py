@@ -18,8 +18,8 @@ from typing import TYPE_CHECKING
 from .checks import _did_you_mean, _Locator
 from .errors import Reporter
 from .model import (
-    And, AndEffect, Arithmetic, Atom, Comparison, Domain, Exists, Forall, ForallEffect, FunctionTerm, Imply,
-    Not, NumericEffect, Or, Problem, WhenEffect, is_variable,
+    AndEffect, Atom, Domain, ForallEffect, FunctionTerm, Not, NumericEffect, Problem, WhenEffect, function_terms,
+    is_variable,
 )
 
 if TYPE_CHECKING:   # annotations only: HTN grounding imports this module for changed_predicates
@@ -50,42 +50,20 @@ def function_uses(domain: Domain) -> list[FunctionTerm]:
     """Every numeric function term the domain's actions read (costs and comparisons)."""
     out: list[FunctionTerm] = []
 
-    def numeric(x):
-        if isinstance(x, FunctionTerm):
-            out.append(x)
-        elif isinstance(x, Arithmetic):
-            for operand in x.operands:
-                numeric(operand)
-
-    def formula(f):
-        if isinstance(f, Comparison):
-            numeric(f.left)
-            numeric(f.right)
-        elif isinstance(f, (And, Or)):
-            for part in f.parts:
-                formula(part)
-        elif isinstance(f, Not):
-            formula(f.formula)
-        elif isinstance(f, Imply):
-            formula(f.condition)
-            formula(f.consequence)
-        elif isinstance(f, (Exists, Forall)):
-            formula(f.body)
-
     def effect(e):
         if isinstance(e, NumericEffect):
-            numeric(e.value)
+            out.extend(function_terms(e.value))
         elif isinstance(e, AndEffect):
             for part in e.parts:
                 effect(part)
         elif isinstance(e, ForallEffect):
             effect(e.body)
         elif isinstance(e, WhenEffect):
-            formula(e.condition)
+            out.extend(function_terms(e.condition))
             effect(e.body)
 
     for action in domain.actions:
-        formula(action.precondition)
+        out.extend(function_terms(action.precondition))      # only comparisons hold terms
         effect(action.effect)
     return out
 

@@ -8,12 +8,11 @@ heuristics work on integers; plans report the real, unscaled costs.
 """
 from __future__ import annotations
 
-import dataclasses
 import itertools
 import time
 from dataclasses import dataclass, replace
 
-from ..lang.model import Atom, FunctionTerm, NumericInit, Problem, TypedName, is_variable
+from ..lang.model import Atom, FunctionTerm, NumericInit, Problem, TypedName, function_terms, is_variable
 from ..search.result import Status
 from .closure import Optimistic
 from .evaluate import cost_expression
@@ -122,15 +121,15 @@ def cost_arguments(f, domain, facts: FactIndex, static: frozenset) -> set[tuple[
     out: set[tuple[str, ...]] = set()
     for action in domain.actions:
         cost = cost_expression(action.effect)
-        terms = [t for t in _function_terms(cost) if t.name == f.name]
-        if len(terms) != sum(1 for t in _function_terms(action) if t.name == f.name):
+        terms = [t for t in function_terms(cost) if t.name == f.name]
+        if len(terms) != sum(1 for t in function_terms(action) if t.name == f.name):
             return _domain_arguments(f, facts)
         for term in terms:
             found = _term_arguments(term, action.precondition, facts, static)
             if found is None:
                 return _domain_arguments(f, facts)
             out.update(found)
-    if any(t.name == f.name for ax in domain.axioms for t in _function_terms(ax)):
+    if any(t.name == f.name for ax in domain.axioms for t in function_terms(ax)):
         return _domain_arguments(f, facts)
     slot = {p: i for i, p in enumerate(f.input_names)}
     checks = [(a.predicate, tuple(slot.get(x, x) for x in a.args)) for a in f.domain]
@@ -163,19 +162,6 @@ def _term_arguments(term: FunctionTerm, precondition, facts: FactIndex, static: 
 
 def _domain_arguments(f, facts: FactIndex) -> set[tuple[str, ...]]:
     return {tuple(b[p] for p in f.input_names) for b in join(f.domain, facts)}
-
-
-def _function_terms(node):
-    """Every FunctionTerm in a formula, an effect or an expression (any nesting)."""
-    if isinstance(node, FunctionTerm):
-        yield node
-    elif isinstance(node, (tuple, list)):
-        for item in node:
-            yield from _function_terms(item)
-    elif dataclasses.is_dataclass(node) and not isinstance(node, type):
-        for fld in dataclasses.fields(node):
-            if fld.name != "loc":
-                yield from _function_terms(getattr(node, fld.name))
 
 
 def scaled_cost(value) -> int:

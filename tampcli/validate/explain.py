@@ -15,18 +15,17 @@ from dataclasses import dataclass
 from ..lang.model import (
     And,
     AndEffect,
-    Arithmetic,
     Atom,
     Comparison,
     Domain,
     Exists,
     Forall,
     ForallEffect,
-    FunctionTerm,
     Imply,
     Not,
     Or,
     WhenEffect,
+    function_terms,
 )
 from ..lang.writer import write_expression, write_formula, write_number
 from ..plan import PlanStep
@@ -177,18 +176,8 @@ def _hint(sim: Simulator, f, b: Binding, before: str) -> str | None:
 
 
 def _values_note(f: Comparison, state: State, b: Binding) -> str | None:
-    terms = []
-
-    def walk(e):
-        if isinstance(e, FunctionTerm):
-            terms.append(e)
-        elif isinstance(e, Arithmetic):
-            for x in e.operands:
-                walk(x)
-    walk(f.left)
-    walk(f.right)
     parts = []
-    for t in terms:
+    for t in function_terms(f):
         key = fluent_key(t, b)
         shown = write_expression(substitute_expression(t, b))
         parts.append(f"{shown} = {write_number(state.fluents[key])}" if key in state.fluents

@@ -8,19 +8,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..lang.checks import closure
 from ..lang.model import OBJECT, Domain, Problem
-
-
-def _ancestors(name: str, parents: dict[str, set[str]]) -> frozenset[str]:
-    """A type and every type above it (cycles, which the checker reports, do not loop here)."""
-    seen = {name, OBJECT}
-    todo = [name]
-    while todo:
-        for parent in parents.get(todo.pop(), ()):
-            if parent not in seen:
-                seen.add(parent)
-                todo.append(parent)
-    return frozenset(seen)
 
 
 @dataclass(frozen=True)
@@ -42,7 +31,7 @@ class World:
             # an object declared `(either a b)`, or declared twice, belongs to every type named
             mine = types_of.setdefault(obj.name, set())
             for t in obj.types:
-                mine |= _ancestors(t, parents)
+                mine |= closure(t, parents) | {OBJECT}
             declared[obj.name] = tuple(dict.fromkeys((*declared.get(obj.name, ()), *obj.types)))
         objects_of: dict[str, list[str]] = {}
         for obj, types in types_of.items():

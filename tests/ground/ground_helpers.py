@@ -1,12 +1,16 @@
 """Shared helpers of the grounder's tests."""
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
-from tampcli.ground import ground
-from tampcli.lang import load_task
-
 ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "tests" / "search"))
+
+import planning_tasks  # noqa: E402
+from tampcli.ground import ground  # noqa: E402
+from tampcli.lang import load_task  # noqa: E402
+
 DATA = ROOT / "tests" / "data" / "ground"
 
 
@@ -29,18 +33,7 @@ def load_data(name: str, problem: str = "p01.pddl"):
     return domain_model, problem_model
 
 
-def reachable(task, limit: int = 100_000) -> tuple[int, bool]:
+def reachable(task) -> tuple[int, bool]:
     """(number of states reachable in the grounded task, whether a goal state is among them)."""
-    seen = {task.init}
-    frontier = [task.init]
-    found = task.is_goal(task.init)
-    while frontier and len(seen) < limit:
-        state = frontier.pop()
-        for action in task.actions:
-            if action.applicable(state):
-                nxt = task.successor(state, action)
-                if nxt not in seen:
-                    seen.add(nxt)
-                    found = found or task.is_goal(nxt)
-                    frontier.append(nxt)
-    return len(seen), found
+    states = planning_tasks.reachable_states(task)
+    return len(states), any(task.is_goal(s) for s in states)
