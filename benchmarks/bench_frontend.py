@@ -21,7 +21,9 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
-SHARED = ROOT.parent / "shared" / "benchmarks" / "classical"
+from shared_folder import shared_benchmarks  # noqa: E402
+
+SHARED = shared_benchmarks("classical")
 
 
 def problems(all_files: bool):

@@ -39,7 +39,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
-SHARED = ROOT.parent / "shared" / "benchmarks" / "classical"
+from shared_folder import shared_benchmarks  # noqa: E402
+
+SHARED = shared_benchmarks("classical")
 
 
 def problems(all_files: bool, domains: list[str]):

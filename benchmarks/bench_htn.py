@@ -55,10 +55,10 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 from check_htn_verifier import verify  # noqa: E402
+from shared_folder import shared_benchmarks  # noqa: E402
 
 # ../shared beside the checkout (a worktree under /work/wt finds it one level further up)
-SHARED = next((p / "shared" / "benchmarks" / "htn" for p in ROOT.parents if (p / "shared" / "benchmarks" / "htn").is_dir()),
-              ROOT.parent / "shared" / "benchmarks" / "htn")
+SHARED = shared_benchmarks("htn")
 LILOTANE = Path(os.environ.get("TAMP_LILOTANE", "/work/peers/lilotane/build/lilotane"))
 VERIFIER = Path(os.environ.get("TAMP_HTN_VERIFIER", "/work/peers/pandaPIparser/pandaPIparser"))
 TARGET_TO, TARGET_PO = 1.0, 0.8

@@ -29,11 +29,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_search import statistic  # noqa: E402
+from shared_folder import shared_benchmarks  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
-SHARED = ROOT.parent / "shared" / "benchmarks" / "classical"
-if not SHARED.is_dir():
-    SHARED = Path("/work/shared/benchmarks/classical")
+SHARED = shared_benchmarks("classical")
 EXAMPLES = ("blocked", "clean-and-cook")
 CALL_RATIO = 3.0
 DOMAINS = ("blocks", "gripper", "logistics00", "miconic-fulladl", "satellite", "depots", "rovers", "elevators")

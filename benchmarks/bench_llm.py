@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import random
 import statistics
 import sys
@@ -29,15 +28,17 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
-# ../shared beside the checkout; TAMP_SHARED names it from a worktree elsewhere
-BENCHMARKS = Path(os.environ.get("TAMP_SHARED", ROOT.parent / "shared")) / "benchmarks" / "classical"
+from shared_folder import shared_benchmarks  # noqa: E402
+
+BENCHMARKS = shared_benchmarks("classical")
 RESULTS = ROOT / "bench-results"
 HARD = 1_000            # lama-first expansions above which a problem counts for k-wrong
 
 from tampcli.ground import ground  # noqa: E402
 from tampcli.lang import load_task  # noqa: E402
 from tampcli.llm.chat import Exchange  # noqa: E402
-from tampcli.llm.planner import _lifted, plan_with_model  # noqa: E402
+from tampcli.llm.planner import plan_with_model  # noqa: E402
+from tampcli.plan import grounded_plan  # noqa: E402
 from tampcli.search import solve  # noqa: E402
 from tampcli.validate import validate_plan  # noqa: E402
 
@@ -144,7 +145,7 @@ def main() -> int:
         outcome = plan_with_model(domain, problem, task, model, rounds=3, fallback="lama-first",
                                   search_options={"time_limit": args.time_limit})
         plan = outcome.result.plan
-        valid = plan is not None and validate_plan(domain, problem, _lifted(task, plan)).valid
+        valid = plan is not None and validate_plan(domain, problem, grounded_plan(task, plan)).valid
         invalid += not valid
         accepted += outcome.accepted
         sweeps += 1
@@ -156,7 +157,7 @@ def main() -> int:
             outcome = plan_with_model(domain, problem, task, model, rounds=1, fallback="lama-first",
                                       search_options={"time_limit": args.time_limit})
             plan = outcome.result.plan
-            valid = plan is not None and validate_plan(domain, problem, _lifted(task, plan)).valid
+            valid = plan is not None and validate_plan(domain, problem, grounded_plan(task, plan)).valid
             invalid += not valid
             row[f"k{k}_expanded"] = outcome.result.statistics.expanded if outcome.result.statistics else None
             row[f"k{k}_valid"] = valid

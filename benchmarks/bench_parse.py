@@ -21,8 +21,9 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
-# ../shared beside the checkout, or wherever TAMP_SHARED says (a worktree has none beside it)
-SHARED = Path(os.environ.get("TAMP_SHARED", ROOT.parent / "shared")) / "benchmarks"
+from shared_folder import shared_benchmarks  # noqa: E402
+
+SHARED = shared_benchmarks()
 FAMILIES = (("classical", "pddl", "*.pddl"), ("htn", "hddl", "*.hddl"))
 
 

@@ -37,9 +37,11 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from shared_folder import shared_benchmarks
+
 ROOT = Path(__file__).resolve().parent.parent
-# $TAMP_BENCHMARKS: the shared classical problems elsewhere (a worktree beside the main checkout)
-BENCHMARKS = Path(os.environ.get("TAMP_BENCHMARKS", ROOT.parent / "shared" / "benchmarks" / "classical"))
+# $TAMP_BENCHMARKS: a folder of classical problems other than the shared ones
+BENCHMARKS = Path(os.environ.get("TAMP_BENCHMARKS") or shared_benchmarks("classical"))
 RESULTS = ROOT / "bench-results"
 PYTHON = sys.executable
 

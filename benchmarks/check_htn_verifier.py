@@ -20,8 +20,10 @@ import time
 from collections import Counter
 from pathlib import Path
 
+from shared_folder import shared_benchmarks
+
 ROOT = Path(__file__).resolve().parents[1]
-SHARED = ROOT.parent / "shared" / "benchmarks" / "htn"
+SHARED = shared_benchmarks("htn")
 ANSI = re.compile(r"\x1b\[[0-9;]*m")
 
 

@@ -19,8 +19,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from tampcli.ground import ground  # noqa: E402
 from tampcli.lang import load_task  # noqa: E402
 from tampcli.planfile import read_plan_file  # noqa: E402
+from shared_folder import shared_benchmarks  # noqa: E402
 
-DEFAULT_DIR = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "classical"
+DEFAULT_DIR = shared_benchmarks("classical")
 
 
 def _replay(task, labels):

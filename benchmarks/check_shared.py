@@ -25,8 +25,9 @@ from tampcli.lang import Reporter, SourceError, parse_domain, parse_file, parse_
 from tampcli.lang.checks import check_domain, check_problem  # noqa: E402
 from tampcli.lang.stream_checks import check_streams, stream_problem_options  # noqa: E402
 from tampcli.lang.stream_model import StreamFile  # noqa: E402
+from shared_folder import shared_benchmarks  # noqa: E402
 
-DEFAULT_DIR = Path(__file__).resolve().parents[2] / "shared" / "benchmarks"
+DEFAULT_DIR = shared_benchmarks()
 NO_STREAMS = StreamFile("none")
 
 

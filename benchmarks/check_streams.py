@@ -23,8 +23,9 @@ from tampcli.lang import Reporter, SourceError, parse_domain, parse_file, parse_
 from tampcli.lang.checks import check_domain, check_problem  # noqa: E402
 from tampcli.lang.stream_checks import check_streams, stream_problem_options  # noqa: E402
 from tampcli.lang.stream_model import StreamFile  # noqa: E402
+from shared_folder import shared_benchmarks  # noqa: E402
 
-DEFAULT_DIR = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "pddlstream"
+DEFAULT_DIR = shared_benchmarks("pddlstream")
 
 
 def check_folder(folder: Path) -> list[tuple[str, list]]:

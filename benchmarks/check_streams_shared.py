@@ -11,9 +11,10 @@ from pathlib import Path
 
 import pytest
 
+from shared_folder import shared_benchmarks
 from tampcli import streams
 
-SHARED = Path(__file__).resolve().parent.parent.parent / "shared" / "benchmarks" / "pddlstream"
+SHARED = shared_benchmarks("pddlstream")
 
 MOTION = '''
 import math

@@ -2,7 +2,7 @@
 
     .venv/bin/python benchmarks/roundtrip_shared.py [ROOT]
 
-ROOT (default $TAMP_BENCHMARKS, else /work/shared/benchmarks) holds classical/<domain>/*.pddl,
+ROOT (default $TAMP_BENCHMARKS, else the shared benchmarks: shared_folder.py) holds classical/<domain>/*.pddl,
 htn/<domain>/*.hddl and pddlstream/<example>/*.pddl (domains, problems, stream files; each file
 read with the grammar tamp picks for it). For each file it checks
 
@@ -29,8 +29,9 @@ from tampcli.lang import SourceError, parse_file, parse_text  # noqa: E402
 from tampcli.lang.canonical import write  # noqa: E402
 from tampcli.lang.detect import grammar_of  # noqa: E402
 from tampcli.lang.writer import WIDTH  # noqa: E402
+from shared_folder import shared_benchmarks  # noqa: E402
 
-DEFAULT_ROOT = "/work/shared/benchmarks"
+DEFAULT_ROOT = shared_benchmarks()
 WIDE_ALLOWED = {"htn"}
 
 
@@ -63,7 +64,7 @@ def roundtrip(path: Path) -> tuple[str, str, str | None, int]:
 
 
 def main(argv: list[str]) -> int:
-    root = Path(argv[0] if argv else os.environ.get("TAMP_BENCHMARKS", DEFAULT_ROOT))
+    root = Path(argv[0] if argv else os.environ.get("TAMP_BENCHMARKS") or DEFAULT_ROOT)
     if not (root / "classical").is_dir():
         print(f"{root}: no classical/ benchmarks here", file=sys.stderr)
         return 2

@@ -1,6 +1,8 @@
 """Running the command line in the test's own process (tests/conftest.py puts this folder on sys.path)."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from tampcli.cli import main
@@ -27,10 +29,13 @@ def invoke_tamp(*args) -> tuple[int, str]:
     return result.return_value, result.output
 
 
-def plan_run(folder, run, *options) -> None:
-    """`tamp plan` of the example in `folder` (its domain.pddl and problem.pddl) to the run file
-    `run`, asserted to succeed; `options` go to `tamp plan` (a seed, a time limit)."""
+def planned_example(tmp_path_factory, name: str, *options):
+    """The run file of `tamp plan` of examples/NAME (its domain.pddl and problem.pddl), written in a
+    fresh folder, the command asserted to succeed; `options` go to `tamp plan` (a seed, a time limit)."""
     from tampcli import exitcodes
 
+    folder = Path(__file__).resolve().parents[1] / "examples" / name
+    run = tmp_path_factory.mktemp(name) / "run.mcap"
     code, out = invoke_tamp("plan", folder / "domain.pddl", folder / "problem.pddl", "-q", "-o", run, *options)
     assert code == exitcodes.SUCCESS, out
+    return run

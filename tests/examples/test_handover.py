@@ -7,28 +7,23 @@ while the right one comes to it is refused by validate, the two robots touching.
 from __future__ import annotations
 
 from dataclasses import replace
-from pathlib import Path
 
 import pytest
 
 pytest.importorskip("pybullet", reason="robot examples need the robot extra: pip install 'tamp[robot]'")
 pytest.importorskip("ompl", reason="robot examples need the robot extra: pip install 'tamp[robot]'")
 
-from cli_support import invoke_tamp as tamp, plan_run
+from cli_support import invoke_tamp as tamp, planned_example
 
 from tampcli import exitcodes
 from tampcli.record import read_run
 from tampcli.record.robot import scene_of_run
 from tampcli.validate.geometry import validate_geometry
 
-HANDOVER = Path(__file__).resolve().parents[2] / "examples" / "handover"
-
 
 @pytest.fixture(scope="module")
 def handover_run(tmp_path_factory):
-    run_path = tmp_path_factory.mktemp("handover") / "run.mcap"
-    plan_run(HANDOVER, run_path, "--seed", 0, "--time-limit", "60")
-    return run_path
+    return planned_example(tmp_path_factory, "handover", "--seed", 0, "--time-limit", "60")
 
 
 def test_the_left_arm_hands_the_box_to_the_right_by_the_stand(handover_run):

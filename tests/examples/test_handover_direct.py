@@ -8,14 +8,13 @@ physics (both arms on one clock, the bar held by the two hands a moment, never d
 from __future__ import annotations
 
 from dataclasses import replace
-from pathlib import Path
 
 import pytest
 
 pytest.importorskip("pybullet", reason="robot examples need the robot extra: pip install 'tamp[robot]'")
 pytest.importorskip("ompl", reason="robot examples need the robot extra: pip install 'tamp[robot]'")
 
-from cli_support import invoke_tamp as tamp, plan_run
+from cli_support import invoke_tamp as tamp, planned_example
 
 from tampcli import exitcodes
 from tampcli.geometry import paths
@@ -27,14 +26,10 @@ from tampcli.record.robot import frames_from_segments, scene_of_run
 from tampcli.replay.simulation import END_OFFSET, simulate
 from tampcli.validate.geometry import validate_geometry
 
-EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "handover-direct"
-
 
 @pytest.fixture(scope="module")
 def run_path(tmp_path_factory):
-    path = tmp_path_factory.mktemp("handover-direct") / "run.mcap"
-    plan_run(EXAMPLE, path, "--seed", 0, "--time-limit", "120")
-    return path
+    return planned_example(tmp_path_factory, "handover-direct", "--seed", 0, "--time-limit", "120")
 
 
 def test_the_left_hand_gives_the_bar_to_the_right_hand_and_validate_passes_it(run_path):

@@ -6,7 +6,6 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
 DATA = Path(__file__).resolve().parent / "data"
-SHARED = ROOT.parent / "shared" / "benchmarks" / "pddlstream"
 ALGORITHMS = ("incremental", "focused", "binding", "adaptive")
 
 
