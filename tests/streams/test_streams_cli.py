@@ -73,12 +73,11 @@ def test_a_robot_task_with_many_objects_gets_the_robot_planner_when_none_is_name
     objects or more plans with seq-sat-ff, any other task with lazy greedy h_FF."""
     from types import SimpleNamespace
 
-    from tampcli.streams import DEFAULT_PLANNER, MANY_OBJECTS, ROBOT_PLANNER, default_planner
+    from tampcli.streams import DEFAULT_PLANNER, ROBOT_PLANNER, default_planner
 
     def task(movable=None):
         geometry = SimpleNamespace(scene=SimpleNamespace(movable=movable)) if movable is not None else None
         return SimpleNamespace(code=SimpleNamespace(module=SimpleNamespace(GEOMETRY=geometry)))
-    assert MANY_OBJECTS == 3
     assert default_planner(task(("a", "b", "c"))) == ROBOT_PLANNER == "seq-sat-ff"
     assert default_planner(task(("a", "b"))) == DEFAULT_PLANNER == "lazy-gbfs"
     assert default_planner(task()) == DEFAULT_PLANNER

@@ -1,6 +1,8 @@
 """Reasonable orderings of the landmark graph, and the landmark count that uses them."""
 from __future__ import annotations
 
+import itertools
+
 import planning_tasks as pt
 from tampcli.search.heuristics.landmarks import LandmarkGraph, _exclusive_groups
 from tampcli.search.heuristics.lmcount import LandmarkCount
@@ -70,8 +72,11 @@ def test_landmark_count_with_reasonable_orderings_falls_to_zero_along_a_plan():
 
 
 def test_reasonable_orderings_never_form_a_cycle_with_the_others():
-    for seed in range(60):
-        task = pt.random_task(seed, n_facts=8, n_actions=14)
+    # random tasks have hardly any invariants, so no reasonable orderings: the deliveries have some
+    tasks = [delivery(*places) for places in itertools.product("abc", repeat=4)]
+    tasks += [pt.random_task(seed, n_facts=8, n_actions=14) for seed in range(60)]
+    reasonable = 0
+    for task in tasks:
         rt = RelaxedTask(task)
         graph = LandmarkGraph(rt, task.init)
         every = [p | r for p, r in zip(graph.parents, graph.reasonable)]
@@ -91,6 +96,8 @@ def test_reasonable_orderings_never_form_a_cycle_with_the_others():
 
         for i in range(len(every)):
             visit(i)
+        reasonable += sum(r.bit_count() for r in graph.reasonable)
+    assert reasonable > 0          # the cycle check above met some reasonable orderings
 
 
 def test_a_fact_of_another_predicate_joins_no_group_an_action_could_break():
