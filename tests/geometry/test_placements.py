@@ -1,6 +1,7 @@
 """Placements: upright, on the surface or in the region, clear of the fixed bodies."""
 import math
 import random
+from itertools import islice
 
 import pytest
 
@@ -26,7 +27,9 @@ def test_placements_are_stable_and_free(world, obj, place):
 def test_placements_avoid_obstacles(wall_world):
     rng = random.Random(2)
     table = wall_world.scene.place("table")
-    for pose, _ in zip(sample_placements(wall_world, "box", table, rng), range(30)):
+    poses = list(islice(sample_placements(wall_world, "box", table, rng), 30))
+    assert len(poses) == 30                 # the wall leaves room on the table
+    for pose in poses:
         assert wall_world.checker.pose_free("box", pose, ["wall"])
         assert wall_world.checker.pose_free("box", pose, ["table"])
 
@@ -57,7 +60,9 @@ def test_placements_keep_off_the_robot_base(world):
     assert not world.checker.pose_free("box", on_the_mount, ["robot"])
     rng = random.Random(4)
     table = world.scene.place("table")
-    for pose, _ in zip(sample_placements(world, "box", table, rng), range(40)):
+    poses = list(islice(sample_placements(world, "box", table, rng), 40))
+    assert len(poses) == 40
+    for pose in poses:
         assert world.checker.pose_free("box", pose, ["robot"])
 
 
@@ -140,7 +145,8 @@ def test_given_the_base_a_box_turns_with_the_arm_within_a_quarter_turn_and_a_cyl
     box = turns("box", base=base)
     assert len(box) == 40 and all(abs(t) <= math.pi / 2 + 1e-9 for t in box)
     assert max(box) - min(box) > 2.0           # still spread over the box's footprints
-    assert all(abs(t) < 1e-9 for t in turns("cup", base=base))
+    cup = turns("cup", base=base)
+    assert len(cup) == 40 and all(abs(t) < 1e-9 for t in cup)
     # without the base: any yaw, a box's beyond a quarter turn too
     assert any(abs(t) > math.pi / 2 for t in turns("box"))
 

@@ -418,7 +418,9 @@ def test_sampled_poses_turn_with_the_arm(geo):
     from tampcli.geometry.poses import quat_yaw
 
     base, start = geo.scene.robot.base.position, geo.scene.body("cup").pose
-    for pose in islice(geo.sample_pose("cup", "table", random.Random(3)), 10):
+    poses = list(islice(geo.sample_pose("cup", "table", random.Random(3)), 10))
+    assert len(poses) == 10
+    for pose in poses:
         turn = bearing(base, pose.position) - bearing(base, start.position)
         assert math.remainder(quat_yaw(pose.orientation) - quat_yaw(start.orientation) - turn, 2 * math.pi) \
             == pytest.approx(0.0, abs=1e-9)
