@@ -327,28 +327,33 @@ def _gripper(folder: Path, balls: int) -> Path:
     return problem
 
 
-def _signalled_at(proc, rss: float) -> tuple[float, str]:
-    """SIGTERM to `proc` once it holds `rss` MiB: the seconds it takes to end after that, its stderr."""
+def _signalled_at(proc, rss: float) -> str:
+    """SIGTERM to `proc` once it holds `rss` MiB; its stderr."""
     while proc.poll() is None and rss_mib(proc.pid) < rss:
         time.sleep(0.1)
     assert proc.poll() is None, proc.communicate()
-    signalled = time.monotonic()
     proc.send_signal(signal.SIGTERM)
-    _, err = proc.communicate(timeout=WALL_BOUND)
-    return time.monotonic() - signalled, err
+    return proc.communicate(timeout=WALL_BOUND)[1]
+
+
+# `python -m tampcli`, with an exit hook that only the interpreter's shutdown runs (the shutdown that
+# goes on to free what the process holds, object by object)
+SHUTDOWN_SAYS_SO = ("import atexit, sys\n"
+                    "atexit.register(lambda: sys.stderr.write('interpreter shut down\\n'))\n"
+                    "from tampcli.entry import main\n"
+                    "main()\n")
 
 
 def test_sigterm_ends_a_planner_holding_much_memory_at_once(tmp_path):
     # HTN grounding that holds 1.5 GB in small objects, which take seconds to free one by one
-    # (docs/performance.md): the process ends without freeing them
+    # (docs/performance.md): the process ends without freeing them, not through the interpreter's shutdown
     domain, problem = _exploding_htn(tmp_path)
-    proc = start(None, "plan", domain, problem, "-p", "htn-dfs")     # grounded (htn-lifted grounds nothing)
+    proc = start(SHUTDOWN_SAYS_SO, "plan", domain, problem, "-p", "htn-dfs")   # grounded (htn-lifted grounds nothing)
     try:
-        ended, err = _signalled_at(proc, 1500)
+        err = _signalled_at(proc, 1500)
     finally:
         kill(proc)
     assert proc.returncode == exitcodes.INTERRUPTED and err.split() == ["interrupted"], err
-    assert ended < 2.5, f"{ended:.1f} s to end after SIGTERM"
 
 
 def test_sigterm_stops_an_anytime_search_and_keeps_its_plan(tmp_path):
@@ -359,7 +364,7 @@ def test_sigterm_stops_an_anytime_search_and_keeps_its_plan(tmp_path):
     try:
         while proc.poll() is None and not plan_file.exists():
             time.sleep(0.1)
-        _, err = _signalled_at(proc, 0)
+        err = _signalled_at(proc, 0)
     finally:
         kill(proc)
     assert proc.returncode == exitcodes.SUCCESS, err
