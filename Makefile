@@ -10,7 +10,10 @@ STAMP  := $(VENV)/.installed
 $(STAMP): pyproject.toml $(wildcard tampcli/search/*.c tampcli/search/heuristics/*.c tampcli/search/heuristics/*.h)
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev,robot,optimise,cluster,ray,plot,learn,llm,llm-server]'
+	@# compat: the editable install as a plain path in a .pth file; the default is a finder module whose
+	@# imports (pathlib, urllib.parse, ...) every Python start in the venv would pay (docs/performance.md)
+	$(BIN)/python -m pip install --quiet -e '.[dev,robot,optimise,cluster,ray,plot,learn,llm,llm-server]' \
+		--config-settings editable_mode=compat
 	@# byte-compile once: with PYTHONDONTWRITEBYTECODE set, every start would compile the sources again
 	$(BIN)/python -m compileall -q tampcli
 	touch $(STAMP)

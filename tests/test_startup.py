@@ -19,25 +19,30 @@ HTN_TRANSPORT = Path(__file__).parent / "data" / "htn" / "transport"
 # module prefixes a classical plan has no use for: the stream machinery, HDDL, the robot
 # stack, run files, rich (only for a terminal), lark (the LALR driver runs automata built ahead
 # of time, tampcli/lang/lalr; lark parses a text again only to report a syntax error) and
-# fractions with decimal's large extension (only for decimal action costs)
+# fractions with decimal's large extension (only for decimal action costs), and tempfile with
+# shutil (a plan file is written beside its name without them, tampcli/atomic.py)
 NOT_FOR_CLASSICAL = ("rich", "lark", "tampcli.lang.lalr.generate", "tampcli.lang.syntax_errors",
                      "tampcli.commands.stream_plan", "tampcli.commands.htn_plan", "tampcli.commands.robot_run",
                      "tampcli.streams.stream_code", "tampcli.lang.stream_model", "tampcli.lang.hddl_model",
                      "tampcli.htn", "tampcli.geometry", "tampcli.record", "tampcli.replay", "tampcli.validate",
-                     "pybullet", "ompl", "mcap", "numpy", "fractions", "decimal", "_decimal")
+                     "pybullet", "ompl", "mcap", "numpy", "fractions", "decimal", "_decimal", "tempfile", "shutil")
 # and an HTN plan that htn-lifted solves: the HTN grounder with its Datalog (the lifted planner
 # needs neither), the classical grounder's phases after normalize, the grounded HTN task and the
 # classical ground task it holds (htn/task.py, ground/task.py: six dataclasses the lifted planner
 # has no use for), the choice tasks of a grounded task (htn/split.py) with the stream checks
 # it uses, the search registry and the classical searches, the stream model, pathlib (with
-# urllib.parse and ipaddress), random (htn-dfs-random only), rich, lark, the robot stack and run files
+# urllib.parse and ipaddress), random (htn-dfs-random only), rich, lark, the robot stack, run files,
+# tempfile and shutil
 NOT_FOR_HTN = ("tampcli.htn.ground", "tampcli.htn.topdown", "tampcli.ground.datalog", "tampcli.ground.build", "tampcli.ground.instantiate", "tampcli.ground.reachability",
                "tampcli.ground.relevance", "tampcli.ground.stratify", "tampcli.htn.split", "tampcli.lang.stream_checks",
                "tampcli.htn.task", "tampcli.ground.task", "tampcli.search.registry",
                "tampcli.search.context", "tampcli.search.run", "tampcli.search.successors", "tampcli.lang.stream_model",
                "tampcli.commands.classical_plan", "tampcli.commands.stream_plan", "tampcli.streams.loading",
                "pathlib", "random", "rich", "lark", "tampcli.lang.syntax_errors", "tampcli.geometry", "tampcli.record",
-               "tampcli.validate", "pybullet", "numpy", "mcap")
+               "tampcli.validate", "pybullet", "numpy", "mcap", "tempfile", "shutil")
+# a run file (-o) of a classical or HTN plan: the run-file writer, without the robot stack (only a
+# robot plan's run has motion channels, tampcli/record/robot.py)
+NOT_FOR_RUN_FILE = ("tampcli.record.robot", "tampcli.geometry", "pybullet", "ompl", "numpy")
 
 
 def test_plain_rows_match_what_rich_prints_off_a_terminal():
@@ -55,21 +60,35 @@ def test_plain_rows_match_what_rich_prints_off_a_terminal():
     assert "status                    solved\n" in plain_rows(rows)
 
 
-def test_classical_plan_imports_only_what_it_uses():
+def test_classical_plan_imports_only_what_it_uses(tmp_path):
     domain, problem = _tiny_task()
-    code, out, err, modules = _plan_imports(domain, problem)
+    code, out, err, modules = _plan_imports(domain, problem, "--plan-file", tmp_path / "plan")
     assert code == 0, err
     assert "plan cost" in err and out.splitlines()[-2].startswith("; cost = ")
-    loaded = [m for m in modules if any(m == p or m.startswith(p + ".") for p in NOT_FOR_CLASSICAL)]
-    assert loaded == []
+    assert out.startswith((tmp_path / "plan").read_text())     # the plan printed is the plan written
+    assert _among(modules, NOT_FOR_CLASSICAL) == []
 
 
-def test_htn_plan_imports_only_what_it_uses():
-    code, out, err, modules = _plan_imports(HTN_TRANSPORT / "domain.hddl", HTN_TRANSPORT / "p01.hddl", "-q")
+def test_htn_plan_imports_only_what_it_uses(tmp_path):
+    code, out, err, modules = _plan_imports(HTN_TRANSPORT / "domain.hddl", HTN_TRANSPORT / "p01.hddl", "-q",
+                                            "--plan-file", tmp_path / "plan")
     assert code == 0, err
-    assert out.startswith("==>")
-    loaded = [m for m in modules if any(m == p or m.startswith(p + ".") for p in NOT_FOR_HTN)]
-    assert loaded == []
+    assert out.startswith("==>") and out.startswith((tmp_path / "plan").read_text())
+    assert _among(modules, NOT_FOR_HTN) == []
+
+
+@pytest.mark.parametrize("task", ["classical", "htn"])
+def test_a_run_file_of_a_plan_without_motion_leaves_the_robot_stack_unimported(tmp_path, task):
+    domain, problem = _tiny_task() if task == "classical" else (HTN_TRANSPORT / "domain.hddl",
+                                                                 HTN_TRANSPORT / "p01.hddl")
+    code, _, err, modules = _plan_imports(domain, problem, "-q", "-o", tmp_path / "run.mcap")
+    assert code == 0, err
+    assert (tmp_path / "run.mcap").stat().st_size > 0 and "tampcli.record.writer" in modules
+    assert _among(modules, NOT_FOR_RUN_FILE) == []
+
+
+def _among(modules, prefixes) -> list[str]:
+    return [m for m in modules if any(m == p or m.startswith(p + ".") for p in prefixes)]
 
 
 def test_only_a_plan_that_may_call_long_into_compiled_code_is_supervised():
@@ -118,7 +137,7 @@ def _plan_imports(domain, problem, *options) -> tuple[int, str, str, list[str]]:
     script = (
         "import json, sys\n"
         "started = set(sys.modules)\n"
-        f"sys.argv = ['tamp', 'plan', {str(domain)!r}, {str(problem)!r}, *{list(options)!r}]\n"
+        f"sys.argv = ['tamp', 'plan', {str(domain)!r}, {str(problem)!r}, *{list(map(str, options))!r}]\n"
         "from tampcli.entry import main\n"
         "try:\n    main()\nexcept SystemExit as exc:\n    code = exc.code\n"
         "print(json.dumps([code, sorted(set(sys.modules) - started)]))\n")

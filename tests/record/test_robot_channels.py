@@ -31,14 +31,8 @@ from tampcli.geometry.trajectory import timed
 from tampcli.geometry.world import World
 from tampcli.record.writer import shift_stamps
 from tampcli.plan import Plan, PlanStep
-from tampcli.record import (
-    Frame,
-    frames_from_segments,
-    read_run,
-    robot_channels,
-    schemas,
-    write_run,
-)
+from tampcli.record import read_run, schemas, write_run
+from tampcli.record.robot import Frame, frames_from_segments, robot_channels
 
 ROOT = Path(__file__).resolve().parents[2]
 DOC = ROOT / "docs" / "run-format.md"
