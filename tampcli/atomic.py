@@ -6,16 +6,14 @@ command that writes a file (plan files, run files, JUnit reports, `fmt -i`) goes
 from __future__ import annotations
 
 import contextlib
-import errno
 import os
 import stat
+import tempfile
 from collections.abc import Callable
 from typing import BinaryIO
 
 from . import exitcodes
 from .lang.errors import TampError
-
-TRIES = 100      # random names tried before giving up (tempfile's own limit is 10000)
 
 
 class OutputError(TampError):
@@ -61,20 +59,9 @@ def write_text_atomically(path: str | os.PathLike, text: str) -> str:
 
 
 def _new_temporary(target: str) -> tuple[int, str]:
-    """A new file beside `target`, open for writing, readable by its owner only until renamed.
-
-    Made as tempfile.mkstemp makes it (a random name, created exclusively, no link followed), but
-    without importing tempfile, whose own imports (shutil and its compressors, random) every
-    `tamp plan --plan-file` would pay at its start."""
+    """A new file beside `target`, open for writing, readable by its owner only until renamed."""
     folder, name = os.path.split(target)
-    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW
-    for _ in range(TRIES):
-        path = os.path.join(folder, f".{name}.{os.urandom(6).hex()}.tmp")
-        try:
-            return os.open(path, flags, 0o600), path
-        except FileExistsError:
-            continue
-    raise FileExistsError(errno.EEXIST, f"no unused temporary name beside {name} in {TRIES} tries")
+    return tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=folder)
 
 
 def _umask() -> int:

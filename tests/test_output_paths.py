@@ -88,15 +88,3 @@ def test_the_temporary_file_is_new_private_and_beside_the_target(tmp_path):
     assert os.path.basename(first).startswith(".plan.") and first.endswith(".tmp")
     assert stat.S_IMODE(os.stat(first).st_mode) == 0o600
 
-
-def test_a_temporary_name_already_taken_is_not_reused(tmp_path, monkeypatch):
-    # the random part of the name comes from os.urandom: the same bytes twice meet the first file
-    draws = iter([b"\x00" * 6, b"\x00" * 6, b"\x01" * 6])
-    monkeypatch.setattr(atomic.os, "urandom", lambda n: next(draws))
-    target = tmp_path / "plan"
-    first_fd, first = atomic._new_temporary(str(target))
-    os.write(first_fd, b"first")
-    os.close(first_fd)
-    second_fd, second = atomic._new_temporary(str(target))
-    os.close(second_fd)
-    assert first != second and Path(first).read_bytes() == b"first"

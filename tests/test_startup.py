@@ -19,27 +19,25 @@ HTN_TRANSPORT = Path(__file__).parent / "data" / "htn" / "transport"
 # module prefixes a classical plan has no use for: the stream machinery, HDDL, the robot
 # stack, run files, rich (only for a terminal), lark (the LALR driver runs automata built ahead
 # of time, tampcli/lang/lalr; lark parses a text again only to report a syntax error) and
-# fractions with decimal's large extension (only for decimal action costs), and tempfile with
-# shutil (a plan file is written beside its name without them, tampcli/atomic.py)
+# fractions with decimal's large extension (only for decimal action costs)
 NOT_FOR_CLASSICAL = ("rich", "lark", "tampcli.lang.lalr.generate", "tampcli.lang.syntax_errors",
                      "tampcli.commands.stream_plan", "tampcli.commands.htn_plan", "tampcli.commands.robot_run",
                      "tampcli.streams.stream_code", "tampcli.lang.stream_model", "tampcli.lang.hddl_model",
                      "tampcli.htn", "tampcli.geometry", "tampcli.record", "tampcli.replay", "tampcli.validate",
-                     "pybullet", "ompl", "mcap", "numpy", "fractions", "decimal", "_decimal", "tempfile", "shutil")
+                     "pybullet", "ompl", "mcap", "numpy", "fractions", "decimal", "_decimal")
 # and an HTN plan that htn-lifted solves: the HTN grounder with its Datalog (the lifted planner
 # needs neither), the classical grounder's phases after normalize, the grounded HTN task and the
 # classical ground task it holds (htn/task.py, ground/task.py: six dataclasses the lifted planner
 # has no use for), the choice tasks of a grounded task (htn/split.py) with the stream checks
 # it uses, the search registry and the classical searches, the stream model, pathlib (with
-# urllib.parse and ipaddress), random (htn-dfs-random only), rich, lark, the robot stack, run files,
-# tempfile and shutil
+# urllib.parse and ipaddress), random (htn-dfs-random only), rich, lark, the robot stack, run files
 NOT_FOR_HTN = ("tampcli.htn.ground", "tampcli.htn.topdown", "tampcli.ground.datalog", "tampcli.ground.build", "tampcli.ground.instantiate", "tampcli.ground.reachability",
                "tampcli.ground.relevance", "tampcli.ground.stratify", "tampcli.htn.split", "tampcli.lang.stream_checks",
                "tampcli.htn.task", "tampcli.ground.task", "tampcli.search.registry",
                "tampcli.search.context", "tampcli.search.run", "tampcli.search.successors", "tampcli.lang.stream_model",
                "tampcli.commands.classical_plan", "tampcli.commands.stream_plan", "tampcli.streams.loading",
                "pathlib", "random", "rich", "lark", "tampcli.lang.syntax_errors", "tampcli.geometry", "tampcli.record",
-               "tampcli.validate", "pybullet", "numpy", "mcap", "tempfile", "shutil")
+               "tampcli.validate", "pybullet", "numpy", "mcap")
 # a run file (-o) of a classical or HTN plan: the run-file writer, without the robot stack (only a
 # robot plan's run has motion channels, tampcli/record/robot.py)
 NOT_FOR_RUN_FILE = ("tampcli.record.robot", "tampcli.geometry", "pybullet", "ompl", "numpy")
