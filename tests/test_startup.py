@@ -30,7 +30,8 @@ NOT_FOR_CLASSICAL = ("rich", "lark", "tampcli.lang.lalr.generate", "tampcli.lang
 # classical ground task it holds (htn/task.py, ground/task.py: six dataclasses the lifted planner
 # has no use for), the choice tasks of a grounded task (htn/split.py) with the stream checks
 # it uses, the search registry and the classical searches, the stream model, pathlib (with
-# urllib.parse and ipaddress), random (htn-dfs-random only), rich, lark, the robot stack, run files
+# urllib.parse and ipaddress), random (htn-dfs-random only; a plan file's name is drawn by tempfile,
+# which imports it), rich, lark, the robot stack, run files
 NOT_FOR_HTN = ("tampcli.htn.ground", "tampcli.htn.topdown", "tampcli.ground.datalog", "tampcli.ground.build", "tampcli.ground.instantiate", "tampcli.ground.reachability",
                "tampcli.ground.relevance", "tampcli.ground.stratify", "tampcli.htn.split", "tampcli.lang.stream_checks",
                "tampcli.htn.task", "tampcli.ground.task", "tampcli.search.registry",
@@ -68,11 +69,13 @@ def test_classical_plan_imports_only_what_it_uses(tmp_path):
 
 
 def test_htn_plan_imports_only_what_it_uses(tmp_path):
+    code, out, err, modules = _plan_imports(HTN_TRANSPORT / "domain.hddl", HTN_TRANSPORT / "p01.hddl", "-q")
+    assert code == 0 and out.startswith("==>"), err
+    assert _among(modules, NOT_FOR_HTN) == []
     code, out, err, modules = _plan_imports(HTN_TRANSPORT / "domain.hddl", HTN_TRANSPORT / "p01.hddl", "-q",
                                             "--plan-file", tmp_path / "plan")
-    assert code == 0, err
-    assert out.startswith("==>") and out.startswith((tmp_path / "plan").read_text())
-    assert _among(modules, NOT_FOR_HTN) == []
+    assert code == 0 and out.startswith((tmp_path / "plan").read_text()), err
+    assert _among(modules, [m for m in NOT_FOR_HTN if m != "random"]) == []
 
 
 @pytest.mark.parametrize("task", ["classical", "htn"])
