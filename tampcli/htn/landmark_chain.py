@@ -16,6 +16,19 @@ makes the next observation with fewer unobserved actions before it comes first, 
 top-level task it is under. Once the goal holds (nothing remaining) what is left is to finish
 the network, and that goes depth first.
 
+Where best first comes first (`leads`, planners.py's "auto"): the count falls as the plan
+makes progress only where each landmark stands for about one of its actions. Where the initial
+state needs more landmarks than it lacks goal atoms, some landmark is needed behind another, an
+ordered chain down to few goal atoms (a plan recognition's observations, each made once, down to
+the one marker fact of Monroe's goal): the count falls with each one made, and best first goes
+first. Otherwise the landmarks are a few action schemas that each lacking goal atom needs an
+instance of (Rover-GTOHP's `communicate_image_data` for each of 19 goal atoms): the count stays
+until the last instance is made, best first becomes breadth first on the actions applied, and
+depth first goes first. The test sees the count, not where the landmarks fall in the plan
+(Assembly's two are its first action and its last: the count is flat in between, as on Rover),
+so planners.py gives best first only a short first turn. Either order runs the same planners,
+so the choice costs no plan.
+
 Sound: the order is the only change. The networks, their successors and the closed set are
 htn-lifted's; nothing is cut that htn-lifted keeps, so a plan found is one htn-lifted could
 find, and the search ends without one only where htn-lifted's would.
@@ -52,6 +65,11 @@ class LandmarkChain:
         if count is None:
             count = self.cache[key] = self._chain(need & ~have, have)
         return count
+
+    def leads(self, state: int) -> bool:
+        """Whether `state` needs more landmarks than it lacks goal atoms (above): then best first
+        comes before depth first."""
+        return self.remaining(state) > (self.reach.goal_mask & ~state).bit_count()
 
     def _chain(self, need: int, have: int) -> int:
         """The landmarks backward from the predicates in `need`: each one's sole adder, and what it

@@ -12,8 +12,18 @@
    whole cost on Monroe or Minecraft).
 2. Where the goal needs action landmarks (a plan recognition's observations),
    htn-lifted-landmarks-reverse for a quarter of the time left and at most 8 s: best first on the
-   landmarks left, the observations made in turn. It comes after depth first, which, where it
-   finds a plan, mostly finds it far sooner than best first.
+   landmarks left, the observations made in turn. Where the initial state needs more landmarks
+   than it lacks goal atoms (an ordered chain of them, each made once: Monroe's observations;
+   LandmarkChain.leads), the count falls as the plan is made, and best first also runs first,
+   for a tenth of the time left and at most 1 s (OBSERVED_PORTFOLIO): there it mostly finds the
+   plan in well under that, while depth first mostly finds none in its 1.5 s. It is no more than
+   a second because the test is on the count only: Assembly's two landmarks pass it, and there
+   the first is the plan's first action and the other its last, the count stays flat in between,
+   and depth first finds the plan. Otherwise (a few landmark schemas that each goal atom needs
+   an instance of, as Rover's: the count stays flat while they are made) best first comes only
+   after 1., which, where it finds a plan, finds it far sooner. Either order runs the same
+   searches, so the order costs no plan; a landmark search that needs more than its first turn
+   does that turn's work again.
 3. Grounding for at most 2 s (a tenth of the time left), then htn-dfs on the grounded task for as
    long (GROUND_PROBE): where grounding is cheap and the lifted search lacks the grounded one's
    pruning, as on Woodworking, that is the plan.
@@ -109,15 +119,40 @@ LIFTED = "htn-lifted"
 # (without a time limit, the seconds)
 LIFTED_PORTFOLIO = ((LIFTED, 0.5, 0.1), ("htn-lifted-reverse", 1.0, 0.1), ("htn-lifted-landmarks-reverse", 8.0, 0.25),
                     ("htn-lifted-deepening-reverse", 8.0, 0.25))
-# before LIFTED_PORTFOLIO's slice GROUND_PROBE_AT: grounding for at most GROUND_PROBE (seconds,
-# share of the time left), then htn-dfs for as long (where grounding is cheap, as on Woodworking)
-GROUND_PROBE_AT, GROUND_PROBE = 3, (2.0, 0.1)
+# in its place where the initial state needs more action landmarks than it lacks goal atoms
+# (LandmarkChain.leads): best first for at most 1 s first, then depth first, then best first
+# again for the rest of its slice (a search that needs more loses that second, one that depth
+# first solves loses at most it)
+OBSERVED_PORTFOLIO = (("htn-lifted-landmarks-reverse", 1.0, 0.1), *LIFTED_PORTFOLIO)
+# before a lifted portfolio's slice GROUND_PROBE_AT (counted from the end): grounding for at most
+# GROUND_PROBE (seconds, share of the time left), then htn-dfs for as long (where grounding is
+# cheap, as on Woodworking)
+GROUND_PROBE_AT, GROUND_PROBE = -1, (2.0, 0.1)
 HORIZON_S = 60.0            # without a time limit, what the slices of "auto" are shares of
 SETUP_GRACE_S = 0.05        # beyond the deadline before the alarm: a search that stops itself reports its figures
 PORTFOLIOS = {              # (planner, share of the time left when it starts; None: all of it)
     True: (("htn-dfs", 1 / 3), ("htn-dfs-reverse", 1 / 2), ("htn-dfs-random", None)),
     False: (("htn-dfs-linear", 1 / 8), ("htn-gbfs-tdg", 1 / 2), ("htn-gbfs", None)),
 }
+
+
+def lifted_portfolio(domain, problem) -> tuple:
+    """OBSERVED_PORTFOLIO where the initial state needs more action landmarks than it lacks goal
+    atoms (landmark_chain.py), else LIFTED_PORTFOLIO."""
+    if not problem.has_goal:
+        return LIFTED_PORTFOLIO
+    from .goal_reach import GoalReach
+    from .landmark_chain import LandmarkChain
+    from .lifted import _initial_state
+    from .lifted_methods import MethodSchemas
+
+    try:
+        reach = GoalReach(MethodSchemas(domain, problem))
+    except UnsupportedError:
+        return LIFTED_PORTFOLIO     # the lifted planners decline it: any order
+    if reach.goal and LandmarkChain(reach).leads(_initial_state(reach.schemas)):
+        return OBSERVED_PORTFOLIO
+    return LIFTED_PORTFOLIO
 
 
 def planner_info(name: str) -> HtnPlannerInfo:
@@ -251,8 +286,9 @@ def plan_loaded(domain, problem, planner: str = AUTO, time_limit: float | None =
             return plan_lifted(domain, problem, planner, left)
         # lifted_s: the lifted slices that found no plan; probe_s: the grounding probe (less its
         # grounding where the grounded planners below use it)
-        for k, (name, most, share) in enumerate(LIFTED_PORTFOLIO):
-            if k == GROUND_PROBE_AT:
+        portfolio = lifted_portfolio(domain, problem)
+        for k, (name, most, share) in enumerate(portfolio):
+            if k == GROUND_PROBE_AT % len(portfolio):
                 probe_start = time.perf_counter()
                 htn, outcome = _ground_probe(domain, problem, deadline, split, top_down, dict(tried))
                 if outcome is not None:

@@ -73,3 +73,59 @@ def test_the_plan_is_valid_through_the_portfolio():
 def test_without_landmarks_it_gives_up_at_once():
     status, _, stats = solve(parse(WATCH), parse(NO_GOAL), 10, landmarks=True)
     assert status == "exhausted" and "expanded" not in stats
+
+
+# Rover in miniature: each goal atom needs its own prepare and mark, so the two landmark schemas
+# are no more than the goal atoms the initial state lacks, and the count stays while they are made
+MARKS = """(define (domain marks)
+  (:requirements :typing :hierarchy)
+  (:types item)
+  (:predicates (ready ?x - item) (marked ?x - item))
+  (:task mark-all :parameters ())
+  (:task mark-one :parameters (?x - item))
+  (:method all-more :parameters (?x - item) :task (mark-all) :ordered-subtasks (and (mark-one ?x) (mark-all)))
+  (:method all-done :parameters () :task (mark-all) :ordered-subtasks (and))
+  (:method one :parameters (?x - item) :task (mark-one ?x) :ordered-subtasks (and (prepare ?x) (mark ?x)))
+  (:action prepare :parameters (?x - item) :effect (ready ?x))
+  (:action mark :parameters (?x - item) :precondition (ready ?x) :effect (marked ?x)))"""
+TWO_ITEMS = """(define (problem two) (:domain marks)
+  (:objects a b - item)
+  (:htn :ordered-subtasks (mark-all))
+  (:init)
+  (:goal (and (marked a) (marked b))))"""
+
+
+def test_auto_runs_best_first_first_on_a_chain_of_observations():
+    from tampcli.htn.planners import OBSERVED_PORTFOLIO, lifted_portfolio, plan_loaded
+
+    domain, problem = parse(WATCH), parse(ROBOTS)
+    assert lifted_portfolio(domain, problem) == OBSERVED_PORTFOLIO      # p1 and p2 for the one goal atom (l3)
+    outcome = plan_loaded(domain, problem, "auto", 10)
+    assert outcome.planner == "htn-lifted-landmarks-reverse"    # depth first would find a plan too
+    assert_valid(domain, problem, outcome)
+    assert lifted_portfolio(domain, parse(NO_GOAL)) != OBSERVED_PORTFOLIO
+
+
+def test_auto_keeps_depth_first_first_where_each_goal_atom_needs_the_landmarks_again():
+    from tampcli.htn.planners import LIFTED_PORTFOLIO, lifted_portfolio, plan_loaded
+
+    domain, problem = parse(MARKS), parse(TWO_ITEMS)
+    schemas = MethodSchemas(domain, problem)
+    assert LandmarkChain(GoalReach(schemas)).remaining(0) == 2       # prepare and mark, for two atoms
+    assert lifted_portfolio(domain, problem) == LIFTED_PORTFOLIO
+    outcome = plan_loaded(domain, problem, "auto", 10)
+    assert outcome.planner == "htn-lifted"      # best first would find a plan too
+    assert_valid(domain, problem, outcome)
+
+
+def test_on_a_chain_best_first_gets_a_short_first_turn_then_depth_first_its_own(monkeypatch):
+    # a chain whose landmarks fall at the plan's ends (Assembly) leaves the count flat: depth
+    # first must still come before best first's long turn
+    from tampcli.htn import planners
+
+    tried = []
+    monkeypatch.setattr(planners, "plan_lifted", lambda domain, problem, name, budget, **k: tried.append((name, budget)))
+    planners.plan_loaded(parse(WATCH), parse(ROBOTS), time_limit=60)
+    names = [name for name, _ in tried]
+    assert names == ["htn-lifted-landmarks-reverse", "htn-lifted", "htn-lifted-reverse", "htn-lifted-landmarks-reverse"]
+    assert tried[0][1] <= tried[2][1] < tried[3][1]
