@@ -104,13 +104,16 @@ def command(as_json: bool) -> int:
 
 def _other_planners() -> list[tuple[str, str, str, str]]:
     """(kind, name, description, properties) of the HTN planners and the PDDLStream algorithms."""
-    from ..htn.planners import AUTO, GROUND_PROBE_AT, LIFTED_PORTFOLIO, PLANNERS, PORTFOLIOS
+    from ..htn.planners import AUTO, GROUND_PROBE_AT, LIFTED_PORTFOLIO, OBSERVED_PORTFOLIO, PLANNERS, PORTFOLIOS
     from ..streams.algorithms import ALGORITHMS
 
     before, after, total, partial = (", ".join(name for name, *_ in turns) for turns in (
         LIFTED_PORTFOLIO[:GROUND_PROBE_AT], LIFTED_PORTFOLIO[GROUND_PROBE_AT:], PORTFOLIOS[True], PORTFOLIOS[False]))
     probe = f", a short grounding with htn-dfs, {after}" if after else ", a short grounding with htn-dfs"
-    portfolio = (f"portfolio: {before}{probe} on total-order domains, then grounded: {total} (total order), "
+    first = OBSERVED_PORTFOLIO[0][0]
+    portfolio = (f"portfolio: {before}{probe} on total-order domains ({first} first for a short turn where "
+                 "the initial state needs more action landmarks than it lacks goal atoms), "
+                 f"then grounded: {total} (total order), "
                  f"else {partial}; each with a share of the time")
     rows = [("htn", AUTO, portfolio, "default")]
     for p in PLANNERS:
