@@ -18,7 +18,7 @@ from typing import NamedTuple
 
 from ..ground.task import Task, facts_of
 from .mutexes import may_add
-from .read_facts import common_precondition, up_the_hierarchy
+from .read_facts import common_precondition, needed_facts, up_the_hierarchy
 from .task import HtnTask
 
 HEURISTICS = ("rc-ff", "rc-add", "tdg")
@@ -54,20 +54,7 @@ class NeededFacts:
         self.cache: dict[int, int] = {}
 
     def needed(self, state: int) -> int:
-        found = self.cache.get(state)
-        if found is not None:
-            return found
-        needed = todo = self.goal & ~state
-        before = self.before
-        while todo:
-            low = todo & -todo
-            todo ^= low
-            new = before.get(low, 0) & ~state & ~needed
-            needed |= new
-            todo |= new
-        if len(self.cache) < 100_000:
-            self.cache[state] = needed
-        return needed
+        return needed_facts(self.goal, state, self.before, self.cache)
 
 
 def tdg_costs(htn: HtnTask) -> tuple[list[float], list[float]]:

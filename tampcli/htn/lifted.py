@@ -13,9 +13,12 @@ and binds what it needs in the state where it is needed.
   existential variables bound by matching); forall and when effects are matched in the
   state before the action. Derived predicates are evaluated on demand (not recursive ones).
 * What grounding's reachability would have removed is pruned as networks are made: a method
-  instance with a compound subtask whose static conditions cannot hold (static_reach.py), and
-  a network whose actions cannot add the goal facts the state lacks (goal_reach.py) or cannot
-  add back a goal atom that an action deleted (goal_atoms.py).
+  instance with a compound subtask whose static conditions (and atoms that can ever hold) cannot
+  be met (static_reach.py), and a network whose actions cannot add the goal facts the state lacks
+  (goal_reach.py, on predicates) or an atom that the goal needs, backward through what every
+  achiever needs (goal_atoms.py, htn-dfs's needed facts lifted).
+* Tasks alike but for arguments that only static tests read (static_reach.py's `canonical`) are
+  one task for the closed set: one of the 15 glazers of a colour is tried, not each.
 
 Ground atoms are numbered as they are first seen, so a state is an int bitset and the loop
 pruning is htn-dfs's: each (state, remaining network) is expanded once, and a compound task
@@ -88,13 +91,15 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
     norm = schemas.norm
     state = _initial_state(schemas)
     goal = matcher.compile(norm.goal, frozenset())
-    feasible = static.feasible
+    feasible, canonical = static.feasible, static.canonical
     # a task's methods (strengthened by static_reach.py) and an action's variants are compiled
     # when the search first meets the task
     methods_of: dict[str, list] = {}
     variants_of: dict[str, list] = {}
     achievers = reach.task_mask if reach.goal else None
-    guard = GoalAtoms(reach) if reach.goal else None     # a goal atom deleted must come back
+    atoms = GoalAtoms(reach) if reach.goal else None     # what the goal needs must be added
+    needed_atoms = atoms.needed if atoms else (lambda state: 0)
+    adds = atoms.adds if atoms else (lambda name, args: 0)
     possible = reach.possible
     unified: dict[tuple, dict | None] = {}     # (terms, values) -> unify's binding (never changed)
 
@@ -145,8 +150,9 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
             for conjunction in conjunctions:
                 for b in matcher.solutions(conjunction, binding, state):
                     ground = tuple([(s, tuple([b.get(x, x) for x in xs])) for s, xs in subtasks])
-                    if ground not in seen:
-                        seen.add(ground)
+                    alike = tuple([canonical(sub) for sub in ground])
+                    if alike not in seen:
+                        seen.add(alike)
                         for k in compound:
                             if not feasible(ground[k]):
                                 break       # a subtask that cannot be decomposed
@@ -154,7 +160,7 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                             yield method, ground, listed
 
     # a network is None or a cell (task, uid, rest, hash of the network, ancestors, the achievers of the
-    # goal it can come to: goal_reach.py), as in htn-dfs;
+    # goal it can come to: goal_reach.py, the needed atoms it can add: goal_atoms.py), as in htn-dfs;
     # the stack holds each expanded node's children as a generator: depth first needs only the next
     visited = set()
     uids = itertools.count(1)
@@ -177,17 +183,18 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
             cut.append(True)
 
     def children(state, seq, trace):
-        task, uid, rest, _, ancestors, _ = seq
-        rest_hash, rest_mask = (0, 0) if rest is None else (rest[3], rest[5])
+        task, uid, rest, _, ancestors, _, _ = seq
+        rest_hash, rest_mask, rest_adds = (0, 0, 0) if rest is None else (rest[3], rest[5], rest[6])
         if task[0] in choices:
             sub, terms, needed, steps = choices[task[0]]
             seen = set()
             for b in matcher.solutions(steps, dict(zip(needed, task[1])), state):
                 chosen = (sub, tuple([b.get(x, x) for x in terms]))
-                if chosen in seen or (sub in methods and not feasible(chosen)):
+                alike = canonical(chosen)
+                if alike in seen or (sub in methods and not feasible(chosen)):
                     continue
-                seen.add(chosen)
-                key = (state, hash((chosen, len(ancestors) if bound else 0, rest_hash)))
+                seen.add(alike)
+                key = (state, hash((alike, len(ancestors) if bound else 0, rest_hash)))
                 if key not in visited:
                     visited.add(key)
                     mask = rest_mask | achievers(*chosen, levels(ancestors)) if achievers else 0
@@ -195,8 +202,11 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                         if bound is not None:
                             note_cut(state, (chosen, uid, rest))
                         continue
+                    can = rest_adds | adds(*chosen)
+                    if needed_atoms(state) & ~can:
+                        continue        # a needed atom no task left can add
                     counts["generated"] += 1
-                    yield state, (chosen, uid, rest, key[1], ancestors, mask), trace
+                    yield state, (chosen, uid, rest, key[1], ancestors, mask, can), trace
             return
         if task[0] in actions:
             for name, args, after in successors(task, state):
@@ -204,7 +214,7 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                     if bound is not None:
                         note_cut(after, rest)
                     continue
-                if guard and not guard.restorable(state & ~after & guard.goal_mask, rest):
+                if needed_atoms(after) & ~rest_adds:
                     continue
                 if (after, rest_hash) not in visited:
                     visited.add((after, rest_hash))
@@ -217,7 +227,7 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
             return
         depth, below = (len(inner) if bound else 0), levels(inner)
         for method, subtasks, listed in decompositions(task, state):
-            network, new, mask = rest, [], rest_mask
+            network, new, mask, can = rest, [], rest_mask, rest_adds
             if bound is not None and any(least.get(sub[0], 0) > below for sub in subtasks):
                 cut.append(True)        # a subtask that needs more levels than the bound leaves
                 continue
@@ -225,7 +235,9 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                 new.append(next(uids))
                 if achievers:
                     mask |= achievers(*sub, below)
-                network = (sub, new[-1], network, hash((sub, depth, 0 if network is None else network[3])), inner, mask)
+                    can |= adds(*sub)
+                network = (sub, new[-1], network, hash((canonical(sub), depth, 0 if network is None else network[3])), inner,
+                           mask, can)
             key = (state, 0 if network is None else network[3])
             if key not in visited:
                 visited.add(key)
@@ -233,12 +245,15 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                     if bound is not None:
                         note_cut(state, network)
                     continue      # the goal is out of the network's reach
+                if needed_atoms(state) & ~can:
+                    continue
                 counts["generated"] += 1
                 new.reverse()
                 yield state, network, ((DECOMPOSE, uid, method, task, tuple(new[k] for k in listed)), trace)
 
     root = (ROOT_TASK, ())
-    start = (state, (root, 0, None, hash((root, 0)), frozenset(), achievers(*root) if achievers else 0), None)
+    start = (state, (root, 0, None, hash((root, 0)), frozenset(), achievers(*root) if achievers else 0, adds(*root)),
+             None)
     if chain is not None:
         status, trace = best_first(start, children, lambda s, seq: seq[0][0] in actions or (seq[0], s) not in seq[4],
                                    lambda s: matcher.first(goal, {}, s) is not None, chain.remaining, counts, deadline)

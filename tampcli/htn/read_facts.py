@@ -63,3 +63,22 @@ def common_precondition(achievers, fact: int) -> int:
             return 0
         common &= a.pre_mask
     return common if achievers else 0
+
+
+def needed_facts(goal: int, state: int, before: dict, cache: dict) -> int:
+    """The facts of `goal` that `state` lacks and, backward, what `before` (a fact's bit -> what every
+    achiever of it needs first) says they need and the state lacks: each must be added later.
+    Memoised in `cache` per state (up to 100,000 states)."""
+    found = cache.get(state)
+    if found is not None:
+        return found
+    needed = todo = goal & ~state
+    while todo:
+        low = todo & -todo
+        todo ^= low
+        new = before.get(low, 0) & ~state & ~needed
+        needed |= new
+        todo |= new
+    if len(cache) < 100_000:
+        cache[state] = needed
+    return needed

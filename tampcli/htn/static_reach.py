@@ -11,21 +11,31 @@ meets it). A ground task none of whose methods' conjunctions has a solution with
 can never be decomposed into applicable actions, and a network that holds it is not searched
 (`feasible`, memoised per ground task).
 
+A fluent atom that no initial atom is and no add effect can make, with its variables' types,
+never holds: such atoms count as static false here (`_possible_atoms`), and a ground task is
+feasible only where each compound subtask its arguments fix (the others unknown) is too.
+
 This is what Entertainment needs: `(v_connect ?e1 ?e3)` is `(v_connect ?e1 ?e2)` then
 `(direct_v_connect ?e2 ?e3)` for any equipment ?e2, and depth first builds every chain of
 equipment before the first link is tried; a link between equipment that no cable joins
-(no `conn_of`, `compatible` connectors) is now refused as the network is made.
+(no `conn_of`, `compatible` connectors) is now refused as the network is made. And Woodworking:
+`(cut_and_saw ?b ?p ?w ?s)` with a board not of wood ?w, or not of surface ?s (a board's wood
+and surface never change), is refused before each of its saws and sizes is tried.
 """
 from __future__ import annotations
 
 import itertools
+import math
 
 from ..ground.normalize import EQUALITY, Literal
 from ..lang.model import is_variable
-from .lifted_methods import rename_apart, unify
+from .lifted_methods import rename_apart
 from .method_action import ROOT_TASK
+from .value_sets import unary_domains
 
 DEPTH = 4       # how far single methods and single achievers are followed down
+DEPTH_MOST = 100    # the deepest chain of tasks `feasible` follows down (Python's stack)
+POSSIBLE_MOST = 20_000      # the atoms of a fluent predicate that can ever hold, at most, to be a relation
 
 
 class StaticReach:
@@ -38,12 +48,17 @@ class StaticReach:
                 for e in a.effects:
                     if not e.literal.negated:
                         self.adders.setdefault(e.literal.predicate, []).append((a, e))
+        self.possible = self._possible_atoms()
+        self.tested = self._tested_positions()
+        self.canonical_of: dict[tuple, tuple] = {}
         self.context: dict[str, frozenset] = {}
         self.needs: dict[tuple, list | None] = {}    # what _action_needs and a single method's _necessary found
         self.context = self._contexts()
         self.needs.clear()      # found without the contexts
         self.conditions: dict[str, list] = {}     # task -> [(head, compiled conjunction)] per method, when first asked
         self.known: dict[tuple, bool] = {}
+        self.open: set[tuple] = set()             # the tasks `feasible` is answering
+        self.compiled: dict[tuple, tuple] = {}    # (conditions, the variables bound) -> compiled
 
     def methods(self, task: str) -> list:
         """The task's methods, each one's literals strengthened by what its static conditions bind of
@@ -58,7 +73,8 @@ class StaticReach:
             if literals is None:
                 continue
             matcher = self.schemas.matcher
-            conditions.append((head, matcher.compile(_testable(literals, head), filter(is_variable, head))))
+            below = tuple((sub, terms) for sub, terms in method.subtasks if sub in self.schemas.methods)
+            conditions.append((head, _testable(literals, head), below))
             own = set(filter(is_variable, (*head, *(t for lit in method.literals for x in lit for t in x.args))))
             extra = tuple(lit for lit in literals if set(filter(is_variable, lit.args)) <= own)
             if extra:
@@ -66,20 +82,121 @@ class StaticReach:
         return methods
 
     def feasible(self, task: tuple) -> bool:
-        """Whether some method of the ground compound task has its static conditions met."""
-        known = self.known.get(task)
+        """Whether some method of the ground compound task has its static conditions met, and each
+        compound subtask that its arguments fix is feasible too (a task met again inside itself counts
+        as feasible; tasks alike by `canonical` are alike here)."""
+        key = task if any(map(is_variable, task[1])) else self.canonical(task)
+        known = self.known.get(key)
         if known is None:
+            if len(self.open) > DEPTH_MOST:
+                return True
+            self.known[key] = True
+            self.open.add(key)
             known = False
             matcher = self.schemas.matcher
             if task[0] not in self.conditions:
                 self.methods(task[0])
-            for head, steps in self.conditions[task[0]]:
-                binding = unify(head, task[1])
-                if binding is not None and matcher.first(steps, binding, 0) is not None:
+            for head, testable, below in self.conditions[task[0]]:
+                binding = _bind(head, task[1])
+                if binding is None:
+                    continue
+                steps = self.compiled.get((testable, tuple(binding)))
+                if steps is None:
+                    steps = self.compiled[(testable, tuple(binding))] = matcher.compile(testable, tuple(binding))
+                if (matcher.first(steps, binding, 0) is not None
+                        and all(self.feasible((sub, tuple(binding.get(t, t) for t in terms))) for sub, terms in below)):
                     known = True
                     break
-            self.known[task] = known
+            self.open.discard(key)
+            self.known[key] = known
         return known
+
+    def canonical(self, task: tuple) -> tuple:
+        """The ground task with each argument that only tests read (`_tested_positions`) left out and,
+        in its place, which of its methods (action variants) those tests admit: for the planner's
+        closed set."""
+        tested = self.tested.get(task[0])
+        if tested is None:
+            return task
+        known = self.canonical_of.get(task)
+        if known is None:
+            positions, tests = tested
+            args = list(task[1])
+            admitted = tuple(_admits(terms, literals, task[1], self.schemas.matcher.static) for terms, literals in tests)
+            for i in positions:
+                args[i] = None
+            known = self.canonical_of[task] = (task[0], tuple(args), admitted)
+        return known
+
+    def _tested_positions(self) -> dict[str, tuple]:
+        """Task name -> (the positions of the arguments that only tests read, (the head terms, those
+        tests) per method or action variant). An argument is only tested where in every method of the
+        task (every variant of the action) it is a variable of the head that no subtask, no effect and
+        no other literal names but static literals (and equalities) over the head's variables alone.
+        Two tasks alike but for such arguments, whose tests admit the same methods, have the same
+        method instances but for those arguments in their heads, so the same decompositions below and
+        the same effects: Woodworking's `(do_colour ?p ?c ?m ?t)` with any of the 15 glazers as `?m`
+        (its method glazes with a machine of its own), `(do_glaze ?x ?m ?c ...)` with any glazer that
+        has the colour."""
+        s = self.schemas
+        out = {}
+        for name, methods in (*s.methods.items(), *s.actions.items()):
+            if name == ROOT_TASK:
+                continue
+            found, tests = None, []
+            for m in methods:
+                if name in s.actions:
+                    terms, literals = m.args, m.precondition
+                    used = {x for e in m.effects for lit in (e.literal, *e.condition) for x in lit.args}
+                else:
+                    terms, literals = m.head, tuple(lit for c in m.literals for lit in c) + m.tests
+                    used = {x for _, args in m.subtasks for x in args}
+                head = set(filter(is_variable, terms))
+                here = set()
+                for i, t in enumerate(terms):
+                    if not is_variable(t) or terms.count(t) > 1 or t in used:
+                        continue
+                    if all((lit.predicate == EQUALITY or s.is_static(lit.predicate))
+                           and set(filter(is_variable, lit.args)) <= head for lit in literals if t in lit.args):
+                        here.add(i)
+                found = here if found is None else found & here
+                tests.append((terms, literals))
+            if found:
+                variables = [{terms[i] for i in found} for terms, _ in tests]
+                out[name] = (tuple(sorted(found)), tuple(
+                    (terms, tuple(dict.fromkeys(lit for lit in literals if xs & set(lit.args))))
+                    for (terms, literals), xs in zip(tests, variables)))
+        return out
+
+    def _possible_atoms(self) -> dict[str, str]:
+        """Fluent predicate -> the static predicate (`@possible-p`, made here) of its atoms that can ever
+        hold: the initial ones and those an add effect can make with its variables' values (their
+        types). Woodworking's `(wood ?b ?w)` of a board: no effect adds it (only parts get a wood), so a
+        board has its initial wood for good. Not for a predicate with more than POSSIBLE_MOST such atoms."""
+        s = self.schemas
+        norm, matcher = s.norm, s.matcher
+        rows: dict[str, set] = {p: set(norm.init.get(p, ())) for p in norm.fluents if p not in matcher.axioms}
+        for variants in s.actions.values():
+            for a in variants:
+                domains = unary_domains(a.precondition, matcher.static, s.is_static)
+                for e in a.effects:
+                    lit = e.literal
+                    if lit.negated or rows.get(lit.predicate) is None:
+                        continue
+                    inner = unary_domains(e.condition, matcher.static, s.is_static)
+                    values = [(t,) if not is_variable(t) else
+                              sorted(inner.get(t) or domains.get(t) or norm.objects) for t in lit.args]
+                    if len(rows[lit.predicate]) + math.prod(map(len, values)) > POSSIBLE_MOST:
+                        rows[lit.predicate] = None
+                    else:
+                        rows[lit.predicate].update(itertools.product(*values))
+        out = {}
+        for p, atoms in rows.items():
+            if atoms is not None:
+                out[p] = name = f"@possible-{p}"
+                norm.static_facts[name] = list(atoms)
+                matcher.static[name] = atoms
+        return out
 
     def _contexts(self) -> dict[str, frozenset]:
         """Each task's and action's context: the static literals over its parameters (`#i`: the
@@ -154,6 +271,8 @@ class StaticReach:
     def _found_action_needs(self, a, depth: int) -> list:
         s = self.schemas
         out = [lit for lit in a.precondition if lit.predicate == EQUALITY or s.is_static(lit.predicate)]
+        out += [Literal(self.possible[lit.predicate], lit.args) for lit in a.precondition
+                if not lit.negated and lit.predicate in self.possible]
         out += [_placed(lit, a.args) for lit in self.context.get(a.name, ())]
         if depth >= DEPTH:
             return out
@@ -173,6 +292,32 @@ class StaticReach:
     def _rename(self, schema_terms: tuple, terms: tuple, literals: list) -> tuple | None:
         """`literals` over `schema_terms` written over `terms`, other variables renamed apart."""
         return rename_apart(schema_terms, terms, literals, f"@s{next(self.fresh)}")
+
+
+def _admits(terms: tuple, literals: tuple, args: tuple, static: dict) -> bool:
+    """Whether the static literals (and equalities) over `terms` hold of the ground `args`."""
+    binding = {}
+    for t, v in zip(terms, args):
+        if (binding.setdefault(t, v) if is_variable(t) else t) != v:
+            return False
+    for lit in literals:
+        values = tuple(binding.get(t, t) for t in lit.args)
+        holds = values[0] == values[1] if lit.predicate == EQUALITY else values in static.get(lit.predicate, ())
+        if holds == lit.negated:
+            return False
+    return True
+
+
+def _bind(head: tuple, args: tuple) -> dict | None:
+    """The binding of the head's variables to the task's known arguments (a variable argument is
+    unknown), or None where a constant or a repeated variable does not fit."""
+    binding = {}
+    for t, v in zip(head, args):
+        if is_variable(v):
+            continue
+        if (binding.setdefault(t, v) if is_variable(t) else t) != v:
+            return None
+    return binding
 
 
 def _positions(terms: tuple) -> dict:
