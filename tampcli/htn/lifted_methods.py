@@ -5,7 +5,9 @@ listed, the conjunctions that bind its parameters): its precondition, the precon
 first subtask when that is an action (it runs in the state where the method is chosen), and the
 static literals of its other primitive subtasks (they hold in every state). A parameter that
 only one later subtask names is chosen where that subtask starts (`CHOICE` tasks, split.py's
-rewrite done lifted). A method's conjunctions and an action's precondition are compiled for the
+rewrite done lifted). Where a method's first subtask, or a choice's subtask, is compound, what
+every method of that task needs where it starts (`_entry`) is added to the conjunction: it is
+needed in the same state. A method's conjunctions and an action's precondition are compiled for the
 matcher when the planner first meets the task (`compile_for`, `compile_actions`): a small
 problem uses few of the domain's tasks.
 """
@@ -61,6 +63,7 @@ class MethodSchemas:
         self.actions: dict[str, list] = {}
         self.methods: dict[str, list] = {}
         self.choices: dict[str, tuple] = {}     # choice task -> (subtask, its terms, the compiled conditions)
+        self._moved: dict[str, tuple] = {}      # choice task -> the method's literals it binds by
         for a in self.norm.actions:
             if a.name not in sources and a.name != f"{METHOD}root":
                 self.actions.setdefault(a.name, []).append(a)
@@ -75,6 +78,16 @@ class MethodSchemas:
         for methods in self.methods.values():
             methods[:] = [m._replace(compound=tuple(k for k, (sub, _) in enumerate(m.subtasks) if sub in self.methods))
                           for m in methods]
+        for methods in self.methods.values():     # a compound first subtask starts where its method does
+            for k, m in enumerate(methods):
+                if m.subtasks and m.subtasks[0][0] in self.methods:
+                    entry = self._entry(*m.subtasks[0])
+                    if entry:
+                        methods[k] = m._replace(literals=tuple(tuple(dict.fromkeys(c + entry)) for c in m.literals))
+        for name, (sub, args, needed, _) in self.choices.items():
+            entry = self._entry(sub, args) if sub in self.methods else ()
+            if entry:
+                self.choices[name] = (sub, args, needed, self.matcher.compile(self._moved[name] + entry, needed))
 
     def _method(self, a, name: str, task: str, task_args: tuple, network: TaskNetwork, declared: tuple):
         sigma = dict(zip(declared, a.args))         # what normalisation substituted (an equality)
@@ -99,6 +112,28 @@ class MethodSchemas:
         literals = tuple(dict.fromkeys(general + first for first in firsts))
         tests = tuple(lit for lit in a.precondition if lit.predicate == EQUALITY or self.is_static(lit.predicate))
         return LiftedMethod(name, head, subtasks, listed, None, tests, literals)
+
+    def _entry(self, task: str, terms: tuple) -> tuple:
+        """The literals over its head that every method of the compound `task` needs in the state where
+        the task starts (its precondition and its first action's, as the method's conjunctions hold
+        them), written over `terms`: a choice of the task's arguments binds by them too (Woodworking's
+        `(grindnplane ?p ?oldsurface ?oldcolour ...)` chooses the colour the part has, not any). A
+        method whose head has a constant, or a variable twice, applies only where the terms fit it,
+        and then needs its literals as written over them."""
+        common = None
+        for m in self.methods[task]:
+            sigma, fixed = {}, []
+            for t, v in zip(m.head, terms):
+                if is_variable(t):
+                    sigma.setdefault(t, v)
+                else:       # it applies where the term is the constant: then both are the same
+                    sigma.setdefault(t, v)
+                    fixed.append(Literal(EQUALITY, (v, t)))
+            for conjunction in m.literals:
+                found = fixed + [Literal(lit.predicate, tuple(sigma.get(t, t) for t in lit.args), lit.negated)
+                                 for lit in conjunction if all(t in sigma for t in filter(is_variable, lit.args))]
+                common = found if common is None else [lit for lit in common if lit in found]
+        return tuple(dict.fromkeys(common or ()))
 
     def compile_actions(self, name: str) -> list:
         """(variant, compiled precondition, compiled conditions of its forall and when effects: None
@@ -148,7 +183,8 @@ class MethodSchemas:
                 continue                   # (an existential variable of the method's, say)
             literals = tuple(lit for lit in literals if not xs & set(lit.args))
             name = f"{CHOICE}{len(self.choices)}"
-            self.choices[name] = (sub, args, needed, self.matcher.compile(moved + (lent or ()), needed))
+            self._moved[name] = moved + (lent or ())
+            self.choices[name] = (sub, args, needed, self.matcher.compile(self._moved[name], needed))
             out[k] = (name, needed)
         return literals, tuple(out)
 

@@ -50,12 +50,16 @@ def test_a_choice_that_cannot_be_decomposed_is_not_searched():
 
 def test_a_choice_met_again_in_the_same_state_is_not_searched_again():
     every_dock = " ".join(f"(dock s{k})" for k in range(1, 7))
-    outcome = plan_loaded(parse(PARKING), parking(every_dock), planner="htn-lifted")
+    # park brakes first: a choice of the spot binds by what park's method needs where it starts
+    # (its first action's precondition), and brake needs nothing, stop (open)
+    braking = PARKING.replace("(and (stop ?b))", "(and (brake) (stop ?b))").replace(
+        "(:action unlock", "(:action brake :parameters () :effect ())\n  (:action unlock")
+    outcome = plan_loaded(parse(braking), parking(every_dock), planner="htn-lifted")
     assert outcome.status is Status.INCOMPLETE       # nothing is open: no stop applies
-    # the initial network, (top s0); by drive: (leave s0), its choice and the six parks (park's
-    # method needs stop's (open)); by ride: (leave s0) and its choice, whose parks are drive's
-    # in the same state
-    assert outcome.statistics["expanded"] == 12
+    # the initial network, (top s0); by drive: (leave s0), its choice, the six parks and their
+    # six (brake)s and (stop)s; by ride: (leave s0) and its choice, whose parks are drive's in
+    # the same state
+    assert outcome.statistics["expanded"] == 24
 
 
 # A shuttle between two places: (go a b) and (go b a) are applied twice each, in different states.
