@@ -5,8 +5,8 @@ A method instance needs more than its own precondition: every action below it ne
 literals (they hold in every state or never), and a fluent literal that no initial atom has and
 only one effect adds needs that effect's action, and so its static literals too. Each method
 gets that conjunction once (`_necessary`): its precondition's static literals, those of each
-primitive subtask, and through a compound subtask with a single method that method's, down a few
-levels, every other variable renamed apart (`methods`, once per task, when the planner first
+primitive subtask, and through a compound subtask with a single method that method's (with
+several, what all of them need over its head), down a few levels, every other variable renamed apart (`methods`, once per task, when the planner first
 meets it). A ground task none of whose methods' conjunctions has a solution with its arguments
 can never be decomposed into applicable actions, and a network that holds it is not searched
 (`feasible`, memoised per ground task).
@@ -258,7 +258,31 @@ class StaticReach:
                 if lent is None:
                     return None
                 out += lent
+            elif sub in s.methods and depth < DEPTH:
+                common = self._common_needs(sub, depth + 1)
+                if common is None:
+                    return None
+                out += [_placed(lit, terms) for lit in common]
         return out
+
+    def _common_needs(self, task: str, depth: int) -> frozenset | None:
+        """What every method of the compound task needs over its head alone, as literals over its
+        positions (`#i`): Woodworking's `(cut_and_saw ?b ?p ?w ?s)` sawn or cut, either way needs
+        the board of that wood. None where no method can apply."""
+        key = ("common", task, depth)
+        if key in self.needs:
+            return self.needs[key]
+        self.needs[key] = frozenset()       # a task met again inside itself: nothing known
+        common = None
+        for m in self.schemas.methods[task]:
+            needs = self._necessary(m, depth)
+            if needs is None:
+                continue
+            position = _positions(m.head)
+            here = {p for p in (_project(lit, position) for lit in needs) if p is not None}
+            common = here if common is None else common & here
+        self.needs[key] = None if common is None else frozenset(common)
+        return self.needs[key]
 
     def _action_needs(self, a, depth: int) -> list:
         """The action's static literals, and what the single adder of each fluent literal of its

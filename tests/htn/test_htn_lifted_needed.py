@@ -63,21 +63,30 @@ def test_a_network_that_cannot_add_what_the_goal_needs_is_cut_at_once():
 
 # Only parts get a wood (saw), so a board has its initial wood for good: (pick b1 p oak) with b1
 # of pine can never be done, though `wood` is a fluent predicate. (make-from ?b ?p ?w) is
-# (pick ?b ?p ?w), which has two methods: it is refused only by looking at that subtask.
+# (pick ?b ?p ?w), whose two methods need different things (a wood, a grain): it is refused only
+# by looking at that subtask. (make-both ?p ?w) needs a board that (saw ?b ?p ?w) and (polish ?b)
+# can both use: both of polish's methods need it rough, and only b1 is, which is pine.
 WOOD = """(define (domain wood)
   (:requirements :typing :hierarchy)
   (:types board part machine awood)
   (:predicates (wood ?o - object ?w - awood) (unused ?p - part) (done ?p - part) (glazer ?m - machine)
-               (has ?m - machine ?w - awood) (glazed ?p - part))
+               (has ?m - machine ?w - awood) (glazed ?p - part) (grain ?b - board ?w - awood)
+               (rough ?o - object))
   (:task make :parameters (?p - part ?w - awood))
   (:task make-from :parameters (?b - board ?p - part ?w - awood))
   (:task pick :parameters (?b - board ?p - part ?w - awood))
+  (:task make-both :parameters (?p - part ?w - awood))
+  (:task polish :parameters (?b - board))
   (:task finish :parameters (?p - part ?m - machine))
   (:task finish-with :parameters (?p - part ?m - machine ?w - awood))
   (:method m-make :parameters (?b - board ?p - part ?w - awood) :task (make ?p ?w)
     :ordered-subtasks (and (pick ?b ?p ?w)))
   (:method m-make-from :parameters (?b - board ?p - part ?w - awood) :task (make-from ?b ?p ?w)
     :ordered-subtasks (and (pick ?b ?p ?w)))
+  (:method m-make-both :parameters (?b - board ?p - part ?w - awood) :task (make-both ?p ?w)
+    :ordered-subtasks (and (saw ?b ?p ?w) (polish ?b)))
+  (:method m-polish :parameters (?b - board) :task (polish ?b) :ordered-subtasks (and (rub ?b)))
+  (:method m-polish-hard :parameters (?b - board) :task (polish ?b) :ordered-subtasks (and (rub-hard ?b)))
   (:method m-saw :parameters (?b - board ?p - part ?w - awood) :task (pick ?b ?p ?w)
     :ordered-subtasks (and (saw ?b ?p ?w)))
   (:method m-saw-fast :parameters (?b - board ?p - part ?w - awood) :task (pick ?b ?p ?w)
@@ -88,13 +97,15 @@ WOOD = """(define (domain wood)
     :precondition (has ?m ?w) :ordered-subtasks (and (glaze ?p ?m)))
   (:action saw :parameters (?b - board ?p - part ?w - awood) :precondition (and (wood ?b ?w) (unused ?p))
     :effect (and (not (unused ?p)) (wood ?p ?w)))
-  (:action saw-fast :parameters (?b - board ?p - part ?w - awood) :precondition (and (wood ?b ?w) (unused ?p))
+  (:action rub :parameters (?b - board) :precondition (rough ?b) :effect (not (rough ?b)))
+  (:action rub-hard :parameters (?b - board) :precondition (rough ?b) :effect (not (rough ?b)))
+  (:action saw-fast :parameters (?b - board ?p - part ?w - awood) :precondition (and (grain ?b ?w) (unused ?p))
     :effect (and (not (unused ?p)) (wood ?p ?w) (done ?p)))
   (:action glaze :parameters (?p - part ?m - machine) :precondition (done ?p) :effect (glazed ?p)))"""
 BOARDS = """(define (problem boards) (:domain wood)
   (:objects b1 b2 - board p q - part m1 m2 m3 - machine oak pine - awood)
   (:htn :ordered-subtasks (and (make p oak)))
-  (:init (wood b1 pine) (wood b2 oak) (unused p) (unused q) (glazer m1) (glazer m2) (has m1 oak) (has m2 oak)))"""
+  (:init (wood b1 pine) (wood b2 oak) (rough b1) (unused p) (unused q) (glazer m1) (glazer m2) (has m1 oak) (has m2 oak)))"""
 
 
 def test_an_atom_no_effect_can_make_for_its_types_never_holds():
@@ -112,6 +123,12 @@ def test_a_task_is_feasible_only_where_its_subtasks_are():
     reach = StaticReach(MethodSchemas(parse(WOOD), parse(BOARDS)))
     assert reach.feasible(("make-from", ("b1", "p", "pine")))
     assert not reach.feasible(("make-from", ("b1", "p", "oak")))    # (pick b1 p oak), by either method
+
+
+def test_what_every_method_of_a_subtask_needs_its_method_needs():
+    reach = StaticReach(MethodSchemas(parse(WOOD), parse(BOARDS)))
+    assert reach.feasible(("make-both", ("p", "pine")))
+    assert not reach.feasible(("make-both", ("p", "oak")))          # b2 is oak but not rough
     assert reach.feasible(("make", ("p", "oak"))) and reach.feasible(("make", ("q", "pine")))  # some board
 
 
