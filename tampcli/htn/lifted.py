@@ -16,7 +16,8 @@ and binds what it needs in the state where it is needed.
   instance with a compound subtask whose static conditions (and atoms that can ever hold) cannot
   be met (static_reach.py), and a network whose actions cannot add the goal facts the state lacks
   (goal_reach.py, on predicates) or an atom that the goal needs, backward through what every
-  achiever needs (goal_atoms.py, htn-dfs's needed facts lifted).
+  achiever needs (goal_atoms.py, htn-dfs's needed facts lifted), or an atom that one of its
+  actions needs, that the state lacks and that no effect can add (static_reach.py's lasting needs).
 * Tasks alike but for arguments that only static tests read (static_reach.py's `canonical`) are
   one task for the closed set: one of the 15 glazers of a colour is tried, not each.
 
@@ -92,6 +93,9 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
     state = _initial_state(schemas)
     goal = matcher.compile(norm.goal, frozenset())
     feasible, canonical = static.feasible, static.canonical
+
+    def lasting(task) -> int:
+        return static.lasting_needs(task) if task[0] in actions else 0
     # a task's methods (strengthened by static_reach.py) and an action's variants are compiled
     # when the search first meets the task
     methods_of: dict[str, list] = {}
@@ -160,7 +164,8 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                             yield method, ground, listed
 
     # a network is None or a cell (task, uid, rest, hash of the network, ancestors, the achievers of the
-    # goal it can come to: goal_reach.py, the needed atoms it can add: goal_atoms.py), as in htn-dfs;
+    # goal it can come to: goal_reach.py, the needed atoms it can add: goal_atoms.py, the atoms its
+    # actions need that nothing adds: static_reach.py), as in htn-dfs;
     # the stack holds each expanded node's children as a generator: depth first needs only the next
     visited = set()
     uids = itertools.count(1)
@@ -183,8 +188,8 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
             cut.append(True)
 
     def children(state, seq, trace):
-        task, uid, rest, _, ancestors, _, _ = seq
-        rest_hash, rest_mask, rest_adds = (0, 0, 0) if rest is None else (rest[3], rest[5], rest[6])
+        task, uid, rest, _, ancestors, _, _, _ = seq
+        rest_hash, rest_mask, rest_adds, rest_lasting = (0, 0, 0, 0) if rest is None else (rest[3], rest[5], rest[6], rest[7])
         if task[0] in choices:
             sub, terms, needed, steps = choices[task[0]]
             seen = set()
@@ -202,11 +207,11 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                         if bound is not None:
                             note_cut(state, (chosen, uid, rest))
                         continue
-                    can = rest_adds | adds(*chosen)
-                    if needed_atoms(state) & ~can:
-                        continue        # a needed atom no task left can add
+                    can, kept = rest_adds | adds(*chosen), rest_lasting | lasting(chosen)
+                    if needed_atoms(state) & ~can or kept & ~state:
+                        continue        # a needed atom no task left can add, or one gone for good
                     counts["generated"] += 1
-                    yield state, (chosen, uid, rest, key[1], ancestors, mask, can), trace
+                    yield state, (chosen, uid, rest, key[1], ancestors, mask, can, kept), trace
             return
         if task[0] in actions:
             for name, args, after in successors(task, state):
@@ -214,7 +219,7 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                     if bound is not None:
                         note_cut(after, rest)
                     continue
-                if needed_atoms(after) & ~rest_adds:
+                if needed_atoms(after) & ~rest_adds or rest_lasting & ~after:
                     continue
                 if (after, rest_hash) not in visited:
                     visited.add((after, rest_hash))
@@ -227,7 +232,7 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
             return
         depth, below = (len(inner) if bound else 0), levels(inner)
         for method, subtasks, listed in decompositions(task, state):
-            network, new, mask, can = rest, [], rest_mask, rest_adds
+            network, new, mask, can, kept = rest, [], rest_mask, rest_adds, rest_lasting
             if bound is not None and any(least.get(sub[0], 0) > below for sub in subtasks):
                 cut.append(True)        # a subtask that needs more levels than the bound leaves
                 continue
@@ -236,8 +241,9 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                 if achievers:
                     mask |= achievers(*sub, below)
                     can |= adds(*sub)
+                kept |= lasting(sub)
                 network = (sub, new[-1], network, hash((canonical(sub), depth, 0 if network is None else network[3])), inner,
-                           mask, can)
+                           mask, can, kept)
             key = (state, 0 if network is None else network[3])
             if key not in visited:
                 visited.add(key)
@@ -245,14 +251,14 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                     if bound is not None:
                         note_cut(state, network)
                     continue      # the goal is out of the network's reach
-                if needed_atoms(state) & ~can:
+                if needed_atoms(state) & ~can or kept & ~state:
                     continue
                 counts["generated"] += 1
                 new.reverse()
                 yield state, network, ((DECOMPOSE, uid, method, task, tuple(new[k] for k in listed)), trace)
 
     root = (ROOT_TASK, ())
-    start = (state, (root, 0, None, hash((root, 0)), frozenset(), achievers(*root) if achievers else 0, adds(*root)),
+    start = (state, (root, 0, None, hash((root, 0)), frozenset(), achievers(*root) if achievers else 0, adds(*root), 0),
              None)
     if chain is not None:
         status, trace = best_first(start, children, lambda s, seq: seq[0][0] in actions or (seq[0], s) not in seq[4],

@@ -51,6 +51,7 @@ class StaticReach:
         self.possible = self._possible_atoms()
         self.tested = self._tested_positions()
         self.canonical_of: dict[tuple, tuple] = {}
+        self.lasting: dict[tuple, int] = {}       # primitive task -> lasting_needs
         self.context: dict[str, frozenset] = {}
         self.needs: dict[tuple, list | None] = {}    # what _action_needs and a single method's _necessary found
         self.context = self._contexts()
@@ -175,28 +176,50 @@ class StaticReach:
         board has its initial wood for good. Not for a predicate with more than POSSIBLE_MOST such atoms."""
         s = self.schemas
         norm, matcher = s.norm, s.matcher
-        rows: dict[str, set] = {p: set(norm.init.get(p, ())) for p in norm.fluents if p not in matcher.axioms}
+        self.added = {p: set() for p in norm.fluents if p not in matcher.axioms}    # what an effect can add
         for variants in s.actions.values():
             for a in variants:
                 domains = unary_domains(a.precondition, matcher.static, s.is_static)
                 for e in a.effects:
                     lit = e.literal
-                    if lit.negated or rows.get(lit.predicate) is None:
+                    if lit.negated or self.added.get(lit.predicate) is None:
                         continue
                     inner = unary_domains(e.condition, matcher.static, s.is_static)
                     values = [(t,) if not is_variable(t) else
                               sorted(inner.get(t) or domains.get(t) or norm.objects) for t in lit.args]
-                    if len(rows[lit.predicate]) + math.prod(map(len, values)) > POSSIBLE_MOST:
-                        rows[lit.predicate] = None
+                    if len(self.added[lit.predicate]) + math.prod(map(len, values)) > POSSIBLE_MOST:
+                        self.added[lit.predicate] = None
                     else:
-                        rows[lit.predicate].update(itertools.product(*values))
+                        self.added[lit.predicate].update(itertools.product(*values))
         out = {}
-        for p, atoms in rows.items():
+        for p, atoms in self.added.items():
             if atoms is not None:
                 out[p] = name = f"@possible-{p}"
-                norm.static_facts[name] = list(atoms)
-                matcher.static[name] = atoms
+                norm.static_facts[name] = list(atoms | set(norm.init.get(p, ())))
+                matcher.static[name] = set(norm.static_facts[name])
         return out
+
+    def lasting_needs(self, task: tuple) -> int:
+        """The atoms (bits) that every variant of the ground primitive task needs and that no effect
+        can add (`added`): where the state lacks one, the task can never apply. Factories' `(construct
+        ?f ?r ?l)` needs `(location-free ?l)`, which a factory built there deletes for good."""
+        known = self.lasting.get(task)
+        if known is None:
+            matcher, known = self.schemas.matcher, None
+            for a in self.schemas.actions[task[0]]:
+                binding = _bind(a.args, task[1])
+                if binding is None:
+                    continue
+                mask = 0
+                for lit in a.precondition:
+                    added = self.added.get(lit.predicate)
+                    args = tuple(binding.get(t, t) for t in lit.args)
+                    if lit.negated or added is None or args in added or any(map(is_variable, args)):
+                        continue
+                    mask |= 1 << matcher.bit(lit.predicate, args)
+                known = mask if known is None else known & mask
+            known = self.lasting[task] = known or 0
+        return known
 
     def _contexts(self) -> dict[str, frozenset]:
         """Each task's and action's context: the static literals over its parameters (`#i`: the

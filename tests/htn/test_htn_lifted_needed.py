@@ -194,3 +194,34 @@ def test_what_every_method_needs_where_it_starts_binds_its_choice():
         status, _, stats = lifted.solve(parse(RECOLOUR), problem, 30)
         assert status == "exhausted"
         assert stats["expanded"] <= 4       # the root, the task (and look and the choice): no recolour
+
+
+# Nothing makes a place free again: settling at home (settle's first method) leaves the last
+# (build home) unable to apply, a dead end at once, not after the ten works' 2^10 states
+# (Factories: a factory built on the place the last one needs). No goal: only the network's own
+# actions say what must hold.
+SETTLE = """(define (domain settle)
+  (:requirements :typing :hierarchy)
+  (:types place idx)
+  (:constants home yard - place)
+  (:predicates (free ?l - place) (built ?l - place) (l ?i - idx) (r ?i - idx))
+  (:task settle :parameters ())
+  (:task work :parameters (?i - idx))
+  (:method m-settle-home :parameters () :task (settle) :ordered-subtasks (and (build home)))
+  (:method m-settle-yard :parameters () :task (settle) :ordered-subtasks (and (build yard)))
+  (:method m-left :parameters (?i - idx) :task (work ?i) :ordered-subtasks (and (left ?i)))
+  (:method m-right :parameters (?i - idx) :task (work ?i) :ordered-subtasks (and (right ?i)))
+  (:action build :parameters (?l - place) :precondition (free ?l) :effect (and (not (free ?l)) (built ?l)))
+  (:action left :parameters (?i - idx) :effect (l ?i))
+  (:action right :parameters (?i - idx) :effect (r ?i)))"""
+SETTLED = f"""(define (problem settled) (:domain settle)
+  (:objects {' '.join(WORKS)} - idx)
+  (:htn :ordered-subtasks (and (settle) {' '.join(f'(work {i})' for i in WORKS)} (build home)))
+  (:init (free home) (free yard)))"""
+
+
+def test_an_action_left_whose_precondition_nothing_adds_back_is_a_dead_end_at_once():
+    domain, problem = parse(SETTLE), parse(SETTLED)
+    outcome = assert_valid(domain, problem, plan_loaded(domain, problem, planner="htn-lifted", time_limit=30))
+    assert outcome.plan.steps[0].label == "(build yard)"
+    assert outcome.statistics["expanded"] < 60
