@@ -94,8 +94,6 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
     goal = matcher.compile(norm.goal, frozenset())
     feasible, canonical = static.feasible, static.canonical
 
-    def lasting(task) -> int:
-        return static.lasting_needs(task) if task[0] in actions else 0
     # a task's methods (strengthened by static_reach.py) and an action's variants are compiled
     # when the search first meets the task
     methods_of: dict[str, list] = {}
@@ -105,6 +103,18 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
     needed_atoms = atoms.needed if atoms else (lambda state: 0)
     adds = atoms.adds if atoms else (lambda name, args: 0)
     possible = reach.possible
+    masks_of: dict[tuple, tuple] = {}
+
+    def masks(task, levels) -> tuple[int, int, int]:
+        """The task's achievers within `levels` (goal_reach.py), the needed atoms it can add
+        (goal_atoms.py), what its action needs that nothing adds (static_reach.py): alike for tasks
+        alike by `canonical`."""
+        key = (canonical(task), levels)
+        found = masks_of.get(key)
+        if found is None:
+            found = masks_of[key] = (achievers(*task, levels) if achievers else 0, adds(*task),
+                                     static.lasting_needs(task) if task[0] in actions else 0)
+        return found
     unified: dict[tuple, dict | None] = {}     # (terms, values) -> unify's binding (never changed)
 
     def bind(terms, values):
@@ -202,12 +212,13 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                 key = (state, hash((alike, len(ancestors) if bound else 0, rest_hash)))
                 if key not in visited:
                     visited.add(key)
-                    mask = rest_mask | achievers(*chosen, levels(ancestors)) if achievers else 0
+                    reaches, added, needs = masks(chosen, levels(ancestors))
+                    mask = rest_mask | reaches
                     if mask != seq[5] and not possible(state, mask):
                         if bound is not None:
                             note_cut(state, (chosen, uid, rest))
                         continue
-                    can, kept = rest_adds | adds(*chosen), rest_lasting | lasting(chosen)
+                    can, kept = rest_adds | added, rest_lasting | needs
                     if needed_atoms(state) & ~can or kept & ~state:
                         continue        # a needed atom no task left can add, or one gone for good
                     counts["generated"] += 1
@@ -238,10 +249,8 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                 continue
             for sub in reversed(subtasks):
                 new.append(next(uids))
-                if achievers:
-                    mask |= achievers(*sub, below)
-                    can |= adds(*sub)
-                kept |= lasting(sub)
+                reaches, added, needs = masks(sub, below)
+                mask, can, kept = mask | reaches, can | added, kept | needs
                 network = (sub, new[-1], network, hash((canonical(sub), depth, 0 if network is None else network[3])), inner,
                            mask, can, kept)
             key = (state, 0 if network is None else network[3])
