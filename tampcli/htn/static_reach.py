@@ -73,7 +73,6 @@ class StaticReach:
             literals, head = self._necessary(method, 0), method.head
             if literals is None:
                 continue
-            matcher = self.schemas.matcher
             below = tuple((sub, terms) for sub, terms in method.subtasks if sub in self.schemas.methods)
             conditions.append((head, _testable(literals, head), below))
             own = set(filter(is_variable, (*head, *(t for lit in method.literals for x in lit for t in x.args))))
