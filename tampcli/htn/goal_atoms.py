@@ -19,11 +19,12 @@ value set allows, a chain too deep for the stack adds every atom, a task met aga
 adds what its other ways add: the least fixpoint).
 
 Sound: only the network's actions change the state, and the goal must hold at its end, so a
-needed atom must be added by one of its tasks; a network none of whose tasks can add one has no
-plan below it. This subsumes a goal atom deleted that no later task adds back (Blocksworld-
-GTOHP's `(do_on_table ?y)` unstacking a tower an earlier task built), and it is what Woodworking
-needs: a part cut from a board of the wrong wood, or coloured in the wrong colour, is a dead end
-at once, not after every later part's alternatives.
+goal atom the state lacks must be added by one of its tasks, and so must an atom that every
+achiever of a needed atom needs (the achiever runs later, the state lacks the atom now); a
+network none of whose tasks can add a needed atom has no plan below it. This subsumes a goal atom
+deleted that no later task adds back (Blocksworld-GTOHP's `(do_on_table ?y)` unstacking a tower
+an earlier task built), and it is what Woodworking needs: a part cut from a board of the wrong
+wood is a dead end at once, not after every later part's alternatives.
 """
 from __future__ import annotations
 

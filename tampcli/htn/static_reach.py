@@ -6,14 +6,18 @@ literals (they hold in every state or never), and a fluent literal that no initi
 only one effect adds needs that effect's action, and so its static literals too. Each method
 gets that conjunction once (`_necessary`): its precondition's static literals, those of each
 primitive subtask, and through a compound subtask with a single method that method's (with
-several, what all of them need over its head), down a few levels, every other variable renamed apart (`methods`, once per task, when the planner first
-meets it). A ground task none of whose methods' conjunctions has a solution with its arguments
+several, what all of them need over its head), down a few levels, every other variable renamed
+apart (`methods`, once per task, when the planner first meets it). A ground task none of whose methods' conjunctions has a solution with its arguments
 can never be decomposed into applicable actions, and a network that holds it is not searched
 (`feasible`, memoised per ground task).
 
 A fluent atom that no initial atom is and no add effect can make, with its variables' types,
 never holds: such atoms count as static false here (`_possible_atoms`), and a ground task is
-feasible only where each compound subtask its arguments fix (the others unknown) is too.
+feasible only where each compound subtask its arguments fix (the others unknown) is too. An
+atom that no effect can add and that the state lacks stays false: an action left in the network
+that needs one can never apply (`lasting_needs`). And two ground tasks alike but for arguments
+that only static tests read, with the same methods admitted, have the same decompositions but for
+those arguments in their heads (`canonical`, for the planner's closed set).
 
 This is what Entertainment needs: `(v_connect ?e1 ?e3)` is `(v_connect ?e1 ?e2)` then
 `(direct_v_connect ?e2 ?e3)` for any equipment ?e2, and depth first builds every chain of
