@@ -13,9 +13,13 @@ and binds what it needs in the state where it is needed.
   existential variables bound by matching); forall and when effects are matched in the
   state before the action. Derived predicates are evaluated on demand (not recursive ones).
 * What grounding's reachability would have removed is pruned as networks are made: a method
-  instance with a compound subtask whose static conditions cannot hold (static_reach.py), and
-  a network whose actions cannot add the goal facts the state lacks (goal_reach.py) or cannot
-  add back a goal atom that an action deleted (goal_atoms.py).
+  instance with a compound subtask whose static conditions (and atoms that can ever hold) cannot
+  be met (static_reach.py), and a network whose actions cannot add the goal facts the state lacks
+  (goal_reach.py, on predicates) or an atom that the goal needs, backward through what every
+  achiever needs (goal_atoms.py, htn-dfs's needed facts lifted), or an atom that one of its
+  actions needs, that the state lacks and that no effect can add (static_reach.py's lasting needs).
+* Tasks alike but for arguments that only static tests read (static_reach.py's `canonical`) are
+  one task for the closed set: one of the 15 glazers of a colour is tried, not each.
 
 Ground atoms are numbered as they are first seen, so a state is an int bitset and the loop
 pruning is htn-dfs's: each (state, remaining network) is expanded once, and a compound task
@@ -88,14 +92,29 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
     norm = schemas.norm
     state = _initial_state(schemas)
     goal = matcher.compile(norm.goal, frozenset())
-    feasible = static.feasible
+    feasible, canonical = static.feasible, static.canonical
+
     # a task's methods (strengthened by static_reach.py) and an action's variants are compiled
     # when the search first meets the task
     methods_of: dict[str, list] = {}
     variants_of: dict[str, list] = {}
     achievers = reach.task_mask if reach.goal else None
-    guard = GoalAtoms(reach) if reach.goal else None     # a goal atom deleted must come back
+    atoms = GoalAtoms(reach) if reach.goal else None     # what the goal needs must be added
+    needed_atoms = atoms.needed if atoms else (lambda state: 0)
+    adds = atoms.adds if atoms else (lambda name, args: 0)
     possible = reach.possible
+    masks_of: dict[tuple, tuple] = {}
+
+    def masks(task, levels) -> tuple[int, int, int]:
+        """The task's achievers within `levels` (goal_reach.py), the needed atoms it can add
+        (goal_atoms.py), what its action needs that nothing adds (static_reach.py): alike for tasks
+        alike by `canonical`."""
+        key = (canonical(task), levels)
+        found = masks_of.get(key)
+        if found is None:
+            found = masks_of[key] = (achievers(*task, levels) if achievers else 0, adds(*task),
+                                     static.lasting_needs(task) if task[0] in actions else 0)
+        return found
     unified: dict[tuple, dict | None] = {}     # (terms, values) -> unify's binding (never changed)
 
     def bind(terms, values):
@@ -145,8 +164,9 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
             for conjunction in conjunctions:
                 for b in matcher.solutions(conjunction, binding, state):
                     ground = tuple([(s, tuple([b.get(x, x) for x in xs])) for s, xs in subtasks])
-                    if ground not in seen:
-                        seen.add(ground)
+                    alike = tuple([canonical(sub) for sub in ground])
+                    if alike not in seen:
+                        seen.add(alike)
                         for k in compound:
                             if not feasible(ground[k]):
                                 break       # a subtask that cannot be decomposed
@@ -154,7 +174,8 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                             yield method, ground, listed
 
     # a network is None or a cell (task, uid, rest, hash of the network, ancestors, the achievers of the
-    # goal it can come to: goal_reach.py), as in htn-dfs;
+    # goal it can come to: goal_reach.py, the needed atoms it can add: goal_atoms.py, the atoms its
+    # actions need that nothing adds: static_reach.py), as in htn-dfs;
     # the stack holds each expanded node's children as a generator: depth first needs only the next
     visited = set()
     uids = itertools.count(1)
@@ -177,26 +198,31 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
             cut.append(True)
 
     def children(state, seq, trace):
-        task, uid, rest, _, ancestors, _ = seq
-        rest_hash, rest_mask = (0, 0) if rest is None else (rest[3], rest[5])
+        task, uid, rest, _, ancestors, _, _, _ = seq
+        rest_hash, rest_mask, rest_adds, rest_lasting = (0, 0, 0, 0) if rest is None else (rest[3], rest[5], rest[6], rest[7])
         if task[0] in choices:
             sub, terms, needed, steps = choices[task[0]]
             seen = set()
             for b in matcher.solutions(steps, dict(zip(needed, task[1])), state):
                 chosen = (sub, tuple([b.get(x, x) for x in terms]))
-                if chosen in seen or (sub in methods and not feasible(chosen)):
+                alike = canonical(chosen)
+                if alike in seen or (sub in methods and not feasible(chosen)):
                     continue
-                seen.add(chosen)
-                key = (state, hash((chosen, len(ancestors) if bound else 0, rest_hash)))
+                seen.add(alike)
+                key = (state, hash((alike, len(ancestors) if bound else 0, rest_hash)))
                 if key not in visited:
                     visited.add(key)
-                    mask = rest_mask | achievers(*chosen, levels(ancestors)) if achievers else 0
+                    reaches, added, needs = masks(chosen, levels(ancestors))
+                    mask = rest_mask | reaches
                     if mask != seq[5] and not possible(state, mask):
                         if bound is not None:
                             note_cut(state, (chosen, uid, rest))
                         continue
+                    can, kept = rest_adds | added, rest_lasting | needs
+                    if needed_atoms(state) & ~can or kept & ~state:
+                        continue        # a needed atom no task left can add, or one gone for good
                     counts["generated"] += 1
-                    yield state, (chosen, uid, rest, key[1], ancestors, mask), trace
+                    yield state, (chosen, uid, rest, key[1], ancestors, mask, can, kept), trace
             return
         if task[0] in actions:
             for name, args, after in successors(task, state):
@@ -204,7 +230,7 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                     if bound is not None:
                         note_cut(after, rest)
                     continue
-                if guard and not guard.restorable(state & ~after & guard.goal_mask, rest):
+                if needed_atoms(after) & ~rest_adds or rest_lasting & ~after:
                     continue
                 if (after, rest_hash) not in visited:
                     visited.add((after, rest_hash))
@@ -217,15 +243,16 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
             return
         depth, below = (len(inner) if bound else 0), levels(inner)
         for method, subtasks, listed in decompositions(task, state):
-            network, new, mask = rest, [], rest_mask
+            network, new, mask, can, kept = rest, [], rest_mask, rest_adds, rest_lasting
             if bound is not None and any(least.get(sub[0], 0) > below for sub in subtasks):
                 cut.append(True)        # a subtask that needs more levels than the bound leaves
                 continue
             for sub in reversed(subtasks):
                 new.append(next(uids))
-                if achievers:
-                    mask |= achievers(*sub, below)
-                network = (sub, new[-1], network, hash((sub, depth, 0 if network is None else network[3])), inner, mask)
+                reaches, added, needs = masks(sub, below)
+                mask, can, kept = mask | reaches, can | added, kept | needs
+                network = (sub, new[-1], network, hash((canonical(sub), depth, 0 if network is None else network[3])), inner,
+                           mask, can, kept)
             key = (state, 0 if network is None else network[3])
             if key not in visited:
                 visited.add(key)
@@ -233,12 +260,15 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                     if bound is not None:
                         note_cut(state, network)
                     continue      # the goal is out of the network's reach
+                if needed_atoms(state) & ~can or kept & ~state:
+                    continue
                 counts["generated"] += 1
                 new.reverse()
                 yield state, network, ((DECOMPOSE, uid, method, task, tuple(new[k] for k in listed)), trace)
 
     root = (ROOT_TASK, ())
-    start = (state, (root, 0, None, hash((root, 0)), frozenset(), achievers(*root) if achievers else 0), None)
+    start = (state, (root, 0, None, hash((root, 0)), frozenset(), achievers(*root) if achievers else 0, adds(*root), 0),
+             None)
     if chain is not None:
         status, trace = best_first(start, children, lambda s, seq: seq[0][0] in actions or (seq[0], s) not in seq[4],
                                    lambda s: matcher.first(goal, {}, s) is not None, chain.remaining, counts, deadline)
