@@ -68,7 +68,7 @@ def solve(domain, problem, time_limit: float | None = None, method_order: str = 
     reach, static = GoalReach(schemas), StaticReach(schemas)
     try:
         chain = LandmarkChain(reach) if landmarks else None
-        if chain is not None and not chain.remaining(_initial_state(schemas)):
+        if chain is not None and not chain.remaining(schemas.initial_state()):
             return "exhausted", None, {"atoms": len(schemas.matcher.ids)}     # no landmark to order by
         if not deepening:
             return _search(schemas, reach, static, chain=chain)
@@ -90,7 +90,7 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
     deadline = schemas.matcher.deadline
     matcher, methods, actions, choices = schemas.matcher, schemas.methods, schemas.actions, schemas.choices
     norm = schemas.norm
-    state = _initial_state(schemas)
+    state = schemas.initial_state()
     goal = matcher.compile(norm.goal, frozenset())
     feasible, canonical = static.feasible, static.canonical
 
@@ -290,14 +290,6 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
             stack.append(children(state, seq, trace))
         # else the task again, inside itself, in the same state: a loop
     return CUT if cut else "exhausted", None, {**counts, "atoms": len(matcher.ids)}
-
-
-def _initial_state(schemas: MethodSchemas) -> int:
-    state = 0
-    for predicate, rows in schemas.norm.init.items():
-        for args in rows:
-            state |= 1 << schemas.matcher.bit(predicate, args)
-    return state
 
 
 def _effects(matcher: Matcher, a, conditions: tuple, binding: dict, state: int) -> tuple[int, int]:

@@ -89,6 +89,14 @@ class MethodSchemas:
             if entry:
                 self.choices[name] = (sub, args, needed, self.matcher.compile(self._moved[name] + entry, needed))
 
+    def initial_state(self) -> int:
+        """The problem's initial state as a bit mask of the matcher's atoms."""
+        state = 0
+        for predicate, rows in self.norm.init.items():
+            for args in rows:
+                state |= 1 << self.matcher.bit(predicate, args)
+        return state
+
     def _method(self, a, name: str, task: str, task_args: tuple, network: TaskNetwork, declared: tuple):
         sigma = dict(zip(declared, a.args))         # what normalisation substituted (an equality)
         order = network.linear_order()

@@ -143,14 +143,13 @@ def lifted_portfolio(domain, problem) -> tuple:
         return LIFTED_PORTFOLIO
     from .goal_reach import GoalReach
     from .landmark_chain import LandmarkChain
-    from .lifted import _initial_state
     from .lifted_methods import MethodSchemas
 
     try:
         reach = GoalReach(MethodSchemas(domain, problem))
     except UnsupportedError:
         return LIFTED_PORTFOLIO     # the lifted planners decline it: any order
-    if reach.goal and LandmarkChain(reach).leads(_initial_state(reach.schemas)):
+    if reach.goal and LandmarkChain(reach).leads(reach.schemas.initial_state()):
         return OBSERVED_PORTFOLIO
     return LIFTED_PORTFOLIO
 

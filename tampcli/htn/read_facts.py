@@ -18,7 +18,10 @@ so a network's mask costs O(1).
 """
 from __future__ import annotations
 
-from .task import HtnTask
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:      # the lifted planner's needed_facts has no use for the grounded task
+    from .task import HtnTask
 
 
 def up_the_hierarchy(htn: HtnTask, own: list[int], of_method=None) -> list[int]:
