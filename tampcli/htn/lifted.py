@@ -105,6 +105,11 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
     possible = reach.possible
     masks_of: dict[tuple, tuple] = {}
 
+    def lacks(state, can, kept) -> int:
+        """Non-zero where `state` lacks a needed atom no task left can add (`can`), or an atom an
+        action left needs that nothing adds (`kept`): a dead end."""
+        return needed_atoms(state) & ~can or kept & ~state
+
     def masks(task, levels) -> tuple[int, int, int]:
         """The task's achievers within `levels` (goal_reach.py), the needed atoms it can add
         (goal_atoms.py), what its action needs that nothing adds (static_reach.py): alike for tasks
@@ -219,8 +224,8 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                             note_cut(state, (chosen, uid, rest))
                         continue
                     can, kept = rest_adds | added, rest_lasting | needs
-                    if needed_atoms(state) & ~can or kept & ~state:
-                        continue        # a needed atom no task left can add, or one gone for good
+                    if lacks(state, can, kept):
+                        continue
                     counts["generated"] += 1
                     yield state, (chosen, uid, rest, key[1], ancestors, mask, can, kept), trace
             return
@@ -230,7 +235,7 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                     if bound is not None:
                         note_cut(after, rest)
                     continue
-                if needed_atoms(after) & ~rest_adds or rest_lasting & ~after:
+                if lacks(after, rest_adds, rest_lasting):
                     continue
                 if (after, rest_hash) not in visited:
                     visited.add((after, rest_hash))
@@ -260,7 +265,7 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
                     if bound is not None:
                         note_cut(state, network)
                     continue      # the goal is out of the network's reach
-                if needed_atoms(state) & ~can or kept & ~state:
+                if lacks(state, can, kept):
                     continue
                 counts["generated"] += 1
                 new.reverse()

@@ -5,6 +5,19 @@ ROOT = Path(__file__).resolve().parents[2]
 DATA = ROOT / "tests" / "data" / "htn"
 COFFEE = ROOT / "examples" / "htn-coffee"
 
+# ten free choices that a small domain puts between two tasks, so that a pruning that waits for
+# the later task shows as 2^10 states: the predicates, the task with its methods and actions, and
+# the objects and the network's tasks of a problem
+WORKS = [f"i{k}" for k in range(10)]
+WORK_PREDICATES = "(l ?i - idx) (r ?i - idx)"
+WORK_DECLARATIONS = """(:task work :parameters (?i - idx))
+  (:method m-left :parameters (?i - idx) :task (work ?i) :ordered-subtasks (and (left ?i)))
+  (:method m-right :parameters (?i - idx) :task (work ?i) :ordered-subtasks (and (right ?i)))
+  (:action left :parameters (?i - idx) :effect (l ?i))
+  (:action right :parameters (?i - idx) :effect (r ?i))"""
+WORK_OBJECTS = f"{' '.join(WORKS)} - idx"
+WORK_TASKS = " ".join(f"(work {i})" for i in WORKS)
+
 
 def feature(name: str) -> tuple[Path, Path]:
     return DATA / "feature-tests" / f"{name}-domain.hddl", DATA / "feature-tests" / f"{name}.hddl"

@@ -1,6 +1,6 @@
 """htn-lifted's pruning of a deleted goal atom that no later task can add back (goal_atoms.py),
 as Blocksworld-GTOHP's (do_on_table ?y) unstacks a block from a tower an earlier task built."""
-from htn_helpers import parse
+from htn_helpers import WORK_DECLARATIONS, WORK_OBJECTS, WORK_PREDICATES, WORK_TASKS, parse
 
 from tampcli.htn import lifted
 from tampcli.htn.goal_atoms import GoalAtoms
@@ -10,27 +10,22 @@ from tampcli.htn.lifted_methods import MethodSchemas
 # (tidy ?x)'s first method undoes (done ?x); the works after it choose left or right ten times
 # (2^10 states), and the last task adds a `done` atom, but only (done b): by predicates the goal
 # is still in reach, by atoms (done a) is gone for good
-TIDY = """(define (domain tidy)
+TIDY = f"""(define (domain tidy)
   (:requirements :typing :hierarchy)
   (:types thing idx)
-  (:predicates (done ?x - thing) (l ?i - idx) (r ?i - idx))
+  (:predicates (done ?x - thing) {WORK_PREDICATES})
   (:task make :parameters (?x - thing))
   (:task tidy :parameters (?x - thing))
-  (:task work :parameters (?i - idx))
   (:method m-make :parameters (?x - thing) :task (make ?x) :ordered-subtasks (and (finish ?x)))
   (:method m-undo :parameters (?x - thing) :task (tidy ?x) :ordered-subtasks (and (undo ?x)))
   (:method m-keep :parameters (?x - thing) :task (tidy ?x) :ordered-subtasks (and (keep ?x)))
-  (:method m-left :parameters (?i - idx) :task (work ?i) :ordered-subtasks (and (left ?i)))
-  (:method m-right :parameters (?i - idx) :task (work ?i) :ordered-subtasks (and (right ?i)))
   (:action finish :parameters (?x - thing) :effect (done ?x))
   (:action undo :parameters (?x - thing) :precondition (done ?x) :effect (not (done ?x)))
   (:action keep :parameters (?x - thing) :effect ())
-  (:action left :parameters (?i - idx) :effect (l ?i))
-  (:action right :parameters (?i - idx) :effect (r ?i)))"""
-WORKS = [f"i{k}" for k in range(10)]
+  {WORK_DECLARATIONS})"""
 PROBLEM = f"""(define (problem tidy) (:domain tidy)
-  (:objects a b - thing {' '.join(WORKS)} - idx)
-  (:htn :ordered-subtasks (and (make a) (tidy a) {' '.join(f'(work {i})' for i in WORKS)} (make b)))
+  (:objects a b - thing {WORK_OBJECTS})
+  (:htn :ordered-subtasks (and (make a) (tidy a) {WORK_TASKS} (make b)))
   (:init)
   (:goal (and (done a) (done b))))"""
 

@@ -1,7 +1,7 @@
 """htn-lifted's prunings for Woodworking-like problems: the atoms the goal needs backward
 (goal_atoms.py), the atoms that can ever hold (static_reach.py), and tasks alike but for
 arguments only static tests read (static_reach.py's canonical)."""
-from htn_helpers import parse
+from htn_helpers import WORK_DECLARATIONS, WORK_OBJECTS, WORK_PREDICATES, WORK_TASKS, parse
 from test_htn_lifted import assert_valid
 
 from tampcli.htn import lifted
@@ -11,32 +11,27 @@ from tampcli.htn.lifted_methods import MethodSchemas
 from tampcli.htn.planners import plan_loaded
 from tampcli.htn.static_reach import StaticReach
 
-WORKS = [f"i{k}" for k in range(10)]
 
 # (prep a)'s first method spoils (ready a), which (finish a), the only adder of the goal (done a),
 # needs; nothing makes a thing ready again. By predicates the goal stays in reach ((ready b)
 # holds) and by goal atoms too (make a is still to come): only following (done a) back to
 # (ready a) shows the spoiled network dead at once, before the ten works' 2^10 states.
-SPOIL = """(define (domain spoil)
+SPOIL = f"""(define (domain spoil)
   (:requirements :typing :hierarchy)
   (:types thing idx)
-  (:predicates (ready ?x - thing) (done ?x - thing) (l ?i - idx) (r ?i - idx))
+  (:predicates (ready ?x - thing) (done ?x - thing) {WORK_PREDICATES})
   (:task prep :parameters (?x - thing))
   (:task make :parameters (?x - thing))
-  (:task work :parameters (?i - idx))
   (:method m-spoil :parameters (?x - thing) :task (prep ?x) :ordered-subtasks (and (spoil ?x)))
   (:method m-keep :parameters (?x - thing) :task (prep ?x) :ordered-subtasks (and (keep ?x)))
   (:method m-make :parameters (?x - thing) :task (make ?x) :ordered-subtasks (and (finish ?x)))
-  (:method m-left :parameters (?i - idx) :task (work ?i) :ordered-subtasks (and (left ?i)))
-  (:method m-right :parameters (?i - idx) :task (work ?i) :ordered-subtasks (and (right ?i)))
   (:action spoil :parameters (?x - thing) :precondition (ready ?x) :effect (not (ready ?x)))
   (:action keep :parameters (?x - thing) :effect ())
   (:action finish :parameters (?x - thing) :precondition (ready ?x) :effect (done ?x))
-  (:action left :parameters (?i - idx) :effect (l ?i))
-  (:action right :parameters (?i - idx) :effect (r ?i)))"""
+  {WORK_DECLARATIONS})"""
 SPOILED = f"""(define (problem spoiled) (:domain spoil)
-  (:objects a b - thing {' '.join(WORKS)} - idx)
-  (:htn :ordered-subtasks (and (prep a) {' '.join(f'(work {i})' for i in WORKS)} (make a)))
+  (:objects a b - thing {WORK_OBJECTS})
+  (:htn :ordered-subtasks (and (prep a) {WORK_TASKS} (make a)))
   (:init (ready a) (ready b))
   (:goal (done a)))"""
 
@@ -200,23 +195,19 @@ def test_what_every_method_needs_where_it_starts_binds_its_choice():
 # (build home) unable to apply, a dead end at once, not after the ten works' 2^10 states
 # (Factories: a factory built on the place the last one needs). No goal: only the network's own
 # actions say what must hold.
-SETTLE = """(define (domain settle)
+SETTLE = f"""(define (domain settle)
   (:requirements :typing :hierarchy)
   (:types place idx)
   (:constants home yard - place)
-  (:predicates (free ?l - place) (built ?l - place) (l ?i - idx) (r ?i - idx))
+  (:predicates (free ?l - place) (built ?l - place) {WORK_PREDICATES})
   (:task settle :parameters ())
-  (:task work :parameters (?i - idx))
   (:method m-settle-home :parameters () :task (settle) :ordered-subtasks (and (build home)))
   (:method m-settle-yard :parameters () :task (settle) :ordered-subtasks (and (build yard)))
-  (:method m-left :parameters (?i - idx) :task (work ?i) :ordered-subtasks (and (left ?i)))
-  (:method m-right :parameters (?i - idx) :task (work ?i) :ordered-subtasks (and (right ?i)))
   (:action build :parameters (?l - place) :precondition (free ?l) :effect (and (not (free ?l)) (built ?l)))
-  (:action left :parameters (?i - idx) :effect (l ?i))
-  (:action right :parameters (?i - idx) :effect (r ?i)))"""
+  {WORK_DECLARATIONS})"""
 SETTLED = f"""(define (problem settled) (:domain settle)
-  (:objects {' '.join(WORKS)} - idx)
-  (:htn :ordered-subtasks (and (settle) {' '.join(f'(work {i})' for i in WORKS)} (build home)))
+  (:objects {WORK_OBJECTS})
+  (:htn :ordered-subtasks (and (settle) {WORK_TASKS} (build home)))
   (:init (free home) (free yard)))"""
 
 
