@@ -53,7 +53,6 @@ BROKEN = {
     "aorrtc": "constructing it makes the interpreter crash at exit (ompl 2.0.1's bindings)",
 }
 DEFAULT_PLANNER = "rrtconnect"
-_seeded = False
 
 
 def _ompl():
@@ -67,14 +66,14 @@ def _ompl():
 
 
 def seed_ompl(seed: int) -> None:
-    """OMPL's random seed, and its log quiet; the seed only takes effect before its first sampler
-    exists, so the first planner made sets it."""
-    global _seeded
+    """OMPL's random seed, and its log quiet. OMPL's seed is the process's: it seeds the generator
+    that hands each RNG made after it its own seed, and each planner's samplers are made at its
+    first solve. So every planner set up seeds it again, and a run in a process that planned
+    before (a test worker, a sweep's worker) draws what a fresh `tamp plan --seed` draws."""
     _, _, ou = _ompl()
+    ou.setLogLevel(ou.LOG_NONE)     # seeding again logs "random number generation already started"
+    ou.RNG.setSeed(seed % (2**32 - 1) + 1)   # OMPL ignores 0 (and keeps a seed from the clock)
     ou.setLogLevel(ou.LOG_ERROR)
-    if not _seeded:
-        ou.RNG.setSeed(seed)
-        _seeded = True
 
 
 def motion_planners() -> dict[str, str]:

@@ -110,6 +110,21 @@ def test_corner_cuts_shorten_the_sampled_path_and_keep_it_free(wall_world):
     assert lengths[40] < 0.8 * lengths[0], lengths
 
 
+@pytest.mark.parametrize("seed", [0, 5])
+def test_a_seed_gives_the_same_path_in_a_process_that_planned_before(wall_world, seed):
+    """OMPL's seed is the process's and reaches only the samplers made after it: a planner set up
+    after others had drawn must still draw what a fresh `tamp plan --seed` draws (a test worker, a
+    sweep's worker). Seed 0 too: OMPL ignores a seed of 0 and seeds itself from the clock."""
+    settings = MotionSettings(simplify=False, time_limit=5.0)
+    first = MotionPlanner(wall_world, settings, seed=seed).plan(LEFT, RIGHT)
+    other = MotionPlanner(wall_world, settings, seed=seed + 1)
+    drawn = [other.plan(LEFT, RIGHT) for _ in range(2)]
+    again = MotionPlanner(wall_world, settings, seed=seed).plan(LEFT, RIGHT)
+    assert first is not None and len(first) > 2          # sampled, not the straight segment
+    assert again == first
+    assert drawn[0] != first                              # a seed of its own draws another path
+
+
 def test_a_corner_cut_leaves_a_path_free_as_it_is_walked_at_the_resolution():
     """The parts of the two segments a cut leaves from and joins are sampled at other points than
     the segments were: a speck the old samples stepped over must not be hit by the new ones."""

@@ -41,8 +41,9 @@ def robot_task(name: str, seed: int):
 
 def test_adaptive_solves_handover_direct_without_sampling_ahead_of_its_searches():
     with robot_task("handover-direct", 0) as (task, geometry):
-        # the cap on samples, not the clock, is what the old balance ran into (past 150); the
-        # balance weighs measured times, so a loaded machine moves the count: the cap leaves room
+        # the cap on samples, not the clock, is what the old balance ran into (past 150). It
+        # solves with 23-31 samples: the balance weighs measured times, so load moves the count.
+        # OMPL's seed 0 used to be its clock's, and one such run in CI went past 120.
         solution = streams.solve_task(task, algorithm="adaptive", seed=0, max_samples=120, time_limit=120)
         assert solution.solved, solution.status
         assert validate_geometry(geometry.scene, solution.plan).valid
