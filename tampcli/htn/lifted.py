@@ -48,8 +48,31 @@ from .method_action import ROOT_TASK
 CUT = "cut"     # a bounded search's status where the bound cut a network
 
 
-def solve(domain, problem, time_limit: float | None = None, method_order: str = "domain", deepening: bool = False,
-          landmarks: bool = False):
+class LiftedProblem:
+    """What the lifted planners search, made once from the parsed files: the method schemas (in the
+    domain's order: a search's method order is its own), the goal's reach, the static reach and
+    the landmark chain. The slices of `auto` search one (planners.py)."""
+
+    def __init__(self, domain, problem):
+        self.schemas = MethodSchemas(domain, problem)
+        self.reach = GoalReach(self.schemas)
+        self.static = StaticReach(self.schemas)
+        self._chain = None
+
+    @property
+    def chain(self) -> LandmarkChain:
+        if self._chain is None:
+            self._chain = LandmarkChain(self.reach)
+        return self._chain
+
+
+def solve(domain, problem, time_limit: float | None = None, **options):
+    """`search` on the parsed domain and problem."""
+    return search(LiftedProblem(domain, problem), time_limit, **options)
+
+
+def search(lifted: LiftedProblem, time_limit: float | None = None, method_order: str = "domain",
+           deepening: bool = False, landmarks: bool = False):
     """(status, decomposition, statistics); status is 'solved', 'exhausted' or 'timeout'. The methods
     of a task are tried in the domain's order, or with `method_order="reverse"` last first. With
     `deepening`, depth first is bounded by the depth of the decomposition tree (1, 2, ... compound
@@ -59,22 +82,18 @@ def solve(domain, problem, time_limit: float | None = None, method_order: str = 
     landmark in the initial state, 'exhausted' at once."""
     if method_order not in ("domain", "reverse"):
         raise ValueError(f"unknown method order '{method_order}' (domain or reverse)")
-    deadline = None if time_limit is None else time.monotonic() + time_limit
-    schemas = MethodSchemas(domain, problem)
-    if method_order == "reverse":
-        for methods in schemas.methods.values():
-            methods.reverse()
-    schemas.matcher.deadline = deadline
-    reach, static = GoalReach(schemas), StaticReach(schemas)
+    schemas = lifted.schemas
+    schemas.matcher.deadline = None if time_limit is None else time.monotonic() + time_limit
+    reverse = method_order == "reverse"
     try:
-        chain = LandmarkChain(reach) if landmarks else None
+        chain = lifted.chain if landmarks else None
         if chain is not None and not chain.remaining(schemas.initial_state()):
             return "exhausted", None, {"atoms": len(schemas.matcher.ids)}     # no landmark to order by
         if not deepening:
-            return _search(schemas, reach, static, chain=chain)
+            return _search(lifted, reverse, chain=chain)
         totals = {}
         for bound in itertools.count(1):
-            status, decomposition, stats = _search(schemas, reach, static, bound)
+            status, decomposition, stats = _search(lifted, reverse, bound)
             for k in ("expanded", "generated"):
                 totals[k] = totals.get(k, 0) + stats.get(k, 0)
             if status != CUT:
@@ -83,10 +102,11 @@ def solve(domain, problem, time_limit: float | None = None, method_order: str = 
         return "timeout", None, {"atoms": len(schemas.matcher.ids)}
 
 
-def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound: int | None = None,
-            chain: LandmarkChain | None = None):
-    """One depth-first search; with a depth `bound`, status CUT where the bound cut a network that
-    could otherwise have been searched; with a `chain`, best first by its landmarks instead."""
+def _search(lifted: LiftedProblem, reverse: bool, bound: int | None = None, chain: LandmarkChain | None = None):
+    """One depth-first search, each task's methods last first where `reverse`; with a depth `bound`,
+    status CUT where the bound cut a network that could otherwise have been searched; with a
+    `chain`, best first by its landmarks instead."""
+    schemas, reach, static = lifted.schemas, lifted.reach, lifted.static
     deadline = schemas.matcher.deadline
     matcher, methods, actions, choices = schemas.matcher, schemas.methods, schemas.actions, schemas.choices
     norm = schemas.norm
@@ -159,8 +179,9 @@ def _search(schemas: MethodSchemas, reach: GoalReach, static: StaticReach, bound
         name, args = task
         compiled = methods_of.get(name)
         if compiled is None:
+            ordered = static.methods(name)
             compiled = methods_of[name] = [m._replace(conjunctions=schemas.compile_for(m.head, m.literals))
-                                           for m in static.methods(name)]
+                                           for m in (reversed(ordered) if reverse else ordered)]
         for method, head, subtasks, listed, conjunctions, _, _, compound in compiled:
             binding = bind(head, args)
             if binding is None:

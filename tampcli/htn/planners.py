@@ -71,7 +71,7 @@ class HtnPlannerInfo:
     options: dict[str, Any] = field(default_factory=dict)   # fixed options of this configuration
     features: tuple[str, ...] = ("method preconditions", "negative preconditions", "forall", "constants",
                                  "goal", "conditional effects")
-    lifted: bool = False                      # plans on the parsed domain: `target` takes (domain, problem, time_limit)
+    lifted: bool = False                      # plans on the parsed files: `target` takes (LiftedProblem, time_limit)
 
 
 PLANNERS: tuple[HtnPlannerInfo, ...] = (
@@ -88,20 +88,20 @@ PLANNERS: tuple[HtnPlannerInfo, ...] = (
                    options={"linearize": True}),
     HtnPlannerInfo("htn-lifted", "htn-dfs without grounding: binds each method's and action's parameters by "
                    "matching its precondition in the current state (no recursive derived predicates)",
-                   "tampcli.htn.lifted:solve", False, lifted=True),
-    HtnPlannerInfo("htn-lifted-reverse", "htn-lifted trying the methods in reverse order", "tampcli.htn.lifted:solve",
+                   "tampcli.htn.lifted:search", False, lifted=True),
+    HtnPlannerInfo("htn-lifted-reverse", "htn-lifted trying the methods in reverse order", "tampcli.htn.lifted:search",
                    False, options={"method_order": "reverse"}, lifted=True),
     HtnPlannerInfo("htn-lifted-deepening", "htn-lifted bounded by the decomposition's depth, the bound raised "
                    "1, 2, ... (the shallowest decompositions first; the goal must be reachable within the bound)",
-                   "tampcli.htn.lifted:solve", False, options={"deepening": True}, lifted=True),
+                   "tampcli.htn.lifted:search", False, options={"deepening": True}, lifted=True),
     HtnPlannerInfo("htn-lifted-deepening-reverse", "htn-lifted-deepening trying the methods in reverse order",
-                   "tampcli.htn.lifted:solve", False, options={"deepening": True, "method_order": "reverse"},
+                   "tampcli.htn.lifted:search", False, options={"deepening": True, "method_order": "reverse"},
                    lifted=True),
     HtnPlannerInfo("htn-lifted-landmarks", "htn-lifted best first: the fewest action landmarks left (a plan "
                    "recognition's observations still to make), then the fewest actions; depth first once the goal "
-                   "holds", "tampcli.htn.lifted:solve", False, options={"landmarks": True}, lifted=True),
+                   "holds", "tampcli.htn.lifted:search", False, options={"landmarks": True}, lifted=True),
     HtnPlannerInfo("htn-lifted-landmarks-reverse", "htn-lifted-landmarks trying the methods in reverse order",
-                   "tampcli.htn.lifted:solve", False, options={"landmarks": True, "method_order": "reverse"},
+                   "tampcli.htn.lifted:search", False, options={"landmarks": True, "method_order": "reverse"},
                    lifted=True),
     HtnPlannerInfo("htn-gbfs", "partial-order progression search (interleaves subtasks of different methods), "
                    "greedy best-first on the relaxed-composition h_FF heuristic; running out of networks proves "
@@ -136,20 +136,10 @@ PORTFOLIOS = {              # (planner, share of the time left when it starts; N
 }
 
 
-def lifted_portfolio(domain, problem) -> tuple:
+def lifted_portfolio(lifted) -> tuple:
     """OBSERVED_PORTFOLIO where the initial state needs more action landmarks than it lacks goal
-    atoms (landmark_chain.py), else LIFTED_PORTFOLIO."""
-    if not problem.has_goal:
-        return LIFTED_PORTFOLIO
-    from .goal_reach import GoalReach
-    from .landmark_chain import LandmarkChain
-    from .lifted_methods import MethodSchemas
-
-    try:
-        reach = GoalReach(MethodSchemas(domain, problem))
-    except UnsupportedError:
-        return LIFTED_PORTFOLIO     # the lifted planners decline it: any order
-    if reach.goal and LandmarkChain(reach).leads(reach.schemas.initial_state()):
+    atoms (landmark_chain.py), else LIFTED_PORTFOLIO; `lifted` is a lifted.LiftedProblem."""
+    if lifted.reach.goal and lifted.chain.leads(lifted.schemas.initial_state()):
         return OBSERVED_PORTFOLIO
     return LIFTED_PORTFOLIO
 
@@ -238,14 +228,18 @@ def _solved(decomposition: Decomposition, planner: str, stats: dict) -> HtnOutco
 
 
 def plan_lifted(domain, problem, planner: str = LIFTED, time_limit: float | None = None,
-                fallback: bool = False) -> HtnOutcome | None:
-    """Run a lifted planner on the parsed domain and problem; with `fallback`, None (instead of an
-    error or a failure) where it does not support the domain or finds no plan in the time."""
+                fallback: bool = False, lifted=None) -> HtnOutcome | None:
+    """Run a lifted planner on the parsed domain and problem (`lifted`: their lifted.LiftedProblem,
+    made here if not given); with `fallback`, None (instead of an error or a failure) where it does
+    not support the domain or finds no plan in the time."""
     info = planner_info(planner)
     solve = _solver(info)
     start = time.perf_counter()
     try:
-        status, decomposition, stats = solve(domain, problem, time_limit, **info.options)
+        if lifted is None:
+            from .lifted import LiftedProblem
+            lifted = LiftedProblem(domain, problem)
+        status, decomposition, stats = solve(lifted, time_limit, **info.options)
     except UnsupportedError:
         if fallback:
             return None
@@ -285,7 +279,12 @@ def plan_loaded(domain, problem, planner: str = AUTO, time_limit: float | None =
             return plan_lifted(domain, problem, planner, left)
         # lifted_s: the lifted slices that found no plan; probe_s: the grounding probe (less its
         # grounding where the grounded planners below use it)
-        portfolio = lifted_portfolio(domain, problem)
+        from .lifted import LiftedProblem
+        try:
+            lifted = LiftedProblem(domain, problem)
+        except UnsupportedError:
+            lifted = None       # partially ordered: no lifted slice, the grounded planners at once
+        portfolio = () if lifted is None else lifted_portfolio(lifted)
         for k, (name, most, share) in enumerate(portfolio):
             if k == GROUND_PROBE_AT % len(portfolio):
                 probe_start = time.perf_counter()
@@ -296,7 +295,7 @@ def plan_loaded(domain, problem, planner: str = AUTO, time_limit: float | None =
             slice_start = time.perf_counter()
             left = None if deadline is None else max(0.0, deadline - slice_start)
             budget = most if left is None else min(most, left * share)
-            outcome = plan_lifted(domain, problem, name, budget, fallback=True)
+            outcome = plan_lifted(domain, problem, name, budget, fallback=True, lifted=lifted)
             if outcome is not None:
                 outcome.statistics.update(tried)
                 return outcome

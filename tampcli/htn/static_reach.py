@@ -96,24 +96,31 @@ class StaticReach:
                 return True
             self.known[key] = True
             self.open.add(key)
-            known = False
-            matcher = self.schemas.matcher
-            if task[0] not in self.conditions:
-                self.methods(task[0])
-            for head, testable, below in self.conditions[task[0]]:
-                binding = _bind(head, task[1])
-                if binding is None:
-                    continue
-                steps = self.compiled.get((testable, tuple(binding)))
-                if steps is None:
-                    steps = self.compiled[(testable, tuple(binding))] = matcher.compile(testable, tuple(binding))
-                if (matcher.first(steps, binding, 0) is not None
-                        and all(self.feasible((sub, tuple(binding.get(t, t) for t in terms))) for sub, terms in below)):
-                    known = True
-                    break
-            self.open.discard(key)
+            try:
+                known = self._decomposable(task)
+            except BaseException:     # out of time: nothing is known of it (a later search asks again)
+                del self.known[key]
+                raise
+            finally:
+                self.open.discard(key)
             self.known[key] = known
         return known
+
+    def _decomposable(self, task: tuple) -> bool:
+        matcher = self.schemas.matcher
+        if task[0] not in self.conditions:
+            self.methods(task[0])
+        for head, testable, below in self.conditions[task[0]]:
+            binding = _bind(head, task[1])
+            if binding is None:
+                continue
+            steps = self.compiled.get((testable, tuple(binding)))
+            if steps is None:
+                steps = self.compiled[(testable, tuple(binding))] = matcher.compile(testable, tuple(binding))
+            if (matcher.first(steps, binding, 0) is not None
+                    and all(self.feasible((sub, tuple(binding.get(t, t) for t in terms))) for sub, terms in below)):
+                return True
+        return False
 
     def canonical(self, task: tuple) -> tuple:
         """The ground task with each argument that only tests read (`_tested_positions`) left out and,

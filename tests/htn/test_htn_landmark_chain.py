@@ -4,7 +4,7 @@ from test_htn_lifted import assert_valid
 
 from tampcli.htn.goal_reach import GoalReach
 from tampcli.htn.landmark_chain import LandmarkChain
-from tampcli.htn.lifted import solve
+from tampcli.htn.lifted import LiftedProblem, solve
 from tampcli.htn.lifted_methods import MethodSchemas
 
 # A plan recognition in miniature: two observations, p1 then p2 (each the only adder of its
@@ -99,11 +99,11 @@ def test_auto_runs_best_first_first_on_a_chain_of_observations():
     from tampcli.htn.planners import OBSERVED_PORTFOLIO, lifted_portfolio, plan_loaded
 
     domain, problem = parse(WATCH), parse(ROBOTS)
-    assert lifted_portfolio(domain, problem) == OBSERVED_PORTFOLIO      # p1 and p2 for the one goal atom (l3)
+    assert lifted_portfolio(LiftedProblem(domain, problem)) == OBSERVED_PORTFOLIO   # p1 and p2 for the one goal atom (l3)
     outcome = plan_loaded(domain, problem, "auto", 10)
     assert outcome.planner == "htn-lifted-landmarks-reverse"    # depth first would find a plan too
     assert_valid(domain, problem, outcome)
-    assert lifted_portfolio(domain, parse(NO_GOAL)) != OBSERVED_PORTFOLIO
+    assert lifted_portfolio(LiftedProblem(domain, parse(NO_GOAL))) != OBSERVED_PORTFOLIO
 
 
 def test_auto_keeps_depth_first_first_where_each_goal_atom_needs_the_landmarks_again():
@@ -112,7 +112,7 @@ def test_auto_keeps_depth_first_first_where_each_goal_atom_needs_the_landmarks_a
     domain, problem = parse(MARKS), parse(TWO_ITEMS)
     schemas = MethodSchemas(domain, problem)
     assert LandmarkChain(GoalReach(schemas)).remaining(0) == 2       # prepare and mark, for two atoms
-    assert lifted_portfolio(domain, problem) == LIFTED_PORTFOLIO
+    assert lifted_portfolio(LiftedProblem(domain, problem)) == LIFTED_PORTFOLIO
     outcome = plan_loaded(domain, problem, "auto", 10)
     assert outcome.planner == "htn-lifted"      # best first would find a plan too
     assert_valid(domain, problem, outcome)
