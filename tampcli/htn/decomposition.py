@@ -48,6 +48,23 @@ DECOMPOSE = 0
 APPLY = 1
 
 
+def fold_up(x, children, known: dict, combine, pending=None):
+    """known[x] as `combine([known[c] for c in children(x)])`, children before their parents, for
+    x and every node below it not in `known` (the leaves' values are there from the start). On a
+    stack of its own, not Python's: a decomposition can be thousands of tasks deep (Towers). A node
+    met again on its own way down (a cycle) counts as `pending` there."""
+    stack = [(x, False)]
+    while stack:
+        y, below_done = stack.pop()
+        if below_done:
+            known[y] = combine([known[c] for c in children(y)])
+        elif y not in known:
+            known[y] = pending
+            stack.append((y, True))
+            stack.extend((c, False) for c in children(y) if c not in known)
+    return known[x]
+
+
 def events_of(trace) -> list:
     """The events of a trace, first first."""
     events = []

@@ -17,7 +17,9 @@ from dataclasses import dataclass, field
 
 from ..lang.errors import Diagnostic, SourceError
 from ..lang.model import Loc
-from .decomposition import Decomposition
+from .decomposition import Decomposition, fold_up
+
+INF = float("inf")
 
 BEGIN, END = "==>", "<=="
 
@@ -48,18 +50,15 @@ def _execution_order(d: Decomposition):
     children = {n.id: n.children for n in d.nodes}
     first: dict[int, float] = {s.id: s.id for s in d.steps}
 
-    def first_step(x: int, depth: int = 0) -> float:
-        if x not in first:
-            first[x] = float("inf")          # a cycle (the verifier reports it) ends here
-            below = [first_step(c, depth + 1) for c in children.get(x, ())] if depth < 10_000 else []
-            first[x] = min(below, default=float("inf"))
-        return first[x]
+    def first_step(x: int) -> float:
+        # a cycle (the verifier reports it) has no first step
+        return fold_up(x, lambda y: children.get(y, ()), first, lambda below: min(below, default=INF), INF)
 
     def order(ids) -> tuple[int, ...]:
         keys, last = [], -1.0
         for i, x in enumerate(ids):
             key = first_step(x)
-            if key == float("inf"):
+            if key == INF:
                 key = last                    # an empty subtask stays behind its predecessor
             last = key
             keys.append((key, i))

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 from ..lang.hddl_model import HtnDomain, HtnProblem, Method, TaskNetwork
 from ..lang.model import TRUE, And, is_variable
+from ..htn.decomposition import fold_up
 from ..plan import Plan, PlanStep
 from .check import execute
 from .report import KINDS, Failure
@@ -172,19 +173,17 @@ class _Verifier:
         """(first, last) plan position of the steps below each node; None for a node with none."""
         out: dict[int, tuple[int, int] | None] = {}
 
-        def span(x, depth=0):
-            if x in out:
-                return out[x]
-            out[x] = None   # a cycle (reported already) ends here
-            if x in self.position:
-                out[x] = (self.position[x], self.position[x])
-            elif x in self.decs and depth < 10_000:
-                parts = [s for c in self.decs[x].children if (s := span(c, depth + 1)) is not None]
-                out[x] = (min(p[0] for p in parts), max(p[1] for p in parts)) if parts else None
-            return out[x]
+        def below(x):
+            return self.decs[x].children if x in self.decs else ()
 
+        def combine(parts):
+            parts = [p for p in parts if p is not None]
+            return (min(p[0] for p in parts), max(p[1] for p in parts)) if parts else None
+
+        for x in self.position:
+            out[x] = (self.position[x], self.position[x])
         for x in itertools.chain(self.steps, self.decs):
-            span(x)
+            fold_up(x, below, out, combine)     # a cycle (reported already) counts as no steps
         return out
 
     # ------------------------------------------------------------------ one network against its listed children

@@ -85,3 +85,36 @@ def test_a_name_is_spelled_as_declared_not_as_first_seen():
     domain = "(define (domain D) (:types A) (:constants a - A) (:task Do-It :parameters (?x - A)))"
     problem = "(define (problem p) (:domain D) (:objects Box-1 box-2 - A) (:init))"
     assert original_spellings(domain, problem) == {"a": "a", "do-it": "Do-It", "box-1": "Box-1", "box-2": "box-2"}
+
+
+WALK = """(define (domain walk)
+  (:requirements :typing :hierarchy)
+  (:types spot)
+  (:predicates (at ?s - spot) (next ?a ?b - spot) (end ?s - spot))
+  (:task walk :parameters (?s - spot))
+  (:method on :parameters (?s ?t - spot) :task (walk ?s)
+    :precondition (and (next ?s ?t)) :ordered-subtasks (and (step ?s ?t) (walk ?t)))
+  (:method there :parameters (?s - spot) :task (walk ?s) :precondition (and (end ?s)) :ordered-subtasks (and))
+  (:action step :parameters (?a ?b - spot) :precondition (and (at ?a)) :effect (and (not (at ?a)) (at ?b))))"""
+
+
+def test_a_decomposition_deeper_than_pythons_recursion_limit_is_planned_written_and_verified():
+    # Towers pfile_11's plan is 2,000 tasks deep; the library, not only the CLI (which raises the
+    # limit), must handle such a plan at Python's default limit
+    import sys
+
+    from htn_helpers import parse
+
+    from tampcli.htn.planners import plan_loaded
+
+    depth = sys.getrecursionlimit() + 200
+    spots = [f"s{i}" for i in range(depth + 1)]
+    problem_text = (f"(define (problem far) (:domain walk) (:objects {' '.join(spots)} - spot)"
+                    f" (:htn :ordered-subtasks (and (walk s0)))"
+                    f" (:init (at s0) (end {spots[-1]}) {' '.join(f'(next {a} {b})' for a, b in zip(spots, spots[1:]))}))")
+    domain, problem = parse(WALK), parse(problem_text, "p.hddl")
+    outcome = plan_loaded(domain, problem, time_limit=60)
+    assert len(outcome.plan.steps) == depth
+    text = write_plan(outcome.decomposition)
+    assert text.count(" -> on ") == depth
+    assert verify_htn_plan(domain, problem, read_plan(text, "far.txt"), "far.txt").valid
