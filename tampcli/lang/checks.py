@@ -319,6 +319,8 @@ class _Checker:
         self._seen: set[tuple] = set()
         self._warned_requirements: set[str] = set()
         self._match_cache: dict[tuple, bool] = {}
+        self._admitted_arguments: dict[str, tuple] = {}     # predicate -> the names each argument admits
+        self._admitted_names: dict[tuple, frozenset] = {}    # parameter types -> the names they admit
         self._effective: dict[tuple, tuple] = {}
         self._pddl12_type_predicates: set[str] = set()
         for c in d.constants:
@@ -739,10 +741,12 @@ class _Checker:
 
         binder = "nothing binds it here (only forall and exists do, in a problem)"
         init_scope = _Scope({}, ctx + ("in :init",), "initial facts must be ground (objects, no variables)")
+        fits = self._ground_atom_fits
         for atom in p.init:
-            if self.full:
-                return
-            self.check_atom(atom, init_scope)
+            if not fits(atom):
+                if self.full:
+                    return
+                self.check_atom(atom, init_scope)     # says what is wrong
             if atom.predicate in self.derived:
                 self.error(self.locate.element(atom.loc, 0),
                            f"derived predicate '{atom.predicate}' cannot be given in :init", init_scope.context,
@@ -755,6 +759,38 @@ class _Checker:
             mscope = _Scope({}, ctx + ("in :metric",), binder)
             self.need((":numeric-fluents", ":action-costs"), "a :metric", p.metric.loc, mscope.context)
             self.check_numeric(p.metric.expression, mscope)
+
+    def _ground_atom_fits(self, atom: Atom) -> bool:
+        """Whether an atom of :init passes check_atom as it is: a declared predicate with as many
+        arguments as it takes, each an object (or constant) of its parameter's type. By the set of
+        the names each parameter admits, made once a type: a large :init (Minecraft's 56,000 atoms)
+        is checked by set lookups, and check_atom, dearer, says what is wrong with the others."""
+        admitted = self._admitted_arguments.get(atom.predicate)
+        if admitted is None:
+            pred = self.predicates.get(atom.predicate)
+            if pred is None:
+                return False
+            admitted = self._admitted_arguments[atom.predicate] = tuple(self._admitting(p.types) for p in pred.params)
+        if len(admitted) != len(atom.args):
+            return False
+        for arg, names in zip(atom.args, admitted):
+            if arg not in names:
+                return False
+        return True
+
+    def _admitting(self, types: tuple[str, ...]) -> frozenset:
+        """The objects and constants check_arguments accepts for a parameter of `types`."""
+        expected = self.effective_types(types)
+        found = self._admitted_names.get(expected)
+        if found is None:
+            by_types: dict[tuple, list[str]] = {}
+            for name, own in self.names.items():
+                by_types.setdefault(own, []).append(name)
+            found = self._admitted_names[expected] = frozenset(
+                name for own, names in by_types.items()
+                if expected == (OBJECT,) or self.types.is_subtype(self.effective_types(own), expected)
+                for name in names)
+        return found
 
     def _problem_requirements_loc(self) -> Loc | None:
         p = self.problem

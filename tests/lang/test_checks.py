@@ -101,6 +101,27 @@ def test_init_objects_must_be_of_the_type():
     ]
 
 
+def test_init_atoms_passed_by_their_sets_of_admitted_objects_are_those_check_atom_passes(monkeypatch):
+    """:init's atoms are checked by the objects each parameter admits (_ground_atom_fits), the rest
+    by check_atom: every atom the domain's predicates (and one it lacks) can be written with, over
+    the objects, a constant, an undeclared name and a variable, gets the same diagnostics as
+    check_atom alone gives it."""
+    import itertools
+
+    from tampcli.lang import checks
+
+    terms = ["t1", "c1", "a1", "home", "depot", "nowhere", "?x"]
+    atoms = [f"({name} {' '.join(args)})" for name, arity in (("at", 2), ("wet", 1), ("fast", 1), ("in", 2), ("gone", 1))
+             for args in itertools.product(terms, repeat=arity)]
+    atoms += ["(wet)", "(at t1 home home)"]
+    problem = PROBLEM.replace("(:init (at t1 home) (wet a1) (fast c1) (fast a1) (in t1 home))",
+                              "(:init " + " ".join(atoms) + ")")
+    found = diagnostics(DOMAIN, problem, limit=10_000)
+    monkeypatch.setattr(checks._Checker, "_ground_atom_fits", lambda self, atom: False)
+    assert found == diagnostics(DOMAIN, problem, limit=10_000)
+    assert len([d for d in found if d[0] == "error"]) > len(atoms) // 2      # most are wrong somewhere
+
+
 def test_untyped_strips_domains_take_any_object():
     text = "(define (domain u) (:predicates (on ?x ?y)) (:action a :parameters (?x ?y) :effect (on ?x ?y)))"
     problem = "(define (problem p) (:domain u) (:objects a b) (:init (on a b)) (:goal (on b a)))"
