@@ -50,20 +50,34 @@ CUT = "cut"     # a bounded search's status where the bound cut a network
 
 class LiftedProblem:
     """What the lifted planners search, made once from the parsed files: the method schemas (in the
-    domain's order: a search's method order is its own), the goal's reach, the static reach and
-    the landmark chain. The slices of `auto` search one (planners.py)."""
+    domain's order: a search's method order is its own), the goal's reach, the static reach, and
+    when first asked the goal's needed atoms, the landmark chain and the least levels of each task.
+    The slices of `auto` and the bounds of a deepening search share one (planners.py)."""
 
     def __init__(self, domain, problem):
         self.schemas = MethodSchemas(domain, problem)
         self.reach = GoalReach(self.schemas)
         self.static = StaticReach(self.schemas)
-        self._chain = None
+        self._atoms = self._chain = self._least = None
+
+    @property
+    def atoms(self) -> GoalAtoms | None:
+        """None where the problem has no goal atoms."""
+        if self._atoms is None and self.reach.goal:
+            self._atoms = GoalAtoms(self.reach)
+        return self._atoms
 
     @property
     def chain(self) -> LandmarkChain:
         if self._chain is None:
             self._chain = LandmarkChain(self.reach)
         return self._chain
+
+    @property
+    def least(self) -> dict[str, int]:
+        if self._least is None:
+            self._least = least_levels(self.schemas)
+        return self._least
 
 
 def solve(domain, problem, time_limit: float | None = None, **options):
@@ -119,7 +133,7 @@ def _search(lifted: LiftedProblem, reverse: bool, bound: int | None = None, chai
     methods_of: dict[str, list] = {}
     variants_of: dict[str, list] = {}
     achievers = reach.task_mask if reach.goal else None
-    atoms = GoalAtoms(reach) if reach.goal else None     # what the goal needs must be added
+    atoms = lifted.atoms      # what the goal needs must be added
     needed_atoms = atoms.needed if atoms else (lambda state: 0)
     adds = atoms.adds if atoms else (lambda name, args: 0)
     possible = reach.possible
@@ -207,7 +221,7 @@ def _search(lifted: LiftedProblem, reverse: bool, bound: int | None = None, chai
     uids = itertools.count(1)
     counts = {"expanded": 0, "generated": 0}
     cut = []        # set when the depth bound cut a network
-    least = least_levels(schemas) if bound is not None else {}
+    least = lifted.least if bound is not None else {}
 
     def levels(ancestors) -> int | None:
         """How many compound tasks the bound leaves on a path down from a task below `ancestors`."""

@@ -57,3 +57,19 @@ def test_a_feasibility_test_cut_off_by_the_clock_is_not_remembered(monkeypatch):
     assert not static.open and not static.known        # neither feasible nor infeasible
     monkeypatch.undo()
     assert static.feasible(task)
+
+
+def test_the_bounds_of_a_deepening_search_share_the_goals_needed_atoms(monkeypatch):
+    made = []
+
+    class Counted(lifted.GoalAtoms):
+        def __init__(self, *args):
+            made.append(self)
+            super().__init__(*args)
+
+    monkeypatch.setattr(lifted, "GoalAtoms", Counted)
+    shared = lifted.LiftedProblem(parse(OBSERVED), parse(WATCHED))
+    status, _, stats = lifted.search(shared, 10, deepening=True)
+    assert status == "solved" and stats["depth_bound"] > 2
+    lifted.search(shared, 10, method_order="reverse")
+    assert len(made) == 1
