@@ -271,6 +271,13 @@ def summarise_race(rows, limit) -> None:
         print(f"{domain:28} {solved['tamp']:>3}/{len(items):<3} {solved['lilotane']:>5}/{len(items):<3} {len(both):>5} "
               f"{_fmt(med['tamp']):>11} {_fmt(med['lilotane']):>11} " + " ".join(
                   f"{(f'{statistics.median(ratio[key]):.2g}x' if both else '-'):>6}" for key in ("cpu", "time")))
+    both = [r for r in rows if r["tamp"]["status"] == r["lilotane"]["status"] == "solved"]
+    if both:
+        faster = sum(1 for r in both if r["tamp"]["cpu"] < r["lilotane"]["cpu"])
+        dear = [r for r in both if r["lilotane"]["cpu"] >= 0.5]
+        print(f"the command faster on {faster} of {len(both)}" + (
+            f"; where Lilotane needs 0.5 s or more ({len(dear)}): "
+            f"{statistics.median(r['tamp']['cpu'] / r['lilotane']['cpu'] for r in dear):.2g}x" if dear else ""))
     rejected = [(r["domain"], r["problem"], who, r[who]["why"]) for r in rows for who in ("tamp", "lilotane")
                 if r[who]["status"] == "rejected"]
     print(f"limit {limit:g} s (wall clock, whole command); ratio: median of tamp / lilotane over the problems both "
