@@ -3,6 +3,7 @@
 results equal the local run's, but for what is measured (times, memory)."""
 from __future__ import annotations
 
+import fcntl
 import importlib.util
 import os
 import shutil
@@ -53,10 +54,23 @@ def _stop(pgid: int) -> None:
             time.sleep(0.2)
 
 
+def _ensure_auth_token() -> None:
+    """Ray's token authentication is on by default (Ray 2.61): `ray start --head` needs a token, and
+    only `ray.init` of a new cluster makes one. The head and its drivers here read Ray's default
+    one (~/.ray/auth_token), made by Ray's own `ray get-auth-token --generate` where there is none;
+    under a lock, as test workers may start heads at once (a token made twice would differ)."""
+    with open(Path(tempfile.gettempdir()) / "tamp-ray-test-token.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        made = subprocess.run([sys.executable, "-m", "ray.scripts.scripts", "get-auth-token", "--generate"],
+                              capture_output=True, stdin=subprocess.DEVNULL, timeout=120)
+        assert made.returncode == 0, made.stderr.decode(errors="replace")    # (stdout is the token)
+
+
 @pytest.fixture(scope="module")
 def ray_head():
     """The address of a Ray head on 127.0.0.1 with 2 CPUs, and its process group; stopped after.
     Its files go to a short temporary folder: Ray's socket paths must fit in 107 characters."""
+    _ensure_auth_token()
     folder = Path(tempfile.mkdtemp(prefix="tamp-ray-test-"))
     command = [sys.executable, "-m", "ray.scripts.scripts", "start", "--head", "--node-ip-address", HOST,
                "--port", "0", "--num-cpus", "2", "--include-dashboard", "false", "--disable-usage-stats",
