@@ -27,9 +27,11 @@
 3. Grounding for at most 2 s (a tenth of the time left), then htn-dfs on the grounded task for as
    long (GROUND_PROBE): where grounding is cheap and the lifted search lacks the grounded one's
    pruning, as on Woodworking, that is the plan.
-4. htn-lifted-deepening-reverse for a quarter of the time left and at most 8 s: where depth first
+4. htn-lifted-deepening-reverse for 35 % of the time left and at most 8 s: where depth first
    goes deep into the wrong decompositions (every top-level task with every argument), the
-   shallow ones come first.
+   shallow ones come first. Of 120 IPC 2020 problems under a 30 s limit, the grounded planners
+   after it solved one (Logistics 34, at 14 s), and Woodworking 30 needs 6-7 s of it: a quarter
+   (6.5 s there) was short (docs/performance.md, session 20).
 5. Where none found a plan (a long depth-first search, or a partially ordered method), the
    grounded task (grounded again if the probe ran out). When every usable method is totally
    ordered: htn-dfs for a third of the time, htn-dfs-reverse for half of what is left,
@@ -118,7 +120,7 @@ LIFTED = "htn-lifted"
 # what "auto" tries before grounding, in turn: (planner, at most seconds, share of the time left)
 # (without a time limit, the seconds)
 LIFTED_PORTFOLIO = ((LIFTED, 0.5, 0.1), ("htn-lifted-reverse", 1.0, 0.1), ("htn-lifted-landmarks-reverse", 8.0, 0.25),
-                    ("htn-lifted-deepening-reverse", 8.0, 0.25))
+                    ("htn-lifted-deepening-reverse", 8.0, 0.35))
 # in its place where the initial state needs more action landmarks than it lacks goal atoms
 # (LandmarkChain.leads): best first for at most 1 s first, then depth first, then best first
 # again for the rest of its slice (a search that needs more loses that second, one that depth
