@@ -16,9 +16,9 @@ A child with every entry bound is checked against the real facts: a plan.
   found it for values not made yet, which its queued bindings cannot hand out.
 * adaptive: each step, every live node volunteers with probability exp(-failures / tau)
   (the run's seeded generator decides); one volunteer, chosen with that weight, is expanded;
-  when none volunteers - every binding has failed often - or when the time spent sampling
+  when none volunteers - every binding has failed often - or when the CPU time spent sampling
   (the stream calls, and bringing the closure up to date with their values) has outgrown the
-  time spent planning (grounding and search), it plans again. Small tau gives up on failing
+  CPU time spent planning (grounding and search), it plans again. Small tau gives up on failing
   bindings fast; large tau insists on them.
 """
 from __future__ import annotations
@@ -196,8 +196,10 @@ def _sampling_outgrew_planning(run: Run) -> bool:
     """Whether sampling has taken longer than planning. Sampling's side is the stream calls and
     the closure, whose growth the new values cause: it grows with their products (every pair of
     configurations is a motion instance), so counted on planning's side its growth would buy
-    more sampling, which would grow it more (handover-direct: docs/performance.md)."""
-    return run.ev.sample_time + run.closure_time > run.search_time - run.closure_time
+    more sampling, which would grow it more (handover-direct: docs/performance.md). Both in this
+    process's CPU time: in wall time a search the machine's other processes held up would buy
+    sampling with the wait (handover-direct with pauses in its searches: 250-300 samples, not 24)."""
+    return run.ev.sample_cpu + run.closure_cpu > run.search_cpu - run.closure_cpu
 
 
 def binding(run: Run):

@@ -70,6 +70,7 @@ class Run:
         self.ground_time = 0.0
         self.search_time = 0.0
         self.closure_time = 0.0          # the part of search_time spent bringing the closure up to date
+        self.search_cpu = self.closure_cpu = 0.0      # the same in this process's CPU time (adaptive.py)
         self.most_expansions = 0         # of a search that found a plan
         self.limit = 0
         self.search_harder = False       # the next search gets HARDER_SEARCH times the budget
@@ -171,18 +172,20 @@ class Run:
     def find_skeleton(self, limit: float, usable, optimistic_streams=lambda s: True, budgeted: bool = False):
         """(skeleton or None, the closure it was planned over). `budgeted`: some instances are
         disabled; then, or when the limit left some out, the search may give up (SEARCH_BUDGET_FACTOR)."""
-        started = time.perf_counter()
+        started, cpu = time.perf_counter(), time.process_time()
         try:
             return self._find_skeleton(limit, usable, optimistic_streams, budgeted)
         finally:
             # the closure, grounding and search; closure_time is the closure's part (adaptive.py
             # counts it on the sampling side of its balance)
             self.search_time += time.perf_counter() - started
+            self.search_cpu += time.process_time() - cpu
 
     def _find_skeleton(self, limit: float, usable, optimistic_streams, budgeted: bool):
-        started = time.perf_counter()
+        started, cpu = time.perf_counter(), time.process_time()
         closure = optimistic_closure(self.ev, limit, usable, optimistic_streams, self.universe)
         self.closure_time += time.perf_counter() - started
+        self.closure_cpu += time.process_time() - cpu
         self.last_closure = closure
         domain, goal = self.task.domain, self.task.problem.goal
         if self.ev.fluent_failures:

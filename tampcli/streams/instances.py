@@ -95,6 +95,7 @@ class Evaluations:
         self.sampler_source = None
         self.samples = 0
         self.sample_time = 0.0
+        self.sample_cpu = 0.0                  # this process's CPU time in the calls (adaptive's balance)
         self.new_facts: list[Fact] = []        # since the last `take_new_facts`
         # fluent streams: fact -> the states (their fluent facts) it was certified in, and the
         # (stream, input names, state) of every call that certified nothing
@@ -134,7 +135,7 @@ class Evaluations:
         code: Code = self.task.code.streams[inst.stream.name]
         args = tuple(v.value for v in inst.inputs)
         fluents = fluent_arguments(inst.fluent_facts, self.values) if inst.stream.fluents else None
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         try:
             if inst.stream.is_test:
                 inst.test_result = truth(code, args, fluents, self.rng)
@@ -151,6 +152,7 @@ class Evaluations:
             elapsed = time.perf_counter() - start
             stats.time += elapsed
             self.sample_time += elapsed
+            self.sample_cpu += time.process_time() - cpu
         # the calls made already bound asking this instance again, not what its values feed: a
         # 5th pose of a box is no deeper than its 1st, and counting the calls in would put every
         # instance on a later value past the limit, which is then raised for every chain at once

@@ -41,10 +41,30 @@ def robot_task(name: str, seed: int):
 
 def test_adaptive_solves_handover_direct_without_sampling_ahead_of_its_searches():
     with robot_task("handover-direct", 0) as (task, geometry):
-        # the cap on samples, not the clock, is what the old balance ran into (past 150). It
-        # solves with 23-31 samples: the balance weighs measured times, so load moves the count.
-        # OMPL's seed 0 used to be its clock's, and one such run in CI went past 120.
+        # the cap on samples, not the clock, is what the old balance ran into (past 150); it
+        # solves with 23-31 (the balance weighs measured CPU times: the machine moves them a little)
         solution = streams.solve_task(task, algorithm="adaptive", seed=0, max_samples=120, time_limit=120)
+        assert solution.solved, solution.status
+        assert validate_geometry(geometry.scene, solution.plan).valid
+
+
+def test_adaptive_weighs_the_searches_work_not_the_time_the_machine_held_them_up(monkeypatch):
+    # a loaded machine (CI's workers) holds a search up: weighed in wall time, the wait bought
+    # as much sampling, which grew the closure, which made the next search longer (250-300
+    # samples with such pauses, against 24); a pause of 0.4 s before every search stands in for it
+    import time
+
+    from tampcli.streams import engine
+
+    find = engine.Run._find_skeleton
+
+    def held_up(self, *args, **kwargs):
+        time.sleep(0.4)
+        return find(self, *args, **kwargs)
+
+    monkeypatch.setattr(engine.Run, "_find_skeleton", held_up)
+    with robot_task("handover-direct", 0) as (task, geometry):
+        solution = streams.solve_task(task, algorithm="adaptive", seed=0, max_samples=60, time_limit=120)
         assert solution.solved, solution.status
         assert validate_geometry(geometry.scene, solution.plan).valid
 
