@@ -7,7 +7,6 @@ instance descriptions in their READMEs. A benchmark check, not a test (it needs 
 """
 from __future__ import annotations
 
-from pathlib import Path
 
 import pytest
 

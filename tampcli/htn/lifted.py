@@ -32,6 +32,7 @@ have left, and goal_reach.py's achievers are the ones reachable within those lev
 """
 from __future__ import annotations
 
+import functools
 import itertools
 import time
 
@@ -58,26 +59,19 @@ class LiftedProblem:
         self.schemas = MethodSchemas(domain, problem)
         self.reach = GoalReach(self.schemas)
         self.static = StaticReach(self.schemas)
-        self._atoms = self._chain = self._least = None
 
-    @property
+    @functools.cached_property
     def atoms(self) -> GoalAtoms | None:
         """None where the problem has no goal atoms."""
-        if self._atoms is None and self.reach.goal:
-            self._atoms = GoalAtoms(self.reach)
-        return self._atoms
+        return GoalAtoms(self.reach) if self.reach.goal else None
 
-    @property
+    @functools.cached_property
     def chain(self) -> LandmarkChain:
-        if self._chain is None:
-            self._chain = LandmarkChain(self.reach)
-        return self._chain
+        return LandmarkChain(self.reach)
 
-    @property
+    @functools.cached_property
     def least(self) -> dict[str, int]:
-        if self._least is None:
-            self._least = least_levels(self.schemas)
-        return self._least
+        return least_levels(self.schemas)
 
 
 def solve(domain, problem, time_limit: float | None = None, **options):

@@ -321,6 +321,7 @@ class _Checker:
         self._match_cache: dict[tuple, bool] = {}
         self._admitted_arguments: dict[str, tuple] = {}     # predicate -> the names each argument admits
         self._admitted_names: dict[tuple, frozenset] = {}    # parameter types -> the names they admit
+        self._names_by_types: dict[tuple, list] | None = None   # made once :objects are all read
         self._effective: dict[tuple, tuple] = {}
         self._pddl12_type_predicates: set[str] = set()
         for c in d.constants:
@@ -502,18 +503,22 @@ class _Checker:
                 continue
             types = self.effective_types(types)
             variable = is_variable(term)
-            key = (variable, types, expected)
-            ok = self._match_cache.get(key)
-            if ok is None:
-                # a variable may take any object of its type: it only has to be able to match;
-                # a constant or object has its type fixed: it has to be one
-                ok = self.types.overlap(types, expected) if variable else self.types.is_subtype(types, expected)
-                self._match_cache[key] = ok
-            if not ok:
+            if not self._fits(types, expected, variable):
                 what = "variable" if variable else ("object" if self.problem is not None else "constant")
                 self.error(self.locate.element(loc, i + offset), f"{what} '{term}' has type {_type_text(types)}, but argument {i + 1} of "
                                       f"{kind} '{name}' has type {_type_text(param.types)}",
                            scope.context)
+
+    def _fits(self, types: tuple[str, ...], expected: tuple[str, ...], variable: bool) -> bool:
+        """Whether a term of (effective) `types` may stand for a parameter of (effective) `expected`
+        types: a variable may take any object of its type, so it only has to be able to match; a
+        constant or object has its type fixed, so it has to be one."""
+        key = (variable, types, expected)
+        ok = self._match_cache.get(key)
+        if ok is None:
+            ok = self._match_cache[key] = (self.types.overlap(types, expected) if variable
+                                           else self.types.is_subtype(types, expected))
+        return ok
 
     def check_terms(self, args, loc, scope: _Scope, offset: int = 1):
         """That each term names something, when there is no signature to hold it against."""
@@ -783,12 +788,13 @@ class _Checker:
         expected = self.effective_types(types)
         found = self._admitted_names.get(expected)
         if found is None:
-            by_types: dict[tuple, list[str]] = {}
-            for name, own in self.names.items():
-                by_types.setdefault(own, []).append(name)
+            if self._names_by_types is None:
+                self._names_by_types = {}
+                for name, own in self.names.items():
+                    self._names_by_types.setdefault(own, []).append(name)
             found = self._admitted_names[expected] = frozenset(
-                name for own, names in by_types.items()
-                if expected == (OBJECT,) or self.types.is_subtype(self.effective_types(own), expected)
+                name for own, names in self._names_by_types.items()
+                if expected == (OBJECT,) or self._fits(self.effective_types(own), expected, False)
                 for name in names)
         return found
 

@@ -202,7 +202,7 @@ def test_nesting_past_the_limit_is_a_located_error(tmp_path):
                       f"(:action a :parameters () :precondition {_nested('and', MAX_NESTING, '(p)')} :effect (q)))")
     code, _, err, _ = tamp_process("check", domain, GRIPPER[1])
     assert code == exitcodes.INPUT_ERROR
-    assert f"d.pddl:2:" in err and f"nested more than {MAX_NESTING} levels deep" in err
+    assert "d.pddl:2:" in err and f"nested more than {MAX_NESTING} levels deep" in err
 
 
 # --------------------------------------------------------------------------- the time limit holds for the whole command
