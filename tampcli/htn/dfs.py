@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import time
 
+from . import ancestry as anc
 from .decomposition import APPLY, DECOMPOSE
 from .read_facts import read_masks
 from .task import HtnTask
@@ -108,11 +109,10 @@ def solve(htn: HtnTask, time_limit: float | None = None, method_order: str = "do
 
     # A sequence is None or a cell (task, uid, rest, hash of the sequence, ancestors, what its tasks
     # can add, what they can read): `ancestors` are the (compound task, state) pairs above this one in
-    # the decomposition tree.
+    # the decomposition tree (ancestry.py).
     root_uid = 0
     next_uid = 1
-    empty = frozenset()
-    root = (htn.root, root_uid, None, hash((htn.root, 0)), empty, producible[htn.root], read[htn.root])
+    root = (htn.root, root_uid, None, hash((htn.root, 0)), anc.EMPTY, producible[htn.root], read[htn.root])
     if needed(cl.init) & ~root[5]:
         return "exhausted", None, root_uid, {"expanded": 0, "generated": 0, "cut": 1}
     stack = [(cl.init, root, None)]
@@ -144,9 +144,9 @@ def solve(htn: HtnTask, time_limit: float | None = None, method_order: str = "do
                         children.append((nxt, rest, ((APPLY, uid, i), trace)))
         else:
             here = (task, state)
-            if here in ancestors:
+            if anc.holds(ancestors, here):
                 continue  # the task again, inside itself, in the same state: a loop
-            inner = ancestors | {here}
+            inner = anc.add(ancestors, here)
             lacking = needed(state)
             for pre, neg, subtasks, k in comp[task - P]:
                 if state & pre == pre and not state & neg:

@@ -36,6 +36,7 @@ import functools
 import itertools
 import time
 
+from . import ancestry as anc
 from .decomposition import APPLY, DECOMPOSE, Decomposition, assemble, events_of
 from .goal_atoms import GoalAtoms
 from .goal_reach import GoalReach
@@ -80,28 +81,35 @@ def solve(domain, problem, time_limit: float | None = None, **options):
 
 
 def search(lifted: LiftedProblem, time_limit: float | None = None, method_order: str = "domain",
-           deepening: bool = False, landmarks: bool = False):
+           deepening: bool = False, landmarks: bool = False, dive: float | None = None):
     """(status, decomposition, statistics); status is 'solved', 'exhausted' or 'timeout'. The methods
     of a task are tried in the domain's order, or with `method_order="reverse"` last first. With
     `deepening`, depth first is bounded by the depth of the decomposition tree (1, 2, ... compound
     tasks on a path from the root), and the goal must be reachable within the bound (goal_reach.py's
     levels): the shallowest decompositions come first, as Lilotane's layers do. With `landmarks`, the
     networks are expanded best first by the action landmarks left (landmark_chain.py); without any
-    landmark in the initial state, 'exhausted' at once."""
+    landmark in the initial state, 'exhausted' at once. With `dive` (seconds), plain depth first may
+    go on past the time limit, to `dive` seconds in all, for as long as it has not backtracked: every
+    first choice so far has led on, as on a recursion such as Towers', where no other method order
+    or planner searches a different path."""
     if method_order not in ("domain", "reverse"):
         raise ValueError(f"unknown method order '{method_order}' (domain or reverse)")
     schemas = lifted.schemas
-    schemas.matcher.deadline = None if time_limit is None else time.monotonic() + time_limit
+    start = time.monotonic()
+    deadline = None if time_limit is None else start + time_limit
+    # the matcher's deadline is the one that holds now: _search moves it back at the first backtrack
+    diving = dive is not None and deadline is not None and not deepening and not landmarks
+    schemas.matcher.deadline = start + max(time_limit, dive) if diving else deadline
     reverse = method_order == "reverse"
     try:
         chain = lifted.chain if landmarks else None
         if chain is not None and not chain.remaining(schemas.initial_state()):
             return "exhausted", None, {"atoms": len(schemas.matcher.ids)}     # no landmark to order by
         if not deepening:
-            return _search(lifted, reverse, chain=chain)
+            return _search(lifted, reverse, chain=chain, deadline=deadline)
         totals = {}
         for bound in itertools.count(1):
-            status, decomposition, stats = _search(lifted, reverse, bound)
+            status, decomposition, stats = _search(lifted, reverse, bound, deadline=deadline)
             for k in ("expanded", "generated"):
                 totals[k] = totals.get(k, 0) + stats.get(k, 0)
             if status != CUT:
@@ -110,12 +118,13 @@ def search(lifted: LiftedProblem, time_limit: float | None = None, method_order:
         return "timeout", None, {"atoms": len(schemas.matcher.ids)}
 
 
-def _search(lifted: LiftedProblem, reverse: bool, bound: int | None = None, chain: LandmarkChain | None = None):
+def _search(lifted: LiftedProblem, reverse: bool, bound: int | None = None, chain: LandmarkChain | None = None,
+            deadline: float | None = None):
     """One depth-first search, each task's methods last first where `reverse`; with a depth `bound`,
     status CUT where the bound cut a network that could otherwise have been searched; with a
-    `chain`, best first by its landmarks instead."""
+    `chain`, best first by its landmarks instead. It stops at the matcher's deadline, which is moved
+    back to `deadline` at the first backtrack (search's `dive`)."""
     schemas, reach, static = lifted.schemas, lifted.reach, lifted.static
-    deadline = schemas.matcher.deadline
     matcher, methods, actions, choices = schemas.matcher, schemas.methods, schemas.actions, schemas.choices
     norm = schemas.norm
     state = schemas.initial_state()
@@ -213,13 +222,13 @@ def _search(lifted: LiftedProblem, reverse: bool, bound: int | None = None, chai
     # the stack holds each expanded node's children as a generator: depth first needs only the next
     visited = set()
     uids = itertools.count(1)
-    counts = {"expanded": 0, "generated": 0}
+    counts = {"expanded": 0, "generated": 0, "backtracked": 0}
     cut = []        # set when the depth bound cut a network
     least = lifted.least if bound is not None else {}
 
     def levels(ancestors) -> int | None:
         """How many compound tasks the bound leaves on a path down from a task below `ancestors`."""
-        return None if bound is None else bound - len(ancestors)
+        return None if bound is None else bound - anc.depth(ancestors)
 
     def note_cut(state, network):
         """A network out of the goal's reach within the bound is a cut where it is within reach
@@ -243,7 +252,7 @@ def _search(lifted: LiftedProblem, reverse: bool, bound: int | None = None, chai
                 if alike in seen or (sub in methods and not feasible(chosen)):
                     continue
                 seen.add(alike)
-                key = (state, hash((alike, len(ancestors) if bound else 0, rest_hash)))
+                key = (state, hash((alike, anc.depth(ancestors) if bound else 0, rest_hash)))
                 if key not in visited:
                     visited.add(key)
                     reaches, added, needs = masks(chosen, levels(ancestors))
@@ -271,11 +280,12 @@ def _search(lifted: LiftedProblem, reverse: bool, bound: int | None = None, chai
                     counts["generated"] += 1
                     yield after, rest, ((APPLY, uid, name, args), trace)
             return
-        inner = ancestors | {(task, state)}
-        if bound is not None and len(inner) > bound:
+        inner = anc.add(ancestors, (task, state))
+        depth = anc.depth(inner) if bound else 0
+        if bound is not None and depth > bound:
             cut.append(True)
             return
-        depth, below = (len(inner) if bound else 0), levels(inner)
+        below = levels(inner)
         for method, subtasks, listed in decompositions(task, state):
             network, new, mask, can, kept = rest, [], rest_mask, rest_adds, rest_lasting
             if bound is not None and any(least.get(sub[0], 0) > below for sub in subtasks):
@@ -301,29 +311,34 @@ def _search(lifted: LiftedProblem, reverse: bool, bound: int | None = None, chai
                 yield state, network, ((DECOMPOSE, uid, method, task, tuple(new[k] for k in listed)), trace)
 
     root = (ROOT_TASK, ())
-    start = (state, (root, 0, None, hash((root, 0)), frozenset(), achievers(*root) if achievers else 0, adds(*root), 0),
+    start = (state, (root, 0, None, hash((root, 0)), anc.EMPTY, achievers(*root) if achievers else 0, adds(*root), 0),
              None)
-    if chain is not None:
-        status, trace = best_first(start, children, lambda s, seq: seq[0][0] in actions or (seq[0], s) not in seq[4],
-                                   lambda s: matcher.first(goal, {}, s) is not None, chain.remaining, counts, deadline)
-        return status, _decomposition(trace) if status == "solved" else None, {**counts, "atoms": len(matcher.ids)}
-    stack = [iter([start])]
-    while stack:
-        node = next(stack[-1], None)
-        if node is None:
-            stack.pop()
-            continue
-        counts["expanded"] += 1
-        if not counts["expanded"] & 255 and deadline is not None and time.monotonic() > deadline:
-            return "timeout", None, {**counts, "atoms": len(matcher.ids)}
-        state, seq, trace = node
-        if seq is None:
-            if matcher.first(goal, {}, state) is not None:
-                return "solved", _decomposition(trace), {**counts, "atoms": len(matcher.ids)}
-        elif seq[0][0] in actions or (seq[0], state) not in seq[4]:
-            stack.append(children(state, seq, trace))
-        # else the task again, inside itself, in the same state: a loop
-    return CUT if cut else "exhausted", None, {**counts, "atoms": len(matcher.ids)}
+    try:   # a long match raises OutOfTime: the counts so far are still reported
+        if chain is not None:
+            status, trace = best_first(start, children, lambda s, seq: seq[0][0] in actions or not anc.holds(seq[4], (seq[0], s)),
+                                       lambda s: matcher.first(goal, {}, s) is not None, chain.remaining, counts, deadline)
+            return status, _decomposition(trace) if status == "solved" else None, {**counts, "atoms": len(matcher.ids)}
+        stack = [iter([start])]
+        while stack:
+            node = next(stack[-1], None)
+            if node is None:
+                stack.pop()
+                counts["backtracked"] += 1
+                matcher.deadline = deadline     # the dive, if any, is over
+                continue
+            counts["expanded"] += 1
+            if not counts["expanded"] & 255 and matcher.deadline is not None and time.monotonic() > matcher.deadline:
+                return "timeout", None, {**counts, "atoms": len(matcher.ids)}
+            state, seq, trace = node
+            if seq is None:
+                if matcher.first(goal, {}, state) is not None:
+                    return "solved", _decomposition(trace), {**counts, "atoms": len(matcher.ids)}
+            elif seq[0][0] in actions or not anc.holds(seq[4], (seq[0], state)):
+                stack.append(children(state, seq, trace))
+            # else the task again, inside itself, in the same state: a loop
+        return CUT if cut else "exhausted", None, {**counts, "atoms": len(matcher.ids)}
+    except OutOfTime:
+        return "timeout", None, {**counts, "atoms": len(matcher.ids)}
 
 
 def _effects(matcher: Matcher, a, conditions: tuple, binding: dict, state: int) -> tuple[int, int]:

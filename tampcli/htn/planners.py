@@ -9,7 +9,10 @@
 1. htn-lifted and htn-lifted-reverse, on the parsed files, each for a tenth of the time left and
    at most what LIFTED_PORTFOLIO says (0.5 and 1 s): where depth first finds a plan at all it
    mostly does so at once (in one method order or the other), and the grounding is saved (the
-   whole cost on Monroe or Minecraft).
+   whole cost on Monroe or Minecraft). htn-lifted that has not backtracked yet when its slice ends
+   goes on, to at most a third of the time left (DIVE_SHARE): every first choice has led on, as
+   on Towers' recursion (a plan of 8,191 actions on pfile_13, 2 s), where no other order or
+   planner searches a different path; the first backtrack ends it at once.
 2. Where the goal needs action landmarks (a plan recognition's observations),
    htn-lifted-landmarks-reverse for a quarter of the time left and at most 8 s: best first on the
    landmarks left, the observations made in turn. Where the initial state needs more landmarks
@@ -121,6 +124,8 @@ LIFTED = "htn-lifted"
 # (without a time limit, the seconds)
 LIFTED_PORTFOLIO = ((LIFTED, 0.5, 0.1), ("htn-lifted-reverse", 1.0, 0.1), ("htn-lifted-landmarks-reverse", 8.0, 0.25),
                     ("htn-lifted-deepening-reverse", 8.0, 0.35))
+# htn-lifted while it has not backtracked: at most this share of the time left (of HORIZON_S without a limit)
+DIVE_SHARE = 1 / 3
 # in its place where the initial state needs more action landmarks than it lacks goal atoms
 # (LandmarkChain.leads): best first for at most 1 s first, then depth first, then best first
 # again for the rest of its slice (a search that needs more loses that second, one that depth
@@ -230,10 +235,10 @@ def _solved(decomposition: Decomposition, planner: str, stats: dict) -> HtnOutco
 
 
 def plan_lifted(domain, problem, planner: str = LIFTED, time_limit: float | None = None,
-                fallback: bool = False, lifted=None) -> HtnOutcome | None:
+                fallback: bool = False, lifted=None, **options) -> HtnOutcome | None:
     """Run a lifted planner on the parsed domain and problem (`lifted`: their lifted.LiftedProblem,
     made here if not given); with `fallback`, None (instead of an error or a failure) where it does
-    not support the domain or finds no plan in the time."""
+    not support the domain or finds no plan in the time; `options` go to lifted.search (`dive`)."""
     info = planner_info(planner)
     solve = _solver(info)
     start = time.perf_counter()
@@ -241,7 +246,7 @@ def plan_lifted(domain, problem, planner: str = LIFTED, time_limit: float | None
         if lifted is None:
             from .lifted import LiftedProblem
             lifted = LiftedProblem(domain, problem)
-        status, decomposition, stats = solve(lifted, time_limit, **info.options)
+        status, decomposition, stats = solve(lifted, time_limit, **info.options, **options)
     except UnsupportedError:
         if fallback:
             return None
@@ -297,7 +302,8 @@ def plan_loaded(domain, problem, planner: str = AUTO, time_limit: float | None =
             slice_start = time.perf_counter()
             left = None if deadline is None else max(0.0, deadline - slice_start)
             budget = most if left is None else min(most, left * share)
-            outcome = plan_lifted(domain, problem, name, budget, fallback=True, lifted=lifted)
+            dive = {"dive": (HORIZON_S if left is None else left) * DIVE_SHARE} if name == LIFTED else {}
+            outcome = plan_lifted(domain, problem, name, budget, fallback=True, lifted=lifted, **dive)
             if outcome is not None:
                 outcome.statistics.update(tried)
                 return outcome
