@@ -37,6 +37,7 @@ _NAME = re.compile(r"[^\s()]+")
 
 @dataclass(frozen=True)
 class PlanFile:
+    """A classical plan file as read: the plan, its claimed cost, where each step stands."""
     path: str
     plan: Plan
     claimed_cost: int | float | None          # from a `; cost = N` line

@@ -19,6 +19,7 @@ if TYPE_CHECKING:   # the grounded task's: the lifted planners do not import it
 
 @dataclass(frozen=True, slots=True)
 class Step:
+    """A primitive step of the plan: its id (its place in the plan) and ground action."""
     id: int
     action: str
     args: tuple[str, ...]
@@ -26,6 +27,7 @@ class Step:
 
 @dataclass(frozen=True, slots=True)
 class Decomposed:
+    """A compound task of the tree: the method that decomposed it and its subtasks' ids."""
     id: int
     task: str
     args: tuple[str, ...]
@@ -35,6 +37,7 @@ class Decomposed:
 
 @dataclass(frozen=True)
 class Decomposition:
+    """The whole tree: the plan's steps, the compound tasks, and the initial network's ids."""
     steps: tuple[Step, ...]        # in plan order
     nodes: tuple[Decomposed, ...]  # compound tasks, in the order they were decomposed
     root: tuple[int, ...]          # the initial network's tasks

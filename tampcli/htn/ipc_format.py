@@ -80,6 +80,7 @@ class PlanLine:
 
 @dataclass
 class ParsedPlan:
+    """A plan file in the IPC 2020 format as read: its steps, decomposition lines and root."""
     file: str
     steps: list[PlanLine] = field(default_factory=list)            # in plan order
     decompositions: dict[int, PlanLine] = field(default_factory=dict)

@@ -68,6 +68,7 @@ if TYPE_CHECKING:   # annotations only: pathlib, and the grounded task on a lift
 
 @dataclass(frozen=True)
 class HtnPlannerInfo:
+    """A registered HTN planner: its name, where its code is, and what it handles."""
     name: str
     description: str
     target: str                               # "module:function" taking (htn, time_limit, **options)
@@ -160,6 +161,7 @@ def planner_info(name: str) -> HtnPlannerInfo:
 
 @dataclass(frozen=True)
 class HtnOutcome:
+    """What a planner returned: its status, plan and decomposition, and its counts and timings."""
     status: Status
     plan: Plan | None
     decomposition: Decomposition | None

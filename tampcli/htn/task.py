@@ -31,6 +31,7 @@ def _linearised(n: int, ordering: tuple) -> tuple[tuple[int, ...], bool]:
 
 @dataclass(frozen=True, slots=True)
 class GroundMethod:
+    """A ground method: the task it decomposes, its subtasks and their order, its precondition."""
     name: str
     args: tuple[str, ...]                  # values of the declared parameters, in order
     task: int                              # the compound task it decomposes
@@ -61,6 +62,7 @@ class GroundMethod:
 
 @dataclass(frozen=True)
 class HtnTask:
+    """The grounded HTN problem: the classical task of its actions, its tasks and methods by id."""
     classical: Task
     primitive: tuple[tuple[str, tuple[str, ...]], ...]   # primitive task -> (action name, args)
     primitive_actions: tuple[tuple[int, ...], ...]       # primitive task -> indices into classical.actions

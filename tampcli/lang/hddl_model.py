@@ -52,6 +52,7 @@ class TypeConstraint:
 
 @dataclass(frozen=True, slots=True)
 class TaskNetwork:
+    """A method's or the problem's subtasks, their ordering pairs and constraints."""
     subtasks: tuple[Subtask, ...] = ()
     ordering: tuple[tuple[str, str], ...] = ()      # (before, after) subtask ids
     constraints: Formula = TRUE                     # (not (= ..)) and (= ..) literals, as a conjunction
@@ -116,6 +117,7 @@ class Method:
 
 @dataclass(frozen=True, slots=True)
 class HtnDomain(Domain):
+    """A PDDL domain with HDDL's compound tasks and methods."""
     tasks: tuple[TaskDef, ...] = ()
     methods: tuple[Method, ...] = ()
 
