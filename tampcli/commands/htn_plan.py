@@ -20,12 +20,13 @@ NO_PLAN = {
 def plan_htn(domain, problem, output, *, planner: str, time_limit, memory_bytes, strict: bool = False,
              trace: bool = False) -> PlanResult:
     """`trace`: the run file also holds the state after every step."""
+    from ..htn.planners import STOP_GRACE_S
     from ..search.limits import OutOfTime, limits
 
     try:
-        # the planners stop themselves at the deadline; the alarm ends what has no clock of its
-        # own (parsing, grounding) at the same deadline
-        with limits(time_limit, memory_bytes):
+        # the planners stop themselves at the deadline and report what they tried; the alarm, a
+        # moment later, ends what has no clock of its own (parsing, grounding)
+        with limits(None if time_limit is None else time_limit + STOP_GRACE_S, memory_bytes):
             return _plan(domain, problem, output, planner, time_limit, strict, trace)
     except OutOfTime:
         return PlanResult(None, exitcodes.OUT_OF_TIME, notes=[("no plan: time limit reached", True)])

@@ -137,7 +137,10 @@ OBSERVED_PORTFOLIO = (("htn-lifted-landmarks-reverse", 1.0, 0.1), *LIFTED_PORTFO
 # cheap, as on Woodworking)
 GROUND_PROBE_AT, GROUND_PROBE = -1, (2.0, 0.1)
 HORIZON_S = 60.0            # without a time limit, what the slices of "auto" are shares of
-SETUP_GRACE_S = 0.05        # beyond the deadline before the alarm: a search that stops itself reports its figures
+# past the deadline before an alarm ends what has no clock (grounding, a heuristic's setup): a
+# search that stops itself at the deadline returns its counts, freeing its tables first (0.35 s
+# for 490 MB on Factories pfile11); the command's own alarm (commands/htn_plan.py) is as late
+STOP_GRACE_S = 1.0
 PORTFOLIOS = {              # (planner, share of the time left when it starts; None: all of it)
     True: (("htn-dfs", 1 / 3), ("htn-dfs-reverse", 1 / 2), ("htn-dfs-random", None)),
     False: (("htn-dfs-linear", 1 / 8), ("htn-gbfs-tdg", 1 / 2), ("htn-gbfs", None)),
@@ -319,7 +322,7 @@ def plan_loaded(domain, problem, planner: str = AUTO, time_limit: float | None =
             return HtnOutcome(Status.OUT_OF_TIME, None, None, planner, dict(tried))
     remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
     # the planners' setup (a heuristic's tables on a large task) has no clock either
-    outcome, late = _under_alarm(None if remaining is None else remaining + SETUP_GRACE_S,
+    outcome, late = _under_alarm(None if remaining is None else remaining + STOP_GRACE_S,
                                  lambda: plan_task(htn, planner, remaining, statistics=tried, **options))
     return HtnOutcome(Status.OUT_OF_TIME, None, None, planner, {**tried, **htn.statistics}) if late else outcome
 

@@ -233,6 +233,42 @@ def test_the_time_limit_ends_htn_grounding(tmp_path):
     assert peak < 1000
 
 
+
+def _pigeonhole_htn(folder: Path, holes: int = 12) -> tuple[Path, Path]:
+    """An HDDL task with no plan that only a search finds out: one pigeon more than holes, each
+    placed by a recursive method. Grounding is quick (pigeons x holes actions) and relaxed
+    reachability sees every pigeon placed, so the search is the whole run."""
+    domain = folder / "domain.hddl"
+    domain.write_text("""(define (domain pigeons) (:requirements :hierarchy :typing :negative-preconditions)
+  (:types pigeon hole) (:predicates (placed ?p - pigeon) (used ?h - hole))
+  (:task place-all :parameters ())
+  (:method m-place :parameters (?p - pigeon ?h - hole) :task (place-all)
+    :precondition (and (not (placed ?p)) (not (used ?h))) :ordered-subtasks (and (put ?p ?h) (place-all)))
+  (:method m-done :parameters () :task (place-all) :ordered-subtasks (and))
+  (:action put :parameters (?p - pigeon ?h - hole) :precondition (and (not (placed ?p)) (not (used ?h)))
+    :effect (and (placed ?p) (used ?h))))""")
+    pigeons, places = [f"p{i}" for i in range(holes + 1)], [f"h{i}" for i in range(holes)]
+    problem = folder / "p.hddl"
+    problem.write_text(f"(define (problem ph) (:domain pigeons) (:objects {' '.join(pigeons)} - pigeon "
+                       f"{' '.join(places)} - hole) (:htn :ordered-subtasks (place-all)) (:init) "
+                       f"(:goal (and {' '.join(f'(placed {p})' for p in pigeons)})))")
+    return domain, problem
+
+
+def test_an_htn_search_out_of_time_reports_what_it_tried(tmp_path):
+    # the searches stop themselves at the deadline; the command's alarm, a moment later, must not
+    # cut them off before they return their counts
+    import json
+
+    domain, problem = _pigeonhole_htn(tmp_path)
+    code, out, err, _ = tamp_process("plan", domain, problem, "--time-limit", "3", "--json", timeout=30)
+    assert code == exitcodes.OUT_OF_TIME, err
+    report = json.loads(out)
+    assert report["status"] == "out of time"
+    assert report["statistics"]["methods"] > 0 and report["statistics"]["expanded"] > 1000
+    assert report["timings"]["search"] > 0 and report["planner"]
+
+
 # --------------------------------------------------------------------------- replay
 
 @pytest.fixture(scope="module")
