@@ -37,15 +37,18 @@
    (6.5 s there) was short (docs/performance.md, session 20).
 5. Where none found a plan (a long depth-first search, or a partially ordered method), the
    grounded task (grounded again if the probe ran out). When every usable method is totally
-   ordered: htn-dfs for a third of the time, htn-dfs-reverse for half of what is left,
-   htn-dfs-random for the rest (depth-first search has heavy tails: a bad early method choice
-   costs the whole time, another order avoids it). Otherwise htn-dfs-linear for an eighth of the
+   ordered: htn-dfs for a quarter of the time, htn-gbfs for a third of what is left,
+   htn-gbfs-tdg for half of the rest and htn-dfs-random for the rest. Where depth first has
+   gone this far without a plan it is mostly lost in dead ends that a heuristic sees (Multiarm
+   Blocksworld: htn-gbfs plans 65 blocks in 1.3 s; Transport pfile33: htn-gbfs-tdg in 2.4 s;
+   depth first in neither order in 60 s); depth first in another order is the last hedge, as
+   its tails are heavy (docs/performance.md, session 22). Otherwise htn-dfs-linear for an eighth of the
    time (it cuts the sequences that cannot add a fact the goal needs, and then mostly finds a plan
    in a fraction of a second or not at all: Monroe's plan-recognition problems, Woodworking,
    Barman), htn-gbfs-tdg for half of what is left (where the relaxed composition is large, as on
    Monroe, one h_FF costs milliseconds) and htn-gbfs for the rest.
 
-Without a time limit, the slices are shares of what is left of HORIZON_S (htn-dfs gets 20 s,
+Without a time limit, the slices are shares of what is left of HORIZON_S (htn-dfs gets 15 s,
 htn-dfs-linear 7.5 s), and the last planner runs until it ends.
 """
 from __future__ import annotations
@@ -142,7 +145,7 @@ HORIZON_S = 60.0            # without a time limit, what the slices of "auto" ar
 # for 490 MB on Factories pfile11); the command's own alarm (commands/htn_plan.py) is as late
 STOP_GRACE_S = 1.0
 PORTFOLIOS = {              # (planner, share of the time left when it starts; None: all of it)
-    True: (("htn-dfs", 1 / 3), ("htn-dfs-reverse", 1 / 2), ("htn-dfs-random", None)),
+    True: (("htn-dfs", 1 / 4), ("htn-gbfs", 1 / 3), ("htn-gbfs-tdg", 1 / 2), ("htn-dfs-random", None)),
     False: (("htn-dfs-linear", 1 / 8), ("htn-gbfs-tdg", 1 / 2), ("htn-gbfs", None)),
 }
 

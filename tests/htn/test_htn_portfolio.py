@@ -1,5 +1,5 @@
-"""auto's partial-order portfolio (tampcli/htn/planners.py) and what makes its first planner
-quick: htn-dfs-linear cuts a sequence none of whose tasks can add a fact the goal needs
+"""auto's grounded portfolios (tampcli/htn/planners.py), and what makes the partial-order one's
+first planner quick: htn-dfs-linear cuts a sequence none of whose tasks can add a fact the goal needs
 (heuristics.NeededFacts), as in Monroe's plan-recognition encoding, where the goal is the last
 observation's fact."""
 from __future__ import annotations
@@ -36,6 +36,14 @@ def _observed(tmp_path):
     (tmp_path / "p.hddl").write_text("(define (problem o) (:domain observed) (:htn :parameters () "
                                      ":subtasks (top)) (:init) (:goal (step-2)))")
     return tmp_path / "d.hddl", tmp_path / "p.hddl"
+
+
+def _total_order(tmp_path):
+    """OBSERVED with every method's subtasks ordered."""
+    d, p = _observed(tmp_path)
+    d.write_text(OBSERVED.replace(":subtasks (and (busy-a) (grow) (busy-b))",
+                                  ":ordered-subtasks (and (busy-a) (grow) (busy-b))"))
+    return d, p
 
 
 def _grounded(tmp_path):
@@ -79,6 +87,29 @@ def test_auto_finds_the_observed_plan_with_linear_dfs(tmp_path):
     assert outcome.planner == "htn-dfs-linear"
     assert [s.action for s in outcome.plan.steps] == ["seen-1", "seen-2"]
     assert outcome.statistics["cut"] > 0
+
+
+@pytest.mark.parametrize("time_limit, budgets", [
+    (80.0, [20.0, 80 / 3, 40.0, 80.0]),   # a quarter, a third and half of what is left (none was used), the rest
+    (None, [15.0, 20.0, 30.0, None]),     # shares of what is left of HORIZON_S; the last is not bounded
+])
+def test_total_order_slices(tmp_path, monkeypatch, time_limit, budgets):
+    # depth first, then the two heuristic searches, then depth first in a random order
+    htn = ground_htn(*load_htn(*_total_order(tmp_path))[:2])
+    assert htn.total_order
+    given = []
+
+    def out_of_time(htn, time_limit=None, **options):
+        given.append(time_limit)
+        return "timeout", None, 0, {}
+
+    monkeypatch.setattr(dfs, "solve", out_of_time)
+    monkeypatch.setattr(progression, "solve", out_of_time)
+    outcome = planners.plan_task(htn, "auto", time_limit)
+    assert outcome.planner == "htn-dfs-random" and outcome.plan is None
+    assert [b if b is None else pytest.approx(b, abs=0.05) for b in given] == budgets
+    assert [info.name for info, _ in planners.choose(htn, "auto")] == ["htn-dfs", "htn-gbfs", "htn-gbfs-tdg",
+                                                                      "htn-dfs-random"]
 
 
 @pytest.mark.parametrize("time_limit, budgets", [
