@@ -89,14 +89,8 @@ def test_auto_finds_the_observed_plan_with_linear_dfs(tmp_path):
     assert outcome.statistics["cut"] > 0
 
 
-@pytest.mark.parametrize("time_limit, budgets", [
-    (80.0, [20.0, 80 / 3, 40.0, 80.0]),   # a quarter, a third and half of what is left (none was used), the rest
-    (None, [15.0, 20.0, 30.0, None]),     # shares of what is left of HORIZON_S; the last is not bounded
-])
-def test_total_order_slices(tmp_path, monkeypatch, time_limit, budgets):
-    # depth first, then the two heuristic searches, then depth first in a random order
-    htn = ground_htn(*load_htn(*_total_order(tmp_path))[:2])
-    assert htn.total_order
+def _slices(monkeypatch, htn, time_limit):
+    """(auto's outcome, the time each of its planners was given), every planner out of time at once."""
     given = []
 
     def out_of_time(htn, time_limit=None, **options):
@@ -106,8 +100,20 @@ def test_total_order_slices(tmp_path, monkeypatch, time_limit, budgets):
     monkeypatch.setattr(dfs, "solve", out_of_time)
     monkeypatch.setattr(progression, "solve", out_of_time)
     outcome = planners.plan_task(htn, "auto", time_limit)
+    return outcome, [b if b is None else round(b, 2) for b in given]
+
+
+@pytest.mark.parametrize("time_limit, budgets", [
+    (80.0, [20.0, 26.67, 40.0, 80.0]),    # a quarter, a third and half of what is left (none was used), the rest
+    (None, [15.0, 20.0, 30.0, None]),     # shares of what is left of HORIZON_S; the last is not bounded
+])
+def test_total_order_slices(tmp_path, monkeypatch, time_limit, budgets):
+    # depth first, then the two heuristic searches, then depth first in a random order
+    htn = ground_htn(*load_htn(*_total_order(tmp_path))[:2])
+    assert htn.total_order
+    outcome, given = _slices(monkeypatch, htn, time_limit)
     assert outcome.planner == "htn-dfs-random" and outcome.plan is None
-    assert [b if b is None else pytest.approx(b, abs=0.05) for b in given] == budgets
+    assert given == [b if b is None else pytest.approx(b, abs=0.05) for b in budgets]
     assert [info.name for info, _ in planners.choose(htn, "auto")] == ["htn-dfs", "htn-gbfs", "htn-gbfs-tdg",
                                                                       "htn-dfs-random"]
 
@@ -117,18 +123,9 @@ def test_total_order_slices(tmp_path, monkeypatch, time_limit, budgets):
     (None, [7.5, 30.0, None]),        # shares of what is left of HORIZON_S; the last is not bounded
 ])
 def test_partial_order_slices(tmp_path, monkeypatch, time_limit, budgets):
-    htn = _grounded(tmp_path)
-    given = []
-
-    def out_of_time(htn, time_limit=None, **options):
-        given.append(time_limit)
-        return "timeout", None, 0, {}
-
-    monkeypatch.setattr(dfs, "solve", out_of_time)
-    monkeypatch.setattr(progression, "solve", out_of_time)
-    outcome = planners.plan_task(htn, "auto", time_limit)
+    outcome, given = _slices(monkeypatch, _grounded(tmp_path), time_limit)
     assert outcome.planner == "htn-gbfs" and outcome.plan is None
-    assert [b if b is None else pytest.approx(b, abs=0.05) for b in given] == budgets
+    assert given == [b if b is None else pytest.approx(b, abs=0.05) for b in budgets]
 
 
 def _slow_grounding(monkeypatch, seconds: float):
