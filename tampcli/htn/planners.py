@@ -40,9 +40,8 @@
    ordered: htn-dfs for a quarter of the time, htn-gbfs for a third of what is left,
    htn-gbfs-tdg for half of the rest and htn-dfs-random for the rest. Where depth first has
    gone this far without a plan it is mostly lost in dead ends that a heuristic sees (Multiarm
-   Blocksworld: htn-gbfs plans 65 blocks in 1.3 s; Transport pfile33: htn-gbfs-tdg in 2.4 s;
-   depth first in neither order in 60 s); depth first in another order is the last hedge, as
-   its tails are heavy (docs/performance.md, session 22). Otherwise htn-dfs-linear for an eighth of the
+   Blocksworld, Transport pfile33: docs/performance.md, session 22); depth first in another
+   order is the last hedge, as its tails are heavy. Otherwise htn-dfs-linear for an eighth of the
    time (it cuts the sequences that cannot add a fact the goal needs, and then mostly finds a plan
    in a fraction of a second or not at all: Monroe's plan-recognition problems, Woodworking,
    Barman), htn-gbfs-tdg for half of what is left (where the relaxed composition is large, as on
@@ -141,8 +140,8 @@ OBSERVED_PORTFOLIO = (("htn-lifted-landmarks-reverse", 1.0, 0.1), *LIFTED_PORTFO
 GROUND_PROBE_AT, GROUND_PROBE = -1, (2.0, 0.1)
 HORIZON_S = 60.0            # without a time limit, what the slices of "auto" are shares of
 # past the deadline before an alarm ends what has no clock (grounding, a heuristic's setup): a
-# search that stops itself at the deadline returns its counts, freeing its tables first (0.35 s
-# for 490 MB on Factories pfile11); the command's own alarm (commands/htn_plan.py) is as late
+# search that stops itself at the deadline frees its tables before it returns its counts, and
+# that takes a while on a large one; the command's own alarm (commands/htn_plan.py) is as late
 STOP_GRACE_S = 1.0
 PORTFOLIOS = {              # (planner, share of the time left when it starts; None: all of it)
     True: (("htn-dfs", 1 / 4), ("htn-gbfs", 1 / 3), ("htn-gbfs-tdg", 1 / 2), ("htn-dfs-random", None)),
