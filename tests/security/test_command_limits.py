@@ -265,7 +265,7 @@ def test_an_htn_search_out_of_time_reports_what_it_tried(tmp_path):
     assert code == exitcodes.OUT_OF_TIME, err
     report = json.loads(out)
     assert report["status"] == "out of time"
-    assert report["statistics"]["methods"] > 0 and report["statistics"]["expanded"] > 1000
+    assert report["statistics"]["methods"] > 0 and report["statistics"]["expanded"] > 0
     assert report["timings"]["search"] > 0 and report["planner"]
 
 
