@@ -39,7 +39,7 @@
    grounded task (grounded again if the probe ran out). When every usable method is totally
    ordered: htn-dfs for a quarter of the time, htn-gbfs for a third of what is left,
    htn-gbfs-tdg for half of the rest and htn-dfs-random for the rest. Where depth first has
-   gone this far without a plan it is mostly lost in dead ends that a heuristic sees (Multiarm
+   gone this far without a plan, it may be lost in dead ends that a heuristic sees (Multiarm
    Blocksworld, Transport pfile33: docs/performance.md, session 22); depth first in another
    order is the last hedge, as its tails are heavy. Otherwise htn-dfs-linear for an eighth of the
    time (it cuts the sequences that cannot add a fact the goal needs, and then mostly finds a plan
