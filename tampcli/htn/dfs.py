@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import time
 
+from ..search.limits import release
 from . import ancestry as anc
 from .decomposition import APPLY, DECOMPOSE
 from .read_facts import read_masks
@@ -123,6 +124,7 @@ def solve(htn: HtnTask, time_limit: float | None = None, method_order: str = "do
         state, seq, trace = pop()
         expanded += 1
         if not expanded & 1023 and deadline is not None and time.monotonic() > deadline:
+            release(stack, visited)
             return "timeout", None, root_uid, {"expanded": expanded, "generated": generated, "cut": cut}
         if seq is None:
             if state & goal == goal and not state & goal_neg:

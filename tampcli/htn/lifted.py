@@ -36,6 +36,7 @@ import functools
 import itertools
 import time
 
+from ..search.limits import release
 from . import ancestry as anc
 from .decomposition import APPLY, DECOMPOSE, Decomposition, assemble, events_of
 from .goal_atoms import GoalAtoms
@@ -328,6 +329,7 @@ def _search(lifted: LiftedProblem, reverse: bool, bound: int | None = None, chai
                 continue
             counts["expanded"] += 1
             if not counts["expanded"] & 255 and matcher.deadline is not None and time.monotonic() > matcher.deadline:
+                release(stack, visited)
                 return "timeout", None, {**counts, "atoms": len(matcher.ids)}
             state, seq, trace = node
             if seq is None:

@@ -218,8 +218,8 @@ def plan_task(htn: HtnTask, planner: str = AUTO, time_limit: float | None = None
         given = {k: v for k, v in options.items() if k in accepted or len(schedule) == 1}  # a portfolio drops
         status, trace, root_uid, search_stats = solve(htn, budget, **{**info.options, **given})  # what one lacks
         stats.update(search_stats)
-        if status in ("solved", "unsolvable"):
-            break
+        if status in ("solved", "unsolvable") or (deadline is not None and time.perf_counter() >= deadline):
+            break   # (no planner starts past the deadline: its setup has no clock)
     stats["search_s"] = time.perf_counter() - start
     if status != "solved":
         if status == "timeout" and deadline is not None and time.perf_counter() < deadline:

@@ -30,6 +30,7 @@ import itertools
 import time
 
 from ..search.heuristics import DEAD_END
+from ..search.limits import release
 from .decomposition import APPLY, DECOMPOSE
 from .dfs import successor_function
 from .heuristics import HEURISTICS, NeededFacts, RelaxedComposition, tdg_costs
@@ -122,6 +123,7 @@ def solve(htn: HtnTask, time_limit: float | None = None, weight: float | None = 
             _, _, state, net, trace, g, h = heapq.heappop(heap)
             expanded += 1
             if not expanded & 255 and deadline is not None and time.monotonic() > deadline:
+                release(heap, visited)
                 return "timeout", None, expanded, generated
             if not net:
                 if not has_goal or (state & goal == goal and not state & goal_neg):
@@ -190,6 +192,7 @@ def solve(htn: HtnTask, time_limit: float | None = None, weight: float | None = 
                     visited[key] = [c_net] if exact else ()
                 generated += 1
                 if not generated & 63 and deadline is not None and time.monotonic() > deadline:
+                    release(heap, visited)
                     return "timeout", None, expanded, generated
                 f = estimate(c_state, c_net, c_h)
                 if f == DEAD_END:

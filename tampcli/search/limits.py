@@ -33,6 +33,18 @@ def parse_memory(text: str) -> int:
     return int(number * 1024 ** " kmgt".index(unit))
 
 
+def release(*tables) -> None:
+    """Empty the tables of a search that stopped itself at its deadline, before it returns its
+    counts. Freeing a large search takes a while (seconds, past a gigabyte), and an alarm that
+    rings meanwhile finds the search already stopped: it is let pass, so that the counts reach
+    the caller, whose clock is past the deadline too."""
+    try:
+        for table in tables:
+            table.clear()
+    except OutOfTime:
+        pass
+
+
 class Alarm:
     """What `limits` yields: `rang` turns true when its own alarm went off (not an outer one)."""
     __slots__ = ("rang",)

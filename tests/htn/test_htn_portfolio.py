@@ -128,6 +128,25 @@ def test_partial_order_slices(tmp_path, monkeypatch, time_limit, budgets):
     assert given == [b if b is None else pytest.approx(b, abs=0.05) for b in budgets]
 
 
+def test_no_grounded_planner_starts_past_the_deadline(tmp_path, monkeypatch):
+    # a planner's setup has no clock: once one has run out the whole time, the next is not begun
+    import time
+
+    htn = ground_htn(*load_htn(*_total_order(tmp_path))[:2])
+    ran = []
+
+    def runs_out(htn, time_limit=None, **options):
+        ran.append(time_limit)
+        time.sleep(0.3)             # past the whole limit (a search freeing its tables, a setup)
+        return "timeout", None, 0, {"expanded": 7}
+
+    monkeypatch.setattr(dfs, "solve", runs_out)
+    monkeypatch.setattr(progression, "solve", runs_out)
+    outcome = planners.plan_task(htn, "auto", 0.2)
+    assert outcome.status is Status.OUT_OF_TIME and outcome.statistics["expanded"] == 7
+    assert len(ran) == 1 and outcome.planner == "htn-dfs"     # htn-gbfs and the rest were not begun
+
+
 def _slow_grounding(monkeypatch, seconds: float):
     """ground_htn that first sleeps `seconds` (a grounding as slow as a large problem's)."""
     from tampcli.htn import ground

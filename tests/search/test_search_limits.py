@@ -5,7 +5,7 @@ import planning_tasks as pt
 from tampcli import exitcodes
 from tampcli.search.registry import Capabilities, Registry, registry
 from tampcli.search import Status, solve
-from tampcli.search.limits import limits, parse_memory
+from tampcli.search.limits import limits, parse_memory, release
 from tampcli.search.result import SearchResult
 
 
@@ -50,6 +50,24 @@ def test_nested_limits_keep_the_outer_deadline():
             assert not later.rang
             time.sleep(2)                              # the outer alarm was set again for what was left
     assert outer.rang
+
+
+def test_an_alarm_while_a_stopped_search_frees_its_tables_is_let_pass():
+    # freeing a large search's tables takes seconds; the alarm that rings meanwhile must not
+    # take the counts the search is about to return
+    import time
+
+    class SlowToFree(list):
+        def clear(self):
+            time.sleep(2.0)         # the alarm's handler runs inside it, as in a long free
+
+    with limits(0.05) as alarm:
+        release(SlowToFree(), [1, 2])
+        returned = "the counts"
+    assert alarm.rang and returned == "the counts"
+    emptied = [1, 2]
+    release(emptied, {3: 4})
+    assert emptied == []
 
 
 def test_memory_sizes():
