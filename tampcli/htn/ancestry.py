@@ -3,8 +3,8 @@ htn-dfs and the lifted searches: a task met again inside itself, in the same sta
 
 Each decomposition adds one pair to its task's ancestry, and every subtask of the method shares
 the result. One frozenset copied at every level costs each decomposition time and memory in
-proportion to its depth: on a recursion one level per action, as Towers' (8,191 levels on
-pfile_13), 3 GB for the lifted search. Here an ancestry is a tuple of frozensets, the newest and
+proportion to its depth: on a recursion one level per action, as Towers', that is most of the
+lifted search's memory (docs/performance.md, session 21). Here an ancestry is a tuple of frozensets, the newest and
 smallest first, whose sizes fall like the digits of a binary counter: adding a pair merges the
 newest sets while the one before is no larger than what is being merged. A path of n additions
 so copies O(n log n) pairs in all, the versions along it share the older sets, and a lookup asks

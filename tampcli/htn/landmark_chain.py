@@ -39,6 +39,8 @@ import heapq
 import itertools
 import time
 
+from ..search.limits import release
+
 WEIGHT = 2      # an observation made is worth two unobserved actions
 
 
@@ -98,6 +100,7 @@ def best_first(start, children, expandable, goal_holds, remaining, counts: dict,
         _, _, done, state, network, trace = heapq.heappop(heap)
         counts["expanded"] += 1
         if not counts["expanded"] & 255 and deadline is not None and time.monotonic() > deadline:
+            release(heap)
             return "timeout", None
         if network is None:
             if goal_holds(state):

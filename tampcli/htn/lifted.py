@@ -311,13 +311,17 @@ def _search(lifted: LiftedProblem, reverse: bool, bound: int | None = None, chai
                 new.reverse()
                 yield state, network, ((DECOMPOSE, uid, method, task, tuple(new[k] for k in listed)), trace)
 
+    def expandable(state, seq) -> bool:
+        """Not the task again, inside itself, in the same state (a loop)."""
+        return seq[0][0] in actions or not anc.holds(seq[4], (seq[0], state))
+
     root = (ROOT_TASK, ())
     start = (state, (root, 0, None, hash((root, 0)), anc.EMPTY, achievers(*root) if achievers else 0, adds(*root), 0),
              None)
     try:   # a long match raises OutOfTime: the counts so far are still reported
         if chain is not None:
-            status, trace = best_first(start, children, lambda s, seq: seq[0][0] in actions or not anc.holds(seq[4], (seq[0], s)),
-                                       lambda s: matcher.first(goal, {}, s) is not None, chain.remaining, counts, deadline)
+            status, trace = best_first(start, children, expandable, lambda s: matcher.first(goal, {}, s) is not None,
+                                       chain.remaining, counts, deadline)
             return status, _decomposition(trace) if status == "solved" else None, {**counts, "atoms": len(matcher.ids)}
         stack = [iter([start])]
         while stack:
@@ -335,9 +339,8 @@ def _search(lifted: LiftedProblem, reverse: bool, bound: int | None = None, chai
             if seq is None:
                 if matcher.first(goal, {}, state) is not None:
                     return "solved", _decomposition(trace), {**counts, "atoms": len(matcher.ids)}
-            elif seq[0][0] in actions or not anc.holds(seq[4], (seq[0], state)):
+            elif expandable(state, seq):
                 stack.append(children(state, seq, trace))
-            # else the task again, inside itself, in the same state: a loop
         return CUT if cut else "exhausted", None, {**counts, "atoms": len(matcher.ids)}
     except OutOfTime:
         return "timeout", None, {**counts, "atoms": len(matcher.ids)}

@@ -11,8 +11,7 @@
    mostly does so at once (in one method order or the other), and the grounding is saved (the
    whole cost on Monroe or Minecraft). htn-lifted that has not backtracked yet when its slice ends
    goes on, to at most a third of the time left (DIVE_SHARE): every first choice has led on, as
-   on Towers' recursion (a plan of 8,191 actions on pfile_13, 2 s), where no other order or
-   planner searches a different path; the first backtrack ends it at once.
+   on Towers' recursion, where no other order or planner searches a different path; the first backtrack ends it at once.
 2. Where the goal needs action landmarks (a plan recognition's observations),
    htn-lifted-landmarks-reverse for a quarter of the time left and at most 8 s: best first on the
    landmarks left, the observations made in turn. Where the initial state needs more landmarks
@@ -32,9 +31,8 @@
    pruning, as on Woodworking, that is the plan.
 4. htn-lifted-deepening-reverse for 35 % of the time left and at most 8 s: where depth first
    goes deep into the wrong decompositions (every top-level task with every argument), the
-   shallow ones come first. Of 120 IPC 2020 problems under a 30 s limit, the grounded planners
-   after it solved one (Logistics 34, at 14 s), and Woodworking 30 needs 6-7 s of it: a quarter
-   (6.5 s there) was short (docs/performance.md, session 20).
+   shallow ones come first. A quarter of the time was short for Woodworking's largest problems,
+   and the grounded planners after it solve few (docs/performance.md, session 20).
 5. Where none found a plan (a long depth-first search, or a partially ordered method), the
    grounded task (grounded again if the probe ran out). When every usable method is totally
    ordered: htn-dfs for a quarter of the time, htn-gbfs for a third of what is left,
