@@ -57,6 +57,7 @@ class Run:
     expanded: int | None = None
     note: str = ""
     peak_kb: int | None = None
+    plan: str = ""                  # the plan file's text (tamp's runs), for a judge such as VAL
 
     @property
     def expansion_rate(self) -> float | None:
@@ -127,15 +128,16 @@ def run_tamp(args: list[str], domain: Path, problem: Path, limit: float) -> Run:
         plan_file = Path(tmp) / "plan"
         code, text, seconds, peak = timed([PYTHON, "-m", "tampcli", "plan", str(domain), str(problem), *args,
                                      "--time-limit", str(limit), "--plan-file", str(plan_file)], limit)
-        cost = None
+        cost, plan = None, ""
         if plan_file.exists():
-            m = re.search(r"; cost = ([0-9.]+)", plan_file.read_text())
+            plan = plan_file.read_text()
+            m = re.search(r"; cost = ([0-9.]+)", plan)
             cost = float(m.group(1)) if m else None
     evaluated, expanded = statistic(text, "evaluated"), statistic(text, "expanded")
     return Run("tamp " + " ".join(args), code == 0 and cost is not None, seconds, cost,
                None if evaluated is None else int(evaluated), statistic(text, "search time"),
                None if expanded is None else int(expanded),
-               "" if code == 0 else f"exit {code}", peak)
+               "" if code == 0 else f"exit {code}", peak, plan)
 
 
 def pyperplan_command() -> list[str] | None:
