@@ -1,14 +1,14 @@
 /* h_add's relaxed exploration and h_FF's relaxed plan, compiled.
  *
  * This is hadd.py's `explore` and hff.py's `relaxed_plan`, step for step: the same operators
- * counted down in the same order, with the same tie rule, so every cost, supporter, h value and
- * preferred operator is the Python code's (tests/search/heuristics/test_kernel.py compares them
- * state by state). The Python code is the reference and the documentation; read it first. Order
- * matters beyond the tie rule: a free operator (an axiom, an action of cost 0) keeps a fact it
- * reached first, so the facts of one cost leave the queue in the order they were reached, as they
- * leave hadd.py's heap of (cost, order of the push). Here that is one first-in first-out list of
+ * counted down in the same order, so every cost, supporter, h value and preferred operator is the
+ * Python code's (tests/search/heuristics/test_kernel.py compares them state by state). The Python
+ * code is the reference and the documentation; read it first. The order is the tie rule: an
+ * operator keeps a fact it reached first, so which of several equally cheap achievers a fact keeps
+ * is decided by the order facts leave the queue: of one cost, the last reached first, as they leave
+ * hadd.py's heap of (cost, minus the order of the push). Here that is one last-in first-out list of
  * facts per cost reached and a heap of those costs (an exploration reaches few distinct costs), so a
- * push is a hash lookup and an append, and a pop takes the front of the cheapest list. The
+ * push is a hash lookup and a prepend, and a pop takes the front of the cheapest list. The
  * operators' counts are kept in 32 bits where no value can pass them (half the memory the
  * exploration walks at random), in 64 where one might (see explore).
  *
@@ -17,9 +17,9 @@
  */
 #include "_kernel.h"
 
-/* the facts pushed at one cost, first in first out: a list of nodes */
+/* the facts pushed at one cost, last in first out (Fast Downward's order): a list of nodes */
 typedef struct { i64 fact, next; } Node;
-typedef struct { i64 cost, head, tail; int queued; } Bucket;
+typedef struct { i64 cost, head; int queued; } Bucket;
 /* an operator's h_add value so far and its preconditions not yet reached, side by side: the
  * exploration's one random access per precondition reads and writes both. In 32 bits each where
  * no value can pass 32 bits (every fact explored at a cost of at most narrow_limit), else in 64. */
@@ -37,7 +37,7 @@ typedef struct {
     i64 *plan_mark;               /* action + 1 -> the walk that counted it */
     i64 walk;
     /* per evaluation */
-    i64 *cost, *supporter, *level;
+    i64 *cost, *supporter;
     Count *count, *count_start;   /* per operator; count_start: its cost and all its preconditions */
     WideCount *wide_count, *wide_count_start;
     i64 narrow_limit;             /* the dearest fact the 32-bit counts may explore (-1: none) */
@@ -66,7 +66,7 @@ Exploration_dealloc(Exploration *self)
     i64 *arrays[] = {
         self->fact_op_off, self->fact_ops, self->pre_count, self->op_cost, self->eff_off, self->effs,
         self->op_action, self->pre_off, self->pres, self->goal, self->plan_mark, self->cost,
-        self->supporter, self->level, self->fired, self->stack, self->order,
+        self->supporter, self->fired, self->stack, self->order,
         self->slot_bucket, self->slot_stamp,
     };
     for (size_t i = 0; i < sizeof(arrays) / sizeof(arrays[0]); i++)
@@ -120,7 +120,7 @@ Exploration_init(Exploration *self, PyObject *args, PyObject *kwargs)
             self->n_actions = self->op_action[op] + 1;
     Py_ssize_t n = n_facts > 0 ? n_facts : 1;
     if (!(self->is_goal = alloc_array(n, 1)) || !(self->cost = alloc_array(n, sizeof(i64))) ||
-        !(self->supporter = alloc_array(n, sizeof(i64))) || !(self->level = alloc_array(n, sizeof(i64))) ||
+        !(self->supporter = alloc_array(n, sizeof(i64))) ||
         !(self->count = alloc_array(n_ops, sizeof(Count))) ||
         !(self->count_start = alloc_array(n_ops, sizeof(Count))) ||
         !(self->wide_count = alloc_array(n_ops, sizeof(WideCount))) ||
@@ -245,14 +245,14 @@ queue_reset(Exploration *self)
     self->last_bucket = -1;
 }
 
-/* `fact` at the end of the list of `cost`. */
+/* `fact` at the front of the list of `cost`. */
 static int
 queue_push(Exploration *self, i64 cost, i64 fact)
 {
     i64 b = -1;
     if (self->last_bucket >= 0 && self->last_cost == cost) {
         b = self->last_bucket;
-        goto append;
+        goto push;
     }
     Py_ssize_t i = slot_of(self, cost);
     while (self->slot_stamp[i] == self->stamp) {
@@ -267,7 +267,7 @@ queue_push(Exploration *self, i64 cost, i64 fact)
             reserve((void **)&self->order, &self->order_capacity, self->n_buckets + 1, sizeof(i64)) < 0)
             return -1;
         b = self->n_buckets++;
-        self->buckets[b] = (Bucket){cost, -1, -1, 0};
+        self->buckets[b] = (Bucket){cost, -1, 0};
         self->slot_stamp[i] = self->stamp;
         self->slot_bucket[i] = b;
         if (2 * self->n_buckets > self->slot_mask && grow_slots(self) < 0)
@@ -275,17 +275,13 @@ queue_push(Exploration *self, i64 cost, i64 fact)
     }
     self->last_cost = cost;
     self->last_bucket = b;
-append:
+push:
     if (reserve((void **)&self->nodes, &self->node_capacity, self->n_nodes + 1, sizeof(Node)) < 0)
         return -1;
     i64 node = self->n_nodes++;
-    self->nodes[node] = (Node){fact, -1};
     Bucket *bucket = &self->buckets[b];
-    if (bucket->tail < 0)
-        bucket->head = node;
-    else
-        self->nodes[bucket->tail].next = node;
-    bucket->tail = node;
+    self->nodes[node] = (Node){fact, bucket->head};
+    bucket->head = node;
     if (!bucket->queued) {
         bucket->queued = 1;
         order_push(self, b);
@@ -302,7 +298,6 @@ queue_pop(Exploration *self, i64 *cost)
     *cost = bucket->cost;
     bucket->head = self->nodes[node].next;
     if (bucket->head < 0) {
-        bucket->tail = -1;
         bucket->queued = 0;
         order_pop(self);
     }
@@ -322,7 +317,7 @@ read_state(Exploration *self, PyObject *state)
 static inline __attribute__((always_inline)) int
 explore_counting(Exploration *self, const int narrow)
 {
-    i64 *cost = self->cost, *supporter = self->supporter, *level = self->level;
+    i64 *cost = self->cost, *supporter = self->supporter;
     Count *count = self->count;
     WideCount *wide_count = self->wide_count;
     i64 *fired = self->fired;
@@ -330,7 +325,6 @@ explore_counting(Exploration *self, const int narrow)
     const i64 limit = narrow ? self->narrow_limit : INFINITE_COST;
     for (Py_ssize_t f = 0; f < self->n_facts; f++) {
         cost[f] = INFINITE_COST;
-        level[f] = INFINITE_COST;
         supporter[f] = -1;
     }
     if (narrow)
@@ -392,12 +386,9 @@ explore_counting(Exploration *self, const int narrow)
                 if (v < cost[e]) {
                     cost[e] = v;
                     supporter[e] = op;
-                    level[e] = c;
                     if (queue_push(self, v, e) < 0)
                         return -1;
                 }
-                else if (v == cost[e] && c == level[e] && op < supporter[e] && op_cost[op])
-                    supporter[e] = op;
             }
         }
     }

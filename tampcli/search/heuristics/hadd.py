@@ -24,26 +24,25 @@ def explore(rt, state: int):
     at its cost plus all its preconditions' costs. The exploration stops when the last goal leaves,
     so cost[f] is exact for every fact no dearer than the dearest goal.
 
-    supporter[f] is an operator that reaches f at cost[f] (-1 for the facts of the state), the one
-    that fires first, that is whose dearest precondition is cheapest, then the lowest-numbered: a
-    relaxed plan then follows what is close to the state (ties by number alone guide greedy search
-    much worse: docs/performance.md). Free operators (axioms, actions of cost 0) take part only by
-    reaching a fact first, so the supporters never form a cycle: a free tie could close one, each
-    fact justified by the next. That makes the order of the queue part of the result: facts of one
-    cost leave in the order they were reached, and a fact counts down its operators by number.
+    supporter[f] is the operator that first reaches f at cost[f] (-1 for the facts of the state); a
+    later one at the same cost does not replace it, so the supporters never form a cycle, free
+    operators (axioms, actions of cost 0) included. Facts of one cost leave the queue last in first
+    out, and a fact counts down its operators by number: Fast Downward's order, which makes the
+    order of the queue part of the result: it decides which of several equally cheap achievers a
+    relaxed plan takes. (First in first out, the lowest-numbered of those that fire first, expanded
+    more states: docs/performance.md, session 23.)
     """
     fact_ops, op_eff, op_cost = rt.fact_ops, rt.op_eff, rt.op_cost
     cost = [INFINITY] * rt.n_facts
     supporter = [-1] * rt.n_facts
-    fired_at = [INFINITY] * rt.n_facts      # the cost at which the supporter fired
     unsatisfied = list(rt.pre_count)
     value = list(op_cost)                   # the operator's cost, plus its preconditions' as they leave
     goals_left = set(rt.goal)
-    queue = []                              # (cost, order of the push, fact)
+    queue = []                              # (cost, minus the order of the push, fact)
     pushes = count()
     for f in [rt.true_fact, *state_facts(state)]:
         cost[f] = 0
-        heappush(queue, (0, next(pushes), f))
+        heappush(queue, (0, -next(pushes), f))
     if not goals_left:
         return cost, supporter
     while queue:
@@ -61,10 +60,8 @@ def explore(rt, state: int):
             v = value[op]
             for e in op_eff[op]:
                 if v < cost[e]:
-                    cost[e], supporter[e], fired_at[e] = v, op, c
-                    heappush(queue, (v, next(pushes), e))
-                elif v == cost[e] and op_cost[op] and c == fired_at[e] and op < supporter[e]:
-                    supporter[e] = op
+                    cost[e], supporter[e] = v, op
+                    heappush(queue, (v, -next(pushes), e))
     return None
 
 

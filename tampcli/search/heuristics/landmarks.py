@@ -32,6 +32,8 @@ are heuristic (a plan may well reach b first), and an ordering that would close 
 """
 from __future__ import annotations
 
+from collections import deque
+
 from .relaxed import INFINITY, state_facts
 
 MAX_DISJUNCTION = 4
@@ -325,9 +327,9 @@ def zhu_givan_labels(rt, init: int) -> list:
     for f in start:
         for op in fact_ops[f]:
             waiting[op] -= 1
-    queue = list(start)
+    queue = deque(start)        # first in first out: labels set from short relaxed paths seldom shrink
     while queue:
-        f = queue.pop()
+        f = queue.popleft()
         for op in fact_ops[f]:
             if waiting[op]:
                 continue

@@ -3,10 +3,11 @@ compared with in test_kernel.py) against their definitions, on states sampled fr
 domains and on every reachable state of small tasks.
 
 h_add's values are the least fixpoint of its equations, found here by sweeping over every
-operator until nothing changes. The supporters follow the documented rule: among the operators
-that reach a fact at its cost, the one whose dearest precondition is cheapest, then the
-lowest-numbered; where free operators (axioms, actions of cost 0) reach a fact, the first one found
-may stay, so there only the bounds every h_FF obeys are checked.
+operator until nothing changes. The supporters follow the documented rule: the first operator to
+reach a fact at its cost, so one of those whose dearest precondition is cheapest (which of them,
+the queue's order decides: the compiled kernel is held to the same order in test_kernel.py); where
+free operators (axioms, actions of cost 0) reach a fact, only the bounds every h_FF obeys are
+checked.
 """
 from __future__ import annotations
 
@@ -84,9 +85,9 @@ def check_supporters(rt: RelaxedTask, state: int):
     for f in range(rt.n_facts):
         if relaxed >> f & 1 or f == rt.true_fact or cost[f] > top:
             continue
-        reaching = [(max(cost[p] for p in rt.op_pre[op]), op) for op in rt.achievers[f]
-                    if rt.op_cost[op] + sum(cost[p] for p in rt.op_pre[op]) == cost[f]]
-        assert supporter[f] == min(reaching)[1], rt.fact_name(f)
+        fires_at = {op: max(cost[p] for p in rt.op_pre[op]) for op in rt.achievers[f]
+                    if rt.op_cost[op] + sum(cost[p] for p in rt.op_pre[op]) == cost[f]}
+        assert supporter[f] in fires_at and fires_at[supporter[f]] == min(fires_at.values()), rt.fact_name(f)
     plan, stack = set(), list(rt.goal)
     while stack:
         f = stack.pop()
