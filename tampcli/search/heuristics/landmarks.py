@@ -303,9 +303,12 @@ def _exclusive_groups(task, init: int) -> dict[int, set]:
         for f in a.add:
             for g in group_of.get(f, ()):
                 added[g] = added.get(g, 0) + 1
+        if not added:
+            continue
+        # an action adding a member must delete one it requires, and add only one
+        required = {g for p in a.pre if a.delete_mask >> p & 1 for g in group_of.get(p, ())}
         for g, k in added.items():
-            # an action adding a member must delete one it requires, and add only one
-            if k > 1 or not any(p in group_of and g in group_of[p] and a.delete_mask >> p & 1 for p in a.pre):
+            if k > 1 or g not in required:
                 broken.add(g)
     out: dict[int, set] = {}
     for g, members in candidates.items():
