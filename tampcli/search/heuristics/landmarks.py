@@ -37,7 +37,6 @@ from collections import deque
 from .relaxed import INFINITY, state_facts
 
 MAX_DISJUNCTION = 4
-_NONE = frozenset()
 
 
 class LandmarkGraph:
@@ -163,18 +162,35 @@ class LandmarkGraph:
         deleted_by_all = _deleted_by_every_achiever(task, set(simple))
         group = _exclusive_groups(task, init)
 
-        def exclusive(x, y):
-            return x != y and not group.get(x, _NONE).isdisjoint(group.get(y, _NONE))
-
-        before_simple = {}                      # fact -> simple landmark facts greedy-necessarily before it
+        # a interferes with b when every achiever of a deletes b, when a and b share a group, or when
+        # a simple landmark greedy-necessarily before a shares one with b; found from b's side, so
+        # that many goals do not test every pair of landmarks
+        members: dict[tuple, list[int]] = {}    # group -> its facts
+        for f, groups in group.items():
+            for g in groups:
+                members.setdefault(g, []).append(f)
+        after: dict[int, list[int]] = {}        # fact c -> the simple landmarks c is greedy-necessarily before
         for f, i in simple.items():
-            before_simple[f] = [self.masks[j].bit_length() - 1 for j in state_facts(self.gn_parents[i])
-                                if self.masks[j].bit_count() == 1 and self.masks[j].bit_length() - 1 in simple]
+            for j in state_facts(self.gn_parents[i]):
+                c = self.masks[j].bit_length() - 1
+                if self.masks[j].bit_count() == 1 and c in simple:
+                    after.setdefault(c, []).append(f)
+        deleting: dict[int, list[int]] = {}     # fact -> the simple landmarks every achiever of which deletes it
+        for a, deleted in deleted_by_all.items():
+            for f in state_facts(deleted):
+                deleting.setdefault(f, []).append(a)
 
-        def interferes(a, b):
-            if deleted_by_all.get(a, 0) >> b & 1 or exclusive(a, b):
-                return True
-            return any(exclusive(c, b) for c in before_simple[a])
+        def interfering(b) -> set[int]:
+            """The simple landmarks other than b that interfere with b."""
+            out = set(deleting.get(b, ()))
+            for g in group.get(b, ()):
+                for x in members[g]:
+                    if x != b:
+                        if x in simple:
+                            out.add(x)
+                        out.update(after.get(x, ()))
+            out.discard(b)
+            return out
 
         # ancestors over every ordering, so that no ordering added closes a cycle
         count = len(self.masks)
@@ -209,21 +225,22 @@ class LandmarkGraph:
                 if k == b_id or ancestors[k] >> b_id & 1:
                     ancestors[k] |= gained
 
+        position = {f: k for k, f in enumerate(simple)}
         for b, b_id in simple.items():
             if init >> b & 1:
                 continue                        # holds already: accepted at the start whatever comes after
+            others = interfering(b)
             if b in goal:
-                candidates = [a for a in simple if a != b]
+                candidates = sorted(others, key=position.__getitem__)
             else:
                 candidates = []
                 for child in state_facts(children[b_id]):
                     for j in state_facts(self.parents[child]):
                         mask = self.masks[j]
-                        if mask.bit_count() == 1 and mask.bit_length() - 1 in simple:
+                        if mask.bit_count() == 1 and mask.bit_length() - 1 in others:
                             candidates.append(mask.bit_length() - 1)
             for a in dict.fromkeys(candidates):
-                if a != b and interferes(a, b):
-                    order_before(simple[a], b_id)
+                order_before(simple[a], b_id)
 
     def __len__(self) -> int:
         return len(self.masks)

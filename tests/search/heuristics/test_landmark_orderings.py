@@ -41,6 +41,26 @@ def test_no_ordering_holds_back_what_is_needed_first():
     assert orderings(delivery("a", "c", "b", "a")) == set()
 
 
+def test_a_landmark_whose_every_achiever_deletes_a_goal_comes_before_it():
+    # mixing the paint uses up the clean brush the goal also wants: clean it after mixing
+    b = pt.Builder("paint")
+    b.action("clean", add=["clean"])
+    b.action("mix", add=["mixed"], delete=["clean"])
+    b.action("paint", pre=["mixed"], add=["painted"])
+    assert ("(mixed)", "(clean)") in orderings(b.build([], ["painted", "clean"]))
+
+
+def test_a_landmark_reached_only_through_a_place_apart_from_a_goal_comes_before_it():
+    # the work is done in room 1 and the robot must end in room 2: the work first (the robot
+    # cannot be in both rooms, and being in room 1 comes greedy-necessarily before the work)
+    b = pt.Builder("rooms")
+    for x, y in itertools.permutations("123", 2):
+        b.action(f"move {x} {y}", pre=[f"at {x}"], add=[f"at {y}"], delete=[f"at {x}"])
+    b.action("work", pre=["at 1"], add=["done"])
+    found = orderings(b.build(["at 3"], ["done", "at 2"]))
+    assert ("(done)", "(at 2)") in found and ("(at 1)", "(at 2)") in found
+
+
 def test_exclusive_groups_are_per_object():
     task = delivery("b", "c", "c", "a")
     groups = _exclusive_groups(task, task.init)
