@@ -116,7 +116,9 @@ class RelaxedComposition:
                 actions.append(_RelaxedAction("@method", (m.name,), pre, (), (n + m.task,), (), (), 0))
         goal = tuple(cl.goal) + tuple(range(n, n + n_tasks))
         relaxed = Task(cl.name, facts, 0, goal, (), tuple(actions), cl.axioms, cl.derived, True)
-        heuristic = (HFF if kind == "rc-ff" else HAdd)(relaxed, cost_type="normal")
+        # h_FF's supporters by the rule that fires first: on relaxed compositions it guides htn-gbfs
+        # better than Fast Downward's order, which classical search takes (docs/performance.md)
+        heuristic = HFF(relaxed, cost_type="normal", fires_first=True) if kind == "rc-ff" else HAdd(relaxed, "normal")
         every_task = ((1 << n_tasks) - 1) << n
         inner = heuristic.evaluate
 

@@ -132,3 +132,22 @@ def test_registry_information():
     assert {"htn-dfs", "htn-gbfs", "htn-dfs-linear"} <= set(names)
     assert all(p.description for p in PLANNERS)
     assert any(p.partial_order for p in PLANNERS) and not all(p.partial_order for p in PLANNERS)
+
+
+def test_the_relaxed_composition_takes_the_supporter_that_fires_first(monkeypatch):
+    # htn-gbfs's h_FF keeps hadd.explore's fires_first rule where classical search takes Fast
+    # Downward's order (docs/performance.md, session 23: Multiarm Blocksworld 4-6x the networks)
+    from tampcli.htn import heuristics
+    from tampcli.search.heuristics import hff
+
+    made = []
+    real = hff.HFF
+
+    def recording(*args, **kwargs):
+        made.append(kwargs.get("fires_first"))
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(hff, "HFF", recording)
+    htn = ground_htn(*load_htn(*TRANSPORT)[:2])
+    heuristics.RelaxedComposition(htn, "rc-ff")
+    assert made == [True]

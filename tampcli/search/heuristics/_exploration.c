@@ -8,8 +8,9 @@
  * is decided by the order facts leave the queue: of one cost, the last reached first, as they leave
  * hadd.py's heap of (cost, minus the order of the push). Here that is one last-in first-out list of
  * facts per cost reached and a heap of those costs (an exploration reaches few distinct costs), so a
- * push is a hash lookup and a prepend, and a pop takes the front of the cheapest list. The
- * operators' counts are kept in 32 bits where no value can pass them (half the memory the
+ * push is a hash lookup and a prepend, and a pop takes the front of the cheapest list. With
+ * fires_first (hadd.py's other rule) the lists are first in first out and a later achiever at the
+ * same cost replaces the supporter if it fired as early and has a lower number. The operators' counts are kept in 32 bits where no value can pass them (half the memory the
  * exploration walks at random), in 64 where one might (see explore).
  *
  * Nothing is allocated per evaluation but the preferred operators handed back, and the queue or
@@ -17,9 +18,10 @@
  */
 #include "_kernel.h"
 
-/* the facts pushed at one cost, last in first out (Fast Downward's order): a list of nodes */
+/* the facts pushed at one cost: a list of nodes, last in first out (Fast Downward's order) or, with
+ * fires_first, first in first out */
 typedef struct { i64 fact, next; } Node;
-typedef struct { i64 cost, head; int queued; } Bucket;
+typedef struct { i64 cost, head, tail; int queued; } Bucket;
 /* an operator's h_add value so far and its preconditions not yet reached, side by side: the
  * exploration's one random access per precondition reads and writes both. In 32 bits each where
  * no value can pass 32 bits (every fact explored at a cost of at most narrow_limit), else in 64. */
@@ -37,7 +39,8 @@ typedef struct {
     i64 *plan_mark;               /* action + 1 -> the walk that counted it */
     i64 walk;
     /* per evaluation */
-    i64 *cost, *supporter;
+    i64 *cost, *supporter, *level;   /* level: the cost at which the supporter fired (fires_first) */
+    int fires_first;
     Count *count, *count_start;   /* per operator; count_start: its cost and all its preconditions */
     WideCount *wide_count, *wide_count_start;
     i64 narrow_limit;             /* the dearest fact the 32-bit counts may explore (-1: none) */
@@ -66,7 +69,7 @@ Exploration_dealloc(Exploration *self)
     i64 *arrays[] = {
         self->fact_op_off, self->fact_ops, self->pre_count, self->op_cost, self->eff_off, self->effs,
         self->op_action, self->pre_off, self->pres, self->goal, self->plan_mark, self->cost,
-        self->supporter, self->fired, self->stack, self->order,
+        self->supporter, self->level, self->fired, self->stack, self->order,
         self->slot_bucket, self->slot_stamp,
     };
     for (size_t i = 0; i < sizeof(arrays) / sizeof(arrays[0]); i++)
@@ -84,16 +87,18 @@ Exploration_dealloc(Exploration *self)
 }
 
 /* Exploration(n_facts, true_fact, state_bytes, goal, fact_op_off, fact_ops, pre_count, op_cost,
- *             eff_off, effs, op_action, pre_off, pres, dead_end): see kernel.py, which builds the lists. */
+ *             eff_off, effs, op_action, pre_off, pres, dead_end, fires_first): see kernel.py, which
+ * builds the lists. */
 static int
 Exploration_init(Exploration *self, PyObject *args, PyObject *kwargs)
 {
     PyObject *goal, *fact_op_off, *fact_ops, *pre_count, *op_cost, *eff_off, *effs, *op_action, *pre_off;
     PyObject *pres, *dead_end;
     Py_ssize_t n_facts, true_fact, state_bytes, n_ops, n_offsets;
-    if (!PyArg_ParseTuple(args, "nnnOOOOOOOOOOO", &n_facts, &true_fact, &state_bytes, &goal, &fact_op_off,
+    int fires_first;
+    if (!PyArg_ParseTuple(args, "nnnOOOOOOOOOOOp", &n_facts, &true_fact, &state_bytes, &goal, &fact_op_off,
                           &fact_ops, &pre_count, &op_cost, &eff_off, &effs, &op_action, &pre_off, &pres,
-                          &dead_end))
+                          &dead_end, &fires_first))
         return -1;
     if (self->cost != NULL) {
         PyErr_SetString(PyExc_RuntimeError, "an Exploration is built once");
@@ -101,6 +106,7 @@ Exploration_init(Exploration *self, PyObject *args, PyObject *kwargs)
     }
     self->n_facts = n_facts;
     self->true_fact = true_fact;
+    self->fires_first = fires_first;
     self->state_bytes = state_bytes;
     if (!(self->goal = int_array(goal, &self->n_goals)) ||
         !(self->fact_op_off = int_array(fact_op_off, &n_offsets)) ||
@@ -120,7 +126,7 @@ Exploration_init(Exploration *self, PyObject *args, PyObject *kwargs)
             self->n_actions = self->op_action[op] + 1;
     Py_ssize_t n = n_facts > 0 ? n_facts : 1;
     if (!(self->is_goal = alloc_array(n, 1)) || !(self->cost = alloc_array(n, sizeof(i64))) ||
-        !(self->supporter = alloc_array(n, sizeof(i64))) ||
+        !(self->supporter = alloc_array(n, sizeof(i64))) || !(self->level = alloc_array(n, sizeof(i64))) ||
         !(self->count = alloc_array(n_ops, sizeof(Count))) ||
         !(self->count_start = alloc_array(n_ops, sizeof(Count))) ||
         !(self->wide_count = alloc_array(n_ops, sizeof(WideCount))) ||
@@ -267,7 +273,7 @@ queue_push(Exploration *self, i64 cost, i64 fact)
             reserve((void **)&self->order, &self->order_capacity, self->n_buckets + 1, sizeof(i64)) < 0)
             return -1;
         b = self->n_buckets++;
-        self->buckets[b] = (Bucket){cost, -1, 0};
+        self->buckets[b] = (Bucket){cost, -1, -1, 0};
         self->slot_stamp[i] = self->stamp;
         self->slot_bucket[i] = b;
         if (2 * self->n_buckets > self->slot_mask && grow_slots(self) < 0)
@@ -280,8 +286,20 @@ push:
         return -1;
     i64 node = self->n_nodes++;
     Bucket *bucket = &self->buckets[b];
-    self->nodes[node] = (Node){fact, bucket->head};
-    bucket->head = node;
+    if (!self->fires_first) {
+        self->nodes[node] = (Node){fact, bucket->head};
+        bucket->head = node;
+        if (bucket->tail < 0)
+            bucket->tail = node;
+    }
+    else {
+        self->nodes[node] = (Node){fact, -1};
+        if (bucket->tail < 0)
+            bucket->head = node;
+        else
+            self->nodes[bucket->tail].next = node;
+        bucket->tail = node;
+    }
     if (!bucket->queued) {
         bucket->queued = 1;
         order_push(self, b);
@@ -298,6 +316,7 @@ queue_pop(Exploration *self, i64 *cost)
     *cost = bucket->cost;
     bucket->head = self->nodes[node].next;
     if (bucket->head < 0) {
+        bucket->tail = -1;
         bucket->queued = 0;
         order_pop(self);
     }
@@ -317,7 +336,8 @@ read_state(Exploration *self, PyObject *state)
 static inline __attribute__((always_inline)) int
 explore_counting(Exploration *self, const int narrow)
 {
-    i64 *cost = self->cost, *supporter = self->supporter;
+    i64 *cost = self->cost, *supporter = self->supporter, *level = self->level;
+    const int fires_first = self->fires_first;
     Count *count = self->count;
     WideCount *wide_count = self->wide_count;
     i64 *fired = self->fired;
@@ -325,6 +345,7 @@ explore_counting(Exploration *self, const int narrow)
     const i64 limit = narrow ? self->narrow_limit : INFINITE_COST;
     for (Py_ssize_t f = 0; f < self->n_facts; f++) {
         cost[f] = INFINITE_COST;
+        level[f] = INFINITE_COST;
         supporter[f] = -1;
     }
     if (narrow)
@@ -386,9 +407,12 @@ explore_counting(Exploration *self, const int narrow)
                 if (v < cost[e]) {
                     cost[e] = v;
                     supporter[e] = op;
+                    level[e] = c;
                     if (queue_push(self, v, e) < 0)
                         return -1;
                 }
+                else if (fires_first && v == cost[e] && c == level[e] && op < supporter[e] && op_cost[op])
+                    supporter[e] = op;
             }
         }
     }

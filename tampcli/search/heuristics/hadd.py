@@ -15,7 +15,7 @@ from .kernel import compiled_exploration
 from .relaxed import INFINITY, relaxed_task, state_facts
 
 
-def explore(rt, state: int):
+def explore(rt, state: int, fires_first: bool = False):
     """(cost, supporter) of the facts reached from `state` (a relaxed state: rt.relaxed_state), or
     None when a goal is unreachable.
 
@@ -29,8 +29,11 @@ def explore(rt, state: int):
     operators (axioms, actions of cost 0) included. Facts of one cost leave the queue last in first
     out, and a fact counts down its operators by number: Fast Downward's order, which makes the
     order of the queue part of the result: it decides which of several equally cheap achievers a
-    relaxed plan takes. (First in first out, the lowest-numbered of those that fire first, expanded
-    more states: docs/performance.md, session 23.)
+    relaxed plan takes. With `fires_first`, facts of one cost leave first in first out, and of the
+    operators that reach a fact at its cost the one that fires first (its dearest precondition
+    cheapest), then the lowest-numbered, is the supporter. Greedy search on classical tasks expands
+    fewer states with Fast Downward's order; on HTN relaxed compositions (htn/heuristics.py) fewer
+    with fires_first (docs/performance.md, session 23).
     """
     fact_ops, op_eff, op_cost = rt.fact_ops, rt.op_eff, rt.op_cost
     cost = [INFINITY] * rt.n_facts
@@ -38,11 +41,13 @@ def explore(rt, state: int):
     unsatisfied = list(rt.pre_count)
     value = list(op_cost)                   # the operator's cost, plus its preconditions' as they leave
     goals_left = set(rt.goal)
-    queue = []                              # (cost, minus the order of the push, fact)
+    fired_at = [INFINITY] * rt.n_facts      # the cost at which the supporter fired (fires_first)
+    queue = []                              # (cost, the order of the push, fact): minus it, last in first out
+    sign = 1 if fires_first else -1
     pushes = count()
     for f in [rt.true_fact, *state_facts(state)]:
         cost[f] = 0
-        heappush(queue, (0, -next(pushes), f))
+        heappush(queue, (0, sign * next(pushes), f))
     if not goals_left:
         return cost, supporter
     while queue:
@@ -60,8 +65,10 @@ def explore(rt, state: int):
             v = value[op]
             for e in op_eff[op]:
                 if v < cost[e]:
-                    cost[e], supporter[e] = v, op
-                    heappush(queue, (v, -next(pushes), e))
+                    cost[e], supporter[e], fired_at[e] = v, op, c
+                    heappush(queue, (v, sign * next(pushes), e))
+                elif fires_first and v == cost[e] and op_cost[op] and c == fired_at[e] and op < supporter[e]:
+                    supporter[e] = op
     return None
 
 

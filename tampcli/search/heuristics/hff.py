@@ -13,10 +13,11 @@ from .kernel import compiled_exploration
 from .relaxed import relaxed_task
 
 
-def relaxed_plan(rt, state: int, preferred: list | None = None):
+def relaxed_plan(rt, state: int, preferred: list | None = None, fires_first: bool = False):
     """h_FF of `state` (a relaxed state), or DEAD_END. Where `preferred` is a list, the relaxed plan's
-    actions whose preconditions hold in the state are appended to it in the order the walk meets them."""
-    result = explore(rt, state)
+    actions whose preconditions hold in the state are appended to it in the order the walk meets them.
+    `fires_first`: the supporters by hadd.explore's other rule."""
+    result = explore(rt, state, fires_first)
     if result is None:
         return DEAD_END
     supporter = result[1]
@@ -43,18 +44,19 @@ def relaxed_plan(rt, state: int, preferred: list | None = None):
 class HFF(Heuristic):
     provides_preferred = True
 
-    def __init__(self, task, cost_type="normal"):
+    def __init__(self, task, cost_type="normal", fires_first: bool = False):
+        """`fires_first`: the supporters by hadd.explore's other rule (the HTN relaxed composition's)."""
         super().__init__(task, cost_type)
         rt = relaxed_task(task, cost_type)
-        compiled = compiled_exploration(rt)
+        compiled = compiled_exploration(rt, fires_first)
         if compiled is not None:
             hff, hff_preferred = compiled.hff, compiled.hff_preferred
         else:
             def hff(relaxed):
-                return relaxed_plan(rt, relaxed)
+                return relaxed_plan(rt, relaxed, fires_first=fires_first)
 
             def hff_preferred(relaxed, preferred):
-                return relaxed_plan(rt, relaxed, preferred)
+                return relaxed_plan(rt, relaxed, preferred, fires_first)
         relaxed_state = rt.relaxed_state
         self.evaluate = rt.on_states(hff)
 

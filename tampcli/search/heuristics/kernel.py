@@ -50,10 +50,11 @@ def _flatten(lists):
     return offsets, flat
 
 
-def compiled_exploration(rt):
+def compiled_exploration(rt, fires_first: bool = False):
     """An Exploration for this relaxed task (methods hadd, hff, hff_preferred, explore, each
-    taking a relaxed state: rt.relaxed_state(state)), or None where the Python code must serve:
-    no extension, TAMP_PURE_PYTHON set, fractional costs, or costs too large for 64-bit sums."""
+    taking a relaxed state: rt.relaxed_state(state)), its supporters chosen as hadd.explore's
+    `fires_first` says, or None where the Python code must serve: no extension, TAMP_PURE_PYTHON
+    set, fractional costs, or costs too large for 64-bit sums."""
     if not _usable(Exploration, rt):
         return None
     fact_op_off, fact_ops = _flatten(rt.fact_ops)
@@ -61,7 +62,7 @@ def compiled_exploration(rt):
     pre_off, pres = _flatten(rt.op_pre)
     return Exploration(rt.n_facts, rt.true_fact, (rt.n_facts + 7) // 8, list(rt.goal), fact_op_off, fact_ops,
                        list(rt.pre_count), list(rt.op_cost), eff_off, effs, list(rt.op_action), pre_off, pres,
-                       DEAD_END)
+                       DEAD_END, fires_first)
 
 
 def compiled_lmcut(rt):

@@ -71,14 +71,15 @@ def fixpoint_hadd(rt: RelaxedTask, state: int) -> list[int]:
     return cost
 
 
-def check_supporters(rt: RelaxedTask, state: int):
+def check_supporters(rt: RelaxedTask, state: int, fires_first: bool = False):
     """The documented supporter of every fact reached no dearer than the dearest goal (the
     exploration stops there), in a task without free operators; the h_FF value and preferred
-    operators of the relaxed plan those supporters make."""
+    operators of the relaxed plan those supporters make. With `fires_first`: the one that fires
+    first, then the lowest-numbered."""
     relaxed = rt.relaxed_state(state)
-    result = explore(rt, relaxed)
+    result = explore(rt, relaxed, fires_first)
     if result is None:
-        assert relaxed_plan(rt, relaxed) == DEAD_END
+        assert relaxed_plan(rt, relaxed, fires_first=fires_first) == DEAD_END
         return
     cost, supporter = result
     top = max((cost[g] for g in rt.goal), default=0)
@@ -88,6 +89,8 @@ def check_supporters(rt: RelaxedTask, state: int):
         fires_at = {op: max(cost[p] for p in rt.op_pre[op]) for op in rt.achievers[f]
                     if rt.op_cost[op] + sum(cost[p] for p in rt.op_pre[op]) == cost[f]}
         assert supporter[f] in fires_at and fires_at[supporter[f]] == min(fires_at.values()), rt.fact_name(f)
+        if fires_first:
+            assert supporter[f] == min((at, op) for op, at in fires_at.items())[1], rt.fact_name(f)
     plan, stack = set(), list(rt.goal)
     while stack:
         f = stack.pop()
@@ -96,7 +99,7 @@ def check_supporters(rt: RelaxedTask, state: int):
             stack.extend(rt.op_pre[supporter[f]])
     holding = relaxed | 1 << rt.true_fact
     preferred = []
-    assert relaxed_plan(rt, relaxed, preferred) == sum({rt.op_action[op]: rt.op_cost[op] for op in plan}.values())
+    assert relaxed_plan(rt, relaxed, preferred, fires_first) == sum({rt.op_action[op]: rt.op_cost[op] for op in plan}.values())
     assert set(preferred) == {rt.op_action[op] for op in plan
                               if all(holding >> p & 1 for p in rt.op_pre[op])}
 
@@ -146,18 +149,20 @@ def test_hff_follows_the_documented_cheapest_supporters(name, cost_type):
 @pytest.mark.parametrize("task", [pt.gripper(2), pt.blocks(3), pt.roads(), pt.briefcase(), pt.lights()]
                          + [pt.random_task(seed, costs=True, negative=seed % 2 == 0) for seed in range(30)],
                          ids=lambda t: t.name)
-def test_hff_on_every_reachable_state_of_small_tasks(task):
+@pytest.mark.parametrize("fires_first", [False, True])
+def test_hff_on_every_reachable_state_of_small_tasks(task, fires_first):
     rt = RelaxedTask(task)
     for state in pt.reachable_states(task):
         if has_free_operators(rt):
-            assert HFF(task).evaluate(state) <= HAdd(task).evaluate(state)
+            assert HFF(task, fires_first=fires_first).evaluate(state) <= HAdd(task).evaluate(state)
         else:
-            check_supporters(rt, state)
+            check_supporters(rt, state, fires_first)
 
 
-def test_ties_go_to_the_operator_that_fires_first():
+@pytest.mark.parametrize("fires_first", [False, True])
+def test_ties_go_to_the_operator_that_fires_first(fires_first):
     """Two operators reach the goal at cost 3: `early` needs a and b (cost 1 each), `late` needs c
-    (cost 2). `early` fires first and supports the goal, though numbered higher."""
+    (cost 2). `early` fires first and supports the goal, though numbered higher, under either rule."""
     b = pt.Builder("ties")
     b.action("late", pre=["c"], add=["goal"], cost=1)             # fires at 2
     b.action("early", pre=["a", "b"], add=["goal"], cost=1)       # fires at 1, the same sum 3
@@ -165,6 +170,6 @@ def test_ties_go_to_the_operator_that_fires_first():
     b.action("get-b", add=["b"], cost=1)
     b.action("get-c", pre=["a"], add=["c"], cost=1)
     task = b.build([], ["goal"])
-    hff = HFF(task)
+    hff = HFF(task, fires_first=fires_first)
     assert hff.evaluate_preferred(task.init) == 3
     assert [task.actions[a].label for a in hff.preferred] == ["(get-b)", "(get-a)"]

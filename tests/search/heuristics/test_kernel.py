@@ -26,19 +26,34 @@ def _python_heuristic(cls, task, cost_type, monkeypatch):
         return cls(task, cost_type)
 
 
+@pytest.mark.parametrize("fires_first", [False, True])
 @pytest.mark.parametrize("cost_type", ["normal", "one"])
 @pytest.mark.parametrize("domain", DOMAINS)
-def test_the_compiled_exploration_reaches_every_fact_as_the_python_one(domain, cost_type):
+def test_the_compiled_exploration_reaches_every_fact_as_the_python_one(domain, cost_type, fires_first):
     task = ground_data(domain)
     rt = RelaxedTask(task, cost_type)
-    compiled = kernel.compiled_exploration(rt)
+    compiled = kernel.compiled_exploration(rt, fires_first)
     assert compiled is not None
     for state in sampled_states(task):
         relaxed = rt.relaxed_state(state)
-        assert compiled.explore(relaxed) == explore(rt, relaxed), f"{domain}: state {state:#x}"
+        assert compiled.explore(relaxed) == explore(rt, relaxed, fires_first), f"{domain}: state {state:#x}"
         preferred, expected = [], []
-        assert compiled.hff_preferred(relaxed, preferred) == relaxed_plan(rt, relaxed, expected)
+        assert compiled.hff_preferred(relaxed, preferred) == relaxed_plan(rt, relaxed, expected, fires_first)
         assert preferred == expected
+
+
+@pytest.mark.parametrize("seed", range(60))
+def test_both_supporter_rules_agree_with_the_python_ones_on_random_tasks(seed):
+    import planning_tasks as pt
+
+    task = pt.random_task(seed, n_facts=9, n_actions=18, costs=seed % 2 == 0, negative=seed % 3 == 0,
+                          conditional=seed % 4 == 1)
+    rt = RelaxedTask(task)
+    for fires_first in (False, True):
+        compiled = kernel.compiled_exploration(rt, fires_first)
+        for state in pt.reachable_states(task):
+            relaxed = rt.relaxed_state(state)
+            assert compiled.explore(relaxed) == explore(rt, relaxed, fires_first), f"state {state:#x}"
 
 
 @pytest.mark.parametrize("cost_type", ["normal", "one"])
