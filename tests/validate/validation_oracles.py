@@ -16,6 +16,8 @@ from pathlib import Path
 
 # the domains unified-planning 1.3 cannot parse (see /work/shared/benchmarks/README.md)
 UP_CANNOT_PARSE = {"logistics00", "storage", "psr-middle"}
+# VAL's note where its parser rejects the files (data-network's variables ?before and ?after)
+UNREADABLE = "VAL cannot read the files"
 
 
 @dataclass(frozen=True)
@@ -87,6 +89,8 @@ class VALOracle:
             os.unlink(f.name)
         text = out.stdout + out.stderr
         # VAL exits 0 on invalid plans too: its verdict is in the text
+        if "Problem in domain definition" in text:
+            return Verdict(False, None, UNREADABLE)      # its parser's failure says nothing of the plan
         if "Plan valid" in text and "Plan invalid" not in text:
             m = re.search(r"Final value: ([-0-9.e+]+)", text)
             return Verdict(True, float(m.group(1)) if m else None)

@@ -9,9 +9,10 @@
  * hadd.py's heap of (cost, minus the order of the push). Here that is one last-in first-out list of
  * facts per cost reached and a heap of those costs (an exploration reaches few distinct costs), so a
  * push is a hash lookup and a prepend, and a pop takes the front of the cheapest list. With
- * fires_first (hadd.py's other rule) the lists are first in first out and a later achiever at the
- * same cost replaces the supporter if it fired as early and has a lower number. The operators' counts are kept in 32 bits where no value can pass them (half the memory the
- * exploration walks at random), in 64 where one might (see explore).
+ * fires_first (hadd.py's other rule) the lists are first in first out (an append at the tail), and
+ * a later achiever at the same cost replaces the supporter if it fired as early and has a lower
+ * number. The operators' counts are kept in 32 bits where no value can pass them (half the memory
+ * the exploration walks at random), in 64 where one might (see explore).
  *
  * Nothing is allocated per evaluation but the preferred operators handed back, and the queue or
  * the walk's stack where they must grow.
@@ -251,7 +252,7 @@ queue_reset(Exploration *self)
     self->last_bucket = -1;
 }
 
-/* `fact` at the front of the list of `cost`. */
+/* `fact` at the front of the list of `cost` (with fires_first, at its end). */
 static int
 queue_push(Exploration *self, i64 cost, i64 fact)
 {
@@ -286,11 +287,9 @@ push:
         return -1;
     i64 node = self->n_nodes++;
     Bucket *bucket = &self->buckets[b];
-    if (!self->fires_first) {
+    if (!self->fires_first) {                   /* last in first out: the tail is not kept */
         self->nodes[node] = (Node){fact, bucket->head};
         bucket->head = node;
-        if (bucket->tail < 0)
-            bucket->tail = node;
     }
     else {
         self->nodes[node] = (Node){fact, -1};

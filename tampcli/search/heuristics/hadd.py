@@ -42,7 +42,8 @@ def explore(rt, state: int, fires_first: bool = False):
     value = list(op_cost)                   # the operator's cost, plus its preconditions' as they leave
     goals_left = set(rt.goal)
     fired_at = [INFINITY] * rt.n_facts      # the cost at which the supporter fired (fires_first)
-    queue = []                              # (cost, the order of the push, fact): minus it, last in first out
+    queue = []                              # (cost, the order of the push times sign, fact)
+    # -1: of one cost the last pushed leaves first (Fast Downward's order); 1: the first (fires_first)
     sign = 1 if fires_first else -1
     pushes = count()
     for f in [rt.true_fact, *state_facts(state)]:

@@ -1,9 +1,9 @@
 """h_FF (Hoffmann & Nebel): the cost of a relaxed plan read off the h_add supporters, each action
 counted once; its preferred operators are the relaxed plan's actions applicable in the state.
 
-The supporters are chosen by a fixed rule among the cheapest achievers (see hadd.explore), so the
-value is a function of the state alone. `relaxed_plan` is the reference of the compiled walk
-(_exploration.c through kernel.py).
+The supporters are chosen by a fixed rule among the cheapest achievers (hadd.explore's, one of two:
+Fast Downward's order or `fires_first`), so the value is a function of the state alone.
+`relaxed_plan` is the reference of the compiled walk (_exploration.c through kernel.py).
 """
 from __future__ import annotations
 

@@ -229,16 +229,18 @@ class LandmarkGraph:
         for b, b_id in simple.items():
             if init >> b & 1:
                 continue                        # holds already: accepted at the start whatever comes after
-            others = interfering(b)
             if b in goal:
-                candidates = sorted(others, key=position.__getitem__)
+                candidates = sorted(interfering(b), key=position.__getitem__)
             else:
                 candidates = []
                 for child in state_facts(children[b_id]):
                     for j in state_facts(self.parents[child]):
                         mask = self.masks[j]
-                        if mask.bit_count() == 1 and mask.bit_length() - 1 in others:
+                        if mask.bit_count() == 1 and mask.bit_length() - 1 in simple:
                             candidates.append(mask.bit_length() - 1)
+                if candidates:
+                    others = interfering(b)
+                    candidates = [a for a in candidates if a in others]
             for a in dict.fromkeys(candidates):
                 order_before(simple[a], b_id)
 
