@@ -17,9 +17,9 @@ A child with every entry bound is checked against the real facts: a plan.
 * adaptive: each step, every live node volunteers with probability exp(-failures / tau)
   (the run's seeded generator decides); one volunteer, chosen with that weight, is expanded;
   when none volunteers - every binding has failed often - or when the CPU time spent sampling
-  (the stream calls, and bringing the closure up to date with their values) has outgrown the
-  CPU time spent planning (grounding and search), it plans again. Small tau gives up on failing
-  bindings fast; large tau insists on them.
+  (the stream calls, and bringing the closure up to date with their values as they are made)
+  has outgrown the CPU time spent planning (grounding and search), it plans again. Small tau
+  gives up on failing bindings fast; large tau insists on them.
 """
 from __future__ import annotations
 
@@ -196,10 +196,11 @@ def _sampling_outgrew_planning(run: Run) -> bool:
     """Whether sampling has taken longer than planning. Sampling's side is the stream calls and
     the closure, whose growth the new values cause: it grows with their products (every pair of
     configurations is a motion instance), so counted on planning's side its growth would buy
-    more sampling, which would grow it more (handover-direct: docs/performance.md). Both in this
+    more sampling, which would grow it more (handover-direct: docs/performance.md); it is grown
+    after each sample (Run.absorb_samples), so its cost is seen before the next. Both in this
     process's CPU time: in wall time a search the machine's other processes held up would buy
     sampling with the wait (handover-direct with pauses in its searches: 250-300 samples, not 24)."""
-    return run.ev.sample_cpu + run.closure_cpu > run.search_cpu - run.closure_cpu
+    return run.ev.sample_cpu + run.closure_cpu + run.absorb_cpu > run.search_cpu - run.closure_cpu
 
 
 def binding(run: Run):
@@ -253,6 +254,12 @@ def adaptive(run: Run):
             continue
         must_sample = False
         node = run.rng.choices(volunteers, weights=[n.weight(tau) for n in volunteers])[0]
+        samples = run.ev.samples
         solution = queue.expand(node)
         if solution is not None:
             return solution
+        if run.ev.samples > samples:
+            # what a sample costs the closure shows at once, before the balance buys the next
+            # one: counted at the next search instead, one search the machine held up (1 s)
+            # bought 38 samples whose closure took 7 s, which the balance then paid back in kind
+            run.absorb_samples()

@@ -140,6 +140,12 @@ class IncrementalClosure:
         self._grow(ev, limit)
         return self._select(ev, limit, usable)
 
+    def absorb(self, ev: Evaluations) -> None:
+        """Join the samples made since the last iteration now, at the universe's limit, as the
+        next iteration would (nothing to do before the first)."""
+        if self.key is not None:
+            self._grow(ev, self.key[0])
+
     def _grow(self, ev: Evaluations, limit: float) -> None:
         """Bring the universe up to date with the real facts, to a fixpoint."""
         todo: list[Fact] = []

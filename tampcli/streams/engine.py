@@ -71,6 +71,7 @@ class Run:
         self.search_time = 0.0
         self.closure_time = 0.0          # the part of search_time spent bringing the closure up to date
         self.search_cpu = self.closure_cpu = 0.0      # the same in this process's CPU time (adaptive.py)
+        self.absorb_cpu = 0.0            # CPU time growing the closure between searches (absorb_samples)
         self.most_expansions = 0         # of a search that found a plan
         self.limit = 0
         self.search_harder = False       # the next search gets HARDER_SEARCH times the budget
@@ -180,6 +181,15 @@ class Run:
             # counts it on the sampling side of its balance)
             self.search_time += time.perf_counter() - started
             self.search_cpu += time.process_time() - cpu
+
+    def absorb_samples(self) -> None:
+        """Grow the kept closure with the samples made since the last search, now rather than at
+        the next search, so that what they cost the closure is counted where they are made."""
+        started, cpu = time.perf_counter(), time.process_time()
+        self.universe.absorb(self.ev)
+        self.search_time += time.perf_counter() - started
+        self.closure_time += time.perf_counter() - started
+        self.absorb_cpu += time.process_time() - cpu
 
     def _find_skeleton(self, limit: float, usable, optimistic_streams, budgeted: bool):
         started, cpu = time.perf_counter(), time.process_time()

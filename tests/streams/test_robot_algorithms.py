@@ -69,6 +69,32 @@ def test_adaptive_weighs_the_searches_work_not_the_time_the_machine_held_them_up
         assert validate_geometry(geometry.scene, solution.plan).valid
 
 
+def test_adaptive_pays_for_a_samples_closure_before_it_buys_the_next(monkeypatch):
+    # one search that took 1 s more CPU time (a collection of a large heap, another thread)
+    # bought 38 samples before the next search, whose closure then took 7 s; that search bought
+    # as much again, and the run ran out of time at 180 samples (24 without the pause). Each
+    # sample's closure growth is now counted as it is made
+    import time
+
+    from tampcli.streams import engine
+
+    find, searches = engine.Run._find_skeleton, []
+
+    def busy_once(self, *args, **kwargs):
+        searches.append(1)
+        if len(searches) == 1:
+            start = time.process_time()
+            while time.process_time() - start < 1.0:
+                pass
+        return find(self, *args, **kwargs)
+
+    monkeypatch.setattr(engine.Run, "_find_skeleton", busy_once)
+    with robot_task("handover-direct", 0) as (task, geometry):
+        solution = streams.solve_task(task, algorithm="adaptive", seed=0, max_samples=60, time_limit=120)
+        assert solution.solved, solution.status
+        assert validate_geometry(geometry.scene, solution.plan).valid
+
+
 def test_incremental_solves_kitchen_seed_15_with_its_first_skeleton():
     # its first plan used to carry the cup from q46 to q34 twice, the plate moved in between, and
     # fail its check (the motion was made for the first state only); test_streams_algorithms's
