@@ -13,6 +13,7 @@ import time
 from dataclasses import dataclass, replace
 
 from ..lang.model import Atom, FunctionTerm, NumericInit, Problem, TypedName, function_terms, is_variable
+from ..search.limits import OutOfTime
 from ..search.result import Status
 from .closure import Optimistic
 from .evaluate import cost_expression
@@ -182,6 +183,9 @@ def object_types(ev: Evaluations, name: str) -> tuple[str, ...]:
     return ("object",)
 
 
+_STOPPED = {Status.OUT_OF_TIME: OutOfTime, Status.OUT_OF_MEMORY: MemoryError, Status.INTERRUPTED: KeyboardInterrupt}
+
+
 def plan(ev: Evaluations, closure: Optimistic, config: PlannerConfig, domain=None, goal=None,
          max_expansions: int | None = None, builder: ProblemBuilder | None = None) -> SymbolicResult:
     """Ground the task the facts of `closure` describe and search it with the configured planner
@@ -200,6 +204,12 @@ def plan(ev: Evaluations, closure: Optimistic, config: PlannerConfig, domain=Non
         options["max_expansions"] = max_expansions
     result = solve(grounded, config.planner, config.heuristics, **options)
     search_time = time.perf_counter() - start
+    # solve() answers a deadline or an interruption that reaches it with a status (the classical
+    # command keeps the best plan that way); here they are the run's, and a search they stopped
+    # proves nothing: taken for a failed one it once ended an anytime run as "no cheaper plan"
+    stopped = _STOPPED.get(result.status)
+    if stopped is not None:
+        raise stopped()
     sizes = (len(grounded.facts), len(grounded.actions), result.statistics.expanded)
     if result.plan is None:
         return SymbolicResult(None, result.status.value, ground_time, search_time, *sizes)

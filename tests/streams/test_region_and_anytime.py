@@ -98,6 +98,38 @@ def test_anytime_stops_at_the_time_limit():
     assert validate_plan(task, solution.plan).valid
 
 
+def _alarm_in_search(monkeypatch, number: int) -> list:
+    """The run's alarm rings inside its `number`-th symbolic search (as SIGALRM would, between
+    bytecodes); the searches begun are counted in the list returned."""
+    from tampcli.search.context import SearchContext
+    from tampcli.search.limits import OutOfTime
+
+    heuristics, begun = SearchContext.heuristics, []
+
+    def ringing(self, *args, **kwargs):
+        begun.append(1)
+        if len(begun) == number:
+            raise OutOfTime()
+        return heuristics(self, *args, **kwargs)
+
+    monkeypatch.setattr(SearchContext, "heuristics", ringing)
+    return begun
+
+
+@pytest.mark.parametrize("anytime", [False, True])
+def test_an_alarm_inside_a_search_ends_the_run_out_of_time(monkeypatch, anytime):
+    # solve() answers a deadline that reaches it with a status; the stream run took that for a
+    # failed search and went on: on CI an anytime run ended "no cheaper plan" before its 3 s
+    begun = _alarm_in_search(monkeypatch, 3 if anytime else 1)
+    task, solution = solve_example_with("focused", 0, anytime=anytime, time_limit=60)
+    assert len(begun) == (3 if anytime else 1)           # no search after the alarm
+    if anytime:
+        assert solution.solved and solution.statistics["anytime_end"] == OUT_OF_TIME
+        assert validate_plan(task, solution.plan).valid
+    else:
+        assert not solution.solved and solution.status == OUT_OF_TIME
+
+
 def test_each_plan_is_handed_over_when_found():
     heard = []
     _, solution = solve_example_with("focused", WASTEFUL_SEED, anytime=True, max_samples=200,
