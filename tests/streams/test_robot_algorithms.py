@@ -72,7 +72,7 @@ def test_adaptive_weighs_the_searches_work_not_the_time_the_machine_held_them_up
 def test_adaptive_pays_for_a_samples_closure_before_it_buys_the_next(monkeypatch):
     # one search that took 1 s more CPU time (a collection of a large heap, another thread)
     # bought 38 samples before the next search, whose closure then took 7 s; that search bought
-    # as much again, and the run ran out of time at 180 samples (24 without the pause). Each
+    # as much again, and the run ran out of time with 172-215 samples (24 without it). Each
     # sample's closure growth is now counted as it is made
     import time
 

@@ -40,7 +40,7 @@ typedef struct {
     i64 *plan_mark;               /* action + 1 -> the walk that counted it */
     i64 walk;
     /* per evaluation */
-    i64 *cost, *supporter, *level;   /* level: the cost at which the supporter fired (fires_first) */
+    i64 *cost, *supporter, *level;   /* level: the cost at which the supporter fired (fires_first only) */
     int fires_first;
     Count *count, *count_start;   /* per operator; count_start: its cost and all its preconditions */
     WideCount *wide_count, *wide_count_start;
@@ -344,7 +344,6 @@ explore_counting(Exploration *self, const int narrow)
     const i64 limit = narrow ? self->narrow_limit : INFINITE_COST;
     for (Py_ssize_t f = 0; f < self->n_facts; f++) {
         cost[f] = INFINITE_COST;
-        level[f] = INFINITE_COST;
         supporter[f] = -1;
     }
     if (narrow)
@@ -406,11 +405,14 @@ explore_counting(Exploration *self, const int narrow)
                 if (v < cost[e]) {
                     cost[e] = v;
                     supporter[e] = op;
-                    level[e] = c;
+                    if (fires_first)
+                        level[e] = c;
                     if (queue_push(self, v, e) < 0)
                         return -1;
                 }
-                else if (fires_first && v == cost[e] && c == level[e] && op < supporter[e] && op_cost[op])
+                /* level[e] is read only once this evaluation has set it: a fact of the state (cost 0,
+                 * level not set) is not reached again at cost 0 by an operator of positive cost */
+                else if (fires_first && v == cost[e] && op_cost[op] && c == level[e] && op < supporter[e])
                     supporter[e] = op;
             }
         }
