@@ -39,3 +39,16 @@ def planned_example(tmp_path_factory, name: str, *options):
     code, out = invoke_tamp("plan", folder / "domain.pddl", folder / "problem.pddl", "-q", "-o", run, *options)
     assert code == exitcodes.SUCCESS, out
     return run
+
+
+def outputs_under_hash_seeds(*args, seeds=("1", "2", "3", "4")) -> set[str]:
+    """The distinct stdouts of `python ARGS` run once under each PYTHONHASHSEED (one when the result
+    does not depend on the seed): `args` is a script (`-c`, text) or `-m tampcli ...`."""
+    import os
+    import subprocess
+    import sys
+
+    root = Path(__file__).resolve().parents[1]
+    return {subprocess.run([sys.executable, *map(str, args)], capture_output=True, text=True, check=True,
+                           env={**os.environ, "PYTHONHASHSEED": seed, "PYTHONPATH": str(root)}).stdout
+            for seed in seeds}

@@ -417,7 +417,7 @@ class _Normalizer:
         constraints = []
         if parent:
             classes: dict[str, list[str]] = {}
-            for t in set(parent) | set(parent.values()):
+            for t in dict.fromkeys([*parent, *parent.values()]):     # (a set's order is the hash seed's)
                 classes.setdefault(find(t), []).append(t)
             rank = {v: i for i, v in enumerate(local)}
             for members in classes.values():

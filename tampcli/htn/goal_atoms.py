@@ -56,9 +56,9 @@ class GoalAtoms:
             p, args = atom = todo.pop()
             b = 1 << bit(p, args)
             self.by_predicate.setdefault(p, []).append((args, b))
-            needs = set()
+            needs = {}      # (dicts: the order atoms are numbered in is the order they are followed in)
             for k, common in enumerate(self._needs(atom, usages)):
-                needs = common if k == 0 else needs & common
+                needs = common if k == 0 else {other: None for other in needs if other in common}
             for other in needs:
                 if other not in followed and len(followed) < MOST_ATOMS:
                     followed.add(other)
@@ -103,7 +103,7 @@ class GoalAtoms:
                     continue
                 if not all(_unify(b, *q.args) for q in pre if q.predicate == EQUALITY and not q.negated):
                     continue
-                needs = set()
+                needs = {}
                 for q in pre:
                     args = tuple(_walk(b, t) for t in q.args)
                     ground = not any(map(is_variable, args))
@@ -118,9 +118,9 @@ class GoalAtoms:
                                 all(is_variable(t) or t == v for t, v in zip(args, row)) for row in facts):
                             break
                     elif ground and not q.negated and q.predicate not in axioms:
-                        needs.add((q.predicate, args))
+                        needs[(q.predicate, args)] = None
                 else:       # an achiever: what it needs, or nothing where it adds the atom conditionally
-                    yield set() if e.params or e.condition else needs
+                    yield {} if e.params or e.condition else needs
 
     def adds(self, name: str, pattern: tuple) -> int:
         """The followed atoms that the task `(name pattern)` (pattern: value_sets.py's) may add."""

@@ -43,7 +43,7 @@ class Matcher:
         self.work, self.deadline = 0, None
 
     def _reject_recursive_axioms(self):
-        uses = {p: {lit.predicate for ax in rules for lit in ax.body if lit.predicate in self.axioms}
+        uses = {p: dict.fromkeys(lit.predicate for ax in rules for lit in ax.body if lit.predicate in self.axioms)
                 for p, rules in self.axioms.items()}
         done: set[str] = set()
 

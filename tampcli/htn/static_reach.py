@@ -56,7 +56,7 @@ class StaticReach:
         self.tested = self._tested_positions()
         self.canonical_of: dict[tuple, tuple] = {}
         self.lasting: dict[tuple, int] = {}       # primitive task -> lasting_needs
-        self.context: dict[str, frozenset] = {}
+        self.context: dict[str, tuple] = {}
         self.needs: dict[tuple, list | None] = {}    # what _action_needs and a single method's _necessary found
         self.context = self._contexts()
         self.needs.clear()      # found without the contexts
@@ -186,7 +186,8 @@ class StaticReach:
         board has its initial wood for good. Not for a predicate with more than POSSIBLE_MOST such atoms."""
         s = self.schemas
         norm, matcher = s.norm, s.matcher
-        self.added = {p: set() for p in norm.fluents if p not in matcher.axioms}    # what an effect can add
+        # what an effect can add, in the order the actions give it (a dict: a set's order is the hash seed's)
+        self.added = {p: {} for p in sorted(norm.fluents) if p not in matcher.axioms}
         for variants in s.actions.values():
             for a in variants:
                 domains = unary_domains(a.precondition, matcher.static, s.is_static)
@@ -200,12 +201,12 @@ class StaticReach:
                     if len(self.added[lit.predicate]) + math.prod(map(len, values)) > POSSIBLE_MOST:
                         self.added[lit.predicate] = None
                     else:
-                        self.added[lit.predicate].update(itertools.product(*values))
+                        self.added[lit.predicate].update(dict.fromkeys(itertools.product(*values)))
         out = {}
         for p, atoms in self.added.items():
             if atoms is not None:
                 out[p] = name = f"@possible-{p}"
-                norm.static_facts[name] = list(atoms | set(norm.init.get(p, ())))
+                norm.static_facts[name] = list(dict.fromkeys([*norm.init.get(p, ()), *atoms]))
                 matcher.static[name] = set(norm.static_facts[name])
         return out
 
@@ -231,7 +232,7 @@ class StaticReach:
             known = self.lasting[task] = known or 0
         return known
 
-    def _contexts(self) -> dict[str, frozenset]:
+    def _contexts(self) -> dict[str, tuple]:
         """Each task's and action's context: the static literals over its parameters (`#i`: the
         i-th) that every method instance it is a subtask of needs, the greatest fixpoint down
         from the initial network (a name no method instance can hold has none)."""
@@ -263,7 +264,7 @@ class StaticReach:
                 if name != ROOT_TASK and context.get(name) != literals:
                     context[name] = literals
                     changed = True
-        return {name: literals for name, literals in context.items() if literals}
+        return {name: tuple(sorted(literals, key=_literal_order)) for name, literals in context.items() if literals}
 
     def _necessary(self, method, depth: int) -> list | None:
         """The method's necessary static literals over its terms (None: its own terms contradict)."""
@@ -298,14 +299,14 @@ class StaticReach:
                 out += [_placed(lit, terms) for lit in common]
         return out
 
-    def _common_needs(self, task: str, depth: int) -> frozenset | None:
+    def _common_needs(self, task: str, depth: int) -> tuple | None:
         """What every method of the compound task needs over its head alone, as literals over its
         positions (`#i`): Woodworking's `(cut_and_saw ?b ?p ?w ?s)` sawn or cut, either way needs
         the board of that wood. None where no method can apply."""
         key = ("common", task, depth)
         if key in self.needs:
             return self.needs[key]
-        self.needs[key] = frozenset()       # a task met again inside itself: nothing known
+        self.needs[key] = ()       # a task met again inside itself: nothing known
         common = None
         for m in self.schemas.methods[task]:
             needs = self._necessary(m, depth)
@@ -314,7 +315,7 @@ class StaticReach:
             position = _positions(m.head)
             here = {p for p in (_project(lit, position) for lit in needs) if p is not None}
             common = here if common is None else common & here
-        self.needs[key] = None if common is None else frozenset(common)
+        self.needs[key] = None if common is None else tuple(sorted(common, key=_literal_order))
         return self.needs[key]
 
     def _action_needs(self, a, depth: int) -> list:
@@ -384,6 +385,11 @@ def _positions(terms: tuple) -> dict:
         if is_variable(t):
             position.setdefault(t, f"#{i}")
     return position
+
+
+def _literal_order(lit: Literal) -> tuple:
+    """The order literals found as sets are used in (a set's own order is the hash seed's)."""
+    return lit.predicate, lit.args, lit.negated
 
 
 def _project(lit: Literal, position: dict) -> Literal | None:

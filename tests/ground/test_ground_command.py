@@ -77,14 +77,10 @@ def test_unsupported_feature_exit_code(tmp_path):
 
 
 def test_grounding_is_deterministic_across_hash_seeds():
+    from cli_support import outputs_under_hash_seeds
+
     folder = DATA / "ipc" / "miconic-fulladl"
     script = ("import sys; from tampcli.lang import load_task; from tampcli.ground import ground;"
               "t = ground(*load_task(sys.argv[1], sys.argv[2])[:2]);"
               "print(t.facts, [(a.label, a.pre, a.conditional) for a in t.actions], t.axioms)")
-    outputs = set()
-    for seed in ("1", "2"):
-        result = subprocess.run([sys.executable, "-c", script, folder / "domain.pddl", folder / "p01.pddl"],
-                                capture_output=True, text=True, check=True,
-                                env={**os.environ, "PYTHONHASHSEED": seed, "PYTHONPATH": str(ROOT)})
-        outputs.add(result.stdout)
-    assert len(outputs) == 1
+    assert len(outputs_under_hash_seeds("-c", script, folder / "domain.pddl", folder / "p01.pddl", seeds=("1", "2"))) == 1

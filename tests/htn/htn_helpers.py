@@ -42,3 +42,15 @@ def errors_of(domain_text: str, problem_text: str | None = None) -> list[str]:
     except SourceError as exc:
         return [d.render() for d in exc.diagnostics if d.severity == "error"]
     return []
+
+
+def lifted_under_hash_seeds(tmp_path, domain: str, problem: str, shown: str) -> set[str]:
+    """The distinct values of the expression `shown` over `lifted` (the LiftedProblem of the two
+    HDDL texts), each made in a fresh interpreter under another hash seed."""
+    from cli_support import outputs_under_hash_seeds
+
+    (tmp_path / "domain.hddl").write_text(domain)
+    (tmp_path / "p.hddl").write_text(problem)
+    script = ("import sys; from tampcli.htn.load import load_htn; from tampcli.htn.lifted import LiftedProblem;"
+              f"lifted = LiftedProblem(*load_htn(sys.argv[1], sys.argv[2])[:2]); print({shown})")
+    return outputs_under_hash_seeds("-c", script, tmp_path / "domain.hddl", tmp_path / "p.hddl")

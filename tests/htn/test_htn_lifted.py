@@ -195,3 +195,15 @@ def test_a_network_met_again_in_the_same_state_is_not_searched_again():
     assert outcome.status is Status.INCOMPLETE
     # the initial network, (top), (start) and (finish) once: by-tool's network is by-hand's
     assert outcome.statistics["expanded"] == 4
+
+
+def test_lifted_search_does_not_depend_on_the_hash_seed():
+    # Transport p01 under hash seeds 1-3 expanded 29, 47 and 56 networks while the facts an
+    # effect can add were a set: the same files must give the same search and plan every run
+    import json
+
+    from cli_support import outputs_under_hash_seeds
+
+    outputs = outputs_under_hash_seeds("-m", "tampcli", "plan", *TRANSPORT, "-p", "htn-lifted", "--json")
+    runs = [json.loads(out) for out in outputs]
+    assert len({(json.dumps(run["plan"]), run["statistics"]["expanded"]) for run in runs}) == 1

@@ -1,6 +1,6 @@
 """htn-lifted's pruning: networks that cannot reach the goal (goal_reach.py) are not searched."""
 import pytest
-from htn_helpers import parse
+from htn_helpers import lifted_under_hash_seeds, parse
 from test_htn_lifted import assert_valid
 
 from tampcli.htn.goal_reach import GoalReach
@@ -134,3 +134,31 @@ def test_a_task_is_prepared_when_the_planner_first_meets_it():
     assert len(reach.conditions["link"]) == 2
     reach.methods("connect")
     assert set(reach.conditions) == {"link", "connect"}
+
+
+# drive is held only where a road and a safe place are (two static literals: its context), and
+# either way of visiting needs both (the common needs of `visit`, which `tour` is strengthened by)
+SURVEY = """(define (domain survey)
+  (:requirements :typing :hierarchy)
+  (:types rover place)
+  (:predicates (road ?a ?b - place) (safe ?a - place) (lit ?a - place) (at ?r - rover ?a - place) (seen ?a - place))
+  (:task tour :parameters (?r - rover ?a ?b - place))
+  (:task visit :parameters (?r - rover ?a ?b - place))
+  (:method m-tour :parameters (?r - rover ?a ?b - place) :task (tour ?r ?a ?b) :ordered-subtasks (and (visit ?r ?a ?b)))
+  (:method m-day :parameters (?r - rover ?a ?b - place) :task (visit ?r ?a ?b)
+    :precondition (and (road ?a ?b) (safe ?b) (lit ?b)) :ordered-subtasks (and (drive ?r ?a ?b) (look ?b)))
+  (:method m-night :parameters (?r - rover ?a ?b - place) :task (visit ?r ?a ?b)
+    :precondition (and (road ?a ?b) (safe ?b)) :ordered-subtasks (and (drive ?r ?a ?b)))
+  (:action drive :parameters (?r - rover ?a ?b - place) :precondition (at ?r ?a) :effect (and (at ?r ?b) (not (at ?r ?a))))
+  (:action look :parameters (?a - place) :effect (seen ?a)))"""
+SURVEY_PROBLEM = """(define (problem survey) (:domain survey)
+  (:objects r - rover p q s - place)
+  (:htn :ordered-subtasks (and (tour r p q) (tour r q s)))
+  (:init (at r p) (road p q) (road q s) (safe q) (safe s) (lit s)))"""
+
+
+def test_the_static_needs_found_as_sets_do_not_depend_on_the_hash_seed(tmp_path):
+    # a context and a task's common needs were frozensets of literals, so a method's literals, and
+    # the order the matcher enumerates them in, were the hash seed's
+    shown = "lifted.static.context, [m.literals for t in lifted.schemas.methods for m in lifted.static.methods(t)]"
+    assert len(lifted_under_hash_seeds(tmp_path, SURVEY, SURVEY_PROBLEM, shown)) == 1
