@@ -18,8 +18,9 @@ NO_PLAN = {
 
 
 def plan_htn(domain, problem, output, *, planner: str, time_limit, memory_bytes, strict: bool = False,
-             trace: bool = False) -> PlanResult:
-    """`trace`: the run file also holds the state after every step."""
+             trace: bool = False, seed: int | None = None) -> PlanResult:
+    """`trace`: the run file also holds the state after every step; `seed`: htn-dfs-random's method
+    order (`takes_seed`)."""
     from ..htn.planners import STOP_GRACE_S
     from ..search.limits import OutOfTime, limits
 
@@ -27,14 +28,14 @@ def plan_htn(domain, problem, output, *, planner: str, time_limit, memory_bytes,
         # the planners stop themselves at the deadline and report what they tried; the alarm, a
         # moment later, ends what has no clock of its own (parsing, grounding)
         with limits(None if time_limit is None else time_limit + STOP_GRACE_S, memory_bytes):
-            return _plan(domain, problem, output, planner, time_limit, strict, trace)
+            return _plan(domain, problem, output, planner, time_limit, strict, trace, seed)
     except OutOfTime:
         return PlanResult(None, exitcodes.OUT_OF_TIME, notes=[("no plan: time limit reached", True)])
     except MemoryError:
         return PlanResult(None, exitcodes.OUT_OF_MEMORY, notes=[("no plan: memory limit reached", True)])
 
 
-def _plan(domain, problem, output, planner, time_limit, strict, trace) -> PlanResult:
+def _plan(domain, problem, output, planner, time_limit, strict, trace, seed) -> PlanResult:
     from ..htn.load import load_htn
     from ..htn.planners import plan_loaded
 
@@ -43,7 +44,8 @@ def _plan(domain, problem, output, planner, time_limit, strict, trace) -> PlanRe
     parsed = time.perf_counter()
     output.keep_inputs({"domain": domain, "problem": problem})
     output.warnings(warnings)
-    outcome = plan_loaded(domain_model, problem_model, planner=planner, time_limit=time_limit, started=start)
+    seeded = {} if seed is None else {"seed": seed}
+    outcome = plan_loaded(domain_model, problem_model, planner=planner, time_limit=time_limit, started=start, **seeded)
     plan = outcome.plan
     if plan is not None and plan.decomposition is not None:
         # printed with the files' own spelling, which the IPC 2020 verifier compares
@@ -54,7 +56,7 @@ def _plan(domain, problem, output, planner, time_limit, strict, trace) -> PlanRe
         spelling = original_spellings(*read_sources(domain, problem).values())
         plan = replace(plan, decomposition=replace(plan.decomposition, spelling=spelling))
     s = outcome.statistics
-    s.update(parse_s=parsed - start)
+    s.update(parse_s=parsed - start, **seeded)
     rows = [
         ("planner", outcome.planner),
         ("status", outcome.status.value),

@@ -47,7 +47,9 @@ def _complete_names(*kinds):
               help="Wall-clock limit for the whole command (parse, ground and search).")
 @click.option("--memory-limit", type=MemorySize(), default=None, metavar="SIZE",
               help="Address-space limit, e.g. 4G or 500M (MiB without a unit).")
-@click.option("--seed", type=int, default=None, help="Shuffle successors with this seed (tie-breaking).")
+@click.option("--seed", type=int, default=None,
+              help="Shuffle successors with this seed (tie-breaking); streams: the samplers' seed too; HTN: "
+                   "htn-dfs-random's method order.")
 @click.option("-q", "--quiet", is_flag=True, default=False,
               help="Print only the plan (in IPC format, as on a pipe): no statistics, no progress, no warnings.")
 @click.option("--json", "as_json", is_flag=True, default=False,
@@ -158,18 +160,23 @@ def command(domain, problem, planner, heuristics, lazy, weight, preferred, time_
         raise UsageError("--anytime needs --time-limit (or --max-samples): it searches for cheaper plans "
                          "until one of them ends the run")
     if hddl:
+        from ..htn.planners import takes_seed
         from .htn_plan import plan_htn
 
+        htn_planner = "auto" if planner == DEFAULT_PLANNER else planner
         ignored = [flag for flag, given in (("--heuristic", heuristics), ("--lazy", lazy), ("--weight", weight),
-                                            ("--preferred", preferred is not None), ("--seed", seed is not None),
+                                            ("--preferred", preferred is not None),
+                                            ("--seed", seed is not None and not takes_seed(htn_planner)),
                                             ("--keep-irrelevant", keep_irrelevant),
                                             *((f"{k}=", True) for k in extra_options))
                    if given]
         if ignored:
-            raise UsageError(f"{', '.join(ignored)}: only for classical and stream planning; the HTN planners "
-                             f"(`tamp planners`) take none of these")
-        result = plan_htn(domain, problem, output, planner="auto" if planner == DEFAULT_PLANNER else planner,
-                          time_limit=time_limit, memory_bytes=memory_bytes, strict=strict, trace=trace)
+            raise UsageError(f"{', '.join(ignored)}: only for classical and stream planning, not for the HTN "
+                             f"planner {htn_planner} (`tamp planners`)"
+                             + ("; of the HTN planners htn-dfs-random takes --seed, and auto, whose last planner "
+                                "it is" if "--seed" in ignored else ""))
+        result = plan_htn(domain, problem, output, planner=htn_planner, time_limit=time_limit,
+                          memory_bytes=memory_bytes, strict=strict, trace=trace, seed=seed)
     elif with_streams and planner == "saycan":
         if anytime:
             raise UsageError("--anytime: not with -p saycan, which asks a language model for one plan")

@@ -162,6 +162,12 @@ def planner_info(name: str) -> HtnPlannerInfo:
     raise UsageError(f"unknown HTN planner '{name}' (one of {AUTO}, {', '.join(p.name for p in PLANNERS)})")
 
 
+def takes_seed(name: str) -> bool:
+    """Whether the planner orders anything by a seed: htn-dfs-random, and auto, whose last grounded
+    planner on a totally ordered domain it is."""
+    return name == AUTO or planner_info(name).options.get("method_order") == "random"
+
+
 @dataclass(frozen=True)
 class HtnOutcome:
     """What a planner returned: its status, plan and decomposition, and its counts and timings."""

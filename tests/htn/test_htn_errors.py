@@ -111,7 +111,7 @@ def test_plan_prints_the_checker_warnings(tmp_path, capsys):
     assert info.value.code != 0
 
 
-@pytest.mark.parametrize("flags", [("-H", "hff"), ("-p", "htn-gbfs(hff)"), ("--lazy",), ("--seed", "1"),
+@pytest.mark.parametrize("flags", [("-H", "hff"), ("-p", "htn-gbfs(hff)"), ("--lazy",), ("-p", "htn-lifted", "--seed", "1"),
                                    ("-p", "htn-gbfs(cost_type=one)")])
 def test_search_flags_the_htn_planners_do_not_take_are_usage_errors(capsys, flags):
     from tampcli import exitcodes
@@ -121,7 +121,8 @@ def test_search_flags_the_htn_planners_do_not_take_are_usage_errors(capsys, flag
         main(["plan", str(COFFEE / "domain.hddl"), str(COFFEE / "problem.hddl"), *flags])
     out = capsys.readouterr()
     assert info.value.code == exitcodes.USAGE_ERROR
-    assert "the HTN planners" in out.err and out.out == ""
+    assert "not for the HTN planner" in out.err and out.out == ""
+    assert ("htn-dfs-random takes --seed" in out.err) == ("--seed" in flags)
 
 
 def test_the_memory_limit_holds_for_htn_planning(capsys, monkeypatch):
@@ -137,3 +138,21 @@ def test_the_memory_limit_holds_for_htn_planning(capsys, monkeypatch):
         main(["plan", str(COFFEE / "domain.hddl"), str(COFFEE / "problem.hddl"), "--memory-limit", "1G"])
     assert info.value.code == exitcodes.OUT_OF_MEMORY
     assert "memory limit" in capsys.readouterr().err
+
+
+def test_htn_dfs_random_takes_the_seed(capsys):
+    # its method order is the seed's: the same seed gives the same search, another seed another
+    import json
+
+    from cli_support import tamp
+    from htn_helpers import DATA
+
+    files = (DATA / "transport" / "domain.hddl", DATA / "transport" / "p01.hddl")
+    runs = []
+    for seed in ("1", "2", "1"):
+        code, out, _ = tamp(capsys, "plan", *files, "-p", "htn-dfs-random", "--seed", seed, "--json")
+        assert code == 0
+        run = json.loads(out)
+        runs.append((run["statistics"]["seed"], run["statistics"]["expanded"], json.dumps(run["plan"])))
+    assert runs[0] == runs[2] and runs[0][1:] != runs[1][1:]
+    assert [r[0] for r in runs] == [1, 2, 1]
