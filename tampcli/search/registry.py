@@ -262,8 +262,8 @@ def _builtins(r: Registry) -> None:
                     Capabilities(preferred_operators=True))
     r.add_heuristic("lmcut", "LM-cut: action landmarks by h_max cuts (Helmert & Domshlak)", H + "lmcut:LMCut",
                     Capabilities(admissible=True))
-    r.add_heuristic("lmcount", "landmark count: relaxed-planning-graph landmarks with orderings (LAMA)",
-                    H + "lmcount:LandmarkCount")
+    r.add_heuristic("lmcount", "landmark count: relaxed-planning-graph landmarks with orderings (LAMA); "
+                    "factory=zg (default) or rhw", H + "lmcount:LandmarkCount", arguments=("factory",))
     # trained by `tamp learn --heuristic` (a driver, tampcli.learn); imported only when named
     r.add_heuristic("learned", "h_FF plus a correction learned on a domain's solved problems: "
                     "-H 'learned(model=h.json)'", "tampcli.learn.heuristic:LearnedHeuristic",

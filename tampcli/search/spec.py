@@ -35,6 +35,12 @@ OPTIONS = {"weight": "number", "lazy": "bool", "preferred": "bool", "reopen_clos
            "fallback": "bool or planner"}  # ehc: greedy best-first search when hill climbing fails (true);
                                             # llm: the planner that finishes the model's proposal (a name)
 OPTION_ALIASES = {"w": "weight"}
+# Fast Downward's heuristic options that tamp spells otherwise
+FD_HEURISTIC_OPTIONS = {
+    "transform": "for transform=adapt_costs(one), give the search cost_type=one",
+    "lm_factory": "lmcount(factory=rhw) for lm_rhw(), factory=zg (the default) for lm_zg(); the reasonable "
+                  "orderings of lm_reasonable_orders_hps are always added",
+}
 
 _TOKEN = r"\s*(?:(?P<name>[A-Za-z_][A-Za-z0-9_\-]*)|(?P<number>[0-9]+(?:\.[0-9]*)?)|(?P<punct>[()\[\],=]))"
 
@@ -75,18 +81,26 @@ def parse_planner(text: str) -> PlannerSpec:
             fail_back(f"expected a heuristic name, found '{name}'" if name else "expected a heuristic name")
         if name in bound and peek() != "(":
             return bound[name]
+        name = HEURISTIC_ALIASES.get(name, name)
+        arguments = []          # key=value, each value one name or number: `lmcount(factory=rhw)`
         if peek() == "(":
             take("(")
-            if tokens[pos][0] == "end":
-                fail("expected ')' before the end")
-            if peek() != ")":
+            while peek() != ")":
+                if tokens[pos][0] == "end":
+                    fail("expected ')' before the end")
+                if arguments:
+                    take(",")
                 option = tokens[pos][1] if tokens[pos + 1][1] == "=" else None
-                hint = (" (for transform=adapt_costs(one), give the search cost_type=one)" if option == "transform"
-                        else " (the search's options go after its heuristics)")
-                fail(f"tamp's heuristics take no options{f' such as {option}=' if option else ''}: "
-                     f"'{name}' runs with its own settings{hint}")
+                if option in FD_HEURISTIC_OPTIONS:
+                    fail(f"'{name}' takes no {option}= (Fast Downward's option): {FD_HEURISTIC_OPTIONS[option]}")
+                if option is None or tokens[pos + 3][1] not in (",", ")"):
+                    fail(f"'{name}': a heuristic's arguments are key=value, each value one name or number "
+                         f"(the search's options go after its heuristics)")
+                take()
+                take("=")
+                arguments.append(f"{option}={take()[1]}")
             take(")")
-        return HEURISTIC_ALIASES.get(name, name)
+        return f"{name}({', '.join(arguments)})" if arguments else name
 
     def fail_back(message):
         nonlocal pos

@@ -21,6 +21,10 @@ from test_search_cli import GRIPPER
     ("lazy_greedy([ff(), lmcount()], preferred=[ff()], cost_type=one, reopen_closed=false)", "lazy-gbfs",
      ("hff", "lmcount"), {"preferred": True, "cost_type": "one", "reopen_closed": False}),
     ("eager_greedy([add()], boost=0, bound=40)", "gbfs", ("hadd",), {"boost": 0, "bound": 40}),
+    ("lazy-gbfs(hff, lmcount(factory=rhw), preferred=true)", "lazy-gbfs", ("hff", "lmcount(factory=rhw)"),
+     {"preferred": True}),
+    ("let(h, lmcount(factory=rhw), lazy_greedy([ff(), h], preferred=[h]))", "lazy-gbfs", ("hff", "lmcount(factory=rhw)"),
+     {"preferred": True}),
     (" bfs ( ) ", "bfs", (), {}),
 ])
 def test_expressions_parse(text, planner, heuristics, options):
@@ -39,7 +43,8 @@ def test_expressions_parse(text, planner, heuristics, options):
     ("gbfs(hff, speed=1)", "unknown option 'speed'", 10),
     ("gbfs(hff, w=2, weight=3)", "given twice", 15),
     ("lmcount(lm_factory=lm_rhw())", "unknown option 'lm_factory'", 8),
-    ("gbfs(lmcount(lm_factory=lm_rhw()))", "take no options", 13),
+    ("gbfs(lmcount(lm_factory=lm_rhw()))", "lmcount(factory=rhw) for lm_rhw()", 13),
+    ("gbfs(lmcount(factory=rhw()))", "each value one name or number", 13),
     ("astar(lmcut()) astar", "unexpected 'astar'", 15),
     ("astar(lm%cut)", "unexpected character '%'", 8),
 ])

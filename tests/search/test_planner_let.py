@@ -25,8 +25,8 @@ def test_a_let_name_does_not_leak_into_other_names():
 
 
 @pytest.mark.parametrize("text, message", [
-    ("let(h, ff(transform=adapt_costs(one)), lazy_greedy([h]))", "no options such as transform=.*cost_type=one"),
-    ("lazy_greedy([lmcount(lm_rhw())])", "'lmcount' runs with its own settings"),
+    ("let(h, ff(transform=adapt_costs(one)), lazy_greedy([h]))", "takes no transform=.*cost_type=one"),
+    ("lazy_greedy([lmcount(lm_rhw())])", "'lmcount': a heuristic's arguments are key=value"),
     ("let(h, ff(), lazy_greedy([h])", "expected '\\)' before the end"),
     ("let(5, ff(), lazy_greedy([h]))", "let: expected the name"),
 ])

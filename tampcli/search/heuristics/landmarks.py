@@ -1,18 +1,24 @@
 """Landmarks of the delete relaxation, with orderings: facts (and small disjunctions of facts) that
 every plan makes true at some point.
 
-Simple landmarks come from Zhu & Givan's label propagation: every fact gets a label, the set of
-facts (a bitset) that every relaxed path to it achieves. Initial facts are labelled with
-themselves, an operator's label is the union of its preconditions' labels, a fact's label is
-itself plus the intersection of its achievers' labels; a worklist reaches the fixpoint, labels
-only shrinking once set. The landmarks are the facts in the goals' labels, and l1 in l2's label is
-a natural ordering (l1 holds before l2 first does, in every plan).
+Zhu & Givan's label propagation gives every fact a label, the set of facts (a bitset) that every
+relaxed path to it achieves. Initial facts are labelled with themselves, an operator's label is
+the union of its preconditions' labels, a fact's label is itself plus the intersection of its
+achievers' labels; a worklist reaches the fixpoint, labels only shrinking once set. l1 in l2's
+label is a natural ordering (l1 holds before l2 first does, in every plan).
 
 Then, as in Richter, Helmert & Westphal's RHW method, each landmark is backchained through its
 first achievers (achievers whose label does not contain the landmark, so usable before it first
 holds): their shared preconditions are landmarks greedy-necessarily ordered before it, and a
 precondition predicate that every first achiever needs, with 2 to 4 different facts none of which
 holds initially, is a disjunctive landmark ordered before it (`(lifting ?h crate3)` for some hoist).
+
+Which facts are the simple landmarks is the factory's choice (`FACTORIES`): "zg", the default,
+takes every fact of the goals' labels and backchains from all of them; "rhw" takes only the goals
+and what backchaining from them finds, as RHW (Fast Downward's lm_rhw, which its lama-first uses)
+does. The labels order both. On thoughtful-mco14 p13_7_56, "zg" has 24 (talonplayable c) landmarks
+no backchaining reaches, and with the greedy-necessary orderings they mislead the count (figures:
+docs/performance.md, session 25).
 
 A landmark's cost is its cheapest achiever's (1 for a derived fact: axioms are free, but a derived
 landmark still to reach means work remains).
@@ -37,11 +43,16 @@ from collections import deque
 from .relaxed import INFINITY, state_facts
 
 MAX_DISJUNCTION = 4
+FACTORIES = ("zg", "rhw")      # the simple landmarks: every fact of the goals' labels, or the backchained ones
 
 
 class LandmarkGraph:
-    def __init__(self, rt, init: int):
+    def __init__(self, rt, init: int, factory: str = "zg"):
         """Landmarks of reaching rt's goal from `init` (a task state); masks are over rt's facts."""
+        if factory not in FACTORIES:
+            from ...lang.errors import UsageError
+
+            raise UsageError(f"landmark factory {factory!r}: one of {', '.join(FACTORIES)}")
         task = rt.task
         init = rt.relaxed_state(init)
         label = zhu_givan_labels(rt, init)
@@ -84,11 +95,10 @@ class LandmarkGraph:
             if label[g] is not None:
                 simple |= label[g]
         simple &= ~true_bit
+        goal_facts = set(rt.goal)
         for f in state_facts(simple):
-            self.by_fact[f] = add(1 << f)
-        for f, i in self.by_fact.items():
-            for p in state_facts(label[f] & simple & ~(1 << f)):
-                self.parents[i] |= 1 << self.by_fact[p]
+            if factory == "zg" or f in goal_facts:
+                self.by_fact[f] = add(1 << f)
 
         queue = [i for i, mask in enumerate(self.masks) if not mask & init]
         while queue:
@@ -139,6 +149,14 @@ class LandmarkGraph:
                 self.gn_parents[i] |= 1 << j
                 self.parents[i] |= 1 << j
 
+        # natural orderings between the simple landmarks of the labels (after backchaining: "rhw"
+        # finds its landmarks there)
+        for f, i in self.by_fact.items():
+            if simple >> f & 1:
+                for p in state_facts(label[f] & simple & ~(1 << f)):
+                    j = self.by_fact.get(p)
+                    if j is not None:
+                        self.parents[i] |= 1 << j
         self.goal = 0                          # landmark ids of the goal facts
         for g in rt.goal:
             if g in self.by_fact:

@@ -20,10 +20,11 @@ BYTE_TABLE_LANDMARKS = 2048         # larger graphs read states by nibbles (see 
 class LandmarkCount(Heuristic):
     path_dependent = True
 
-    def __init__(self, task, cost_type="normal"):
+    def __init__(self, task, cost_type="normal", factory: str = "zg"):
+        """`factory`: which landmarks (landmarks.py's FACTORIES: "zg" or "rhw")."""
         super().__init__(task, cost_type)
         rt = relaxed_task(task, cost_type)
-        graph = self.graph = LandmarkGraph(rt, task.init)
+        graph = self.graph = LandmarkGraph(rt, task.init, factory)
         negative, offset = rt.neg_mask, rt.n_task_facts
         masks = graph.masks
         # reasonable orderings gate acceptance as the others do: a landmark reached before what
