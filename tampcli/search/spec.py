@@ -93,7 +93,9 @@ def parse_planner(text: str) -> PlannerSpec:
                 option = tokens[pos][1] if tokens[pos + 1][1] == "=" else None
                 if option in FD_HEURISTIC_OPTIONS:
                     fail(f"'{name}' takes no {option}= (Fast Downward's option): {FD_HEURISTIC_OPTIONS[option]}")
-                if option is None or tokens[pos + 3][1] not in (",", ")"):
+                value_alone = option is not None and tokens[pos + 2][0] in ("name", "number") \
+                    and tokens[pos + 3][1] in (",", ")")
+                if not value_alone:
                     fail(f"'{name}': a heuristic's arguments are key=value, each value one name or number "
                          f"(the search's options go after its heuristics)")
                 take()

@@ -45,6 +45,7 @@ def test_expressions_parse(text, planner, heuristics, options):
     ("lmcount(lm_factory=lm_rhw())", "unknown option 'lm_factory'", 8),
     ("gbfs(lmcount(lm_factory=lm_rhw()))", "lmcount(factory=rhw) for lm_rhw()", 13),
     ("gbfs(lmcount(factory=rhw()))", "each value one name or number", 13),
+    ("gbfs(lmcount(factory=", "each value one name or number", 13),
     ("astar(lmcut()) astar", "unexpected 'astar'", 15),
     ("astar(lm%cut)", "unexpected character '%'", 8),
 ])

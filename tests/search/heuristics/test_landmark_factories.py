@@ -2,6 +2,8 @@
 the goals finds ("rhw"), and lmcount(factory=...) on the command line."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 import planning_tasks as pt
@@ -57,15 +59,15 @@ def test_an_unknown_factory_is_a_usage_error():
         LandmarkGraph(RelaxedTask(two_doors()), two_doors().init, "hm")
 
 
-def test_the_command_line_takes_the_factory(capsys, tmp_path):
+def test_the_command_line_takes_the_factory(capsys):
     import json
 
     from cli_support import tamp
 
     from tampcli import exitcodes
 
-    data = pt.__file__.rsplit("/", 2)[0] + "/data/gripper"
-    files = (f"{data}/domain.pddl", f"{data}/p01.pddl")
+    data = Path(__file__).resolve().parents[2] / "data" / "gripper"
+    files = (data / "domain.pddl", data / "p01.pddl")
     code, out, _ = tamp(capsys, "plan", *files, "-p", "lazy-gbfs(hff, lmcount(factory=rhw), preferred=true)", "--json")
     assert code == exitcodes.SUCCESS and json.loads(out)["status"] == "solved"
     code, _, err = tamp(capsys, "plan", *files, "-p", "gbfs", "-H", "lmcount(factory=hm)")
