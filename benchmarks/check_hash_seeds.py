@@ -18,18 +18,19 @@ import sys
 from pathlib import Path
 
 from shared_folder import shared_benchmarks
+from tampcli.bench.suite import domain_of
 
 ROOT = Path(__file__).resolve().parents[1]
 EXTENSION = {"htn": ".hddl", "classical": ".pddl"}
 
 
 def problems(folder: Path, extension: str, per: int):
-    """(domain file, problem file) for the first `per` problems of each folder holding a domain file."""
+    """(domain file, problem file) for the first `per` problems of each folder, each problem's domain
+    found as `tamp bench` finds it (domain-pNN, pNN-domain, domain_pNN or the folder's domain)."""
     for sub in sorted(p for p in folder.iterdir() if p.is_dir()):
-        domain = sub / f"domain{extension}"
-        if domain.exists():
-            found = sorted(p for p in sub.glob(f"*{extension}") if p != domain and "domain" not in p.name)
-            yield from ((domain, p) for p in found[:per])
+        found = [(domain, p) for p in sorted(sub.glob(f"*{extension}")) if "domain" not in p.name
+                 if (domain := domain_of(str(p))) is not None]
+        yield from ((Path(domain), p) for domain, p in found[:per])
 
 
 def outcome(domain: Path, problem: Path, seed: str, planner: str | None, limit: float) -> tuple:
