@@ -7,10 +7,12 @@ compound task is replaced by one of its methods' subtasks, the methods tried in 
 order, backtracking on failure.
 
 Loops: a search node is (state, remaining sequence); each is expanded once (a closed set of
-the state and a hash of the sequence, kept in each cell of the sequence's linked list so
-that extending it costs O(1)). And a compound task is not decomposed inside itself in the
-state where its ancestor was decomposed: whatever the inner one could do, the outer one could
-have done directly; this cuts left recursion and recursion that cycles through states.
+the state and the sequence's id, kept in each cell of the sequence's linked list so that
+extending it costs O(1): a cell is numbered by its task and the id of the sequence after it, so
+two sequences have one id exactly when they hold the same tasks). And a compound task is not
+decomposed inside itself in the state where its ancestor was decomposed: whatever the inner one
+could do, the outer one could have done directly; this cuts left recursion and recursion that
+cycles through states.
 
 With a goal, each cell also holds what the tasks from it to the end can add
 (heuristics.NeededFacts, OR-ed in as the cell is made, so O(1) too): a sequence that cannot
@@ -108,12 +110,13 @@ def solve(htn: HtnTask, time_limit: float | None = None, method_order: str = "do
     else:
         kept = goal | goal_neg
 
-    # A sequence is None or a cell (task, uid, rest, hash of the sequence, ancestors, what its tasks
+    # A sequence is None or a cell (task, uid, rest, the sequence's id, ancestors, what its tasks
     # can add, what they can read): `ancestors` are the (compound task, state) pairs above this one in
     # the decomposition tree (ancestry.py).
     root_uid = 0
     next_uid = 1
-    root = (htn.root, root_uid, None, hash((htn.root, 0)), anc.EMPTY, producible[htn.root], read[htn.root])
+    sequence_ids: dict[tuple, int] = {}     # (task, the rest's id) -> the sequence's id; 0: empty
+    root = (htn.root, root_uid, None, sequence_ids.setdefault((htn.root, 0), 1), anc.EMPTY, producible[htn.root], read[htn.root])
     if needed(cl.init) & ~root[5]:
         return "exhausted", None, root_uid, {"expanded": 0, "generated": 0, "cut": 1}
     stack = [(cl.init, root, None)]
@@ -124,20 +127,20 @@ def solve(htn: HtnTask, time_limit: float | None = None, method_order: str = "do
         state, seq, trace = pop()
         expanded += 1
         if not expanded & 1023 and deadline is not None and time.monotonic() > deadline:
-            release(stack, visited)
+            release(stack, visited, sequence_ids)
             return "timeout", None, root_uid, {"expanded": expanded, "generated": generated, "cut": cut}
         if seq is None:
             if state & goal == goal and not state & goal_neg:
                 return "solved", trace, root_uid, {"expanded": expanded, "generated": generated, "cut": cut}
             continue
         task, uid, rest, _, ancestors, _, _ = seq
-        rest_hash, rest_can, rest_reads = (0, 0, kept) if rest is None else (rest[3], rest[5], rest[6] | kept)
+        rest_id, rest_can, rest_reads = (0, 0, kept) if rest is None else (rest[3], rest[5], rest[6] | kept)
         children = []
         if task < P:
             for pre, neg, i in prim[task]:
                 if state & pre == pre and not state & neg:
                     nxt = progress(state, i)
-                    key = (nxt & rest_reads, rest_hash)
+                    key = (nxt & rest_reads, rest_id)
                     if key not in visited:
                         visited.add(key)
                         if needed(nxt) & ~rest_can:
@@ -155,12 +158,13 @@ def solve(htn: HtnTask, time_limit: float | None = None, method_order: str = "do
                     new_seq, uids = rest, []
                     for sub in subtasks:
                         uids.append(next_uid)
-                        new_seq = (sub, next_uid, new_seq, hash((sub, 0 if new_seq is None else new_seq[3])), inner,
+                        tail = 0 if new_seq is None else new_seq[3]
+                        new_seq = (sub, next_uid, new_seq, sequence_ids.setdefault((sub, tail), len(sequence_ids) + 1), inner,
                                    producible[sub] | (0 if new_seq is None else new_seq[5]),
                                    read[sub] | (0 if new_seq is None else new_seq[6]))
                         next_uid += 1
-                    reads, seq_hash = (kept, 0) if new_seq is None else (kept | new_seq[6], new_seq[3])
-                    key = (state & reads, seq_hash)
+                    reads, seq_id = (kept, 0) if new_seq is None else (kept | new_seq[6], new_seq[3])
+                    key = (state & reads, seq_id)
                     if key in visited:
                         continue
                     visited.add(key)

@@ -217,11 +217,17 @@ def _search(lifted: LiftedProblem, reverse: bool, bound: int | None = None, chai
                         else:
                             yield method, ground, listed
 
-    # a network is None or a cell (task, uid, rest, hash of the network, ancestors, the achievers of the
+    # a network is None or a cell (task, uid, rest, the network's id, ancestors, the achievers of the
     # goal it can come to: goal_reach.py, the needed atoms it can add: goal_atoms.py, the atoms its
     # actions need that nothing adds: static_reach.py), as in htn-dfs;
     # the stack holds each expanded node's children as a generator: depth first needs only the next
     visited = set()
+    # networks are numbered as dfs.py's sequences are: by their first task (as `canonical` has it),
+    # its depth where bounded and the id of the rest; 0 is the empty network
+    network_ids: dict[tuple, int] = {}
+
+    def network_id(key: tuple) -> int:
+        return network_ids.setdefault(key, len(network_ids) + 1)
     uids = itertools.count(1)
     counts = {"expanded": 0, "generated": 0, "backtracked": 0}
     cut = []        # set when the depth bound cut a network
@@ -243,7 +249,7 @@ def _search(lifted: LiftedProblem, reverse: bool, bound: int | None = None, chai
 
     def children(state, seq, trace):
         task, uid, rest, _, ancestors, _, _, _ = seq
-        rest_hash, rest_mask, rest_adds, rest_lasting = (0, 0, 0, 0) if rest is None else (rest[3], rest[5], rest[6], rest[7])
+        rest_id, rest_mask, rest_adds, rest_lasting = (0, 0, 0, 0) if rest is None else (rest[3], rest[5], rest[6], rest[7])
         if task[0] in choices:
             sub, terms, needed, steps = choices[task[0]]
             seen = set()
@@ -253,7 +259,7 @@ def _search(lifted: LiftedProblem, reverse: bool, bound: int | None = None, chai
                 if alike in seen or (sub in methods and not feasible(chosen)):
                     continue
                 seen.add(alike)
-                key = (state, hash((alike, anc.depth(ancestors) if bound else 0, rest_hash)))
+                key = (state, network_id((alike, anc.depth(ancestors) if bound else 0, rest_id)))
                 if key not in visited:
                     visited.add(key)
                     reaches, added, needs = masks(chosen, levels(ancestors))
@@ -276,8 +282,8 @@ def _search(lifted: LiftedProblem, reverse: bool, bound: int | None = None, chai
                     continue
                 if lacks(after, rest_adds, rest_lasting):
                     continue
-                if (after, rest_hash) not in visited:
-                    visited.add((after, rest_hash))
+                if (after, rest_id) not in visited:
+                    visited.add((after, rest_id))
                     counts["generated"] += 1
                     yield after, rest, ((APPLY, uid, name, args), trace)
             return
@@ -296,7 +302,7 @@ def _search(lifted: LiftedProblem, reverse: bool, bound: int | None = None, chai
                 new.append(next(uids))
                 reaches, added, needs = masks(sub, below)
                 mask, can, kept = mask | reaches, can | added, kept | needs
-                network = (sub, new[-1], network, hash((canonical(sub), depth, 0 if network is None else network[3])), inner,
+                network = (sub, new[-1], network, network_id((canonical(sub), depth, 0 if network is None else network[3])), inner,
                            mask, can, kept)
             key = (state, 0 if network is None else network[3])
             if key not in visited:
@@ -316,7 +322,7 @@ def _search(lifted: LiftedProblem, reverse: bool, bound: int | None = None, chai
         return seq[0][0] in actions or not anc.holds(seq[4], (seq[0], state))
 
     root = (ROOT_TASK, ())
-    start = (state, (root, 0, None, hash((root, 0)), anc.EMPTY, achievers(*root) if achievers else 0, adds(*root), 0),
+    start = (state, (root, 0, None, network_id((root, 0, 0)), anc.EMPTY, achievers(*root) if achievers else 0, adds(*root), 0),
              None)
     try:   # a long match raises OutOfTime: the counts so far are still reported
         if chain is not None:
@@ -333,7 +339,7 @@ def _search(lifted: LiftedProblem, reverse: bool, bound: int | None = None, chai
                 continue
             counts["expanded"] += 1
             if not counts["expanded"] & 255 and matcher.deadline is not None and time.monotonic() > matcher.deadline:
-                release(stack, visited)
+                release(stack, visited, network_ids)
                 return "timeout", None, {**counts, "atoms": len(matcher.ids)}
             state, seq, trace = node
             if seq is None:

@@ -151,3 +151,16 @@ def test_the_relaxed_composition_takes_the_supporter_that_fires_first(monkeypatc
     htn = ground_htn(*load_htn(*TRANSPORT)[:2])
     heuristics.RelaxedComposition(htn, "rc-ff")
     assert made == [True]
+
+
+@pytest.mark.parametrize("module, planner", [("dfs", "htn-dfs"), ("lifted", "htn-lifted")])
+def test_the_closed_set_tells_networks_apart_exactly(monkeypatch, module, planner):
+    # a network was once known by a hash of its tasks: two networks whose hashes were equal were
+    # pruned as one. Every hash made equal must leave the search as it was
+    import importlib
+
+    before = plan(*TRANSPORT, planner=planner, time_limit=30)
+    monkeypatch.setattr(importlib.import_module(f"tampcli.htn.{module}"), "hash", lambda value: 0, raising=False)
+    after = plan(*TRANSPORT, planner=planner, time_limit=30)
+    assert_valid(TRANSPORT, after)
+    assert after.statistics["expanded"] == before.statistics["expanded"]
