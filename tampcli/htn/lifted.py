@@ -36,7 +36,7 @@ import functools
 import itertools
 import time
 
-from ..search.limits import release
+from ..search.limits import collector_paused, release
 from . import ancestry as anc
 from .decomposition import APPLY, DECOMPOSE, Decomposition, assemble, events_of
 from .goal_atoms import GoalAtoms
@@ -106,15 +106,16 @@ def search(lifted: LiftedProblem, time_limit: float | None = None, method_order:
         chain = lifted.chain if landmarks else None
         if chain is not None and not chain.remaining(schemas.initial_state()):
             return "exhausted", None, {"atoms": len(schemas.matcher.ids)}     # no landmark to order by
-        if not deepening:
-            return _search(lifted, reverse, chain=chain, deadline=deadline)
-        totals = {}
-        for bound in itertools.count(1):
-            status, decomposition, stats = _search(lifted, reverse, bound, deadline=deadline)
-            for k in ("expanded", "generated"):
-                totals[k] = totals.get(k, 0) + stats.get(k, 0)
-            if status != CUT:
-                return status, decomposition, {**stats, **totals, "depth_bound": bound}
+        with collector_paused():
+            if not deepening:
+                return _search(lifted, reverse, chain=chain, deadline=deadline)
+            totals = {}
+            for bound in itertools.count(1):
+                status, decomposition, stats = _search(lifted, reverse, bound, deadline=deadline)
+                for k in ("expanded", "generated"):
+                    totals[k] = totals.get(k, 0) + stats.get(k, 0)
+                if status != CUT:
+                    return status, decomposition, {**stats, **totals, "depth_bound": bound}
     except OutOfTime:
         return "timeout", None, {"atoms": len(schemas.matcher.ids)}
 

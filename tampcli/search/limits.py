@@ -8,6 +8,7 @@ the main thread; elsewhere the limits are not enforced.
 from __future__ import annotations
 
 import contextlib
+import gc
 import re
 import signal
 import time
@@ -43,6 +44,22 @@ def release(*tables) -> None:
             table.clear()
     except OutOfTime:
         pass
+
+
+@contextlib.contextmanager
+def collector_paused():
+    """Python's cyclic garbage collector off inside the block (on again after, if it was on), for a
+    search whose tables only grow and make no reference cycles: each collection would only read
+    them all again. A depth-first search keeps every network on its path open as suspended
+    generators, dozens of objects each, and on a long dive the collections took half of the time
+    (Towers: docs/performance.md, session 26)."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 class Alarm:

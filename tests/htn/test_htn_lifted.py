@@ -207,3 +207,20 @@ def test_lifted_search_does_not_depend_on_the_hash_seed():
     outputs = outputs_under_hash_seeds("-m", "tampcli", "plan", *TRANSPORT, "-p", "htn-lifted", "--json")
     runs = [json.loads(out) for out in outputs]
     assert len({(json.dumps(run["plan"]), run["statistics"]["expanded"]) for run in runs}) == 1
+
+
+def test_the_collector_is_off_while_the_lifted_search_runs(monkeypatch):
+    # a long dive keeps every network on its path open; collections only read them again
+    import gc
+
+    import tampcli.htn.lifted as lifted
+
+    enabled = []
+    search = lifted._search
+
+    def watched(*args, **kwargs):
+        enabled.append(gc.isenabled())
+        return search(*args, **kwargs)
+    monkeypatch.setattr(lifted, "_search", watched)
+    assert plan(*TRANSPORT, planner="htn-lifted-deepening").status is Status.SOLVED
+    assert enabled and not any(enabled) and gc.isenabled()

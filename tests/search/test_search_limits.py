@@ -152,3 +152,25 @@ def test_plugins_join_through_entry_points(monkeypatch):
 
     with pytest.raises(UsageError, match=r"unknown planner 'bad-config'(.|\n)*plugin 'bad' .* failed to load: plugin bug"):
         reg.get("bad-config", ("search", "configuration"))
+
+
+def test_the_collector_is_paused_inside_the_block_and_as_it_was_after():
+    import gc
+
+    from tampcli.search.limits import collector_paused
+
+    assert gc.isenabled()
+    try:
+        with collector_paused():
+            assert not gc.isenabled()
+            raise KeyError("a search that fails")
+    except KeyError:
+        pass
+    assert gc.isenabled()
+    gc.disable()
+    try:
+        with collector_paused():
+            pass
+        assert not gc.isenabled()       # off before: left off
+    finally:
+        gc.enable()
