@@ -129,3 +129,22 @@ def test_on_a_chain_best_first_gets_a_short_first_turn_then_depth_first_its_own(
     names = [name for name, _ in tried]
     assert names == ["htn-lifted-landmarks-reverse", "htn-lifted", "htn-lifted-reverse", "htn-lifted-landmarks-reverse"]
     assert tried[0][1] <= tried[2][1] < tried[3][1]
+
+
+def test_of_equal_keys_the_one_with_fewer_landmarks_left_goes_first():
+    # keys 2 * left + actions applied: q (2 left, 3 actions) and p (3 left, 1 action) both 7;
+    # p is the newer, but q has made one more observation
+    from tampcli.htn.landmark_chain import best_first
+
+    left = {0: 3, 1: 2, 2: 2, 3: 2, 4: 3}           # state -> landmarks left
+    below = {"root": [(1, "q2"), (0, "p1")], "q2": [(2, "q1")], "q1": [(3, "q")], "p1": [(4, "p")],
+             "q": [], "p": []}
+    expanded = []
+
+    def children(state, network, trace):
+        expanded.append(network)
+        return [(after, rest, trace) for after, rest in below[network]]
+    status, _ = best_first((0, "root", None), children, lambda state, network: True, lambda state: False,
+                           left.__getitem__, {"expanded": 0}, None)
+    assert status == "exhausted"
+    assert expanded == ["root", "q2", "q1", "p1", "q", "p"]
