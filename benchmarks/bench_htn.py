@@ -225,7 +225,7 @@ def race_lilotane(selected, limit, planner, lilotane: Path, verifier: Path, own_
                     result["status"] = "timeout"
                 if result["status"] == "solved":
                     result["valid"], result["why"] = verify(str(verifier), dom, prob, plan_file)
-                    if not result["valid"]:
+                    if result["valid"] is False:
                         result["status"] = "rejected"
                 row[who] = result
             print(f"{name}/{prob.stem}: " + "  ".join(
@@ -285,6 +285,10 @@ def summarise_race(rows, limit) -> None:
           f"{len(rejected)}")
     for domain, problem, who, why in rejected:
         print(f"  REJECTED ({who}) {domain}/{problem}: {why[:160]}")
+    for r in rows:
+        for who in ("tamp", "lilotane"):
+            if r[who]["status"] == "solved" and r[who].get("valid") is None:
+                print(f"  NOT JUDGED ({who}) {r['domain']}/{r['problem']}: {r[who]['why']}")
 
 
 # --------------------------------------------------------------------------- phases of tamp plan

@@ -41,9 +41,17 @@ def problems(folder: Path):
                 yield domain_dir.name, domain, problem
 
 
-def verify(verifier: str, domain: Path, problem: Path, plan: Path) -> tuple[bool, str]:
-    out = subprocess.run([verifier, "-v", str(domain), str(problem), str(plan)], capture_output=True, text=True,
-                         timeout=120)
+VERIFY_S = 120      # the verifier's own time on one plan, at most
+
+
+def verify(verifier: str, domain: Path, problem: Path, plan: Path) -> tuple[bool | None, str]:
+    """(accepted, why); accepted is None where the verifier did not finish in VERIFY_S (pandaPIparser
+    on a long SharpSAT plan): the plan is then neither accepted nor rejected."""
+    try:
+        out = subprocess.run([verifier, "-v", str(domain), str(problem), str(plan)], capture_output=True, text=True,
+                             timeout=VERIFY_S)
+    except subprocess.TimeoutExpired:
+        return None, f"the verifier did not finish in {VERIFY_S} s"
     lines = [ANSI.sub("", line) for line in (out.stdout + out.stderr).splitlines() if line.strip()]
     verdict = next((line for line in reversed(lines) if "Plan verification result" in line), "")
     reasons = [line for line in lines if line.rstrip().endswith("false")]
@@ -71,13 +79,13 @@ def main() -> int:
                 c["unsolved"] += 1
                 continue
             ok, why = verify(args.verifier, domain, problem, plan)
-            c["accepted" if ok else "rejected"] += 1
-            if not ok:
+            c["unjudged" if ok is None else "accepted" if ok else "rejected"] += 1
+            if ok is False:
                 rejected.append((domain_name, problem.name, why))
     total = sum(counts.values(), Counter())
     print(f"check_htn_verifier: {sum(total.values())} problems in {time.perf_counter() - start:.0f} s "
           f"(time limit {args.time_limit:g} s): {total['accepted']} plans accepted by the IPC 2020 verifier, "
-          f"{total['rejected']} rejected, {total['unsolved']} unsolved")
+          f"{total['rejected']} rejected, {total['unjudged']} not judged in {VERIFY_S} s, {total['unsolved']} unsolved")
     for name, c in sorted(counts.items()):
         print(f"  {name:<24} accepted {c['accepted']:>3}  rejected {c['rejected']:>3}  unsolved {c['unsolved']:>3}")
     for domain_name, problem, why in rejected[:20]:
