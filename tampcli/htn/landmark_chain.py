@@ -94,9 +94,9 @@ def best_first(start, children, expandable, goal_holds, remaining, counts: dict,
     """(status, trace) of htn-lifted's search in the order above: `start` is the root node (state,
     network, trace), `children` htn-lifted's successors of a node, `expandable(state, network)` its
     loop check. Of equal keys the one with fewer landmarks left goes first (an observation made
-    for two more actions is taken before two actions not yet made: on Monroe Partially-Observable
-    the same or fewer networks on every problem, pfile16 187,175 -> 104,193), then last in first
-    out, a node's children in the order they come."""
+    with two more actions before the two actions of a network still short of it: Monroe
+    Partially-Observable, docs/performance.md, session 26), then last in first out, a node's
+    children in the order they come."""
     tick = itertools.count()
     heap = [(0, 0, 0, 0, *start)]
     while heap:

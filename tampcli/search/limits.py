@@ -1,9 +1,10 @@
-"""Time and memory limits without clock checks in the hot loops.
+"""Time and memory limits without clock checks in the hot loops, and the collector paused.
 
 The deadline is a SIGALRM that raises OutOfTime wherever the main thread is (between bytecodes);
 the memory limit is RLIMIT_AS, so an allocation beyond it raises MemoryError. The driver catches
 both, as it catches KeyboardInterrupt, and keeps the best plan reported so far. Signals work only in
-the main thread; elsewhere the limits are not enforced.
+the main thread; elsewhere the limits are not enforced. `collector_paused` turns Python's cyclic
+collector off around a search that makes no reference cycles (the lifted HTN searches).
 """
 from __future__ import annotations
 
