@@ -15,6 +15,7 @@ import json
 import os
 import re
 import shlex
+import shutil
 import signal
 import subprocess
 import sys
@@ -31,6 +32,9 @@ from .suite import TAMP_EXPANSIONS, Run
 GRACE = 5.0
 KILL_AFTER = 5.0
 ERROR_WIDTH = 200           # the last line of a failed run's stderr, cut to this
+# util-linux's prlimit sets a run's address space before its program starts; without it the limit
+# is set on the started process, and a program quicker than the runner reads none
+PRLIMIT = shutil.which("prlimit")
 _RUNNING: set[int] = set()  # process groups of the runs going on in this process (stop_all)
 
 STATUS = {
@@ -116,21 +120,24 @@ def _generate(run: Run, folder: str) -> tuple[Run, tuple[int, str] | None]:
 
 def _limited(command, folder, out, err, run: Run):
     """Run `command` under the limits: (exit code, stopped from outside, wall s, CPU s, peak MiB)."""
+    limit = parse_memory(run.memory_limit)
+    # (a program prlimit would not find is started as it is, so that its error is Popen's)
+    ahead = PRLIMIT is not None and shutil.which(command[0]) is not None
     start = time.perf_counter()
     try:
-        process = subprocess.Popen(command, cwd=folder, stdin=subprocess.DEVNULL, stdout=out, stderr=err,
-                                   start_new_session=True)
+        process = subprocess.Popen([PRLIMIT, f"--as={limit}", "--", *command] if ahead else command, cwd=folder,
+                                   stdin=subprocess.DEVNULL, stdout=out, stderr=err, start_new_session=True)
     except OSError as exc:          # a peer's program that is not there
         err.write(f"cannot start {command[0]}: {exc.strerror or exc}\n".encode())
         err.flush()
         return 127, False, time.perf_counter() - start, 0.0, 0.0
     _RUNNING.add(process.pid)
-    limit = parse_memory(run.memory_limit)
-    try:
-        import resource
-        resource.prlimit(process.pid, resource.RLIMIT_AS, (limit, limit))
-    except (ImportError, OSError, ValueError):
-        pass                        # the run ends before its limit is set, or the system has none
+    if not ahead:
+        try:
+            import resource
+            resource.prlimit(process.pid, resource.RLIMIT_AS, (limit, limit))
+        except (ImportError, OSError, ValueError):
+            pass                    # the run ends before its limit is set, or the system has none
     stopped, done = threading.Event(), threading.Event()
 
     def stop():

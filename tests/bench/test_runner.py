@@ -64,6 +64,19 @@ def test_the_memory_limit_is_the_run_s_address_space():
     assert row["expansions"] == 700 * 2**20
 
 
+@pytest.mark.skipif(runner.PRLIMIT is None, reason="util-linux's prlimit is not on this machine: the limit is then "
+                    "set on the started process")
+def test_the_memory_limit_holds_before_the_run_s_program_starts(monkeypatch):
+    # a runner slow to set the limit on the started process (here: never) left a quick program
+    # without one (seen under load: the test above read RLIM_INFINITY)
+    import resource
+
+    monkeypatch.setattr(resource, "prlimit", lambda *args: None)
+    row = peer(python("import resource; print(resource.getrlimit(resource.RLIMIT_AS)[0])"),
+               expansions=r"^(\d+)$", memory_limit="700M")
+    assert row["expansions"] == 700 * 2**20
+
+
 def test_a_peer_gets_the_seed_and_the_limits():
     row = peer(python("import sys; print(sum(int(a) for a in sys.argv[1:]))") + " {seed} {time_limit} {memory_mb}",
                expansions=r"^(\d+)$", seed=7, time_limit=30, memory_limit="1G")
