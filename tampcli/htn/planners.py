@@ -27,8 +27,10 @@
    searches, so the order costs no plan; a landmark search that needs more than its first turn
    does that turn's work again.
 3. Grounding for at most 2 s (a tenth of the time left), then htn-dfs on the grounded task for as
-   long (GROUND_PROBE): where grounding is cheap and the lifted search lacks the grounded one's
-   pruning, as on Woodworking, that is the plan.
+   long, then htn-gbfs for as long (GROUND_PROBE): where grounding is cheap and the lifted search
+   lacks the grounded one's pruning, as on Woodworking, that is the plan, and where depth first
+   is lost in dead ends that a heuristic sees on a small grounded task, as on Multiarm Blocksworld,
+   best first finds it there instead of after the deepening and the grounded portfolio's htn-dfs.
 4. htn-lifted-deepening-reverse for 35 % of the time left and at most 8 s: where depth first
    goes deep into the wrong decompositions (every top-level task with every argument), the
    shallow ones come first. A quarter of the time was short for Woodworking's largest problems,
@@ -133,8 +135,8 @@ DIVE_SHARE = 1 / 3
 # first solves loses at most it)
 OBSERVED_PORTFOLIO = (("htn-lifted-landmarks-reverse", 1.0, 0.1), *LIFTED_PORTFOLIO)
 # before a lifted portfolio's slice GROUND_PROBE_AT (counted from the end): grounding for at most
-# GROUND_PROBE (seconds, share of the time left), then htn-dfs for as long (where grounding is
-# cheap, as on Woodworking)
+# GROUND_PROBE (seconds, share of the time left), then htn-dfs and htn-gbfs for as long each
+# (where grounding is cheap, as on Woodworking and Multiarm Blocksworld)
 GROUND_PROBE_AT, GROUND_PROBE = -1, (2.0, 0.1)
 HORIZON_S = 60.0            # without a time limit, what the slices of "auto" are shares of
 # past the deadline before an alarm ends what has no clock (grounding, a heuristic's setup): a
@@ -358,13 +360,16 @@ def _under_alarm(seconds: float | None, work):
 
 def _ground_probe(domain, problem, deadline: float | None, split: bool, top_down: bool, tried: dict):
     """(the grounded task or None, an outcome or None): grounding for at most GROUND_PROBE, then
-    htn-dfs on a total-order task for as long; an outcome where that found a plan (or grounding
-    proved there is none)."""
+    htn-dfs and htn-gbfs on a total-order task for as long each; an outcome where one found a plan
+    (or proved there is none)."""
     most, share = GROUND_PROBE
     left = None if deadline is None else max(0.0, deadline - time.perf_counter())
     htn = _ground(domain, problem, most if left is None else min(most, left * share), split, top_down)
     if htn is None or not htn.total_order:
         return htn, None
-    left = None if deadline is None else max(0.0, deadline - time.perf_counter())
-    outcome = plan_task(htn, "htn-dfs", most if left is None else min(most, left * share), statistics=tried)
-    return htn, (outcome if outcome.status in (Status.SOLVED, Status.UNSOLVABLE) else None)
+    for name in ("htn-dfs", "htn-gbfs"):
+        left = None if deadline is None else max(0.0, deadline - time.perf_counter())
+        outcome = plan_task(htn, name, most if left is None else min(most, left * share), statistics=tried)
+        if outcome.status in (Status.SOLVED, Status.UNSOLVABLE):
+            return htn, outcome
+    return htn, None

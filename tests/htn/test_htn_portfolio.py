@@ -190,3 +190,20 @@ def test_the_time_limit_bounds_a_planners_setup(tmp_path, monkeypatch):
     monkeypatch.setattr(planners, "_solver", lambda info: slow_setup)
     outcome = plan(*_observed(tmp_path), planner="htn-gbfs", time_limit=0.3)
     assert outcome.status is Status.OUT_OF_TIME and outcome.plan is None
+
+
+def test_the_ground_probe_tries_best_first_after_depth_first(tmp_path, monkeypatch):
+    # Multiarm Blocksworld: depth first lost in dead ends a heuristic sees on a small grounded task
+    import time
+
+    tried = []
+
+    def out_of_time(htn, time_limit=None, **options):
+        tried.append(time_limit)
+        return "timeout", None, 0, {}
+    monkeypatch.setattr(dfs, "solve", out_of_time)
+    domain, problem, _ = load_htn(*_total_order(tmp_path))
+    _, outcome = planners._ground_probe(domain, problem, time.perf_counter() + 20, True, True, {})
+    assert tried == [pytest.approx(2.0, abs=0.05)]      # htn-dfs had its 2 s first
+    assert outcome is not None and outcome.status is Status.SOLVED and outcome.planner == "htn-gbfs"
+    assert [s.action for s in outcome.plan.steps] == ["seen-1", "seen-2"]
