@@ -56,6 +56,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 from check_htn_verifier import verify  # noqa: E402
 from shared_folder import shared_benchmarks  # noqa: E402
+from tampcli.bench.suite import domain_of  # noqa: E402
 
 # ../shared beside the checkout (a worktree under /work/wt finds it one level further up)
 SHARED = shared_benchmarks("htn")
@@ -75,10 +76,9 @@ def problems(domains=None, folder=SHARED):
         for prob in sorted(ddir.glob("*.hddl")):
             if "domain" in prob.stem:
                 continue
-            for dom in (ddir / f"domain-{prob.name}", ddir / "domain.hddl", ddir / f"{prob.stem}-domain.hddl"):
-                if dom.exists():
-                    yield ddir.name, dom, prob
-                    break
+            dom = domain_of(str(prob))      # domain-pNN, pNN-domain or the folder's, as `tamp bench` finds it
+            if dom is not None:
+                yield ddir.name, Path(dom), prob
 
 
 def spread(selected, n: int) -> list:

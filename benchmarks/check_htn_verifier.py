@@ -21,6 +21,7 @@ from collections import Counter
 from pathlib import Path
 
 from shared_folder import shared_benchmarks
+from tampcli.bench.suite import domain_of
 
 ROOT = Path(__file__).resolve().parents[1]
 SHARED = shared_benchmarks("htn")
@@ -34,11 +35,9 @@ def problems(folder: Path):
         for problem in sorted(domain_dir.glob("*.hddl")):
             if problem.stem.startswith("domain") or problem.stem.endswith("-domain"):
                 continue
-            candidates = [domain_dir / f"domain-{problem.stem}.hddl", domain_dir / f"{problem.stem}-domain.hddl",
-                          domain_dir / "domain.hddl"]
-            domain = next((d for d in candidates if d.exists()), None)
+            domain = domain_of(str(problem))
             if domain is not None:
-                yield domain_dir.name, domain, problem
+                yield domain_dir.name, Path(domain), problem
 
 
 VERIFY_S = 120      # the verifier's own time on one plan, at most
